@@ -1,0 +1,49 @@
+#pragma once
+/// \file
+/// Typed per-element data: a vector indexed by a handle type. Algorithms that
+/// add elements (split) grow the attributes they own; see make_delaunay.
+
+#include <cstddef>
+#include <vector>
+
+#include "delmesh/core/handles.h"
+
+namespace delmesh {
+
+/// Data of type T for every element of kind H, indexed by H.
+template <class H, class T>
+class ElementData {
+public:
+  ElementData() = default;
+  explicit ElementData(std::size_t n, const T& value = T()) : data_(n, value) {}
+  explicit ElementData(std::vector<T> values) : data_(std::move(values)) {}
+
+  T& operator[](H h) { return data_[h.idx()]; }
+  const T& operator[](H h) const { return data_[h.idx()]; }
+
+  [[nodiscard]] std::size_t size() const { return data_.size(); }
+  void resize(std::size_t n, const T& value = T()) { data_.resize(n, value); }
+  void reserve(std::size_t n) { data_.reserve(n); }
+  /// Appends a value for the element with index size(); returns its handle.
+  H push_back(const T& value) {
+    data_.push_back(value);
+    return H(static_cast<typename H::Index>(data_.size() - 1));
+  }
+
+  std::vector<T>& raw() { return data_; }
+  const std::vector<T>& raw() const { return data_; }
+
+private:
+  std::vector<T> data_;
+};
+
+template <class T>
+using VertexData = ElementData<Vertex, T>;
+template <class T>
+using HalfedgeData = ElementData<Halfedge, T>;
+template <class T>
+using EdgeData = ElementData<Edge, T>;
+template <class T>
+using FaceData = ElementData<Face, T>;
+
+}  // namespace delmesh

@@ -1,0 +1,150 @@
+#pragma once
+/// \file
+/// HalfedgeMesh: connectivity of a manifold, consistently oriented triangle
+/// mesh with or without boundary. Geometry (positions, lengths) lives beside it
+/// in VertexData / EdgeData, so extrinsic and intrinsic code share one mesh.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "delmesh/core/assert.h"
+#include "delmesh/core/handles.h"
+#include "delmesh/core/indexed_mesh.h"
+
+namespace delmesh {
+
+/// Index-based halfedge structure, structure of arrays. The two halfedges of an
+/// edge e are 2e and 2e+1, so twin(h) = h ^ 1 and edge(h) = h / 2. A boundary
+/// halfedge has no face; boundary halfedges are linked by next() into one loop
+/// per hole. A boundary vertex's outgoing halfedge (halfedge(Vertex)) is its
+/// boundary halfedge, so is_boundary(Vertex) is O(1). Isolated (unreferenced)
+/// vertices are allowed and have an invalid outgoing halfedge.
+///
+/// Invariants (checked by validate()): twin/next/prev consistency, every
+/// interior face is a triangle, edge- and vertex-manifold, no two edges join
+/// the same pair of vertices, consistent orientation.
+class HalfedgeMesh {
+public:
+  HalfedgeMesh() = default;
+
+  /// Builds connectivity for `num_vertices` vertices from `triangles`.
+  /// Vertex i of the result is index i of the input; face f is triangle f.
+  /// \throws TopologyError naming the face, edge or vertex when the triangles
+  ///   are not a manifold, consistently oriented mesh: an index out of range, a
+  ///   vertex repeated in a face, an edge with more than two faces, a duplicate
+  ///   face, a pinched (non-manifold) vertex, inconsistent orientation (with a
+  ///   note whether re-orienting could fix it) or a non-orientable surface.
+  static HalfedgeMesh from_triangles(std::size_t num_vertices,
+                                     std::span<const Triangle> triangles);
+
+  // --- sizes -------------------------------------------------------------
+  [[nodiscard]] std::size_t num_vertices() const { return vertex_halfedge_.size(); }
+  [[nodiscard]] std::size_t num_halfedges() const { return next_.size(); }
+  [[nodiscard]] std::size_t num_edges() const { return next_.size() / 2; }
+  [[nodiscard]] std::size_t num_faces() const { return face_halfedge_.size(); }
+
+  // --- navigation --------------------------------------------------------
+  [[nodiscard]] Halfedge next(Halfedge h) const { return Halfedge(next_[h.idx()]); }
+  [[nodiscard]] static Halfedge twin(Halfedge h) { return Halfedge(h.idx() ^ 1u); }
+  /// Previous halfedge in h's loop: O(1) on a face, O(valence) on a boundary.
+  [[nodiscard]] Halfedge prev(Halfedge h) const;
+  /// The vertex h points at.
+  [[nodiscard]] Vertex tip(Halfedge h) const { return Vertex(tip_[h.idx()]); }
+  /// The vertex h leaves from.
+  [[nodiscard]] Vertex tail(Halfedge h) const { return tip(twin(h)); }
+  /// The face left of h; invalid for a boundary halfedge.
+  [[nodiscard]] Face face(Halfedge h) const { return Face(face_[h.idx()]); }
+  [[nodiscard]] static Edge edge(Halfedge h) { return Edge(h.idx() >> 1); }
+  /// Halfedge i (0 or 1) of e; halfedge(e, 0) is the canonical one.
+  [[nodiscard]] static Halfedge halfedge(Edge e, int i = 0) {
+    return Halfedge(2 * e.idx() + static_cast<std::uint32_t>(i));
+  }
+  /// An outgoing halfedge of v; the boundary one if v is on the boundary;
+  /// invalid if v is isolated.
+  [[nodiscard]] Halfedge halfedge(Vertex v) const { return Halfedge(vertex_halfedge_[v.idx()]); }
+  /// A halfedge of f.
+  [[nodiscard]] Halfedge halfedge(Face f) const { return Halfedge(face_halfedge_[f.idx()]); }
+
+  /// Next outgoing halfedge around tail(h), clockwise: next(twin(h)).
+  [[nodiscard]] Halfedge rotate_cw(Halfedge h) const { return next(twin(h)); }
+  /// Next outgoing halfedge around tail(h), counter-clockwise. O(1) inside a
+  /// face; on a boundary vertex, rotating past the boundary is O(valence).
+  [[nodiscard]] Halfedge rotate_ccw(Halfedge h) const { return twin(prev(h)); }
+
+  // --- queries -----------------------------------------------------------
+  [[nodiscard]] bool is_boundary(Halfedge h) const { return !face(h).is_valid(); }
+  [[nodiscard]] bool is_boundary(Edge e) const {
+    return is_boundary(halfedge(e, 0)) || is_boundary(halfedge(e, 1));
+  }
+  [[nodiscard]] bool is_boundary(Vertex v) const {
+    const Halfedge h = halfedge(v);
+    return h.is_valid() && is_boundary(h);
+  }
+  [[nodiscard]] bool is_isolated(Vertex v) const { return !halfedge(v).is_valid(); }
+  /// Number of edges at v (0 for an isolated vertex).
+  [[nodiscard]] std::size_t valence(Vertex v) const;
+  /// The halfedge from a to b, or an invalid handle if there is none. O(valence).
+  [[nodiscard]] Halfedge find_halfedge(Vertex a, Vertex b) const;
+  /// The three vertices of f in orientation order.
+  [[nodiscard]] std::array<Vertex, 3> face_vertices(Face f) const;
+
+  // --- mutations ---------------------------------------------------------
+  /// True if e is an interior edge whose flip keeps the mesh valid: the two
+  /// opposite vertices differ and are not already joined by an edge.
+  [[nodiscard]] bool can_flip(Edge e) const;
+
+  /// Replaces interior edge e = [a, b] with faces (a, b, c), (b, a, d) by the
+  /// edge [c, d] with faces (c, d, b) and (d, c, a). The edge keeps its index;
+  /// both faces keep their indices; no element is created or deleted.
+  /// \pre can_flip(e) (asserted).
+  ///
+  ///        c                c
+  ///       / \              /|\
+  ///      a---b    ->      a | b
+  ///       \ /              \|/
+  ///        d                d
+  void flip(Edge e);
+
+  /// Splits edge e = [a, b] (a = tail(halfedge(e, 0))) at a new vertex m,
+  /// appended with index num_vertices(). Every face at e is split in two.
+  /// halfedge(e, 0) keeps its index and now runs a -> m; the new edge [m, b]
+  /// and the new edges to the opposite vertices, and one new face per split
+  /// face, are appended. Works for interior and boundary edges.
+  /// \returns the halfedge a -> m, pointing at the new vertex.
+  ///
+  ///        c                c
+  ///       / \              /|\
+  ///      a---b    ->      a-m-b
+  ///       \ /              \|/
+  ///        d                d
+  Halfedge split(Edge e);
+
+  /// Appends an isolated vertex (no halfedge) and returns it.
+  Vertex add_isolated_vertex();
+
+  /// Reserves storage for the given totals (vertices, edges, faces).
+  void reserve(std::size_t vertices, std::size_t edges, std::size_t faces);
+
+  /// The faces as a triangle list, in face order.
+  [[nodiscard]] std::vector<Triangle> triangles() const;
+
+private:
+  friend class MeshValidator;
+
+  Halfedge new_edge(Vertex a, Vertex b);  // returns a -> b
+  Face new_face();
+  void set_next(Halfedge h, Halfedge n) { next_[h.idx()] = n.idx(); }
+  void set_tip(Halfedge h, Vertex v) { tip_[h.idx()] = v.idx(); }
+  void set_face(Halfedge h, Face f) { face_[h.idx()] = f.idx(); }
+  void set_vertex_halfedge(Vertex v, Halfedge h) { vertex_halfedge_[v.idx()] = h.idx(); }
+  void set_face_halfedge(Face f, Halfedge h) { face_halfedge_[f.idx()] = h.idx(); }
+
+  std::vector<std::uint32_t> next_;             // per halfedge
+  std::vector<std::uint32_t> tip_;              // per halfedge
+  std::vector<std::uint32_t> face_;             // per halfedge (invalid on boundary)
+  std::vector<std::uint32_t> vertex_halfedge_;  // per vertex (outgoing)
+  std::vector<std::uint32_t> face_halfedge_;    // per face
+};
+
+}  // namespace delmesh

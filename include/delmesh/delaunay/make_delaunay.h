@@ -1,0 +1,134 @@
+#pragma once
+/// \file
+/// make_delaunay: Algorithm 1 of Dyer, Zhang and Moeller, "On Voronoi-Delaunay
+/// duality and Delaunay meshes" (SPM 2007), Section 4.2: prioritized Delaunay
+/// swaps, TetRefine of unswappable swap tets, boundary splits (Definition 4)
+/// and optional feature preservation (Section 5).
+
+#include <cstddef>
+#include <functional>
+#include <limits>
+
+#include "delmesh/geometry/mesh_geometry.h"
+#include "delmesh/stats/angle_stats.h"
+
+namespace delmesh {
+
+/// What happens to boundary edges that subtend an obtuse angle.
+enum class BoundaryMode {
+  split,  ///< split at the foot of the angle bisector (Section 4.2.5); default
+  keep,   ///< leave boundary edges alone; only interior edges are made LD
+};
+
+/// Progress of one outer pass, passed to MakeDelaunayOptions::on_pass.
+struct PassProgress {
+  int pass = 0;                 ///< 1-based pass number
+  std::size_t swaps = 0;        ///< swaps in this pass
+  std::size_t refinements = 0;  ///< split operations in this pass
+  std::size_t vertices = 0;     ///< vertices after this pass
+  std::size_t remaining = 0;    ///< NLD edges still queued for the next pass
+  double seconds = 0.0;         ///< wall time since the run started
+};
+
+/// Options; every field has a default, so `{.feature_threshold = 0.9}` works.
+struct MakeDelaunayOptions {
+  /// Feature preservation (Section 5): an NLD edge whose two unit face normals
+  /// have a dot product below this value is split at the crossing point of the
+  /// unfolded diagonals (Figure 6) instead of being swapped. A quad whose four
+  /// vertices are exactly coplanar (exact orientation predicate) may always be
+  /// swapped, so a value above 1 means: never swap unless planar. Default
+  /// -infinity: every swappable NLD edge is swapped.
+  double feature_threshold = -std::numeric_limits<double>::infinity();
+  /// Boundary handling (Definition 4). Default: split.
+  BoundaryMode boundary = BoundaryMode::split;
+  /// Outer passes of Algorithm 1 before giving up. Default 100.
+  int max_passes = 100;
+  /// Bound on swaps plus splits, since refinement can cascade inside one pass.
+  /// 0 (default) means 1'000'000 + 50 * (input edges).
+  std::size_t max_operations = 0;
+  /// Called after every pass (for progress display); may be empty.
+  std::function<void(const PassProgress&)> on_pass;
+};
+
+/// How a run ended.
+enum class MakeDelaunayStatus {
+  converged,           ///< every edge is locally Delaunay (full exact scan)
+  max_passes_reached,  ///< stopped after max_passes passes
+  max_operations_reached,  ///< stopped after max_operations swaps and splits
+};
+
+/// Counts of refinement operations by kind (Section 4.2.4, 4.2.5, 5).
+struct RefinementCounts {
+  std::size_t exposed2 = 0;  ///< 2-exposed NLD edges split at the crossing point
+  std::size_t exposed3 = 0;  ///< 3-exposed swap tets: three edges split at a valence-3 vertex
+  std::size_t exposed4 = 0;  ///< 4-exposed (the mesh is one tetrahedron), treated as 3-exposed
+  std::size_t boundary = 0;  ///< obtuse boundary edges split at the bisector
+  std::size_t feature = 0;   ///< feature edges split instead of swapped
+  [[nodiscard]] std::size_t total() const {
+    return exposed2 + exposed3 + exposed4 + boundary + feature;
+  }
+};
+
+/// Element counts of a mesh.
+struct MeshCounts {
+  std::size_t vertices = 0;
+  std::size_t edges = 0;
+  std::size_t faces = 0;
+  std::size_t isolated_vertices = 0;  ///< vertices no face uses (kept, untouched)
+};
+
+/// What make_delaunay did.
+struct MakeDelaunayReport {
+  MakeDelaunayStatus status = MakeDelaunayStatus::converged;
+  MeshCounts input;
+  MeshCounts output;
+  std::size_t swaps = 0;  ///< Delaunay swaps performed (Section 4.2.2)
+  int passes = 0;         ///< outer iterations of Algorithm 1 (#P in Table 1)
+  RefinementCounts refined;
+  std::size_t vertices_added = 0;
+  std::size_t nld_edges_before = 0;     ///< edges not LD in the input (exact)
+  std::size_t nld_edges_remaining = 0;  ///< edges not LD in the output (exact final scan)
+  AngleStats angles_before;
+  AngleStats angles_after;
+  double area_before = 0.0;
+  double area_after = 0.0;
+  double seconds_swap = 0.0;    ///< in swap phases
+  double seconds_refine = 0.0;  ///< in refinement phases
+  double seconds_verify = 0.0;  ///< final exact scan and statistics
+  double seconds_total = 0.0;
+  [[nodiscard]] bool converged() const { return status == MakeDelaunayStatus::converged; }
+};
+
+/// Turns the mesh into a Delaunay mesh in place: on return (when converged)
+/// every interior edge is locally Delaunay and, with BoundaryMode::split, every
+/// boundary edge subtends a non-obtuse angle, all decided by exact predicates
+/// (ties count as Delaunay). Input vertices keep their indices and exact
+/// coordinates; new vertices are appended to `positions`. Topology (Euler
+/// characteristic, components, boundary loops) is unchanged.
+///
+/// Algorithm 1: each pass (a) swaps NLD edges in a priority queue keyed by
+/// angle sum minus pi, largest first, while the opposing edge does not exist;
+/// (b) repairs the unswappable ones by TetRefine (2-exposed: split at the
+/// crossing point, Figure 6; 3- and 4-exposed: split the three edges of the
+/// valence-three vertex at half its shortest edge, Figure 7), splits obtuse
+/// boundary edges at the bisector (Definition 4) and feature edges at the
+/// crossing point. Passes repeat until no NLD edge remains, then a full exact
+/// scan confirms the result.
+///
+/// \pre `mesh` is valid (validate()) and `positions.size() == mesh.num_vertices()`,
+///      all coordinates finite.
+/// \throws InputError if a face is degenerate in a way no split can repair: a
+///      face whose vertices coincide, or a collinear face whose straight angle
+///      faces a boundary edge (with BoundaryMode::split).
+/// Not converging is reported in `status`, never thrown.
+MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
+                                 const MakeDelaunayOptions& options = {});
+
+/// Counts of a mesh (isolated vertices included in `vertices`).
+MeshCounts mesh_counts(const HalfedgeMesh& mesh);
+
+/// Name of a status, stable for JSON: "converged", "max_passes_reached",
+/// "max_operations_reached".
+const char* to_string(MakeDelaunayStatus status);
+
+}  // namespace delmesh

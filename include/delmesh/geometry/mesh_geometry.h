@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// Floating-point geometry on a HalfedgeMesh with positions: angles, areas,
+/// normals, locally-Delaunay tests (through the exact predicates) and the
+/// geometric split used by refinement.
+
+#include "delmesh/core/attributes.h"
+#include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/geometry/predicates.h"
+#include "delmesh/geometry/vec.h"
+
+namespace delmesh {
+
+using Positions = VertexData<Vec3>;
+
+/// Interior angle, in radians, at the corner where halfedge h enters tip(h)
+/// ... precisely: the angle of face(h) at the vertex opposite h (h must not be
+/// a boundary halfedge). Computed as atan2(|cross|, dot), never NaN.
+double opposite_angle(const HalfedgeMesh& mesh, const Positions& pos, Halfedge h);
+
+/// Sum of the angles opposite e minus pi for an interior edge; the angle
+/// opposite e minus pi/2 for a boundary edge. Positive means NLD. Rounded:
+/// use only as a priority, never to decide (Section 4.2.1).
+double delaunay_excess(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
+
+/// Exact test: interior edge e is locally Delaunay (opposite angles sum to at
+/// most pi, ties included), or boundary edge e subtends a non-obtuse angle
+/// (Definition 4).
+bool is_locally_delaunay(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
+
+/// Area of face f.
+double face_area(const HalfedgeMesh& mesh, const Positions& pos, Face f);
+/// Sum of all face areas.
+double surface_area(const HalfedgeMesh& mesh, const Positions& pos);
+/// Unit normal of face f (zero vector for a degenerate face).
+Vec3 face_normal(const HalfedgeMesh& mesh, const Positions& pos, Face f);
+/// Length of edge e.
+double edge_length(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
+
+/// Splits e at `point` (HalfedgeMesh::split) and appends the point to `pos`.
+/// \returns the halfedge pointing at the new vertex.
+Halfedge split_edge(HalfedgeMesh& mesh, Positions& pos, Edge e, const Vec3& point);
+
+/// Where the other diagonal [u, v] of the quad around interior edge e = [p, q]
+/// crosses e once the two faces are unfolded into the plane (Figure 6), as the
+/// parameter t in (0, 1) of p + t (q - p), p = tail(halfedge(e, 0)). For an NLD
+/// edge the unfolded quad is convex, so t is strictly inside; if rounding
+/// pushes it out, or a face is degenerate, 0.5 is returned.
+double unfolded_crossing_parameter(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
+
+}  // namespace delmesh

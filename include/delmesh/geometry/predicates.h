@@ -1,0 +1,46 @@
+#pragma once
+/// \file
+/// Exact geometric predicates on double-precision input. Each one evaluates a
+/// floating-point filter with a rigorous forward error bound and falls back to
+/// exact rational arithmetic (GMP) only when the filter cannot decide, so the
+/// answer is the sign of the exact real expression on the given doubles.
+/// See docs/design.md, "Exact predicates".
+
+#include "delmesh/geometry/vec.h"
+
+namespace delmesh {
+
+/// -1, 0 or +1.
+enum class Sign : int { negative = -1, zero = 0, positive = 1 };
+
+/// Sign of cot(angle at u in triangle (p, q, u)) + cot(angle at v in triangle
+/// (p, q, v)). The edge [p, q] of a mesh, with opposite vertices u and v, is
+/// locally Delaunay (Lemma 2: opposite angles sum to at most pi) exactly when
+/// this is not negative. zero is a tie (angle sum exactly pi).
+/// A degenerate triangle contributes +infinity (angle 0 at its apex) or
+/// -infinity (straight angle); +inf - inf counts as a tie.
+Sign delaunay_sign(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v);
+
+/// Sign of cot(angle at u in triangle (p, q, u)), i.e. of dot(p - u, q - u):
+/// negative when the angle at u is obtuse. A boundary edge [p, q] with
+/// opposite vertex u is Delaunay (Definition 4) exactly when this is not
+/// negative.
+Sign cot_sign(const Vec3& p, const Vec3& q, const Vec3& u);
+
+/// Orientation of d relative to the plane through a, b, c: the sign of
+/// det[b - a, c - a, d - a]. zero means the four points are coplanar.
+Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// True if the exact cross product (b - a) x (c - a) is zero: a, b, c are
+/// collinear (or coincide).
+bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// Counters of how often the filters had to fall back to exact arithmetic
+/// (process-wide, thread-local). For benchmarks and tests.
+struct PredicateCounters {
+  unsigned long long filtered = 0;
+  unsigned long long exact = 0;
+};
+PredicateCounters& predicate_counters();
+
+}  // namespace delmesh

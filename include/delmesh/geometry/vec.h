@@ -1,0 +1,12 @@
+#pragma once
+/// \file
+/// Vector type for positions: Eigen's fixed-size 3-vector of doubles.
+
+#include <Eigen/Core>
+
+namespace delmesh {
+
+/// A point or vector in R^3, double precision.
+using Vec3 = Eigen::Vector3d;
+
+}  // namespace delmesh

@@ -1,0 +1,71 @@
+#pragma once
+/// \file
+/// Reading and writing triangle meshes: OBJ, OFF, PLY (ascii, binary little and
+/// big endian) and STL (ascii and binary). The format comes from the file
+/// extension, case-insensitive.
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "delmesh/core/indexed_mesh.h"
+
+namespace delmesh {
+
+/// A mesh file format.
+enum class MeshFormat { obj, off, ply, stl };
+
+/// The format named by the path's extension (.obj, .off, .ply, .stl, any case).
+/// \throws InputError naming the path for any other extension.
+MeshFormat format_from_path(const std::filesystem::path& path);
+
+/// Lower-case name of a format ("obj", ...).
+const char* to_string(MeshFormat format);
+
+/// What a reader returns.
+struct ReadResult {
+  IndexedMesh mesh;
+  MeshFormat format = MeshFormat::obj;
+  /// Non-fatal remarks (e.g. STL vertices welded, PLY properties skipped).
+  std::vector<std::string> warnings;
+};
+
+/// Reads a mesh file. Every face must be a triangle; coordinates must be
+/// finite; indices must be in range. Vertices keep their file order (STL:
+/// bit-identical corners are welded, in order of first appearance).
+/// \throws IoError if the file cannot be read.
+/// \throws InputError naming the file, the line (text) or element (binary) and
+///   what is wrong, for any malformed content. Never crashes or hangs.
+ReadResult read_mesh(const std::filesystem::path& path);
+
+/// Parses a file already in memory; `name` is used in error messages. This is
+/// what read_mesh calls, and what the fuzz target drives.
+ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format, const std::string& name);
+
+/// Options for writing.
+struct WriteOptions {
+  bool ply_float = false;  ///< PLY: write float coordinates instead of double
+  bool ply_ascii = false;  ///< PLY: ascii instead of binary little endian
+};
+
+/// Writes the mesh in the format given by the path's extension. Text formats
+/// print each coordinate in the shortest form that reads back to the same
+/// double; PLY writes doubles unless ply_float. The file is written to a
+/// temporary file in the target folder and renamed, so a failed write leaves
+/// no partial file.
+/// \returns warnings, e.g. that STL stores float coordinates only.
+/// \throws IoError if the file cannot be written, InputError for an unknown
+///   extension.
+std::vector<std::string> write_mesh(const std::filesystem::path& path,
+                                    std::span<const Vec3> positions,
+                                    std::span<const Triangle> triangles,
+                                    const WriteOptions& options = {});
+
+/// Serializes to memory (what write_mesh writes to the file).
+std::string write_mesh_to_memory(MeshFormat format, std::span<const Vec3> positions,
+                                 std::span<const Triangle> triangles,
+                                 const WriteOptions& options = {});
+
+}  // namespace delmesh

@@ -1,0 +1,1 @@
+target_sources(delmesh PRIVATE predicates.cpp mesh_geometry.cpp)

@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared fixtures and helpers for every test executable.
+add_library(delmesh_test_support STATIC support/fixtures.cpp support/mesh_checks.cpp)
+target_include_directories(delmesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(delmesh_test_support PUBLIC delmesh GTest::gtest delmesh_flags)
+target_compile_definitions(delmesh_test_support PUBLIC
+  DELMESH_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+
+# delmesh_add_test(name sources...): one GoogleTest executable per folder.
+function(delmesh_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE delmesh_test_support GTest::gtest_main delmesh_flags)
+  target_compile_definitions(${name} PRIVATE DELMESH_ENABLE_ASSERTS)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(io)
+add_subdirectory(delaunay)
+add_subdirectory(generate)
+if(DELMESH_BUILD_APP)
+  add_subdirectory(cli)
+endif()

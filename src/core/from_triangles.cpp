@@ -1,1 +1,255 @@
-// placeholder, being written
+// HalfedgeMesh::from_triangles: connectivity from a face list, with a
+// diagnosis that names the element for every way the list can fail to be a
+// manifold, consistently oriented triangle mesh.
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include "delmesh/core/errors.h"
+#include "delmesh/core/halfedge_mesh.h"
+
+namespace delmesh {
+namespace {
+
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+
+std::string face_str(std::span<const Triangle> t, std::size_t f) {
+  return fmt::format("face {} ({}, {}, {})", f, t[f][0], t[f][1], t[f][2]);
+}
+
+// Directed halfedge d = 3f + i runs from tri[f][i] to tri[f][(i+1)%3].
+struct Directed {
+  std::span<const Triangle> tri;
+  [[nodiscard]] std::uint32_t tail(std::size_t d) const { return tri[d / 3][d % 3]; }
+  [[nodiscard]] std::uint32_t tip(std::size_t d) const { return tri[d / 3][(d % 3 + 1) % 3]; }
+  [[nodiscard]] std::uint32_t opposite(std::size_t d) const { return tri[d / 3][(d % 3 + 2) % 3]; }
+};
+
+// Called only when some edge is used wrongly: finds the most specific cause.
+[[noreturn]] void diagnose_edge_problem(std::span<const Triangle> tri, const Directed& dir,
+                                        const std::vector<std::uint32_t>& offset,
+                                        const std::vector<std::uint32_t>& out) {
+  const std::size_t nd = tri.size() * 3;
+  auto for_edge = [&](std::uint32_t a, std::uint32_t b, auto&& fn) {
+    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k)
+      if (dir.tip(out[k]) == b) fn(out[k]);
+    for (std::uint32_t k = offset[b]; k < offset[b + 1]; ++k)
+      if (dir.tip(out[k]) == a) fn(out[k]);
+  };
+  // 1. Duplicate faces: two faces with the same vertex set.
+  for (std::size_t d = 0; d < nd; ++d) {
+    const std::uint32_t a = dir.tail(d), b = dir.tip(d), c = dir.opposite(d);
+    std::size_t dup = kNone;
+    for_edge(a, b, [&](std::uint32_t o) {
+      if (o / 3 != d / 3 && dir.opposite(o) == c && dup == kNone) dup = o / 3;
+    });
+    if (dup != kNone) {
+      const std::size_t f = std::min<std::size_t>(d / 3, dup), g = std::max<std::size_t>(d / 3, dup);
+      throw TopologyError(fmt::format("duplicate face: {} repeats {} (same three vertices)",
+                                      face_str(tri, g), face_str(tri, f)));
+    }
+  }
+  // 2. Edges with more than two faces.
+  for (std::size_t d = 0; d < nd; ++d) {
+    const std::uint32_t a = dir.tail(d), b = dir.tip(d);
+    std::vector<std::size_t> faces;
+    for_edge(a, b, [&](std::uint32_t o) { faces.push_back(o / 3); });
+    if (faces.size() > 2) {
+      std::sort(faces.begin(), faces.end());
+      std::string list;
+      for (std::size_t i = 0; i < faces.size() && i < 6; ++i)
+        list += fmt::format("{}{}", i ? ", " : "", faces[i]);
+      throw TopologyError(fmt::format("non-manifold edge ({}, {}): {} faces share it (faces {})",
+                                      std::min(a, b), std::max(a, b), faces.size(), list));
+    }
+  }
+  // 3. Two faces traverse an edge in the same direction: orientation. Decide
+  //    whether any re-orientation could fix it (BFS with parity over faces).
+  std::size_t bad_f = kNone, bad_g = kNone;
+  std::uint32_t bad_a = 0, bad_b = 0;
+  for (std::size_t d = 0; d < nd && bad_f == kNone; ++d) {
+    const std::uint32_t a = dir.tail(d), b = dir.tip(d);
+    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k) {
+      const std::uint32_t o = out[k];
+      if (o != d && dir.tip(o) == b) {
+        bad_f = d / 3;
+        bad_g = o / 3;
+        bad_a = a;
+        bad_b = b;
+        break;
+      }
+    }
+  }
+  if (bad_f == kNone) throw TopologyError("inconsistent edge use (internal diagnosis failed)");
+  const std::size_t nf = tri.size();
+  std::vector<std::int8_t> flip(nf, -1);
+  bool orientable = true;
+  for (std::size_t s = 0; s < nf && orientable; ++s) {
+    if (flip[s] != -1) continue;
+    flip[s] = 0;
+    std::queue<std::size_t> q;
+    q.push(s);
+    while (!q.empty() && orientable) {
+      const std::size_t f = q.front();
+      q.pop();
+      for (int i = 0; i < 3 && orientable; ++i) {
+        const std::size_t d = 3 * f + static_cast<std::size_t>(i);
+        const std::uint32_t a = dir.tail(d), b = dir.tip(d);
+        for_edge(a, b, [&](std::uint32_t o) {
+          const std::size_t g = o / 3;
+          if (g == f) return;
+          const bool same_dir = dir.tail(o) == a;
+          const std::int8_t want = static_cast<std::int8_t>(flip[f] ^ (same_dir ? 1 : 0));
+          if (flip[g] == -1) {
+            flip[g] = want;
+            q.push(g);
+          } else if (flip[g] != want) {
+            orientable = false;
+          }
+        });
+      }
+    }
+  }
+  if (!orientable)
+    throw TopologyError(fmt::format(
+        "non-orientable surface (e.g. a Moebius strip): no choice of face orientations is "
+        "consistent; {} and {} disagree on edge ({}, {})",
+        face_str(tri, bad_f), face_str(tri, bad_g), bad_a, bad_b));
+  throw TopologyError(fmt::format(
+      "faces are not consistently oriented: {} and {} both run edge {} -> {} in the same "
+      "direction; the surface is orientable, so re-orienting faces would fix it",
+      face_str(tri, bad_f), face_str(tri, bad_g), bad_a, bad_b));
+}
+
+}  // namespace
+
+HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
+                                          std::span<const Triangle> tri) {
+  if (tri.empty()) throw TopologyError("the mesh has no faces");
+  if (num_vertices >= kNone || tri.size() * 3 >= kNone / 2)
+    throw TopologyError("mesh too large for 32-bit indices");
+  const std::size_t nf = tri.size();
+  const std::size_t nd = 3 * nf;
+  for (std::size_t f = 0; f < nf; ++f) {
+    for (int i = 0; i < 3; ++i)
+      if (tri[f][i] >= num_vertices)
+        throw TopologyError(fmt::format("{}: vertex index {} out of range (the mesh has {} vertices)",
+                                        face_str(tri, f), tri[f][i], num_vertices));
+    if (tri[f][0] == tri[f][1] || tri[f][1] == tri[f][2] || tri[f][0] == tri[f][2])
+      throw TopologyError(fmt::format("{}: a vertex is repeated in the face", face_str(tri, f)));
+  }
+
+  const Directed dir{tri};
+  // Outgoing directed halfedges per vertex, CSR.
+  std::vector<std::uint32_t> offset(num_vertices + 1, 0);
+  for (std::size_t d = 0; d < nd; ++d) ++offset[dir.tail(d) + 1];
+  for (std::size_t v = 0; v < num_vertices; ++v) offset[v + 1] += offset[v];
+  std::vector<std::uint32_t> out(nd);
+  {
+    std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t d = 0; d < nd; ++d) out[fill[dir.tail(d)]++] = static_cast<std::uint32_t>(d);
+  }
+
+  // Match twins; any directed edge used twice means a problem to diagnose.
+  std::vector<std::uint32_t> twin_of(nd, kNone);
+  std::size_t num_edges = 0;
+  for (std::size_t d = 0; d < nd; ++d) {
+    const std::uint32_t a = dir.tail(d), b = dir.tip(d);
+    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k)
+      if (out[k] != d && dir.tip(out[k]) == b) diagnose_edge_problem(tri, dir, offset, out);
+    std::uint32_t tw = kNone;
+    for (std::uint32_t k = offset[b]; k < offset[b + 1]; ++k)
+      if (dir.tip(out[k]) == a) {
+        tw = out[k];
+        break;
+      }
+    if (tw != kNone && dir.opposite(tw) == dir.opposite(d))
+      throw TopologyError(fmt::format("duplicate face: {} and {} have the same three vertices",
+                                      face_str(tri, std::min(d, std::size_t{tw}) / 3),
+                                      face_str(tri, std::max(d, std::size_t{tw}) / 3)));
+    twin_of[d] = tw;
+    if (tw == kNone || d < tw) ++num_edges;
+  }
+
+  HalfedgeMesh m;
+  m.next_.assign(2 * num_edges, kNone);
+  m.tip_.assign(2 * num_edges, kNone);
+  m.face_.assign(2 * num_edges, kNone);
+  m.vertex_halfedge_.assign(num_vertices, kNone);
+  m.face_halfedge_.assign(nf, kNone);
+
+  // Halfedge id of each directed halfedge; boundary twins get the odd slot.
+  std::vector<std::uint32_t> hid(nd, kNone);
+  {
+    std::uint32_t e = 0;
+    for (std::size_t d = 0; d < nd; ++d) {
+      const std::uint32_t tw = twin_of[d];
+      if (tw != kNone && tw < d) continue;
+      hid[d] = 2 * e;
+      if (tw != kNone) hid[tw] = 2 * e + 1;
+      ++e;
+    }
+  }
+  for (std::size_t d = 0; d < nd; ++d) {
+    const std::uint32_t h = hid[d];
+    const std::size_t f = d / 3;
+    const std::size_t dn = 3 * f + (d % 3 + 1) % 3;
+    m.next_[h] = hid[dn];
+    m.tip_[h] = dir.tip(d);
+    m.face_[h] = static_cast<std::uint32_t>(f);
+    m.vertex_halfedge_[dir.tail(d)] = h;
+    if (d % 3 == 0) m.face_halfedge_[f] = h;
+    if (twin_of[d] == kNone) m.tip_[h ^ 1u] = dir.tail(d);  // boundary twin b -> a
+  }
+
+  // Boundary loops: one outgoing boundary halfedge per boundary vertex.
+  std::vector<std::uint32_t> out_boundary;  // per vertex, lazily sized
+  std::size_t boundary_count = 0;
+  for (std::size_t d = 0; d < nd; ++d)
+    if (twin_of[d] == kNone) ++boundary_count;
+  if (boundary_count > 0) {
+    out_boundary.assign(num_vertices, kNone);
+    for (std::size_t d = 0; d < nd; ++d) {
+      if (twin_of[d] != kNone) continue;
+      const std::uint32_t hb = hid[d] ^ 1u;  // runs tip(d) -> tail(d)
+      const std::uint32_t from = dir.tip(d);
+      if (out_boundary[from] != kNone)
+        throw TopologyError(fmt::format(
+            "non-manifold vertex {}: more than two boundary edges meet there (the faces around "
+            "it form several fans, e.g. a bow-tie); see {}",
+            from, face_str(tri, d / 3)));
+      out_boundary[from] = hb;
+    }
+    for (std::size_t d = 0; d < nd; ++d) {
+      if (twin_of[d] != kNone) continue;
+      const std::uint32_t hb = hid[d] ^ 1u;
+      m.next_[hb] = out_boundary[dir.tail(d)];
+      m.vertex_halfedge_[dir.tip(d)] = hb;
+    }
+  }
+
+  // Vertex-manifold: rotating around v must visit every outgoing halfedge.
+  for (std::size_t v = 0; v < num_vertices; ++v) {
+    const std::uint32_t start = m.vertex_halfedge_[v];
+    if (start == kNone) continue;
+    const std::size_t expected = offset[v + 1] - offset[v] +
+                                 (out_boundary.empty() || out_boundary[v] == kNone ? 0 : 1);
+    std::size_t count = 0;
+    std::uint32_t h = start;
+    do {
+      ++count;
+      h = m.next_[h ^ 1u];
+    } while (h != start && count <= expected);
+    if (count != expected)
+      throw TopologyError(fmt::format(
+          "non-manifold vertex {}: its faces form more than one fan (a pinched vertex, e.g. "
+          "two cones sharing an apex)",
+          v));
+  }
+  return m;
+}
+
+}  // namespace delmesh

@@ -1,1 +1,208 @@
-// placeholder, being written
+#include "delmesh/core/halfedge_mesh.h"
+
+namespace delmesh {
+
+Halfedge HalfedgeMesh::prev(Halfedge h) const {
+  if (!is_boundary(h)) return next(next(h));
+  // The boundary halfedge entering tail(h) is the twin of the outgoing
+  // halfedge of tail(h) whose twin has no face.
+  Halfedge o = h;
+  do {
+    const Halfedge in = twin(o);
+    if (in != h && is_boundary(in)) return in;
+    o = rotate_cw(o);
+  } while (o != h);
+  DELMESH_ASSERT(false && "boundary halfedge without predecessor");
+  return {};
+}
+
+std::size_t HalfedgeMesh::valence(Vertex v) const {
+  const Halfedge start = halfedge(v);
+  if (!start.is_valid()) return 0;
+  std::size_t n = 0;
+  Halfedge h = start;
+  do {
+    ++n;
+    h = rotate_cw(h);
+  } while (h != start);
+  return n;
+}
+
+Halfedge HalfedgeMesh::find_halfedge(Vertex a, Vertex b) const {
+  const Halfedge start = halfedge(a);
+  if (!start.is_valid()) return {};
+  Halfedge h = start;
+  do {
+    if (tip(h) == b) return h;
+    h = rotate_cw(h);
+  } while (h != start);
+  return {};
+}
+
+std::array<Vertex, 3> HalfedgeMesh::face_vertices(Face f) const {
+  const Halfedge h = halfedge(f);
+  return {tail(h), tip(h), tip(next(h))};
+}
+
+bool HalfedgeMesh::can_flip(Edge e) const {
+  const Halfedge h = halfedge(e, 0);
+  const Halfedge t = twin(h);
+  if (is_boundary(h) || is_boundary(t)) return false;
+  const Vertex c = tip(next(h));
+  const Vertex d = tip(next(t));
+  if (c == d) return false;
+  return !find_halfedge(c, d).is_valid();
+}
+
+void HalfedgeMesh::flip(Edge e) {
+  DELMESH_ASSERT(can_flip(e));
+  const Halfedge h = halfedge(e, 0);  // a -> b in face (a, b, c)
+  const Halfedge t = twin(h);         // b -> a in face (b, a, d)
+  const Halfedge h1 = next(h);        // b -> c
+  const Halfedge h2 = next(h1);       // c -> a
+  const Halfedge t1 = next(t);        // a -> d
+  const Halfedge t2 = next(t1);       // d -> b
+  const Vertex a = tip(t), b = tip(h), c = tip(h1), d = tip(t1);
+  const Face f0 = face(h), f1 = face(t);
+
+  if (halfedge(a) == h) set_vertex_halfedge(a, t1);
+  if (halfedge(b) == t) set_vertex_halfedge(b, h1);
+
+  // f0 = (c, d, b): h (c->d), t2 (d->b), h1 (b->c)
+  set_tip(h, d);
+  set_next(h, t2);
+  set_next(t2, h1);
+  set_next(h1, h);
+  set_face(t2, f0);
+  // f1 = (d, c, a): t (d->c), h2 (c->a), t1 (a->d)
+  set_tip(t, c);
+  set_next(t, h2);
+  set_next(h2, t1);
+  set_next(t1, t);
+  set_face(h2, f1);
+  set_face_halfedge(f0, h);
+  set_face_halfedge(f1, t);
+}
+
+Halfedge HalfedgeMesh::new_edge(Vertex a, Vertex b) {
+  const auto h = static_cast<std::uint32_t>(next_.size());
+  next_.push_back(Halfedge::invalid_index);
+  next_.push_back(Halfedge::invalid_index);
+  tip_.push_back(b.idx());
+  tip_.push_back(a.idx());
+  face_.push_back(Face::invalid_index);
+  face_.push_back(Face::invalid_index);
+  return Halfedge(h);
+}
+
+Face HalfedgeMesh::new_face() {
+  face_halfedge_.push_back(Halfedge::invalid_index);
+  return Face(static_cast<std::uint32_t>(face_halfedge_.size() - 1));
+}
+
+Vertex HalfedgeMesh::add_isolated_vertex() {
+  vertex_halfedge_.push_back(Halfedge::invalid_index);
+  return Vertex(static_cast<std::uint32_t>(vertex_halfedge_.size() - 1));
+}
+
+Halfedge HalfedgeMesh::split(Edge e) {
+  const Halfedge h = halfedge(e, 0);  // a -> b
+  const Halfedge t = twin(h);         // b -> a
+  const Vertex b = tip(h);
+  const bool h_boundary = is_boundary(h);
+  const bool t_boundary = is_boundary(t);
+  DELMESH_ASSERT(!(h_boundary && t_boundary));
+  // Needed before any change: the boundary predecessor of t.
+  const Halfedge t_prev = t_boundary ? prev(t) : Halfedge();
+
+  const Vertex m = add_isolated_vertex();
+  const Halfedge n0 = new_edge(m, b);  // m -> b
+  const Halfedge n1 = twin(n0);        // b -> m
+  set_tip(h, m);                       // h: a -> m
+  // t becomes m -> a: its tip (a) is unchanged.
+
+  if (!h_boundary) {
+    const Halfedge h1 = next(h);   // b -> c
+    const Halfedge h2 = next(h1);  // c -> a
+    const Vertex c = tip(h1);
+    const Face f0 = face(h);
+    const Halfedge k0 = new_edge(m, c);  // m -> c
+    const Halfedge k1 = twin(k0);        // c -> m
+    const Face g0 = new_face();
+    // f0 = (a, m, c): h, k0, h2
+    set_next(h, k0);
+    set_next(k0, h2);
+    set_next(h2, h);
+    set_face(k0, f0);
+    set_face_halfedge(f0, h);
+    // g0 = (m, b, c): n0, h1, k1
+    set_next(n0, h1);
+    set_next(h1, k1);
+    set_next(k1, n0);
+    set_face(n0, g0);
+    set_face(h1, g0);
+    set_face(k1, g0);
+    set_face_halfedge(g0, n0);
+  } else {
+    // Boundary loop: ... -> h (a->m) -> n0 (m->b) -> old next(h).
+    set_next(n0, next(h));
+    set_next(h, n0);
+  }
+
+  if (!t_boundary) {
+    const Halfedge t1 = next(t);   // a -> d
+    const Halfedge t2 = next(t1);  // d -> b
+    const Vertex d = tip(t1);
+    const Face f1 = face(t);
+    const Halfedge l0 = new_edge(m, d);  // m -> d
+    const Halfedge l1 = twin(l0);        // d -> m
+    const Face g1 = new_face();
+    // f1 = (m, a, d): t, t1, l1
+    set_next(t, t1);
+    set_next(t1, l1);
+    set_next(l1, t);
+    set_face(l1, f1);
+    set_face_halfedge(f1, t);
+    // g1 = (b, m, d): n1, l0, t2
+    set_next(n1, l0);
+    set_next(l0, t2);
+    set_next(t2, n1);
+    set_face(n1, g1);
+    set_face(l0, g1);
+    set_face(t2, g1);
+    set_face_halfedge(g1, n1);
+  } else {
+    // Boundary loop: t_prev (x->b) -> n1 (b->m) -> t (m->a) -> old next(t).
+    set_next(t_prev, n1);
+    set_next(n1, t);
+  }
+
+  if (h_boundary) {
+    set_vertex_halfedge(m, n0);
+  } else if (t_boundary) {
+    set_vertex_halfedge(m, t);
+  } else {
+    set_vertex_halfedge(m, n0);
+  }
+  if (halfedge(b) == t) set_vertex_halfedge(b, n1);
+  return h;
+}
+
+void HalfedgeMesh::reserve(std::size_t vertices, std::size_t edges, std::size_t faces) {
+  vertex_halfedge_.reserve(vertices);
+  next_.reserve(2 * edges);
+  tip_.reserve(2 * edges);
+  face_.reserve(2 * edges);
+  face_halfedge_.reserve(faces);
+}
+
+std::vector<Triangle> HalfedgeMesh::triangles() const {
+  std::vector<Triangle> out(num_faces());
+  for (std::size_t f = 0; f < num_faces(); ++f) {
+    const auto v = face_vertices(Face(static_cast<std::uint32_t>(f)));
+    out[f] = {v[0].idx(), v[1].idx(), v[2].idx()};
+  }
+  return out;
+}
+
+}  // namespace delmesh

@@ -1,1 +1,386 @@
-// placeholder, being written
+// Algorithm 1 (Section 4.2.1): passes of prioritized Delaunay swaps followed by
+// refinement of what could not be swapped, until a full exact scan finds no
+// NLD edge. The stateful parts (queue, stamps, work lists) live in Runner.
+
+#include "delmesh/delaunay/make_delaunay.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <queue>
+#include <vector>
+
+#include "delmesh/core/errors.h"
+
+namespace delmesh {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct QueueEntry {
+  double key;  // angle sum minus pi (rounded; ordering only)
+  std::uint32_t edge;
+  std::uint32_t stamp;
+  bool operator<(const QueueEntry& o) const { return key < o.key; }
+};
+
+// Why an NLD edge cannot simply be swapped.
+enum class Blocked { none, boundary, unswappable, feature };
+
+class Runner {
+public:
+  Runner(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
+      : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
+
+  void run();
+
+private:
+  bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
+
+  // True if e must be handled: interior NLD, or (in split mode) an obtuse boundary edge.
+  bool needs_work(Edge e) const {
+    if (m_.is_boundary(e) && !check_boundary()) return false;
+    return !is_locally_delaunay(m_, pos_, e);
+  }
+
+  Blocked blocked_reason(Edge e) const;
+  bool swap_allowed_by_features(Edge e) const;
+
+  // Queue e for a swap (interior, not blocked) or for refinement.
+  void consider(Edge e) {
+    if (!needs_work(e)) return;
+    const Blocked b = blocked_reason(e);
+    if (b == Blocked::none) {
+      push(e);
+    } else {
+      refine_.push_back(e.idx());
+    }
+  }
+  void push(Edge e) {
+    if (stamp_.size() <= e.idx()) stamp_.resize(m_.num_edges() + 1024, 0);
+    const std::uint32_t s = ++stamp_[e.idx()];
+    heap_.push({delaunay_excess(m_, pos_, e), e.idx(), s});
+  }
+  // Every edge whose opposite angles changed around vertex v (after a split):
+  // the edges at v and the edges opposite v in its faces.
+  void collect_around(Vertex v, std::vector<std::uint32_t>& out) const {
+    const Halfedge start = m_.halfedge(v);
+    Halfedge h = start;
+    do {
+      out.push_back(HalfedgeMesh::edge(h).idx());
+      if (!m_.is_boundary(h)) out.push_back(HalfedgeMesh::edge(m_.next(h)).idx());
+      h = m_.rotate_cw(h);
+    } while (h != start);
+  }
+
+  std::size_t swap_phase();
+  std::size_t refine_phase();
+  void split_at(Edge e, const Vec3& point, std::vector<std::uint32_t>& touched) {
+    const Halfedge h = split_edge(m_, pos_, e, point);
+    collect_around(m_.tip(h), touched);
+    ++ops_;
+  }
+  void refine_tet(Edge e);
+  bool out_of_operations() const { return ops_ >= max_ops_; }
+  std::size_t full_scan();
+
+  HalfedgeMesh& m_;
+  Positions& pos_;
+  const MakeDelaunayOptions& opt_;
+  MakeDelaunayReport& rep_;
+  std::priority_queue<QueueEntry> heap_;
+  std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint32_t> refine_;
+  std::size_t ops_ = 0;
+  std::size_t max_ops_ = 0;
+};
+
+bool Runner::swap_allowed_by_features(Edge e) const {
+  if (opt_.feature_threshold == -std::numeric_limits<double>::infinity()) return true;
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  const Halfedge t = HalfedgeMesh::twin(h);
+  const Vec3 n0 = face_normal(m_, pos_, m_.face(h));
+  const Vec3 n1 = face_normal(m_, pos_, m_.face(t));
+  const double dot = n0.dot(n1);
+  // An exactly planar quad may always be swapped: the surface does not move.
+  const Vec3& p = pos_[m_.tail(h)];
+  const Vec3& q = pos_[m_.tip(h)];
+  const Vec3& u = pos_[m_.tip(m_.next(h))];
+  const Vec3& v = pos_[m_.tip(m_.next(t))];
+  if (dot > 0 && orient3d(p, q, u, v) == Sign::zero) return true;
+  if (opt_.feature_threshold > 1.0) return false;
+  return dot >= opt_.feature_threshold;
+}
+
+Blocked Runner::blocked_reason(Edge e) const {
+  if (m_.is_boundary(e)) return Blocked::boundary;
+  if (!m_.can_flip(e)) return Blocked::unswappable;
+  if (!swap_allowed_by_features(e)) return Blocked::feature;
+  return Blocked::none;
+}
+
+std::size_t Runner::swap_phase() {
+  std::size_t swaps = 0;
+  while (!heap_.empty() && !out_of_operations()) {
+    const QueueEntry top = heap_.top();
+    heap_.pop();
+    const Edge e(top.edge);
+    if (top.stamp != stamp_[top.edge]) continue;  // stale
+    if (!needs_work(e)) continue;
+    if (blocked_reason(e) != Blocked::none) {
+      refine_.push_back(e.idx());
+      continue;
+    }
+    m_.flip(e);
+    ++swaps;
+    ++ops_;
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+    const Halfedge t = HalfedgeMesh::twin(h);
+    consider(e);  // LD by Lemma 6 on a closed mesh; checked all the same
+    consider(HalfedgeMesh::edge(m_.next(h)));
+    consider(HalfedgeMesh::edge(m_.next(m_.next(h))));
+    consider(HalfedgeMesh::edge(m_.next(t)));
+    consider(HalfedgeMesh::edge(m_.next(m_.next(t))));
+  }
+  return swaps;
+}
+
+void Runner::refine_tet(Edge e) {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  const Halfedge t = HalfedgeMesh::twin(h);
+  const Vertex p = m_.tail(h), q = m_.tip(h);
+  const Vertex u = m_.tip(m_.next(h)), v = m_.tip(m_.next(t));
+  // Swap tet (p, q, u, v): faces (p,q,u), (q,p,v) are in the mesh; is either
+  // face on [u, v] a face of the tet too?
+  const Halfedge uv = m_.find_halfedge(u, v);
+  DELMESH_ASSERT(uv.is_valid());
+  auto third = [&](Halfedge g) {
+    return m_.is_boundary(g) ? Vertex() : m_.tip(m_.next(g));
+  };
+  const Vertex w1 = third(uv), w2 = third(HalfedgeMesh::twin(uv));
+  const bool has_p = w1 == p || w2 == p;
+  const bool has_q = w1 == q || w2 == q;
+  std::vector<std::uint32_t> touched;
+  if (!has_p && !has_q) {
+    // 2-exposed (Figure 6): split e where the unfolded diagonal [u, v] crosses it.
+    const double tpar = unfolded_crossing_parameter(m_, pos_, e);
+    const Vec3 x = pos_[p] + tpar * (pos_[q] - pos_[p]);
+    split_at(e, x, touched);
+    ++rep_.refined.exposed2;
+  } else {
+    // 3-exposed: the endpoint whose faces are all in the tet has valence 3
+    // (Figure 7); 4-exposed: the mesh is the tet, treated the same way.
+    const Vertex w = has_p ? p : q;
+    DELMESH_ASSERT(m_.valence(w) == 3);
+    std::array<Edge, 3> edges;
+    std::array<Vec3, 3> points;
+    double shortest = std::numeric_limits<double>::infinity();
+    {
+      Halfedge g = m_.halfedge(w);
+      for (int i = 0; i < 3; ++i, g = m_.rotate_cw(g)) {
+        edges[i] = HalfedgeMesh::edge(g);
+        shortest = std::min(shortest, (pos_[m_.tip(g)] - pos_[w]).norm());
+      }
+      const double s = 0.5 * shortest;
+      g = m_.halfedge(w);
+      for (int i = 0; i < 3; ++i, g = m_.rotate_cw(g)) {
+        const Vec3 dir = pos_[m_.tip(g)] - pos_[w];
+        points[i] = pos_[w] + (s / dir.norm()) * dir;
+      }
+    }
+    for (int i = 0; i < 3; ++i) split_at(edges[i], points[i], touched);
+    if (has_p && has_q) {
+      ++rep_.refined.exposed4;
+    } else {
+      ++rep_.refined.exposed3;
+    }
+  }
+  for (std::uint32_t x : touched) consider(Edge(x));
+}
+
+std::size_t Runner::refine_phase() {
+  std::size_t count = 0;
+  std::vector<std::uint32_t> touched;
+  while (!refine_.empty() && !out_of_operations()) {
+    const Edge e(refine_.back());
+    refine_.pop_back();
+    if (!needs_work(e)) continue;
+    touched.clear();
+    switch (blocked_reason(e)) {
+      case Blocked::none:
+        push(e);  // became swappable: next pass
+        continue;
+      case Blocked::boundary: {
+        // Definition 4: split at the foot of the bisector of the obtuse angle.
+        Halfedge h = HalfedgeMesh::halfedge(e, 0);
+        if (m_.is_boundary(h)) h = HalfedgeMesh::twin(h);
+        const Vec3& a = pos_[m_.tail(h)];
+        const Vec3& b = pos_[m_.tip(h)];
+        const Vec3& c = pos_[m_.tip(m_.next(h))];
+        const double la = (a - c).norm(), lb = (b - c).norm();
+        const Vec3 x = a + (la / (la + lb)) * (b - a);
+        split_at(e, x, touched);
+        ++rep_.refined.boundary;
+        break;
+      }
+      case Blocked::unswappable:
+        refine_tet(e);
+        ++count;
+        continue;
+      case Blocked::feature: {
+        const double tpar = unfolded_crossing_parameter(m_, pos_, e);
+        const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+        const Vec3 x = pos_[m_.tail(h)] + tpar * (pos_[m_.tip(h)] - pos_[m_.tail(h)]);
+        split_at(e, x, touched);
+        ++rep_.refined.feature;
+        break;
+      }
+    }
+    ++count;
+    for (std::uint32_t x : touched) consider(Edge(x));
+  }
+  return count;
+}
+
+std::size_t Runner::full_scan() {
+  std::size_t nld = 0;
+  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
+    const Edge e(static_cast<std::uint32_t>(i));
+    if (needs_work(e)) {
+      ++nld;
+      consider(e);
+    }
+  }
+  return nld;
+}
+
+void Runner::run() {
+  const auto t_start = Clock::now();
+  max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
+  stamp_.assign(m_.num_edges(), 0);
+
+  auto t0 = Clock::now();
+  rep_.nld_edges_before = full_scan();
+  rep_.seconds_verify += seconds_since(t0);
+
+  rep_.status = MakeDelaunayStatus::converged;
+  while (true) {
+    if (heap_.empty() && refine_.empty()) {
+      // Algorithm 1's loop condition, by a full exact scan: a queue that missed
+      // an edge cannot end the run.
+      t0 = Clock::now();
+      const std::size_t missed = rep_.passes == 0 ? 0 : full_scan();
+      rep_.seconds_verify += seconds_since(t0);
+      if (missed == 0) break;
+    }
+    if (rep_.passes >= opt_.max_passes) {
+      rep_.status = MakeDelaunayStatus::max_passes_reached;
+      break;
+    }
+    ++rep_.passes;
+    t0 = Clock::now();
+    const std::size_t swaps = swap_phase();
+    rep_.swaps += swaps;
+    rep_.seconds_swap += seconds_since(t0);
+    t0 = Clock::now();
+    const std::size_t refinements = refine_phase();
+    rep_.seconds_refine += seconds_since(t0);
+    if (opt_.on_pass) {
+      opt_.on_pass(PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), heap_.size(),
+                                surface_area(m_, pos_), seconds_since(t_start)});
+    }
+    if (out_of_operations()) {
+      rep_.status = MakeDelaunayStatus::max_operations_reached;
+      break;
+    }
+  }
+
+  t0 = Clock::now();
+  std::size_t remaining = 0;
+  for (std::size_t i = 0; i < m_.num_edges(); ++i)
+    remaining += needs_work(Edge(static_cast<std::uint32_t>(i)));
+  rep_.nld_edges_remaining = remaining;
+  if (remaining == 0) {
+    rep_.status = MakeDelaunayStatus::converged;
+  } else if (rep_.status == MakeDelaunayStatus::converged) {
+    rep_.status = MakeDelaunayStatus::max_passes_reached;  // defensive: never claim success
+  }
+  rep_.seconds_verify += seconds_since(t0);
+}
+
+void check_preconditions(const HalfedgeMesh& m, const Positions& pos, BoundaryMode mode) {
+  if (pos.size() != m.num_vertices())
+    throw InputError(fmt::format("{} positions for {} vertices", pos.size(), m.num_vertices()));
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (!pos.raw()[i].allFinite())
+      throw InputError(fmt::format("vertex {} has a non-finite coordinate", i));
+  for (std::size_t i = 0; i < m.num_faces(); ++i) {
+    const Face f(static_cast<std::uint32_t>(i));
+    const auto v = m.face_vertices(f);
+    const Vec3 &a = pos[v[0]], &b = pos[v[1]], &c = pos[v[2]];
+    if (a == b || b == c || a == c)
+      throw InputError(fmt::format(
+          "face {} ({}, {}, {}) is degenerate: two of its vertices have the same position", i,
+          v[0].idx(), v[1].idx(), v[2].idx()));
+    if (mode == BoundaryMode::split && collinear(a, b, c)) {
+      Halfedge h = m.halfedge(f);
+      for (int k = 0; k < 3; ++k, h = m.next(h)) {
+        const Vec3& apex = pos[m.tip(m.next(h))];
+        if (m.is_boundary(HalfedgeMesh::twin(h)) &&
+            cot_sign(pos[m.tail(h)], pos[m.tip(h)], apex) == Sign::negative)
+          throw InputError(fmt::format(
+              "face {} ({}, {}, {}) is degenerate: vertex {} lies on its boundary edge ({}, {}), "
+              "so no split can make that edge Delaunay",
+              i, v[0].idx(), v[1].idx(), v[2].idx(), m.tip(m.next(h)).idx(), m.tail(h).idx(),
+              m.tip(h).idx()));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+MeshCounts mesh_counts(const HalfedgeMesh& mesh) {
+  MeshCounts c{mesh.num_vertices(), mesh.num_edges(), mesh.num_faces(), 0};
+  for (std::size_t i = 0; i < mesh.num_vertices(); ++i)
+    c.isolated_vertices += mesh.is_isolated(Vertex(static_cast<std::uint32_t>(i)));
+  return c;
+}
+
+const char* to_string(MakeDelaunayStatus status) {
+  switch (status) {
+    case MakeDelaunayStatus::converged: return "converged";
+    case MakeDelaunayStatus::max_passes_reached: return "max_passes_reached";
+    case MakeDelaunayStatus::max_operations_reached: return "max_operations_reached";
+  }
+  return "unknown";
+}
+
+MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
+                                 const MakeDelaunayOptions& options) {
+  const auto t_start = Clock::now();
+  check_preconditions(mesh, positions, options.boundary);
+  MakeDelaunayReport rep;
+  auto t0 = Clock::now();
+  rep.input = mesh_counts(mesh);
+  rep.angles_before = angle_stats(mesh, positions);
+  rep.area_before = surface_area(mesh, positions);
+  rep.seconds_verify += seconds_since(t0);
+
+  Runner(mesh, positions, options, rep).run();
+
+  t0 = Clock::now();
+  rep.output = mesh_counts(mesh);
+  rep.vertices_added = rep.output.vertices - rep.input.vertices;
+  rep.angles_after = angle_stats(mesh, positions);
+  rep.area_after = surface_area(mesh, positions);
+  rep.seconds_verify += seconds_since(t0);
+  rep.seconds_total = seconds_since(t_start);
+  return rep;
+}
+
+}  // namespace delmesh

@@ -1,1 +1,182 @@
-// placeholder, being written
+// Filtered exact predicates. Every filter bounds the rounding error of its
+// floating-point evaluation by c * eps * (the same expression on absolute
+// values), the standard forward bound for sums of products (Higham, ch. 3;
+// Shewchuk 1997). When the bound cannot separate the value from zero, or a
+// magnitude is outside the range where the relative bound holds (underflow,
+// overflow), the expression is evaluated again in exact rationals (GMP).
+// docs/design.md, "Exact predicates", gives the depth count behind each c.
+
+#include "delmesh/geometry/predicates.h"
+
+#include <gmpxx.h>
+
+#include <cmath>
+
+namespace delmesh {
+namespace {
+
+constexpr double kEps = 0x1p-53;  // unit roundoff of double
+// Magnitudes outside [kTiny, kHuge] go exact: the relative bounds assume no
+// underflow and no overflow in any intermediate.
+constexpr double kTiny = 1e-90;
+constexpr double kHuge = 1e90;
+
+thread_local PredicateCounters counters;
+
+Sign sign_of(double x) { return x > 0 ? Sign::positive : (x < 0 ? Sign::negative : Sign::zero); }
+Sign sign_of(const mpq_class& x) {
+  const int s = sgn(x);
+  return s > 0 ? Sign::positive : (s < 0 ? Sign::negative : Sign::zero);
+}
+int as_int(Sign s) { return static_cast<int>(s); }
+
+bool in_range(double abs_value) { return abs_value >= kTiny && abs_value <= kHuge; }
+
+struct ExactVec {
+  mpq_class x, y, z;
+};
+ExactVec exact_diff(const Vec3& a, const Vec3& b) {
+  return {mpq_class(a.x()) - mpq_class(b.x()), mpq_class(a.y()) - mpq_class(b.y()),
+          mpq_class(a.z()) - mpq_class(b.z())};
+}
+mpq_class exact_dot(const ExactVec& a, const ExactVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+ExactVec exact_cross(const ExactVec& a, const ExactVec& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// The combination rule on exact signs and values; shared by filter and exact
+// path so that both implement the same case analysis.
+//   value = d1 * sqrt(N2) + d2 * sqrt(N1), with d = dot, N = |cross|^2 >= 0.
+template <class SquareCompare>
+Sign combine(Sign s1, Sign s2, bool n1_zero, bool n2_zero, SquareCompare&& compare) {
+  if (n1_zero && n2_zero) {  // both faces degenerate: +inf/-inf per face
+    if (s1 == Sign::negative && s2 == Sign::negative) return Sign::negative;
+    if (s1 == Sign::positive && s2 == Sign::positive) return Sign::positive;
+    return Sign::zero;
+  }
+  const int t1 = n2_zero ? 0 : as_int(s1);  // sign of d1 * sqrt(N2)
+  const int t2 = n1_zero ? 0 : as_int(s2);  // sign of d2 * sqrt(N1)
+  if (t1 >= 0 && t2 >= 0) return (t1 > 0 || t2 > 0) ? Sign::positive : Sign::zero;
+  if (t1 <= 0 && t2 <= 0) return (t1 < 0 || t2 < 0) ? Sign::negative : Sign::zero;
+  // Mixed signs: the sign of the positive term's square minus the other's.
+  return compare(t1 > 0);
+}
+
+Sign delaunay_sign_exact(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
+  ++counters.exact;
+  const ExactVec a1 = exact_diff(p, u), b1 = exact_diff(q, u);
+  const ExactVec a2 = exact_diff(p, v), b2 = exact_diff(q, v);
+  const mpq_class d1 = exact_dot(a1, b1), d2 = exact_dot(a2, b2);
+  const ExactVec c1 = exact_cross(a1, b1), c2 = exact_cross(a2, b2);
+  const mpq_class n1 = exact_dot(c1, c1), n2 = exact_dot(c2, c2);
+  return combine(sign_of(d1), sign_of(d2), sgn(n1) == 0, sgn(n2) == 0, [&](bool first_positive) {
+    const mpq_class e = d1 * d1 * n2 - d2 * d2 * n1;
+    const Sign s = sign_of(e);
+    return first_positive ? s : static_cast<Sign>(-as_int(s));
+  });
+}
+
+}  // namespace
+
+PredicateCounters& predicate_counters() { return counters; }
+
+Sign delaunay_sign(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
+  const double a1x = p.x() - u.x(), a1y = p.y() - u.y(), a1z = p.z() - u.z();
+  const double b1x = q.x() - u.x(), b1y = q.y() - u.y(), b1z = q.z() - u.z();
+  const double a2x = p.x() - v.x(), a2y = p.y() - v.y(), a2z = p.z() - v.z();
+  const double b2x = q.x() - v.x(), b2y = q.y() - v.y(), b2z = q.z() - v.z();
+
+  // d = a . b, depth 4 (difference, product, two sums): |err| <= 6 eps |d|_abs.
+  const double d1 = a1x * b1x + a1y * b1y + a1z * b1z;
+  const double d2 = a2x * b2x + a2y * b2y + a2z * b2z;
+  const double d1abs = std::abs(a1x * b1x) + std::abs(a1y * b1y) + std::abs(a1z * b1z);
+  const double d2abs = std::abs(a2x * b2x) + std::abs(a2y * b2y) + std::abs(a2z * b2z);
+  if (!in_range(d1abs) || !in_range(d2abs)) return delaunay_sign_exact(p, q, u, v);
+  const double d1err = 6 * kEps * d1abs, d2err = 6 * kEps * d2abs;
+  if (std::abs(d1) <= d1err || std::abs(d2) <= d2err) return delaunay_sign_exact(p, q, u, v);
+  const Sign s1 = sign_of(d1), s2 = sign_of(d2);
+  // Both acute or both obtuse: decided without the cross products.
+  if (s1 == s2) {
+    ++counters.filtered;
+    return s1;
+  }
+
+  // Cross products: component depth 3; nonzero for sure if above 4 eps |c|_abs.
+  const double c1x = a1y * b1z - a1z * b1y, c1y = a1z * b1x - a1x * b1z, c1z = a1x * b1y - a1y * b1x;
+  const double c2x = a2y * b2z - a2z * b2y, c2y = a2z * b2x - a2x * b2z, c2z = a2x * b2y - a2y * b2x;
+  const double k1x = std::abs(a1y * b1z) + std::abs(a1z * b1y);
+  const double k1y = std::abs(a1z * b1x) + std::abs(a1x * b1z);
+  const double k1z = std::abs(a1x * b1y) + std::abs(a1y * b1x);
+  const double k2x = std::abs(a2y * b2z) + std::abs(a2z * b2y);
+  const double k2y = std::abs(a2z * b2x) + std::abs(a2x * b2z);
+  const double k2z = std::abs(a2x * b2y) + std::abs(a2y * b2x);
+  const bool c1_nonzero = std::abs(c1x) > 4 * kEps * k1x || std::abs(c1y) > 4 * kEps * k1y ||
+                          std::abs(c1z) > 4 * kEps * k1z;
+  const bool c2_nonzero = std::abs(c2x) > 4 * kEps * k2x || std::abs(c2y) > 4 * kEps * k2y ||
+                          std::abs(c2z) > 4 * kEps * k2z;
+  if (!c1_nonzero || !c2_nonzero) return delaunay_sign_exact(p, q, u, v);
+
+  // E = d1^2 N2 - d2^2 N1, depth 8: |err| <= 10 eps E_abs (see design.md).
+  const double n1 = c1x * c1x + c1y * c1y + c1z * c1z;
+  const double n2 = c2x * c2x + c2y * c2y + c2z * c2z;
+  const double n1abs = k1x * k1x + k1y * k1y + k1z * k1z;
+  const double n2abs = k2x * k2x + k2y * k2y + k2z * k2z;
+  if (!in_range(n1abs) || !in_range(n2abs)) return delaunay_sign_exact(p, q, u, v);
+  const double e = d1 * d1 * n2 - d2 * d2 * n1;
+  const double eabs = d1abs * d1abs * n2abs + d2abs * d2abs * n1abs;
+  if (!std::isfinite(eabs) || std::abs(e) <= 10 * kEps * eabs) return delaunay_sign_exact(p, q, u, v);
+  ++counters.filtered;
+  const Sign se = sign_of(e);
+  // s1 != s2 here and both are nonzero; the term d1*sqrt(N2) is positive iff s1 > 0.
+  return s1 == Sign::positive ? se : static_cast<Sign>(-as_int(se));
+}
+
+Sign cot_sign(const Vec3& p, const Vec3& q, const Vec3& u) {
+  const double ax = p.x() - u.x(), ay = p.y() - u.y(), az = p.z() - u.z();
+  const double bx = q.x() - u.x(), by = q.y() - u.y(), bz = q.z() - u.z();
+  const double d = ax * bx + ay * by + az * bz;
+  const double dabs = std::abs(ax * bx) + std::abs(ay * by) + std::abs(az * bz);
+  if (in_range(dabs) && std::abs(d) > 6 * kEps * dabs) {
+    ++counters.filtered;
+    return sign_of(d);
+  }
+  ++counters.exact;
+  return sign_of(exact_dot(exact_diff(p, u), exact_diff(q, u)));
+}
+
+Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // det[b - a, c - a, d - a]; Shewchuk's bound for this form is
+  // (7 + 56 eps) eps * permanent; we use 8 eps.
+  const double bx = b.x() - a.x(), by = b.y() - a.y(), bz = b.z() - a.z();
+  const double cx = c.x() - a.x(), cy = c.y() - a.y(), cz = c.z() - a.z();
+  const double dx = d.x() - a.x(), dy = d.y() - a.y(), dz = d.z() - a.z();
+  const double m1 = cy * dz - cz * dy, m2 = cz * dx - cx * dz, m3 = cx * dy - cy * dx;
+  const double det = bx * m1 + by * m2 + bz * m3;
+  const double perm = std::abs(bx) * (std::abs(cy * dz) + std::abs(cz * dy)) +
+                      std::abs(by) * (std::abs(cz * dx) + std::abs(cx * dz)) +
+                      std::abs(bz) * (std::abs(cx * dy) + std::abs(cy * dx));
+  if (in_range(perm) && std::abs(det) > 8 * kEps * perm) {
+    ++counters.filtered;
+    return sign_of(det);
+  }
+  ++counters.exact;
+  const ExactVec eb = exact_diff(b, a), ec = exact_diff(c, a), ed = exact_diff(d, a);
+  return sign_of(exact_dot(eb, exact_cross(ec, ed)));
+}
+
+bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double bx = b.x() - a.x(), by = b.y() - a.y(), bz = b.z() - a.z();
+  const double cx = c.x() - a.x(), cy = c.y() - a.y(), cz = c.z() - a.z();
+  const double x = by * cz - bz * cy, y = bz * cx - bx * cz, z = bx * cy - by * cx;
+  const double kx = std::abs(by * cz) + std::abs(bz * cy);
+  const double ky = std::abs(bz * cx) + std::abs(bx * cz);
+  const double kz = std::abs(bx * cy) + std::abs(by * cx);
+  if ((in_range(kx) && std::abs(x) > 4 * kEps * kx) || (in_range(ky) && std::abs(y) > 4 * kEps * ky) ||
+      (in_range(kz) && std::abs(z) > 4 * kEps * kz))
+    return false;
+  ++counters.exact;
+  const ExactVec cr = exact_cross(exact_diff(b, a), exact_diff(c, a));
+  return sgn(cr.x) == 0 && sgn(cr.y) == 0 && sgn(cr.z) == 0;
+}
+
+}  // namespace delmesh

@@ -1,1 +1,253 @@
-// placeholder, being written
+#include "delmesh/io/mesh_io.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "delmesh/io/atomic_file.h"
+#include "io/io_detail.h"
+
+namespace delmesh {
+
+namespace io_detail {
+
+std::string quote(std::string_view s) {
+  constexpr std::size_t max_shown = 24;
+  std::string out = "'";
+  for (std::size_t i = 0; i < s.size() && i < max_shown; ++i) {
+    const auto u = static_cast<unsigned char>(s[i]);
+    if (u < 0x20 || u >= 0x7f || u == '\'' || u == '\\') {
+      out += fmt::format("\\x{:02x}", u);
+    } else {
+      out += static_cast<char>(u);
+    }
+  }
+  if (s.size() > max_shown) out += "...";
+  out += "'";
+  return out;
+}
+
+void throw_file_error(const std::string& name, std::string_view what) {
+  throw InputError(fmt::format("{}: {}", name, what));
+}
+
+void throw_line_error(const std::string& name, std::size_t line, std::string_view what) {
+  throw InputError(fmt::format("{}:{}: {}", name, line, what));
+}
+
+void throw_element_error(const std::string& name, std::string_view kind, std::uint64_t index,
+                         std::string_view what) {
+  throw InputError(fmt::format("{}: element {} {}: {}", name, kind, index, what));
+}
+
+void require_faces(const std::string& name, const IndexedMesh& mesh) {
+  if (mesh.triangles.empty()) {
+    throw_file_error(name, fmt::format("empty mesh: no faces ({} vertices)", mesh.positions.size()));
+  }
+}
+
+void TextScanner::fail_missing(std::string_view what) const {
+  if (p_ == end_) fail(fmt::format("truncated: file ends where {} was expected", what));
+  fail(fmt::format("line ends where {} was expected", what));
+}
+
+void TextScanner::fail_bad_number(std::string_view what) const {
+  fail(fmt::format("expected {}, found {}", what, quote(peek_token())));
+}
+
+void TextScanner::fail_control_byte(unsigned char byte) const {
+  fail(fmt::format("unexpected byte 0x{:02x}: binary data in a text file?", byte));
+}
+
+std::string float_rounding_warning(std::span<const Vec3> positions, std::string_view format) {
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = positions[i][k];
+      const auto f = static_cast<float>(x);
+      if (std::isfinite(x) && !std::isfinite(f)) {
+        throw InputError(fmt::format("cannot write {}: coordinate {} of vertex {} is outside the "
+                                     "float range",
+                                     format, x, i));
+      }
+      if (static_cast<double>(f) != x) ++changed;
+    }
+  }
+  if (changed == 0) return {};
+  return fmt::format("{} stores single-precision coordinates; positions were rounded to float "
+                     "({} coordinates changed)",
+                     format, changed);
+}
+
+}  // namespace io_detail
+
+namespace {
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// Reads the whole file into one string (one allocation, one read).
+std::string read_whole_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw IoError(fmt::format("{}: cannot read: is a directory", path.string()));
+  }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!file) {
+    const int error = errno;
+    throw IoError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(error)));
+  }
+  std::string data;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec) data.reserve(static_cast<std::size_t>(size));
+  // Read in chunks until EOF rather than trusting the size: files can change
+  // under us, and some (pipes, /proc) report none.
+  constexpr std::size_t chunk = std::size_t{1} << 20;
+  for (;;) {
+    const std::size_t old = data.size();
+    const std::size_t want = std::max(chunk, data.capacity() - old);
+    data.resize(old + want);
+    const std::size_t got = std::fread(data.data() + old, 1, want, file.get());
+    data.resize(old + got);
+    if (got < want) break;
+  }
+  if (std::ferror(file.get()) != 0) {
+    const int error = errno;
+    throw IoError(fmt::format("{}: read failed: {}", path.string(), std::strerror(error)));
+  }
+  return data;
+}
+
+void check_indices(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+  const std::size_t n = positions.size();
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    for (const std::uint32_t v : triangles[f]) {
+      if (v >= n) {
+        throw InputError(fmt::format("cannot write mesh: triangle {} uses vertex {}, but there "
+                                     "are only {} vertices",
+                                     f, v, n));
+      }
+    }
+  }
+}
+
+class OstreamSink final : public io_detail::ByteSink {
+public:
+  explicit OstreamSink(std::ostream& out) : out_(out) {}
+  void write(const char* data, std::size_t size) override {
+    out_.write(data, static_cast<std::streamsize>(size));
+  }
+
+private:
+  std::ostream& out_;
+};
+
+class StringSink final : public io_detail::ByteSink {
+public:
+  explicit StringSink(std::string& out) : out_(out) {}
+  void write(const char* data, std::size_t size) override { out_.append(data, size); }
+
+private:
+  std::string& out_;
+};
+
+std::vector<std::string> write_to(io_detail::BufferedWriter& out, MeshFormat format,
+                                  std::span<const Vec3> positions,
+                                  std::span<const Triangle> triangles,
+                                  const WriteOptions& options) {
+  std::vector<std::string> warnings;
+  switch (format) {
+    case MeshFormat::obj: warnings = io_detail::write_obj(out, positions, triangles); break;
+    case MeshFormat::off: warnings = io_detail::write_off(out, positions, triangles); break;
+    case MeshFormat::ply: warnings = io_detail::write_ply(out, positions, triangles, options); break;
+    case MeshFormat::stl: warnings = io_detail::write_stl(out, positions, triangles); break;
+  }
+  out.flush();
+  return warnings;
+}
+
+}  // namespace
+
+MeshFormat format_from_path(const std::filesystem::path& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".obj") return MeshFormat::obj;
+  if (ext == ".off") return MeshFormat::off;
+  if (ext == ".ply") return MeshFormat::ply;
+  if (ext == ".stl") return MeshFormat::stl;
+  throw InputError(fmt::format("{}: unknown mesh format {}: expected .obj, .off, .ply or .stl",
+                               path.string(), ext.empty() ? "(no extension)" : "'" + ext + "'"));
+}
+
+const char* to_string(MeshFormat format) {
+  switch (format) {
+    case MeshFormat::obj: return "obj";
+    case MeshFormat::off: return "off";
+    case MeshFormat::ply: return "ply";
+    case MeshFormat::stl: return "stl";
+  }
+  return "unknown";
+}
+
+ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format,
+                                 const std::string& name) {
+  if (data.empty()) io_detail::throw_file_error(name, "empty file");
+  ReadResult result;
+  switch (format) {
+    case MeshFormat::obj: result = io_detail::read_obj(data, name); break;
+    case MeshFormat::off: result = io_detail::read_off(data, name); break;
+    case MeshFormat::ply: result = io_detail::read_ply(data, name); break;
+    case MeshFormat::stl: result = io_detail::read_stl(data, name); break;
+  }
+  result.format = format;
+  io_detail::require_faces(name, result.mesh);
+  return result;
+}
+
+ReadResult read_mesh(const std::filesystem::path& path) {
+  const MeshFormat format = format_from_path(path);
+  ReadResult result;
+  {
+    const std::string data = read_whole_file(path);  // freed before returning
+    result = read_mesh_from_memory(data, format, path.string());
+  }
+  return result;
+}
+
+std::vector<std::string> write_mesh(const std::filesystem::path& path,
+                                    std::span<const Vec3> positions,
+                                    std::span<const Triangle> triangles,
+                                    const WriteOptions& options) {
+  const MeshFormat format = format_from_path(path);
+  check_indices(positions, triangles);
+  std::vector<std::string> warnings;
+  write_file_atomically(path, [&](std::ostream& stream) {
+    OstreamSink sink(stream);
+    io_detail::BufferedWriter out(sink);
+    warnings = write_to(out, format, positions, triangles, options);
+  });
+  return warnings;
+}
+
+std::string write_mesh_to_memory(MeshFormat format, std::span<const Vec3> positions,
+                                 std::span<const Triangle> triangles,
+                                 const WriteOptions& options) {
+  check_indices(positions, triangles);
+  std::string result;
+  StringSink sink(result);
+  io_detail::BufferedWriter out(sink);
+  write_to(out, format, positions, triangles, options);
+  return result;
+}
+
+}  // namespace delmesh

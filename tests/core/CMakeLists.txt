@@ -1,1 +1,1 @@
-# tests for core
+delmesh_add_test(core_tests halfedge_mesh_test.cpp validate_test.cpp)

@@ -19,24 +19,27 @@ struct MeshWithPositions {
 /// Builds connectivity (throws like HalfedgeMesh::from_triangles).
 MeshWithPositions build(const IndexedMesh& indexed);
 
-/// Two triangles (0,1,2), (1,0,3) sharing edge [0,1] in the z = 0 plane.
-/// `apex` moves vertices 2 and 3 along y: small apex -> edge [0,1] is NLD.
-IndexedMesh diamond(double apex_height = 1.0);
-/// A closed fan: a pyramid with an n-gon base? No: a disk fan of n triangles
-/// around a centre vertex 0, rim vertices 1..n on the unit circle.
+/// Planar quad: triangles (0,1,2) and (1,0,3) sharing edge [0,1] from (-1,0)
+/// to (1,0); vertices 2 and 3 at (0, +h) and (0, -h). h < 1: [0,1] is NLD.
+IndexedMesh diamond(double h = 1.0);
+/// A disk: centre vertex 0 and n rim vertices on the unit circle (z = 0).
 IndexedMesh fan(int n);
-/// Regular tetrahedron, outward oriented.
+/// Regular tetrahedron, outward oriented: every edge is LD (Figure 2b).
 IndexedMesh regular_tetrahedron();
-/// A flattened (irregular) tetrahedron whose edge [0,1] is NLD: 4-exposed.
+/// A flattened tetrahedron (vertex 3 just above the centre of triangle
+/// 0,1,2): the edges of the base are NLD and unswappable; 4-exposed.
 IndexedMesh flat_tetrahedron();
-/// Octahedron with one vertex pulled out into a valence-3 spike: the spike's
-/// edges are 3-exposed NLD.
+/// Octahedron with vertex 0 replaced by a valence-3 spike over one face
+/// region: NLD edges at a valence-three vertex (3-exposed).
 IndexedMesh spike();
-/// Long thin closed slab (triangular prism, coarsely sampled) with 2-exposed
-/// NLD edges.
+/// A closed triangular prism, long and thin, coarsely sampled: NLD edges
+/// whose opposing edge exists with a 2-exposed swap tet.
 IndexedMesh thin_slab();
-/// A single obtuse triangle (open, three boundary edges).
+/// A single obtuse triangle (open, three boundary edges), obtuse at vertex 2.
 IndexedMesh obtuse_triangle();
+/// Four points of the Figure 1 cylinder quad: equal sides, the diagonal [u,v]
+/// along the axis slightly longer; triangulated with [u, v] (NLD), open.
+IndexedMesh cylinder_quad(double radius = 1.0, double l = 1.0, double eps = 0.01);
 
 /// ../shared next to the source tree, or $DELMESH_SHARED; nullopt if absent.
 std::optional<std::filesystem::path> shared_dir();

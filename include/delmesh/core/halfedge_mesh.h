@@ -99,11 +99,11 @@ public:
   /// both faces keep their indices; no element is created or deleted.
   /// \pre can_flip(e) (asserted).
   ///
-  ///        c                c
-  ///       / \              /|\
-  ///      a---b    ->      a | b
-  ///       \ /              \|/
-  ///        d                d
+  ///     |     c               c     |
+  ///     |    / \             /|\    |
+  ///     |   a---b    ->     a | b   |
+  ///     |    \ /             \|/    |
+  ///     |     d               d     |
   void flip(Edge e);
 
   /// Splits edge e = [a, b] (a = tail(halfedge(e, 0))) at a new vertex m,
@@ -113,11 +113,11 @@ public:
   /// face, are appended. Works for interior and boundary edges.
   /// \returns the halfedge a -> m, pointing at the new vertex.
   ///
-  ///        c                c
-  ///       / \              /|\
-  ///      a---b    ->      a-m-b
-  ///       \ /              \|/
-  ///        d                d
+  ///     |     c               c     |
+  ///     |    / \             /|\    |
+  ///     |   a---b    ->     a-m-b   |
+  ///     |    \ /             \|/    |
+  ///     |     d               d     |
   Halfedge split(Edge e);
 
   /// Appends an isolated vertex (no halfedge) and returns it.

@@ -3,6 +3,7 @@
 /// Vector type for positions: Eigen's fixed-size 3-vector of doubles.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross()
 
 namespace delmesh {
 

@@ -1,0 +1,291 @@
+#pragma once
+// Private to src/io: error helpers, the text scanner shared by the text
+// readers, the buffered writer shared by the writers, and the per-format entry
+// points that mesh_io.cpp dispatches to.
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include <fast_float/fast_float.h>
+
+#include "delmesh/core/errors.h"
+#include "delmesh/io/mesh_io.h"
+
+namespace delmesh::io_detail {
+
+// ---------------------------------------------------------------------------
+// Error messages
+
+/// `s` shortened to 24 characters, with non-printable bytes as \xNN, in quotes,
+/// so that a message stays one readable line whatever the file holds.
+std::string quote(std::string_view s);
+
+/// "<file>: <what>"
+[[noreturn]] void throw_file_error(const std::string& name, std::string_view what);
+/// "<file>:<line>: <what>"
+[[noreturn]] void throw_line_error(const std::string& name, std::size_t line,
+                                   std::string_view what);
+/// "<file>: element <kind> <index>: <what>"
+[[noreturn]] void throw_element_error(const std::string& name, std::string_view kind,
+                                      std::uint64_t index, std::string_view what);
+
+/// Throws "empty mesh" unless the mesh has faces.
+void require_faces(const std::string& name, const IndexedMesh& mesh);
+
+/// True for the bytes that separate tokens on a line (not '\n').
+inline bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
+inline bool is_space(char c) { return is_blank(c) || c == '\n'; }
+
+// ---------------------------------------------------------------------------
+// Text scanning
+
+/// A cursor over a text file in memory that knows its line number. Numbers
+/// are parsed in place (fast_float for doubles, std::from_chars for
+/// integers); no per-line strings are made. Every method advances or fails, so
+/// loops over it terminate.
+class TextScanner {
+public:
+  TextScanner(std::string_view data, const std::string& name)
+      : p_(data.data()), end_(data.data() + data.size()), name_(name) {
+    // A UTF-8 byte order mark is not content.
+    if (data.size() >= 3 && std::memcmp(p_, "\xEF\xBB\xBF", 3) == 0) p_ += 3;
+  }
+
+  bool at_end() const { return p_ == end_; }
+  /// At '\n', '#' (a comment runs to the end of the line) or the end.
+  bool at_eol() const { return p_ == end_ || *p_ == '\n' || *p_ == '#'; }
+  std::size_t line() const { return line_; }
+  const char* pos() const { return p_; }
+  const std::string& name() const { return name_; }
+
+  void skip_blanks() {
+    while (p_ != end_ && is_blank(*p_)) ++p_;
+  }
+  /// Skips the rest of the line, including its '\n'.
+  void next_line() {
+    const void* nl = p_ == end_ ? nullptr : std::memchr(p_, '\n', static_cast<std::size_t>(end_ - p_));
+    if (nl == nullptr) {
+      p_ = end_;
+    } else {
+      p_ = static_cast<const char*>(nl) + 1;
+      ++line_;
+    }
+  }
+  /// Skips blanks, comments and newlines: to the next token of the file.
+  void skip_space_and_comments() {
+    while (p_ != end_) {
+      const char c = *p_;
+      if (is_blank(c)) {
+        ++p_;
+      } else if (c == '\n') {
+        ++p_;
+        ++line_;
+      } else if (c == '#') {
+        next_line();
+      } else {
+        break;
+      }
+    }
+  }
+  /// Skips blanks and newlines (no comments: for PLY bodies).
+  void skip_space() {
+    while (p_ != end_ && is_space(*p_)) {
+      if (*p_ == '\n') ++line_;
+      ++p_;
+    }
+  }
+  /// Skips blank and comment lines; stops at the first byte of a line with
+  /// content (after its leading blanks), or at the end.
+  void skip_empty_lines() {
+    for (;;) {
+      skip_blanks();
+      if (p_ == end_ || !at_eol()) return;
+      next_line();
+    }
+  }
+
+  /// The run of non-blank bytes at the cursor (empty at the end of a line).
+  /// Control bytes fail: they mean binary data, not text.
+  std::string_view token() {
+    const char* start = p_;
+    while (p_ != end_ && !is_space(*p_)) {
+      const auto u = static_cast<unsigned char>(*p_);
+      if (u < 0x20 || u == 0x7f) fail_control_byte(u);
+      ++p_;
+    }
+    return {start, static_cast<std::size_t>(p_ - start)};
+  }
+  /// The token at the cursor without consuming it (for messages).
+  std::string_view peek_token() const {
+    const char* q = p_;
+    while (q != end_ && !is_space(*q)) ++q;
+    return {p_, static_cast<std::size_t>(q - p_)};
+  }
+
+  /// Parses a double at the cursor (after blanks); the number must end at a
+  /// blank, a newline or the end. `what` names the value for the message.
+  double read_double(std::string_view what) {
+    skip_blanks();
+    if (at_eol()) fail_missing(what);
+    const char* first = p_;
+    if (*first == '+' && first + 1 != end_ && first[1] != '-' && first[1] != '+') ++first;
+    double value = 0.0;
+    const auto r = fast_float::from_chars(first, end_, value);
+    if (r.ec != std::errc() || (r.ptr != end_ && !is_space(*r.ptr) && *r.ptr != '#'))
+      fail_bad_number(what);
+    p_ = r.ptr;
+    return value;
+  }
+  /// Same for an integer.
+  std::int64_t read_int(std::string_view what) {
+    skip_blanks();
+    if (at_eol()) fail_missing(what);
+    std::int64_t value = 0;
+    const char* first = p_;
+    if (*first == '+' && first + 1 != end_ && first[1] != '-' && first[1] != '+') ++first;
+    const auto r = std::from_chars(first, end_, value);
+    if (r.ec != std::errc() || (r.ptr != end_ && !is_space(*r.ptr) && *r.ptr != '#'))
+      fail_bad_number(what);
+    p_ = r.ptr;
+    return value;
+  }
+  /// Raw access for format-specific sub-token parsing (OBJ's a/b/c).
+  void set_pos(const char* p) { p_ = p; }
+  const char* end() const { return end_; }
+
+  [[noreturn]] void fail(std::string_view what) const { throw_line_error(name_, line_, what); }
+  [[noreturn]] void fail_missing(std::string_view what) const;
+  [[noreturn]] void fail_bad_number(std::string_view what) const;
+  [[noreturn]] void fail_control_byte(unsigned char byte) const;
+
+private:
+  const char* p_;
+  const char* end_;
+  std::size_t line_ = 1;
+  const std::string& name_;
+};
+
+// ---------------------------------------------------------------------------
+// Binary helpers
+
+inline bool host_is_little_endian() {
+  const std::uint16_t probe = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &probe, 1);
+  return first == 1;
+}
+
+/// Loads a T from unaligned bytes, swapping them if `swap`.
+template <class T>
+T load(const char* p, bool swap) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, p, sizeof(T));
+  if (swap) {
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(bytes[i], bytes[sizeof(T) - 1 - i]);
+  }
+  T value;
+  std::memcpy(&value, bytes, sizeof(T));
+  return value;
+}
+
+// ---------------------------------------------------------------------------
+// Writing
+
+/// Receives the writer's chunks.
+class ByteSink {
+public:
+  virtual ~ByteSink() = default;
+  virtual void write(const char* data, std::size_t size) = 0;
+};
+
+/// Buffers output in 1 MiB chunks and formats numbers into it: shortest
+/// round-trip text for floating point, little-endian bytes for binary.
+class BufferedWriter {
+public:
+  explicit BufferedWriter(ByteSink& sink) : sink_(sink) { buffer_.resize(capacity); }
+  ~BufferedWriter() = default;
+  BufferedWriter(const BufferedWriter&) = delete;
+  BufferedWriter& operator=(const BufferedWriter&) = delete;
+
+  void put(char c) {
+    if (used_ == capacity) flush();
+    buffer_[used_++] = c;
+  }
+  void write(std::string_view s) {
+    if (s.size() > capacity - used_) {
+      flush();
+      if (s.size() > capacity) {
+        sink_.write(s.data(), s.size());
+        return;
+      }
+    }
+    std::memcpy(buffer_.data() + used_, s.data(), s.size());
+    used_ += s.size();
+  }
+  /// Shortest form that reads back to the same value (std::to_chars).
+  template <class T>
+  void number(T value) {
+    reserve(max_number_chars);
+    char* begin = buffer_.data() + used_;
+    const auto r = std::to_chars(begin, begin + max_number_chars, value);
+    used_ += static_cast<std::size_t>(r.ptr - begin);
+  }
+  /// The bytes of `value`, little endian.
+  template <class T>
+  void little_endian(T value) {
+    reserve(sizeof(T));
+    const T stored = load<T>(reinterpret_cast<const char*>(&value), !host_is_little_endian());
+    std::memcpy(buffer_.data() + used_, &stored, sizeof(T));
+    used_ += sizeof(T);
+  }
+  void flush() {
+    if (used_ > 0) sink_.write(buffer_.data(), used_);
+    used_ = 0;
+  }
+
+private:
+  static constexpr std::size_t capacity = std::size_t{1} << 20;
+  static constexpr std::size_t max_number_chars = 32;
+  void reserve(std::size_t n) {
+    if (capacity - used_ < n) flush();
+  }
+  ByteSink& sink_;
+  std::vector<char> buffer_;
+  std::size_t used_ = 0;
+};
+
+/// For writers of float formats: a warning if rounding any of `positions`
+/// to float changes it (empty if none does). `format` names the format.
+/// \throws InputError if a coordinate is outside the float range.
+std::string float_rounding_warning(std::span<const Vec3> positions, std::string_view format);
+
+// ---------------------------------------------------------------------------
+// Per-format entry points (one .cpp each).
+
+ReadResult read_obj(std::string_view data, const std::string& name);
+ReadResult read_off(std::string_view data, const std::string& name);
+ReadResult read_ply(std::string_view data, const std::string& name);
+ReadResult read_stl(std::string_view data, const std::string& name);
+
+// Writers may assume every triangle index is < positions.size() (checked by
+// the dispatcher) and return their warnings.
+std::vector<std::string> write_obj(BufferedWriter& out, std::span<const Vec3> positions,
+                                   std::span<const Triangle> triangles);
+std::vector<std::string> write_off(BufferedWriter& out, std::span<const Vec3> positions,
+                                   std::span<const Triangle> triangles);
+std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> positions,
+                                   std::span<const Triangle> triangles, const WriteOptions& options);
+std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> positions,
+                                   std::span<const Triangle> triangles);
+
+}  // namespace delmesh::io_detail

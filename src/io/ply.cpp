@@ -1,0 +1,661 @@
+// Stanford PLY: ascii, binary_little_endian and binary_big_endian. Positions
+// come from the x, y, z properties of `vertex` (any scalar type); triangles
+// from the `vertex_indices` (or `vertex_index`) list of `face`, and from the
+// `vertex_indices` list of `tristrips` (-1 restarts a strip). Every other
+// property and element is skipped.
+//
+// Binary bodies are read in two passes: the first walks the layout the header
+// describes (list counts included) and checks that it ends exactly where the
+// file ends, so a wrong count is reported as such; the second decodes.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "io/io_detail.h"
+
+namespace delmesh::io_detail {
+
+namespace {
+
+enum class Scalar : std::uint8_t { i8, u8, i16, u16, i32, u32, f32, f64 };
+
+std::size_t size_of(Scalar s) {
+  switch (s) {
+    case Scalar::i8:
+    case Scalar::u8: return 1;
+    case Scalar::i16:
+    case Scalar::u16: return 2;
+    case Scalar::i32:
+    case Scalar::u32:
+    case Scalar::f32: return 4;
+    case Scalar::f64: return 8;
+  }
+  return 1;
+}
+
+bool is_integer(Scalar s) { return s != Scalar::f32 && s != Scalar::f64; }
+
+std::optional<Scalar> parse_scalar(std::string_view name) {
+  struct Entry {
+    std::string_view name;
+    Scalar type;
+  };
+  static constexpr std::array<Entry, 16> table = {{{"char", Scalar::i8},    {"int8", Scalar::i8},
+                                                   {"uchar", Scalar::u8},   {"uint8", Scalar::u8},
+                                                   {"short", Scalar::i16},  {"int16", Scalar::i16},
+                                                   {"ushort", Scalar::u16}, {"uint16", Scalar::u16},
+                                                   {"int", Scalar::i32},    {"int32", Scalar::i32},
+                                                   {"uint", Scalar::u32},   {"uint32", Scalar::u32},
+                                                   {"float", Scalar::f32},  {"float32", Scalar::f32},
+                                                   {"double", Scalar::f64}, {"float64", Scalar::f64}}};
+  for (const Entry& e : table) {
+    if (e.name == name) return e.type;
+  }
+  return std::nullopt;
+}
+
+double load_real(const char* p, Scalar type, bool swap) {
+  switch (type) {
+    case Scalar::i8: return load<std::int8_t>(p, swap);
+    case Scalar::u8: return load<std::uint8_t>(p, swap);
+    case Scalar::i16: return load<std::int16_t>(p, swap);
+    case Scalar::u16: return load<std::uint16_t>(p, swap);
+    case Scalar::i32: return load<std::int32_t>(p, swap);
+    case Scalar::u32: return load<std::uint32_t>(p, swap);
+    case Scalar::f32: return static_cast<double>(load<float>(p, swap));
+    case Scalar::f64: return load<double>(p, swap);
+  }
+  return 0.0;
+}
+
+// Integer types only (the header check guarantees it for counts and indices).
+std::int64_t load_integer(const char* p, Scalar type, bool swap) {
+  switch (type) {
+    case Scalar::i8: return load<std::int8_t>(p, swap);
+    case Scalar::u8: return load<std::uint8_t>(p, swap);
+    case Scalar::i16: return load<std::int16_t>(p, swap);
+    case Scalar::u16: return load<std::uint16_t>(p, swap);
+    case Scalar::i32: return load<std::int32_t>(p, swap);
+    case Scalar::u32: return load<std::uint32_t>(p, swap);
+    case Scalar::f32:
+    case Scalar::f64: break;
+  }
+  return 0;
+}
+
+// What a property is used for.
+enum class Role : std::uint8_t { skip, x, y, z, face_list, strip_list };
+
+struct Property {
+  std::string name;
+  bool is_list = false;
+  Scalar type = Scalar::f32;        // the value type, or the list's item type
+  Scalar count_type = Scalar::u8;   // lists only
+  Role role = Role::skip;
+};
+
+struct Element {
+  std::string name;
+  std::uint64_t count = 0;
+  std::vector<Property> properties;
+  std::size_t line = 0;           // of its header line
+  std::size_t fixed_size = 0;     // bytes per item when it has no list (binary)
+  bool has_list = false;
+  std::size_t body_offset = 0;    // where its first item starts (binary)
+};
+
+enum class Encoding { ascii, binary_little_endian, binary_big_endian };
+
+// Collects the triangles of one face-like element and checks their indices.
+class TriangleSink {
+public:
+  TriangleSink(std::vector<Triangle>& triangles, std::uint64_t vertex_count)
+      : triangles_(triangles), vertex_count_(vertex_count) {}
+
+  // Returns an error message, or empty if the index is fine.
+  bool valid(std::int64_t index) const {
+    return index >= 0 && static_cast<std::uint64_t>(index) < vertex_count_;
+  }
+  std::string range_message(std::int64_t index) const {
+    return fmt::format("vertex index {} is out of range: the file has {} vertices", index,
+                       vertex_count_);
+  }
+  void push(const Triangle& t) { triangles_.push_back(t); }
+
+  // Triangle strips: triangle k of a strip s is (s[k], s[k+1], s[k+2]) for
+  // even k and (s[k+1], s[k], s[k+2]) for odd k, which keeps the orientation
+  // consistent; -1 starts a new strip. Triangles with a repeated vertex are
+  // the joints of stitched strips and are dropped.
+  void strip_restart() {
+    strip_length_ = 0;
+  }
+  void strip_push(std::uint32_t v) {
+    if (strip_length_ >= 2) {
+      const std::size_t k = strip_length_ - 2;
+      const std::uint32_t a = strip_[0];
+      const std::uint32_t b = strip_[1];
+      if (a != b && b != v && a != v) {
+        push(k % 2 == 0 ? Triangle{a, b, v} : Triangle{b, a, v});
+      }
+      strip_[0] = b;
+      strip_[1] = v;
+    } else {
+      strip_[strip_length_] = v;
+    }
+    ++strip_length_;
+  }
+
+private:
+  std::vector<Triangle>& triangles_;
+  std::uint64_t vertex_count_;
+  std::array<std::uint32_t, 2> strip_{};
+  std::size_t strip_length_ = 0;
+};
+
+class PlyReader {
+public:
+  PlyReader(std::string_view data, const std::string& name)
+      : data_(data), name_(name), in_(data, name) {}
+
+  ReadResult read() {
+    read_header();
+    assign_roles();
+    if (encoding_ == Encoding::ascii) {
+      read_ascii_body();
+    } else {
+      check_binary_layout();
+      read_binary_body();
+    }
+    return std::move(result_);
+  }
+
+private:
+  // --- header -----------------------------------------------------------
+
+  void read_header() {
+    if (data_.size() < 3 || data_.substr(0, 3) != "ply") {
+      throw_file_error(name_, "not a PLY file: it does not start with 'ply'");
+    }
+    in_.skip_blanks();
+    if (in_.token() != "ply") in_.fail("not a PLY file: the first line is not 'ply'");
+    in_.skip_blanks();
+    if (!in_.at_eol() || in_.at_end()) in_.fail("not a PLY file: the first line is not 'ply'");
+    in_.next_line();
+    bool has_format = false;
+    for (;;) {
+      if (in_.at_end()) in_.fail("truncated header: the file ends before 'end_header'");
+      in_.skip_blanks();
+      const std::string_view key = in_.token();
+      if (key.empty()) {
+        // A blank header line is harmless.
+      } else if (key == "comment" || key == "obj_info") {
+        in_.next_line();
+        continue;
+      } else if (key == "format") {
+        read_format_line();
+        has_format = true;
+      } else if (key == "element") {
+        if (!has_format) in_.fail("'element' before the 'format' line");
+        read_element_line();
+      } else if (key == "property") {
+        if (elements_.empty()) in_.fail("'property' before any 'element'");
+        read_property_line();
+      } else if (key == "end_header") {
+        if (!has_format) in_.fail("no 'format' line in the header");
+        end_header_line();
+        return;
+      } else {
+        in_.fail(fmt::format("unknown header keyword {}", quote(key)));
+      }
+      end_header_line();
+    }
+  }
+
+  void end_header_line() {
+    in_.skip_blanks();
+    if (!in_.at_end() && *in_.pos() != '\n') {
+      in_.fail(fmt::format("unexpected {} at the end of a header line", quote(in_.peek_token())));
+    }
+    in_.next_line();
+  }
+
+  std::string_view header_word(std::string_view what) {
+    in_.skip_blanks();
+    const std::string_view word = in_.token();
+    if (word.empty()) in_.fail(fmt::format("header line ends where {} was expected", what));
+    return word;
+  }
+
+  void read_format_line() {
+    const std::string_view encoding = header_word("the format name");
+    if (encoding == "ascii") {
+      encoding_ = Encoding::ascii;
+    } else if (encoding == "binary_little_endian") {
+      encoding_ = Encoding::binary_little_endian;
+    } else if (encoding == "binary_big_endian") {
+      encoding_ = Encoding::binary_big_endian;
+    } else {
+      in_.fail(fmt::format("unknown PLY format {}", quote(encoding)));
+    }
+    const std::string_view version = header_word("the format version");
+    if (version != "1.0" && version != "1") {
+      in_.fail(fmt::format("unsupported PLY version {}", quote(version)));
+    }
+  }
+
+  void read_element_line() {
+    Element element;
+    element.name = std::string(header_word("the element name"));
+    element.line = in_.line();
+    in_.skip_blanks();
+    const std::string_view count = in_.peek_token();
+    std::int64_t n = -1;
+    const auto r = std::from_chars(count.data(), count.data() + count.size(), n);
+    if (count.empty() || r.ec != std::errc() || r.ptr != count.data() + count.size() || n < 0) {
+      in_.fail(fmt::format("header parse error: element count {} of element {} is not a "
+                           "non-negative integer",
+                           quote(count), quote(element.name)));
+    }
+    (void)in_.token();
+    element.count = static_cast<std::uint64_t>(n);
+    for (const Element& e : elements_) {
+      if (e.name == element.name) in_.fail(fmt::format("element {} appears twice", quote(e.name)));
+    }
+    elements_.push_back(std::move(element));
+  }
+
+  Scalar header_type(std::string_view what) {
+    const std::string_view word = header_word(what);
+    const auto type = parse_scalar(word);
+    if (!type) in_.fail(fmt::format("unknown property type {}", quote(word)));
+    return *type;
+  }
+
+  void read_property_line() {
+    Property property;
+    in_.skip_blanks();
+    if (in_.peek_token() == "list") {
+      (void)in_.token();
+      property.is_list = true;
+      property.count_type = header_type("the list count type");
+      property.type = header_type("the list item type");
+      if (!is_integer(property.count_type)) {
+        in_.fail(fmt::format("list count type must be an integer type"));
+      }
+    } else {
+      property.type = header_type("the property type");
+    }
+    property.name = std::string(header_word("the property name"));
+    Element& element = elements_.back();
+    for (const Property& p : element.properties) {
+      if (p.name == property.name) {
+        in_.fail(fmt::format("property {} appears twice in element {}", quote(p.name),
+                             quote(element.name)));
+      }
+    }
+    element.properties.push_back(std::move(property));
+  }
+
+  // Decides what each property is for, and checks that the mesh is there.
+  void assign_roles() {
+    std::vector<std::string> skipped;
+    for (std::size_t e = 0; e < elements_.size(); ++e) {
+      Element& element = elements_[e];
+      bool used = false;
+      for (Property& p : element.properties) {
+        if (element.name == "vertex" && !p.is_list && (p.name == "x" || p.name == "y" || p.name == "z")) {
+          p.role = p.name == "x" ? Role::x : p.name == "y" ? Role::y : Role::z;
+          used = true;
+        } else if (element.name == "face" && p.is_list &&
+                   (p.name == "vertex_indices" || p.name == "vertex_index") && face_list_ == nullptr) {
+          p.role = Role::face_list;
+          face_list_ = &p;
+          used = true;
+        } else if (element.name == "tristrips" && p.is_list && p.name == "vertex_indices") {
+          p.role = Role::strip_list;
+          used = true;
+        } else if (element.name == "vertex" || element.name == "face") {
+          skipped.push_back(element.name + "." + p.name);
+        }
+        if (p.role == Role::face_list || p.role == Role::strip_list) {
+          if (!is_integer(p.type)) {
+            throw_line_error(name_, element.line,
+                             fmt::format("{} of element {} must have an integer item type",
+                                         p.name, element.name));
+          }
+        }
+      }
+      element.has_list = std::any_of(element.properties.begin(), element.properties.end(),
+                                     [](const Property& p) { return p.is_list; });
+      for (const Property& p : element.properties) {
+        if (!p.is_list) element.fixed_size += size_of(p.type);
+      }
+      if (element.name == "vertex") {
+        vertex_element_ = e;
+        for (const Role r : {Role::x, Role::y, Role::z}) {
+          if (std::none_of(element.properties.begin(), element.properties.end(),
+                           [r](const Property& p) { return p.role == r; })) {
+            throw_line_error(name_, element.line, "element vertex lacks an x, y or z property");
+          }
+        }
+      } else if (element.name == "face" && element.count > 0 && !used) {
+        throw_line_error(name_, element.line,
+                         "element face has no 'vertex_indices' or 'vertex_index' list");
+      } else if (!used && element.name != "face") {
+        skipped.push_back("element " + element.name);
+      }
+    }
+    if (!vertex_element_) throw_file_error(name_, "no vertex element in the PLY header");
+    vertex_count_ = elements_[*vertex_element_].count;
+    if (vertex_count_ > std::numeric_limits<std::uint32_t>::max()) {
+      throw_line_error(name_, elements_[*vertex_element_].line,
+                       fmt::format("vertex count {} is too large", vertex_count_));
+    }
+    if (!skipped.empty()) {
+      std::string list;
+      for (const std::string& s : skipped) list += (list.empty() ? "" : ", ") + s;
+      result_.warnings.push_back(fmt::format("{}: skipped PLY data: {}", name_, list));
+    }
+  }
+
+  // --- ascii --------------------------------------------------------------
+
+  void read_ascii_body() {
+    const auto remaining = static_cast<std::size_t>(in_.end() - in_.pos());
+    reserve(remaining / 6, remaining / 8);
+    std::array<double, 3> xyz{};
+    for (const Element& element : elements_) {
+      TriangleSink sink(result_.mesh.triangles, vertex_count_);
+      const bool is_vertex = element.name == "vertex";
+      if (element.properties.empty()) continue;  // items without bytes: nothing to read
+      for (std::uint64_t i = 0; i < element.count; ++i) {
+        for (const Property& p : element.properties) {
+          if (!p.is_list) {
+            ascii_need(element, i);
+            if (p.role == Role::skip) {
+              (void)ascii_value(p.type, "a property value");
+            } else {
+              const char* start = in_.pos();
+              const double v = in_.read_double("a coordinate");
+              if (!std::isfinite(v)) {
+                in_.fail(fmt::format("non-finite coordinate {} in vertex {}",
+                                     quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
+              }
+              xyz[static_cast<std::size_t>(p.role) - static_cast<std::size_t>(Role::x)] = v;
+            }
+            continue;
+          }
+          ascii_need(element, i);
+          const std::int64_t n = in_.read_int("a list count");
+          if (n < 0) in_.fail(fmt::format("negative list count {}", n));
+          if (p.role == Role::face_list && n != 3) {
+            if (n > 3) {
+              in_.fail(fmt::format("not a triangle mesh: face at line {} has {} vertices",
+                                   in_.line(), n));
+            }
+            in_.fail(fmt::format("face at line {} has {} vertices; a face needs 3", in_.line(), n));
+          }
+          if (p.role == Role::strip_list) sink.strip_restart();
+          Triangle t{};
+          for (std::int64_t k = 0; k < n; ++k) {
+            ascii_need(element, i);
+            if (p.role == Role::skip) {
+              (void)ascii_value(p.type, "a list item");
+              continue;
+            }
+            const std::int64_t index = in_.read_int("a vertex index");
+            if (p.role == Role::strip_list && index == -1) {
+              sink.strip_restart();
+              continue;
+            }
+            if (!sink.valid(index)) in_.fail(sink.range_message(index));
+            if (p.role == Role::face_list) {
+              t[static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(index);
+            } else {
+              sink.strip_push(static_cast<std::uint32_t>(index));
+            }
+          }
+          if (p.role == Role::face_list) sink.push(t);
+        }
+        if (is_vertex) result_.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+      }
+    }
+    in_.skip_space();
+    if (!in_.at_end()) {
+      in_.fail(fmt::format("unexpected data {} after the last element: the header's counts are "
+                           "wrong",
+                           quote(in_.peek_token())));
+    }
+  }
+
+  void ascii_need(const Element& element, std::uint64_t i) {
+    in_.skip_space();
+    if (in_.at_end()) {
+      in_.fail(fmt::format("truncated: header promises {} {} elements, file ends at {} {}",
+                           element.count, element.name, element.name, i));
+    }
+  }
+
+  // A value of a skipped property: still checked to be a number.
+  double ascii_value(Scalar type, std::string_view what) {
+    if (is_integer(type)) return static_cast<double>(in_.read_int(what));
+    return in_.read_double(what);
+  }
+
+  // --- binary -------------------------------------------------------------
+
+  bool swap() const {
+    return (encoding_ == Encoding::binary_little_endian) != host_is_little_endian();
+  }
+
+  const char* body() const { return in_.pos(); }
+  std::size_t body_size() const { return static_cast<std::size_t>(in_.end() - in_.pos()); }
+
+  [[noreturn]] void truncated(const Element& element, std::uint64_t i, bool inside) const {
+    throw_element_error(name_, element.name, i,
+                        fmt::format("truncated: header promises {} {} elements, the file ends {} "
+                                    "this one",
+                                    element.count, element.name, inside ? "inside" : "before"));
+  }
+
+  // Pass 1: walks the layout, so that pass 2 can read without bounds checks
+  // and so that wrong counts are reported as such.
+  void check_binary_layout() {
+    const bool sw = swap();
+    const std::size_t size = body_size();
+    std::size_t at = 0;
+    for (Element& element : elements_) {
+      element.body_offset = at;
+      if (!element.has_list) {
+        const std::size_t left = size - at;
+        if (element.fixed_size == 0) continue;
+        if (element.count > left / element.fixed_size) {
+          const std::uint64_t whole = left / element.fixed_size;
+          truncated(element, whole, left % element.fixed_size != 0);
+        }
+        at += static_cast<std::size_t>(element.count) * element.fixed_size;
+        continue;
+      }
+      for (std::uint64_t i = 0; i < element.count; ++i) {
+        const std::size_t item_start = at;
+        for (const Property& p : element.properties) {
+          if (!p.is_list) {
+            if (size - at < size_of(p.type)) truncated(element, i, at != item_start);
+            at += size_of(p.type);
+            continue;
+          }
+          if (size - at < size_of(p.count_type)) truncated(element, i, at != item_start);
+          const std::int64_t n = load_integer(body() + at, p.count_type, sw);
+          at += size_of(p.count_type);
+          if (n < 0) {
+            throw_element_error(name_, element.name, i,
+                                fmt::format("negative list count {} in {}", n, p.name));
+          }
+          const auto items = static_cast<std::uint64_t>(n);
+          if (items > (size - at) / size_of(p.type)) truncated(element, i, true);
+          at += static_cast<std::size_t>(items) * size_of(p.type);
+        }
+      }
+    }
+    if (at != size) {
+      throw_file_error(name_, fmt::format("{} trailing bytes after the last element: the header's "
+                                          "counts are wrong",
+                                          size - at));
+    }
+  }
+
+  void reserve(std::size_t max_vertices, std::size_t max_faces) {
+    result_.mesh.positions.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(vertex_count_, max_vertices)));
+    std::uint64_t faces = 0;
+    for (const Element& e : elements_) {
+      if (e.name == "face") faces += e.count;
+    }
+    result_.mesh.triangles.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(faces, max_faces)));
+  }
+
+  void read_binary_body() {
+    const bool sw = swap();
+    reserve(std::numeric_limits<std::size_t>::max(), body_size() / 13);
+    for (const Element& element : elements_) {
+      const bool is_vertex = element.name == "vertex";
+      const bool is_used = std::any_of(element.properties.begin(), element.properties.end(),
+                                       [](const Property& p) { return p.role != Role::skip; });
+      if (!is_used) continue;
+      TriangleSink sink(result_.mesh.triangles, vertex_count_);
+      const char* p = body() + element.body_offset;
+      std::array<double, 3> xyz{};
+      for (std::uint64_t i = 0; i < element.count; ++i) {
+        for (const Property& prop : element.properties) {
+          if (!prop.is_list) {
+            if (prop.role != Role::skip) {
+              const double v = load_real(p, prop.type, sw);
+              if (!std::isfinite(v)) {
+                throw_element_error(name_, element.name, i,
+                                    fmt::format("non-finite coordinate {} ({})", v, prop.name));
+              }
+              xyz[static_cast<std::size_t>(prop.role) - static_cast<std::size_t>(Role::x)] = v;
+            }
+            p += size_of(prop.type);
+            continue;
+          }
+          const std::int64_t n = load_integer(p, prop.count_type, sw);
+          p += size_of(prop.count_type);
+          const std::size_t item = size_of(prop.type);
+          if (prop.role == Role::face_list) {
+            if (n != 3) {
+              if (n > 3) {
+                throw_element_error(name_, element.name, i,
+                                    fmt::format("not a triangle mesh: face has {} vertices", n));
+              }
+              throw_element_error(name_, element.name, i,
+                                  fmt::format("face has {} vertices; a face needs 3 (are the "
+                                              "header's counts right?)",
+                                              n));
+            }
+            Triangle t{};
+            for (std::size_t k = 0; k < 3; ++k) {
+              const std::int64_t index = load_integer(p + k * item, prop.type, sw);
+              if (!sink.valid(index)) {
+                throw_element_error(name_, element.name, i, sink.range_message(index));
+              }
+              t[k] = static_cast<std::uint32_t>(index);
+            }
+            sink.push(t);
+          } else if (prop.role == Role::strip_list) {
+            sink.strip_restart();
+            for (std::int64_t k = 0; k < n; ++k) {
+              const std::int64_t index = load_integer(p + static_cast<std::size_t>(k) * item, prop.type, sw);
+              if (index == -1) {
+                sink.strip_restart();
+              } else if (!sink.valid(index)) {
+                throw_element_error(name_, element.name, i, sink.range_message(index));
+              } else {
+                sink.strip_push(static_cast<std::uint32_t>(index));
+              }
+            }
+          }
+          p += static_cast<std::size_t>(n) * item;
+        }
+        if (is_vertex) result_.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+      }
+    }
+  }
+
+  std::string_view data_;
+  const std::string& name_;
+  TextScanner in_;  // over the header; then at the body
+  Encoding encoding_ = Encoding::ascii;
+  std::vector<Element> elements_;
+  const Property* face_list_ = nullptr;
+  std::optional<std::size_t> vertex_element_;
+  std::uint64_t vertex_count_ = 0;
+  ReadResult result_;
+};
+
+}  // namespace
+
+ReadResult read_ply(std::string_view data, const std::string& name) {
+  return PlyReader(data, name).read();
+}
+
+std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> positions,
+                                   std::span<const Triangle> triangles,
+                                   const WriteOptions& options) {
+  std::vector<std::string> warnings;
+  if (options.ply_float) {
+    std::string w = float_rounding_warning(positions, "PLY (float)");
+    if (!w.empty()) warnings.push_back(std::move(w));
+  }
+  const bool wide = positions.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
+  const char* real = options.ply_float ? "float" : "double";
+  out.write(fmt::format("ply\nformat {} 1.0\ncomment written by delmesh\nelement vertex {}\n"
+                        "property {} x\nproperty {} y\nproperty {} z\nelement face {}\n"
+                        "property list uchar {} vertex_indices\nend_header\n",
+                        options.ply_ascii ? "ascii" : "binary_little_endian", positions.size(),
+                        real, real, real, triangles.size(), wide ? "uint" : "int"));
+  if (options.ply_ascii) {
+    for (const Vec3& p : positions) {
+      for (int k = 0; k < 3; ++k) {
+        if (k > 0) out.put(' ');
+        if (options.ply_float) {
+          out.number(static_cast<float>(p[k]));
+        } else {
+          out.number(p[k]);
+        }
+      }
+      out.put('\n');
+    }
+    for (const Triangle& t : triangles) {
+      out.write("3 ");
+      out.number(t[0]);
+      out.put(' ');
+      out.number(t[1]);
+      out.put(' ');
+      out.number(t[2]);
+      out.put('\n');
+    }
+    return warnings;
+  }
+  for (const Vec3& p : positions) {
+    for (int k = 0; k < 3; ++k) {
+      if (options.ply_float) {
+        out.little_endian(static_cast<float>(p[k]));
+      } else {
+        out.little_endian(p[k]);
+      }
+    }
+  }
+  for (const Triangle& t : triangles) {
+    out.little_endian(std::uint8_t{3});
+    for (const std::uint32_t v : t) out.little_endian(v);  // same bytes as int when < 2^31
+  }
+  return warnings;
+}
+
+}  // namespace delmesh::io_detail

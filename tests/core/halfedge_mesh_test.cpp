@@ -1,0 +1,142 @@
+#include "delmesh/core/halfedge_mesh.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "delmesh/core/validate.h"
+#include "support/fixtures.h"
+#include "support/mesh_checks.h"
+
+namespace delmesh {
+namespace {
+
+using test::build;
+using test::validation_problems;
+
+std::vector<IndexedMesh> suite() {
+  return {test::diamond(0.5), test::fan(6),          test::regular_tetrahedron(),
+          test::spike(),      test::thin_slab(),     test::obtuse_triangle(),
+          test::flat_tetrahedron(), test::cylinder_quad()};
+}
+
+TEST(HalfedgeMesh, BuildKeepsFacesAndIndices) {
+  for (const auto& in : suite()) {
+    auto m = build(in);
+    EXPECT_EQ(validation_problems(m.mesh), "");
+    ASSERT_EQ(m.mesh.num_faces(), in.triangles.size());
+    ASSERT_EQ(m.mesh.num_vertices(), in.positions.size());
+    for (std::size_t f = 0; f < in.triangles.size(); ++f) {
+      const auto v = m.mesh.face_vertices(Face(static_cast<std::uint32_t>(f)));
+      EXPECT_EQ(v[0].idx(), in.triangles[f][0]);
+      EXPECT_EQ(v[1].idx(), in.triangles[f][1]);
+      EXPECT_EQ(v[2].idx(), in.triangles[f][2]);
+    }
+  }
+}
+
+TEST(HalfedgeMesh, CountsOfTetrahedronAndFan) {
+  auto tet = build(test::regular_tetrahedron());
+  EXPECT_EQ(tet.mesh.num_edges(), 6u);
+  for (std::uint32_t v = 0; v < 4; ++v) {
+    EXPECT_EQ(tet.mesh.valence(Vertex(v)), 3u);
+    EXPECT_FALSE(tet.mesh.is_boundary(Vertex(v)));
+  }
+  auto fan = build(test::fan(5));
+  EXPECT_EQ(fan.mesh.num_edges(), 10u);
+  EXPECT_EQ(fan.mesh.valence(Vertex(0)), 5u);
+  EXPECT_FALSE(fan.mesh.is_boundary(Vertex(0)));
+  for (std::uint32_t v = 1; v <= 5; ++v) {
+    EXPECT_TRUE(fan.mesh.is_boundary(Vertex(v)));
+    EXPECT_EQ(fan.mesh.valence(Vertex(v)), 3u);
+  }
+  EXPECT_EQ(test::topology(fan.mesh).boundary_loops, 1u);
+}
+
+TEST(HalfedgeMesh, PrevInvertsNextEverywhere) {
+  for (const auto& in : suite()) {
+    auto m = build(in);
+    for (std::uint32_t h = 0; h < m.mesh.num_halfedges(); ++h)
+      EXPECT_EQ(m.mesh.prev(m.mesh.next(Halfedge(h))), Halfedge(h));
+  }
+}
+
+TEST(HalfedgeMesh, FlipDiamond) {
+  auto m = build(test::diamond(0.5));
+  const Edge e(0);
+  // Edge 0 joins vertices 0 and 1 (the first directed halfedge of face 0).
+  ASSERT_TRUE(m.mesh.find_halfedge(Vertex(0), Vertex(1)).is_valid());
+  ASSERT_TRUE(m.mesh.can_flip(e));
+  m.mesh.flip(e);
+  EXPECT_EQ(validation_problems(m.mesh), "");
+  EXPECT_FALSE(m.mesh.find_halfedge(Vertex(0), Vertex(1)).is_valid());
+  EXPECT_TRUE(m.mesh.find_halfedge(Vertex(2), Vertex(3)).is_valid());
+  // A quad has two diagonals: flipping again restores [0, 1].
+  m.mesh.flip(e);
+  EXPECT_EQ(validation_problems(m.mesh), "");
+  EXPECT_TRUE(m.mesh.find_halfedge(Vertex(0), Vertex(1)).is_valid());
+}
+
+TEST(HalfedgeMesh, TetrahedronEdgesCannotFlip) {
+  auto m = build(test::regular_tetrahedron());
+  for (std::uint32_t e = 0; e < 6; ++e) EXPECT_FALSE(m.mesh.can_flip(Edge(e)));
+  auto d = build(test::diamond());
+  for (std::uint32_t e = 0; e < d.mesh.num_edges(); ++e)
+    EXPECT_EQ(d.mesh.can_flip(Edge(e)), !d.mesh.is_boundary(Edge(e)));
+}
+
+TEST(HalfedgeMesh, SplitEveryEdgeKeepsInvariants) {
+  for (const auto& in : suite()) {
+    auto m = build(in);
+    const auto topo = test::topology(m.mesh);
+    const std::size_t n = m.mesh.num_edges();
+    for (std::uint32_t e = 0; e < n; ++e) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(e), 0);
+      const Vertex a = m.mesh.tail(h), b = m.mesh.tip(h);
+      const std::size_t faces_before = m.mesh.num_faces();
+      const bool boundary = m.mesh.is_boundary(Edge(e));
+      const Halfedge r = m.mesh.split(Edge(e));
+      ASSERT_EQ(validation_problems(m.mesh), "") << "after splitting edge " << e;
+      EXPECT_EQ(r, h);
+      EXPECT_EQ(m.mesh.tail(r), a);
+      EXPECT_EQ(m.mesh.tip(r).idx(), m.mesh.num_vertices() - 1);
+      EXPECT_TRUE(m.mesh.find_halfedge(m.mesh.tip(r), b).is_valid());
+      EXPECT_EQ(m.mesh.num_faces(), faces_before + (boundary ? 1 : 2));
+      EXPECT_EQ(m.mesh.is_boundary(m.mesh.tip(r)), boundary);
+      EXPECT_EQ(m.mesh.valence(m.mesh.tip(r)), boundary ? 3u : 4u);
+    }
+    EXPECT_EQ(test::topology(m.mesh), topo);
+  }
+}
+
+TEST(HalfedgeMesh, RandomFlipsAndSplitsKeepInvariants) {
+  std::mt19937 rng(7);
+  for (const auto& in : suite()) {
+    auto m = build(in);
+    const auto topo = test::topology(m.mesh);
+    for (int step = 0; step < 300; ++step) {
+      const Edge e(static_cast<std::uint32_t>(rng() % m.mesh.num_edges()));
+      if (rng() % 3 == 0) {
+        m.mesh.split(e);
+      } else if (m.mesh.can_flip(e)) {
+        m.mesh.flip(e);
+      } else {
+        continue;
+      }
+      ASSERT_EQ(validation_problems(m.mesh), "") << "step " << step;
+    }
+    EXPECT_EQ(test::topology(m.mesh), topo);
+  }
+}
+
+TEST(HalfedgeMesh, IsolatedVerticesAreKept) {
+  IndexedMesh in = test::regular_tetrahedron();
+  in.positions.emplace_back(5, 5, 5);
+  auto m = build(in);
+  EXPECT_EQ(validation_problems(m.mesh), "");
+  EXPECT_TRUE(m.mesh.is_isolated(Vertex(4)));
+  EXPECT_EQ(m.mesh.valence(Vertex(4)), 0u);
+}
+
+}  // namespace
+}  // namespace delmesh

@@ -1,0 +1,109 @@
+#include "support/mesh_checks.h"
+
+#include <gmpxx.h>
+
+#include <numeric>
+#include <vector>
+
+#include "delmesh/core/validate.h"
+
+namespace delmesh::test {
+namespace {
+
+mpq_class sq_len(const Vec3& a, const Vec3& b) {
+  mpq_class s = 0;
+  for (int i = 0; i < 3; ++i) {
+    const mpq_class d = mpq_class(a[i]) - mpq_class(b[i]);
+    s += d * d;
+  }
+  return s;
+}
+
+// For the corner opposite side c in a triangle with squared sides A, B
+// (adjacent) and C (opposite): numerator of cot = A + B - C, and
+// 16 area^2 = 4AB - (A + B - C)^2.
+struct Corner {
+  mpq_class num;    // A + B - C, same sign as cot
+  mpq_class area2;  // 16 area^2 >= 0
+};
+Corner corner(const Vec3& apex, const Vec3& p, const Vec3& q) {
+  const mpq_class a = sq_len(apex, p), b = sq_len(apex, q), c = sq_len(p, q);
+  Corner k{a + b - c, 0};
+  k.area2 = 4 * a * b - k.num * k.num;
+  return k;
+}
+
+}  // namespace
+
+int independent_delaunay_sign(const HalfedgeMesh& m, const Positions& pos, Edge e) {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  const Vec3 &p = pos[m.tail(h)], &q = pos[m.tip(h)];
+  if (m.is_boundary(e)) {
+    const Halfedge in = m.is_boundary(h) ? t : h;
+    return sgn(corner(pos[m.tip(m.next(in))], p, q).num);
+  }
+  const Corner c1 = corner(pos[m.tip(m.next(h))], p, q);
+  const Corner c2 = corner(pos[m.tip(m.next(t))], p, q);
+  // cot1 + cot2 = num1 / sqrt(area2_1) + num2 / sqrt(area2_2) (times 2).
+  const int s1 = sgn(c1.num), s2 = sgn(c2.num);
+  const bool z1 = sgn(c1.area2) == 0, z2 = sgn(c2.area2) == 0;
+  if (z1 && z2) return (s1 < 0 && s2 < 0) ? -1 : ((s1 > 0 && s2 > 0) ? 1 : 0);
+  const int t1 = z2 ? 0 : s1;  // sign of num1 * sqrt(area2_2)
+  const int t2 = z1 ? 0 : s2;
+  if (t1 >= 0 && t2 >= 0) return (t1 > 0 || t2 > 0) ? 1 : 0;
+  if (t1 <= 0 && t2 <= 0) return (t1 < 0 || t2 < 0) ? -1 : 0;
+  const mpq_class diff = c1.num * c1.num * c2.area2 - c2.num * c2.num * c1.area2;
+  return t1 > 0 ? sgn(diff) : -sgn(diff);
+}
+
+IndependentCheck independent_check(const HalfedgeMesh& m, const Positions& pos) {
+  IndependentCheck r;
+  for (std::size_t i = 0; i < m.num_edges(); ++i) {
+    const Edge e(static_cast<std::uint32_t>(i));
+    if (independent_delaunay_sign(m, pos, e) >= 0) continue;
+    if (m.is_boundary(e)) {
+      ++r.obtuse_boundary;
+    } else {
+      ++r.nld_interior;
+    }
+  }
+  return r;
+}
+
+Topology topology(const HalfedgeMesh& m) {
+  Topology t;
+  std::size_t used = 0;
+  for (std::size_t v = 0; v < m.num_vertices(); ++v)
+    used += !m.is_isolated(Vertex(static_cast<std::uint32_t>(v)));
+  t.euler = static_cast<long long>(used) - static_cast<long long>(m.num_edges()) +
+            static_cast<long long>(m.num_faces());
+  // Components by union-find over faces sharing an edge.
+  std::vector<std::size_t> parent(m.num_faces());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (std::size_t i = 0; i < m.num_edges(); ++i) {
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(static_cast<std::uint32_t>(i)), 0);
+    if (m.is_boundary(h) || m.is_boundary(HalfedgeMesh::twin(h))) continue;
+    parent[find(m.face(h).idx())] = find(m.face(HalfedgeMesh::twin(h)).idx());
+  }
+  for (std::size_t f = 0; f < m.num_faces(); ++f) t.components += find(f) == f;
+  std::vector<bool> seen(m.num_halfedges(), false);
+  for (std::size_t i = 0; i < m.num_halfedges(); ++i) {
+    const Halfedge h(static_cast<std::uint32_t>(i));
+    if (!m.is_boundary(h) || seen[i]) continue;
+    ++t.boundary_loops;
+    Halfedge g = h;
+    do {
+      seen[g.idx()] = true;
+      g = m.next(g);
+    } while (g != h);
+  }
+  return t;
+}
+
+std::string validation_problems(const HalfedgeMesh& m) { return validate(m).to_string(); }
+
+}  // namespace delmesh::test

@@ -1,0 +1,38 @@
+#pragma once
+// Independent checks used by the property tests. They share no code with the
+// library's predicates: the Delaunay test here works from exact squared edge
+// lengths (law of cosines, Heron) in GMP rationals.
+
+#include <cstddef>
+#include <string>
+
+#include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/geometry/mesh_geometry.h"
+
+namespace delmesh::test {
+
+/// Exact sign of cot(alpha) + cot(beta) for interior edge e (or of cot(gamma)
+/// for a boundary edge), from squared lengths: -1, 0, +1.
+int independent_delaunay_sign(const HalfedgeMesh& m, const Positions& pos, Edge e);
+
+/// Number of interior edges with negative sign, and of boundary edges with
+/// negative sign.
+struct IndependentCheck {
+  std::size_t nld_interior = 0;
+  std::size_t obtuse_boundary = 0;
+};
+IndependentCheck independent_check(const HalfedgeMesh& m, const Positions& pos);
+
+/// Topological invariants.
+struct Topology {
+  long long euler = 0;           ///< V - E + F over non-isolated vertices
+  std::size_t components = 0;    ///< face-connected components
+  std::size_t boundary_loops = 0;
+  bool operator==(const Topology&) const = default;
+};
+Topology topology(const HalfedgeMesh& m);
+
+/// Empty string if every invariant holds, otherwise the validate() report.
+std::string validation_problems(const HalfedgeMesh& m);
+
+}  // namespace delmesh::test

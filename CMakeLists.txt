@@ -19,6 +19,7 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
+find_package(TBB REQUIRED)
 find_path(GMP_INCLUDE_DIR gmpxx.h REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)
 find_library(GMPXX_LIBRARY gmpxx REQUIRED)
@@ -46,7 +47,7 @@ target_include_directories(delmesh PUBLIC
 target_include_directories(delmesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${GMP_INCLUDE_DIR}
                            ${FAST_FLOAT_INCLUDE_DIR})
 target_link_libraries(delmesh PUBLIC Eigen3::Eigen
-                      PRIVATE $<BUILD_INTERFACE:delmesh_flags> fmt::fmt ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+                      PRIVATE $<BUILD_INTERFACE:delmesh_flags> fmt::fmt TBB::tbb ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 set_target_properties(delmesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # One CMakeLists per source folder adds its files (explicit lists).

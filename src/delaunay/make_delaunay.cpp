@@ -13,6 +13,8 @@
 
 #include "delmesh/core/errors.h"
 
+#include <tbb/parallel_invoke.h>
+
 namespace delmesh {
 namespace {
 
@@ -97,6 +99,7 @@ private:
   std::vector<std::uint32_t> refine_;
   std::size_t ops_ = 0;
   std::size_t max_ops_ = 0;
+  double area_change_ = 0.0;  // sum of the area changes of all swaps
 };
 
 bool Runner::swap_allowed_by_features(Edge e) const {
@@ -135,7 +138,12 @@ std::size_t Runner::swap_phase() {
       refine_.push_back(e.idx());
       continue;
     }
+    const Halfedge fh = HalfedgeMesh::halfedge(e, 0);
+    const double area_old = face_area(m_, pos_, m_.face(fh)) +
+                            face_area(m_, pos_, m_.face(HalfedgeMesh::twin(fh)));
     m_.flip(e);
+    area_change_ += face_area(m_, pos_, m_.face(fh)) +
+                    face_area(m_, pos_, m_.face(HalfedgeMesh::twin(fh))) - area_old;
     ++swaps;
     ++ops_;
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);
@@ -258,23 +266,45 @@ std::size_t Runner::full_scan() {
   return nld;
 }
 
+// Runs two read-only passes side by side; small meshes stay on one thread.
+template <class A, class B>
+void run_both(std::size_t size, A&& a, B&& b) {
+  if (size < 20000) {
+    a();
+    b();
+  } else {
+    tbb::parallel_invoke(a, b);
+  }
+}
+
 void Runner::run() {
   const auto t_start = Clock::now();
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   stamp_.assign(m_.num_edges(), 0);
+  rep_.input = mesh_counts(m_);
 
   auto t0 = Clock::now();
-  rep_.nld_edges_before = full_scan();
+  SurfaceStats stats;
+  run_both(m_.num_edges(), [&] { stats = surface_stats(m_, pos_); },
+           [&] { rep_.nld_edges_before = full_scan(); });
+  rep_.angles_before = stats.angles;
+  rep_.area_before = stats.area;
   rep_.seconds_verify += seconds_since(t0);
 
   rep_.status = MakeDelaunayStatus::converged;
+  bool stats_current = true;  // `stats` describes the current mesh
   while (true) {
     if (heap_.empty() && refine_.empty()) {
-      // Algorithm 1's loop condition, by a full exact scan: a queue that missed
-      // an edge cannot end the run.
+      // Algorithm 1's loop condition, by a full exact scan, so that a queue
+      // that missed an edge cannot end the run; the final statistics are
+      // computed alongside and kept if the scan finds nothing.
+      if (rep_.passes == 0) break;  // the initial scan found nothing
       t0 = Clock::now();
-      const std::size_t missed = rep_.passes == 0 ? 0 : full_scan();
+      std::size_t missed = 0;
+      run_both(m_.num_edges(), [&] { stats = surface_stats(m_, pos_); },
+               [&] { missed = full_scan(); });
       rep_.seconds_verify += seconds_since(t0);
+      stats_current = missed == 0;
       if (missed == 0) break;
     }
     if (rep_.passes >= opt_.max_passes) {
@@ -282,6 +312,7 @@ void Runner::run() {
       break;
     }
     ++rep_.passes;
+    stats_current = false;
     t0 = Clock::now();
     const std::size_t swaps = swap_phase();
     rep_.swaps += swaps;
@@ -291,7 +322,7 @@ void Runner::run() {
     rep_.seconds_refine += seconds_since(t0);
     if (opt_.on_pass) {
       opt_.on_pass(PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), heap_.size(),
-                                surface_area(m_, pos_), seconds_since(t_start)});
+                                rep_.area_before + area_change_, seconds_since(t_start)});
     }
     if (out_of_operations()) {
       rep_.status = MakeDelaunayStatus::max_operations_reached;
@@ -300,15 +331,20 @@ void Runner::run() {
   }
 
   t0 = Clock::now();
-  std::size_t remaining = 0;
-  for (std::size_t i = 0; i < m_.num_edges(); ++i)
-    remaining += needs_work(Edge(static_cast<std::uint32_t>(i)));
-  rep_.nld_edges_remaining = remaining;
-  if (remaining == 0) {
-    rep_.status = MakeDelaunayStatus::converged;
-  } else if (rep_.status == MakeDelaunayStatus::converged) {
-    rep_.status = MakeDelaunayStatus::max_passes_reached;  // defensive: never claim success
+  if (rep_.status == MakeDelaunayStatus::converged) {
+    rep_.nld_edges_remaining = 0;  // confirmed by the last full scan
+  } else {
+    std::size_t remaining = 0;
+    for (std::size_t i = 0; i < m_.num_edges(); ++i)
+      remaining += needs_work(Edge(static_cast<std::uint32_t>(i)));
+    rep_.nld_edges_remaining = remaining;
+    if (remaining == 0) rep_.status = MakeDelaunayStatus::converged;
   }
+  if (!stats_current) stats = surface_stats(m_, pos_);
+  rep_.angles_after = stats.angles;
+  rep_.area_after = stats.area;
+  rep_.output = mesh_counts(m_);
+  rep_.vertices_added = rep_.output.vertices - rep_.input.vertices;
   rep_.seconds_verify += seconds_since(t0);
 }
 
@@ -365,20 +401,7 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   const auto t_start = Clock::now();
   check_preconditions(mesh, positions, options.boundary);
   MakeDelaunayReport rep;
-  auto t0 = Clock::now();
-  rep.input = mesh_counts(mesh);
-  rep.angles_before = angle_stats(mesh, positions);
-  rep.area_before = surface_area(mesh, positions);
-  rep.seconds_verify += seconds_since(t0);
-
   Runner(mesh, positions, options, rep).run();
-
-  t0 = Clock::now();
-  rep.output = mesh_counts(mesh);
-  rep.vertices_added = rep.output.vertices - rep.input.vertices;
-  rep.angles_after = angle_stats(mesh, positions);
-  rep.area_after = surface_area(mesh, positions);
-  rep.seconds_verify += seconds_since(t0);
   rep.seconds_total = seconds_since(t_start);
   return rep;
 }

@@ -27,7 +27,9 @@ struct PassProgress {
   std::size_t refinements = 0;  ///< split operations in this pass
   std::size_t vertices = 0;     ///< vertices after this pass
   std::size_t remaining = 0;    ///< NLD edges still queued for the next pass
-  double area = 0.0;            ///< surface area after this pass
+  /// Surface area after this pass: the input area plus the area change of
+  /// every swap so far (splits do not change the surface).
+  double area = 0.0;
   double seconds = 0.0;         ///< wall time since the run started
 };
 

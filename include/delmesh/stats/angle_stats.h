@@ -18,6 +18,16 @@ struct AngleStats {
 };
 
 /// Angle statistics of every face of the mesh. An empty mesh gives zeros.
+/// A corner counts as below 30 (above 120) degrees when its cosine is above
+/// cos 30 (below cos 120); min and max are exact atan2 angles of the extreme
+/// corners.
 AngleStats angle_stats(const HalfedgeMesh& mesh, const Positions& pos);
+
+/// Angle statistics and total area in one pass over the faces.
+struct SurfaceStats {
+  AngleStats angles;
+  double area = 0.0;  ///< sum of face areas (Kahan summation)
+};
+SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos);
 
 }  // namespace delmesh

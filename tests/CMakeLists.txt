@@ -25,3 +25,14 @@ add_subdirectory(generate)
 if(DELMESH_BUILD_APP)
   add_subdirectory(cli)
 endif()
+
+# find_package(delmesh) from an install prefix (not with sanitizers: the
+# consumer would need the same flags).
+if(NOT DELMESH_SANITIZE AND NOT DELMESH_BUILD_FUZZ)
+  add_test(NAME package.find_package
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                   -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
+  set_tests_properties(package.find_package PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Builds and runs the whole test suite:
+#   1. warnings as errors, optimized with assertions on, every test (ctest);
+#   2. the same tests under AddressSanitizer + UndefinedBehaviorSanitizer;
+#   3. the libFuzzer target on the readers, briefly.
+#   scripts/test.sh [--quick]   --quick: step 1 only
+# Corpus tests read ../shared/meshes when it exists and skip otherwise.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/deps.sh
+jobs=$(nproc)
+quick=0
+[ "${1:-}" = "--quick" ] && quick=1
+
+stage() { echo; echo "==== $* ===="; }
+
+stage "build (RelWithDebInfo, -Werror, assertions on)"
+cmake -S . -B build-test -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDELMESH_WERROR=ON \
+  -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_BENCH=ON
+cmake --build build-test -j"$jobs"
+stage "tests"
+ctest --test-dir build-test -j"$jobs" --output-on-failure --timeout 900
+
+[ "$quick" = 1 ] && exit 0
+
+stage "build with AddressSanitizer + UndefinedBehaviorSanitizer"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDELMESH_WERROR=ON \
+  -DDELMESH_SANITIZE=address,undefined -DDELMESH_BUILD_BENCH=OFF
+cmake --build build-asan -j"$jobs"
+stage "tests under ASan + UBSan"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1800
+
+stage "fuzzing the readers"
+if [ -x fuzz/run.sh ]; then
+  fuzz/run.sh "${DELMESH_FUZZ_SECONDS:-60}"
+else
+  echo "fuzz/run.sh missing"; exit 1
+fi
+echo
+echo "All test stages passed."

@@ -148,9 +148,15 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   for (std::size_t d = 0; d < nd; ++d) ++offset[dir.tail(d) + 1];
   for (std::size_t v = 0; v < num_vertices; ++v) offset[v + 1] += offset[v];
   std::vector<std::uint32_t> out(nd);
+  // The tips beside the ids, so that the scans below read contiguous memory.
+  std::vector<std::uint32_t> out_tip(nd);
   {
     std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
-    for (std::size_t d = 0; d < nd; ++d) out[fill[dir.tail(d)]++] = static_cast<std::uint32_t>(d);
+    for (std::size_t d = 0; d < nd; ++d) {
+      const std::uint32_t k = fill[dir.tail(d)]++;
+      out[k] = static_cast<std::uint32_t>(d);
+      out_tip[k] = dir.tip(d);
+    }
   }
 
   // Match twins; any directed edge used twice means a problem to diagnose.
@@ -158,11 +164,12 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   std::size_t num_edges = 0;
   for (std::size_t d = 0; d < nd; ++d) {
     const std::uint32_t a = dir.tail(d), b = dir.tip(d);
-    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k)
-      if (out[k] != d && dir.tip(out[k]) == b) diagnose_edge_problem(tri, dir, offset, out);
+    int same = 0;
+    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k) same += out_tip[k] == b;
+    if (same != 1) diagnose_edge_problem(tri, dir, offset, out);
     std::uint32_t tw = kNone;
     for (std::uint32_t k = offset[b]; k < offset[b + 1]; ++k)
-      if (dir.tip(out[k]) == a) {
+      if (out_tip[k] == a) {
         tw = out[k];
         break;
       }

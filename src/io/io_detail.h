@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -212,7 +213,7 @@ public:
 /// round-trip text for floating point, little-endian bytes for binary.
 class BufferedWriter {
 public:
-  explicit BufferedWriter(ByteSink& sink) : sink_(sink) { buffer_.resize(capacity); }
+  explicit BufferedWriter(ByteSink& sink) : sink_(sink), buffer_(new char[capacity]) {}
   ~BufferedWriter() = default;
   BufferedWriter(const BufferedWriter&) = delete;
   BufferedWriter& operator=(const BufferedWriter&) = delete;
@@ -229,14 +230,14 @@ public:
         return;
       }
     }
-    std::memcpy(buffer_.data() + used_, s.data(), s.size());
+    std::memcpy(buffer_.get() + used_, s.data(), s.size());
     used_ += s.size();
   }
   /// Shortest form that reads back to the same value (std::to_chars).
   template <class T>
   void number(T value) {
     reserve(max_number_chars);
-    char* begin = buffer_.data() + used_;
+    char* begin = buffer_.get() + used_;
     const auto r = std::to_chars(begin, begin + max_number_chars, value);
     used_ += static_cast<std::size_t>(r.ptr - begin);
   }
@@ -245,11 +246,11 @@ public:
   void little_endian(T value) {
     reserve(sizeof(T));
     const T stored = load<T>(reinterpret_cast<const char*>(&value), !host_is_little_endian());
-    std::memcpy(buffer_.data() + used_, &stored, sizeof(T));
+    std::memcpy(buffer_.get() + used_, &stored, sizeof(T));
     used_ += sizeof(T);
   }
   void flush() {
-    if (used_ > 0) sink_.write(buffer_.data(), used_);
+    if (used_ > 0) sink_.write(buffer_.get(), used_);
     used_ = 0;
   }
 
@@ -260,7 +261,7 @@ private:
     if (capacity - used_ < n) flush();
   }
   ByteSink& sink_;
-  std::vector<char> buffer_;
+  std::unique_ptr<char[]> buffer_;  // not zero-filled: it is written before it is read
   std::size_t used_ = 0;
 };
 

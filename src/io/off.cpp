@@ -44,7 +44,9 @@ private:
   void read_header() {
     in_.skip_empty_lines();
     if (in_.at_end()) in_.fail("not an OFF file: only blanks and comments");
-    if (!is_digit(*in_.pos())) {
+    const std::string_view first = in_.peek_token();
+    const bool has_keyword = first.size() >= 3 && first.substr(first.size() - 3) == "OFF";
+    if (has_keyword || !is_digit(*in_.pos())) {
       const std::string_view key = in_.token();
       // [ST][C][N][4][n]OFF: texture coordinates, colours and normals are
       // extra values on each vertex line; 4 and n change the dimension.
@@ -85,16 +87,20 @@ private:
     return static_cast<std::size_t>(n);
   }
 
-  // Fails with "truncated" if the file ends before value `what` of item i.
-  void need_more(std::string_view kind, std::size_t i, std::size_t total, bool started) {
+  // Fails with "truncated" if the file ends before the next value of item i
+  // (0-based; messages count from 1).
+  void need_more(bool is_face, std::size_t i, bool started) {
     in_.skip_blanks();
     if (!in_.at_end()) return;
+    const std::size_t total = is_face ? face_count_ : vertex_count_;
+    const char* one = is_face ? "face" : "vertex";
+    const char* many = is_face ? "faces" : "vertices";
     if (started) {
-      in_.fail(fmt::format("truncated: header promises {} {}s, file ends in {} {}", total, kind,
-                           kind, i + 1));
+      in_.fail(fmt::format("truncated: header promises {} {}, file ends in {} {}", total, many,
+                           one, i + 1));
     }
-    in_.fail(fmt::format("truncated: header promises {} {}s, file ends after {} {}", total, kind,
-                         i, i == 1 ? kind : std::string(kind) + "s"));
+    in_.fail(fmt::format("truncated: header promises {} {}, file ends after {} {}", total, many,
+                         i, i == 1 ? one : many));
   }
 
   void skip_extra_numbers() {
@@ -109,7 +115,7 @@ private:
     in_.skip_empty_lines();
     Vec3 p;
     for (std::size_t k = 0; k < 3; ++k) {
-      need_more("vertex", i, vertex_count_, k > 0);
+      need_more(false, i, k > 0);
       const char* start = in_.pos();
       p[static_cast<Eigen::Index>(k)] = in_.read_double(names[k]);
       if (!std::isfinite(p[static_cast<Eigen::Index>(k)])) {
@@ -124,7 +130,7 @@ private:
 
   void read_face(std::size_t i) {
     in_.skip_empty_lines();
-    need_more("face", i, face_count_, false);
+    need_more(true, i, false);
     const std::int64_t k = in_.read_int("a face's vertex count");
     if (k > 3) {
       in_.fail(fmt::format("not a triangle mesh: face at line {} has {} vertices", in_.line(), k));
@@ -134,7 +140,7 @@ private:
     }
     Triangle t{};
     for (std::uint32_t& v : t) {
-      need_more("face", i, face_count_, true);
+      need_more(true, i, true);
       const std::int64_t index = in_.read_int("a vertex index");
       if (index < 0 || static_cast<std::uint64_t>(index) >= vertex_count_) {
         in_.fail(fmt::format("vertex index {} is out of range: the file has {} vertices (0..{})",

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <unordered_set>
 
 #include <fmt/format.h>
 
@@ -264,9 +265,10 @@ private:
     }
     (void)in_.token();
     element.count = static_cast<std::uint64_t>(n);
-    for (const Element& e : elements_) {
-      if (e.name == element.name) in_.fail(fmt::format("element {} appears twice", quote(e.name)));
+    if (!element_names_.insert(element.name).second) {
+      in_.fail(fmt::format("element {} appears twice", quote(element.name)));
     }
+    property_names_.clear();
     elements_.push_back(std::move(element));
   }
 
@@ -293,11 +295,9 @@ private:
     }
     property.name = std::string(header_word("the property name"));
     Element& element = elements_.back();
-    for (const Property& p : element.properties) {
-      if (p.name == property.name) {
-        in_.fail(fmt::format("property {} appears twice in element {}", quote(p.name),
-                             quote(element.name)));
-      }
+    if (!property_names_.insert(property.name).second) {
+      in_.fail(fmt::format("property {} appears twice in element {}", quote(property.name),
+                           quote(element.name)));
     }
     element.properties.push_back(std::move(property));
   }
@@ -382,7 +382,9 @@ private:
               (void)ascii_value(p.type, "a property value");
             } else {
               const char* start = in_.pos();
-              const double v = in_.read_double("a coordinate");
+              double v = in_.read_double("a coordinate");
+              // The declared type decides, as in binary files.
+              if (p.type == Scalar::f32) v = static_cast<double>(static_cast<float>(v));
               if (!std::isfinite(v)) {
                 in_.fail(fmt::format("non-finite coordinate {} in vertex {}",
                                      quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
@@ -592,6 +594,9 @@ private:
   TextScanner in_;  // over the header; then at the body
   Encoding encoding_ = Encoding::ascii;
   std::vector<Element> elements_;
+  // Names seen so far, to reject duplicates without quadratic work.
+  std::unordered_set<std::string> element_names_;
+  std::unordered_set<std::string> property_names_;  // of the last element
   const Property* face_list_ = nullptr;
   std::optional<std::size_t> vertex_element_;
   std::uint64_t vertex_count_ = 0;

@@ -32,9 +32,20 @@ struct ReadResult {
   std::vector<std::string> warnings;
 };
 
-/// Reads a mesh file. Every face must be a triangle; coordinates must be
-/// finite; indices must be in range. Vertices keep their file order (STL:
-/// bit-identical corners are welded, in order of first appearance).
+/// Reads a mesh file. Every face must be a triangle (polygons are rejected,
+/// not triangulated); coordinates must be finite; indices must be in range;
+/// there must be at least one face. Vertices keep their file order, unused
+/// ones included (STL: bit-identical corners are welded, in order of first
+/// appearance). Topological defects (non-manifold, badly oriented, repeated
+/// indices) are not checked here: see HalfedgeMesh::from_triangles.
+///
+/// Formats: OBJ `v`/`f` lines (`f a`, `a/b`, `a//c`, `a/b/c`, negative
+/// relative indices; other statements skipped); OFF with optional keyword,
+/// comments, blank lines and extra per-line values; PLY ascii and binary
+/// (either byte order) with any scalar types, faces from `face`
+/// (`vertex_indices` or `vertex_index`) and/or `tristrips` (-1 restarts),
+/// other properties and elements skipped; STL ascii or binary, told apart by
+/// the binary size 84 + 50 n.
 /// \throws IoError if the file cannot be read.
 /// \throws InputError naming the file, the line (text) or element (binary) and
 ///   what is wrong, for any malformed content. Never crashes or hangs.
@@ -55,15 +66,21 @@ struct WriteOptions {
 /// double; PLY writes doubles unless ply_float. The file is written to a
 /// temporary file in the target folder and renamed, so a failed write leaves
 /// no partial file.
+/// Every vertex is written, referenced or not, so vertex i in memory is
+/// vertex i in the file; STL, which has no shared vertices, is the exception.
+/// STL is binary, with float coordinates.
 /// \returns warnings, e.g. that STL stores float coordinates only.
-/// \throws IoError if the file cannot be written, InputError for an unknown
-///   extension.
+/// \throws IoError if the file cannot be written (see write_file_atomically),
+///   InputError for an unknown extension, a triangle index out of range, or
+///   (STL, PLY with ply_float) a coordinate outside the float range. Nothing
+///   is written then.
 std::vector<std::string> write_mesh(const std::filesystem::path& path,
                                     std::span<const Vec3> positions,
                                     std::span<const Triangle> triangles,
                                     const WriteOptions& options = {});
 
 /// Serializes to memory (what write_mesh writes to the file).
+/// \throws InputError as write_mesh does.
 std::string write_mesh_to_memory(MeshFormat format, std::span<const Vec3> positions,
                                  std::span<const Triangle> triangles,
                                  const WriteOptions& options = {});

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Builds fuzz_read_mesh with clang in its own build folder and runs it.
+#
+#   fuzz/run.sh [SECONDS]      total fuzzing time, default 60
+#
+# Environment: DELMESH_FUZZ_BUILD (build folder, default <repo>/build-fuzz),
+# DELMESH_SHARED (default <repo>/../shared), DELMESH_FUZZ_JOBS (compile jobs,
+# default 2). Seeds: the small files of shared/meshes (bad/ and every mesh
+# under 100 KB), each prefixed with the format byte, plus a few generated
+# ones. New inputs go to <build>/fuzz-corpus; crashes to <build>/fuzz-artifacts.
+# Exits non-zero if the fuzzer finds a crash, a leak, a timeout or an
+# exception other than delmesh::Error.
+set -euo pipefail
+
+seconds=${1:-60}
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+root=$(dirname "$here")
+build=${DELMESH_FUZZ_BUILD:-$root/build-fuzz}
+shared=${DELMESH_SHARED:-$root/../shared}
+jobs=${DELMESH_FUZZ_JOBS:-2}
+
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DDELMESH_BUILD_FUZZ=ON -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_APP=OFF \
+  -DDELMESH_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build" --target fuzz_read_mesh -j "$jobs"
+
+seeds=$build/fuzz-seeds
+corpus=$build/fuzz-corpus
+artifacts=$build/fuzz-artifacts
+rm -rf "$seeds"
+mkdir -p "$seeds" "$corpus" "$artifacts"
+
+# The target reads the format from the first byte: 0 obj, 1 off, 2 ply, 3 stl.
+format_byte() {
+  case "${1,,}" in
+    *.obj) printf '\x00' ;;
+    *.off) printf '\x01' ;;
+    *.ply) printf '\x02' ;;
+    *.stl) printf '\x03' ;;
+    *) return 1 ;;
+  esac
+}
+
+n=0
+if [[ -d "$shared/meshes" ]]; then
+  while IFS= read -r -d '' file; do
+    # (not captured with $(...), which would drop the NUL byte of obj)
+    if format_byte "$file" >/dev/null; then
+      { format_byte "$file"; cat "$file"; } >"$seeds/shared-$n"
+      n=$((n + 1))
+    fi
+  done < <(find "$shared/meshes" -type f \( -path '*/bad/*' -o -size -100k \) -print0)
+else
+  echo "note: $shared/meshes not found; generated seeds only" >&2
+fi
+
+# Generated seeds for what the shared corpus lacks.
+tet_obj='v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1/1/1 3//1 2/1\nf -4 -3 -1\nf 1 4 3\nf 2 3 4\n'
+printf "\x00$tet_obj" >"$seeds/gen-obj"
+printf '\x01OFF 4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' >"$seeds/gen-off"
+printf '\x02ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement tristrips 1\nproperty list int int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n7 0 1 2 3 -1 3 0\n' >"$seeds/gen-ply-strips"
+{
+  printf '\x02ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n'
+  printf '\x3f\xf0\x00\x00\x00\x00\x00\x00%.0s' 1 2 3 4 5 6 7 8 9
+  printf '\x03\x00\x00\x00\x00\x00\x00\x00\x01\x00\x00\x00\x02'
+} >"$seeds/gen-ply-be"
+printf '\x03solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n' >"$seeds/gen-stl-ascii"
+{
+  printf '\x03solid but binary'
+  head -c 63 /dev/zero | tr '\0' ' '
+  printf '\x01\x00\x00\x00'
+  head -c 12 /dev/zero
+  printf '\x00\x00\x80\x3f\x00\x00\x00\x00\x00\x00\x00\x00'
+  printf '\x00\x00\x00\x00\x00\x00\x80\x3f\x00\x00\x00\x00'
+  printf '\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x80\x3f'
+  printf '\x00\x00'
+} >"$seeds/gen-stl-binary"
+echo "seeds: $(ls "$seeds" | wc -l) files; fuzzing for $seconds s"
+
+"$build/fuzz/fuzz_read_mesh" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -max_len=16384 -dict="$here/mesh.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
+  "$corpus" "$seeds"

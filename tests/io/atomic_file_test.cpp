@@ -1,0 +1,71 @@
+// write_file_atomically: all or nothing, and no temporary file left behind.
+
+#include "delmesh/io/atomic_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "delmesh/core/errors.h"
+#include "io/io_test_util.h"
+
+namespace delmesh {
+namespace {
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(AtomicFile, CreatesAndReplaces) {
+  io_test::TempDir dir;
+  const auto path = dir.path() / "stats.json";
+  write_file_atomically(path, std::string_view("{\"a\": 1}\n"));
+  EXPECT_EQ(slurp(path), "{\"a\": 1}\n");
+  write_file_atomically(path, [](std::ostream& out) { out << "short"; });
+  EXPECT_EQ(slurp(path), "short");  // fully replaced, nothing of the old tail
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"stats.json"});
+}
+
+TEST(AtomicFile, ExceptionLeavesTargetUntouched) {
+  io_test::TempDir dir;
+  const auto path = dir.path() / "keep.txt";
+  write_file_atomically(path, std::string_view("original"));
+  EXPECT_THROW(write_file_atomically(path,
+                                     [](std::ostream& out) {
+                                       out << std::string(3 << 20, 'y');
+                                       throw std::runtime_error("writer failed half way");
+                                     }),
+               std::runtime_error);
+  EXPECT_EQ(slurp(path), "original");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"keep.txt"});
+}
+
+TEST(AtomicFile, MissingFolderIsIoErrorNamingThePath) {
+  io_test::TempDir dir;
+  const auto path = dir.path() / "missing" / "out.txt";
+  try {
+    write_file_atomically(path, std::string_view("x"));
+    FAIL() << "no exception";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(dir.entries().empty());
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(AtomicFile, TargetIsAFolderIsIoError) {
+  io_test::TempDir dir;
+  std::filesystem::create_directory(dir.path() / "sub");
+  std::filesystem::create_directory(dir.path() / "sub" / "inner");  // not empty: rename fails
+  EXPECT_THROW(write_file_atomically(dir.path() / "sub", std::string_view("x")), IoError);
+  std::vector<std::string> entries = dir.entries();
+  EXPECT_EQ(entries, std::vector<std::string>{"sub"});
+}
+
+}  // namespace
+}  // namespace delmesh

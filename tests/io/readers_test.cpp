@@ -1,0 +1,436 @@
+// Format details of each reader, on small hand-written files, and the errors
+// for malformed ones.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "delmesh/core/errors.h"
+#include "delmesh/io/mesh_io.h"
+#include "io/io_test_util.h"
+
+namespace delmesh {
+namespace {
+
+using io_test::Bytes;
+using io_test::expect_identical;
+
+ReadResult read(const std::string& data, MeshFormat format, const std::string& name = "test") {
+  return read_mesh_from_memory(data, format, name);
+}
+
+// The InputError message of reading `data`, or "" if it reads.
+std::string error_of(const std::string& data, MeshFormat format, const std::string& name = "f") {
+  try {
+    read(data, format, name);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_ERROR_HAS(data, format, needle)                                  \
+  do {                                                                          \
+    const std::string message_ = error_of(data, format);                        \
+    EXPECT_NE(message_.find(needle), std::string::npos) << "message: " << message_; \
+  } while (false)
+
+IndexedMesh unit_tetrahedron() {
+  IndexedMesh m;
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+// --- OBJ -------------------------------------------------------------------
+
+TEST(Obj, SlashFormsNegativeIndicesAndIgnoredLines) {
+  const std::string obj =
+      "# comment\r\n"
+      "mtllib x.mtl\r\n"
+      "o thing\r\n"
+      "v 0 0 0\r\n"
+      "v 1 0 0 1.0\r\n"       // weight
+      "vt 0.5 0.5\r\n"
+      "vn 0 0 1\r\n"
+      "v 0 1 0 0.2 0.3 0.4\r\n"  // colour
+      "g group\r\n"
+      "usemtl m\r\n"
+      "s off\r\n"
+      "f 1/1/1 3/1/1 2/1/1\r\n"
+      "   \t\r\n"
+      "v +0 0 1\r\n"
+      "f -4//1 -3//1 -1//1   # trailing comment\r\n"
+      "f 1/1 4/1 3/1\r\n"
+      "f -3 -2 -1";  // no final newline
+  const ReadResult r = read(obj, MeshFormat::obj);
+  expect_identical(unit_tetrahedron(), r.mesh);
+  EXPECT_TRUE(r.warnings.empty());
+}
+
+TEST(Obj, ForwardReferencesAllowedButCheckedAtEnd) {
+  EXPECT_EQ(read("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n", MeshFormat::obj).mesh.triangles.size(), 1u);
+  EXPECT_ERROR_HAS("f 1 2 4\nv 0 0 0\nv 1 0 0\nv 0 1 0\n", MeshFormat::obj,
+                   "f:1: vertex index 4 is out of range");
+}
+
+TEST(Obj, Errors) {
+  const std::string v3 = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  EXPECT_ERROR_HAS(v3 + "f 1 2 3 1\n", MeshFormat::obj,
+                   "f:4: not a triangle mesh: face at line 4 has 4 vertices");
+  EXPECT_ERROR_HAS(v3 + "f 1 2\n", MeshFormat::obj, "has 2 vertices");
+  EXPECT_ERROR_HAS(v3 + "f 0 1 2\n", MeshFormat::obj, "f:4: vertex index 0 is invalid");
+  EXPECT_ERROR_HAS(v3 + "f -4 1 2\n", MeshFormat::obj, "relative vertex index -4");
+  EXPECT_ERROR_HAS(v3 + "f 1 2 x\n", MeshFormat::obj, "'x'");
+  EXPECT_ERROR_HAS(v3 + "f 1 2 3/\\\n", MeshFormat::obj, "f:4:");
+  EXPECT_ERROR_HAS(v3 + "f 1 2 99999999999\n", MeshFormat::obj, "out of range");
+  EXPECT_ERROR_HAS("v 0 0 nan\n", MeshFormat::obj, "f:1: non-finite coordinate 'nan'");
+  EXPECT_ERROR_HAS("v 0 0 -inf\n", MeshFormat::obj, "non-finite");
+  EXPECT_ERROR_HAS("v 0 0 1e999\n", MeshFormat::obj, "non-finite");
+  EXPECT_ERROR_HAS("v 0 0 1.5.5\n", MeshFormat::obj, "'1.5.5'");
+  EXPECT_ERROR_HAS("v 0 0\nf 1 1 1\n", MeshFormat::obj, "f:1: line ends where a z coordinate");
+  EXPECT_ERROR_HAS("v 0 0", MeshFormat::obj, "truncated");
+  EXPECT_ERROR_HAS(v3, MeshFormat::obj, "empty mesh");
+  EXPECT_ERROR_HAS("", MeshFormat::obj, "empty file");
+  EXPECT_ERROR_HAS(std::string("v 0 0 0\n\x01\x00 f\n", 13), MeshFormat::obj, "f:2: unexpected byte");
+}
+
+TEST(Obj, UnknownKeywordsWarn) {
+  const ReadResult r = read("v 0 0 0\nv 1 0 0\nv 0 1 0\nfoo bar\nf 1 2 3\n", MeshFormat::obj);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("line 4"), std::string::npos) << r.warnings[0];
+}
+
+// --- OFF -------------------------------------------------------------------
+
+TEST(Off, HeaderVariants) {
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  for (const std::string header :
+       {"OFF\n4 4 0\n", "OFF\n4 4 6\n", "OFF 4 4 0\n", "OFF\r\n\r\n# c\n4 4 1500\n\n", "4 4 0\n",
+        "OFF\n4 4\n", "COFF\n4 4 0\n"}) {
+    SCOPED_TRACE(header);
+    expect_identical(unit_tetrahedron(), read(header + body, MeshFormat::off).mesh);
+  }
+  // Blank lines and comments anywhere, colours after the values.
+  const std::string spaced =
+      "OFF\n4 4 0\n\n0 0 0 # a\n1 0 0 255 0 0\n\n0 1 0\n0 0 1\n# faces\n3 0 2 1 1 0 0\n3 0 1 3\n"
+      "3 0 3 2\n\n3 1 2 3\n\n";
+  expect_identical(unit_tetrahedron(), read(spaced, MeshFormat::off).mesh);
+}
+
+TEST(Off, Errors) {
+  const std::string v4 = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  EXPECT_ERROR_HAS("OFF\n4 1 0\n" + v4 + "4 0 1 2 3\n", MeshFormat::off,
+                   "f:7: not a triangle mesh: face at line 7 has 4 vertices");
+  EXPECT_ERROR_HAS("OFF\n4 1 0\n" + v4 + "3 0 1 -1\n", MeshFormat::off, "vertex index -1 is out of range");
+  EXPECT_ERROR_HAS("OFF\n4 1 0\n" + v4 + "3 0 1 4\n", MeshFormat::off, "vertex index 4 is out of range");
+  EXPECT_ERROR_HAS("OFF\n4 2 0\n" + v4 + "3 0 1 2\n", MeshFormat::off,
+                   "truncated: header promises 2 faces, file ends after 1 face");
+  EXPECT_ERROR_HAS("OFF\n4 2 0\n" + v4 + "3 0 1 2\n3 0", MeshFormat::off,
+                   "truncated: header promises 2 faces, file ends in face 2");
+  EXPECT_ERROR_HAS("OFF\n5 1 0\n" + v4, MeshFormat::off, "truncated: header promises 5 vertices");
+  EXPECT_ERROR_HAS("OFF\n4 1 0\n" + v4 + "3 0 1 2\n3 0 1 3\n", MeshFormat::off, "counts are wrong");
+  EXPECT_ERROR_HAS("OFF\nfour four zero\n", MeshFormat::off, "f:2: expected the vertex count, found 'four'");
+  EXPECT_ERROR_HAS("OFF\n-4 1 0\n", MeshFormat::off, "negative");
+  EXPECT_ERROR_HAS("OFF\n4 0 0\n" + v4, MeshFormat::off, "empty mesh");
+  EXPECT_ERROR_HAS("NOPE\n", MeshFormat::off, "not an OFF file");
+  EXPECT_ERROR_HAS("4OFF\n", MeshFormat::off, "only 3D");
+  EXPECT_ERROR_HAS("OFF\n1 1 0\ninf 0 0\n", MeshFormat::off, "f:3: non-finite coordinate 'inf'");
+}
+
+// --- PLY -------------------------------------------------------------------
+
+// A PLY with awkward types: x float, y double, z short; an extra vertex
+// property; faces with a ushort count and uint indices plus an extra
+// property; an extra element with a list before the faces.
+const char* const awkward_header_tail =
+    "element vertex 4\n"
+    "property float x\nproperty double y\nproperty int16 z\nproperty uchar red\n"
+    "element material 2\nproperty list uchar float weights\nproperty int id\n"
+    "element face 4\nproperty int8 flags\nproperty list ushort uint vertex_indices\n"
+    "end_header\n";
+
+struct AwkwardVertex {
+  float x;
+  double y;
+  std::int16_t z;
+};
+const AwkwardVertex awkward_vertices[4] = {{0.5f, -0.25, 3}, {1.25f, 1e-310, -7}, {-3.0f, 1e300, 0}, {0.0f, -0.0, 32767}};
+
+IndexedMesh awkward_expected() {
+  IndexedMesh m = unit_tetrahedron();
+  for (int i = 0; i < 4; ++i) {
+    m.positions[static_cast<std::size_t>(i)] =
+        Vec3(awkward_vertices[i].x, awkward_vertices[i].y, awkward_vertices[i].z);
+  }
+  return m;
+}
+
+std::string awkward_binary(bool big) {
+  Bytes b(big);
+  b.text(std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+         " 1.0\ncomment hand made\n" + awkward_header_tail);
+  for (const AwkwardVertex& v : awkward_vertices) b.put(v.x).put(v.y).put(v.z).put(std::uint8_t{200});
+  b.put(std::uint8_t{2}).put(1.5f).put(2.5f).put(std::int32_t{7});
+  b.put(std::uint8_t{0}).put(std::int32_t{8});
+  for (const Triangle& t : unit_tetrahedron().triangles) {
+    b.put(std::int8_t{-1}).put(std::uint16_t{3});
+    for (const std::uint32_t v : t) b.put(v);
+  }
+  return b.data;
+}
+
+std::string awkward_ascii() {
+  std::string s = std::string("ply\r\nformat ascii 1.0\r\n") + awkward_header_tail;
+  s += "0.5 -0.25 3 200\n1.25 1e-310 -7 200\n-3 1e300 0 200\n0 -0 32767 200\n";
+  s += "2 1.5 2.5 7\n0 8\n";
+  s += "-1 3 0 2 1\n-1 3 0 1 3\n-1\n3\n0\n3 2\n-1 3 1 2 3\n";  // items may wrap lines
+  return s;
+}
+
+TEST(Ply, AsciiLittleAndBigEndianAgree) {
+  const IndexedMesh expected = awkward_expected();
+  const ReadResult ascii = read(awkward_ascii(), MeshFormat::ply);
+  const ReadResult little = read(awkward_binary(false), MeshFormat::ply);
+  const ReadResult big = read(awkward_binary(true), MeshFormat::ply);
+  expect_identical(expected, ascii.mesh);
+  expect_identical(expected, little.mesh);
+  expect_identical(expected, big.mesh);
+  ASSERT_FALSE(big.warnings.empty());
+  EXPECT_NE(big.warnings[0].find("vertex.red"), std::string::npos) << big.warnings[0];
+  EXPECT_NE(big.warnings[0].find("material"), std::string::npos) << big.warnings[0];
+}
+
+TEST(Ply, BigEndianDoubleFile) {
+  // Built by hand, byte by byte, rather than by our writer.
+  Bytes b(true);
+  b.text("ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float64 x\n"
+         "property float64 y\nproperty float64 z\nelement face 1\n"
+         "property list uint8 int32 vertex_index\nend_header\n");
+  const double c[9] = {0.1, 0.2, 0.3, -1e-320, 4e300, -0.0, 1, 2, 3};
+  for (const double v : c) b.put(v);
+  b.put(std::uint8_t{3}).put(std::int32_t{2}).put(std::int32_t{0}).put(std::int32_t{1});
+  const ReadResult r = read(b.data, MeshFormat::ply);
+  IndexedMesh expected;
+  expected.positions = {Vec3(0.1, 0.2, 0.3), Vec3(-1e-320, 4e300, -0.0), Vec3(1, 2, 3)};
+  expected.triangles = {{2, 0, 1}};
+  expect_identical(expected, r.mesh);
+}
+
+// Vertices 0..5; strip A = 0 1 2 3, restart, strip B = 3 4 5 5 1 2 with a
+// degenerate joint at 5 5.
+std::vector<std::int32_t> strip_indices() { return {0, 1, 2, 3, -1, 3, 4, 5, 5, 1, 2}; }
+std::vector<Triangle> strip_triangles() {
+  // A: k=0 (0,1,2), k=1 (2,1,3). B: k=0 (3,4,5), k=1 (5,4,5) and k=2 (5,5,1)
+  // dropped, k=3 (1,5,2).
+  return {{0, 1, 2}, {2, 1, 3}, {3, 4, 5}, {1, 5, 2}};
+}
+
+TEST(Ply, TristripsBinaryAndAscii) {
+  const std::string header_tail =
+      " 1.0\nelement vertex 6\nproperty float x\nproperty float y\nproperty float z\n"
+      "element tristrips 1\nproperty list int int vertex_indices\nend_header\n";
+  Bytes b;
+  b.text("ply\nformat binary_little_endian" + header_tail);
+  std::string ascii = "ply\nformat ascii" + header_tail;
+  for (int i = 0; i < 6; ++i) {
+    b.put(static_cast<float>(i)).put(0.5f).put(-1.0f);
+    ascii += std::to_string(i) + " 0.5 -1\n";
+  }
+  const auto s = strip_indices();
+  b.put(static_cast<std::int32_t>(s.size()));
+  ascii += std::to_string(s.size());
+  for (const std::int32_t v : s) {
+    b.put(v);
+    ascii += " " + std::to_string(v);
+  }
+  ascii += "\n";
+  for (const std::string& data : {b.data, ascii}) {
+    const ReadResult r = read(data, MeshFormat::ply);
+    ASSERT_EQ(r.mesh.positions.size(), 6u);
+    EXPECT_EQ(r.mesh.triangles, strip_triangles());
+  }
+}
+
+TEST(Ply, FaceAndStripIndexRange) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\n";
+  const std::string v = "0 0 0\n1 0 0\n0 1 0\n";
+  const std::string face = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string strip = "element tristrips 1\nproperty list int int vertex_indices\nend_header\n";
+  EXPECT_ERROR_HAS(head + face + v + "3 0 1 3\n", MeshFormat::ply, "vertex index 3 is out of range");
+  EXPECT_ERROR_HAS(head + face + v + "3 0 1 -1\n", MeshFormat::ply, "vertex index -1 is out of range");
+  EXPECT_ERROR_HAS(head + face + v + "4 0 1 2 0\n", MeshFormat::ply,
+                   "f:13: not a triangle mesh: face at line 13 has 4 vertices");
+  EXPECT_ERROR_HAS(head + strip + v + "3 0 1 -2\n", MeshFormat::ply, "vertex index -2 is out of range");
+  EXPECT_ERROR_HAS(head + face + v + "3 0 1 2\n7\n", MeshFormat::ply, "after the last element");
+  EXPECT_ERROR_HAS(head + face + v + "3 0 1", MeshFormat::ply, "truncated");
+  EXPECT_ERROR_HAS(head + face + "0 0 nan\n", MeshFormat::ply, "non-finite");
+  EXPECT_ERROR_HAS(head + face + v, MeshFormat::ply, "truncated: header promises 1 face elements");
+}
+
+TEST(Ply, BinaryErrorsNameTheElement) {
+  const std::string head =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 2\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  Bytes b;
+  b.text(head);
+  for (int i = 0; i < 9; ++i) b.put(static_cast<float>(i % 3 == 0));
+  b.put(std::uint8_t{3}).put(0).put(1).put(2);
+  const std::string one_face = b.data;
+  EXPECT_ERROR_HAS(one_face, MeshFormat::ply,
+                   "f: element face 1: truncated: header promises 2 face elements");
+  b.put(std::uint8_t{3}).put(0).put(1).put(2);
+  EXPECT_NO_THROW(read(b.data, MeshFormat::ply));
+  EXPECT_ERROR_HAS(b.data + "xyz", MeshFormat::ply, "3 trailing bytes after the last element");
+  Bytes quad;
+  quad.text(head);
+  for (int i = 0; i < 9; ++i) quad.put(0.0f);
+  quad.put(std::uint8_t{4}).put(0).put(1).put(2).put(0);
+  quad.put(std::uint8_t{3}).put(0).put(1).put(2);
+  EXPECT_ERROR_HAS(quad.data, MeshFormat::ply, "f: element face 0: not a triangle mesh: face has 4 vertices");
+  Bytes range;
+  range.text(head);
+  for (int i = 0; i < 9; ++i) range.put(0.0f);
+  range.put(std::uint8_t{3}).put(0).put(1).put(2);
+  range.put(std::uint8_t{3}).put(0).put(1).put(3);
+  EXPECT_ERROR_HAS(range.data, MeshFormat::ply, "f: element face 1: vertex index 3 is out of range");
+  Bytes inf;
+  inf.text(head);
+  for (int i = 0; i < 9; ++i) inf.put(i == 4 ? std::numeric_limits<float>::infinity() : 0.0f);
+  inf.put(std::uint8_t{3}).put(0).put(1).put(2);
+  inf.put(std::uint8_t{3}).put(0).put(1).put(2);
+  EXPECT_ERROR_HAS(inf.data, MeshFormat::ply, "f: element vertex 1: non-finite coordinate");
+}
+
+TEST(Ply, HeaderErrors) {
+  EXPECT_ERROR_HAS("ply\nformat ascii 1.0\nelement vertex two\nend_header\n", MeshFormat::ply,
+                   "f:3: header parse error: element count 'two'");
+  EXPECT_ERROR_HAS("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n",
+                   MeshFormat::ply, "lacks an x, y or z");
+  EXPECT_ERROR_HAS("ply\nformat ascii 1.0\nelement vertex 0\n", MeshFormat::ply, "end_header");
+  EXPECT_ERROR_HAS("ply\nformat xml 1.0\n", MeshFormat::ply, "unknown PLY format");
+  EXPECT_ERROR_HAS("ply\nformat ascii 1.0\nproperty float x\n", MeshFormat::ply, "before any");
+  EXPECT_ERROR_HAS("ply\nformat ascii 1.0\nelement v 1\nproperty quad x\n", MeshFormat::ply,
+                   "unknown property type");
+  EXPECT_ERROR_HAS("plx\n", MeshFormat::ply, "not a PLY file");
+  EXPECT_ERROR_HAS("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                   "property float z\nelement face 1\nproperty list float int vertex_indices\n"
+                   "end_header\n",
+                   MeshFormat::ply, "integer");
+}
+
+// --- STL -------------------------------------------------------------------
+
+std::string binary_stl_tetrahedron(const std::string& header80) {
+  Bytes b;
+  std::string header = header80;
+  header.resize(80, ' ');
+  b.text(header);
+  const IndexedMesh tet = unit_tetrahedron();
+  b.put(static_cast<std::uint32_t>(tet.triangles.size()));
+  for (const Triangle& t : tet.triangles) {
+    b.put(0.0f).put(0.0f).put(0.0f);
+    for (const std::uint32_t v : t) {
+      for (int k = 0; k < 3; ++k) b.put(static_cast<float>(tet.positions[v][k]));
+    }
+    b.put(std::uint16_t{0});
+  }
+  return b.data;
+}
+
+TEST(Stl, BinaryTetrahedronIsWelded) {
+  for (const std::string header : {"made by hand", "solid but binary"}) {
+    const ReadResult r = read(binary_stl_tetrahedron(header), MeshFormat::stl);
+    EXPECT_EQ(r.mesh.positions.size(), 4u);
+    EXPECT_EQ(r.mesh.triangles.size(), 4u);
+    // First-appearance order: the tetrahedron's corners appear as 0, 2, 1, 3.
+    IndexedMesh expected;
+    const IndexedMesh tet = unit_tetrahedron();
+    expected.positions = {tet.positions[0], tet.positions[2], tet.positions[1], tet.positions[3]};
+    expected.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {2, 1, 3}};
+    expect_identical(expected, r.mesh);
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_NE(r.warnings[0].find("welded 8 of 12"), std::string::npos) << r.warnings[0];
+  }
+}
+
+TEST(Stl, Ascii) {
+  const std::string stl =
+      "solid tet\n"
+      "  facet normal 0 0 -1\n    outer loop\n      vertex 0 0 0\n      vertex 0 1 0\n"
+      "      vertex 1 0 0\n    endloop\n  endfacet\n"
+      "  FACET NORMAL nan nan nan\n    OUTER LOOP\n      VERTEX 0 0 0\n      VERTEX 1 0 0\n"
+      "      VERTEX 0 0 1\n    ENDLOOP\n  ENDFACET\n"
+      "endsolid tet\nsolid second\n facet normal 0 0 0\n outer loop\n vertex 0 0 0\n vertex 0 0 1\n"
+      " vertex 0 1 0\n endloop\n endfacet\n facet normal 1 1 1\n outer loop\n vertex 1 0 0\n"
+      " vertex 0 1 0\n vertex 0 0 1\n endloop\n endfacet\nendsolid second\n";
+  const ReadResult r = read(stl, MeshFormat::stl);
+  IndexedMesh expected;
+  expected.positions = {Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)};
+  expected.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {2, 1, 3}};
+  expect_identical(expected, r.mesh);
+}
+
+TEST(Stl, Errors) {
+  const std::string good = binary_stl_tetrahedron("x");
+  EXPECT_ERROR_HAS(good.substr(0, good.size() - 7), MeshFormat::stl, "wrong size");
+  EXPECT_ERROR_HAS(good + "z", MeshFormat::stl, "wrong size");
+  EXPECT_ERROR_HAS("hello", MeshFormat::stl, "not an STL file");
+  EXPECT_ERROR_HAS("solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                   "vertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n",
+                   MeshFormat::stl, "not a triangle mesh: facet at line 2 has 4 vertices");
+  EXPECT_ERROR_HAS("solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0", MeshFormat::stl,
+                   "truncated");
+  EXPECT_ERROR_HAS("solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 inf\n",
+                   MeshFormat::stl, "non-finite");
+  EXPECT_ERROR_HAS("solid x\nendsolid x\n", MeshFormat::stl, "empty mesh");
+  std::string nan_stl = good;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(nan_stl.data() + 84 + 50 * 2 + 12 + 4, &nan, 4);
+  EXPECT_ERROR_HAS(nan_stl, MeshFormat::stl, "f: element facet 2: non-finite coordinate");
+}
+
+// --- robustness --------------------------------------------------------------
+
+// Every prefix and many random corruptions of small valid files either read
+// or throw delmesh::Error; nothing else escapes and nothing crashes.
+TEST(Robustness, PrefixesAndCorruptions) {
+  const IndexedMesh tet = unit_tetrahedron();
+  struct Sample {
+    MeshFormat format;
+    std::string data;
+  };
+  std::vector<Sample> samples = {
+      {MeshFormat::obj, write_mesh_to_memory(MeshFormat::obj, tet.positions, tet.triangles)},
+      {MeshFormat::off, write_mesh_to_memory(MeshFormat::off, tet.positions, tet.triangles)},
+      {MeshFormat::ply, write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles)},
+      {MeshFormat::ply, write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles, {.ply_ascii = true})},
+      {MeshFormat::ply, awkward_binary(true)},
+      {MeshFormat::ply, awkward_ascii()},
+      {MeshFormat::stl, write_mesh_to_memory(MeshFormat::stl, tet.positions, tet.triangles)},
+  };
+  std::mt19937 rng(12345);
+  for (const Sample& s : samples) {
+    for (std::size_t n = 0; n < s.data.size(); ++n) {
+      try {
+        (void)read(s.data.substr(0, n), s.format);
+      } catch (const Error&) {
+      }
+    }
+    for (int trial = 0; trial < 300; ++trial) {
+      std::string d = s.data;
+      const int flips = 1 + static_cast<int>(rng() % 4);
+      for (int i = 0; i < flips; ++i) d[rng() % d.size()] = static_cast<char>(rng() & 0xff);
+      try {
+        (void)read(d, s.format);
+      } catch (const Error&) {
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace delmesh

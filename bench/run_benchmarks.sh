@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# Whole-run benchmark of delmesh; writes docs/benchmarks.md.
+#
+#  1. builds Release in build-bench/ (its own build folder, at most -j2);
+#  2. runs delmesh_bench (Google Benchmark) with JSON output;
+#  3. times `delmesh make IN -o OUT --quiet` against `delmesh convert IN OUT`
+#     with hyperfine on the large corpus meshes and a generated 10^6-face mesh;
+#  4. measures the peak RSS of both with /usr/bin/time -v;
+#  5. turns it all into docs/benchmarks.md (bench/report.py).
+#
+# Usage: bench/run_benchmarks.sh [--quick] [--skip-build] [--no-micro] [--no-cli]
+#   --quick       fewer repetitions and hyperfine runs, no 10^6-face cases (a smoke run)
+#   --skip-build  use the binaries already in the build folder
+#   --no-micro    reuse the Google Benchmark JSON of an earlier run
+#   --no-cli      skip hyperfine and peak memory (e.g. while the CLI is not built)
+# Environment: DELMESH_SHARED (default ../shared beside the repository),
+#   DELMESH_BENCH_BUILD (default build-bench), DELMESH_BENCH_OUT (default
+#   docs/benchmarks.md), HYPERFINE_RUNS (default 10).
+#
+# The machine is shared: timings are noisy. Compare medians and ratios that
+# were measured side by side, never single times.
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${DELMESH_BENCH_BUILD:-$root/build-bench}
+shared=${DELMESH_SHARED:-$root/../shared}
+doc=${DELMESH_BENCH_OUT:-$root/docs/benchmarks.md}
+runs=${HYPERFINE_RUNS:-10}
+repetitions=5
+quick=0 skip_build=0 micro=1 cli=1
+for arg in "$@"; do
+  case $arg in
+    --quick) quick=1 ;;
+    --skip-build) skip_build=1 ;;
+    --no-micro) micro=0 ;;
+    --no-cli) cli=0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    *) echo "run_benchmarks.sh: unknown argument $arg" >&2; exit 2 ;;
+  esac
+done
+if ((quick)); then
+  runs=3
+  repetitions=1
+fi
+
+results=$build/bench-results
+work=$(mktemp -d "${TMPDIR:-/tmp}/delmesh-bench-run.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$results"
+export DELMESH_SHARED=$shared
+
+log() { printf '\n== %s\n' "$*" >&2; }
+
+# --- 1. build -----------------------------------------------------------
+if ((!skip_build)); then
+  log "building Release in $build"
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_FUZZ=OFF -DDELMESH_BUILD_BENCH=ON >/dev/null
+  cmake --build "$build" -j2 --target delmesh_bench
+  if ((cli)) && ! cmake --build "$build" -j2 --target delmesh_app; then
+    echo "run_benchmarks.sh: the CLI does not build yet; skipping the CLI measurements" >&2
+    cli=0
+  fi
+fi
+bench_exe=$build/bench/delmesh_bench
+cli_exe=$build/app/delmesh
+if ((cli)) && [[ ! -x $cli_exe ]]; then
+  echo "run_benchmarks.sh: no $cli_exe; skipping the CLI measurements" >&2
+  cli=0
+fi
+
+# --- 2. Google Benchmark ------------------------------------------------
+if ((micro)); then
+  log "delmesh_bench ($repetitions repetitions)"
+  filter=.
+  ((quick)) && filter=-1M  # a negative filter: no 10^6-face cases
+  echo "micro $(cat /proc/loadavg)" >"$results/loadavg-micro.txt"
+  "$bench_exe" --benchmark_filter="$filter" --benchmark_repetitions=$repetitions \
+    --benchmark_out="$results/micro.json" --benchmark_out_format=json
+fi
+
+# --- 3. and 4. the CLI: hyperfine and peak memory -----------------------
+: >"$results/cli.tsv"
+: >"$results/loadavg-cli.txt"
+rm -f "$results"/hyperfine-*.json
+if ((cli)); then
+  # The process's fixed cost, to set the per-face figures against.
+  /usr/bin/time -v -o "$work/time.txt" "$cli_exe" --version >/dev/null 2>&1 || true
+  kb=$(sed -n 's/^[[:space:]]*Maximum resident set size (kbytes): //p' "$work/time.txt")
+  printf '(baseline)\t-\tversion\t%s\t0\n' "${kb:-0}" >>"$results/cli.tsv"
+  inputs=()
+  for f in igea.ply horse.ply armadillo.obj stanford-bunny.obj; do
+    [[ -f $shared/meshes/$f ]] && inputs+=("$shared/meshes/$f")
+  done
+  if ((!quick)); then
+    # Kept beside the results, so that the report can count its faces.
+    gen=$results/inputs/torus-knot-1M.ply
+    mkdir -p "$results/inputs"
+    log "generating $gen"
+    if "$cli_exe" generate torus-knot -o "$gen" --faces 1000000; then
+      inputs+=("$gen")
+    else
+      echo "run_benchmarks.sh: delmesh generate failed; no generated CLI case" >&2
+    fi
+  fi
+  for in in "${inputs[@]}"; do
+    name=$(basename "$in")
+    ext=${name##*.}
+    out_make=$work/make-out.$ext
+    out_convert=$work/convert-out.$ext
+    log "hyperfine: $name"
+    echo "$name $(cat /proc/loadavg)" >>"$results/loadavg-cli.txt"
+    hyperfine -N --warmup 2 --runs "$runs" --style basic \
+      --export-json "$results/hyperfine-$name.json" \
+      -n make "$cli_exe make $in -o $out_make --quiet" \
+      -n convert "$cli_exe convert $in $out_convert"
+    for cmd in make convert; do
+      if [[ $cmd == make ]]; then
+        argv=("$cli_exe" make "$in" -o "$out_make" --quiet)
+      else
+        argv=("$cli_exe" convert "$in" "$out_convert")
+      fi
+      status=0
+      /usr/bin/time -v -o "$work/time.txt" "${argv[@]}" >/dev/null 2>&1 || status=$?
+      kb=$(sed -n 's/^[[:space:]]*Maximum resident set size (kbytes): //p' "$work/time.txt")
+      printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$in" "$cmd" "${kb:-0}" "$status" >>"$results/cli.tsv"
+    done
+  done
+fi
+
+# --- 5. the report ------------------------------------------------------
+log "writing $doc"
+mkdir -p "$(dirname "$doc")"
+python3 "$root/bench/report.py" --root "$root" --build "$build" --results "$results" \
+  --output "$doc" $( ((quick)) && echo --quick)
+echo "wrote $doc" >&2

@@ -162,24 +162,30 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   // Match twins; any directed edge used twice means a problem to diagnose.
   std::vector<std::uint32_t> twin_of(nd, kNone);
   std::size_t num_edges = 0;
-  for (std::size_t d = 0; d < nd; ++d) {
-    const std::uint32_t a = dir.tail(d), b = dir.tip(d);
-    int same = 0;
-    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k) same += out_tip[k] == b;
-    if (same != 1) diagnose_edge_problem(tri, dir, offset, out);
-    std::uint32_t tw = kNone;
-    for (std::uint32_t k = offset[b]; k < offset[b + 1]; ++k)
-      if (out_tip[k] == a) {
-        tw = out[k];
-        break;
-      }
-    if (tw != kNone && dir.opposite(tw) == dir.opposite(d))
-      throw TopologyError(fmt::format("duplicate face: {} and {} have the same three vertices",
-                                      face_str(tri, std::min(d, std::size_t{tw}) / 3),
-                                      face_str(tri, std::max(d, std::size_t{tw}) / 3)));
-    twin_of[d] = tw;
-    if (tw == kNone || d < tw) ++num_edges;
+  for (std::size_t f = 0, d = 0; f < nf; ++f) {
+    for (int i = 0; i < 3; ++i, ++d) {
+      const std::uint32_t a = tri[f][i], b = tri[f][(i + 1) % 3];
+      int same = 0;
+      for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k) same += out_tip[k] == b;
+      if (same != 1) diagnose_edge_problem(tri, dir, offset, out);
+      std::uint32_t tw = kNone;
+      for (std::uint32_t k = offset[b]; k < offset[b + 1]; ++k)
+        if (out_tip[k] == a) {
+          tw = out[k];
+          break;
+        }
+      if (tw != kNone && dir.opposite(tw) == tri[f][(i + 2) % 3])
+        throw TopologyError(fmt::format("duplicate face: {} and {} have the same three vertices",
+                                        face_str(tri, std::min(d, std::size_t{tw}) / 3),
+                                        face_str(tri, std::max(d, std::size_t{tw}) / 3)));
+      twin_of[d] = tw;
+      if (tw == kNone || d < tw) ++num_edges;
+    }
   }
+  // The CSR is no longer needed: free it before the mesh arrays are allocated
+  // (peak memory), reusing `out`'s storage for the halfedge ids.
+  std::vector<std::uint32_t>().swap(out_tip);
+  std::vector<std::uint32_t> hid = std::move(out);
 
   HalfedgeMesh m;
   m.next_.assign(2 * num_edges, kNone);
@@ -189,7 +195,6 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   m.face_halfedge_.assign(nf, kNone);
 
   // Halfedge id of each directed halfedge; boundary twins get the odd slot.
-  std::vector<std::uint32_t> hid(nd, kNone);
   {
     std::uint32_t e = 0;
     for (std::size_t d = 0; d < nd; ++d) {
@@ -200,16 +205,16 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
       ++e;
     }
   }
-  for (std::size_t d = 0; d < nd; ++d) {
-    const std::uint32_t h = hid[d];
-    const std::size_t f = d / 3;
-    const std::size_t dn = 3 * f + (d % 3 + 1) % 3;
-    m.next_[h] = hid[dn];
-    m.tip_[h] = dir.tip(d);
-    m.face_[h] = static_cast<std::uint32_t>(f);
-    m.vertex_halfedge_[dir.tail(d)] = h;
-    if (d % 3 == 0) m.face_halfedge_[f] = h;
-    if (twin_of[d] == kNone) m.tip_[h ^ 1u] = dir.tail(d);  // boundary twin b -> a
+  for (std::size_t f = 0, d = 0; f < nf; ++f) {
+    for (std::size_t i = 0; i < 3; ++i, ++d) {
+      const std::uint32_t h = hid[d];
+      m.next_[h] = hid[3 * f + (i + 1) % 3];
+      m.tip_[h] = tri[f][(i + 1) % 3];
+      m.face_[h] = static_cast<std::uint32_t>(f);
+      m.vertex_halfedge_[tri[f][i]] = h;
+      if (twin_of[d] == kNone) m.tip_[h ^ 1u] = tri[f][i];  // boundary twin b -> a
+    }
+    m.face_halfedge_[f] = hid[3 * f];
   }
 
   // Boundary loops: one outgoing boundary halfedge per boundary vertex.

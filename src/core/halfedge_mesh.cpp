@@ -54,8 +54,19 @@ bool HalfedgeMesh::can_flip(Edge e) const {
   return !find_halfedge(c, d).is_valid();
 }
 
+bool HalfedgeMesh::can_flip_topologically(Edge e) const {
+  const Halfedge h = halfedge(e, 0);
+  const Halfedge t = twin(h);
+  return !is_boundary(h) && !is_boundary(t) && face(h) != face(t);
+}
+
 void HalfedgeMesh::flip(Edge e) {
   DELMESH_ASSERT(can_flip(e));
+  flip_unchecked(e);
+}
+
+void HalfedgeMesh::flip_unchecked(Edge e) {
+  DELMESH_ASSERT(can_flip_topologically(e));
   const Halfedge h = halfedge(e, 0);  // a -> b in face (a, b, c)
   const Halfedge t = twin(h);         // b -> a in face (b, a, d)
   const Halfedge h1 = next(h);        // b -> c

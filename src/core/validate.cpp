@@ -17,7 +17,8 @@ std::string ValidationReport::to_string() const {
 // structure whose navigation would loop or go out of range.
 class MeshValidator {
 public:
-  MeshValidator(const HalfedgeMesh& m, std::size_t max_problems) : m_(m), max_(max_problems) {}
+  MeshValidator(const HalfedgeMesh& m, const ValidateOptions& opt)
+      : m_(m), max_(opt.max_problems), delta_(opt.allow_delta_complex) {}
 
   ValidationReport run() {
     check_arrays() && check_halfedges() && check_faces() && check_vertices();
@@ -63,7 +64,7 @@ private:
       if (m_.tail(n) != m_.tip(h))
         fail("halfedge {}: next {} does not start where it ends (tip {}, next's tail {})", i,
              n.idx(), m_.tip(h).idx(), m_.tail(n).idx());
-      if (m_.tip(h) == m_.tail(h)) fail("edge {}: joins vertex {} to itself", i / 2, m_.tip(h).idx());
+      if (!delta_ && m_.tip(h) == m_.tail(h)) fail("edge {}: joins vertex {} to itself", i / 2, m_.tip(h).idx());
       if (m_.face(n) != m_.face(h))
         fail("halfedge {} and its next {} lie in different faces", i, n.idx());
       if (m_.is_boundary(h) && m_.is_boundary(HalfedgeMesh::twin(h)))
@@ -84,7 +85,8 @@ private:
       }
       if (m_.next(m_.next(m_.next(h))) != h) fail("face {}: is not a triangle", i);
       const auto v = m_.face_vertices(f);
-      if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) fail("face {}: repeats a vertex", i);
+      if (!delta_ && (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]))
+        fail("face {}: repeats a vertex", i);
     }
     return report_.ok();
   }
@@ -117,7 +119,7 @@ private:
       do {
         ++count;
         const Vertex w = m_.tip(h);
-        if (seen_tip[w.idx()] == i) fail("vertices {} and {}: joined by more than one edge", i, w.idx());
+        if (!delta_ && seen_tip[w.idx()] == i) fail("vertices {} and {}: joined by more than one edge", i, w.idx());
         seen_tip[w.idx()] = static_cast<std::uint32_t>(i);
         h = m_.rotate_cw(h);
       } while (h != start && count <= out_count[i]);
@@ -129,11 +131,12 @@ private:
 
   const HalfedgeMesh& m_;
   std::size_t max_;
+  bool delta_;
   ValidationReport report_;
 };
 
-ValidationReport validate(const HalfedgeMesh& mesh, std::size_t max_problems) {
-  return MeshValidator(mesh, max_problems).run();
+ValidationReport validate(const HalfedgeMesh& mesh, const ValidateOptions& options) {
+  return MeshValidator(mesh, options).run();
 }
 
 }  // namespace delmesh

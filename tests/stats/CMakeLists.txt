@@ -1,0 +1,6 @@
+# tests for stats
+delmesh_add_test(stats_tests distance_test.cpp)
+
+# Not a test: times mesh_distance on a 10^5-face mesh (run by hand).
+add_executable(distance_timing distance_timing.cpp)
+target_link_libraries(distance_timing PRIVATE delmesh_test_support delmesh_flags)

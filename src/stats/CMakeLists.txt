@@ -2,6 +2,6 @@ target_sources(delmesh PRIVATE angle_stats.cpp distance.cpp)
 # CGAL (header-only, AABB tree) is confined to distance.cpp: its flags
 # (-frounding-math for its interval filters) must not reach the predicates and
 # hot loops of the other files. Debian installs CGAL and Boost in /usr/include.
-set_source_files_properties(distance.cpp PROPERTIES
+set_source_files_properties(distance.cpp TARGET_DIRECTORY delmesh PROPERTIES
   COMPILE_OPTIONS "-frounding-math"
   COMPILE_DEFINITIONS "CGAL_USE_GMPXX=1")

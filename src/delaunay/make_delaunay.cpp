@@ -138,12 +138,15 @@ std::size_t Runner::swap_phase() {
       refine_.push_back(e.idx());
       continue;
     }
-    const Halfedge fh = HalfedgeMesh::halfedge(e, 0);
-    const double area_old = face_area(m_, pos_, m_.face(fh)) +
-                            face_area(m_, pos_, m_.face(HalfedgeMesh::twin(fh)));
-    m_.flip(e);
-    area_change_ += face_area(m_, pos_, m_.face(fh)) +
-                    face_area(m_, pos_, m_.face(HalfedgeMesh::twin(fh))) - area_old;
+    if (opt_.on_pass) {  // the area after each pass is only reported there
+      const Halfedge fh = HalfedgeMesh::halfedge(e, 0);
+      const Face f0 = m_.face(fh), f1 = m_.face(HalfedgeMesh::twin(fh));
+      const double area_old = face_area(m_, pos_, f0) + face_area(m_, pos_, f1);
+      m_.flip(e);
+      area_change_ += face_area(m_, pos_, f0) + face_area(m_, pos_, f1) - area_old;
+    } else {
+      m_.flip(e);
+    }
     ++swaps;
     ++ops_;
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);

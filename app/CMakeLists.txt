@@ -1,7 +1,15 @@
-# Owned by the CLI work: list every .cpp under app/ here.
+# The delmesh command-line program: one file per subcommand.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-add_executable(delmesh_app main.cpp)
+add_executable(delmesh_app
+  main.cpp
+  common.cpp
+  cmd_make.cpp
+  cmd_check.cpp
+  cmd_convert.cpp
+  cmd_generate.cpp
+  cmd_distance.cpp)
 set_target_properties(delmesh_app PROPERTIES OUTPUT_NAME delmesh)
+target_compile_definitions(delmesh_app PRIVATE DELMESH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(delmesh_app PRIVATE delmesh delmesh_flags CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS delmesh_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

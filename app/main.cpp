@@ -1,1 +1,63 @@
-int main() { return 0; }
+// delmesh: command-line front end of the library. Parses the arguments,
+// dispatches to one subcommand, and turns CLI11 parse errors into exit code 2.
+
+#include <array>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+#include "common.h"
+
+#ifndef DELMESH_VERSION
+#define DELMESH_VERSION "unknown"
+#endif
+
+namespace {
+
+int run(int argc, char** argv) {
+  using namespace delmesh::cli;
+
+  CLI::App app{
+      "delmesh: turn manifold triangle meshes into Delaunay meshes "
+      "(Dyer, Zhang, Moeller 2007)",
+      "delmesh"};
+  app.set_version_flag("--version", std::string("delmesh " DELMESH_VERSION));
+  app.require_subcommand(1);
+  app.footer(
+      "Formats (by extension, any case): .obj .off .ply .stl\n"
+      "Run 'delmesh COMMAND --help' for the options of a command.\n"
+      "Exit status: 0 success; 1 internal or write error (check: not a Delaunay mesh);\n"
+      "2 bad input or usage (nothing is written); 3 make: the output (still written) is not a\n"
+      "Delaunay mesh (not converged within the limits, or broken by STL float rounding).");
+
+  const std::array<Command, 5> commands = {add_make_command(app), add_check_command(app),
+                                           add_convert_command(app), add_generate_command(app),
+                                           add_distance_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  for (const auto& command : commands) {
+    if (command.app->parsed()) return command.run();
+  }
+  return kExitBadInput;  // unreachable: require_subcommand(1)
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Commands map their own exceptions (run_guarded); this catches the rest,
+  // e.g. from setting up the parser.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    delmesh::cli::print_error(std::string("internal error: ") + e.what());
+  } catch (...) {
+    delmesh::cli::print_error("internal error: unknown exception");
+  }
+  return delmesh::cli::kExitInternal;
+}

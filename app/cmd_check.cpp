@@ -1,0 +1,108 @@
+// delmesh check: is the mesh a Delaunay mesh? An exact scan of every edge
+// (check_delaunay), printed as text or JSON.
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "common.h"
+#include "delmesh/delaunay/check.h"
+
+namespace delmesh::cli {
+
+namespace {
+
+using json = nlohmann::ordered_json;  // keys in a readable order
+
+struct CheckArgs {
+  std::string mesh;
+  bool json = false;
+  std::string boundary = "split";
+};
+
+int run_check(const CheckArgs& args) {
+  const BoundaryMode mode = parse_boundary(args.boundary);
+  const LoadedMesh loaded = load_mesh(args.mesh);
+  const HalfedgeMesh& mesh = loaded.mesh;
+  const CheckReport r = check_delaunay(mesh, loaded.positions, mode);
+  const double max_excess_deg = r.max_excess_rad * 180.0 / std::numbers::pi;
+
+  json worst = nullptr;
+  std::string worst_text = "none";
+  if (r.worst_edge.is_valid()) {
+    const Halfedge h = HalfedgeMesh::halfedge(r.worst_edge, 0);
+    const auto a = mesh.tail(h).idx();
+    const auto b = mesh.tip(h).idx();
+    worst = json::array({a, b});
+    worst_text = fmt::format("edge {} between vertices {} and {} ({})", r.worst_edge.idx(), a, b,
+                             mesh.is_boundary(r.worst_edge) ? "boundary" : "interior");
+  }
+
+  if (args.json) {
+    const json j = {{"path", args.mesh},
+                    {"delaunay", r.is_delaunay},
+                    {"boundary", boundary_name(mode)},
+                    {"vertices", mesh.num_vertices()},
+                    {"edges", mesh.num_edges()},
+                    {"faces", mesh.num_faces()},
+                    {"interior_edges", r.interior_edges},
+                    {"boundary_edges", r.boundary_edges},
+                    {"nld_interior_edges", r.nld_interior_edges},
+                    {"obtuse_boundary_edges", r.obtuse_boundary_edges},
+                    {"ties", r.ties},
+                    {"max_excess_rad", r.max_excess_rad},
+                    {"max_excess_deg", max_excess_deg},
+                    {"worst_edge", worst}};
+    std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+  } else {
+    std::cout << fmt::format(
+                     "{}: {}\n"
+                     "  vertices {}, edges {}, faces {}\n"
+                     "  interior edges: {}, not locally Delaunay: {}\n"
+                     "  boundary edges: {}, obtuse: {}{}\n"
+                     "  ties (exactly at the limit, counted as Delaunay): {}\n"
+                     "  largest excess: {:.6g} rad ({:.6g} deg)\n"
+                     "  worst edge: {}\n",
+                     args.mesh, r.is_delaunay ? "Delaunay mesh" : "NOT a Delaunay mesh",
+                     mesh.num_vertices(), mesh.num_edges(), mesh.num_faces(), r.interior_edges,
+                     r.nld_interior_edges, r.boundary_edges, r.obtuse_boundary_edges,
+                     mode == BoundaryMode::keep ? " (allowed: --boundary keep)" : "", r.ties,
+                     r.max_excess_rad, max_excess_deg, worst_text)
+              << std::flush;
+  }
+  return r.is_delaunay ? kExitOk : 1;
+}
+
+}  // namespace
+
+Command add_check_command(CLI::App& parent) {
+  auto args = std::make_shared<CheckArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "check",
+      "Check whether a mesh is a Delaunay mesh: every interior edge locally Delaunay "
+      "and every boundary edge non-obtuse (exact predicates; ties count as Delaunay)");
+  app->add_option("MESH", args->mesh, "Mesh to check (.obj .off .ply .stl)")
+      ->type_name("PATH")
+      ->required();
+  app->add_flag("--json", args->json,
+                "Print JSON on stdout: delaunay, vertices, edges, faces, interior_edges, "
+                "boundary_edges, nld_interior_edges, obtuse_boundary_edges, ties, max_excess_rad, "
+                "max_excess_deg, worst_edge ([a, b] vertex indices or null), boundary, path");
+  app->add_option("--boundary", args->boundary,
+                  "'split' (default): obtuse boundary edges fail the check; 'keep': they are "
+                  "counted but allowed (as produced by make --boundary keep)")
+      ->check(CLI::IsMember({"split", "keep"}))
+      ->type_name("MODE");
+  app->footer(
+      "Exit status: 0 Delaunay mesh; 1 not a Delaunay mesh (or internal error); 2 unreadable "
+      "or invalid input (malformed file, non-manifold or inconsistently oriented mesh).");
+  return {app, [args] { return run_guarded([&] { return run_check(*args); }); }};
+}
+
+}  // namespace delmesh::cli

@@ -1,0 +1,50 @@
+// delmesh convert: read, build the halfedge mesh (which validates topology),
+// write. Nothing else: it is the I/O floor the benchmarks compare against.
+
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "common.h"
+
+namespace delmesh::cli {
+
+namespace {
+
+struct ConvertArgs {
+  std::string input;
+  std::string output;
+};
+
+int run_convert(const ConvertArgs& args) {
+  const std::filesystem::path input(args.input);
+  (void)format_from_path(input);
+  check_output_path(args.output, {input});
+  const LoadedMesh loaded = load_mesh(input);
+  const std::vector<Triangle> triangles = loaded.mesh.triangles();
+  print_warnings(write_mesh(args.output, loaded.positions.raw(), triangles));
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_convert_command(CLI::App& parent) {
+  auto args = std::make_shared<ConvertArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "convert",
+      "Read a mesh, check that it is a manifold, consistently oriented triangle "
+      "mesh, and write it in the format of OUTPUT's extension (positions unchanged)");
+  app->add_option("INPUT", args->input, "Input mesh (.obj .off .ply .stl)")
+      ->type_name("PATH")
+      ->required();
+  app->add_option("OUTPUT", args->output,
+                  "Output mesh (.obj .off .ply .stl); must not be the input; written atomically")
+      ->type_name("PATH")
+      ->required();
+  app->footer(
+      "Exit status: 0 written; 1 internal error or the output could not be written; 2 bad "
+      "input or usage (nothing written).");
+  return {app, [args] { return run_guarded([&] { return run_convert(*args); }); }};
+}
+
+}  // namespace delmesh::cli

@@ -1,0 +1,100 @@
+// delmesh generate: write one of the procedural meshes of generate.h.
+
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "common.h"
+#include "delmesh/generate/generate.h"
+
+namespace delmesh::cli {
+
+namespace {
+
+struct GenerateArgs {
+  std::string family;
+  std::string output;
+  bool list = false;
+  bool json = false;
+  GenerateOptions options;
+};
+
+int run_generate(const GenerateArgs& args) {
+  if (args.list) {
+    if (args.json) {
+      nlohmann::json names = nlohmann::json::array();
+      for (const Family f : all_families()) names.push_back(to_string(f));
+      std::cout << names.dump() << '\n';
+    } else {
+      for (const Family f : all_families()) std::cout << to_string(f) << '\n';
+    }
+    std::cout << std::flush;
+    return kExitOk;
+  }
+  if (args.family.empty())
+    throw UsageError("generate: missing FAMILY (see 'delmesh generate --list')");
+  if (args.output.empty()) throw UsageError("generate: missing -o OUTPUT");
+  const Family family = family_from_string(args.family);  // InputError lists the valid names
+  check_output_path(args.output, {});
+
+  const IndexedMesh mesh = generate(family, args.options);
+  try {
+    (void)HalfedgeMesh::from_triangles(mesh.positions.size(), mesh.triangles);
+  } catch (const TopologyError& e) {
+    // The generators promise valid meshes: this is a library bug, not bad input.
+    throw std::runtime_error(
+        fmt::format("generated {} mesh is invalid: {}", args.family, e.what()));
+  }
+  print_warnings(write_mesh(args.output, mesh.positions, mesh.triangles));
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_generate_command(CLI::App& parent) {
+  auto args = std::make_shared<GenerateArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "generate", "Write a procedural test mesh (deterministic for a given seed)");
+  std::string names;
+  for (const Family f : all_families())
+    names += fmt::format("{}{}", names.empty() ? "" : ", ", to_string(f));
+  app->add_option("FAMILY", args->family, "Mesh family: " + names)->type_name("NAME");
+  app->add_option("-o,--output", args->output, "Output mesh (.obj .off .ply .stl)")
+      ->type_name("OUTPUT");
+  app->add_flag("--list", args->list, "List the families, one per line, and exit");
+  app->add_flag("--json", args->json, "With --list: print the names as a JSON array");
+  app->add_option("--seed", args->options.seed, "Random seed")
+      ->type_name("S")
+      ->check(non_negative_integer())
+      ->capture_default_str();
+  app->add_option("--resolution", args->options.resolution,
+                  "Segments along the main direction; 0 = family default")
+      ->type_name("N")
+      ->check(non_negative_integer())
+      ->capture_default_str();
+  app->add_option("--resolution2", args->options.resolution2,
+                  "Second resolution (around the tube, rings); 0 = family default")
+      ->type_name("M")
+      ->check(non_negative_integer())
+      ->capture_default_str();
+  app->add_option("--noise", args->options.noise,
+                  "Random perturbation relative to the feature size; negative = family default")
+      ->type_name("X")
+      ->capture_default_str();
+  app->add_option("--faces", args->options.target_faces,
+                  "Target number of faces; when > 0 it overrides the resolutions")
+      ->type_name("N")
+      ->check(non_negative_integer())
+      ->capture_default_str();
+  app->footer(
+      "Exit status: 0 written; 1 internal error or the output could not be written; 2 "
+      "unknown family or bad usage (nothing written).");
+  return {app, [args] { return run_guarded([&] { return run_generate(*args); }); }};
+}
+
+}  // namespace delmesh::cli

@@ -1,0 +1,372 @@
+// delmesh make: read -> HalfedgeMesh::from_triangles -> make_delaunay -> write,
+// with progress, a summary, optional JSON statistics and a Table 1 row.
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "common.h"
+#include "delmesh/delaunay/check.h"
+#include "delmesh/generate/generate.h"
+#include "delmesh/stats/angle_stats.h"
+#include "delmesh/stats/distance.h"
+
+namespace delmesh::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;  // keys in a readable order
+
+constexpr const char* kDemoOutput = "delmesh-demo.obj";
+constexpr double kProgressDelaySeconds = 1.0;
+
+struct MakeArgs {
+  std::string input;
+  std::string output;
+  std::string stats;
+  double feature_threshold = 0.0;
+  std::string boundary = "split";
+  int max_passes = MakeDelaunayOptions{}.max_passes;
+  std::size_t max_operations = 0;
+  bool quiet = false;
+  bool table = false;
+  bool measure_error = false;
+  CLI::Option* feature_threshold_option = nullptr;
+};
+
+// Prints one line per pass on stderr, but only once the command has run for
+// more than kProgressDelaySeconds; earlier lines are held back and printed
+// then, so fast runs stay silent.
+class ProgressPrinter {
+ public:
+  ProgressPrinter(bool enabled, const Stopwatch& clock) : enabled_(enabled), clock_(clock) {}
+
+  void on_pass(const PassProgress& p) {
+    if (!enabled_) return;
+    std::string line = fmt::format("pass {}: {} swaps, {} splits, {} vertices, {:.2f} s", p.pass,
+                                   p.swaps, p.refinements, p.vertices, p.seconds);
+    if (!live_ && clock_.seconds() > kProgressDelaySeconds) {
+      live_ = true;
+      for (const auto& held : held_) std::cerr << held << '\n';
+      held_.clear();
+    }
+    if (live_) {
+      std::cerr << line << '\n' << std::flush;
+    } else {
+      held_.push_back(std::move(line));
+    }
+  }
+
+ private:
+  bool enabled_;
+  const Stopwatch& clock_;
+  bool live_ = false;
+  std::vector<std::string> held_;
+};
+
+json counts_json(const MeshCounts& c) {
+  return {{"vertices", c.vertices},
+          {"edges", c.edges},
+          {"faces", c.faces},
+          {"isolated_vertices", c.isolated_vertices}};
+}
+
+json angles_json(const AngleStats& a) {
+  return {{"min", a.min_deg},
+          {"max", a.max_deg},
+          {"pct_below_30", a.pct_below_30},
+          {"pct_above_120", a.pct_above_120},
+          {"corners", a.corners}};
+}
+
+double percent(std::size_t part, std::size_t whole) {
+  return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
+}
+
+struct Timings {
+  double read = 0.0;  // reading the file, or generating the demo mesh
+  double build = 0.0;
+  double delaunay = 0.0;
+  double write = 0.0;
+  double error = 0.0;
+};
+
+json stats_json(const MakeArgs& args, const fs::path& output, const MakeDelaunayOptions& options,
+                const MakeDelaunayReport& r, const Timings& t, double total_seconds,
+                const std::vector<std::string>& warnings) {
+  json j;
+  j["version"] = DELMESH_VERSION;
+  j["status"] = to_string(r.status);
+  j["converged"] = r.converged();
+  j["mode"] = "swap";
+  if (args.input.empty()) {
+    j["input_path"] = nullptr;
+    j["input_generated"] = {{"family", to_string(Family::torus_knot)}, {"options", "defaults"}};
+  } else {
+    j["input_path"] = args.input;
+  }
+  j["output_path"] = output.string();
+  j["input"] = counts_json(r.input);
+  j["output"] = counts_json(r.output);
+  j["swaps"] = r.swaps;
+  j["passes"] = r.passes;
+  j["vertices_added"] = r.vertices_added;
+  j["refined"] = {{"exposed2", r.refined.exposed2}, {"exposed3", r.refined.exposed3},
+                  {"exposed4", r.refined.exposed4}, {"boundary", r.refined.boundary},
+                  {"feature", r.refined.feature},   {"total", r.refined.total()}};
+  j["nld_edges"] = {{"before", r.nld_edges_before}, {"after", r.nld_edges_remaining}};
+  j["angles"] = {{"before", angles_json(r.angles_before)}, {"after", angles_json(r.angles_after)}};
+  j["area"] = {{"before", r.area_before}, {"after", r.area_after}};
+  j["seconds"] = {
+      {"read", t.read},         {"build", t.build},           {"delaunay", t.delaunay},
+      {"swap", r.seconds_swap}, {"refine", r.seconds_refine}, {"verify", r.seconds_verify},
+      {"write", t.write},       {"total", total_seconds}};
+  json opts;
+  if (args.feature_threshold_option->count() > 0) {
+    opts["feature_threshold"] = options.feature_threshold;
+  } else {
+    opts["feature_threshold"] = nullptr;
+  }
+  opts["boundary"] = boundary_name(options.boundary);
+  opts["max_passes"] = options.max_passes;
+  opts["max_operations"] = options.max_operations;  // 0: the library's default bound
+  j["options"] = std::move(opts);
+  j["warnings"] = warnings;
+  return j;
+}
+
+// The columns of Table 1 (Section 5), plus vertices added and time. The
+// geometric error column comes later.
+std::string table_text(const std::string& name, const MakeDelaunayReport& r, double seconds,
+                       const std::optional<DistanceReport>& error) {
+  const AngleStats& b = r.angles_before;
+  const AngleStats& a = r.angles_after;
+  std::string text =
+      "| Mesh | #E | Swaps (# %) | #P | #3/2-exp | Min angle before/after | Max angle "
+      "before/after | % Small before/after | % Large before/after | Vertices added | Seconds | "
+      "Error |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  text += fmt::format(
+      "| {} | {} | {} ({:.1f}%) | {} | {}/{} | {:.1f} / {:.1f} | {:.1f} / {:.1f} | {:.1f} / {:.1f} "
+      "| {:.1f} / {:.1f} | {} | {:.2f} | {} |\n",
+      name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
+      r.refined.exposed3 + r.refined.exposed4, r.refined.exposed2, b.min_deg, a.min_deg, b.max_deg,
+      a.max_deg, b.pct_below_30, a.pct_below_30, b.pct_above_120, a.pct_above_120, r.vertices_added,
+      seconds, error ? fmt::format("{:.3f}%", error->hausdorff_pct) : std::string("n/a"));
+  return text;
+}
+
+int run_make(const MakeArgs& args) {
+  const Stopwatch clock;
+  const bool demo = args.input.empty();
+  if (!demo && args.output.empty()) {
+    throw UsageError(
+        "make: missing -o OUTPUT (only the demo, 'delmesh make' without INPUT, "
+        "has a default output)");
+  }
+  const fs::path output = args.output.empty() ? fs::path(kDemoOutput) : fs::path(args.output);
+  const std::vector<fs::path> inputs =
+      demo ? std::vector<fs::path>{} : std::vector{fs::path(args.input)};
+  if (!demo) (void)format_from_path(args.input);
+  check_output_path(output, inputs);
+  const bool stats_to_stdout = args.stats == "-";
+  if (!args.stats.empty() && !stats_to_stdout) {
+    std::vector<fs::path> taken = inputs;
+    taken.push_back(output);
+    check_plain_output_path(args.stats, taken);
+  }
+
+  MakeDelaunayOptions options;
+  if (args.feature_threshold_option->count() > 0)
+    options.feature_threshold = args.feature_threshold;
+  options.boundary = parse_boundary(args.boundary);
+  options.max_passes = args.max_passes;
+  options.max_operations = args.max_operations;
+  ProgressPrinter progress(!args.quiet, clock);
+  options.on_pass = [&progress](const PassProgress& p) { progress.on_pass(p); };
+
+  Timings timings;
+  LoadedMesh loaded;
+  if (demo) {
+    const Stopwatch generate_clock;
+    const IndexedMesh generated = generate(Family::torus_knot);
+    timings.read = generate_clock.seconds();
+    const Stopwatch build_clock;
+    try {
+      loaded.mesh = HalfedgeMesh::from_triangles(generated.positions.size(), generated.triangles);
+    } catch (const TopologyError& e) {  // a generator bug, not bad input
+      throw std::runtime_error(fmt::format("the demo mesh is invalid: {}", e.what()));
+    }
+    loaded.positions = Positions(generated.positions);
+    timings.build = build_clock.seconds();
+  } else {
+    loaded = load_mesh(args.input);
+    timings.read = loaded.seconds_read;
+    timings.build = loaded.seconds_build;
+  }
+  std::vector<std::string> warnings = loaded.warnings;
+
+  // --measure-error compares against the input surface, so keep a copy.
+  std::vector<Vec3> input_positions;
+  std::vector<Triangle> input_triangles;
+  if (args.measure_error) {
+    input_positions = loaded.positions.raw();
+    input_triangles = loaded.mesh.triangles();
+  }
+
+  const Stopwatch delaunay_clock;
+  MakeDelaunayReport report;
+  try {
+    report = make_delaunay(loaded.mesh, loaded.positions, options);
+  } catch (const InputError& e) {  // a degenerate face no split can repair
+    throw InputError(fmt::format("{}: {}", demo ? std::string("demo mesh") : args.input, e.what()));
+  }
+  timings.delaunay = delaunay_clock.seconds();
+
+  const Stopwatch write_clock;
+  const std::vector<Triangle> triangles = loaded.mesh.triangles();
+  const std::vector<std::string> write_warnings =
+      write_mesh(output, loaded.positions.raw(), triangles);
+  timings.write = write_clock.seconds();
+  print_warnings(write_warnings);
+  warnings.insert(warnings.end(), write_warnings.begin(), write_warnings.end());
+
+  // STL keeps only float coordinates: the rounded mesh may no longer be
+  // Delaunay, so check what was actually written.
+  bool output_delaunay = report.converged();
+  std::size_t rounded_failures = 0;
+  if (output_delaunay && format_from_path(output) == MeshFormat::stl) {
+    Positions rounded = loaded.positions;
+    for (Vec3& p : rounded.raw()) p = p.cast<float>().cast<double>();
+    const CheckReport rc = check_delaunay(loaded.mesh, rounded, options.boundary);
+    output_delaunay = rc.is_delaunay;
+    rounded_failures = rc.nld_interior_edges +
+                       (options.boundary == BoundaryMode::split ? rc.obtuse_boundary_edges : 0);
+  }
+
+  std::optional<DistanceReport> error;
+  if (args.measure_error) {
+    const Stopwatch error_clock;
+    error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(), triangles);
+    timings.error = error_clock.seconds();
+  }
+
+  if (!args.stats.empty()) {
+    json j = stats_json(args, output, options, report, timings, clock.seconds(), warnings);
+    j["output_delaunay"] = output_delaunay;
+    if (error) {
+      j["error"] = {{"hausdorff_pct", error->hausdorff_pct}, {"mean_pct", error->mean_pct},
+                    {"rms_pct", error->rms_pct},             {"hausdorff", error->hausdorff},
+                    {"forward", error->forward.max},         {"backward", error->backward.max},
+                    {"samples", error->forward.samples + error->backward.samples}};
+      j["seconds"]["error"] = timings.error;
+    }
+    write_text(args.stats, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  }
+
+  if (demo || args.table) {
+    const std::string name =
+        demo ? std::string("torus-knot (demo)") : fs::path(args.input).filename().string();
+    const std::string text = table_text(name, report, clock.seconds(), error);
+    // Keep stdout pure JSON when the statistics go there.
+    (stats_to_stdout ? std::cerr : std::cout) << text << std::flush;
+  }
+
+  if (!report.converged()) {
+    print_error(fmt::format(
+        "not converged ({} after {} pass{}, {} swaps, {} splits): {} edges are still not locally "
+        "Delaunay; the output {} was written anyway",
+        to_string(report.status), report.passes, report.passes == 1 ? "" : "es", report.swaps,
+        report.refined.total(), report.nld_edges_remaining, output.string()));
+    return kExitNotConverged;
+  }
+  if (!output_delaunay) {
+    print_error(fmt::format(
+        "the algorithm converged, but rounding to STL's float coordinates made {} edges of {} "
+        "not locally Delaunay; write .obj, .off or .ply for an exact Delaunay mesh",
+        rounded_failures, output.string()));
+    return kExitNotConverged;
+  }
+  if (!args.quiet) {
+    std::cerr
+        << fmt::format(
+               "delmesh: Delaunay mesh after {} pass{}: {} swaps ({:.1f}% of {} edges), {} splits, "
+               "{} -> {} vertices; wrote {} ({:.2f} s)\n",
+               report.passes, report.passes == 1 ? "" : "es", report.swaps,
+               percent(report.swaps, report.input.edges), report.input.edges,
+               report.refined.total(), report.input.vertices, report.output.vertices,
+               output.string(), clock.seconds())
+        << std::flush;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_make_command(CLI::App& parent) {
+  auto args = std::make_shared<MakeArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "make",
+      "Turn a manifold triangle mesh into a Delaunay mesh (Algorithm 1: swaps, TetRefine, "
+      "boundary splits). Without INPUT: run the built-in demo (a coarse torus knot).");
+  app->add_option("INPUT", args->input,
+                  "Input mesh (.obj .off .ply .stl). Omit it to run the demo, which writes "
+                  "delmesh-demo.obj (or -o) and prints a Table 1 row")
+      ->type_name("PATH");
+  app->add_option("-o,--output", args->output,
+                  "Output mesh; the format follows the extension. Required unless running the "
+                  "demo. Must not be the input. Its folder must exist (else exit 2 before any "
+                  "work); written atomically, so a failed write (exit 1) leaves no partial file")
+      ->type_name("OUTPUT");
+  app->add_option("--stats", args->stats,
+                  "Write statistics as JSON to FILE (atomically), or to stdout with '-'")
+      ->type_name("FILE|-");
+  args->feature_threshold_option =
+      app->add_option("--feature-threshold", args->feature_threshold,
+                      "Feature preservation (Section 5): split, instead of swapping, NLD edges "
+                      "whose face normals have a dot product below T (e.g. 0.9). Default: off")
+          ->type_name("T");
+  app->add_option("--boundary", args->boundary,
+                  "Obtuse boundary edges: 'split' them at the angle bisector (default) or 'keep' "
+                  "them (only interior edges are made locally Delaunay)")
+      ->check(CLI::IsMember({"split", "keep"}))
+      ->type_name("MODE");
+  app->add_option("--max-passes", args->max_passes,
+                  "Give up (exit 3) after N outer passes of Algorithm 1")
+      ->check(non_negative_integer())
+      ->type_name("N")
+      ->capture_default_str();
+  app->add_option("--max-operations", args->max_operations,
+                  "Give up (exit 3) after N swaps plus splits; 0 = 1000000 + 50 x input edges")
+      ->check(non_negative_integer())
+      ->type_name("N")
+      ->capture_default_str();
+  app->add_flag("-q,--quiet", args->quiet,
+                "No progress lines and no summary (warnings and errors are still printed)");
+  app->add_flag("--measure-error", args->measure_error,
+                "Measure the geometric error against the input, Metro-style (symmetric Hausdorff, "
+                "mean and RMS distance in % of the input's bounding-box diagonal): adds 'error' to "
+                "the stats and fills the Error column of --table");
+  app->add_flag("--table", args->table,
+                "Print a Markdown row in the columns of Table 1 on stdout (always on for the "
+                "demo; on stderr when --stats -)");
+  app->footer(
+      "Progress (one line per pass, once the run takes over a second) and a summary go to "
+      "stderr.\n"
+      "Exit status: 0 converged (the output is a Delaunay mesh); 1 internal error or the output "
+      "could not be written; 2 bad input or usage, nothing written (unreadable or malformed "
+      "input, non-manifold mesh, unknown extension, output == input, missing output folder); 3 "
+      "the output is not a Delaunay mesh: not converged within the limits, or (.stl output) "
+      "rounding to float broke it; the output and statistics are still written.");
+  return {app, [args] { return run_guarded([&] { return run_make(*args); }); }};
+}
+
+}  // namespace delmesh::cli

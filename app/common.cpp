@@ -1,0 +1,138 @@
+#include "common.h"
+
+#include <algorithm>
+#include <cctype>
+#include <iostream>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "delmesh/core/errors.h"
+#include "delmesh/io/atomic_file.h"
+
+namespace delmesh::cli {
+
+namespace fs = std::filesystem;
+
+void print_error(std::string_view message) {
+  std::cerr << "delmesh: error: " << message << '\n' << std::flush;
+}
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) std::cerr << "delmesh: warning: " << w << '\n';
+  std::cerr << std::flush;
+}
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) {
+    const bool equal = fs::equivalent(a, b, ec);
+    if (!ec) return equal;
+  }
+  const fs::path ca = fs::weakly_canonical(a, ec);
+  if (ec) return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
+  const fs::path cb = fs::weakly_canonical(b, ec);
+  if (ec) return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
+  return ca == cb;
+}
+
+void check_plain_output_path(const fs::path& output, const std::vector<fs::path>& inputs) {
+  if (output.empty()) throw UsageError("empty output path");
+  for (const auto& in : inputs) {
+    if (!in.empty() && same_file(output, in)) {
+      throw UsageError(
+          fmt::format("{}: the output would overwrite the input {}; choose another "
+                      "output path",
+                      output.string(), in.string()));
+    }
+  }
+  std::error_code ec;
+  if (fs::is_directory(output, ec)) {
+    throw UsageError(fmt::format("{}: cannot write: is a directory", output.string()));
+  }
+  const fs::path parent = output.has_parent_path() ? output.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) {
+    throw UsageError(fmt::format("{}: cannot write: the folder {} does not exist", output.string(),
+                                 parent.string()));
+  }
+}
+
+void check_output_path(const fs::path& output, const std::vector<fs::path>& inputs) {
+  (void)format_from_path(output);  // throws InputError for an unknown extension
+  check_plain_output_path(output, inputs);
+}
+
+LoadedMesh load_mesh(const fs::path& path) {
+  LoadedMesh result;
+  Stopwatch read_clock;
+  ReadResult read;
+  try {
+    read = read_mesh(path);
+  } catch (const IoError& e) {
+    throw UsageError(e.what());
+  }
+  result.seconds_read = read_clock.seconds();
+  print_warnings(read.warnings);
+  result.warnings = std::move(read.warnings);
+
+  Stopwatch build_clock;
+  try {
+    result.mesh = HalfedgeMesh::from_triangles(read.mesh.positions.size(), read.mesh.triangles);
+  } catch (const TopologyError& e) {
+    throw TopologyError(fmt::format("{}: {}", path.string(), e.what()));
+  }
+  result.positions = Positions(std::move(read.mesh.positions));
+  result.seconds_build = build_clock.seconds();
+  return result;
+}
+
+void write_text(const std::string& target, const std::string& text) {
+  if (target == "-") {
+    std::cout << text << std::flush;
+    if (!std::cout) throw IoError("cannot write to standard output");
+    return;
+  }
+  write_file_atomically(fs::path(target), text);
+}
+
+BoundaryMode parse_boundary(const std::string& name) {
+  if (name == "split") return BoundaryMode::split;
+  if (name == "keep") return BoundaryMode::keep;
+  throw UsageError(fmt::format("--boundary: expected 'split' or 'keep', got '{}'", name));
+}
+
+const char* boundary_name(BoundaryMode mode) {
+  return mode == BoundaryMode::keep ? "keep" : "split";
+}
+
+CLI::Validator non_negative_integer() {
+  return CLI::Validator(
+      [](const std::string& value) -> std::string {
+        const bool digits = !value.empty() && value.size() <= 19 &&
+                            std::all_of(value.begin(), value.end(),
+                                        [](unsigned char ch) { return std::isdigit(ch) != 0; });
+        return digits ? std::string() : "expected a non-negative integer, got '" + value + "'";
+      },
+      "N>=0");
+}
+
+int run_guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const InputError& e) {  // TopologyError included
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const IoError& e) {  // reading errors were turned into UsageError
+    print_error(e.what());
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    print_error(std::string("internal error: ") + e.what());
+    return kExitInternal;
+  }
+}
+
+}  // namespace delmesh::cli

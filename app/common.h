@@ -1,0 +1,89 @@
+#pragma once
+// Helpers shared by the delmesh commands: exit codes, the error classes that
+// map onto them, path checks, loading a mesh, and writing text atomically.
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "delmesh/core/errors.h"
+#include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/delaunay/make_delaunay.h"
+#include "delmesh/geometry/mesh_geometry.h"
+#include "delmesh/io/mesh_io.h"
+
+namespace delmesh::cli {
+
+/// Process exit codes. `check` uses 1 for "not a Delaunay mesh".
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNotConverged = 3;
+
+/// Bad usage or bad input detected by the CLI itself (exit 2).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Wall-clock seconds since construction.
+class Stopwatch {
+ public:
+  [[nodiscard]] double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+/// Prints "delmesh: error: <message>" on stderr.
+void print_error(std::string_view message);
+/// Prints each warning as "delmesh: warning: <warning>" on stderr.
+void print_warnings(const std::vector<std::string>& warnings);
+
+/// True if both paths name the same file: std::filesystem::equivalent when
+/// both exist, otherwise a comparison of their weakly canonical forms.
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
+/// Checks a mesh output path before any work is done: a known extension, not
+/// the same file as any of `inputs`, and an existing folder to write into.
+/// \throws UsageError or delmesh::InputError (both exit 2).
+void check_output_path(const std::filesystem::path& output,
+                       const std::vector<std::filesystem::path>& inputs);
+
+/// Same for a non-mesh output file (a stats file): no extension check.
+void check_plain_output_path(const std::filesystem::path& output,
+                             const std::vector<std::filesystem::path>& inputs);
+
+/// A mesh read from a file and turned into a halfedge mesh.
+struct LoadedMesh {
+  HalfedgeMesh mesh;
+  Positions positions;
+  std::vector<std::string> warnings;
+  double seconds_read = 0.0;
+  double seconds_build = 0.0;
+};
+
+/// read_mesh + HalfedgeMesh::from_triangles. Read warnings are printed on
+/// stderr. A file that cannot be read is a bad input: IoError from reading is
+/// rethrown as UsageError so that it exits 2.
+LoadedMesh load_mesh(const std::filesystem::path& path);
+
+/// Writes `text` to stdout if `target` is "-", else atomically to the file.
+void write_text(const std::string& target, const std::string& text);
+
+/// "split" or "keep" (validated by the parser) to the enum, and back.
+BoundaryMode parse_boundary(const std::string& name);
+const char* boundary_name(BoundaryMode mode);
+
+/// Runs a command body and maps exceptions to exit codes with one line on
+/// stderr: UsageError and delmesh::InputError (TopologyError included) -> 2,
+/// anything else (IoError while writing, internal errors) -> 1.
+int run_guarded(const std::function<int()>& body);
+
+}  // namespace delmesh::cli

@@ -1,0 +1,186 @@
+// delmesh check, convert and generate.
+
+#include <string>
+#include <vector>
+
+#include "cli_test_util.h"
+#include "delmesh/io/mesh_io.h"
+
+namespace delmesh::cli_test {
+namespace {
+
+// Suite names start with "cli" for ctest -R cli.
+using cli_check = CliTest;
+using cli_convert = CliTest;
+using cli_generate = CliTest;
+
+const std::vector<std::string> kCheckKeys = {
+    "delaunay", "interior_edges", "boundary_edges", "nld_interior_edges", "obtuse_boundary_edges",
+    "ties",     "max_excess_rad", "max_excess_deg", "worst_edge",         "vertices",
+    "edges",    "faces"};
+
+TEST_F(cli_check, NonDelaunayThenDelaunayAfterMake) {
+  const fs::path planar = tmp("planar.obj");
+  ASSERT_EQ(run_delmesh({"generate", "planar-random", "-o", planar.string()}).exit_code, 0);
+
+  const RunResult before = run_delmesh({"check", "--json", planar.string()});
+  EXPECT_EQ(before.exit_code, 1) << before.describe();
+  const nlohmann::json b = parse_json(before.out);
+  for (const auto& key : kCheckKeys) EXPECT_TRUE(b.contains(key)) << "missing key " << key;
+  EXPECT_EQ(b["delaunay"], false);
+  EXPECT_GT(b["nld_interior_edges"].get<int>() + b["obtuse_boundary_edges"].get<int>(), 0);
+  EXPECT_GT(b["max_excess_rad"].get<double>(), 0.0);
+  EXPECT_NEAR(b["max_excess_deg"].get<double>(),
+              b["max_excess_rad"].get<double>() * 180 / 3.14159265358979, 1e-9);
+  ASSERT_TRUE(b["worst_edge"].is_array());
+  EXPECT_EQ(b["worst_edge"].size(), 2u);
+  EXPECT_LT(b["worst_edge"][0].get<int>(), b["vertices"].get<int>());
+
+  const RunResult text = run_delmesh({"check", planar.string()});
+  EXPECT_EQ(text.exit_code, 1);
+  EXPECT_TRUE(contains_ci(text.out, "NOT a Delaunay mesh")) << text.out;
+  EXPECT_TRUE(contains_ci(text.out, "worst edge")) << text.out;
+
+  const fs::path made = tmp("made.obj");
+  const RunResult m = run_delmesh({"make", planar.string(), "-o", made.string(), "-q"});
+  ASSERT_EQ(m.exit_code, 0) << m.describe();
+  const RunResult after = run_delmesh({"check", "--json", made.string()});
+  EXPECT_EQ(after.exit_code, 0) << after.describe();
+  const nlohmann::json a = parse_json(after.out);
+  for (const auto& key : kCheckKeys) EXPECT_TRUE(a.contains(key)) << "missing key " << key;
+  EXPECT_EQ(a["delaunay"], true);
+  EXPECT_TRUE(a["worst_edge"].is_null());
+  EXPECT_EQ(a["max_excess_rad"], 0.0);
+  EXPECT_EQ(run_delmesh({"check", made.string()}).exit_code, 0);
+}
+
+TEST_F(cli_check, UnreadableInputExits2) {
+  EXPECT_EQ(run_delmesh({"check", tmp("missing.obj").string()}).exit_code, 2);
+  write_file(tmp("bad.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 3\n");
+  const RunResult r = run_delmesh({"check", "--json", tmp("bad.obj").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(run_delmesh({"check"}).exit_code, 2);
+}
+
+TEST_F(cli_convert, RoundTripPreservesPositionsBitExactly) {
+  std::vector<fs::path> sources;
+  const fs::path generated = tmp("bumpy.obj");
+  ASSERT_EQ(run_delmesh({"generate", "bumpy-torus", "-o", generated.string()}).exit_code, 0);
+  sources.push_back(generated);
+  if (const auto meshes = meshes_dir()) {
+    for (const char* name :
+         {"spot.obj", "cube_no_bottom.obj", "bob_small.ply", "nefertiti-peyre.off"}) {
+      if (fs::exists(*meshes / name)) sources.push_back(*meshes / name);
+    }
+  }
+  for (const auto& source : sources) {
+    SCOPED_TRACE(source.string());
+    const ReadResult original = read_mesh(source);
+    fs::path current = source;
+    for (const char* ext : {".ply", ".off", ".obj"}) {
+      const fs::path next = tmp(std::string("step") + ext);
+      const RunResult r = run_delmesh({"convert", current.string(), next.string()});
+      ASSERT_EQ(r.exit_code, 0) << r.describe();
+      current = next;
+    }
+    const ReadResult back = read_mesh(current);
+    ASSERT_EQ(back.mesh.positions.size(), original.mesh.positions.size());
+    EXPECT_TRUE(same_positions_prefix(original.mesh.positions, back.mesh.positions,
+                                      original.mesh.positions.size()));
+    EXPECT_EQ(back.mesh.triangles, original.mesh.triangles);
+  }
+}
+
+TEST_F(cli_convert, RefusesToOverwriteItsInput) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const RunResult r = run_delmesh({"convert", in.string(), in.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_EQ(read_bytes(in), nld_diamond_obj());
+  EXPECT_EQ(run_delmesh({"convert", in.string(), tmp("x.unknown").string()}).exit_code, 2);
+  EXPECT_EQ(run_delmesh({"convert", tmp("none.obj").string(), tmp("x.obj").string()}).exit_code, 2);
+  EXPECT_EQ(run_delmesh({"convert", in.string()}).exit_code, 2);
+  EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});
+}
+
+std::vector<std::string> listed_families() {
+  const RunResult r = run_delmesh({"generate", "--list"});
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (start < r.out.size()) {
+    const std::size_t end = r.out.find('\n', start);
+    names.push_back(r.out.substr(start, end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return names;
+}
+
+TEST_F(cli_generate, ListsEveryFamily) {
+  const std::vector<std::string> expected = {"torus-knot", "noisy-sphere",  "thin-slab",
+                                             "cylinder",   "planar-random", "tetrahedron",
+                                             "hemisphere", "bumpy-torus"};
+  EXPECT_EQ(listed_families(), expected);
+  const RunResult j = run_delmesh({"generate", "--list", "--json"});
+  EXPECT_EQ(parse_json(j.out), nlohmann::json(expected));
+}
+
+TEST_F(cli_generate, EveryFamilyWritesAMeshThatConvertAccepts) {
+  for (const auto& family : listed_families()) {
+    SCOPED_TRACE(family);
+    const fs::path out = tmp(family + ".ply");
+    const RunResult g = run_delmesh({"generate", family, "-o", out.string()});
+    ASSERT_EQ(g.exit_code, 0) << g.describe();
+    const RunResult c = run_delmesh({"convert", out.string(), tmp(family + ".obj").string()});
+    EXPECT_EQ(c.exit_code, 0) << c.describe();
+  }
+}
+
+TEST_F(cli_generate, SameSeedSameBytes) {
+  for (const char* family : {"planar-random", "noisy-sphere", "bumpy-torus"}) {
+    SCOPED_TRACE(family);
+    const auto run = [&](const char* seed, const char* name) {
+      const fs::path out = tmp(name);
+      const RunResult r = run_delmesh({"generate", family, "--seed", seed, "-o", out.string()});
+      EXPECT_EQ(r.exit_code, 0) << r.describe();
+      return read_bytes(out);
+    };
+    const std::string a = run("7", "a.obj");
+    const std::string b = run("7", "b.obj");
+    const std::string c = run("8", "c.obj");
+    EXPECT_FALSE(a.empty());
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, c) << "the seed should matter for " << family;
+  }
+}
+
+TEST_F(cli_generate, OptionsAreUsed) {
+  const fs::path small = tmp("small.obj");
+  const fs::path big = tmp("big.obj");
+  ASSERT_EQ(
+      run_delmesh({"generate", "torus-knot", "--faces", "500", "-o", small.string()}).exit_code, 0);
+  ASSERT_EQ(
+      run_delmesh({"generate", "torus-knot", "--faces", "5000", "-o", big.string()}).exit_code, 0);
+  EXPECT_LT(read_mesh(small).mesh.triangles.size(), read_mesh(big).mesh.triangles.size());
+}
+
+TEST_F(cli_generate, UnknownFamilyExits2) {
+  const fs::path out = tmp("x.obj");
+  const RunResult r = run_delmesh({"generate", "klein-bottle", "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "klein-bottle")) << r.describe();
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run_delmesh({"generate", "torus-knot"}).exit_code, 2);        // no -o
+  EXPECT_EQ(run_delmesh({"generate", "-o", out.string()}).exit_code, 2);  // no family
+  EXPECT_EQ(run_delmesh({"generate", "torus-knot", "-o", tmp("x.txt").string()}).exit_code, 2);
+  EXPECT_EQ(run_delmesh({"generate", "torus-knot", "--seed", "-1", "-o", out.string()}).exit_code,
+            2);
+  EXPECT_EQ(run_delmesh({"generate", "torus-knot", "--faces", "-1", "-o", out.string()}).exit_code,
+            2);
+  EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{});
+}
+
+}  // namespace
+}  // namespace delmesh::cli_test

@@ -1,0 +1,292 @@
+// delmesh make: exit codes, statistics, path safety, boundary mode, demo.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "cli_test_util.h"
+#include "delmesh/io/mesh_io.h"
+
+namespace delmesh::cli_test {
+namespace {
+
+const std::vector<std::string> kRequiredStatsKeys = {"input.vertices",
+                                                     "input.edges",
+                                                     "input.faces",
+                                                     "input.isolated_vertices",
+                                                     "output.vertices",
+                                                     "output.edges",
+                                                     "output.faces",
+                                                     "swaps",
+                                                     "passes",
+                                                     "refined.exposed2",
+                                                     "refined.exposed3",
+                                                     "refined.exposed4",
+                                                     "refined.boundary",
+                                                     "refined.feature",
+                                                     "angles.before.min",
+                                                     "angles.before.max",
+                                                     "angles.before.pct_below_30",
+                                                     "angles.before.pct_above_120",
+                                                     "angles.after.min",
+                                                     "angles.after.max",
+                                                     "angles.after.pct_below_30",
+                                                     "angles.after.pct_above_120",
+                                                     "area.before",
+                                                     "area.after",
+                                                     "seconds.read",
+                                                     "seconds.delaunay",
+                                                     "seconds.write",
+                                                     "seconds.total",
+                                                     "converged",
+                                                     "status",
+                                                     "mode",
+                                                     "vertices_added",
+                                                     "nld_edges.before",
+                                                     "nld_edges.after",
+                                                     "input_path",
+                                                     "output_path",
+                                                     "options.feature_threshold",
+                                                     "options.boundary",
+                                                     "options.max_passes"};
+
+using cli_make = CliTest;  // suite names start with "cli" for ctest -R cli
+
+TEST_F(cli_make, StatsToStdoutIsValidJsonWithEveryKey) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const fs::path out = tmp("out.obj");
+  const RunResult r = run_delmesh({"make", in.string(), "-o", out.string(), "--stats", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);  // stdout holds only the JSON
+  ASSERT_TRUE(j.is_object());
+  for (const auto& key : kRequiredStatsKeys) {
+    EXPECT_NE(find_dotted(j, key), nullptr) << "missing key " << key;
+  }
+  EXPECT_TRUE(j["converged"].is_boolean());
+  EXPECT_EQ(j["converged"], true);
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_EQ(j["mode"], "swap");
+  EXPECT_EQ(j["swaps"], 1);
+  EXPECT_EQ(j["input"]["vertices"], 4);
+  EXPECT_EQ(j["input"]["edges"], 5);
+  EXPECT_EQ(j["input"]["faces"], 2);
+  EXPECT_EQ(j["nld_edges"]["before"], 1);
+  EXPECT_EQ(j["nld_edges"]["after"], 0);
+  EXPECT_TRUE(j["options"]["feature_threshold"].is_null());
+  EXPECT_EQ(j["options"]["boundary"], "split");
+  EXPECT_EQ(j["input_path"], in.string());
+  EXPECT_EQ(j["output_path"], out.string());
+  EXPECT_GT(j["angles"]["before"]["max"].get<double>(), j["angles"]["after"]["max"].get<double>());
+  EXPECT_TRUE(contains_ci(r.err, "Delaunay mesh after")) << "summary on stderr: " << r.describe();
+  EXPECT_FALSE(contains_ci(r.err, "pass 1:")) << "no progress lines for a fast run";
+}
+
+TEST_F(cli_make, StatsFileIsWrittenWithoutLeftovers) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const RunResult r =
+      run_delmesh({"make", in.string(), "-o", tmp("out.ply").string(), "--stats",
+                   tmp("stats.json").string(), "--feature-threshold", "0.9", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "") << "--quiet prints nothing on success";
+  EXPECT_EQ(list_dir(tmp()), (std::vector<std::string>{"diamond.obj", "out.ply", "stats.json"}));
+  const nlohmann::json j = parse_json(read_bytes(tmp("stats.json")));
+  EXPECT_EQ(j["options"]["feature_threshold"], 0.9);
+}
+
+TEST_F(cli_make, NotConvergedExits3AndStillWrites) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const fs::path out = tmp("out.obj");
+  const RunResult r = run_delmesh(
+      {"make", in.string(), "-o", out.string(), "--max-passes", "0", "--stats", "-", "--quiet"});
+  EXPECT_EQ(r.exit_code, 3) << r.describe();
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_TRUE(contains_ci(r.err, "not converged")) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["converged"], false);
+  EXPECT_EQ(j["status"], "max_passes_reached");
+  EXPECT_EQ(j["nld_edges"]["after"], 1);
+  // The output is the unchanged input, so check says no.
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 1);
+}
+
+TEST_F(cli_make, MaxOperationsExits3) {
+  const fs::path in = tmp("planar.obj");
+  ASSERT_EQ(run_delmesh({"generate", "planar-random", "-o", in.string()}).exit_code, 0);
+  const fs::path out = tmp("out.obj");
+  const RunResult r = run_delmesh(
+      {"make", in.string(), "-o", out.string(), "--max-operations", "1", "--stats", "-"});
+  const nlohmann::json j = parse_json(r.out);
+  ASSERT_GT(j["nld_edges"]["before"].get<int>(), 1)
+      << "the generated mesh needs more than one swap";
+  EXPECT_EQ(r.exit_code, 3) << r.describe();
+  EXPECT_EQ(j["status"], "max_operations_reached");
+  EXPECT_TRUE(fs::exists(out));
+}
+
+// STL stores floats: make warns, and its exit code says whether the rounded
+// mesh it wrote is still Delaunay.
+TEST_F(cli_make, StlOutputWarnsAndVerifiesTheRoundedMesh) {
+  const fs::path in = tmp("planar.obj");
+  ASSERT_EQ(run_delmesh({"generate", "planar-random", "-o", in.string()}).exit_code, 0);
+  const fs::path out = tmp("out.stl");
+  const RunResult r = run_delmesh({"make", in.string(), "-o", out.string(), "--stats", "-", "-q"});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "warning")) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "float")) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["converged"], true);
+  EXPECT_EQ(j["output_delaunay"], r.exit_code == 0);
+  EXPECT_TRUE(fs::exists(out));
+}
+
+TEST_F(cli_make, InputEqualsOutputIsRefused) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  fs::create_directory(tmp("sub"));
+  for (const std::string& spelling :
+       {in.string(), (tmp("sub") / ".." / "diamond.obj").string(), std::string("diamond.obj")}) {
+    const RunResult r = run_delmesh({"make", in.string(), "-o", spelling}, tmp());
+    EXPECT_EQ(r.exit_code, 2) << spelling << ": " << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "overwrite the input")) << r.describe();
+    EXPECT_EQ(read_bytes(in), nld_diamond_obj()) << "input changed";
+  }
+  // Nor may the stats file be the input.
+  const RunResult s =
+      run_delmesh({"make", in.string(), "-o", tmp("out.obj").string(), "--stats", in.string()});
+  EXPECT_EQ(s.exit_code, 2) << s.describe();
+  EXPECT_EQ(read_bytes(in), nld_diamond_obj());
+  EXPECT_FALSE(fs::exists(tmp("out.obj")));
+}
+
+TEST_F(cli_make, MissingInputExits2) {
+  const fs::path out = tmp("out.obj");
+  const RunResult r = run_delmesh({"make", tmp("nope.obj").string(), "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "nope.obj")) << r.describe();
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(cli_make, UsageErrorsExit2AndWriteNothing) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const std::vector<std::vector<std::string>> cases = {
+      {"make", in.string()},                                          // no -o
+      {"make", in.string(), "-o", tmp("out.xyz").string()},           // unknown extension
+      {"make", tmp("in.txt").string(), "-o", tmp("o.obj").string()},  // unknown input extension
+      {"make", in.string(), "-o", tmp("o.obj").string(), "--boundary", "maybe"},
+      {"make", in.string(), "-o", tmp("o.obj").string(), "--max-passes", "-1"},
+      {"make", in.string(), "-o", tmp("o.obj").string(), "--max-passes", "abc"},
+      {"make", in.string(), "-o", tmp("o.obj").string(), "--max-operations", "-5"},
+      {"make", in.string(), "-o", tmp("o.obj").string(), "--feature-threshold", "high"},
+      {"make", in.string(), "-o", tmp("o.obj").string(), "--no-such-option"},
+      {"make", in.string(), "-o", tmp().string()},  // a folder
+      {"frobnicate"},
+      {},
+  };
+  for (const auto& args : cases) {
+    const RunResult r = run_delmesh(args);
+    EXPECT_EQ(r.exit_code, 2) << ::testing::PrintToString(args) << ": " << r.describe();
+    EXPECT_FALSE(r.err.empty());
+  }
+  EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});
+}
+
+// Decision (documented in `make --help`): a missing output folder is a usage
+// error, detected before any work: exit 2, nothing written.
+TEST_F(cli_make, OutputInMissingFolderExits2) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const fs::path out = tmp("missing") / "out.obj";
+  const RunResult r = run_delmesh({"make", in.string(), "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "does not exist")) << r.describe();
+  EXPECT_FALSE(fs::exists(tmp("missing")));
+  EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});
+  const RunResult s = run_delmesh({"make", in.string(), "-o", tmp("out.obj").string(), "--stats",
+                                   (tmp("missing") / "s.json").string()});
+  EXPECT_EQ(s.exit_code, 2) << s.describe();
+  EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});
+}
+
+TEST_F(cli_make, BoundaryKeepLeavesObtuseBoundaryEdges) {
+  const fs::path hemi = tmp("hemisphere.off");
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", hemi.string()}).exit_code, 0);
+
+  const RunResult input_check = run_delmesh({"check", "--json", hemi.string()});
+  ASSERT_GT(parse_json(input_check.out)["obtuse_boundary_edges"].get<int>(), 0)
+      << "the generated hemisphere should have obtuse boundary edges, else this test is vacuous";
+
+  const fs::path kept = tmp("kept.off");
+  const RunResult k = run_delmesh(
+      {"make", hemi.string(), "-o", kept.string(), "--boundary", "keep", "--stats", "-", "-q"});
+  ASSERT_EQ(k.exit_code, 0) << k.describe();
+  const nlohmann::json kj = parse_json(k.out);
+  EXPECT_EQ(kj["refined"]["boundary"], 0);
+  EXPECT_EQ(kj["options"]["boundary"], "keep");
+  const RunResult check_keep =
+      run_delmesh({"check", "--boundary", "keep", "--json", kept.string()});
+  EXPECT_EQ(check_keep.exit_code, 0) << check_keep.describe();
+  const nlohmann::json ck = parse_json(check_keep.out);
+  EXPECT_EQ(ck["nld_interior_edges"], 0);
+  // The default check also judges boundary edges: it fails exactly when some are obtuse.
+  const RunResult check_default = run_delmesh({"check", kept.string()});
+  EXPECT_EQ(check_default.exit_code, ck["obtuse_boundary_edges"].get<int>() > 0 ? 1 : 0)
+      << check_default.describe();
+
+  const fs::path split = tmp("split.off");
+  const RunResult s = run_delmesh({"make", hemi.string(), "-o", split.string(), "-q"});
+  ASSERT_EQ(s.exit_code, 0) << s.describe();
+  EXPECT_EQ(run_delmesh({"check", split.string()}).exit_code, 0);
+}
+
+TEST_F(cli_make, DemoWritesMeshAndPrintsTableRow) {
+  const RunResult r = run_delmesh({"make", "--quiet"}, tmp());
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const fs::path out = tmp("delmesh-demo.obj");
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_TRUE(contains_ci(r.out, "| Mesh | #E |")) << r.out;
+  EXPECT_TRUE(contains_ci(r.out, "| torus-knot")) << r.out;
+  EXPECT_TRUE(contains_ci(r.out, "n/a |")) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << "header, separator, row:\n"
+                                                             << r.out;
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 0);
+
+  // -o chooses another path.
+  const RunResult o = run_delmesh({"make", "-o", "demo.ply", "-q"}, tmp());
+  EXPECT_EQ(o.exit_code, 0) << o.describe();
+  EXPECT_TRUE(fs::exists(tmp("demo.ply")));
+}
+
+TEST_F(cli_make, TableFlagPrintsRowForAFile) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const RunResult r =
+      run_delmesh({"make", in.string(), "-o", tmp("o.obj").string(), "--table", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_TRUE(contains_ci(r.out, "| diamond.obj | 5 | 1 (20.0%) |")) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;
+}
+
+TEST_F(cli_make, HelpAndVersion) {
+  const RunResult v = run_delmesh({"--version"});
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_TRUE(v.out.starts_with("delmesh ")) << v.out;
+  const RunResult h = run_delmesh({"--help"});
+  EXPECT_EQ(h.exit_code, 0);
+  for (const char* word : {"make", "check", "convert", "generate", "Exit status"}) {
+    EXPECT_TRUE(contains_ci(h.out, word)) << word << "\n" << h.out;
+  }
+  const RunResult m = run_delmesh({"make", "--help"});
+  EXPECT_EQ(m.exit_code, 0);
+  for (const char* word : {"--stats", "--feature-threshold", "--boundary", "--max-passes",
+                           "--max-operations", "--quiet", "Exit status"}) {
+    EXPECT_TRUE(contains_ci(m.out, word)) << word << "\n" << m.out;
+  }
+}
+
+}  // namespace
+}  // namespace delmesh::cli_test

@@ -39,6 +39,7 @@ struct MakeArgs {
   bool quiet = false;
   bool table = false;
   bool measure_error = false;
+  std::size_t error_samples = 0;
   CLI::Option* feature_threshold_option = nullptr;
 };
 
@@ -255,7 +256,8 @@ int run_make(const MakeArgs& args) {
   std::optional<DistanceReport> error;
   if (args.measure_error) {
     const Stopwatch error_clock;
-    error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(), triangles);
+    error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(), triangles,
+                          {.samples = args.error_samples});
     timings.error = error_clock.seconds();
   }
 
@@ -355,6 +357,11 @@ Command add_make_command(CLI::App& parent) {
                 "Measure the geometric error against the input, Metro-style (symmetric Hausdorff, "
                 "mean and RMS distance in % of the input's bounding-box diagonal): adds 'error' to "
                 "the stats and fills the Error column of --table");
+  app->add_option("--error-samples", args->error_samples,
+                  "With --measure-error: area samples per mesh; 0 = max(10 x faces, 100000)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N")
+      ->capture_default_str();
   app->add_flag("--table", args->table,
                 "Print a Markdown row in the columns of Table 1 on stdout (always on for the "
                 "demo; on stderr when --stats -)");

@@ -243,6 +243,34 @@ TEST_F(cli_make, BoundaryKeepLeavesObtuseBoundaryEdges) {
   EXPECT_EQ(run_delmesh({"check", split.string()}).exit_code, 0);
 }
 
+TEST_F(cli_make, MeasureErrorIsZeroForPlanarSwapsAndPositiveForFolds) {
+  // Planar swaps with the boundary kept do not move the surface: no error.
+  const fs::path plane = tmp("plane.off");
+  ASSERT_EQ(run_delmesh({"generate", "planar-random", "-o", plane.string(), "--seed", "3"}).exit_code, 0);
+  const fs::path out = tmp("plane_out.off");
+  const RunResult p = run_delmesh({"make", plane.string(), "-o", out.string(), "--boundary", "keep",
+                                   "--measure-error", "--error-samples", "20000", "--stats", "-", "-q"});
+  ASSERT_EQ(p.exit_code, 0) << p.describe();
+  const nlohmann::json pj = parse_json(p.out);
+  ASSERT_GT(pj["swaps"].get<int>(), 0) << "the planar mesh should need swaps";
+  for (const char* key : {"error.hausdorff_pct", "error.mean_pct", "error.rms_pct"})
+    ASSERT_NE(find_dotted(pj, key), nullptr) << key;
+  EXPECT_LT(pj["error"]["hausdorff_pct"].get<double>(), 1e-9);
+
+  // Swaps across folds of the coarse knot move the surface.
+  const fs::path knot = tmp("knot.off");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", knot.string()}).exit_code, 0);
+  const fs::path kout = tmp("knot_out.off");
+  const RunResult k = run_delmesh(
+      {"make", knot.string(), "-o", kout.string(), "--measure-error", "--error-samples", "20000",
+       "--stats", "-", "-q"});
+  ASSERT_EQ(k.exit_code, 0) << k.describe();
+  const nlohmann::json kj = parse_json(k.out);
+  EXPECT_GT(kj["error"]["hausdorff_pct"].get<double>(), 0.01);
+  EXPECT_GE(kj["error"]["hausdorff_pct"].get<double>(), kj["error"]["rms_pct"].get<double>());
+  EXPECT_GE(kj["error"]["rms_pct"].get<double>(), kj["error"]["mean_pct"].get<double>());
+}
+
 TEST_F(cli_make, DemoWritesMeshAndPrintsTableRow) {
   const RunResult r = run_delmesh({"make", "--quiet"}, tmp());
   ASSERT_EQ(r.exit_code, 0) << r.describe();

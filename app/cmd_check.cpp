@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "common.h"
 #include "delmesh/delaunay/check.h"
+#include "delmesh/intrinsic/intrinsic_delaunay.h"
 
 namespace delmesh::cli {
 
@@ -24,6 +25,7 @@ struct CheckArgs {
   std::string mesh;
   bool json = false;
   std::string boundary = "split";
+  bool intrinsic = false;
 };
 
 int run_check(const CheckArgs& args) {
@@ -44,8 +46,13 @@ int run_check(const CheckArgs& args) {
                              mesh.is_boundary(r.worst_edge) ? "boundary" : "interior");
   }
 
+  // --intrinsic: how far the mesh is from its own intrinsic Delaunay
+  // triangulation (0 flips for a Delaunay mesh, ties aside).
+  IntrinsicReport idt;
+  if (args.intrinsic) idt = intrinsic_delaunay(mesh, loaded.positions);
+
   if (args.json) {
-    const json j = {{"path", args.mesh},
+    json j = {{"path", args.mesh},
                     {"delaunay", r.is_delaunay},
                     {"boundary", boundary_name(mode)},
                     {"vertices", mesh.num_vertices()},
@@ -59,6 +66,10 @@ int run_check(const CheckArgs& args) {
                     {"max_excess_rad", r.max_excess_rad},
                     {"max_excess_deg", max_excess_deg},
                     {"worst_edge", worst}};
+    if (args.intrinsic) {
+      j["intrinsic_flips"] = idt.flips;
+      j["intrinsic_status"] = to_string(idt.status);
+    }
     std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
     std::cout << fmt::format(
@@ -73,8 +84,13 @@ int run_check(const CheckArgs& args) {
                      mesh.num_vertices(), mesh.num_edges(), mesh.num_faces(), r.interior_edges,
                      r.nld_interior_edges, r.boundary_edges, r.obtuse_boundary_edges,
                      mode == BoundaryMode::keep ? " (allowed: --boundary keep)" : "", r.ties,
-                     r.max_excess_rad, max_excess_deg, worst_text)
-              << std::flush;
+                     r.max_excess_rad, max_excess_deg, worst_text);
+    if (args.intrinsic) {
+      std::cout << fmt::format("  intrinsic flips to the intrinsic Delaunay triangulation: {}{}\n",
+                               idt.flips,
+                               idt.converged() ? "" : " (stopped at the flip bound)");
+    }
+    std::cout << std::flush;
   }
   return r.is_delaunay ? kExitOk : 1;
 }
@@ -94,6 +110,10 @@ Command add_check_command(CLI::App& parent) {
                 "Print JSON on stdout: delaunay, vertices, edges, faces, interior_edges, "
                 "boundary_edges, nld_interior_edges, obtuse_boundary_edges, ties, max_excess_rad, "
                 "max_excess_deg, worst_edge ([a, b] vertex indices or null), boundary, path");
+  app->add_flag("--intrinsic", args->intrinsic,
+                "Also run the intrinsic Delaunay algorithm (edge flips on lengths) and report how "
+                "many intrinsic flips the mesh needs (0 for a Delaunay mesh, ties aside); JSON "
+                "adds intrinsic_flips and intrinsic_status");
   app->add_option("--boundary", args->boundary,
                   "'split' (default): obtuse boundary edges fail the check; 'keep': they are "
                   "counted but allowed (as produced by make --boundary keep)")

@@ -13,6 +13,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "make_report.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/generate/generate.h"
 #include "delmesh/stats/angle_stats.h"
@@ -23,7 +24,6 @@ namespace delmesh::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;  // keys in a readable order
 
 constexpr const char* kDemoOutput = "delmesh-demo.obj";
 constexpr double kProgressDelaySeconds = 1.0;
@@ -72,98 +72,6 @@ class ProgressPrinter {
   bool live_ = false;
   std::vector<std::string> held_;
 };
-
-json counts_json(const MeshCounts& c) {
-  return {{"vertices", c.vertices},
-          {"edges", c.edges},
-          {"faces", c.faces},
-          {"isolated_vertices", c.isolated_vertices}};
-}
-
-json angles_json(const AngleStats& a) {
-  return {{"min", a.min_deg},
-          {"max", a.max_deg},
-          {"pct_below_30", a.pct_below_30},
-          {"pct_above_120", a.pct_above_120},
-          {"corners", a.corners}};
-}
-
-double percent(std::size_t part, std::size_t whole) {
-  return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
-}
-
-struct Timings {
-  double read = 0.0;  // reading the file, or generating the demo mesh
-  double build = 0.0;
-  double delaunay = 0.0;
-  double write = 0.0;
-  double error = 0.0;
-};
-
-json stats_json(const MakeArgs& args, const fs::path& output, const MakeDelaunayOptions& options,
-                const MakeDelaunayReport& r, const Timings& t, double total_seconds,
-                const std::vector<std::string>& warnings) {
-  json j;
-  j["version"] = DELMESH_VERSION;
-  j["status"] = to_string(r.status);
-  j["converged"] = r.converged();
-  j["mode"] = "swap";
-  if (args.input.empty()) {
-    j["input_path"] = nullptr;
-    j["input_generated"] = {{"family", to_string(Family::torus_knot)}, {"options", "defaults"}};
-  } else {
-    j["input_path"] = args.input;
-  }
-  j["output_path"] = output.string();
-  j["input"] = counts_json(r.input);
-  j["output"] = counts_json(r.output);
-  j["swaps"] = r.swaps;
-  j["passes"] = r.passes;
-  j["vertices_added"] = r.vertices_added;
-  j["refined"] = {{"exposed2", r.refined.exposed2}, {"exposed3", r.refined.exposed3},
-                  {"exposed4", r.refined.exposed4}, {"boundary", r.refined.boundary},
-                  {"feature", r.refined.feature},   {"total", r.refined.total()}};
-  j["nld_edges"] = {{"before", r.nld_edges_before}, {"after", r.nld_edges_remaining}};
-  j["angles"] = {{"before", angles_json(r.angles_before)}, {"after", angles_json(r.angles_after)}};
-  j["area"] = {{"before", r.area_before}, {"after", r.area_after}};
-  j["seconds"] = {
-      {"read", t.read},         {"build", t.build},           {"delaunay", t.delaunay},
-      {"swap", r.seconds_swap}, {"refine", r.seconds_refine}, {"verify", r.seconds_verify},
-      {"write", t.write},       {"total", total_seconds}};
-  json opts;
-  if (args.feature_threshold_option->count() > 0) {
-    opts["feature_threshold"] = options.feature_threshold;
-  } else {
-    opts["feature_threshold"] = nullptr;
-  }
-  opts["boundary"] = boundary_name(options.boundary);
-  opts["max_passes"] = options.max_passes;
-  opts["max_operations"] = options.max_operations;  // 0: the library's default bound
-  j["options"] = std::move(opts);
-  j["warnings"] = warnings;
-  return j;
-}
-
-// The columns of Table 1 (Section 5), plus vertices added and time. The
-// geometric error column comes later.
-std::string table_text(const std::string& name, const MakeDelaunayReport& r, double seconds,
-                       const std::optional<DistanceReport>& error) {
-  const AngleStats& b = r.angles_before;
-  const AngleStats& a = r.angles_after;
-  std::string text =
-      "| Mesh | #E | Swaps (# %) | #P | #3/2-exp | Min angle before/after | Max angle "
-      "before/after | % Small before/after | % Large before/after | Vertices added | Seconds | "
-      "Error |\n"
-      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  text += fmt::format(
-      "| {} | {} | {} ({:.1f}%) | {} | {}/{} | {:.1f} / {:.1f} | {:.1f} / {:.1f} | {:.1f} / {:.1f} "
-      "| {:.1f} / {:.1f} | {} | {:.2f} | {} |\n",
-      name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
-      r.refined.exposed3 + r.refined.exposed4, r.refined.exposed2, b.min_deg, a.min_deg, b.max_deg,
-      a.max_deg, b.pct_below_30, a.pct_below_30, b.pct_above_120, a.pct_above_120, r.vertices_added,
-      seconds, error ? fmt::format("{:.3f}%", error->hausdorff_pct) : std::string("n/a"));
-  return text;
-}
 
 int run_make(const MakeArgs& args) {
   const Stopwatch clock;
@@ -262,13 +170,11 @@ int run_make(const MakeArgs& args) {
   }
 
   if (!args.stats.empty()) {
-    json j = stats_json(args, output, options, report, timings, clock.seconds(), warnings);
+    json j = stats_json(args.input, output, options, args.feature_threshold_option->count() > 0,
+                        report, timings, clock.seconds(), warnings);
     j["output_delaunay"] = output_delaunay;
     if (error) {
-      j["error"] = {{"hausdorff_pct", error->hausdorff_pct}, {"mean_pct", error->mean_pct},
-                    {"rms_pct", error->rms_pct},             {"hausdorff", error->hausdorff},
-                    {"forward", error->forward.max},         {"backward", error->backward.max},
-                    {"samples", error->forward.samples + error->backward.samples}};
+      j["error"] = error_json(*error);
       j["seconds"]["error"] = timings.error;
     }
     write_text(args.stats, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
@@ -277,7 +183,7 @@ int run_make(const MakeArgs& args) {
   if (demo || args.table) {
     const std::string name =
         demo ? std::string("torus-knot (demo)") : fs::path(args.input).filename().string();
-    const std::string text = table_text(name, report, clock.seconds(), error);
+    const std::string text = table_header() + table_row(name, report, clock.seconds(), error);
     // Keep stdout pure JSON when the statistics go there.
     (stats_to_stdout ? std::cerr : std::cout) << text << std::flush;
   }

@@ -23,5 +23,7 @@ Command add_check_command(CLI::App& parent);
 Command add_convert_command(CLI::App& parent);
 Command add_generate_command(CLI::App& parent);
 Command add_distance_command(CLI::App& parent);
+Command add_idt_command(CLI::App& parent);
+Command add_table_command(CLI::App& parent);
 
 }  // namespace delmesh::cli

@@ -1,0 +1,161 @@
+// delmesh table: make (without writing) on several meshes and print one row
+// per mesh in the columns of Table 1 (Section 5), as Markdown, CSV or JSON.
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "common.h"
+#include "make_report.h"
+
+namespace delmesh::cli {
+namespace {
+
+struct TableArgs {
+  std::vector<std::string> meshes;
+  double feature_threshold = 0.0;
+  std::string boundary = "split";
+  int max_passes = MakeDelaunayOptions{}.max_passes;
+  std::size_t max_operations = 0;
+  std::string format = "md";
+  bool no_error = false;
+  std::size_t error_samples = 0;
+  CLI::Option* feature_threshold_option = nullptr;
+};
+
+std::string csv_header() {
+  return "mesh,edges,swaps,swaps_pct,passes,exposed3,exposed4,exposed2,boundary_splits,"
+         "feature_splits,min_before,min_after,max_before,max_after,small_before,small_after,"
+         "large_before,large_after,vertices_added,seconds,hausdorff_pct,converged\n";
+}
+
+std::string csv_row(const std::string& name, const MakeDelaunayReport& r, double seconds,
+                    const std::optional<DistanceReport>& error) {
+  const AngleStats& b = r.angles_before;
+  const AngleStats& a = r.angles_after;
+  return fmt::format("{},{},{},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},"
+                     "{:.3f},{:.3f},{},{:.4f},{},{}\n",
+                     name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
+                     r.refined.exposed3, r.refined.exposed4, r.refined.exposed2, r.refined.boundary,
+                     r.refined.feature, b.min_deg, a.min_deg, b.max_deg, a.max_deg, b.pct_below_30,
+                     a.pct_below_30, b.pct_above_120, a.pct_above_120, r.vertices_added, seconds,
+                     error ? fmt::format("{:.5f}", error->hausdorff_pct) : std::string(),
+                     r.converged() ? "true" : "false");
+}
+
+int run_table(const TableArgs& args) {
+  MakeDelaunayOptions options;
+  const bool threshold_set = args.feature_threshold_option->count() > 0;
+  if (threshold_set) options.feature_threshold = args.feature_threshold;
+  options.boundary = parse_boundary(args.boundary);
+  options.max_passes = args.max_passes;
+  options.max_operations = args.max_operations;
+
+  std::string text = args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
+  json list = json::array();
+  int exit_code = kExitOk;
+  for (std::size_t i = 0; i < args.meshes.size(); ++i) {
+    const std::string& path = args.meshes[i];
+    const std::string name = std::filesystem::path(path).filename().string();
+    const Stopwatch clock;
+    try {
+      LoadedMesh loaded = load_mesh(path);
+      Timings timings{loaded.seconds_read, loaded.seconds_build};
+      std::vector<Vec3> input_positions;
+      std::vector<Triangle> input_triangles;
+      if (!args.no_error) {
+        input_positions = loaded.positions.raw();
+        input_triangles = loaded.mesh.triangles();
+      }
+      const Stopwatch delaunay_clock;
+      const MakeDelaunayReport report = make_delaunay(loaded.mesh, loaded.positions, options);
+      timings.delaunay = delaunay_clock.seconds();
+      std::optional<DistanceReport> error;
+      if (!args.no_error) {
+        const Stopwatch error_clock;
+        error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(),
+                              loaded.mesh.triangles(), {.samples = args.error_samples});
+        timings.error = error_clock.seconds();
+      }
+      if (!report.converged()) exit_code = std::max(exit_code, kExitNotConverged);
+      std::cerr << fmt::format("[{}/{}] {}: {} edges, {} swaps, {} passes, {} vertices added, {}, "
+                               "{:.2f} s\n",
+                               i + 1, args.meshes.size(), name, report.input.edges, report.swaps,
+                               report.passes, report.vertices_added, to_string(report.status),
+                               clock.seconds())
+                << std::flush;
+      if (args.format == "md") {
+        text += table_row(name, report, timings.delaunay, error);
+      } else if (args.format == "csv") {
+        text += csv_row(name, report, timings.delaunay, error);
+      } else {
+        json j = stats_json(path, {}, options, threshold_set, report, timings, clock.seconds(),
+                            loaded.warnings);
+        j.erase("output_path");
+        if (error) {
+          j["error"] = error_json(*error);
+          j["seconds"]["error"] = timings.error;
+        }
+        json entry = {{"mesh", path}};
+        entry.update(j);
+        list.push_back(std::move(entry));
+      }
+    } catch (const UsageError& e) {
+      print_error(fmt::format("{}: skipped: {}", path, e.what()));
+      exit_code = kExitBadInput;
+    } catch (const InputError& e) {
+      print_error(fmt::format("{}: skipped: {}", path, e.what()));
+      exit_code = kExitBadInput;
+    }
+  }
+  if (args.format == "json") text = list.dump(2) + "\n";
+  std::cout << text << std::flush;
+  return exit_code;
+}
+
+}  // namespace
+
+Command add_table_command(CLI::App& parent) {
+  auto args = std::make_shared<TableArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "table", "Run make (without writing) on each mesh and print one row per mesh in the columns "
+               "of the paper's Table 1, plus vertices added, seconds and the Metro-style error");
+  app->add_option("MESH", args->meshes, "Meshes (.obj .off .ply .stl)")
+      ->type_name("PATH")
+      ->required();
+  args->feature_threshold_option =
+      app->add_option("--feature-threshold", args->feature_threshold,
+                      "As for make: split instead of swap below this normal dot product")
+          ->type_name("T");
+  app->add_option("--boundary", args->boundary, "As for make: 'split' (default) or 'keep'")
+      ->check(CLI::IsMember({"split", "keep"}))
+      ->type_name("MODE");
+  app->add_option("--max-passes", args->max_passes, "As for make")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N")
+      ->capture_default_str();
+  app->add_option("--max-operations", args->max_operations, "As for make; 0 = automatic")
+      ->type_name("N")
+      ->capture_default_str();
+  app->add_option("--format", args->format,
+                  "md (Markdown table, default), csv, or json (a list with one object per mesh: "
+                  "'mesh' and the keys of make --stats)")
+      ->check(CLI::IsMember({"md", "csv", "json"}));
+  app->add_flag("--no-error", args->no_error, "Skip the geometric error (faster)");
+  app->add_option("--error-samples", args->error_samples,
+                  "Area samples per mesh for the error; 0 = max(10 x faces, 100000)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N");
+  app->footer(
+      "A progress line per mesh goes to stderr. Exit status: 0 all converged; 2 a mesh could not "
+      "be read or is invalid (it is skipped, the others are still reported); 3 a mesh did not "
+      "converge; 1 internal error.");
+  return {app, [args] { return run_guarded([&] { return run_table(*args); }); }};
+}
+
+}  // namespace delmesh::cli

@@ -1,0 +1,110 @@
+// The make statistics and the Table 1 row, shared by make and table.
+
+#include "make_report.h"
+
+#include <fmt/format.h>
+
+#include "common.h"
+#include "delmesh/generate/generate.h"
+
+namespace delmesh::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+json counts_json(const MeshCounts& c) {
+  return {{"vertices", c.vertices},
+          {"edges", c.edges},
+          {"faces", c.faces},
+          {"isolated_vertices", c.isolated_vertices}};
+}
+
+json angles_json(const AngleStats& a) {
+  return {{"min", a.min_deg},
+          {"max", a.max_deg},
+          {"pct_below_30", a.pct_below_30},
+          {"pct_above_120", a.pct_above_120},
+          {"corners", a.corners}};
+}
+
+}  // namespace
+
+double percent(std::size_t part, std::size_t whole) {
+  return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
+}
+
+
+
+json stats_json(const std::string& input, const fs::path& output, const MakeDelaunayOptions& options,
+                bool feature_threshold_set, const MakeDelaunayReport& r, const Timings& t,
+                double total_seconds, const std::vector<std::string>& warnings) {
+  json j;
+  j["version"] = DELMESH_VERSION;
+  j["status"] = to_string(r.status);
+  j["converged"] = r.converged();
+  j["mode"] = "swap";
+  if (input.empty()) {
+    j["input_path"] = nullptr;
+    j["input_generated"] = {{"family", to_string(Family::torus_knot)}, {"options", "defaults"}};
+  } else {
+    j["input_path"] = input;
+  }
+  j["output_path"] = output.string();
+  j["input"] = counts_json(r.input);
+  j["output"] = counts_json(r.output);
+  j["swaps"] = r.swaps;
+  j["passes"] = r.passes;
+  j["vertices_added"] = r.vertices_added;
+  j["refined"] = {{"exposed2", r.refined.exposed2}, {"exposed3", r.refined.exposed3},
+                  {"exposed4", r.refined.exposed4}, {"boundary", r.refined.boundary},
+                  {"feature", r.refined.feature},   {"total", r.refined.total()}};
+  j["nld_edges"] = {{"before", r.nld_edges_before}, {"after", r.nld_edges_remaining}};
+  j["angles"] = {{"before", angles_json(r.angles_before)}, {"after", angles_json(r.angles_after)}};
+  j["area"] = {{"before", r.area_before}, {"after", r.area_after}};
+  j["seconds"] = {
+      {"read", t.read},         {"build", t.build},           {"delaunay", t.delaunay},
+      {"swap", r.seconds_swap}, {"refine", r.seconds_refine}, {"verify", r.seconds_verify},
+      {"write", t.write},       {"total", total_seconds}};
+  json opts;
+  if (feature_threshold_set) {
+    opts["feature_threshold"] = options.feature_threshold;
+  } else {
+    opts["feature_threshold"] = nullptr;
+  }
+  opts["boundary"] = boundary_name(options.boundary);
+  opts["max_passes"] = options.max_passes;
+  opts["max_operations"] = options.max_operations;  // 0: the library's default bound
+  j["options"] = std::move(opts);
+  j["warnings"] = warnings;
+  return j;
+}
+
+std::string table_header() {
+  return "| Mesh | #E | Swaps (# %) | #P | #3/2-exp | Min angle before/after | Max angle "
+         "before/after | % Small before/after | % Large before/after | Vertices added | Seconds | "
+         "Error |\n"
+         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+}
+
+// #3/2-exp counts 3- and 4-exposed repairs, then 2-exposed ones, as Table 1.
+std::string table_row(const std::string& name, const MakeDelaunayReport& r, double seconds,
+                      const std::optional<DistanceReport>& error) {
+  const AngleStats& b = r.angles_before;
+  const AngleStats& a = r.angles_after;
+  return fmt::format(
+      "| {} | {} | {} ({:.1f}%) | {} | {}/{} | {:.1f} / {:.1f} | {:.1f} / {:.1f} | {:.1f} / {:.1f} "
+      "| {:.1f} / {:.1f} | {} | {:.2f} | {} |\n",
+      name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
+      r.refined.exposed3 + r.refined.exposed4, r.refined.exposed2, b.min_deg, a.min_deg, b.max_deg,
+      a.max_deg, b.pct_below_30, a.pct_below_30, b.pct_above_120, a.pct_above_120, r.vertices_added,
+      seconds, error ? fmt::format("{:.3f}%", error->hausdorff_pct) : std::string("n/a"));
+}
+
+json error_json(const DistanceReport& error) {
+  return {{"hausdorff_pct", error.hausdorff_pct}, {"mean_pct", error.mean_pct},
+          {"rms_pct", error.rms_pct},             {"hausdorff", error.hausdorff},
+          {"forward", error.forward.max},         {"backward", error.backward.max},
+          {"samples", error.forward.samples + error.backward.samples}};
+}
+
+}  // namespace delmesh::cli

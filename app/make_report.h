@@ -1,0 +1,43 @@
+#pragma once
+// What make and table report: the stats JSON (keys fixed by the issues) and
+// the row in the columns of Table 1 (Section 5).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "delmesh/delaunay/make_delaunay.h"
+#include "delmesh/stats/distance.h"
+
+namespace delmesh::cli {
+
+using json = nlohmann::ordered_json;  // keys in a readable order
+
+struct Timings {
+  double read = 0.0;  // reading the file, or generating the demo mesh
+  double build = 0.0;
+  double delaunay = 0.0;
+  double write = 0.0;
+  double error = 0.0;
+};
+
+double percent(std::size_t part, std::size_t whole);
+
+/// The make --stats object. `input` empty means the demo mesh.
+json stats_json(const std::string& input, const std::filesystem::path& output,
+                const MakeDelaunayOptions& options, bool feature_threshold_set,
+                const MakeDelaunayReport& r, const Timings& t, double total_seconds,
+                const std::vector<std::string>& warnings);
+
+/// The "error" object of the stats (Metro-style, against the input).
+json error_json(const DistanceReport& error);
+
+/// Markdown header (two lines) and one row in the columns of Table 1.
+std::string table_header();
+std::string table_row(const std::string& name, const MakeDelaunayReport& r, double seconds,
+                      const std::optional<DistanceReport>& error);
+
+}  // namespace delmesh::cli

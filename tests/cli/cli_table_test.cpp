@@ -1,0 +1,57 @@
+// delmesh table: one row per mesh, the keys of make --stats in JSON, and a
+// bad mesh skipped with exit 2 while the others are still reported.
+
+#include <string>
+
+#include "cli_test_util.h"
+
+namespace delmesh::cli_test {
+namespace {
+
+using cli_table = CliTest;
+
+TEST_F(cli_table, JsonHasOneObjectPerMeshWithMakeKeys) {
+  const fs::path a = tmp("knot.off"), b = tmp("hemi.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
+  const RunResult r = run_delmesh(
+      {"table", a.string(), b.string(), "--format", "json", "--error-samples", "5000"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["mesh"], a.string());
+  EXPECT_EQ(j[1]["mesh"], b.string());
+  for (const auto& row : j) {
+    for (const char* key : {"input.edges", "swaps", "passes", "refined.exposed2", "refined.exposed3",
+                            "angles.before.min", "angles.after.max", "converged", "error.hausdorff_pct"})
+      EXPECT_NE(find_dotted(row, key), nullptr) << key;
+    EXPECT_TRUE(row["converged"].get<bool>());
+  }
+  // The same run as make gives the same counts.
+  const RunResult m = run_delmesh({"make", a.string(), "-o", tmp("k.obj").string(), "--stats", "-", "-q"});
+  ASSERT_EQ(m.exit_code, 0) << m.describe();
+  const nlohmann::json mj = parse_json(m.out);
+  EXPECT_EQ(mj["swaps"], j[0]["swaps"]);
+  EXPECT_EQ(mj["output"]["vertices"], j[0]["output"]["vertices"]);
+  // One progress line per mesh on stderr.
+  EXPECT_NE(r.err.find("[1/2]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[2/2]"), std::string::npos) << r.err;
+}
+
+TEST_F(cli_table, MarkdownRowsAndBadMeshSkipped) {
+  const fs::path a = tmp("slab.off"), bad = tmp("bad.obj");
+  ASSERT_EQ(run_delmesh({"generate", "thin-slab", "-o", a.string()}).exit_code, 0);
+  write_file(bad, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 3\n");
+  const RunResult r = run_delmesh({"table", a.string(), bad.string(), "--no-error"});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  // Header, separator and one row.
+  std::size_t rows = 0;
+  for (std::size_t p = r.out.find('\n'); p != std::string::npos; p = r.out.find('\n', p + 1)) ++rows;
+  EXPECT_EQ(rows, 3u) << r.out;
+  EXPECT_NE(r.out.find("| slab.off |"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("bad.obj"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace delmesh::cli_test

@@ -129,6 +129,34 @@ TEST(HalfedgeMesh, RandomFlipsAndSplitsKeepInvariants) {
   }
 }
 
+TEST(HalfedgeMesh, FlipUncheckedMakesADeltaComplex) {
+  // Every edge of a tetrahedron joins its two apexes' edge already: flipping
+  // it anyway creates a second edge between them (Definition 2 allows it).
+  auto m = build(test::regular_tetrahedron());
+  const Edge e(0);
+  ASSERT_FALSE(m.mesh.can_flip(e));
+  ASSERT_TRUE(m.mesh.can_flip_topologically(e));
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  const Vertex c = m.mesh.tip(m.mesh.next(h));
+  const Vertex d = m.mesh.tip(m.mesh.next(HalfedgeMesh::twin(h)));
+  m.mesh.flip_unchecked(e);
+  EXPECT_TRUE(validate(m.mesh, {.allow_delta_complex = true}).ok())
+      << validate(m.mesh, {.allow_delta_complex = true}).to_string();
+  const std::string strict = validation_problems(m.mesh);
+  EXPECT_NE(strict.find("more than one edge"), std::string::npos) << strict;
+  std::size_t cd_edges = 0;
+  for (std::uint32_t i = 0; i < m.mesh.num_edges(); ++i) {
+    const Halfedge g = HalfedgeMesh::halfedge(Edge(i), 0);
+    const Vertex a = m.mesh.tail(g), b = m.mesh.tip(g);
+    cd_edges += (a == c && b == d) || (a == d && b == c);
+  }
+  EXPECT_EQ(cd_edges, 2u);
+  // A boundary edge can never be flipped.
+  auto fan = build(test::fan(4));
+  for (std::uint32_t i = 0; i < fan.mesh.num_edges(); ++i)
+    EXPECT_EQ(fan.mesh.can_flip_topologically(Edge(i)), !fan.mesh.is_boundary(Edge(i)));
+}
+
 TEST(HalfedgeMesh, IsolatedVerticesAreKept) {
   IndexedMesh in = test::regular_tetrahedron();
   in.positions.emplace_back(5, 5, 5);

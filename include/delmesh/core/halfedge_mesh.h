@@ -106,6 +106,19 @@ public:
   ///     |     d               d     |
   void flip(Edge e);
 
+  /// True if e is an interior edge whose two sides are different faces: the
+  /// condition for a flip in a Delta-complex (intrinsic triangulations), where
+  /// the flipped edge may join two already joined vertices or a vertex to
+  /// itself (Definition 2).
+  [[nodiscard]] bool can_flip_topologically(Edge e) const;
+
+  /// flip() without the simplicial-complex checks: the result may have
+  /// several edges between two vertices or an edge from a vertex to itself.
+  /// For intrinsic triangulations; validate such a mesh with
+  /// ValidateOptions::allow_delta_complex.
+  /// \pre can_flip_topologically(e) (asserted).
+  void flip_unchecked(Edge e);
+
   /// Splits edge e = [a, b] (a = tail(halfedge(e, 0))) at a new vertex m,
   /// appended with index num_vertices(). Every face at e is split in two.
   /// halfedge(e, 0) keeps its index and now runs a -> m; the new edge [m, b]

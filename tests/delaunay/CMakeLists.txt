@@ -1,1 +1,7 @@
 # tests for delaunay
+delmesh_add_test(delaunay_tests
+  make_delaunay_test.cpp
+  check_test.cpp
+  planar_oracle_test.cpp
+  properties_test.cpp)
+target_include_directories(delaunay_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -57,27 +57,59 @@ IndexedMesh spike() {
   return m;
 }
 
+namespace {
+
+// Circumcentre of triangle (a, b, c) in its plane.
+Vec3 circumcentre(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, n = ab.cross(ac);
+  return a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) /
+                 (2.0 * n.squaredNorm());
+}
+
+}  // namespace
+
 IndexedMesh thin_slab() {
-  // A closed triangular prism along x, length 10, thin cross-section.
+  // A closed, thin triangular tube along x with three strands: A on the x axis
+  // at even x, B and C at odd x, close to A (distance about 0.32 for edges of
+  // length 2). Every edge [a_i, a_i+1] sees b_i and c_i under obtuse angles
+  // (NLD), and its opposing edge [b_i, c_i] is a rung of the B-C strip whose
+  // faces contain neither a_i nor a_i+1: a 2-exposed swap tet (Figure 4a).
+  // Each end loop (a, b, c) is closed by three faces around a cap vertex
+  // above the loop's circumcentre, so the cap's edges are locally Delaunay.
   IndexedMesh m;
-  const double w = 0.3, hgt = 0.05;
-  const int n = 4;  // rings
+  constexpr int n = 4;  // segments of strand A
+  const double w = 0.3, hgt = 0.1;
+  auto a = [](int i) { return static_cast<std::uint32_t>(i); };
+  auto b = [](int j) { return static_cast<std::uint32_t>(n + 1 + j); };
+  auto c = [](int j) { return static_cast<std::uint32_t>(2 * n + 1 + j); };
+  const auto s = static_cast<std::uint32_t>(3 * n + 1), t = s + 1;
+  for (int i = 0; i <= n; ++i) m.positions.emplace_back(2.0 * i, 0.0, 0.0);
+  for (int j = 0; j < n; ++j) m.positions.emplace_back(2.0 * j + 1, -w, hgt);
+  for (int j = 0; j < n; ++j) m.positions.emplace_back(2.0 * j + 1, w, hgt);
+  auto cap_vertex = [&](std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+    const Vec3 &pi = m.positions[i], &pj = m.positions[j], &pk = m.positions[k];
+    return Vec3(circumcentre(pi, pj, pk) + 0.2 * (pj - pi).cross(pk - pi).normalized());
+  };
+  const Vec3 cap_s = cap_vertex(a(0), b(0), c(0));
+  const Vec3 cap_t = cap_vertex(a(n), c(n - 1), b(n - 1));
+  m.positions.push_back(cap_s);
+  m.positions.push_back(cap_t);
   for (int i = 0; i < n; ++i) {
-    const double x = 10.0 * i / (n - 1);
-    m.positions.emplace_back(x, -w, 0.0);
-    m.positions.emplace_back(x, w, 0.0);
-    m.positions.emplace_back(x, 0.0, hgt);
+    m.triangles.push_back({a(i), a(i + 1), b(i)});  // A-B strip
+    m.triangles.push_back({a(i + 1), a(i), c(i)});  // C-A strip
   }
-  auto id = [](int ring, int k) { return static_cast<std::uint32_t>(3 * ring + k); };
-  for (int i = 0; i + 1 < n; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      const int k1 = (k + 1) % 3;
-      m.triangles.push_back({id(i, k), id(i + 1, k1), id(i + 1, k)});
-      m.triangles.push_back({id(i, k), id(i, k1), id(i + 1, k1)});
-    }
+  for (int j = 0; j + 1 < n; ++j) {
+    m.triangles.push_back({b(j + 1), b(j), a(j + 1)});
+    m.triangles.push_back({c(j), c(j + 1), a(j + 1)});
+    m.triangles.push_back({b(j), b(j + 1), c(j + 1)});  // B-C strip
+    m.triangles.push_back({b(j), c(j + 1), c(j)});
   }
-  m.triangles.push_back({id(0, 0), id(0, 2), id(0, 1)});
-  m.triangles.push_back({id(n - 1, 0), id(n - 1, 1), id(n - 1, 2)});
+  m.triangles.push_back({a(0), b(0), s});
+  m.triangles.push_back({b(0), c(0), s});
+  m.triangles.push_back({c(0), a(0), s});
+  m.triangles.push_back({a(n), c(n - 1), t});
+  m.triangles.push_back({c(n - 1), b(n - 1), t});
+  m.triangles.push_back({b(n - 1), a(n), t});
   return m;
 }
 
@@ -95,6 +127,15 @@ IndexedMesh cylinder_quad(double r, double l, double eps) {
   const Vec3 q(r * std::cos(half_angle), -r * std::sin(half_angle), 0);
   // Vertices 0 = u, 1 = v, 2 = p, 3 = q; faces share [u, v].
   return {{u, v, p, q}, {{0, 1, 2}, {1, 0, 3}}};
+}
+
+IndexedMesh folded_diamond(double h, double lift) {
+  return {{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, h, lift), Vec3(0, -h, lift)},
+          {{0, 1, 2}, {1, 0, 3}}};
+}
+
+IndexedMesh obtuse_isosceles_triangle() {
+  return {{Vec3(-2, 0, 0), Vec3(2, 0, 0), Vec3(0, 1, 0)}, {{0, 1, 2}}};
 }
 
 std::optional<std::filesystem::path> shared_dir() {

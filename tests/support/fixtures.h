@@ -32,14 +32,24 @@ IndexedMesh flat_tetrahedron();
 /// Octahedron with vertex 0 replaced by a valence-3 spike over one face
 /// region: NLD edges at a valence-three vertex (3-exposed).
 IndexedMesh spike();
-/// A closed triangular prism, long and thin, coarsely sampled: NLD edges
-/// whose opposing edge exists with a 2-exposed swap tet.
+/// A closed, long and thin triangular tube, coarsely sampled: every NLD edge
+/// has an existing opposing edge and a 2-exposed swap tet (Figure 4a).
 IndexedMesh thin_slab();
 /// A single obtuse triangle (open, three boundary edges), obtuse at vertex 2.
 IndexedMesh obtuse_triangle();
 /// Four points of the Figure 1 cylinder quad: equal sides, the diagonal [u,v]
 /// along the axis slightly longer; triangulated with [u, v] (NLD), open.
 IndexedMesh cylinder_quad(double radius = 1.0, double l = 1.0, double eps = 0.01);
+
+/// The diamond folded about [0,1]: vertices 2 and 3 at (0, +h, lift) and
+/// (0, -h, lift). [0,1] is NLD iff h^2 + lift^2 < 1; the unit normals of the
+/// two faces have dot product (h^2 - lift^2) / (h^2 + lift^2). lift = 0 is
+/// diamond(h).
+IndexedMesh folded_diamond(double h, double lift);
+/// Obtuse isosceles triangle (-2,0,0), (2,0,0), (0,1,0), obtuse at vertex 2:
+/// the bisector foot of its obtuse angle is the midpoint (0,0,0), where both
+/// halves have exactly right angles.
+IndexedMesh obtuse_isosceles_triangle();
 
 /// ../shared next to the source tree, or $DELMESH_SHARED; nullopt if absent.
 std::optional<std::filesystem::path> shared_dir();

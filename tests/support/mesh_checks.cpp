@@ -2,7 +2,11 @@
 
 #include <gmpxx.h>
 
+#include <algorithm>
+#include <array>
 #include <numeric>
+#include <set>
+#include <utility>
 #include <vector>
 
 #include "delmesh/core/validate.h"
@@ -66,6 +70,42 @@ IndependentCheck independent_check(const HalfedgeMesh& m, const Positions& pos) 
     } else {
       ++r.nld_interior;
     }
+  }
+  return r;
+}
+
+NldClassification classify_nld_edges(const HalfedgeMesh& m, const Positions& pos) {
+  // Edges and faces as unordered vertex sets, from the triangle list only.
+  using Pair = std::pair<std::uint32_t, std::uint32_t>;
+  using Triple = std::array<std::uint32_t, 3>;
+  auto pair_of = [](std::uint32_t a, std::uint32_t b) {
+    return Pair(std::min(a, b), std::max(a, b));
+  };
+  auto triple_of = [](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    Triple t{a, b, c};
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::set<Pair> edges;
+  std::set<Triple> faces;
+  for (const Triangle& t : m.triangles()) {
+    for (int k = 0; k < 3; ++k) edges.insert(pair_of(t[k], t[(k + 1) % 3]));
+    faces.insert(triple_of(t[0], t[1], t[2]));
+  }
+  NldClassification r;
+  for (std::size_t i = 0; i < m.num_edges(); ++i) {
+    const Edge e(static_cast<std::uint32_t>(i));
+    if (m.is_boundary(e) || independent_delaunay_sign(m, pos, e) >= 0) continue;
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+    const std::uint32_t p = m.tail(h).idx(), q = m.tip(h).idx();
+    const std::uint32_t u = m.tip(m.next(h)).idx(), v = m.tip(m.next(t)).idx();
+    if (!edges.contains(pair_of(u, v))) {
+      ++r.swappable;
+      continue;
+    }
+    const int exposed = 2 + static_cast<int>(faces.contains(triple_of(u, v, p))) +
+                        static_cast<int>(faces.contains(triple_of(u, v, q)));
+    (exposed == 2 ? r.exposed2 : exposed == 3 ? r.exposed3 : r.exposed4) += 1;
   }
   return r;
 }

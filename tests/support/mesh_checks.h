@@ -23,6 +23,19 @@ struct IndependentCheck {
 };
 IndependentCheck independent_check(const HalfedgeMesh& m, const Positions& pos);
 
+/// The NLD interior edges (by independent_delaunay_sign) by what blocks their
+/// swap, from the face list alone (Section 4.2.4): swappable (the opposing
+/// edge [u, v] does not exist), or 2-, 3- or 4-exposed (how many faces of the
+/// swap tet (p, q, u, v) are faces of the mesh).
+struct NldClassification {
+  std::size_t swappable = 0;
+  std::size_t exposed2 = 0;
+  std::size_t exposed3 = 0;
+  std::size_t exposed4 = 0;
+  [[nodiscard]] std::size_t total() const { return swappable + exposed2 + exposed3 + exposed4; }
+};
+NldClassification classify_nld_edges(const HalfedgeMesh& m, const Positions& pos);
+
 /// Topological invariants.
 struct Topology {
   long long euler = 0;           ///< V - E + F over non-isolated vertices

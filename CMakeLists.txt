@@ -58,6 +58,7 @@ add_subdirectory(src/stats)
 add_subdirectory(src/io)
 add_subdirectory(src/delaunay)
 add_subdirectory(src/generate)
+add_subdirectory(src/intrinsic)
 
 if(DELMESH_BUILD_APP)
   add_subdirectory(app)

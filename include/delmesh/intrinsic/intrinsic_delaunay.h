@@ -1,0 +1,108 @@
+#pragma once
+/// \file
+/// Intrinsic Delaunay triangulations of piecewise flat surfaces (Section 3.1,
+/// Definition 2): the surface of a mesh is kept as a metric (one length per
+/// edge) and its triangulation is changed by intrinsic edge flips (Lawson's
+/// algorithm) until every interior edge is intrinsically Delaunay. The result
+/// is a Delta-complex: it may have loops, multi-edges and vertices of valence
+/// 1 or 2; see check_proper() in intrinsic/proper.h (Section 3.3).
+
+#include <cstddef>
+
+#include "delmesh/core/attributes.h"
+#include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/geometry/mesh_geometry.h"
+#include "delmesh/geometry/predicates.h"
+
+namespace delmesh {
+
+/// A triangulation of a piecewise flat surface: connectivity (possibly a
+/// Delta-complex) plus the length of every edge. The lengths of each face
+/// satisfy the triangle inequality.
+struct IntrinsicTriangulation {
+  HalfedgeMesh mesh;
+  EdgeData<double> lengths;  ///< length of every edge, in the units of the input positions
+};
+
+/// Options of intrinsic_delaunay(); every field has a default.
+struct IntrinsicOptions {
+  /// Bound on the number of flips. 0 (default) means 1'000'000 + 100 * (edges).
+  std::size_t max_flips = 0;
+};
+
+/// How intrinsic_delaunay() ended.
+enum class IntrinsicStatus {
+  converged,          ///< every interior edge is intrinsically Delaunay (exact)
+  max_flips_reached,  ///< stopped after max_flips flips
+};
+
+/// What intrinsic_delaunay() did.
+struct IntrinsicReport {
+  IntrinsicStatus status = IntrinsicStatus::converged;
+  std::size_t flips = 0;  ///< intrinsic edge flips performed
+  /// Interior edges not Delaunay at the end (exact final scan); 0 when converged.
+  std::size_t nld_edges_remaining = 0;
+  /// Interior edges exactly at the limit (cot sum exactly zero) at the end:
+  /// Delaunay, but the Delaunay triangulation is not unique there.
+  std::size_t ties = 0;
+  /// Times an NLD edge was left unflipped: a self-folded edge (both sides in
+  /// one face), or a flip whose new length would not be finite and positive
+  /// (degenerate input: coincident vertices). 0 for valid input in practice;
+  /// such edges stay in nld_edges_remaining.
+  std::size_t unflippable = 0;
+  IntrinsicTriangulation triangulation;  ///< the result
+  [[nodiscard]] bool converged() const { return status == IntrinsicStatus::converged; }
+};
+
+/// Edge lengths of a mesh with positions (rounded Euclidean distances).
+/// \pre `positions.size() == mesh.num_vertices()`.
+EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positions);
+
+/// Exact sign of cot(alpha) + cot(beta) for interior edge e, alpha and beta the
+/// angles opposite e in its two triangles, computed from the stored lengths
+/// alone: with x, y the squared lengths of the other two sides of a triangle
+/// and z the squared length of e, cot = (x + y - z) / sqrt(4xy - (x + y - z)^2).
+/// A floating-point filter with a forward error bound decides when it can,
+/// exact rationals (GMP) otherwise, so the sign is that of the exact real
+/// expression on the stored doubles. negative: e is not Delaunay; zero: a tie
+/// (Delaunay). A degenerate triangle (4xy - (x + y - z)^2 <= 0) counts as an
+/// angle 0 (+infinity) or pi (-infinity) by the sign of x + y - z; +inf - inf is
+/// a tie. A non-finite length (degenerate input) gives zero. Boundary edges
+/// always give positive (they are never flipped).
+Sign intrinsic_delaunay_sign(const HalfedgeMesh& mesh, const EdgeData<double>& lengths, Edge e);
+
+/// The intrinsic Delaunay triangulation of the surface of (mesh, positions):
+/// copies the connectivity, takes the edge lengths from the positions, then
+/// performs Lawson flips (HalfedgeMesh::flip_unchecked) from a queue until
+/// every interior edge is Delaunay by intrinsic_delaunay_sign() (ties are
+/// Delaunay, not flipped). Boundary edges stay fixed. The length of a new edge
+/// is computed by unfolding its two triangles into the plane (rounded); the
+/// decisions are exact on the stored lengths. The metric, hence the total area,
+/// does not change. Vertices keep their indices, edges and faces their count.
+///
+///     |     c               c     |
+///     |    / \             /|\    |
+///     |   a---b    ->     a | b   |      length(c, d) from the unfolded quad
+///     |    \ /             \|/    |
+///     |     d               d     |
+///
+/// \pre `mesh` is valid and `positions.size() == mesh.num_vertices()`, with no
+///      degenerate face.
+/// Not converging within max_flips is reported in `status`, never thrown.
+IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
+                                   const IntrinsicOptions& options = {});
+
+/// Same, starting from an existing intrinsic triangulation (copied).
+IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
+                                   const IntrinsicOptions& options = {});
+
+/// Area of face f by Heron's formula on its three stored lengths (0 if they
+/// violate the triangle inequality by rounding).
+double intrinsic_face_area(const IntrinsicTriangulation& tri, Face f);
+/// Sum of intrinsic_face_area() over all faces.
+double intrinsic_surface_area(const IntrinsicTriangulation& tri);
+
+/// Name of a status, stable for JSON: "converged", "max_flips_reached".
+const char* to_string(IntrinsicStatus status);
+
+}  // namespace delmesh

@@ -1,0 +1,1 @@
+target_sources(delmesh PRIVATE intrinsic_delaunay.cpp proper.cpp)

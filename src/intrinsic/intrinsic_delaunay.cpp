@@ -1,0 +1,274 @@
+// Lawson flips on edge lengths. The flip decision is an exact predicate on the
+// stored doubles (floating filter with a forward error bound, GMP fallback),
+// written like src/geometry/predicates.cpp; new lengths are rounded.
+
+#include "delmesh/intrinsic/intrinsic_delaunay.h"
+
+#include <gmpxx.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <vector>
+
+namespace delmesh {
+namespace {
+
+constexpr double kEps = 0x1p-53;  // unit roundoff of double
+// Squared lengths outside [kTiny, kHuge] go exact: the filter's largest term is
+// a product of four squared lengths, which then neither underflows nor
+// overflows, so the relative error bounds hold.
+constexpr double kTiny = 1e-60;
+constexpr double kHuge = 1e60;
+
+Sign sign_of(double x) {
+  return x > 0 ? Sign::positive : (x < 0 ? Sign::negative : Sign::zero);
+}
+Sign sign_of(const mpq_class& x) {
+  const int s = sgn(x);
+  return s > 0 ? Sign::positive : (s < 0 ? Sign::negative : Sign::zero);
+}
+int as_int(Sign s) {
+  return static_cast<int>(s);
+}
+Sign negate(Sign s) {
+  return static_cast<Sign>(-as_int(s));
+}
+
+// The lengths of one triangle seen from one of its halfedges h: l0 = |h|,
+// l1 = |next(h)|, l2 = |next(next(h))|. The corner opposite h is between the
+// sides l1 and l2.
+struct Corner {
+  double l0, l1, l2;
+};
+Corner corner(const HalfedgeMesh& m, const EdgeData<double>& len, Halfedge h) {
+  const Halfedge h1 = m.next(h);
+  const Halfedge h2 = m.next(h1);
+  return {len[HalfedgeMesh::edge(h)], len[HalfedgeMesh::edge(h1)], len[HalfedgeMesh::edge(h2)]};
+}
+
+// Case analysis shared by the filter and the exact path. Per triangle i,
+// d_i = x + y - z (= 2 l1 l2 cos) and Q_i = 4xy - d_i^2 (= 16 area^2); the
+// value is d1 / sqrt(Q1) + d2 / sqrt(Q2). A triangle with Q <= 0 is degenerate
+// and contributes infinity with the sign of d (d != 0 there, since lengths are
+// positive). Otherwise the sign is that of d1 sqrt(Q2) + d2 sqrt(Q1); with
+// mixed signs, of the positive term's square minus the other's.
+template <class Compare>
+Sign combine(Sign s1, Sign s2, bool degenerate1, bool degenerate2, Compare&& compare) {
+  if (degenerate1 && degenerate2) {
+    if (s1 == Sign::negative && s2 == Sign::negative) return Sign::negative;
+    if (s1 == Sign::positive && s2 == Sign::positive) return Sign::positive;
+    return Sign::zero;  // +inf - inf: a tie
+  }
+  if (degenerate1) return s1;
+  if (degenerate2) return s2;
+  const int t1 = as_int(s1), t2 = as_int(s2);
+  if (t1 >= 0 && t2 >= 0) return (t1 > 0 || t2 > 0) ? Sign::positive : Sign::zero;
+  if (t1 <= 0 && t2 <= 0) return (t1 < 0 || t2 < 0) ? Sign::negative : Sign::zero;
+  return compare(t1 > 0);
+}
+
+Sign sign_exact(const Corner& c1, const Corner& c2) {
+  ++predicate_counters().exact;
+  auto square = [](double l) {
+    const mpq_class q(l);
+    return mpq_class(q * q);
+  };
+  const mpq_class z1 = square(c1.l0), x1 = square(c1.l1), y1 = square(c1.l2);
+  const mpq_class z2 = square(c2.l0), x2 = square(c2.l1), y2 = square(c2.l2);
+  const mpq_class d1 = x1 + y1 - z1, d2 = x2 + y2 - z2;
+  const mpq_class q1 = 4 * x1 * y1 - d1 * d1, q2 = 4 * x2 * y2 - d2 * d2;
+  return combine(sign_of(d1), sign_of(d2), sgn(q1) <= 0, sgn(q2) <= 0, [&](bool first_positive) {
+    const mpq_class e = d1 * d1 * q2 - d2 * d2 * q1;
+    const Sign s = sign_of(e);
+    return first_positive ? s : negate(s);
+  });
+}
+
+bool in_range(double square) {
+  return square >= kTiny && square <= kHuge;
+}
+
+// Error bounds, as multiples of eps times the same expression on absolute
+// values (x, y, z carry one rounding each): d = (x + y) - z has depth 3, bound
+// 4; Q = 4xy - d^2 inherits 2 * 4 from d^2 plus 3 roundings, bound 16; E =
+// d1^2 Q2 - d2^2 Q1 adds the relative errors of d^2 (9) and Q (16) and three
+// roundings, bound 32. The constants are rounded up generously: a larger bound
+// only sends more cases to the exact path.
+Sign sign_filtered(const Corner& c1, const Corner& c2) {
+  // Only a degenerate input (coincident vertices) can bring a non-finite
+  // length; GMP cannot represent it, so it is left undecided (a tie).
+  for (const double l : {c1.l0, c1.l1, c1.l2, c2.l0, c2.l1, c2.l2}) {
+    if (!std::isfinite(l)) return Sign::zero;
+  }
+  const double z1 = c1.l0 * c1.l0, x1 = c1.l1 * c1.l1, y1 = c1.l2 * c1.l2;
+  const double z2 = c2.l0 * c2.l0, x2 = c2.l1 * c2.l1, y2 = c2.l2 * c2.l2;
+  if (!in_range(z1) || !in_range(x1) || !in_range(y1) || !in_range(z2) || !in_range(x2) ||
+      !in_range(y2)) {
+    return sign_exact(c1, c2);
+  }
+  const double d1 = x1 + y1 - z1, d2 = x2 + y2 - z2;
+  const double d1abs = x1 + y1 + z1, d2abs = x2 + y2 + z2;
+  if (std::abs(d1) <= 4 * kEps * d1abs || std::abs(d2) <= 4 * kEps * d2abs) {
+    return sign_exact(c1, c2);
+  }
+  const double q1 = 4 * x1 * y1 - d1 * d1, q2 = 4 * x2 * y2 - d2 * d2;
+  const double q1abs = 4 * x1 * y1 + d1abs * d1abs, q2abs = 4 * x2 * y2 + d2abs * d2abs;
+  if (std::abs(q1) <= 16 * kEps * q1abs || std::abs(q2) <= 16 * kEps * q2abs) {
+    return sign_exact(c1, c2);
+  }
+  const Sign s1 = sign_of(d1), s2 = sign_of(d2);
+  bool undecided = false;
+  const Sign s = combine(s1, s2, q1 < 0, q2 < 0, [&](bool first_positive) {
+    const double e = d1 * d1 * q2 - d2 * d2 * q1;
+    const double eabs = d1abs * d1abs * q2abs + d2abs * d2abs * q1abs;
+    if (!std::isfinite(eabs) || std::abs(e) <= 32 * kEps * eabs) {
+      undecided = true;
+      return Sign::zero;
+    }
+    const Sign se = sign_of(e);
+    return first_positive ? se : negate(se);
+  });
+  if (undecided) return sign_exact(c1, c2);
+  ++predicate_counters().filtered;
+  return s;
+}
+
+// Area from three side lengths, Kahan's arrangement of Heron's formula
+// (stable for needle-like triangles); 0 if the sides violate the triangle
+// inequality.
+double heron(double a, double b, double c) {
+  if (a < b) std::swap(a, b);
+  if (b < c) std::swap(b, c);
+  if (a < b) std::swap(a, b);
+  const double p = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+  return p > 0 ? 0.25 * std::sqrt(p) : 0.0;
+}
+
+// Length of the edge [c, d] that replaces interior edge e = [a, b], from the
+// two triangles (a, b, c) and (b, a, d) unfolded into the plane with a at the
+// origin and b on the positive x axis, c above and d below.
+double flipped_length(const HalfedgeMesh& m, const EdgeData<double>& len, Edge e) {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);  // a -> b
+  const Halfedge t = HalfedgeMesh::twin(h);         // b -> a
+  const double lab = len[e];
+  const double lbc = len[HalfedgeMesh::edge(m.next(h))];
+  const double lca = len[HalfedgeMesh::edge(m.next(m.next(h)))];
+  const double lad = len[HalfedgeMesh::edge(m.next(t))];
+  const double ldb = len[HalfedgeMesh::edge(m.next(m.next(t)))];
+  const double cx = (lab * lab + lca * lca - lbc * lbc) / (2 * lab);
+  const double cy = 2 * heron(lab, lbc, lca) / lab;
+  const double dx = (lab * lab + lad * lad - ldb * ldb) / (2 * lab);
+  const double dy = -2 * heron(lab, lad, ldb) / lab;
+  return std::hypot(cx - dx, cy - dy);
+}
+
+}  // namespace
+
+EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positions) {
+  EdgeData<double> len(mesh.num_edges());
+  for (std::uint32_t i = 0; i < mesh.num_edges(); ++i) {
+    len[Edge(i)] = edge_length(mesh, positions, Edge(i));
+  }
+  return len;
+}
+
+Sign intrinsic_delaunay_sign(const HalfedgeMesh& mesh, const EdgeData<double>& lengths, Edge e) {
+  if (mesh.is_boundary(e)) return Sign::positive;
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  return sign_filtered(corner(mesh, lengths, h), corner(mesh, lengths, HalfedgeMesh::twin(h)));
+}
+
+IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
+                                   const IntrinsicOptions& options) {
+  DELMESH_ASSERT(positions.size() == mesh.num_vertices());
+  return intrinsic_delaunay(IntrinsicTriangulation{mesh, edge_lengths(mesh, positions)}, options);
+}
+
+IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
+                                   const IntrinsicOptions& options) {
+  IntrinsicReport report;
+  report.triangulation = input;
+  HalfedgeMesh& m = report.triangulation.mesh;
+  EdgeData<double>& len = report.triangulation.lengths;
+  DELMESH_ASSERT(len.size() == m.num_edges());
+  const std::size_t max_flips =
+      options.max_flips > 0 ? options.max_flips : 1'000'000 + 100 * m.num_edges();
+
+  // FIFO of edges to test; an edge is queued at most once at a time.
+  std::deque<Edge> queue;
+  std::vector<char> queued(m.num_edges(), 0);
+  for (std::uint32_t i = 0; i < m.num_edges(); ++i) {
+    if (!m.is_boundary(Edge(i))) {
+      queue.push_back(Edge(i));
+      queued[i] = 1;
+    }
+  }
+  while (!queue.empty()) {
+    const Edge e = queue.front();
+    queue.pop_front();
+    queued[e.idx()] = 0;
+    if (intrinsic_delaunay_sign(m, len, e) != Sign::negative) continue;
+    // A self-folded edge (both sides in one face) cannot be flipped; it is
+    // Delaunay anyway in exact arithmetic (its opposite angles are two
+    // corners of one triangle), so this needs rounded or degenerate lengths.
+    if (!m.can_flip_topologically(e)) {
+      ++report.unflippable;
+      continue;
+    }
+    if (report.flips >= max_flips) {
+      report.status = IntrinsicStatus::max_flips_reached;
+      break;
+    }
+    const double new_length = flipped_length(m, len, e);
+    if (!(new_length > 0.0) || !std::isfinite(new_length)) {  // degenerate input
+      ++report.unflippable;
+      continue;
+    }
+    m.flip_unchecked(e);
+    len[e] = new_length;
+    ++report.flips;
+    // The four sides of the quad may have lost their Delaunay property.
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+    const Halfedge t = HalfedgeMesh::twin(h);
+    for (const Halfedge s : {m.next(h), m.next(m.next(h)), m.next(t), m.next(m.next(t))}) {
+      const Edge se = HalfedgeMesh::edge(s);
+      if (!queued[se.idx()] && !m.is_boundary(se)) {
+        queue.push_back(se);
+        queued[se.idx()] = 1;
+      }
+    }
+  }
+
+  for (std::uint32_t i = 0; i < m.num_edges(); ++i) {
+    const Edge e(i);
+    if (m.is_boundary(e)) continue;
+    const Sign s = intrinsic_delaunay_sign(m, len, e);
+    if (s == Sign::negative) ++report.nld_edges_remaining;
+    if (s == Sign::zero) ++report.ties;
+  }
+  return report;
+}
+
+double intrinsic_face_area(const IntrinsicTriangulation& tri, Face f) {
+  const Corner c = corner(tri.mesh, tri.lengths, tri.mesh.halfedge(f));
+  return heron(c.l0, c.l1, c.l2);
+}
+
+double intrinsic_surface_area(const IntrinsicTriangulation& tri) {
+  double sum = 0.0;
+  for (std::uint32_t i = 0; i < tri.mesh.num_faces(); ++i) sum += intrinsic_face_area(tri, Face(i));
+  return sum;
+}
+
+const char* to_string(IntrinsicStatus status) {
+  switch (status) {
+    case IntrinsicStatus::converged:
+      return "converged";
+    case IntrinsicStatus::max_flips_reached:
+      return "max_flips_reached";
+  }
+  return "unknown";
+}
+
+}  // namespace delmesh

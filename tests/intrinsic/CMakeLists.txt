@@ -1,0 +1,2 @@
+# tests for intrinsic
+delmesh_add_test(intrinsic_tests intrinsic_delaunay_test.cpp proper_test.cpp)

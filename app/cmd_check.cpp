@@ -53,19 +53,19 @@ int run_check(const CheckArgs& args) {
 
   if (args.json) {
     json j = {{"path", args.mesh},
-                    {"delaunay", r.is_delaunay},
-                    {"boundary", boundary_name(mode)},
-                    {"vertices", mesh.num_vertices()},
-                    {"edges", mesh.num_edges()},
-                    {"faces", mesh.num_faces()},
-                    {"interior_edges", r.interior_edges},
-                    {"boundary_edges", r.boundary_edges},
-                    {"nld_interior_edges", r.nld_interior_edges},
-                    {"obtuse_boundary_edges", r.obtuse_boundary_edges},
-                    {"ties", r.ties},
-                    {"max_excess_rad", r.max_excess_rad},
-                    {"max_excess_deg", max_excess_deg},
-                    {"worst_edge", worst}};
+              {"delaunay", r.is_delaunay},
+              {"boundary", boundary_name(mode)},
+              {"vertices", mesh.num_vertices()},
+              {"edges", mesh.num_edges()},
+              {"faces", mesh.num_faces()},
+              {"interior_edges", r.interior_edges},
+              {"boundary_edges", r.boundary_edges},
+              {"nld_interior_edges", r.nld_interior_edges},
+              {"obtuse_boundary_edges", r.obtuse_boundary_edges},
+              {"ties", r.ties},
+              {"max_excess_rad", r.max_excess_rad},
+              {"max_excess_deg", max_excess_deg},
+              {"worst_edge", worst}};
     if (args.intrinsic) {
       j["intrinsic_flips"] = idt.flips;
       j["intrinsic_status"] = to_string(idt.status);
@@ -73,22 +73,21 @@ int run_check(const CheckArgs& args) {
     std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
     std::cout << fmt::format(
-                     "{}: {}\n"
-                     "  vertices {}, edges {}, faces {}\n"
-                     "  interior edges: {}, not locally Delaunay: {}\n"
-                     "  boundary edges: {}, obtuse: {}{}\n"
-                     "  ties (exactly at the limit, counted as Delaunay): {}\n"
-                     "  largest excess: {:.6g} rad ({:.6g} deg)\n"
-                     "  worst edge: {}\n",
-                     args.mesh, r.is_delaunay ? "Delaunay mesh" : "NOT a Delaunay mesh",
-                     mesh.num_vertices(), mesh.num_edges(), mesh.num_faces(), r.interior_edges,
-                     r.nld_interior_edges, r.boundary_edges, r.obtuse_boundary_edges,
-                     mode == BoundaryMode::keep ? " (allowed: --boundary keep)" : "", r.ties,
-                     r.max_excess_rad, max_excess_deg, worst_text);
+        "{}: {}\n"
+        "  vertices {}, edges {}, faces {}\n"
+        "  interior edges: {}, not locally Delaunay: {}\n"
+        "  boundary edges: {}, obtuse: {}{}\n"
+        "  ties (exactly at the limit, counted as Delaunay): {}\n"
+        "  largest excess: {:.6g} rad ({:.6g} deg)\n"
+        "  worst edge: {}\n",
+        args.mesh, r.is_delaunay ? "Delaunay mesh" : "NOT a Delaunay mesh", mesh.num_vertices(),
+        mesh.num_edges(), mesh.num_faces(), r.interior_edges, r.nld_interior_edges,
+        r.boundary_edges, r.obtuse_boundary_edges,
+        mode == BoundaryMode::keep ? " (allowed: --boundary keep)" : "", r.ties, r.max_excess_rad,
+        max_excess_deg, worst_text);
     if (args.intrinsic) {
       std::cout << fmt::format("  intrinsic flips to the intrinsic Delaunay triangulation: {}{}\n",
-                               idt.flips,
-                               idt.converged() ? "" : " (stopped at the flip bound)");
+                               idt.flips, idt.converged() ? "" : " (stopped at the flip bound)");
     }
     std::cout << std::flush;
   }

@@ -30,17 +30,18 @@ constexpr std::size_t kTextListLimit = 10;
 
 template <class Range, class Format>
 std::string list_text(const Range& items, Format&& format) {
-  std::string out;
+  if (items.empty()) return {};
+  std::string out = " (";
   std::size_t n = 0;
   for (const auto& item : items) {
     if (n == kTextListLimit) {
-      out += fmt::format(" ... ({} more)", items.size() - n);
+      out += fmt::format(", ... {} more", items.size() - n);
       break;
     }
-    out += (n == 0 ? " " : ", ") + format(item);
+    out += (n == 0 ? "" : ", ") + format(item);
     ++n;
   }
-  return out;
+  return out + ")";
 }
 
 int run_idt(const IdtArgs& args) {
@@ -55,23 +56,22 @@ int run_idt(const IdtArgs& args) {
     }
     for (const Vertex v : p.low_valence_vertices) low.push_back(v.idx());
     for (const auto& [a, b] : p.multi_edges) multi.push_back(json::array({a.idx(), b.idx()}));
-    const json j = {
-        {"path", args.mesh},
-        {"status", to_string(r.status)},
-        {"flips", r.flips},
-        {"proper", p.is_proper()},
-        {"violations",
-         {{"repeated_vertex_triangles", p.repeated_vertex_triangles.size()},
-          {"low_valence_vertices", p.low_valence_vertices.size()},
-          {"multi_edges", p.multi_edges.size()}}},
-        {"details",
-         {{"repeated_vertex_triangles", triangles},
-          {"low_valence_vertices", low},
-          {"multi_edges", multi}}},
-        {"ties", p.ties.size()},
-        {"vertices", r.triangulation.mesh.num_vertices()},
-        {"edges", r.triangulation.mesh.num_edges()},
-        {"faces", r.triangulation.mesh.num_faces()}};
+    const json j = {{"path", args.mesh},
+                    {"status", to_string(r.status)},
+                    {"flips", r.flips},
+                    {"proper", p.is_proper()},
+                    {"violations",
+                     {{"repeated_vertex_triangles", p.repeated_vertex_triangles.size()},
+                      {"low_valence_vertices", p.low_valence_vertices.size()},
+                      {"multi_edges", p.multi_edges.size()}}},
+                    {"details",
+                     {{"repeated_vertex_triangles", triangles},
+                      {"low_valence_vertices", low},
+                      {"multi_edges", multi}}},
+                    {"ties", p.ties.size()},
+                    {"vertices", r.triangulation.mesh.num_vertices()},
+                    {"edges", r.triangulation.mesh.num_edges()},
+                    {"faces", r.triangulation.mesh.num_faces()}};
     std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
     std::string text = fmt::format(
@@ -85,7 +85,8 @@ int run_idt(const IdtArgs& args) {
     text += fmt::format(
         "  triangles with a repeated vertex: {}{}\n"
         "    (Voronoi: a cell that is not a disk)\n",
-        p.repeated_vertex_triangles.size(), list_text(p.repeated_vertex_triangles, [](const auto& t) {
+        p.repeated_vertex_triangles.size(),
+        list_text(p.repeated_vertex_triangles, [](const auto& t) {
           return fmt::format("[{} {} {}]", t[0].idx(), t[1].idx(), t[2].idx());
         }));
     text += fmt::format(

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <numbers>
 #include <queue>
 #include <vector>
 
@@ -87,6 +88,7 @@ private:
     ++ops_;
   }
   void refine_tet(Edge e);
+  Vec3 boundary_split_point(Halfedge h) const;
   bool out_of_operations() const { return ops_ >= max_ops_; }
   std::size_t full_scan();
 
@@ -109,12 +111,13 @@ bool Runner::swap_allowed_by_features(Edge e) const {
   const Vec3 n0 = face_normal(m_, pos_, m_.face(h));
   const Vec3 n1 = face_normal(m_, pos_, m_.face(t));
   const double dot = n0.dot(n1);
-  // An exactly planar quad may always be swapped: the surface does not move.
+  // An exactly planar quad may always be swapped: the surface does not move
+  // (a collinear face has a zero normal, hence >= rather than >).
   const Vec3& p = pos_[m_.tail(h)];
   const Vec3& q = pos_[m_.tip(h)];
   const Vec3& u = pos_[m_.tip(m_.next(h))];
   const Vec3& v = pos_[m_.tip(m_.next(t))];
-  if (dot > 0 && orient3d(p, q, u, v) == Sign::zero) return true;
+  if (dot >= 0 && orient3d(p, q, u, v) == Sign::zero) return true;
   if (opt_.feature_threshold > 1.0) return false;
   return dot >= opt_.feature_threshold;
 }
@@ -213,6 +216,35 @@ void Runner::refine_tet(Edge e) {
   for (std::uint32_t x : touched) consider(Edge(x));
 }
 
+// Definition 4: boundary edge [a, b] (h = a -> b, interior side) sees an
+// obtuse angle C at its apex c. The split point x is chosen by the angle
+// phi = angle(a, c, x). Both new boundary edges stay non-obtuse for phi in
+// [C - 90, 90]; a neighbouring side that is itself a boundary edge must not
+// become obtuse either: [a, c] needs phi >= 90 - A (the angle at x in
+// (a, x, c) is 180 - A - phi), [c, b] needs phi <= 90 - A. We take the middle
+// of the allowed interval: with no boundary neighbour that is C / 2, the
+// paper's bisector; beside one boundary neighbour it keeps a margin, so no
+// cascade of splits runs into a sharp corner; for an ear (both neighbours on
+// the boundary) it is the foot of the perpendicular from c. docs/design.md.
+Vec3 Runner::boundary_split_point(Halfedge h) const {
+  const Halfedge hb = m_.next(h), hc = m_.next(hb);  // b -> c, c -> a
+  const Vec3& a = pos_[m_.tail(h)];
+  const Vec3& b = pos_[m_.tip(h)];
+  const Vec3& c = pos_[m_.tip(hb)];
+  const double angle_a = std::atan2((b - a).cross(c - a).norm(), (b - a).dot(c - a));
+  const double angle_c = std::atan2((a - c).cross(b - c).norm(), (a - c).dot(b - c));
+  const double right = std::numbers::pi / 2;
+  double lo = angle_c - right, hi = right;
+  if (m_.is_boundary(HalfedgeMesh::edge(hc))) lo = std::max(lo, right - angle_a);
+  if (m_.is_boundary(HalfedgeMesh::edge(hb))) hi = std::min(hi, right - angle_a);
+  const double phi = lo <= hi ? 0.5 * (lo + hi) : 0.5 * angle_c;
+  // Law of sines in (a, x, c): |ax| = |ac| sin(phi) / sin(A + phi).
+  const double ax = (c - a).norm() * std::sin(phi) / std::sin(angle_a + phi);
+  double t = ax / (b - a).norm();
+  if (!(t > 0.0 && t < 1.0)) t = (a - c).norm() / ((a - c).norm() + (b - c).norm());  // bisector
+  return a + t * (b - a);
+}
+
 std::size_t Runner::refine_phase() {
   std::size_t count = 0;
   std::vector<std::uint32_t> touched;
@@ -226,15 +258,9 @@ std::size_t Runner::refine_phase() {
         push(e);  // became swappable: next pass
         continue;
       case Blocked::boundary: {
-        // Definition 4: split at the foot of the bisector of the obtuse angle.
         Halfedge h = HalfedgeMesh::halfedge(e, 0);
         if (m_.is_boundary(h)) h = HalfedgeMesh::twin(h);
-        const Vec3& a = pos_[m_.tail(h)];
-        const Vec3& b = pos_[m_.tip(h)];
-        const Vec3& c = pos_[m_.tip(m_.next(h))];
-        const double la = (a - c).norm(), lb = (b - c).norm();
-        const Vec3 x = a + (la / (la + lb)) * (b - a);
-        split_at(e, x, touched);
+        split_at(e, boundary_split_point(h), touched);
         ++rep_.refined.boundary;
         break;
       }
@@ -365,18 +391,24 @@ void check_preconditions(const HalfedgeMesh& m, const Positions& pos, BoundaryMo
       throw InputError(fmt::format(
           "face {} ({}, {}, {}) is degenerate: two of its vertices have the same position", i,
           v[0].idx(), v[1].idx(), v[2].idx()));
-    if (mode == BoundaryMode::split && collinear(a, b, c)) {
-      Halfedge h = m.halfedge(f);
-      for (int k = 0; k < 3; ++k, h = m.next(h)) {
-        const Vec3& apex = pos[m.tip(m.next(h))];
-        if (m.is_boundary(HalfedgeMesh::twin(h)) &&
-            cot_sign(pos[m.tail(h)], pos[m.tip(h)], apex) == Sign::negative)
-          throw InputError(fmt::format(
-              "face {} ({}, {}, {}) is degenerate: vertex {} lies on its boundary edge ({}, {}), "
-              "so no split can make that edge Delaunay",
-              i, v[0].idx(), v[1].idx(), v[2].idx(), m.tip(m.next(h)).idx(), m.tail(h).idx(),
-              m.tip(h).idx()));
-      }
+    if (!collinear(a, b, c)) continue;
+    // A collinear face is repaired by swapping the edge opposite its straight
+    // angle away; where that edge is a boundary edge (split mode) or cannot be
+    // swapped (its opposing edge exists), every split point would coincide
+    // with the apex, so the face is refused.
+    Halfedge h = m.halfedge(f);
+    for (int k = 0; k < 3; ++k, h = m.next(h)) {
+      const Vertex apex = m.tip(m.next(h));
+      if (cot_sign(pos[m.tail(h)], pos[m.tip(h)], pos[apex]) != Sign::negative) continue;
+      const Edge opposite = HalfedgeMesh::edge(h);
+      const bool on_boundary = m.is_boundary(opposite);
+      if (on_boundary && mode == BoundaryMode::keep) continue;
+      if (on_boundary || !m.can_flip(opposite))
+        throw InputError(fmt::format(
+            "face {} ({}, {}, {}) is degenerate: vertex {} lies on its {} edge ({}, {}), which "
+            "cannot be swapped, so no split can make that edge Delaunay",
+            i, v[0].idx(), v[1].idx(), v[2].idx(), apex.idx(), on_boundary ? "boundary" : "interior",
+            m.tail(h).idx(), m.tip(h).idx()));
     }
   }
 }

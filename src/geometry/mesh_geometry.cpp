@@ -87,8 +87,8 @@ double unfolded_crossing_parameter(const HalfedgeMesh& mesh, const Positions& po
   const Vec3 pv = pos[mesh.tip(mesh.next(t))] - p;
   const double su = pu.dot(d) / len, sv = pv.dot(d) / len;
   const double hu = d.cross(pu).norm() / len, hv = d.cross(pv).norm() / len;
+  if (!(hu > 0) || !(hv > 0)) return 0.5;  // a degenerate (collinear) face
   const double denom = hu + hv;
-  if (!(denom > 0)) return 0.5;
   const double tpar = (su * hv + sv * hu) / (denom * len);
   if (!(tpar > 0.0 && tpar < 1.0) || !std::isfinite(tpar)) return 0.5;
   return tpar;

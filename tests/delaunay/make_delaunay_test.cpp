@@ -204,24 +204,42 @@ TEST(MakeDelaunay, ThinSlabIsRepairedByTwoExposedSplits) {
   EXPECT_TRUE(found) << "first split point " << x.transpose() << " is no crossing point";
 }
 
-// Library bug (reported): make_delaunay accepts a collinear face whose
-// straight angle faces an interior edge (only coincident vertices, and a
-// straight angle facing a boundary edge, are rejected as unrepairable). Here
-// b_1 = vertex 6 sits on the segment [a_1, a_2] = [(2,0,0), (4,0,0)], so the
-// face (a_1, a_2, b_1) is collinear and [a_1, a_2] is NLD (a straight angle)
-// and 2-exposed. Its unfolded crossing point is the foot of b_1 (height 0),
-// i.e. b_1 itself: the split puts the new vertex exactly onto b_1, and the
-// "converged" output has faces with two vertices at (3, 0, 0).
-TEST(MakeDelaunay, CollinearInteriorFaceIsRepairedWithoutCoincidentVertices) {
+// A collinear face whose straight angle faces an edge that cannot be swapped
+// (here b_1 = vertex 6 on the segment [a_1, a_2], and [a_1, a_2] is 2-exposed)
+// cannot be repaired: its crossing point, and every other split point, would
+// be the apex itself. make_delaunay refuses it, naming the face, and leaves
+// the mesh untouched.
+TEST(MakeDelaunay, CollinearFaceOnAnUnswappableEdgeIsRefused) {
   IndexedMesh in = test::thin_slab();
   in.positions[6] = Vec3(3, 0, 0);
-  {
-    auto m = test::build(in);
-    ASSERT_TRUE(collinear(in.positions[1], in.positions[2], in.positions[6]));
-    ASSERT_GE(test::classify_nld_edges(m.mesh, m.positions).exposed2, 1u);
+  auto m = test::build(in);
+  ASSERT_TRUE(collinear(in.positions[1], in.positions[2], in.positions[6]));
+  ASSERT_GE(test::classify_nld_edges(m.mesh, m.positions).exposed2, 1u);
+  const std::size_t faces = m.mesh.num_faces();
+  try {
+    (void)make_delaunay(m.mesh, m.positions);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("degenerate"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("vertex 6"), std::string::npos) << msg;
   }
-  const auto run = run_checked(in);  // fails: output faces with coincident vertices
+  EXPECT_EQ(m.mesh.num_faces(), faces);
+  EXPECT_EQ(m.positions.size(), in.positions.size());
+}
+
+// A collinear face whose long edge can be swapped is repaired by the swap.
+TEST(MakeDelaunay, CollinearFaceOnASwappableEdgeIsSwappedAway) {
+  // Diamond whose upper apex lies on the diagonal [0, 1].
+  const IndexedMesh in{{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0.25, 0, 0), Vec3(0, -1, 0)},
+                       {{0, 1, 2}, {1, 0, 3}}};
+  // Faces (0,1,2) is collinear; (0,1,2) and (1,0,3) share [0, 1] whose
+  // opposite angle at 2 is straight. With the boundary kept, the swap is the
+  // whole repair.
+  const auto run = run_checked(in, {.boundary = BoundaryMode::keep});
   EXPECT_TRUE(run.report.converged());
+  EXPECT_EQ(run.report.swaps, 1u);
+  EXPECT_EQ(run.report.refined.total(), 0u);
 }
 
 // The whole mesh is the swap tet (4-exposed): repaired once like a 3-exposed
@@ -277,40 +295,51 @@ TEST(MakeDelaunay, ObtuseIsoscelesBoundaryTriangleNeedsExactlyOneSplitAtTheMidpo
   EXPECT_NEAR((run.m.positions[Vertex(3)] - Vec3(0, 0, 0)).norm(), 0.0, 1e-15);
 }
 
+// Definition 4, the paper's rule: an obtuse boundary edge whose neighbouring
+// sides are interior is split at the foot of the bisector. Here c = vertex 2
+// is interior (a fan of acute angles above it), so [0, 1] is the only obtuse
+// boundary edge and one split there finishes the job.
 TEST(MakeDelaunay, ObtuseBoundaryEdgeIsSplitAtTheFootOfTheBisector) {
-  const IndexedMesh in = test::obtuse_triangle();
+  IndexedMesh in;
+  const Vec3 a(0, 0, 0), b(4, 0, 0), c(1.5, 0.5, 0);
+  in.positions = {a, b, c};
+  for (double deg : {30.0, 90.0, 150.0}) {
+    const double t = deg * std::numbers::pi / 180;
+    in.positions.push_back(c + 3.0 * Vec3(std::cos(t), std::sin(t), 0));
+  }
+  in.triangles = {{2, 0, 1}, {2, 1, 3}, {2, 3, 4}, {2, 4, 5}, {2, 5, 0}};
   const auto run = run_checked(in);
   EXPECT_TRUE(run.report.converged());
-  // The first split (vertex 3) is on [0, 1], the only obtuse boundary edge,
-  // dividing it in the ratio of the adjacent sides |0 2| : |1 2| (angle
-  // bisector theorem), i.e. it bisects the angle at 2.
-  ASSERT_GE(run.m.positions.size(), 4u);
-  const Vec3 &a = in.positions[0], &b = in.positions[1], &c = in.positions[2];
-  const Vec3& x = run.m.positions[Vertex(3)];
+  EXPECT_EQ(run.report.refined.boundary, 1u);
+  EXPECT_EQ(run.report.refined.total(), 1u);
+  ASSERT_EQ(run.m.positions.size(), 7u);
+  const Vec3& x = run.m.positions[Vertex(6)];
   EXPECT_LT(dist_to_line(x, a, b), 1e-15);
+  // Angle bisector theorem: |a x| : |x b| = |a c| : |b c|.
   EXPECT_NEAR((x - a).norm() / (x - b).norm(), (a - c).norm() / (b - c).norm(), 1e-12);
-  auto angle = [](const Vec3& y, const Vec3& z) { return std::atan2(y.cross(z).norm(), y.dot(z)); };
-  EXPECT_NEAR(angle(a - c, x - c), angle(x - c, b - c), 1e-12);
-  // Not isosceles: at least one more split (see the isosceles test).
-  EXPECT_GE(run.report.refined.boundary, 2u);
-  // Every boundary split point lies on the input boundary (the three sides).
-  for (std::size_t i = 3; i < run.m.positions.size(); ++i) {
-    const Vec3& y = run.m.positions.raw()[i];
-    const double d =
-        std::min({dist_to_line(y, a, b), dist_to_line(y, b, c), dist_to_line(y, c, a)});
-    EXPECT_LT(d, 1e-12) << "vertex " << i;
-  }
 }
 
-// Library bug (reported): Definition 4's bisector split does not terminate on
-// an obtuse "ear" whose adjacent corner is below 45 degrees. After splitting
-// [0, 1] at x, the triangle (x, 1, 2) has an obtuse angle at x facing the
-// boundary edge [1, 2]; splitting that at its bisector foot y leaves (x, 1, y)
-// with angles A (the corner at 1), a/2 and pi - A - a/2 at y, again obtuse and
-// facing a boundary edge. The angles follow a' = pi - A - a / 2, whose fixed
-// point 2 (pi - A) / 3 exceeds pi / 2 whenever A < pi / 4: an infinite
-// zig-zag into the corner, shrinking geometrically. In floating point it ends
-// only when the new vertices are a few ulps from the corner.
+// An obtuse ear (a triangle whose three sides are all boundary edges): the
+// bisector would leave a new obtuse angle at the split point facing a
+// boundary side, and repeating that zig-zags into the sharper corner without
+// end (the angles follow a' = pi - A - a/2, whose fixed point 2 (pi - A) / 3
+// exceeds pi / 2 when A < pi / 4). delmesh splits an ear at the foot of the
+// perpendicular from the obtuse corner, the only point that leaves every new
+// boundary angle non-obtuse.
+TEST(MakeDelaunay, ObtuseEarIsSplitAtTheFootOfThePerpendicular) {
+  const IndexedMesh in = test::obtuse_triangle();  // (0,0,0), (4,0,0), (1.5,0.5,0)
+  const auto run = run_checked(in);
+  EXPECT_TRUE(run.report.converged());
+  ASSERT_GE(run.m.positions.size(), 4u);
+  // The foot of the perpendicular from (1.5, 0.5) onto the x axis is exact.
+  EXPECT_EQ(run.m.positions[Vertex(3)], Vec3(1.5, 0, 0));
+  EXPECT_EQ(run.report.refined.boundary, 1u);
+}
+
+// Regression tests for the bisector cascade into a sharp corner (see
+// ObtuseEarIsSplitAtTheFootOfThePerpendicular): with the paper's bisector,
+// these took 327 splits down to one ulp, and thousands of splits ending in
+// coincident vertices.
 double shortest_edge(const HalfedgeMesh& m, const Positions& pos) {
   double s = kInf;
   for (std::uint32_t e = 0; e < m.num_edges(); ++e) s = std::min(s, edge_length(m, pos, Edge(e)));

@@ -47,10 +47,11 @@ struct MakeDelaunayOptions {
   /// Outer passes of Algorithm 1 before giving up. Default 100.
   int max_passes = 100;
   /// Bound on swaps plus splits, since refinement can cascade inside one pass.
-  /// 0 (default) means 1'000'000 + 50 * (input edges).
+  /// 0 (default) means 1'000'000 + 50 * (input edges). A 3- or 4-exposed
+  /// repair (three splits) may overshoot the bound by two.
   std::size_t max_operations = 0;
   /// Called after every pass (for progress display); may be empty.
-  std::function<void(const PassProgress&)> on_pass;
+  std::function<void(const PassProgress&)> on_pass = nullptr;
 };
 
 /// How a run ended.
@@ -114,7 +115,9 @@ struct MakeDelaunayReport {
 /// (b) repairs the unswappable ones by TetRefine (2-exposed: split at the
 /// crossing point, Figure 6; 3- and 4-exposed: split the three edges of the
 /// valence-three vertex at half its shortest edge, Figure 7), splits obtuse
-/// boundary edges at the bisector (Definition 4) and feature edges at the
+/// boundary edges (Definition 4: at the angle bisector, or where that would make
+/// a neighbouring boundary edge obtuse, at a point inside the interval that
+/// keeps every new boundary angle non-obtuse) and feature edges at the
 /// crossing point. Passes repeat until no NLD edge remains, then a full exact
 /// scan confirms the result.
 ///
@@ -122,7 +125,9 @@ struct MakeDelaunayReport {
 ///      all coordinates finite.
 /// \throws InputError if a face is degenerate in a way no split can repair: a
 ///      face whose vertices coincide, or a collinear face whose straight angle
-///      faces a boundary edge (with BoundaryMode::split).
+///      faces an edge that cannot be swapped (a boundary edge in
+///      BoundaryMode::split, or an edge whose opposing edge exists). The mesh
+///      is not modified then.
 /// Not converging is reported in `status`, never thrown.
 MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
                                  const MakeDelaunayOptions& options = {});

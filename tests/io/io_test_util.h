@@ -112,7 +112,12 @@ inline void expect_identical(const IndexedMesh& a, const IndexedMesh& b) {
 /// Each coordinate rounded to float and back.
 inline IndexedMesh rounded_to_float(IndexedMesh mesh) {
   for (auto& p : mesh.positions) {
-    for (int k = 0; k < 3; ++k) p[k] = static_cast<double>(static_cast<float>(p[k]));
+    for (int k = 0; k < 3; ++k) {
+      // volatile: GCC 12 at -O2 was seen to keep double denormals through a
+      // vectorized double -> float -> double round trip.
+      volatile float f = static_cast<float>(p[k]);
+      p[k] = static_cast<double>(f);
+    }
   }
   return mesh;
 }

@@ -241,6 +241,16 @@ public:
     const auto r = std::to_chars(begin, begin + max_number_chars, value);
     used_ += static_cast<std::size_t>(r.ptr - begin);
   }
+  /// "a b c\n": a vertex's coordinates or a triangle's indices in text formats.
+  template <class T>
+  void line3(T a, T b, T c) {
+    number(a);
+    put(' ');
+    number(b);
+    put(' ');
+    number(c);
+    put('\n');
+  }
   /// The bytes of `value`, little endian.
   template <class T>
   void little_endian(T value) {

@@ -181,21 +181,11 @@ std::vector<std::string> write_obj(BufferedWriter& out, std::span<const Vec3> po
                                    std::span<const Triangle> triangles) {
   for (const Vec3& p : positions) {
     out.write("v ");
-    out.number(p.x());
-    out.put(' ');
-    out.number(p.y());
-    out.put(' ');
-    out.number(p.z());
-    out.put('\n');
+    out.line3(p.x(), p.y(), p.z());
   }
   for (const Triangle& t : triangles) {
     out.write("f ");
-    out.number(t[0] + std::uint64_t{1});
-    out.put(' ');
-    out.number(t[1] + std::uint64_t{1});
-    out.put(' ');
-    out.number(t[2] + std::uint64_t{1});
-    out.put('\n');
+    out.line3(t[0] + std::uint64_t{1}, t[1] + std::uint64_t{1}, t[2] + std::uint64_t{1});
   }
   return {};
 }

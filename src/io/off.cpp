@@ -173,21 +173,11 @@ std::vector<std::string> write_off(BufferedWriter& out, std::span<const Vec3> po
   out.number(triangles.size());
   out.write(" 0\n");
   for (const Vec3& p : positions) {
-    out.number(p.x());
-    out.put(' ');
-    out.number(p.y());
-    out.put(' ');
-    out.number(p.z());
-    out.put('\n');
+    out.line3(p.x(), p.y(), p.z());
   }
   for (const Triangle& t : triangles) {
     out.write("3 ");
-    out.number(t[0]);
-    out.put(' ');
-    out.number(t[1]);
-    out.put(' ');
-    out.number(t[2]);
-    out.put('\n');
+    out.line3(t[0], t[1], t[2]);
   }
   return {};
 }

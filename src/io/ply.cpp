@@ -638,12 +638,7 @@ std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> po
     }
     for (const Triangle& t : triangles) {
       out.write("3 ");
-      out.number(t[0]);
-      out.put(' ');
-      out.number(t[1]);
-      out.put(' ');
-      out.number(t[2]);
-      out.put('\n');
+      out.line3(t[0], t[1], t[2]);
     }
     return warnings;
   }

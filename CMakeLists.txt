@@ -59,6 +59,7 @@ add_subdirectory(src/io)
 add_subdirectory(src/delaunay)
 add_subdirectory(src/generate)
 add_subdirectory(src/intrinsic)
+add_subdirectory(src/operators)
 
 if(DELMESH_BUILD_APP)
   add_subdirectory(app)

@@ -25,5 +25,6 @@ Command add_generate_command(CLI::App& parent);
 Command add_distance_command(CLI::App& parent);
 Command add_idt_command(CLI::App& parent);
 Command add_table_command(CLI::App& parent);
+Command add_laplacian_command(CLI::App& parent);
 
 }  // namespace delmesh::cli

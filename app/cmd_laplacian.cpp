@@ -1,0 +1,153 @@
+// delmesh laplacian: the cotan Laplacian (and optionally the lumped Voronoi
+// mass matrix) of a mesh, or of its intrinsic Delaunay triangulation, written
+// as Matrix Market files.
+
+#include <filesystem>
+#include <iostream>
+#include <iterator>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "common.h"
+#include "delmesh/intrinsic/intrinsic_delaunay.h"
+#include "delmesh/io/atomic_file.h"
+#include "delmesh/operators/laplacian.h"
+
+namespace delmesh::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+struct LaplacianArgs {
+  std::string mesh;
+  std::string output;
+  std::string mass;
+  bool intrinsic = false;
+  bool json = false;
+};
+
+// Matrix Market coordinate format, 1-based, shortest round-trip doubles.
+void write_market(std::ostream& os, const Eigen::SparseMatrix<double>& m) {
+  fmt::memory_buffer buf;
+  fmt::format_to(std::back_inserter(buf),
+                 "%%MatrixMarket matrix coordinate real general\n{} {} {}\n", m.rows(), m.cols(),
+                 m.nonZeros());
+  for (Eigen::Index outer = 0; outer < m.outerSize(); ++outer) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(m, outer); it; ++it) {
+      fmt::format_to(std::back_inserter(buf), "{} {} {}\n", it.row() + 1, it.col() + 1, it.value());
+    }
+    if (buf.size() > (1u << 16)) {
+      os.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+      buf.clear();
+    }
+  }
+  os.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+}
+
+Eigen::SparseMatrix<double> diagonal_matrix(const Eigen::VectorXd& d) {
+  Eigen::SparseMatrix<double> m(d.size(), d.size());
+  m.reserve(Eigen::VectorXi::Ones(d.size()));
+  for (Eigen::Index i = 0; i < d.size(); ++i) m.insert(i, i) = d[i];
+  m.makeCompressed();
+  return m;
+}
+
+int run_laplacian(const LaplacianArgs& args) {
+  check_plain_output_path(args.output, {fs::path(args.mesh)});
+  if (!args.mass.empty()) {
+    check_plain_output_path(args.mass, {fs::path(args.mesh), fs::path(args.output)});
+  }
+  const LoadedMesh loaded = load_mesh(args.mesh);
+
+  Eigen::SparseMatrix<double> laplacian;
+  Eigen::VectorXd mass;
+  std::size_t flips = 0;
+  if (args.intrinsic) {
+    const IntrinsicReport r = intrinsic_delaunay(loaded.mesh, loaded.positions);
+    if (!r.converged()) {
+      print_warnings(
+          {fmt::format("intrinsic Delaunay flips stopped early ({}); {} edges are "
+                       "not Delaunay",
+                       to_string(r.status), r.nld_edges_remaining)});
+    }
+    flips = r.flips;
+    laplacian = cotan_laplacian(r.triangulation.mesh, r.triangulation.lengths);
+    mass = lumped_mass(r.triangulation.mesh, r.triangulation.lengths);
+  } else {
+    const EdgeData<double> lengths = edge_lengths(loaded.mesh, loaded.positions);
+    laplacian = cotan_laplacian(loaded.mesh, lengths);
+    mass = lumped_mass(loaded.mesh, lengths);
+  }
+  const LaplacianSummary s = summarize(laplacian);
+
+  write_file_atomically(args.output, [&](std::ostream& os) { write_market(os, laplacian); });
+  if (!args.mass.empty()) {
+    const Eigen::SparseMatrix<double> m = diagonal_matrix(mass);
+    write_file_atomically(args.mass, [&](std::ostream& os) { write_market(os, m); });
+  }
+
+  const double mass_total = mass.sum();
+  if (args.json) {
+    json j = {{"path", args.mesh},           {"output", args.output},
+              {"intrinsic", args.intrinsic}, {"rows", s.rows},
+              {"nonzeros", s.nonzeros},      {"negative_weights", s.negative_weights},
+              {"min_weight", s.min_weight},  {"symmetric", s.symmetric},
+              {"mass_total", mass_total}};
+    if (!args.mass.empty()) j["mass"] = args.mass;
+    if (args.intrinsic) j["intrinsic_flips"] = flips;
+    std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+  } else {
+    std::string text = fmt::format(
+        "{}: cotan Laplacian of the {} -> {}\n"
+        "  rows {}, nonzeros {}, {}\n"
+        "  negative edge weights: {} (min weight {})\n"
+        "  lumped mass total (surface area): {}{}\n",
+        args.mesh,
+        args.intrinsic ? fmt::format("intrinsic Delaunay triangulation ({} flips)", flips)
+                       : std::string("mesh"),
+        args.output, s.rows, s.nonzeros, s.symmetric ? "symmetric" : "NOT symmetric",
+        s.negative_weights, s.min_weight, mass_total,
+        args.mass.empty() ? std::string() : fmt::format(" -> {}", args.mass));
+    std::cout << text << std::flush;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_laplacian_command(CLI::App& parent) {
+  auto args = std::make_shared<LaplacianArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "laplacian",
+      "Write the cotan Laplacian L (L_ij = -(cot a + cot b)/2, rows summing to zero) of the "
+      "mesh, or of its intrinsic Delaunay triangulation, as a Matrix Market file; optionally "
+      "the lumped mixed-Voronoi mass matrix (diagonal) too");
+  app->add_option("MESH", args->mesh, "Mesh (.obj .off .ply .stl)")->type_name("PATH")->required();
+  app->add_option("-o,--output", args->output, "Laplacian, Matrix Market (coordinate real general)")
+      ->type_name("PATH")
+      ->required();
+  app->add_option("--mass", args->mass,
+                  "Also write the lumped mass matrix (diagonal), Matrix Market")
+      ->type_name("PATH");
+  app->add_flag("--intrinsic", args->intrinsic,
+                "Use the intrinsic Delaunay triangulation of the surface (edge lengths only): "
+                "non-negative weights on closed meshes");
+  app->add_flag("--json", args->json,
+                "Print JSON on stdout: path, output, intrinsic, rows, nonzeros, negative_weights "
+                "(edge weights -L_ij < 0, once per pair), min_weight, symmetric, mass_total, "
+                "mass (if written), intrinsic_flips (with --intrinsic)");
+  app->footer(
+      "Exit status: 0 written; 2 unreadable or invalid input, bad output path; 1 write "
+      "or internal error.");
+  return {app, [args] { return run_guarded([&] { return run_laplacian(*args); }); }};
+}
+
+}  // namespace delmesh::cli

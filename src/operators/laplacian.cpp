@@ -1,0 +1,132 @@
+#include "delmesh/operators/laplacian.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "delmesh/core/assert.h"
+
+namespace delmesh {
+
+namespace {
+
+// One face seen from halfedge h: the three sides, side k being the edge of
+// halfedge k (h, next(h), next(next(h))), and the vertex opposite each side.
+struct Corner3 {
+  std::array<Halfedge, 3> h;
+  std::array<double, 3> sq;  // squared side lengths
+  double area = 0.0;
+};
+
+Corner3 face_sides(const HalfedgeMesh& mesh, const EdgeData<double>& lengths, Face f) {
+  Corner3 c;
+  c.h[0] = mesh.halfedge(f);
+  c.h[1] = mesh.next(c.h[0]);
+  c.h[2] = mesh.next(c.h[1]);
+  std::array<double, 3> l{};
+  for (int k = 0; k < 3; ++k) {
+    l[k] = lengths[HalfedgeMesh::edge(c.h[k])];
+    c.sq[k] = l[k] * l[k];
+  }
+  c.area = triangle_area_from_lengths(l[0], l[1], l[2]);
+  return c;
+}
+
+// cot of the angle opposite side k: (a^2 + b^2 - c^2) / (4 area).
+double cot_opposite(const Corner3& c, int k) {
+  const double a2 = c.sq[(k + 1) % 3], b2 = c.sq[(k + 2) % 3];
+  return (a2 + b2 - c.sq[k]) / (4.0 * c.area);
+}
+
+}  // namespace
+
+double triangle_area_from_lengths(double a, double b, double c) {
+  // Kahan: sort a >= b >= c and keep the parentheses; accurate for needles.
+  if (a < b) std::swap(a, b);
+  if (b < c) std::swap(b, c);
+  if (a < b) std::swap(a, b);
+  const double p = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+  if (!(p > 0.0)) return 0.0;
+  return 0.25 * std::sqrt(p);
+}
+
+Eigen::SparseMatrix<double> cotan_laplacian(const HalfedgeMesh& mesh,
+                                            const EdgeData<double>& lengths) {
+  DELMESH_ASSERT(lengths.size() == mesh.num_edges());
+  const auto n = static_cast<Eigen::Index>(mesh.num_vertices());
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(12 * mesh.num_faces());
+  for (std::uint32_t fi = 0; fi < mesh.num_faces(); ++fi) {
+    const Corner3 c = face_sides(mesh, lengths, Face(fi));
+    if (!(c.area > 0.0)) continue;
+    for (int k = 0; k < 3; ++k) {
+      // Half the cot opposite halfedge h = i -> j; per halfedge, so multi-edges
+      // add up and a loop (i == j) cancels out.
+      const double w = 0.5 * cot_opposite(c, k);
+      const auto i = static_cast<Eigen::Index>(mesh.tail(c.h[k]).idx());
+      const auto j = static_cast<Eigen::Index>(mesh.tip(c.h[k]).idx());
+      triplets.emplace_back(i, j, -w);
+      triplets.emplace_back(j, i, -w);
+      triplets.emplace_back(i, i, w);
+      triplets.emplace_back(j, j, w);
+    }
+  }
+  Eigen::SparseMatrix<double> laplacian(n, n);
+  laplacian.setFromTriplets(triplets.begin(), triplets.end());
+  laplacian.makeCompressed();
+  return laplacian;
+}
+
+Eigen::VectorXd lumped_mass(const HalfedgeMesh& mesh, const EdgeData<double>& lengths) {
+  DELMESH_ASSERT(lengths.size() == mesh.num_edges());
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(mesh.num_vertices()));
+  auto add = [&](Vertex v, double a) { mass[static_cast<Eigen::Index>(v.idx())] += a; };
+  for (std::uint32_t fi = 0; fi < mesh.num_faces(); ++fi) {
+    const Corner3 c = face_sides(mesh, lengths, Face(fi));
+    if (!(c.area > 0.0)) continue;
+    int obtuse = -1;  // side opposite an obtuse angle
+    for (int k = 0; k < 3; ++k) {
+      if (c.sq[(k + 1) % 3] + c.sq[(k + 2) % 3] < c.sq[k]) obtuse = k;
+    }
+    if (obtuse >= 0) {
+      // The vertex opposite side k is the tip of the next halfedge.
+      for (int k = 0; k < 3; ++k) {
+        const Vertex v = mesh.tip(c.h[(k + 1) % 3]);
+        add(v, k == obtuse ? 0.5 * c.area : 0.25 * c.area);
+      }
+    } else {
+      // Each side's |e|^2 cot / 8 goes to both of its ends.
+      for (int k = 0; k < 3; ++k) {
+        const double share = c.sq[k] * cot_opposite(c, k) / 8.0;
+        add(mesh.tail(c.h[k]), share);
+        add(mesh.tip(c.h[k]), share);
+      }
+    }
+  }
+  return mass;
+}
+
+LaplacianSummary summarize(const Eigen::SparseMatrix<double>& laplacian) {
+  LaplacianSummary s;
+  s.rows = static_cast<std::size_t>(laplacian.rows());
+  s.nonzeros = static_cast<std::size_t>(laplacian.nonZeros());
+  s.symmetric = laplacian.rows() == laplacian.cols();
+  double min_weight = std::numeric_limits<double>::infinity();
+  for (Eigen::Index outer = 0; outer < laplacian.outerSize(); ++outer) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(laplacian, outer); it; ++it) {
+      if (s.symmetric && !(laplacian.coeff(it.col(), it.row()) == it.value())) s.symmetric = false;
+      if (it.row() < it.col()) {
+        const double w = -it.value();
+        if (w < 0.0) ++s.negative_weights;
+        min_weight = std::min(min_weight, w);
+      }
+    }
+  }
+  s.min_weight = std::isinf(min_weight) && min_weight > 0 ? 0.0 : min_weight;
+  return s;
+}
+
+}  // namespace delmesh

@@ -1,0 +1,2 @@
+# tests for operators
+delmesh_add_test(operators_tests laplacian_test.cpp)

@@ -1,0 +1,267 @@
+// Properties of cotan_laplacian() and lumped_mass(): symmetry and zero row
+// sums, non-negative weights exactly on Delaunay meshes, the intrinsic
+// Laplacian of a Delaunay mesh equals the extrinsic one, the mass sums to the
+// area, and linear precision on flat meshes.
+
+#include "delmesh/operators/laplacian.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "delmesh/delaunay/make_delaunay.h"
+#include "delmesh/generate/generate.h"
+#include "delmesh/intrinsic/intrinsic_delaunay.h"
+#include "delmesh/intrinsic/proper.h"
+#include "support/fixtures.h"
+
+namespace delmesh {
+namespace {
+
+using test::build;
+using test::MeshWithPositions;
+using Sparse = Eigen::SparseMatrix<double>;
+
+struct Case {
+  std::string name;
+  MeshWithPositions m;
+};
+
+// Every generated family for a few seeds, as generated (mostly not Delaunay).
+const std::vector<Case>& generated_cases() {
+  static const std::vector<Case> cases = [] {
+    std::vector<Case> out;
+    for (const Family family : all_families()) {
+      for (const std::uint64_t seed : {1u, 2u, 3u}) {
+        out.push_back({std::string(to_string(family)) + " seed " + std::to_string(seed),
+                       build(generate(family, {.seed = seed}))});
+      }
+    }
+    return out;
+  }();
+  return cases;
+}
+
+// The same meshes after make_delaunay (default BoundaryMode::split).
+const std::vector<Case>& delaunay_cases() {
+  static const std::vector<Case> cases = [] {
+    std::vector<Case> out = generated_cases();
+    for (Case& c : out) {
+      const MakeDelaunayReport r = make_delaunay(c.m.mesh, c.m.positions);
+      EXPECT_TRUE(r.converged()) << c.name;
+    }
+    return out;
+  }();
+  return cases;
+}
+
+void expect_symmetric_zero_rows(const Sparse& L, const std::string& name) {
+  EXPECT_TRUE(summarize(L).symmetric) << name;
+  const Eigen::VectorXd row_sums = L * Eigen::VectorXd::Ones(L.cols());
+  for (Eigen::Index i = 0; i < L.rows(); ++i) {
+    const double diag = L.coeff(i, i);
+    EXPECT_GE(diag, 0.0) << name << " vertex " << i;
+    ASSERT_LE(std::abs(row_sums[i]), 1e-12 * std::max(diag, 1e-300)) << name << " row " << i;
+  }
+}
+
+TEST(cotan_laplacian, SymmetricWithZeroRowSums) {
+  for (const auto& cases : {&generated_cases(), &delaunay_cases()}) {
+    for (const Case& c : *cases) {
+      const Sparse L = cotan_laplacian(c.m.mesh, edge_lengths(c.m.mesh, c.m.positions));
+      ASSERT_EQ(L.rows(), static_cast<Eigen::Index>(c.m.mesh.num_vertices()));
+      expect_symmetric_zero_rows(L, c.name);
+    }
+  }
+}
+
+TEST(cotan_laplacian, NoNegativeWeightOnDelaunayMeshes) {
+  for (const Case& c : delaunay_cases()) {
+    const LaplacianSummary s =
+        summarize(cotan_laplacian(c.m.mesh, edge_lengths(c.m.mesh, c.m.positions)));
+    EXPECT_EQ(s.negative_weights, 0u) << c.name << " min weight " << s.min_weight;
+    EXPECT_GE(s.min_weight, 0.0) << c.name;
+  }
+}
+
+TEST(cotan_laplacian, NegativeWeightsOnNonDelaunayInput) {
+  // diamond(0.5): the diagonal [0, 1] is NLD; each opposite angle has
+  // cot = (h^2 - 1) / (2h) = -0.75, so w_01 = -0.75.
+  const MeshWithPositions d = build(test::diamond(0.5));
+  const Sparse L = cotan_laplacian(d.mesh, edge_lengths(d.mesh, d.positions));
+  const LaplacianSummary s = summarize(L);
+  EXPECT_EQ(s.rows, 4u);
+  EXPECT_EQ(s.negative_weights, 1u);
+  EXPECT_NEAR(s.min_weight, -0.75, 1e-14);
+  EXPECT_NEAR(L.coeff(0, 1), 0.75, 1e-14);
+  EXPECT_TRUE(s.symmetric);
+  // Generated families with NLD edges have negative weights too.
+  std::size_t with_negative = 0;
+  for (const Case& c : generated_cases()) {
+    with_negative += summarize(cotan_laplacian(c.m.mesh, edge_lengths(c.m.mesh, c.m.positions)))
+                         .negative_weights > 0;
+  }
+  EXPECT_GT(with_negative, generated_cases().size() / 2);
+}
+
+TEST(cotan_laplacian, IntrinsicEqualsExtrinsicOnDelaunayMeshes) {
+  for (const Case& c : delaunay_cases()) {
+    const IntrinsicReport r = intrinsic_delaunay(c.m.mesh, c.m.positions);
+    ASSERT_TRUE(r.converged()) << c.name;
+    EXPECT_EQ(r.flips, 0u) << c.name;
+    const Sparse ext = cotan_laplacian(c.m.mesh, edge_lengths(c.m.mesh, c.m.positions));
+    const Sparse in = cotan_laplacian(r.triangulation.mesh, r.triangulation.lengths);
+    ASSERT_EQ(ext.nonZeros(), in.nonZeros()) << c.name;
+    const Sparse diff = ext - in;
+    const double scale = std::max(ext.coeffs().cwiseAbs().maxCoeff(), 1e-300);
+    const double worst = diff.nonZeros() == 0 ? 0.0 : diff.coeffs().cwiseAbs().maxCoeff();
+    EXPECT_LE(worst, 1e-12 * scale) << c.name;
+  }
+}
+
+TEST(cotan_laplacian, IntrinsicDeltaComplex) {
+  // The knot's intrinsic Delaunay triangulation has multi-edges and triangles
+  // with a repeated vertex: the per-halfedge accumulation must stay symmetric
+  // with zero row sums, non-negative weights, and the mass must keep the area.
+  for (const std::uint64_t seed : {1u, 2u}) {
+    const MeshWithPositions m = build(generate(Family::torus_knot, {.seed = seed}));
+    const IntrinsicReport r = intrinsic_delaunay(m.mesh, m.positions);
+    ASSERT_TRUE(r.converged());
+    ASSERT_FALSE(check_proper(r.triangulation).is_proper()) << "expected a Delta-complex";
+    const Sparse L = cotan_laplacian(r.triangulation.mesh, r.triangulation.lengths);
+    expect_symmetric_zero_rows(L, "knot idt");
+    // Oracle: the Dirichlet energy x^T L x equals the sum over edges (not
+    // vertex pairs) of w_e (x_i - x_j)^2, w_e from angles by acos.
+    const HalfedgeMesh& t = r.triangulation.mesh;
+    const EdgeData<double>& len = r.triangulation.lengths;
+    Eigen::VectorXd x(L.rows());
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = std::sin(0.7 * double(i)) + 0.01 * double(i);
+    double energy = 0.0, magnitude = 0.0;
+    for (std::uint32_t hi = 0; hi < t.num_halfedges(); ++hi) {
+      const Halfedge h(hi);
+      if (t.is_boundary(h)) continue;
+      const double c = len[HalfedgeMesh::edge(h)], a = len[HalfedgeMesh::edge(t.next(h))],
+                   b = len[HalfedgeMesh::edge(t.next(t.next(h)))];
+      const double angle = std::acos(std::clamp((a * a + b * b - c * c) / (2 * a * b), -1.0, 1.0));
+      const double w = 0.5 / std::tan(angle);
+      const double d = x[t.tail(h).idx()] - x[t.tip(h).idx()];
+      energy += w * d * d;
+      magnitude += std::abs(w) * d * d;
+    }
+    EXPECT_NEAR(x.dot(L * x), energy, 1e-9 * magnitude);
+    EXPECT_EQ(summarize(L).negative_weights, 0u);
+    const Eigen::VectorXd M = lumped_mass(r.triangulation.mesh, r.triangulation.lengths);
+    const double area = intrinsic_surface_area(r.triangulation);
+    EXPECT_NEAR(M.sum(), area, 1e-12 * area);
+    EXPECT_GT(M.minCoeff(), 0.0);
+  }
+}
+
+TEST(lumped_mass, PositiveAndSumsToArea) {
+  for (const auto& cases : {&generated_cases(), &delaunay_cases()}) {
+    for (const Case& c : *cases) {
+      const Eigen::VectorXd M = lumped_mass(c.m.mesh, edge_lengths(c.m.mesh, c.m.positions));
+      ASSERT_EQ(M.size(), static_cast<Eigen::Index>(c.m.mesh.num_vertices()));
+      EXPECT_GT(M.minCoeff(), 0.0) << c.name;
+      const double area = surface_area(c.m.mesh, c.m.positions);
+      EXPECT_NEAR(M.sum(), area, 1e-12 * area) << c.name;
+    }
+  }
+}
+
+TEST(lumped_mass, VoronoiAndObtuseRules) {
+  // Equilateral triangle: the Voronoi regions are a third each.
+  const MeshWithPositions eq =
+      build({{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, std::sqrt(3.0) / 2, 0)}, {{0, 1, 2}}});
+  const Eigen::VectorXd m_eq = lumped_mass(eq.mesh, edge_lengths(eq.mesh, eq.positions));
+  const double a_eq = std::sqrt(3.0) / 4;
+  for (Eigen::Index i = 0; i < 3; ++i) EXPECT_NEAR(m_eq[i], a_eq / 3, 1e-15);
+  // Right triangle (0,0), (2,0), (0,2): non-obtuse; the right-angle corner
+  // gets the square [0,1]^2, the others 1/2 each.
+  const MeshWithPositions rt = build({{Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)}, {{0, 1, 2}}});
+  const Eigen::VectorXd m_rt = lumped_mass(rt.mesh, edge_lengths(rt.mesh, rt.positions));
+  EXPECT_NEAR(m_rt[0], 1.0, 1e-14);
+  EXPECT_NEAR(m_rt[1], 0.5, 1e-14);
+  EXPECT_NEAR(m_rt[2], 0.5, 1e-14);
+  // Obtuse at vertex 2: area/2 there, area/4 at the others.
+  const MeshWithPositions ob = build(test::obtuse_triangle());
+  const Eigen::VectorXd m_ob = lumped_mass(ob.mesh, edge_lengths(ob.mesh, ob.positions));
+  const double a_ob = 1.0;  // base 4, height 0.5
+  EXPECT_NEAR(m_ob[0], a_ob / 4, 1e-14);
+  EXPECT_NEAR(m_ob[1], a_ob / 4, 1e-14);
+  EXPECT_NEAR(m_ob[2], a_ob / 2, 1e-14);
+}
+
+// An n x n grid of the unit square, quads split along alternating diagonals.
+IndexedMesh unit_grid(int n) {
+  IndexedMesh g;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      g.positions.emplace_back(double(x) / (n - 1), double(y) / (n - 1), 0.0);
+  auto id = [n](int x, int y) { return static_cast<std::uint32_t>(y * n + x); };
+  for (int y = 0; y + 1 < n; ++y) {
+    for (int x = 0; x + 1 < n; ++x) {
+      const std::uint32_t a = id(x, y), b = id(x + 1, y), c = id(x + 1, y + 1), d = id(x, y + 1);
+      if ((x + y) % 2 == 0) {
+        g.triangles.push_back({a, b, c});
+        g.triangles.push_back({a, c, d});
+      } else {
+        g.triangles.push_back({a, b, d});
+        g.triangles.push_back({b, c, d});
+      }
+    }
+  }
+  return g;
+}
+
+// L f = 0 at interior vertices for f linear on a flat mesh (any triangulation).
+void expect_linear_precision(const MeshWithPositions& m, double tolerance, const char* name) {
+  const Sparse L = cotan_laplacian(m.mesh, edge_lengths(m.mesh, m.positions));
+  const auto n = static_cast<Eigen::Index>(m.mesh.num_vertices());
+  Eigen::VectorXd f(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3& p = m.positions[Vertex(static_cast<std::uint32_t>(i))];
+    f[i] = 2.0 * p.x() - 3.0 * p.y() + 0.5;
+  }
+  const Eigen::VectorXd lf = L * f;
+  std::size_t interior = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (m.mesh.is_boundary(Vertex(static_cast<std::uint32_t>(i)))) continue;
+    ++interior;
+    double scale = 0.0;  // sum |L_ij f_j|: what cancels
+    for (Sparse::InnerIterator it(L, i); it; ++it) scale += std::abs(it.value() * f[it.row()]);
+    EXPECT_LE(std::abs(lf[i]), tolerance * scale) << name << " vertex " << i;
+  }
+  EXPECT_GT(interior, 0u) << name;
+}
+
+TEST(cotan_laplacian, LinearPrecisionOnFlatMeshes) {
+  expect_linear_precision(build(unit_grid(9)), 1e-12, "unit grid");
+  // Any flat triangulation, even a non-Delaunay one with slivers.
+  expect_linear_precision(build(generate(Family::planar_random, {.seed = 4})), 1e-9,
+                          "planar random");
+}
+
+TEST(summarize, CountsAndSymmetry) {
+  Sparse a(3, 3);
+  std::vector<Eigen::Triplet<double>> t = {
+      {0, 1, 2.0}, {1, 0, 2.0}, {1, 2, -1.0}, {2, 1, -1.0}, {0, 0, 1.0}};
+  a.setFromTriplets(t.begin(), t.end());
+  LaplacianSummary s = summarize(a);
+  EXPECT_EQ(s.rows, 3u);
+  EXPECT_EQ(s.nonzeros, 5u);
+  EXPECT_EQ(s.negative_weights, 1u);
+  EXPECT_EQ(s.min_weight, -2.0);
+  EXPECT_TRUE(s.symmetric);
+  a.coeffRef(2, 1) = -1.5;
+  EXPECT_FALSE(summarize(a).symmetric);
+  EXPECT_EQ(summarize(Sparse(2, 2)).min_weight, 0.0);
+  EXPECT_FALSE(summarize(Sparse(2, 3)).symmetric);
+}
+
+}  // namespace
+}  // namespace delmesh

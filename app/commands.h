@@ -26,5 +26,6 @@ Command add_distance_command(CLI::App& parent);
 Command add_idt_command(CLI::App& parent);
 Command add_table_command(CLI::App& parent);
 Command add_laplacian_command(CLI::App& parent);
+Command add_voronoi_command(CLI::App& parent);
 
 }  // namespace delmesh::cli

@@ -32,10 +32,11 @@ int run(int argc, char** argv) {
       "2 bad input or usage (nothing is written); 3 make: the output (still written) is not a\n"
       "Delaunay mesh (not converged within the limits, or broken by STL float rounding).");
 
-  const std::array<Command, 8> commands = {add_make_command(app),     add_check_command(app),
+  const std::array<Command, 9> commands = {add_make_command(app),     add_check_command(app),
                                            add_convert_command(app),  add_generate_command(app),
                                            add_distance_command(app), add_table_command(app),
-                                           add_idt_command(app),      add_laplacian_command(app)};
+                                           add_idt_command(app),      add_laplacian_command(app),
+                                           add_voronoi_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -24,3 +24,16 @@ if(_delmesh_generate_src MATCHES "generate\\([ \t\r\n]*Family")
 else()
   message(STATUS "delmesh_bench: src/generate has no generate() yet; generated cases left out")
 endif()
+
+# delmesh_laplacian_study: negative cotan weights and the condition number of
+# the heat-method system M + tL for input, make_delaunay and intrinsic
+# Delaunay; scripts/laplacian.sh runs it and writes docs/laplacian.md.
+# Needs Spectra (Debian libspectra-dev, header-only); left out without it.
+find_path(DELMESH_SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h)
+if(DELMESH_SPECTRA_INCLUDE_DIR)
+  add_executable(delmesh_laplacian_study laplacian_study.cpp)
+  target_include_directories(delmesh_laplacian_study SYSTEM PRIVATE ${DELMESH_SPECTRA_INCLUDE_DIR})
+  target_link_libraries(delmesh_laplacian_study PRIVATE delmesh delmesh_flags)
+else()
+  message(STATUS "delmesh_laplacian_study: Spectra not found; left out")
+endif()

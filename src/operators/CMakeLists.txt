@@ -1,1 +1,1 @@
-target_sources(delmesh PRIVATE laplacian.cpp)
+target_sources(delmesh PRIVATE laplacian.cpp voronoi.cpp)

@@ -1,2 +1,2 @@
 # tests for operators
-delmesh_add_test(operators_tests laplacian_test.cpp)
+delmesh_add_test(operators_tests laplacian_test.cpp voronoi_test.cpp)

@@ -1,0 +1,143 @@
+// delmesh voronoi: the Voronoi diagram of the vertices of a Delaunay mesh on
+// its surface (Section 3.2, Figure 5), written as OBJ polylines, with the
+// per-vertex cell areas.
+
+#include <filesystem>
+#include <iostream>
+#include <iterator>
+#include <memory>
+#include <ostream>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "common.h"
+#include "delmesh/delaunay/check.h"
+#include "delmesh/io/atomic_file.h"
+#include "delmesh/operators/voronoi.h"
+
+namespace delmesh::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+struct VoronoiArgs {
+  std::string mesh;
+  std::string output;
+  std::string areas;
+  bool json = false;
+};
+
+// One `v` line per polyline point, one `l` element per Voronoi edge (1-based).
+void write_polylines(std::ostream& os, const VoronoiDiagram& d) {
+  fmt::memory_buffer buf;
+  const auto flush = [&](bool force) {
+    if (force || buf.size() > (1u << 16)) {
+      os.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+      buf.clear();
+    }
+  };
+  fmt::format_to(std::back_inserter(buf), "# delmesh voronoi: {} polylines, {} points\n",
+                 d.edge_polylines.size(), d.polyline_points);
+  for (const auto& line : d.edge_polylines) {
+    for (const Vec3& x : line) {
+      fmt::format_to(std::back_inserter(buf), "v {} {} {}\n", x.x(), x.y(), x.z());
+    }
+    flush(false);
+  }
+  std::size_t next = 1;
+  for (const auto& line : d.edge_polylines) {
+    fmt::format_to(std::back_inserter(buf), "l");
+    for (std::size_t i = 0; i < line.size(); ++i) fmt::format_to(std::back_inserter(buf), " {}", next++);
+    fmt::format_to(std::back_inserter(buf), "\n");
+    flush(false);
+  }
+  flush(true);
+}
+
+int run_voronoi(const VoronoiArgs& args) {
+  check_plain_output_path(args.output, {fs::path(args.mesh)});
+  if (!args.areas.empty()) {
+    check_plain_output_path(args.areas, {fs::path(args.mesh), fs::path(args.output)});
+  }
+  const LoadedMesh loaded = load_mesh(args.mesh);
+  const CheckReport check = check_delaunay(loaded.mesh, loaded.positions);
+  if (!check.is_delaunay) {
+    print_warnings({fmt::format(
+        "not a Delaunay mesh ({} NLD interior edges, {} obtuse boundary edges): Voronoi cells "
+        "may be ill-formed (run 'delmesh make' first)",
+        check.nld_interior_edges, check.obtuse_boundary_edges)});
+  }
+  const VoronoiDiagram d = voronoi_diagram(loaded.mesh, loaded.positions);
+
+  write_file_atomically(args.output, [&](std::ostream& os) { write_polylines(os, d); });
+  if (!args.areas.empty()) {
+    json areas = json::array();
+    for (std::uint32_t v = 0; v < d.cell_areas.size(); ++v) areas.push_back(d.cell_areas[Vertex(v)]);
+    write_file_atomically(args.areas, areas.dump() + "\n");
+  }
+
+  if (args.json) {
+    json j = {{"path", args.mesh},
+              {"output", args.output},
+              {"is_delaunay", check.is_delaunay},
+              {"voronoi_vertices", loaded.mesh.num_faces()},
+              {"voronoi_edges", d.edge_polylines.size()},
+              {"polyline_points", d.polyline_points},
+              {"cell_area_sum", d.cell_area_sum},
+              {"surface_area", d.surface_area},
+              {"min_cell_area", d.min_cell_area},
+              {"negative_weight_edges", d.negative_weight_edges},
+              {"clamped_to_boundary", d.clamped_to_boundary},
+              {"truncated_walks", d.truncated_walks}};
+    if (!args.areas.empty()) j["areas"] = args.areas;
+    std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+  } else {
+    std::cout << fmt::format(
+                     "{}: Voronoi diagram{} -> {}\n"
+                     "  Voronoi vertices {}, edges {} ({} polyline points)\n"
+                     "  cell area sum {} (surface area {}), min cell area {}{}\n",
+                     args.mesh, check.is_delaunay ? "" : " (NOT a Delaunay mesh)", args.output,
+                     loaded.mesh.num_faces(), d.edge_polylines.size(), d.polyline_points,
+                     d.cell_area_sum, d.surface_area, d.min_cell_area,
+                     args.areas.empty() ? std::string() : fmt::format("\n  cell areas -> {}", args.areas))
+              << std::flush;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_voronoi_command(CLI::App& parent) {
+  auto args = std::make_shared<VoronoiArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "voronoi",
+      "Write the Voronoi diagram of the mesh vertices on the mesh surface (vertices at the face "
+      "circumcentres, located by unfolding) as OBJ polylines, one per edge; report the "
+      "per-vertex Voronoi cell areas. Meant for a Delaunay mesh (see 'delmesh make'): on any "
+      "other mesh a warning is printed on stderr and the (possibly ill-formed) diagram is "
+      "still written, exit 0");
+  app->add_option("MESH", args->mesh, "Mesh (.obj .off .ply .stl)")->type_name("PATH")->required();
+  app->add_option("-o,--output", args->output,
+                  "Voronoi edges as OBJ: 'v' points and one 'l' polyline per mesh edge")
+      ->type_name("PATH")
+      ->required();
+  app->add_option("--areas", args->areas, "Also write the per-vertex cell areas as a JSON array")
+      ->type_name("PATH");
+  app->add_flag("--json", args->json,
+                "Print JSON on stdout: path, output, is_delaunay, voronoi_vertices, voronoi_edges, "
+                "polyline_points, cell_area_sum, surface_area, min_cell_area, "
+                "negative_weight_edges, clamped_to_boundary, truncated_walks, areas (if written)");
+  app->footer(
+      "Exit status: 0 written (also for a non-Delaunay mesh, with a warning); 2 unreadable or "
+      "invalid input, bad output path; 1 write or internal error.");
+  return {app, [args] { return run_guarded([&] { return run_voronoi(*args); }); }};
+}
+
+}  // namespace delmesh::cli

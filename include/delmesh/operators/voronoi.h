@@ -1,0 +1,66 @@
+#pragma once
+/// \file
+/// The Voronoi diagram of the vertices of a Delaunay mesh on its own
+/// piecewise-flat surface (Section 3.2, Figure 5): Voronoi vertices at the face
+/// circumcentres, located on the surface by unfolding; Voronoi edges as
+/// polylines on the surface, one per mesh edge; and the Voronoi cell area of
+/// every vertex.
+
+#include <cstddef>
+#include <vector>
+
+#include "delmesh/core/attributes.h"
+#include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/geometry/mesh_geometry.h"
+
+namespace delmesh {
+
+/// Options of voronoi_diagram(); every field has a default.
+struct VoronoiOptions {
+  /// Bound on the faces one straight-line walk may cross. 0 (default) means
+  /// num_faces() + 16. A walk that reaches it stops at its last point.
+  std::size_t max_walk_steps = 0;
+};
+
+/// The Voronoi diagram and what it took to build it.
+struct VoronoiDiagram {
+  /// Per face: its circumcentre on the surface. Inside its face: from
+  /// barycentric weights on the squared sides. Otherwise found by laying the
+  /// face out in the plane and walking in a straight line from its centroid to the
+  /// planar circumcentre, unfolding each face crossed; a walk that meets the
+  /// boundary stops (is clamped) on it.
+  FaceData<Vec3> face_points;
+  /// One polyline per edge, in edge order, every point on the surface (on a
+  /// face or a mesh edge). Interior edge e: from the circumcentre of the face
+  /// of halfedge(e, 0) to that of halfedge(e, 1) in the plane of the two faces
+  /// unfolded across e, straight, with a point wherever it crosses a mesh edge.
+  /// Boundary edge: from the circumcentre of its face to the midpoint of e.
+  /// At least two points each (a Voronoi edge of zero length, at a tie, has
+  /// two equal points). On a curved surface the ends may differ slightly from
+  /// face_points where a circumcentre lies outside its face (another unfolding).
+  std::vector<std::vector<Vec3>> edge_polylines;
+  /// Per vertex: its Voronoi (circumcentric) cell area, 1/8 sum over its edges
+  /// of (cot alpha + cot beta) |e|^2 (one angle for a boundary edge). Positive
+  /// on a Delaunay mesh; the areas sum to the surface area on every mesh.
+  VertexData<double> cell_areas;
+  std::size_t polyline_points = 0;     ///< total points over edge_polylines
+  std::size_t clamped_to_boundary = 0; ///< walks that stopped on the boundary
+  std::size_t truncated_walks = 0;     ///< walks stopped by max_walk_steps
+  /// Edges with cot alpha + cot beta < 0 (rounded): 0 on a Delaunay mesh.
+  std::size_t negative_weight_edges = 0;
+  double cell_area_sum = 0.0;  ///< sum of cell_areas
+  double min_cell_area = 0.0;  ///< smallest cell area (0 if no vertex)
+  double surface_area = 0.0;   ///< sum of face areas
+};
+
+/// Builds the Voronoi diagram of the vertices of (mesh, positions) on the
+/// mesh's surface. Meant for a Delaunay mesh (the mesh is then its own
+/// intrinsic Delaunay triangulation and the cells are well-formed); on another
+/// mesh the result is still computed but cells may overlap or have negative
+/// area. Isolated vertices get area 0 and are skipped by min_cell_area.
+/// \pre `mesh` is valid, `positions.size() == mesh.num_vertices()`, no
+///      degenerate face.
+VoronoiDiagram voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positions,
+                               const VoronoiOptions& options = {});
+
+}  // namespace delmesh

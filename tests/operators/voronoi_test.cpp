@@ -1,0 +1,189 @@
+// voronoi_diagram(): on planar Delaunay meshes the Voronoi vertices are the
+// circumcentres and the cells tile the square; on closed Delaunay meshes the
+// cell areas sum to the surface area; cells are positive on Delaunay meshes;
+// every polyline point lies on the surface (brute-force distance to faces).
+
+#include "delmesh/operators/voronoi.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "delmesh/delaunay/check.h"
+#include "delmesh/delaunay/make_delaunay.h"
+#include "delmesh/generate/generate.h"
+#include "support/fixtures.h"
+
+namespace delmesh {
+namespace {
+
+using test::build;
+using test::MeshWithPositions;
+
+MeshWithPositions delaunay_of(Family family, std::uint64_t seed) {
+  MeshWithPositions m = build(generate(family, {.seed = seed}));
+  const MakeDelaunayReport r = make_delaunay(m.mesh, m.positions);
+  EXPECT_TRUE(r.converged()) << to_string(family) << " seed " << seed;
+  EXPECT_TRUE(check_delaunay(m.mesh, m.positions).is_delaunay);
+  return m;
+}
+
+// Distance from x to triangle (a, b, c), by projection and the three sides.
+double point_triangle_distance(const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double nn = n.squaredNorm();
+  if (nn > 0.0) {
+    const Vec3 p = x - (n.dot(x - a) / nn) * n;
+    const double u = (c - b).cross(p - b).dot(n), v = (a - c).cross(p - c).dot(n),
+                 w = (b - a).cross(p - a).dot(n);
+    if (u >= 0.0 && v >= 0.0 && w >= 0.0) return (x - p).norm();
+  }
+  const auto seg = [&](const Vec3& p, const Vec3& q) {
+    const Vec3 d = q - p;
+    const double dd = d.squaredNorm();
+    const double t = dd > 0.0 ? std::clamp((x - p).dot(d) / dd, 0.0, 1.0) : 0.0;
+    return (x - (p + t * d)).norm();
+  };
+  return std::min({seg(a, b), seg(b, c), seg(c, a)});
+}
+
+double bbox_diagonal(const Positions& pos) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::uint32_t i = 0; i < pos.size(); ++i) {
+    lo = lo.cwiseMin(pos[Vertex(i)]);
+    hi = hi.cwiseMax(pos[Vertex(i)]);
+  }
+  return (hi - lo).norm();
+}
+
+void expect_on_surface(const MeshWithPositions& m, const VoronoiDiagram& d,
+                       const std::string& name) {
+  const double tol = 1e-9 * bbox_diagonal(m.positions);
+  const auto dist = [&](const Vec3& x) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::uint32_t fi = 0; fi < m.mesh.num_faces(); ++fi) {
+      const auto v = m.mesh.face_vertices(Face(fi));
+      best = std::min(best, point_triangle_distance(x, m.positions[v[0]], m.positions[v[1]],
+                                                    m.positions[v[2]]));
+    }
+    return best;
+  };
+  // Brute force is O(points x faces): check a spread sample of ~150 of each.
+  std::size_t points = 0;
+  const std::size_t point_stride = std::max<std::size_t>(1, d.polyline_points / 150);
+  for (const auto& line : d.edge_polylines) {
+    ASSERT_GE(line.size(), 2u) << name;
+    for (const Vec3& x : line) {
+      if (points++ % point_stride == 0) {
+        ASSERT_LE(dist(x), tol) << name;
+      }
+    }
+  }
+  EXPECT_EQ(points, d.polyline_points) << name;
+  const std::uint32_t face_stride =
+      static_cast<std::uint32_t>(std::max<std::size_t>(1, m.mesh.num_faces() / 150));
+  for (std::uint32_t fi = 0; fi < m.mesh.num_faces(); fi += face_stride) {
+    ASSERT_LE(dist(d.face_points[Face(fi)]), tol) << name << " face " << fi;
+  }
+}
+
+void expect_tiling(const MeshWithPositions& m, const VoronoiDiagram& d, const std::string& name) {
+  EXPECT_NEAR(d.cell_area_sum, d.surface_area, 1e-12 * d.surface_area) << name;
+  EXPECT_NEAR(d.surface_area, surface_area(m.mesh, m.positions), 1e-15 * d.surface_area);
+  EXPECT_EQ(d.negative_weight_edges, 0u) << name;
+  EXPECT_GT(d.min_cell_area, 0.0) << name;
+  for (std::uint32_t vi = 0; vi < m.mesh.num_vertices(); ++vi) {
+    ASSERT_GT(d.cell_areas[Vertex(vi)], 0.0) << name << " vertex " << vi;
+  }
+}
+
+TEST(voronoi_diagram, PlanarVerticesAreCircumcentresAndCellsTile) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const std::string name = "planar-random seed " + std::to_string(seed);
+    const MeshWithPositions m = delaunay_of(Family::planar_random, seed);
+    const VoronoiDiagram d = voronoi_diagram(m.mesh, m.positions);
+    ASSERT_EQ(d.face_points.size(), m.mesh.num_faces());
+    ASSERT_EQ(d.edge_polylines.size(), m.mesh.num_edges());
+    EXPECT_EQ(d.truncated_walks, 0u) << name;
+    for (std::uint32_t fi = 0; fi < m.mesh.num_faces(); ++fi) {
+      const auto v = m.mesh.face_vertices(Face(fi));
+      const Vec3& c = d.face_points[Face(fi)];
+      const double r0 = (c - m.positions[v[0]]).norm();
+      const double r1 = (c - m.positions[v[1]]).norm();
+      const double r2 = (c - m.positions[v[2]]).norm();
+      // 1e-12, widened by the conditioning of the circumcentre (R^2 / 2A grows
+      // for slivers, whose circumcentre moves far when a vertex moves a little).
+      const double area = face_area(m.mesh, m.positions, Face(fi));
+      const double tol = 1e-12 * std::max(1.0, r0 * r0 / (2.0 * area));
+      ASSERT_NEAR(r0, r1, tol) << name << " face " << fi;
+      ASSERT_NEAR(r0, r2, tol) << name << " face " << fi;
+      ASSERT_EQ(c.z(), 0.0) << name;
+    }
+    // Every polyline point lies on the edge's perpendicular bisector. Looser
+    // than the vertex test: the points are walked (layouts of several faces)
+    // and a crossing at a grazing angle is ill-conditioned.
+    for (std::uint32_t ei = 0; ei < m.mesh.num_edges(); ++ei) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(ei), 0);
+      const Vec3& a = m.positions[m.mesh.tail(h)];
+      const Vec3& b = m.positions[m.mesh.tip(h)];
+      for (const Vec3& x : d.edge_polylines[ei]) {
+        ASSERT_NEAR((x - a).norm(), (x - b).norm(), 1e-10) << name << " edge " << ei;
+      }
+    }
+    expect_tiling(m, d, name);
+    EXPECT_NEAR(d.surface_area, 1.0, 1e-12) << name;  // the unit square
+    expect_on_surface(m, d, name);
+  }
+}
+
+TEST(voronoi_diagram, ClosedDelaunayMeshesCellsSumToArea) {
+  for (const Family family : {Family::bumpy_torus, Family::noisy_sphere}) {
+    for (const std::uint64_t seed : {1u}) {
+      const std::string name = std::string(to_string(family)) + " seed " + std::to_string(seed);
+      const MeshWithPositions m = delaunay_of(family, seed);
+      const VoronoiDiagram d = voronoi_diagram(m.mesh, m.positions);
+      EXPECT_EQ(d.clamped_to_boundary, 0u) << name;
+      EXPECT_EQ(d.truncated_walks, 0u) << name;
+      expect_tiling(m, d, name);
+      expect_on_surface(m, d, name);
+    }
+  }
+}
+
+TEST(voronoi_diagram, OpenDelaunayMeshesCellsArePositive) {
+  for (const Family family : {Family::hemisphere, Family::cylinder}) {
+    const std::string name = to_string(family);
+    const MeshWithPositions m = delaunay_of(family, 1);
+    const VoronoiDiagram d = voronoi_diagram(m.mesh, m.positions);
+    expect_tiling(m, d, name);
+    expect_on_surface(m, d, name);
+  }
+}
+
+// An obtuse face: diamond(0.8) has both faces obtuse at their apex ([0,1] is
+// NLD), so each circumcentre, (0, -+0.225), lies in the other face and is found
+// by unfolding across [0,1].
+TEST(voronoi_diagram, ObtuseFaceCircumcentreIsFoundAcrossAnEdge) {
+  const MeshWithPositions m = build(test::diamond(0.8));
+  const VoronoiDiagram d = voronoi_diagram(m.mesh, m.positions);
+  EXPECT_EQ(d.negative_weight_edges, 1u);
+  EXPECT_NEAR(d.cell_area_sum, d.surface_area, 1e-12);
+  EXPECT_EQ(d.clamped_to_boundary, 0u);
+  EXPECT_NEAR(d.face_points[Face(0)].y(), -0.225, 1e-12);
+  EXPECT_NEAR(d.face_points[Face(1)].y(), 0.225, 1e-12);
+  for (std::uint32_t fi = 0; fi < 2; ++fi) {
+    const auto v = m.mesh.face_vertices(Face(fi));
+    const Vec3& c = d.face_points[Face(fi)];
+    EXPECT_NEAR((c - m.positions[v[0]]).norm(), (c - m.positions[v[2]]).norm(), 1e-12);
+    EXPECT_NEAR((c - m.positions[v[1]]).norm(), (c - m.positions[v[2]]).norm(), 1e-12);
+  }
+  expect_on_surface(m, d, "diamond(0.8)");
+}
+
+}  // namespace
+}  // namespace delmesh

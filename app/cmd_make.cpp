@@ -243,7 +243,8 @@ Command add_make_command(CLI::App& parent) {
                       "whose face normals have a dot product below T (e.g. 0.9). Default: off")
           ->type_name("T");
   app->add_option("--boundary", args->boundary,
-                  "Obtuse boundary edges: 'split' them at the angle bisector (default) or 'keep' "
+                  "Obtuse boundary edges: 'split' them (default; at the angle bisector, or nearer the "
+                  "perpendicular foot where a neighbouring side is on the boundary) or 'keep' "
                   "them (only interior edges are made locally Delaunay)")
       ->check(CLI::IsMember({"split", "keep"}))
       ->type_name("MODE");

@@ -16,7 +16,7 @@ namespace delmesh {
 
 /// What happens to boundary edges that subtend an obtuse angle.
 enum class BoundaryMode {
-  split,  ///< split at the foot of the angle bisector (Section 4.2.5); default
+  split,  ///< split obtuse ones (Section 4.2.5; split point: see make_delaunay); default
   keep,   ///< leave boundary edges alone; only interior edges are made LD
 };
 
@@ -66,7 +66,7 @@ struct RefinementCounts {
   std::size_t exposed2 = 0;  ///< 2-exposed NLD edges split at the crossing point
   std::size_t exposed3 = 0;  ///< 3-exposed swap tets: three edges split at a valence-3 vertex
   std::size_t exposed4 = 0;  ///< 4-exposed (the mesh is one tetrahedron), treated as 3-exposed
-  std::size_t boundary = 0;  ///< obtuse boundary edges split at the bisector
+  std::size_t boundary = 0;  ///< obtuse boundary edges split (Definition 4)
   std::size_t feature = 0;   ///< feature edges split instead of swapped
   [[nodiscard]] std::size_t total() const {
     return exposed2 + exposed3 + exposed4 + boundary + feature;

@@ -34,6 +34,8 @@ struct MakeArgs {
   std::string stats;
   double feature_threshold = 0.0;
   std::string boundary = "split";
+  bool preserve_geometry = false;
+  std::string split_rule = "lens";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
   bool quiet = false;
@@ -97,6 +99,8 @@ int run_make(const MakeArgs& args) {
   if (args.feature_threshold_option->count() > 0)
     options.feature_threshold = args.feature_threshold;
   options.boundary = parse_boundary(args.boundary);
+  options.preserve_geometry = args.preserve_geometry;
+  options.split_rule = parse_split_rule(args.split_rule);
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
   ProgressPrinter progress(!args.quiet, clock);
@@ -239,9 +243,23 @@ Command add_make_command(CLI::App& parent) {
       ->type_name("FILE|-");
   args->feature_threshold_option =
       app->add_option("--feature-threshold", args->feature_threshold,
-                      "Feature preservation (Section 5): split, instead of swapping, NLD edges "
-                      "whose face normals have a dot product below T (e.g. 0.9). Default: off")
+                      "Feature preservation (Section 5): swap an NLD edge only where its face "
+                      "normals have a dot product of at least T (e.g. 0.9) or its four vertices "
+                      "are coplanar; split the others as --preserve-geometry does. Terminates "
+                      "for every T: after 10 x input edges surface-moving swaps only planar ones "
+                      "remain. T > 1: never move the surface. Default: off")
           ->type_name("T");
+  app->add_flag("--preserve-geometry", args->preserve_geometry,
+                "Keep the surface exactly: swap only edges whose four vertices are exactly "
+                "coplanar, split every other NLD edge (creases) and obtuse boundary edge on "
+                "itself; always terminates (docs/design.md). Sets mode to preserve-geometry");
+  app->add_option("--split-rule", args->split_rule,
+                  "Split point on a crease or boundary edge (with --preserve-geometry or "
+                  "--feature-threshold): 'lens' (default: inside the region that makes both "
+                  "halves Delaunay, on a power-of-two shell where possible) or 'shell' "
+                  "(power-of-two shells and midpoints only)")
+      ->check(CLI::IsMember({"lens", "shell"}))
+      ->type_name("RULE");
   app->add_option("--boundary", args->boundary,
                   "Obtuse boundary edges: 'split' them (default; at the angle bisector, or nearer the "
                   "perpendicular foot where a neighbouring side is on the boundary) or 'keep' "

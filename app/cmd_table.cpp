@@ -20,6 +20,8 @@ struct TableArgs {
   std::vector<std::string> meshes;
   double feature_threshold = 0.0;
   std::string boundary = "split";
+  bool preserve_geometry = false;
+  std::string split_rule = "lens";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
   std::string format = "md";
@@ -53,6 +55,8 @@ int run_table(const TableArgs& args) {
   const bool threshold_set = args.feature_threshold_option->count() > 0;
   if (threshold_set) options.feature_threshold = args.feature_threshold;
   options.boundary = parse_boundary(args.boundary);
+  options.preserve_geometry = args.preserve_geometry;
+  options.split_rule = parse_split_rule(args.split_rule);
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
 
@@ -130,8 +134,13 @@ Command add_table_command(CLI::App& parent) {
       ->required();
   args->feature_threshold_option =
       app->add_option("--feature-threshold", args->feature_threshold,
-                      "As for make: split instead of swap below this normal dot product")
+                      "As for make: swap only at a normal dot product of at least T")
           ->type_name("T");
+  app->add_flag("--preserve-geometry", args->preserve_geometry,
+                "As for make: keep the surface exactly (coplanar swaps and splits only)");
+  app->add_option("--split-rule", args->split_rule, "As for make: 'lens' (default) or 'shell'")
+      ->check(CLI::IsMember({"lens", "shell"}))
+      ->type_name("RULE");
   app->add_option("--boundary", args->boundary, "As for make: 'split' (default) or 'keep'")
       ->check(CLI::IsMember({"split", "keep"}))
       ->type_name("MODE");

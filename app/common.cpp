@@ -102,6 +102,16 @@ BoundaryMode parse_boundary(const std::string& name) {
   throw UsageError(fmt::format("--boundary: expected 'split' or 'keep', got '{}'", name));
 }
 
+SplitRule parse_split_rule(const std::string& name) {
+  if (name == "lens") return SplitRule::lens;
+  if (name == "shell") return SplitRule::shell;
+  throw UsageError(fmt::format("--split-rule: expected 'lens' or 'shell', got '{}'", name));
+}
+
+const char* split_rule_name(SplitRule rule) {
+  return rule == SplitRule::shell ? "shell" : "lens";
+}
+
 const char* boundary_name(BoundaryMode mode) {
   return mode == BoundaryMode::keep ? "keep" : "split";
 }

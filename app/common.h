@@ -79,6 +79,9 @@ void write_text(const std::string& target, const std::string& text);
 
 /// "split" or "keep" (validated by the parser) to the enum, and back.
 BoundaryMode parse_boundary(const std::string& name);
+/// "lens" or "shell" (the --split-rule names); UsageError otherwise.
+SplitRule parse_split_rule(const std::string& name);
+const char* split_rule_name(SplitRule rule);
 const char* boundary_name(BoundaryMode mode);
 
 /// Runs a command body and maps exceptions to exit codes with one line on

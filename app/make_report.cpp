@@ -42,7 +42,7 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   j["version"] = DELMESH_VERSION;
   j["status"] = to_string(r.status);
   j["converged"] = r.converged();
-  j["mode"] = "swap";
+  j["mode"] = options.preserve_geometry ? "preserve-geometry" : "swap";
   if (input.empty()) {
     j["input_path"] = nullptr;
     j["input_generated"] = {{"family", to_string(Family::torus_knot)}, {"options", "defaults"}};
@@ -58,6 +58,14 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   j["refined"] = {{"exposed2", r.refined.exposed2}, {"exposed3", r.refined.exposed3},
                   {"exposed4", r.refined.exposed4}, {"boundary", r.refined.boundary},
                   {"feature", r.refined.feature},   {"total", r.refined.total()}};
+  if (r.conforming) {
+    const SplitPointCounts& sp = r.split_points;
+    j["split_points"] = {{"lens_shell", sp.lens_shell}, {"lens_free", sp.lens_free},
+                         {"shell", sp.shell},           {"midpoint", sp.midpoint},
+                         {"crossing", sp.crossing},     {"total", sp.total()}};
+    j["surface_swaps"] = r.surface_swaps;
+    j["surface_swaps_exhausted"] = r.surface_swaps_exhausted;
+  }
   j["nld_edges"] = {{"before", r.nld_edges_before}, {"after", r.nld_edges_remaining}};
   j["angles"] = {{"before", angles_json(r.angles_before)}, {"after", angles_json(r.angles_after)}};
   j["area"] = {{"before", r.area_before}, {"after", r.area_after}};
@@ -72,6 +80,8 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
     opts["feature_threshold"] = nullptr;
   }
   opts["boundary"] = boundary_name(options.boundary);
+  opts["preserve_geometry"] = options.preserve_geometry;
+  opts["split_rule"] = split_rule_name(options.split_rule);
   opts["max_passes"] = options.max_passes;
   opts["max_operations"] = options.max_operations;  // 0: the library's default bound
   j["options"] = std::move(opts);

@@ -12,17 +12,15 @@
 #include <queue>
 #include <vector>
 
+#include "conforming.h"
 #include "delmesh/core/errors.h"
-
-#include <tbb/parallel_invoke.h>
 
 namespace delmesh {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using detail::Clock;
+using detail::run_both;
+using detail::seconds_since;
 
 struct QueueEntry {
   double key;  // angle sum minus pi (rounded; ordering only)
@@ -32,7 +30,7 @@ struct QueueEntry {
 };
 
 // Why an NLD edge cannot simply be swapped.
-enum class Blocked { none, boundary, unswappable, feature };
+enum class Blocked { none, boundary, unswappable };
 
 class Runner {
 public:
@@ -51,7 +49,6 @@ private:
   }
 
   Blocked blocked_reason(Edge e) const;
-  bool swap_allowed_by_features(Edge e) const;
 
   // Queue e for a swap (interior, not blocked) or for refinement.
   void consider(Edge e) {
@@ -104,28 +101,9 @@ private:
   double area_change_ = 0.0;  // sum of the area changes of all swaps
 };
 
-bool Runner::swap_allowed_by_features(Edge e) const {
-  if (opt_.feature_threshold == -std::numeric_limits<double>::infinity()) return true;
-  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-  const Halfedge t = HalfedgeMesh::twin(h);
-  const Vec3 n0 = face_normal(m_, pos_, m_.face(h));
-  const Vec3 n1 = face_normal(m_, pos_, m_.face(t));
-  const double dot = n0.dot(n1);
-  // An exactly planar quad may always be swapped: the surface does not move
-  // (a collinear face has a zero normal, hence >= rather than >).
-  const Vec3& p = pos_[m_.tail(h)];
-  const Vec3& q = pos_[m_.tip(h)];
-  const Vec3& u = pos_[m_.tip(m_.next(h))];
-  const Vec3& v = pos_[m_.tip(m_.next(t))];
-  if (dot >= 0 && orient3d(p, q, u, v) == Sign::zero) return true;
-  if (opt_.feature_threshold > 1.0) return false;
-  return dot >= opt_.feature_threshold;
-}
-
 Blocked Runner::blocked_reason(Edge e) const {
   if (m_.is_boundary(e)) return Blocked::boundary;
   if (!m_.can_flip(e)) return Blocked::unswappable;
-  if (!swap_allowed_by_features(e)) return Blocked::feature;
   return Blocked::none;
 }
 
@@ -268,14 +246,6 @@ std::size_t Runner::refine_phase() {
         refine_tet(e);
         ++count;
         continue;
-      case Blocked::feature: {
-        const double tpar = unfolded_crossing_parameter(m_, pos_, e);
-        const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-        const Vec3 x = pos_[m_.tail(h)] + tpar * (pos_[m_.tip(h)] - pos_[m_.tail(h)]);
-        split_at(e, x, touched);
-        ++rep_.refined.feature;
-        break;
-      }
     }
     ++count;
     for (std::uint32_t x : touched) consider(Edge(x));
@@ -293,17 +263,6 @@ std::size_t Runner::full_scan() {
     }
   }
   return nld;
-}
-
-// Runs two read-only passes side by side; small meshes stay on one thread.
-template <class A, class B>
-void run_both(std::size_t size, A&& a, B&& b) {
-  if (size < 20000) {
-    a();
-    b();
-  } else {
-    tbb::parallel_invoke(a, b);
-  }
 }
 
 void Runner::run() {
@@ -377,7 +336,8 @@ void Runner::run() {
   rep_.seconds_verify += seconds_since(t0);
 }
 
-void check_preconditions(const HalfedgeMesh& m, const Positions& pos, BoundaryMode mode) {
+void check_preconditions(const HalfedgeMesh& m, const Positions& pos, BoundaryMode mode,
+                         bool conforming) {
   if (pos.size() != m.num_vertices())
     throw InputError(fmt::format("{} positions for {} vertices", pos.size(), m.num_vertices()));
   for (std::size_t i = 0; i < pos.size(); ++i)
@@ -403,7 +363,13 @@ void check_preconditions(const HalfedgeMesh& m, const Positions& pos, BoundaryMo
       const Edge opposite = HalfedgeMesh::edge(h);
       const bool on_boundary = m.is_boundary(opposite);
       if (on_boundary && mode == BoundaryMode::keep) continue;
-      if (on_boundary || !m.can_flip(opposite))
+      // The geometry-preserving flip of that edge needs a real face beside it.
+      const bool beside_collinear =
+          conforming && !on_boundary && [&] {
+            const Halfedge t = HalfedgeMesh::twin(h);
+            return collinear(pos[m.tail(t)], pos[m.tip(t)], pos[m.tip(m.next(t))]);
+          }();
+      if (on_boundary || !m.can_flip(opposite) || beside_collinear)
         throw InputError(fmt::format(
             "face {} ({}, {}, {}) is degenerate: vertex {} lies on its {} edge ({}, {}), which "
             "cannot be swapped, so no split can make that edge Delaunay",
@@ -434,9 +400,15 @@ const char* to_string(MakeDelaunayStatus status) {
 MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
                                  const MakeDelaunayOptions& options) {
   const auto t_start = Clock::now();
-  check_preconditions(mesh, positions, options.boundary);
+  const bool conforming = options.preserve_geometry ||
+                          options.feature_threshold != -std::numeric_limits<double>::infinity();
+  check_preconditions(mesh, positions, options.boundary, conforming);
   MakeDelaunayReport rep;
-  Runner(mesh, positions, options, rep).run();
+  if (conforming) {
+    detail::run_conforming(mesh, positions, options, rep);
+  } else {
+    Runner(mesh, positions, options, rep).run();
+  }
   rep.seconds_total = seconds_since(t_start);
   return rep;
 }

@@ -1,4 +1,5 @@
-// Every mesh in ../shared/meshes (top level and coarse/): `make` converges,
+// Every mesh in ../shared/meshes (top level and coarse/): `make` converges
+// in at most five passes (the paper's claim, Section 5),
 // `check` accepts the output, the statistics agree with the files, and the
 // input vertices come out bit-identical. One test per mesh so that ctest runs
 // them in parallel, each with its own timeout.
@@ -49,6 +50,8 @@ TEST_P(CorpusTest, MakeConvergesAndCheckAgrees) {
   EXPECT_EQ(j["converged"], true);
   EXPECT_EQ(j["status"], "converged");
   EXPECT_EQ(j["nld_edges"]["after"], 0);
+  // Section 5: "at most 5" passes of Algorithm 1 on the paper's models.
+  EXPECT_LE(j["passes"].get<int>(), 5) << "more passes than the paper reports";
 
   const ReadResult in_mesh = read_mesh(input);
   const ReadResult out_mesh = read_mesh(out);

@@ -3,5 +3,6 @@ delmesh_add_test(delaunay_tests
   make_delaunay_test.cpp
   check_test.cpp
   planar_oracle_test.cpp
-  properties_test.cpp)
+  properties_test.cpp
+  preserve_geometry_test.cpp)
 target_include_directories(delaunay_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

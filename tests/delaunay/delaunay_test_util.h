@@ -164,7 +164,8 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
   if (options.boundary == BoundaryMode::keep) {
     EXPECT_EQ(k.boundary, 0u);
   }
-  if (options.feature_threshold == -std::numeric_limits<double>::infinity()) {
+  if (options.feature_threshold == -std::numeric_limits<double>::infinity() &&
+      !options.preserve_geometry) {
     EXPECT_EQ(k.feature, 0u);
   }
   EXPECT_EQ(topology(mesh), topo_before);
@@ -280,17 +281,18 @@ inline double point_triangle_distance(D3 x, D3 a, D3 b, D3 c) {
 
 /// Output faces with a sample point (vertex, centroid or edge midpoint) on no
 /// input face (farther than 1e-9 of the bounding-box diagonal from all of
-/// them). A face may straddle two input faces when a swap across their common
+/// them; `relative_tolerance` sets that fraction). A face may straddle two input faces when a swap across their common
 /// edge was exactly planar, hence points, not whole faces. Input faces are
 /// bucketed in a uniform grid with cells of about two mean edge lengths.
 inline std::size_t count_off_surface(const IndexedMesh& in, const HalfedgeMesh& out,
-                                     const Positions& pos, bool report = true) {
+                                     const Positions& pos, bool report = true,
+                                     double relative_tolerance = 1e-9) {
   Vec3 lo = in.positions[0], hi = in.positions[0];
   for (const Vec3& p : in.positions) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const double diag = (hi - lo).norm(), tol = 1e-9 * diag;
+  const double diag = (hi - lo).norm(), tol = relative_tolerance * diag;
   double edge_sum = 0;
   for (const Triangle& t : in.triangles)
     for (int k = 0; k < 3; ++k)

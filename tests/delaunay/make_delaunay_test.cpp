@@ -403,7 +403,9 @@ TEST(MakeDelaunay, FeatureThresholdSplitsFoldedNldEdgeInsteadOfSwapping) {
     EXPECT_NEAR(run.report.area_after, run.report.area_before, 1e-15);
   }
   // Asymmetric: u moved by 0.3 along the edge. Unfolded, u' = (0.3, r) and
-  // v' = (0, -r) with equal heights r, so [u', v'] crosses [p, q] at x = 0.15.
+  // v' = (0, -r) with equal heights r; split on [p, q] inside the lens of
+  // Figure 6 (both halves locally Delaunay); the four boundary edges cannot
+  // all stay non-obtuse with one point, so a boundary split may follow.
   {
     const IndexedMesh skew{{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0.3, 0.5, 0.3), Vec3(0, -0.5, 0.3)},
                            {{0, 1, 2}, {1, 0, 3}}};
@@ -413,7 +415,8 @@ TEST(MakeDelaunay, FeatureThresholdSplitsFoldedNldEdgeInsteadOfSwapping) {
     EXPECT_EQ(run.report.swaps, 0u);
     EXPECT_GE(run.report.refined.feature, 1u);
     ASSERT_GE(run.m.positions.size(), 5u);
-    EXPECT_LT((run.m.positions[Vertex(4)] - Vec3(0.15, 0, 0)).norm(), 1e-12);
+    EXPECT_TRUE(run.report.converged());
+    test::expect_surface_preserved(skew, run.m.mesh, run.m.positions);
   }
   // Threshold -inf (default): swapped.
   {

@@ -20,6 +20,22 @@ enum class BoundaryMode {
   keep,   ///< leave boundary edges alone; only interior edges are made LD
 };
 
+/// Where the geometry-preserving refinement splits a constraint edge (a crease
+/// or boundary edge that is not locally Delaunay). docs/design.md gives the
+/// termination argument for both.
+enum class SplitRule {
+  /// Ours (default): a point inside the lens of Figure 6 (both halves locally
+  /// Delaunay against the current apexes), preferring a power-of-two shell
+  /// point of an input endpoint; at most two free lens points per input edge,
+  /// otherwise the shell rule.
+  lens,
+  /// Concentric shells only (Dyer, Zhang and Moeller, SGP 2007, after
+  /// Ruppert and Shewchuk): a subedge at an input vertex is split at the
+  /// power-of-two distance from it nearest to its middle, any other subedge
+  /// at its midpoint.
+  shell,
+};
+
 /// Progress of one outer pass, passed to MakeDelaunayOptions::on_pass.
 struct PassProgress {
   int pass = 0;                 ///< 1-based pass number
@@ -42,6 +58,19 @@ struct MakeDelaunayOptions {
   /// swapped, so a value above 1 means: never swap unless planar. Default
   /// -infinity: every swappable NLD edge is swapped.
   double feature_threshold = -std::numeric_limits<double>::infinity();
+  /// Geometry-preserving mode: the output surface is exactly the input
+  /// surface. Only edges whose four vertices are exactly coplanar (and not
+  /// folded) are swapped; every other NLD edge, and every obtuse boundary edge,
+  /// is split by `split_rule`. Always terminates (docs/design.md). Default off.
+  bool preserve_geometry = false;
+  /// Split point rule of the geometry-preserving refinement (also used for
+  /// feature edges when feature_threshold is set). Default SplitRule::lens.
+  SplitRule split_rule = SplitRule::lens;
+  /// With a feature threshold: the number of swaps that move the surface
+  /// (non-planar swaps) after which no more are allowed and the run finishes
+  /// as in preserve_geometry, so that it terminates for every threshold.
+  /// 0 (default) means 10 * (input edges) + 1000.
+  std::size_t max_surface_swaps = 0;
   /// Boundary handling (Definition 4). Default: split.
   BoundaryMode boundary = BoundaryMode::split;
   /// Outer passes of Algorithm 1 before giving up. Default 100.
@@ -73,6 +102,18 @@ struct RefinementCounts {
   }
 };
 
+/// How the geometry-preserving refinement chose its split points.
+struct SplitPointCounts {
+  std::size_t lens_shell = 0;  ///< a shell point inside the lens
+  std::size_t lens_free = 0;   ///< the middle of the lens (at most two per input edge)
+  std::size_t shell = 0;       ///< shell rule: power-of-two distance from an input vertex
+  std::size_t midpoint = 0;    ///< shell rule: midpoint of a subedge away from input vertices
+  std::size_t crossing = 0;    ///< a planar edge that cannot be flipped, split where the diagonals cross
+  [[nodiscard]] std::size_t total() const {
+    return lens_shell + lens_free + shell + midpoint + crossing;
+  }
+};
+
 /// Element counts of a mesh.
 struct MeshCounts {
   std::size_t vertices = 0;
@@ -89,6 +130,15 @@ struct MakeDelaunayReport {
   std::size_t swaps = 0;  ///< Delaunay swaps performed (Section 4.2.2)
   int passes = 0;         ///< outer iterations of Algorithm 1 (#P in Table 1)
   RefinementCounts refined;
+  /// True when the run used the geometry-preserving refinement: with
+  /// preserve_geometry, or with a feature threshold (then `surface_swaps`
+  /// swaps moved the surface first).
+  bool conforming = false;
+  SplitPointCounts split_points;  ///< of the geometry-preserving refinement
+  std::size_t surface_swaps = 0;  ///< swaps whose four vertices were not coplanar
+  /// With a feature threshold: max_surface_swaps was reached and the rest of
+  /// the run preserved the geometry.
+  bool surface_swaps_exhausted = false;
   std::size_t vertices_added = 0;
   std::size_t nld_edges_before = 0;     ///< edges not LD in the input (exact)
   std::size_t nld_edges_remaining = 0;  ///< edges not LD in the output (exact final scan)

@@ -1,0 +1,659 @@
+// Geometry-preserving refinement: the surface is a union of flat regions
+// (maximal sets of exactly coplanar, consistently oriented faces). Inside a
+// region edges are flipped (Lawson, planar: the surface does not move) until
+// the region is a constrained Delaunay triangulation; the region borders
+// (creases and boundary edges) are the constraints, and one that is not
+// locally Delaunay is split at a point on it. docs/design.md, "Preserving the
+// geometry", gives the termination argument that the split rules follow.
+//
+// With a feature threshold the same machinery runs, but an edge between two
+// regions whose normals agree to the threshold may also be swapped (moving
+// the surface), up to a budget; after it only planar flips remain, so the run
+// terminates for every threshold.
+
+#include "conforming.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <queue>
+#include <vector>
+
+#include "delmesh/core/assert.h"
+#include "delmesh/geometry/predicates.h"
+
+namespace delmesh::detail {
+namespace {
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+constexpr std::uint32_t kWild = 0xffffffffu;  // label of a collinear (zero-area) face
+constexpr std::uint32_t kMaxFreeSplits = 2;   // lens points per input edge off the shells
+
+// An input constraint edge [a, b]; its pieces (subedges) share it.
+struct Segment {
+  Vertex a, b;
+  // Below these distances from a and b only shell points are used (the
+  // termination argument needs non-shell points bounded away from them).
+  double ra, rb;
+};
+
+// Fraction of the shortest input edge at a vertex inside which only shell
+// points are used.
+constexpr double kFreeRadius = 0.125;
+
+// Root s of theta1(s) + theta2(s) = k, where theta_i = atan2(y_i, s - x_i)
+// (y_i > 0) is the angle at (s, 0) between the direction to the origin side
+// and apex i; the sum decreases from 2 pi to 0. Returns +-infinity for k out
+// of (0, 2 pi).
+double solve_angle_sum(double x1, double y1, double x2, double y2, double k) {
+  if (k <= 0) return std::numeric_limits<double>::infinity();
+  if (k >= 2 * std::numbers::pi) return -std::numeric_limits<double>::infinity();
+  // sin(theta1 + theta2 - k) * r1 r2 = a s^2 + b s + c.
+  const double ck = std::cos(k), sk = std::sin(k);
+  const double a = -sk;
+  const double b = ck * (y1 + y2) + sk * (x1 + x2);
+  const double c = -ck * (y1 * x2 + y2 * x1) - sk * (x1 * x2 - y1 * y2);
+  double roots[2];
+  int n = 0;
+  if (std::abs(a) < 1e-14 * (std::abs(b) + std::abs(c))) {
+    if (b != 0) roots[n++] = -c / b;
+  } else {
+    const double disc = b * b - 4 * a * c;
+    if (disc >= 0) {
+      const double sq = std::sqrt(disc);
+      const double qq = -0.5 * (b + std::copysign(sq, b));
+      roots[n++] = qq / a;
+      if (qq != 0) roots[n++] = c / qq;
+    }
+  }
+  double best = std::numeric_limits<double>::quiet_NaN(), err = 1e300;
+  for (int i = 0; i < n; ++i) {
+    const double sum = std::atan2(y1, roots[i] - x1) + std::atan2(y2, roots[i] - x2);
+    if (std::abs(sum - k) < err) {
+      err = std::abs(sum - k);
+      best = roots[i];
+    }
+  }
+  return best;
+}
+
+struct QueueEntry {
+  double key;
+  std::uint32_t edge;
+  std::uint32_t stamp;
+  bool operator<(const QueueEntry& o) const { return key < o.key; }
+};
+
+class Conformer {
+public:
+  Conformer(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
+      : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
+  void run();
+
+private:
+  [[nodiscard]] bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
+  [[nodiscard]] bool needs_work(Edge e) const {
+    if (m_.is_boundary(e) && !check_boundary()) return false;
+    return !is_locally_delaunay(m_, pos_, e);
+  }
+  [[nodiscard]] std::uint32_t label(Halfedge h) const {
+    return label_[m_.face(h).idx()];
+  }
+  [[nodiscard]] bool surface_swaps_allowed() const {
+    return !opt_.preserve_geometry && opt_.feature_threshold <= 1.0 &&
+           rep_.surface_swaps < max_surface_swaps_;
+  }
+  // Flipping e keeps the surface: both faces in one region, or e is the
+  // straight-angle edge of a collinear face (its apex lies on e).
+  [[nodiscard]] bool planar_flip(Edge e) const;
+  [[nodiscard]] bool surface_flip(Edge e) const;
+
+  void label_regions();
+  void grow() {
+    label_.resize(m_.num_faces(), kWild);
+    segment_.resize(m_.num_edges(), kNone);
+    if (stamp_.size() < m_.num_edges()) stamp_.resize(m_.num_edges() + 1024, 0);
+  }
+  void consider(Edge e);
+  void push(std::priority_queue<QueueEntry>& q, Edge e) {
+    const std::uint32_t s = ++stamp_[e.idx()];
+    q.push({delaunay_excess(m_, pos_, e), e.idx(), s});
+  }
+  void flip(Edge e, bool surface);
+  void consider_quad(Edge e);
+  void split(Edge e);
+  void split_constraint(Edge e);
+  [[nodiscard]] Segment make_segment(Vertex a, Vertex b) const;
+  void split_planar(Edge e);
+  void split_at(Edge e, const Vec3& x);
+  std::size_t full_scan();
+  void drain();
+  [[nodiscard]] bool out_of_operations() const { return ops_ >= max_ops_; }
+
+  HalfedgeMesh& m_;
+  Positions& pos_;
+  const MakeDelaunayOptions& opt_;
+  MakeDelaunayReport& rep_;
+  std::vector<std::uint32_t> label_;    // per face: region id, or kWild
+  std::vector<std::uint32_t> segment_;  // per edge: index into segments_, or kNone
+  std::vector<Segment> segments_;
+  std::vector<double> input_min_edge_;  // per input vertex: its shortest edge
+  std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint32_t> planar_;  // planar flips to do (order is irrelevant)
+  std::priority_queue<QueueEntry> surface_;  // surface-moving swaps, largest excess first
+  std::priority_queue<QueueEntry> splits_;   // constraint edges to split, largest excess first
+  std::uint32_t next_label_ = 0;
+  double area_change_ = 0.0;  // of the surface-moving swaps
+  std::size_t ops_ = 0;
+  std::size_t max_ops_ = 0;
+  std::size_t max_surface_swaps_ = 0;
+  std::vector<std::uint32_t> around_;
+  double t_flip_ = 0.0, t_split_ = 0.0;
+};
+
+bool Conformer::planar_flip(Edge e) const {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  const std::uint32_t l0 = label(h), l1 = label(t);
+  if (l0 != kWild && l1 != kWild) return l0 == l1;
+  if (l0 == kWild && l1 == kWild) return false;
+  // A collinear face next to a region: flipping its straight-angle edge gives
+  // two faces whose union is the region's face (the apex lies on the edge).
+  const Halfedge w = l0 == kWild ? h : t;
+  return cot_sign(pos_[m_.tail(w)], pos_[m_.tip(w)], pos_[m_.tip(m_.next(w))]) == Sign::negative;
+}
+
+bool Conformer::surface_flip(Edge e) const {
+  if (!surface_swaps_allowed()) return false;
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  const double dot = face_normal(m_, pos_, m_.face(h)).dot(face_normal(m_, pos_, m_.face(t)));
+  return dot >= opt_.feature_threshold;
+}
+
+// Union of faces across edges whose four vertices are exactly coplanar and
+// whose two faces are not folded onto each other.
+void Conformer::label_regions() {
+  const std::size_t nf = m_.num_faces();
+  std::vector<std::uint32_t> parent(nf);
+  std::vector<char> wild(nf, 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    parent[f] = static_cast<std::uint32_t>(f);
+    const auto v = m_.face_vertices(Face(static_cast<std::uint32_t>(f)));
+    wild[f] = collinear(pos_[v[0]], pos_[v[1]], pos_[v[2]]);
+  }
+  auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  };
+  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
+    const Edge e(static_cast<std::uint32_t>(i));
+    if (m_.is_boundary(e)) continue;
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+    const std::uint32_t f0 = m_.face(h).idx(), f1 = m_.face(t).idx();
+    if (wild[f0] || wild[f1]) continue;
+    const Vec3& p = pos_[m_.tail(h)];
+    const Vec3& q = pos_[m_.tip(h)];
+    const Vec3& u = pos_[m_.tip(m_.next(h))];
+    const Vec3& v = pos_[m_.tip(m_.next(t))];
+    if (orient3d(p, q, u, v) != Sign::zero) continue;
+    // Not folded: (p, q, u) and (q, p, v) turn the same way seen from a point
+    // off their common plane.
+    const Vec3 r = p + (q - p).cross(u - p);
+    const Sign s0 = orient3d(p, q, u, r);
+    if (s0 == Sign::zero || orient3d(q, p, v, r) != s0) continue;
+    const std::uint32_t a = find(f0), b = find(f1);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  label_.assign(nf, kWild);
+  std::vector<std::uint32_t> id(nf, kNone);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (wild[f]) continue;
+    const std::uint32_t root = find(static_cast<std::uint32_t>(f));
+    if (id[root] == kNone) id[root] = next_label_++;
+    label_[f] = id[root];
+  }
+}
+
+void Conformer::consider(Edge e) {
+  if (!needs_work(e)) return;
+  if (!m_.is_boundary(e)) {
+    if (planar_flip(e) && m_.can_flip(e)) {
+      planar_.push_back(e.idx());
+      return;
+    }
+    if (surface_flip(e) && m_.can_flip(e)) {
+      push(surface_, e);
+      return;
+    }
+  }
+  push(splits_, e);
+}
+
+void Conformer::consider_quad(Edge e) {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  consider(e);
+  consider(HalfedgeMesh::edge(m_.next(h)));
+  consider(HalfedgeMesh::edge(m_.next(m_.next(h))));
+  consider(HalfedgeMesh::edge(m_.next(t)));
+  consider(HalfedgeMesh::edge(m_.next(m_.next(t))));
+}
+
+void Conformer::flip(Edge e, bool surface) {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  const std::uint32_t f0 = m_.face(h).idx(), f1 = m_.face(t).idx();
+  const double area_old = surface ? face_area(m_, pos_, Face(f0)) + face_area(m_, pos_, Face(f1)) : 0;
+  m_.flip(e);
+  if (surface) area_change_ += face_area(m_, pos_, Face(f0)) + face_area(m_, pos_, Face(f1)) - area_old;
+  ++ops_;
+  ++rep_.swaps;
+  segment_[e.idx()] = kNone;
+  if (surface) {
+    // The two new faces are planes of their own.
+    ++rep_.surface_swaps;
+    label_[f0] = next_label_++;
+    label_[f1] = next_label_++;
+  } else {
+    const std::uint32_t l = label_[f0] != kWild ? label_[f0] : label_[f1];
+    label_[f0] = label_[f1] = l;
+  }
+  consider_quad(e);
+}
+
+void Conformer::split_at(Edge e, const Vec3& x) {
+  const Halfedge h0 = HalfedgeMesh::halfedge(e, 0), h1 = HalfedgeMesh::twin(h0);
+  const Vertex a = m_.tail(h0), b = m_.tip(h0);
+  const bool side0 = !m_.is_boundary(h0), side1 = !m_.is_boundary(h1);
+  const Vertex c = side0 ? m_.tip(m_.next(h0)) : Vertex();
+  const std::uint32_t l0 = side0 ? label(h0) : kWild, l1 = side1 ? label(h1) : kWild;
+  const std::uint32_t seg = segment_[e.idx()];
+  const Vertex mid = m_.tip(split_edge(m_, pos_, e, x));
+  ++ops_;
+  grow();
+  around_.clear();
+  const Halfedge start = m_.halfedge(mid);
+  Halfedge g = start;
+  do {
+    const Edge ge = HalfedgeMesh::edge(g);
+    const Vertex tip = m_.tip(g);
+    segment_[ge.idx()] = (tip == a || tip == b) ? seg : kNone;
+    if (!m_.is_boundary(g)) {
+      const auto fv = m_.face_vertices(m_.face(g));
+      const bool has_c = side0 && (fv[0] == c || fv[1] == c || fv[2] == c);
+      label_[m_.face(g).idx()] = has_c ? l0 : l1;
+      around_.push_back(HalfedgeMesh::edge(m_.next(g)).idx());
+    }
+    around_.push_back(ge.idx());
+    g = m_.rotate_cw(g);
+  } while (g != start);
+  for (std::uint32_t x2 : around_) consider(Edge(x2));
+}
+
+// A planar edge whose flip is blocked (its opposing edge exists: only in
+// self-touching input): split where the diagonals cross, inside the region.
+void Conformer::split_planar(Edge e) {
+  const double tpar = unfolded_crossing_parameter(m_, pos_, e);
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  const Vec3 x = pos_[m_.tail(h)] + tpar * (pos_[m_.tip(h)] - pos_[m_.tail(h)]);
+  ++rep_.split_points.crossing;
+  ++rep_.refined.exposed2;
+  split_at(e, x);
+}
+
+Segment Conformer::make_segment(Vertex a, Vertex b) const {
+  auto radius = [&](Vertex v) {
+    if (v.idx() < input_min_edge_.size()) return kFreeRadius * input_min_edge_[v.idx()];
+    double shortest = std::numeric_limits<double>::infinity();
+    const Halfedge start = m_.halfedge(v);
+    Halfedge h = start;
+    do {
+      shortest = std::min(shortest, (pos_[m_.tip(h)] - pos_[v]).norm());
+      h = m_.rotate_cw(h);
+    } while (h != start);
+    return kFreeRadius * shortest;
+  };
+  return {a, b, radius(a), radius(b)};
+}
+
+// The power of two nearest len / 2 (within [len / (2 sqrt 2), len / sqrt 2]).
+double shell_radius(double len) { return std::exp2(std::round(std::log2(0.5 * len))); }
+
+void Conformer::split_constraint(Edge e) {
+  if (segment_[e.idx()] == kNone) {
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+    segment_[e.idx()] = static_cast<std::uint32_t>(segments_.size());
+    segments_.push_back(make_segment(m_.tail(h), m_.tip(h)));
+  }
+  const Segment s = segments_[segment_[e.idx()]];
+  const Halfedge h0 = HalfedgeMesh::halfedge(e, 0), h1 = HalfedgeMesh::twin(h0);
+  const Vertex pv = m_.tail(h0), qv = m_.tip(h0);
+  const Vec3& p = pos_[pv];
+  const Vec3& q = pos_[qv];
+  const double len = (q - p).norm();
+  const bool p_end = pv == s.a || pv == s.b, q_end = qv == s.a || qv == s.b;
+  const double rp = pv == s.a ? s.ra : s.rb, rq = qv == s.a ? s.ra : s.rb;
+  auto at = [&](double dist) { return Vec3(p + (dist / len) * (q - p)); };
+
+  if (opt_.split_rule == SplitRule::shell) {
+    if (p_end) {
+      ++rep_.split_points.shell;
+      split_at(e, at(shell_radius(len)));
+    } else if (q_end) {
+      ++rep_.split_points.shell;
+      split_at(e, at(len - shell_radius(len)));
+    } else {
+      ++rep_.split_points.midpoint;
+      split_at(e, 0.5 * (p + q));
+    }
+    return;
+  }
+
+  // Lens rule. Coordinates along [p, q]: the split point is at distance x
+  // from p; an apex is (ax, ay) in its face's plane, ay > 0. The angle at the
+  // split point between the direction to p and the apex has cot = (x - ax) / ay,
+  // so "this neighbouring edge stays locally Delaunay" is a bound on x.
+  const Vec3 u = (q - p) / len;
+  struct Side {
+    bool present = false;
+    double ax = 0, ay = 0;
+  };
+  auto side_of = [&](Halfedge h) {
+    Side sd;
+    if (m_.is_boundary(h)) return sd;
+    const Vec3 w = pos_[m_.tip(m_.next(h))] - p;
+    sd.present = true;
+    sd.ax = w.dot(u);
+    sd.ay = (w - sd.ax * u).norm();
+    return sd;
+  };
+  const Side s0 = side_of(h0), s1 = side_of(h1);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  struct Interval {
+    double lo, hi;
+    bool must;
+  };
+  std::array<Interval, 6> iv;
+  int n = 0;
+  // The two halves themselves (the lens of Figure 6).
+  if (s0.present && s1.present) {
+    const double a0 = std::atan2(s0.ay, s0.ax), a1 = std::atan2(s1.ay, s1.ax);
+    const double b0 = std::atan2(s0.ay, len - s0.ax), b1 = std::atan2(s1.ay, len - s1.ax);
+    const double pi = std::numbers::pi;
+    const double hi = solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, pi - a0 - a1);
+    const double lo = solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, pi + b0 + b1);
+    iv[n++] = {-inf, std::isnan(hi) ? inf : hi, true};
+    iv[n++] = {std::isnan(lo) ? -inf : lo, inf, true};
+  } else {
+    const Side& sd = s0.present ? s0 : s1;
+    // [p, x] sees the apex at no more than 90 degrees: x <= ax + ay tan(A).
+    iv[n++] = {-inf, sd.ax > 0 ? sd.ax + sd.ay * sd.ay / sd.ax : inf, true};
+    iv[n++] = {len - sd.ax > 0 ? sd.ax - sd.ay * sd.ay / (len - sd.ax) : -inf, inf, true};
+  }
+  // The other two sides of each face, where they are constraints.
+  auto neighbour = [&](Halfedge side, const Side& sd, bool at_p) {
+    const Edge ne = HalfedgeMesh::edge(side);
+    const Halfedge out = HalfedgeMesh::twin(side);
+    double cot_gamma;
+    if (m_.is_boundary(out)) {
+      if (!check_boundary()) return;
+      cot_gamma = 0.0;  // a right angle is the limit
+    } else {
+      if (planar_flip(ne) || surface_flip(ne)) return;  // it will be flipped if needed
+      const Vec3& o = pos_[m_.tip(m_.next(out))];
+      const Vec3 e0 = pos_[m_.tail(out)] - o, e1 = pos_[m_.tip(out)] - o;
+      const double cr = e0.cross(e1).norm();
+      if (!(cr > 0)) return;
+      cot_gamma = e0.dot(e1) / cr;
+    }
+    if (at_p) {
+      iv[n++] = {sd.ax - sd.ay * cot_gamma, inf, false};
+    } else {
+      iv[n++] = {-inf, sd.ax + sd.ay * cot_gamma, false};
+    }
+  };
+  if (s0.present) {
+    neighbour(m_.next(m_.next(h0)), s0, true);  // c -> p
+    neighbour(m_.next(h0), s0, false);          // q -> c
+  }
+  if (s1.present) {
+    neighbour(m_.next(h1), s1, true);           // p -> d
+    neighbour(m_.next(m_.next(h1)), s1, false);  // d -> q
+  }
+  auto score = [&](double x) {
+    int must = 0, other = 0;
+    for (int i = 0; i < n; ++i)
+      if (x >= iv[i].lo && x <= iv[i].hi) (iv[i].must ? must : other) += 1;
+    return 8 * must + other;
+  };
+
+  // Where a non-shell point may go (docs/design.md): the middle 3/4 of the
+  // subedge, and away from the input endpoints.
+  double lo = 0.125 * len, hi = 0.875 * len;
+  if (p_end) lo = std::max(lo, rp);
+  if (q_end) hi = std::min(hi, len - rq);
+  // Shell points of the input endpoints of this subedge.
+  std::array<double, 4> shells;
+  int ns = 0;
+  auto add_shells = [&](bool from_p) {
+    const double a = 0.25 * len * (1 + 1e-9), b = 0.75 * len * (1 - 1e-9);
+    for (double r = std::exp2(std::ceil(std::log2(a))); r < b && ns < 4; r *= 2)
+      shells[ns++] = from_p ? r : len - r;
+  };
+  if (p_end) add_shells(true);
+  if (q_end) add_shells(false);
+
+  // Best cell of the arrangement of interval endpoints inside [lo, hi].
+  double best_x = 0.5 * len;
+  int best_score = -1;
+  double best_width = -1;
+  if (lo < hi) {
+    std::array<double, 14> cuts;
+    int nc = 0;
+    cuts[nc++] = lo;
+    cuts[nc++] = hi;
+    for (int i = 0; i < n; ++i) {
+      if (iv[i].lo > lo && iv[i].lo < hi) cuts[nc++] = iv[i].lo;
+      if (iv[i].hi > lo && iv[i].hi < hi) cuts[nc++] = iv[i].hi;
+    }
+    std::sort(cuts.begin(), cuts.begin() + nc);
+    for (int i = 0; i + 1 < nc; ++i) {
+      const double width = cuts[i + 1] - cuts[i];
+      if (!(width > 0)) continue;
+      const double mid = 0.5 * (cuts[i] + cuts[i + 1]);
+      const int sc = score(mid);
+      if (sc > best_score || (sc == best_score && width > best_width)) {
+        best_score = sc;
+        best_width = width;
+        best_x = mid;
+      }
+    }
+  }
+  // A shell point that scores as well is preferred (it lines up with the
+  // splits of the other edges at that vertex).
+  double best_shell = -1;
+  int best_shell_score = -1;
+  for (int i = 0; i < ns; ++i) {
+    const int sc = score(shells[i]);
+    if (sc > best_shell_score ||
+        (sc == best_shell_score && std::abs(shells[i] - best_x) < std::abs(best_shell - best_x))) {
+      best_shell_score = sc;
+      best_shell = shells[i];
+    }
+  }
+  if (best_shell_score >= 0 && best_shell_score >= best_score) {
+    ++rep_.split_points.lens_shell;
+    split_at(e, at(best_shell));
+  } else if (best_score >= 0) {
+    ++rep_.split_points.lens_free;
+    split_at(e, at(best_x));
+  } else {
+    // Nothing allowed off the shells and no shell inside the middle half
+    // (cannot happen: an endpoint subedge always has one); the shell rule.
+    ++rep_.split_points.shell;
+    split_at(e, p_end ? at(shell_radius(len)) : at(len - shell_radius(len)));
+  }
+}
+
+void Conformer::split(Edge e) {
+  if (m_.is_boundary(e)) {
+    ++rep_.refined.boundary;
+    split_constraint(e);
+  } else if (planar_flip(e)) {
+    split_planar(e);
+  } else {
+    ++rep_.refined.feature;
+    split_constraint(e);
+  }
+}
+
+void Conformer::drain() {
+  auto t0 = Clock::now();
+  bool splitting = false;
+  auto switch_to = [&](bool s) {
+    if (s == splitting) return;
+    (splitting ? t_split_ : t_flip_) += seconds_since(t0);
+    t0 = Clock::now();
+    splitting = s;
+  };
+  while (!out_of_operations()) {
+    if (!planar_.empty()) {
+      const Edge e(planar_.back());
+      planar_.pop_back();
+      if (!needs_work(e)) continue;
+      switch_to(false);
+      if (planar_flip(e) && m_.can_flip(e)) {
+        flip(e, false);
+      } else {
+        consider(e);
+      }
+      continue;
+    }
+    std::priority_queue<QueueEntry>& q = !surface_.empty() ? surface_ : splits_;
+    if (q.empty()) break;
+    const QueueEntry top = q.top();
+    q.pop();
+    const Edge e(top.edge);
+    if (top.stamp != stamp_[top.edge] || !needs_work(e)) continue;
+    if (&q == &surface_) {
+      if (!planar_flip(e) && surface_flip(e) && m_.can_flip(e)) {
+        switch_to(false);
+        flip(e, true);
+      } else {
+        consider(e);
+      }
+      continue;
+    }
+    // A split only once nothing can be flipped; the edge may have changed role.
+    if (!m_.is_boundary(e) && m_.can_flip(e) && (planar_flip(e) || surface_flip(e))) {
+      consider(e);
+      continue;
+    }
+    switch_to(true);
+    split(e);
+  }
+  switch_to(!splitting);
+}
+
+std::size_t Conformer::full_scan() {
+  std::size_t nld = 0;
+  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
+    const Edge e(static_cast<std::uint32_t>(i));
+    if (needs_work(e)) {
+      ++nld;
+      consider(e);
+    }
+  }
+  return nld;
+}
+
+void Conformer::run() {
+  const auto t_start = Clock::now();
+  rep_.conforming = true;
+  max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
+  max_surface_swaps_ =
+      opt_.max_surface_swaps ? opt_.max_surface_swaps : 10 * m_.num_edges() + 1000;
+  rep_.input = mesh_counts(m_);
+  stamp_.assign(m_.num_edges(), 0);
+
+  auto t0 = Clock::now();
+  label_regions();
+  segment_.assign(m_.num_edges(), kNone);
+  input_min_edge_.assign(m_.num_vertices(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(static_cast<std::uint32_t>(i)), 0);
+    const double l = (pos_[m_.tip(h)] - pos_[m_.tail(h)]).norm();
+    double& x = input_min_edge_[m_.tail(h).idx()];
+    double& y = input_min_edge_[m_.tip(h).idx()];
+    x = std::min(x, l);
+    y = std::min(y, l);
+  }
+  SurfaceStats stats;
+  run_both(m_.num_edges(), [&] { stats = surface_stats(m_, pos_); },
+           [&] { rep_.nld_edges_before = full_scan(); });
+  rep_.angles_before = stats.angles;
+  rep_.area_before = stats.area;
+  rep_.seconds_verify += seconds_since(t0);
+
+  rep_.status = MakeDelaunayStatus::converged;
+  bool stats_current = true;
+  while (true) {
+    if (planar_.empty() && surface_.empty() && splits_.empty()) {
+      if (rep_.passes == 0) break;
+      t0 = Clock::now();
+      std::size_t missed = 0;
+      run_both(m_.num_edges(), [&] { stats = surface_stats(m_, pos_); },
+               [&] { missed = full_scan(); });
+      rep_.seconds_verify += seconds_since(t0);
+      stats_current = missed == 0;
+      if (missed == 0) break;
+    }
+    if (rep_.passes >= opt_.max_passes) {
+      rep_.status = MakeDelaunayStatus::max_passes_reached;
+      break;
+    }
+    ++rep_.passes;
+    stats_current = false;
+    const std::size_t swaps0 = rep_.swaps, splits0 = rep_.refined.total();
+    drain();
+    if (opt_.on_pass) {
+      opt_.on_pass(PassProgress{rep_.passes, rep_.swaps - swaps0, rep_.refined.total() - splits0,
+                                m_.num_vertices(), splits_.size() + surface_.size(),
+                                rep_.area_before + area_change_, seconds_since(t_start)});
+    }
+    if (out_of_operations()) {
+      rep_.status = MakeDelaunayStatus::max_operations_reached;
+      break;
+    }
+  }
+  rep_.surface_swaps_exhausted = !opt_.preserve_geometry && opt_.feature_threshold <= 1.0 &&
+                                 rep_.surface_swaps >= max_surface_swaps_;
+  rep_.seconds_swap = t_flip_;
+  rep_.seconds_refine = t_split_;
+
+  t0 = Clock::now();
+  if (rep_.status != MakeDelaunayStatus::converged) {
+    std::size_t remaining = 0;
+    for (std::size_t i = 0; i < m_.num_edges(); ++i)
+      remaining += needs_work(Edge(static_cast<std::uint32_t>(i)));
+    rep_.nld_edges_remaining = remaining;
+    if (remaining == 0) rep_.status = MakeDelaunayStatus::converged;
+  }
+  if (!stats_current) stats = surface_stats(m_, pos_);
+  rep_.angles_after = stats.angles;
+  rep_.area_after = stats.area;
+  rep_.output = mesh_counts(m_);
+  rep_.vertices_added = rep_.output.vertices - rep_.input.vertices;
+  rep_.seconds_verify += seconds_since(t0);
+}
+
+}  // namespace
+
+void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
+                    MakeDelaunayReport& report) {
+  Conformer(mesh, positions, options, report).run();
+}
+
+}  // namespace delmesh::detail

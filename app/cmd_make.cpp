@@ -36,6 +36,7 @@ struct MakeArgs {
   std::string boundary = "split";
   bool preserve_geometry = false;
   std::string split_rule = "lens";
+  std::string boundary_split = "interval";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
   bool quiet = false;
@@ -101,6 +102,8 @@ int run_make(const MakeArgs& args) {
   options.boundary = parse_boundary(args.boundary);
   options.preserve_geometry = args.preserve_geometry;
   options.split_rule = parse_split_rule(args.split_rule);
+  options.boundary_split =
+      args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
   ProgressPrinter progress(!args.quiet, clock);
@@ -260,6 +263,12 @@ Command add_make_command(CLI::App& parent) {
                   "(power-of-two shells and midpoints only)")
       ->check(CLI::IsMember({"lens", "shell"}))
       ->type_name("RULE");
+  app->add_option("--boundary-split", args->boundary_split,
+                  "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
+                  "middle of the points that keep every new and neighbouring boundary edge "
+                  "non-obtuse) or 'bisector' (the paper's angle bisector)")
+      ->check(CLI::IsMember({"interval", "bisector"}))
+      ->type_name("POINT");
   app->add_option("--boundary", args->boundary,
                   "Obtuse boundary edges: 'split' them (default; at the angle bisector, or nearer the "
                   "perpendicular foot where a neighbouring side is on the boundary) or 'keep' "

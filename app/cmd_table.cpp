@@ -22,6 +22,7 @@ struct TableArgs {
   std::string boundary = "split";
   bool preserve_geometry = false;
   std::string split_rule = "lens";
+  std::string boundary_split = "interval";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
   std::string format = "md";
@@ -57,6 +58,8 @@ int run_table(const TableArgs& args) {
   options.boundary = parse_boundary(args.boundary);
   options.preserve_geometry = args.preserve_geometry;
   options.split_rule = parse_split_rule(args.split_rule);
+  options.boundary_split =
+      args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
 
@@ -141,6 +144,12 @@ Command add_table_command(CLI::App& parent) {
   app->add_option("--split-rule", args->split_rule, "As for make: 'lens' (default) or 'shell'")
       ->check(CLI::IsMember({"lens", "shell"}))
       ->type_name("RULE");
+  app->add_option("--boundary-split", args->boundary_split,
+                  "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
+                  "middle of the points that keep every new and neighbouring boundary edge "
+                  "non-obtuse) or 'bisector' (the paper's angle bisector)")
+      ->check(CLI::IsMember({"interval", "bisector"}))
+      ->type_name("POINT");
   app->add_option("--boundary", args->boundary, "As for make: 'split' (default) or 'keep'")
       ->check(CLI::IsMember({"split", "keep"}))
       ->type_name("MODE");

@@ -82,6 +82,8 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   opts["boundary"] = boundary_name(options.boundary);
   opts["preserve_geometry"] = options.preserve_geometry;
   opts["split_rule"] = split_rule_name(options.split_rule);
+  opts["boundary_split"] =
+      options.boundary_split == BoundarySplit::bisector ? "bisector" : "interval";
   opts["max_passes"] = options.max_passes;
   opts["max_operations"] = options.max_operations;  // 0: the library's default bound
   j["options"] = std::move(opts);

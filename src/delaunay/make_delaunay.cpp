@@ -209,6 +209,8 @@ Vec3 Runner::boundary_split_point(Halfedge h) const {
   const Vec3& a = pos_[m_.tail(h)];
   const Vec3& b = pos_[m_.tip(h)];
   const Vec3& c = pos_[m_.tip(hb)];
+  if (opt_.boundary_split == BoundarySplit::bisector)
+    return a + ((a - c).norm() / ((a - c).norm() + (b - c).norm())) * (b - a);
   const double angle_a = std::atan2((b - a).cross(c - a).norm(), (b - a).dot(c - a));
   const double angle_c = std::atan2((a - c).cross(b - c).norm(), (a - c).dot(b - c));
   const double right = std::numbers::pi / 2;

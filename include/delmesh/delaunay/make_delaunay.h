@@ -20,6 +20,16 @@ enum class BoundaryMode {
   keep,   ///< leave boundary edges alone; only interior edges are made LD
 };
 
+/// Where the swap mode (Algorithm 1) splits an obtuse boundary edge.
+enum class BoundarySplit {
+  /// Default: the middle of the interval of points that keep both new
+  /// boundary edges and any neighbouring boundary edge non-obtuse (the
+  /// bisector when no neighbour is on the boundary); see make_delaunay.
+  interval,
+  /// The paper's choice (Section 4.2.5): the foot of the angle bisector.
+  bisector,
+};
+
 /// Where the geometry-preserving refinement splits a constraint edge (a crease
 /// or boundary edge that is not locally Delaunay). docs/design.md gives the
 /// termination argument for both.
@@ -73,6 +83,8 @@ struct MakeDelaunayOptions {
   std::size_t max_surface_swaps = 0;
   /// Boundary handling (Definition 4). Default: split.
   BoundaryMode boundary = BoundaryMode::split;
+  /// Split point of obtuse boundary edges in the swap mode. Default interval.
+  BoundarySplit boundary_split = BoundarySplit::interval;
   /// Outer passes of Algorithm 1 before giving up. Default 100.
   int max_passes = 100;
   /// Bound on swaps plus splits, since refinement can cascade inside one pass.

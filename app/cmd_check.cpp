@@ -14,6 +14,7 @@
 #include "common.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
+#include "delmesh/stats/surface_quality.h"
 
 namespace delmesh::cli {
 
@@ -26,6 +27,7 @@ struct CheckArgs {
   bool json = false;
   std::string boundary = "split";
   bool intrinsic = false;
+  bool surface_report = false;
 };
 
 int run_check(const CheckArgs& args) {
@@ -47,9 +49,14 @@ int run_check(const CheckArgs& args) {
   }
 
   // --intrinsic: how far the mesh is from its own intrinsic Delaunay
-  // triangulation (0 flips for a Delaunay mesh, ties aside).
+  // triangulation (0 flips for a Delaunay mesh: ties on input edges are decided
+  // exactly on the positions).
   IntrinsicReport idt;
   if (args.intrinsic) idt = intrinsic_delaunay(mesh, loaded.positions);
+
+  // Folds are one exact sign per edge (cheap); self-intersections only on request.
+  const SurfaceQualityReport surface =
+      surface_quality(mesh, loaded.positions, {.self_intersections = args.surface_report});
 
   if (args.json) {
     json j = {{"path", args.mesh},
@@ -65,7 +72,11 @@ int run_check(const CheckArgs& args) {
               {"ties", r.ties},
               {"max_excess_rad", r.max_excess_rad},
               {"max_excess_deg", max_excess_deg},
-              {"worst_edge", worst}};
+              {"worst_edge", worst},
+              {"folded_edges", surface.folded_edges}};
+    if (args.surface_report) {
+      j["self_intersections"] = surface.self_intersections.intersecting_pairs;
+    }
     if (args.intrinsic) {
       j["intrinsic_flips"] = idt.flips;
       j["intrinsic_status"] = to_string(idt.status);
@@ -89,6 +100,12 @@ int run_check(const CheckArgs& args) {
       std::cout << fmt::format("  intrinsic flips to the intrinsic Delaunay triangulation: {}{}\n",
                                idt.flips, idt.converged() ? "" : " (stopped at the flip bound)");
     }
+    std::cout << fmt::format("  folded edges (face normals more than 90 deg apart): {}\n",
+                             surface.folded_edges);
+    if (args.surface_report) {
+      std::cout << fmt::format("  self-intersecting face pairs: {}\n",
+                               surface.self_intersections.intersecting_pairs);
+    }
     std::cout << std::flush;
   }
   return r.is_delaunay ? kExitOk : 1;
@@ -108,10 +125,15 @@ Command add_check_command(CLI::App& parent) {
   app->add_flag("--json", args->json,
                 "Print JSON on stdout: delaunay, vertices, edges, faces, interior_edges, "
                 "boundary_edges, nld_interior_edges, obtuse_boundary_edges, ties, max_excess_rad, "
-                "max_excess_deg, worst_edge ([a, b] vertex indices or null), boundary, path");
+                "max_excess_deg, worst_edge ([a, b] vertex indices or null), folded_edges, "
+                "boundary, path (and self_intersections with --surface-report)");
+  app->add_flag("--surface-report", args->surface_report,
+                "Also count pairs of self-intersecting faces (exact, CGAL; about 0.5 s for "
+                "270k faces); JSON adds self_intersections. Folded edges (adjacent face normals "
+                "more than 90 degrees apart) are always reported");
   app->add_flag("--intrinsic", args->intrinsic,
                 "Also run the intrinsic Delaunay algorithm (edge flips on lengths) and report how "
-                "many intrinsic flips the mesh needs (0 for a Delaunay mesh, ties aside); JSON "
+                "many intrinsic flips the mesh needs (0 for a Delaunay mesh); JSON "
                 "adds intrinsic_flips and intrinsic_status");
   app->add_option("--boundary", args->boundary,
                   "'split' (default): obtuse boundary edges fail the check; 'keep': they are "

@@ -106,7 +106,8 @@ void bm_build(benchmark::State& state, const MeshCase& c) {
   set_face_rate(state, *m);
 }
 
-void bm_make_delaunay(benchmark::State& state, const MeshCase& c) {
+void bm_make_delaunay(benchmark::State& state, const MeshCase& c,
+                      const MakeDelaunayOptions& options) {
   const LoadedMesh* m = load_or_skip(state, c);
   if (m == nullptr) return;
   MakeDelaunayReport report;
@@ -117,7 +118,7 @@ void bm_make_delaunay(benchmark::State& state, const MeshCase& c) {
     Positions positions = m->positions;
     timer.start();
     try {
-      report = make_delaunay(mesh, positions);
+      report = make_delaunay(mesh, positions, options);
     } catch (const std::exception& e) {
       state.SkipWithError((c.name + ": " + e.what()).c_str());
       break;
@@ -187,8 +188,12 @@ void register_benchmarks(const std::vector<MeshCase>& cases) {
           benchmark::RegisterBenchmark(("read/" + c.name).c_str(), bm_read, c, std::size_t{0}));
     }
     configure(benchmark::RegisterBenchmark(("build/" + c.name).c_str(), bm_build, c));
-    configure(
-        benchmark::RegisterBenchmark(("make_delaunay/" + c.name).c_str(), bm_make_delaunay, c));
+    configure(benchmark::RegisterBenchmark(("make_delaunay/" + c.name).c_str(), bm_make_delaunay,
+                                           c, MakeDelaunayOptions{}));
+    MakeDelaunayOptions preserve;
+    preserve.preserve_geometry = true;
+    configure(benchmark::RegisterBenchmark(("preserve_geometry/" + c.name).c_str(),
+                                           bm_make_delaunay, c, preserve));
     configure(benchmark::RegisterBenchmark(("write_obj/" + c.name).c_str(), bm_write, c, ".obj"));
     configure(benchmark::RegisterBenchmark(("write_ply/" + c.name).c_str(), bm_write, c, ".ply"));
   }

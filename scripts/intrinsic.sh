@@ -45,10 +45,12 @@ print(f'| {name} | {e} | {ci["intrinsic_flips"]} | {100.0 * ci["intrinsic_flips"
 PY
   done
   echo
-  echo "Ties aside: cube_no_bottom.obj has 20 exact ties (right triangles on its flat"
-  echo "faces), Delaunay for the exact extrinsic predicate. The intrinsic triangulation"
-  echo "stores edge lengths, i.e. rounded square roots, so its exact predicate on those"
-  echo "lengths sees each tie off by a rounding error and flips it; that is the only"
-  echo "mesh whose make output needs intrinsic flips."
+  echo "Ties: the make output of cube_no_bottom.obj has 20 exact cocircular ties (right"
+  echo "triangles on its flat faces), Delaunay for the exact extrinsic predicate. The"
+  echo "intrinsic algorithm decides an edge whose two triangles are still input triangles"
+  echo "on the positions, with the same exact predicate, not on the stored edge lengths"
+  echo "(rounded square roots, which would see each tie off by a rounding error and flip"
+  echo "it), so the ties stay ties and every make output needs 0 intrinsic flips"
+  echo "(docs/design.md, \"The intrinsic side\")."
 } > "$out"
 echo "wrote $out"

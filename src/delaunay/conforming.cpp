@@ -45,19 +45,18 @@ constexpr double kFreeRadius = 0.125;
 
 // Root s of theta1(s) + theta2(s) = k, where theta_i = atan2(y_i, s - x_i)
 // (y_i > 0) is the angle at (s, 0) between the direction to the origin side
-// and apex i; the sum decreases from 2 pi to 0. Returns +-infinity for k out
-// of (0, 2 pi).
-double solve_angle_sum(double x1, double y1, double x2, double y2, double k) {
-  if (k <= 0) return std::numeric_limits<double>::infinity();
-  if (k >= 2 * std::numbers::pi) return -std::numeric_limits<double>::infinity();
-  // sin(theta1 + theta2 - k) * r1 r2 = a s^2 + b s + c.
-  const double ck = std::cos(k), sk = std::sin(k);
+// and apex i; the sum decreases from 2 pi to 0 over the real line, so there
+// is one root for k in (0, 2 pi). k is given by (cos k, sin k); the caller
+// handles k outside that range. No trigonometry: N(s) = sin(sum - k) r1 r2 is
+// quadratic in s, and of its two roots the one with cos(sum - k) > 0 is the
+// root (the other has sum = k +- pi).
+double solve_angle_sum(double x1, double y1, double x2, double y2, double ck, double sk) {
   const double a = -sk;
   const double b = ck * (y1 + y2) + sk * (x1 + x2);
   const double c = -ck * (y1 * x2 + y2 * x1) - sk * (x1 * x2 - y1 * y2);
   double roots[2];
   int n = 0;
-  if (std::abs(a) < 1e-14 * (std::abs(b) + std::abs(c))) {
+  if (std::abs(a) <= 1e-14 * (std::abs(b) + std::abs(c))) {
     if (b != 0) roots[n++] = -c / b;
   } else {
     const double disc = b * b - 4 * a * c;
@@ -68,11 +67,14 @@ double solve_angle_sum(double x1, double y1, double x2, double y2, double k) {
       if (qq != 0) roots[n++] = c / qq;
     }
   }
-  double best = std::numeric_limits<double>::quiet_NaN(), err = 1e300;
+  double best = std::numeric_limits<double>::quiet_NaN(), best_cos = -1e300;
   for (int i = 0; i < n; ++i) {
-    const double sum = std::atan2(y1, roots[i] - x1) + std::atan2(y2, roots[i] - x2);
-    if (std::abs(sum - k) < err) {
-      err = std::abs(sum - k);
+    const double u1 = roots[i] - x1, u2 = roots[i] - x2;
+    const double r = std::hypot(u1, y1) * std::hypot(u2, y2);
+    // cos(theta1 + theta2 - k) * r1 r2
+    const double cs = (u1 * u2 - y1 * y2) * ck + (y1 * u2 + u1 * y2) * sk;
+    if (cs / r > best_cos) {
+      best_cos = cs / r;
       best = roots[i];
     }
   }
@@ -176,12 +178,17 @@ bool Conformer::surface_flip(Edge e) const {
 void Conformer::label_regions() {
   const std::size_t nf = m_.num_faces();
   std::vector<std::uint32_t> parent(nf);
-  std::vector<char> wild(nf, 0);
-  for (std::size_t f = 0; f < nf; ++f) {
-    parent[f] = static_cast<std::uint32_t>(f);
-    const auto v = m_.face_vertices(Face(static_cast<std::uint32_t>(f)));
-    wild[f] = collinear(pos_[v[0]], pos_[v[1]], pos_[v[2]]);
-  }
+  // Collinear faces are found lazily: every interior edge of one is coplanar
+  // (orient3d == 0), and one with no interior edge is never flipped.
+  std::vector<char> wild(nf, 2);  // 2: not known yet
+  auto is_wild = [&](std::uint32_t f) {
+    if (wild[f] == 2) {
+      const auto v = m_.face_vertices(Face(f));
+      wild[f] = collinear(pos_[v[0]], pos_[v[1]], pos_[v[2]]);
+    }
+    return wild[f] == 1;
+  };
+  for (std::size_t f = 0; f < nf; ++f) parent[f] = static_cast<std::uint32_t>(f);
   auto find = [&](std::uint32_t x) {
     while (parent[x] != x) {
       parent[x] = parent[parent[x]];
@@ -194,12 +201,12 @@ void Conformer::label_regions() {
     if (m_.is_boundary(e)) continue;
     const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
     const std::uint32_t f0 = m_.face(h).idx(), f1 = m_.face(t).idx();
-    if (wild[f0] || wild[f1]) continue;
     const Vec3& p = pos_[m_.tail(h)];
     const Vec3& q = pos_[m_.tip(h)];
     const Vec3& u = pos_[m_.tip(m_.next(h))];
     const Vec3& v = pos_[m_.tip(m_.next(t))];
     if (orient3d(p, q, u, v) != Sign::zero) continue;
+    if (is_wild(f0) || is_wild(f1)) continue;
     // Not folded: (p, q, u) and (q, p, v) turn the same way seen from a point
     // off their common plane.
     const Vec3 r = p + (q - p).cross(u - p);
@@ -211,7 +218,7 @@ void Conformer::label_regions() {
   label_.assign(nf, kWild);
   std::vector<std::uint32_t> id(nf, kNone);
   for (std::size_t f = 0; f < nf; ++f) {
-    if (wild[f]) continue;
+    if (wild[f] == 1) continue;
     const std::uint32_t root = find(static_cast<std::uint32_t>(f));
     if (id[root] == kNone) id[root] = next_label_++;
     label_[f] = id[root];
@@ -379,11 +386,19 @@ void Conformer::split_constraint(Edge e) {
   int n = 0;
   // The two halves themselves (the lens of Figure 6).
   if (s0.present && s1.present) {
-    const double a0 = std::atan2(s0.ay, s0.ax), a1 = std::atan2(s1.ay, s1.ax);
-    const double b0 = std::atan2(s0.ay, len - s0.ax), b1 = std::atan2(s1.ay, len - s1.ax);
-    const double pi = std::numbers::pi;
-    const double hi = solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, pi - a0 - a1);
-    const double lo = solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, pi + b0 + b1);
+    // cos and sin of the angles at p (a) and q (b) in the two faces.
+    const double r0 = std::hypot(s0.ax, s0.ay), r1 = std::hypot(s1.ax, s1.ay);
+    const double t0 = std::hypot(len - s0.ax, s0.ay), t1 = std::hypot(len - s1.ax, s1.ay);
+    const double ca0 = s0.ax / r0, sa0 = s0.ay / r0, ca1 = s1.ax / r1, sa1 = s1.ay / r1;
+    const double cb0 = (len - s0.ax) / t0, sb0 = s0.ay / t0;
+    const double cb1 = (len - s1.ax) / t1, sb1 = s1.ay / t1;
+    // [p, x] stays LD while theta_c + theta_d >= k1 = pi - a0 - a1; k1 <= 0
+    // (sin k1 <= 0) means always. [x, q] needs the sum <= k2 = pi + b0 + b1;
+    // k2 >= 2 pi (sin k2 >= 0) means always.
+    const double ck1 = -(ca0 * ca1 - sa0 * sa1), sk1 = sa0 * ca1 + ca0 * sa1;
+    const double ck2 = -(cb0 * cb1 - sb0 * sb1), sk2 = -(sb0 * cb1 + cb0 * sb1);
+    const double hi = sk1 <= 0 ? inf : solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, ck1, sk1);
+    const double lo = sk2 >= 0 ? -inf : solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, ck2, sk2);
     iv[n++] = {-inf, std::isnan(hi) ? inf : hi, true};
     iv[n++] = {std::isnan(lo) ? -inf : lo, inf, true};
   } else {
@@ -483,6 +498,32 @@ void Conformer::split_constraint(Edge e) {
       best_shell = shells[i];
     }
   }
+  // Otherwise an isosceles point, at the distance of an apex from p or q: the
+  // new edge to that apex is then the base of an isosceles triangle, acute at
+  // both ends, which measured best among the non-shell choices.
+  if (!(best_shell_score >= 0 && best_shell_score >= best_score) && lo < hi) {
+    double best_m = -1;
+    int best_m_score = -1;
+    auto try_mirror = [&](double x) {
+      if (!(x > lo && x < hi)) return;
+      const int sc = score(x);
+      if (sc > best_m_score ||
+          (sc == best_m_score && std::abs(x - best_x) < std::abs(best_m - best_x))) {
+        best_m_score = sc;
+        best_m = x;
+      }
+    };
+    for (const Side* sd : {&s0, &s1}) {
+      if (!sd->present) continue;
+      try_mirror(std::hypot(sd->ax, sd->ay));
+      try_mirror(len - std::hypot(len - sd->ax, sd->ay));
+    }
+    if (best_m_score >= 0 && best_m_score >= best_score) {
+      ++rep_.split_points.lens_free;
+      split_at(e, at(best_m));
+      return;
+    }
+  }
   if (best_shell_score >= 0 && best_shell_score >= best_score) {
     ++rep_.split_points.lens_shell;
     split_at(e, at(best_shell));
@@ -547,7 +588,7 @@ void Conformer::drain() {
       continue;
     }
     // A split only once nothing can be flipped; the edge may have changed role.
-    if (!m_.is_boundary(e) && m_.can_flip(e) && (planar_flip(e) || surface_flip(e))) {
+    if (!m_.is_boundary(e) && (planar_flip(e) || surface_flip(e)) && m_.can_flip(e)) {
       consider(e);
       continue;
     }
@@ -577,6 +618,13 @@ void Conformer::run() {
       opt_.max_surface_swaps ? opt_.max_surface_swaps : 10 * m_.num_edges() + 1000;
   rep_.input = mesh_counts(m_);
   stamp_.assign(m_.num_edges(), 0);
+  // Room for a typical refinement (a fifth more vertices) without regrowth.
+  const std::size_t nv = m_.num_vertices(), ne = m_.num_edges(), nf = m_.num_faces();
+  m_.reserve(nv + nv / 5, ne + 3 * (nv / 5), nf + 2 * (nv / 5));
+  pos_.reserve(nv + nv / 5);
+  label_.reserve(nf + 2 * (nv / 5));
+  segment_.reserve(ne + 3 * (nv / 5));
+  stamp_.reserve(ne + 3 * (nv / 5) + 1024);
 
   auto t0 = Clock::now();
   label_regions();

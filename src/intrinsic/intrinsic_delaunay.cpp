@@ -1,6 +1,11 @@
-// Lawson flips on edge lengths. The flip decision is an exact predicate on the
-// stored doubles (floating filter with a forward error bound, GMP fallback),
-// written like src/geometry/predicates.cpp; new lengths are rounded.
+// Lawson flips on edge lengths. The flip decision is exact with respect to the
+// metric of the input positions wherever the input triangulation still stands:
+// an edge whose two triangles are made of input edges is decided by the
+// extrinsic predicate on the positions (the intrinsic cot formula on exact
+// squared lengths is the same real number as dot / |cross| on the positions).
+// Elsewhere it is an exact predicate on the stored doubles (floating filter
+// with a forward error bound, GMP fallback), written like
+// src/geometry/predicates.cpp; new lengths are rounded.
 
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
 
@@ -9,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <utility>
 #include <vector>
 
 namespace delmesh {
@@ -163,6 +169,27 @@ double flipped_length(const HalfedgeMesh& m, const EdgeData<double>& len, Edge e
   return std::hypot(cx - dx, cy - dy);
 }
 
+// The predicate of intrinsic_delaunay_sign(tri, e) for an interior edge, the
+// quad's halfedges gathered once: h = a -> b in (a, b, c), t = b -> a in
+// (b, a, d). If all five edges are input edges, both triangles have exactly the
+// metric of the positions, and the extrinsic predicate decides on them.
+Sign quad_sign(const IntrinsicTriangulation& tri, Edge e) {
+  const HalfedgeMesh& m = tri.mesh;
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  const Halfedge h1 = m.next(h), h2 = m.next(h1);
+  const Halfedge t = HalfedgeMesh::twin(h);
+  const Halfedge t1 = m.next(t), t2 = m.next(t1);
+  const Edge e1 = HalfedgeMesh::edge(h1), e2 = HalfedgeMesh::edge(h2);
+  const Edge f1 = HalfedgeMesh::edge(t1), f2 = HalfedgeMesh::edge(t2);
+  const EdgeData<char>& input = tri.is_input_edge;
+  if (input.size() != 0 && input[e] && input[e1] && input[e2] && input[f1] && input[f2]) {
+    const Positions& pos = tri.positions;
+    return delaunay_sign(pos[m.tip(h2)], pos[m.tip(h)], pos[m.tip(h1)], pos[m.tip(t1)]);
+  }
+  const EdgeData<double>& len = tri.lengths;
+  return sign_filtered({len[e], len[e1], len[e2]}, {len[e], len[f1], len[f2]});
+}
+
 }  // namespace
 
 EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positions) {
@@ -179,19 +206,25 @@ Sign intrinsic_delaunay_sign(const HalfedgeMesh& mesh, const EdgeData<double>& l
   return sign_filtered(corner(mesh, lengths, h), corner(mesh, lengths, HalfedgeMesh::twin(h)));
 }
 
-IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
-                                   const IntrinsicOptions& options) {
-  DELMESH_ASSERT(positions.size() == mesh.num_vertices());
-  return intrinsic_delaunay(IntrinsicTriangulation{mesh, edge_lengths(mesh, positions)}, options);
+Sign intrinsic_delaunay_sign(const IntrinsicTriangulation& tri, Edge e) {
+  // An input quad is decided on the positions, not on the rounded square roots
+  // stored as lengths: an exact cocircular tie of the input stays a tie.
+  if (tri.mesh.is_boundary(e)) return Sign::positive;
+  return quad_sign(tri, e);
 }
 
-IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
-                                   const IntrinsicOptions& options) {
+namespace {
+
+// The flip loop, on a triangulation the report takes over (moved, not copied).
+IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOptions& options) {
   IntrinsicReport report;
-  report.triangulation = input;
-  HalfedgeMesh& m = report.triangulation.mesh;
-  EdgeData<double>& len = report.triangulation.lengths;
+  report.triangulation = std::move(input);
+  IntrinsicTriangulation& tri = report.triangulation;
+  HalfedgeMesh& m = tri.mesh;
+  EdgeData<double>& len = tri.lengths;
   DELMESH_ASSERT(len.size() == m.num_edges());
+  DELMESH_ASSERT(tri.is_input_edge.size() == 0 || (tri.is_input_edge.size() == m.num_edges() &&
+                                                   tri.positions.size() == m.num_vertices()));
   const std::size_t max_flips =
       options.max_flips > 0 ? options.max_flips : 1'000'000 + 100 * m.num_edges();
 
@@ -208,7 +241,7 @@ IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
     const Edge e = queue.front();
     queue.pop_front();
     queued[e.idx()] = 0;
-    if (intrinsic_delaunay_sign(m, len, e) != Sign::negative) continue;
+    if (intrinsic_delaunay_sign(tri, e) != Sign::negative) continue;
     // A self-folded edge (both sides in one face) cannot be flipped; it is
     // Delaunay anyway in exact arithmetic (its opposite angles are two
     // corners of one triangle), so this needs rounded or degenerate lengths.
@@ -227,6 +260,8 @@ IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
     }
     m.flip_unchecked(e);
     len[e] = new_length;
+    // The new edge is known by its rounded length only.
+    if (tri.is_input_edge.size() != 0) tri.is_input_edge[e] = 0;
     ++report.flips;
     // The four sides of the quad may have lost their Delaunay property.
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);
@@ -243,11 +278,26 @@ IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
   for (std::uint32_t i = 0; i < m.num_edges(); ++i) {
     const Edge e(i);
     if (m.is_boundary(e)) continue;
-    const Sign s = intrinsic_delaunay_sign(m, len, e);
+    const Sign s = intrinsic_delaunay_sign(tri, e);
     if (s == Sign::negative) ++report.nld_edges_remaining;
     if (s == Sign::zero) ++report.ties;
   }
   return report;
+}
+
+}  // namespace
+
+IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
+                                   const IntrinsicOptions& options) {
+  DELMESH_ASSERT(positions.size() == mesh.num_vertices());
+  return lawson_flips(IntrinsicTriangulation{mesh, edge_lengths(mesh, positions), positions,
+                                             EdgeData<char>(mesh.num_edges(), 1)},
+                      options);
+}
+
+IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
+                                   const IntrinsicOptions& options) {
+  return lawson_flips(input, options);
 }
 
 double intrinsic_face_area(const IntrinsicTriangulation& tri, Face f) {

@@ -38,7 +38,7 @@ ProperReport check_proper(const IntrinsicTriangulation& tri) {
 
   for (std::uint32_t i = 0; i < m.num_edges(); ++i) {
     const Edge e(i);
-    if (!m.is_boundary(e) && intrinsic_delaunay_sign(m, tri.lengths, e) == Sign::zero) {
+    if (!m.is_boundary(e) && intrinsic_delaunay_sign(tri, e) == Sign::zero) {
       r.ties.push_back(e);
     }
   }

@@ -8,10 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "delmesh/core/validate.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/generate/generate.h"
+#include "delmesh/intrinsic/proper.h"
 #include "support/fixtures.h"
 
 namespace delmesh {
@@ -54,8 +57,7 @@ void expect_metric_ok(const IntrinsicTriangulation& tri) {
 
 void expect_all_delaunay(const IntrinsicTriangulation& tri) {
   for (std::uint32_t i = 0; i < tri.mesh.num_edges(); ++i) {
-    EXPECT_NE(intrinsic_delaunay_sign(tri.mesh, tri.lengths, Edge(i)), Sign::negative)
-        << "edge " << i;
+    EXPECT_NE(intrinsic_delaunay_sign(tri, Edge(i)), Sign::negative) << "edge " << i;
   }
 }
 
@@ -202,13 +204,229 @@ TEST(IntrinsicDelaunay, FlipsKeepTheMetric) {
   }
 }
 
+// Independent exact oracle for an interior edge [p, q] with opposite vertices u
+// and v, from the coordinates in rationals: cot at u = dot / |cross|, and the
+// sign of cot_u + cot_v is decided by comparing squares when the two differ in
+// sign. Non-degenerate triangles only.
+int cot_sum_sign_oracle(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
+  auto corner = [](const Vec3& a, const Vec3& b, const Vec3& apex, mpq_class& dot,
+                   mpq_class& cross2) {
+    mpq_class x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+      x[i] = mpq_class(a[i]) - apex[i];
+      y[i] = mpq_class(b[i]) - apex[i];
+    }
+    dot = x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    const mpq_class c0 = x[1] * y[2] - x[2] * y[1], c1 = x[2] * y[0] - x[0] * y[2],
+                    c2 = x[0] * y[1] - x[1] * y[0];
+    cross2 = c0 * c0 + c1 * c1 + c2 * c2;
+  };
+  mpq_class d1, c1, d2, c2;
+  corner(p, q, u, d1, c1);
+  corner(p, q, v, d2, c2);
+  EXPECT_GT(sgn(c1), 0);
+  EXPECT_GT(sgn(c2), 0);
+  const int s1 = sgn(d1), s2 = sgn(d2);
+  if (s1 >= 0 && s2 >= 0) return (s1 > 0 || s2 > 0) ? 1 : 0;
+  if (s1 <= 0 && s2 <= 0) return (s1 < 0 || s2 < 0) ? -1 : 0;
+  // d1 / sqrt(c1) + d2 / sqrt(c2) has the sign of d1 sqrt(c2) + d2 sqrt(c1).
+  const int cmp = sgn(mpq_class(d1 * d1 * c2 - d2 * d2 * c1));
+  return s1 > 0 ? cmp : -cmp;
+}
+
+int oracle_sign(const HalfedgeMesh& m, const Positions& pos, Edge e) {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  return cot_sum_sign_oracle(pos[m.tail(h)], pos[m.tip(h)], pos[m.tip(m.next(h))],
+                             pos[m.tip(m.next(HalfedgeMesh::twin(h)))]);
+}
+
+// A grid of n x k rectangles spanned by orthogonal u and v (vertex (i, j) at
+// origin + i u + j v), each cut by one diagonal, alternating in a
+// checkerboard. With exact coordinates every interior diagonal has two right
+// angles opposite: an exact cocircular tie. `jitter` (if not 0) moves every
+// vertex by a random multiple of it in each coordinate.
+IndexedMesh rectangle_grid(int n, int k, const Vec3& origin, const Vec3& u, const Vec3& v,
+                           double jitter = 0.0, std::uint64_t seed = 1) {
+  IndexedMesh g;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> step(-2, 2);
+  auto index = [k](int i, int j) { return static_cast<std::uint32_t>(i * (k + 1) + j); };
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= k; ++j) {
+      Vec3 p = origin + static_cast<double>(i) * u + static_cast<double>(j) * v;
+      if (jitter != 0.0) {
+        for (int c = 0; c < 3; ++c) p[c] += step(rng) * jitter;
+      }
+      g.positions.push_back(p);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < k; ++j) {
+      const std::uint32_t a = index(i, j), b = index(i + 1, j), c = index(i + 1, j + 1),
+                          d = index(i, j + 1);
+      if ((i + j) % 2 == 0) {
+        g.triangles.push_back({a, b, c});
+        g.triangles.push_back({a, c, d});
+      } else {
+        g.triangles.push_back({a, b, d});
+        g.triangles.push_back({b, c, d});
+      }
+    }
+  }
+  return g;
+}
+
+// The surface of the cube [o, o + s]^3, each face cut by one diagonal: the six
+// diagonals are exact ties, as on cube_no_bottom.obj after make.
+IndexedMesh split_cube(const Vec3& o, double s) {
+  IndexedMesh g;
+  for (int i = 0; i < 8; ++i) {
+    g.positions.push_back(o + s * Vec3((i & 1) ^ ((i >> 1) & 1), (i >> 1) & 1, (i >> 2) & 1));
+  }
+  // Vertices 0..3 around the bottom, 4..7 above them; quads oriented outwards.
+  const std::uint32_t quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                     {3, 7, 6, 2}, {0, 4, 7, 3}, {1, 2, 6, 5}};
+  for (const auto& q : quads) {
+    g.triangles.push_back({q[0], q[1], q[2]});
+    g.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return g;
+}
+
+struct TieCase {
+  const char* name;
+  IndexedMesh mesh;
+  std::size_t ties;  // interior diagonals
+};
+
+// A 6 x 5 grid has 30 diagonals, all interior and all ties; its other interior
+// edges have two 45 degree angles opposite.
+std::vector<TieCase> tie_cases() {
+  return {
+      {"unit squares", rectangle_grid(6, 5, Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)), 30},
+      {"1 x 2 rectangles", rectangle_grid(6, 5, Vec3(0.5, -3, 1), Vec3(1, 0, 0), Vec3(0, 2, 0)),
+       30},
+      {"tilted in 3D", rectangle_grid(6, 5, Vec3(0, 0, 0), Vec3(1, 2, 2), Vec3(2, 1, -2)), 30},
+      {"small dyadic", rectangle_grid(6, 5, Vec3(7, 7, 7), Vec3(0.125, 0, 0), Vec3(0, 0, 0.375)),
+       30},
+      {"cube", split_cube(Vec3(-1.5, 0.25, 3), 3.0), 6},
+  };
+}
+
+// The issue this guards against: the stored lengths are rounded square roots,
+// so an exact tie of the positions looks, to an exact predicate on those
+// lengths, like an NLD edge or a Delaunay one at random. Decided on the
+// positions, a Delaunay mesh with exact ties needs no intrinsic flip, and the
+// ties are reported as ties.
+TEST(IntrinsicDelaunay, ExactCocircularTiesAreNotFlipped) {
+  for (const TieCase& c : tie_cases()) {
+    SCOPED_TRACE(c.name);
+    const auto in = build(c.mesh);
+    std::size_t ties = 0;
+    for (std::uint32_t i = 0; i < in.mesh.num_edges(); ++i) {
+      const Edge e(i);
+      ASSERT_TRUE(is_locally_delaunay(in.mesh, in.positions, e)) << "edge " << i;
+      if (in.mesh.is_boundary(e)) continue;
+      const int s = oracle_sign(in.mesh, in.positions, e);
+      ASSERT_GE(s, 0) << "edge " << i;
+      ties += s == 0 ? 1 : 0;
+    }
+    ASSERT_EQ(ties, c.ties);
+
+    const IntrinsicReport r = intrinsic_delaunay(in.mesh, in.positions);
+    EXPECT_TRUE(r.converged());
+    EXPECT_EQ(r.flips, 0u);
+    EXPECT_EQ(r.ties, c.ties);
+    EXPECT_EQ(r.nld_edges_remaining, 0u);
+    EXPECT_EQ(check_proper(r.triangulation).ties.size(), c.ties);
+    ASSERT_EQ(r.triangulation.is_input_edge.size(), in.mesh.num_edges());
+    ASSERT_EQ(r.triangulation.positions.size(), in.mesh.num_vertices());
+  }
+}
+
+// What the lengths alone make of the unit grid: fl(sqrt 2)^2 > 2, so every
+// diagonal looks NLD and gets flipped. This is why the input triangulation is
+// decided on the positions.
+TEST(IntrinsicDelaunay, RoundedLengthsAloneMisjudgeExactTies) {
+  const auto in = build(rectangle_grid(6, 5, Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)));
+  const IntrinsicTriangulation lengths_only{in.mesh, edge_lengths(in.mesh, in.positions)};
+  EXPECT_GT(intrinsic_delaunay(lengths_only).flips, 0u);
+  EXPECT_EQ(intrinsic_delaunay(in.mesh, in.positions).flips, 0u);
+}
+
+// A non-Delaunay mesh needs flips: the unit grid with one vertex moved towards
+// the middle of a diagonal, by a little and by the least amount a double can
+// (one ulp of 3 in x: the angle opposite the diagonal becomes obtuse by about
+// 4e-16 rad).
+TEST(IntrinsicDelaunay, NonDelaunayGridNeedsFlips) {
+  for (const double delta : {0x1p-4, 0x1p-30, 0x1p-51}) {
+    SCOPED_TRACE(delta);
+    IndexedMesh g = rectangle_grid(6, 5, Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0));
+    // Square (2, 2) (even: diagonal from (2, 2) to (3, 3)); move its corner
+    // (3, 2), opposite the diagonal, towards the diagonal's middle.
+    Vec3& b = g.positions[3 * 6 + 2];
+    ASSERT_EQ(b, Vec3(3, 2, 0));
+    b.x() -= delta;
+    ASSERT_LT(b.x(), 3.0);
+    const auto in = build(g);
+    std::size_t nld = 0;
+    for (std::uint32_t i = 0; i < in.mesh.num_edges(); ++i) {
+      if (!in.mesh.is_boundary(Edge(i))) nld += oracle_sign(in.mesh, in.positions, Edge(i)) < 0;
+    }
+    ASSERT_GT(nld, 0u);
+    const IntrinsicReport r = intrinsic_delaunay(in.mesh, in.positions);
+    EXPECT_TRUE(r.converged());
+    EXPECT_GT(r.flips, 0u);
+    EXPECT_EQ(r.nld_edges_remaining, 0u);
+    expect_all_delaunay(r.triangulation);
+    // The flipped edges are no longer input edges; the rest still are.
+    std::size_t flipped = 0;
+    for (const char is_input : r.triangulation.is_input_edge.raw()) flipped += is_input == 0;
+    EXPECT_GT(flipped, 0u);
+    EXPECT_LE(flipped, r.flips);
+  }
+}
+
+// On the input triangulation the intrinsic predicate is the exact one of the
+// positions, whatever the rounding of the lengths: grids jittered at the ulp
+// level (ties broken both ways by a hair) and generated non-Delaunay meshes.
+TEST(IntrinsicDelaunay, InputSignEqualsExactOracle) {
+  std::vector<test::MeshWithPositions> meshes;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    meshes.push_back(
+        build(rectangle_grid(8, 7, Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), 0x1p-52, seed)));
+    meshes.push_back(
+        build(rectangle_grid(8, 7, Vec3(0, 0, 0), Vec3(1, 2, 2), Vec3(2, 1, -2), 0x1p-50, seed)));
+    for (const FamilyCase& c : small_families(seed))
+      meshes.push_back(build(generate(c.family, c.options)));
+  }
+  for (std::size_t k = 0; k < meshes.size(); ++k) {
+    const auto& in = meshes[k];
+    const IntrinsicTriangulation tri{in.mesh, edge_lengths(in.mesh, in.positions), in.positions,
+                                     EdgeData<char>(in.mesh.num_edges(), 1)};
+    bool delaunay = true;
+    for (std::uint32_t i = 0; i < in.mesh.num_edges(); ++i) {
+      const Edge e(i);
+      if (in.mesh.is_boundary(e)) continue;
+      const int expected = oracle_sign(in.mesh, in.positions, e);
+      EXPECT_EQ(static_cast<int>(intrinsic_delaunay_sign(tri, e)), expected)
+          << "mesh " << k << " edge " << i;
+      delaunay = delaunay && expected >= 0;
+    }
+    EXPECT_EQ(intrinsic_delaunay(in.mesh, in.positions).flips == 0, delaunay) << "mesh " << k;
+  }
+}
+
 TEST(IntrinsicDelaunay, MaxFlipsIsReported) {
   const auto in = build(generate(Family::planar_random, {.seed = 1, .resolution = 60}));
   const IntrinsicReport r = intrinsic_delaunay(in.mesh, in.positions, {.max_flips = 3});
   EXPECT_EQ(r.status, IntrinsicStatus::max_flips_reached);
   EXPECT_EQ(r.flips, 3u);
   EXPECT_STREQ(to_string(r.status), "max_flips_reached");
-  // Continuing from the partial result converges and keeps the metric.
+  // Continuing from the partial result converges and keeps the metric; the
+  // positions and input-edge marks travel with it.
+  EXPECT_EQ(r.triangulation.positions.size(), in.mesh.num_vertices());
+  EXPECT_EQ(r.triangulation.is_input_edge.size(), in.mesh.num_edges());
   const IntrinsicReport rest = intrinsic_delaunay(r.triangulation);
   EXPECT_TRUE(rest.converged());
   expect_metric_ok(rest.triangulation);

@@ -19,9 +19,27 @@ namespace delmesh {
 /// A triangulation of a piecewise flat surface: connectivity (possibly a
 /// Delta-complex) plus the length of every edge. The lengths of each face
 /// satisfy the triangle inequality.
+///
+/// When the surface is that of a mesh with positions (intrinsic_delaunay(mesh,
+/// positions) fills this in), the triangulation also remembers the positions
+/// and which of its edges are still edges of that mesh: straight segments
+/// between two positions, whose exact squared length the positions give. The
+/// stored length of such an edge is a rounded square root, so deciding a
+/// cocircular tie from it would be a coin toss; intrinsic_delaunay_sign(tri, e)
+/// decides an edge whose two triangles consist of input edges only from the
+/// positions instead, exactly as the extrinsic predicate does (docs/design.md,
+/// "The intrinsic side"). Both are empty for a triangulation known by its
+/// lengths only: `IntrinsicTriangulation{mesh, lengths}`.
 struct IntrinsicTriangulation {
   HalfedgeMesh mesh;
   EdgeData<double> lengths;  ///< length of every edge, in the units of the input positions
+  /// Positions of the input mesh's vertices (same indices), or empty.
+  Positions positions = {};
+  /// Per edge, nonzero if it is an edge of the input mesh, never flipped (an
+  /// edge that a flip creates is never an input edge, even if it joins two
+  /// vertices that an input edge joined). Empty, or of size mesh.num_edges()
+  /// with `positions.size() == mesh.num_vertices()`.
+  EdgeData<char> is_input_edge = {};
 };
 
 /// Options of intrinsic_delaunay(); every field has a default.
@@ -71,14 +89,26 @@ EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positio
 /// always give positive (they are never flipped).
 Sign intrinsic_delaunay_sign(const HalfedgeMesh& mesh, const EdgeData<double>& lengths, Edge e);
 
+/// Exact sign of cot(alpha) + cot(beta) for edge e of `tri`, with respect to
+/// the true metric: if the two triangles of e consist of input edges only
+/// (tri.is_input_edge), the sign of the extrinsic predicate delaunay_sign() on
+/// tri.positions, the same answer as is_locally_delaunay() on the input mesh,
+/// ties included; otherwise intrinsic_delaunay_sign(tri.mesh, tri.lengths, e).
+/// This is the predicate intrinsic_delaunay() flips by.
+Sign intrinsic_delaunay_sign(const IntrinsicTriangulation& tri, Edge e);
+
 /// The intrinsic Delaunay triangulation of the surface of (mesh, positions):
-/// copies the connectivity, takes the edge lengths from the positions, then
-/// performs Lawson flips (HalfedgeMesh::flip_unchecked) from a queue until
-/// every interior edge is Delaunay by intrinsic_delaunay_sign() (ties are
-/// Delaunay, not flipped). Boundary edges stay fixed. The length of a new edge
-/// is computed by unfolding its two triangles into the plane (rounded); the
-/// decisions are exact on the stored lengths. The metric, hence the total area,
-/// does not change. Vertices keep their indices, edges and faces their count.
+/// copies the connectivity and the positions, takes the edge lengths from the
+/// positions, marks every edge as an input edge, then performs Lawson flips
+/// (HalfedgeMesh::flip_unchecked) from a queue until every interior edge is
+/// Delaunay by intrinsic_delaunay_sign(tri, e) (ties are Delaunay, not
+/// flipped). Boundary edges stay fixed. The length of a new edge is computed by
+/// unfolding its two triangles into the plane (rounded). The decisions are
+/// exact: from the positions while both triangles of an edge are input
+/// triangles, so a Delaunay mesh (is_locally_delaunay() on every interior
+/// edge, exact ties included) needs no flip; on the stored lengths once a
+/// flipped edge is involved. The metric, hence the total area, does not
+/// change. Vertices keep their indices, edges and faces their count.
 ///
 ///     |     c               c     |
 ///     |    / \             /|\    |
@@ -92,7 +122,9 @@ Sign intrinsic_delaunay_sign(const HalfedgeMesh& mesh, const EdgeData<double>& l
 IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
                                    const IntrinsicOptions& options = {});
 
-/// Same, starting from an existing intrinsic triangulation (copied).
+/// Same, starting from an existing intrinsic triangulation (copied, with its
+/// positions and input-edge marks if it has them: a run stopped by max_flips
+/// resumes with the same decisions).
 IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
                                    const IntrinsicOptions& options = {});
 

@@ -31,9 +31,11 @@ struct ProperReport {
   /// Criterion 3: pairs {a, b}, a < b, of distinct vertices joined by more than
   /// one edge, sorted.
   std::vector<std::pair<Vertex, Vertex>> multi_edges;
-  /// Interior edges whose Delaunay predicate is exactly zero (cocircular): the
-  /// vertices are not in general position, the Delaunay triangulation is not
-  /// unique and Theorem 2 does not apply as stated. In edge order.
+  /// Interior edges whose Delaunay predicate intrinsic_delaunay_sign(tri, e)
+  /// is exactly zero (cocircular; exact on the positions where the
+  /// triangulation has them): the vertices are not in general position, the
+  /// Delaunay triangulation is not unique and Theorem 2 does not apply as
+  /// stated. In edge order.
   std::vector<Edge> ties;
 
   [[nodiscard]] bool is_proper() const {

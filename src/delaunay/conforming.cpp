@@ -42,6 +42,8 @@ struct Segment {
 // Fraction of the shortest input edge at a vertex inside which only shell
 // points are used.
 constexpr double kFreeRadius = 0.125;
+// Fraction of a subedge's length that a split point keeps from its ends.
+constexpr double kEndMargin = 1.0 / 128;
 
 // Root s of theta1(s) + theta2(s) = k, where theta_i = atan2(y_i, s - x_i)
 // (y_i > 0) is the angle at (s, 0) between the direction to the origin side
@@ -444,9 +446,11 @@ void Conformer::split_constraint(Edge e) {
     return 8 * must + other;
   };
 
-  // Where a non-shell point may go (docs/design.md): the middle 3/4 of the
-  // subedge, and away from the input endpoints.
-  double lo = 0.125 * len, hi = 0.875 * len;
+  // Where a non-shell point may go (docs/design.md): at least len / 128 from
+  // both ends (any fixed fraction keeps the termination argument; smaller
+  // ones measured better, down to about this one), and away from the input
+  // endpoints.
+  double lo = kEndMargin * len, hi = (1 - kEndMargin) * len;
   if (p_end) lo = std::max(lo, rp);
   if (q_end) hi = std::min(hi, len - rq);
   // Shell points of the input endpoints of this subedge.

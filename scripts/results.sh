@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates docs/results.md: `delmesh table` on every mesh in ../shared/meshes
-# (Table 1's columns plus the Metro-style error) next to the paper's rows.
+# (Table 1's columns plus the Metro-style error) next to the paper's rows, then
+# (scripts/results_extra.py) the geometry-preserving mode against the reference
+# implementations, the feature-threshold trade-off (and docs/feature_tradeoff.svg)
+# and the boundary split point. A few minutes on 2 cores; runs one job at a time.
 #   scripts/results.sh [BUILD_DIR]     (default: build, as made by scripts/setup.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,5 +19,8 @@ trap 'rm -rf "$tmp"' EXIT
 # cow.obj has a pinched vertex and is refused (exit 2); every other mesh is reported.
 files=$(cd "$meshes" && ls *.obj *.off *.ply coarse/*.off | grep -v '^cow.obj$')
 (cd "$meshes" && "$OLDPWD/$build/app/delmesh" table $files --format json) > "$tmp/table.json"
-python3 scripts/results.py "$tmp/table.json" "$(git rev-parse --short HEAD)" > docs/results.md
-echo "wrote docs/results.md"
+python3 scripts/results_extra.py run "$build/app/delmesh" "$meshes" "$tmp" > "$tmp/extra.json"
+python3 scripts/results_extra.py svg "$tmp/extra.json" docs/feature_tradeoff.svg
+python3 scripts/results.py "$tmp/table.json" "$(git rev-parse --short HEAD)" "$tmp/extra.json" > "$tmp/results.md"
+mv "$tmp/results.md" docs/results.md
+echo "wrote docs/results.md and docs/feature_tradeoff.svg"

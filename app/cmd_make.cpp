@@ -18,6 +18,7 @@
 #include "delmesh/generate/generate.h"
 #include "delmesh/stats/angle_stats.h"
 #include "delmesh/stats/distance.h"
+#include "delmesh/stats/surface_quality.h"
 
 namespace delmesh::cli {
 
@@ -43,6 +44,7 @@ struct MakeArgs {
   bool table = false;
   bool measure_error = false;
   std::size_t error_samples = 0;
+  bool surface_report = false;
   CLI::Option* feature_threshold_option = nullptr;
 };
 
@@ -138,6 +140,15 @@ int run_make(const MakeArgs& args) {
     input_triangles = loaded.mesh.triangles();
   }
 
+  // --surface-report: self-intersections of the input before it is changed.
+  SurfaceQualityReport input_surface, output_surface;
+  double surface_seconds = 0.0;
+  if (args.surface_report) {
+    const Stopwatch surface_clock;
+    input_surface = surface_quality(loaded.mesh, loaded.positions);
+    surface_seconds += surface_clock.seconds();
+  }
+
   const Stopwatch delaunay_clock;
   MakeDelaunayReport report;
   try {
@@ -176,6 +187,13 @@ int run_make(const MakeArgs& args) {
     timings.error = error_clock.seconds();
   }
 
+  if (args.surface_report) {
+    const Stopwatch surface_clock;
+    output_surface = surface_quality(loaded.mesh, loaded.positions);
+    surface_seconds += surface_clock.seconds();
+    if (!args.quiet) std::cerr << surface_summary(input_surface, output_surface) << std::flush;
+  }
+
   if (!args.stats.empty()) {
     json j = stats_json(args.input, output, options, args.feature_threshold_option->count() > 0,
                         report, timings, clock.seconds(), warnings);
@@ -183,6 +201,10 @@ int run_make(const MakeArgs& args) {
     if (error) {
       j["error"] = error_json(*error);
       j["seconds"]["error"] = timings.error;
+    }
+    if (args.surface_report) {
+      j["surface"] = surface_json(loaded.mesh, input_surface, output_surface);
+      j["seconds"]["surface"] = surface_seconds;
     }
     write_text(args.stats, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   }
@@ -296,6 +318,11 @@ Command add_make_command(CLI::App& parent) {
       ->check(CLI::NonNegativeNumber)
       ->type_name("N")
       ->capture_default_str();
+  app->add_flag("--surface-report", args->surface_report,
+                "Report where the swaps changed the surface: folded edges (adjacent faces whose "
+                "normals differ by more than 90 degrees) in the input and the output, and pairs "
+                "of self-intersecting faces in each (exact, CGAL); adds 'surface' to the stats "
+                "and prints one line on stderr (not with --quiet)");
   app->add_flag("--table", args->table,
                 "Print a Markdown row in the columns of Table 1 on stdout (always on for the "
                 "demo; on stderr when --stats -)");

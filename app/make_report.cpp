@@ -119,4 +119,43 @@ json error_json(const DistanceReport& error) {
           {"samples", error.forward.samples + error.backward.samples}};
 }
 
+namespace {
+
+json face_pairs_json(const SelfIntersectionReport& r) {
+  json pairs = json::array();
+  for (const auto& [f, g] : r.examples) pairs.push_back(json::array({f.idx(), g.idx()}));
+  return pairs;
+}
+
+}  // namespace
+
+json surface_json(const HalfedgeMesh& output_mesh, const SurfaceQualityReport& input,
+                  const SurfaceQualityReport& output) {
+  json folded = json::array();
+  for (const Edge e : output.folded_examples) {
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+    folded.push_back(json::array({output_mesh.tail(h).idx(), output_mesh.tip(h).idx()}));
+  }
+  return {{"folded_edges", output.folded_edges},
+          {"folded_edges_input", input.folded_edges},
+          {"folded_examples", std::move(folded)},
+          {"self_intersections",
+           {{"input", input.self_intersections.intersecting_pairs},
+            {"output", output.self_intersections.intersecting_pairs}}},
+          {"self_intersection_examples",
+           {{"input", face_pairs_json(input.self_intersections)},
+            {"output", face_pairs_json(output.self_intersections)}}},
+          {"degenerate_faces",
+           {{"input", input.self_intersections.degenerate_faces},
+            {"output", output.self_intersections.degenerate_faces}}}};
+}
+
+std::string surface_summary(const SurfaceQualityReport& input, const SurfaceQualityReport& output) {
+  return fmt::format(
+      "delmesh: surface: {} folded edges (input {}), self-intersecting face pairs: input {}, "
+      "output {}\n",
+      output.folded_edges, input.folded_edges, input.self_intersections.intersecting_pairs,
+      output.self_intersections.intersecting_pairs);
+}
+
 }  // namespace delmesh::cli

@@ -11,6 +11,7 @@
 
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/stats/distance.h"
+#include "delmesh/stats/surface_quality.h"
 
 namespace delmesh::cli {
 
@@ -34,6 +35,16 @@ json stats_json(const std::string& input, const std::filesystem::path& output,
 
 /// The "error" object of the stats (Metro-style, against the input).
 json error_json(const DistanceReport& error);
+
+/// The "surface" object of the stats (make --surface-report): folded edges
+/// of the output (and input), self-intersecting face pairs of input and
+/// output, with examples (output folds as [a, b] vertex pairs of
+/// `output_mesh`, intersections as [f, g] face indices of each mesh).
+json surface_json(const HalfedgeMesh& output_mesh, const SurfaceQualityReport& input,
+                  const SurfaceQualityReport& output);
+
+/// One line for stderr summarizing surface_json's numbers.
+std::string surface_summary(const SurfaceQualityReport& input, const SurfaceQualityReport& output);
 
 /// Markdown header (two lines) and one row in the columns of Table 1.
 std::string table_header();

@@ -9,7 +9,9 @@ delmesh_add_test(cli_tests
   cli_table_test.cpp
   cli_intrinsic_test.cpp
   cli_laplacian_test.cpp
-  cli_voronoi_test.cpp)
+  cli_voronoi_test.cpp
+  cli_surface_report_test.cpp
+  cli_preserve_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE DELMESH_EXE="$<TARGET_FILE:delmesh_app>")
 add_dependencies(cli_tests delmesh_app)

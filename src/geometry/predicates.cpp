@@ -10,7 +10,10 @@
 
 #include <gmpxx.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace delmesh {
 namespace {
@@ -74,6 +77,56 @@ Sign delaunay_sign_exact(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3
     const Sign s = sign_of(e);
     return first_positive ? s : static_cast<Sign>(-as_int(s));
   });
+}
+
+// Exact integer images of doubles: every x times one common power of two, so
+// that the exact path of orient3d and collinear runs in integers (mpz: no
+// gcd per operation, several times faster than mpq on coplanar-heavy CAD
+// meshes, where every coplanar edge takes the exact path). False when the
+// exponents are too far apart for one shift; the callers then use mpq.
+template <std::size_t N>
+bool scaled_integers(const std::array<double, N>& xs, std::array<mpz_class, N>& out) {
+  int emin = std::numeric_limits<int>::max(), emax = std::numeric_limits<int>::min();
+  for (double x : xs) {
+    if (x == 0) continue;
+    int e = 0;
+    (void)std::frexp(x, &e);
+    emin = std::min(emin, e);
+    emax = std::max(emax, e);
+  }
+  if (emin == std::numeric_limits<int>::max()) emin = emax = 0;
+  const int shift = 53 - emin;  // x = m 2^(e - 53), m an integer
+  if (emax + shift > 1000) return false;
+  for (std::size_t i = 0; i < N; ++i) out[i] = std::ldexp(xs[i], shift);
+  return true;
+}
+
+Sign orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  std::array<mpz_class, 12> z;
+  if (!scaled_integers(std::array<double, 12>{a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(),
+                                              c.y(), c.z(), d.x(), d.y(), d.z()},
+                       z)) {
+    const ExactVec eb = exact_diff(b, a), ec = exact_diff(c, a), ed = exact_diff(d, a);
+    return sign_of(exact_dot(eb, exact_cross(ec, ed)));
+  }
+  const mpz_class bx = z[3] - z[0], by = z[4] - z[1], bz = z[5] - z[2];
+  const mpz_class cx = z[6] - z[0], cy = z[7] - z[1], cz = z[8] - z[2];
+  const mpz_class dx = z[9] - z[0], dy = z[10] - z[1], dz = z[11] - z[2];
+  const mpz_class det = bx * (cy * dz - cz * dy) + by * (cz * dx - cx * dz) + bz * (cx * dy - cy * dx);
+  const int sg = sgn(det);
+  return sg > 0 ? Sign::positive : (sg < 0 ? Sign::negative : Sign::zero);
+}
+
+bool collinear_exact(const Vec3& a, const Vec3& b, const Vec3& c) {
+  std::array<mpz_class, 9> z;
+  if (!scaled_integers(
+          std::array<double, 9>{a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), c.x(), c.y(), c.z()}, z)) {
+    const ExactVec cr = exact_cross(exact_diff(b, a), exact_diff(c, a));
+    return sgn(cr.x) == 0 && sgn(cr.y) == 0 && sgn(cr.z) == 0;
+  }
+  const mpz_class bx = z[3] - z[0], by = z[4] - z[1], bz = z[5] - z[2];
+  const mpz_class cx = z[6] - z[0], cy = z[7] - z[1], cz = z[8] - z[2];
+  return sgn(by * cz - bz * cy) == 0 && sgn(bz * cx - bx * cz) == 0 && sgn(bx * cy - by * cx) == 0;
 }
 
 }  // namespace
@@ -160,8 +213,7 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     return sign_of(det);
   }
   ++counters.exact;
-  const ExactVec eb = exact_diff(b, a), ec = exact_diff(c, a), ed = exact_diff(d, a);
-  return sign_of(exact_dot(eb, exact_cross(ec, ed)));
+  return orient3d_exact(a, b, c, d);
 }
 
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -175,8 +227,7 @@ bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
       (in_range(kz) && std::abs(z) > 4 * kEps * kz))
     return false;
   ++counters.exact;
-  const ExactVec cr = exact_cross(exact_diff(b, a), exact_diff(c, a));
-  return sgn(cr.x) == 0 && sgn(cr.y) == 0 && sgn(cr.z) == 0;
+  return collinear_exact(a, b, c);
 }
 
 }  // namespace delmesh

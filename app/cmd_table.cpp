@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "common.h"
 #include "make_report.h"
+#include "delmesh/stats/surface_quality.h"
 
 namespace delmesh::cli {
 namespace {
@@ -21,6 +22,7 @@ struct TableArgs {
   double feature_threshold = 0.0;
   std::string boundary = "split";
   bool preserve_geometry = false;
+  bool surface_report = false;
   std::string split_rule = "lens";
   std::string boundary_split = "interval";
   int max_passes = MakeDelaunayOptions{}.max_passes;
@@ -79,9 +81,12 @@ int run_table(const TableArgs& args) {
         input_positions = loaded.positions.raw();
         input_triangles = loaded.mesh.triangles();
       }
+      SurfaceQualityReport input_surface, output_surface;
+      if (args.surface_report) input_surface = surface_quality(loaded.mesh, loaded.positions);
       const Stopwatch delaunay_clock;
       const MakeDelaunayReport report = make_delaunay(loaded.mesh, loaded.positions, options);
       timings.delaunay = delaunay_clock.seconds();
+      if (args.surface_report) output_surface = surface_quality(loaded.mesh, loaded.positions);
       std::optional<DistanceReport> error;
       if (!args.no_error) {
         const Stopwatch error_clock;
@@ -104,6 +109,7 @@ int run_table(const TableArgs& args) {
         json j = stats_json(path, {}, options, threshold_set, report, timings, clock.seconds(),
                             loaded.warnings);
         j.erase("output_path");
+        if (args.surface_report) j["surface"] = surface_json(loaded.mesh, input_surface, output_surface);
         if (error) {
           j["error"] = error_json(*error);
           j["seconds"]["error"] = timings.error;
@@ -141,6 +147,8 @@ Command add_table_command(CLI::App& parent) {
           ->type_name("T");
   app->add_flag("--preserve-geometry", args->preserve_geometry,
                 "As for make: keep the surface exactly (coplanar swaps and splits only)");
+  app->add_flag("--surface-report", args->surface_report,
+                "As for make: folded edges and self-intersections (JSON format only: 'surface')");
   app->add_option("--split-rule", args->split_rule, "As for make: 'lens' (default) or 'shell'")
       ->check(CLI::IsMember({"lens", "shell"}))
       ->type_name("RULE");

@@ -75,5 +75,20 @@ TEST_F(cli_preserve, TableTakesThePreserveOption) {
   EXPECT_EQ(j[0]["mode"], "preserve-geometry");
 }
 
+// The surface report reaches table's JSON too (docs/results.md reads it).
+TEST_F(cli_preserve, TableSurfaceReport) {
+  const fs::path in = tmp("knot.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  const RunResult r = run_delmesh(
+      {"table", in.string(), "--surface-report", "--format", "json", "--no-error"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_TRUE(j[0].contains("surface")) << r.out;
+  EXPECT_TRUE(j[0]["surface"]["self_intersections"].contains("input"));
+  EXPECT_TRUE(j[0]["surface"]["self_intersections"].contains("output"));
+  EXPECT_GE(j[0]["surface"]["folded_edges"].get<int>(), 0);
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

@@ -631,20 +631,33 @@ void Conformer::run() {
   stamp_.reserve(ne + 3 * (nv / 5) + 1024);
 
   auto t0 = Clock::now();
-  label_regions();
-  segment_.assign(m_.num_edges(), kNone);
-  input_min_edge_.assign(m_.num_vertices(), std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
-    const Halfedge h = HalfedgeMesh::halfedge(Edge(static_cast<std::uint32_t>(i)), 0);
-    const double l = (pos_[m_.tip(h)] - pos_[m_.tail(h)]).norm();
-    double& x = input_min_edge_[m_.tail(h).idx()];
-    double& y = input_min_edge_[m_.tip(h).idx()];
-    x = std::min(x, l);
-    y = std::min(y, l);
-  }
+  // Region labels on one thread, statistics and the exact scan for NLD edges
+  // on the other; the NLD edges are queued once the labels exist.
   SurfaceStats stats;
-  run_both(m_.num_edges(), [&] { stats = surface_stats(m_, pos_); },
-           [&] { rep_.nld_edges_before = full_scan(); });
+  std::vector<std::uint32_t> nld;
+  run_both(
+      m_.num_edges(),
+      [&] {
+        label_regions();
+        segment_.assign(m_.num_edges(), kNone);
+        input_min_edge_.assign(m_.num_vertices(), std::numeric_limits<double>::infinity());
+        for (std::size_t i = 0; i < m_.num_edges(); ++i) {
+          const Halfedge h = HalfedgeMesh::halfedge(Edge(static_cast<std::uint32_t>(i)), 0);
+          const double l = (pos_[m_.tip(h)] - pos_[m_.tail(h)]).norm();
+          double& x = input_min_edge_[m_.tail(h).idx()];
+          double& y = input_min_edge_[m_.tip(h).idx()];
+          x = std::min(x, l);
+          y = std::min(y, l);
+        }
+      },
+      [&] {
+        stats = surface_stats(m_, pos_);
+        for (std::size_t i = 0; i < m_.num_edges(); ++i)
+          if (needs_work(Edge(static_cast<std::uint32_t>(i))))
+            nld.push_back(static_cast<std::uint32_t>(i));
+      });
+  rep_.nld_edges_before = nld.size();
+  for (std::uint32_t e : nld) consider(Edge(e));
   rep_.angles_before = stats.angles;
   rep_.area_before = stats.area;
   rep_.seconds_verify += seconds_since(t0);

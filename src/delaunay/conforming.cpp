@@ -490,47 +490,39 @@ void Conformer::split_constraint(Edge e) {
       }
     }
   }
-  // A shell point that scores as well is preferred (it lines up with the
-  // splits of the other edges at that vertex).
-  double best_shell = -1;
-  int best_shell_score = -1;
-  for (int i = 0; i < ns; ++i) {
-    const int sc = score(shells[i]);
-    if (sc > best_shell_score ||
-        (sc == best_shell_score && std::abs(shells[i] - best_x) < std::abs(best_shell - best_x))) {
-      best_shell_score = sc;
-      best_shell = shells[i];
-    }
-  }
-  // Otherwise an isosceles point, at the distance of an apex from p or q: the
-  // new edge to that apex is then the base of an isosceles triangle, acute at
-  // both ends, which measured best among the non-shell choices.
-  if (!(best_shell_score >= 0 && best_shell_score >= best_score) && lo < hi) {
-    double best_m = -1;
-    int best_m_score = -1;
-    auto try_mirror = [&](double x) {
-      if (!(x > lo && x < hi)) return;
+  // Among the points of the best score: first an isosceles point, at the
+  // distance of an apex from p or from q (the new edge to that apex is then
+  // the base of an isosceles triangle); then a shell point of an input
+  // endpoint (it lines up with the splits of the other edges there); then
+  // the middle of the best cell. This order measured best (docs/design.md).
+  const auto best_of = [&](auto&& each_candidate) {
+    double best = -1;
+    int best_sc = -1;
+    each_candidate([&](double x) {
       const int sc = score(x);
-      if (sc > best_m_score ||
-          (sc == best_m_score && std::abs(x - best_x) < std::abs(best_m - best_x))) {
-        best_m_score = sc;
-        best_m = x;
+      if (sc > best_sc || (sc == best_sc && std::abs(x - best_x) < std::abs(best - best_x))) {
+        best_sc = sc;
+        best = x;
       }
-    };
+    });
+    return std::pair{best, best_sc};
+  };
+  const auto [mirror, mirror_score] = best_of([&](auto&& consider_x) {
     for (const Side* sd : {&s0, &s1}) {
       if (!sd->present) continue;
-      try_mirror(std::hypot(sd->ax, sd->ay));
-      try_mirror(len - std::hypot(len - sd->ax, sd->ay));
+      for (const double x : {std::hypot(sd->ax, sd->ay), len - std::hypot(len - sd->ax, sd->ay)})
+        if (x > lo && x < hi) consider_x(x);
     }
-    if (best_m_score >= 0 && best_m_score >= best_score) {
-      ++rep_.split_points.lens_free;
-      split_at(e, at(best_m));
-      return;
-    }
-  }
-  if (best_shell_score >= 0 && best_shell_score >= best_score) {
+  });
+  const auto [shell, shell_score] = best_of([&](auto&& consider_x) {
+    for (int i = 0; i < ns; ++i) consider_x(shells[i]);
+  });
+  if (mirror_score >= 0 && mirror_score >= best_score && mirror_score >= shell_score) {
+    ++rep_.split_points.lens_free;
+    split_at(e, at(mirror));
+  } else if (shell_score >= 0 && shell_score >= best_score) {
     ++rep_.split_points.lens_shell;
-    split_at(e, at(best_shell));
+    split_at(e, at(shell));
   } else if (best_score >= 0) {
     ++rep_.split_points.lens_free;
     split_at(e, at(best_x));

@@ -45,6 +45,13 @@ constexpr double kFreeRadius = 0.125;
 // Fraction of a subedge's length that a split point keeps from its ends.
 constexpr double kEndMargin = 1.0 / 128;
 
+// sqrt(x^2 + y^2); std::hypot only where the plain form over- or underflows
+// (it was a tenth of the run time).
+inline double norm2(double x, double y) {
+  const double r = std::sqrt(x * x + y * y);
+  return (std::isfinite(r) && r > 1e-150) ? r : std::hypot(x, y);
+}
+
 // Root s of theta1(s) + theta2(s) = k, where theta_i = atan2(y_i, s - x_i)
 // (y_i > 0) is the angle at (s, 0) between the direction to the origin side
 // and apex i; the sum decreases from 2 pi to 0 over the real line, so there
@@ -72,12 +79,116 @@ double solve_angle_sum(double x1, double y1, double x2, double y2, double ck, do
   double best = std::numeric_limits<double>::quiet_NaN(), best_cos = -1e300;
   for (int i = 0; i < n; ++i) {
     const double u1 = roots[i] - x1, u2 = roots[i] - x2;
-    const double r = std::hypot(u1, y1) * std::hypot(u2, y2);
+    const double r = norm2(u1, y1) * norm2(u2, y2);
     // cos(theta1 + theta2 - k) * r1 r2
     const double cs = (u1 * u2 - y1 * y2) * ck + (y1 * u2 + u1 * y2) * sk;
     if (cs / r > best_cos) {
       best_cos = cs / r;
       best = roots[i];
+    }
+  }
+  return best;
+}
+
+// --- the lens rule's geometry, in coordinates along a subedge [p, q] ---
+// The split point is at distance x from p; an apex is (ax, ay), ay > 0, in
+// its face's plane. The angle at the split point between the directions to p
+// and to the apex has cot = (x - ax) / ay, so "this edge stays locally
+// Delaunay after the split" is a bound on x.
+
+// A side of a face other than the subedge, if it is a constraint edge, with
+// the cot of the angle that faces it from across (0 for a boundary edge).
+struct Neighbour {
+  bool constraint = false;
+  double cot_gamma = 0;
+};
+struct SideGeom {
+  bool present = false;
+  double ax = 0, ay = 0;
+  Neighbour at_p, at_q;  // the face's sides at p and at q
+};
+struct Interval {
+  double lo, hi;
+  bool must;    // one of the two halves (else a neighbour)
+  int side;     // neighbour: which face (0, 1)
+  bool at_p;    // neighbour: the side at p (else at q)
+};
+using Intervals = std::array<Interval, 6>;
+
+int lens_intervals(double len, const SideGeom& s0, const SideGeom& s1, Intervals& iv) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  int n = 0;
+  if (s0.present && s1.present) {
+    // cos and sin of the angles at p (a) and q (b) in the two faces.
+    const double r0 = norm2(s0.ax, s0.ay), r1 = norm2(s1.ax, s1.ay);
+    const double t0 = norm2(len - s0.ax, s0.ay), t1 = norm2(len - s1.ax, s1.ay);
+    const double ca0 = s0.ax / r0, sa0 = s0.ay / r0, ca1 = s1.ax / r1, sa1 = s1.ay / r1;
+    const double cb0 = (len - s0.ax) / t0, sb0 = s0.ay / t0;
+    const double cb1 = (len - s1.ax) / t1, sb1 = s1.ay / t1;
+    // [p, x] stays LD while theta_c + theta_d >= k1 = pi - a0 - a1; k1 <= 0
+    // (sin k1 <= 0) means always. [x, q] needs the sum <= k2 = pi + b0 + b1;
+    // k2 >= 2 pi (sin k2 >= 0) means always.
+    const double ck1 = -(ca0 * ca1 - sa0 * sa1), sk1 = sa0 * ca1 + ca0 * sa1;
+    const double ck2 = -(cb0 * cb1 - sb0 * sb1), sk2 = -(sb0 * cb1 + cb0 * sb1);
+    const double hi = sk1 <= 0 ? inf : solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, ck1, sk1);
+    const double lo = sk2 >= 0 ? -inf : solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, ck2, sk2);
+    iv[n++] = {-inf, std::isnan(hi) ? inf : hi, true, -1, false};
+    iv[n++] = {std::isnan(lo) ? -inf : lo, inf, true, -1, false};
+  } else {
+    const SideGeom& sd = s0.present ? s0 : s1;
+    // [p, x] sees the apex at no more than 90 degrees: x <= ax + ay tan(A).
+    iv[n++] = {-inf, sd.ax > 0 ? sd.ax + sd.ay * sd.ay / sd.ax : inf, true, -1, false};
+    iv[n++] = {len - sd.ax > 0 ? sd.ax - sd.ay * sd.ay / (len - sd.ax) : -inf, inf, true, -1, false};
+  }
+  for (int k = 0; k < 2; ++k) {
+    const SideGeom& sd = k == 0 ? s0 : s1;
+    if (!sd.present) continue;
+    // At p the angle at x must stay <= pi - gamma, at q >= gamma.
+    if (sd.at_p.constraint) iv[n++] = {sd.ax - sd.ay * sd.at_p.cot_gamma, inf, false, k, true};
+    if (sd.at_q.constraint) iv[n++] = {-inf, sd.ax + sd.ay * sd.at_q.cot_gamma, false, k, false};
+  }
+  return n;
+}
+
+bool inside(const Interval& i, double x) { return x >= i.lo && x <= i.hi; }
+
+int score_at(const Intervals& iv, int n, double x) {
+  int sc = 0;
+  for (int i = 0; i < n; ++i)
+    if (inside(iv[i], x)) sc += iv[i].must ? 8 : 1;
+  return sc;
+}
+
+int full_score(const Intervals& iv, int n) {
+  int sc = 0;
+  for (int i = 0; i < n; ++i) sc += iv[i].must ? 8 : 1;
+  return sc;
+}
+
+// Best score over the cells of the arrangement inside [lo, hi] (-1 if empty);
+// best_x: the middle of the widest best cell.
+int best_cell(const Intervals& iv, int n, double lo, double hi, double& best_x) {
+  int best = -1;
+  double best_width = -1;
+  if (!(lo < hi)) return best;
+  std::array<double, 14> cuts;
+  int nc = 0;
+  cuts[nc++] = lo;
+  cuts[nc++] = hi;
+  for (int i = 0; i < n; ++i) {
+    if (iv[i].lo > lo && iv[i].lo < hi) cuts[nc++] = iv[i].lo;
+    if (iv[i].hi > lo && iv[i].hi < hi) cuts[nc++] = iv[i].hi;
+  }
+  std::sort(cuts.begin(), cuts.begin() + nc);
+  for (int i = 0; i + 1 < nc; ++i) {
+    const double width = cuts[i + 1] - cuts[i];
+    if (!(width > 0)) continue;
+    const double mid = 0.5 * (cuts[i] + cuts[i + 1]);
+    const int sc = score_at(iv, n, mid);
+    if (sc > best || (sc == best && width > best_width)) {
+      best = sc;
+      best_width = width;
+      best_x = mid;
     }
   }
   return best;
@@ -130,6 +241,11 @@ private:
   void split(Edge e);
   void split_constraint(Edge e);
   [[nodiscard]] Segment make_segment(Vertex a, Vertex b) const;
+  [[nodiscard]] Neighbour neighbour_info(Halfedge side) const;
+  [[nodiscard]] SideGeom side_geom(Halfedge h, Vertex pv, const Vec3& p, const Vec3& u) const;
+  [[nodiscard]] struct Lookahead prepare_lookahead(Halfedge side, Vertex corner, bool at_p,
+                                                   const SideGeom& s, const SideGeom& other,
+                                                   double len) const;
   void split_planar(Edge e);
   void split_at(Edge e, const Vec3& x);
   std::size_t full_scan();
@@ -330,6 +446,93 @@ Segment Conformer::make_segment(Vertex a, Vertex b) const {
 // The power of two nearest len / 2 (within [len / (2 sqrt 2), len / sqrt 2]).
 double shell_radius(double len) { return std::exp2(std::round(std::log2(0.5 * len))); }
 
+Neighbour Conformer::neighbour_info(Halfedge side) const {
+  const Halfedge out = HalfedgeMesh::twin(side);
+  if (m_.is_boundary(out)) return {check_boundary(), 0.0};  // a right angle is the limit
+  const Edge ne = HalfedgeMesh::edge(side);
+  if (planar_flip(ne) || surface_flip(ne)) return {};  // it would be flipped if needed
+  const Vec3& o = pos_[m_.tip(m_.next(out))];
+  const Vec3 e0 = pos_[m_.tail(out)] - o, e1 = pos_[m_.tip(out)] - o;
+  const double cr = e0.cross(e1).norm();
+  if (!(cr > 0)) return {};
+  return {true, e0.dot(e1) / cr};
+}
+
+// The face of halfedge h (on [p, q] or [q, p]) in coordinates along [p, q].
+SideGeom Conformer::side_geom(Halfedge h, Vertex pv, const Vec3& p, const Vec3& u) const {
+  SideGeom sd;
+  if (m_.is_boundary(h)) return sd;
+  const Halfedge a = m_.next(h), b = m_.next(a);
+  const Vec3 w = pos_[m_.tip(a)] - p;
+  sd.present = true;
+  sd.ax = w.dot(u);
+  sd.ay = (w - sd.ax * u).norm();
+  const bool a_at_p = m_.tip(a) == pv || m_.tail(a) == pv;
+  sd.at_p = neighbour_info(a_at_p ? a : b);
+  sd.at_q = neighbour_info(a_at_p ? b : a);
+  return sd;
+}
+
+// Look-ahead: if the split at x leaves the neighbour `side` of face `s` (the
+// side at `corner`, p or q) not locally Delaunay, how many of that edge's own
+// neighbours its best split would then violate. The part that does not depend
+// on x (the face across the neighbour, from the mesh) is computed once.
+struct Lookahead {
+  double px = 0, lw = 0, ux = 0, uy = 0;  // the neighbour [P, C] in [p, q] coordinates
+  SideGeom across;                        // the face across it, in its own frame
+  const SideGeom* other = nullptr;        // the other face of [p, q]
+  bool boundary_constraint = false;       // [P, x] is a boundary edge and counts
+};
+
+Lookahead Conformer::prepare_lookahead(Halfedge side, Vertex corner, bool at_p, const SideGeom& s,
+                                       const SideGeom& other, double len) const {
+  Lookahead la;
+  la.px = at_p ? 0.0 : len;
+  const double wx = s.ax - la.px, wy = s.ay;
+  la.lw = norm2(wx, wy);
+  la.ux = wx / la.lw;
+  la.uy = wy / la.lw;
+  la.other = &other;
+  la.boundary_constraint = check_boundary();
+  const Halfedge out = HalfedgeMesh::twin(side);
+  if (!m_.is_boundary(out)) {
+    const Vertex cv = m_.tail(out) == corner ? m_.tip(out) : m_.tail(out);
+    const Vec3& P = pos_[corner];
+    const Vec3 u3 = (pos_[cv] - P) / (pos_[cv] - P).norm();
+    const Halfedge na = m_.next(out), nb = m_.next(na);
+    const Vec3 w = pos_[m_.tip(na)] - P;
+    la.across.present = true;
+    la.across.ax = w.dot(u3);
+    la.across.ay = (w - la.across.ax * u3).norm();
+    const bool na_at_p = m_.tip(na) == corner || m_.tail(na) == corner;
+    la.across.at_p = neighbour_info(na_at_p ? na : nb);
+    la.across.at_q = neighbour_info(na_at_p ? nb : na);
+  }
+  return la;
+}
+
+int lookahead_deficit(const Lookahead& la, double x) {
+  SideGeom a;  // the new triangle (P, x, C) in the neighbour's frame
+  a.present = true;
+  a.ax = (x - la.px) * la.ux;
+  a.ay = std::abs((x - la.px) * la.uy);
+  // Its side [P, x] is a constraint (half of the split subedge); across it
+  // lies the other face's apex, or the boundary.
+  const SideGeom& o = *la.other;
+  if (o.present) {
+    const double e0x = la.px - o.ax, e0y = -o.ay, e1x = x - o.ax, e1y = -o.ay;
+    const double cr = std::abs(e0x * e1y - e0y * e1x);
+    if (cr > 0) a.at_p = {true, (e0x * e1x + e0y * e1y) / cr};
+  } else if (la.boundary_constraint) {
+    a.at_p = {true, 0.0};
+  }
+  Intervals iv;
+  const int n = lens_intervals(la.lw, a, la.across, iv);
+  double bx = 0;
+  const int best = best_cell(iv, n, kEndMargin * la.lw, (1 - kEndMargin) * la.lw, bx);
+  return best < 0 ? 8 : full_score(iv, n) - best;
+}
+
 void Conformer::split_constraint(Edge e) {
   if (segment_[e.idx()] == kNone) {
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);
@@ -360,91 +563,11 @@ void Conformer::split_constraint(Edge e) {
     return;
   }
 
-  // Lens rule. Coordinates along [p, q]: the split point is at distance x
-  // from p; an apex is (ax, ay) in its face's plane, ay > 0. The angle at the
-  // split point between the direction to p and the apex has cot = (x - ax) / ay,
-  // so "this neighbouring edge stays locally Delaunay" is a bound on x.
+  // Lens rule: bounds on x from the halves and the constraint neighbours.
   const Vec3 u = (q - p) / len;
-  struct Side {
-    bool present = false;
-    double ax = 0, ay = 0;
-  };
-  auto side_of = [&](Halfedge h) {
-    Side sd;
-    if (m_.is_boundary(h)) return sd;
-    const Vec3 w = pos_[m_.tip(m_.next(h))] - p;
-    sd.present = true;
-    sd.ax = w.dot(u);
-    sd.ay = (w - sd.ax * u).norm();
-    return sd;
-  };
-  const Side s0 = side_of(h0), s1 = side_of(h1);
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  struct Interval {
-    double lo, hi;
-    bool must;
-  };
-  std::array<Interval, 6> iv;
-  int n = 0;
-  // The two halves themselves (the lens of Figure 6).
-  if (s0.present && s1.present) {
-    // cos and sin of the angles at p (a) and q (b) in the two faces.
-    const double r0 = std::hypot(s0.ax, s0.ay), r1 = std::hypot(s1.ax, s1.ay);
-    const double t0 = std::hypot(len - s0.ax, s0.ay), t1 = std::hypot(len - s1.ax, s1.ay);
-    const double ca0 = s0.ax / r0, sa0 = s0.ay / r0, ca1 = s1.ax / r1, sa1 = s1.ay / r1;
-    const double cb0 = (len - s0.ax) / t0, sb0 = s0.ay / t0;
-    const double cb1 = (len - s1.ax) / t1, sb1 = s1.ay / t1;
-    // [p, x] stays LD while theta_c + theta_d >= k1 = pi - a0 - a1; k1 <= 0
-    // (sin k1 <= 0) means always. [x, q] needs the sum <= k2 = pi + b0 + b1;
-    // k2 >= 2 pi (sin k2 >= 0) means always.
-    const double ck1 = -(ca0 * ca1 - sa0 * sa1), sk1 = sa0 * ca1 + ca0 * sa1;
-    const double ck2 = -(cb0 * cb1 - sb0 * sb1), sk2 = -(sb0 * cb1 + cb0 * sb1);
-    const double hi = sk1 <= 0 ? inf : solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, ck1, sk1);
-    const double lo = sk2 >= 0 ? -inf : solve_angle_sum(s0.ax, s0.ay, s1.ax, s1.ay, ck2, sk2);
-    iv[n++] = {-inf, std::isnan(hi) ? inf : hi, true};
-    iv[n++] = {std::isnan(lo) ? -inf : lo, inf, true};
-  } else {
-    const Side& sd = s0.present ? s0 : s1;
-    // [p, x] sees the apex at no more than 90 degrees: x <= ax + ay tan(A).
-    iv[n++] = {-inf, sd.ax > 0 ? sd.ax + sd.ay * sd.ay / sd.ax : inf, true};
-    iv[n++] = {len - sd.ax > 0 ? sd.ax - sd.ay * sd.ay / (len - sd.ax) : -inf, inf, true};
-  }
-  // The other two sides of each face, where they are constraints.
-  auto neighbour = [&](Halfedge side, const Side& sd, bool at_p) {
-    const Edge ne = HalfedgeMesh::edge(side);
-    const Halfedge out = HalfedgeMesh::twin(side);
-    double cot_gamma;
-    if (m_.is_boundary(out)) {
-      if (!check_boundary()) return;
-      cot_gamma = 0.0;  // a right angle is the limit
-    } else {
-      if (planar_flip(ne) || surface_flip(ne)) return;  // it will be flipped if needed
-      const Vec3& o = pos_[m_.tip(m_.next(out))];
-      const Vec3 e0 = pos_[m_.tail(out)] - o, e1 = pos_[m_.tip(out)] - o;
-      const double cr = e0.cross(e1).norm();
-      if (!(cr > 0)) return;
-      cot_gamma = e0.dot(e1) / cr;
-    }
-    if (at_p) {
-      iv[n++] = {sd.ax - sd.ay * cot_gamma, inf, false};
-    } else {
-      iv[n++] = {-inf, sd.ax + sd.ay * cot_gamma, false};
-    }
-  };
-  if (s0.present) {
-    neighbour(m_.next(m_.next(h0)), s0, true);  // c -> p
-    neighbour(m_.next(h0), s0, false);          // q -> c
-  }
-  if (s1.present) {
-    neighbour(m_.next(h1), s1, true);           // p -> d
-    neighbour(m_.next(m_.next(h1)), s1, false);  // d -> q
-  }
-  auto score = [&](double x) {
-    int must = 0, other = 0;
-    for (int i = 0; i < n; ++i)
-      if (x >= iv[i].lo && x <= iv[i].hi) (iv[i].must ? must : other) += 1;
-    return 8 * must + other;
-  };
+  const SideGeom s0 = side_geom(h0, pv, p, u), s1 = side_geom(h1, pv, p, u);
+  Intervals iv;
+  const int n = lens_intervals(len, s0, s1, iv);
 
   // Where a non-shell point may go (docs/design.md): at least len / 128 from
   // both ends (any fixed fraction keeps the termination argument; smaller
@@ -466,66 +589,102 @@ void Conformer::split_constraint(Edge e) {
 
   // Best cell of the arrangement of interval endpoints inside [lo, hi].
   double best_x = 0.5 * len;
-  int best_score = -1;
-  double best_width = -1;
-  if (lo < hi) {
+  const int best_score = best_cell(iv, n, lo, hi, best_x);
+  // The candidates: isosceles points (at the distance of an apex from p or
+  // from q: the new edge to that apex is the base of an isosceles triangle),
+  // shell points of the input endpoints (they line up with the splits of the
+  // other edges there), and the middles of the cells. The best keeps both
+  // halves Delaunay if it can, then costs the least: each neighbour it leaves
+  // not Delaunay counts one split plus the neighbours that split will in turn
+  // leave (one step of look-ahead); ties go to isosceles, shell, middle, in
+  // that order, which measured best (docs/design.md).
+  struct Candidate {
+    double x;
+    int type;  // 0 isosceles, 1 shell, 2 middle of the widest best cell, 3 other cell
+  };
+  std::array<Candidate, 24> cands;
+  int nc = 0;
+  for (const SideGeom* sd : {&s0, &s1}) {
+    if (!sd->present) continue;
+    for (const double x : {norm2(sd->ax, sd->ay), len - norm2(len - sd->ax, sd->ay)})
+      if (x > lo && x < hi) cands[nc++] = {x, 0};
+  }
+  for (int i = 0; i < ns; ++i) cands[nc++] = {shells[i], 1};
+  if (best_score >= 0) cands[nc++] = {best_x, 2};
+  if (lo < hi) {  // every cell's middle: the look-ahead may prefer another cell
     std::array<double, 14> cuts;
-    int nc = 0;
-    cuts[nc++] = lo;
-    cuts[nc++] = hi;
+    int ncut = 0;
+    cuts[ncut++] = lo;
+    cuts[ncut++] = hi;
     for (int i = 0; i < n; ++i) {
-      if (iv[i].lo > lo && iv[i].lo < hi) cuts[nc++] = iv[i].lo;
-      if (iv[i].hi > lo && iv[i].hi < hi) cuts[nc++] = iv[i].hi;
+      if (iv[i].lo > lo && iv[i].lo < hi) cuts[ncut++] = iv[i].lo;
+      if (iv[i].hi > lo && iv[i].hi < hi) cuts[ncut++] = iv[i].hi;
     }
-    std::sort(cuts.begin(), cuts.begin() + nc);
-    for (int i = 0; i + 1 < nc; ++i) {
-      const double width = cuts[i + 1] - cuts[i];
-      if (!(width > 0)) continue;
-      const double mid = 0.5 * (cuts[i] + cuts[i + 1]);
-      const int sc = score(mid);
-      if (sc > best_score || (sc == best_score && width > best_width)) {
-        best_score = sc;
-        best_width = width;
-        best_x = mid;
+    std::sort(cuts.begin(), cuts.begin() + ncut);
+    for (int i = 0; i + 1 < ncut && nc < 24; ++i)
+      if (cuts[i + 1] > cuts[i]) cands[nc++] = {0.5 * (cuts[i] + cuts[i + 1]), 3};
+  }
+  // Pass 1: halves kept and neighbours violated, per candidate.
+  std::array<int, 24> must{}, violated{};
+  int max_must = -1;
+  for (int c = 0; c < nc; ++c) {
+    for (int i = 0; i < n; ++i) {
+      if (iv[i].must) {
+        must[c] += inside(iv[i], cands[c].x);
+      } else {
+        violated[c] += !inside(iv[i], cands[c].x);
       }
+    }
+    max_must = std::max(max_must, must[c]);
+  }
+  int min_violated = n;
+  for (int c = 0; c < nc; ++c)
+    if (must[c] == max_must) min_violated = std::min(min_violated, violated[c]);
+  // Pass 2: the cost, with look-ahead only where every candidate leaves a
+  // neighbour behind. Unit: a quarter split; a violated neighbour costs one
+  // split plus half a split per neighbour its own best split would violate
+  // (weights measured on the reference meshes).
+  std::array<Lookahead, 6> looks;
+  if (min_violated > 0) {
+    for (int i = 0; i < n; ++i) {
+      if (iv[i].must) continue;
+      const SideGeom& sd = iv[i].side == 0 ? s0 : s1;
+      const SideGeom& other = iv[i].side == 0 ? s1 : s0;
+      const Halfedge fh = iv[i].side == 0 ? h0 : h1;
+      const Halfedge na = m_.next(fh), nb = m_.next(na);
+      const bool na_at_p = m_.tip(na) == pv || m_.tail(na) == pv;
+      const Halfedge side = (na_at_p == iv[i].at_p) ? na : nb;
+      looks[i] = prepare_lookahead(side, iv[i].at_p ? pv : qv, iv[i].at_p, sd, other, len);
     }
   }
-  // Among the points of the best score: first an isosceles point, at the
-  // distance of an apex from p or from q (the new edge to that apex is then
-  // the base of an isosceles triangle); then a shell point of an input
-  // endpoint (it lines up with the splits of the other edges there); then
-  // the middle of the best cell. This order measured best (docs/design.md).
-  const auto best_of = [&](auto&& each_candidate) {
-    double best = -1;
-    int best_sc = -1;
-    each_candidate([&](double x) {
-      const int sc = score(x);
-      if (sc > best_sc || (sc == best_sc && std::abs(x - best_x) < std::abs(best - best_x))) {
-        best_sc = sc;
-        best = x;
-      }
-    });
-    return std::pair{best, best_sc};
-  };
-  const auto [mirror, mirror_score] = best_of([&](auto&& consider_x) {
-    for (const Side* sd : {&s0, &s1}) {
-      if (!sd->present) continue;
-      for (const double x : {std::hypot(sd->ax, sd->ay), len - std::hypot(len - sd->ax, sd->ay)})
-        if (x > lo && x < hi) consider_x(x);
+  auto cost_of = [&](int c) {
+    const double x = cands[c].x;
+    int cost = 0;
+    for (int i = 0; i < n; ++i) {
+      if (iv[i].must || inside(iv[i], x)) continue;
+      cost += 4;
+      if (min_violated > 0) cost += 8 * lookahead_deficit(looks[i], x);
     }
-  });
-  const auto [shell, shell_score] = best_of([&](auto&& consider_x) {
-    for (int i = 0; i < ns; ++i) consider_x(shells[i]);
-  });
-  if (mirror_score >= 0 && mirror_score >= best_score && mirror_score >= shell_score) {
-    ++rep_.split_points.lens_free;
-    split_at(e, at(mirror));
-  } else if (shell_score >= 0 && shell_score >= best_score) {
-    ++rep_.split_points.lens_shell;
-    split_at(e, at(shell));
-  } else if (best_score >= 0) {
-    ++rep_.split_points.lens_free;
-    split_at(e, at(best_x));
+    return cost;
+  };
+  int best_i = -1, best_cost = 0;
+  for (int c = 0; c < nc; ++c) {
+    if (must[c] != max_must || violated[c] > min_violated + 1) continue;
+    const int cost = cost_of(c);
+    const bool better =
+        best_i < 0 || cost < best_cost ||
+        (cost == best_cost &&
+         (cands[c].type < cands[best_i].type ||
+          (cands[c].type == cands[best_i].type &&
+           std::abs(cands[c].x - best_x) < std::abs(cands[best_i].x - best_x))));
+    if (better) {
+      best_i = c;
+      best_cost = cost;
+    }
+  }
+  if (best_i >= 0) {
+    ++(cands[best_i].type == 1 ? rep_.split_points.lens_shell : rep_.split_points.lens_free);
+    split_at(e, at(cands[best_i].x));
   } else {
     // Nothing allowed off the shells and no shell inside the middle half
     // (cannot happen: an endpoint subedge always has one); the shell rule.

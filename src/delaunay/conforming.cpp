@@ -642,8 +642,8 @@ void Conformer::split_constraint(Edge e) {
     if (must[c] == max_must) min_violated = std::min(min_violated, violated[c]);
   // Pass 2: the cost, with look-ahead only where every candidate leaves a
   // neighbour behind. Unit: a quarter split; a violated neighbour costs one
-  // split plus half a split per neighbour its own best split would violate
-  // (weights measured on the reference meshes).
+  // split plus two per neighbour its own best split would violate (weights
+  // measured on the reference meshes).
   std::array<Lookahead, 6> looks;
   if (min_violated > 0) {
     for (int i = 0; i < n; ++i) {

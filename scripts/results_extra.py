@@ -195,7 +195,7 @@ def preserve_section(data):
     w("`delmesh make --preserve-geometry --split-rule lens|shell` (issue 3, section 3): swaps only "
       "where the four vertices are exactly coplanar, every other NLD edge and obtuse boundary edge "
       "is split on itself. *Ratio* = output / input vertices. *ms* = `seconds.delaunay` (the "
-      f"algorithm, which includes the final exact verification pass), median of {TIMING_RUNS} runs on this "
+      f"algorithm, in one process started per run, including the region labelling, the statistics before and after and the final exact scan of every edge), median of {TIMING_RUNS} runs on this "
       "shared 2-core machine. *H* = symmetric Hausdorff distance to the input "
       f"(`delmesh distance --json --samples {DISTANCE_SAMPLES}`, `hausdorff_pct`, % of the bounding-box "
       "diagonal). *ok* = `make` exited 0 and `delmesh check` on the output exited 0 (Delaunay mesh). "
@@ -226,9 +226,9 @@ def preserve_section(data):
         L, S = by[(m, "lens")], by[(m, "shell")]
         timing.append(
             f"On {m} the references took {t_shell:.0f} ms (shell splitter) and {t_liu:.0f} ms (Liu et al.); "
-            f"ours took {L['ms']:.1f} ms with the lens rule (of which {L['verify_ms']:.1f} ms is the final "
-            f"exact check of every edge) and {S['ms']:.1f} ms with the shell rule "
-            f"({S['verify_ms']:.1f} ms check): "
+            f"ours took {L['ms']:.1f} ms with the lens rule (of which {L['verify_ms']:.1f} ms is "
+            f"`seconds.verify`: region labels, statistics and the exact scans before and after) and {S['ms']:.1f} ms with the shell rule "
+            f"({S['verify_ms']:.1f} ms verify): "
             + ", ".join(f"{rule} {'faster' if r['ms'] < t_shell else 'slower'} than the shell splitter and "
                         f"{'faster' if r['ms'] < t_liu else 'slower'} than Liu et al's"
                         for rule, r in (("lens", L), ("shell", S)))

@@ -8,8 +8,6 @@ namespace delmesh {
 namespace {
 
 constexpr double kToDeg = 180.0 / std::numbers::pi;
-const double kCos30 = std::cos(std::numbers::pi / 6);
-const double kCos120 = std::cos(2 * std::numbers::pi / 3);
 
 }  // namespace
 
@@ -17,9 +15,11 @@ SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos) {
   SurfaceStats s;
   const std::size_t nf = mesh.num_faces();
   if (nf == 0) return s;
-  // Corners are classified by their cosine (one sqrt and one division each,
-  // no atan2); only the extreme corners get an accurate atan2 angle at the end.
-  double max_cos = -2.0, min_cos = 2.0;
+  // Corners are classified by their signed squared cosine d |d| / (l1 l2),
+  // which orders like the cosine, with one division and no sqrt; only the
+  // extreme corners get an accurate atan2 angle at the end.
+  constexpr double kCos30Sq = 0.75, kCos120Sq = 0.25;
+  double max_key = -2.0, min_key = 2.0;
   Halfedge min_corner, max_corner;
   std::size_t below = 0, above = 0;
   double area = 0.0, comp = 0.0;  // Kahan summation
@@ -32,23 +32,23 @@ SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos) {
     const Vec3 ab = b - a, bc = c - b, ca = a - c;
     const double lab = ab.squaredNorm(), lbc = bc.squaredNorm(), lca = ca.squaredNorm();
     // Corner opposite halfedge h: at c for h0 (between ca and -bc), etc.
-    const double cos_c = -ca.dot(bc) / std::sqrt(lca * lbc);
-    const double cos_a = -ab.dot(ca) / std::sqrt(lab * lca);
-    const double cos_b = -bc.dot(ab) / std::sqrt(lbc * lab);
-    const double cs[3] = {cos_c, cos_a, cos_b};
+    const double ds[3] = {-ca.dot(bc), -ab.dot(ca), -bc.dot(ab)};
+    const double ls[3] = {lca * lbc, lab * lca, lbc * lab};
     const Halfedge hs[3] = {h0, h1, h2};
     for (int k = 0; k < 3; ++k) {
-      const double x = std::isfinite(cs[k]) ? cs[k] : 1.0;  // a zero-length side: angle 0
-      if (x > max_cos) {
-        max_cos = x;
+      const double d = ds[k], l = ls[k];
+      // A zero-length side: angle 0.
+      const double key = (l > 0 && std::isfinite(l)) ? d * std::abs(d) / l : 1.0;
+      if (key > max_key) {
+        max_key = key;
         min_corner = hs[k];
       }
-      if (x < min_cos) {
-        min_cos = x;
+      if (key < min_key) {
+        min_key = key;
         max_corner = hs[k];
       }
-      below += x > kCos30;
-      above += x < kCos120;
+      below += key > kCos30Sq;
+      above += key < -kCos120Sq;
     }
     const double y = 0.5 * ab.cross(bc).norm() - comp;
     const double t = area + y;

@@ -28,7 +28,7 @@ REFERENCES = [
     ("geometry-central (150k-edge mesh)", "3.8 M edges/s"),
     ("the paper's bone model, 150k edges", "6.3 s (0.024 M edges/s)"),
 ]
-KINDS = ["read", "build", "make_delaunay", "write_obj", "write_ply"]
+KINDS = ["read", "build", "make_delaunay", "preserve_geometry", "write_obj", "write_ply"]
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
@@ -350,6 +350,24 @@ def main():
               f"| {fmt_ms(r.get('s_refine', 0) * 1e3)} | {fmt_ms(r.get('s_verify', 0) * 1e3)} "
               f"| {r['repetitions']} |")
         w("")
+
+        pres = case_order(rows, "preserve_geometry")
+        if pres:
+            w("## preserve_geometry")
+            w("")
+            w("`make_delaunay` with `preserve_geometry` (the lens rule), same harness. Issue 3's "
+              "reference points on horse.ply, measured when the issue was filed: 21 ms (power-of-two "
+              "shell splitter, CGAL-based) and 147 ms (Liu et al. 2015 reimplementation).")
+            w("")
+            w("| mesh | vertices | median | CPU | vertices added | flips | refine | verify | reps |")
+            w("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+            for r in pres:
+                conv = "" if r.get("converged", 1) >= 1 else " (not converged)"
+                w(f"| {r['case']}{conv} | {fmt_int(r.get('vertices', 0))} | {fmt_ms(r['ms'])} "
+                  f"| {fmt_ms(r.get('cpu_s', 0) * 1e3)} | {fmt_int(r.get('vertices_added', 0))} "
+                  f"| {fmt_int(r.get('swaps', 0))} | {fmt_ms(r.get('s_refine', 0) * 1e3)} "
+                  f"| {fmt_ms(r.get('s_verify', 0) * 1e3)} | {r['repetitions']} |")
+            w("")
 
         def rate_table(kind, title, note, with_bytes):
             items = case_order(rows, kind)

@@ -212,6 +212,15 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     ++counters.filtered;
     return sign_of(det);
   }
+  // Four points with one coordinate in common lie in an axis-parallel plane:
+  // exactly coplanar. Common on planar and CAD meshes, where the filter can
+  // never certify the zero.
+  if ((a.x() == b.x() && a.x() == c.x() && a.x() == d.x()) ||
+      (a.y() == b.y() && a.y() == c.y() && a.y() == d.y()) ||
+      (a.z() == b.z() && a.z() == c.z() && a.z() == d.z())) {
+    ++counters.exact;  // an exact decision, if a cheap one
+    return Sign::zero;
+  }
   ++counters.exact;
   return orient3d_exact(a, b, c, d);
 }

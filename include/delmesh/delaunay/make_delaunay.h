@@ -35,9 +35,10 @@ enum class BoundarySplit {
 /// termination argument for both.
 enum class SplitRule {
   /// Ours (default): a point inside the lens of Figure 6 (both halves locally
-  /// Delaunay against the current apexes), preferring a power-of-two shell
-  /// point of an input endpoint; at most two free lens points per input edge,
-  /// otherwise the shell rule.
+  /// Delaunay against the current apexes) that keeps the most neighbouring
+  /// constraint edges locally Delaunay, with one step of look-ahead;
+  /// isosceles points and power-of-two shell points preferred; near an input
+  /// vertex only shell points (docs/design.md, "Split rules").
   lens,
   /// Concentric shells only (Dyer, Zhang and Moeller, SGP 2007, after
   /// Ruppert and Shewchuk): a subedge at an input vertex is split at the
@@ -62,11 +63,14 @@ struct PassProgress {
 /// Options; every field has a default, so `{.feature_threshold = 0.9}` works.
 struct MakeDelaunayOptions {
   /// Feature preservation (Section 5): an NLD edge whose two unit face normals
-  /// have a dot product below this value is split at the crossing point of the
-  /// unfolded diagonals (Figure 6) instead of being swapped. A quad whose four
+  /// have a dot product below this value is split on itself (by `split_rule`,
+  /// as in preserve_geometry) instead of being swapped. A quad whose four
   /// vertices are exactly coplanar (exact orientation predicate) may always be
-  /// swapped, so a value above 1 means: never swap unless planar. Default
-  /// -infinity: every swappable NLD edge is swapped.
+  /// swapped, so a value above 1 means: never swap unless planar. Any finite
+  /// value runs the geometry-preserving machinery with surface-moving swaps
+  /// allowed up to max_surface_swaps, so it terminates for every value
+  /// (docs/design.md). Default -infinity: Algorithm 1, every swappable NLD
+  /// edge is swapped.
   double feature_threshold = -std::numeric_limits<double>::infinity();
   /// Geometry-preserving mode: the output surface is exactly the input
   /// surface. Only edges whose four vertices are exactly coplanar (and not
@@ -116,8 +120,8 @@ struct RefinementCounts {
 
 /// How the geometry-preserving refinement chose its split points.
 struct SplitPointCounts {
-  std::size_t lens_shell = 0;  ///< a shell point inside the lens
-  std::size_t lens_free = 0;   ///< the middle of the lens (at most two per input edge)
+  std::size_t lens_shell = 0;  ///< lens rule: a power-of-two shell point of an input endpoint
+  std::size_t lens_free = 0;   ///< lens rule: an isosceles point or a cell middle
   std::size_t shell = 0;       ///< shell rule: power-of-two distance from an input vertex
   std::size_t midpoint = 0;    ///< shell rule: midpoint of a subedge away from input vertices
   std::size_t crossing = 0;    ///< a planar edge that cannot be flipped, split where the diagonals cross
@@ -179,9 +183,10 @@ struct MakeDelaunayReport {
 /// valence-three vertex at half its shortest edge, Figure 7), splits obtuse
 /// boundary edges (Definition 4: at the angle bisector, or where that would make
 /// a neighbouring boundary edge obtuse, at a point inside the interval that
-/// keeps every new boundary angle non-obtuse) and feature edges at the
-/// crossing point. Passes repeat until no NLD edge remains, then a full exact
-/// scan confirms the result.
+/// keeps every new boundary angle non-obtuse). Passes repeat until no NLD edge
+/// remains, then a full exact scan confirms the result. With preserve_geometry
+/// or a finite feature_threshold the geometry-preserving refinement runs
+/// instead (docs/design.md, "Preserving the geometry").
 ///
 /// \pre `mesh` is valid (validate()) and `positions.size() == mesh.num_vertices()`,
 ///      all coordinates finite.

@@ -95,8 +95,9 @@ double solve_angle_sum(double x1, double y1, double x2, double y2, double ck, do
 // and to the apex has cot = (x - ax) / ay, so "this edge stays locally
 // Delaunay after the split" is a bound on x.
 
-// A side of a face other than the subedge, if it is a constraint edge, with
-// the cot of the angle that faces it from across (0 for a boundary edge).
+// A side of a face other than the subedge whose local Delaunay property the
+// split may break (every interior side, and boundary sides in split mode),
+// with the cot of the angle that faces it from across (0 for a boundary edge).
 struct Neighbour {
   bool constraint = false;
   double cot_gamma = 0;
@@ -468,8 +469,10 @@ double shell_radius(double len) { return std::exp2(std::round(std::log2(0.5 * le
 Neighbour Conformer::neighbour_info(Halfedge side) const {
   const Halfedge out = HalfedgeMesh::twin(side);
   if (m_.is_boundary(out)) return {check_boundary(), 0.0};  // a right angle is the limit
-  const Edge ne = HalfedgeMesh::edge(side);
-  if (planar_flip(ne) || surface_flip(ne)) return {};  // it would be flipped if needed
+  // An edge inside a region would be flipped rather than split, but a flip
+  // changes the triangles of the region and with them the apexes of other
+  // constraint edges: keeping it Delaunay too measured far better (3holes
+  // 1.106x -> 1.098x, knot_coarse 3.42x -> 3.12x, docs/design.md).
   const Vec3& o = pos_[m_.tip(m_.next(out))];
   const Vec3 e0 = pos_[m_.tail(out)] - o, e1 = pos_[m_.tip(out)] - o;
   const double cr = e0.cross(e1).norm();

@@ -21,8 +21,7 @@ int run_convert(const ConvertArgs& args) {
   (void)format_from_path(input);
   check_output_path(args.output, {input});
   const LoadedMesh loaded = load_mesh(input);
-  const std::vector<Triangle> triangles = loaded.mesh.triangles();
-  print_warnings(write_mesh(args.output, loaded.positions.raw(), triangles));
+  print_warnings(write_mesh(args.output, loaded.mesh, loaded.positions.raw()));
   return kExitOk;
 }
 

@@ -159,9 +159,8 @@ int run_make(const MakeArgs& args) {
   timings.delaunay = delaunay_clock.seconds();
 
   const Stopwatch write_clock;
-  const std::vector<Triangle> triangles = loaded.mesh.triangles();
   const std::vector<std::string> write_warnings =
-      write_mesh(output, loaded.positions.raw(), triangles);
+      write_mesh(output, loaded.mesh, loaded.positions.raw());
   timings.write = write_clock.seconds();
   print_warnings(write_warnings);
   warnings.insert(warnings.end(), write_warnings.begin(), write_warnings.end());
@@ -182,7 +181,8 @@ int run_make(const MakeArgs& args) {
   std::optional<DistanceReport> error;
   if (args.measure_error) {
     const Stopwatch error_clock;
-    error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(), triangles,
+    error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(),
+                          loaded.mesh.triangles(),
                           {.samples = args.error_samples});
     timings.error = error_clock.seconds();
   }

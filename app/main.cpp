@@ -1,6 +1,7 @@
 // delmesh: command-line front end of the library. Parses the arguments,
 // dispatches to one subcommand, and turns CLI11 parse errors into exit code 2.
 
+#include <malloc.h>
 #include <array>
 #include <exception>
 #include <string>
@@ -52,6 +53,11 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Large blocks (mesh arrays, file buffers) straight from mmap, so that
+  // freeing one returns it to the system at once. glibc otherwise raises the
+  // threshold after the first such free and keeps later blocks in its heap,
+  // where freed build temporaries inflate the peak memory of a run.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   // Commands map their own exceptions (run_guarded); this catches the rest,
   // e.g. from setting up the parser.
   try {

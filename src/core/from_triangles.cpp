@@ -15,6 +15,7 @@ namespace delmesh {
 namespace {
 
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+constexpr std::uint32_t kNoTwin = 0x80000000u;  // flag bit in a halfedge id, see below
 
 std::string face_str(std::span<const Triangle> t, std::size_t f) {
   return fmt::format("face {} ({}, {}, {})", f, t[f][0], t[f][1], t[f][2]);
@@ -129,7 +130,8 @@ struct Directed {
 HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
                                           std::span<const Triangle> tri) {
   if (tri.empty()) throw TopologyError("the mesh has no faces");
-  if (num_vertices >= kNone || tri.size() * 3 >= kNone / 2)
+  // Halfedge ids stay below 2^31 (the top bit is a flag while building).
+  if (num_vertices >= kNone || tri.size() * 3 >= kNoTwin / 2)
     throw TopologyError("mesh too large for 32-bit indices");
   const std::size_t nf = tri.size();
   const std::size_t nd = 3 * nf;
@@ -183,50 +185,59 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
     }
   }
   // The CSR is no longer needed: free it before the mesh arrays are allocated
-  // (peak memory), reusing `out`'s storage for the halfedge ids.
+  // (peak memory).
   std::vector<std::uint32_t>().swap(out_tip);
-  std::vector<std::uint32_t> hid = std::move(out);
+  std::vector<std::uint32_t>().swap(out);
 
+  // Room for refinement to add an eighth more elements without copying the
+  // arrays; capacity that is never written costs address space, not memory.
   HalfedgeMesh m;
-  m.next_.assign(2 * num_edges, kNone);
-  m.tip_.assign(2 * num_edges, kNone);
-  m.face_.assign(2 * num_edges, kNone);
-  m.vertex_halfedge_.assign(num_vertices, kNone);
-  m.face_halfedge_.assign(nf, kNone);
+  m.reserve(num_vertices + num_vertices / 8, num_edges + num_edges / 8, nf + nf / 8);
 
-  // Halfedge id of each directed halfedge; boundary twins get the odd slot.
+  // Halfedge id of each directed halfedge d, kept in tip_'s storage until the
+  // tips are filled in last (2 * num_edges >= nd), so that no separate array
+  // of nd ids is needed. Boundary twins get the odd slot; the top bit marks a
+  // directed halfedge without a twin, so that twin_of can be freed now.
+  m.tip_.assign(2 * num_edges, kNone);
+  std::vector<std::uint32_t>& hid = m.tip_;
   {
     std::uint32_t e = 0;
     for (std::size_t d = 0; d < nd; ++d) {
       const std::uint32_t tw = twin_of[d];
       if (tw != kNone && tw < d) continue;
-      hid[d] = 2 * e;
+      hid[d] = 2 * e | (tw == kNone ? kNoTwin : 0u);
       if (tw != kNone) hid[tw] = 2 * e + 1;
       ++e;
     }
   }
+  std::vector<std::uint32_t>().swap(twin_of);
+  auto has_twin = [&](std::size_t d) { return (hid[d] & kNoTwin) == 0; };
+  auto id = [&](std::size_t d) { return hid[d] & ~kNoTwin; };
+
+  m.next_.assign(2 * num_edges, kNone);
+  m.face_.assign(2 * num_edges, kNone);
+  m.vertex_halfedge_.assign(num_vertices, kNone);
+  m.face_halfedge_.assign(nf, kNone);
   for (std::size_t f = 0, d = 0; f < nf; ++f) {
     for (std::size_t i = 0; i < 3; ++i, ++d) {
-      const std::uint32_t h = hid[d];
-      m.next_[h] = hid[3 * f + (i + 1) % 3];
-      m.tip_[h] = tri[f][(i + 1) % 3];
+      const std::uint32_t h = id(d);
+      m.next_[h] = id(3 * f + (i + 1) % 3);
       m.face_[h] = static_cast<std::uint32_t>(f);
       m.vertex_halfedge_[tri[f][i]] = h;
-      if (twin_of[d] == kNone) m.tip_[h ^ 1u] = tri[f][i];  // boundary twin b -> a
     }
-    m.face_halfedge_[f] = hid[3 * f];
+    m.face_halfedge_[f] = id(3 * f);
   }
 
   // Boundary loops: one outgoing boundary halfedge per boundary vertex.
   std::vector<std::uint32_t> out_boundary;  // per vertex, lazily sized
   std::size_t boundary_count = 0;
   for (std::size_t d = 0; d < nd; ++d)
-    if (twin_of[d] == kNone) ++boundary_count;
+    if (!has_twin(d)) ++boundary_count;
   if (boundary_count > 0) {
     out_boundary.assign(num_vertices, kNone);
     for (std::size_t d = 0; d < nd; ++d) {
-      if (twin_of[d] != kNone) continue;
-      const std::uint32_t hb = hid[d] ^ 1u;  // runs tip(d) -> tail(d)
+      if (has_twin(d)) continue;
+      const std::uint32_t hb = id(d) ^ 1u;  // runs tip(d) -> tail(d)
       const std::uint32_t from = dir.tip(d);
       if (out_boundary[from] != kNone)
         throw TopologyError(fmt::format(
@@ -236,10 +247,20 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
       out_boundary[from] = hb;
     }
     for (std::size_t d = 0; d < nd; ++d) {
-      if (twin_of[d] != kNone) continue;
-      const std::uint32_t hb = hid[d] ^ 1u;
+      if (has_twin(d)) continue;
+      const std::uint32_t hb = id(d) ^ 1u;
       m.next_[hb] = out_boundary[dir.tail(d)];
       m.vertex_halfedge_[dir.tip(d)] = hb;
+    }
+  }
+
+  // The ids are no longer needed: now the tips, from each face's halfedges;
+  // a boundary halfedge (no face) runs opposite to its twin.
+  for (std::size_t f = 0; f < nf; ++f) {
+    std::uint32_t h = m.face_halfedge_[f];
+    for (std::size_t i = 0; i < 3; ++i, h = m.next_[h]) {
+      m.tip_[h] = tri[f][(i + 1) % 3];
+      if (m.face_[h ^ 1u] == kNone) m.tip_[h ^ 1u] = tri[f][i];
     }
   }
 

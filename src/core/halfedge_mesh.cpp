@@ -1,5 +1,7 @@
 #include "delmesh/core/halfedge_mesh.h"
 
+#include "delmesh/core/growth.h"
+
 namespace delmesh {
 
 Halfedge HalfedgeMesh::prev(Halfedge h) const {
@@ -97,6 +99,9 @@ void HalfedgeMesh::flip_unchecked(Edge e) {
 
 Halfedge HalfedgeMesh::new_edge(Vertex a, Vertex b) {
   const auto h = static_cast<std::uint32_t>(next_.size());
+  detail::reserve_more(next_, 2);
+  detail::reserve_more(tip_, 2);
+  detail::reserve_more(face_, 2);
   next_.push_back(Halfedge::invalid_index);
   next_.push_back(Halfedge::invalid_index);
   tip_.push_back(b.idx());
@@ -107,11 +112,13 @@ Halfedge HalfedgeMesh::new_edge(Vertex a, Vertex b) {
 }
 
 Face HalfedgeMesh::new_face() {
+  detail::reserve_more(face_halfedge_);
   face_halfedge_.push_back(Halfedge::invalid_index);
   return Face(static_cast<std::uint32_t>(face_halfedge_.size() - 1));
 }
 
 Vertex HalfedgeMesh::add_isolated_vertex() {
+  detail::reserve_more(vertex_halfedge_);
   vertex_halfedge_.push_back(Halfedge::invalid_index);
   return Vertex(static_cast<std::uint32_t>(vertex_halfedge_.size() - 1));
 }

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "delmesh/core/assert.h"
+#include "delmesh/core/growth.h"
 #include "delmesh/geometry/predicates.h"
 
 namespace delmesh::detail {
@@ -227,9 +228,9 @@ private:
 
   void label_regions();
   void grow() {
-    label_.resize(m_.num_faces(), kWild);
-    segment_.resize(m_.num_edges(), kNone);
-    if (stamp_.size() < m_.num_edges()) stamp_.resize(m_.num_edges() + 1024, 0);
+    detail::grow_to(label_, m_.num_faces(), kWild);
+    detail::grow_to(segment_, m_.num_edges(), kNone);
+    detail::grow_to(stamp_, m_.num_edges(), std::uint32_t{0});
   }
   void consider(Edge e);
   void push(std::priority_queue<QueueEntry>& q, Edge e) {

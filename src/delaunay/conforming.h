@@ -3,8 +3,7 @@
 // MakeDelaunayOptions::preserve_geometry and the feature threshold.
 
 #include <chrono>
-
-#include <tbb/parallel_invoke.h>
+#include <thread>
 
 #include "delmesh/delaunay/make_delaunay.h"
 
@@ -16,14 +15,24 @@ inline double seconds_since(Clock::time_point t0) {
 }
 
 // Runs two read-only passes side by side; small meshes stay on one thread.
+// A plain thread rather than TBB: a single fork needs no scheduler, and TBB's
+// start-up (its allocator, its worker) adds 0.7 MB to the peak memory of a
+// `delmesh make` run, which is measured per face (issue 2).
 template <class A, class B>
 void run_both(std::size_t size, A&& a, B&& b) {
   if (size < 20000) {
     a();
     b();
-  } else {
-    tbb::parallel_invoke(a, b);
+    return;
   }
+  std::thread other(std::forward<A>(a));
+  try {
+    b();
+  } catch (...) {
+    other.join();
+    throw;
+  }
+  other.join();
 }
 
 // Fills `report` (all but seconds_total) like make_delaunay's own runner.

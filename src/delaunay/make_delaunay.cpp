@@ -14,6 +14,7 @@
 
 #include "conforming.h"
 #include "delmesh/core/errors.h"
+#include "delmesh/core/growth.h"
 
 namespace delmesh {
 namespace {
@@ -61,7 +62,7 @@ private:
     }
   }
   void push(Edge e) {
-    if (stamp_.size() <= e.idx()) stamp_.resize(m_.num_edges() + 1024, 0);
+    if (stamp_.size() <= e.idx()) detail::grow_to(stamp_, m_.num_edges(), std::uint32_t{0});
     const std::uint32_t s = ++stamp_[e.idx()];
     heap_.push({delaunay_excess(m_, pos_, e), e.idx(), s});
   }

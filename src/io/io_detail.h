@@ -18,6 +18,7 @@
 #include <fast_float/fast_float.h>
 
 #include "delmesh/core/errors.h"
+#include "delmesh/core/halfedge_mesh.h"
 #include "delmesh/io/mesh_io.h"
 
 namespace delmesh::io_detail {
@@ -199,8 +200,32 @@ T load(const char* p, bool swap) {
   return value;
 }
 
+/// Capacity for n positions plus room for refinement to add an eighth more
+/// without a copy (see HalfedgeMesh::from_triangles); unwritten capacity
+/// costs address space, not memory.
+inline std::size_t with_room(std::size_t n) { return n + n / 8; }
+
 // ---------------------------------------------------------------------------
 // Writing
+
+/// The faces a writer writes: a triangle list, or a mesh's faces read in
+/// place, so that writing a mesh needs no copy of its face list (peak memory).
+class FaceList {
+public:
+  FaceList(std::span<const Triangle> list) : list_(list), size_(list.size()) {}  // NOLINT: implicit
+  explicit FaceList(const HalfedgeMesh& mesh) : mesh_(&mesh), size_(mesh.num_faces()) {}
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] Triangle operator[](std::size_t f) const {
+    if (mesh_ == nullptr) return list_[f];
+    const auto v = mesh_->face_vertices(Face(static_cast<std::uint32_t>(f)));
+    return {v[0].idx(), v[1].idx(), v[2].idx()};
+  }
+
+private:
+  std::span<const Triangle> list_;
+  const HalfedgeMesh* mesh_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 /// Receives the writer's chunks.
 class ByteSink {
@@ -265,7 +290,7 @@ public:
   }
 
 private:
-  static constexpr std::size_t capacity = std::size_t{1} << 20;
+  static constexpr std::size_t capacity = std::size_t{1} << 18;  // 256 KiB: bigger is no faster
   static constexpr std::size_t max_number_chars = 32;
   void reserve(std::size_t n) {
     if (capacity - used_ < n) flush();
@@ -291,12 +316,12 @@ ReadResult read_stl(std::string_view data, const std::string& name);
 // Writers may assume every triangle index is < positions.size() (checked by
 // the dispatcher) and return their warnings.
 std::vector<std::string> write_obj(BufferedWriter& out, std::span<const Vec3> positions,
-                                   std::span<const Triangle> triangles);
+                                   FaceList triangles);
 std::vector<std::string> write_off(BufferedWriter& out, std::span<const Vec3> positions,
-                                   std::span<const Triangle> triangles);
+                                   FaceList triangles);
 std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> positions,
-                                   std::span<const Triangle> triangles, const WriteOptions& options);
+                                   FaceList triangles, const WriteOptions& options);
 std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> positions,
-                                   std::span<const Triangle> triangles);
+                                   FaceList triangles);
 
 }  // namespace delmesh::io_detail

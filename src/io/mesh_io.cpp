@@ -110,7 +110,9 @@ std::string read_whole_file(const std::filesystem::path& path) {
   }
   std::string data;
   const auto size = std::filesystem::file_size(path, ec);
-  if (!ec) data.reserve(static_cast<std::size_t>(size));
+  // One byte more than the size, so that the read that meets EOF still fits
+  // and the buffer is never regrown (a regrowth would copy the whole file).
+  if (!ec) data.reserve(static_cast<std::size_t>(size) + 1);
   // Read in chunks until EOF rather than trusting the size: files can change
   // under us, and some (pipes, /proc) report none.
   constexpr std::size_t chunk = std::size_t{1} << 20;
@@ -164,7 +166,7 @@ private:
 
 std::vector<std::string> write_to(io_detail::BufferedWriter& out, MeshFormat format,
                                   std::span<const Vec3> positions,
-                                  std::span<const Triangle> triangles,
+                                  io_detail::FaceList triangles,
                                   const WriteOptions& options) {
   std::vector<std::string> warnings;
   switch (format) {
@@ -235,6 +237,22 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path,
     OstreamSink sink(stream);
     io_detail::BufferedWriter out(sink);
     warnings = write_to(out, format, positions, triangles, options);
+  });
+  return warnings;
+}
+
+std::vector<std::string> write_mesh(const std::filesystem::path& path, const HalfedgeMesh& mesh,
+                                    std::span<const Vec3> positions,
+                                    const WriteOptions& options) {
+  const MeshFormat format = format_from_path(path);
+  if (positions.size() != mesh.num_vertices())
+    throw InputError(fmt::format("cannot write {}: {} positions for {} vertices", path.string(),
+                                 positions.size(), mesh.num_vertices()));
+  std::vector<std::string> warnings;
+  write_file_atomically(path, [&](std::ostream& stream) {
+    OstreamSink sink(stream);
+    io_detail::BufferedWriter out(sink);
+    warnings = write_to(out, format, positions, io_detail::FaceList(mesh), options);
   });
   return warnings;
 }

@@ -178,12 +178,13 @@ ReadResult read_obj(std::string_view data, const std::string& name) {
 }
 
 std::vector<std::string> write_obj(BufferedWriter& out, std::span<const Vec3> positions,
-                                   std::span<const Triangle> triangles) {
+                                   FaceList triangles) {
   for (const Vec3& p : positions) {
     out.write("v ");
     out.line3(p.x(), p.y(), p.z());
   }
-  for (const Triangle& t : triangles) {
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const Triangle t = triangles[f];
     out.write("f ");
     out.line3(t[0] + std::uint64_t{1}, t[1] + std::uint64_t{1}, t[2] + std::uint64_t{1});
   }

@@ -27,7 +27,7 @@ public:
     read_header();
     const auto remaining = static_cast<std::size_t>(in_.end() - in_.pos());
     // Never trust a count for an allocation: a vertex takes at least 6 bytes.
-    result_.mesh.positions.reserve(std::min(vertex_count_, remaining / 6));
+    result_.mesh.positions.reserve(with_room(std::min(vertex_count_, remaining / 6)));
     result_.mesh.triangles.reserve(std::min(face_count_, remaining / 8));
     for (std::size_t i = 0; i < vertex_count_; ++i) read_vertex(i);
     for (std::size_t i = 0; i < face_count_; ++i) read_face(i);
@@ -166,7 +166,7 @@ ReadResult read_off(std::string_view data, const std::string& name) {
 }
 
 std::vector<std::string> write_off(BufferedWriter& out, std::span<const Vec3> positions,
-                                   std::span<const Triangle> triangles) {
+                                   FaceList triangles) {
   out.write("OFF\n");
   out.number(positions.size());
   out.put(' ');
@@ -175,7 +175,8 @@ std::vector<std::string> write_off(BufferedWriter& out, std::span<const Vec3> po
   for (const Vec3& p : positions) {
     out.line3(p.x(), p.y(), p.z());
   }
-  for (const Triangle& t : triangles) {
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const Triangle t = triangles[f];
     out.write("3 ");
     out.line3(t[0], t[1], t[2]);
   }

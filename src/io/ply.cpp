@@ -513,7 +513,8 @@ private:
   }
 
   void reserve(std::size_t max_vertices, std::size_t max_faces) {
-    result_.mesh.positions.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(vertex_count_, max_vertices)));
+    result_.mesh.positions.reserve(
+        with_room(static_cast<std::size_t>(std::min<std::uint64_t>(vertex_count_, max_vertices))));
     std::uint64_t faces = 0;
     for (const Element& e : elements_) {
       if (e.name == "face") faces += e.count;
@@ -610,7 +611,7 @@ ReadResult read_ply(std::string_view data, const std::string& name) {
 }
 
 std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> positions,
-                                   std::span<const Triangle> triangles,
+                                   FaceList triangles,
                                    const WriteOptions& options) {
   std::vector<std::string> warnings;
   if (options.ply_float) {
@@ -636,7 +637,8 @@ std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> po
       }
       out.put('\n');
     }
-    for (const Triangle& t : triangles) {
+    for (std::size_t f = 0; f < triangles.size(); ++f) {
+      const Triangle t = triangles[f];
       out.write("3 ");
       out.line3(t[0], t[1], t[2]);
     }
@@ -651,7 +653,8 @@ std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> po
       }
     }
   }
-  for (const Triangle& t : triangles) {
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const Triangle t = triangles[f];
     out.little_endian(std::uint8_t{3});
     for (const std::uint32_t v : t) out.little_endian(v);  // same bytes as int when < 2^31
   }

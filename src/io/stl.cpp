@@ -272,7 +272,7 @@ ReadResult read_stl(std::string_view data, const std::string& name) {
 }
 
 std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> positions,
-                                   std::span<const Triangle> triangles) {
+                                   FaceList triangles) {
   if (triangles.size() > std::numeric_limits<std::uint32_t>::max()) {
     throw InputError(fmt::format("cannot write STL: {} triangles is more than it can count",
                                  triangles.size()));
@@ -284,7 +284,8 @@ std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> po
   out.write({header.data(), header.size()});
   out.little_endian(static_cast<std::uint32_t>(triangles.size()));
   std::size_t changed = 0;
-  for (const Triangle& t : triangles) {
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const Triangle t = triangles[i];
     const Vec3& a = positions[t[0]];
     const Vec3& b = positions[t[1]];
     const Vec3& c = positions[t[2]];

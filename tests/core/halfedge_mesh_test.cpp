@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "delmesh/core/growth.h"
 #include "delmesh/core/validate.h"
 #include "support/fixtures.h"
 #include "support/mesh_checks.h"
@@ -164,6 +165,24 @@ TEST(HalfedgeMesh, IsolatedVerticesAreKept) {
   EXPECT_EQ(validation_problems(m.mesh), "");
   EXPECT_TRUE(m.mesh.is_isolated(Vertex(4)));
   EXPECT_EQ(m.mesh.valence(Vertex(4)), 0u);
+}
+
+// Refinement appends to every mesh array: growth by an eighth (not doubling)
+// keeps the peak memory of a refinement that adds a few percent low.
+TEST(Growth, ReserveMoreGrowsByAnEighth) {
+  std::vector<std::uint32_t> v(80000, 0);
+  v.shrink_to_fit();
+  const std::size_t before = v.capacity();
+  detail::reserve_more(v);
+  EXPECT_GE(v.capacity(), before + 1);
+  EXPECT_LE(v.capacity(), before + before / 8 + 256);
+  const std::size_t grown = v.capacity();
+  detail::reserve_more(v, grown - v.size());  // fits: no change
+  EXPECT_EQ(v.capacity(), grown);
+  detail::reserve_more(v, 3 * before);  // more than an eighth: exactly what is needed
+  EXPECT_EQ(v.capacity(), v.size() + 3 * before);
+  detail::grow_to(v, 10, std::uint32_t{7});  // never shrinks
+  EXPECT_EQ(v.size(), 80000u);
 }
 
 }  // namespace

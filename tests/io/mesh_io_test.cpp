@@ -9,6 +9,9 @@
 #include <sstream>
 
 #include "delmesh/core/errors.h"
+#include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/core/validate.h"
+#include "delmesh/generate/generate.h"
 #include "io/io_test_util.h"
 
 namespace delmesh {
@@ -180,6 +183,59 @@ TEST(WriteMesh, MissingFolderIsIoError) {
   EXPECT_TRUE(dir.entries().empty());
   EXPECT_THROW(write_mesh(dir.path() / "x.xyz", mesh.positions, mesh.triangles), InputError);
   EXPECT_TRUE(dir.entries().empty());
+}
+
+// The mesh overload reads the faces in place; it must write exactly what the
+// list overload writes for mesh.triangles(), also after the mesh was edited.
+TEST(WriteMesh, HalfedgeMeshOverloadWritesTheSameBytes) {
+  const IndexedMesh in = generate(Family::hemisphere, {.seed = 3});  // has a boundary
+  HalfedgeMesh mesh = HalfedgeMesh::from_triangles(in.positions.size(), in.triangles);
+  std::vector<Vec3> positions = in.positions;
+  for (std::uint32_t i = 0; i < mesh.num_edges(); ++i) {
+    if (!mesh.can_flip(Edge(i))) continue;
+    mesh.flip(Edge(i));
+    break;
+  }
+  for (std::uint32_t i = 0; i < mesh.num_edges(); ++i) {
+    const Edge e(i);
+    if (!mesh.is_boundary(e)) continue;
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+    positions.push_back(0.5 * (positions[mesh.tail(h).idx()] + positions[mesh.tip(h).idx()]));
+    mesh.split(e);  // a boundary split: new faces and a new boundary halfedge
+    break;
+  }
+  ASSERT_EQ(validate(mesh).to_string(), "");
+  const std::vector<Triangle> list = mesh.triangles();
+  io_test::TempDir dir;
+  for (const char* name : {"m.obj", "m.off", "m.ply", "m.stl"}) {
+    SCOPED_TRACE(name);
+    const auto path = dir.path() / name;
+    write_mesh(path, mesh, positions);
+    EXPECT_EQ(slurp(path), write_mesh_to_memory(format_from_path(path), positions, list));
+  }
+  positions.pop_back();
+  EXPECT_THROW(write_mesh(dir.path() / "short.obj", mesh, positions), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "short.obj"));
+}
+
+// The reader takes the whole file in chunks; sizes at and around the chunk
+// size (1 MiB) and its multiples must read the same mesh.
+TEST(ReadMesh, FileSizesAroundTheReadChunk) {
+  const IndexedMesh mesh = random_mesh(7, 30);
+  const std::string body = write_mesh_to_memory(MeshFormat::obj, mesh.positions, mesh.triangles);
+  io_test::TempDir dir;
+  for (const std::size_t total : {std::size_t{1} << 20, (std::size_t{1} << 20) + 1,
+                                  (std::size_t{1} << 20) - 1, std::size_t{2} << 20}) {
+    SCOPED_TRACE(total);
+    const auto path = dir.path() / "padded.obj";
+    {
+      std::ofstream out(path, std::ios::binary);
+      const std::size_t pad = total - body.size() - 3;  // "# " + pad + "\n"
+      out << "# " << std::string(pad, 'x') << '\n' << body;
+    }
+    ASSERT_EQ(std::filesystem::file_size(path), total);
+    expect_identical(mesh, read_mesh(path).mesh);
+  }
 }
 
 TEST(ReadMesh, MissingFileAndFolderAreIoErrors) {

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "delmesh/core/growth.h"
 #include "delmesh/core/handles.h"
 
 namespace delmesh {
@@ -25,7 +26,9 @@ public:
   void resize(std::size_t n, const T& value = T()) { data_.resize(n, value); }
   void reserve(std::size_t n) { data_.reserve(n); }
   /// Appends a value for the element with index size(); returns its handle.
+  /// Grows the storage by 1/8 at a time (see detail::reserve_more).
   H push_back(const T& value) {
+    detail::reserve_more(data_);
     data_.push_back(value);
     return H(static_cast<typename H::Index>(data_.size() - 1));
   }

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "delmesh/core/halfedge_mesh.h"
 #include "delmesh/core/indexed_mesh.h"
 
 namespace delmesh {
@@ -77,6 +78,16 @@ struct WriteOptions {
 std::vector<std::string> write_mesh(const std::filesystem::path& path,
                                     std::span<const Vec3> positions,
                                     std::span<const Triangle> triangles,
+                                    const WriteOptions& options = {});
+
+/// Writes a halfedge mesh: the same file as
+/// write_mesh(path, positions, mesh.triangles(), options), read from the mesh
+/// in place, without building the face list (less peak memory).
+/// \pre `mesh` is valid (HalfedgeMesh::validate()).
+/// \throws InputError if positions.size() != mesh.num_vertices(), and as
+///   the overload above.
+std::vector<std::string> write_mesh(const std::filesystem::path& path, const HalfedgeMesh& mesh,
+                                    std::span<const Vec3> positions,
                                     const WriteOptions& options = {});
 
 /// Serializes to memory (what write_mesh writes to the file).

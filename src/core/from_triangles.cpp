@@ -189,10 +189,12 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   std::vector<std::uint32_t>().swap(out_tip);
   std::vector<std::uint32_t>().swap(out);
 
-  // Room for refinement to add an eighth more elements without copying the
-  // arrays; capacity that is never written costs address space, not memory.
+  // Room for refinement to add a quarter more vertices (each split adds up
+  // to 3 edges and 2 faces) without copying the arrays; capacity that is
+  // never written costs address space, not memory.
   HalfedgeMesh m;
-  m.reserve(num_vertices + num_vertices / 8, num_edges + num_edges / 8, nf + nf / 8);
+  const std::size_t room = num_vertices / 4;
+  m.reserve(num_vertices + room, num_edges + 3 * room, nf + 2 * room);
 
   // Halfedge id of each directed halfedge d, kept in tip_'s storage until the
   // tips are filled in last (2 * num_edges >= nd), so that no separate array

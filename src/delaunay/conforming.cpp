@@ -12,6 +12,7 @@
 // terminates for every threshold.
 
 #include "conforming.h"
+#include "scan.h"
 
 #include <algorithm>
 #include <array>
@@ -206,7 +207,7 @@ class Conformer {
 public:
   Conformer(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
       : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
-  void run();
+  void run(const std::function<void()>& check_faces);
 
 private:
   [[nodiscard]] bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
@@ -269,7 +270,6 @@ private:
                                                    double len) const;
   void split_planar(Edge e);
   void split_at(Edge e, const Vec3& x);
-  std::size_t full_scan();
   void drain();
   [[nodiscard]] bool out_of_operations() const { return ops_ >= max_ops_; }
 
@@ -776,19 +776,7 @@ void Conformer::drain() {
   switch_to(!splitting);
 }
 
-std::size_t Conformer::full_scan() {
-  std::size_t nld = 0;
-  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
-    const Edge e(static_cast<std::uint32_t>(i));
-    if (needs_work(e)) {
-      ++nld;
-      consider(e);
-    }
-  }
-  return nld;
-}
-
-void Conformer::run() {
+void Conformer::run(const std::function<void()>& check_faces) {
   const auto t_start = Clock::now();
   rep_.conforming = true;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
@@ -812,6 +800,7 @@ void Conformer::run() {
   run_both(
       m_.num_edges(),
       [&] {
+        check_faces();
         label_regions();
         segment_.assign(m_.num_edges(), kNone);
         input_min_edge_.assign(m_.num_vertices(), std::numeric_limits<double>::infinity());
@@ -825,10 +814,9 @@ void Conformer::run() {
         }
       },
       [&] {
-        stats = surface_stats(m_, pos_);
-        for (std::size_t i = 0; i < m_.num_edges(); ++i)
-          if (needs_work(Edge(static_cast<std::uint32_t>(i))))
-            nld.push_back(static_cast<std::uint32_t>(i));
+        ScanResult scan = scan_mesh_serial(m_, pos_, check_boundary());
+        stats = scan.stats;
+        nld = std::move(scan.nld);
       });
   rep_.nld_edges_before = nld.size();
   for (std::uint32_t e : nld) consider(Edge(e));
@@ -842,9 +830,10 @@ void Conformer::run() {
     if (planar_.empty() && surface_.empty() && splits_.empty()) {
       if (rep_.passes == 0) break;
       t0 = Clock::now();
-      std::size_t missed = 0;
-      run_both(m_.num_edges(), [&] { stats = surface_stats(m_, pos_); },
-               [&] { missed = full_scan(); });
+      const ScanResult scan = scan_mesh(m_, pos_, check_boundary());
+      const std::size_t missed = scan.nld.size();
+      for (std::uint32_t e : scan.nld) consider(Edge(e));
+      stats = scan.stats;
       rep_.seconds_verify += seconds_since(t0);
       stats_current = missed == 0;
       if (missed == 0) break;
@@ -891,8 +880,8 @@ void Conformer::run() {
 }  // namespace
 
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
-                    MakeDelaunayReport& report) {
-  Conformer(mesh, positions, options, report).run();
+                    MakeDelaunayReport& report, const std::function<void()>& check_faces) {
+  Conformer(mesh, positions, options, report).run(check_faces);
 }
 
 }  // namespace delmesh::detail

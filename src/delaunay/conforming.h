@@ -3,6 +3,8 @@
 // MakeDelaunayOptions::preserve_geometry and the feature threshold.
 
 #include <chrono>
+#include <exception>
+#include <functional>
 #include <thread>
 
 #include "delmesh/delaunay/make_delaunay.h"
@@ -17,7 +19,8 @@ inline double seconds_since(Clock::time_point t0) {
 // Runs two read-only passes side by side; small meshes stay on one thread.
 // A plain thread rather than TBB: a single fork needs no scheduler, and TBB's
 // start-up (its allocator, its worker) adds 0.7 MB to the peak memory of a
-// `delmesh make` run, which is measured per face (issue 2).
+// `delmesh make` run, which is measured per face (issue 2). An exception from
+// either pass is rethrown once both have finished (a's first).
 template <class A, class B>
 void run_both(std::size_t size, A&& a, B&& b) {
   if (size < 20000) {
@@ -25,18 +28,29 @@ void run_both(std::size_t size, A&& a, B&& b) {
     b();
     return;
   }
-  std::thread other(std::forward<A>(a));
+  std::exception_ptr a_error;
+  std::thread other([&] {
+    try {
+      a();
+    } catch (...) {
+      a_error = std::current_exception();
+    }
+  });
   try {
     b();
   } catch (...) {
     other.join();
+    if (a_error) std::rethrow_exception(a_error);
     throw;
   }
   other.join();
+  if (a_error) std::rethrow_exception(a_error);
 }
 
 // Fills `report` (all but seconds_total) like make_delaunay's own runner.
+// `check_faces` (it throws InputError on a face no split can repair) runs
+// alongside the first scan, before anything is changed.
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
-                    MakeDelaunayReport& report);
+                    MakeDelaunayReport& report, const std::function<void()>& check_faces);
 
 }  // namespace delmesh::detail

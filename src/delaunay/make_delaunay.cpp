@@ -8,11 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <functional>
 #include <numbers>
 #include <queue>
 #include <vector>
 
 #include "conforming.h"
+#include "scan.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
 
@@ -20,7 +22,8 @@ namespace delmesh {
 namespace {
 
 using detail::Clock;
-using detail::run_both;
+using detail::scan_mesh;
+using detail::ScanResult;
 using detail::seconds_since;
 
 struct QueueEntry {
@@ -38,7 +41,7 @@ public:
   Runner(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
       : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
 
-  void run();
+  void run(const std::function<void()>& check_faces);
 
 private:
   bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
@@ -88,7 +91,6 @@ private:
   void refine_tet(Edge e);
   Vec3 boundary_split_point(Halfedge h) const;
   bool out_of_operations() const { return ops_ >= max_ops_; }
-  std::size_t full_scan();
 
   HalfedgeMesh& m_;
   Positions& pos_;
@@ -256,19 +258,7 @@ std::size_t Runner::refine_phase() {
   return count;
 }
 
-std::size_t Runner::full_scan() {
-  std::size_t nld = 0;
-  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
-    const Edge e(static_cast<std::uint32_t>(i));
-    if (needs_work(e)) {
-      ++nld;
-      consider(e);
-    }
-  }
-  return nld;
-}
-
-void Runner::run() {
+void Runner::run(const std::function<void()>& check_faces) {
   const auto t_start = Clock::now();
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   stamp_.assign(m_.num_edges(), 0);
@@ -276,8 +266,12 @@ void Runner::run() {
 
   auto t0 = Clock::now();
   SurfaceStats stats;
-  run_both(m_.num_edges(), [&] { stats = surface_stats(m_, pos_); },
-           [&] { rep_.nld_edges_before = full_scan(); });
+  {
+    ScanResult scan = scan_mesh(m_, pos_, check_boundary(), check_faces);
+    rep_.nld_edges_before = scan.nld.size();
+    for (std::uint32_t e : scan.nld) consider(Edge(e));
+    stats = scan.stats;
+  }
   rep_.angles_before = stats.angles;
   rep_.area_before = stats.area;
   rep_.seconds_verify += seconds_since(t0);
@@ -291,9 +285,10 @@ void Runner::run() {
       // computed alongside and kept if the scan finds nothing.
       if (rep_.passes == 0) break;  // the initial scan found nothing
       t0 = Clock::now();
-      std::size_t missed = 0;
-      run_both(m_.num_edges(), [&] { stats = surface_stats(m_, pos_); },
-               [&] { missed = full_scan(); });
+      const ScanResult scan = scan_mesh(m_, pos_, check_boundary());
+      const std::size_t missed = scan.nld.size();
+      for (std::uint32_t e : scan.nld) consider(Edge(e));
+      stats = scan.stats;
       rep_.seconds_verify += seconds_since(t0);
       stats_current = missed == 0;
       if (missed == 0) break;
@@ -339,13 +334,18 @@ void Runner::run() {
   rep_.seconds_verify += seconds_since(t0);
 }
 
-void check_preconditions(const HalfedgeMesh& m, const Positions& pos, BoundaryMode mode,
-                         bool conforming) {
+// Inputs the algorithm cannot take, found before anything is changed:
+// check_positions first (the predicates need finite coordinates), then
+// check_faces, which the runners run alongside their first scan.
+void check_positions(const HalfedgeMesh& m, const Positions& pos) {
   if (pos.size() != m.num_vertices())
     throw InputError(fmt::format("{} positions for {} vertices", pos.size(), m.num_vertices()));
   for (std::size_t i = 0; i < pos.size(); ++i)
     if (!pos.raw()[i].allFinite())
       throw InputError(fmt::format("vertex {} has a non-finite coordinate", i));
+}
+
+void check_faces(const HalfedgeMesh& m, const Positions& pos, BoundaryMode mode, bool conforming) {
   for (std::size_t i = 0; i < m.num_faces(); ++i) {
     const Face f(static_cast<std::uint32_t>(i));
     const auto v = m.face_vertices(f);
@@ -405,12 +405,15 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   const auto t_start = Clock::now();
   const bool conforming = options.preserve_geometry ||
                           options.feature_threshold != -std::numeric_limits<double>::infinity();
-  check_preconditions(mesh, positions, options.boundary, conforming);
+  check_positions(mesh, positions);
+  const std::function<void()> faces = [&] {
+    check_faces(mesh, positions, options.boundary, conforming);
+  };
   MakeDelaunayReport rep;
   if (conforming) {
-    detail::run_conforming(mesh, positions, options, rep);
+    detail::run_conforming(mesh, positions, options, rep, faces);
   } else {
-    Runner(mesh, positions, options, rep).run();
+    Runner(mesh, positions, options, rep).run(faces);
   }
   rep.seconds_total = seconds_since(t_start);
   return rep;

@@ -200,10 +200,10 @@ T load(const char* p, bool swap) {
   return value;
 }
 
-/// Capacity for n positions plus room for refinement to add an eighth more
+/// Capacity for n positions plus room for refinement to add a quarter more
 /// without a copy (see HalfedgeMesh::from_triangles); unwritten capacity
 /// costs address space, not memory.
-inline std::size_t with_room(std::size_t n) { return n + n / 8; }
+inline std::size_t with_room(std::size_t n) { return n + n / 4; }
 
 // ---------------------------------------------------------------------------
 // Writing

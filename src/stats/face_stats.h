@@ -1,0 +1,93 @@
+#pragma once
+// Internal: the per-face accumulation behind surface_stats, for passes that
+// visit the faces anyway (the exact scans of make_delaunay) and for ranges of
+// faces on several threads.
+
+#include <cmath>
+#include <cstddef>
+#include <numbers>
+
+#include "delmesh/stats/angle_stats.h"
+
+namespace delmesh::detail {
+
+class FaceStatsAccumulator {
+public:
+  /// Face with halfedges h0, h1, h2 (h0 runs a -> b, h1 b -> c).
+  void add(Halfedge h0, Halfedge h1, Halfedge h2, const Vec3& a, const Vec3& b, const Vec3& c) {
+    // Corners are classified by their signed squared cosine d |d| / (l1 l2),
+    // which orders like the cosine, with one division and no sqrt; only the
+    // extreme corners get an accurate atan2 angle at the end.
+    constexpr double kCos30Sq = 0.75, kCos120Sq = 0.25;
+    const Vec3 ab = b - a, bc = c - b, ca = a - c;
+    const double lab = ab.squaredNorm(), lbc = bc.squaredNorm(), lca = ca.squaredNorm();
+    // Corner opposite halfedge h: at c for h0 (between ca and -bc), etc.
+    const double ds[3] = {-ca.dot(bc), -ab.dot(ca), -bc.dot(ab)};
+    const double ls[3] = {lca * lbc, lab * lca, lbc * lab};
+    const Halfedge hs[3] = {h0, h1, h2};
+    for (int k = 0; k < 3; ++k) {
+      const double d = ds[k], l = ls[k];
+      // A zero-length side: angle 0.
+      const double key = (l > 0 && std::isfinite(l)) ? d * std::abs(d) / l : 1.0;
+      if (key > max_key_) {
+        max_key_ = key;
+        min_corner_ = hs[k];
+      }
+      if (key < min_key_) {
+        min_key_ = key;
+        max_corner_ = hs[k];
+      }
+      below_ += key > kCos30Sq;
+      above_ += key < -kCos120Sq;
+    }
+    add_area(0.5 * ab.cross(bc).norm());
+    ++faces_;
+  }
+
+  /// Adds the faces of `o` (another range of the same mesh).
+  void merge(const FaceStatsAccumulator& o) {
+    if (o.max_key_ > max_key_) {
+      max_key_ = o.max_key_;
+      min_corner_ = o.min_corner_;
+    }
+    if (o.min_key_ < min_key_) {
+      min_key_ = o.min_key_;
+      max_corner_ = o.max_corner_;
+    }
+    below_ += o.below_;
+    above_ += o.above_;
+    add_area(o.area_);
+    add_area(-o.comp_);
+    faces_ += o.faces_;
+  }
+
+  /// The statistics of the faces added (atan2 angles of the extreme corners).
+  [[nodiscard]] SurfaceStats finish(const HalfedgeMesh& mesh, const Positions& pos) const {
+    SurfaceStats s;
+    if (faces_ == 0) return s;
+    constexpr double kToDeg = 180.0 / std::numbers::pi;
+    s.angles.corners = 3 * faces_;
+    s.angles.min_deg = opposite_angle(mesh, pos, min_corner_) * kToDeg;
+    s.angles.max_deg = opposite_angle(mesh, pos, max_corner_) * kToDeg;
+    const auto corners = static_cast<double>(s.angles.corners);
+    s.angles.pct_below_30 = 100.0 * static_cast<double>(below_) / corners;
+    s.angles.pct_above_120 = 100.0 * static_cast<double>(above_) / corners;
+    s.area = area_;
+    return s;
+  }
+
+private:
+  void add_area(double x) {  // Kahan summation
+    const double y = x - comp_;
+    const double t = area_ + y;
+    comp_ = (t - area_) - y;
+    area_ = t;
+  }
+
+  double max_key_ = -2.0, min_key_ = 2.0;
+  Halfedge min_corner_, max_corner_;
+  std::size_t below_ = 0, above_ = 0, faces_ = 0;
+  double area_ = 0.0, comp_ = 0.0;
+};
+
+}  // namespace delmesh::detail

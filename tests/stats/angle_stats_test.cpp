@@ -1,0 +1,80 @@
+// surface_stats against a brute-force oracle: every corner's angle by atan2 in
+// long double, the area by Heron's formula.
+
+#include "delmesh/stats/angle_stats.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "delmesh/generate/generate.h"
+#include "support/fixtures.h"
+
+namespace delmesh {
+namespace {
+
+struct Oracle {
+  long double min_deg = 1000, max_deg = -1, area = 0;
+  std::size_t below = 0, above = 0, corners = 0;
+};
+
+Oracle brute_force(const IndexedMesh& in) {
+  Oracle o;
+  for (const Triangle& t : in.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& a = in.positions[t[k]];
+      const Vec3& b = in.positions[t[(k + 1) % 3]];
+      const Vec3& c = in.positions[t[(k + 2) % 3]];
+      const long double ux = b.x() - a.x(), uy = b.y() - a.y(), uz = b.z() - a.z();
+      const long double vx = c.x() - a.x(), vy = c.y() - a.y(), vz = c.z() - a.z();
+      const long double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+      const long double deg = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz),
+                                         ux * vx + uy * vy + uz * vz) *
+                              180.0L / std::numbers::pi_v<long double>;
+      o.min_deg = std::min(o.min_deg, deg);
+      o.max_deg = std::max(o.max_deg, deg);
+      o.below += deg < 30;
+      o.above += deg > 120;
+      ++o.corners;
+      if (k == 0) o.area += 0.5L * std::sqrt(cx * cx + cy * cy + cz * cz);
+    }
+  }
+  return o;
+}
+
+TEST(SurfaceStats, MatchesBruteForceOnEveryFamily) {
+  for (const Family family : {Family::torus_knot, Family::noisy_sphere, Family::thin_slab,
+                              Family::cylinder, Family::planar_random, Family::hemisphere,
+                              Family::bumpy_torus, Family::tetrahedron}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const IndexedMesh in = generate(family, {.seed = seed});
+      SCOPED_TRACE(::testing::Message() << to_string(family) << " seed " << seed);
+      const auto m = test::build(in);
+      const SurfaceStats s = surface_stats(m.mesh, m.positions);
+      const Oracle o = brute_force(in);
+      EXPECT_EQ(s.angles.corners, o.corners);
+      EXPECT_NEAR(s.angles.min_deg, static_cast<double>(o.min_deg), 1e-9);
+      EXPECT_NEAR(s.angles.max_deg, static_cast<double>(o.max_deg), 1e-9);
+      // Random coordinates: no corner is within rounding of 30 or 120 degrees.
+      EXPECT_DOUBLE_EQ(s.angles.pct_below_30, 100.0 * static_cast<double>(o.below) / static_cast<double>(o.corners));
+      EXPECT_DOUBLE_EQ(s.angles.pct_above_120, 100.0 * static_cast<double>(o.above) / static_cast<double>(o.corners));
+      EXPECT_NEAR(s.area, static_cast<double>(o.area), 1e-12 * static_cast<double>(o.area));
+    }
+  }
+}
+
+// Degenerate corners: a zero-length side gives angle 0, a straight angle 180.
+TEST(SurfaceStats, CollinearFaceHasAStraightAngle) {
+  IndexedMesh in;
+  in.positions = {{0, 0, 0}, {2, 0, 0}, {1, 0, 0}, {1, 1, 0}};
+  in.triangles = {{0, 1, 3}, {0, 2, 1}};  // the second face is flat: 180 degrees at vertex 2
+  const auto m = test::build(in);
+  const SurfaceStats s = surface_stats(m.mesh, m.positions);
+  EXPECT_DOUBLE_EQ(s.angles.max_deg, 180.0);
+  EXPECT_DOUBLE_EQ(s.angles.min_deg, 0.0);
+  EXPECT_NEAR(s.area, 1.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace delmesh

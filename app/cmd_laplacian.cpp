@@ -63,7 +63,7 @@ Eigen::SparseMatrix<double> diagonal_matrix(const Eigen::VectorXd& d) {
 int run_laplacian(const LaplacianArgs& args) {
   check_plain_output_path(args.output, {fs::path(args.mesh)});
   if (!args.mass.empty()) {
-    check_plain_output_path(args.mass, {fs::path(args.mesh), fs::path(args.output)});
+    check_plain_output_path(args.mass, {fs::path(args.mesh)}, {fs::path(args.output)});
   }
   const LoadedMesh loaded = load_mesh(args.mesh);
 

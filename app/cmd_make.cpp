@@ -93,9 +93,7 @@ int run_make(const MakeArgs& args) {
   check_output_path(output, inputs);
   const bool stats_to_stdout = args.stats == "-";
   if (!args.stats.empty() && !stats_to_stdout) {
-    std::vector<fs::path> taken = inputs;
-    taken.push_back(output);
-    check_plain_output_path(args.stats, taken);
+    check_plain_output_path(args.stats, inputs, {output});
   }
 
   MakeDelaunayOptions options;
@@ -271,7 +269,7 @@ Command add_make_command(CLI::App& parent) {
                       "Feature preservation (Section 5): swap an NLD edge only where its face "
                       "normals have a dot product of at least T (e.g. 0.9) or its four vertices "
                       "are coplanar; split the others as --preserve-geometry does. Terminates "
-                      "for every T: after 10 x input edges surface-moving swaps only planar ones "
+                      "for every T: after 10 x input edges + 1000 surface-moving swaps only planar ones "
                       "remain. T > 1: never move the surface. Default: off")
           ->type_name("T");
   app->add_flag("--preserve-geometry", args->preserve_geometry,

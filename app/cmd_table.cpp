@@ -162,10 +162,11 @@ Command add_table_command(CLI::App& parent) {
       ->check(CLI::IsMember({"split", "keep"}))
       ->type_name("MODE");
   app->add_option("--max-passes", args->max_passes, "As for make")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
   app->add_option("--max-operations", args->max_operations, "As for make; 0 = automatic")
+      ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
   app->add_option("--format", args->format,

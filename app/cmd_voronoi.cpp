@@ -64,7 +64,7 @@ void write_polylines(std::ostream& os, const VoronoiDiagram& d) {
 int run_voronoi(const VoronoiArgs& args) {
   check_plain_output_path(args.output, {fs::path(args.mesh)});
   if (!args.areas.empty()) {
-    check_plain_output_path(args.areas, {fs::path(args.mesh), fs::path(args.output)});
+    check_plain_output_path(args.areas, {fs::path(args.mesh)}, {fs::path(args.output)});
   }
   const LoadedMesh loaded = load_mesh(args.mesh);
   const CheckReport check = check_delaunay(loaded.mesh, loaded.positions);

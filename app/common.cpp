@@ -37,7 +37,8 @@ bool same_file(const fs::path& a, const fs::path& b) {
   return ca == cb;
 }
 
-void check_plain_output_path(const fs::path& output, const std::vector<fs::path>& inputs) {
+void check_plain_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
+                             const std::vector<fs::path>& outputs) {
   if (output.empty()) throw UsageError("empty output path");
   for (const auto& in : inputs) {
     if (!in.empty() && same_file(output, in)) {
@@ -45,6 +46,13 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
           fmt::format("{}: the output would overwrite the input {}; choose another "
                       "output path",
                       output.string(), in.string()));
+    }
+  }
+  for (const auto& other : outputs) {
+    if (!other.empty() && same_file(output, other)) {
+      throw UsageError(fmt::format(
+          "{}: the same file as the output {}; choose another path", output.string(),
+          other.string()));
     }
   }
   std::error_code ec;

@@ -57,8 +57,10 @@ void check_output_path(const std::filesystem::path& output,
                        const std::vector<std::filesystem::path>& inputs);
 
 /// Same for a non-mesh output file (a stats file): no extension check.
+/// `outputs` are the run's other output files, which it must not clobber.
 void check_plain_output_path(const std::filesystem::path& output,
-                             const std::vector<std::filesystem::path>& inputs);
+                             const std::vector<std::filesystem::path>& inputs,
+                             const std::vector<std::filesystem::path>& outputs = {});
 
 /// A mesh read from a file and turned into a halfedge mesh.
 struct LoadedMesh {

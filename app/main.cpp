@@ -7,6 +7,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include "commands.h"
 #include "common.h"
@@ -38,6 +39,19 @@ int run(int argc, char** argv) {
                                            add_distance_command(app), add_table_command(app),
                                            add_idt_command(app),      add_laplacian_command(app),
                                            add_voronoi_command(app)};
+  // CLI11 reports a mistyped command as "a subcommand is required": name it.
+  const auto known = [&](const char* name) {
+    for (const CLI::App* sub : app.get_subcommands({}))
+      if (sub->check_name(name)) return true;
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
+    print_error(fmt::format("unknown command '{}'; the commands are make, check, convert, "
+                            "generate, distance, table, idt, laplacian, voronoi (see delmesh "
+                            "--help)",
+                            argv[1]));
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

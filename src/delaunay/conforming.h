@@ -19,7 +19,7 @@ inline double seconds_since(Clock::time_point t0) {
 // Runs two read-only passes side by side; small meshes stay on one thread.
 // A plain thread rather than TBB: a single fork needs no scheduler, and TBB's
 // start-up (its allocator, its worker) adds 0.7 MB to the peak memory of a
-// `delmesh make` run, which is measured per face (issue 2). An exception from
+// `delmesh make` run. An exception from
 // either pass is rethrown once both have finished (a's first).
 template <class A, class B>
 void run_both(std::size_t size, A&& a, B&& b) {

@@ -193,6 +193,28 @@ TEST_F(cli_make, UsageErrorsExit2AndWriteNothing) {
     EXPECT_FALSE(r.err.empty());
   }
   EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});
+  // A mistyped command is named, not reported as a missing one.
+  const RunResult typo = run_delmesh({"mkae", in.string()});
+  EXPECT_EQ(typo.exit_code, 2) << typo.describe();
+  EXPECT_TRUE(contains_ci(typo.err, "unknown command 'mkae'")) << typo.describe();
+  // table checks its limits like make.
+  for (const auto& bad : {std::vector<std::string>{"--max-operations", "-5"},
+                          std::vector<std::string>{"--max-passes", "-1"}}) {
+    const RunResult t = run_delmesh({"table", in.string(), bad[0], bad[1]});
+    EXPECT_EQ(t.exit_code, 2) << t.describe();
+    EXPECT_TRUE(contains_ci(t.err, "non-negative integer")) << t.describe();
+  }
+}
+
+// The stats file may not be the mesh output either, and says so.
+TEST_F(cli_make, StatsEqualsOutputIsRefused) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const RunResult r = run_delmesh(
+      {"make", in.string(), "-o", tmp("out.obj").string(), "--stats", tmp("out.obj").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "the same file as the output")) << r.describe();
+  EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});
 }
 
 // Decision (documented in `make --help`): a missing output folder is a usage

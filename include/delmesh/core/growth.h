@@ -11,7 +11,7 @@ namespace delmesh::detail {
 /// Makes room for `extra` more elements of `v`. Grows the capacity by 1/8
 /// instead of std::vector's doubling: a refinement usually adds a few percent
 /// of the mesh, and doubling every mesh array on the first split would add
-/// most of the mesh's size to the peak memory (issue 2: bytes per face).
+/// most of the mesh's size to the peak memory.
 /// Amortized cost stays O(1) per element (at most 8 copies per element).
 template <class T>
 void reserve_more(std::vector<T>& v, std::size_t extra = 1) {

@@ -167,13 +167,9 @@ int full_score(const Intervals& iv, int n) {
   return sc;
 }
 
-// Best score over the cells of the arrangement inside [lo, hi] (-1 if empty);
-// best_x: the middle of the widest best cell.
-int best_cell(const Intervals& iv, int n, double lo, double hi, double& best_x) {
-  int best = -1;
-  double best_width = -1;
-  if (!(lo < hi)) return best;
-  std::array<double, 14> cuts;
+// The cells of the arrangement of the intervals' ends inside [lo, hi]: the
+// sorted cut points, lo and hi included; returns their count.
+int cell_cuts(const Intervals& iv, int n, double lo, double hi, std::array<double, 14>& cuts) {
   int nc = 0;
   cuts[nc++] = lo;
   cuts[nc++] = hi;
@@ -182,6 +178,17 @@ int best_cell(const Intervals& iv, int n, double lo, double hi, double& best_x) 
     if (iv[i].hi > lo && iv[i].hi < hi) cuts[nc++] = iv[i].hi;
   }
   std::sort(cuts.begin(), cuts.begin() + nc);
+  return nc;
+}
+
+// Best score over the cells of the arrangement inside [lo, hi] (-1 if empty);
+// best_x: the middle of the widest best cell.
+int best_cell(const Intervals& iv, int n, double lo, double hi, double& best_x) {
+  int best = -1;
+  double best_width = -1;
+  if (!(lo < hi)) return best;
+  std::array<double, 14> cuts;
+  const int nc = cell_cuts(iv, n, lo, hi, cuts);
   for (int i = 0; i + 1 < nc; ++i) {
     const double width = cuts[i + 1] - cuts[i];
     if (!(width > 0)) continue;
@@ -636,14 +643,7 @@ void Conformer::split_constraint(Edge e) {
   if (best_score >= 0) cands[nc++] = {best_x, 2};
   if (lo < hi) {  // every cell's middle: the look-ahead may prefer another cell
     std::array<double, 14> cuts;
-    int ncut = 0;
-    cuts[ncut++] = lo;
-    cuts[ncut++] = hi;
-    for (int i = 0; i < n; ++i) {
-      if (iv[i].lo > lo && iv[i].lo < hi) cuts[ncut++] = iv[i].lo;
-      if (iv[i].hi > lo && iv[i].hi < hi) cuts[ncut++] = iv[i].hi;
-    }
-    std::sort(cuts.begin(), cuts.begin() + ncut);
+    const int ncut = cell_cuts(iv, n, lo, hi, cuts);
     for (int i = 0; i + 1 < ncut && nc < 24; ++i)
       if (cuts[i + 1] > cuts[i]) cands[nc++] = {0.5 * (cuts[i] + cuts[i + 1]), 3};
   }

@@ -30,7 +30,8 @@ namespace delmesh::detail {
 namespace {
 
 constexpr std::uint32_t kNone = 0xffffffffu;
-constexpr std::uint32_t kWild = 0xffffffffu;  // label of a collinear (zero-area) face
+constexpr std::uint32_t kWild = 0xffffffffu;     // label of a collinear (zero-area) face
+constexpr std::uint32_t kUnknown = 0xfffffffeu;  // an input face not labelled yet
 
 // An input constraint edge [a, b]; its pieces (subedges) share it.
 struct Segment {
@@ -214,7 +215,7 @@ class Conformer {
 public:
   Conformer(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
       : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
-  void run(const std::function<void()>& check_faces);
+  void run(const std::function<void(Face)>& check_face);
 
 private:
   [[nodiscard]] bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
@@ -222,19 +223,24 @@ private:
     if (m_.is_boundary(e) && !check_boundary()) return false;
     return !is_locally_delaunay(m_, pos_, e);
   }
-  [[nodiscard]] std::uint32_t label(Halfedge h) const {
-    return label_[m_.face(h).idx()];
-  }
+  std::uint32_t label(Halfedge h) { return resolve(m_.face(h).idx()); }
   [[nodiscard]] bool surface_swaps_allowed() const {
     return !opt_.preserve_geometry && opt_.feature_threshold <= 1.0 &&
            rep_.surface_swaps < max_surface_swaps_;
   }
   // Flipping e keeps the surface: both faces in one region, or e is the
   // straight-angle edge of a collinear face (its apex lies on e).
-  [[nodiscard]] bool planar_flip(Edge e) const;
+  [[nodiscard]] bool planar_flip(Edge e);
   [[nodiscard]] bool surface_flip(Edge e) const;
 
-  void label_regions();
+  std::uint32_t resolve(std::uint32_t f);
+  [[nodiscard]] bool joins_region(Edge e) const;
+  [[nodiscard]] double shortest_edge_at(Vertex v) const;
+  // Records v's shortest input edge before an operation changes its star.
+  void record_input_edges(Vertex v) {
+    if (v.idx() < input_min_edge_.size() && std::isnan(input_min_edge_[v.idx()]))
+      input_min_edge_[v.idx()] = shortest_edge_at(v);
+  }
   void grow() {
     detail::grow_to(label_, m_.num_faces(), kWild);
     detail::grow_to(segment_, m_.num_edges(), kNone);
@@ -284,10 +290,13 @@ private:
   Positions& pos_;
   const MakeDelaunayOptions& opt_;
   MakeDelaunayReport& rep_;
-  std::vector<std::uint32_t> label_;    // per face: region id, or kWild
+  std::vector<std::uint32_t> label_;    // per face: region id, kWild or kUnknown
   std::vector<std::uint32_t> segment_;  // per edge: index into segments_, or kNone
   std::vector<Segment> segments_;
-  std::vector<double> input_min_edge_;  // per input vertex: its shortest edge
+  // Per input vertex: its shortest input edge, recorded before the first
+  // operation that changes its star (NaN until then: the star is the input's).
+  std::vector<double> input_min_edge_;
+  std::vector<std::uint32_t> region_stack_;
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> planar_;  // planar flips to do (order is irrelevant)
   std::priority_queue<QueueEntry> surface_;  // surface-moving swaps, largest excess first
@@ -301,7 +310,7 @@ private:
   double t_flip_ = 0.0, t_split_ = 0.0;
 };
 
-bool Conformer::planar_flip(Edge e) const {
+bool Conformer::planar_flip(Edge e) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
   const std::uint32_t l0 = label(h), l1 = label(t);
   if (l0 != kWild && l1 != kWild) return l0 == l1;
@@ -319,56 +328,52 @@ bool Conformer::surface_flip(Edge e) const {
   return dot >= opt_.feature_threshold;
 }
 
-// Union of faces across edges whose four vertices are exactly coplanar and
-// whose two faces are not folded onto each other.
-void Conformer::label_regions() {
-  const std::size_t nf = m_.num_faces();
-  std::vector<std::uint32_t> parent(nf);
-  // Collinear faces are found lazily: every interior edge of one is coplanar
-  // (orient3d == 0), and one with no interior edge is never flipped.
-  std::vector<char> wild(nf, 2);  // 2: not known yet
-  auto is_wild = [&](std::uint32_t f) {
-    if (wild[f] == 2) {
-      const auto v = m_.face_vertices(Face(f));
-      wild[f] = collinear(pos_[v[0]], pos_[v[1]], pos_[v[2]]);
+// Regions: the faces joined by edges whose four vertices are exactly coplanar
+// and whose two faces are not folded onto each other. A face's region is
+// found the first time it is asked for (an NLD edge beside it, an operation on
+// it), by a search from it: every operation asks for the faces it changes
+// first, so the faces not asked for yet are untouched input faces, and the
+// search sees the input's edges. A region is found whole the first time any
+// of its faces is asked for, so this is the partition of the input into
+// regions, computed only where the refinement goes.
+bool Conformer::joins_region(Edge e) const {
+  if (m_.is_boundary(e)) return false;
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  const Vec3& p = pos_[m_.tail(h)];
+  const Vec3& q = pos_[m_.tip(h)];
+  const Vec3& u = pos_[m_.tip(m_.next(h))];
+  const Vec3& v = pos_[m_.tip(m_.next(t))];
+  if (orient3d(p, q, u, v) != Sign::zero) return false;
+  // Collinear faces join no region: every interior edge of one is coplanar.
+  if (collinear(p, q, u) || collinear(q, p, v)) return false;
+  // Not folded: (p, q, u) and (q, p, v) turn the same way seen from a point
+  // off their common plane.
+  const Vec3 r = p + (q - p).cross(u - p);
+  const Sign s0 = orient3d(p, q, u, r);
+  return s0 != Sign::zero && orient3d(q, p, v, r) == s0;
+}
+
+std::uint32_t Conformer::resolve(std::uint32_t f) {
+  if (label_[f] != kUnknown) return label_[f];
+  const auto fv = m_.face_vertices(Face(f));
+  if (collinear(pos_[fv[0]], pos_[fv[1]], pos_[fv[2]])) return label_[f] = kWild;
+  const std::uint32_t id = next_label_++;
+  label_[f] = id;
+  region_stack_.assign(1, f);
+  while (!region_stack_.empty()) {
+    const Face g(region_stack_.back());
+    region_stack_.pop_back();
+    Halfedge h = m_.halfedge(g);
+    for (int k = 0; k < 3; ++k, h = m_.next(h)) {
+      const Halfedge t = HalfedgeMesh::twin(h);
+      if (m_.is_boundary(t)) continue;
+      const std::uint32_t n = m_.face(t).idx();
+      if (label_[n] != kUnknown || !joins_region(HalfedgeMesh::edge(h))) continue;
+      label_[n] = id;
+      region_stack_.push_back(n);
     }
-    return wild[f] == 1;
-  };
-  for (std::size_t f = 0; f < nf; ++f) parent[f] = static_cast<std::uint32_t>(f);
-  auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) {
-      parent[x] = parent[parent[x]];
-      x = parent[x];
-    }
-    return x;
-  };
-  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
-    const Edge e(static_cast<std::uint32_t>(i));
-    if (m_.is_boundary(e)) continue;
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
-    const std::uint32_t f0 = m_.face(h).idx(), f1 = m_.face(t).idx();
-    const Vec3& p = pos_[m_.tail(h)];
-    const Vec3& q = pos_[m_.tip(h)];
-    const Vec3& u = pos_[m_.tip(m_.next(h))];
-    const Vec3& v = pos_[m_.tip(m_.next(t))];
-    if (orient3d(p, q, u, v) != Sign::zero) continue;
-    if (is_wild(f0) || is_wild(f1)) continue;
-    // Not folded: (p, q, u) and (q, p, v) turn the same way seen from a point
-    // off their common plane.
-    const Vec3 r = p + (q - p).cross(u - p);
-    const Sign s0 = orient3d(p, q, u, r);
-    if (s0 == Sign::zero || orient3d(q, p, v, r) != s0) continue;
-    const std::uint32_t a = find(f0), b = find(f1);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
-  label_.assign(nf, kWild);
-  std::vector<std::uint32_t> id(nf, kNone);
-  for (std::size_t f = 0; f < nf; ++f) {
-    if (wild[f] == 1) continue;
-    const std::uint32_t root = find(static_cast<std::uint32_t>(f));
-    if (id[root] == kNone) id[root] = next_label_++;
-    label_[f] = id[root];
-  }
+  return id;
 }
 
 void Conformer::consider(Edge e) {
@@ -398,6 +403,12 @@ void Conformer::consider_quad(Edge e) {
 void Conformer::flip(Edge e, bool surface) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
   const std::uint32_t f0 = m_.face(h).idx(), f1 = m_.face(t).idx();
+  (void)resolve(f0);
+  (void)resolve(f1);
+  for (const Halfedge g : {h, t}) {
+    record_input_edges(m_.tail(g));
+    record_input_edges(m_.tip(m_.next(g)));
+  }
   const double area_old = surface ? face_area(m_, pos_, Face(f0)) + face_area(m_, pos_, Face(f1)) : 0;
   m_.flip(e);
   if (surface) area_change_ += face_area(m_, pos_, Face(f0)) + face_area(m_, pos_, Face(f1)) - area_old;
@@ -423,6 +434,10 @@ void Conformer::split_at(Edge e, const Vec3& x) {
   const Vertex c = side0 ? m_.tip(m_.next(h0)) : Vertex();
   const std::uint32_t l0 = side0 ? label(h0) : kWild, l1 = side1 ? label(h1) : kWild;
   const std::uint32_t seg = segment_[e.idx()];
+  record_input_edges(a);
+  record_input_edges(b);
+  if (side0) record_input_edges(c);
+  if (side1) record_input_edges(m_.tip(m_.next(h1)));
   const Vertex mid = m_.tip(split_edge(m_, pos_, e, x));
   ++ops_;
   grow();
@@ -456,17 +471,24 @@ void Conformer::split_planar(Edge e) {
   split_at(e, x);
 }
 
+double Conformer::shortest_edge_at(Vertex v) const {
+  // One square root: it is monotone, so this is the shortest of the norms.
+  double shortest = std::numeric_limits<double>::infinity();
+  const Halfedge start = m_.halfedge(v);
+  Halfedge h = start;
+  do {
+    shortest = std::min(shortest, (pos_[m_.tip(h)] - pos_[v]).squaredNorm());
+    h = m_.rotate_cw(h);
+  } while (h != start);
+  return std::sqrt(shortest);
+}
+
 Segment Conformer::make_segment(Vertex a, Vertex b) const {
+  // An input vertex's radius comes from its shortest input edge; a new
+  // vertex's from its shortest edge now.
   auto radius = [&](Vertex v) {
-    if (v.idx() < input_min_edge_.size()) return kFreeRadius * input_min_edge_[v.idx()];
-    double shortest = std::numeric_limits<double>::infinity();
-    const Halfedge start = m_.halfedge(v);
-    Halfedge h = start;
-    do {
-      shortest = std::min(shortest, (pos_[m_.tip(h)] - pos_[v]).norm());
-      h = m_.rotate_cw(h);
-    } while (h != start);
-    return kFreeRadius * shortest;
+    const bool recorded = v.idx() < input_min_edge_.size() && !std::isnan(input_min_edge_[v.idx()]);
+    return kFreeRadius * (recorded ? input_min_edge_[v.idx()] : shortest_edge_at(v));
   };
   return {a, b, radius(a), radius(b)};
 }
@@ -776,7 +798,7 @@ void Conformer::drain() {
   switch_to(!splitting);
 }
 
-void Conformer::run(const std::function<void()>& check_faces) {
+void Conformer::run(const std::function<void(Face)>& check_face) {
   const auto t_start = Clock::now();
   rep_.conforming = true;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
@@ -793,31 +815,17 @@ void Conformer::run(const std::function<void()>& check_faces) {
   stamp_.reserve(ne + 3 * (nv / 5) + 1024);
 
   auto t0 = Clock::now();
-  // Region labels on one thread, statistics and the exact scan for NLD edges
-  // on the other; the NLD edges are queued once the labels exist.
+  // Regions and input edge lengths are found where the refinement needs them.
+  label_.assign(nf, kUnknown);
+  segment_.assign(ne, kNone);
+  input_min_edge_.assign(nv, std::numeric_limits<double>::quiet_NaN());
   SurfaceStats stats;
   std::vector<std::uint32_t> nld;
-  run_both(
-      m_.num_edges(),
-      [&] {
-        check_faces();
-        label_regions();
-        segment_.assign(m_.num_edges(), kNone);
-        input_min_edge_.assign(m_.num_vertices(), std::numeric_limits<double>::infinity());
-        for (std::size_t i = 0; i < m_.num_edges(); ++i) {
-          const Halfedge h = HalfedgeMesh::halfedge(Edge(static_cast<std::uint32_t>(i)), 0);
-          const double l = (pos_[m_.tip(h)] - pos_[m_.tail(h)]).norm();
-          double& x = input_min_edge_[m_.tail(h).idx()];
-          double& y = input_min_edge_[m_.tip(h).idx()];
-          x = std::min(x, l);
-          y = std::min(y, l);
-        }
-      },
-      [&] {
-        ScanResult scan = scan_mesh_serial(m_, pos_, check_boundary());
-        stats = scan.stats;
-        nld = std::move(scan.nld);
-      });
+  {
+    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face});
+    stats = scan.stats;
+    nld = std::move(scan.nld);
+  }
   rep_.nld_edges_before = nld.size();
   for (std::uint32_t e : nld) consider(Edge(e));
   rep_.angles_before = stats.angles;
@@ -830,7 +838,7 @@ void Conformer::run(const std::function<void()>& check_faces) {
     if (planar_.empty() && surface_.empty() && splits_.empty()) {
       if (rep_.passes == 0) break;
       t0 = Clock::now();
-      const ScanResult scan = scan_mesh(m_, pos_, check_boundary());
+      const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
       const std::size_t missed = scan.nld.size();
       for (std::uint32_t e : scan.nld) consider(Edge(e));
       stats = scan.stats;
@@ -880,8 +888,8 @@ void Conformer::run(const std::function<void()>& check_faces) {
 }  // namespace
 
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
-                    MakeDelaunayReport& report, const std::function<void()>& check_faces) {
-  Conformer(mesh, positions, options, report).run(check_faces);
+                    MakeDelaunayReport& report, const std::function<void(Face)>& check_face) {
+  Conformer(mesh, positions, options, report).run(check_face);
 }
 
 }  // namespace delmesh::detail

@@ -48,9 +48,9 @@ void run_both(std::size_t size, A&& a, B&& b) {
 }
 
 // Fills `report` (all but seconds_total) like make_delaunay's own runner.
-// `check_faces` (it throws InputError on a face no split can repair) runs
-// alongside the first scan, before anything is changed.
+// `check_face` (it throws InputError on a face no split can repair) is called
+// by the first scan (see ScanOptions), before anything is changed.
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
-                    MakeDelaunayReport& report, const std::function<void()>& check_faces);
+                    MakeDelaunayReport& report, const std::function<void(Face)>& check_face);
 
 }  // namespace delmesh::detail

@@ -4,6 +4,7 @@
 
 #include "delmesh/delaunay/make_delaunay.h"
 
+#include <cstdio>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -41,7 +42,7 @@ public:
   Runner(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
       : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
 
-  void run(const std::function<void()>& check_faces);
+  void run(const std::function<void(Face)>& check_face);
 
 private:
   bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
@@ -258,7 +259,7 @@ std::size_t Runner::refine_phase() {
   return count;
 }
 
-void Runner::run(const std::function<void()>& check_faces) {
+void Runner::run(const std::function<void(Face)>& check_face) {
   const auto t_start = Clock::now();
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   stamp_.assign(m_.num_edges(), 0);
@@ -267,7 +268,7 @@ void Runner::run(const std::function<void()>& check_faces) {
   auto t0 = Clock::now();
   SurfaceStats stats;
   {
-    ScanResult scan = scan_mesh(m_, pos_, check_boundary(), check_faces);
+    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face});
     rep_.nld_edges_before = scan.nld.size();
     for (std::uint32_t e : scan.nld) consider(Edge(e));
     stats = scan.stats;
@@ -285,7 +286,7 @@ void Runner::run(const std::function<void()>& check_faces) {
       // computed alongside and kept if the scan finds nothing.
       if (rep_.passes == 0) break;  // the initial scan found nothing
       t0 = Clock::now();
-      const ScanResult scan = scan_mesh(m_, pos_, check_boundary());
+      const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
       const std::size_t missed = scan.nld.size();
       for (std::uint32_t e : scan.nld) consider(Edge(e));
       stats = scan.stats;
@@ -336,7 +337,8 @@ void Runner::run(const std::function<void()>& check_faces) {
 
 // Inputs the algorithm cannot take, found before anything is changed:
 // check_positions first (the predicates need finite coordinates), then
-// check_faces, which the runners run alongside their first scan.
+// check_face, which the runners' first scan calls for every face with a corner
+// that is not certainly acute (every degenerate face has one).
 void check_positions(const HalfedgeMesh& m, const Positions& pos) {
   if (pos.size() != m.num_vertices())
     throw InputError(fmt::format("{} positions for {} vertices", pos.size(), m.num_vertices()));
@@ -345,40 +347,39 @@ void check_positions(const HalfedgeMesh& m, const Positions& pos) {
       throw InputError(fmt::format("vertex {} has a non-finite coordinate", i));
 }
 
-void check_faces(const HalfedgeMesh& m, const Positions& pos, BoundaryMode mode, bool conforming) {
-  for (std::size_t i = 0; i < m.num_faces(); ++i) {
-    const Face f(static_cast<std::uint32_t>(i));
-    const auto v = m.face_vertices(f);
-    const Vec3 &a = pos[v[0]], &b = pos[v[1]], &c = pos[v[2]];
-    if (a == b || b == c || a == c)
+void check_face(const HalfedgeMesh& m, const Positions& pos, Face f, BoundaryMode mode,
+                bool conforming) {
+  const std::uint32_t i = f.idx();
+  const auto v = m.face_vertices(f);
+  const Vec3 &a = pos[v[0]], &b = pos[v[1]], &c = pos[v[2]];
+  if (a == b || b == c || a == c)
+    throw InputError(fmt::format(
+        "face {} ({}, {}, {}) is degenerate: two of its vertices have the same position", i,
+        v[0].idx(), v[1].idx(), v[2].idx()));
+  if (!collinear(a, b, c)) return;
+  // A collinear face is repaired by swapping the edge opposite its straight
+  // angle away; where that edge is a boundary edge (split mode) or cannot be
+  // swapped (its opposing edge exists), every split point would coincide
+  // with the apex, so the face is refused.
+  Halfedge h = m.halfedge(f);
+  for (int k = 0; k < 3; ++k, h = m.next(h)) {
+    const Vertex apex = m.tip(m.next(h));
+    if (cot_sign(pos[m.tail(h)], pos[m.tip(h)], pos[apex]) != Sign::negative) continue;
+    const Edge opposite = HalfedgeMesh::edge(h);
+    const bool on_boundary = m.is_boundary(opposite);
+    if (on_boundary && mode == BoundaryMode::keep) continue;
+    // The geometry-preserving flip of that edge needs a real face beside it.
+    const bool beside_collinear =
+        conforming && !on_boundary && [&] {
+          const Halfedge t = HalfedgeMesh::twin(h);
+          return collinear(pos[m.tail(t)], pos[m.tip(t)], pos[m.tip(m.next(t))]);
+        }();
+    if (on_boundary || !m.can_flip(opposite) || beside_collinear)
       throw InputError(fmt::format(
-          "face {} ({}, {}, {}) is degenerate: two of its vertices have the same position", i,
-          v[0].idx(), v[1].idx(), v[2].idx()));
-    if (!collinear(a, b, c)) continue;
-    // A collinear face is repaired by swapping the edge opposite its straight
-    // angle away; where that edge is a boundary edge (split mode) or cannot be
-    // swapped (its opposing edge exists), every split point would coincide
-    // with the apex, so the face is refused.
-    Halfedge h = m.halfedge(f);
-    for (int k = 0; k < 3; ++k, h = m.next(h)) {
-      const Vertex apex = m.tip(m.next(h));
-      if (cot_sign(pos[m.tail(h)], pos[m.tip(h)], pos[apex]) != Sign::negative) continue;
-      const Edge opposite = HalfedgeMesh::edge(h);
-      const bool on_boundary = m.is_boundary(opposite);
-      if (on_boundary && mode == BoundaryMode::keep) continue;
-      // The geometry-preserving flip of that edge needs a real face beside it.
-      const bool beside_collinear =
-          conforming && !on_boundary && [&] {
-            const Halfedge t = HalfedgeMesh::twin(h);
-            return collinear(pos[m.tail(t)], pos[m.tip(t)], pos[m.tip(m.next(t))]);
-          }();
-      if (on_boundary || !m.can_flip(opposite) || beside_collinear)
-        throw InputError(fmt::format(
-            "face {} ({}, {}, {}) is degenerate: vertex {} lies on its {} edge ({}, {}), which "
-            "cannot be swapped, so no split can make that edge Delaunay",
-            i, v[0].idx(), v[1].idx(), v[2].idx(), apex.idx(), on_boundary ? "boundary" : "interior",
-            m.tail(h).idx(), m.tip(h).idx()));
-    }
+          "face {} ({}, {}, {}) is degenerate: vertex {} lies on its {} edge ({}, {}), which "
+          "cannot be swapped, so no split can make that edge Delaunay",
+          i, v[0].idx(), v[1].idx(), v[2].idx(), apex.idx(), on_boundary ? "boundary" : "interior",
+          m.tail(h).idx(), m.tip(h).idx()));
   }
 }
 
@@ -406,8 +407,8 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   const bool conforming = options.preserve_geometry ||
                           options.feature_threshold != -std::numeric_limits<double>::infinity();
   check_positions(mesh, positions);
-  const std::function<void()> faces = [&] {
-    check_faces(mesh, positions, options.boundary, conforming);
+  const std::function<void(Face)> faces = [&](Face f) {
+    check_face(mesh, positions, f, options.boundary, conforming);
   };
   MakeDelaunayReport rep;
   if (conforming) {

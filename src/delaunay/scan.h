@@ -16,17 +16,19 @@ struct ScanResult {
   SurfaceStats stats;              ///< of the whole mesh
 };
 
+struct ScanOptions {
+  bool check_boundary = true;  ///< boundary edges with an obtuse corner are NLD
+  /// Called, in increasing order on each thread, for every face with a corner
+  /// that is not certainly acute: a superset of the degenerate faces (two
+  /// vertices at one point, or three on a line). An exception stops the
+  /// scan; it is rethrown once both threads finish, the lower faces' first.
+  std::function<void(Face)> check_face;
+};
+
 /// Every edge that is not locally Delaunay by the exact predicate (boundary
 /// edges only if `check_boundary`: obtuse opposite angle), and the face
-/// statistics, in one pass over the faces: each edge is decided from the face
-/// of its halfedge 0, or from its one face if that halfedge is a boundary.
-/// Meshes with more than 20000 edges are split between two threads; `also`
-/// (if set) runs on the first before its half. Exceptions from `also` are
-/// rethrown after both halves finish.
-ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, bool check_boundary,
-                     const std::function<void()>& also = {});
-
-/// The same over one thread, for a caller that runs other work beside it.
-ScanResult scan_mesh_serial(const HalfedgeMesh& mesh, const Positions& pos, bool check_boundary);
+/// statistics, in one pass over the faces. Meshes with more than 20000 edges
+/// are split between two threads.
+ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanOptions& options);
 
 }  // namespace delmesh::detail

@@ -15,14 +15,13 @@
 #include <cmath>
 #include <limits>
 
+#include "geometry/filter.h"
+
 namespace delmesh {
 namespace {
 
-constexpr double kEps = 0x1p-53;  // unit roundoff of double
-// Magnitudes outside [kTiny, kHuge] go exact: the relative bounds assume no
-// underflow and no overflow in any intermediate.
-constexpr double kTiny = 1e-90;
-constexpr double kHuge = 1e90;
+using detail::in_range;
+using detail::kEps;
 
 thread_local PredicateCounters counters;
 
@@ -32,8 +31,6 @@ Sign sign_of(const mpq_class& x) {
   return s > 0 ? Sign::positive : (s < 0 ? Sign::negative : Sign::zero);
 }
 int as_int(Sign s) { return static_cast<int>(s); }
-
-bool in_range(double abs_value) { return abs_value >= kTiny && abs_value <= kHuge; }
 
 struct ExactVec {
   mpq_class x, y, z;

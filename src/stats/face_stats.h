@@ -8,13 +8,18 @@
 #include <numbers>
 
 #include "delmesh/stats/angle_stats.h"
+#include "geometry/filter.h"
 
 namespace delmesh::detail {
 
 class FaceStatsAccumulator {
 public:
-  /// Face with halfedges h0, h1, h2 (h0 runs a -> b, h1 b -> c).
-  void add(Halfedge h0, Halfedge h1, Halfedge h2, const Vec3& a, const Vec3& b, const Vec3& c) {
+  /// Face with halfedges h0, h1, h2 (h0 runs a -> b, h1 b -> c). Returns a
+  /// mask of the corners that are certainly acute by the exact sign of their
+  /// cosine (bit k: the corner opposite hk), for the scan that decides which
+  /// edges cannot be NLD: an edge is NLD only beside a corner that is not.
+  unsigned add(Halfedge h0, Halfedge h1, Halfedge h2, const Vec3& a, const Vec3& b,
+               const Vec3& c) {
     // Corners are classified by their signed squared cosine d |d| / (l1 l2),
     // which orders like the cosine, with one division and no sqrt; only the
     // extreme corners get an accurate atan2 angle at the end.
@@ -24,8 +29,13 @@ public:
     // Corner opposite halfedge h: at c for h0 (between ca and -bc), etc.
     const double ds[3] = {-ca.dot(bc), -ab.dot(ca), -bc.dot(ab)};
     const double ls[3] = {lca * lbc, lab * lca, lbc * lab};
+    // The same dots on absolute products: the filter bound of cot_sign.
+    const double dabs[3] = {ca.cwiseProduct(bc).cwiseAbs().sum(), ab.cwiseProduct(ca).cwiseAbs().sum(),
+                            bc.cwiseProduct(ab).cwiseAbs().sum()};
     const Halfedge hs[3] = {h0, h1, h2};
+    unsigned acute = 0;
     for (int k = 0; k < 3; ++k) {
+      acute |= static_cast<unsigned>(dot_certainly_positive(ds[k], dabs[k])) << k;
       const double d = ds[k], l = ls[k];
       // A zero-length side: angle 0.
       const double key = (l > 0 && std::isfinite(l)) ? d * std::abs(d) / l : 1.0;
@@ -42,6 +52,7 @@ public:
     }
     add_area(0.5 * ab.cross(bc).norm());
     ++faces_;
+    return acute;
   }
 
   /// Adds the faces of `o` (another range of the same mesh).

@@ -4,5 +4,8 @@ delmesh_add_test(delaunay_tests
   check_test.cpp
   planar_oracle_test.cpp
   properties_test.cpp
-  preserve_geometry_test.cpp)
+  preserve_geometry_test.cpp
+  scan_test.cpp)
 target_include_directories(delaunay_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# scan_test.cpp checks an internal pass (src/delaunay/scan.h).
+target_include_directories(delaunay_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

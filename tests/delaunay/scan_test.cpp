@@ -1,0 +1,146 @@
+// The fused scan (src/delaunay/scan.cpp) runs the exact predicate only beside
+// corners that are not certainly acute. Checked against the predicate on every
+// edge, on meshes with exact right angles and with ties one ulp away.
+
+#include "delaunay/scan.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include "delmesh/generate/generate.h"
+#include "delmesh/geometry/predicates.h"
+#include "support/fixtures.h"
+
+namespace delmesh {
+namespace {
+
+std::vector<std::uint32_t> every_edge(const HalfedgeMesh& m, const Positions& pos,
+                                      bool check_boundary) {
+  std::vector<std::uint32_t> nld;
+  for (std::size_t i = 0; i < m.num_edges(); ++i) {
+    const Edge e(static_cast<std::uint32_t>(i));
+    if (m.is_boundary(e) && !check_boundary) continue;
+    if (!is_locally_delaunay(m, pos, e)) nld.push_back(e.idx());
+  }
+  return nld;
+}
+
+void expect_scan_matches(const IndexedMesh& in) {
+  const auto m = test::build(in);
+  for (const bool check_boundary : {true, false}) {
+    SCOPED_TRACE(check_boundary ? "boundary checked" : "boundary kept");
+    const detail::ScanResult scan = detail::scan_mesh(m.mesh, m.positions, {check_boundary, {}});
+    EXPECT_EQ(scan.nld, every_edge(m.mesh, m.positions, check_boundary));
+    const SurfaceStats plain = surface_stats(m.mesh, m.positions);
+    EXPECT_EQ(scan.stats.angles.corners, plain.angles.corners);
+    EXPECT_EQ(scan.stats.angles.min_deg, plain.angles.min_deg);
+    EXPECT_EQ(scan.stats.angles.max_deg, plain.angles.max_deg);
+    EXPECT_EQ(scan.stats.angles.pct_below_30, plain.angles.pct_below_30);
+    EXPECT_EQ(scan.stats.angles.pct_above_120, plain.angles.pct_above_120);
+    EXPECT_NEAR(scan.stats.area, plain.area, 1e-12 * plain.area);
+  }
+}
+
+// A planar n x n grid of unit squares, each cut along a diagonal: every corner
+// of 90 degrees is an exact tie for its edge's sum. `wiggle` moves every
+// interior vertex by that many ulps, alternately, so that sums lie one or two
+// ulps either side of pi.
+IndexedMesh grid(int n, int wiggle) {
+  IndexedMesh g;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      double x = i, y = j;
+      if (wiggle != 0 && i > 0 && j > 0 && i < n && j < n) {
+        const double dir = ((i + j) % 2 == 0) ? 1.0 : -1.0;
+        for (int k = 0; k < wiggle; ++k) x = std::nextafter(x, dir * 1e9);
+        if ((i * 7 + j) % 3 == 0) y = std::nextafter(y, -dir * 1e9);
+      }
+      g.positions.emplace_back(x, y, 0.0);
+    }
+  }
+  auto at = [n](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      if ((i + j) % 2 == 0) {
+        g.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+        g.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      } else {
+        g.triangles.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+        g.triangles.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+    }
+  }
+  return g;
+}
+
+TEST(Scan, MatchesThePredicateOnEveryEdgeOfEveryFamily) {
+  for (const Family family : all_families()) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      SCOPED_TRACE(::testing::Message() << to_string(family) << " seed " << seed);
+      expect_scan_matches(generate(family, {.seed = seed}));
+    }
+  }
+}
+
+TEST(Scan, MatchesThePredicateOnTwoThreads) {
+  // Above the size where the scan splits over two threads.
+  const IndexedMesh in = generate(Family::planar_random, {.seed = 3, .target_faces = 30000});
+  ASSERT_GT(in.triangles.size(), 20000u);
+  expect_scan_matches(in);
+}
+
+TEST(Scan, RightAnglesAndUlpTies) {
+  for (const int wiggle : {0, 1, 2}) {
+    SCOPED_TRACE(::testing::Message() << "wiggle " << wiggle);
+    const IndexedMesh g = grid(40, wiggle);
+    expect_scan_matches(g);
+    if (wiggle == 0) {
+      // Every diagonal is an exact tie (two right angles): Delaunay.
+      const auto m = test::build(g);
+      EXPECT_TRUE(detail::scan_mesh(m.mesh, m.positions, {true, {}}).nld.empty());
+    }
+  }
+}
+
+TEST(Scan, VisitsEveryFaceWithACornerNotSurelyAcute) {
+  const IndexedMesh in = generate(Family::planar_random, {.seed = 5});
+  const auto m = test::build(in);
+  std::mutex lock;
+  std::set<std::uint32_t> visited;
+  detail::ScanOptions opt;
+  opt.check_face = [&](Face f) {
+    const std::lock_guard<std::mutex> g(lock);
+    visited.insert(f.idx());
+  };
+  (void)detail::scan_mesh(m.mesh, m.positions, opt);
+  std::size_t needed = 0;
+  for (std::size_t i = 0; i < m.mesh.num_faces(); ++i) {
+    const Face f(static_cast<std::uint32_t>(i));
+    Halfedge h = m.mesh.halfedge(f);
+    bool surely_acute = true;
+    for (int k = 0; k < 3; ++k, h = m.mesh.next(h))
+      surely_acute &= cot_sign(m.positions[m.mesh.tail(h)], m.positions[m.mesh.tip(h)],
+                               m.positions[m.mesh.tip(m.mesh.next(h))]) == Sign::positive;
+    if (!surely_acute) {
+      ++needed;
+      EXPECT_TRUE(visited.count(f.idx())) << "face " << i;
+    }
+  }
+  EXPECT_GT(needed, 0u);  // planar_random has obtuse corners
+}
+
+TEST(Scan, RethrowsFromTheFaceCheck) {
+  const IndexedMesh in = generate(Family::planar_random, {.seed = 2, .target_faces = 30000});
+  const auto m = test::build(in);
+  detail::ScanOptions opt;
+  opt.check_face = [](Face) { throw std::runtime_error("refused"); };
+  EXPECT_THROW((void)detail::scan_mesh(m.mesh, m.positions, opt), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace delmesh

@@ -107,7 +107,8 @@ int run_make(const MakeArgs& args) {
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
   ProgressPrinter progress(!args.quiet, clock);
-  options.on_pass = [&progress](const PassProgress& p) { progress.on_pass(p); };
+  // Without progress, no callback: the library then skips the per-pass area.
+  if (!args.quiet) options.on_pass = [&progress](const PassProgress& p) { progress.on_pass(p); };
 
   Timings timings;
   LoadedMesh loaded;

@@ -55,9 +55,18 @@ private:
 
   Blocked blocked_reason(Edge e) const;
 
-  // Queue e for a swap (interior, not blocked) or for refinement.
+  // Queue e for a swap (interior, not blocked) or for refinement. Every change
+  // to e's faces comes here, so a queue entry whose stamp is current is for an
+  // edge still NLD: an LD edge's entry is made stale.
   void consider(Edge e) {
-    if (!needs_work(e)) return;
+    if (!needs_work(e)) {
+      if (e.idx() < stamp_.size()) ++stamp_[e.idx()];
+      return;
+    }
+    queue(e);
+  }
+  // Queue an edge known to need work (found by a scan).
+  void queue(Edge e) {
     const Blocked b = blocked_reason(e);
     if (b == Blocked::none) {
       push(e);
@@ -118,7 +127,7 @@ std::size_t Runner::swap_phase() {
     heap_.pop();
     const Edge e(top.edge);
     if (top.stamp != stamp_[top.edge]) continue;  // stale
-    if (!needs_work(e)) continue;
+    DELMESH_ASSERT(needs_work(e));
     if (blocked_reason(e) != Blocked::none) {
       refine_.push_back(e.idx());
       continue;
@@ -270,7 +279,7 @@ void Runner::run(const std::function<void(Face)>& check_face) {
   {
     ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face});
     rep_.nld_edges_before = scan.nld.size();
-    for (std::uint32_t e : scan.nld) consider(Edge(e));
+    for (std::uint32_t e : scan.nld) queue(Edge(e));
     stats = scan.stats;
   }
   rep_.angles_before = stats.angles;
@@ -288,7 +297,7 @@ void Runner::run(const std::function<void(Face)>& check_face) {
       t0 = Clock::now();
       const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
       const std::size_t missed = scan.nld.size();
-      for (std::uint32_t e : scan.nld) consider(Edge(e));
+      for (std::uint32_t e : scan.nld) queue(Edge(e));
       stats = scan.stats;
       rep_.seconds_verify += seconds_since(t0);
       stats_current = missed == 0;

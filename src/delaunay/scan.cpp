@@ -1,36 +1,44 @@
 #include "scan.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 
-#include "conforming.h"
 #include "delmesh/geometry/predicates.h"
 #include "stats/face_stats.h"
 
 namespace delmesh::detail {
 namespace {
 
-struct alignas(64) Partial {
-  std::vector<std::uint32_t> nld;
+// Faces per chunk: small enough that a thread starting late (waking the
+// second core took up to 2 ms in a fresh process here) only means the other
+// takes more chunks; large enough that the per-chunk results cost nothing.
+constexpr std::size_t kChunk = 4096;
+
+// One chunk's statistics, or the exception its face check threw. Written once
+// per chunk, a cache line each (per-face writes to neighbouring results made
+// the scans 40 % slower through false sharing).
+struct alignas(64) ChunkResult {
   FaceStatsAccumulator stats;
+  std::exception_ptr error;
 };
 
-// Accumulates in locals and writes `out` once: the two threads' results sit
-// side by side, and per-face writes to them would share a cache line.
-//
 // An edge can be NLD only beside a corner whose cosine is not certainly
 // positive (cot(alpha) + cot(beta) < 0 needs a negative term; a boundary
 // edge needs an obtuse corner), so the predicate runs only for edges beside
 // such a corner, from that corner's face; the statistics compute the corner
 // dots anyway. An edge with two such corners is decided from both faces and
-// listed once by `finish`.
+// listed once by scan_mesh.
 void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& opt,
-                std::size_t begin, std::size_t end, Partial& result) {
-  Partial out;
+                std::size_t begin, std::size_t end, FaceStatsAccumulator& stats_out,
+                std::vector<std::uint32_t>& nld) {
+  FaceStatsAccumulator stats;
   for (std::size_t f = begin; f < end; ++f) {
     const Halfedge hs[3] = {m.halfedge(Face(static_cast<std::uint32_t>(f))), m.next(hs[0]),
                             m.next(hs[1])};
     const Vec3* v[3] = {&pos[m.tail(hs[0])], &pos[m.tip(hs[0])], &pos[m.tip(hs[1])]};
-    const unsigned acute = out.stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
+    const unsigned acute = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
     if (acute == 0b111u) continue;
     // Degenerate faces have a corner that is not certainly acute too.
     if (opt.check_face) opt.check_face(Face(static_cast<std::uint32_t>(f)));
@@ -45,34 +53,52 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
       } else {
         ld = delaunay_sign(p, q, u, pos[m.tip(m.next(t))]) != Sign::negative;
       }
-      if (!ld) out.nld.push_back(HalfedgeMesh::edge(h).idx());
+      if (!ld) nld.push_back(HalfedgeMesh::edge(h).idx());
     }
   }
-  result = std::move(out);
-}
-
-ScanResult finish(const HalfedgeMesh& m, const Positions& pos, Partial& a, const Partial* b) {
-  ScanResult r;
-  if (b != nullptr) {
-    a.stats.merge(b->stats);
-    a.nld.insert(a.nld.end(), b->nld.begin(), b->nld.end());
-  }
-  std::sort(a.nld.begin(), a.nld.end());  // the order of an edge-by-edge scan
-  a.nld.erase(std::unique(a.nld.begin(), a.nld.end()), a.nld.end());
-  r.nld = std::move(a.nld);
-  r.stats = a.stats.finish(m, pos);
-  return r;
+  stats_out = stats;
 }
 
 }  // namespace
 
 ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanOptions& options) {
   const std::size_t nf = mesh.num_faces();
-  Partial first, second;
-  run_both(
-      mesh.num_edges(), [&] { scan_faces(mesh, pos, options, 0, nf / 2, first); },
-      [&] { scan_faces(mesh, pos, options, nf / 2, nf, second); });
-  return finish(mesh, pos, first, &second);
+  const std::size_t num_chunks = (nf + kChunk - 1) / kChunk;
+  std::vector<ChunkResult> chunks(num_chunks);
+  std::atomic<std::size_t> next{0};
+  std::vector<std::uint32_t> nld_main, nld_other;
+  auto work = [&](std::vector<std::uint32_t>& nld) {
+    for (std::size_t c = next.fetch_add(1); c < num_chunks; c = next.fetch_add(1)) {
+      try {
+        scan_faces(mesh, pos, options, c * kChunk, std::min(nf, (c + 1) * kChunk), chunks[c].stats,
+                   nld);
+      } catch (...) {
+        chunks[c].error = std::current_exception();
+      }
+    }
+  };
+  // A plain thread rather than TBB: one fork needs no scheduler, and TBB's
+  // start-up (its allocator, its worker) adds 0.7 MB to the peak memory of a
+  // `delmesh make` run.
+  if (mesh.num_edges() < 20000) {
+    work(nld_main);
+  } else {
+    std::thread other(work, std::ref(nld_other));
+    work(nld_main);
+    other.join();
+  }
+  // Merged in face order, whichever thread took a chunk: the same result on
+  // every run, and the lowest refused face is the one reported.
+  FaceStatsAccumulator stats;
+  for (const ChunkResult& c : chunks) {
+    if (c.error) std::rethrow_exception(c.error);
+    stats.merge(c.stats);
+  }
+  std::vector<std::uint32_t>& nld = nld_main;
+  nld.insert(nld.end(), nld_other.begin(), nld_other.end());
+  std::sort(nld.begin(), nld.end());  // the order of an edge-by-edge scan
+  nld.erase(std::unique(nld.begin(), nld.end()), nld.end());
+  return {std::move(nld), stats.finish(mesh, pos)};
 }
 
 }  // namespace delmesh::detail

@@ -18,17 +18,19 @@ struct ScanResult {
 
 struct ScanOptions {
   bool check_boundary = true;  ///< boundary edges with an obtuse corner are NLD
-  /// Called, in increasing order on each thread, for every face with a corner
-  /// that is not certainly acute: a superset of the degenerate faces (two
-  /// vertices at one point, or three on a line). An exception stops the
-  /// scan; it is rethrown once both threads finish, the lower faces' first.
+  /// Called for every face with a corner that is not certainly acute: a
+  /// superset of the degenerate faces (two vertices at one point, or three on
+  /// a line). Called from both threads, in increasing order within a chunk
+  /// of faces. An exception ends its chunk; once every chunk is done, the
+  /// lowest chunk's is rethrown.
   std::function<void(Face)> check_face;
 };
 
 /// Every edge that is not locally Delaunay by the exact predicate (boundary
 /// edges only if `check_boundary`: obtuse opposite angle), and the face
-/// statistics, in one pass over the faces. Meshes with more than 20000 edges
-/// are split between two threads.
+/// statistics, in one pass over the faces. On meshes with more than 20000
+/// edges two threads take chunks of faces as they go; the result does not
+/// depend on which took which.
 ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanOptions& options);
 
 }  // namespace delmesh::detail

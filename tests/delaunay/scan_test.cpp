@@ -11,6 +11,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 #include "delmesh/generate/generate.h"
 #include "delmesh/geometry/predicates.h"
@@ -92,6 +93,11 @@ TEST(Scan, MatchesThePredicateOnTwoThreads) {
   const IndexedMesh in = generate(Family::planar_random, {.seed = 3, .target_faces = 30000});
   ASSERT_GT(in.triangles.size(), 20000u);
   expect_scan_matches(in);
+  // Chunks go to whichever thread is free; the sums must not depend on it.
+  const auto m = test::build(in);
+  const double area = detail::scan_mesh(m.mesh, m.positions, {}).stats.area;
+  for (int run = 0; run < 10; ++run)
+    EXPECT_EQ(detail::scan_mesh(m.mesh, m.positions, {}).stats.area, area);
 }
 
 TEST(Scan, RightAnglesAndUlpTies) {
@@ -140,6 +146,36 @@ TEST(Scan, RethrowsFromTheFaceCheck) {
   detail::ScanOptions opt;
   opt.check_face = [](Face) { throw std::runtime_error("refused"); };
   EXPECT_THROW((void)detail::scan_mesh(m.mesh, m.positions, opt), std::runtime_error);
+}
+
+TEST(Scan, ReportsTheLowestRefusedFace) {
+  const IndexedMesh in = generate(Family::planar_random, {.seed = 4, .target_faces = 40000});
+  const auto m = test::build(in);
+  std::mutex lock;
+  std::set<std::uint32_t> visited;
+  detail::ScanOptions collect;
+  collect.check_face = [&](Face f) {
+    const std::lock_guard<std::mutex> g(lock);
+    visited.insert(f.idx());
+  };
+  (void)detail::scan_mesh(m.mesh, m.positions, collect);
+  ASSERT_GT(visited.size(), 100u);
+  // A face in the last quarter and one in the first: the threads meet them
+  // in either order, the report names the lower one.
+  const std::uint32_t high = *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() * 3 / 4));
+  const std::uint32_t low = *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() / 8));
+  for (int run = 0; run < 5; ++run) {
+    detail::ScanOptions opt;
+    opt.check_face = [&](Face f) {
+      if (f.idx() == low || f.idx() == high) throw std::runtime_error(std::to_string(f.idx()));
+    };
+    try {
+      (void)detail::scan_mesh(m.mesh, m.positions, opt);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), std::to_string(low));
+    }
+  }
 }
 
 }  // namespace

@@ -113,9 +113,8 @@ TEST(Scan, RightAnglesAndUlpTies) {
   }
 }
 
-TEST(Scan, VisitsEveryFaceWithACornerNotSurelyAcute) {
-  const IndexedMesh in = generate(Family::planar_random, {.seed = 5});
-  const auto m = test::build(in);
+// The faces a scan hands to its face check (from both threads).
+std::set<std::uint32_t> checked_faces(const test::MeshWithPositions& m) {
   std::mutex lock;
   std::set<std::uint32_t> visited;
   detail::ScanOptions opt;
@@ -124,6 +123,13 @@ TEST(Scan, VisitsEveryFaceWithACornerNotSurelyAcute) {
     visited.insert(f.idx());
   };
   (void)detail::scan_mesh(m.mesh, m.positions, opt);
+  return visited;
+}
+
+TEST(Scan, VisitsEveryFaceWithACornerNotSurelyAcute) {
+  const IndexedMesh in = generate(Family::planar_random, {.seed = 5});
+  const auto m = test::build(in);
+  const std::set<std::uint32_t> visited = checked_faces(m);
   std::size_t needed = 0;
   for (std::size_t i = 0; i < m.mesh.num_faces(); ++i) {
     const Face f(static_cast<std::uint32_t>(i));
@@ -151,14 +157,7 @@ TEST(Scan, RethrowsFromTheFaceCheck) {
 TEST(Scan, ReportsTheLowestRefusedFace) {
   const IndexedMesh in = generate(Family::planar_random, {.seed = 4, .target_faces = 40000});
   const auto m = test::build(in);
-  std::mutex lock;
-  std::set<std::uint32_t> visited;
-  detail::ScanOptions collect;
-  collect.check_face = [&](Face f) {
-    const std::lock_guard<std::mutex> g(lock);
-    visited.insert(f.idx());
-  };
-  (void)detail::scan_mesh(m.mesh, m.positions, collect);
+  const std::set<std::uint32_t> visited = checked_faces(m);
   ASSERT_GT(visited.size(), 100u);
   // A face in the last quarter and one in the first: the threads meet them
   // in either order, the report names the lower one.

@@ -15,7 +15,8 @@
 #   --no-cli      skip hyperfine and peak memory (e.g. while the CLI is not built)
 # Environment: DELMESH_SHARED (default ../shared beside the repository),
 #   DELMESH_BENCH_BUILD (default build-bench), DELMESH_BENCH_OUT (default
-#   docs/benchmarks.md), HYPERFINE_RUNS (default 10).
+#   docs/benchmarks.md), HYPERFINE_RUNS (default 30; with 10, the noise on this
+#   shared machine moved one make/convert ratio from 1.32 to 1.71).
 #
 # The machine is shared: timings are noisy. Compare medians and ratios that
 # were measured side by side, never single times.
@@ -25,7 +26,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${DELMESH_BENCH_BUILD:-$root/build-bench}
 shared=${DELMESH_SHARED:-$root/../shared}
 doc=${DELMESH_BENCH_OUT:-$root/docs/benchmarks.md}
-runs=${HYPERFINE_RUNS:-10}
+runs=${HYPERFINE_RUNS:-30}
 repetitions=5
 quick=0 skip_build=0 micro=1 cli=1
 for arg in "$@"; do

@@ -29,7 +29,7 @@ REF_LIU = dict(zip(PRESERVE_MESHES, ["1.011", "1.10", "1.12", "1.19", "1.21", "1
 REF_TIME_MS = {"horse.ply": (21.0, 147.0)}  # (power-of-two shell splitter, Liu et al. 2015)
 
 RULES = ["lens", "shell"]
-TIMING_RUNS = 5
+TIMING_RUNS = 11  # the machine is shared: 5 left single slow runs in the median
 DISTANCE_SAMPLES = 100000  # face samples per mesh; vertex and edge samples come on top
 
 FEATURE_MESHES = ["coarse/knot_coarse.off", "coarse/horse_coarse.off", "coarse/igea_coarse.off"]
@@ -227,7 +227,7 @@ def preserve_section(data):
         timing.append(
             f"On {m} the references took {t_shell:.0f} ms (shell splitter) and {t_liu:.0f} ms (Liu et al.); "
             f"ours took {L['ms']:.1f} ms with the lens rule (of which {L['verify_ms']:.1f} ms is "
-            f"`seconds.verify`: region labels, statistics and the exact scans before and after) and {S['ms']:.1f} ms with the shell rule "
+            f"`seconds.verify`: the statistics and the exact scans before and after, and queueing what the first finds; regions are found during the refinement) and {S['ms']:.1f} ms with the shell rule "
             f"({S['verify_ms']:.1f} ms verify): "
             + ", ".join(f"{rule} {'faster' if r['ms'] < t_shell else 'slower'} than the shell splitter and "
                         f"{'faster' if r['ms'] < t_liu else 'slower'} than Liu et al's"

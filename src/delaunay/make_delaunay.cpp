@@ -4,7 +4,6 @@
 
 #include "delmesh/delaunay/make_delaunay.h"
 
-#include <cstdio>
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
@@ -271,6 +273,51 @@ ReadResult read_stl(std::string_view data, const std::string& name) {
                                      binary_hint));
 }
 
+namespace {
+
+// STL has no vertex list: a reader welds corners with bit-identical
+// coordinates (ours does), so distinct vertices at one float point come back
+// as one, and the mesh may no longer be manifold. O(V log V), for STL only.
+std::string merged_vertices_warning(std::span<const Vec3> positions, FaceList triangles) {
+  std::vector<char> used(positions.size(), 0);
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    for (const std::uint32_t v : triangles[i]) used[v] = 1;
+  struct Corner {
+    std::array<std::uint32_t, 3> bits;
+    std::uint32_t vertex;
+  };
+  std::vector<Corner> corners;
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    if (!used[v]) continue;
+    Corner c{{}, static_cast<std::uint32_t>(v)};
+    for (Eigen::Index k = 0; k < 3; ++k)
+      c.bits[k] = std::bit_cast<std::uint32_t>(static_cast<float>(positions[v][k]));
+    corners.push_back(c);
+  }
+  std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
+    return a.bits != b.bits ? a.bits < b.bits : a.vertex < b.vertex;
+  });
+  std::size_t merged = 0;
+  std::uint32_t first = 0, second = 0;
+  for (std::size_t i = 1; i < corners.size(); ++i) {
+    if (corners[i].bits != corners[i - 1].bits) continue;
+    if (merged++ == 0) {
+      first = corners[i - 1].vertex;
+      second = corners[i].vertex;
+    }
+  }
+  if (merged == 0) return {};
+  return fmt::format("STL has no vertex list and readers weld corners at the same point: {} "
+                     "vertices will merge with another when this file is read back (e.g. "
+                     "vertices {} and {}, both at ({}, {}, {}) in float); use OBJ, OFF or PLY "
+                     "to keep them apart",
+                     merged, first, second, static_cast<float>(positions[first].x()),
+                     static_cast<float>(positions[first].y()),
+                     static_cast<float>(positions[first].z()));
+}
+
+}  // namespace
+
 std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> positions,
                                    FaceList triangles) {
   if (triangles.size() > std::numeric_limits<std::uint32_t>::max()) {
@@ -308,10 +355,15 @@ std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> po
     }
     out.little_endian(std::uint16_t{0});
   }
-  if (changed == 0) return {};
-  return {fmt::format("STL stores single-precision coordinates; positions were rounded to float "
-                      "({} corner coordinates changed)",
-                      changed)};
+  std::vector<std::string> warnings;
+  if (changed > 0) {
+    warnings.push_back(fmt::format("STL stores single-precision coordinates; positions were "
+                                   "rounded to float ({} corner coordinates changed)",
+                                   changed));
+  }
+  if (std::string merged = merged_vertices_warning(positions, triangles); !merged.empty())
+    warnings.push_back(std::move(merged));
+  return warnings;
 }
 
 }  // namespace delmesh::io_detail

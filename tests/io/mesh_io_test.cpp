@@ -114,6 +114,30 @@ IndexedMesh tetrahedron(const std::vector<Vec3>& p) {
   return mesh;
 }
 
+// STL has no vertex list: vertices at one float point come back as one.
+TEST(StlRoundTrip, WarnsWhenVerticesWouldMerge) {
+  IndexedMesh mesh = tetrahedron({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
+  mesh.positions.emplace_back(0, 0, 0);              // 4: vertex 0's point
+  mesh.positions.emplace_back(1 + 0x1p-40, 0, 0);    // 5: vertex 1's point in float
+  mesh.positions.emplace_back(0, 1, 0);              // 6: unreferenced, not counted
+  mesh.triangles[0] = {4, 5, 2};
+  const std::string bytes = write_mesh_to_memory(MeshFormat::stl, mesh.positions, mesh.triangles);
+  const ReadResult back = read_mesh_from_memory(bytes, MeshFormat::stl, "seam.stl");
+  EXPECT_EQ(back.mesh.positions.size(), 4u);  // what the warning predicts: 6 used, 2 merge
+  io_test::TempDir dir;
+  const std::vector<std::string> warnings =
+      write_mesh(dir.path() / "seam.stl", mesh.positions, mesh.triangles);
+  EXPECT_TRUE(any_contains(warnings, "2 vertices will merge with another when this file is read "
+                                     "back (e.g. vertices 0 and 4"))
+      << ::testing::PrintToString(warnings);
+
+  // Distinct float points: no such warning.
+  const IndexedMesh apart =
+      tetrahedron({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
+  EXPECT_FALSE(any_contains(write_mesh(dir.path() / "apart.stl", apart.positions, apart.triangles),
+                            "will merge"));
+}
+
 TEST(StlRoundTrip, FloatExactAndWelded) {
   const IndexedMesh mesh = tetrahedron({Vec3(0.1, 0.2, 0.3), Vec3(1.0 / 3.0, -0.0, 5e-40),
                                         Vec3(-1e20, 7.0, 1e-3), Vec3(2.5, 2.5, -2.5)});

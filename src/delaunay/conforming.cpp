@@ -689,10 +689,11 @@ void Conformer::split_constraint(Edge e) {
   // neighbour behind. Unit: a quarter split; a violated neighbour costs one
   // split plus two per neighbour its own best split would violate (weights
   // measured on the reference meshes).
+  // Neighbour look-aheads, prepared when a candidate first needs them.
   std::array<Lookahead, 6> looks;
-  if (min_violated > 0) {
-    for (int i = 0; i < n; ++i) {
-      if (iv[i].must) continue;
+  std::array<bool, 6> prepared{};
+  auto look = [&](int i) -> const Lookahead& {
+    if (!prepared[i]) {
       const SideGeom& sd = iv[i].side == 0 ? s0 : s1;
       const SideGeom& other = iv[i].side == 0 ? s1 : s0;
       const Halfedge fh = iv[i].side == 0 ? h0 : h1;
@@ -700,22 +701,34 @@ void Conformer::split_constraint(Edge e) {
       const bool na_at_p = m_.tip(na) == pv || m_.tail(na) == pv;
       const Halfedge side = (na_at_p == iv[i].at_p) ? na : nb;
       looks[i] = prepare_lookahead(side, iv[i].at_p ? pv : qv, iv[i].at_p, sd, other, len);
+      prepared[i] = true;
     }
-  }
-  auto cost_of = [&](int c) {
+    return looks[i];
+  };
+  // The cost, or some value above `bound` once it exceeds it.
+  auto cost_of = [&](int c, int bound) {
     const double x = cands[c].x;
     int cost = 0;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n && cost <= bound; ++i) {
       if (iv[i].must || inside(iv[i], x)) continue;
       cost += 4;
-      if (min_violated > 0) cost += 8 * lookahead_deficit(looks[i], x);
+      if (min_violated > 0) cost += 8 * lookahead_deficit(look(i), x);
     }
     return cost;
   };
+  auto eligible = [&](int c) { return must[c] == max_must && violated[c] <= min_violated + 1; };
+  // A candidate that violates the fewest neighbours bounds the best cost:
+  // one whose violations alone cost more cannot win, and is skipped without
+  // its look-aheads (the choice is the same as with every cost computed).
+  int first_min = -1;
+  for (int c = 0; c < nc && first_min < 0; ++c)
+    if (eligible(c) && violated[c] == min_violated) first_min = c;
+  const int bound = first_min < 0 ? 0 : cost_of(first_min, std::numeric_limits<int>::max());
   int best_i = -1, best_cost = 0;
   for (int c = 0; c < nc; ++c) {
-    if (must[c] != max_must || violated[c] > min_violated + 1) continue;
-    const int cost = cost_of(c);
+    if (!eligible(c) || 4 * violated[c] > bound) continue;
+    const int cost = c == first_min ? bound : cost_of(c, best_i < 0 ? bound : best_cost);
+    if (cost > bound) continue;  // cannot win: first_min costs less
     const bool better =
         best_i < 0 || cost < best_cost ||
         (cost == best_cost &&

@@ -46,6 +46,8 @@ struct Segment {
 constexpr double kFreeRadius = 0.125;
 // Fraction of a subedge's length that a split point keeps from its ends.
 constexpr double kEndMargin = 1.0 / 128;
+// Points tried across a cell of the lens rule's arrangement: k / 8, k = 1..7.
+constexpr int kCellSamples = 8;
 
 // sqrt(x^2 + y^2); std::hypot only where the plain form over- or underflows
 // (it was a tenth of the run time).
@@ -655,6 +657,7 @@ void Conformer::split_constraint(Edge e) {
     int type;  // 0 isosceles, 1 shell, 2 middle of the widest best cell, 3 other cell
   };
   std::array<Candidate, 24> cands;
+  std::array<std::pair<double, double>, 24> cell_of{};  // a type-3 candidate's cell
   int nc = 0;
   for (const SideGeom* sd : {&s0, &s1}) {
     if (!sd->present) continue;
@@ -667,7 +670,10 @@ void Conformer::split_constraint(Edge e) {
     std::array<double, 14> cuts;
     const int ncut = cell_cuts(iv, n, lo, hi, cuts);
     for (int i = 0; i + 1 < ncut && nc < 24; ++i)
-      if (cuts[i + 1] > cuts[i]) cands[nc++] = {0.5 * (cuts[i] + cuts[i + 1]), 3};
+      if (cuts[i + 1] > cuts[i]) {
+        cell_of[nc] = {cuts[i], cuts[i + 1]};
+        cands[nc++] = {0.5 * (cuts[i] + cuts[i + 1]), 3};
+      }
   }
   // Pass 1: halves kept and neighbours violated, per candidate.
   std::array<int, 24> must{}, violated{};
@@ -739,6 +745,32 @@ void Conformer::split_constraint(Edge e) {
       best_i = c;
       best_cost = cost;
     }
+  }
+  // Inside a cell the halves and neighbours kept are the same, but the
+  // look-ahead is not: the points k/8 of the way across a cell whose
+  // violations leave room are tried too, and one wins only by costing less
+  // (docs/design.md: 1 % fewer vertices on the reference meshes).
+  if (best_i >= 0 && best_cost > 0 && min_violated > 0) {
+    double best_xx = cands[best_i].x;
+    int best_c = best_i;
+    for (int c = 0; c < nc; ++c) {
+      if (cands[c].type != 3 || !eligible(c) || 4 * violated[c] >= best_cost) continue;
+      const auto [cl, cr] = cell_of[c];
+      const double mid = cands[c].x;
+      for (int k = 1; k < kCellSamples; ++k) {
+        if (2 * k == kCellSamples) continue;  // the middle
+        cands[c].x = cl + (cr - cl) * (static_cast<double>(k) / kCellSamples);
+        const int cost = cost_of(c, best_cost - 1);
+        if (cost < best_cost) {
+          best_cost = cost;
+          best_xx = cands[c].x;
+          best_c = c;
+        }
+      }
+      cands[c].x = mid;
+    }
+    best_i = best_c;
+    cands[best_i].x = best_xx;
   }
   if (best_i >= 0) {
     ++(cands[best_i].type == 1 ? rep_.split_points.lens_shell : rep_.split_points.lens_free);

@@ -80,6 +80,17 @@ double solve_angle_sum(double x1, double y1, double x2, double y2, double ck, do
       if (qq != 0) roots[n++] = c / qq;
     }
   }
+  // cos(theta1 + theta2 - k) * r1 r2 at each root; r1 r2 > 0, so when one
+  // root's is positive and the other's is not, that sign picks the root
+  // without the two norms (the choice below makes the same one).
+  auto scaled_cos = [&](double root) {
+    const double u1 = root - x1, u2 = root - x2;
+    return (u1 * u2 - y1 * y2) * ck + (y1 * u2 + u1 * y2) * sk;
+  };
+  if (n == 2) {
+    const bool pos0 = scaled_cos(roots[0]) > 0, pos1 = scaled_cos(roots[1]) > 0;
+    if (pos0 != pos1) return pos0 ? roots[0] : roots[1];
+  }
   double best = std::numeric_limits<double>::quiet_NaN(), best_cos = -1e300;
   for (int i = 0; i < n; ++i) {
     const double u1 = roots[i] - x1, u2 = roots[i] - x2;
@@ -582,8 +593,17 @@ int lookahead_deficit(const Lookahead& la, double x) {
   }
   Intervals iv;
   const int n = lens_intervals(la.lw, a, la.across, iv);
+  const double lo = kEndMargin * la.lw, hi = (1 - kEndMargin) * la.lw;
+  // Every interval met in one cell (the common case): nothing to pay. The
+  // cells of the intersection have their middles inside every interval.
+  double common_lo = lo, common_hi = hi;
+  for (int i = 0; i < n; ++i) {
+    common_lo = std::max(common_lo, iv[i].lo);
+    common_hi = std::min(common_hi, iv[i].hi);
+  }
+  if (common_lo < common_hi) return 0;
   double bx = 0;
-  const int best = best_cell(iv, n, kEndMargin * la.lw, (1 - kEndMargin) * la.lw, bx);
+  const int best = best_cell(iv, n, lo, hi, bx);
   return best < 0 ? 8 : full_score(iv, n) - best;
 }
 

@@ -97,8 +97,10 @@ int run_make(const MakeArgs& args) {
   }
 
   MakeDelaunayOptions options;
-  if (args.feature_threshold_option->count() > 0)
+  if (args.feature_threshold_option->count() > 0) {
+    check_feature_threshold(args.feature_threshold, args.preserve_geometry);
     options.feature_threshold = args.feature_threshold;
+  }
   options.boundary = parse_boundary(args.boundary);
   options.preserve_geometry = args.preserve_geometry;
   options.split_rule = parse_split_rule(args.split_rule);

@@ -56,7 +56,10 @@ std::string csv_row(const std::string& name, const MakeDelaunayReport& r, double
 int run_table(const TableArgs& args) {
   MakeDelaunayOptions options;
   const bool threshold_set = args.feature_threshold_option->count() > 0;
-  if (threshold_set) options.feature_threshold = args.feature_threshold;
+  if (threshold_set) {
+    check_feature_threshold(args.feature_threshold, args.preserve_geometry);
+    options.feature_threshold = args.feature_threshold;
+  }
   options.boundary = parse_boundary(args.boundary);
   options.preserve_geometry = args.preserve_geometry;
   options.split_rule = parse_split_rule(args.split_rule);
@@ -67,7 +70,7 @@ int run_table(const TableArgs& args) {
 
   std::string text = args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
   json list = json::array();
-  int exit_code = kExitOk;
+  bool bad_input = false, not_converged = false;
   for (std::size_t i = 0; i < args.meshes.size(); ++i) {
     const std::string& path = args.meshes[i];
     const std::string name = std::filesystem::path(path).filename().string();
@@ -94,7 +97,7 @@ int run_table(const TableArgs& args) {
                               loaded.mesh.triangles(), {.samples = args.error_samples});
         timings.error = error_clock.seconds();
       }
-      if (!report.converged()) exit_code = std::max(exit_code, kExitNotConverged);
+      if (!report.converged()) not_converged = true;
       std::cerr << fmt::format("[{}/{}] {}: {} edges, {} swaps, {} passes, {} vertices added, {}, "
                                "{:.2f} s\n",
                                i + 1, args.meshes.size(), name, report.input.edges, report.swaps,
@@ -120,15 +123,18 @@ int run_table(const TableArgs& args) {
       }
     } catch (const UsageError& e) {
       print_error(fmt::format("{}: skipped: {}", path, e.what()));
-      exit_code = kExitBadInput;
+      bad_input = true;
     } catch (const InputError& e) {
       print_error(fmt::format("{}: skipped: {}", path, e.what()));
-      exit_code = kExitBadInput;
+      bad_input = true;
     }
   }
   if (args.format == "json") text = list.dump(2) + "\n";
   std::cout << text << std::flush;
-  return exit_code;
+  // Whatever the order of the meshes: a skipped mesh outranks one that did
+  // not converge.
+  if (bad_input) return kExitBadInput;
+  return not_converged ? kExitNotConverged : kExitOk;
 }
 
 }  // namespace
@@ -180,8 +186,8 @@ Command add_table_command(CLI::App& parent) {
       ->type_name("N");
   app->footer(
       "A progress line per mesh goes to stderr. Exit status: 0 all converged; 2 a mesh could not "
-      "be read or is invalid (it is skipped, the others are still reported); 3 a mesh did not "
-      "converge; 1 internal error.");
+      "be read or is invalid (it is skipped, the others are still reported), whatever the "
+      "others did; else 3 a mesh did not converge; 1 internal error.");
   return {app, [args] { return run_guarded([&] { return run_table(*args); }); }};
 }
 

@@ -2,12 +2,14 @@
 // its surface (Section 3.2, Figure 5), written as OBJ polylines, with the
 // per-vertex cell areas.
 
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <iterator>
 #include <memory>
 #include <ostream>
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -62,6 +64,15 @@ void write_polylines(std::ostream& os, const VoronoiDiagram& d) {
 }
 
 int run_voronoi(const VoronoiArgs& args) {
+  // Polylines exist only in OBJ among the mesh formats: another extension
+  // would be a file that its own readers misread.
+  std::string ext = fs::path(args.output).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".obj")
+    throw UsageError(fmt::format("-o {}: the Voronoi edges are written as OBJ polylines; use a "
+                                 ".obj file name",
+                                 args.output));
   check_plain_output_path(args.output, {fs::path(args.mesh)});
   if (!args.areas.empty()) {
     check_plain_output_path(args.areas, {fs::path(args.mesh)}, {fs::path(args.output)});
@@ -125,7 +136,7 @@ Command add_voronoi_command(CLI::App& parent) {
       "still written, exit 0");
   app->add_option("MESH", args->mesh, "Mesh (.obj .off .ply .stl)")->type_name("PATH")->required();
   app->add_option("-o,--output", args->output,
-                  "Voronoi edges as OBJ: 'v' points and one 'l' polyline per mesh edge")
+                  "Voronoi edges as OBJ (a .obj name): 'v' points and one 'l' polyline per mesh edge")
       ->type_name("PATH")
       ->required();
   app->add_option("--areas", args->areas, "Also write the per-vertex cell areas as a JSON array")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <iostream>
 #include <system_error>
 
@@ -104,6 +105,15 @@ void write_text(const std::string& target, const std::string& text) {
   write_file_atomically(fs::path(target), text);
 }
 
+void check_feature_threshold(double threshold, bool preserve_geometry) {
+  if (std::isnan(threshold)) throw UsageError("--feature-threshold: expected a number, got nan");
+  if (preserve_geometry) {
+    throw UsageError(
+        "--feature-threshold has no effect with --preserve-geometry, which never moves the "
+        "surface; give one of them");
+  }
+}
+
 BoundaryMode parse_boundary(const std::string& name) {
   if (name == "split") return BoundaryMode::split;
   if (name == "keep") return BoundaryMode::keep;
@@ -137,7 +147,12 @@ CLI::Validator non_negative_integer() {
 
 int run_guarded(const std::function<int()>& body) {
   try {
-    return body();
+    const int status = body();
+    // Results printed to stdout (--json, tables) that did not get there are
+    // a failed write, e.g. a full disk behind a redirection.
+    std::cout.flush();
+    if (!std::cout) throw IoError("cannot write to standard output");
+    return status;
   } catch (const UsageError& e) {
     print_error(e.what());
     return kExitBadInput;

@@ -79,6 +79,11 @@ LoadedMesh load_mesh(const std::filesystem::path& path);
 /// Writes `text` to stdout if `target` is "-", else atomically to the file.
 void write_text(const std::string& target, const std::string& text);
 
+/// --feature-threshold T: any number (T > 1: never move the surface), not NaN,
+/// and not with --preserve-geometry, which never moves the surface anyway.
+/// \throws UsageError otherwise.
+void check_feature_threshold(double threshold, bool preserve_geometry);
+
 /// "split" or "keep" (validated by the parser) to the enum, and back.
 BoundaryMode parse_boundary(const std::string& name);
 /// "lens" or "shell" (the --split-rule names); UsageError otherwise.

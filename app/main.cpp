@@ -2,7 +2,9 @@
 // dispatches to one subcommand, and turns CLI11 parse errors into exit code 2.
 
 #include <malloc.h>
+
 #include <array>
+#include <csignal>
 #include <exception>
 #include <string>
 
@@ -10,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "delmesh/io/atomic_file.h"
 #include "common.h"
 
 #ifndef DELMESH_VERSION
@@ -64,9 +67,18 @@ int run(int argc, char** argv) {
   return kExitBadInput;  // unreachable: require_subcommand(1)
 }
 
+// A run killed by a signal leaves no temporary file: remove those of the
+// writes in progress, then die of the signal as before.
+void on_fatal_signal(int sig) {
+  delmesh::remove_pending_temporary_files();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) std::signal(sig, on_fatal_signal);
   // Large blocks (mesh arrays, file buffers) straight from mmap, so that
   // freeing one returns it to the system at once. glibc otherwise raises the
   // threshold after the first such free and keeps later blocks in its heap,

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -27,10 +29,44 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& target) {
   return target.parent_path() / name;
 }
 
+// The temporary files of writes in progress, for remove_pending_temporary_files
+// in a signal handler: fixed slots of plain characters and lock-free flags, so
+// that the handler needs neither the heap nor a lock. A writer claims a slot
+// (`claimed`), fills in the path, then publishes it (`live`).
+struct PendingSlot {
+  std::atomic<bool> claimed{false};
+  std::atomic<bool> live{false};
+  std::array<char, 4096> path{};
+};
+std::array<PendingSlot, 8> pending_slots;
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+int register_pending(const std::filesystem::path& path) {
+  const std::string& s = path.native();
+  if (s.size() >= PendingSlot{}.path.size()) return -1;
+  for (std::size_t i = 0; i < pending_slots.size(); ++i) {
+    PendingSlot& slot = pending_slots[i];
+    if (slot.claimed.exchange(true)) continue;
+    s.copy(slot.path.data(), s.size());
+    slot.path[s.size()] = '\0';
+    slot.live.store(true, std::memory_order_release);
+    return static_cast<int>(i);
+  }
+  return -1;  // more writes at once than slots: that one is not cleaned on a signal
+}
+
+void unregister_pending(int index) {
+  if (index < 0) return;
+  PendingSlot& slot = pending_slots[static_cast<std::size_t>(index)];
+  slot.live.store(false, std::memory_order_release);
+  slot.claimed.store(false, std::memory_order_release);
+}
+
 // Removes the temporary file unless released; never throws.
 class TemporaryFile {
 public:
-  explicit TemporaryFile(std::filesystem::path path) : path_(std::move(path)) {}
+  explicit TemporaryFile(std::filesystem::path path)
+      : path_(std::move(path)), slot_(register_pending(path_)) {}
   TemporaryFile(const TemporaryFile&) = delete;
   TemporaryFile& operator=(const TemporaryFile&) = delete;
   ~TemporaryFile() {
@@ -38,12 +74,19 @@ public:
       std::error_code ignored;
       std::filesystem::remove(path_, ignored);
     }
+    unregister_pending(slot_);
   }
   const std::filesystem::path& path() const { return path_; }
-  void release() { released_ = true; }
+  // After the rename: the path is the target's now, not to be removed.
+  void release() {
+    released_ = true;
+    unregister_pending(slot_);
+    slot_ = -1;
+  }
 
 private:
   std::filesystem::path path_;
+  int slot_ = -1;
   bool released_ = false;
 };
 
@@ -80,6 +123,11 @@ void write_file_atomically(const std::filesystem::path& path,
                               ec.message()));
   }
   temp.release();
+}
+
+void remove_pending_temporary_files() noexcept {
+  for (const PendingSlot& slot : pending_slots)
+    if (slot.live.load(std::memory_order_acquire)) (void)::unlink(slot.path.data());
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {

@@ -275,13 +275,21 @@ ReadResult read_stl(std::string_view data, const std::string& name) {
 
 namespace {
 
-// STL has no vertex list: a reader welds corners with bit-identical
-// coordinates (ours does), so distinct vertices at one float point come back
-// as one, and the mesh may no longer be manifold. O(V log V), for STL only.
-std::string merged_vertices_warning(std::span<const Vec3> positions, FaceList triangles) {
+// STL has no vertex list: unreferenced vertices are lost, and a reader welds
+// corners with bit-identical coordinates (ours does), so distinct vertices at
+// one float point come back as one, and the mesh may no longer be manifold.
+// O(V log V), for STL only.
+std::vector<std::string> vertex_list_warnings(std::span<const Vec3> positions,
+                                              FaceList triangles) {
+  std::vector<std::string> warnings;
   std::vector<char> used(positions.size(), 0);
   for (std::size_t i = 0; i < triangles.size(); ++i)
     for (const std::uint32_t v : triangles[i]) used[v] = 1;
+  if (const auto unused = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
+      unused > 0) {
+    warnings.push_back(fmt::format(
+        "STL has no vertex list: {} unreferenced vertices are not written", unused));
+  }
   struct Corner {
     std::array<std::uint32_t, 3> bits;
     std::uint32_t vertex;
@@ -306,14 +314,15 @@ std::string merged_vertices_warning(std::span<const Vec3> positions, FaceList tr
       second = corners[i].vertex;
     }
   }
-  if (merged == 0) return {};
-  return fmt::format("STL has no vertex list and readers weld corners at the same point: {} "
+  if (merged == 0) return warnings;
+  warnings.push_back(fmt::format("STL has no vertex list and readers weld corners at the same point: {} "
                      "vertices will merge with another when this file is read back (e.g. "
                      "vertices {} and {}, both at ({}, {}, {}) in float); use OBJ, OFF or PLY "
                      "to keep them apart",
                      merged, first, second, static_cast<float>(positions[first].x()),
                      static_cast<float>(positions[first].y()),
-                     static_cast<float>(positions[first].z()));
+                     static_cast<float>(positions[first].z())));
+  return warnings;
 }
 
 }  // namespace
@@ -361,8 +370,7 @@ std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> po
                                    "rounded to float ({} corner coordinates changed)",
                                    changed));
   }
-  if (std::string merged = merged_vertices_warning(positions, triangles); !merged.empty())
-    warnings.push_back(std::move(merged));
+  for (std::string& w : vertex_list_warnings(positions, triangles)) warnings.push_back(std::move(w));
   return warnings;
 }
 

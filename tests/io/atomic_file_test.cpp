@@ -45,6 +45,28 @@ TEST(AtomicFile, ExceptionLeavesTargetUntouched) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"keep.txt"});
 }
 
+// What a signal handler calls: the temporary file of the write in progress
+// goes (the rename then fails), the target keeps its old contents.
+TEST(AtomicFile, PendingTemporaryFilesCanBeRemoved) {
+  io_test::TempDir dir;
+  const auto path = dir.path() / "mesh.obj";
+  write_file_atomically(path, std::string_view("old"));
+  EXPECT_THROW(write_file_atomically(path,
+                                     [&](std::ostream& out) {
+                                       out << "partial" << std::flush;
+                                       EXPECT_EQ(dir.entries().size(), 2u);  // target + temporary
+                                       remove_pending_temporary_files();
+                                       EXPECT_EQ(dir.entries(), std::vector<std::string>{"mesh.obj"});
+                                     }),
+               IoError);
+  EXPECT_EQ(slurp(path), "old");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"mesh.obj"});
+  // Finished writes are no longer pending.
+  write_file_atomically(path, std::string_view("new"));
+  remove_pending_temporary_files();
+  EXPECT_EQ(slurp(path), "new");
+}
+
 TEST(AtomicFile, MissingFolderIsIoErrorNamingThePath) {
   io_test::TempDir dir;
   const auto path = dir.path() / "missing" / "out.txt";

@@ -151,13 +151,15 @@ TEST(StlRoundTrip, FloatExactAndWelded) {
   expect_identical(rounded_to_float(mesh), back.mesh);
   EXPECT_TRUE(any_contains(back.warnings, "welded 8 of 12")) << ::testing::PrintToString(back.warnings);
 
-  // Float-exact input: no rounding warning; unreferenced vertices are dropped.
+  // Float-exact input: no rounding warning; unreferenced vertices are dropped,
+  // with a warning that counts them.
   IndexedMesh exact = tetrahedron({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
   exact.positions.emplace_back(9, 9, 9);  // unreferenced
   const std::string bytes = write_mesh_to_memory(MeshFormat::stl, exact.positions, exact.triangles);
   EXPECT_EQ(bytes.size(), 84u + 50u * 4u);
   EXPECT_NE(bytes.substr(0, 5), "solid");
-  EXPECT_TRUE(write_mesh(dir.path() / "exact.stl", exact.positions, exact.triangles).empty());
+  EXPECT_EQ(write_mesh(dir.path() / "exact.stl", exact.positions, exact.triangles),
+            std::vector<std::string>{"STL has no vertex list: 1 unreferenced vertices are not written"});
   exact.positions.pop_back();
   expect_identical(exact, read_mesh_from_memory(bytes, MeshFormat::stl, "exact.stl").mesh);
 }

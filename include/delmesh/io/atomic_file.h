@@ -30,4 +30,12 @@ void write_file_atomically(const std::filesystem::path& path,
 /// \throws IoError as above.
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
 
+/// Removes the temporary files of the atomic writes in progress (up to eight at
+/// once), so that a program killed by a signal leaves none behind. Only for a
+/// signal handler that then ends the process: it is async-signal-safe (no heap,
+/// no locks, `unlink` only), and the interrupted writes cannot finish. The
+/// library installs no handler; the `delmesh` program does, for SIGINT,
+/// SIGTERM, SIGHUP and SIGPIPE.
+void remove_pending_temporary_files() noexcept;
+
 }  // namespace delmesh

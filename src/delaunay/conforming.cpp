@@ -731,9 +731,8 @@ void Conformer::split_constraint(Edge e) {
     }
     return looks[i];
   };
-  // The cost, or some value above `bound` once it exceeds it.
-  auto cost_of = [&](int c, int bound) {
-    const double x = cands[c].x;
+  // The cost of splitting at x, or some value above `bound` once it exceeds it.
+  auto cost_at = [&](double x, int bound) {
     int cost = 0;
     for (int i = 0; i < n && cost <= bound; ++i) {
       if (iv[i].must || inside(iv[i], x)) continue;
@@ -749,11 +748,12 @@ void Conformer::split_constraint(Edge e) {
   int first_min = -1;
   for (int c = 0; c < nc && first_min < 0; ++c)
     if (eligible(c) && violated[c] == min_violated) first_min = c;
-  const int bound = first_min < 0 ? 0 : cost_of(first_min, std::numeric_limits<int>::max());
+  const int bound =
+      first_min < 0 ? 0 : cost_at(cands[first_min].x, std::numeric_limits<int>::max());
   int best_i = -1, best_cost = 0;
   for (int c = 0; c < nc; ++c) {
     if (!eligible(c) || 4 * violated[c] > bound) continue;
-    const int cost = c == first_min ? bound : cost_of(c, best_i < 0 ? bound : best_cost);
+    const int cost = c == first_min ? bound : cost_at(cands[c].x, best_i < 0 ? bound : best_cost);
     if (cost > bound) continue;  // cannot win: first_min costs less
     const bool better =
         best_i < 0 || cost < best_cost ||
@@ -776,18 +776,16 @@ void Conformer::split_constraint(Edge e) {
     for (int c = 0; c < nc; ++c) {
       if (cands[c].type != 3 || !eligible(c) || 4 * violated[c] >= best_cost) continue;
       const auto [cl, cr] = cell_of[c];
-      const double mid = cands[c].x;
       for (int k = 1; k < kCellSamples; ++k) {
         if (2 * k == kCellSamples) continue;  // the middle
-        cands[c].x = cl + (cr - cl) * (static_cast<double>(k) / kCellSamples);
-        const int cost = cost_of(c, best_cost - 1);
+        const double x = cl + (cr - cl) * (static_cast<double>(k) / kCellSamples);
+        const int cost = cost_at(x, best_cost - 1);
         if (cost < best_cost) {
           best_cost = cost;
-          best_xx = cands[c].x;
+          best_xx = x;
           best_c = c;
         }
       }
-      cands[c].x = mid;
     }
     best_i = best_c;
     cands[best_i].x = best_xx;

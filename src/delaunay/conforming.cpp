@@ -12,6 +12,7 @@
 // terminates for every threshold.
 
 #include "conforming.h"
+#include "excess_key.h"
 #include "scan.h"
 
 #include <algorithm>
@@ -264,26 +265,7 @@ private:
     const std::uint32_t s = ++stamp_[e.idx()];
     q.push({excess_key(e), e.idx(), s});
   }
-  // Orders like the excess (angle sum - pi, or apex angle - pi/2 on the
-  // boundary) over (0, pi), where an NLD edge's excess lies: -cot(excess),
-  // from dot and cross products (no atan2).
-  [[nodiscard]] double excess_key(Edge e) const {
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
-    auto cot_at = [&](Halfedge g) {
-      const Vec3& c = pos_[m_.tip(m_.next(g))];
-      const Vec3 a = pos_[m_.tail(g)] - c, b = pos_[m_.tip(g)] - c;
-      return a.dot(b) / a.cross(b).norm();
-    };
-    double key;
-    if (m_.is_boundary(h) || m_.is_boundary(t)) {
-      key = 1.0 / cot_at(m_.is_boundary(h) ? t : h);  // -cot(gamma - pi/2) = tan(gamma)
-    } else {
-      const double ca = cot_at(h), cb = cot_at(t);
-      key = -(ca * cb - 1) / (ca + cb);
-    }
-    if (std::isfinite(key)) return key;
-    return delaunay_excess(m_, pos_, e) > 0 ? 1e300 : -1e300;
-  }
+  [[nodiscard]] double excess_key(Edge e) const { return detail::excess_key(m_, pos_, e); }
   void flip(Edge e, bool surface);
   void consider_quad(Edge e);
   void split(Edge e);

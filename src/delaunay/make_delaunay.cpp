@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "conforming.h"
+#include "excess_key.h"
 #include "scan.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
@@ -27,7 +28,7 @@ using detail::ScanResult;
 using detail::seconds_since;
 
 struct QueueEntry {
-  double key;  // angle sum minus pi (rounded; ordering only)
+  double key;  // detail::excess_key: orders like the angle sum minus pi
   std::uint32_t edge;
   std::uint32_t stamp;
   bool operator<(const QueueEntry& o) const { return key < o.key; }
@@ -64,19 +65,20 @@ private:
     }
     queue(e);
   }
-  // Queue an edge known to need work (found by a scan).
+  // Queue an edge known to need work (found by a scan). Whether an interior
+  // edge can be swapped is asked when it is popped, once (the mesh may change
+  // before then anyway): the opposing-edge search was a sixth of a swap.
   void queue(Edge e) {
-    const Blocked b = blocked_reason(e);
-    if (b == Blocked::none) {
-      push(e);
-    } else {
+    if (m_.is_boundary(e)) {
       refine_.push_back(e.idx());
+    } else {
+      push(e);
     }
   }
   void push(Edge e) {
     if (stamp_.size() <= e.idx()) detail::grow_to(stamp_, m_.num_edges(), std::uint32_t{0});
     const std::uint32_t s = ++stamp_[e.idx()];
-    heap_.push({delaunay_excess(m_, pos_, e), e.idx(), s});
+    heap_.push({detail::excess_key(m_, pos_, e), e.idx(), s});
   }
   // Every edge whose opposite angles changed around vertex v (after a split):
   // the edges at v and the edges opposite v in its faces.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <exception>
 #include <thread>
 
@@ -94,10 +95,17 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
     if (c.error) std::rethrow_exception(c.error);
     stats.merge(c.stats);
   }
-  std::vector<std::uint32_t>& nld = nld_main;
-  nld.insert(nld.end(), nld_other.begin(), nld_other.end());
-  std::sort(nld.begin(), nld.end());  // the order of an edge-by-edge scan
-  nld.erase(std::unique(nld.begin(), nld.end()), nld.end());
+  // By increasing index (the order of an edge-by-edge scan), each edge once,
+  // through a bit per edge: sorting the lists was 7 % of a make on a
+  // torus-knot mesh, where a third of the edges are NLD.
+  std::vector<std::uint64_t> bits((mesh.num_edges() + 63) / 64, 0);
+  for (const auto* list : {&nld_main, &nld_other})
+    for (const std::uint32_t e : *list) bits[e >> 6] |= std::uint64_t{1} << (e & 63);
+  std::vector<std::uint32_t> nld;
+  nld.reserve(nld_main.size() + nld_other.size());
+  for (std::size_t w = 0; w < bits.size(); ++w)
+    for (std::uint64_t b = bits[w]; b != 0; b &= b - 1)
+      nld.push_back(static_cast<std::uint32_t>(64 * w + std::countr_zero(b)));
   return {std::move(nld), stats.finish(mesh, pos)};
 }
 

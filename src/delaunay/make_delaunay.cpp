@@ -16,6 +16,7 @@
 #include "conforming.h"
 #include "excess_key.h"
 #include "scan.h"
+#include "swap_queue.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
 
@@ -26,13 +27,7 @@ using detail::Clock;
 using detail::scan_mesh;
 using detail::ScanResult;
 using detail::seconds_since;
-
-struct QueueEntry {
-  double key;  // detail::excess_key: orders like the angle sum minus pi
-  std::uint32_t edge;
-  std::uint32_t stamp;
-  bool operator<(const QueueEntry& o) const { return key < o.key; }
-};
+using detail::QueueEntry;
 
 // Why an NLD edge cannot simply be swapped.
 enum class Blocked { none, boundary, unswappable };
@@ -65,9 +60,9 @@ private:
     }
     queue(e);
   }
-  // Queue an edge known to need work (found by a scan). Whether an interior
-  // edge can be swapped is asked when it is popped, once (the mesh may change
-  // before then anyway): the opposing-edge search was a sixth of a swap.
+  // Queue an edge known to need work. Whether an interior edge can be
+  // swapped is asked when it is popped, once (the mesh may change before then
+  // anyway): the opposing-edge search was a sixth of a swap.
   void queue(Edge e) {
     if (m_.is_boundary(e)) {
       refine_.push_back(e.idx());
@@ -75,10 +70,24 @@ private:
       push(e);
     }
   }
-  void push(Edge e) {
+  QueueEntry entry(Edge e) {
     if (stamp_.size() <= e.idx()) detail::grow_to(stamp_, m_.num_edges(), std::uint32_t{0});
-    const std::uint32_t s = ++stamp_[e.idx()];
-    heap_.push({detail::excess_key(m_, pos_, e), e.idx(), s});
+    return {detail::excess_key(m_, pos_, e), e.idx(), ++stamp_[e.idx()]};
+  }
+  void push(Edge e) { queue_.push(entry(e)); }
+  // Queue a scan's edges (each known to need work) as queue() would, in one
+  // bulk fill.
+  void queue_all(const std::vector<std::uint32_t>& edges) {
+    std::vector<QueueEntry> entries;
+    entries.reserve(edges.size());
+    for (const std::uint32_t i : edges) {
+      if (m_.is_boundary(Edge(i))) {
+        refine_.push_back(i);
+      } else {
+        entries.push_back(entry(Edge(i)));
+      }
+    }
+    queue_.bulk(std::move(entries));
   }
   // Every edge whose opposite angles changed around vertex v (after a split):
   // the edges at v and the edges opposite v in its faces.
@@ -107,7 +116,7 @@ private:
   Positions& pos_;
   const MakeDelaunayOptions& opt_;
   MakeDelaunayReport& rep_;
-  std::priority_queue<QueueEntry> heap_;
+  detail::SwapQueue queue_;
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> refine_;
   std::size_t ops_ = 0;
@@ -123,9 +132,8 @@ Blocked Runner::blocked_reason(Edge e) const {
 
 std::size_t Runner::swap_phase() {
   std::size_t swaps = 0;
-  while (!heap_.empty() && !out_of_operations()) {
-    const QueueEntry top = heap_.top();
-    heap_.pop();
+  while (!queue_.empty() && !out_of_operations()) {
+    const QueueEntry top = queue_.pop();
     const Edge e(top.edge);
     if (top.stamp != stamp_[top.edge]) continue;  // stale
     DELMESH_ASSERT(needs_work(e));
@@ -280,7 +288,7 @@ void Runner::run(const std::function<void(Face)>& check_face) {
   {
     ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face});
     rep_.nld_edges_before = scan.nld.size();
-    for (std::uint32_t e : scan.nld) queue(Edge(e));
+    queue_all(scan.nld);
     stats = scan.stats;
   }
   rep_.angles_before = stats.angles;
@@ -290,7 +298,7 @@ void Runner::run(const std::function<void(Face)>& check_face) {
   rep_.status = MakeDelaunayStatus::converged;
   bool stats_current = true;  // `stats` describes the current mesh
   while (true) {
-    if (heap_.empty() && refine_.empty()) {
+    if (queue_.empty() && refine_.empty()) {
       // Algorithm 1's loop condition, by a full exact scan, so that a queue
       // that missed an edge cannot end the run; the final statistics are
       // computed alongside and kept if the scan finds nothing.
@@ -298,7 +306,7 @@ void Runner::run(const std::function<void(Face)>& check_face) {
       t0 = Clock::now();
       const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
       const std::size_t missed = scan.nld.size();
-      for (std::uint32_t e : scan.nld) queue(Edge(e));
+      queue_all(scan.nld);
       stats = scan.stats;
       rep_.seconds_verify += seconds_since(t0);
       stats_current = missed == 0;
@@ -318,7 +326,7 @@ void Runner::run(const std::function<void(Face)>& check_face) {
     const std::size_t refinements = refine_phase();
     rep_.seconds_refine += seconds_since(t0);
     if (opt_.on_pass) {
-      opt_.on_pass(PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), heap_.size(),
+      opt_.on_pass(PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), queue_.size(),
                                 rep_.area_before + area_change_, seconds_since(t_start)});
     }
     if (out_of_operations()) {

@@ -1,0 +1,67 @@
+// The swap phase's queue (src/delaunay/swap_queue.h): a sorted run from bulk
+// fills merged with a heap of single pushes must pop exactly what one
+// priority queue over all entries would, largest key first.
+
+#include "delaunay/swap_queue.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+namespace delmesh::detail {
+namespace {
+
+TEST(SwapQueue, PopsLargestKeyFirstAcrossRunAndHeap) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> small_key(0, 40);  // many equal keys
+  for (int trial = 0; trial < 50; ++trial) {
+    SwapQueue q;
+    std::vector<QueueEntry> bulk;
+    for (std::uint32_t i = 0; i < 200; ++i) bulk.push_back({double(small_key(rng)), i, 1});
+    std::vector<double> live;  // keys still in the queue
+    for (const QueueEntry& e : bulk) live.push_back(e.key);
+    q.bulk(std::move(bulk));
+    std::uint32_t next_edge = 1000;
+    while (!q.empty()) {
+      ASSERT_EQ(q.size(), live.size());
+      const QueueEntry top = q.pop();
+      const auto it = std::max_element(live.begin(), live.end());
+      ASSERT_EQ(top.key, *it) << "trial " << trial;
+      live.erase(it);
+      // Swaps re-queue neighbours with keys above and below the current one.
+      if (rng() % 3 == 0 && next_edge < 1400) {
+        const double k = double(small_key(rng));
+        q.push({k, next_edge++, 1});
+        live.push_back(k);
+      }
+    }
+    EXPECT_TRUE(live.empty());
+  }
+}
+
+TEST(SwapQueue, BulkTiesByEdgeIndexAndBeforeTheHeap) {
+  SwapQueue q;
+  q.bulk({{1.0, 9, 1}, {2.0, 4, 1}, {1.0, 3, 1}, {2.0, 8, 1}});
+  q.push({2.0, 1, 1});
+  const std::uint32_t expected[] = {4, 8, 1, 3, 9};
+  for (const std::uint32_t e : expected) {
+    ASSERT_FALSE(q.empty());
+    EXPECT_EQ(q.pop().edge, e);
+  }
+  EXPECT_TRUE(q.empty());
+}
+
+TEST(SwapQueue, BulkIntoAPartlyUsedRunKeepsEveryEntry) {
+  SwapQueue q;
+  q.bulk({{3.0, 0, 1}, {1.0, 1, 1}});
+  EXPECT_EQ(q.pop().edge, 0u);
+  q.bulk({{2.0, 2, 1}, {0.5, 3, 1}});  // the run still holds edge 1
+  const std::uint32_t expected[] = {2, 1, 3};
+  for (const std::uint32_t e : expected) EXPECT_EQ(q.pop().edge, e);
+  EXPECT_TRUE(q.empty());
+}
+
+}  // namespace
+}  // namespace delmesh::detail

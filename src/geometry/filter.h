@@ -13,11 +13,14 @@ inline constexpr double kHuge = 1e90;
 
 inline bool in_range(double abs_value) { return abs_value >= kTiny && abs_value <= kHuge; }
 
-/// True when the exact value of d = (p - u) . (q - u) is positive, given d and
-/// dabs = sum |(p - u)_i (q - u)_i| evaluated in doubles from the input
-/// coordinates (depth 4: |err| <= 6 eps dabs). cot_sign's filter, one-sided.
-inline bool dot_certainly_positive(double d, double dabs) {
-  return in_range(dabs) && d > 6 * kEps * dabs;
-}
+/// True when the exact value of d = (p - u) . (q - u) is positive, given
+/// dd = d |d| and l = |p - u|^2 |q - u|^2, evaluated in doubles from the
+/// input coordinates. cot_sign's filter bounds the error of d by 6 eps dabs,
+/// dabs = sum |(p - u)_i (q - u)_i| (depth 4); by Cauchy-Schwarz
+/// dabs <= sqrt(l), so d > 8 eps sqrt(l) (room for the rounding of l and of
+/// the squares) is enough, and needs no dabs. l in [kTiny, kHuge] keeps every
+/// intermediate away from overflow, and an underflowing term is far below
+/// the bound. Precondition: in_range(l).
+inline bool dot_certainly_positive(double dd, double l) { return dd > 64 * kEps * kEps * l; }
 
 }  // namespace delmesh::detail

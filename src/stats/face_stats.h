@@ -21,34 +21,34 @@ public:
   unsigned add(Halfedge h0, Halfedge h1, Halfedge h2, const Vec3& a, const Vec3& b,
                const Vec3& c) {
     // Corners are classified by their signed squared cosine d |d| / (l1 l2),
-    // which orders like the cosine, with one division and no sqrt; only the
-    // extreme corners get an accurate atan2 angle at the end.
-    constexpr double kCos30Sq = 0.75, kCos120Sq = 0.25;
+    // which orders like the cosine; it is compared with each bound as
+    // d |d| against bound * l1 l2, so the division runs only when a corner
+    // becomes the extreme one, and only the extreme corners get an accurate
+    // atan2 angle at the end.
     const Vec3 ab = b - a, bc = c - b, ca = a - c;
     const double lab = ab.squaredNorm(), lbc = bc.squaredNorm(), lca = ca.squaredNorm();
     // Corner opposite halfedge h: at c for h0 (between ca and -bc), etc.
     const double ds[3] = {-ca.dot(bc), -ab.dot(ca), -bc.dot(ab)};
     const double ls[3] = {lca * lbc, lab * lca, lbc * lab};
-    // The same dots on absolute products: the filter bound of cot_sign.
-    const double dabs[3] = {ca.cwiseProduct(bc).cwiseAbs().sum(), ab.cwiseProduct(ca).cwiseAbs().sum(),
-                            bc.cwiseProduct(ab).cwiseAbs().sum()};
     const Halfedge hs[3] = {h0, h1, h2};
     unsigned acute = 0;
     for (int k = 0; k < 3; ++k) {
-      acute |= static_cast<unsigned>(dot_certainly_positive(ds[k], dabs[k])) << k;
-      const double d = ds[k], l = ls[k];
-      // A zero-length side: angle 0.
-      const double key = (l > 0 && std::isfinite(l)) ? d * std::abs(d) / l : 1.0;
-      if (key > max_key_) {
-        max_key_ = key;
+      const double d = ds[k], l = ls[k], dd = d * std::abs(d);
+      if (!in_range(l)) {  // rare: the plain form, without the filter
+        add_corner_key((l > 0 && std::isfinite(l)) ? dd / l : 1.0, hs[k]);  // zero side: angle 0
+        continue;
+      }
+      acute |= static_cast<unsigned>(dot_certainly_positive(dd, l)) << k;
+      if (dd > max_key_ * l) {
+        max_key_ = dd / l;
         min_corner_ = hs[k];
       }
-      if (key < min_key_) {
-        min_key_ = key;
+      if (dd < min_key_ * l) {
+        min_key_ = dd / l;
         max_corner_ = hs[k];
       }
-      below_ += key > kCos30Sq;
-      above_ += key < -kCos120Sq;
+      below_ += dd > kCos30Sq * l;
+      above_ += dd < -kCos120Sq * l;
     }
     add_area(0.5 * ab.cross(bc).norm());
     ++faces_;
@@ -88,6 +88,20 @@ public:
   }
 
 private:
+  static constexpr double kCos30Sq = 0.75, kCos120Sq = 0.25;
+
+  void add_corner_key(double key, Halfedge h) {
+    if (key > max_key_) {
+      max_key_ = key;
+      min_corner_ = h;
+    }
+    if (key < min_key_) {
+      min_key_ = key;
+      max_corner_ = h;
+    }
+    below_ += key > kCos30Sq;
+    above_ += key < -kCos120Sq;
+  }
   void add_area(double x) {  // Kahan summation
     const double y = x - comp_;
     const double t = area_ + y;

@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
+#include <iterator>
 #include <random>
 #include <vector>
 
@@ -41,11 +44,11 @@ TEST(SwapQueue, PopsLargestKeyFirstAcrossRunAndHeap) {
   }
 }
 
-TEST(SwapQueue, BulkTiesByEdgeIndexAndBeforeTheHeap) {
+TEST(SwapQueue, BulkTiesInTheOrderGivenAndBeforeTheHeap) {
   SwapQueue q;
   q.bulk({{1.0, 9, 1}, {2.0, 4, 1}, {1.0, 3, 1}, {2.0, 8, 1}});
   q.push({2.0, 1, 1});
-  const std::uint32_t expected[] = {4, 8, 1, 3, 9};
+  const std::uint32_t expected[] = {4, 8, 1, 9, 3};
   for (const std::uint32_t e : expected) {
     ASSERT_FALSE(q.empty());
     EXPECT_EQ(q.pop().edge, e);
@@ -61,6 +64,37 @@ TEST(SwapQueue, BulkIntoAPartlyUsedRunKeepsEveryEntry) {
   const std::uint32_t expected[] = {2, 1, 3};
   for (const std::uint32_t e : expected) EXPECT_EQ(q.pop().edge, e);
   EXPECT_TRUE(q.empty());
+}
+
+// The radix sort against a stable comparison sort, on runs above its cutoff
+// with many equal keys, both zeros, negative keys and extreme magnitudes.
+TEST(SwapQueue, RunSortMatchesAStableSortByDecreasingKey) {
+  std::mt19937 rng(11);
+  const double specials[] = {0.0, -0.0, 1e300, -1e300, 1e-300, -1e-300, 5e-324, -5e-324,
+                             1.0, -1.0, std::nextafter(1.0, 2.0), std::nextafter(-1.0, -2.0)};
+  for (const std::size_t n : {std::size_t{255}, std::size_t{256}, std::size_t{3000}, std::size_t{70000}}) {
+    std::vector<QueueEntry> v;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      double key = 0;
+      switch (rng() % 4) {
+        case 0: key = specials[rng() % std::size(specials)]; break;
+        case 1: key = double(int(rng() % 21) - 10); break;  // ties
+        case 2: key = std::ldexp(double(rng()) - 2147483648.0, int(rng() % 200) - 100); break;
+        default: key = std::uniform_real_distribution<double>(-3, 3)(rng); break;
+      }
+      v.push_back({key, i, i ^ 5u});
+    }
+    std::vector<QueueEntry> expected = v;
+    std::stable_sort(expected.begin(), expected.end(),
+                     [](const QueueEntry& a, const QueueEntry& b) { return a.key > b.key; });
+    SwapQueue::sort_run(v);
+    ASSERT_EQ(v.size(), expected.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(v[i].edge, expected[i].edge) << "n " << n << " position " << i;
+      ASSERT_EQ(v[i].stamp, expected[i].stamp);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(v[i].key), std::bit_cast<std::uint64_t>(expected[i].key));
+    }
+  }
 }
 
 }  // namespace

@@ -261,6 +261,7 @@ private:
     detail::grow_to(stamp_, m_.num_edges(), std::uint32_t{0});
   }
   void consider(Edge e);
+  void queue(Edge e);  // e known to need work (found by a scan)
   void push(std::priority_queue<QueueEntry>& q, Edge e) {
     const std::uint32_t s = ++stamp_[e.idx()];
     q.push({excess_key(e), e.idx(), s});
@@ -372,7 +373,10 @@ std::uint32_t Conformer::resolve(std::uint32_t f) {
 }
 
 void Conformer::consider(Edge e) {
-  if (!needs_work(e)) return;
+  if (needs_work(e)) queue(e);
+}
+
+void Conformer::queue(Edge e) {
   if (!m_.is_boundary(e)) {
     if (planar_flip(e) && m_.can_flip(e)) {
       planar_.push_back(e.idx());
@@ -872,7 +876,7 @@ void Conformer::run(const std::function<void(Face)>& check_face) {
     nld = std::move(scan.nld);
   }
   rep_.nld_edges_before = nld.size();
-  for (std::uint32_t e : nld) consider(Edge(e));
+  for (std::uint32_t e : nld) queue(Edge(e));
   rep_.angles_before = stats.angles;
   rep_.area_before = stats.area;
   rep_.seconds_verify += seconds_since(t0);
@@ -885,7 +889,7 @@ void Conformer::run(const std::function<void(Face)>& check_face) {
       t0 = Clock::now();
       const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
       const std::size_t missed = scan.nld.size();
-      for (std::uint32_t e : scan.nld) consider(Edge(e));
+      for (std::uint32_t e : scan.nld) queue(Edge(e));
       stats = scan.stats;
       rep_.seconds_verify += seconds_since(t0);
       stats_current = missed == 0;

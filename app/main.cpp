@@ -58,8 +58,13 @@ int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    if (e.get_exit_code() == 0) {  // --help, --version: CLI11 prints them
+      app.exit(e);
+      return kExitOk;
+    }
+    // Usage errors in the same form as every other error.
+    print_error(fmt::format("{} (see delmesh --help, or delmesh COMMAND --help)", e.what()));
+    return kExitBadInput;
   }
   for (const auto& command : commands) {
     if (command.app->parsed()) return command.run();

@@ -86,6 +86,7 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
       options.boundary_split == BoundarySplit::bisector ? "bisector" : "interval";
   opts["max_passes"] = options.max_passes;
   opts["max_operations"] = options.max_operations;  // 0: the library's default bound
+  opts["max_operations_used"] = r.max_operations;    // the bound that applied
   j["options"] = std::move(opts);
   j["warnings"] = warnings;
   return j;

@@ -851,6 +851,7 @@ void Conformer::run(const std::function<void(Face)>& check_face) {
   const auto t_start = Clock::now();
   rep_.conforming = true;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
+  rep_.max_operations = max_ops_;
   max_surface_swaps_ =
       opt_.max_surface_swaps ? opt_.max_surface_swaps : 10 * m_.num_edges() + 1000;
   rep_.input = mesh_counts(m_);

@@ -280,6 +280,7 @@ std::size_t Runner::refine_phase() {
 void Runner::run(const std::function<void(Face)>& check_face) {
   const auto t_start = Clock::now();
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
+  rep_.max_operations = max_ops_;
   stamp_.assign(m_.num_edges(), 0);
   rep_.input = mesh_counts(m_);
 

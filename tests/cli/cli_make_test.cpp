@@ -96,6 +96,38 @@ TEST_F(cli_make, StatsFileIsWrittenWithoutLeftovers) {
   EXPECT_EQ(j["options"]["feature_threshold"], 0.9);
 }
 
+TEST_F(cli_make, UsageErrorsExit2InTheFormOfEveryOtherError) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const fs::path out = tmp("out.obj");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"make", in.string(), "-o", out.string(), "--bogus"},
+        std::vector<std::string>{"make", in.string(), "-o", out.string(), "--max-passes", "x"}}) {
+    const RunResult r = run_delmesh(args);
+    EXPECT_EQ(r.exit_code, 2) << r.describe();
+    EXPECT_EQ(r.err.rfind("delmesh: error: ", 0), 0u) << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, args.back())) << r.describe();  // names the culprit
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST_F(cli_make, StatsRecordTheOperationBoundThatApplied) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const RunResult def =
+      run_delmesh({"make", in.string(), "-o", tmp("a.obj").string(), "--stats", "-", "--quiet"});
+  ASSERT_EQ(def.exit_code, 0) << def.describe();
+  const nlohmann::json a = parse_json(def.out);
+  EXPECT_EQ(a["options"]["max_operations"], 0);  // as given: automatic
+  // The documented default: 1'000'000 + 50 * input edges.
+  EXPECT_EQ(a["options"]["max_operations_used"],
+            1'000'000 + 50 * a["input"]["edges"].get<std::size_t>());
+  const RunResult set = run_delmesh({"make", in.string(), "-o", tmp("b.obj").string(),
+                                     "--max-operations", "7", "--stats", "-", "--quiet"});
+  ASSERT_EQ(set.exit_code, 0) << set.describe();
+  EXPECT_EQ(parse_json(set.out)["options"]["max_operations_used"], 7);
+}
+
 TEST_F(cli_make, NotConvergedExits3AndStillWrites) {
   const fs::path in = tmp("diamond.obj");
   write_file(in, nld_diamond_obj());

@@ -145,6 +145,9 @@ struct MakeDelaunayReport {
   MeshCounts output;
   std::size_t swaps = 0;  ///< Delaunay swaps performed (Section 4.2.2)
   int passes = 0;         ///< outer iterations of Algorithm 1 (#P in Table 1)
+  /// The bound on swaps plus splits that applied: options.max_operations, or
+  /// its default for this mesh.
+  std::size_t max_operations = 0;
   RefinementCounts refined;
   /// True when the run used the geometry-preserving refinement: with
   /// preserve_geometry, or with a feature threshold (then `surface_swaps`

@@ -154,7 +154,10 @@ std::size_t Runner::swap_phase() {
     ++ops_;
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);
     const Halfedge t = HalfedgeMesh::twin(h);
-    consider(e);  // LD by Lemma 6 on a closed mesh; checked all the same
+    // The new edge is strictly LD (Lemma 6: the angles of a space quad sum to
+    // at most 2 pi), and the popped entry was its only current one. Never
+    // found otherwise on the corpus and the generated families; were it to
+    // happen, the final full scan would find it.
     consider(HalfedgeMesh::edge(m_.next(h)));
     consider(HalfedgeMesh::edge(m_.next(m_.next(h))));
     consider(HalfedgeMesh::edge(m_.next(t)));

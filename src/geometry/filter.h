@@ -14,13 +14,15 @@ inline constexpr double kHuge = 1e90;
 inline bool in_range(double abs_value) { return abs_value >= kTiny && abs_value <= kHuge; }
 
 /// True when the exact value of d = (p - u) . (q - u) is positive, given
-/// dd = d |d| and l = |p - u|^2 |q - u|^2, evaluated in doubles from the
-/// input coordinates. cot_sign's filter bounds the error of d by 6 eps dabs,
-/// dabs = sum |(p - u)_i (q - u)_i| (depth 4); by Cauchy-Schwarz
-/// dabs <= sqrt(l), so d > 8 eps sqrt(l) (room for the rounding of l and of
-/// the squares) is enough, and needs no dabs. l in [kTiny, kHuge] keeps every
-/// intermediate away from overflow, and an underflowing term is far below
-/// the bound. Precondition: in_range(l).
+/// dd = d |d| and l = l1 l2 with l1 = |p - u|^2 and l2 = |q - u|^2, all
+/// evaluated in doubles from the input coordinates. cot_sign's filter bounds
+/// the error of d by 6 eps dabs, dabs = sum |(p - u)_i (q - u)_i| (depth 4);
+/// by Cauchy-Schwarz dabs <= sqrt(l1 l2), so d > 8 eps sqrt(l) (room for the
+/// rounding of l and of the squares) is enough, and needs no dabs.
+/// Precondition: l1 and l2 in [kTiny, kHuge], so that no product overflows
+/// and a square that underflows is far below the rounding of its sum (l in
+/// range alone is not enough: an underflowing l1 can be off by more than
+/// its own size).
 inline bool dot_certainly_positive(double dd, double l) { return dd > 64 * kEps * kEps * l; }
 
 }  // namespace delmesh::detail

@@ -1,5 +1,6 @@
 #include "delmesh/geometry/mesh_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -7,7 +8,14 @@ namespace delmesh {
 namespace {
 
 double angle_between(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
+  const double cr = a.cross(b).norm(), d = a.dot(b);
+  if (cr < 1e290 && std::abs(d) < 1e290 && (cr > 1e-290 || std::abs(d) > 1e-290))
+    return std::atan2(cr, d);
+  // Sides beyond about 1e145 or below 1e-145: scaled, so that the products
+  // neither overflow nor vanish.
+  const double s = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+  if (!(s > 0)) return 0.0;  // a zero side, as atan2(0, 0)
+  return std::atan2((a / s).cross(b / s).norm(), (a / s).dot(b / s));
 }
 
 }  // namespace
@@ -37,16 +45,42 @@ bool is_locally_delaunay(const HalfedgeMesh& mesh, const Positions& pos, Edge e)
          Sign::negative;
 }
 
+namespace {
+
+// (b - a) x (c - a) / s^2 with s the largest |coordinate| of the two sides,
+// so that no product overflows or underflows; s = 0 for coincident points.
+Vec3 scaled_cross(const Vec3& a, const Vec3& b, const Vec3& c, double& s) {
+  const Vec3 u = b - a, v = c - a;
+  s = std::max(u.cwiseAbs().maxCoeff(), v.cwiseAbs().maxCoeff());
+  if (!(s > 0)) return Vec3::Zero();
+  return (u / s).cross(v / s);
+}
+
+}  // namespace
+
+double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double sq = (b - a).cross(c - a).squaredNorm();
+  if (sq > 1e-290 && sq < 1e290) return 0.5 * std::sqrt(sq);  // the common case
+  double s = 0;
+  const Vec3 n = scaled_cross(a, b, c, s);
+  return 0.5 * n.norm() * s * s;
+}
+
 double face_area(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
   const auto v = mesh.face_vertices(f);
-  return 0.5 * (pos[v[1]] - pos[v[0]]).cross(pos[v[2]] - pos[v[0]]).norm();
+  return triangle_area(pos[v[0]], pos[v[1]], pos[v[2]]);
 }
 
 double surface_area(const HalfedgeMesh& mesh, const Positions& pos) {
   // Pairwise-free Kahan-style compensation keeps the sum stable on 10^6 faces.
   double sum = 0.0, comp = 0.0;
   for (std::size_t i = 0; i < mesh.num_faces(); ++i) {
-    const double y = face_area(mesh, pos, Face(static_cast<std::uint32_t>(i))) - comp;
+    const double x = face_area(mesh, pos, Face(static_cast<std::uint32_t>(i)));
+    if (!std::isfinite(x + sum)) {  // beyond the double range: +inf, not NaN
+      sum += x;
+      continue;
+    }
+    const double y = x - comp;
     const double t = sum + y;
     comp = (t - sum) - y;
     sum = t;
@@ -56,7 +90,8 @@ double surface_area(const HalfedgeMesh& mesh, const Positions& pos) {
 
 Vec3 face_normal(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
   const auto v = mesh.face_vertices(f);
-  const Vec3 n = (pos[v[1]] - pos[v[0]]).cross(pos[v[2]] - pos[v[0]]);
+  double s = 0;
+  const Vec3 n = scaled_cross(pos[v[0]], pos[v[1]], pos[v[2]], s);
   const double len = n.norm();
   return len > 0 ? Vec3(n / len) : Vec3::Zero();
 }

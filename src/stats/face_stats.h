@@ -3,6 +3,7 @@
 // visit the faces anyway (the exact scans of make_delaunay) and for ranges of
 // faces on several threads.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <numbers>
@@ -13,13 +14,12 @@
 namespace delmesh::detail {
 
 class FaceStatsAccumulator {
-public:
+ public:
   /// Face with halfedges h0, h1, h2 (h0 runs a -> b, h1 b -> c). Returns a
   /// mask of the corners that are certainly acute by the exact sign of their
   /// cosine (bit k: the corner opposite hk), for the scan that decides which
   /// edges cannot be NLD: an edge is NLD only beside a corner that is not.
-  unsigned add(Halfedge h0, Halfedge h1, Halfedge h2, const Vec3& a, const Vec3& b,
-               const Vec3& c) {
+  unsigned add(Halfedge h0, Halfedge h1, Halfedge h2, const Vec3& a, const Vec3& b, const Vec3& c) {
     // Corners are classified by their signed squared cosine d |d| / (l1 l2),
     // which orders like the cosine; it is compared with each bound as
     // d |d| against bound * l1 l2, so the division runs only when a corner
@@ -31,26 +31,31 @@ public:
     const double ds[3] = {-ca.dot(bc), -ab.dot(ca), -bc.dot(ab)};
     const double ls[3] = {lca * lbc, lab * lca, lbc * lab};
     const Halfedge hs[3] = {h0, h1, h2};
+    // The filter's precondition, and the range where the products below
+    // neither overflow nor lose a factor to underflow.
+    const bool in_filter_range =
+        std::min(lab, std::min(lbc, lca)) >= kTiny && std::max(lab, std::max(lbc, lca)) <= kHuge;
     unsigned acute = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double d = ds[k], l = ls[k], dd = d * std::abs(d);
-      if (!in_range(l)) {  // rare: the plain form, without the filter
-        add_corner_key((l > 0 && std::isfinite(l)) ? dd / l : 1.0, hs[k]);  // zero side: angle 0
-        continue;
+    if (!in_filter_range) {  // rare: nothing certified, keys from scaled sides
+      add_corners_scaled(ab, bc, ca, hs);
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        const double d = ds[k], l = ls[k], dd = d * std::abs(d);
+        acute |= static_cast<unsigned>(dot_certainly_positive(dd, l)) << k;
+        if (dd > max_key_ * l) {
+          max_key_ = dd / l;
+          min_corner_ = hs[k];
+        }
+        if (dd < min_key_ * l) {
+          min_key_ = dd / l;
+          max_corner_ = hs[k];
+        }
+        below_ += dd > kCos30Sq * l;
+        above_ += dd < -kCos120Sq * l;
       }
-      acute |= static_cast<unsigned>(dot_certainly_positive(dd, l)) << k;
-      if (dd > max_key_ * l) {
-        max_key_ = dd / l;
-        min_corner_ = hs[k];
-      }
-      if (dd < min_key_ * l) {
-        min_key_ = dd / l;
-        max_corner_ = hs[k];
-      }
-      below_ += dd > kCos30Sq * l;
-      above_ += dd < -kCos120Sq * l;
     }
-    add_area(0.5 * ab.cross(bc).norm());
+    const double sq = ab.cross(bc).squaredNorm();
+    add_area((sq > 1e-290 && sq < 1e290) ? 0.5 * std::sqrt(sq) : triangle_area(a, b, c));
     ++faces_;
     return acute;
   }
@@ -87,9 +92,25 @@ public:
     return s;
   }
 
-private:
+ private:
   static constexpr double kCos30Sq = 0.75, kCos120Sq = 0.25;
 
+  // The keys are scale-free: computed on the sides divided by their largest
+  // coordinate, so that sides whose squares under- or overflow (beyond about
+  // 1e-145 and 1e77) still get their angles; a zero side gives angle 0.
+  void add_corners_scaled(const Vec3& ab, const Vec3& bc, const Vec3& ca, const Halfedge* hs) {
+    const double s =
+        std::max({ab.cwiseAbs().maxCoeff(), bc.cwiseAbs().maxCoeff(), ca.cwiseAbs().maxCoeff()});
+    const Vec3 u = ab / s, v = bc / s, w = ca / s;
+    const double lu = u.squaredNorm(), lv = v.squaredNorm(), lw = w.squaredNorm();
+    const double ds[3] = {-w.dot(v), -u.dot(w), -v.dot(u)};
+    const double ls[3] = {lw * lv, lu * lw, lv * lu};
+    for (int k = 0; k < 3; ++k) {
+      const double l = ls[k];
+      add_corner_key((s > 0 && l > 0 && std::isfinite(l)) ? ds[k] * std::abs(ds[k]) / l : 1.0,
+                     hs[k]);
+    }
+  }
   void add_corner_key(double key, Halfedge h) {
     if (key > max_key_) {
       max_key_ = key;
@@ -102,7 +123,11 @@ private:
     below_ += key > kCos30Sq;
     above_ += key < -kCos120Sq;
   }
-  void add_area(double x) {  // Kahan summation
+  void add_area(double x) {           // Kahan summation
+    if (!std::isfinite(x + area_)) {  // beyond the double range: +inf, not NaN
+      area_ += x;
+      return;
+    }
     const double y = x - comp_;
     const double t = area_ + y;
     comp_ = (t - area_) - y;

@@ -100,13 +100,14 @@ TEST_F(cli_make, UsageErrorsExit2InTheFormOfEveryOtherError) {
   const fs::path in = tmp("diamond.obj");
   write_file(in, nld_diamond_obj());
   const fs::path out = tmp("out.obj");
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"make", in.string(), "-o", out.string(), "--bogus"},
-        std::vector<std::string>{"make", in.string(), "-o", out.string(), "--max-passes", "x"}}) {
+  const std::pair<std::vector<std::string>, std::string> cases[] = {
+      {{"make", in.string(), "-o", out.string(), "--bogus"}, "--bogus"},
+      {{"make", in.string(), "-o", out.string(), "--max-passes", "x"}, "--max-passes"}};
+  for (const auto& [args, culprit] : cases) {
     const RunResult r = run_delmesh(args);
     EXPECT_EQ(r.exit_code, 2) << r.describe();
     EXPECT_EQ(r.err.rfind("delmesh: error: ", 0), 0u) << r.describe();
-    EXPECT_TRUE(contains_ci(r.err, args.back())) << r.describe();  // names the culprit
+    EXPECT_TRUE(contains_ci(r.err, culprit)) << r.describe();
     EXPECT_FALSE(fs::exists(out));
   }
 }

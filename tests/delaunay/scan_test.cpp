@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <mutex>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "delmesh/generate/generate.h"
 #include "delmesh/geometry/predicates.h"
@@ -113,6 +115,50 @@ TEST(Scan, RightAnglesAndUlpTies) {
   }
 }
 
+// Faces whose squared side lengths leave the filter's range, alone or in
+// products (a side of 1e-162 beside one of 1e117: the squares underflow or
+// overflow while some products do not), and whole meshes far from unit scale.
+TEST(Scan, MatchesThePredicateAtExtremeMagnitudes) {
+  const std::vector<std::array<Vec3, 4>> diamonds = {
+      {Vec3(1, 0, 0), Vec3(1, 2.7e-162, 1.5e-162), Vec3(1e117, 3e116, 0), Vec3(-1e117, 1e116, 5)},
+      {Vec3(0, 0, 0), Vec3(1e-160, 0, 0), Vec3(5e-161, 1e-161, 0), Vec3(5e-161, -1e-162, 0)},
+      {Vec3(0, 0, 0), Vec3(1e150, 0, 0), Vec3(5e149, 1e149, 0), Vec3(5e149, -1e148, 0)},
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1e-100, 0), Vec3(0.5, -1e-95, 1e-96)},
+  };
+  for (std::size_t i = 0; i < diamonds.size(); ++i) {
+    SCOPED_TRACE(::testing::Message() << "diamond " << i);
+    IndexedMesh d;
+    d.positions.assign(diamonds[i].begin(), diamonds[i].end());
+    d.triangles = {{0, 1, 2}, {1, 0, 3}};
+    expect_scan_matches(d);
+  }
+  // Scaled by powers of two (exactly): the same NLD edges, the same angles,
+  // and the area times the square of the scale, where the squared lengths
+  // and cross products themselves under- or overflow.
+  const IndexedMesh base = generate(Family::planar_random, {.seed = 2});
+  const auto mb = test::build(base);
+  const detail::ScanResult ref = detail::scan_mesh(mb.mesh, mb.positions, {});
+  for (const int exponent : {-540, -500, 480, 510}) {
+    SCOPED_TRACE(::testing::Message() << "scale 2^" << exponent);
+    IndexedMesh g = base;
+    for (Vec3& p : g.positions)
+      p = Vec3(std::ldexp(p.x(), exponent), std::ldexp(p.y(), exponent),
+               std::ldexp(p.z(), exponent));
+    expect_scan_matches(g);
+    const auto m = test::build(g);
+    const detail::ScanResult scan = detail::scan_mesh(m.mesh, m.positions, {});
+    EXPECT_EQ(scan.nld, ref.nld);
+    EXPECT_NEAR(scan.stats.angles.min_deg, ref.stats.angles.min_deg, 1e-9);
+    EXPECT_NEAR(scan.stats.angles.max_deg, ref.stats.angles.max_deg, 1e-9);
+    EXPECT_EQ(scan.stats.angles.pct_below_30, ref.stats.angles.pct_below_30);
+    EXPECT_EQ(scan.stats.angles.pct_above_120, ref.stats.angles.pct_above_120);
+    if (exponent >= -500) {  // at 2^-540 the area itself is below the double range
+      const double area = std::ldexp(scan.stats.area, -2 * exponent);
+      EXPECT_NEAR(area, ref.stats.area, 1e-12 * ref.stats.area);
+    }
+  }
+}
+
 // The faces a scan hands to its face check (from both threads).
 std::set<std::uint32_t> checked_faces(const test::MeshWithPositions& m) {
   std::mutex lock;
@@ -161,8 +207,10 @@ TEST(Scan, ReportsTheLowestRefusedFace) {
   ASSERT_GT(visited.size(), 100u);
   // A face in the last quarter and one in the first: the threads meet them
   // in either order, the report names the lower one.
-  const std::uint32_t high = *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() * 3 / 4));
-  const std::uint32_t low = *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() / 8));
+  const std::uint32_t high =
+      *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() * 3 / 4));
+  const std::uint32_t low =
+      *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() / 8));
   for (int run = 0; run < 5; ++run) {
     detail::ScanOptions opt;
     opt.check_face = [&](Face f) {

@@ -19,28 +19,42 @@ namespace {
 TEST(SwapQueue, PopsLargestKeyFirstAcrossRunAndHeap) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> small_key(0, 40);  // many equal keys
-  for (int trial = 0; trial < 50; ++trial) {
-    SwapQueue q;
-    std::vector<QueueEntry> bulk;
-    for (std::uint32_t i = 0; i < 200; ++i) bulk.push_back({double(small_key(rng)), i, 1});
-    std::vector<double> live;  // keys still in the queue
-    for (const QueueEntry& e : bulk) live.push_back(e.key);
-    q.bulk(std::move(bulk));
-    std::uint32_t next_edge = 1000;
-    while (!q.empty()) {
-      ASSERT_EQ(q.size(), live.size());
-      const QueueEntry top = q.pop();
-      const auto it = std::max_element(live.begin(), live.end());
-      ASSERT_EQ(top.key, *it) << "trial " << trial;
-      live.erase(it);
-      // Swaps re-queue neighbours with keys above and below the current one.
-      if (rng() % 3 == 0 && next_edge < 1400) {
-        const double k = double(small_key(rng));
-        q.push({k, next_edge++, 1});
-        live.push_back(k);
+  // Below and above the size where the run is radix-sorted.
+  for (const std::uint32_t n : {200u, 600u}) {
+    for (int trial = 0; trial < 25; ++trial) {
+      SwapQueue q;
+      std::vector<QueueEntry> bulk;
+      for (std::uint32_t i = 0; i < n; ++i) bulk.push_back({double(small_key(rng)), i, 1});
+      std::vector<QueueEntry> live = bulk;  // entries still in the queue
+      q.bulk(std::move(bulk));
+      std::uint32_t next_edge = 10000;
+      while (!q.empty()) {
+        ASSERT_EQ(q.size(), live.size());
+        const QueueEntry top = q.pop();
+        // The largest key; among equal keys the run's (edges below 10000) by
+        // increasing edge, before the heap's.
+        const auto it =
+            std::min_element(live.begin(), live.end(), [](const auto& a, const auto& b) {
+              if (a.key != b.key) return a.key > b.key;
+              const bool ra = a.edge < 10000, rb = b.edge < 10000;
+              if (ra != rb) return ra;
+              return ra && a.edge < b.edge;
+            });
+        ASSERT_EQ(top.key, it->key) << "n " << n << " trial " << trial;
+        if (it->edge < 10000) {
+          ASSERT_EQ(top.edge, it->edge) << "n " << n << " trial " << trial;
+        }
+        live.erase(std::find_if(live.begin(), live.end(),
+                                [&](const QueueEntry& e) { return e.edge == top.edge; }));
+        // Swaps re-queue neighbours with keys above and below the current one.
+        if (rng() % 3 == 0 && next_edge < 10000 + n) {
+          const QueueEntry e{double(small_key(rng)), next_edge++, 1};
+          q.push(e);
+          live.push_back(e);
+        }
       }
+      EXPECT_TRUE(live.empty());
     }
-    EXPECT_TRUE(live.empty());
   }
 }
 
@@ -70,29 +84,54 @@ TEST(SwapQueue, BulkIntoAPartlyUsedRunKeepsEveryEntry) {
 // with many equal keys, both zeros, negative keys and extreme magnitudes.
 TEST(SwapQueue, RunSortMatchesAStableSortByDecreasingKey) {
   std::mt19937 rng(11);
-  const double specials[] = {0.0, -0.0, 1e300, -1e300, 1e-300, -1e-300, 5e-324, -5e-324,
-                             1.0, -1.0, std::nextafter(1.0, 2.0), std::nextafter(-1.0, -2.0)};
-  for (const std::size_t n : {std::size_t{255}, std::size_t{256}, std::size_t{3000}, std::size_t{70000}}) {
-    std::vector<QueueEntry> v;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      double key = 0;
-      switch (rng() % 4) {
-        case 0: key = specials[rng() % std::size(specials)]; break;
-        case 1: key = double(int(rng() % 21) - 10); break;  // ties
-        case 2: key = std::ldexp(double(rng()) - 2147483648.0, int(rng() % 200) - 100); break;
-        default: key = std::uniform_real_distribution<double>(-3, 3)(rng); break;
+  const double specials[] = {0.0,
+                             -0.0,
+                             1e300,
+                             -1e300,
+                             1e-300,
+                             -1e-300,
+                             5e-324,
+                             -5e-324,
+                             1.0,
+                             -1.0,
+                             std::nextafter(1.0, 2.0),
+                             std::nextafter(-1.0, -2.0)};
+  for (const std::size_t n :
+       {std::size_t{255}, std::size_t{256}, std::size_t{3000}, std::size_t{70000}}) {
+    for (int kind = 0; kind < 3; ++kind) {  // mixed keys; all equal; small integers
+      std::vector<QueueEntry> v;
+      for (std::uint32_t i = 0; i < n; ++i) {
+        double key = 0;
+        switch (kind == 1 ? 99 : kind == 2 ? 1 : rng() % 4) {
+          case 99:
+            key = 0.375;
+            break;  // every digit the same: each pass skipped
+          case 0:
+            key = specials[rng() % std::size(specials)];
+            break;
+          case 1:
+            key = double(int(rng() % 21) - 10);
+            break;  // ties
+          case 2:
+            key = std::ldexp(double(rng()) - 2147483648.0, int(rng() % 200) - 100);
+            break;
+          default:
+            key = std::uniform_real_distribution<double>(-3, 3)(rng);
+            break;
+        }
+        v.push_back({key, i, i ^ 5u});
       }
-      v.push_back({key, i, i ^ 5u});
-    }
-    std::vector<QueueEntry> expected = v;
-    std::stable_sort(expected.begin(), expected.end(),
-                     [](const QueueEntry& a, const QueueEntry& b) { return a.key > b.key; });
-    SwapQueue::sort_run(v);
-    ASSERT_EQ(v.size(), expected.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      ASSERT_EQ(v[i].edge, expected[i].edge) << "n " << n << " position " << i;
-      ASSERT_EQ(v[i].stamp, expected[i].stamp);
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(v[i].key), std::bit_cast<std::uint64_t>(expected[i].key));
+      std::vector<QueueEntry> expected = v;
+      std::stable_sort(expected.begin(), expected.end(),
+                       [](const QueueEntry& a, const QueueEntry& b) { return a.key > b.key; });
+      SwapQueue::sort_run(v);
+      ASSERT_EQ(v.size(), expected.size());
+      for (std::size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(v[i].edge, expected[i].edge) << "n " << n << " position " << i;
+        ASSERT_EQ(v[i].stamp, expected[i].stamp);
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(v[i].key),
+                  std::bit_cast<std::uint64_t>(expected[i].key));
+      }
     }
   }
 }

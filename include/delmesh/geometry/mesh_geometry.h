@@ -28,11 +28,16 @@ double delaunay_excess(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
 /// (Definition 4).
 bool is_locally_delaunay(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
 
-/// Area of face f.
+/// Area of the triangle (a, b, c), with no overflow or underflow in the
+/// intermediates: +inf only when the area itself is beyond the double range
+/// (sides over about 1e154), never NaN for finite points.
+double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c);
+/// Area of face f (triangle_area of its corners).
 double face_area(const HalfedgeMesh& mesh, const Positions& pos, Face f);
-/// Sum of all face areas.
+/// Sum of all face areas (compensated; +inf if it exceeds the double range).
 double surface_area(const HalfedgeMesh& mesh, const Positions& pos);
-/// Unit normal of face f (zero vector for a degenerate face).
+/// Unit normal of face f (zero vector for a degenerate face), for any finite
+/// coordinates.
 Vec3 face_normal(const HalfedgeMesh& mesh, const Positions& pos, Face f);
 /// Length of edge e.
 double edge_length(const HalfedgeMesh& mesh, const Positions& pos, Edge e);

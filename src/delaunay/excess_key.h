@@ -19,15 +19,23 @@ inline double excess_key(const HalfedgeMesh& m, const Positions& pos, Edge e) {
     const Vec3 a = pos[m.tail(g)] - c, b = pos[m.tip(g)] - c;
     return a.dot(b) / a.cross(b).norm();
   };
+  // Only NLD edges are keyed, whose exact cot sum (or cot gamma) is negative;
+  // one that rounds to zero or above has an excess within rounding of 0, so
+  // it goes last (its key would otherwise jump to +inf or flip sign).
   double key;
+  bool rounded_away = false;
   if (m.is_boundary(h) || m.is_boundary(t)) {
-    key = 1.0 / cot_at(m.is_boundary(h) ? t : h);  // -cot(gamma - pi/2) = tan(gamma)
+    const double c = cot_at(m.is_boundary(h) ? t : h);
+    rounded_away = std::isfinite(c) && !(c < 0);
+    key = 1.0 / c;  // -cot(gamma - pi/2) = tan(gamma)
   } else {
     const double ca = cot_at(h), cb = cot_at(t);
+    rounded_away = std::isfinite(ca) && std::isfinite(cb) && !(ca + cb < 0);
     key = -(ca * cb - 1) / (ca + cb);
   }
+  if (rounded_away) return -1e300;
   if (std::isfinite(key)) return key;
-  return delaunay_excess(m, pos, e) > 0 ? 1e300 : -1e300;
+  return delaunay_excess(m, pos, e) > 0 ? 1e300 : -1e300;  // a degenerate face
 }
 
 }  // namespace delmesh::detail

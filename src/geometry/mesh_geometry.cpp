@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "geometry/compensated_sum.h"
+
 namespace delmesh {
 namespace {
 
@@ -72,20 +74,11 @@ double face_area(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
 }
 
 double surface_area(const HalfedgeMesh& mesh, const Positions& pos) {
-  // Pairwise-free Kahan-style compensation keeps the sum stable on 10^6 faces.
-  double sum = 0.0, comp = 0.0;
-  for (std::size_t i = 0; i < mesh.num_faces(); ++i) {
-    const double x = face_area(mesh, pos, Face(static_cast<std::uint32_t>(i)));
-    if (!std::isfinite(x + sum)) {  // beyond the double range: +inf, not NaN
-      sum += x;
-      continue;
-    }
-    const double y = x - comp;
-    const double t = sum + y;
-    comp = (t - sum) - y;
-    sum = t;
-  }
-  return sum;
+  // Compensated, so that the sum stays stable on 10^6 faces.
+  detail::CompensatedSum sum;
+  for (std::size_t i = 0; i < mesh.num_faces(); ++i)
+    sum.add(face_area(mesh, pos, Face(static_cast<std::uint32_t>(i))));
+  return sum.sum;
 }
 
 Vec3 face_normal(const HalfedgeMesh& mesh, const Positions& pos, Face f) {

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "delmesh/stats/angle_stats.h"
+#include "geometry/compensated_sum.h"
 #include "geometry/filter.h"
 
 namespace delmesh::detail {
@@ -55,7 +56,7 @@ class FaceStatsAccumulator {
       }
     }
     const double sq = ab.cross(bc).squaredNorm();
-    add_area((sq > 1e-290 && sq < 1e290) ? 0.5 * std::sqrt(sq) : triangle_area(a, b, c));
+    area_.add((sq > 1e-290 && sq < 1e290) ? 0.5 * std::sqrt(sq) : triangle_area(a, b, c));
     ++faces_;
     return acute;
   }
@@ -72,8 +73,7 @@ class FaceStatsAccumulator {
     }
     below_ += o.below_;
     above_ += o.above_;
-    add_area(o.area_);
-    add_area(-o.comp_);
+    area_.add(o.area_);
     faces_ += o.faces_;
   }
 
@@ -88,7 +88,7 @@ class FaceStatsAccumulator {
     const auto corners = static_cast<double>(s.angles.corners);
     s.angles.pct_below_30 = 100.0 * static_cast<double>(below_) / corners;
     s.angles.pct_above_120 = 100.0 * static_cast<double>(above_) / corners;
-    s.area = area_;
+    s.area = area_.sum;
     return s;
   }
 
@@ -123,21 +123,11 @@ class FaceStatsAccumulator {
     below_ += key > kCos30Sq;
     above_ += key < -kCos120Sq;
   }
-  void add_area(double x) {           // Kahan summation
-    if (!std::isfinite(x + area_)) {  // beyond the double range: +inf, not NaN
-      area_ += x;
-      return;
-    }
-    const double y = x - comp_;
-    const double t = area_ + y;
-    comp_ = (t - area_) - y;
-    area_ = t;
-  }
 
   double max_key_ = -2.0, min_key_ = 2.0;
   Halfedge min_corner_, max_corner_;
   std::size_t below_ = 0, above_ = 0, faces_ = 0;
-  double area_ = 0.0, comp_ = 0.0;
+  CompensatedSum area_;
 };
 
 }  // namespace delmesh::detail

@@ -161,29 +161,41 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
     }
   }
 
-  // Match twins; any directed edge used twice means a problem to diagnose.
+  // A directed edge used twice (two equal tips in one row) is a problem to
+  // diagnose. The rows are checked in order, so only the twin search below
+  // reads rows at random, once per edge.
+  for (std::size_t v = 0; v < num_vertices; ++v)
+    for (std::uint32_t k = offset[v]; k < offset[v + 1]; ++k)
+      for (std::uint32_t j = k + 1; j < offset[v + 1]; ++j)
+        if (out_tip[k] == out_tip[j]) diagnose_edge_problem(tri, dir, offset, out);
+
+  // Match twins, searching the row of b for a -> b with a < b only.
   std::vector<std::uint32_t> twin_of(nd, kNone);
-  std::size_t num_edges = 0;
   for (std::size_t f = 0, d = 0; f < nf; ++f) {
     for (int i = 0; i < 3; ++i, ++d) {
       const std::uint32_t a = tri[f][i], b = tri[f][(i + 1) % 3];
-      int same = 0;
-      for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k) same += out_tip[k] == b;
-      if (same != 1) diagnose_edge_problem(tri, dir, offset, out);
-      std::uint32_t tw = kNone;
+      if (a > b) continue;
       for (std::uint32_t k = offset[b]; k < offset[b + 1]; ++k)
         if (out_tip[k] == a) {
-          tw = out[k];
+          twin_of[d] = out[k];
+          twin_of[out[k]] = static_cast<std::uint32_t>(d);
           break;
         }
-      if (tw != kNone && dir.opposite(tw) == tri[f][(i + 2) % 3])
-        throw TopologyError(fmt::format("duplicate face: {} and {} have the same three vertices",
-                                        face_str(tri, std::min(d, std::size_t{tw}) / 3),
-                                        face_str(tri, std::max(d, std::size_t{tw}) / 3)));
-      twin_of[d] = tw;
-      if (tw == kNone || d < tw) ++num_edges;
     }
   }
+  // Two faces that share two edges (as twins: the same direction was ruled
+  // out above) have the same three vertices.
+  std::size_t num_edges = 0;
+  for (std::size_t f = 0, d = 0; f < nf; ++f, d += 3) {
+    const std::uint32_t t0 = twin_of[d], t1 = twin_of[d + 1];
+    if (t0 != kNone && t1 != kNone && t0 / 3 == t1 / 3)
+      throw TopologyError(fmt::format("duplicate face: {} and {} have the same three vertices",
+                                      face_str(tri, std::min<std::size_t>(f, t0 / 3)),
+                                      face_str(tri, std::max<std::size_t>(f, t0 / 3))));
+    for (std::size_t i = 0; i < 3; ++i)
+      if (twin_of[d + i] == kNone || d + i < twin_of[d + i]) ++num_edges;
+  }
+
   // The CSR is no longer needed: free it before the mesh arrays are allocated
   // (peak memory).
   std::vector<std::uint32_t>().swap(out_tip);

@@ -54,6 +54,17 @@ TEST(FromTriangles, RejectsDuplicateFaceOppositeOrientation) {
   EXPECT_NE(msg.find("duplicate face"), std::string::npos) << msg;
 }
 
+// The same, after a valid component, and with the pair's faces named.
+TEST(FromTriangles, RejectsDuplicateFaceOppositeOrientationNamingBoth) {
+  auto t = kTet;
+  t.push_back({5, 4, 6});
+  t.push_back({4, 5, 6});
+  const auto msg = error_of(7, t);
+  EXPECT_NE(msg.find("duplicate face"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("face 4 (5, 4, 6)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("face 5 (4, 5, 6)"), std::string::npos) << msg;
+}
+
 TEST(FromTriangles, RejectsEdgeWithThreeFaces) {
   const auto msg = error_of(5, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
   EXPECT_NE(msg.find("non-manifold edge (0, 1)"), std::string::npos) << msg;

@@ -171,7 +171,10 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
 
   // Match twins, searching the row of b for a -> b with a < b only.
   std::vector<std::uint32_t> twin_of(nd, kNone);
+  constexpr std::size_t kAhead = 8;  // faces: the row reads miss the cache
   for (std::size_t f = 0, d = 0; f < nf; ++f) {
+    if (f + kAhead < nf)
+      for (int i = 0; i < 3; ++i) __builtin_prefetch(&out_tip[offset[tri[f + kAhead][i]]]);
     for (int i = 0; i < 3; ++i, ++d) {
       const std::uint32_t a = tri[f][i], b = tri[f][(i + 1) % 3];
       if (a > b) continue;

@@ -213,7 +213,7 @@ int run_make(const MakeArgs& args) {
   if (demo || args.table) {
     const std::string name =
         demo ? std::string("torus-knot (demo)") : fs::path(args.input).filename().string();
-    const std::string text = table_header() + table_row(name, report, clock.seconds(), error);
+    const std::string text = table_header() + table_row(name, report, timings.delaunay, error);
     // Keep stdout pure JSON when the statistics go there.
     (stats_to_stdout ? std::cerr : std::cout) << text << std::flush;
   }
@@ -293,9 +293,8 @@ Command add_make_command(CLI::App& parent) {
       ->check(CLI::IsMember({"interval", "bisector"}))
       ->type_name("POINT");
   app->add_option("--boundary", args->boundary,
-                  "Obtuse boundary edges: 'split' them (default; at the angle bisector, or nearer the "
-                  "perpendicular foot where a neighbouring side is on the boundary) or 'keep' "
-                  "them (only interior edges are made locally Delaunay)")
+                  "Obtuse boundary edges: 'split' them (default; where, see --boundary-split) or "
+                  "'keep' them (only interior edges are made locally Delaunay)")
       ->check(CLI::IsMember({"split", "keep"}))
       ->type_name("MODE");
   app->add_option("--max-passes", args->max_passes,
@@ -326,7 +325,8 @@ Command add_make_command(CLI::App& parent) {
                 "and prints one line on stderr (not with --quiet)");
   app->add_flag("--table", args->table,
                 "Print a Markdown row in the columns of Table 1 on stdout (always on for the "
-                "demo; on stderr when --stats -)");
+                "demo; on stderr when --stats -); its Seconds are the algorithm's "
+                "(seconds.delaunay), as in 'delmesh table'");
   app->footer(
       "Progress (one line per pass, once the run takes over a second) and a summary go to "
       "stderr.\n"

@@ -34,8 +34,9 @@ int run(int argc, char** argv) {
       "Formats (by extension, any case): .obj .off .ply .stl\n"
       "Run 'delmesh COMMAND --help' for the options of a command.\n"
       "Exit status: 0 success; 1 internal or write error (check: not a Delaunay mesh);\n"
-      "2 bad input or usage (nothing is written); 3 make: the output (still written) is not a\n"
-      "Delaunay mesh (not converged within the limits, or broken by STL float rounding).");
+      "2 bad input or usage (nothing is written); 3 did not converge: make's output (still\n"
+      "written) is not a Delaunay mesh (not converged within the limits, or broken by STL float\n"
+      "rounding); also idt, and table when no mesh was skipped.");
 
   const std::array<Command, 9> commands = {add_make_command(app),     add_check_command(app),
                                            add_convert_command(app),  add_generate_command(app),

@@ -6,6 +6,10 @@
 #include <exception>
 #include <thread>
 
+#if defined(__linux__)
+#include <sched.h>
+#endif
+
 #include "delmesh/geometry/predicates.h"
 #include "stats/face_stats.h"
 
@@ -60,6 +64,34 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
   stats_out = stats;
 }
 
+// The CPUs the second thread may use: those of the process but the one the
+// calling thread runs on, when there is another (else it is not restricted).
+// A fresh process's new thread often started on the caller's CPU, and the two
+// then shared one core for milliseconds (docs/design.md).
+class OtherCpus {
+ public:
+  OtherCpus() {
+#if defined(__linux__)
+    const int here = sched_getcpu();
+    if (here < 0 || here >= CPU_SETSIZE || sched_getaffinity(0, sizeof set_, &set_) != 0) return;
+    CPU_CLR(here, &set_);
+    valid_ = CPU_COUNT(&set_) > 0;
+#endif
+  }
+  // Restricts the calling thread to those CPUs; a failure changes nothing.
+  void apply() const {
+#if defined(__linux__)
+    if (valid_) (void)sched_setaffinity(0, sizeof set_, &set_);
+#endif
+  }
+
+ private:
+#if defined(__linux__)
+  cpu_set_t set_{};
+#endif
+  bool valid_ = false;
+};
+
 }  // namespace
 
 ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanOptions& options) {
@@ -84,7 +116,11 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   if (mesh.num_edges() < 20000) {
     work(nld_main);
   } else {
-    std::thread other(work, std::ref(nld_other));
+    const OtherCpus cpus;
+    std::thread other([&] {
+      cpus.apply();
+      work(nld_other);
+    });
     work(nld_main);
     other.join();
   }

@@ -7,6 +7,7 @@
 #include <thread>
 
 #if defined(__linux__)
+#include <pthread.h>
 #include <sched.h>
 #endif
 
@@ -67,27 +68,41 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
 // The CPUs the second thread may use: those of the process but the one the
 // calling thread runs on, when there is another (else it is not restricted).
 // A fresh process's new thread often started on the caller's CPU, and the two
-// then shared one core for milliseconds (docs/design.md).
+// then shared one core for milliseconds (docs/design.md). Once the caller is
+// done and waits, the thread may use every CPU again, so that a thread that
+// has not started yet (its CPU busy with another process) need not wait for
+// that CPU.
 class OtherCpus {
  public:
   OtherCpus() {
 #if defined(__linux__)
     const int here = sched_getcpu();
-    if (here < 0 || here >= CPU_SETSIZE || sched_getaffinity(0, sizeof set_, &set_) != 0) return;
-    CPU_CLR(here, &set_);
-    valid_ = CPU_COUNT(&set_) > 0;
+    if (here < 0 || here >= CPU_SETSIZE || sched_getaffinity(0, sizeof all_, &all_) != 0) return;
+    others_ = all_;
+    CPU_CLR(here, &others_);
+    valid_ = CPU_COUNT(&others_) > 0;
 #endif
   }
-  // Restricts the calling thread to those CPUs; a failure changes nothing.
-  void apply() const {
+  // Restricts `t` to the other CPUs; a failure changes nothing.
+  void restrict(std::thread& t) const {
 #if defined(__linux__)
-    if (valid_) (void)sched_setaffinity(0, sizeof set_, &set_);
+    if (valid_) (void)pthread_setaffinity_np(t.native_handle(), sizeof others_, &others_);
+#else
+    (void)t;
+#endif
+  }
+  // Gives `t` every CPU of the process again.
+  void release(std::thread& t) const {
+#if defined(__linux__)
+    if (valid_) (void)pthread_setaffinity_np(t.native_handle(), sizeof all_, &all_);
+#else
+    (void)t;
 #endif
   }
 
  private:
 #if defined(__linux__)
-  cpu_set_t set_{};
+  cpu_set_t all_{}, others_{};
 #endif
   bool valid_ = false;
 };
@@ -117,11 +132,10 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
     work(nld_main);
   } else {
     const OtherCpus cpus;
-    std::thread other([&] {
-      cpus.apply();
-      work(nld_other);
-    });
+    std::thread other(work, std::ref(nld_other));
+    cpus.restrict(other);
     work(nld_main);
+    cpus.release(other);
     other.join();
   }
   // Merged in face order, whichever thread took a chunk: the same result on

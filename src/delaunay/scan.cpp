@@ -84,23 +84,20 @@ class OtherCpus {
 #endif
   }
   // Restricts `t` to the other CPUs; a failure changes nothing.
-  void restrict(std::thread& t) const {
-#if defined(__linux__)
-    if (valid_) (void)pthread_setaffinity_np(t.native_handle(), sizeof others_, &others_);
-#else
-    (void)t;
-#endif
-  }
+  void exclude_caller(std::thread& t) const { set(t, false); }
   // Gives `t` every CPU of the process again.
-  void release(std::thread& t) const {
+  void include_all(std::thread& t) const { set(t, true); }
+
+ private:
+  void set(std::thread& t, bool all) const {
 #if defined(__linux__)
-    if (valid_) (void)pthread_setaffinity_np(t.native_handle(), sizeof all_, &all_);
+    if (valid_) (void)pthread_setaffinity_np(t.native_handle(), sizeof all_, all ? &all_ : &others_);
 #else
     (void)t;
+    (void)all;
 #endif
   }
 
- private:
 #if defined(__linux__)
   cpu_set_t all_{}, others_{};
 #endif
@@ -133,9 +130,9 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   } else {
     const OtherCpus cpus;
     std::thread other(work, std::ref(nld_other));
-    cpus.restrict(other);
+    cpus.exclude_caller(other);
     work(nld_main);
-    cpus.release(other);
+    cpus.include_all(other);
     other.join();
   }
   // Merged in face order, whichever thread took a chunk: the same result on

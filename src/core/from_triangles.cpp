@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <queue>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "delmesh/core/errors.h"
@@ -163,11 +165,38 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
 
   // A directed edge used twice (two equal tips in one row) is a problem to
   // diagnose. The rows are checked in order, so only the twin search below
-  // reads rows at random, once per edge.
-  for (std::size_t v = 0; v < num_vertices; ++v)
-    for (std::uint32_t k = offset[v]; k < offset[v + 1]; ++k)
-      for (std::uint32_t j = k + 1; j < offset[v + 1]; ++j)
+  // reads rows at random, once per edge. Long rows (a vertex of high valence,
+  // e.g. the hub of a fan) are sorted by tip first, so that neither this check
+  // nor the twin search is quadratic in the valence.
+  constexpr std::uint32_t kLongRow = 32;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> row;  // (tip, id), for long rows
+  for (std::size_t v = 0; v < num_vertices; ++v) {
+    const std::uint32_t begin = offset[v], end = offset[v + 1];
+    if (end - begin > kLongRow) {
+      row.clear();
+      for (std::uint32_t k = begin; k < end; ++k) row.emplace_back(out_tip[k], out[k]);
+      std::sort(row.begin(), row.end());
+      for (std::uint32_t k = begin; k < end; ++k) std::tie(out_tip[k], out[k]) = row[k - begin];
+      for (std::uint32_t k = begin + 1; k < end; ++k)
+        if (out_tip[k] == out_tip[k - 1]) diagnose_edge_problem(tri, dir, offset, out);
+      continue;
+    }
+    for (std::uint32_t k = begin; k < end; ++k)
+      for (std::uint32_t j = k + 1; j < end; ++j)
         if (out_tip[k] == out_tip[j]) diagnose_edge_problem(tri, dir, offset, out);
+  }
+  auto find_in_row = [&](std::uint32_t v, std::uint32_t tip) -> std::uint32_t {
+    const std::uint32_t begin = offset[v], end = offset[v + 1];
+    if (end - begin > kLongRow) {
+      const std::uint32_t* first = out_tip.data() + begin;
+      const std::uint32_t* last = out_tip.data() + end;
+      const std::uint32_t* it = std::lower_bound(first, last, tip);
+      return it != last && *it == tip ? out[begin + static_cast<std::uint32_t>(it - first)] : kNone;
+    }
+    for (std::uint32_t k = begin; k < end; ++k)
+      if (out_tip[k] == tip) return out[k];
+    return kNone;
+  };
 
   // Match twins, searching the row of b for a -> b with a < b only.
   std::vector<std::uint32_t> twin_of(nd, kNone);
@@ -178,12 +207,11 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
     for (int i = 0; i < 3; ++i, ++d) {
       const std::uint32_t a = tri[f][i], b = tri[f][(i + 1) % 3];
       if (a > b) continue;
-      for (std::uint32_t k = offset[b]; k < offset[b + 1]; ++k)
-        if (out_tip[k] == a) {
-          twin_of[d] = out[k];
-          twin_of[out[k]] = static_cast<std::uint32_t>(d);
-          break;
-        }
+      const std::uint32_t tw = find_in_row(b, a);
+      if (tw != kNone) {
+        twin_of[d] = tw;
+        twin_of[tw] = static_cast<std::uint32_t>(d);
+      }
     }
   }
   // Two faces that share two edges (as twins: the same direction was ruled

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "delmesh/core/errors.h"
 #include "delmesh/core/halfedge_mesh.h"
 #include "delmesh/core/validate.h"
@@ -63,6 +65,42 @@ TEST(FromTriangles, RejectsDuplicateFaceOppositeOrientationNamingBoth) {
   EXPECT_NE(msg.find("duplicate face"), std::string::npos) << msg;
   EXPECT_NE(msg.find("face 4 (5, 4, 6)"), std::string::npos) << msg;
   EXPECT_NE(msg.find("face 5 (4, 5, 6)"), std::string::npos) << msg;
+}
+
+// A bipyramid over an n-gon: apexes of valence n, so their rows of outgoing
+// halfedges are long (sorted and binary-searched while building). With the
+// apexes numbered last, every twin search of a rim-to-apex edge reads one.
+std::vector<Triangle> bipyramid(std::uint32_t n, std::uint32_t top, std::uint32_t bottom,
+                                std::uint32_t first_rim) {
+  std::vector<Triangle> t;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t a = first_rim + i, b = first_rim + (i + 1) % n;
+    t.push_back({top, a, b});
+    t.push_back({bottom, b, a});
+  }
+  return t;
+}
+
+TEST(FromTriangles, AcceptsVerticesOfHighValence) {
+  constexpr std::uint32_t n = 1000;
+  for (const auto& [top, bottom, rim] : {std::array<std::uint32_t, 3>{n, n + 1, 0},
+                                         std::array<std::uint32_t, 3>{0, 1, 2}}) {
+    const auto m = HalfedgeMesh::from_triangles(n + 2, bipyramid(n, top, bottom, rim));
+    EXPECT_TRUE(validate(m).ok()) << validate(m).to_string();
+    EXPECT_EQ(m.num_edges(), 3 * n);
+    EXPECT_EQ(m.valence(Vertex(top)), n);
+    EXPECT_EQ(m.valence(Vertex(bottom)), n);
+    EXPECT_EQ(m.valence(Vertex(rim)), 4u);
+  }
+}
+
+TEST(FromTriangles, RejectsDuplicateFaceAtVertexOfHighValence) {
+  constexpr std::uint32_t n = 1000;
+  auto t = bipyramid(n, n, n + 1, 0);
+  t.push_back({n, 1, 0});  // (n, 0, 1) reversed: 0 -> n is used twice
+  const auto msg = error_of(n + 2, t);
+  EXPECT_NE(msg.find("duplicate face"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("face 2000"), std::string::npos) << msg;
 }
 
 TEST(FromTriangles, RejectsEdgeWithThreeFaces) {

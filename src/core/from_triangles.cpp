@@ -36,11 +36,23 @@ struct Directed {
                                         const std::vector<std::uint32_t>& offset,
                                         const std::vector<std::uint32_t>& out) {
   const std::size_t nd = tri.size() * 3;
+  // Each vertex's outgoing halfedges as (tip, id), sorted: the searches below
+  // take O(log valence), not O(valence) (a malformed fan of 50 000 triangles
+  // took 34 s to diagnose with row scans). Equal tips keep increasing ids.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> rows(nd);
+  for (std::size_t k = 0; k < nd; ++k) rows[k] = {dir.tip(out[k]), out[k]};
+  for (std::size_t v = 0; v + 1 < offset.size(); ++v)
+    std::sort(rows.begin() + offset[v], rows.begin() + offset[v + 1]);
+  // fn(id) for every directed halfedge a -> b, by increasing id.
+  auto for_directed = [&](std::uint32_t a, std::uint32_t b, auto&& fn) {
+    const auto first = rows.begin() + offset[a], last = rows.begin() + offset[a + 1];
+    for (auto it = std::lower_bound(first, last, std::pair<std::uint32_t, std::uint32_t>{b, 0});
+         it != last && it->first == b; ++it)
+      fn(it->second);
+  };
   auto for_edge = [&](std::uint32_t a, std::uint32_t b, auto&& fn) {
-    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k)
-      if (dir.tip(out[k]) == b) fn(out[k]);
-    for (std::uint32_t k = offset[b]; k < offset[b + 1]; ++k)
-      if (dir.tip(out[k]) == a) fn(out[k]);
+    for_directed(a, b, fn);
+    for_directed(b, a, fn);
   };
   // 1. Duplicate faces: two faces with the same vertex set.
   for (std::size_t d = 0; d < nd; ++d) {
@@ -75,16 +87,14 @@ struct Directed {
   std::uint32_t bad_a = 0, bad_b = 0;
   for (std::size_t d = 0; d < nd && bad_f == kNone; ++d) {
     const std::uint32_t a = dir.tail(d), b = dir.tip(d);
-    for (std::uint32_t k = offset[a]; k < offset[a + 1]; ++k) {
-      const std::uint32_t o = out[k];
-      if (o != d && dir.tip(o) == b) {
+    for_directed(a, b, [&](std::uint32_t o) {
+      if (o != d && bad_f == kNone) {
         bad_f = d / 3;
         bad_g = o / 3;
         bad_a = a;
         bad_b = b;
-        break;
       }
-    }
+    });
   }
   if (bad_f == kNone) throw TopologyError("inconsistent edge use (internal diagnosis failed)");
   const std::size_t nf = tri.size();

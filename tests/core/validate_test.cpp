@@ -103,6 +103,17 @@ TEST(FromTriangles, RejectsDuplicateFaceAtVertexOfHighValence) {
   EXPECT_NE(msg.find("face 2000"), std::string::npos) << msg;
 }
 
+// The diagnosis searches sorted rows too: one face turned over in a
+// bipyramid over a 1000-gon names the two faces and the edge.
+TEST(FromTriangles, DiagnosesOrientationAtVertexOfHighValence) {
+  constexpr std::uint32_t n = 1000;
+  auto t = bipyramid(n, n, n + 1, 0);
+  std::swap(t[2 * n - 2][1], t[2 * n - 2][2]);  // (n, n - 1, 0) -> (n, 0, n - 1)
+  const auto msg = error_of(n + 2, t);
+  EXPECT_NE(msg.find("not consistently oriented"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("face 1998 (1000, 0, 999)"), std::string::npos) << msg;
+}
+
 TEST(FromTriangles, RejectsEdgeWithThreeFaces) {
   const auto msg = error_of(5, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
   EXPECT_NE(msg.find("non-manifold edge (0, 1)"), std::string::npos) << msg;

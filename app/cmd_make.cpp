@@ -219,11 +219,17 @@ int run_make(const MakeArgs& args) {
   }
 
   if (!report.converged()) {
+    const std::string why =
+        report.status == MakeDelaunayStatus::split_not_representable
+            ? fmt::format("; the edge between vertices {} and {} has no split point in double "
+                          "precision (its endpoints are too close)",
+                          report.unsplittable[0].idx(), report.unsplittable[1].idx())
+            : std::string();
     print_error(fmt::format(
         "not converged ({} after {} pass{}, {} swaps, {} splits): {} edges are still not locally "
-        "Delaunay; the output {} was written anyway",
+        "Delaunay{}; the output {} was written anyway",
         to_string(report.status), report.passes, report.passes == 1 ? "" : "es", report.swaps,
-        report.refined.total(), report.nld_edges_remaining, output.string()));
+        report.refined.total(), report.nld_edges_remaining, why, output.string()));
     return kExitNotConverged;
   }
   if (!output_delaunay) {

@@ -14,6 +14,7 @@
 #include "conforming.h"
 #include "excess_key.h"
 #include "scan.h"
+#include "split_point.h"
 
 #include <algorithm>
 #include <array>
@@ -280,7 +281,7 @@ private:
   void split_planar(Edge e);
   void split_at(Edge e, const Vec3& x);
   void drain();
-  [[nodiscard]] bool out_of_operations() const { return ops_ >= max_ops_; }
+  [[nodiscard]] bool out_of_operations() const { return ops_ >= max_ops_ || stuck_; }
 
   HalfedgeMesh& m_;
   Positions& pos_;
@@ -301,6 +302,7 @@ private:
   double area_change_ = 0.0;  // of the surface-moving swaps
   std::size_t ops_ = 0;
   std::size_t max_ops_ = 0;
+  bool stuck_ = false;  // a split point was not representable
   std::size_t max_surface_swaps_ = 0;
   std::vector<std::uint32_t> around_;
   double t_flip_ = 0.0, t_split_ = 0.0;
@@ -429,6 +431,11 @@ void Conformer::flip(Edge e, bool surface) {
 void Conformer::split_at(Edge e, const Vec3& x) {
   const Halfedge h0 = HalfedgeMesh::halfedge(e, 0), h1 = HalfedgeMesh::twin(h0);
   const Vertex a = m_.tail(h0), b = m_.tip(h0);
+  if (!split_point_ok(m_, pos_, e, x)) {  // the run stops: split_not_representable
+    stuck_ = true;
+    rep_.unsplittable = {a, b};
+    return;
+  }
   const bool side0 = !m_.is_boundary(h0), side1 = !m_.is_boundary(h1);
   const Vertex c = side0 ? m_.tip(m_.next(h0)) : Vertex();
   const std::uint32_t l0 = side0 ? label(h0) : kWild, l1 = side1 ? label(h1) : kWild;
@@ -788,6 +795,8 @@ void Conformer::split_constraint(Edge e) {
 }
 
 void Conformer::split(Edge e) {
+  const RefinementCounts refined = rep_.refined;
+  const SplitPointCounts points = rep_.split_points;
   if (m_.is_boundary(e)) {
     ++rep_.refined.boundary;
     split_constraint(e);
@@ -796,6 +805,10 @@ void Conformer::split(Edge e) {
   } else {
     ++rep_.refined.feature;
     split_constraint(e);
+  }
+  if (stuck_) {  // the split was not made: not counted
+    rep_.refined = refined;
+    rep_.split_points = points;
   }
 }
 
@@ -910,7 +923,8 @@ void Conformer::run(const std::function<void(Face)>& check_face) {
                                 rep_.area_before + area_change_, seconds_since(t_start)});
     }
     if (out_of_operations()) {
-      rep_.status = MakeDelaunayStatus::max_operations_reached;
+      rep_.status = stuck_ ? MakeDelaunayStatus::split_not_representable
+                           : MakeDelaunayStatus::max_operations_reached;
       break;
     }
   }

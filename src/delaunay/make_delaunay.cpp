@@ -16,6 +16,7 @@
 #include "conforming.h"
 #include "excess_key.h"
 #include "scan.h"
+#include "split_point.h"
 #include "swap_queue.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
@@ -103,14 +104,24 @@ private:
 
   std::size_t swap_phase();
   std::size_t refine_phase();
+  // False, and the run stops (split_not_representable), when no double lies
+  // at the split point: it rounded onto an endpoint, or is not finite.
+  bool splittable(Edge e, const Vec3& point) {
+    if (detail::split_point_ok(m_, pos_, e, point)) return true;
+    stuck_ = true;
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+    rep_.unsplittable = {m_.tail(h), m_.tip(h)};
+    return false;
+  }
   void split_at(Edge e, const Vec3& point, std::vector<std::uint32_t>& touched) {
+    if (!splittable(e, point)) return;
     const Halfedge h = split_edge(m_, pos_, e, point);
     collect_around(m_.tip(h), touched);
     ++ops_;
   }
   void refine_tet(Edge e);
   Vec3 boundary_split_point(Halfedge h) const;
-  bool out_of_operations() const { return ops_ >= max_ops_; }
+  bool out_of_operations() const { return ops_ >= max_ops_ || stuck_; }
 
   HalfedgeMesh& m_;
   Positions& pos_;
@@ -121,6 +132,7 @@ private:
   std::vector<std::uint32_t> refine_;
   std::size_t ops_ = 0;
   std::size_t max_ops_ = 0;
+  bool stuck_ = false;  // a split point was not representable
   double area_change_ = 0.0;  // sum of the area changes of all swaps
 };
 
@@ -187,6 +199,7 @@ void Runner::refine_tet(Edge e) {
     const double tpar = unfolded_crossing_parameter(m_, pos_, e);
     const Vec3 x = pos_[p] + tpar * (pos_[q] - pos_[p]);
     split_at(e, x, touched);
+    if (stuck_) return;
     ++rep_.refined.exposed2;
   } else {
     // 3-exposed: the endpoint whose faces are all in the tet has valence 3
@@ -209,6 +222,9 @@ void Runner::refine_tet(Edge e) {
         points[i] = pos_[w] + (s / dir.norm()) * dir;
       }
     }
+    // All three or none, so that a stop leaves no half-done repair.
+    for (int i = 0; i < 3; ++i)
+      if (!splittable(edges[i], points[i])) return;
     for (int i = 0; i < 3; ++i) split_at(edges[i], points[i], touched);
     if (has_p && has_q) {
       ++rep_.refined.exposed4;
@@ -266,6 +282,7 @@ std::size_t Runner::refine_phase() {
         Halfedge h = HalfedgeMesh::halfedge(e, 0);
         if (m_.is_boundary(h)) h = HalfedgeMesh::twin(h);
         split_at(e, boundary_split_point(h), touched);
+        if (stuck_) return count;
         ++rep_.refined.boundary;
         break;
       }
@@ -334,7 +351,8 @@ void Runner::run(const std::function<void(Face)>& check_face) {
                                 rep_.area_before + area_change_, seconds_since(t_start)});
     }
     if (out_of_operations()) {
-      rep_.status = MakeDelaunayStatus::max_operations_reached;
+      rep_.status = stuck_ ? MakeDelaunayStatus::split_not_representable
+                           : MakeDelaunayStatus::max_operations_reached;
       break;
     }
   }
@@ -405,6 +423,47 @@ void check_face(const HalfedgeMesh& m, const Positions& pos, Face f, BoundaryMod
   }
 }
 
+// Coordinates far from 1 are scaled by a power of two for the run and back
+// after it: the predicates are exact at any scale, but the split points and
+// the statistics use squared lengths and cross products, which overflow
+// (coordinates near 1e200) or underflow (near 1e-200) in doubles. Scaling by
+// 2^k changes no decision or split point otherwise (docs/design.md). Only a
+// scaling that is exact for every coordinate, and so gives the input back bit
+// for bit, is applied.
+class RunScale {
+ public:
+  explicit RunScale(Positions& pos) : pos_(pos) {
+    double largest = 0.0;
+    for (const Vec3& p : pos.raw()) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+    int e = 0;
+    (void)std::frexp(largest, &e);  // largest in [2^(e-1), 2^e)
+    if (!(largest > 0) || (e >= -kRange && e <= kRange)) return;
+    const int k = -e;  // the largest coordinate moves to [1/2, 1)
+    for (const Vec3& p : pos.raw())
+      for (int i = 0; i < 3; ++i)
+        if (std::ldexp(std::ldexp(p[i], k), -k) != p[i]) return;  // would round
+    k_ = k;
+    apply(k_);
+  }
+  RunScale(const RunScale&) = delete;
+  RunScale& operator=(const RunScale&) = delete;
+  ~RunScale() { apply(-k_); }  // also when the run throws: the input comes back as it was
+  [[nodiscard]] bool active() const { return k_ != 0; }
+  /// An area measured on the scaled mesh, in the input's units.
+  [[nodiscard]] double area(double a) const { return std::ldexp(a, -2 * k_); }
+
+ private:
+  // Far inside the range where the products of the split rules stay normal.
+  static constexpr int kRange = 64;
+  void apply(int k) {
+    if (k == 0) return;
+    for (Vec3& p : pos_.raw())
+      for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
+  }
+  Positions& pos_;
+  int k_ = 0;
+};
+
 }  // namespace
 
 MeshCounts mesh_counts(const HalfedgeMesh& mesh) {
@@ -419,6 +478,7 @@ const char* to_string(MakeDelaunayStatus status) {
     case MakeDelaunayStatus::converged: return "converged";
     case MakeDelaunayStatus::max_passes_reached: return "max_passes_reached";
     case MakeDelaunayStatus::max_operations_reached: return "max_operations_reached";
+    case MakeDelaunayStatus::split_not_representable: return "split_not_representable";
   }
   return "unknown";
 }
@@ -433,10 +493,26 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
     check_face(mesh, positions, f, options.boundary, conforming);
   };
   MakeDelaunayReport rep;
-  if (conforming) {
-    detail::run_conforming(mesh, positions, options, rep, faces);
-  } else {
-    Runner(mesh, positions, options, rep).run(faces);
+  {
+    const RunScale scale(positions);
+    MakeDelaunayOptions scaled_options;
+    const MakeDelaunayOptions* opt = &options;
+    if (scale.active() && options.on_pass) {  // progress in the input's units
+      scaled_options = options;
+      scaled_options.on_pass = [&](const PassProgress& p) {
+        PassProgress q = p;
+        q.area = scale.area(p.area);
+        options.on_pass(q);
+      };
+      opt = &scaled_options;
+    }
+    if (conforming) {
+      detail::run_conforming(mesh, positions, *opt, rep, faces);
+    } else {
+      Runner(mesh, positions, *opt, rep).run(faces);
+    }
+    rep.area_before = scale.area(rep.area_before);
+    rep.area_after = scale.area(rep.area_after);
   }
   rep.seconds_total = seconds_since(t_start);
   return rep;

@@ -160,6 +160,27 @@ TEST_F(cli_make, MaxOperationsExits3) {
   EXPECT_TRUE(fs::exists(out));
 }
 
+// A boundary corner three subnormals wide at the origin of a unit-sized mesh:
+// its split point has no double (docs/design.md). make stops, names the edge,
+// writes the output and exits 3; before, the NaN split point crashed it.
+TEST_F(cli_make, UnsplittableEdgeExits3AndNamesIt) {
+  const fs::path in = tmp("tiny.obj");
+  write_file(in,
+             "v 0 0 0\nv 1.5e-323 0 0\nv 5e-324 5e-324 0\nv -1 1 0\nv 0 -1 0\n"
+             "f 1 2 3\nf 1 3 4\nf 1 4 5\n");
+  const fs::path out = tmp("out.obj");
+  const RunResult r =
+      run_delmesh({"make", in.string(), "-o", out.string(), "--stats", "-", "--quiet"});
+  EXPECT_EQ(r.exit_code, 3) << r.describe();
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_TRUE(contains_ci(r.err, "no split point in double precision")) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "vertices 0 and 1")) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["status"], "split_not_representable");
+  EXPECT_EQ(j["unsplittable_edge"], nlohmann::json::array({0, 1}));
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 1);
+}
+
 // STL stores floats: make warns, and its exit code says whether the rounded
 // mesh it wrote is still Delaunay.
 TEST_F(cli_make, StlOutputWarnsAndVerifiesTheRoundedMesh) {

@@ -5,6 +5,7 @@
 /// swaps, TetRefine of unswappable swap tets, boundary splits (Definition 4)
 /// and optional feature preservation (Section 5).
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <limits>
@@ -104,6 +105,11 @@ enum class MakeDelaunayStatus {
   converged,           ///< every edge is locally Delaunay (full exact scan)
   max_passes_reached,  ///< stopped after max_passes passes
   max_operations_reached,  ///< stopped after max_operations swaps and splits
+  /// Stopped at an NLD edge that has no split point in double precision: no
+  /// double lies strictly between its endpoints where the split must go (an
+  /// edge a few ulps long, e.g. two vertices 1e-323 apart in a unit mesh).
+  /// `unsplittable` names it; the mesh is valid but not Delaunay there.
+  split_not_representable,
 };
 
 /// Counts of refinement operations by kind (Section 4.2.4, 4.2.5, 5).
@@ -161,6 +167,9 @@ struct MakeDelaunayReport {
   std::size_t vertices_added = 0;
   std::size_t nld_edges_before = 0;     ///< edges not LD in the input (exact)
   std::size_t nld_edges_remaining = 0;  ///< edges not LD in the output (exact final scan)
+  /// With status split_not_representable: the endpoints of the edge that could
+  /// not be split (invalid otherwise).
+  std::array<Vertex, 2> unsplittable{};
   AngleStats angles_before;
   AngleStats angles_after;
   double area_before = 0.0;
@@ -206,7 +215,7 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
 MeshCounts mesh_counts(const HalfedgeMesh& mesh);
 
 /// Name of a status, stable for JSON: "converged", "max_passes_reached",
-/// "max_operations_reached".
+/// "max_operations_reached", "split_not_representable".
 const char* to_string(MakeDelaunayStatus status);
 
 }  // namespace delmesh

@@ -1,0 +1,100 @@
+// make_delaunay at the ends of the double range: meshes scaled by powers of
+// two give the same mesh scaled, and an edge too short to split stops the run
+// with a status instead of a NaN.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "delaunay_test_util.h"
+#include "delmesh/generate/generate.h"
+
+namespace delmesh {
+namespace {
+
+IndexedMesh scaled(IndexedMesh m, int k) {
+  for (Vec3& p : m.positions)
+    for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
+  return m;
+}
+
+struct ModeCase {
+  const char* name;
+  MakeDelaunayOptions options;
+};
+
+std::vector<ModeCase> modes() {
+  MakeDelaunayOptions preserve;
+  preserve.preserve_geometry = true;
+  MakeDelaunayOptions feature;
+  feature.feature_threshold = 0.9;
+  return {{"swap", {}}, {"preserve", preserve}, {"feature 0.9", feature}};
+}
+
+// Coordinates near 2^±900 overflow or underflow every squared length; those
+// near 2^±500 their products. Scaled by a power of two, the run must make the
+// same decisions and the same split points: the output is the unscaled
+// output, scaled, bit for bit.
+TEST(MakeDelaunayScale, PowerOfTwoScalingGivesTheSameMeshScaled) {
+  for (const Family f : all_families()) {
+    const IndexedMesh base = generate(f, {.seed = 3});
+    for (const ModeCase& mode : modes()) {
+      auto ref = test::build(base);
+      const MakeDelaunayReport r0 = make_delaunay(ref.mesh, ref.positions, mode.options);
+      ASSERT_TRUE(r0.converged()) << to_string(f) << " " << mode.name;
+      for (const int k : {-900, -500, 500, 900}) {
+        SCOPED_TRACE(std::string(to_string(f)) + " " + mode.name + " 2^" + std::to_string(k));
+        auto run = test::build(scaled(base, k));
+        const MakeDelaunayReport r = make_delaunay(run.mesh, run.positions, mode.options);
+        EXPECT_EQ(test::validation_problems(run.mesh), "");
+        EXPECT_EQ(r.status, r0.status);
+        EXPECT_EQ(r.swaps, r0.swaps);
+        EXPECT_EQ(r.vertices_added, r0.vertices_added);
+        ASSERT_EQ(run.mesh.triangles(), ref.mesh.triangles());
+        ASSERT_EQ(run.positions.size(), ref.positions.size());
+        std::size_t moved = 0;
+        for (std::size_t i = 0; i < ref.positions.size(); ++i)
+          for (int c = 0; c < 3; ++c)
+            moved += run.positions.raw()[i][c] != std::ldexp(ref.positions.raw()[i][c], k);
+        EXPECT_EQ(moved, 0u) << "coordinates that are not the unscaled ones, scaled";
+        EXPECT_TRUE(check_delaunay(run.mesh, run.positions, mode.options.boundary).is_delaunay);
+        if (std::abs(k) <= 500) {  // areas of 2^(2k) are representable
+          EXPECT_EQ(r.area_before, std::ldexp(r0.area_before, 2 * k));
+          EXPECT_EQ(r.area_after, std::ldexp(r0.area_after, 2 * k));
+        }
+      }
+    }
+  }
+}
+
+// A unit-sized mesh with an obtuse boundary corner a few subnormals wide at
+// the origin: the split point's lengths underflow to zero there. The run
+// must end (converged, or split_not_representable naming an edge of the
+// mesh) with every property of a checked run, and no NaN in the output.
+TEST(MakeDelaunayScale, EdgeTooShortToSplitEndsTheRunCleanly) {
+  const double d = std::ldexp(1.0, -1074);  // the smallest subnormal
+  IndexedMesh in;
+  in.positions = {{0, 0, 0}, {3 * d, 0, 0}, {d, d, 0}, {-1, 1, 0}, {0, -1, 0}};
+  in.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}};
+  for (const ModeCase& mode : modes()) {
+    SCOPED_TRACE(mode.name);
+    const test::CheckedRun run = test::run_checked(in, mode.options);
+    const MakeDelaunayReport& r = run.report;
+    if (r.status == MakeDelaunayStatus::split_not_representable) {
+      const Halfedge h = run.m.mesh.find_halfedge(r.unsplittable[0], r.unsplittable[1]);
+      EXPECT_TRUE(h.is_valid()) << "the unsplittable edge is not an edge of the mesh";
+      EXPECT_GT(r.nld_edges_remaining, 0u);
+    } else {
+      EXPECT_TRUE(r.converged()) << to_string(r.status);
+    }
+  }
+}
+
+TEST(MakeDelaunayScale, StatusName) {
+  EXPECT_STREQ(to_string(MakeDelaunayStatus::split_not_representable), "split_not_representable");
+}
+
+}  // namespace
+}  // namespace delmesh

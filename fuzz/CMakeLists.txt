@@ -19,3 +19,9 @@ target_compile_options(fuzz_read_mesh PRIVATE -fsanitize=fuzzer,address,undefine
                        ${delmesh_fuzz_sanitizers})
 target_link_options(fuzz_read_mesh PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(fuzz_read_mesh PRIVATE delmesh delmesh_flags)
+
+add_executable(fuzz_make_delaunay fuzz_make_delaunay.cpp)
+target_compile_options(fuzz_make_delaunay PRIVATE -fsanitize=fuzzer,address,undefined
+                       ${delmesh_fuzz_sanitizers})
+target_link_options(fuzz_make_delaunay PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_make_delaunay PRIVATE delmesh delmesh_flags)

@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# Builds fuzz_read_mesh with clang in its own build folder and runs it.
+# Builds the fuzz targets with clang in their own build folder and runs each:
+# fuzz_read_mesh (the readers) and fuzz_make_delaunay (from_triangles and
+# make_delaunay on small meshes with exact degeneracies).
 #
-#   fuzz/run.sh [SECONDS]      total fuzzing time, default 60
+#   fuzz/run.sh [SECONDS]      fuzzing time per target, default 60
 #
 # Environment: DELMESH_FUZZ_BUILD (build folder, default <repo>/build-fuzz),
 # DELMESH_SHARED (default <repo>/../shared), DELMESH_FUZZ_JOBS (compile jobs,
 # default 2). Seeds: the small files of shared/meshes (bad/ and every mesh
 # under 100 KB), each prefixed with the format byte, plus a few generated
-# ones. New inputs go to <build>/fuzz-corpus; crashes to <build>/fuzz-artifacts.
+# ones; for fuzz_make_delaunay, every generator family under every option set
+# and a few hand-made meshes. New inputs go to <build>/fuzz-corpus (and
+# fuzz-corpus-make); crashes to <build>/fuzz-artifacts.
 # Exits non-zero if the fuzzer finds a crash, a leak, a timeout or an
 # exception other than delmesh::Error.
 set -euo pipefail
@@ -20,9 +24,9 @@ shared=${DELMESH_SHARED:-$root/../shared}
 jobs=${DELMESH_FUZZ_JOBS:-2}
 
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DDELMESH_BUILD_FUZZ=ON -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_APP=OFF \
+  -DDELMESH_BUILD_FUZZ=ON -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_APP=OFF \
   -DDELMESH_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" --target fuzz_read_mesh -j "$jobs"
+cmake --build "$build" --target fuzz_read_mesh fuzz_make_delaunay -j "$jobs"
 
 seeds=$build/fuzz-seeds
 corpus=$build/fuzz-corpus
@@ -80,3 +84,28 @@ echo "seeds: $(ls "$seeds" | wc -l) files; fuzzing for $seconds s"
 "$build/fuzz/fuzz_read_mesh" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
   -max_len=16384 -dict="$here/mesh.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
   "$corpus" "$seeds"
+
+# fuzz_make_delaunay: byte 0 the options, byte 1 the source (see the target).
+make_seeds=$build/fuzz-seeds-make
+make_corpus=$build/fuzz-corpus-make
+rm -rf "$make_seeds"
+mkdir -p "$make_seeds" "$make_corpus"
+bytes() { for x in "$@"; do printf "\\x$(printf %02x "$x")"; done; }
+for family in 0 1 2 3 4 5 6 7; do
+  for options in 0 1 4 5 12 36 200; do
+    { bytes "$options" $((128 + family)) 3 0; bytes 5 1 9 3 17 6; } >"$make_seeds/gen-$family-$options"
+  done
+done
+for options in 0 4 8; do
+  { bytes "$options" 1; bytes 0 0 0 0 16 0 0 0 0 16 0 0 0 0 16 0; bytes 0 2 1 0 1 3 0 3 2 1 2 3; } \
+    >"$make_seeds/tetrahedron-$options"
+  { bytes "$options" 3; bytes 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0
+    bytes 0 2 4 2 1 4 1 3 4 3 0 4 2 0 5 1 2 5 3 1 5 0 3 5; } >"$make_seeds/octahedron-$options"
+done
+for options in 0 1 4 5; do
+  { bytes "$options" 2; bytes 0 0 0 0 16 0 0 0 16 16 0 0 0 16 0 0 8 8 0 0; bytes 0 1 4 1 2 4 2 3 4 3 0 4; } \
+    >"$make_seeds/square-fan-$options"
+done
+echo "fuzz_make_delaunay: $(ls "$make_seeds" | wc -l) seeds; fuzzing for $seconds s"
+"$build/fuzz/fuzz_make_delaunay" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -max_len=4096 -artifact_prefix="$artifacts/" -print_final_stats=1 "$make_corpus" "$make_seeds"

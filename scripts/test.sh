@@ -2,7 +2,7 @@
 # Builds and runs the whole test suite:
 #   1. warnings as errors, optimized with assertions on, every test (ctest);
 #   2. the same tests under AddressSanitizer + UndefinedBehaviorSanitizer;
-#   3. the libFuzzer target on the readers, briefly.
+#   3. the libFuzzer targets (the readers; from_triangles and make_delaunay), briefly.
 #   scripts/test.sh [--quick]   --quick: step 1 only
 # Corpus tests read ../shared/meshes when it exists and skip otherwise.
 set -euo pipefail
@@ -31,7 +31,7 @@ stage "tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1800
 
-stage "fuzzing the readers"
+stage "fuzzing the readers and make_delaunay"
 if [ -x fuzz/run.sh ]; then
   fuzz/run.sh "${DELMESH_FUZZ_SECONDS:-60}"
 else

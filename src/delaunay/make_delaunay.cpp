@@ -20,6 +20,7 @@
 #include "swap_queue.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
+#include "geometry/power_scale.h"
 
 namespace delmesh {
 namespace {
@@ -432,34 +433,18 @@ void check_face(const HalfedgeMesh& m, const Positions& pos, Face f, BoundaryMod
 // for bit, is applied.
 class RunScale {
  public:
-  explicit RunScale(Positions& pos) : pos_(pos) {
-    double largest = 0.0;
-    for (const Vec3& p : pos.raw()) largest = std::max(largest, p.cwiseAbs().maxCoeff());
-    int e = 0;
-    (void)std::frexp(largest, &e);  // largest in [2^(e-1), 2^e)
-    if (!(largest > 0) || (e >= -kRange && e <= kRange)) return;
-    const int k = -e;  // the largest coordinate moves to [1/2, 1)
-    for (const Vec3& p : pos.raw())
-      for (int i = 0; i < 3; ++i)
-        if (std::ldexp(std::ldexp(p[i], k), -k) != p[i]) return;  // would round
-    k_ = k;
-    apply(k_);
+  explicit RunScale(Positions& pos) : pos_(pos), k_(detail::positions_scale({pos.raw()})) {
+    detail::scale_positions(pos_.raw(), k_);
   }
   RunScale(const RunScale&) = delete;
   RunScale& operator=(const RunScale&) = delete;
-  ~RunScale() { apply(-k_); }  // also when the run throws: the input comes back as it was
+  // Also when the run throws: the input comes back as it was.
+  ~RunScale() { detail::scale_positions(pos_.raw(), -k_); }
   [[nodiscard]] bool active() const { return k_ != 0; }
   /// An area measured on the scaled mesh, in the input's units.
   [[nodiscard]] double area(double a) const { return std::ldexp(a, -2 * k_); }
 
  private:
-  // Far inside the range where the products of the split rules stay normal.
-  static constexpr int kRange = 64;
-  void apply(int k) {
-    if (k == 0) return;
-    for (Vec3& p : pos_.raw())
-      for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
-  }
   Positions& pos_;
   int k_ = 0;
 };

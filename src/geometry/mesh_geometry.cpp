@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "geometry/compensated_sum.h"
+#include "geometry/power_scale.h"
 
 namespace delmesh {
 namespace {
@@ -91,7 +92,13 @@ Vec3 face_normal(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
 
 double edge_length(const HalfedgeMesh& mesh, const Positions& pos, Edge e) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-  return (pos[mesh.tip(h)] - pos[mesh.tail(h)]).norm();
+  const Vec3 d = pos[mesh.tip(h)] - pos[mesh.tail(h)];
+  const double sq = d.squaredNorm();
+  if (sq > 1e-290 && sq < 1e290) return std::sqrt(sq);  // the common case
+  // The square over- or underflows: the norm of d / 2^e, times 2^e.
+  const int k = detail::scale_exponent({d.x(), d.y(), d.z()});
+  const Vec3 u(std::ldexp(d.x(), -k), std::ldexp(d.y(), -k), std::ldexp(d.z(), -k));
+  return std::ldexp(u.norm(), k);
 }
 
 Halfedge split_edge(HalfedgeMesh& mesh, Positions& pos, Edge e, const Vec3& point) {

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/power_scale.h"
+
 namespace delmesh {
 namespace {
 
@@ -143,12 +145,18 @@ Sign sign_filtered(const Corner& c1, const Corner& c2) {
 // Area from three side lengths, Kahan's arrangement of Heron's formula
 // (stable for needle-like triangles); 0 if the sides violate the triangle
 // inequality.
+// The sides are scaled to at most 1 first (exactly, by a power of two), so
+// that the product of four sums neither overflows nor underflows.
 double heron(double a, double b, double c) {
+  const int e = detail::scale_exponent({a, b, c});
+  a = std::ldexp(a, -e);
+  b = std::ldexp(b, -e);
+  c = std::ldexp(c, -e);
   if (a < b) std::swap(a, b);
   if (b < c) std::swap(b, c);
   if (a < b) std::swap(a, b);
   const double p = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
-  return p > 0 ? 0.25 * std::sqrt(p) : 0.0;
+  return p > 0 ? std::ldexp(0.25 * std::sqrt(p), 2 * e) : 0.0;
 }
 
 // Length of the edge [c, d] that replaces interior edge e = [a, b], from the
@@ -157,16 +165,20 @@ double heron(double a, double b, double c) {
 double flipped_length(const HalfedgeMesh& m, const EdgeData<double>& len, Edge e) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0);  // a -> b
   const Halfedge t = HalfedgeMesh::twin(h);         // b -> a
-  const double lab = len[e];
-  const double lbc = len[HalfedgeMesh::edge(m.next(h))];
-  const double lca = len[HalfedgeMesh::edge(m.next(m.next(h)))];
-  const double lad = len[HalfedgeMesh::edge(m.next(t))];
-  const double ldb = len[HalfedgeMesh::edge(m.next(m.next(t)))];
+  double lab = len[e];
+  double lbc = len[HalfedgeMesh::edge(m.next(h))];
+  double lca = len[HalfedgeMesh::edge(m.next(m.next(h)))];
+  double lad = len[HalfedgeMesh::edge(m.next(t))];
+  double ldb = len[HalfedgeMesh::edge(m.next(m.next(t)))];
+  // In units of 2^s, the quad's largest side in [1/2, 1): the squares below
+  // stay in range for lengths near 1e200 or 1e-200 (exact scaling).
+  const int s = detail::scale_exponent({lab, lbc, lca, lad, ldb});
+  for (double* l : {&lab, &lbc, &lca, &lad, &ldb}) *l = std::ldexp(*l, -s);
   const double cx = (lab * lab + lca * lca - lbc * lbc) / (2 * lab);
   const double cy = 2 * heron(lab, lbc, lca) / lab;
   const double dx = (lab * lab + lad * lad - ldb * ldb) / (2 * lab);
   const double dy = -2 * heron(lab, lad, ldb) / lab;
-  return std::hypot(cx - dx, cy - dy);
+  return std::ldexp(std::hypot(cx - dx, cy - dy), s);
 }
 
 // The predicate of intrinsic_delaunay_sign(tri, e) for an interior edge, the

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "delmesh/core/assert.h"
+#include "geometry/power_scale.h"
 
 namespace delmesh {
 
@@ -15,10 +16,15 @@ namespace {
 
 // One face seen from halfedge h: the three sides, side k being the edge of
 // halfedge k (h, next(h), next(next(h))), and the vertex opposite each side.
+// Sides, squares and area are in units of 2^scale, chosen so that the
+// longest side is in [1/2, 1): exact, and the squares neither overflow nor
+// underflow for lengths near 1e200 or 1e-200. Cotangents do not depend on the
+// unit; an area in the input's units is std::ldexp(area, 2 * scale).
 struct Corner3 {
   std::array<Halfedge, 3> h;
   std::array<double, 3> sq;  // squared side lengths
   double area = 0.0;
+  int scale = 0;
 };
 
 Corner3 face_sides(const HalfedgeMesh& mesh, const EdgeData<double>& lengths, Face f) {
@@ -27,8 +33,10 @@ Corner3 face_sides(const HalfedgeMesh& mesh, const EdgeData<double>& lengths, Fa
   c.h[1] = mesh.next(c.h[0]);
   c.h[2] = mesh.next(c.h[1]);
   std::array<double, 3> l{};
+  for (int k = 0; k < 3; ++k) l[k] = lengths[HalfedgeMesh::edge(c.h[k])];
+  c.scale = detail::scale_exponent({l[0], l[1], l[2]});
   for (int k = 0; k < 3; ++k) {
-    l[k] = lengths[HalfedgeMesh::edge(c.h[k])];
+    l[k] = std::ldexp(l[k], -c.scale);
     c.sq[k] = l[k] * l[k];
   }
   c.area = triangle_area_from_lengths(l[0], l[1], l[2]);
@@ -44,13 +52,18 @@ double cot_opposite(const Corner3& c, int k) {
 }  // namespace
 
 double triangle_area_from_lengths(double a, double b, double c) {
+  // Scaled (exactly) so that the product of four sums stays in range.
+  const int e = detail::scale_exponent({a, b, c});
+  a = std::ldexp(a, -e);
+  b = std::ldexp(b, -e);
+  c = std::ldexp(c, -e);
   // Kahan: sort a >= b >= c and keep the parentheses; accurate for needles.
   if (a < b) std::swap(a, b);
   if (b < c) std::swap(b, c);
   if (a < b) std::swap(a, b);
   const double p = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
   if (!(p > 0.0)) return 0.0;
-  return 0.25 * std::sqrt(p);
+  return std::ldexp(0.25 * std::sqrt(p), 2 * e);
 }
 
 Eigen::SparseMatrix<double> cotan_laplacian(const HalfedgeMesh& mesh,
@@ -83,10 +96,13 @@ Eigen::SparseMatrix<double> cotan_laplacian(const HalfedgeMesh& mesh,
 Eigen::VectorXd lumped_mass(const HalfedgeMesh& mesh, const EdgeData<double>& lengths) {
   DELMESH_ASSERT(lengths.size() == mesh.num_edges());
   Eigen::VectorXd mass = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(mesh.num_vertices()));
-  auto add = [&](Vertex v, double a) { mass[static_cast<Eigen::Index>(v.idx())] += a; };
   for (std::uint32_t fi = 0; fi < mesh.num_faces(); ++fi) {
     const Corner3 c = face_sides(mesh, lengths, Face(fi));
     if (!(c.area > 0.0)) continue;
+    // Areas back in the input's units (inf or 0 only if they are not doubles).
+    auto add = [&](Vertex v, double a) {
+      mass[static_cast<Eigen::Index>(v.idx())] += std::ldexp(a, 2 * c.scale);
+    };
     int obtuse = -1;  // side opposite an obtuse angle
     for (int k = 0; k < 3; ++k) {
       if (c.sq[(k + 1) % 3] + c.sq[(k + 2) % 3] < c.sq[k]) obtuse = k;

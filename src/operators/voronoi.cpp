@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "delmesh/core/assert.h"
+#include "geometry/power_scale.h"
 
 namespace delmesh {
 
@@ -202,10 +203,8 @@ void append_dedup(std::vector<Vec3>& line, const Vec3& x) {
   if (line.empty() || line.back() != x) line.push_back(x);
 }
 
-}  // namespace
-
-VoronoiDiagram voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positions,
-                               const VoronoiOptions& options) {
+VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positions,
+                                        const VoronoiOptions& options) {
   DELMESH_ASSERT(positions.size() == mesh.num_vertices());
   const std::size_t max_steps =
       options.max_walk_steps > 0 ? options.max_walk_steps : mesh.num_faces() + 16;
@@ -323,6 +322,27 @@ VoronoiDiagram voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positi
   }
   d.min_cell_area = std::isfinite(min_area) ? min_area : 0.0;
   d.surface_area = surface_area(mesh, positions);
+  return d;
+}
+
+}  // namespace
+
+VoronoiDiagram voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positions,
+                               const VoronoiOptions& options) {
+  // Coordinates near 1e200 or 1e-200 overflow or underflow the squared sides
+  // and the layouts: the diagram is built on the positions scaled by a power
+  // of two (exact) and scaled back (docs/design.md, "Scale").
+  const int k = detail::positions_scale({positions.raw()});
+  if (k == 0) return unscaled_voronoi_diagram(mesh, positions, options);
+  Positions scaled = positions;
+  detail::scale_positions(scaled.raw(), k);
+  VoronoiDiagram d = unscaled_voronoi_diagram(mesh, scaled, options);
+  detail::scale_positions(d.face_points.raw(), -k);
+  for (std::vector<Vec3>& line : d.edge_polylines) detail::scale_positions(line, -k);
+  for (double& a : d.cell_areas.raw()) a = std::ldexp(a, -2 * k);
+  d.cell_area_sum = std::ldexp(d.cell_area_sum, -2 * k);
+  d.min_cell_area = std::ldexp(d.min_cell_area, -2 * k);
+  d.surface_area = std::ldexp(d.surface_area, -2 * k);
   return d;
 }
 

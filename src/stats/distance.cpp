@@ -18,6 +18,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include "delmesh/core/errors.h"
+#include "geometry/power_scale.h"
 
 namespace delmesh {
 
@@ -330,14 +331,10 @@ double percent(double value, double diagonal) {
   return diagonal > 0.0 ? 100.0 * value / diagonal : 0.0;
 }
 
-}  // namespace
-
-DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triangle> tri_a,
-                             std::span<const Vec3> pos_b, std::span<const Triangle> tri_b,
-                             const DistanceOptions& options) {
+DistanceReport unscaled_distance(std::span<const Vec3> pos_a, std::span<const Triangle> tri_a,
+                                 std::span<const Vec3> pos_b, std::span<const Triangle> tri_b,
+                                 const DistanceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  check_input(pos_a, tri_a, "A");
-  check_input(pos_b, tri_b, "B");
 
   // Independent streams per direction, both derived from the seed.
   const std::uint64_t key = mix64(options.seed);
@@ -375,6 +372,31 @@ DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triang
   report.rms_pct = percent(report.rms, report.bbox_diagonal);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+}  // namespace
+
+DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triangle> tri_a,
+                             std::span<const Vec3> pos_b, std::span<const Triangle> tri_b,
+                             const DistanceOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  check_input(pos_a, tri_a, "A");
+  check_input(pos_b, tri_b, "B");
+  // Coordinates near 1e200 or 1e-200 overflow or underflow the areas and the
+  // squared distances: both meshes are measured scaled by one power of two
+  // (exact) and the lengths scaled back; the percentages do not change.
+  const int k = detail::positions_scale({pos_a, pos_b});
+  if (k == 0) return unscaled_distance(pos_a, tri_a, pos_b, tri_b, options);
+  std::vector<Vec3> a(pos_a.begin(), pos_a.end()), b(pos_b.begin(), pos_b.end());
+  detail::scale_positions(a, k);
+  detail::scale_positions(b, k);
+  DistanceReport r = unscaled_distance(a, tri_a, b, tri_b, options);
+  for (double* x : {&r.forward.max, &r.forward.mean, &r.forward.rms, &r.backward.max,
+                    &r.backward.mean, &r.backward.rms, &r.hausdorff, &r.bbox_diagonal, &r.mean,
+                    &r.rms})
+    *x = std::ldexp(*x, -k);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
 }
 
 DistanceReport mesh_distance(const HalfedgeMesh& mesh_a, const Positions& pos_a,

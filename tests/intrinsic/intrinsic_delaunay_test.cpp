@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "delmesh/core/validate.h"
@@ -430,6 +431,40 @@ TEST(IntrinsicDelaunay, MaxFlipsIsReported) {
   const IntrinsicReport rest = intrinsic_delaunay(r.triangulation);
   EXPECT_TRUE(rest.converged());
   expect_metric_ok(rest.triangulation);
+}
+
+}  // namespace
+}  // namespace delmesh
+
+namespace delmesh {
+namespace {
+
+// Coordinates near 2^±600: squared lengths leave the double range. The flips
+// must be the unscaled ones and the lengths the unscaled ones, scaled, bit
+// for bit (before, edge_lengths overflowed to inf and nothing was flipped).
+TEST(IntrinsicDelaunay, PowerOfTwoScalingGivesTheSameTriangulation) {
+  for (const Family f : all_families()) {
+    const IndexedMesh in = generate(f, {.seed = 2});
+    const auto base = test::build(in);
+    const IntrinsicReport r0 = intrinsic_delaunay(base.mesh, base.positions);
+    for (const int k : {-600, 600}) {
+      IndexedMesh s = in;
+      for (Vec3& p : s.positions)
+        for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
+      const auto m = test::build(s);
+      const IntrinsicReport r = intrinsic_delaunay(m.mesh, m.positions);
+      SCOPED_TRACE(std::string(to_string(f)) + " 2^" + std::to_string(k));
+      EXPECT_EQ(r.flips, r0.flips);
+      EXPECT_EQ(r.status, r0.status);
+      EXPECT_EQ(r.nld_edges_remaining, 0u);
+      ASSERT_EQ(r.triangulation.mesh.triangles(), r0.triangulation.mesh.triangles());
+      std::size_t differ = 0;
+      for (std::size_t e = 0; e < r.triangulation.lengths.size(); ++e)
+        differ += r.triangulation.lengths.raw()[e] !=
+                  std::ldexp(r0.triangulation.lengths.raw()[e], k);
+      EXPECT_EQ(differ, 0u);
+    }
+  }
 }
 
 }  // namespace

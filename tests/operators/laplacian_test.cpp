@@ -265,3 +265,33 @@ TEST(summarize, CountsAndSymmetry) {
 
 }  // namespace
 }  // namespace delmesh
+
+namespace delmesh {
+namespace {
+
+// Lengths near 2^±600 square out of the double range; the operators scale
+// each face by a power of two, so the cotangents are the unscaled ones and the
+// masses the unscaled ones times 2^(2k), bit for bit.
+TEST(cotan_laplacian, ScaledLengthsGiveTheSameWeights) {
+  for (const Case& c : generated_cases()) {
+    const EdgeData<double> len = edge_lengths(c.m.mesh, c.m.positions);
+    const Sparse L0 = cotan_laplacian(c.m.mesh, len);
+    const Eigen::VectorXd M0 = lumped_mass(c.m.mesh, len);
+    for (const int k : {-600, -300, 300, 600}) {
+      EdgeData<double> scaled = len;
+      for (double& l : scaled.raw()) l = std::ldexp(l, k);
+      const Sparse L = cotan_laplacian(c.m.mesh, scaled);
+      ASSERT_EQ(L.nonZeros(), L0.nonZeros()) << c.name << " 2^" << k;
+      EXPECT_EQ(Eigen::MatrixXd(L - L0).cwiseAbs().maxCoeff(), 0.0) << c.name << " 2^" << k;
+      if (std::abs(k) <= 300) {
+        const Eigen::VectorXd M = lumped_mass(c.m.mesh, scaled);
+        std::size_t differ = 0;
+        for (Eigen::Index i = 0; i < M.size(); ++i) differ += M[i] != std::ldexp(M0[i], 2 * k);
+        EXPECT_EQ(differ, 0u) << c.name << " 2^" << k;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace delmesh

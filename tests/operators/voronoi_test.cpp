@@ -187,3 +187,41 @@ TEST(voronoi_diagram, ObtuseFaceCircumcentreIsFoundAcrossAnEdge) {
 
 }  // namespace
 }  // namespace delmesh
+
+namespace delmesh {
+namespace {
+
+// Coordinates near 2^±600: the diagram is the unscaled one, scaled, bit for
+// bit (before, the squared sides overflowed and the walks went astray).
+TEST(voronoi_diagram, PowerOfTwoScalingGivesTheSameDiagramScaled) {
+  for (const Family f : {Family::torus_knot, Family::hemisphere, Family::bumpy_torus}) {
+    const MeshWithPositions m = delaunay_of(f, 1);
+    const VoronoiDiagram d0 = voronoi_diagram(m.mesh, m.positions);
+    for (const int k : {-600, -300, 300, 600}) {
+      SCOPED_TRACE(std::string(to_string(f)) + " 2^" + std::to_string(k));
+      Positions scaled = m.positions;
+      for (Vec3& p : scaled.raw())
+        for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
+      const VoronoiDiagram d = voronoi_diagram(m.mesh, scaled);
+      ASSERT_EQ(d.polyline_points, d0.polyline_points);
+      EXPECT_EQ(d.clamped_to_boundary, d0.clamped_to_boundary);
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < d0.face_points.size(); ++i)
+        for (int c = 0; c < 3; ++c)
+          differ += d.face_points.raw()[i][c] != std::ldexp(d0.face_points.raw()[i][c], k);
+      for (std::size_t e = 0; e < d0.edge_polylines.size(); ++e)
+        for (std::size_t j = 0; j < d0.edge_polylines[e].size(); ++j)
+          for (int c = 0; c < 3; ++c)
+            differ += d.edge_polylines[e][j][c] != std::ldexp(d0.edge_polylines[e][j][c], k);
+      EXPECT_EQ(differ, 0u) << "points that are not the unscaled ones, scaled";
+      if (std::abs(k) <= 300) {
+        EXPECT_EQ(d.cell_area_sum, std::ldexp(d0.cell_area_sum, 2 * k));
+        EXPECT_EQ(d.min_cell_area, std::ldexp(d0.min_cell_area, 2 * k));
+        EXPECT_EQ(d.surface_area, std::ldexp(d0.surface_area, 2 * k));
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace delmesh

@@ -456,3 +456,31 @@ TEST(MeshDistance, RejectsBadInput) {
 
 }  // namespace
 }  // namespace delmesh
+
+namespace delmesh {
+namespace {
+
+// Both meshes scaled by 2^±600: distances scale, percentages do not (before,
+// the areas and squared distances left the double range).
+TEST(mesh_distance, PowerOfTwoScalingScalesTheDistances) {
+  const IndexedMesh a = geodesic_sphere(3), b = icosahedron();
+  const DistanceReport r0 = mesh_distance(a.positions, a.triangles, b.positions, b.triangles);
+  ASSERT_GT(r0.hausdorff, 0.0);
+  for (const int k : {-600, 600}) {
+    IndexedMesh sa = a, sb = b;
+    for (IndexedMesh* m : {&sa, &sb})
+      for (Vec3& p : m->positions)
+        for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
+    const DistanceReport r =
+        mesh_distance(sa.positions, sa.triangles, sb.positions, sb.triangles);
+    EXPECT_EQ(r.forward.samples, r0.forward.samples) << k;
+    EXPECT_EQ(r.hausdorff, std::ldexp(r0.hausdorff, k)) << k;
+    EXPECT_EQ(r.mean, std::ldexp(r0.mean, k)) << k;
+    EXPECT_EQ(r.rms, std::ldexp(r0.rms, k)) << k;
+    EXPECT_EQ(r.hausdorff_pct, r0.hausdorff_pct) << k;
+    EXPECT_EQ(r.rms_pct, r0.rms_pct) << k;
+  }
+}
+
+}  // namespace
+}  // namespace delmesh

@@ -1,0 +1,54 @@
+#pragma once
+// Internal: a common power-of-two scale for formulas that are homogeneous in
+// lengths (cotangents from squared sides, Heron's product of four sums, the
+// law of cosines), so that their squares and products stay in the double
+// range for lengths near 1e200 or 1e-200: dividing by 2^e is exact.
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <span>
+
+#include "delmesh/geometry/vec.h"
+
+namespace delmesh::detail {
+
+/// The exponent e with the largest |x| in [2^(e-1), 2^e), or 0 when every x
+/// is 0 or one is not finite. std::ldexp(x, -e) then brings the largest to
+/// [1/2, 1), exactly unless the result is subnormal.
+inline int scale_exponent(std::initializer_list<double> xs) {
+  double largest = 0.0;
+  for (const double x : xs) largest = std::max(largest, std::abs(x));
+  if (!(largest > 0.0) || !std::isfinite(largest)) return 0;
+  int e = 0;
+  (void)std::frexp(largest, &e);
+  return e;
+}
+
+/// For computations on whole meshes: the k for which multiplying every
+/// coordinate by 2^k brings the largest to [1/2, 1), when it lies outside
+/// [2^-64, 2^64] and every coordinate of every span comes back bit for bit
+/// from 2^k and then 2^-k; 0 otherwise (nothing to do, or not exact).
+inline int positions_scale(std::initializer_list<std::span<const Vec3>> meshes) {
+  double largest = 0.0;
+  for (const auto& pos : meshes)
+    for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  int e = 0;
+  (void)std::frexp(largest, &e);
+  if (!(largest > 0) || !std::isfinite(largest) || (e >= -64 && e <= 64)) return 0;
+  const int k = -e;
+  for (const auto& pos : meshes)
+    for (const Vec3& p : pos)
+      for (int i = 0; i < 3; ++i)
+        if (std::ldexp(std::ldexp(p[i], k), -k) != p[i]) return 0;
+  return k;
+}
+
+/// Every coordinate times 2^k.
+inline void scale_positions(std::span<Vec3> pos, int k) {
+  if (k == 0) return;
+  for (Vec3& p : pos)
+    for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
+}
+
+}  // namespace delmesh::detail

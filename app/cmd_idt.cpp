@@ -69,6 +69,7 @@ int run_idt(const IdtArgs& args) {
                       {"low_valence_vertices", low},
                       {"multi_edges", multi}}},
                     {"ties", p.ties.size()},
+                    {"nld_edges_remaining", r.nld_edges_remaining},
                     {"vertices", r.triangulation.mesh.num_vertices()},
                     {"edges", r.triangulation.mesh.num_edges()},
                     {"faces", r.triangulation.mesh.num_faces()}};
@@ -121,10 +122,12 @@ Command add_idt_command(CLI::App& parent) {
   app->add_flag("--json", args->json,
                 "Print JSON on stdout: path, status, flips, proper, violations.{"
                 "repeated_vertex_triangles, low_valence_vertices, multi_edges} (counts), "
-                "details.{same keys} (lists: [a,b,c], v, [a,b]), ties, vertices, edges, faces");
+                "details.{same keys} (lists: [a,b,c], v, [a,b]), ties, nld_edges_remaining, "
+                "vertices, edges, faces");
   app->footer(
-      "Exit status: 0 done (proper or not); 2 unreadable or invalid input; 3 the flip bound "
-      "was reached before the triangulation became Delaunay.");
+      "Exit status: 0 done (proper or not); 2 unreadable or invalid input; 3 not Delaunay: "
+      "the flip bound was reached (status max_flips_reached), or no flip was left but edges "
+      "are still not Delaunay (nld_edges_remain: rounded lengths on near-degenerate input).");
   return {app, [args] { return run_guarded([&] { return run_idt(*args); }); }};
 }
 

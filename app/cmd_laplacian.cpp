@@ -74,8 +74,8 @@ int run_laplacian(const LaplacianArgs& args) {
     const IntrinsicReport r = intrinsic_delaunay(loaded.mesh, loaded.positions);
     if (!r.converged()) {
       print_warnings(
-          {fmt::format("intrinsic Delaunay flips stopped early ({}); {} edges are "
-                       "not Delaunay",
+          {fmt::format("the intrinsic Delaunay flips did not converge ({}); {} edges "
+                       "are not Delaunay",
                        to_string(r.status), r.nld_edges_remaining)});
     }
     flips = r.flips;

@@ -31,7 +31,9 @@
 #include "delmesh/delaunay/check.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/generate/generate.h"
+#include "delmesh/intrinsic/intrinsic_delaunay.h"
 #include "delmesh/io/mesh_io.h"
+#include "delmesh/operators/laplacian.h"
 
 namespace {
 
@@ -152,6 +154,33 @@ long long euler(const HalfedgeMesh& m) {
          static_cast<long long>(m.num_faces());
 }
 
+// The intrinsic Delaunay triangulation of the same surface, and its
+// Laplacian: finite lengths, a valid Delta-complex, every interior edge
+// Delaunay by the exact predicate when it says converged, finite weights
+// with zero row sums.
+void check_intrinsic(const HalfedgeMesh& mesh, const delmesh::Positions& pos) {
+  delmesh::IntrinsicOptions io;
+  io.max_flips = 4000;
+  const delmesh::IntrinsicReport r = delmesh::intrinsic_delaunay(mesh, pos, io);
+  const delmesh::IntrinsicTriangulation& t = r.triangulation;
+  delmesh::ValidateOptions vo;
+  vo.allow_delta_complex = true;
+  if (!delmesh::validate(t.mesh, vo).ok()) bug("intrinsic_delaunay left an invalid Delta-complex");
+  for (const double l : t.lengths.raw())
+    if (!std::isfinite(l) || l < 0) bug("an intrinsic length is not finite");
+  if (r.converged()) {
+    for (std::uint32_t e = 0; e < t.mesh.num_edges(); ++e)
+      if (delmesh::intrinsic_delaunay_sign(t, delmesh::Edge(e)) == delmesh::Sign::negative)
+        bug("intrinsic_delaunay converged, but an edge is not Delaunay");
+  }
+  const Eigen::SparseMatrix<double> L = delmesh::cotan_laplacian(t.mesh, t.lengths);
+  for (Eigen::Index k = 0; k < L.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, k); it; ++it)
+      if (!std::isfinite(it.value())) bug("a Laplacian weight is not finite");
+  const Eigen::VectorXd mass = delmesh::lumped_mass(t.mesh, t.lengths);
+  if (!mass.allFinite() || (mass.array() < 0).any()) bug("a mass is negative or not finite");
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -181,6 +210,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!delmesh::validate(mesh).ok()) bug("from_triangles accepted a mesh validate() refuses");
 
   delmesh::Positions pos(input.positions);
+  check_intrinsic(mesh, pos);
   const std::size_t n0 = pos.size(), f0 = mesh.num_faces();
   const long long chi0 = euler(mesh);
   const std::size_t loops0 = boundary_loops(mesh);

@@ -294,6 +294,10 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
     if (s == Sign::negative) ++report.nld_edges_remaining;
     if (s == Sign::zero) ++report.ties;
   }
+  // "converged" only when the scan agrees: the queue can empty with an edge
+  // left NLD by rounding, which the fuzz target found (docs/design.md).
+  if (report.status == IntrinsicStatus::converged && report.nld_edges_remaining > 0)
+    report.status = IntrinsicStatus::nld_edges_remain;
   return report;
 }
 
@@ -329,6 +333,8 @@ const char* to_string(IntrinsicStatus status) {
       return "converged";
     case IntrinsicStatus::max_flips_reached:
       return "max_flips_reached";
+    case IntrinsicStatus::nld_edges_remain:
+      return "nld_edges_remain";
   }
   return "unknown";
 }

@@ -469,3 +469,41 @@ TEST(IntrinsicDelaunay, PowerOfTwoScalingGivesTheSameTriangulation) {
 
 }  // namespace
 }  // namespace delmesh
+
+namespace delmesh {
+namespace {
+
+// Found by fuzz_make_delaunay: a planar mesh with two vertices an ulp apart
+// (0 and 2), where a flip's new edge gets a rounded length just past a tie.
+// The run used to say "converged" with that edge not Delaunay; the status
+// must agree with the final exact scan.
+TEST(IntrinsicDelaunay, StatusAgreesWithTheFinalScan) {
+  IndexedMesh in;
+  in.positions = {{0.10041159391403198, 0.9365730285644531, 0},
+                  {0, 1, 0},
+                  {0.100411593914032, 0.9365730285644531, 0},
+                  {0.3566650152206421, 0.7651185989379883, 0},
+                  {0.3417970538139343, 0.20840305089950562, 0},
+                  {0.3566650152206421, 0.44712281227111816, 0},
+                  {0.7752043008804321, 0.6682678461074829, 0},
+                  {0.9083794355392456, 0.4528752565383911, 0},
+                  {1, 0, 0},
+                  {1, 1, 0}};
+  in.triangles = {{3, 2, 0}, {2, 1, 0}, {4, 6, 5}, {5, 3, 0}, {0, 4, 5}, {3, 5, 6}, {2, 3, 6},
+                  {1, 2, 6}, {0, 8, 4}, {4, 8, 6}, {8, 7, 6}, {7, 8, 9}, {6, 7, 9}, {1, 6, 9}};
+  ASSERT_EQ(std::nextafter(in.positions[0].x(), 1.0), in.positions[2].x());
+  const auto m = test::build(in);
+  const IntrinsicReport r = intrinsic_delaunay(m.mesh, m.positions);
+  std::size_t nld = 0;
+  for (std::uint32_t e = 0; e < r.triangulation.mesh.num_edges(); ++e)
+    nld += intrinsic_delaunay_sign(r.triangulation, Edge(e)) == Sign::negative;
+  EXPECT_EQ(r.nld_edges_remaining, nld);
+  EXPECT_EQ(r.converged(), nld == 0) << to_string(r.status);
+  if (nld > 0) {
+    EXPECT_EQ(r.status, IntrinsicStatus::nld_edges_remain);
+    EXPECT_STREQ(to_string(r.status), "nld_edges_remain");
+  }
+}
+
+}  // namespace
+}  // namespace delmesh

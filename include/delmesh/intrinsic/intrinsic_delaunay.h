@@ -52,6 +52,11 @@ struct IntrinsicOptions {
 enum class IntrinsicStatus {
   converged,          ///< every interior edge is intrinsically Delaunay (exact)
   max_flips_reached,  ///< stopped after max_flips flips
+  /// No flip is left to make, but the final exact scan finds edges that are
+  /// not Delaunay (nld_edges_remaining): unflippable ones, or edges a flip
+  /// created whose rounded length puts them just past a tie. Only on
+  /// near-degenerate input (e.g. two vertices an ulp apart).
+  nld_edges_remain,
 };
 
 /// What intrinsic_delaunay() did.
@@ -134,7 +139,8 @@ double intrinsic_face_area(const IntrinsicTriangulation& tri, Face f);
 /// Sum of intrinsic_face_area() over all faces.
 double intrinsic_surface_area(const IntrinsicTriangulation& tri);
 
-/// Name of a status, stable for JSON: "converged", "max_flips_reached".
+/// Name of a status, stable for JSON: "converged", "max_flips_reached",
+/// "nld_edges_remain".
 const char* to_string(IntrinsicStatus status);
 
 }  // namespace delmesh

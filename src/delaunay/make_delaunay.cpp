@@ -209,19 +209,26 @@ void Runner::refine_tet(Edge e) {
     DELMESH_ASSERT(m_.valence(w) == 3);
     std::array<Edge, 3> edges;
     std::array<Vec3, 3> points;
-    double shortest = std::numeric_limits<double>::infinity();
     {
+      // Lengths in units where the longest difference is in [1/2, 1)
+      // (exact; the ratios do not change), so that a valence-three vertex a
+      // few subnormals from its neighbours still gets its split points.
+      std::array<Vec3, 3> dirs;
       Halfedge g = m_.halfedge(w);
       for (int i = 0; i < 3; ++i, g = m_.rotate_cw(g)) {
         edges[i] = HalfedgeMesh::edge(g);
-        shortest = std::min(shortest, (pos_[m_.tip(g)] - pos_[w]).norm());
+        dirs[i] = pos_[m_.tip(g)] - pos_[w];
       }
-      const double s = 0.5 * shortest;
-      g = m_.halfedge(w);
-      for (int i = 0; i < 3; ++i, g = m_.rotate_cw(g)) {
-        const Vec3 dir = pos_[m_.tip(g)] - pos_[w];
-        points[i] = pos_[w] + (s / dir.norm()) * dir;
-      }
+      const int k = detail::scale_exponent({dirs[0].x(), dirs[0].y(), dirs[0].z(), dirs[1].x(),
+                                            dirs[1].y(), dirs[1].z(), dirs[2].x(), dirs[2].y(),
+                                            dirs[2].z()});
+      std::array<double, 3> norms{};
+      for (int i = 0; i < 3; ++i)
+        norms[i] = Vec3(std::ldexp(dirs[i].x(), -k), std::ldexp(dirs[i].y(), -k),
+                        std::ldexp(dirs[i].z(), -k))
+                       .norm();
+      const double s = 0.5 * std::min({norms[0], norms[1], norms[2]});
+      for (int i = 0; i < 3; ++i) points[i] = pos_[w] + (s / norms[i]) * dirs[i];
     }
     // All three or none, so that a stop leaves no half-done repair.
     for (int i = 0; i < 3; ++i)
@@ -251,19 +258,27 @@ Vec3 Runner::boundary_split_point(Halfedge h) const {
   const Vec3& a = pos_[m_.tail(h)];
   const Vec3& b = pos_[m_.tip(h)];
   const Vec3& c = pos_[m_.tip(hb)];
+  // The sides in units where the largest is in [1/2, 1) (exact; angles and
+  // the parameter below do not change), so that a corner a few subnormals
+  // wide, or one near 1e200, still gets its split point.
+  Vec3 ba = b - a, ca = c - a, ac = a - c, bc = b - c;
+  const int k = detail::scale_exponent({ba.x(), ba.y(), ba.z(), ca.x(), ca.y(), ca.z(), bc.x(),
+                                        bc.y(), bc.z()});
+  for (Vec3* w : {&ba, &ca, &ac, &bc})
+    for (int i = 0; i < 3; ++i) (*w)[i] = std::ldexp((*w)[i], -k);
   if (opt_.boundary_split == BoundarySplit::bisector)
-    return a + ((a - c).norm() / ((a - c).norm() + (b - c).norm())) * (b - a);
-  const double angle_a = std::atan2((b - a).cross(c - a).norm(), (b - a).dot(c - a));
-  const double angle_c = std::atan2((a - c).cross(b - c).norm(), (a - c).dot(b - c));
+    return a + (ac.norm() / (ac.norm() + bc.norm())) * (b - a);
+  const double angle_a = std::atan2(ba.cross(ca).norm(), ba.dot(ca));
+  const double angle_c = std::atan2(ac.cross(bc).norm(), ac.dot(bc));
   const double right = std::numbers::pi / 2;
   double lo = angle_c - right, hi = right;
   if (m_.is_boundary(HalfedgeMesh::edge(hc))) lo = std::max(lo, right - angle_a);
   if (m_.is_boundary(HalfedgeMesh::edge(hb))) hi = std::min(hi, right - angle_a);
   const double phi = lo <= hi ? 0.5 * (lo + hi) : 0.5 * angle_c;
   // Law of sines in (a, x, c): |ax| = |ac| sin(phi) / sin(A + phi).
-  const double ax = (c - a).norm() * std::sin(phi) / std::sin(angle_a + phi);
-  double t = ax / (b - a).norm();
-  if (!(t > 0.0 && t < 1.0)) t = (a - c).norm() / ((a - c).norm() + (b - c).norm());  // bisector
+  const double ax = ca.norm() * std::sin(phi) / std::sin(angle_a + phi);
+  double t = ax / ba.norm();
+  if (!(t > 0.0 && t < 1.0)) t = ac.norm() / (ac.norm() + bc.norm());  // bisector
   return a + t * (b - a);
 }
 

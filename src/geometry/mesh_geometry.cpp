@@ -112,14 +112,20 @@ double unfolded_crossing_parameter(const HalfedgeMesh& mesh, const Positions& po
   const Halfedge t = HalfedgeMesh::twin(h);
   DELMESH_ASSERT(!mesh.is_boundary(h) && !mesh.is_boundary(t));
   const Vec3& p = pos[mesh.tail(h)];
-  const Vec3 d = pos[mesh.tip(h)] - p;
+  Vec3 d = pos[mesh.tip(h)] - p;
+  Vec3 pu = pos[mesh.tip(mesh.next(h))] - p;
+  Vec3 pv = pos[mesh.tip(mesh.next(t))] - p;
+  // The parameter is scale-free: in units where the largest difference is in
+  // [1/2, 1) (exact), so that the products below do not underflow on a
+  // quad a few ulps wide, nor overflow on a huge one.
+  const int k = detail::scale_exponent({d.x(), d.y(), d.z(), pu.x(), pu.y(), pu.z(), pv.x(), pv.y(), pv.z()});
+  for (Vec3* w : {&d, &pu, &pv})
+    for (int i = 0; i < 3; ++i) (*w)[i] = std::ldexp((*w)[i], -k);
   const double len2 = d.squaredNorm();
   if (!(len2 > 0)) return 0.5;
   const double len = std::sqrt(len2);
   // Unfold: each opposite vertex keeps its foot (s) on the line pq and its
   // distance (hgt) from it, on opposite sides.
-  const Vec3 pu = pos[mesh.tip(mesh.next(h))] - p;
-  const Vec3 pv = pos[mesh.tip(mesh.next(t))] - p;
   const double su = pu.dot(d) / len, sv = pv.dot(d) / len;
   const double hu = d.cross(pu).norm() / len, hv = d.cross(pv).norm() / len;
   if (!(hu > 0) || !(hv > 0)) return 0.5;  // a degenerate (collinear) face

@@ -160,17 +160,20 @@ TEST_F(cli_make, MaxOperationsExits3) {
   EXPECT_TRUE(fs::exists(out));
 }
 
-// A boundary corner three subnormals wide at the origin of a unit-sized mesh:
-// its split point has no double (docs/design.md). make stops, names the edge,
-// writes the output and exits 3; before, the NaN split point crashed it.
+// A boundary corner three subnormals wide at the origin of a unit-sized mesh.
+// The geometry-preserving split rules work in the mesh's units, where its
+// squared lengths are 0, so they find no split point (docs/design.md): make
+// stops, names the edge, writes the output and exits 3; before, the NaN split
+// point crashed it. (Swaps and Algorithm 1's splits scale each split to its
+// edge and converge here.)
 TEST_F(cli_make, UnsplittableEdgeExits3AndNamesIt) {
   const fs::path in = tmp("tiny.obj");
   write_file(in,
              "v 0 0 0\nv 1.5e-323 0 0\nv 5e-324 5e-324 0\nv -1 1 0\nv 0 -1 0\n"
              "f 1 2 3\nf 1 3 4\nf 1 4 5\n");
   const fs::path out = tmp("out.obj");
-  const RunResult r =
-      run_delmesh({"make", in.string(), "-o", out.string(), "--stats", "-", "--quiet"});
+  const RunResult r = run_delmesh({"make", in.string(), "-o", out.string(), "--preserve-geometry",
+                                   "--stats", "-", "--quiet"});
   EXPECT_EQ(r.exit_code, 3) << r.describe();
   EXPECT_TRUE(fs::exists(out));
   EXPECT_TRUE(contains_ci(r.err, "no split point in double precision")) << r.describe();
@@ -179,6 +182,9 @@ TEST_F(cli_make, UnsplittableEdgeExits3AndNamesIt) {
   EXPECT_EQ(j["status"], "split_not_representable");
   EXPECT_EQ(j["unsplittable_edge"], nlohmann::json::array({0, 1}));
   EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 1);
+  // Algorithm 1 splits the corner and converges.
+  EXPECT_EQ(run_delmesh({"make", in.string(), "-o", out.string(), "--quiet"}).exit_code, 0);
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 0);
 }
 
 // STL stores floats: make warns, and its exit code says whether the rounded

@@ -15,6 +15,7 @@
 #include "excess_key.h"
 #include "scan.h"
 #include "split_point.h"
+#include "geometry/power_scale.h"
 
 #include <algorithm>
 #include <array>
@@ -273,6 +274,14 @@ private:
   void split(Edge e);
   void split_constraint(Edge e);
   [[nodiscard]] Segment make_segment(Vertex a, Vertex b) const;
+  // pos_[v] - origin in the current split's frame: times 2^-frame_ (exact),
+  // so that a subedge a few subnormals long, or one near 1e200, keeps its
+  // squares and products in range; lengths and distances along the subedge
+  // are in the same unit, and cotangents and fractions do not depend on it.
+  [[nodiscard]] Vec3 rel(Vertex v, const Vec3& origin) const {
+    const Vec3 d = pos_[v] - origin;
+    return {std::ldexp(d.x(), -frame_), std::ldexp(d.y(), -frame_), std::ldexp(d.z(), -frame_)};
+  }
   [[nodiscard]] Neighbour neighbour_info(Halfedge side) const;
   [[nodiscard]] SideGeom side_geom(Halfedge h, Vertex pv, const Vec3& p, const Vec3& u) const;
   [[nodiscard]] struct Lookahead prepare_lookahead(Halfedge side, Vertex corner, bool at_p,
@@ -303,6 +312,7 @@ private:
   std::size_t ops_ = 0;
   std::size_t max_ops_ = 0;
   bool stuck_ = false;  // a split point was not representable
+  int frame_ = 0;       // exponent of the current split's unit (rel())
   std::size_t max_surface_swaps_ = 0;
   std::vector<std::uint32_t> around_;
   double t_flip_ = 0.0, t_split_ = 0.0;
@@ -480,13 +490,20 @@ void Conformer::split_planar(Edge e) {
 double Conformer::shortest_edge_at(Vertex v) const {
   // One square root: it is monotone, so this is the shortest of the norms.
   double shortest = std::numeric_limits<double>::infinity();
+  Halfedge arg;
   const Halfedge start = m_.halfedge(v);
   Halfedge h = start;
   do {
-    shortest = std::min(shortest, (pos_[m_.tip(h)] - pos_[v]).squaredNorm());
+    const double sq = (pos_[m_.tip(h)] - pos_[v]).squaredNorm();
+    if (sq < shortest) {
+      shortest = sq;
+      arg = h;
+    }
     h = m_.rotate_cw(h);
   } while (h != start);
-  return std::sqrt(shortest);
+  if (shortest > 1e-290 && shortest < 1e290) return std::sqrt(shortest);
+  // The square under- or overflows: the length, computed scaled (exact).
+  return edge_length(m_, pos_, HalfedgeMesh::edge(arg));
 }
 
 Segment Conformer::make_segment(Vertex a, Vertex b) const {
@@ -510,7 +527,7 @@ Neighbour Conformer::neighbour_info(Halfedge side) const {
   // constraint edges: keeping it Delaunay too measured far better (3holes
   // 1.106x -> 1.098x, knot_coarse 3.42x -> 3.12x, docs/design.md).
   const Vec3& o = pos_[m_.tip(m_.next(out))];
-  const Vec3 e0 = pos_[m_.tail(out)] - o, e1 = pos_[m_.tip(out)] - o;
+  const Vec3 e0 = rel(m_.tail(out), o), e1 = rel(m_.tip(out), o);
   const double cr = e0.cross(e1).norm();
   if (!(cr > 0)) return {};
   return {true, e0.dot(e1) / cr};
@@ -521,7 +538,7 @@ SideGeom Conformer::side_geom(Halfedge h, Vertex pv, const Vec3& p, const Vec3& 
   SideGeom sd;
   if (m_.is_boundary(h)) return sd;
   const Halfedge a = m_.next(h), b = m_.next(a);
-  const Vec3 w = pos_[m_.tip(a)] - p;
+  const Vec3 w = rel(m_.tip(a), p);
   sd.present = true;
   sd.ax = w.dot(u);
   sd.ay = (w - sd.ax * u).norm();
@@ -556,9 +573,9 @@ Lookahead Conformer::prepare_lookahead(Halfedge side, Vertex corner, bool at_p, 
   if (!m_.is_boundary(out)) {
     const Vertex cv = m_.tail(out) == corner ? m_.tip(out) : m_.tail(out);
     const Vec3& P = pos_[corner];
-    const Vec3 u3 = (pos_[cv] - P) / (pos_[cv] - P).norm();
+    const Vec3 u3 = rel(cv, P) / rel(cv, P).norm();
     const Halfedge na = m_.next(out), nb = m_.next(na);
-    const Vec3 w = pos_[m_.tip(na)] - P;
+    const Vec3 w = rel(m_.tip(na), P);
     la.across.present = true;
     la.across.ax = w.dot(u3);
     la.across.ay = (w - la.across.ax * u3).norm();
@@ -611,27 +628,54 @@ void Conformer::split_constraint(Edge e) {
   const Vertex pv = m_.tail(h0), qv = m_.tip(h0);
   const Vec3& p = pos_[pv];
   const Vec3& q = pos_[qv];
-  const double len = (q - p).norm();
+  // The split's unit: the largest of the differences to q and to the apexes
+  // in [1/2, 1) (rel()); every length below is in it, and a split point is
+  // a fraction of [p, q], which does not depend on it.
+  {
+    const Vec3 pq = q - p;
+    double big = pq.cwiseAbs().maxCoeff();
+    for (const Halfedge g : {h0, h1})
+      if (!m_.is_boundary(g)) big = std::max(big, (pos_[m_.tip(m_.next(g))] - p).cwiseAbs().maxCoeff());
+    frame_ = scale_exponent({big});
+  }
+  const double len = rel(qv, p).norm();
   const bool p_end = pv == s.a || pv == s.b, q_end = qv == s.a || qv == s.b;
-  const double rp = pv == s.a ? s.ra : s.rb, rq = qv == s.a ? s.ra : s.rb;
+  const double rp = std::ldexp(pv == s.a ? s.ra : s.rb, -frame_);
+  const double rq = std::ldexp(qv == s.a ? s.ra : s.rb, -frame_);
   auto at = [&](double dist) { return Vec3(p + (dist / len) * (q - p)); };
+  // Split at x, meant to be `dist` from p. The termination argument is for
+  // exact points; where x is rounded by more than len / 1024 (a subedge a few
+  // grid steps long, e.g. near subnormals) the rule's bounds no longer hold
+  // for it and splits can cascade (a 5-vertex mesh reached 850 000 vertices),
+  // so the run stops there: split_not_representable.
+  auto split_to = [&](const Vec3& x, double dist) {
+    const Vec3 d = x - p, want = (dist / len) * rel(qv, p);
+    const Vec3 got(std::ldexp(d.x(), -frame_), std::ldexp(d.y(), -frame_),
+                   std::ldexp(d.z(), -frame_));
+    if (!((got - want).norm() <= len / 1024)) {
+      stuck_ = true;
+      rep_.unsplittable = {pv, qv};
+      return;
+    }
+    split_at(e, x);
+  };
 
   if (opt_.split_rule == SplitRule::shell) {
     if (p_end) {
       ++rep_.split_points.shell;
-      split_at(e, at(shell_radius(len)));
+      split_to(at(shell_radius(len)), shell_radius(len));
     } else if (q_end) {
       ++rep_.split_points.shell;
-      split_at(e, at(len - shell_radius(len)));
+      split_to(at(len - shell_radius(len)), len - shell_radius(len));
     } else {
       ++rep_.split_points.midpoint;
-      split_at(e, 0.5 * (p + q));
+      split_to(0.5 * (p + q), 0.5 * len);
     }
     return;
   }
 
   // Lens rule: bounds on x from the halves and the constraint neighbours.
-  const Vec3 u = (q - p) / len;
+  const Vec3 u = rel(qv, p) / len;
   const SideGeom s0 = side_geom(h0, pv, p, u), s1 = side_geom(h1, pv, p, u);
   Intervals iv;
   const int n = lens_intervals(len, s0, s1, iv);
@@ -785,12 +829,13 @@ void Conformer::split_constraint(Edge e) {
   }
   if (best_i >= 0) {
     ++(cands[best_i].type == 1 ? rep_.split_points.lens_shell : rep_.split_points.lens_free);
-    split_at(e, at(cands[best_i].x));
+    split_to(at(cands[best_i].x), cands[best_i].x);
   } else {
     // Nothing allowed off the shells and no shell inside the middle half
     // (cannot happen: an endpoint subedge always has one); the shell rule.
     ++rep_.split_points.shell;
-    split_at(e, p_end ? at(shell_radius(len)) : at(len - shell_radius(len)));
+    const double dist = p_end ? shell_radius(len) : len - shell_radius(len);
+    split_to(at(dist), dist);
   }
 }
 

@@ -105,9 +105,10 @@ enum class MakeDelaunayStatus {
   converged,           ///< every edge is locally Delaunay (full exact scan)
   max_passes_reached,  ///< stopped after max_passes passes
   max_operations_reached,  ///< stopped after max_operations swaps and splits
-  /// Stopped at an NLD edge that has no split point in double precision: no
-  /// double lies strictly between its endpoints where the split must go (an
-  /// edge a few ulps long, e.g. two vertices 1e-323 apart in a unit mesh).
+  /// Stopped at an NLD edge too short for double precision to place its
+  /// split point: the point rounds onto an endpoint, is not finite, or (with
+  /// the geometry-preserving rules) lands more than 1/1024 of the edge's
+  /// length from where the rule put it (edges a few ulps or subnormals long).
   /// `unsplittable` names it; the mesh is valid but not Delaunay there.
   split_not_representable,
 };

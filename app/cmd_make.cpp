@@ -339,8 +339,9 @@ Command add_make_command(CLI::App& parent) {
       "Exit status: 0 converged (the output is a Delaunay mesh); 1 internal error or the output "
       "could not be written; 2 bad input or usage, nothing written (unreadable or malformed "
       "input, non-manifold mesh, unknown extension, output == input, missing output folder); 3 "
-      "the output is not a Delaunay mesh: not converged within the limits, or (.stl output) "
-      "rounding to float broke it; the output and statistics are still written.");
+      "the output is not a Delaunay mesh: not converged within the limits, an edge too short "
+      "for double precision to place its split point (status split_not_representable), or "
+      "(.stl output) rounding to float broke it; the output and statistics are still written.");
   return {app, [args] { return run_guarded([&] { return run_make(*args); }); }};
 }
 

@@ -241,5 +241,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (rep.status == delmesh::MakeDelaunayStatus::converged &&
       !delmesh::check_delaunay(mesh, pos, opt.boundary).is_delaunay)
     bug("converged, but the independent check finds an edge not locally Delaunay");
+  // Areas (Theorem 3: swaps never add area; splits and planar flips keep it):
+  // a gross check, with slack for the rounding of split points, in units of
+  // the squared bounding-box diagonal, since fuzzed meshes may have almost
+  // no area.
+  Vec3 lo = input.positions[0], hi = lo;
+  for (const Vec3& p : input.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double slack = 1e-9 * (rep.area_before + (hi - lo).squaredNorm());
+  if (std::isfinite(slack)) {
+    if (rep.area_after > rep.area_before + slack) bug("the area grew");
+    if (opt.preserve_geometry && rep.area_after < rep.area_before - slack)
+      bug("the geometry-preserving mode lost area");
+  }
   return 0;
 }

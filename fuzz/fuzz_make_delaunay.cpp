@@ -34,6 +34,7 @@
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
 #include "delmesh/io/mesh_io.h"
 #include "delmesh/operators/laplacian.h"
+#include "delmesh/operators/voronoi.h"
 
 namespace {
 
@@ -255,6 +256,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (rep.area_after > rep.area_before + slack) bug("the area grew");
     if (opt.preserve_geometry && rep.area_after < rep.area_before - slack)
       bug("the geometry-preserving mode lost area");
+  }
+  // The Voronoi diagram of a Delaunay output: finite points, cells that
+  // tile the surface (their areas sum to its area, up to rounding).
+  if (rep.status == delmesh::MakeDelaunayStatus::converged && std::isfinite(slack)) {
+    delmesh::VoronoiOptions vo;
+    vo.max_walk_steps = 4 * mesh.num_faces() + 16;
+    const delmesh::VoronoiDiagram d = delmesh::voronoi_diagram(mesh, pos, vo);
+    for (const Vec3& x : d.face_points.raw())
+      if (!x.allFinite()) bug("a Voronoi vertex is not finite");
+    for (const auto& line : d.edge_polylines)
+      for (const Vec3& x : line)
+        if (!x.allFinite()) bug("a Voronoi edge point is not finite");
+    if (!(std::abs(d.cell_area_sum - d.surface_area) <= slack))
+      bug("the Voronoi cells do not add up to the surface area");
   }
   return 0;
 }

@@ -279,8 +279,15 @@ private:
   // squares and products in range; lengths and distances along the subedge
   // are in the same unit, and cotangents and fractions do not depend on it.
   [[nodiscard]] Vec3 rel(Vertex v, const Vec3& origin) const {
+    // A product with a power of two rounds like std::ldexp, and is faster
+    // (ldexp here made the refinement of horse.ply 15 % slower).
+    if (frame_scale_ != 0.0) return frame_scale_ * (pos_[v] - origin);
     const Vec3 d = pos_[v] - origin;
     return {std::ldexp(d.x(), -frame_), std::ldexp(d.y(), -frame_), std::ldexp(d.z(), -frame_)};
+  }
+  void set_frame(int e) {
+    frame_ = e;
+    frame_scale_ = (e > -1000 && e < 1000) ? std::ldexp(1.0, -e) : 0.0;
   }
   [[nodiscard]] Neighbour neighbour_info(Halfedge side) const;
   [[nodiscard]] SideGeom side_geom(Halfedge h, Vertex pv, const Vec3& p, const Vec3& u) const;
@@ -313,6 +320,7 @@ private:
   std::size_t max_ops_ = 0;
   bool stuck_ = false;  // a split point was not representable
   int frame_ = 0;       // exponent of the current split's unit (rel())
+  double frame_scale_ = 1.0;  // 2^-frame_ when that is a double, else 0
   std::size_t max_surface_swaps_ = 0;
   std::vector<std::uint32_t> around_;
   double t_flip_ = 0.0, t_split_ = 0.0;
@@ -636,7 +644,7 @@ void Conformer::split_constraint(Edge e) {
     double big = pq.cwiseAbs().maxCoeff();
     for (const Halfedge g : {h0, h1})
       if (!m_.is_boundary(g)) big = std::max(big, (pos_[m_.tip(m_.next(g))] - p).cwiseAbs().maxCoeff());
-    frame_ = scale_exponent({big});
+    set_frame(scale_exponent({big}));
   }
   const double len = rel(qv, p).norm();
   const bool p_end = pv == s.a || pv == s.b, q_end = qv == s.a || qv == s.b;

@@ -41,7 +41,9 @@ struct VoronoiDiagram {
   std::vector<std::vector<Vec3>> edge_polylines;
   /// Per vertex: its Voronoi (circumcentric) cell area, 1/8 sum over its edges
   /// of (cot alpha + cot beta) |e|^2 (one angle for a boundary edge). Positive
-  /// on a Delaunay mesh; the areas sum to the surface area on every mesh.
+  /// on a Delaunay mesh; the areas sum to the surface area on every mesh (in
+  /// exact arithmetic: where vertices lie an ulp or so apart, or a face is
+  /// nearly flat, the per-edge terms are huge and the rounded sum is not).
   VertexData<double> cell_areas;
   std::size_t polyline_points = 0;     ///< total points over edge_polylines
   std::size_t clamped_to_boundary = 0; ///< walks that stopped on the boundary

@@ -642,8 +642,10 @@ void Conformer::split_constraint(Edge e) {
   {
     const Vec3 pq = q - p;
     double big = pq.cwiseAbs().maxCoeff();
-    for (const Halfedge g : {h0, h1})
-      if (!m_.is_boundary(g)) big = std::max(big, (pos_[m_.tip(m_.next(g))] - p).cwiseAbs().maxCoeff());
+    for (const Halfedge g : {h0, h1}) {
+      if (m_.is_boundary(g)) continue;
+      big = std::max(big, (pos_[m_.tip(m_.next(g))] - p).cwiseAbs().maxCoeff());
+    }
     set_frame(scale_exponent({big}));
   }
   const double len = rel(qv, p).norm();

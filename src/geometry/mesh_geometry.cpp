@@ -118,7 +118,8 @@ double unfolded_crossing_parameter(const HalfedgeMesh& mesh, const Positions& po
   // The parameter is scale-free: in units where the largest difference is in
   // [1/2, 1) (exact), so that the products below do not underflow on a
   // quad a few ulps wide, nor overflow on a huge one.
-  const int k = detail::scale_exponent({d.x(), d.y(), d.z(), pu.x(), pu.y(), pu.z(), pv.x(), pv.y(), pv.z()});
+  const int k = detail::scale_exponent(
+      {d.x(), d.y(), d.z(), pu.x(), pu.y(), pu.z(), pv.x(), pv.y(), pv.z()});
   for (Vec3* w : {&d, &pu, &pv})
     for (int i = 0; i < 3; ++i) (*w)[i] = std::ldexp((*w)[i], -k);
   const double len2 = d.squaredNorm();

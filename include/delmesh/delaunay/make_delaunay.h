@@ -208,6 +208,9 @@ struct MakeDelaunayReport {
 ///      faces an edge that cannot be swapped (a boundary edge in
 ///      BoundaryMode::split, or an edge whose opposing edge exists). The mesh
 ///      is not modified then.
+/// Coordinates outside [2^-64, 2^64] in magnitude are scaled by a power of
+/// two for the run and back after it (exact; docs/design.md, "Scale"), so
+/// meshes near 1e200 or 1e-200 give the same result as at unit size.
 /// Not converging is reported in `status`, never thrown.
 MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
                                  const MakeDelaunayOptions& options = {});

@@ -1,20 +1,23 @@
-// libFuzzer target: building a mesh from a face list, then make_delaunay on
-// it, on small meshes with exact degeneracies (points on a coarse grid, on
-// each other's lines and planes, one ulp off them).
+// libFuzzer target: building a mesh from a face list, then make_delaunay,
+// intrinsic_delaunay, the Laplacian and the Voronoi diagram on it, on small
+// meshes with exact degeneracies (points on a coarse grid, on each other's
+// lines and planes, one ulp off them).
 //
-// Input: byte 0 picks the options; byte 1 the source:
+// Input: byte 0 picks the make_delaunay options; byte 1 the source:
 //   bit 7 clear: n = 3 + byte1 % 29 vertices of 4 bytes each (three grid
 //     coordinates, int8 / 4, and a byte that nudges each by an ulp or not),
 //     then faces of 3 bytes each (indices mod n);
-//   bit 7 set: a generator family (byte1 % 8) at a small resolution (bytes 2
-//     and 3), then pairs of bytes (vertex, edit) that snap a vertex to the
-//     grid, onto the midpoint of two others, onto another's coordinate, or an
-//     ulp away.
+//   bit 7 set: a generator family (byte1 % 8) with a seed (byte 2) at a small
+//     resolution (byte 3), then pairs of bytes (vertex, edit) that snap a
+//     vertex to the grid, onto the midpoint of two others, onto another's
+//     coordinate, or an ulp away.
 // Contract: building throws delmesh::Error or gives a mesh that validate()
 // accepts; make_delaunay throws InputError (and leaves the mesh as it was) or
-// returns a valid mesh with the same topology and the input vertices
-// bit-identical, and when it says "converged" an independent exact check
-// agrees.
+// returns a valid mesh with the same topology, the input vertices
+// bit-identical and no more area (the same with preserve_geometry), and when
+// it says "converged" an independent exact check agrees; the intrinsic
+// triangulation, its operators and the Voronoi diagram are finite (details
+// at each check).
 
 #include <algorithm>
 #include <bit>
@@ -157,8 +160,8 @@ long long euler(const HalfedgeMesh& m) {
 
 // The intrinsic Delaunay triangulation of the same surface, and its
 // Laplacian: finite lengths, a valid Delta-complex, every interior edge
-// Delaunay by the exact predicate when it says converged, finite weights
-// with zero row sums.
+// Delaunay by the exact predicate when it says converged, finite weights and
+// finite, non-negative masses.
 void check_intrinsic(const HalfedgeMesh& mesh, const delmesh::Positions& pos) {
   delmesh::IntrinsicOptions io;
   io.max_flips = 4000;

@@ -282,8 +282,7 @@ private:
     // A product with a power of two rounds like std::ldexp, and is faster
     // (ldexp here made the refinement of horse.ply 15 % slower).
     if (frame_scale_ != 0.0) return frame_scale_ * (pos_[v] - origin);
-    const Vec3 d = pos_[v] - origin;
-    return {std::ldexp(d.x(), -frame_), std::ldexp(d.y(), -frame_), std::ldexp(d.z(), -frame_)};
+    return scaled(pos_[v] - origin, -frame_);
   }
   void set_frame(int e) {
     frame_ = e;
@@ -659,9 +658,7 @@ void Conformer::split_constraint(Edge e) {
   // for it and splits can cascade (a 5-vertex mesh reached 850 000 vertices),
   // so the run stops there: split_not_representable.
   auto split_to = [&](const Vec3& x, double dist) {
-    const Vec3 d = x - p, want = (dist / len) * rel(qv, p);
-    const Vec3 got(std::ldexp(d.x(), -frame_), std::ldexp(d.y(), -frame_),
-                   std::ldexp(d.z(), -frame_));
+    const Vec3 want = (dist / len) * rel(qv, p), got = scaled(x - p, -frame_);
     if (!((got - want).norm() <= len / 1024)) {
       stuck_ = true;
       rep_.unsplittable = {pv, qv};

@@ -224,9 +224,7 @@ void Runner::refine_tet(Edge e) {
                                             dirs[2].z()});
       std::array<double, 3> norms{};
       for (int i = 0; i < 3; ++i)
-        norms[i] = Vec3(std::ldexp(dirs[i].x(), -k), std::ldexp(dirs[i].y(), -k),
-                        std::ldexp(dirs[i].z(), -k))
-                       .norm();
+        norms[i] = detail::scaled(dirs[i], -k).norm();
       const double s = 0.5 * std::min({norms[0], norms[1], norms[2]});
       for (int i = 0; i < 3; ++i) points[i] = pos_[w] + (s / norms[i]) * dirs[i];
     }
@@ -264,8 +262,7 @@ Vec3 Runner::boundary_split_point(Halfedge h) const {
   Vec3 ba = b - a, ca = c - a, ac = a - c, bc = b - c;
   const int k = detail::scale_exponent({ba.x(), ba.y(), ba.z(), ca.x(), ca.y(), ca.z(), bc.x(),
                                         bc.y(), bc.z()});
-  for (Vec3* w : {&ba, &ca, &ac, &bc})
-    for (int i = 0; i < 3; ++i) (*w)[i] = std::ldexp((*w)[i], -k);
+  for (Vec3* w : {&ba, &ca, &ac, &bc}) *w = detail::scaled(*w, -k);
   if (opt_.boundary_split == BoundarySplit::bisector)
     return a + (ac.norm() / (ac.norm() + bc.norm())) * (b - a);
   const double angle_a = std::atan2(ba.cross(ca).norm(), ba.dot(ca));

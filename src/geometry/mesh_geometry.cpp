@@ -97,8 +97,7 @@ double edge_length(const HalfedgeMesh& mesh, const Positions& pos, Edge e) {
   if (sq > 1e-290 && sq < 1e290) return std::sqrt(sq);  // the common case
   // The square over- or underflows: the norm of d / 2^e, times 2^e.
   const int k = detail::scale_exponent({d.x(), d.y(), d.z()});
-  const Vec3 u(std::ldexp(d.x(), -k), std::ldexp(d.y(), -k), std::ldexp(d.z(), -k));
-  return std::ldexp(u.norm(), k);
+  return std::ldexp(detail::scaled(d, -k).norm(), k);
 }
 
 Halfedge split_edge(HalfedgeMesh& mesh, Positions& pos, Edge e, const Vec3& point) {
@@ -120,8 +119,7 @@ double unfolded_crossing_parameter(const HalfedgeMesh& mesh, const Positions& po
   // quad a few ulps wide, nor overflow on a huge one.
   const int k = detail::scale_exponent(
       {d.x(), d.y(), d.z(), pu.x(), pu.y(), pu.z(), pv.x(), pv.y(), pv.z()});
-  for (Vec3* w : {&d, &pu, &pv})
-    for (int i = 0; i < 3; ++i) (*w)[i] = std::ldexp((*w)[i], -k);
+  for (Vec3* w : {&d, &pu, &pv}) *w = detail::scaled(*w, -k);
   const double len2 = d.squaredNorm();
   if (!(len2 > 0)) return 0.5;
   const double len = std::sqrt(len2);

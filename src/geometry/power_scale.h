@@ -25,6 +25,11 @@ inline int scale_exponent(std::initializer_list<double> xs) {
   return e;
 }
 
+/// v times 2^k, coordinate by coordinate (exact unless a result is subnormal).
+inline Vec3 scaled(const Vec3& v, int k) {
+  return {std::ldexp(v.x(), k), std::ldexp(v.y(), k), std::ldexp(v.z(), k)};
+}
+
 /// For computations on whole meshes: the k for which multiplying every
 /// coordinate by 2^k brings the largest to [1/2, 1), when it lies outside
 /// [2^-64, 2^64] and every coordinate of every span comes back bit for bit
@@ -47,8 +52,7 @@ inline int positions_scale(std::initializer_list<std::span<const Vec3>> meshes) 
 /// Every coordinate times 2^k.
 inline void scale_positions(std::span<Vec3> pos, int k) {
   if (k == 0) return;
-  for (Vec3& p : pos)
-    for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
+  for (Vec3& p : pos) p = scaled(p, k);
 }
 
 }  // namespace delmesh::detail

@@ -5,6 +5,7 @@
 #include "delmesh/delaunay/make_delaunay.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -104,6 +105,66 @@ private:
   }
 
   std::size_t swap_phase();
+  // The swap phase pops the run in key order, which is random in space, so
+  // nearly every swap starts with cache and TLB misses along chains of
+  // dependent loads (edge -> next -> tip -> position). Each stage below
+  // prefetches one link further for an entry closer to the front, so the
+  // data a swap reads, and that of the four edges it re-tests, is in cache
+  // when its turn comes. Hints only: the mesh may change before then.
+  [[gnu::always_inline]] void prefetch_ahead() const {
+    const HalfedgeMesh& m = m_;
+    auto pos = [&](Halfedge g) { __builtin_prefetch(&pos_[m.tip(g)]); };
+    auto stamp = [&](Halfedge g) {
+      __builtin_prefetch(stamp_.data() + HalfedgeMesh::edge(g).idx());
+    };
+    auto out = [&](Halfedge g) { return m.next(HalfedgeMesh::twin(g)); };
+    const QueueEntry* q;
+    if ((q = queue_.run_ahead(kPf[0]))) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0);
+      m.prefetch(h);
+      stamp(h);
+    }
+    if ((q = queue_.run_ahead(kPf[1]))) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
+      m.prefetch(m.next(h));
+      m.prefetch(m.next(t));
+      pos(h);
+      pos(t);
+      m.prefetch(m.tip(h));
+      m.prefetch(m.tip(t));
+    }
+    if ((q = queue_.run_ahead(kPf[2]))) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
+      const Halfedge h1 = m.next(h), t1 = m.next(t);
+      m.prefetch(m.next(h1));
+      m.prefetch(m.next(t1));
+      pos(h1);
+      pos(t1);
+      m.prefetch(out(h1));
+      m.prefetch(out(t1));
+      stamp(h1);
+      stamp(t1);
+    }
+    if ((q = queue_.run_ahead(kPf[3]))) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
+      const Halfedge h1 = m.next(h), t1 = m.next(t);
+      const Halfedge h2 = m.next(h1), t2 = m.next(t1);
+      m.prefetch(out(h2));
+      m.prefetch(out(t2));
+      pos(out(h1));
+      pos(out(t1));
+      stamp(h2);
+      stamp(t2);
+    }
+    if ((q = queue_.run_ahead(kPf[4]))) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
+      pos(out(m.next(m.next(h))));
+      pos(out(m.next(m.next(t))));
+    }
+  }
+  // Stage distances in pops (torus-knot-1M: 16 to 40 for the first all
+  // measured alike; 64 was slower).
+  static constexpr std::array<std::size_t, 5> kPf{32, 24, 16, 8, 4};
   std::size_t refine_phase();
   // False, and the run stops (split_not_representable), when no double lies
   // at the split point: it rounded onto an endpoint, or is not finite.
@@ -146,6 +207,7 @@ Blocked Runner::blocked_reason(Edge e) const {
 std::size_t Runner::swap_phase() {
   std::size_t swaps = 0;
   while (!queue_.empty() && !out_of_operations()) {
+    prefetch_ahead();
     const QueueEntry top = queue_.pop();
     const Edge e(top.edge);
     if (top.stamp != stamp_[top.edge]) continue;  // stale

@@ -43,6 +43,11 @@ public:
     head_ = 0;
   }
 
+  /// The edge of the run's k-th entry from its front, or nullptr past its end.
+  [[nodiscard]] const QueueEntry* run_ahead(std::size_t k) const {
+    return head_ + k < run_.size() ? &run_[head_ + k] : nullptr;
+  }
+
   /// Precondition: !empty(). On equal keys the run's entry comes first.
   QueueEntry pop() {
     if (head_ != run_.size() && (heap_.empty() || !(run_[head_].key < heap_.top().key)))

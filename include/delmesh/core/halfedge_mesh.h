@@ -139,6 +139,18 @@ public:
   /// Reserves storage for the given totals (vertices, edges, faces).
   void reserve(std::size_t vertices, std::size_t edges, std::size_t faces);
 
+  /// Hints that h's entries (and its twin's, which share the cache line) and
+  /// vertex v's are read soon; no effect on the mesh. Always inlined: GCC
+  /// deletes a call to a function that only prefetches as free of effects.
+  [[gnu::always_inline]] void prefetch(Halfedge h) const {
+    __builtin_prefetch(next_.data() + h.idx());
+    __builtin_prefetch(tip_.data() + h.idx());
+    __builtin_prefetch(face_.data() + h.idx());
+  }
+  [[gnu::always_inline]] void prefetch(Vertex v) const {
+    __builtin_prefetch(vertex_halfedge_.data() + v.idx());
+  }
+
   /// The faces as a triangle list, in face order.
   [[nodiscard]] std::vector<Triangle> triangles() const;
 

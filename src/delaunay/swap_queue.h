@@ -58,16 +58,15 @@ public:
   }
 
   /// Sorts by decreasing key; equal keys (-0 equals +0) keep their order.
-  /// A radix sort on the keys' bits: std::sort took 4 ms for the 50k NLD
-  /// edges of torus-knot-100k, this 0.4.
+  /// A radix sort on the keys' bits (std::sort took 4 ms for the 50k NLD
+  /// edges of torus-knot-100k, a six-pass radix sort 0.4): three passes on
+  /// the top 33 bits (sign, exponent, 21 bits of mantissa), stable, then each
+  /// run of entries whose top bits agree, still in the order given, sorted
+  /// stably by the whole key. Such runs are rare and short unless keys tie,
+  /// and the result is that of a stable sort on the whole key
+  /// (torus-knot-1M: 12 ms, against 14 with six passes on all 64 bits; the
+  /// scatter into a fresh buffer, page faults included, is most of it).
   static void sort_run(std::vector<QueueEntry>& v) {
-    if (v.size() < 256) {
-      std::stable_sort(v.begin(), v.end(),
-                       [](const QueueEntry& a, const QueueEntry& b) { return a.key > b.key; });
-      return;
-    }
-    constexpr int kBits = 11, kPasses = 6;  // 66 >= 64 bits
-    constexpr std::size_t kBuckets = std::size_t{1} << kBits;
     // Larger key, smaller image: a negative double's bits grow with its
     // magnitude, so they stay; a positive one's are flipped below the sign
     // (NaN cannot occur: excess_key is finite).
@@ -75,19 +74,41 @@ public:
       const std::uint64_t b = std::bit_cast<std::uint64_t>(key + 0.0);  // -0 -> +0
       return (b >> 63) ? b : (~b & ~(std::uint64_t{1} << 63));
     };
-    std::vector<std::uint32_t> count(kPasses * kBuckets, 0);
-    for (const QueueEntry& e : v) {
-      const std::uint64_t k = image(e.key);
-      for (int p = 0; p < kPasses; ++p) ++count[p * kBuckets + ((k >> (p * kBits)) & (kBuckets - 1))];
+    auto by_image = [&](const QueueEntry& a, const QueueEntry& b) {
+      return image(a.key) < image(b.key);
+    };
+    if (v.size() < 256) {
+      std::stable_sort(v.begin(), v.end(), by_image);
+      return;
     }
+    constexpr int kBits = 11, kPasses = 3, kLow = 64 - kBits * kPasses;
+    constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+    auto digit = [&](const QueueEntry& e, int p) {
+      return (image(e.key) >> (kLow + p * kBits)) & (kBuckets - 1);
+    };
+    std::vector<std::uint32_t> count(kPasses * kBuckets, 0);
+    for (const QueueEntry& e : v)
+      for (int p = 0; p < kPasses; ++p) ++count[p * kBuckets + digit(e, p)];
     std::vector<QueueEntry> tmp(v.size());
     for (int p = 0; p < kPasses; ++p) {
       std::uint32_t* c = count.data() + p * kBuckets;
       if (*std::max_element(c, c + kBuckets) == v.size()) continue;  // one digit for all
       std::uint32_t sum = 0;
       for (std::size_t i = 0; i < kBuckets; ++i) sum += std::exchange(c[i], sum);
-      for (const QueueEntry& e : v) tmp[c[(image(e.key) >> (p * kBits)) & (kBuckets - 1)]++] = e;
+      for (const QueueEntry& e : v) tmp[c[digit(e, p)]++] = e;
       v.swap(tmp);
+    }
+    for (std::size_t i = 0; i < v.size();) {
+      const std::uint64_t top = image(v[i].key) >> kLow;
+      std::size_t j = i + 1;
+      while (j < v.size() && image(v[j].key) >> kLow == top) ++j;
+      if (j - i > 16) {
+        std::stable_sort(v.begin() + i, v.begin() + j, by_image);
+      } else {  // insertion sort, stable: most such runs are pairs
+        for (std::size_t k = i + 1; k < j; ++k)
+          for (std::size_t l = k; l > i && by_image(v[l], v[l - 1]); --l) std::swap(v[l], v[l - 1]);
+      }
+      i = j;
     }
   }
 

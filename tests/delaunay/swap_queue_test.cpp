@@ -98,11 +98,21 @@ TEST(SwapQueue, RunSortMatchesAStableSortByDecreasingKey) {
                              std::nextafter(-1.0, -2.0)};
   for (const std::size_t n :
        {std::size_t{255}, std::size_t{256}, std::size_t{3000}, std::size_t{70000}}) {
-    for (int kind = 0; kind < 3; ++kind) {  // mixed keys; all equal; small integers
+    // Mixed keys; all equal; small integers; keys that differ only in their
+    // low bits, below the ones the radix passes look at (one large run, then
+    // many short ones of either sign).
+    for (int kind = 0; kind < 5; ++kind) {
       std::vector<QueueEntry> v;
       for (std::uint32_t i = 0; i < n; ++i) {
         double key = 0;
-        switch (kind == 1 ? 99 : kind == 2 ? 1 : rng() % 4) {
+        if (kind == 3) {
+          key = 1.0 + double(rng() % 1000) * 0x1p-52;
+        } else if (kind == 4) {
+          key = std::ldexp(double(int(rng() % 2001) - 1000), -10) + double(rng() % 8) * 0x1p-40;
+        }
+        switch (kind >= 3 ? 100 : kind == 1 ? 99 : kind == 2 ? 1 : rng() % 4) {
+          case 100:
+            break;
           case 99:
             key = 0.375;
             break;  // every digit the same: each pass skipped

@@ -158,8 +158,19 @@ private:
     }
     if ((q = queue_.run_ahead(kPf[4]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
-      pos(out(m.next(m.next(h))));
+      const Halfedge o1 = out(m.next(m.next(h)));
+      pos(o1);
       pos(out(m.next(m.next(t))));
+      m.prefetch(out(o1));
+    }
+    // can_flip walks around the apex c of the first face, from c -> a; the
+    // stages above reach its first two steps, these the next ones.
+    for (std::size_t k = 1; k < 4; ++k) {
+      if ((q = queue_.run_ahead(kPf[4] - k))) {
+        Halfedge g = m.next(m.next(HalfedgeMesh::halfedge(Edge(q->edge), 0)));
+        for (std::size_t i = 0; i < k + 2; ++i) g = out(g);
+        m.prefetch(g);
+      }
     }
   }
   // Stage distances in pops (torus-knot-1M: 16 to 40 for the first all

@@ -43,7 +43,8 @@ public:
     head_ = 0;
   }
 
-  /// The edge of the run's k-th entry from its front, or nullptr past its end.
+  /// The run's entry k places behind its front (to prefetch for), or nullptr
+  /// past its end.
   [[nodiscard]] const QueueEntry* run_ahead(std::size_t k) const {
     return head_ + k < run_.size() ? &run_[head_ + k] : nullptr;
   }

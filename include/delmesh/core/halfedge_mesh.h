@@ -139,9 +139,10 @@ public:
   /// Reserves storage for the given totals (vertices, edges, faces).
   void reserve(std::size_t vertices, std::size_t edges, std::size_t faces);
 
-  /// Hints that h's entries (and its twin's, which share the cache line) and
-  /// vertex v's are read soon; no effect on the mesh. Always inlined: GCC
-  /// deletes a call to a function that only prefetches as free of effects.
+  /// Hints that halfedge h's entries (and its twin's, which share their cache
+  /// lines), or vertex v's, are read soon; no effect on the mesh. Always
+  /// inlined: GCC deletes a call to a function that only prefetches, as one
+  /// without effects.
   [[gnu::always_inline]] void prefetch(Halfedge h) const {
     __builtin_prefetch(next_.data() + h.idx());
     __builtin_prefetch(tip_.data() + h.idx());

@@ -231,7 +231,7 @@ class Conformer {
 public:
   Conformer(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
       : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
-  void run(const std::function<void(Face)>& check_face);
+  void run(const FaceCheck& check_face);
 
 private:
   [[nodiscard]] bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
@@ -912,7 +912,7 @@ void Conformer::drain() {
   switch_to(!splitting);
 }
 
-void Conformer::run(const std::function<void(Face)>& check_face) {
+void Conformer::run(const FaceCheck& check_face) {
   const auto t_start = Clock::now();
   rep_.conforming = true;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
@@ -1004,7 +1004,7 @@ void Conformer::run(const std::function<void(Face)>& check_face) {
 }  // namespace
 
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
-                    MakeDelaunayReport& report, const std::function<void(Face)>& check_face) {
+                    MakeDelaunayReport& report, const FaceCheck& check_face) {
   Conformer(mesh, positions, options, report).run(check_face);
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "delmesh/delaunay/make_delaunay.h"
+#include "scan.h"
 
 namespace delmesh::detail {
 
@@ -18,6 +19,6 @@ inline double seconds_since(Clock::time_point t0) {
 // `check_face` (it throws InputError on a face no split can repair) is called
 // by the first scan (see ScanOptions), before anything is changed.
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
-                    MakeDelaunayReport& report, const std::function<void(Face)>& check_face);
+                    MakeDelaunayReport& report, const FaceCheck& check_face);
 
 }  // namespace delmesh::detail

@@ -40,7 +40,7 @@ public:
   Runner(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
       : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
 
-  void run(const std::function<void(Face)>& check_face);
+  void run(const detail::FaceCheck& check_face);
 
 private:
   bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
@@ -383,7 +383,7 @@ std::size_t Runner::refine_phase() {
   return count;
 }
 
-void Runner::run(const std::function<void(Face)>& check_face) {
+void Runner::run(const detail::FaceCheck& check_face) {
   const auto t_start = Clock::now();
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   rep_.max_operations = max_ops_;
@@ -559,8 +559,11 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   const bool conforming = options.preserve_geometry ||
                           options.feature_threshold != -std::numeric_limits<double>::infinity();
   check_positions(mesh, positions);
-  const std::function<void(Face)> faces = [&](Face f) {
-    check_face(mesh, positions, f, options.boundary, conforming);
+  // A face the scan certified proper cannot be refused: only degenerate
+  // faces are (collinear ones in some cases; on the corpus most faces the
+  // scan hands over are obtuse, not degenerate).
+  const detail::FaceCheck faces = [&](Face f, bool surely_proper) {
+    if (!surely_proper) check_face(mesh, positions, f, options.boundary, conforming);
   };
   MakeDelaunayReport rep;
   {

@@ -44,10 +44,13 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
     const Halfedge hs[3] = {m.halfedge(Face(static_cast<std::uint32_t>(f))), m.next(hs[0]),
                             m.next(hs[1])};
     const Vec3* v[3] = {&pos[m.tail(hs[0])], &pos[m.tip(hs[0])], &pos[m.tip(hs[1])]};
-    const unsigned acute = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
+    const unsigned mask = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
+    const unsigned acute = mask & FaceStatsAccumulator::kAcuteCorners;
     if (acute == 0b111u) continue;
     // Degenerate faces have a corner that is not certainly acute too.
-    if (opt.check_face) opt.check_face(Face(static_cast<std::uint32_t>(f)));
+    if (opt.check_face)
+      opt.check_face(Face(static_cast<std::uint32_t>(f)),
+                     (mask & FaceStatsAccumulator::kSurelyProper) != 0);
     for (int k = 0; k < 3; ++k) {
       if ((acute >> k) & 1u) continue;
       // hs[k] runs v[k] -> v[k+1]; the apex of this face is v[k+2].

@@ -16,6 +16,11 @@ struct ScanResult {
   SurfaceStats stats;              ///< of the whole mesh
 };
 
+/// A check of face f; `surely_proper` is true when the scan's filter has
+/// certified that f's vertices are three distinct points not on a line (never
+/// for a degenerate face), so that only an uncertified face needs exact tests.
+using FaceCheck = std::function<void(Face f, bool surely_proper)>;
+
 struct ScanOptions {
   bool check_boundary = true;  ///< boundary edges with an obtuse corner are NLD
   /// Called for every face with a corner that is not certainly acute: a
@@ -23,7 +28,7 @@ struct ScanOptions {
   /// a line). Called from both threads, in increasing order within a chunk
   /// of faces. An exception ends its chunk; once every chunk is done, the
   /// lowest chunk's is rethrown.
-  std::function<void(Face)> check_face;
+  FaceCheck check_face;
 };
 
 /// Every edge that is not locally Delaunay by the exact predicate (boundary

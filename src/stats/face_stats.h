@@ -16,10 +16,15 @@ namespace delmesh::detail {
 
 class FaceStatsAccumulator {
  public:
+  /// Bits of add()'s result: the corners certainly acute, and kSurelyProper.
+  static constexpr unsigned kAcuteCorners = 0b111u, kSurelyProper = 0b1000u;
+
   /// Face with halfedges h0, h1, h2 (h0 runs a -> b, h1 b -> c). Returns a
   /// mask of the corners that are certainly acute by the exact sign of their
   /// cosine (bit k: the corner opposite hk), for the scan that decides which
-  /// edges cannot be NLD: an edge is NLD only beside a corner that is not.
+  /// edges cannot be NLD: an edge is NLD only beside a corner that is not;
+  /// and kSurelyProper when the three points are certainly distinct and not
+  /// on a line.
   unsigned add(Halfedge h0, Halfedge h1, Halfedge h2, const Vec3& a, const Vec3& b, const Vec3& c) {
     // Corners are classified by their signed squared cosine d |d| / (l1 l2),
     // which orders like the cosine; it is compared with each bound as
@@ -36,13 +41,14 @@ class FaceStatsAccumulator {
     // neither overflow nor lose a factor to underflow.
     const bool in_filter_range =
         std::min(lab, std::min(lbc, lca)) >= kTiny && std::max(lab, std::max(lbc, lca)) <= kHuge;
-    unsigned acute = 0;
+    unsigned acute = 0, straight = 0;
     if (!in_filter_range) {  // rare: nothing certified, keys from scaled sides
       add_corners_scaled(ab, bc, ca, hs);
     } else {
       for (int k = 0; k < 3; ++k) {
         const double d = ds[k], l = ls[k], dd = d * std::abs(d);
         acute |= static_cast<unsigned>(dot_certainly_positive(dd, l)) << k;
+        straight |= static_cast<unsigned>(!cosine_surely_below_one(dd, l)) << k;
         if (dd > max_key_ * l) {
           max_key_ = dd / l;
           min_corner_ = hs[k];
@@ -58,7 +64,11 @@ class FaceStatsAccumulator {
     const double sq = ab.cross(bc).squaredNorm();
     area_.add((sq > 1e-290 && sq < 1e290) ? 0.5 * std::sqrt(sq) : triangle_area(a, b, c));
     ++faces_;
-    return acute;
+    // Sides in range are not zero, so the points are distinct; three points
+    // on a line have a straight corner, which is not certainly acute: a face
+    // whose other corners all have |cos| < 1 for sure is proper.
+    const bool proper = in_filter_range && (straight & ~acute) == 0;
+    return acute | (proper ? kSurelyProper : 0u);
   }
 
   /// Adds the faces of `o` (another range of the same mesh).

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <mutex>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,7 @@
 
 #include "delmesh/generate/generate.h"
 #include "delmesh/geometry/predicates.h"
+#include "stats/face_stats.h"
 #include "support/fixtures.h"
 
 namespace delmesh {
@@ -164,7 +166,7 @@ std::set<std::uint32_t> checked_faces(const test::MeshWithPositions& m) {
   std::mutex lock;
   std::set<std::uint32_t> visited;
   detail::ScanOptions opt;
-  opt.check_face = [&](Face f) {
+  opt.check_face = [&](Face f, bool) {
     const std::lock_guard<std::mutex> g(lock);
     visited.insert(f.idx());
   };
@@ -192,11 +194,85 @@ TEST(Scan, VisitsEveryFaceWithACornerNotSurelyAcute) {
   EXPECT_GT(needed, 0u);  // planar_random has obtuse corners
 }
 
+// The scan tells its face check which faces its filter certified proper
+// (three distinct points, not on a line), so that only the others get the
+// exact tests. No degenerate face may be certified, and nearly every other
+// face should be, near-degenerate ones an ulp off a line included or not.
+bool certified_proper(const Vec3& a, const Vec3& b, const Vec3& c) {
+  detail::FaceStatsAccumulator acc;
+  const Halfedge h0(0), h1(1), h2(2);
+  return (acc.add(h0, h1, h2, a, b, c) & detail::FaceStatsAccumulator::kSurelyProper) != 0;
+}
+
+TEST(Scan, CertifiesNoDegenerateFaceAsProper) {
+  std::mt19937 rng(3);
+  auto small_int = [&] { return double(int(rng() % 41) - 20); };
+  std::size_t degenerate = 0, generic = 0, generic_certified = 0, near_lines = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const int scale = int(rng() % 200) - 100;  // within the filter's range
+    auto at = [&](double x, double y, double z) {
+      return Vec3(std::ldexp(x, scale), std::ldexp(y, scale), std::ldexp(z, scale));
+    };
+    const Vec3 o = at(small_int(), small_int(), small_int());
+    const Vec3 v = at(small_int(), small_int(), small_int()) * 0.125;
+    std::array<Vec3, 3> p;
+    switch (i % 4) {
+      case 0:  // on a line, exactly: o + s v with small integers s
+        p = {o, o + double(1 + rng() % 7) * v, o - double(1 + rng() % 5) * v};
+        break;
+      case 1:  // two at one point
+        p = {o, o, o + v};
+        break;
+      case 2: {  // an ulp off a line
+        p = {o, o + 3.0 * v, o - 2.0 * v};
+        const int k = int(rng() % 3);
+        p[1][k] = std::nextafter(p[1][k], rng() % 2 ? 1e300 : -1e300);
+        break;
+      }
+      default:  // anything
+        p = {o, at(small_int(), small_int(), small_int()),
+             at(small_int() * 0.3, small_int() * 0.7, small_int())};
+        break;
+    }
+    std::shuffle(p.begin(), p.end(), rng);
+    const bool degenerate_face =
+        p[0] == p[1] || p[1] == p[2] || p[0] == p[2] || collinear(p[0], p[1], p[2]);
+    const bool proper = certified_proper(p[0], p[1], p[2]);
+    if (degenerate_face) {
+      ++degenerate;
+      EXPECT_FALSE(proper) << "face " << i << ": " << p[0].transpose() << " / "
+                           << p[1].transpose() << " / " << p[2].transpose();
+    } else if (i % 4 == 3) {
+      ++generic;
+      generic_certified += proper;
+    } else {
+      ++near_lines;
+    }
+  }
+  EXPECT_GT(degenerate, 9000u);
+  EXPECT_GT(near_lines, 4000u);
+  // Generic faces are certified unless nearly flat (a fiftieth at most here).
+  EXPECT_GT(generic_certified, generic * 49 / 50);
+}
+
+TEST(Scan, HandsACollinearFaceToItsCheckAsNotProper) {
+  // Diamond whose upper apex lies on the diagonal [0, 1]: face 0 is collinear.
+  const IndexedMesh in{{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0.25, 0, 0), Vec3(0, -1, 0)},
+                       {{0, 1, 2}, {1, 0, 3}}};
+  const auto m = test::build(in);
+  std::vector<std::pair<std::uint32_t, bool>> calls;
+  detail::ScanOptions opt;
+  opt.check_face = [&](Face f, bool proper) { calls.emplace_back(f.idx(), proper); };
+  (void)detail::scan_mesh(m.mesh, m.positions, opt);
+  ASSERT_FALSE(calls.empty());
+  EXPECT_EQ(calls.front(), std::make_pair(std::uint32_t{0}, false));
+}
+
 TEST(Scan, RethrowsFromTheFaceCheck) {
   const IndexedMesh in = generate(Family::planar_random, {.seed = 2, .target_faces = 30000});
   const auto m = test::build(in);
   detail::ScanOptions opt;
-  opt.check_face = [](Face) { throw std::runtime_error("refused"); };
+  opt.check_face = [](Face, bool) { throw std::runtime_error("refused"); };
   EXPECT_THROW((void)detail::scan_mesh(m.mesh, m.positions, opt), std::runtime_error);
 }
 
@@ -213,7 +289,7 @@ TEST(Scan, ReportsTheLowestRefusedFace) {
       *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() / 8));
   for (int run = 0; run < 5; ++run) {
     detail::ScanOptions opt;
-    opt.check_face = [&](Face f) {
+    opt.check_face = [&](Face f, bool) {
       if (f.idx() == low || f.idx() == high) throw std::runtime_error(std::to_string(f.idx()));
     };
     try {

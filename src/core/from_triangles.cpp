@@ -249,34 +249,33 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   const std::size_t room = num_vertices / 4;
   m.reserve(num_vertices + room, num_edges + 3 * room, nf + 2 * room);
 
-  // Halfedge id of each directed halfedge d, kept in tip_'s storage until the
-  // tips are filled in last (2 * num_edges >= nd), so that no separate array
-  // of nd ids is needed. Boundary twins get the odd slot; the top bit marks a
+  // Halfedge id of each directed halfedge d, kept in the tips' storage until
+  // the tips are filled in last (2 * num_edges >= nd), so that no separate
+  // array of nd ids is needed. Boundary twins get the odd slot; the top bit marks a
   // directed halfedge without a twin, so that twin_of can be freed now.
-  m.tip_.assign(2 * num_edges, kNone);
-  std::vector<std::uint32_t>& hid = m.tip_;
+  m.link_.assign(2 * num_edges, {kNone, kNone});
+  auto hid = [&](std::size_t d) -> std::uint32_t& { return m.link_[d].tip; };
   {
     std::uint32_t e = 0;
     for (std::size_t d = 0; d < nd; ++d) {
       const std::uint32_t tw = twin_of[d];
       if (tw != kNone && tw < d) continue;
-      hid[d] = 2 * e | (tw == kNone ? kNoTwin : 0u);
-      if (tw != kNone) hid[tw] = 2 * e + 1;
+      hid(d) = 2 * e | (tw == kNone ? kNoTwin : 0u);
+      if (tw != kNone) hid(tw) = 2 * e + 1;
       ++e;
     }
   }
   std::vector<std::uint32_t>().swap(twin_of);
-  auto has_twin = [&](std::size_t d) { return (hid[d] & kNoTwin) == 0; };
-  auto id = [&](std::size_t d) { return hid[d] & ~kNoTwin; };
+  auto has_twin = [&](std::size_t d) { return (hid(d) & kNoTwin) == 0; };
+  auto id = [&](std::size_t d) { return hid(d) & ~kNoTwin; };
 
-  m.next_.assign(2 * num_edges, kNone);
   m.face_.assign(2 * num_edges, kNone);
   m.vertex_halfedge_.assign(num_vertices, kNone);
   m.face_halfedge_.assign(nf, kNone);
   for (std::size_t f = 0, d = 0; f < nf; ++f) {
     for (std::size_t i = 0; i < 3; ++i, ++d) {
       const std::uint32_t h = id(d);
-      m.next_[h] = id(3 * f + (i + 1) % 3);
+      m.link_[h].next = id(3 * f + (i + 1) % 3);
       m.face_[h] = static_cast<std::uint32_t>(f);
       m.vertex_halfedge_[tri[f][i]] = h;
     }
@@ -304,7 +303,7 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
     for (std::size_t d = 0; d < nd; ++d) {
       if (has_twin(d)) continue;
       const std::uint32_t hb = id(d) ^ 1u;
-      m.next_[hb] = out_boundary[dir.tail(d)];
+      m.link_[hb].next = out_boundary[dir.tail(d)];
       m.vertex_halfedge_[dir.tip(d)] = hb;
     }
   }
@@ -313,9 +312,9 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   // a boundary halfedge (no face) runs opposite to its twin.
   for (std::size_t f = 0; f < nf; ++f) {
     std::uint32_t h = m.face_halfedge_[f];
-    for (std::size_t i = 0; i < 3; ++i, h = m.next_[h]) {
-      m.tip_[h] = tri[f][(i + 1) % 3];
-      if (m.face_[h ^ 1u] == kNone) m.tip_[h ^ 1u] = tri[f][i];
+    for (std::size_t i = 0; i < 3; ++i, h = m.link_[h].next) {
+      m.link_[h].tip = tri[f][(i + 1) % 3];
+      if (m.face_[h ^ 1u] == kNone) m.link_[h ^ 1u].tip = tri[f][i];
     }
   }
 
@@ -329,7 +328,7 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
     std::uint32_t h = start;
     do {
       ++count;
-      h = m.next_[h ^ 1u];
+      h = m.link_[h ^ 1u].next;
     } while (h != start && count <= expected);
     if (count != expected)
       throw TopologyError(fmt::format(

@@ -107,14 +107,11 @@ void HalfedgeMesh::flip_unchecked(Edge e) {
 }
 
 Halfedge HalfedgeMesh::new_edge(Vertex a, Vertex b) {
-  const auto h = static_cast<std::uint32_t>(next_.size());
-  detail::reserve_more(next_, 2);
-  detail::reserve_more(tip_, 2);
+  const auto h = static_cast<std::uint32_t>(link_.size());
+  detail::reserve_more(link_, 2);
   detail::reserve_more(face_, 2);
-  next_.push_back(Halfedge::invalid_index);
-  next_.push_back(Halfedge::invalid_index);
-  tip_.push_back(b.idx());
-  tip_.push_back(a.idx());
+  link_.push_back({Halfedge::invalid_index, b.idx()});
+  link_.push_back({Halfedge::invalid_index, a.idx()});
   face_.push_back(Face::invalid_index);
   face_.push_back(Face::invalid_index);
   return Halfedge(h);
@@ -217,8 +214,7 @@ Halfedge HalfedgeMesh::split(Edge e) {
 
 void HalfedgeMesh::reserve(std::size_t vertices, std::size_t edges, std::size_t faces) {
   vertex_halfedge_.reserve(vertices);
-  next_.reserve(2 * edges);
-  tip_.reserve(2 * edges);
+  link_.reserve(2 * edges);
   face_.reserve(2 * edges);
   face_halfedge_.reserve(faces);
 }

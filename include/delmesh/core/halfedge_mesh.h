@@ -40,17 +40,17 @@ public:
 
   // --- sizes -------------------------------------------------------------
   [[nodiscard]] std::size_t num_vertices() const { return vertex_halfedge_.size(); }
-  [[nodiscard]] std::size_t num_halfedges() const { return next_.size(); }
-  [[nodiscard]] std::size_t num_edges() const { return next_.size() / 2; }
+  [[nodiscard]] std::size_t num_halfedges() const { return link_.size(); }
+  [[nodiscard]] std::size_t num_edges() const { return link_.size() / 2; }
   [[nodiscard]] std::size_t num_faces() const { return face_halfedge_.size(); }
 
   // --- navigation --------------------------------------------------------
-  [[nodiscard]] Halfedge next(Halfedge h) const { return Halfedge(next_[h.idx()]); }
+  [[nodiscard]] Halfedge next(Halfedge h) const { return Halfedge(link_[h.idx()].next); }
   [[nodiscard]] static Halfedge twin(Halfedge h) { return Halfedge(h.idx() ^ 1u); }
   /// Previous halfedge in h's loop: O(1) on a face, O(valence) on a boundary.
   [[nodiscard]] Halfedge prev(Halfedge h) const;
   /// The vertex h points at.
-  [[nodiscard]] Vertex tip(Halfedge h) const { return Vertex(tip_[h.idx()]); }
+  [[nodiscard]] Vertex tip(Halfedge h) const { return Vertex(link_[h.idx()].tip); }
   /// The vertex h leaves from.
   [[nodiscard]] Vertex tail(Halfedge h) const { return tip(twin(h)); }
   /// The face left of h; invalid for a boundary halfedge.
@@ -144,8 +144,7 @@ public:
   /// inlined: GCC deletes a call to a function that only prefetches, as one
   /// without effects.
   [[gnu::always_inline]] void prefetch(Halfedge h) const {
-    __builtin_prefetch(next_.data() + h.idx());
-    __builtin_prefetch(tip_.data() + h.idx());
+    __builtin_prefetch(link_.data() + h.idx());
     __builtin_prefetch(face_.data() + h.idx());
   }
   [[gnu::always_inline]] void prefetch(Vertex v) const {
@@ -160,14 +159,20 @@ private:
 
   Halfedge new_edge(Vertex a, Vertex b);  // returns a -> b
   Face new_face();
-  void set_next(Halfedge h, Halfedge n) { next_[h.idx()] = n.idx(); }
-  void set_tip(Halfedge h, Vertex v) { tip_[h.idx()] = v.idx(); }
+  void set_next(Halfedge h, Halfedge n) { link_[h.idx()].next = n.idx(); }
+  void set_tip(Halfedge h, Vertex v) { link_[h.idx()].tip = v.idx(); }
   void set_face(Halfedge h, Face f) { face_[h.idx()] = f.idx(); }
   void set_vertex_halfedge(Vertex v, Halfedge h) { vertex_halfedge_[v.idx()] = h.idx(); }
   void set_face_halfedge(Face f, Halfedge h) { face_halfedge_[f.idx()] = h.idx(); }
 
-  std::vector<std::uint32_t> next_;             // per halfedge
-  std::vector<std::uint32_t> tip_;              // per halfedge
+  // next and tip side by side: navigation reads both (tip(next(h))), and a
+  // swap's halfedges are scattered, so one cache line per halfedge instead
+  // of two.
+  struct Link {
+    std::uint32_t next;
+    std::uint32_t tip;
+  };
+  std::vector<Link> link_;                      // per halfedge
   std::vector<std::uint32_t> face_;             // per halfedge (invalid on boundary)
   std::vector<std::uint32_t> vertex_halfedge_;  // per vertex (outgoing)
   std::vector<std::uint32_t> face_halfedge_;    // per face

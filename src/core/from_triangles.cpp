@@ -251,8 +251,8 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
 
   // Halfedge id of each directed halfedge d, kept in the tips' storage until
   // the tips are filled in last (2 * num_edges >= nd), so that no separate
-  // array of nd ids is needed. Boundary twins get the odd slot; the top bit marks a
-  // directed halfedge without a twin, so that twin_of can be freed now.
+  // array of nd ids is needed. Boundary twins get the odd slot; the top bit
+  // marks a directed halfedge without a twin, so that twin_of can be freed now.
   m.link_.assign(2 * num_edges, {kNone, kNone});
   auto hid = [&](std::size_t d) -> std::uint32_t& { return m.link_[d].tip; };
   {

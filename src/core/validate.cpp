@@ -35,7 +35,7 @@ private:
 
   bool check_arrays() {
     const std::size_t nh = m_.link_.size();
-    if ( m_.face_.size() != nh || nh % 2 != 0) {
+    if (m_.face_.size() != nh || nh % 2 != 0) {
       fail("halfedge arrays have inconsistent sizes");
       return false;
     }
@@ -43,7 +43,8 @@ private:
     for (std::size_t h = 0; h < nh; ++h) {
       if (m_.link_[h].next >= nh)
         ok = fail("halfedge {}: next {} out of range", h, m_.link_[h].next) && false;
-      if (m_.link_[h].tip >= m_.num_vertices()) ok = fail("halfedge {}: tip out of range", h) && false;
+      if (m_.link_[h].tip >= m_.num_vertices())
+        ok = fail("halfedge {}: tip out of range", h) && false;
       if (m_.face_[h] != Face::invalid_index && m_.face_[h] >= m_.num_faces())
         ok = fail("halfedge {}: face out of range", h) && false;
     }

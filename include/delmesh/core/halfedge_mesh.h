@@ -18,9 +18,10 @@ namespace delmesh {
 /// halfedge side by side, since they are read together). The two halfedges
 /// of an edge e are 2e and 2e+1, so twin(h) = h ^ 1 and edge(h) = h / 2. A
 /// boundary halfedge has no face; boundary halfedges are linked by next()
-/// into one loop per hole. A boundary vertex's outgoing halfedge (halfedge(Vertex)) is its
-/// boundary halfedge, so is_boundary(Vertex) is O(1). Isolated (unreferenced)
-/// vertices are allowed and have an invalid outgoing halfedge.
+/// into one loop per hole. A boundary vertex's outgoing halfedge
+/// (halfedge(Vertex)) is its boundary halfedge, so is_boundary(Vertex) is
+/// O(1). Isolated (unreferenced) vertices are allowed and have an invalid
+/// outgoing halfedge.
 ///
 /// Invariants (checked by validate()): twin/next/prev consistency, every
 /// interior face is a triangle, edge- and vertex-manifold, no two edges join

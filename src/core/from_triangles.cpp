@@ -12,6 +12,7 @@
 
 #include "delmesh/core/errors.h"
 #include "delmesh/core/halfedge_mesh.h"
+#include "core/huge_pages.h"
 
 namespace delmesh {
 namespace {
@@ -161,9 +162,9 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   std::vector<std::uint32_t> offset(num_vertices + 1, 0);
   for (std::size_t d = 0; d < nd; ++d) ++offset[dir.tail(d) + 1];
   for (std::size_t v = 0; v < num_vertices; ++v) offset[v + 1] += offset[v];
-  std::vector<std::uint32_t> out(nd);
+  std::vector<std::uint32_t> out = detail::huge_vector<std::uint32_t>(nd);
   // The tips beside the ids, so that the scans below read contiguous memory.
-  std::vector<std::uint32_t> out_tip(nd);
+  std::vector<std::uint32_t> out_tip = detail::huge_vector<std::uint32_t>(nd);
   {
     std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
     for (std::size_t d = 0; d < nd; ++d) {
@@ -209,7 +210,7 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   };
 
   // Match twins, searching the row of b for a -> b with a < b only.
-  std::vector<std::uint32_t> twin_of(nd, kNone);
+  std::vector<std::uint32_t> twin_of = detail::huge_vector(nd, kNone);
   constexpr std::size_t kAhead = 8;  // faces: the row reads miss the cache
   for (std::size_t f = 0, d = 0; f < nf; ++f) {
     if (f + kAhead < nf)

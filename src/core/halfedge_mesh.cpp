@@ -1,6 +1,7 @@
 #include "delmesh/core/halfedge_mesh.h"
 
 #include "delmesh/core/growth.h"
+#include "core/huge_pages.h"
 
 namespace delmesh {
 
@@ -213,10 +214,10 @@ Halfedge HalfedgeMesh::split(Edge e) {
 }
 
 void HalfedgeMesh::reserve(std::size_t vertices, std::size_t edges, std::size_t faces) {
-  vertex_halfedge_.reserve(vertices);
-  link_.reserve(2 * edges);
-  face_.reserve(2 * edges);
-  face_halfedge_.reserve(faces);
+  detail::reserve_huge(vertex_halfedge_, vertices);
+  detail::reserve_huge(link_, 2 * edges);
+  detail::reserve_huge(face_, 2 * edges);
+  detail::reserve_huge(face_halfedge_, faces);
 }
 
 std::vector<Triangle> HalfedgeMesh::triangles() const {

@@ -21,6 +21,7 @@
 #include "swap_queue.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
+#include "core/huge_pages.h"
 #include "geometry/power_scale.h"
 
 namespace delmesh {
@@ -82,7 +83,7 @@ private:
   // bulk fill.
   void queue_all(const std::vector<std::uint32_t>& edges) {
     std::vector<QueueEntry> entries;
-    entries.reserve(edges.size());
+    detail::reserve_huge(entries, edges.size());
     for (const std::uint32_t i : edges) {
       if (m_.is_boundary(Edge(i))) {
         refine_.push_back(i);
@@ -387,6 +388,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
   const auto t_start = Clock::now();
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   rep_.max_operations = max_ops_;
+  detail::reserve_huge(stamp_, m_.num_edges());
   stamp_.assign(m_.num_edges(), 0);
   rep_.input = mesh_counts(m_);
 

@@ -9,9 +9,10 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
-#include <queue>
 #include <utility>
 #include <vector>
+
+#include "core/huge_pages.h"
 
 namespace delmesh::detail {
 
@@ -27,7 +28,11 @@ public:
   [[nodiscard]] bool empty() const { return head_ == run_.size() && heap_.empty(); }
   [[nodiscard]] std::size_t size() const { return run_.size() - head_ + heap_.size(); }
 
-  void push(const QueueEntry& e) { heap_.push(e); }
+  void push(const QueueEntry& e) {
+    if (heap_.size() == heap_.capacity()) grow_heap();
+    heap_.push_back(e);
+    std::push_heap(heap_.begin(), heap_.end());
+  }
 
   /// Adds many entries at once: the largest key first, equal keys in the
   /// order given (a scan's: by increasing edge index). The run must be used
@@ -35,7 +40,7 @@ public:
   /// queue); otherwise the entries are pushed one by one.
   void bulk(std::vector<QueueEntry>&& entries) {
     if (head_ != run_.size()) {
-      for (const QueueEntry& e : entries) heap_.push(e);
+      for (const QueueEntry& e : entries) push(e);
       return;
     }
     sort_run(entries);
@@ -51,10 +56,11 @@ public:
 
   /// Precondition: !empty(). On equal keys the run's entry comes first.
   QueueEntry pop() {
-    if (head_ != run_.size() && (heap_.empty() || !(run_[head_].key < heap_.top().key)))
+    if (head_ != run_.size() && (heap_.empty() || !(run_[head_].key < heap_.front().key)))
       return run_[head_++];
-    const QueueEntry top = heap_.top();
-    heap_.pop();
+    std::pop_heap(heap_.begin(), heap_.end());
+    const QueueEntry top = heap_.back();
+    heap_.pop_back();
     return top;
   }
 
@@ -90,7 +96,9 @@ public:
     std::vector<std::uint32_t> count(kPasses * kBuckets, 0);
     for (const QueueEntry& e : v)
       for (int p = 0; p < kPasses; ++p) ++count[p * kBuckets + digit(e, p)];
-    std::vector<QueueEntry> tmp(v.size());
+    std::vector<QueueEntry> tmp;
+    reserve_huge(tmp, v.size());
+    tmp.resize(v.size());
     for (int p = 0; p < kPasses; ++p) {
       std::uint32_t* c = count.data() + p * kBuckets;
       if (*std::max_element(c, c + kBuckets) == v.size()) continue;  // one digit for all
@@ -114,9 +122,18 @@ public:
   }
 
 private:
+  // Doubles the heap's storage, advised for huge pages once it is large (the
+  // heap of planar-random-1M grows to 2.2 M entries, 36 MB).
+  void grow_heap() {
+    std::vector<QueueEntry> bigger;
+    reserve_huge(bigger, std::max<std::size_t>(1024, 2 * heap_.capacity()));
+    bigger.assign(heap_.begin(), heap_.end());
+    heap_.swap(bigger);
+  }
+
   std::vector<QueueEntry> run_;  // sorted, largest first; run_[head_] is next
   std::size_t head_ = 0;
-  std::priority_queue<QueueEntry> heap_;
+  std::vector<QueueEntry> heap_;  // a max-heap (std::push_heap, std::pop_heap)
 };
 
 }  // namespace delmesh::detail

@@ -13,6 +13,7 @@
 
 #include "delmesh/io/atomic_file.h"
 #include "io/io_detail.h"
+#include "core/huge_pages.h"
 
 namespace delmesh {
 
@@ -112,7 +113,10 @@ std::string read_whole_file(const std::filesystem::path& path) {
   const auto size = std::filesystem::file_size(path, ec);
   // One byte more than the size, so that the read that meets EOF still fits
   // and the buffer is never regrown (a regrowth would copy the whole file).
-  if (!ec) data.reserve(static_cast<std::size_t>(size) + 1);
+  if (!ec) {
+    data.reserve(static_cast<std::size_t>(size) + 1);
+    detail::advise_huge_pages(data.data(), data.capacity());
+  }
   // Read in chunks until EOF rather than trusting the size: files can change
   // under us, and some (pipes, /proc) report none.
   constexpr std::size_t chunk = std::size_t{1} << 20;

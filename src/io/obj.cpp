@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "io/io_detail.h"
+#include "core/huge_pages.h"
 
 namespace delmesh::io_detail {
 
@@ -50,8 +51,8 @@ public:
   ReadResult read() {
     // A first guess from the file size keeps reallocation rare.
     const std::size_t guess = static_cast<std::size_t>(in_.end() - in_.pos()) / 64;
-    positions().reserve(guess);
-    triangles().reserve(2 * guess);
+    detail::reserve_huge(positions(), guess);
+    detail::reserve_huge(triangles(), 2 * guess);
     while (!in_.at_end()) {
       in_.skip_blanks();
       if (!in_.at_eol()) {

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "io/io_detail.h"
+#include "core/huge_pages.h"
 
 namespace delmesh::io_detail {
 
@@ -27,8 +28,8 @@ public:
     read_header();
     const auto remaining = static_cast<std::size_t>(in_.end() - in_.pos());
     // Never trust a count for an allocation: a vertex takes at least 6 bytes.
-    result_.mesh.positions.reserve(with_room(std::min(vertex_count_, remaining / 6)));
-    result_.mesh.triangles.reserve(std::min(face_count_, remaining / 8));
+    detail::reserve_huge(result_.mesh.positions, with_room(std::min(vertex_count_, remaining / 6)));
+    detail::reserve_huge(result_.mesh.triangles, std::min(face_count_, remaining / 8));
     for (std::size_t i = 0; i < vertex_count_; ++i) read_vertex(i);
     for (std::size_t i = 0; i < face_count_; ++i) read_face(i);
     in_.skip_space_and_comments();

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "io/io_detail.h"
+#include "core/huge_pages.h"
 
 namespace delmesh::io_detail {
 
@@ -513,13 +514,14 @@ private:
   }
 
   void reserve(std::size_t max_vertices, std::size_t max_faces) {
-    result_.mesh.positions.reserve(
+    detail::reserve_huge(result_.mesh.positions,
         with_room(static_cast<std::size_t>(std::min<std::uint64_t>(vertex_count_, max_vertices))));
     std::uint64_t faces = 0;
     for (const Element& e : elements_) {
       if (e.name == "face") faces += e.count;
     }
-    result_.mesh.triangles.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(faces, max_faces)));
+    detail::reserve_huge(result_.mesh.triangles,
+                         static_cast<std::size_t>(std::min<std::uint64_t>(faces, max_faces)));
   }
 
   void read_binary_body() {

@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "io/io_detail.h"
+#include "core/huge_pages.h"
 
 namespace delmesh::io_detail {
 
@@ -99,8 +100,8 @@ void add_weld_warning(ReadResult& result, const std::string& name) {
 
 ReadResult read_binary_stl(std::string_view data, const std::string& name, std::size_t facets) {
   ReadResult result;
-  result.mesh.triangles.reserve(facets);
-  result.mesh.positions.reserve(facets / 2 + 3);
+  detail::reserve_huge(result.mesh.triangles, facets);
+  detail::reserve_huge(result.mesh.positions, facets / 2 + 3);
   Welder welder(result.mesh.positions, facets / 2 + 3);
   const bool swap = !host_is_little_endian();
   const char* p = data.data() + binary_header_size;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <random>
 #include <vector>
@@ -56,6 +57,29 @@ TEST(SwapQueue, PopsLargestKeyFirstAcrossRunAndHeap) {
       EXPECT_TRUE(live.empty());
     }
   }
+}
+
+TEST(SwapQueue, HeapGrowsPastItsFirstStorageAndKeepsOrder) {
+  // Many more pushes than the heap's first 1024 slots, so that it regrows
+  // several times while entries are popped in between.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> key(-1.0, 1.0);
+  SwapQueue q;
+  std::vector<double> keys;
+  for (std::uint32_t i = 0; i < 20000; ++i) {
+    const double k = key(rng);
+    q.push({k, i, 1});
+    keys.push_back(k);
+    if (i % 5 == 4) {  // pop the largest now and then
+      const auto it = std::max_element(keys.begin(), keys.end());
+      ASSERT_EQ(q.pop().key, *it);
+      keys.erase(it);
+    }
+  }
+  ASSERT_EQ(q.size(), keys.size());
+  std::sort(keys.begin(), keys.end(), std::greater<>());
+  for (const double k : keys) ASSERT_EQ(q.pop().key, k);
+  EXPECT_TRUE(q.empty());
 }
 
 TEST(SwapQueue, BulkTiesInTheOrderGivenAndBeforeTheHeap) {

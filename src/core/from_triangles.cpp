@@ -12,7 +12,7 @@
 
 #include "delmesh/core/errors.h"
 #include "delmesh/core/halfedge_mesh.h"
-#include "core/huge_pages.h"
+#include "delmesh/core/growth.h"
 
 namespace delmesh {
 namespace {

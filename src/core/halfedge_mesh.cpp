@@ -1,7 +1,6 @@
 #include "delmesh/core/halfedge_mesh.h"
 
 #include "delmesh/core/growth.h"
-#include "core/huge_pages.h"
 
 namespace delmesh {
 
@@ -211,6 +210,20 @@ Halfedge HalfedgeMesh::split(Edge e) {
   }
   if (halfedge(b) == t) set_vertex_halfedge(b, n1);
   return h;
+}
+
+HalfedgeMesh::HalfedgeMesh(const HalfedgeMesh& other) { *this = other; }
+
+HalfedgeMesh& HalfedgeMesh::operator=(const HalfedgeMesh& other) {
+  if (this == &other) return *this;
+  // Fresh storage, advised before it is written; assignment into it keeps it.
+  HalfedgeMesh copy;
+  copy.reserve(other.num_vertices(), other.num_edges(), other.num_faces());
+  copy.link_ = other.link_;
+  copy.face_ = other.face_;
+  copy.vertex_halfedge_ = other.vertex_halfedge_;
+  copy.face_halfedge_ = other.face_halfedge_;
+  return *this = std::move(copy);
 }
 
 void HalfedgeMesh::reserve(std::size_t vertices, std::size_t edges, std::size_t faces) {

@@ -1,4 +1,4 @@
-#include "core/huge_pages.h"
+#include "delmesh/core/growth.h"
 
 #include <cstdint>
 

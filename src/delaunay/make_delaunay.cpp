@@ -21,7 +21,6 @@
 #include "swap_queue.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
-#include "core/huge_pages.h"
 #include "geometry/power_scale.h"
 
 namespace delmesh {

@@ -11,6 +11,7 @@
 #include <sched.h>
 #endif
 
+#include "delmesh/core/growth.h"
 #include "delmesh/geometry/predicates.h"
 #include "stats/face_stats.h"
 
@@ -38,7 +39,7 @@ struct alignas(64) ChunkResult {
 // listed once by scan_mesh.
 void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& opt,
                 std::size_t begin, std::size_t end, FaceStatsAccumulator& stats_out,
-                std::vector<std::uint32_t>& nld) {
+                std::vector<std::uint64_t>& nld_bits) {
   FaceStatsAccumulator stats;
   for (std::size_t f = begin; f < end; ++f) {
     const Halfedge hs[3] = {m.halfedge(Face(static_cast<std::uint32_t>(f))), m.next(hs[0]),
@@ -62,7 +63,12 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
       } else {
         ld = delaunay_sign(p, q, u, pos[m.tip(m.next(t))]) != Sign::negative;
       }
-      if (!ld) nld.push_back(HalfedgeMesh::edge(h).idx());
+      if (!ld) {
+        // Both threads may set bits of one word (edges of neighbouring chunks).
+        const std::uint32_t e = HalfedgeMesh::edge(h).idx();
+        std::atomic_ref<std::uint64_t>(nld_bits[e >> 6])
+            .fetch_or(std::uint64_t{1} << (e & 63), std::memory_order_relaxed);
+      }
     }
   }
   stats_out = stats;
@@ -114,12 +120,17 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   const std::size_t num_chunks = (nf + kChunk - 1) / kChunk;
   std::vector<ChunkResult> chunks(num_chunks);
   std::atomic<std::size_t> next{0};
-  std::vector<std::uint32_t> nld_main, nld_other;
-  auto work = [&](std::vector<std::uint32_t>& nld) {
+  // A bit per edge, set by whichever face decides it NLD: the edges come out
+  // by increasing index (the order of an edge-by-edge scan), each once, and
+  // the threads need no lists of their own (a sort of such lists was 7 % of a
+  // make on a torus-knot mesh, where a third of the edges are NLD; growing
+  // them cost page faults).
+  std::vector<std::uint64_t> bits((mesh.num_edges() + 63) / 64, 0);
+  auto work = [&] {
     for (std::size_t c = next.fetch_add(1); c < num_chunks; c = next.fetch_add(1)) {
       try {
         scan_faces(mesh, pos, options, c * kChunk, std::min(nf, (c + 1) * kChunk), chunks[c].stats,
-                   nld);
+                   bits);
       } catch (...) {
         chunks[c].error = std::current_exception();
       }
@@ -129,12 +140,12 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   // start-up (its allocator, its worker) adds 0.7 MB to the peak memory of a
   // `delmesh make` run.
   if (mesh.num_edges() < 20000) {
-    work(nld_main);
+    work();
   } else {
     const OtherCpus cpus;
-    std::thread other(work, std::ref(nld_other));
+    std::thread other(work);
     cpus.exclude_caller(other);
-    work(nld_main);
+    work();
     cpus.include_all(other);
     other.join();
   }
@@ -145,14 +156,10 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
     if (c.error) std::rethrow_exception(c.error);
     stats.merge(c.stats);
   }
-  // By increasing index (the order of an edge-by-edge scan), each edge once,
-  // through a bit per edge: sorting the lists was 7 % of a make on a
-  // torus-knot mesh, where a third of the edges are NLD.
-  std::vector<std::uint64_t> bits((mesh.num_edges() + 63) / 64, 0);
-  for (const auto* list : {&nld_main, &nld_other})
-    for (const std::uint32_t e : *list) bits[e >> 6] |= std::uint64_t{1} << (e & 63);
+  std::size_t count = 0;
+  for (const std::uint64_t b : bits) count += static_cast<std::size_t>(std::popcount(b));
   std::vector<std::uint32_t> nld;
-  nld.reserve(nld_main.size() + nld_other.size());
+  reserve_huge(nld, count);
   for (std::size_t w = 0; w < bits.size(); ++w)
     for (std::uint64_t b = bits[w]; b != 0; b &= b - 1)
       nld.push_back(static_cast<std::uint32_t>(64 * w + std::countr_zero(b)));

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/huge_pages.h"
+#include "delmesh/core/growth.h"
 
 namespace delmesh::detail {
 

@@ -13,7 +13,7 @@
 
 #include "delmesh/io/atomic_file.h"
 #include "io/io_detail.h"
-#include "core/huge_pages.h"
+#include "delmesh/core/growth.h"
 
 namespace delmesh {
 

@@ -12,7 +12,7 @@
 #include <fmt/format.h>
 
 #include "io/io_detail.h"
-#include "core/huge_pages.h"
+#include "delmesh/core/growth.h"
 
 namespace delmesh::io_detail {
 

@@ -1,7 +1,7 @@
-// core/huge_pages.h: the advice must never change what the arrays hold, on
+// The huge-page advice (delmesh/core/growth.h) must never change what the arrays hold, on
 // ranges below and above the size where it applies, aligned or not.
 
-#include "core/huge_pages.h"
+#include "delmesh/core/growth.h"
 
 #include <gtest/gtest.h>
 

@@ -18,6 +18,20 @@ public:
   ElementData() = default;
   explicit ElementData(std::size_t n, const T& value = T()) : data_(n, value) {}
   explicit ElementData(std::vector<T> values) : data_(std::move(values)) {}
+  /// A copy's storage is advised as a built mesh's is (detail::reserve_huge).
+  ElementData(const ElementData& other) { *this = other; }
+  ElementData& operator=(const ElementData& other) {
+    if (this != &other) {
+      std::vector<T> copy;
+      detail::reserve_huge(copy, other.data_.size());
+      copy.assign(other.data_.begin(), other.data_.end());
+      data_ = std::move(copy);
+    }
+    return *this;
+  }
+  ElementData(ElementData&&) noexcept = default;
+  ElementData& operator=(ElementData&&) noexcept = default;
+  ~ElementData() = default;
 
   T& operator[](H h) { return data_[h.idx()]; }
   const T& operator[](H h) const { return data_[h.idx()]; }

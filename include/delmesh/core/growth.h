@@ -1,12 +1,44 @@
 #pragma once
 /// \file
-/// Growth policy for the per-element arrays that refinement appends to.
+/// Growth policy for the per-element arrays that refinement appends to, and
+/// transparent huge pages for the large arrays (docs/design.md, "Page
+/// faults").
 
 #include <algorithm>
 #include <cstddef>
 #include <vector>
 
 namespace delmesh::detail {
+
+/// Ranges shorter than this are left alone: a huge page that is touched is
+/// resident whole, so on a small mesh the unused room at the end of an array
+/// would count towards the peak memory, and a fault per 4 KiB page costs
+/// little there.
+inline constexpr std::size_t kHugeAdviceMin = std::size_t{4} << 20;
+
+/// Asks the kernel to back the whole 2 MiB pages inside `[p, p + bytes)` with
+/// transparent huge pages when they are first touched (Linux `madvise` with
+/// `MADV_HUGEPAGE`; a no-op elsewhere, on failure, and below
+/// kHugeAdviceMin). Call it before the memory is written: pages already
+/// touched stay as they are.
+void advise_huge_pages(const void* p, std::size_t bytes) noexcept;
+
+/// `v.reserve(n)`, then advise_huge_pages on the storage. For an array that
+/// is about to be filled.
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+}
+
+/// A vector of `n` copies of `value`, its storage advised as by reserve_huge.
+template <class T>
+std::vector<T> huge_vector(std::size_t n, const T& value = T{}) {
+  std::vector<T> v;
+  reserve_huge(v, n);
+  v.assign(n, value);
+  return v;
+}
 
 /// Makes room for `extra` more elements of `v`. Grows the capacity by 1/8
 /// instead of std::vector's doubling: a refinement usually adds a few percent

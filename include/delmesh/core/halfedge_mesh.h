@@ -29,6 +29,14 @@ namespace delmesh {
 class HalfedgeMesh {
 public:
   HalfedgeMesh() = default;
+  /// Copies get the storage a built mesh has: arrays of 4 MiB or more on
+  /// transparent huge pages where the system offers them (docs/design.md,
+  /// "Page faults"). Moves keep the storage they take.
+  HalfedgeMesh(const HalfedgeMesh& other);
+  HalfedgeMesh& operator=(const HalfedgeMesh& other);
+  HalfedgeMesh(HalfedgeMesh&&) noexcept = default;
+  HalfedgeMesh& operator=(HalfedgeMesh&&) noexcept = default;
+  ~HalfedgeMesh() = default;
 
   /// Builds connectivity for `num_vertices` vertices from `triangles`.
   /// Vertex i of the result is index i of the input; face f is triangle f.

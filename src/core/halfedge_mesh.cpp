@@ -216,13 +216,11 @@ HalfedgeMesh::HalfedgeMesh(const HalfedgeMesh& other) { *this = other; }
 
 HalfedgeMesh& HalfedgeMesh::operator=(const HalfedgeMesh& other) {
   if (this == &other) return *this;
-  // Fresh storage, advised before it is written; assignment into it keeps it.
-  HalfedgeMesh copy;
-  copy.reserve(other.num_vertices(), other.num_edges(), other.num_faces());
-  copy.link_ = other.link_;
-  copy.face_ = other.face_;
-  copy.vertex_halfedge_ = other.vertex_halfedge_;
-  copy.face_halfedge_ = other.face_halfedge_;
+  HalfedgeMesh copy;  // built apart, so that a failed allocation leaves *this as it was
+  copy.link_ = detail::huge_copy(other.link_);
+  copy.face_ = detail::huge_copy(other.face_);
+  copy.vertex_halfedge_ = detail::huge_copy(other.vertex_halfedge_);
+  copy.face_halfedge_ = detail::huge_copy(other.face_halfedge_);
   return *this = std::move(copy);
 }
 

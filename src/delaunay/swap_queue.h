@@ -96,9 +96,7 @@ public:
     std::vector<std::uint32_t> count(kPasses * kBuckets, 0);
     for (const QueueEntry& e : v)
       for (int p = 0; p < kPasses; ++p) ++count[p * kBuckets + digit(e, p)];
-    std::vector<QueueEntry> tmp;
-    reserve_huge(tmp, v.size());
-    tmp.resize(v.size());
+    std::vector<QueueEntry> tmp = huge_vector<QueueEntry>(v.size());
     for (int p = 0; p < kPasses; ++p) {
       std::uint32_t* c = count.data() + p * kBuckets;
       if (*std::max_element(c, c + kBuckets) == v.size()) continue;  // one digit for all
@@ -125,10 +123,7 @@ private:
   // Doubles the heap's storage, advised for huge pages once it is large (the
   // heap of planar-random-1M grows to 2.2 M entries, 36 MB).
   void grow_heap() {
-    std::vector<QueueEntry> bigger;
-    reserve_huge(bigger, std::max<std::size_t>(1024, 2 * heap_.capacity()));
-    bigger.assign(heap_.begin(), heap_.end());
-    heap_.swap(bigger);
+    heap_ = huge_copy(heap_, std::max<std::size_t>(1024, 2 * heap_.capacity()));
   }
 
   std::vector<QueueEntry> run_;  // sorted, largest first; run_[head_] is next

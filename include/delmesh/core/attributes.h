@@ -21,12 +21,7 @@ public:
   /// A copy's storage is advised as a built mesh's is (detail::reserve_huge).
   ElementData(const ElementData& other) { *this = other; }
   ElementData& operator=(const ElementData& other) {
-    if (this != &other) {
-      std::vector<T> copy;
-      detail::reserve_huge(copy, other.data_.size());
-      copy.assign(other.data_.begin(), other.data_.end());
-      data_ = std::move(copy);
-    }
+    if (this != &other) data_ = detail::huge_copy(other.data_);
     return *this;
   }
   ElementData(ElementData&&) noexcept = default;

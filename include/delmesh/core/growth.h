@@ -40,6 +40,16 @@ std::vector<T> huge_vector(std::size_t n, const T& value = T{}) {
   return v;
 }
 
+/// A copy of `v` in fresh storage of at least `capacity` elements, advised as
+/// by reserve_huge.
+template <class T>
+std::vector<T> huge_copy(const std::vector<T>& v, std::size_t capacity = 0) {
+  std::vector<T> copy;
+  reserve_huge(copy, std::max(capacity, v.size()));
+  copy.assign(v.begin(), v.end());
+  return copy;
+}
+
 /// Makes room for `extra` more elements of `v`. Grows the capacity by 1/8
 /// instead of std::vector's doubling: a refinement usually adds a few percent
 /// of the mesh, and doubling every mesh array on the first split would add

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -22,7 +23,50 @@ struct GenerateArgs {
   bool list = false;
   bool json = false;
   GenerateOptions options;
+  CLI::Option* json_option = nullptr;
+  CLI::Option* resolution_option = nullptr;
+  CLI::Option* resolution2_option = nullptr;
+  CLI::Option* noise_option = nullptr;
+  CLI::Option* faces_option = nullptr;
 };
+
+// The size and noise options each family reads (src/generate/*.cpp); the
+// others change nothing, which is worth a warning rather than silence.
+struct FamilyOptions {
+  bool resolution, resolution2, noise, faces;
+};
+
+FamilyOptions options_of(Family family) {
+  switch (family) {
+    case Family::torus_knot:
+    case Family::cylinder:
+    case Family::bumpy_torus:
+      return {true, true, true, true};
+    case Family::noisy_sphere:
+    case Family::thin_slab:
+    case Family::hemisphere:
+      return {true, false, true, true};
+    case Family::planar_random:
+      return {true, false, false, true};
+    case Family::tetrahedron:
+      return {false, false, true, false};
+  }
+  return {true, true, true, true};
+}
+
+std::vector<std::string> ignored_options(const GenerateArgs& args, Family family) {
+  const FamilyOptions uses = options_of(family);
+  std::vector<std::string> out;
+  auto check = [&](const CLI::Option* given, bool used, const char* flag) {
+    if (given->count() > 0 && !used)
+      out.push_back(fmt::format("{} has no effect on the {} family", flag, to_string(family)));
+  };
+  check(args.resolution_option, uses.resolution, "--resolution");
+  check(args.resolution2_option, uses.resolution2, "--resolution2");
+  check(args.noise_option, uses.noise, "--noise");
+  check(args.faces_option, uses.faces, "--faces");
+  return out;
+}
 
 int run_generate(const GenerateArgs& args) {
   if (args.list) {
@@ -38,9 +82,11 @@ int run_generate(const GenerateArgs& args) {
   }
   if (args.family.empty())
     throw UsageError("generate: missing FAMILY (see 'delmesh generate --list')");
+  if (args.json_option->count() > 0) print_warnings({"--json has no effect without --list"});
   if (args.output.empty()) throw UsageError("generate: missing -o OUTPUT");
   const Family family = family_from_string(args.family);  // InputError lists the valid names
   check_output_path(args.output, {});
+  print_warnings(ignored_options(args, family));
 
   const IndexedMesh mesh = generate(family, args.options);
   try {
@@ -67,30 +113,35 @@ Command add_generate_command(CLI::App& parent) {
   app->add_option("-o,--output", args->output, "Output mesh (.obj .off .ply .stl)")
       ->type_name("OUTPUT");
   app->add_flag("--list", args->list, "List the families, one per line, and exit");
-  app->add_flag("--json", args->json, "With --list: print the names as a JSON array");
+  args->json_option =
+      app->add_flag("--json", args->json, "With --list: print the names as a JSON array");
   app->add_option("--seed", args->options.seed, "Random seed")
       ->type_name("S")
       ->check(non_negative_integer())
       ->capture_default_str();
-  app->add_option("--resolution", args->options.resolution,
-                  "Segments along the main direction; 0 = family default")
-      ->type_name("N")
-      ->check(non_negative_integer())
-      ->capture_default_str();
-  app->add_option("--resolution2", args->options.resolution2,
-                  "Second resolution (around the tube, rings); 0 = family default")
-      ->type_name("M")
-      ->check(non_negative_integer())
-      ->capture_default_str();
-  app->add_option("--noise", args->options.noise,
-                  "Random perturbation relative to the feature size; negative = family default")
-      ->type_name("X")
-      ->capture_default_str();
-  app->add_option("--faces", args->options.target_faces,
-                  "Target number of faces; when > 0 it overrides the resolutions")
-      ->type_name("N")
-      ->check(non_negative_integer())
-      ->capture_default_str();
+  args->resolution_option =
+      app->add_option("--resolution", args->options.resolution,
+                      "Segments along the main direction; 0 = family default")
+          ->type_name("N")
+          ->check(non_negative_integer())
+          ->capture_default_str();
+  args->resolution2_option =
+      app->add_option("--resolution2", args->options.resolution2,
+                      "Second resolution (around the tube, rings); 0 = family default")
+          ->type_name("M")
+          ->check(non_negative_integer())
+          ->capture_default_str();
+  args->noise_option =
+      app->add_option("--noise", args->options.noise,
+                      "Random perturbation relative to the feature size; negative = family default")
+          ->type_name("X")
+          ->capture_default_str();
+  args->faces_option =
+      app->add_option("--faces", args->options.target_faces,
+                      "Target number of faces; when > 0 it overrides the resolutions")
+          ->type_name("N")
+          ->check(non_negative_integer())
+          ->capture_default_str();
   app->footer(
       "Exit status: 0 written; 1 internal error or the output could not be written; 2 "
       "unknown family or bad usage (nothing written).");

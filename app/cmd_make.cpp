@@ -46,6 +46,9 @@ struct MakeArgs {
   std::size_t error_samples = 0;
   bool surface_report = false;
   CLI::Option* feature_threshold_option = nullptr;
+  CLI::Option* split_rule_option = nullptr;
+  CLI::Option* boundary_split_option = nullptr;
+  CLI::Option* error_samples_option = nullptr;
 };
 
 // Prints one line per pass on stderr, but only once the command has run for
@@ -57,8 +60,8 @@ class ProgressPrinter {
 
   void on_pass(const PassProgress& p) {
     if (!enabled_) return;
-    std::string line = fmt::format("pass {}: {} swaps, {} splits, {} vertices, {:.2f} s", p.pass,
-                                   p.swaps, p.refinements, p.vertices, p.seconds);
+    std::string line = fmt::format("pass {}: {} swaps, {} refinements, {} vertices, {:.2f} s",
+                                   p.pass, p.swaps, p.refinements, p.vertices, p.seconds);
     if (!live_ && clock_.seconds() > kProgressDelaySeconds) {
       live_ = true;
       for (const auto& held : held_) std::cerr << held << '\n';
@@ -108,6 +111,13 @@ int run_make(const MakeArgs& args) {
       args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
+  // Printed before the work starts; the stats list them too.
+  const std::vector<std::string> usage_warnings = ignored_option_warnings(
+      {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
+       args.error_samples_option->count() > 0},
+      options, args.feature_threshold_option->count() > 0, args.measure_error,
+      "without --measure-error");
+  print_warnings(usage_warnings);
   ProgressPrinter progress(!args.quiet, clock);
   // Without progress, no callback: the library then skips the per-pass area.
   if (!args.quiet) options.on_pass = [&progress](const PassProgress& p) { progress.on_pass(p); };
@@ -131,7 +141,8 @@ int run_make(const MakeArgs& args) {
     timings.read = loaded.seconds_read;
     timings.build = loaded.seconds_build;
   }
-  std::vector<std::string> warnings = loaded.warnings;
+  std::vector<std::string> warnings = usage_warnings;
+  warnings.insert(warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
 
   // --measure-error compares against the input surface, so keep a copy.
   std::vector<Vec3> input_positions;
@@ -158,13 +169,6 @@ int run_make(const MakeArgs& args) {
     throw InputError(fmt::format("{}: {}", demo ? std::string("demo mesh") : args.input, e.what()));
   }
   timings.delaunay = delaunay_clock.seconds();
-
-  const Stopwatch write_clock;
-  const std::vector<std::string> write_warnings =
-      write_mesh(output, loaded.mesh, loaded.positions.raw());
-  timings.write = write_clock.seconds();
-  print_warnings(write_warnings);
-  warnings.insert(warnings.end(), write_warnings.begin(), write_warnings.end());
 
   // STL keeps only float coordinates: the rounded mesh may no longer be
   // Delaunay, so check what was actually written.
@@ -194,6 +198,15 @@ int run_make(const MakeArgs& args) {
     surface_seconds += surface_clock.seconds();
     if (!args.quiet) std::cerr << surface_summary(input_surface, output_surface) << std::flush;
   }
+
+  // Written once everything else is computed, so that a run stopped during
+  // the error measurement or the surface report leaves no output behind.
+  const Stopwatch write_clock;
+  const std::vector<std::string> write_warnings =
+      write_mesh(output, loaded.mesh, loaded.positions.raw());
+  timings.write = write_clock.seconds();
+  print_warnings(write_warnings);
+  warnings.insert(warnings.end(), write_warnings.begin(), write_warnings.end());
 
   if (!args.stats.empty()) {
     json j = stats_json(args.input, output, options, args.feature_threshold_option->count() > 0,
@@ -226,8 +239,8 @@ int run_make(const MakeArgs& args) {
                           report.unsplittable[0].idx(), report.unsplittable[1].idx())
             : std::string();
     print_error(fmt::format(
-        "not converged ({} after {} pass{}, {} swaps, {} splits): {} edges are still not locally "
-        "Delaunay{}; the output {} was written anyway",
+        "not converged ({} after {} pass{}, {} swaps, {} refinements): {} edges are still not "
+        "locally Delaunay{}; the output {} was written anyway",
         to_string(report.status), report.passes, report.passes == 1 ? "" : "es", report.swaps,
         report.refined.total(), report.nld_edges_remaining, why, output.string()));
     return kExitNotConverged;
@@ -240,15 +253,14 @@ int run_make(const MakeArgs& args) {
     return kExitNotConverged;
   }
   if (!args.quiet) {
-    std::cerr
-        << fmt::format(
-               "delmesh: Delaunay mesh after {} pass{}: {} swaps ({:.1f}% of {} edges), {} splits, "
-               "{} -> {} vertices; wrote {} ({:.2f} s)\n",
-               report.passes, report.passes == 1 ? "" : "es", report.swaps,
-               percent(report.swaps, report.input.edges), report.input.edges,
-               report.refined.total(), report.input.vertices, report.output.vertices,
-               output.string(), clock.seconds())
-        << std::flush;
+    std::cerr << fmt::format(
+                     "delmesh: Delaunay mesh after {} pass{}: {} swaps ({:.1f}% of {} edges), {} "
+                     "refinements, {} -> {} vertices; wrote {} ({:.2f} s)\n",
+                     report.passes, report.passes == 1 ? "" : "es", report.swaps,
+                     percent(report.swaps, report.input.edges), report.input.edges,
+                     report.refined.total(), report.input.vertices, report.output.vertices,
+                     output.string(), clock.seconds())
+              << std::flush;
   }
   return kExitOk;
 }
@@ -285,19 +297,21 @@ Command add_make_command(CLI::App& parent) {
                 "Keep the surface exactly: swap only edges whose four vertices are exactly "
                 "coplanar, split every other NLD edge (creases) and obtuse boundary edge on "
                 "itself; always terminates (docs/design.md). Sets mode to preserve-geometry");
-  app->add_option("--split-rule", args->split_rule,
-                  "Split point on a crease or boundary edge (with --preserve-geometry or "
-                  "--feature-threshold): 'lens' (default: inside the region that makes both "
-                  "halves Delaunay, on a power-of-two shell where possible) or 'shell' "
-                  "(power-of-two shells and midpoints only)")
-      ->check(CLI::IsMember({"lens", "shell"}))
-      ->type_name("RULE");
-  app->add_option("--boundary-split", args->boundary_split,
-                  "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
-                  "middle of the points that keep every new and neighbouring boundary edge "
-                  "non-obtuse) or 'bisector' (the paper's angle bisector)")
-      ->check(CLI::IsMember({"interval", "bisector"}))
-      ->type_name("POINT");
+  args->split_rule_option =
+      app->add_option("--split-rule", args->split_rule,
+                      "Split point on a crease or boundary edge (with --preserve-geometry or "
+                      "--feature-threshold): 'lens' (default: inside the region that makes both "
+                      "halves Delaunay, on a power-of-two shell where possible) or 'shell' "
+                      "(power-of-two shells and midpoints only)")
+          ->check(CLI::IsMember({"lens", "shell"}))
+          ->type_name("RULE");
+  args->boundary_split_option =
+      app->add_option("--boundary-split", args->boundary_split,
+                      "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
+                      "middle of the points that keep every new and neighbouring boundary edge "
+                      "non-obtuse) or 'bisector' (the paper's angle bisector)")
+          ->check(CLI::IsMember({"interval", "bisector"}))
+          ->type_name("POINT");
   app->add_option("--boundary", args->boundary,
                   "Obtuse boundary edges: 'split' them (default; where, see --boundary-split) or "
                   "'keep' them (only interior edges are made locally Delaunay)")
@@ -319,11 +333,13 @@ Command add_make_command(CLI::App& parent) {
                 "Measure the geometric error against the input, Metro-style (symmetric Hausdorff, "
                 "mean and RMS distance in % of the input's bounding-box diagonal): adds 'error' to "
                 "the stats and fills the Error column of --table");
-  app->add_option("--error-samples", args->error_samples,
-                  "With --measure-error: area samples per mesh; 0 = max(10 x faces, 100000)")
-      ->check(CLI::NonNegativeNumber)
-      ->type_name("N")
-      ->capture_default_str();
+  args->error_samples_option =
+      app->add_option("--error-samples", args->error_samples,
+                      "With --measure-error: area samples per mesh; 0 = max(10 x faces, 100000), "
+                      "at most 10^7")
+          ->check(CLI::NonNegativeNumber)
+          ->type_name("N")
+          ->capture_default_str();
   app->add_flag("--surface-report", args->surface_report,
                 "Report where the swaps changed the surface: folded edges (adjacent faces whose "
                 "normals differ by more than 90 degrees) in the input and the output, and pairs "

@@ -29,8 +29,13 @@ struct TableArgs {
   std::size_t max_operations = 0;
   std::string format = "md";
   bool no_error = false;
+  bool measure_error = false;
   std::size_t error_samples = 0;
+  bool quiet = false;
   CLI::Option* feature_threshold_option = nullptr;
+  CLI::Option* split_rule_option = nullptr;
+  CLI::Option* boundary_split_option = nullptr;
+  CLI::Option* error_samples_option = nullptr;
 };
 
 std::string csv_header() {
@@ -67,6 +72,12 @@ int run_table(const TableArgs& args) {
       args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
+  if (args.measure_error && args.no_error)
+    throw UsageError("table: --measure-error and --no-error contradict each other; give one");
+  print_warnings(ignored_option_warnings(
+      {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
+       args.error_samples_option->count() > 0},
+      options, threshold_set, !args.no_error, "with --no-error"));
 
   std::string text = args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
   json list = json::array();
@@ -98,12 +109,15 @@ int run_table(const TableArgs& args) {
         timings.error = error_clock.seconds();
       }
       if (!report.converged()) not_converged = true;
-      std::cerr << fmt::format("[{}/{}] {}: {} edges, {} swaps, {} passes, {} vertices added, {}, "
-                               "{:.2f} s\n",
-                               i + 1, args.meshes.size(), name, report.input.edges, report.swaps,
-                               report.passes, report.vertices_added, to_string(report.status),
-                               clock.seconds())
-                << std::flush;
+      if (!args.quiet) {
+        std::cerr << fmt::format(
+                         "[{}/{}] {}: {} edges, {} swaps, {} pass{}, {} vertices added, {}, "
+                         "{:.2f} s\n",
+                         i + 1, args.meshes.size(), name, report.input.edges, report.swaps,
+                         report.passes, report.passes == 1 ? "" : "es", report.vertices_added,
+                         to_string(report.status), clock.seconds())
+                  << std::flush;
+      }
       if (args.format == "md") {
         text += table_row(name, report, timings.delaunay, error);
       } else if (args.format == "csv") {
@@ -155,15 +169,17 @@ Command add_table_command(CLI::App& parent) {
                 "As for make: keep the surface exactly (coplanar swaps and splits only)");
   app->add_flag("--surface-report", args->surface_report,
                 "As for make: folded edges and self-intersections (JSON format only: 'surface')");
-  app->add_option("--split-rule", args->split_rule, "As for make: 'lens' (default) or 'shell'")
-      ->check(CLI::IsMember({"lens", "shell"}))
-      ->type_name("RULE");
-  app->add_option("--boundary-split", args->boundary_split,
-                  "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
-                  "middle of the points that keep every new and neighbouring boundary edge "
-                  "non-obtuse) or 'bisector' (the paper's angle bisector)")
-      ->check(CLI::IsMember({"interval", "bisector"}))
-      ->type_name("POINT");
+  args->split_rule_option =
+      app->add_option("--split-rule", args->split_rule, "As for make: 'lens' (default) or 'shell'")
+          ->check(CLI::IsMember({"lens", "shell"}))
+          ->type_name("RULE");
+  args->boundary_split_option =
+      app->add_option("--boundary-split", args->boundary_split,
+                      "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
+                      "middle of the points that keep every new and neighbouring boundary edge "
+                      "non-obtuse) or 'bisector' (the paper's angle bisector)")
+          ->check(CLI::IsMember({"interval", "bisector"}))
+          ->type_name("POINT");
   app->add_option("--boundary", args->boundary, "As for make: 'split' (default) or 'keep'")
       ->check(CLI::IsMember({"split", "keep"}))
       ->type_name("MODE");
@@ -180,14 +196,20 @@ Command add_table_command(CLI::App& parent) {
                   "'mesh' and the keys of make --stats)")
       ->check(CLI::IsMember({"md", "csv", "json"}));
   app->add_flag("--no-error", args->no_error, "Skip the geometric error (faster)");
-  app->add_option("--error-samples", args->error_samples,
-                  "Area samples per mesh for the error; 0 = max(10 x faces, 100000)")
-      ->check(CLI::NonNegativeNumber)
-      ->type_name("N");
+  app->add_flag("--measure-error", args->measure_error,
+                "Measure the error (the default; accepted so that make's options can be passed "
+                "as they are)");
+  args->error_samples_option =
+      app->add_option("--error-samples", args->error_samples,
+                      "Area samples per mesh for the error; 0 = max(10 x faces, 100000), at most "
+                      "10^7")
+          ->check(CLI::NonNegativeNumber)
+          ->type_name("N");
+  app->add_flag("-q,--quiet", args->quiet, "No progress line per mesh (errors are still printed)");
   app->footer(
-      "A progress line per mesh goes to stderr. Exit status: 0 all converged; 2 a mesh could not "
-      "be read or is invalid (it is skipped, the others are still reported), whatever the "
-      "others did; else 3 a mesh did not converge; 1 internal error.");
+      "A progress line per mesh goes to stderr (not with --quiet). Exit status: 0 all "
+      "converged; 2 a mesh could not be read or is invalid (it is skipped, the others are still "
+      "reported), whatever the others did; else 3 a mesh did not converge; 1 internal error.");
   return {app, [args] { return run_guarded([&] { return run_table(*args); }); }};
 }
 

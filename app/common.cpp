@@ -62,8 +62,11 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
   }
   const fs::path parent = output.has_parent_path() ? output.parent_path() : fs::path(".");
   if (!fs::is_directory(parent, ec)) {
-    throw UsageError(fmt::format("{}: cannot write: the folder {} does not exist", output.string(),
-                                 parent.string()));
+    throw UsageError(
+        fs::exists(parent, ec)
+            ? fmt::format("{}: cannot write: {} is not a folder", output.string(), parent.string())
+            : fmt::format("{}: cannot write: the folder {} does not exist", output.string(),
+                          parent.string()));
   }
 }
 
@@ -112,6 +115,30 @@ void check_feature_threshold(double threshold, bool preserve_geometry) {
         "--feature-threshold has no effect with --preserve-geometry, which never moves the "
         "surface; give one of them");
   }
+}
+
+std::vector<std::string> ignored_option_warnings(const GivenOptions& given,
+                                                 const MakeDelaunayOptions& options,
+                                                 bool threshold_set, bool error_measured,
+                                                 std::string_view error_flag) {
+  std::vector<std::string> out;
+  const bool conforming = options.preserve_geometry || threshold_set;
+  if (given.split_rule && !conforming) {
+    out.emplace_back(
+        "--split-rule has no effect without --preserve-geometry or --feature-threshold (Algorithm "
+        "1 splits only swap tets and boundary edges, at their own points)");
+  }
+  if (given.boundary_split && (conforming || options.boundary == BoundaryMode::keep)) {
+    out.push_back(fmt::format(
+        "--boundary-split has no effect with {} (it places only Algorithm 1's boundary splits)",
+        options.preserve_geometry ? "--preserve-geometry"
+        : threshold_set           ? "--feature-threshold"
+                                  : "--boundary keep"));
+  }
+  if (given.error_samples && !error_measured) {
+    out.push_back(fmt::format("--error-samples has no effect {}", error_flag));
+  }
+  return out;
 }
 
 BoundaryMode parse_boundary(const std::string& name) {

@@ -84,6 +84,26 @@ void write_text(const std::string& target, const std::string& text);
 /// \throws UsageError otherwise.
 void check_feature_threshold(double threshold, bool preserve_geometry);
 
+/// Which of make's and table's refinement options were given on the command
+/// line, for ignored_option_warnings.
+struct GivenOptions {
+  bool split_rule = false;
+  bool boundary_split = false;
+  bool error_samples = false;
+};
+
+/// One warning per option that was given but changes nothing in this run, so
+/// that such an invocation does not pass silently: --split-rule without
+/// --preserve-geometry or --feature-threshold (it places only their splits),
+/// --boundary-split with either of them or with --boundary keep (it places
+/// only Algorithm 1's boundary splits), --error-samples when no error is
+/// measured (`error_measured`: make's --measure-error, table without
+/// --no-error; `error_flag` names that flag for the message).
+std::vector<std::string> ignored_option_warnings(const GivenOptions& given,
+                                                 const MakeDelaunayOptions& options,
+                                                 bool threshold_set, bool error_measured,
+                                                 std::string_view error_flag);
+
 /// "split" or "keep" (validated by the parser) to the enum, and back.
 BoundaryMode parse_boundary(const std::string& name);
 /// "lens" or "shell" (the --split-rule names); UsageError otherwise.

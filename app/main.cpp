@@ -6,6 +6,7 @@
 #include <array>
 #include <csignal>
 #include <exception>
+#include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -61,6 +62,13 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) {  // --help, --version: CLI11 prints them
       app.exit(e);
+      // As for every command's output: a text that did not reach stdout (a
+      // full disk behind a redirection) is a failed write.
+      std::cout.flush();
+      if (!std::cout) {
+        print_error("cannot write to standard output");
+        return kExitInternal;
+      }
       return kExitOk;
     }
     // Usage errors in the same form as every other error.

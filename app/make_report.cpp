@@ -101,6 +101,16 @@ std::string table_header() {
          "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 }
 
+namespace {
+
+// Three significant digits: two fixed decimals printed 0.00 for every mesh
+// below 5 ms (most of the corpus).
+std::string format_seconds(double seconds) {
+  return seconds >= 100 ? fmt::format("{:.0f}", seconds) : fmt::format("{:.3g}", seconds);
+}
+
+}  // namespace
+
 // #3/2-exp counts 3- and 4-exposed repairs, then 2-exposed ones, as Table 1.
 std::string table_row(const std::string& name, const MakeDelaunayReport& r, double seconds,
                       const std::optional<DistanceReport>& error) {
@@ -108,11 +118,12 @@ std::string table_row(const std::string& name, const MakeDelaunayReport& r, doub
   const AngleStats& a = r.angles_after;
   return fmt::format(
       "| {} | {} | {} ({:.1f}%) | {} | {}/{} | {:.1f} / {:.1f} | {:.1f} / {:.1f} | {:.1f} / {:.1f} "
-      "| {:.1f} / {:.1f} | {} | {:.2f} | {} |\n",
+      "| {:.1f} / {:.1f} | {} | {} | {} |\n",
       name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
       r.refined.exposed3 + r.refined.exposed4, r.refined.exposed2, b.min_deg, a.min_deg, b.max_deg,
       a.max_deg, b.pct_below_30, a.pct_below_30, b.pct_above_120, a.pct_above_120, r.vertices_added,
-      seconds, error ? fmt::format("{:.3f}%", error->hausdorff_pct) : std::string("n/a"));
+      format_seconds(seconds),
+      error ? fmt::format("{:.3f}%", error->hausdorff_pct) : std::string("n/a"));
 }
 
 json error_json(const DistanceReport& error) {

@@ -5,6 +5,8 @@
 #include <string>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "delmesh/core/assert.h"
 #include "delmesh/core/errors.h"
 #include "generate/families.h"
@@ -34,7 +36,7 @@ void check_options(Family family, const GenerateOptions& o) {
   if (o.resolution2 < 0)
     fail("resolution2 must be >= 0 (0 = default), got " + std::to_string(o.resolution2));
   if (!std::isfinite(o.noise)) fail("noise must be finite");
-  if (o.noise > 1.0) fail("noise must be at most 1, got " + std::to_string(o.noise));
+  if (o.noise > 1.0) fail(fmt::format("noise must be at most 1, got {}", o.noise));
   if (o.target_faces > kMaxFaces) fail("target_faces must be at most 10^8");
   if (o.necks > 1000 || o.spikes > 1000 || o.bumps > 1000)
     fail("necks, spikes and bumps must be at most 1000");

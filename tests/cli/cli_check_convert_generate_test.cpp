@@ -166,6 +166,33 @@ TEST_F(cli_generate, OptionsAreUsed) {
   EXPECT_LT(read_mesh(small).mesh.triangles.size(), read_mesh(big).mesh.triangles.size());
 }
 
+// A warning that an option has no effect must be true: the mesh is then the
+// family's default one, byte for byte; and an option a family reads must not
+// be passed over in silence (the values differ from every family default).
+TEST_F(cli_generate, WarnsExactlyForTheOptionsAFamilyIgnores) {
+  const std::vector<std::vector<std::string>> options = {
+      {"--resolution", "20"}, {"--resolution2", "5"}, {"--noise", "0.0123"}, {"--faces", "3000"}};
+  for (const auto& family : listed_families()) {
+    const fs::path base = tmp(family + ".obj");
+    const RunResult d = run_delmesh({"generate", family, "-o", base.string()});
+    ASSERT_EQ(d.exit_code, 0) << d.describe();
+    EXPECT_FALSE(contains_ci(d.err, "no effect")) << d.describe();
+    for (const auto& option : options) {
+      SCOPED_TRACE(family + " " + option[0]);
+      const fs::path out = tmp(family + "-opt.obj");
+      const RunResult r =
+          run_delmesh({"generate", family, option[0], option[1], "-o", out.string()});
+      ASSERT_EQ(r.exit_code, 0) << r.describe();
+      const bool warned = contains_ci(r.err, option[0] + " has no effect");
+      EXPECT_EQ(warned, read_bytes(out) == read_bytes(base)) << r.describe();
+    }
+  }
+  const RunResult j =
+      run_delmesh({"generate", "tetrahedron", "--json", "-o", tmp("t.obj").string()});
+  EXPECT_EQ(j.exit_code, 0) << j.describe();
+  EXPECT_TRUE(contains_ci(j.err, "--json has no effect without --list")) << j.describe();
+}
+
 TEST_F(cli_generate, UnknownFamilyExits2) {
   const fs::path out = tmp("x.obj");
   const RunResult r = run_delmesh({"generate", "klein-bottle", "-o", out.string()});

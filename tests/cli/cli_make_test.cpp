@@ -294,6 +294,53 @@ TEST_F(cli_make, OutputInMissingFolderExits2) {
   EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});
 }
 
+TEST_F(cli_make, OutputBesideAFileExits2) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const RunResult r = run_delmesh({"make", in.string(), "-o", (in / "out.obj").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "is not a folder")) << r.describe();
+  EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});
+}
+
+// Options that change nothing in the run are named on stderr and in the
+// stats; the same options where they act are not.
+TEST_F(cli_make, OptionsWithoutEffectWarn) {
+  const fs::path in = tmp("slab.off");
+  ASSERT_EQ(run_delmesh({"generate", "thin-slab", "-o", in.string()}).exit_code, 0);
+  const fs::path out = tmp("o.obj");
+  struct Case {
+    std::vector<std::string> options;
+    std::string warning;  // empty: none expected
+  };
+  const std::vector<Case> cases = {
+      {{"--split-rule", "shell"}, "--split-rule has no effect"},
+      {{"--split-rule", "shell", "--preserve-geometry"}, ""},
+      {{"--split-rule", "shell", "--feature-threshold", "0.5"}, ""},
+      {{"--boundary-split", "bisector"}, ""},
+      {{"--boundary-split", "bisector", "--boundary", "keep"}, "--boundary-split has no effect"},
+      {{"--boundary-split", "bisector", "--preserve-geometry"}, "--boundary-split has no effect"},
+      {{"--error-samples", "2000"}, "--error-samples has no effect"},
+      {{"--error-samples", "2000", "--measure-error"}, ""},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"make", in.string(), "-o", out.string(), "--stats", "-", "-q"};
+    args.insert(args.end(), c.options.begin(), c.options.end());
+    const RunResult r = run_delmesh(args);
+    ASSERT_EQ(r.exit_code, 0) << r.describe();
+    const nlohmann::json j = parse_json(r.out);
+    std::string listed;
+    for (const auto& w : j["warnings"]) listed += w.get<std::string>() + "\n";
+    if (c.warning.empty()) {
+      EXPECT_FALSE(contains_ci(r.err, "no effect")) << r.describe();
+      EXPECT_FALSE(contains_ci(listed, "no effect")) << listed;
+    } else {
+      EXPECT_TRUE(contains_ci(r.err, c.warning)) << r.describe();
+      EXPECT_TRUE(contains_ci(listed, c.warning)) << listed;
+    }
+  }
+}
+
 TEST_F(cli_make, BoundaryKeepLeavesObtuseBoundaryEdges) {
   const fs::path hemi = tmp("hemisphere.off");
   ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", hemi.string()}).exit_code, 0);

@@ -59,7 +59,8 @@ TEST_F(cli_robustness, ResultsThatCannotReachStdoutExit1) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"check", mesh.string(), "--json"},
         std::vector<std::string>{"distance", mesh.string(), mesh.string(), "--json"},
-        std::vector<std::string>{"generate", "--list"}}) {
+        std::vector<std::string>{"generate", "--list"}, std::vector<std::string>{"--help"},
+        std::vector<std::string>{"make", "--help"}, std::vector<std::string>{"--version"}}) {
     const pid_t pid = spawn(args, "/dev/full", tmp("err.txt"));
     EXPECT_EQ(wait_for(pid), 1) << args[0];
     EXPECT_TRUE(contains_ci(read_bytes(tmp("err.txt")), "cannot write to standard output"))

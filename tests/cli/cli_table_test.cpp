@@ -2,6 +2,7 @@
 // bad mesh skipped with exit 2 while the others are still reported.
 
 #include <string>
+#include <vector>
 
 #include "cli_test_util.h"
 
@@ -51,6 +52,31 @@ TEST_F(cli_table, MarkdownRowsAndBadMeshSkipped) {
   EXPECT_EQ(rows, 3u) << r.out;
   EXPECT_NE(r.out.find("| slab.off |"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("bad.obj"), std::string::npos) << r.err;
+}
+
+// --quiet drops the progress lines; the Seconds column has digits even for a
+// run of a fraction of a millisecond (two fixed decimals printed 0.00).
+TEST_F(cli_table, QuietAndSecondsWithSignificantDigits) {
+  const fs::path a = tmp("slab.off");
+  ASSERT_EQ(run_delmesh({"generate", "thin-slab", "-o", a.string()}).exit_code, 0);
+  const RunResult r = run_delmesh({"table", a.string(), "--no-error", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_EQ(r.err, "");
+  const std::size_t row = r.out.find("| slab.off |");
+  ASSERT_NE(row, std::string::npos) << r.out;
+  std::vector<std::string> cells;
+  std::string line = r.out.substr(row, r.out.find('\n', row) - row);
+  for (std::size_t p = 1, q; (q = line.find('|', p)) != std::string::npos; p = q + 1)
+    cells.push_back(line.substr(p, q - p));
+  ASSERT_EQ(cells.size(), 12u) << line;  // the columns of the header
+  const double seconds = std::stod(cells[10]);
+  EXPECT_GT(seconds, 0.0) << line;
+  const RunResult loud = run_delmesh({"table", a.string(), "--no-error"});
+  EXPECT_TRUE(contains_ci(loud.err, "[1/1] slab.off")) << loud.describe();
+  const RunResult both = run_delmesh({"table", a.string(), "--no-error", "--measure-error"});
+  EXPECT_EQ(both.exit_code, 2) << both.describe();
+  const RunResult w = run_delmesh({"table", a.string(), "--no-error", "--error-samples", "10"});
+  EXPECT_TRUE(contains_ci(w.err, "--error-samples has no effect with --no-error")) << w.describe();
 }
 
 }  // namespace

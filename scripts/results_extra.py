@@ -232,7 +232,11 @@ def preserve_section(data):
             + ", ".join(f"{rule} {'faster' if r['ms'] < t_shell else 'slower'} than the shell splitter and "
                         f"{'faster' if r['ms'] < t_liu else 'slower'} than Liu et al's"
                         for rule, r in (("lens", L), ("shell", S)))
-            + ". (Reference times come from the issue, not from a run here.)")
+            + ". (Reference times come from the issue, measured on the machine it was filed "
+            "from, not from a run here. Times depend much on the machine: at commit 71c0a7d, on "
+            "an earlier machine with cheap page faults, the lens rule took 19.0 ms on horse.ply, "
+            "with the same output; docs/design.md, 'Page faults', describes what they cost on "
+            "the machine of docs/benchmarks.md.)")
     # Where we do not beat the references.
     w("**Where ours does not beat the references.** " + where_not(losses) + " " + " ".join(timing) + "\n")
     totals = {rule: sum(by[(m, rule)]["vertices_added"] for m in PRESERVE_MESHES) for rule in RULES}

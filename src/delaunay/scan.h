@@ -33,8 +33,8 @@ struct ScanOptions {
 
 /// Every edge that is not locally Delaunay by the exact predicate (boundary
 /// edges only if `check_boundary`: obtuse opposite angle), and the face
-/// statistics, in one pass over the faces. On meshes with more than 20000
-/// edges two threads take chunks of faces as they go; the result does not
+/// statistics, in one pass over the faces. On meshes with 20000 edges or
+/// more two threads take chunks of faces as they go; the result does not
 /// depend on which took which.
 ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanOptions& options);
 

@@ -36,15 +36,17 @@ enum class BoundarySplit {
 /// termination argument for both.
 enum class SplitRule {
   /// Ours (default): a point inside the lens of Figure 6 (both halves locally
-  /// Delaunay against the current apexes) that keeps the most neighbouring
-  /// constraint edges locally Delaunay, with one step of look-ahead;
-  /// isosceles points and power-of-two shell points preferred; near an input
-  /// vertex only shell points (docs/design.md, "Split rules").
+  /// Delaunay against the current apexes) that minimizes a cost over the
+  /// other sides of the two faces, region-interior sides included: one split
+  /// per side it leaves not locally Delaunay, plus a look-ahead of what that
+  /// side's own split would break; isosceles points and power-of-two shell
+  /// points preferred on ties; near an input vertex only shell points
+  /// (docs/design.md, "Split rules").
   lens,
   /// Concentric shells only (Dyer, Zhang and Moeller, SGP 2007, after
-  /// Ruppert and Shewchuk): a subedge at an input vertex is split at the
-  /// power-of-two distance from it nearest to its middle, any other subedge
-  /// at its midpoint.
+  /// Ruppert and Shewchuk): a subedge of length l at an input vertex is split
+  /// at the power-of-two distance from it in [l/(2 sqrt 2), l/sqrt 2] (log2 of
+  /// l/2 rounded), any other subedge at its midpoint.
   shell,
 };
 
@@ -54,7 +56,9 @@ struct PassProgress {
   std::size_t swaps = 0;        ///< swaps in this pass
   std::size_t refinements = 0;  ///< split operations in this pass
   std::size_t vertices = 0;     ///< vertices after this pass
-  std::size_t remaining = 0;    ///< NLD edges still queued for the next pass
+  /// Entries left in the swap queue, stale and repeated ones included (an
+  /// upper bound on the NLD edges queued for the next pass).
+  std::size_t remaining = 0;
   /// Surface area after this pass: the input area plus the area change of
   /// every swap so far (splits do not change the surface).
   double area = 0.0;
@@ -194,21 +198,23 @@ struct MakeDelaunayReport {
 /// (b) repairs the unswappable ones by TetRefine (2-exposed: split at the
 /// crossing point, Figure 6; 3- and 4-exposed: split the three edges of the
 /// valence-three vertex at half its shortest edge, Figure 7), splits obtuse
-/// boundary edges (Definition 4: at the angle bisector, or where that would make
-/// a neighbouring boundary edge obtuse, at a point inside the interval that
-/// keeps every new boundary angle non-obtuse). Passes repeat until no NLD edge
+/// boundary edges (Definition 4; where: see BoundarySplit, by default the
+/// middle of the interval of points that keep both new boundary edges and any
+/// neighbouring boundary edge non-obtuse). Passes repeat until no NLD edge
 /// remains, then a full exact scan confirms the result. With preserve_geometry
 /// or a finite feature_threshold the geometry-preserving refinement runs
 /// instead (docs/design.md, "Preserving the geometry").
 ///
-/// \pre `mesh` is valid (validate()) and `positions.size() == mesh.num_vertices()`,
-///      all coordinates finite.
-/// \throws InputError if a face is degenerate in a way no split can repair: a
-///      face whose vertices coincide, or a collinear face whose straight angle
+/// \pre `mesh` is valid (validate()).
+/// \throws InputError, before the mesh is modified, if
+///      `positions.size() != mesh.num_vertices()`, a coordinate is not finite,
+///      or a face is degenerate in a way no split can repair: two of its
+///      vertices at one position, or a collinear face whose straight angle
 ///      faces an edge that cannot be swapped (a boundary edge in
-///      BoundaryMode::split, or an edge whose opposing edge exists). The mesh
-///      is not modified then.
-/// Coordinates outside [2^-64, 2^64] in magnitude are scaled by a power of
+///      BoundaryMode::split, or an edge whose opposing edge exists; with
+///      preserve_geometry or a feature_threshold also an edge whose other
+///      face is collinear too).
+/// Coordinates outside [2^-65, 2^64) in magnitude are scaled by a power of
 /// two for the run and back after it (exact; docs/design.md, "Scale"), so
 /// meshes near 1e200 or 1e-200 give the same result as at unit size.
 /// Not converging is reported in `status`, never thrown.

@@ -77,9 +77,10 @@ struct DistanceReport {
 
 /// Metro distance between triangle meshes A and B given as index arrays (any
 /// triangle set: manifoldness and orientation are not needed; unreferenced
-/// vertices are ignored). Each mesh is sampled as DistanceOptions says; each
-/// sample's closest point on the other mesh is computed exactly (up to
-/// rounding) with an AABB tree, the queries run in parallel (TBB).
+/// vertices get no samples, but their coordinates must be finite too). Each
+/// mesh is sampled as DistanceOptions says; each sample's closest point on the
+/// other mesh is computed exactly (up to rounding) with an AABB tree, the
+/// queries run in parallel (TBB).
 /// Degenerate (zero-area) faces are allowed: they receive no face samples
 /// unless the whole mesh has zero area, in which case every face gets the
 /// same share and edges get no samples.

@@ -84,8 +84,8 @@ void write_text(const std::string& target, const std::string& text);
 /// \throws UsageError otherwise.
 void check_feature_threshold(double threshold, bool preserve_geometry);
 
-/// Which of make's and table's refinement options were given on the command
-/// line, for ignored_option_warnings.
+/// Which of the make and table options that can be without effect were given
+/// on the command line, for ignored_option_warnings.
 struct GivenOptions {
   bool split_rule = false;
   bool boundary_split = false;

@@ -104,7 +104,12 @@ const LoadedMesh& load(const MeshCase& c) {
     m->files.push_back(c.file);
   }
   m->mesh = HalfedgeMesh::from_triangles(m->soup.positions.size(), m->soup.triangles);
-  m->positions = Positions(m->soup.positions);
+  // With the room a reader leaves for refinement (io_detail.h's with_room),
+  // so that make_delaunay's copies grow as a `delmesh make` run does.
+  std::vector<Vec3> points;
+  points.reserve(m->soup.positions.size() + m->soup.positions.size() / 4);
+  points.assign(m->soup.positions.begin(), m->soup.positions.end());
+  m->positions = Positions(std::move(points));
   slot = std::move(m);
   return *slot;
 }

@@ -7,6 +7,7 @@
 //   delmesh_bench --benchmark_out=b.json --benchmark_out_format=json
 //   DELMESH_SHARED=/path/to/shared delmesh_bench    # another corpus folder
 
+#include <malloc.h>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -33,6 +34,14 @@ bool has_flag(int argc, char** argv, std::string_view flag) {
 
 int main(int argc, char** argv) {
   using namespace delmesh;
+  // Every iteration frees what the last one allocated; with glibc's dynamic
+  // thresholds whether the next one gets that memory back or fresh pages
+  // (a fault each, 12 µs on the machine of docs/benchmarks.md) depended on
+  // the sizes involved, so one array more in a copy changed a timing by half.
+  // Keeping freed memory makes every benchmark measure warm memory; whole
+  // runs, page faults included, are `delmesh` processes (run_benchmarks.sh).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   std::vector<char*> args(argv, argv + argc);
   std::string min_time = kDefaultMinTime;
   if (!has_flag(argc, argv, "--benchmark_min_time")) args.push_back(min_time.data());

@@ -217,10 +217,13 @@ HalfedgeMesh::HalfedgeMesh(const HalfedgeMesh& other) { *this = other; }
 HalfedgeMesh& HalfedgeMesh::operator=(const HalfedgeMesh& other) {
   if (this == &other) return *this;
   HalfedgeMesh copy;  // built apart, so that a failed allocation leaves *this as it was
-  copy.link_ = detail::huge_copy(other.link_);
-  copy.face_ = detail::huge_copy(other.face_);
-  copy.vertex_halfedge_ = detail::huge_copy(other.vertex_halfedge_);
-  copy.face_halfedge_ = detail::huge_copy(other.face_halfedge_);
+  // With the source's capacity: a copy of a built mesh keeps the room for
+  // refinement, so its first split does not copy every array again.
+  copy.link_ = detail::huge_copy(other.link_, other.link_.capacity());
+  copy.face_ = detail::huge_copy(other.face_, other.face_.capacity());
+  copy.vertex_halfedge_ =
+      detail::huge_copy(other.vertex_halfedge_, other.vertex_halfedge_.capacity());
+  copy.face_halfedge_ = detail::huge_copy(other.face_halfedge_, other.face_halfedge_.capacity());
   return *this = std::move(copy);
 }
 

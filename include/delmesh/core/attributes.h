@@ -18,10 +18,11 @@ public:
   ElementData() = default;
   explicit ElementData(std::size_t n, const T& value = T()) : data_(n, value) {}
   explicit ElementData(std::vector<T> values) : data_(std::move(values)) {}
-  /// A copy's storage is advised as a built mesh's is (detail::reserve_huge).
+  /// A copy's storage is advised as a built mesh's is (detail::reserve_huge)
+  /// and has the source's capacity (the readers' room for refinement).
   ElementData(const ElementData& other) { *this = other; }
   ElementData& operator=(const ElementData& other) {
-    if (this != &other) data_ = detail::huge_copy(other.data_);
+    if (this != &other) data_ = detail::huge_copy(other.data_, other.data_.capacity());
     return *this;
   }
   ElementData(ElementData&&) noexcept = default;

@@ -305,13 +305,7 @@ Command add_make_command(CLI::App& parent) {
                       "(power-of-two shells and midpoints only)")
           ->check(CLI::IsMember({"lens", "shell"}))
           ->type_name("RULE");
-  args->boundary_split_option =
-      app->add_option("--boundary-split", args->boundary_split,
-                      "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
-                      "middle of the points that keep every new and neighbouring boundary edge "
-                      "non-obtuse) or 'bisector' (the paper's angle bisector)")
-          ->check(CLI::IsMember({"interval", "bisector"}))
-          ->type_name("POINT");
+  args->boundary_split_option = add_boundary_split_option(*app, args->boundary_split);
   app->add_option("--boundary", args->boundary,
                   "Obtuse boundary edges: 'split' them (default; where, see --boundary-split) or "
                   "'keep' them (only interior edges are made locally Delaunay)")
@@ -334,11 +328,8 @@ Command add_make_command(CLI::App& parent) {
                 "mean and RMS distance in % of the input's bounding-box diagonal): adds 'error' to "
                 "the stats and fills the Error column of --table");
   args->error_samples_option =
-      app->add_option("--error-samples", args->error_samples,
-                      "With --measure-error: area samples per mesh; 0 = max(10 x faces, 100000), "
-                      "at most 10^7")
-          ->check(CLI::NonNegativeNumber)
-          ->type_name("N")
+      add_error_samples_option(*app, args->error_samples,
+                               "With --measure-error: area samples per mesh")
           ->capture_default_str();
   app->add_flag("--surface-report", args->surface_report,
                 "Report where the swaps changed the surface: folded edges (adjacent faces whose "

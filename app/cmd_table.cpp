@@ -173,13 +173,7 @@ Command add_table_command(CLI::App& parent) {
       app->add_option("--split-rule", args->split_rule, "As for make: 'lens' (default) or 'shell'")
           ->check(CLI::IsMember({"lens", "shell"}))
           ->type_name("RULE");
-  args->boundary_split_option =
-      app->add_option("--boundary-split", args->boundary_split,
-                      "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
-                      "middle of the points that keep every new and neighbouring boundary edge "
-                      "non-obtuse) or 'bisector' (the paper's angle bisector)")
-          ->check(CLI::IsMember({"interval", "bisector"}))
-          ->type_name("POINT");
+  args->boundary_split_option = add_boundary_split_option(*app, args->boundary_split);
   app->add_option("--boundary", args->boundary, "As for make: 'split' (default) or 'keep'")
       ->check(CLI::IsMember({"split", "keep"}))
       ->type_name("MODE");
@@ -200,11 +194,7 @@ Command add_table_command(CLI::App& parent) {
                 "Measure the error (the default; accepted so that make's options can be passed "
                 "as they are)");
   args->error_samples_option =
-      app->add_option("--error-samples", args->error_samples,
-                      "Area samples per mesh for the error; 0 = max(10 x faces, 100000), at most "
-                      "10^7")
-          ->check(CLI::NonNegativeNumber)
-          ->type_name("N");
+      add_error_samples_option(*app, args->error_samples, "Area samples per mesh for the error");
   app->add_flag("-q,--quiet", args->quiet, "No progress line per mesh (errors are still printed)");
   app->footer(
       "A progress line per mesh goes to stderr (not with --quiet). Exit status: 0 all "

@@ -3,7 +3,9 @@
 // options on `parent` and returns the function that runs it (after parsing)
 // and returns the exit code.
 
+#include <cstddef>
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -17,6 +19,13 @@ struct Command {
 /// Accepts only a plain non-negative decimal integer ("0", "42"), with a
 /// readable message otherwise (CLI11's range checks print the double range).
 CLI::Validator non_negative_integer();
+
+/// `--boundary-split POINT` ('interval' or 'bisector'), shared by make and
+/// table so that both say the same.
+CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target);
+
+/// `--error-samples N`, shared by make and table; `what` starts the help text.
+CLI::Option* add_error_samples_option(CLI::App& app, std::size_t& target, const std::string& what);
 
 Command add_make_command(CLI::App& parent);
 Command add_check_command(CLI::App& parent);

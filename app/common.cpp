@@ -172,6 +172,23 @@ CLI::Validator non_negative_integer() {
       "N>=0");
 }
 
+CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target) {
+  return app
+      .add_option("--boundary-split", target,
+                  "Split point of obtuse boundary edges (swap mode): 'interval' (default: the "
+                  "middle of the points that keep every new and neighbouring boundary edge "
+                  "non-obtuse) or 'bisector' (the paper's angle bisector)")
+      ->check(CLI::IsMember({"interval", "bisector"}))
+      ->type_name("POINT");
+}
+
+CLI::Option* add_error_samples_option(CLI::App& app, std::size_t& target, const std::string& what) {
+  return app
+      .add_option("--error-samples", target, what + "; 0 = max(10 x faces, 100000), at most 10^7")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N");
+}
+
 int run_guarded(const std::function<int()>& body) {
   try {
     const int status = body();

@@ -23,6 +23,12 @@ namespace {
 // takes more chunks; large enough that the per-chunk results cost nothing.
 constexpr std::size_t kChunk = 4096;
 
+// Faces ahead whose halfedges (twice this) and positions are prefetched: the
+// loads of a face's corners waited on the cache (make_delaunay benchmark,
+// interleaved: verify on armadillo.obj 7.3 -> 4.3 ms, igea.ply 12.9 -> 10.8;
+// 16 faces measured a little better than 8, 32 like 16).
+constexpr std::size_t kScanAhead = 16;
+
 // One chunk's statistics, or the exception its face check threw. Written once
 // per chunk, a cache line each (per-face writes to neighbouring results made
 // the scans 40 % slower through false sharing).
@@ -41,7 +47,19 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
                 std::size_t begin, std::size_t end, FaceStatsAccumulator& stats_out,
                 std::vector<std::uint64_t>& nld_bits) {
   FaceStatsAccumulator stats;
+  auto first = [&](std::size_t i) { return m.halfedge(Face(static_cast<std::uint32_t>(i))); };
   for (std::size_t f = begin; f < end; ++f) {
+    // Each stage one link further, for a nearer face: its first halfedge;
+    // the next one and two corners; the third corner.
+    if (f + 2 * kScanAhead < end) m.prefetch(first(f + 2 * kScanAhead));
+    if (f + kScanAhead < end) {
+      const Halfedge g = first(f + kScanAhead);
+      m.prefetch(m.next(g));
+      __builtin_prefetch(&pos[m.tail(g)]);
+      __builtin_prefetch(&pos[m.tip(g)]);
+    }
+    if (f + kScanAhead / 2 < end)
+      __builtin_prefetch(&pos[m.tip(m.next(first(f + kScanAhead / 2)))]);
     const Halfedge hs[3] = {m.halfedge(Face(static_cast<std::uint32_t>(f))), m.next(hs[0]),
                             m.next(hs[1])};
     const Vec3* v[3] = {&pos[m.tail(hs[0])], &pos[m.tip(hs[0])], &pos[m.tip(hs[1])]};

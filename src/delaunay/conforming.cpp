@@ -52,6 +52,10 @@ constexpr double kEndMargin = 1.0 / 128;
 // Points tried across a cell of the lens rule's arrangement: k / 8, k = 1..7.
 constexpr int kCellSamples = 8;
 
+// The first scan's NLD edges above 1/this of the edges: record every input
+// vertex's shortest edge in one pass (Conformer::record_all_input_edges).
+constexpr std::size_t kEagerMinEdgeShare = 64;
+
 // sqrt(x^2 + y^2); std::hypot only where the plain form over- or underflows
 // (it was a tenth of the run time).
 inline double norm2(double x, double y) {
@@ -253,6 +257,9 @@ private:
   [[nodiscard]] bool joins_region(Edge e) const;
   [[nodiscard]] double shortest_edge_at(Vertex v) const;
   // Records v's shortest input edge before an operation changes its star.
+  // All of them at once, in edge order: where many vertices are recorded,
+  // one pass costs less than a star walk each (see run()).
+  void record_all_input_edges();
   void record_input_edges(Vertex v) {
     if (v.idx() < input_min_edge_.size() && std::isnan(input_min_edge_[v.idx()]))
       input_min_edge_[v.idx()] = shortest_edge_at(v);
@@ -492,6 +499,24 @@ void Conformer::split_planar(Edge e) {
   ++rep_.split_points.crossing;
   ++rep_.refined.exposed2;
   split_at(e, x);
+}
+
+void Conformer::record_all_input_edges() {
+  // In place (a fresh array cost a page fault per 4 KiB): the smallest
+  // squares first, then what shortest_edge_at returns, the square root of
+  // the same smallest square. Out of range, and for isolated vertices, NaN:
+  // record_input_edges computes those as before.
+  std::vector<double>& r = input_min_edge_;
+  std::fill(r.begin(), r.end(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < m_.num_edges(); ++i) {
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(static_cast<std::uint32_t>(i)), 0);
+    const Vertex a = m_.tail(h), b = m_.tip(h);
+    const double sq = (pos_[b] - pos_[a]).squaredNorm();
+    r[a.idx()] = std::min(r[a.idx()], sq);
+    r[b.idx()] = std::min(r[b.idx()], sq);
+  }
+  for (double& x : r)
+    x = (x > 1e-290 && x < 1e290) ? std::sqrt(x) : std::numeric_limits<double>::quiet_NaN();
 }
 
 double Conformer::shortest_edge_at(Vertex v) const {
@@ -946,6 +971,11 @@ void Conformer::run(const FaceCheck& check_face) {
   rep_.angles_before = stats.angles;
   rep_.area_before = stats.area;
   rep_.seconds_verify += seconds_since(t0);
+  if (nld.size() > ne / kEagerMinEdgeShare) {
+    t0 = Clock::now();
+    record_all_input_edges();
+    t_split_ += seconds_since(t0);
+  }
 
   rep_.status = MakeDelaunayStatus::converged;
   bool stats_current = true;

@@ -257,13 +257,13 @@ private:
   [[nodiscard]] bool joins_region(Edge e) const;
   [[nodiscard]] double shortest_edge_at(Vertex v) const;
   // Records v's shortest input edge before an operation changes its star.
-  // All of them at once, in edge order: where many vertices are recorded,
-  // one pass costs less than a star walk each (see run()).
-  void record_all_input_edges();
   void record_input_edges(Vertex v) {
     if (v.idx() < input_min_edge_.size() && std::isnan(input_min_edge_[v.idx()]))
       input_min_edge_[v.idx()] = shortest_edge_at(v);
   }
+  // All of them at once, in edge order: where many vertices are recorded,
+  // one pass costs less than a star walk each (see run()).
+  void record_all_input_edges();
   void grow() {
     detail::grow_to(label_, m_.num_faces(), kWild);
     detail::grow_to(segment_, m_.num_edges(), kNone);

@@ -388,8 +388,9 @@ void Runner::run(const detail::FaceCheck& check_face) {
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   rep_.max_operations = max_ops_;
   // With the room from_triangles leaves for refinement (a quarter more
-  // vertices, three edges each): growing the stamps on the first split copied
-  // them into fresh pages (horse.ply's 13 new vertices: 3 ms, now 0.1).
+  // vertices, three edges each): growing the stamps on the first split
+  // copied them into fresh pages (`seconds.refine` of horse.ply's 13 new
+  // vertices: 2.6 to 3.8 ms, now under 0.3).
   detail::reserve_huge(stamp_, m_.num_edges() + 3 * (m_.num_vertices() / 4));
   stamp_.assign(m_.num_edges(), 0);
   rep_.input = mesh_counts(m_);

@@ -945,7 +945,6 @@ void Conformer::run(const FaceCheck& check_face) {
   max_surface_swaps_ =
       opt_.max_surface_swaps ? opt_.max_surface_swaps : 10 * m_.num_edges() + 1000;
   rep_.input = mesh_counts(m_);
-  stamp_.assign(m_.num_edges(), 0);
   // Room for a typical refinement (a fifth more vertices) without regrowth.
   const std::size_t nv = m_.num_vertices(), ne = m_.num_edges(), nf = m_.num_faces();
   m_.reserve(nv + nv / 5, ne + 3 * (nv / 5), nf + 2 * (nv / 5));
@@ -953,6 +952,7 @@ void Conformer::run(const FaceCheck& check_face) {
   label_.reserve(nf + 2 * (nv / 5));
   segment_.reserve(ne + 3 * (nv / 5));
   stamp_.reserve(ne + 3 * (nv / 5) + 1024);
+  stamp_.assign(ne, 0);  // after the reserve, which would copy it otherwise
 
   auto t0 = Clock::now();
   // Regions and input edge lengths are found where the refinement needs them.

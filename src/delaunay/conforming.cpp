@@ -56,6 +56,10 @@ constexpr int kCellSamples = 8;
 // vertex's shortest edge in one pass (Conformer::record_all_input_edges).
 constexpr std::size_t kEagerMinEdgeShare = 64;
 
+// A squared length whose square root is the length to full precision (no
+// under- or overflow in the square); outside, lengths are computed scaled.
+inline bool square_in_range(double sq) { return sq > 1e-290 && sq < 1e290; }
+
 // sqrt(x^2 + y^2); std::hypot only where the plain form over- or underflows
 // (it was a tenth of the run time).
 inline double norm2(double x, double y) {
@@ -516,7 +520,7 @@ void Conformer::record_all_input_edges() {
     r[b.idx()] = std::min(r[b.idx()], sq);
   }
   for (double& x : r)
-    x = (x > 1e-290 && x < 1e290) ? std::sqrt(x) : std::numeric_limits<double>::quiet_NaN();
+    x = square_in_range(x) ? std::sqrt(x) : std::numeric_limits<double>::quiet_NaN();
 }
 
 double Conformer::shortest_edge_at(Vertex v) const {
@@ -533,7 +537,7 @@ double Conformer::shortest_edge_at(Vertex v) const {
     }
     h = m_.rotate_cw(h);
   } while (h != start);
-  if (shortest > 1e-290 && shortest < 1e290) return std::sqrt(shortest);
+  if (square_in_range(shortest)) return std::sqrt(shortest);
   // The square under- or overflows: the length, computed scaled (exact).
   return edge_length(m_, pos_, HalfedgeMesh::edge(arg));
 }

@@ -60,8 +60,7 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
     }
     if (f + kScanAhead / 2 < end)
       __builtin_prefetch(&pos[m.tip(m.next(first(f + kScanAhead / 2)))]);
-    const Halfedge hs[3] = {m.halfedge(Face(static_cast<std::uint32_t>(f))), m.next(hs[0]),
-                            m.next(hs[1])};
+    const Halfedge hs[3] = {first(f), m.next(hs[0]), m.next(hs[1])};
     const Vec3* v[3] = {&pos[m.tail(hs[0])], &pos[m.tip(hs[0])], &pos[m.tip(hs[1])]};
     const unsigned mask = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
     const unsigned acute = mask & FaceStatsAccumulator::kAcuteCorners;

@@ -45,8 +45,9 @@ struct Segment {
 };
 
 // Fraction of the shortest input edge at a vertex inside which only shell
-// points are used.
-constexpr double kFreeRadius = 0.125;
+// points are used (1/8 before the forced splits were deferred; 3/32 then
+// measured best: docs/design.md).
+constexpr double kFreeRadius = 0.09375;
 // Fraction of a subedge's length that a split point keeps from its ends.
 constexpr double kEndMargin = 1.0 / 128;
 // Points tried across a cell of the lens rule's arrangement: k / 8, k = 1..7.
@@ -282,8 +283,10 @@ private:
   [[nodiscard]] double excess_key(Edge e) const { return detail::excess_key(m_, pos_, e); }
   void flip(Edge e, bool surface);
   void consider_quad(Edge e);
-  void split(Edge e);
-  void split_constraint(Edge e);
+  // False when the split was deferred (may_force false and every allowed
+  // point leaves a neighbour not locally Delaunay): nothing changed.
+  bool split(Edge e, bool may_force);
+  bool split_constraint(Edge e, bool may_force);
   [[nodiscard]] Segment make_segment(Vertex a, Vertex b) const;
   // pos_[v] - origin in the current split's frame: times 2^-frame_ (exact),
   // so that a subedge a few subnormals long, or one near 1e200, keeps its
@@ -324,6 +327,7 @@ private:
   std::vector<std::uint32_t> planar_;  // planar flips to do (order is irrelevant)
   std::priority_queue<QueueEntry> surface_;  // surface-moving swaps, largest excess first
   std::priority_queue<QueueEntry> splits_;   // constraint edges to split, largest excess first
+  std::priority_queue<QueueEntry> forced_;   // deferred splits, split once splits_ is empty
   std::uint32_t next_label_ = 0;
   double area_change_ = 0.0;  // of the surface-moving swaps
   std::size_t ops_ = 0;
@@ -653,7 +657,7 @@ int lookahead_deficit(const Lookahead& la, double x) {
   return best < 0 ? 8 : full_score(iv, n) - best;
 }
 
-void Conformer::split_constraint(Edge e) {
+bool Conformer::split_constraint(Edge e, bool may_force) {
   if (segment_[e.idx()] == kNone) {
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);
     segment_[e.idx()] = static_cast<std::uint32_t>(segments_.size());
@@ -707,7 +711,7 @@ void Conformer::split_constraint(Edge e) {
       ++rep_.split_points.midpoint;
       split_to(0.5 * (p + q), 0.5 * len);
     }
-    return;
+    return true;
   }
 
   // Lens rule: bounds on x from the halves and the constraint neighbours.
@@ -784,6 +788,10 @@ void Conformer::split_constraint(Edge e) {
   int min_violated = n;
   for (int c = 0; c < nc; ++c)
     if (must[c] == max_must) min_violated = std::min(min_violated, violated[c]);
+  // A split that must leave a neighbour behind (every candidate kept does)
+  // waits until no other split is left (docs/design.md, "Forced splits
+  // last"); decided before the look-ahead, which it alone needs.
+  if (nc > 0 && min_violated > 0 && !may_force) return false;
   // Pass 2: the cost, with look-ahead only where every candidate leaves a
   // neighbour behind. Unit: a quarter split; a violated neighbour costs one
   // split plus two per neighbour its own best split would violate (weights
@@ -873,24 +881,27 @@ void Conformer::split_constraint(Edge e) {
     const double dist = p_end ? shell_radius(len) : len - shell_radius(len);
     split_to(at(dist), dist);
   }
+  return true;
 }
 
-void Conformer::split(Edge e) {
+bool Conformer::split(Edge e, bool may_force) {
   const RefinementCounts refined = rep_.refined;
   const SplitPointCounts points = rep_.split_points;
+  bool made = true;
   if (m_.is_boundary(e)) {
     ++rep_.refined.boundary;
-    split_constraint(e);
+    made = split_constraint(e, may_force);
   } else if (planar_flip(e)) {
     split_planar(e);
   } else {
     ++rep_.refined.feature;
-    split_constraint(e);
+    made = split_constraint(e, may_force);
   }
-  if (stuck_) {  // the split was not made: not counted
+  if (!made || stuck_) {  // deferred, or not representable: not counted
     rep_.refined = refined;
     rep_.split_points = points;
   }
+  return made;
 }
 
 void Conformer::drain() {
@@ -915,7 +926,9 @@ void Conformer::drain() {
       }
       continue;
     }
-    std::priority_queue<QueueEntry>& q = !surface_.empty() ? surface_ : splits_;
+    std::priority_queue<QueueEntry>& q = !surface_.empty()  ? surface_
+                                         : !splits_.empty() ? splits_
+                                                            : forced_;
     if (q.empty()) break;
     const QueueEntry top = q.top();
     q.pop();
@@ -936,7 +949,7 @@ void Conformer::drain() {
       continue;
     }
     switch_to(true);
-    split(e);
+    if (!split(e, &q == &forced_)) forced_.push(top);
   }
   switch_to(!splitting);
 }
@@ -984,7 +997,7 @@ void Conformer::run(const FaceCheck& check_face) {
   rep_.status = MakeDelaunayStatus::converged;
   bool stats_current = true;
   while (true) {
-    if (planar_.empty() && surface_.empty() && splits_.empty()) {
+    if (planar_.empty() && surface_.empty() && splits_.empty() && forced_.empty()) {
       if (rep_.passes == 0) break;
       t0 = Clock::now();
       const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
@@ -1005,7 +1018,8 @@ void Conformer::run(const FaceCheck& check_face) {
     drain();
     if (opt_.on_pass) {
       opt_.on_pass(PassProgress{rep_.passes, rep_.swaps - swaps0, rep_.refined.total() - splits0,
-                                m_.num_vertices(), splits_.size() + surface_.size(),
+                                m_.num_vertices(),
+                                splits_.size() + forced_.size() + surface_.size(),
                                 rep_.area_before + area_change_, seconds_since(t_start)});
     }
     if (out_of_operations()) {

@@ -283,8 +283,9 @@ private:
   [[nodiscard]] double excess_key(Edge e) const { return detail::excess_key(m_, pos_, e); }
   void flip(Edge e, bool surface);
   void consider_quad(Edge e);
-  // False when the split was deferred (may_force false and every allowed
-  // point leaves a neighbour not locally Delaunay): nothing changed.
+  // False when the split was deferred (may_force false and every candidate
+  // point of the lens rule leaves a neighbour not locally Delaunay): nothing
+  // changed.
   bool split(Edge e, bool may_force);
   bool split_constraint(Edge e, bool may_force);
   [[nodiscard]] Segment make_segment(Vertex a, Vertex b) const;
@@ -327,7 +328,7 @@ private:
   std::vector<std::uint32_t> planar_;  // planar flips to do (order is irrelevant)
   std::priority_queue<QueueEntry> surface_;  // surface-moving swaps, largest excess first
   std::priority_queue<QueueEntry> splits_;   // constraint edges to split, largest excess first
-  std::priority_queue<QueueEntry> forced_;   // deferred splits, split once splits_ is empty
+  std::priority_queue<QueueEntry> forced_;   // deferred splits: made when nothing else is left
   std::uint32_t next_label_ = 0;
   double area_change_ = 0.0;  // of the surface-moving swaps
   std::size_t ops_ = 0;

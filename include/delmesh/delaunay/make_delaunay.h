@@ -40,8 +40,10 @@ enum class SplitRule {
   /// other sides of the two faces, region-interior sides included: one split
   /// per side it leaves not locally Delaunay, plus a look-ahead of what that
   /// side's own split would break; isosceles points and power-of-two shell
-  /// points preferred on ties; near an input vertex only shell points
-  /// (docs/design.md, "Split rules").
+  /// points preferred on ties; near an input vertex only shell points. A
+  /// split whose every candidate leaves a side not locally Delaunay waits
+  /// until no flip and no other split is left (docs/design.md, "Split rules"
+  /// and "Forced splits last").
   lens,
   /// Concentric shells only (Dyer, Zhang and Moeller, SGP 2007, after
   /// Ruppert and Shewchuk): a subedge of length l at an input vertex is split

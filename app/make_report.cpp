@@ -53,6 +53,7 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   j["input"] = counts_json(r.input);
   j["output"] = counts_json(r.output);
   j["swaps"] = r.swaps;
+  j["parallel_swaps"] = r.parallel_swaps;
   j["passes"] = r.passes;
   j["vertices_added"] = r.vertices_added;
   j["refined"] = {{"exposed2", r.refined.exposed2}, {"exposed3", r.refined.exposed3},

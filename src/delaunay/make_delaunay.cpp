@@ -32,6 +32,11 @@ using detail::ScanResult;
 using detail::seconds_since;
 using detail::QueueEntry;
 
+// The first pass swaps on two threads on meshes of at least this many edges
+// whose first scan finds at least this many NLD edges (below, the threads'
+// start and the merge cost more than they save).
+constexpr std::size_t kTwoSidesMinEdges = 100000, kTwoSidesMinNld = 16384;
+
 // Why an NLD edge cannot simply be swapped.
 enum class Blocked { none, boundary, unswappable };
 
@@ -105,13 +110,44 @@ private:
   }
 
   std::size_t swap_phase();
+
+  // The first pass's swaps on two threads (docs/design.md, "Two swap
+  // threads"). The vertices are split at an index into two sides; a vertex
+  // is a core vertex of its side when no neighbour is on the other. A
+  // thread swaps only edges whose quad has four core vertices of its side:
+  // such a swap changes faces whose vertices are all of that side, and
+  // makes its four vertices neighbours of each other only, so a core vertex
+  // stays one, and neither thread reads what the other writes. Every other
+  // NLD edge waits for the sequential queue.
+  struct SwapWorker {
+    detail::SwapQueue queue;
+    std::vector<QueueEntry> deferred;  // NLD edges of neither side's core
+    std::vector<std::uint32_t> refine;
+    std::size_t swaps = 0;
+    double area_change = 0.0;
+  };
+  [[nodiscard]] bool core(int side, Vertex v) const {
+    const std::uint32_t i = v.idx();
+    return (i < split_vertex_) == (side == 0) && ((border_[i >> 6] >> (i & 63)) & 1u) == 0;
+  }
+  // The side whose thread may swap interior edge e, or -1.
+  [[nodiscard]] int owner(Edge e) const {
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+    const int side = m_.tail(h).idx() < split_vertex_ ? 0 : 1;
+    const bool all = core(side, m_.tail(h)) && core(side, m_.tip(h)) &&
+                     core(side, m_.tip(m_.next(h))) && core(side, m_.tip(m_.next(t)));
+    return all ? side : -1;
+  }
+  void prepare_two_sides(std::uint32_t split_vertex, const std::vector<std::uint32_t>& mixed);
+  std::size_t parallel_swaps();
+  void swap_side(int side, SwapWorker& w, std::size_t budget);
   // The swap phase pops the run in key order, which is random in space, so
   // nearly every swap starts with cache and TLB misses along chains of
   // dependent loads (edge -> next -> tip -> position). Each stage below
   // prefetches one link further for an entry closer to the front, so the
   // data a swap reads, and that of the four edges it re-tests, is in cache
   // when its turn comes. Hints only: the mesh may change before then.
-  [[gnu::always_inline]] void prefetch_ahead() const {
+  [[gnu::always_inline]] void prefetch_ahead(const detail::SwapQueue& queue) const {
     const HalfedgeMesh& m = m_;
     auto pos = [&](Halfedge g) { __builtin_prefetch(&pos_[m.tip(g)]); };
     auto stamp = [&](Halfedge g) {
@@ -119,12 +155,12 @@ private:
     };
     auto out = [&](Halfedge g) { return m.next(HalfedgeMesh::twin(g)); };
     const QueueEntry* q;
-    if ((q = queue_.run_ahead(kPf[0]))) {
+    if ((q = queue.run_ahead(kPf[0]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0);
       m.prefetch(h);
       stamp(h);
     }
-    if ((q = queue_.run_ahead(kPf[1]))) {
+    if ((q = queue.run_ahead(kPf[1]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
       m.prefetch(m.next(h));
       m.prefetch(m.next(t));
@@ -133,7 +169,7 @@ private:
       m.prefetch(m.tip(h));
       m.prefetch(m.tip(t));
     }
-    if ((q = queue_.run_ahead(kPf[2]))) {
+    if ((q = queue.run_ahead(kPf[2]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
       const Halfedge h1 = m.next(h), t1 = m.next(t);
       m.prefetch(m.next(h1));
@@ -145,7 +181,7 @@ private:
       stamp(h1);
       stamp(t1);
     }
-    if ((q = queue_.run_ahead(kPf[3]))) {
+    if ((q = queue.run_ahead(kPf[3]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
       const Halfedge h1 = m.next(h), t1 = m.next(t);
       const Halfedge h2 = m.next(h1), t2 = m.next(t1);
@@ -156,7 +192,7 @@ private:
       stamp(h2);
       stamp(t2);
     }
-    if ((q = queue_.run_ahead(kPf[4]))) {
+    if ((q = queue.run_ahead(kPf[4]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
       const Halfedge o1 = out(m.next(m.next(h)));
       pos(o1);
@@ -166,7 +202,7 @@ private:
     // can_flip walks around the apex c of the first face, from c -> a; the
     // stages above reach its first two steps, these the next ones.
     for (std::size_t k = 1; k < 4; ++k) {
-      if ((q = queue_.run_ahead(kPf[4] - k))) {
+      if ((q = queue.run_ahead(kPf[4] - k))) {
         Halfedge g = m.next(m.next(HalfedgeMesh::halfedge(Edge(q->edge), 0)));
         for (std::size_t i = 0; i < k + 2; ++i) g = out(g);
         m.prefetch(g);
@@ -201,6 +237,9 @@ private:
   const MakeDelaunayOptions& opt_;
   MakeDelaunayReport& rep_;
   detail::SwapQueue queue_;
+  std::uint32_t split_vertex_ = 0;        // parallel_swaps' sides: below it, the rest
+  std::vector<std::uint64_t> border_;     // a bit per vertex: not a core vertex
+  std::vector<std::uint32_t> first_nld_;  // the first scan's NLD edges, for parallel_swaps
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> refine_;
   std::size_t ops_ = 0;
@@ -215,10 +254,133 @@ Blocked Runner::blocked_reason(Edge e) const {
   return Blocked::none;
 }
 
+void Runner::prepare_two_sides(std::uint32_t split_vertex,
+                               const std::vector<std::uint32_t>& mixed) {
+  split_vertex_ = split_vertex;
+  border_.assign((m_.num_vertices() + 63) / 64, 0);
+  // A vertex with a neighbour on the other side has a face with vertices on
+  // both sides: the scan's mixed faces.
+  for (const std::uint32_t f : mixed)
+    for (const Vertex v : m_.face_vertices(Face(f)))
+      border_[v.idx() >> 6] |= std::uint64_t{1} << (v.idx() & 63);
+}
+
+void Runner::swap_side(int side, SwapWorker& w, std::size_t budget) {
+  auto consider_here = [&](Edge x) {
+    if (!needs_work(x)) {
+      ++stamp_[x.idx()];
+      return;
+    }
+    if (m_.is_boundary(x)) {
+      w.refine.push_back(x.idx());
+      return;
+    }
+    const QueueEntry en{detail::excess_key(m_, pos_, x), x.idx(), ++stamp_[x.idx()]};
+    if (owner(x) == side) {
+      w.queue.push(en);
+    } else {
+      w.deferred.push_back(en);
+    }
+  };
+  std::size_t ops = 0;
+  while (!w.queue.empty()) {
+    if (ops >= budget) {  // the rest goes to the sequential queue, which stops too
+      while (!w.queue.empty()) w.deferred.push_back(w.queue.pop());
+      break;
+    }
+    prefetch_ahead(w.queue);
+    const QueueEntry top = w.queue.pop();
+    const Edge e(top.edge);
+    if (top.stamp != stamp_[top.edge]) continue;  // stale
+    DELMESH_ASSERT(needs_work(e) && owner(e) == side);
+    if (!m_.can_flip(e)) {
+      w.refine.push_back(e.idx());
+      continue;
+    }
+    if (opt_.on_pass) {
+      const Halfedge fh = HalfedgeMesh::halfedge(e, 0);
+      const Face f0 = m_.face(fh), f1 = m_.face(HalfedgeMesh::twin(fh));
+      const double area_old = face_area(m_, pos_, f0) + face_area(m_, pos_, f1);
+      m_.flip(e);
+      w.area_change += face_area(m_, pos_, f0) + face_area(m_, pos_, f1) - area_old;
+    } else {
+      m_.flip(e);
+    }
+    ++w.swaps;
+    ++ops;
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+    consider_here(HalfedgeMesh::edge(m_.next(h)));
+    consider_here(HalfedgeMesh::edge(m_.next(m_.next(h))));
+    consider_here(HalfedgeMesh::edge(m_.next(t)));
+    consider_here(HalfedgeMesh::edge(m_.next(m_.next(t))));
+  }
+}
+
+std::size_t Runner::parallel_swaps() {
+  const std::vector<std::uint32_t> nld = std::move(first_nld_);
+  first_nld_ = {};
+  // Each thread keys half of the scan's list (read only: nothing is swapped
+  // yet) into lists for the two sides' queues and the border's.
+  struct Keyed {
+    std::vector<QueueEntry> side[2], border;
+    std::vector<std::uint32_t> refine;
+  };
+  Keyed keyed[2];
+  const std::size_t mid = nld.size() / 2;
+  detail::run_on_two([&](int i) {
+    Keyed& k = keyed[i];
+    const std::size_t begin = i == 0 ? 0 : mid, end = i == 0 ? mid : nld.size();
+    // Mostly this thread's side: the list is by edge index, which follows
+    // the vertices more or less. Room for the other thread's few, added
+    // below, so that they do not move the list.
+    detail::reserve_huge(k.side[i], end - begin + (end - begin) / 16 + 1024);
+    for (std::size_t j = begin; j < end; ++j) {
+      const Edge x(nld[j]);
+      if (m_.is_boundary(x)) {
+        k.refine.push_back(x.idx());
+        continue;
+      }
+      const QueueEntry en{detail::excess_key(m_, pos_, x), x.idx(), ++stamp_[x.idx()]};
+      const int side = owner(x);
+      (side < 0 ? k.border : k.side[side]).push_back(en);
+    }
+  });
+  // Any fixed order will do for equal keys: each side's own list first.
+  for (int s = 0; s < 2; ++s) {
+    std::vector<QueueEntry>& own = keyed[s].side[s];
+    const std::vector<QueueEntry>& more = keyed[1 - s].side[s];
+    own.insert(own.end(), more.begin(), more.end());
+  }
+  SwapWorker workers[2];
+  const std::size_t budget = (max_ops_ - std::min(max_ops_, ops_)) / 2;
+  detail::run_on_two([&](int s) {
+    workers[s].queue.bulk(std::move(keyed[s].side[s]));
+    swap_side(s, workers[s], budget);
+  });
+  // The rest, in a fixed order, for the sequential queue and the refinement.
+  std::vector<QueueEntry> rest;
+  std::size_t swaps = 0;
+  for (int i = 0; i < 2; ++i) {
+    rest.insert(rest.end(), keyed[i].border.begin(), keyed[i].border.end());
+    refine_.insert(refine_.end(), keyed[i].refine.begin(), keyed[i].refine.end());
+  }
+  for (SwapWorker& w : workers) {
+    rest.insert(rest.end(), w.deferred.begin(), w.deferred.end());
+    refine_.insert(refine_.end(), w.refine.begin(), w.refine.end());
+    swaps += w.swaps;
+    area_change_ += w.area_change;
+  }
+  ops_ += swaps;
+  rep_.parallel_swaps = swaps;
+  queue_.bulk(std::move(rest));
+  return swaps;
+}
+
 std::size_t Runner::swap_phase() {
   std::size_t swaps = 0;
+  if (!first_nld_.empty()) swaps = parallel_swaps();
   while (!queue_.empty() && !out_of_operations()) {
-    prefetch_ahead();
+    prefetch_ahead(queue_);
     const QueueEntry top = queue_.pop();
     const Edge e(top.edge);
     if (top.stamp != stamp_[top.edge]) continue;  // stale
@@ -398,9 +560,18 @@ void Runner::run(const detail::FaceCheck& check_face) {
   auto t0 = Clock::now();
   SurfaceStats stats;
   {
-    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face});
+    // Two swap threads where the scan finds enough NLD edges for them.
+    const std::uint32_t split = opt_.parallel_swaps && m_.num_edges() >= kTwoSidesMinEdges
+                                    ? static_cast<std::uint32_t>(m_.num_vertices() / 2)
+                                    : 0;
+    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face, split});
     rep_.nld_edges_before = scan.nld.size();
-    queue_all(scan.nld);
+    if (split != 0 && scan.nld.size() >= kTwoSidesMinNld) {
+      prepare_two_sides(split, scan.mixed);
+      first_nld_ = std::move(scan.nld);
+    } else {
+      queue_all(scan.nld);
+    }
     stats = scan.stats;
   }
   rep_.angles_before = stats.angles;
@@ -410,7 +581,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
   rep_.status = MakeDelaunayStatus::converged;
   bool stats_current = true;  // `stats` describes the current mesh
   while (true) {
-    if (queue_.empty() && refine_.empty()) {
+    if (queue_.empty() && refine_.empty() && first_nld_.empty()) {
       // Algorithm 1's loop condition, by a full exact scan, so that a queue
       // that missed an edge cannot end the run; the final statistics are
       // computed alongside and kept if the scan finds nothing.

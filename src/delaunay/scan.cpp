@@ -35,6 +35,7 @@ constexpr std::size_t kScanAhead = 16;
 struct alignas(64) ChunkResult {
   FaceStatsAccumulator stats;
   std::exception_ptr error;
+  std::vector<std::uint32_t> mixed;
 };
 
 // An edge can be NLD only beside a corner whose cosine is not certainly
@@ -44,7 +45,7 @@ struct alignas(64) ChunkResult {
 // dots anyway. An edge with two such corners is decided from both faces and
 // listed once by scan_mesh.
 void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& opt,
-                std::size_t begin, std::size_t end, FaceStatsAccumulator& stats_out,
+                std::size_t begin, std::size_t end, ChunkResult& out,
                 std::vector<std::uint64_t>& nld_bits) {
   FaceStatsAccumulator stats;
   auto first = [&](std::size_t i) { return m.halfedge(Face(static_cast<std::uint32_t>(i))); };
@@ -62,6 +63,12 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
       __builtin_prefetch(&pos[m.tip(m.next(first(f + kScanAhead / 2)))]);
     const Halfedge hs[3] = {first(f), m.next(hs[0]), m.next(hs[1])};
     const Vec3* v[3] = {&pos[m.tail(hs[0])], &pos[m.tip(hs[0])], &pos[m.tip(hs[1])]};
+    if (opt.split_vertex != 0) {
+      const std::uint32_t sv = opt.split_vertex;
+      const bool s0 = m.tail(hs[0]).idx() < sv, s1 = m.tip(hs[0]).idx() < sv,
+                 s2 = m.tip(hs[1]).idx() < sv;
+      if (s0 != s1 || s1 != s2) out.mixed.push_back(static_cast<std::uint32_t>(f));
+    }
     const unsigned mask = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
     const unsigned acute = mask & FaceStatsAccumulator::kAcuteCorners;
     if (acute == 0b111u) continue;
@@ -88,7 +95,7 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
       }
     }
   }
-  stats_out = stats;
+  out.stats = stats;
 }
 
 // The CPUs the second thread may use: those of the process but the one the
@@ -146,8 +153,7 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   auto work = [&] {
     for (std::size_t c = next.fetch_add(1); c < num_chunks; c = next.fetch_add(1)) {
       try {
-        scan_faces(mesh, pos, options, c * kChunk, std::min(nf, (c + 1) * kChunk), chunks[c].stats,
-                   bits);
+        scan_faces(mesh, pos, options, c * kChunk, std::min(nf, (c + 1) * kChunk), chunks[c], bits);
       } catch (...) {
         chunks[c].error = std::current_exception();
       }
@@ -169,9 +175,11 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   // Merged in face order, whichever thread took a chunk: the same result on
   // every run, and the lowest refused face is the one reported.
   FaceStatsAccumulator stats;
+  std::vector<std::uint32_t> mixed;
   for (const ChunkResult& c : chunks) {
     if (c.error) std::rethrow_exception(c.error);
     stats.merge(c.stats);
+    mixed.insert(mixed.end(), c.mixed.begin(), c.mixed.end());
   }
   std::size_t count = 0;
   for (const std::uint64_t b : bits) count += static_cast<std::size_t>(std::popcount(b));
@@ -180,7 +188,26 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   for (std::size_t w = 0; w < bits.size(); ++w)
     for (std::uint64_t b = bits[w]; b != 0; b &= b - 1)
       nld.push_back(static_cast<std::uint32_t>(64 * w + std::countr_zero(b)));
-  return {std::move(nld), stats.finish(mesh, pos)};
+  return {std::move(nld), stats.finish(mesh, pos), std::move(mixed)};
+}
+
+void run_on_two(const std::function<void(int)>& work) {
+  std::exception_ptr errors[2];
+  auto guarded = [&](int i) {
+    try {
+      work(i);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  const OtherCpus cpus;
+  std::thread other(guarded, 1);
+  cpus.exclude_caller(other);
+  guarded(0);
+  cpus.include_all(other);
+  other.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 }  // namespace delmesh::detail

@@ -14,6 +14,9 @@ namespace delmesh::detail {
 struct ScanResult {
   std::vector<std::uint32_t> nld;  ///< edges that need work, by increasing index
   SurfaceStats stats;              ///< of the whole mesh
+  /// With ScanOptions::split_vertex: the faces with vertices on both sides
+  /// of it, by increasing index.
+  std::vector<std::uint32_t> mixed;
 };
 
 /// A check of face f; `surely_proper` is true when the scan's filter has
@@ -29,6 +32,9 @@ struct ScanOptions {
   /// of faces. An exception ends its chunk; once every chunk is done, the
   /// lowest chunk's is rethrown.
   FaceCheck check_face;
+  /// If not 0: list the faces that have a vertex below this index and one
+  /// at or above it (the parallel swap pass's border).
+  std::uint32_t split_vertex = 0;
 };
 
 /// Every edge that is not locally Delaunay by the exact predicate (boundary
@@ -37,5 +43,10 @@ struct ScanOptions {
 /// more two threads take chunks of faces as they go; the result does not
 /// depend on which took which.
 ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanOptions& options);
+
+/// Runs work(0) on the calling thread and work(1) on a second one, and
+/// returns once both are done; an exception of either is rethrown (work(0)'s
+/// first). The second thread starts on another CPU where there is one.
+void run_on_two(const std::function<void(int)>& work);
 
 }  // namespace delmesh::detail

@@ -18,6 +18,7 @@ const std::vector<std::string> kRequiredStatsKeys = {"input.vertices",
                                                      "output.edges",
                                                      "output.faces",
                                                      "swaps",
+                                                     "parallel_swaps",
                                                      "passes",
                                                      "refined.exposed2",
                                                      "refined.exposed3",
@@ -68,6 +69,7 @@ TEST_F(cli_make, StatsToStdoutIsValidJsonWithEveryKey) {
   EXPECT_EQ(j["status"], "converged");
   EXPECT_EQ(j["mode"], "swap");
   EXPECT_EQ(j["swaps"], 1);
+  EXPECT_EQ(j["parallel_swaps"], 0);  // far below the two threads' bound
   EXPECT_EQ(j["input"]["vertices"], 4);
   EXPECT_EQ(j["input"]["edges"], 5);
   EXPECT_EQ(j["input"]["faces"], 2);

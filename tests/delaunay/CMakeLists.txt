@@ -2,6 +2,7 @@
 delmesh_add_test(delaunay_tests
   make_delaunay_test.cpp
   check_test.cpp
+  parallel_swaps_test.cpp
   planar_oracle_test.cpp
   properties_test.cpp
   preserve_geometry_test.cpp

@@ -102,6 +102,16 @@ struct MakeDelaunayOptions {
   /// 0 (default) means 1'000'000 + 50 * (input edges). A 3- or 4-exposed
   /// repair (three splits) may overshoot the bound by two.
   std::size_t max_operations = 0;
+  /// Swap mode: the first pass's swaps on two threads where the input has at
+  /// least 100 000 edges and its first scan finds at least 16 384 NLD edges.
+  /// The vertices are split in two by index; each thread swaps, largest
+  /// excess first, the NLD edges whose four quad vertices are on its side
+  /// and have no neighbour on the other, and the rest follow in one queue
+  /// (docs/design.md, "Two swap threads"). The output does not depend on
+  /// timing or on the machine; where the order of swaps matters (ties,
+  /// curved surfaces) it can differ from that of a run with false, which
+  /// does every swap in one queue. Default true.
+  bool parallel_swaps = true;
   /// Called after every pass (for progress display); may be empty.
   std::function<void(const PassProgress&)> on_pass = nullptr;
 };
@@ -157,6 +167,9 @@ struct MakeDelaunayReport {
   MeshCounts input;
   MeshCounts output;
   std::size_t swaps = 0;  ///< Delaunay swaps performed (Section 4.2.2)
+  /// Of `swaps`, those made on the two threads of the first pass
+  /// (MakeDelaunayOptions::parallel_swaps); 0 when that pass ran on one.
+  std::size_t parallel_swaps = 0;
   int passes = 0;         ///< outer iterations of Algorithm 1 (#P in Table 1)
   /// The bound on swaps plus splits that applied: options.max_operations, or
   /// its default for this mesh.

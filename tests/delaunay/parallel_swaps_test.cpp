@@ -1,0 +1,127 @@
+// The first pass's swaps on two threads (MakeDelaunayOptions::parallel_swaps):
+// on meshes large enough for them, every run is checked by run_checked
+// (validity, exact input vertices, counts, topology, area, the independent
+// Delaunay check), the threads' share of the swaps is reported, the output is
+// the same on every run, and a run on one thread gives a Delaunay mesh too.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "delaunay/delaunay_test_util.h"
+#include "delmesh/generate/generate.h"
+
+namespace delmesh {
+namespace {
+
+using test::run_checked;
+
+struct LargeCase {
+  Family family;
+  std::size_t faces;
+  std::uint64_t seed;
+};
+
+// Each over 100 000 edges with over 16 384 NLD ones: a third of the torus
+// knot's edges are NLD, and the planar-random and bumpy-torus triangulations
+// take several swaps per edge.
+const std::vector<LargeCase>& large_cases() {
+  static const std::vector<LargeCase> cases = {{Family::torus_knot, 70'000, 1},
+                                               {Family::planar_random, 70'000, 1},
+                                               {Family::bumpy_torus, 70'000, 3}};
+  return cases;
+}
+
+std::string name(const LargeCase& c) {
+  return std::string(to_string(c.family)) + " " + std::to_string(c.faces) + " seed " +
+         std::to_string(c.seed);
+}
+
+IndexedMesh input(const LargeCase& c) {
+  return generate(c.family, {.seed = c.seed, .target_faces = c.faces});
+}
+
+struct PlainRun {
+  test::MeshWithPositions m;
+  MakeDelaunayReport report;
+};
+
+// Without run_checked's references (for the repeated runs).
+PlainRun run_plain(const IndexedMesh& in, const MakeDelaunayOptions& options = {}) {
+  PlainRun run{test::build(in), {}};
+  run.report = make_delaunay(run.m.mesh, run.m.positions, options);
+  return run;
+}
+
+bool same_mesh(const test::MeshWithPositions& a, const test::MeshWithPositions& b) {
+  if (a.mesh.triangles() != b.mesh.triangles()) return false;
+  if (a.positions.size() != b.positions.size()) return false;
+  return std::memcmp(a.positions.raw().data(), b.positions.raw().data(),
+                     a.positions.size() * sizeof(Vec3)) == 0;
+}
+
+TEST(ParallelSwaps, LargeMeshesConvergeWithMostSwapsOnTheTwoThreads) {
+  for (const LargeCase& c : large_cases()) {
+    SCOPED_TRACE(name(c));
+    const auto run = run_checked(input(c));
+    const MakeDelaunayReport& r = run.report;
+    EXPECT_TRUE(r.converged());
+    ASSERT_GE(r.input.edges, 100'000u);
+    ASSERT_GE(r.nld_edges_before, 16'384u);
+    EXPECT_LE(r.parallel_swaps, r.swaps);
+    // The generators number vertices along the surface, so the two sides meet
+    // along a thin border and nearly every swap is one side's.
+    EXPECT_GT(r.parallel_swaps, r.swaps / 2);
+  }
+}
+
+TEST(ParallelSwaps, TheOutputIsTheSameOnEveryRun) {
+  for (const LargeCase& c : large_cases()) {
+    SCOPED_TRACE(name(c));
+    const IndexedMesh in = input(c);
+    const PlainRun first = run_plain(in);
+    for (int i = 0; i < 3; ++i) {
+      const PlainRun again = run_plain(in);
+      EXPECT_EQ(again.report.swaps, first.report.swaps);
+      EXPECT_EQ(again.report.parallel_swaps, first.report.parallel_swaps);
+      EXPECT_TRUE(same_mesh(again.m, first.m));
+    }
+  }
+}
+
+TEST(ParallelSwaps, OneThreadGivesADelaunayMeshToo) {
+  const auto one = run_checked(input(large_cases()[0]), {.parallel_swaps = false});
+  EXPECT_TRUE(one.report.converged());
+  EXPECT_EQ(one.report.parallel_swaps, 0u);
+  for (const LargeCase& c : large_cases()) {
+    SCOPED_TRACE(name(c));
+    const PlainRun run = run_plain(input(c), {.parallel_swaps = false});
+    EXPECT_TRUE(run.report.converged());
+    EXPECT_EQ(run.report.parallel_swaps, 0u);
+    EXPECT_EQ(check_delaunay(run.m.mesh, run.m.positions).nld_interior_edges, 0u);
+  }
+}
+
+TEST(ParallelSwaps, BoundaryKeepOnAPlanarMeshGivesADelaunayTriangulation) {
+  const IndexedMesh in = generate(Family::planar_random, {.seed = 5, .target_faces = 70'000});
+  const auto run = run_checked(in, {.boundary = BoundaryMode::keep});
+  EXPECT_TRUE(run.report.converged());
+  EXPECT_GT(run.report.parallel_swaps, 0u);
+  // Planar and no boundary split: no vertex is added.
+  EXPECT_EQ(run.report.vertices_added, 0u);
+}
+
+TEST(ParallelSwaps, SmallMeshesAndOtherModesRunOnOneThread) {
+  const PlainRun small =
+      run_plain(generate(Family::torus_knot, {.seed = 1, .target_faces = 20'000}));
+  EXPECT_TRUE(small.report.converged());
+  EXPECT_EQ(small.report.parallel_swaps, 0u);
+  const PlainRun feature = run_plain(input(large_cases()[0]), {.feature_threshold = 0.9});
+  EXPECT_TRUE(feature.report.converged());
+  EXPECT_EQ(feature.report.parallel_swaps, 0u);
+}
+
+}  // namespace
+}  // namespace delmesh

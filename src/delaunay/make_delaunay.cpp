@@ -4,11 +4,12 @@
 
 #include "delmesh/delaunay/make_delaunay.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <functional>
 #include <numbers>
 #include <queue>
@@ -34,8 +35,8 @@ using detail::QueueEntry;
 
 // The first pass swaps on two threads on meshes of at least this many edges
 // whose first scan finds at least this many NLD edges (below, the threads'
-// start and the merge cost more than they save).
-constexpr std::size_t kTwoSidesMinEdges = 100000, kTwoSidesMinNld = 16384;
+// start and the merge cost more than they save), in about this many parts.
+constexpr std::size_t kPartsMinEdges = 100000, kPartsMinNld = 16384, kParts = 8;
 
 // Why an NLD edge cannot simply be swapped.
 enum class Blocked { none, boundary, unswappable };
@@ -112,35 +113,40 @@ private:
   std::size_t swap_phase();
 
   // The first pass's swaps on two threads (docs/design.md, "Two swap
-  // threads"). The vertices are split at an index into two sides; a vertex
-  // is a core vertex of its side when no neighbour is on the other. A
-  // thread swaps only edges whose quad has four core vertices of its side:
-  // such a swap changes faces whose vertices are all of that side, and
-  // makes its four vertices neighbours of each other only, so a core vertex
-  // stays one, and neither thread reads what the other writes. Every other
-  // NLD edge waits for the sequential queue.
-  struct SwapWorker {
+  // threads"). The vertices are cut into kParts parts of consecutive
+  // indices; a vertex is a core vertex of its part when no neighbour is in
+  // another. A part's queue holds only edges whose quad has four core
+  // vertices of that part: such a swap changes faces whose vertices are all
+  // of the part, and makes its four vertices neighbours of each other only,
+  // so a core vertex stays one, and no part reads what another writes. The
+  // two threads take parts as they go; every other NLD edge waits for the
+  // sequential queue.
+  struct PartWorker {
     detail::SwapQueue queue;
-    std::vector<QueueEntry> deferred;  // NLD edges of neither side's core
+    std::vector<QueueEntry> deferred;  // NLD edges of no part's core
     std::vector<std::uint32_t> refine;
     std::size_t swaps = 0;
     double area_change = 0.0;
   };
-  [[nodiscard]] bool core(int side, Vertex v) const {
+  static constexpr std::uint8_t kNoPart = 0xff;
+  [[nodiscard]] std::uint32_t part_of(Vertex v) const {
+    return static_cast<std::uint32_t>((std::uint64_t{v.idx()} * part_mult_) >> 32);
+  }
+  [[nodiscard]] bool core(std::uint32_t part, Vertex v) const {
     const std::uint32_t i = v.idx();
-    return (i < split_vertex_) == (side == 0) && ((border_[i >> 6] >> (i & 63)) & 1u) == 0;
+    return part_of(v) == part && ((border_[i >> 6] >> (i & 63)) & 1u) == 0;
   }
-  // The side whose thread may swap interior edge e, or -1.
-  [[nodiscard]] int owner(Edge e) const {
+  // The part whose queue may hold interior edge e, or kNoPart.
+  [[nodiscard]] std::uint8_t owner(Edge e) const {
     const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
-    const int side = m_.tail(h).idx() < split_vertex_ ? 0 : 1;
-    const bool all = core(side, m_.tail(h)) && core(side, m_.tip(h)) &&
-                     core(side, m_.tip(m_.next(h))) && core(side, m_.tip(m_.next(t)));
-    return all ? side : -1;
+    const std::uint32_t part = part_of(m_.tail(h));
+    const bool all = core(part, m_.tail(h)) && core(part, m_.tip(h)) &&
+                     core(part, m_.tip(m_.next(h))) && core(part, m_.tip(m_.next(t)));
+    return all ? static_cast<std::uint8_t>(part) : kNoPart;
   }
-  void prepare_two_sides(std::uint32_t split_vertex, const std::vector<std::uint32_t>& mixed);
+  void prepare_parts(std::uint64_t mult, const std::vector<std::uint32_t>& mixed);
   std::size_t parallel_swaps();
-  void swap_side(int side, SwapWorker& w, std::size_t budget);
+  void swap_part(std::uint32_t part, PartWorker& w, std::size_t budget);
   // The swap phase pops the run in key order, which is random in space, so
   // nearly every swap starts with cache and TLB misses along chains of
   // dependent loads (edge -> next -> tip -> position). Each stage below
@@ -237,7 +243,8 @@ private:
   const MakeDelaunayOptions& opt_;
   MakeDelaunayReport& rep_;
   detail::SwapQueue queue_;
-  std::uint32_t split_vertex_ = 0;        // parallel_swaps' sides: below it, the rest
+  std::uint64_t part_mult_ = 0;  // vertex v is in part (v * part_mult_) >> 32
+  std::uint32_t num_parts_ = 0;
   std::vector<std::uint64_t> border_;     // a bit per vertex: not a core vertex
   std::vector<std::uint32_t> first_nld_;  // the first scan's NLD edges, for parallel_swaps
   std::vector<std::uint32_t> stamp_;
@@ -254,18 +261,19 @@ Blocked Runner::blocked_reason(Edge e) const {
   return Blocked::none;
 }
 
-void Runner::prepare_two_sides(std::uint32_t split_vertex,
-                               const std::vector<std::uint32_t>& mixed) {
-  split_vertex_ = split_vertex;
-  border_.assign((m_.num_vertices() + 63) / 64, 0);
-  // A vertex with a neighbour on the other side has a face with vertices on
-  // both sides: the scan's mixed faces.
+void Runner::prepare_parts(std::uint64_t mult, const std::vector<std::uint32_t>& mixed) {
+  part_mult_ = mult;
+  const std::size_t nv = m_.num_vertices();
+  num_parts_ = static_cast<std::uint32_t>(((nv - 1) * mult >> 32) + 1);
+  border_.assign((nv + 63) / 64, 0);
+  // A vertex with a neighbour in another part has a face with vertices in two
+  // parts: the scan's mixed faces.
   for (const std::uint32_t f : mixed)
     for (const Vertex v : m_.face_vertices(Face(f)))
       border_[v.idx() >> 6] |= std::uint64_t{1} << (v.idx() & 63);
 }
 
-void Runner::swap_side(int side, SwapWorker& w, std::size_t budget) {
+void Runner::swap_part(std::uint32_t part, PartWorker& w, std::size_t budget) {
   auto consider_here = [&](Edge x) {
     if (!needs_work(x)) {
       ++stamp_[x.idx()];
@@ -276,7 +284,7 @@ void Runner::swap_side(int side, SwapWorker& w, std::size_t budget) {
       return;
     }
     const QueueEntry en{detail::excess_key(m_, pos_, x), x.idx(), ++stamp_[x.idx()]};
-    if (owner(x) == side) {
+    if (owner(x) == part) {
       w.queue.push(en);
     } else {
       w.deferred.push_back(en);
@@ -292,7 +300,7 @@ void Runner::swap_side(int side, SwapWorker& w, std::size_t budget) {
     const QueueEntry top = w.queue.pop();
     const Edge e(top.edge);
     if (top.stamp != stamp_[top.edge]) continue;  // stale
-    DELMESH_ASSERT(needs_work(e) && owner(e) == side);
+    DELMESH_ASSERT(needs_work(e) && owner(e) == part);
     if (!m_.can_flip(e)) {
       w.refine.push_back(e.idx());
       continue;
@@ -320,9 +328,10 @@ std::size_t Runner::parallel_swaps() {
   const std::vector<std::uint32_t> nld = std::move(first_nld_);
   first_nld_ = {};
   // Each thread keys half of the scan's list (read only: nothing is swapped
-  // yet) into lists for the two sides' queues and the border's.
+  // yet, so it may read the whole mesh), noting each entry's part.
   struct Keyed {
-    std::vector<QueueEntry> side[2], border;
+    std::vector<QueueEntry> entries;
+    std::vector<std::uint8_t> part;  // per entry: owner(), or kNoPart
     std::vector<std::uint32_t> refine;
   };
   Keyed keyed[2];
@@ -330,41 +339,47 @@ std::size_t Runner::parallel_swaps() {
   detail::run_on_two([&](int i) {
     Keyed& k = keyed[i];
     const std::size_t begin = i == 0 ? 0 : mid, end = i == 0 ? mid : nld.size();
-    // Mostly this thread's side: the list is by edge index, which follows
-    // the vertices more or less. Room for the other thread's few, added
-    // below, so that they do not move the list.
-    detail::reserve_huge(k.side[i], end - begin + (end - begin) / 16 + 1024);
+    detail::reserve_huge(k.entries, end - begin);
+    k.part.reserve(end - begin);
     for (std::size_t j = begin; j < end; ++j) {
       const Edge x(nld[j]);
       if (m_.is_boundary(x)) {
         k.refine.push_back(x.idx());
         continue;
       }
-      const QueueEntry en{detail::excess_key(m_, pos_, x), x.idx(), ++stamp_[x.idx()]};
-      const int side = owner(x);
-      (side < 0 ? k.border : k.side[side]).push_back(en);
+      k.entries.push_back({detail::excess_key(m_, pos_, x), x.idx(), ++stamp_[x.idx()]});
+      k.part.push_back(owner(x));
     }
   });
-  // Any fixed order will do for equal keys: each side's own list first.
-  for (int s = 0; s < 2; ++s) {
-    std::vector<QueueEntry>& own = keyed[s].side[s];
-    const std::vector<QueueEntry>& more = keyed[1 - s].side[s];
-    own.insert(own.end(), more.begin(), more.end());
-  }
-  SwapWorker workers[2];
-  const std::size_t budget = (max_ops_ - std::min(max_ops_, ops_)) / 2;
-  detail::run_on_two([&](int s) {
-    workers[s].queue.bulk(std::move(keyed[s].side[s]));
-    swap_side(s, workers[s], budget);
+  // The threads take the parts as they go (one may run on a busier CPU);
+  // what a part does depends on nothing but the part, so neither does the
+  // result. A part's entries come in the scan's order.
+  std::vector<PartWorker> workers(num_parts_);
+  const std::size_t budget = (max_ops_ - std::min(max_ops_, ops_)) / num_parts_;
+  std::atomic<std::uint32_t> next{0};
+  detail::run_on_two([&](int) {
+    for (std::uint32_t p = next.fetch_add(1); p < num_parts_; p = next.fetch_add(1)) {
+      std::size_t count = 0;
+      for (const Keyed& k : keyed)
+        count += static_cast<std::size_t>(std::count(k.part.begin(), k.part.end(), p));
+      std::vector<QueueEntry> run;
+      detail::reserve_huge(run, count);
+      for (const Keyed& k : keyed)
+        for (std::size_t j = 0; j < k.entries.size(); ++j)
+          if (k.part[j] == p) run.push_back(k.entries[j]);
+      workers[p].queue.bulk(std::move(run));
+      swap_part(p, workers[p], budget);
+    }
   });
   // The rest, in a fixed order, for the sequential queue and the refinement.
   std::vector<QueueEntry> rest;
   std::size_t swaps = 0;
-  for (int i = 0; i < 2; ++i) {
-    rest.insert(rest.end(), keyed[i].border.begin(), keyed[i].border.end());
-    refine_.insert(refine_.end(), keyed[i].refine.begin(), keyed[i].refine.end());
+  for (const Keyed& k : keyed) {
+    for (std::size_t j = 0; j < k.entries.size(); ++j)
+      if (k.part[j] == kNoPart) rest.push_back(k.entries[j]);
+    refine_.insert(refine_.end(), k.refine.begin(), k.refine.end());
   }
-  for (SwapWorker& w : workers) {
+  for (PartWorker& w : workers) {
     rest.insert(rest.end(), w.deferred.begin(), w.deferred.end());
     refine_.insert(refine_.end(), w.refine.begin(), w.refine.end());
     swaps += w.swaps;
@@ -560,14 +575,16 @@ void Runner::run(const detail::FaceCheck& check_face) {
   auto t0 = Clock::now();
   SurfaceStats stats;
   {
-    // Two swap threads where the scan finds enough NLD edges for them.
-    const std::uint32_t split = opt_.parallel_swaps && m_.num_edges() >= kTwoSidesMinEdges
-                                    ? static_cast<std::uint32_t>(m_.num_vertices() / 2)
-                                    : 0;
-    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face, split});
+    // Two swap threads where the scan finds enough NLD edges for them: the
+    // vertices in kParts parts of (nearly) equal size, the part of vertex v
+    // (v * mult) >> 32 (no division per vertex).
+    std::uint64_t mult = 0;
+    if (opt_.parallel_swaps && m_.num_edges() >= kPartsMinEdges)
+      mult = (std::uint64_t{kParts} << 32) / m_.num_vertices();
+    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face, mult});
     rep_.nld_edges_before = scan.nld.size();
-    if (split != 0 && scan.nld.size() >= kTwoSidesMinNld) {
-      prepare_two_sides(split, scan.mixed);
+    if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
+      prepare_parts(mult, scan.mixed);
       first_nld_ = std::move(scan.nld);
     } else {
       queue_all(scan.nld);

@@ -63,11 +63,11 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
       __builtin_prefetch(&pos[m.tip(m.next(first(f + kScanAhead / 2)))]);
     const Halfedge hs[3] = {first(f), m.next(hs[0]), m.next(hs[1])};
     const Vec3* v[3] = {&pos[m.tail(hs[0])], &pos[m.tip(hs[0])], &pos[m.tip(hs[1])]};
-    if (opt.split_vertex != 0) {
-      const std::uint32_t sv = opt.split_vertex;
-      const bool s0 = m.tail(hs[0]).idx() < sv, s1 = m.tip(hs[0]).idx() < sv,
-                 s2 = m.tip(hs[1]).idx() < sv;
-      if (s0 != s1 || s1 != s2) out.mixed.push_back(static_cast<std::uint32_t>(f));
+    if (opt.part_mult != 0) {
+      auto part = [&](Vertex x) { return (std::uint64_t{x.idx()} * opt.part_mult) >> 32; };
+      const std::uint64_t p0 = part(m.tail(hs[0]));
+      if (part(m.tip(hs[0])) != p0 || part(m.tip(hs[1])) != p0)
+        out.mixed.push_back(static_cast<std::uint32_t>(f));
     }
     const unsigned mask = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
     const unsigned acute = mask & FaceStatsAccumulator::kAcuteCorners;

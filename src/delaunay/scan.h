@@ -14,8 +14,8 @@ namespace delmesh::detail {
 struct ScanResult {
   std::vector<std::uint32_t> nld;  ///< edges that need work, by increasing index
   SurfaceStats stats;              ///< of the whole mesh
-  /// With ScanOptions::split_vertex: the faces with vertices on both sides
-  /// of it, by increasing index.
+  /// With ScanOptions::part_mult: the faces with vertices in two parts, by
+  /// increasing index.
   std::vector<std::uint32_t> mixed;
 };
 
@@ -32,9 +32,10 @@ struct ScanOptions {
   /// of faces. An exception ends its chunk; once every chunk is done, the
   /// lowest chunk's is rethrown.
   FaceCheck check_face;
-  /// If not 0: list the faces that have a vertex below this index and one
-  /// at or above it (the parallel swap pass's border).
-  std::uint32_t split_vertex = 0;
+  /// If not 0: list the faces whose vertices are not all in one part, where
+  /// vertex v's part is (v * part_mult) >> 32 (the borders of the parallel
+  /// swap pass's parts).
+  std::uint64_t part_mult = 0;
 };
 
 /// Every edge that is not locally Delaunay by the exact predicate (boundary

@@ -71,8 +71,8 @@ TEST(ParallelSwaps, LargeMeshesConvergeWithMostSwapsOnTheTwoThreads) {
     ASSERT_GE(r.input.edges, 100'000u);
     ASSERT_GE(r.nld_edges_before, 16'384u);
     EXPECT_LE(r.parallel_swaps, r.swaps);
-    // The generators number vertices along the surface, so the two sides meet
-    // along a thin border and nearly every swap is one side's.
+    // The generators number vertices along the surface, so the parts meet
+    // along thin borders and most swaps are made in a part's queue.
     EXPECT_GT(r.parallel_swaps, r.swaps / 2);
   }
 }

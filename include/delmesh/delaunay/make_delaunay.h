@@ -104,13 +104,14 @@ struct MakeDelaunayOptions {
   std::size_t max_operations = 0;
   /// Swap mode: the first pass's swaps on two threads where the input has at
   /// least 100 000 edges and its first scan finds at least 16 384 NLD edges.
-  /// The vertices are split in two by index; each thread swaps, largest
-  /// excess first, the NLD edges whose four quad vertices are on its side
-  /// and have no neighbour on the other, and the rest follow in one queue
-  /// (docs/design.md, "Two swap threads"). The output does not depend on
-  /// timing or on the machine; where the order of swaps matters (ties,
-  /// curved surfaces) it can differ from that of a run with false, which
-  /// does every swap in one queue. Default true.
+  /// The vertices are cut by index into 8 parts; each part has a queue,
+  /// largest excess first, of the NLD edges whose four quad vertices are in
+  /// it and have no neighbour in another part, the threads take the parts
+  /// as they go, and the rest follow in one queue (docs/design.md, "Two swap
+  /// threads"). The output does not depend on timing or on the machine;
+  /// where the order of swaps matters (ties, curved surfaces) it can differ
+  /// from that of a run with false, which does every swap in one queue.
+  /// Default true.
   bool parallel_swaps = true;
   /// Called after every pass (for progress display); may be empty.
   std::function<void(const PassProgress&)> on_pass = nullptr;

@@ -13,6 +13,7 @@
 #include <functional>
 #include <numbers>
 #include <queue>
+#include <span>
 #include <vector>
 
 #include "conforming.h"
@@ -351,6 +352,16 @@ std::size_t Runner::parallel_swaps() {
       k.part.push_back(owner(x));
     }
   });
+  // The parts' runs side by side in one array, and one scatter buffer for
+  // their sorts: many small arrays cost a page fault per 4 KiB each in a
+  // fresh process, where these two get huge pages.
+  std::vector<std::size_t> start(num_parts_ + 1, 0);
+  for (const Keyed& k : keyed)
+    for (const std::uint8_t p : k.part)
+      if (p != kNoPart) ++start[p + 1];
+  for (std::uint32_t p = 0; p < num_parts_; ++p) start[p + 1] += start[p];
+  std::vector<QueueEntry> runs = detail::huge_vector<QueueEntry>(start[num_parts_]);
+  std::vector<QueueEntry> scatter = detail::huge_vector<QueueEntry>(start[num_parts_]);
   // The threads take the parts as they go (one may run on a busier CPU);
   // what a part does depends on nothing but the part, so neither does the
   // result. A part's entries come in the scan's order.
@@ -359,15 +370,13 @@ std::size_t Runner::parallel_swaps() {
   std::atomic<std::uint32_t> next{0};
   detail::run_on_two([&](int) {
     for (std::uint32_t p = next.fetch_add(1); p < num_parts_; p = next.fetch_add(1)) {
-      std::size_t count = 0;
-      for (const Keyed& k : keyed)
-        count += static_cast<std::size_t>(std::count(k.part.begin(), k.part.end(), p));
-      std::vector<QueueEntry> run;
-      detail::reserve_huge(run, count);
+      std::size_t at = start[p];
       for (const Keyed& k : keyed)
         for (std::size_t j = 0; j < k.entries.size(); ++j)
-          if (k.part[j] == p) run.push_back(k.entries[j]);
-      workers[p].queue.bulk(std::move(run));
+          if (k.part[j] == p) runs[at++] = k.entries[j];
+      const std::span<QueueEntry> run(runs.data() + start[p], at - start[p]);
+      detail::SwapQueue::sort_run(run, {scatter.data() + start[p], run.size()});
+      workers[p].queue.bulk_sorted(run);
       swap_part(p, workers[p], budget);
     }
   });

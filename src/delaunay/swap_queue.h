@@ -9,9 +9,11 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <span>
 #include <utility>
 #include <vector>
 
+#include "delmesh/core/assert.h"
 #include "delmesh/core/growth.h"
 
 namespace delmesh::detail {
@@ -27,6 +29,9 @@ class SwapQueue {
 public:
   [[nodiscard]] bool empty() const { return head_ == run_.size() && heap_.empty(); }
   [[nodiscard]] std::size_t size() const { return run_.size() - head_ + heap_.size(); }
+  SwapQueue() = default;
+  SwapQueue(const SwapQueue&) = delete;  // run_ may point into own_
+  SwapQueue& operator=(const SwapQueue&) = delete;
 
   void push(const QueueEntry& e) {
     if (heap_.size() == heap_.capacity()) grow_heap();
@@ -44,7 +49,18 @@ public:
       return;
     }
     sort_run(entries);
-    run_ = std::move(entries);
+    own_ = std::move(entries);
+    run_ = own_;
+    head_ = 0;
+  }
+
+  /// Like bulk, for entries already sorted by sort_run that stay where they
+  /// are (they must outlive the queue's use of them). Precondition: the run
+  /// is used up.
+  void bulk_sorted(std::span<const QueueEntry> sorted) {
+    DELMESH_ASSERT(head_ == run_.size());
+    own_ = {};
+    run_ = sorted;
     head_ = 0;
   }
 
@@ -74,6 +90,17 @@ public:
   /// (torus-knot-1M: 12 ms, against 14 with six passes on all 64 bits; the
   /// scatter into a fresh buffer, page faults included, is most of it).
   static void sort_run(std::vector<QueueEntry>& v) {
+    if (v.size() < 256) {
+      sort_run(std::span<QueueEntry>(v), {});
+      return;
+    }
+    std::vector<QueueEntry> tmp = huge_vector<QueueEntry>(v.size());
+    sort_run(std::span<QueueEntry>(v), std::span<QueueEntry>(tmp));
+  }
+
+  /// The same in place, with `tmp` (as long as `v`; unused below 256
+  /// entries) as the scatter buffer.
+  static void sort_run(std::span<QueueEntry> v, std::span<QueueEntry> tmp) {
     // Larger key, smaller image: a negative double's bits grow with its
     // magnitude, so they stay; a positive one's are flipped below the sign
     // (NaN cannot occur: excess_key is finite).
@@ -93,18 +120,21 @@ public:
     auto digit = [&](const QueueEntry& e, int p) {
       return (image(e.key) >> (kLow + p * kBits)) & (kBuckets - 1);
     };
+    DELMESH_ASSERT(tmp.size() >= v.size());
     std::vector<std::uint32_t> count(kPasses * kBuckets, 0);
     for (const QueueEntry& e : v)
       for (int p = 0; p < kPasses; ++p) ++count[p * kBuckets + digit(e, p)];
-    std::vector<QueueEntry> tmp = huge_vector<QueueEntry>(v.size());
+    QueueEntry* from = v.data();
+    QueueEntry* to = tmp.data();
     for (int p = 0; p < kPasses; ++p) {
       std::uint32_t* c = count.data() + p * kBuckets;
       if (*std::max_element(c, c + kBuckets) == v.size()) continue;  // one digit for all
       std::uint32_t sum = 0;
       for (std::size_t i = 0; i < kBuckets; ++i) sum += std::exchange(c[i], sum);
-      for (const QueueEntry& e : v) tmp[c[digit(e, p)]++] = e;
-      v.swap(tmp);
+      for (std::size_t i = 0; i < v.size(); ++i) to[c[digit(from[i], p)]++] = from[i];
+      std::swap(from, to);
     }
+    if (from != v.data()) std::copy(from, from + v.size(), v.data());
     for (std::size_t i = 0; i < v.size();) {
       const std::uint64_t top = image(v[i].key) >> kLow;
       std::size_t j = i + 1;
@@ -126,7 +156,8 @@ private:
     heap_ = huge_copy(heap_, std::max<std::size_t>(1024, 2 * heap_.capacity()));
   }
 
-  std::vector<QueueEntry> run_;  // sorted, largest first; run_[head_] is next
+  std::vector<QueueEntry> own_;      // the run's storage, unless bulk_sorted's
+  std::span<const QueueEntry> run_;  // sorted, largest first; run_[head_] is next
   std::size_t head_ = 0;
   std::vector<QueueEntry> heap_;  // a max-heap (std::push_heap, std::pop_heap)
 };

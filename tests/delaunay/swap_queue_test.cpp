@@ -12,6 +12,7 @@
 #include <functional>
 #include <iterator>
 #include <random>
+#include <span>
 #include <vector>
 
 namespace delmesh::detail {
@@ -158,16 +159,49 @@ TEST(SwapQueue, RunSortMatchesAStableSortByDecreasingKey) {
       std::vector<QueueEntry> expected = v;
       std::stable_sort(expected.begin(), expected.end(),
                        [](const QueueEntry& a, const QueueEntry& b) { return a.key > b.key; });
+      // In place with a caller's buffer too (an odd number of passes ends in
+      // the buffer and is copied back): the same order.
+      std::vector<QueueEntry> w = v, buffer(n);
       SwapQueue::sort_run(v);
+      SwapQueue::sort_run(std::span<QueueEntry>(w), std::span<QueueEntry>(buffer));
       ASSERT_EQ(v.size(), expected.size());
       for (std::size_t i = 0; i < n; ++i) {
         ASSERT_EQ(v[i].edge, expected[i].edge) << "n " << n << " position " << i;
         ASSERT_EQ(v[i].stamp, expected[i].stamp);
         ASSERT_EQ(std::bit_cast<std::uint64_t>(v[i].key),
                   std::bit_cast<std::uint64_t>(expected[i].key));
+        ASSERT_EQ(w[i].edge, expected[i].edge) << "span sort, n " << n << " position " << i;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(w[i].key),
+                  std::bit_cast<std::uint64_t>(expected[i].key));
       }
     }
   }
+}
+
+// A run sorted elsewhere and handed over as a view pops like a bulk fill,
+// merged with the heap's pushes.
+TEST(SwapQueue, BulkSortedViewPopsLikeABulkFill) {
+  std::mt19937 rng(3);
+  std::vector<QueueEntry> entries, buffer(5000);
+  for (std::uint32_t i = 0; i < 5000; ++i) entries.push_back({double(rng() % 300), i, 1});
+  std::vector<QueueEntry> copy = entries;
+  SwapQueue::sort_run(std::span<QueueEntry>(entries), std::span<QueueEntry>(buffer));
+  SwapQueue viewed, filled;
+  viewed.bulk_sorted(entries);
+  filled.bulk(std::move(copy));
+  for (std::uint32_t i = 0; i < 300; ++i) {
+    const QueueEntry pushed{double(rng() % 300) + 0.5, 10000 + i, 2};
+    viewed.push(pushed);
+    filled.push(pushed);
+  }
+  ASSERT_EQ(viewed.size(), filled.size());
+  while (!filled.empty()) {
+    ASSERT_FALSE(viewed.empty());
+    const QueueEntry a = viewed.pop(), b = filled.pop();
+    ASSERT_EQ(a.edge, b.edge);
+    ASSERT_EQ(a.key, b.key);
+  }
+  EXPECT_TRUE(viewed.empty());
 }
 
 }  // namespace

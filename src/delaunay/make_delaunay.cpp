@@ -122,7 +122,8 @@ private:
   // so a core vertex stays one, and no part reads what another writes. The
   // two threads take parts as they go; every other NLD edge waits for the
   // sequential queue.
-  struct PartWorker {
+  // A cache line apart: two threads pop and count in neighbouring parts.
+  struct alignas(64) PartWorker {
     detail::SwapQueue queue;
     std::vector<QueueEntry> deferred;  // NLD edges of no part's core
     std::vector<std::uint32_t> refine;

@@ -149,6 +149,29 @@ private:
   void prepare_parts(std::uint64_t mult, const std::vector<std::uint32_t>& mixed);
   std::size_t parallel_swaps();
   void swap_part(std::uint32_t part, PartWorker& w, std::size_t budget);
+  // Swaps e (swappable), adds the change of area to `area` where the passes
+  // report it (on_pass), and hands the new quad's four sides to `recheck`.
+  // The new edge is strictly LD (Lemma 6: the angles of a space quad sum to
+  // at most 2 pi), and the popped entry was its only current one. Never
+  // found otherwise on the corpus and the generated families; were it to
+  // happen, the final full scan would find it.
+  template <class Recheck>
+  void swap_and_recheck(Edge e, double& area, Recheck&& recheck) {
+    if (opt_.on_pass) {
+      const Halfedge fh = HalfedgeMesh::halfedge(e, 0);
+      const Face f0 = m_.face(fh), f1 = m_.face(HalfedgeMesh::twin(fh));
+      const double area_old = face_area(m_, pos_, f0) + face_area(m_, pos_, f1);
+      m_.flip(e);
+      area += face_area(m_, pos_, f0) + face_area(m_, pos_, f1) - area_old;
+    } else {
+      m_.flip(e);
+    }
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+    recheck(HalfedgeMesh::edge(m_.next(h)));
+    recheck(HalfedgeMesh::edge(m_.next(m_.next(h))));
+    recheck(HalfedgeMesh::edge(m_.next(t)));
+    recheck(HalfedgeMesh::edge(m_.next(m_.next(t))));
+  }
   // The swap phase pops the run in key order, which is random in space, so
   // nearly every swap starts with cache and TLB misses along chains of
   // dependent loads (edge -> next -> tip -> position). Each stage below
@@ -307,22 +330,9 @@ void Runner::swap_part(std::uint32_t part, PartWorker& w, std::size_t budget) {
       w.refine.push_back(e.idx());
       continue;
     }
-    if (opt_.on_pass) {
-      const Halfedge fh = HalfedgeMesh::halfedge(e, 0);
-      const Face f0 = m_.face(fh), f1 = m_.face(HalfedgeMesh::twin(fh));
-      const double area_old = face_area(m_, pos_, f0) + face_area(m_, pos_, f1);
-      m_.flip(e);
-      w.area_change += face_area(m_, pos_, f0) + face_area(m_, pos_, f1) - area_old;
-    } else {
-      m_.flip(e);
-    }
+    swap_and_recheck(e, w.area_change, consider_here);
     ++w.swaps;
     ++ops;
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
-    consider_here(HalfedgeMesh::edge(m_.next(h)));
-    consider_here(HalfedgeMesh::edge(m_.next(m_.next(h))));
-    consider_here(HalfedgeMesh::edge(m_.next(t)));
-    consider_here(HalfedgeMesh::edge(m_.next(m_.next(t))));
   }
 }
 
@@ -414,27 +424,9 @@ std::size_t Runner::swap_phase() {
       refine_.push_back(e.idx());
       continue;
     }
-    if (opt_.on_pass) {  // the area after each pass is only reported there
-      const Halfedge fh = HalfedgeMesh::halfedge(e, 0);
-      const Face f0 = m_.face(fh), f1 = m_.face(HalfedgeMesh::twin(fh));
-      const double area_old = face_area(m_, pos_, f0) + face_area(m_, pos_, f1);
-      m_.flip(e);
-      area_change_ += face_area(m_, pos_, f0) + face_area(m_, pos_, f1) - area_old;
-    } else {
-      m_.flip(e);
-    }
+    swap_and_recheck(e, area_change_, [this](Edge x) { consider(x); });
     ++swaps;
     ++ops_;
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-    const Halfedge t = HalfedgeMesh::twin(h);
-    // The new edge is strictly LD (Lemma 6: the angles of a space quad sum to
-    // at most 2 pi), and the popped entry was its only current one. Never
-    // found otherwise on the corpus and the generated families; were it to
-    // happen, the final full scan would find it.
-    consider(HalfedgeMesh::edge(m_.next(h)));
-    consider(HalfedgeMesh::edge(m_.next(m_.next(h))));
-    consider(HalfedgeMesh::edge(m_.next(t)));
-    consider(HalfedgeMesh::edge(m_.next(m_.next(t))));
   }
   return swaps;
 }

@@ -15,7 +15,8 @@ namespace delmesh::bench {
 
 /// Registers the benchmarks of every case, in case order:
 /// read/NAME (read/NAME.obj and read/NAME.ply for a generated mesh),
-/// build/NAME, make_delaunay/NAME, write_obj/NAME, write_ply/NAME.
+/// build/NAME, make_delaunay/NAME, fifo_flips/NAME (the bare FIFO floor),
+/// preserve_geometry/NAME, write_obj/NAME, write_ply/NAME.
 void register_benchmarks(const std::vector<MeshCase>& cases);
 
 }  // namespace delmesh::bench

@@ -28,7 +28,8 @@ REFERENCES = [
     ("geometry-central (150k-edge mesh)", "3.8 M edges/s"),
     ("the paper's bone model, 150k edges", "6.3 s (0.024 M edges/s)"),
 ]
-KINDS = ["read", "build", "make_delaunay", "preserve_geometry", "write_obj", "write_ply"]
+KINDS = ["read", "build", "make_delaunay", "fifo_flips", "preserve_geometry", "write_obj",
+         "write_ply"]
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
@@ -294,6 +295,9 @@ def main():
         status = mark(eps >= TARGET_EDGES_PER_S)
         if eps < TARGET_EDGES_PER_S <= eps_cpu:
             status = "met by CPU time only"
+        floor = rows.get(("fifo_flips", r["case"]), {}).get("edges_per_s", 0)
+        if eps < TARGET_EDGES_PER_S and 0 < floor < TARGET_EDGES_PER_S:
+            status += f"; so is the bare FIFO floor ({floor / 1e6:.2f} M edges/s, below)"
         w(f"| make_delaunay >= 10 M input edges/s (meshes over 100k edges) | {r['case']} "
           f"({fmt_int(r['edges'])} edges) | {eps / 1e6:.2f} M edges/s wall, "
           f"{eps_cpu / 1e6:.2f} by CPU time | {status} |")
@@ -350,6 +354,30 @@ def main():
               f"| {fmt_ms(r.get('s_refine', 0) * 1e3)} | {fmt_ms(r.get('s_verify', 0) * 1e3)} "
               f"| {r['repetitions']} |")
         w("")
+
+        fifo = [r for r in case_order(rows, "fifo_flips") if ("make_delaunay", r["case"]) in rows]
+        if fifo:
+            w("### The floor: a bare FIFO flip loop")
+            w("")
+            w("What the issue's reference figure (19 M edges/s on a 150k-edge mesh) describes, run "
+              "on the same meshes: one thread, a first-in-first-out queue of every interior edge, "
+              "the rounded cotangent test (no exact fallback), no priority, no refinement, no final "
+              "scan (`fifo_flips/` in bench/benchmarks.cpp). It is not a Delaunay tool, but no flip "
+              "algorithm does less per swap, so its rate bounds what any can reach on a mesh that "
+              "needs that many swaps. Ratio: make_delaunay's median over the loop's.")
+            w("")
+            w("| mesh | edges | FIFO swaps | FIFO swaps per edge | FIFO median | FIFO M edges/s "
+              "| make_delaunay M edges/s | ratio |")
+            w("|---|---:|---:|---:|---:|---:|---:|---:|")
+            for r in fifo:
+                md = rows[("make_delaunay", r["case"])]
+                edges = r.get("edges", 0)
+                per_edge = r.get("swaps", 0) / edges if edges else 0
+                ratio = md["ms"] / r["ms"] if r["ms"] else 0
+                w(f"| {r['case']} | {fmt_int(edges)} | {fmt_int(r.get('swaps', 0))} "
+                  f"| {per_edge:.2f} | {fmt_ms(r['ms'])} | {r.get('edges_per_s', 0) / 1e6:.2f} "
+                  f"| {md.get('edges_per_s', 0) / 1e6:.2f} | {ratio:.2f} |")
+            w("")
 
         pres = case_order(rows, "preserve_geometry")
         if pres:

@@ -1,5 +1,6 @@
 // delmesh generate: write one of the procedural meshes of generate.h.
 
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <memory>
@@ -70,6 +71,10 @@ std::vector<std::string> ignored_options(const GenerateArgs& args, Family family
 
 int run_generate(const GenerateArgs& args) {
   if (args.list) {
+    if (!args.family.empty() || !args.output.empty())
+      print_warnings(
+          {"--list prints the family names and writes nothing: FAMILY and -o have "
+           "no effect"});
     if (args.json) {
       nlohmann::json names = nlohmann::json::array();
       for (const Family f : all_families()) names.push_back(to_string(f));
@@ -96,6 +101,13 @@ int run_generate(const GenerateArgs& args) {
     throw std::runtime_error(
         fmt::format("generated {} mesh is invalid: {}", args.family, e.what()));
   }
+  // --faces is a target; the smallest and largest resolutions bound it.
+  const auto target = static_cast<double>(args.options.target_faces);
+  const auto faces = static_cast<double>(mesh.triangles.size());
+  if (target > 0 && options_of(family).faces && std::abs(faces - target) > 0.1 * target) {
+    print_warnings({fmt::format("--faces {}: the {} family's nearest mesh has {} faces",
+                                args.options.target_faces, args.family, mesh.triangles.size())});
+  }
   print_warnings(write_mesh(args.output, mesh.positions, mesh.triangles));
   return kExitOk;
 }
@@ -120,14 +132,19 @@ Command add_generate_command(CLI::App& parent) {
       ->check(non_negative_integer())
       ->capture_default_str();
   args->resolution_option =
-      app->add_option("--resolution", args->options.resolution,
-                      "Segments along the main direction; 0 = family default")
+      app->add_option(
+             "--resolution", args->options.resolution,
+             "First resolution: torus-knot rings, noisy-sphere geodesic frequency, thin-slab "
+             "segments, cylinder vertex rings, planar-random points, hemisphere latitude "
+             "rings, bumpy-torus major segments; 0 = family default")
           ->type_name("N")
           ->check(non_negative_integer())
           ->capture_default_str();
   args->resolution2_option =
-      app->add_option("--resolution2", args->options.resolution2,
-                      "Second resolution (around the tube, rings); 0 = family default")
+      app->add_option(
+             "--resolution2", args->options.resolution2,
+             "Second resolution: torus-knot sides of the tube, cylinder sectors, bumpy-torus "
+             "minor segments (other families have none); 0 = family default")
           ->type_name("M")
           ->check(non_negative_integer())
           ->capture_default_str();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -172,13 +173,16 @@ int run_make(const MakeArgs& args) {
 
   // STL keeps only float coordinates: the rounded mesh may no longer be
   // Delaunay, so check what was actually written.
+  // Readers weld STL corners at the same point, so two vertices that round
+  // to one float point make the file a different (often non-manifold) mesh.
   bool output_delaunay = report.converged();
-  std::size_t rounded_failures = 0;
+  std::size_t rounded_failures = 0, rounded_merged = 0;
   if (output_delaunay && format_from_path(output) == MeshFormat::stl) {
     Positions rounded = loaded.positions;
     for (Vec3& p : rounded.raw()) p = p.cast<float>().cast<double>();
+    rounded_merged = stl_welded_vertices(loaded.positions.raw(), loaded.mesh.triangles()).merged;
     const CheckReport rc = check_delaunay(loaded.mesh, rounded, options.boundary);
-    output_delaunay = rc.is_delaunay;
+    output_delaunay = rc.is_delaunay && rounded_merged == 0;
     rounded_failures = rc.nld_interior_edges +
                        (options.boundary == BoundaryMode::split ? rc.obtuse_boundary_edges : 0);
   }
@@ -246,10 +250,18 @@ int run_make(const MakeArgs& args) {
     return kExitNotConverged;
   }
   if (!output_delaunay) {
+    std::vector<std::string> what;
+    if (rounded_merged > 0)
+      what.push_back(
+          fmt::format("merged {} vertices with others (readers weld them, so the file "
+                      "holds a different mesh)",
+                      rounded_merged));
+    if (rounded_failures > 0)
+      what.push_back(fmt::format("made {} edges not locally Delaunay", rounded_failures));
     print_error(fmt::format(
-        "the algorithm converged, but rounding to STL's float coordinates made {} edges of {} "
-        "not locally Delaunay; write .obj, .off or .ply for an exact Delaunay mesh",
-        rounded_failures, output.string()));
+        "the algorithm converged, but in {} rounding to STL's float coordinates {}; write .obj, "
+        ".off or .ply for an exact Delaunay mesh",
+        output.string(), fmt::join(what, " and ")));
     return kExitNotConverged;
   }
   if (!args.quiet) {
@@ -343,12 +355,15 @@ Command add_make_command(CLI::App& parent) {
   app->footer(
       "Progress (one line per pass, once the run takes over a second) and a summary go to "
       "stderr.\n"
-      "Exit status: 0 converged (the output is a Delaunay mesh); 1 internal error or the output "
+      "Exit status: 0 converged (the output is a Delaunay mesh; with --boundary keep, every "
+      "interior edge is locally Delaunay: check it with 'check --boundary keep'); 1 internal error "
+      "or the output "
       "could not be written; 2 bad input or usage, nothing written (unreadable or malformed "
       "input, non-manifold mesh, unknown extension, output == input, missing output folder); 3 "
       "the output is not a Delaunay mesh: not converged within the limits, an edge too short "
       "for double precision to place its split point (status split_not_representable), or "
-      "(.stl output) rounding to float broke it; the output and statistics are still written.");
+      "(.stl output) rounding to float broke it or merged vertices; the output and statistics are "
+      "still written.");
   return {app, [args] { return run_guarded([&] { return run_make(*args); }); }};
 }
 

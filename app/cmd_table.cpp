@@ -48,14 +48,15 @@ std::string csv_row(const std::string& name, const MakeDelaunayReport& r, double
                     const std::optional<DistanceReport>& error) {
   const AngleStats& b = r.angles_before;
   const AngleStats& a = r.angles_after;
-  return fmt::format("{},{},{},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},"
-                     "{:.3f},{:.3f},{},{:.4f},{},{}\n",
-                     name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
-                     r.refined.exposed3, r.refined.exposed4, r.refined.exposed2, r.refined.boundary,
-                     r.refined.feature, b.min_deg, a.min_deg, b.max_deg, a.max_deg, b.pct_below_30,
-                     a.pct_below_30, b.pct_above_120, a.pct_above_120, r.vertices_added, seconds,
-                     error ? fmt::format("{:.5f}", error->hausdorff_pct) : std::string(),
-                     r.converged() ? "true" : "false");
+  return fmt::format(
+      "{},{},{},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},"
+      "{:.3f},{:.3f},{},{},{},{}\n",
+      name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes, r.refined.exposed3,
+      r.refined.exposed4, r.refined.exposed2, r.refined.boundary, r.refined.feature, b.min_deg,
+      a.min_deg, b.max_deg, a.max_deg, b.pct_below_30, a.pct_below_30, b.pct_above_120,
+      a.pct_above_120, r.vertices_added, format_seconds(seconds),
+      error ? fmt::format("{:.5f}", error->hausdorff_pct) : std::string(),
+      r.converged() ? "true" : "false");
 }
 
 int run_table(const TableArgs& args) {

@@ -96,6 +96,22 @@ LoadedMesh load_mesh(const fs::path& path) {
   }
   result.positions = Positions(std::move(read.mesh.positions));
   result.seconds_build = build_clock.seconds();
+  // Kept, with their indices, so that per-vertex data still lines up; worth
+  // saying, since they change the Euler characteristic and any vertex count.
+  std::size_t isolated = 0;
+  std::uint32_t first = 0;
+  for (std::uint32_t v = 0; v < result.mesh.num_vertices(); ++v) {
+    if (!result.mesh.is_isolated(Vertex(v))) continue;
+    if (isolated++ == 0) first = v;
+  }
+  if (isolated > 0) {
+    std::string w = fmt::format(
+        "{}: {} vertices that no face uses (the first: vertex {}, counting from 0) are kept "
+        "with their indices and left alone",
+        path.string(), isolated, first);
+    print_warnings({w});
+    result.warnings.push_back(std::move(w));
+  }
   return result;
 }
 

@@ -36,8 +36,9 @@ int run(int argc, char** argv) {
       "Run 'delmesh COMMAND --help' for the options of a command.\n"
       "Exit status: 0 success; 1 internal or write error (check: not a Delaunay mesh);\n"
       "2 bad input or usage (nothing is written); 3 did not converge: make's output (still\n"
-      "written) is not a Delaunay mesh (not converged within the limits, or broken by STL float\n"
-      "rounding); also idt, and table when no mesh was skipped.");
+      "written) is not a Delaunay mesh (not converged within the limits, an edge too short for\n"
+      "double precision to place its split point, or broken by STL float rounding); also idt,\n"
+      "and table when no mesh was skipped.");
 
   const std::array<Command, 9> commands = {add_make_command(app),     add_check_command(app),
                                            add_convert_command(app),  add_generate_command(app),

@@ -8,6 +8,13 @@
 #include "delmesh/generate/generate.h"
 
 namespace delmesh::cli {
+
+// Three significant digits: two fixed decimals printed 0.00 for every mesh
+// below 5 ms (most of the corpus).
+std::string format_seconds(double seconds) {
+  return seconds >= 100 ? fmt::format("{:.0f}", seconds) : fmt::format("{:.3g}", seconds);
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -101,16 +108,6 @@ std::string table_header() {
          "Error |\n"
          "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 }
-
-namespace {
-
-// Three significant digits: two fixed decimals printed 0.00 for every mesh
-// below 5 ms (most of the corpus).
-std::string format_seconds(double seconds) {
-  return seconds >= 100 ? fmt::format("{:.0f}", seconds) : fmt::format("{:.3g}", seconds);
-}
-
-}  // namespace
 
 // #3/2-exp counts 3- and 4-exposed repairs, then 2-exposed ones, as Table 1.
 std::string table_row(const std::string& name, const MakeDelaunayReport& r, double seconds,

@@ -48,6 +48,9 @@ std::string surface_summary(const SurfaceQualityReport& input, const SurfaceQual
 
 /// Markdown header (two lines) and one row in the columns of Table 1.
 std::string table_header();
+// Seconds in the tables (md and csv): three significant digits.
+std::string format_seconds(double seconds);
+
 std::string table_row(const std::string& name, const MakeDelaunayReport& r, double seconds,
                       const std::optional<DistanceReport>& error);
 

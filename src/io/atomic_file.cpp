@@ -94,8 +94,18 @@ private:
 
 void write_file_atomically(const std::filesystem::path& path,
                            const std::function<void(std::ostream&)>& write) {
+  namespace fs = std::filesystem;
   if (path.filename().empty()) throw IoError(fmt::format("{}: not a file name", path.string()));
-  TemporaryFile temp(temporary_path_for(path));
+  // Write where a symbolic link points, as writing through it would, rather
+  // than replace the link; and keep an existing file's permissions.
+  std::error_code ec;
+  fs::path target = path;
+  if (fs::is_symlink(fs::symlink_status(path, ec))) {
+    const fs::path resolved = fs::weakly_canonical(path, ec);
+    if (!ec && !resolved.filename().empty()) target = resolved;
+  }
+  const fs::file_status existing = fs::status(target, ec);
+  TemporaryFile temp(temporary_path_for(target));
   {
     std::ofstream stream(temp.path(), std::ios::binary | std::ios::trunc);
     if (!stream) {
@@ -116,8 +126,9 @@ void write_file_atomically(const std::filesystem::path& path,
                                 std::strerror(error)));
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(temp.path(), path, ec);
+  if (fs::is_regular_file(existing)) fs::permissions(temp.path(), existing.permissions(), ec);
+  ec.clear();
+  fs::rename(temp.path(), target, ec);
   if (ec) {
     throw IoError(fmt::format("{}: cannot rename the temporary file onto it: {}", path.string(),
                               ec.message()));

@@ -324,4 +324,7 @@ std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> po
 std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> positions,
                                    FaceList triangles);
 
+// stl_welded_vertices among the vertices marked in `used` (one per vertex).
+StlWelds stl_welds(std::span<const Vec3> positions, const std::vector<char>& used);
+
 }  // namespace delmesh::io_detail

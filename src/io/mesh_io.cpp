@@ -261,6 +261,14 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path, const Hal
   return warnings;
 }
 
+StlWelds stl_welded_vertices(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
+  check_indices(positions, triangles);
+  std::vector<char> used(positions.size(), 0);
+  for (const Triangle& t : triangles)
+    for (const std::uint32_t v : t) used[v] = 1;
+  return io_detail::stl_welds(positions, used);
+}
+
 std::string write_mesh_to_memory(MeshFormat format, std::span<const Vec3> positions,
                                  std::span<const Triangle> triangles,
                                  const WriteOptions& options) {

@@ -274,23 +274,8 @@ ReadResult read_stl(std::string_view data, const std::string& name) {
                                      binary_hint));
 }
 
-namespace {
-
-// STL has no vertex list: unreferenced vertices are lost, and a reader welds
-// corners with bit-identical coordinates (ours does), so distinct vertices at
-// one float point come back as one, and the mesh may no longer be manifold.
-// O(V log V), for STL only.
-std::vector<std::string> vertex_list_warnings(std::span<const Vec3> positions,
-                                              FaceList triangles) {
-  std::vector<std::string> warnings;
-  std::vector<char> used(positions.size(), 0);
-  for (std::size_t i = 0; i < triangles.size(); ++i)
-    for (const std::uint32_t v : triangles[i]) used[v] = 1;
-  if (const auto unused = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
-      unused > 0) {
-    warnings.push_back(fmt::format(
-        "STL has no vertex list: {} unreferenced vertices are not written", unused));
-  }
+// The welds of stl_welded_vertices, among the vertices marked in `used`.
+StlWelds stl_welds(std::span<const Vec3> positions, const std::vector<char>& used) {
   struct Corner {
     std::array<std::uint32_t, 3> bits;
     std::uint32_t vertex;
@@ -306,15 +291,36 @@ std::vector<std::string> vertex_list_warnings(std::span<const Vec3> positions,
   std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {
     return a.bits != b.bits ? a.bits < b.bits : a.vertex < b.vertex;
   });
-  std::size_t merged = 0;
-  std::uint32_t first = 0, second = 0;
+  StlWelds w;
   for (std::size_t i = 1; i < corners.size(); ++i) {
     if (corners[i].bits != corners[i - 1].bits) continue;
-    if (merged++ == 0) {
-      first = corners[i - 1].vertex;
-      second = corners[i].vertex;
+    if (w.merged++ == 0) {
+      w.first = corners[i - 1].vertex;
+      w.second = corners[i].vertex;
     }
   }
+  return w;
+}
+
+namespace {
+
+// STL has no vertex list: unreferenced vertices are lost, and a reader welds
+// corners with bit-identical coordinates (ours does), so distinct vertices at
+// one float point come back as one, and the mesh may no longer be manifold.
+// O(V log V), for STL only.
+std::vector<std::string> vertex_list_warnings(std::span<const Vec3> positions, FaceList triangles) {
+  std::vector<std::string> warnings;
+  std::vector<char> used(positions.size(), 0);
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    for (const std::uint32_t v : triangles[i]) used[v] = 1;
+  if (const auto unused = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
+      unused > 0) {
+    warnings.push_back(
+        fmt::format("STL has no vertex list: {} unreferenced vertices are not written", unused));
+  }
+  const StlWelds welds = stl_welds(positions, used);
+  const std::size_t merged = welds.merged;
+  const std::uint32_t first = welds.first, second = welds.second;
   if (merged == 0) return warnings;
   warnings.push_back(fmt::format("STL has no vertex list and readers weld corners at the same point: {} "
                      "vertices will merge with another when this file is read back (e.g. "

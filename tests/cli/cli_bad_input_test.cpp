@@ -132,6 +132,8 @@ TEST_P(BadInputTest, MakeDoesWhatTheManifestSays) {
       const std::size_t isolated = name == "isolated_vertices.obj" ? 3 : 0;
       EXPECT_EQ(j["input"]["isolated_vertices"], isolated);
       EXPECT_EQ(j["output"]["isolated_vertices"], isolated) << "isolated vertices are kept";
+      // ... and said so (MANIFEST.md: "warning, or drop them").
+      EXPECT_EQ(contains_ci(r.err, "3 vertices that no face uses"), isolated > 0) << r.describe();
       if (name == "unwelded_seam_duplicate_vertices.obj") {
         const RunResult c = run_delmesh({"check", "--json", out.string()});
         EXPECT_GT(parse_json(c.out)["boundary_edges"].get<int>(), 0) << "the crack is open";

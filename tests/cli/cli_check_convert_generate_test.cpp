@@ -1,5 +1,6 @@
 // delmesh check, convert and generate.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -191,6 +192,31 @@ TEST_F(cli_generate, WarnsExactlyForTheOptionsAFamilyIgnores) {
       run_delmesh({"generate", "tetrahedron", "--json", "-o", tmp("t.obj").string()});
   EXPECT_EQ(j.exit_code, 0) << j.describe();
   EXPECT_TRUE(contains_ci(j.err, "--json has no effect without --list")) << j.describe();
+}
+
+// --faces is a target: one far from what the family can make gets a warning
+// that names the count written, one it meets within a tenth gets none.
+TEST_F(cli_generate, WarnsWhenTheFaceTargetIsOutOfReach) {
+  for (const auto& family : listed_families()) {
+    if (family == "tetrahedron") continue;  // ignores --faces (test above)
+    SCOPED_TRACE(family);
+    const fs::path out = tmp(family + ".obj");
+    const RunResult tiny = run_delmesh({"generate", family, "--faces", "1", "-o", out.string()});
+    ASSERT_EQ(tiny.exit_code, 0) << tiny.describe();
+    const std::size_t faces = read_mesh(out).mesh.triangles.size();
+    ASSERT_GT(faces, 1u);
+    EXPECT_TRUE(contains_ci(tiny.err, "nearest mesh has " + std::to_string(faces) + " faces"))
+        << tiny.describe();
+    const RunResult fine = run_delmesh({"generate", family, "--faces", "2000", "-o", out.string()});
+    ASSERT_EQ(fine.exit_code, 0) << fine.describe();
+    const auto got = static_cast<double>(read_mesh(out).mesh.triangles.size());
+    EXPECT_EQ(contains_ci(fine.err, "nearest mesh"), std::abs(got - 2000) > 200) << fine.describe();
+  }
+  // --list writes nothing, and says so when given an output.
+  const RunResult l = run_delmesh({"generate", "--list", "-o", tmp("l.obj").string()});
+  EXPECT_EQ(l.exit_code, 0) << l.describe();
+  EXPECT_TRUE(contains_ci(l.err, "writes nothing")) << l.describe();
+  EXPECT_FALSE(fs::exists(tmp("l.obj")));
 }
 
 TEST_F(cli_generate, UnknownFamilyExits2) {

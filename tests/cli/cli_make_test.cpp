@@ -205,6 +205,32 @@ TEST_F(cli_make, StlOutputWarnsAndVerifiesTheRoundedMesh) {
   EXPECT_TRUE(fs::exists(out));
 }
 
+// Two vertices a float apart: a Delaunay mesh in double, but its STL file,
+// read back, welds them into one (a bow-tie). make says so and exits 3.
+TEST_F(cli_make, StlOutputThatWeldsVerticesExits3) {
+  // Two tetrahedra sharing no vertex, one nudged onto the other's corner by
+  // less than a float's spacing (each is Delaunay on its own).
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+      "v 1.0000000000001 0 0\nv 2 0 0\nv 1 1 0\nv 1 0 1\n"
+      "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+      "f 5 7 6\nf 5 6 8\nf 5 8 7\nf 6 7 8\n";
+  const fs::path in = tmp("two.obj");
+  write_file(in, obj);
+  const fs::path ply = tmp("two.ply"), stl = tmp("two.stl");
+  const RunResult exact = run_delmesh({"make", in.string(), "-o", ply.string(), "-q"});
+  EXPECT_EQ(exact.exit_code, 0) << exact.describe();
+  const RunResult r = run_delmesh({"make", in.string(), "-o", stl.string(), "--stats", "-", "-q"});
+  EXPECT_EQ(r.exit_code, 3) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "merged 1 vertices")) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["converged"], true);
+  EXPECT_EQ(j["output_delaunay"], false);
+  ASSERT_TRUE(fs::exists(stl));
+  // What the message warns of: delmesh itself refuses the file.
+  EXPECT_EQ(run_delmesh({"check", stl.string()}).exit_code, 2);
+}
+
 TEST_F(cli_make, InputEqualsOutputIsRefused) {
   const fs::path in = tmp("diamond.obj");
   write_file(in, nld_diamond_obj());

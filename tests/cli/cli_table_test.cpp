@@ -1,6 +1,7 @@
 // delmesh table: one row per mesh, the keys of make --stats in JSON, and a
 // bad mesh skipped with exit 2 while the others are still reported.
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,29 @@ TEST_F(cli_table, QuietAndSecondsWithSignificantDigits) {
   ASSERT_EQ(cells.size(), 12u) << line;  // the columns of the header
   const double seconds = std::stod(cells[10]);
   EXPECT_GT(seconds, 0.0) << line;
+  // The same in CSV (the 20th column), which once printed 4 fixed decimals.
+  const RunResult csv =
+      run_delmesh({"table", a.string(), "--no-error", "--quiet", "--format", "csv"});
+  ASSERT_EQ(csv.exit_code, 0) << csv.describe();
+  const std::size_t crow = csv.out.find("slab.off,");
+  ASSERT_NE(crow, std::string::npos) << csv.out;
+  std::string cline = csv.out.substr(crow, csv.out.find('\n', crow) - crow);
+  std::vector<std::string> fields;
+  for (std::size_t p = 0, q;; p = q + 1) {
+    q = cline.find(',', p);
+    fields.push_back(cline.substr(p, q == std::string::npos ? q : q - p));
+    if (q == std::string::npos) break;
+  }
+  ASSERT_EQ(fields.size(), 22u) << cline;
+  EXPECT_GT(std::stod(fields[19]), 0.0) << cline;
+  // Significant digits: those from the first nonzero one, before any exponent.
+  const std::string mantissa = fields[19].substr(0, fields[19].find_first_of("eE"));
+  const std::size_t lead = mantissa.find_first_of("123456789");
+  ASSERT_NE(lead, std::string::npos) << cline;
+  EXPECT_LE(std::count_if(mantissa.begin() + static_cast<long>(lead), mantissa.end(),
+                          [](char c) { return c >= '0' && c <= '9'; }),
+            3)
+      << cline;
   const RunResult loud = run_delmesh({"table", a.string(), "--no-error"});
   EXPECT_TRUE(contains_ci(loud.err, "[1/1] slab.off")) << loud.describe();
   const RunResult both = run_delmesh({"table", a.string(), "--no-error", "--measure-error"});

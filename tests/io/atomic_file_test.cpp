@@ -80,6 +80,33 @@ TEST(AtomicFile, MissingFolderIsIoErrorNamingThePath) {
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 
+// Replacing a file keeps its permissions; a link is written through, not
+// replaced, and the temporary file goes beside the file it points to.
+TEST(AtomicFile, KeepsPermissionsAndFollowsSymlinks) {
+  namespace fs = std::filesystem;
+  io_test::TempDir dir;
+  const auto path = dir.path() / "private.obj";
+  write_file_atomically(path, std::string_view("old"));
+  fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  write_file_atomically(path, std::string_view("new"));
+  EXPECT_EQ(slurp(path), "new");
+  EXPECT_EQ(fs::status(path).permissions(),
+            fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+
+  fs::create_directory(dir.path() / "real");
+  const auto real = dir.path() / "real" / "mesh.obj";
+  write_file_atomically(real, std::string_view("first"));
+  const auto link = dir.path() / "link.obj";
+  fs::create_symlink(fs::path("real") / "mesh.obj", link);
+  write_file_atomically(link, std::string_view("second"));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_EQ(slurp(real), "second");
+  std::vector<std::string> in_real;
+  for (const auto& e : fs::directory_iterator(dir.path() / "real"))
+    in_real.push_back(e.path().filename().string());
+  EXPECT_EQ(in_real, std::vector<std::string>{"mesh.obj"});
+}
+
 TEST(AtomicFile, TargetIsAFolderIsIoError) {
   io_test::TempDir dir;
   std::filesystem::create_directory(dir.path() / "sub");

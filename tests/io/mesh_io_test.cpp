@@ -131,11 +131,30 @@ TEST(StlRoundTrip, WarnsWhenVerticesWouldMerge) {
                                      "back (e.g. vertices 0 and 4"))
       << ::testing::PrintToString(warnings);
 
+  // stl_welded_vertices counts what the reader welded, with the same example.
+  const StlWelds welds = stl_welded_vertices(mesh.positions, mesh.triangles);
+  EXPECT_EQ(welds.merged, 6 - back.mesh.positions.size());
+  EXPECT_EQ(welds.first, 0u);
+  EXPECT_EQ(welds.second, 4u);
+
   // Distinct float points: no such warning.
   const IndexedMesh apart =
       tetrahedron({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
   EXPECT_FALSE(any_contains(write_mesh(dir.path() / "apart.stl", apart.positions, apart.triangles),
                             "will merge"));
+  EXPECT_EQ(stl_welded_vertices(apart.positions, apart.triangles).merged, 0u);
+  // -0 and +0 differ in float bits, and the reader keeps them apart.
+  IndexedMesh zeros = tetrahedron({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
+  zeros.positions.emplace_back(-0.0, 0, 0);
+  zeros.triangles[0] = {4, 1, 2};
+  EXPECT_EQ(stl_welded_vertices(zeros.positions, zeros.triangles).merged, 0u);
+  const std::string zero_bytes =
+      write_mesh_to_memory(MeshFormat::stl, zeros.positions, zeros.triangles);
+  EXPECT_EQ(read_mesh_from_memory(zero_bytes, MeshFormat::stl, "zeros.stl").mesh.positions.size(),
+            5u);
+  // An index out of range is an input error, not a crash.
+  EXPECT_THROW((void)stl_welded_vertices(apart.positions, std::vector<Triangle>{{0, 1, 9}}),
+               InputError);
 }
 
 TEST(StlRoundTrip, FloatExactAndWelded) {

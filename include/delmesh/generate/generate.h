@@ -110,9 +110,10 @@ std::vector<Family> all_families();
 /// `generate(Family::torus_knot, {.seed = 7, .noise = 0.0})`.
 struct GenerateOptions {
   std::uint64_t seed = 1;  ///< random seed
-  /// Resolution: number of segments along the main direction; 0 = family default.
+  /// First resolution (per family, see the table); 0 = family default.
   int resolution = 0;
-  /// Second resolution (around the tube / ring count); 0 = family default.
+  /// Second resolution (torus-knot, cylinder, bumpy-torus: see the table);
+  /// 0 = family default.
   int resolution2 = 0;
   /// Random perturbation amplitude relative to the feature size (the family's
   /// reference length, see the table); < 0 = family default. At most 1.

@@ -15,8 +15,11 @@ namespace delmesh {
 /// temporary file `.<name>.tmp-<pid>-<random>` in the same folder as `path`;
 /// when `write` returns and every byte reached the file, the temporary file is
 /// closed and renamed onto `path` (replacing any existing file, which is
-/// otherwise left untouched). The data is not fsynced: this protects against
-/// the program failing half way, not against power loss.
+/// otherwise left untouched). An existing file's permission bits are kept. If
+/// `path` is a symbolic link, the file it points to is the one replaced (the
+/// temporary file goes beside it), and the link stays. The data is not
+/// fsynced: this protects against the program failing half way, not against
+/// power loss.
 ///
 /// On any failure, including an exception thrown by `write` (which is
 /// rethrown as is), the temporary file is removed and `path` is unchanged.

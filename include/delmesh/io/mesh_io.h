@@ -4,6 +4,7 @@
 /// big endian) and STL (ascii and binary). The format comes from the file
 /// extension, case-insensitive.
 
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -89,6 +90,19 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path,
 std::vector<std::string> write_mesh(const std::filesystem::path& path, const HalfedgeMesh& mesh,
                                     std::span<const Vec3> positions,
                                     const WriteOptions& options = {});
+
+/// How many vertices of a mesh written as STL come back merged into another:
+/// STL has no vertex list, and readers (ours included) weld corners whose
+/// float coordinates are bit-identical, so distinct vertices that round to
+/// one float point become one (the mesh read back may not be manifold).
+/// Only vertices that some face uses count. O(V log V).
+/// \throws InputError if a triangle uses a vertex index out of range.
+struct StlWelds {
+  std::size_t merged = 0;    ///< vertices welded into an earlier one
+  std::uint32_t first = 0;   ///< an example pair, if merged > 0:
+  std::uint32_t second = 0;  ///< first < second, at one float point
+};
+StlWelds stl_welded_vertices(std::span<const Vec3> positions, std::span<const Triangle> triangles);
 
 /// Serializes to memory (what write_mesh writes to the file).
 /// \throws InputError as write_mesh does.

@@ -61,8 +61,11 @@ class ProgressPrinter {
 
   void on_pass(const PassProgress& p) {
     if (!enabled_) return;
-    std::string line = fmt::format("pass {}: {} swaps, {} refinements, {} vertices, {:.2f} s",
-                                   p.pass, p.swaps, p.refinements, p.vertices, p.seconds);
+    std::string line = p.done
+                           ? fmt::format("pass {}: {} swaps, {} refinements, {} vertices, {:.2f} s",
+                                         p.pass, p.swaps, p.refinements, p.vertices, p.seconds)
+                           : fmt::format("pass {} (running): {} swaps so far, {:.2f} s", p.pass,
+                                         p.swaps, p.seconds);
     if (!live_ && clock_.seconds() > kProgressDelaySeconds) {
       live_ = true;
       for (const auto& held : held_) std::cerr << held << '\n';
@@ -353,8 +356,8 @@ Command add_make_command(CLI::App& parent) {
                 "demo; on stderr when --stats -); its Seconds are the algorithm's "
                 "(seconds.delaunay), as in 'delmesh table'");
   app->footer(
-      "Progress (one line per pass, once the run takes over a second) and a summary go to "
-      "stderr.\n"
+      "Progress (one line per pass, and one a second inside a long pass, once the run takes "
+      "over a second) and a summary go to stderr.\n"
       "Exit status: 0 converged (the output is a Delaunay mesh; with --boundary keep, every "
       "interior edge is locally Delaunay: check it with 'check --boundary keep'); 1 internal error "
       "or the output "

@@ -92,7 +92,9 @@ LoadedMesh load_mesh(const fs::path& path) {
   try {
     result.mesh = HalfedgeMesh::from_triangles(read.mesh.positions.size(), read.mesh.triangles);
   } catch (const TopologyError& e) {
-    throw TopologyError(fmt::format("{}: {}", path.string(), e.what()));
+    // The library counts from 0; OBJ's own indices start at 1.
+    throw TopologyError(fmt::format("{}: {} (faces and vertices numbered from 0, in file order)",
+                                    path.string(), e.what()));
   }
   result.positions = Positions(std::move(read.mesh.positions));
   result.seconds_build = build_clock.seconds();

@@ -148,6 +148,24 @@ private:
   }
   void prepare_parts(std::uint64_t mult, const std::vector<std::uint32_t>& mixed);
   std::size_t parallel_swaps();
+  // During a long pass: on_pass with done = false, at most once per
+  // progress_interval (from the calling thread only), `swaps` so far.
+  void report_running(std::size_t swaps) {
+    const auto now = Clock::now();
+    if (!opt_.on_pass ||
+        std::chrono::duration<double>(now - last_report_).count() < opt_.progress_interval)
+      return;
+    last_report_ = now;
+    PassProgress p{rep_.passes,
+                   swaps,
+                   0,
+                   m_.num_vertices(),
+                   queue_.size(),
+                   rep_.area_before + area_change_,
+                   std::chrono::duration<double>(now - t_start_).count()};
+    p.done = false;
+    opt_.on_pass(p);
+  }
   void swap_part(std::uint32_t part, PartWorker& w, std::size_t budget);
   // Swaps e (swappable), adds the change of area to `area` where the passes
   // report it (on_pass), and hands the new quad's four sides to `recheck`.
@@ -278,6 +296,8 @@ private:
   std::size_t max_ops_ = 0;
   bool stuck_ = false;  // a split point was not representable
   double area_change_ = 0.0;  // sum of the area changes of all swaps
+  Clock::time_point t_start_ = Clock::now();
+  Clock::time_point last_report_ = t_start_;  // of on_pass, in or after a pass
 };
 
 Blocked Runner::blocked_reason(Edge e) const {
@@ -379,7 +399,8 @@ std::size_t Runner::parallel_swaps() {
   std::vector<PartWorker> workers(num_parts_);
   const std::size_t budget = (max_ops_ - std::min(max_ops_, ops_)) / num_parts_;
   std::atomic<std::uint32_t> next{0};
-  detail::run_on_two([&](int) {
+  std::atomic<std::size_t> done_swaps{0};  // of the parts finished, for progress
+  detail::run_on_two([&](int thread) {
     for (std::uint32_t p = next.fetch_add(1); p < num_parts_; p = next.fetch_add(1)) {
       std::size_t at = start[p];
       for (const Keyed& k : keyed)
@@ -389,6 +410,10 @@ std::size_t Runner::parallel_swaps() {
       detail::SwapQueue::sort_run(run, {scatter.data() + start[p], run.size()});
       workers[p].queue.bulk_sorted(run);
       swap_part(p, workers[p], budget);
+      done_swaps.fetch_add(workers[p].swaps, std::memory_order_relaxed);
+      // Thread 0 is the caller's (run_on_two), so on_pass stays on it; it
+      // reads only the shared counter and the report, which no part writes.
+      if (thread == 0) report_running(done_swaps.load(std::memory_order_relaxed));
     }
   });
   // The rest, in a fixed order, for the sequential queue and the refinement.
@@ -427,6 +452,7 @@ std::size_t Runner::swap_phase() {
     swap_and_recheck(e, area_change_, [this](Edge x) { consider(x); });
     ++swaps;
     ++ops_;
+    if ((swaps & 0xffff) == 0) report_running(swaps);
   }
   return swaps;
 }
@@ -563,7 +589,8 @@ std::size_t Runner::refine_phase() {
 }
 
 void Runner::run(const detail::FaceCheck& check_face) {
-  const auto t_start = Clock::now();
+  t_start_ = last_report_ = Clock::now();
+  const auto t_start = t_start_;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   rep_.max_operations = max_ops_;
   // With the room from_triangles leaves for refinement (a quarter more

@@ -14,7 +14,9 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <thread>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "delmesh/core/validate.h"
@@ -75,8 +77,11 @@ inline std::size_t unreferenced_vertices(const IndexedMesh& in) {
 struct CheckedRun {
   MeshWithPositions m;
   MakeDelaunayReport report;
-  std::vector<PassProgress> passes;
-  std::vector<long double> pass_areas;  ///< Heron area of the mesh at each on_pass
+  std::vector<PassProgress> passes;     ///< the reports at the end of each pass
+  std::vector<long double> pass_areas;  ///< Heron area of the mesh at each of them
+  /// Reports from inside a pass (done false), with the number of passes
+  /// reported done before each.
+  std::vector<std::pair<PassProgress, std::size_t>> running;
   std::size_t input_edges = 0;
 };
 
@@ -109,9 +114,15 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
   const long double area_before = heron_area(mesh, pos);
 
   auto caller = options.on_pass;
-  options.on_pass = [&run, caller](const PassProgress& p) {
-    run.passes.push_back(p);
-    run.pass_areas.push_back(heron_area(run.m.mesh, run.m.positions));
+  const std::thread::id caller_thread = std::this_thread::get_id();
+  options.on_pass = [&run, caller, caller_thread](const PassProgress& p) {
+    EXPECT_EQ(std::this_thread::get_id(), caller_thread) << "on_pass on another thread";
+    if (p.done) {
+      run.passes.push_back(p);
+      run.pass_areas.push_back(heron_area(run.m.mesh, run.m.positions));
+    } else {  // the other thread may be swapping: no look at the mesh
+      run.running.emplace_back(p, run.passes.size());
+    }
     if (caller) caller(p);
   };
   EXPECT_NO_THROW(run.report = make_delaunay(mesh, pos, options));
@@ -217,6 +228,21 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
   }
   EXPECT_EQ(swaps, r.swaps);
   EXPECT_EQ(refinements, k.total());
+  // A report inside a pass belongs to the pass under way and counts no more
+  // swaps than it ends with, nor fewer than an earlier report of it.
+  std::size_t last_swaps = 0;
+  int last_pass = 0;
+  for (const auto& [p, done_before] : run.running) {
+    EXPECT_EQ(p.pass, static_cast<int>(done_before + 1));
+    if (p.pass != last_pass) last_swaps = 0;
+    EXPECT_GE(p.swaps, last_swaps) << "pass " << p.pass;
+    if (done_before < run.passes.size()) {
+      EXPECT_LE(p.swaps, run.passes[done_before].swaps);
+    }
+    EXPECT_EQ(p.refinements, 0u);
+    last_swaps = p.swaps;
+    last_pass = p.pass;
+  }
   if (!run.passes.empty()) {
     EXPECT_EQ(run.passes.back().vertices, mesh.num_vertices());
     EXPECT_NEAR(run.passes.back().area, r.area_after, 1e-12 * r.area_after);

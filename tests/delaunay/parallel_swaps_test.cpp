@@ -91,6 +91,27 @@ TEST(ParallelSwaps, TheOutputIsTheSameOnEveryRun) {
   }
 }
 
+// Progress inside a long pass (progress_interval 0: at every chance), on
+// the calling thread, consistent with the pass's end report (run_checked).
+// On one thread a report comes every 65 536 swaps; on two, after the parts
+// the calling thread runs.
+TEST(ParallelSwaps, ReportsProgressInsideThePass) {
+  const IndexedMesh in = input({Family::planar_random, 70'000, 1});
+  for (const bool parallel : {false, true}) {
+    SCOPED_TRACE(parallel ? "two threads" : "one thread");
+    const test::CheckedRun run =
+        run_checked(in, {.parallel_swaps = parallel, .progress_interval = 0.0});
+    ASSERT_TRUE(run.report.converged());
+    ASSERT_FALSE(run.passes.empty());
+    if (!parallel) {
+      EXPECT_EQ(run.running.size(), run.passes[0].swaps >> 16) << "one per 65 536 swaps";
+    }
+    // Without on_pass nothing is reported, and the mesh is the same.
+    PlainRun plain = run_plain(in, {.parallel_swaps = parallel, .progress_interval = 0.0});
+    EXPECT_TRUE(same_mesh(plain.m, run.m));
+  }
+}
+
 TEST(ParallelSwaps, OneThreadGivesADelaunayMeshToo) {
   const auto one = run_checked(input(large_cases()[0]), {.parallel_swaps = false});
   EXPECT_TRUE(one.report.converged());

@@ -52,7 +52,8 @@ enum class SplitRule {
   shell,
 };
 
-/// Progress of one outer pass, passed to MakeDelaunayOptions::on_pass.
+/// Progress of one outer pass (or, done false, of one under way), passed to
+/// MakeDelaunayOptions::on_pass.
 struct PassProgress {
   int pass = 0;                 ///< 1-based pass number
   std::size_t swaps = 0;        ///< swaps in this pass
@@ -65,6 +66,10 @@ struct PassProgress {
   /// every swap so far (splits do not change the surface).
   double area = 0.0;
   double seconds = 0.0;         ///< wall time since the run started
+  /// false for a report from inside a pass that runs long (at most one a
+  /// second; `swaps` so far, `refinements` 0, `remaining` a snapshot), true
+  /// for the report at the end of the pass.
+  bool done = true;
 };
 
 /// Options; every field has a default, so `{.feature_threshold = 0.9}` works.
@@ -113,8 +118,14 @@ struct MakeDelaunayOptions {
   /// from that of a run with false, which does every swap in one queue.
   /// Default true.
   bool parallel_swaps = true;
-  /// Called after every pass (for progress display); may be empty.
+  /// Called after every pass, and about once a second inside a long pass
+  /// (PassProgress::done false), on the calling thread (for progress
+  /// display); may be empty.
   std::function<void(const PassProgress&)> on_pass = nullptr;
+  /// Seconds between two reports inside a long pass (PassProgress::done
+  /// false); they are looked for every 65 536 swaps and after each part of
+  /// the first pass's threads. Default 1.
+  double progress_interval = 1.0;
 };
 
 /// How a run ended.

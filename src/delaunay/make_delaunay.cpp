@@ -655,6 +655,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
     const std::size_t refinements = refine_phase();
     rep_.seconds_refine += seconds_since(t0);
     if (opt_.on_pass) {
+      last_report_ = Clock::now();
       opt_.on_pass(PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), queue_.size(),
                                 rep_.area_before + area_change_, seconds_since(t_start)});
     }

@@ -66,8 +66,9 @@ struct PassProgress {
   /// every swap so far (splits do not change the surface).
   double area = 0.0;
   double seconds = 0.0;         ///< wall time since the run started
-  /// false for a report from inside a pass that runs long (at most one a
-  /// second; `swaps` so far, `refinements` 0, `remaining` a snapshot), true
+  /// false for a report from inside a pass that runs long (at most one per
+  /// MakeDelaunayOptions::progress_interval; `swaps` so far, `refinements`
+  /// 0, `remaining` and `area` as of the caller's thread's last step), true
   /// for the report at the end of the pass.
   bool done = true;
 };

@@ -91,17 +91,19 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path, const Hal
                                     std::span<const Vec3> positions,
                                     const WriteOptions& options = {});
 
+/// What stl_welded_vertices finds.
+struct StlWelds {
+  std::size_t merged = 0;    ///< vertices welded into an earlier one
+  std::uint32_t first = 0;   ///< an example pair, if merged > 0:
+  std::uint32_t second = 0;  ///< first < second, at one float point
+};
+
 /// How many vertices of a mesh written as STL come back merged into another:
 /// STL has no vertex list, and readers (ours included) weld corners whose
 /// float coordinates are bit-identical, so distinct vertices that round to
 /// one float point become one (the mesh read back may not be manifold).
 /// Only vertices that some face uses count. O(V log V).
 /// \throws InputError if a triangle uses a vertex index out of range.
-struct StlWelds {
-  std::size_t merged = 0;    ///< vertices welded into an earlier one
-  std::uint32_t first = 0;   ///< an example pair, if merged > 0:
-  std::uint32_t second = 0;  ///< first < second, at one float point
-};
 StlWelds stl_welded_vertices(std::span<const Vec3> positions, std::span<const Triangle> triangles);
 
 /// Serializes to memory (what write_mesh writes to the file).

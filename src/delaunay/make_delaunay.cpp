@@ -150,11 +150,10 @@ private:
   std::size_t parallel_swaps();
   // During a long pass: on_pass with done = false, at most once per
   // progress_interval (from the calling thread only), `swaps` so far.
-  void report_running(std::size_t swaps) {
+  [[gnu::cold, gnu::noinline]] void report_running(std::size_t swaps) {
+    if (!opt_.on_pass) return;
     const auto now = Clock::now();
-    if (!opt_.on_pass ||
-        std::chrono::duration<double>(now - last_report_).count() < opt_.progress_interval)
-      return;
+    if (std::chrono::duration<double>(now - last_report_).count() < opt_.progress_interval) return;
     last_report_ = now;
     PassProgress p{rep_.passes,
                    swaps,

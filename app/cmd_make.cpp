@@ -174,10 +174,9 @@ int run_make(const MakeArgs& args) {
   }
   timings.delaunay = delaunay_clock.seconds();
 
-  // STL keeps only float coordinates: the rounded mesh may no longer be
-  // Delaunay, so check what was actually written.
-  // Readers weld STL corners at the same point, so two vertices that round
-  // to one float point make the file a different (often non-manifold) mesh.
+  // STL keeps only float coordinates, so check what was actually written:
+  // the rounded mesh may no longer be Delaunay, and two vertices rounded to
+  // one float point are welded by readers (often into a non-manifold mesh).
   bool output_delaunay = report.converged();
   std::size_t rounded_failures = 0, rounded_merged = 0;
   if (output_delaunay && format_from_path(output) == MeshFormat::stl) {

@@ -2,6 +2,9 @@
 
 #include "delmesh/core/growth.h"
 
+#include <algorithm>
+#include <functional>
+
 namespace delmesh {
 
 Halfedge HalfedgeMesh::prev(Halfedge h) const {
@@ -210,6 +213,183 @@ Halfedge HalfedgeMesh::split(Edge e) {
   }
   if (halfedge(b) == t) set_vertex_halfedge(b, n1);
   return h;
+}
+
+namespace {
+
+// The halfedges of a split's star around m = tip(h), h = a -> m (split()'s
+// names): faces (a, m, c), (m, b, c) above and (b, m, d), (m, a, d) below;
+// a side without faces is a boundary.
+struct SplitStar {
+  Halfedge h, t;        // a -> m, m -> a
+  Halfedge k0, h1, h2;  // m -> c, b -> c, c -> a (above)
+  Halfedge n0;          // m -> b
+  Halfedge l0, t1, t2;  // m -> d, a -> d, d -> b (below)
+  bool above = false, below = false;
+};
+
+}  // namespace
+
+bool HalfedgeMesh::can_unsplit(Halfedge h) const {
+  if (!h.is_valid() || h.idx() >= num_halfedges()) return false;
+  const Halfedge t = twin(h);
+  const bool above = !is_boundary(h), below = !is_boundary(t);
+  if (!above && !below) return false;
+  const Vertex a = tail(h), m = tip(h);
+  if (valence(m) != (above && below ? 4u : 3u)) return false;
+  // m -> b: two steps around m from m -> a, on either side.
+  Halfedge n0;
+  Vertex c, d;
+  if (above) {
+    const Halfedge k0 = next(h);
+    c = tip(k0);
+    n0 = next(twin(k0));
+    if (is_boundary(twin(k0))) return false;
+  }
+  if (below) {
+    const Halfedge l1 = next(next(t));  // d -> m
+    d = tail(l1);
+    const Halfedge n1 = prev(twin(l1));  // b -> m, in (b, m, d)
+    if (is_boundary(twin(l1))) return false;
+    if (above && twin(n1) != n0) return false;
+    n0 = twin(n1);
+  }
+  const Vertex b = tip(n0);
+  if (b == a || find_halfedge(a, b).is_valid()) return false;
+  if (above && below && c == d) return false;
+  // On the boundary, [m, b] is the other boundary edge.
+  if (!above && !is_boundary(n0)) return false;
+  if (!below && !is_boundary(twin(n0))) return false;
+  return true;
+}
+
+HalfedgeMesh::Moves HalfedgeMesh::unsplit(Halfedge h) {
+  DELMESH_ASSERT(can_unsplit(h));
+  SplitStar s;
+  s.h = h;
+  s.t = twin(h);
+  s.above = !is_boundary(s.h);
+  s.below = !is_boundary(s.t);
+  const Vertex m = tip(h);
+  if (s.above) {
+    s.k0 = next(h);
+    s.h2 = next(s.k0);
+    s.n0 = next(twin(s.k0));
+    s.h1 = next(s.n0);
+  }
+  if (s.below) {
+    s.t1 = next(s.t);
+    const Halfedge l1 = next(s.t1);
+    s.l0 = twin(l1);
+    s.t2 = next(s.l0);
+    if (!s.above) s.n0 = twin(next(s.t2));
+  }
+  const Halfedge n1 = twin(s.n0);
+  const Vertex b = tip(s.n0);
+  // Boundary neighbours before anything changes.
+  const Halfedge before_n1 = s.above && !s.below ? prev(n1) : Halfedge();
+  const Halfedge after_n0 = !s.above ? next(s.n0) : Halfedge();
+
+  set_tip(h, b);  // h: a -> b; t: b -> a
+  if (s.above) {
+    const Face f0 = face(h);
+    set_next(h, s.h1);
+    set_next(s.h1, s.h2);
+    set_next(s.h2, h);
+    set_face(s.h1, f0);
+    set_face_halfedge(f0, h);
+    if (halfedge(tip(s.k0)) == twin(s.k0)) set_vertex_halfedge(tip(s.k0), s.h2);
+  } else {
+    set_next(h, after_n0);
+  }
+  if (s.below) {
+    const Face f1 = face(s.t);
+    set_next(s.t, s.t1);
+    set_next(s.t1, s.t2);
+    set_next(s.t2, s.t);
+    set_face(s.t2, f1);
+    set_face_halfedge(f1, s.t);
+    if (halfedge(tip(s.l0)) == twin(s.l0)) set_vertex_halfedge(tip(s.l0), s.t2);
+  } else {
+    set_next(before_n1, s.t);
+  }
+  if (halfedge(b) == n1) set_vertex_halfedge(b, s.t);
+
+  // The removed elements, now unreferenced; each is replaced by the last.
+  Moves moves;
+  std::array<std::uint32_t, 3> edges{};
+  std::size_t ne = 0;
+  edges[ne++] = edge(s.n0).idx();
+  if (s.above) edges[ne++] = edge(s.k0).idx();
+  if (s.below) edges[ne++] = edge(s.l0).idx();
+  std::array<std::uint32_t, 2> faces{};
+  std::size_t nf = 0;
+  if (s.above) faces[nf++] = face(twin(s.k0)).idx();
+  if (s.below) faces[nf++] = face(s.l0).idx();
+  std::sort(edges.begin(), edges.begin() + ne, std::greater<>());
+  std::sort(faces.begin(), faces.begin() + nf, std::greater<>());
+  for (std::size_t i = 0; i < ne; ++i) {
+    const auto last = static_cast<std::uint32_t>(num_edges() - 1);
+    if (edges[i] != last) {
+      move_edge(last, edges[i]);
+      moves.edges[moves.num_edge_moves++] = {last, edges[i]};
+    }
+    link_.resize(link_.size() - 2);
+    face_.resize(face_.size() - 2);
+  }
+  for (std::size_t i = 0; i < nf; ++i) {
+    const auto last = static_cast<std::uint32_t>(num_faces() - 1);
+    if (faces[i] != last) {
+      move_face(last, faces[i]);
+      moves.faces[moves.num_face_moves++] = {last, faces[i]};
+    }
+    face_halfedge_.pop_back();
+  }
+  const auto last = static_cast<std::uint32_t>(num_vertices() - 1);
+  if (m.idx() != last) {
+    move_vertex(last, m.idx());
+    moves.vertices[moves.num_vertex_moves++] = {last, m.idx()};
+  }
+  vertex_halfedge_.pop_back();
+  return moves;
+}
+
+void HalfedgeMesh::move_edge(std::uint32_t from, std::uint32_t to) {
+  // Who points at the two halfedges, found before anything moves.
+  std::array<Halfedge, 2> before{};
+  for (int i = 0; i < 2; ++i) before[i] = prev(Halfedge(2 * from + i));
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    const Halfedge o(2 * from + i), n(2 * to + i);
+    link_[n.idx()] = link_[o.idx()];
+    face_[n.idx()] = face_[o.idx()];
+  }
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    const Halfedge o(2 * from + i), n(2 * to + i);
+    // The predecessor may be the edge's other halfedge (a dangling edge).
+    Halfedge p = before[i];
+    if (edge(p).idx() == from) p = Halfedge(2 * to + (p.idx() & 1u));
+    set_next(p, n);
+    const Vertex v = tail(n);
+    if (halfedge(v) == o) set_vertex_halfedge(v, n);
+    if (!is_boundary(n) && halfedge(face(n)) == o) set_face_halfedge(face(n), n);
+  }
+}
+
+void HalfedgeMesh::move_face(std::uint32_t from, std::uint32_t to) {
+  face_halfedge_[to] = face_halfedge_[from];
+  Halfedge g = halfedge(Face(to));
+  for (int k = 0; k < 3; ++k, g = next(g)) set_face(g, Face(to));
+}
+
+void HalfedgeMesh::move_vertex(std::uint32_t from, std::uint32_t to) {
+  vertex_halfedge_[to] = vertex_halfedge_[from];
+  const Halfedge start = halfedge(Vertex(to));
+  if (!start.is_valid()) return;
+  Halfedge g = start;
+  do {
+    set_tip(twin(g), Vertex(to));
+    g = rotate_cw(g);
+  } while (g != start);
 }
 
 HalfedgeMesh::HalfedgeMesh(const HalfedgeMesh& other) { *this = other; }

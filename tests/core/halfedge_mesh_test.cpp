@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "delmesh/core/growth.h"
 #include "delmesh/core/validate.h"
+#include "delmesh/generate/generate.h"
 #include "support/fixtures.h"
 #include "support/mesh_checks.h"
 
@@ -128,6 +130,175 @@ TEST(HalfedgeMesh, RandomFlipsAndSplitsKeepInvariants) {
     }
     EXPECT_EQ(test::topology(m.mesh), topo);
   }
+}
+
+// The faces as sorted vertex triples, each rotated to start at its smallest
+// index: the surface, independent of face order.
+std::vector<std::array<std::uint32_t, 3>> face_set(const HalfedgeMesh& m) {
+  std::vector<std::array<std::uint32_t, 3>> out;
+  for (const Triangle& t : m.triangles()) {
+    std::array<std::uint32_t, 3> r{t[0], t[1], t[2]};
+    std::rotate(r.begin(), std::min_element(r.begin(), r.end()), r.end());
+    out.push_back(r);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(HalfedgeMesh, UnsplitUndoesEverySplit) {
+  for (const auto& in : suite()) {
+    auto m = build(in);
+    const auto before = face_set(m.mesh);
+    const std::size_t n = m.mesh.num_edges();
+    for (std::uint32_t e = 0; e < n; ++e) {
+      const Halfedge r = m.mesh.split(Edge(e));
+      ASSERT_TRUE(m.mesh.can_unsplit(r)) << "edge " << e;
+      // The split's own elements are last: nothing moves.
+      const HalfedgeMesh::Moves mv = m.mesh.unsplit(r);
+      ASSERT_EQ(validation_problems(m.mesh), "") << "after unsplitting edge " << e;
+      EXPECT_EQ(mv.num_vertex_moves + mv.num_edge_moves + mv.num_face_moves, 0);
+      EXPECT_EQ(m.mesh.num_edges(), n);
+      EXPECT_EQ(face_set(m.mesh), before);
+    }
+  }
+}
+
+// Tags per vertex, edge and face that must follow unsplit()'s moves.
+struct Tags {
+  std::vector<std::uint32_t> v, e, f;
+  std::uint32_t next = 0;
+  void grow(const HalfedgeMesh& m) {
+    while (v.size() < m.num_vertices()) v.push_back(next++);
+    while (e.size() < m.num_edges()) e.push_back(next++);
+    while (f.size() < m.num_faces()) f.push_back(next++);
+  }
+  void follow(const HalfedgeMesh& m, const HalfedgeMesh::Moves& mv) {
+    apply_moves(v, mv.vertices, mv.num_vertex_moves, m.num_vertices());
+    apply_moves(e, mv.edges, mv.num_edge_moves, m.num_edges());
+    apply_moves(f, mv.faces, mv.num_face_moves, m.num_faces());
+  }
+};
+
+// Unsplits h, checks the mesh and that the kept edge and its tail keep their
+// tags (through the moves) and that no tag is lost or doubled.
+void unsplit_checked(HalfedgeMesh& m, Halfedge h, Tags& tags) {
+  const std::uint32_t a_tag = tags.v[m.tail(h).idx()];
+  const std::uint32_t e_tag = tags.e[HalfedgeMesh::edge(h).idx()];
+  std::uint32_t kept = HalfedgeMesh::edge(h).idx();
+  const HalfedgeMesh::Moves mv = m.unsplit(h);
+  ASSERT_EQ(validation_problems(m), "");
+  tags.follow(m, mv);
+  for (std::size_t i = 0; i < mv.num_edge_moves; ++i)
+    if (mv.edges[i].from == kept) kept = mv.edges[i].to;  // the kept edge was last
+  EXPECT_EQ(tags.e[kept], e_tag);
+  const Halfedge k = HalfedgeMesh::halfedge(Edge(kept), static_cast<int>(h.idx() & 1u));
+  EXPECT_EQ(tags.v[m.tail(k).idx()], a_tag);
+  for (const auto* t : {&tags.v, &tags.e, &tags.f}) {
+    std::vector<std::uint32_t> all(*t);
+    std::sort(all.begin(), all.end());
+    EXPECT_EQ(std::adjacent_find(all.begin(), all.end()), all.end()) << "a tag twice";
+  }
+}
+
+TEST(HalfedgeMesh, UnsplitOutOfOrderMovesTheLastElements) {
+  std::mt19937 rng(11);
+  for (const Family family : {Family::noisy_sphere, Family::hemisphere, Family::bumpy_torus}) {
+    const IndexedMesh in = generate(family, {.seed = 3, .target_faces = 600});
+    auto m = build(in);
+    const auto topo = test::topology(m.mesh);
+    const auto before = face_set(m.mesh);
+    const std::size_t nv = m.mesh.num_vertices(), ne = m.mesh.num_edges();
+    Tags tags;
+    tags.grow(m.mesh);
+    // Splits of edges whose faces no earlier split touched, so every new
+    // vertex keeps a split's star; then unsplits in random order, each
+    // moving the last elements into the holes it leaves.
+    std::vector<bool> touched(m.mesh.num_faces(), false);
+    std::size_t made = 0;
+    for (int k = 0; k < 400 && made < 40; ++k) {
+      const Edge e(static_cast<std::uint32_t>(rng() % ne));
+      const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+      bool free = true;
+      for (const Halfedge g : {h, t})
+        if (!m.mesh.is_boundary(g)) free = free && !touched[m.mesh.face(g).idx()];
+      if (!free) continue;
+      for (const Halfedge g : {h, t})
+        if (!m.mesh.is_boundary(g)) touched[m.mesh.face(g).idx()] = true;
+      m.mesh.split(e);
+      touched.resize(m.mesh.num_faces(), true);
+      tags.grow(m.mesh);
+      ++made;
+    }
+    ASSERT_GE(made, 20u);
+    while (m.mesh.num_vertices() > nv) {
+      const Vertex v(static_cast<std::uint32_t>(nv + rng() % (m.mesh.num_vertices() - nv)));
+      const Halfedge in_v = HalfedgeMesh::twin(m.mesh.halfedge(v));
+      ASSERT_TRUE(m.mesh.can_unsplit(in_v)) << "vertex " << v.idx();
+      unsplit_checked(m.mesh, in_v, tags);
+      for (std::uint32_t i = 0; i < nv; ++i) ASSERT_EQ(tags.v[i], i) << "input vertex moved";
+    }
+    EXPECT_EQ(m.mesh.num_edges(), ne);
+    EXPECT_EQ(test::topology(m.mesh), topo);
+    EXPECT_EQ(face_set(m.mesh), before);
+  }
+}
+
+TEST(HalfedgeMesh, RandomSplitsAndUnsplitsKeepInvariants) {
+  std::mt19937 rng(13);
+  for (const auto& in : suite()) {
+    auto m = build(in);
+    const auto topo = test::topology(m.mesh);
+    const std::size_t nv = m.mesh.num_vertices();
+    Tags tags;
+    tags.grow(m.mesh);
+    std::size_t unsplits = 0;
+    for (int step = 0; step < 300; ++step) {
+      if (rng() % 2 == 0 || m.mesh.num_vertices() == nv) {
+        m.mesh.split(Edge(static_cast<std::uint32_t>(rng() % m.mesh.num_edges())));
+        tags.grow(m.mesh);
+        continue;
+      }
+      const Halfedge h(static_cast<std::uint32_t>(rng() % m.mesh.num_halfedges()));
+      if (m.mesh.tip(h).idx() < nv || !m.mesh.can_unsplit(h)) continue;
+      unsplit_checked(m.mesh, h, tags);
+      ++unsplits;
+    }
+    EXPECT_GT(unsplits, 10u);
+    EXPECT_EQ(test::topology(m.mesh), topo);
+  }
+}
+
+TEST(HalfedgeMesh, UnsplitOnlyASplitsStar) {
+  auto tet = build(test::regular_tetrahedron());
+  for (std::uint32_t h = 0; h < tet.mesh.num_halfedges(); ++h)
+    EXPECT_FALSE(tet.mesh.can_unsplit(Halfedge(h)));  // valence 3, no boundary
+  EXPECT_FALSE(tet.mesh.can_unsplit(Halfedge()));
+  auto fan5 = build(test::fan(5));
+  for (std::uint32_t h = 0; h < fan5.mesh.num_halfedges(); ++h) {
+    if (fan5.mesh.tip(Halfedge(h)) == Vertex(0)) {
+      EXPECT_FALSE(fan5.mesh.can_unsplit(Halfedge(h)));  // valence 5
+    }
+  }
+  // The centre of a 4-fan has a split's star: it goes, leaving two faces.
+  auto fan4 = build(test::fan(4));
+  const Halfedge in = HalfedgeMesh::twin(fan4.mesh.halfedge(Vertex(0)));
+  ASSERT_TRUE(fan4.mesh.can_unsplit(in));
+  fan4.mesh.unsplit(in);
+  EXPECT_EQ(validation_problems(fan4.mesh), "");
+  EXPECT_EQ(fan4.mesh.num_faces(), 2u);
+  EXPECT_EQ(fan4.mesh.num_vertices(), 4u);
+  // A split vertex whose two ends were joined since (a flip made [0, 1]
+  // again) cannot go: the merged edge would be a second [0, 1].
+  auto t = build(test::regular_tetrahedron());
+  const Halfedge r = t.mesh.split(HalfedgeMesh::edge(t.mesh.find_halfedge(Vertex(0), Vertex(1))));
+  ASSERT_TRUE(t.mesh.can_unsplit(r));
+  Halfedge h23 = t.mesh.find_halfedge(Vertex(2), Vertex(3));
+  ASSERT_TRUE(h23.is_valid());
+  ASSERT_TRUE(t.mesh.can_flip(HalfedgeMesh::edge(h23)));
+  t.mesh.flip(HalfedgeMesh::edge(h23));
+  ASSERT_TRUE(t.mesh.find_halfedge(Vertex(0), Vertex(1)).is_valid());
+  EXPECT_EQ(t.mesh.valence(t.mesh.tip(r)), 4u);
+  EXPECT_FALSE(t.mesh.can_unsplit(r));
 }
 
 TEST(HalfedgeMesh, FlipUncheckedMakesADeltaComplex) {

@@ -4,6 +4,7 @@
 /// mesh with or without boundary. Geometry (positions, lengths) lives beside it
 /// in VertexData / EdgeData, so extrinsic and intrinsic code share one mesh.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -143,6 +144,39 @@ public:
   ///     |     d               d     |
   Halfedge split(Edge e);
 
+  /// The index moves unsplit() made. A removed element's index is taken by
+  /// the element last in its array, so every other index is kept; arrays kept
+  /// beside the mesh (positions, per-edge or per-face attributes) follow with
+  /// apply_moves(), in the order given.
+  struct Moves {
+    struct Move {
+      std::uint32_t from, to;
+    };
+    std::array<Move, 1> vertices{};
+    std::array<Move, 3> edges{};
+    std::array<Move, 2> faces{};
+    std::uint8_t num_vertex_moves = 0, num_edge_moves = 0, num_face_moves = 0;
+  };
+
+  /// True if unsplit(h) applies: m = tip(h) has exactly the star a split of
+  /// an edge [a, b] leaves (a = tail(h); valence 4 with four faces, or
+  /// valence 3 on the boundary with [a, m] and [m, b] boundary edges), a and
+  /// b are not joined by an edge, and the two opposite vertices differ.
+  [[nodiscard]] bool can_unsplit(Halfedge h) const;
+
+  /// The inverse of split(): removes m = tip(h) from the edge [a, m, b]
+  /// (a = tail(h)). Edge(h) becomes [a, b] (h runs a -> b); the faces of h
+  /// and of its twin become the merged faces (a, b, c) and (b, a, d); m, the
+  /// edges [m, b], [m, c] and [m, d] and the faces (m, b, c) and (b, m, d)
+  /// are removed (on the boundary, one side's of each), and the last vertex,
+  /// edges and faces take their indices. So every element keeps its index
+  /// except the last ones, edge(h) and its faces included when they are
+  /// last: follow them through the returned Moves. O(valence) of the
+  /// vertices involved. Positions are not looked at: the caller decides that
+  /// the merged faces are what it wants.
+  /// \pre can_unsplit(h) (asserted).
+  Moves unsplit(Halfedge h);
+
   /// Appends an isolated vertex (no halfedge) and returns it.
   Vertex add_isolated_vertex();
 
@@ -169,6 +203,10 @@ private:
 
   Halfedge new_edge(Vertex a, Vertex b);  // returns a -> b
   Face new_face();
+  // unsplit(): the element last in its array takes index `to`.
+  void move_edge(std::uint32_t from, std::uint32_t to);
+  void move_face(std::uint32_t from, std::uint32_t to);
+  void move_vertex(std::uint32_t from, std::uint32_t to);
   void set_next(Halfedge h, Halfedge n) { link_[h.idx()].next = n.idx(); }
   void set_tip(Halfedge h, Vertex v) { link_[h.idx()].tip = v.idx(); }
   void set_face(Halfedge h, Face f) { face_[h.idx()] = f.idx(); }
@@ -187,5 +225,15 @@ private:
   std::vector<std::uint32_t> vertex_halfedge_;  // per vertex (outgoing)
   std::vector<std::uint32_t> face_halfedge_;    // per face
 };
+
+/// Applies the index moves of HalfedgeMesh::unsplit() to an attribute array
+/// `a` kept beside the mesh: pass the member of Moves for its kind (vertices,
+/// edges or faces), that member's count and the mesh's new count of them.
+template <class Array, std::size_t N>
+void apply_moves(Array& a, const std::array<HalfedgeMesh::Moves::Move, N>& moves, std::size_t count,
+                 std::size_t new_size) {
+  for (std::size_t i = 0; i < count; ++i) a[moves[i].to] = a[moves[i].from];
+  a.resize(new_size);
+}
 
 }  // namespace delmesh

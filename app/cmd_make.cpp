@@ -38,6 +38,7 @@ struct MakeArgs {
   std::string boundary = "split";
   bool preserve_geometry = false;
   std::string split_rule = "lens";
+  bool no_prune = false;
   std::string boundary_split = "interval";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
@@ -111,6 +112,7 @@ int run_make(const MakeArgs& args) {
   options.boundary = parse_boundary(args.boundary);
   options.preserve_geometry = args.preserve_geometry;
   options.split_rule = parse_split_rule(args.split_rule);
+  options.prune = !args.no_prune;
   options.boundary_split =
       args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
@@ -118,7 +120,7 @@ int run_make(const MakeArgs& args) {
   // Printed before the work starts; the stats list them too.
   const std::vector<std::string> usage_warnings = ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
-       args.error_samples_option->count() > 0},
+       args.error_samples_option->count() > 0, args.no_prune},
       options, args.feature_threshold_option->count() > 0, args.measure_error,
       "without --measure-error");
   print_warnings(usage_warnings);
@@ -319,6 +321,10 @@ Command add_make_command(CLI::App& parent) {
                       "(power-of-two shells and midpoints only)")
           ->check(CLI::IsMember({"lens", "shell"}))
           ->type_name("RULE");
+  app->add_flag("--no-prune", args->no_prune,
+                "With --preserve-geometry and the lens rule: keep every vertex the splits added. "
+                "By default, an added vertex whose removal leaves every edge locally Delaunay "
+                "is removed at the end (counted in vertices_removed)");
   args->boundary_split_option = add_boundary_split_option(*app, args->boundary_split);
   app->add_option("--boundary", args->boundary,
                   "Obtuse boundary edges: 'split' them (default; where, see --boundary-split) or "

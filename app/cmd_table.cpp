@@ -24,6 +24,7 @@ struct TableArgs {
   bool preserve_geometry = false;
   bool surface_report = false;
   std::string split_rule = "lens";
+  bool no_prune = false;
   std::string boundary_split = "interval";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
@@ -69,6 +70,7 @@ int run_table(const TableArgs& args) {
   options.boundary = parse_boundary(args.boundary);
   options.preserve_geometry = args.preserve_geometry;
   options.split_rule = parse_split_rule(args.split_rule);
+  options.prune = !args.no_prune;
   options.boundary_split =
       args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
@@ -77,7 +79,7 @@ int run_table(const TableArgs& args) {
     throw UsageError("table: --measure-error and --no-error contradict each other; give one");
   print_warnings(ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
-       args.error_samples_option->count() > 0},
+       args.error_samples_option->count() > 0, args.no_prune},
       options, threshold_set, !args.no_error, "with --no-error"));
 
   std::string text = args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
@@ -174,6 +176,7 @@ Command add_table_command(CLI::App& parent) {
       app->add_option("--split-rule", args->split_rule, "As for make: 'lens' (default) or 'shell'")
           ->check(CLI::IsMember({"lens", "shell"}))
           ->type_name("RULE");
+  app->add_flag("--no-prune", args->no_prune, "As for make: keep every added vertex");
   args->boundary_split_option = add_boundary_split_option(*app, args->boundary_split);
   app->add_option("--boundary", args->boundary, "As for make: 'split' (default) or 'keep'")
       ->check(CLI::IsMember({"split", "keep"}))

@@ -153,6 +153,11 @@ std::vector<std::string> ignored_option_warnings(const GivenOptions& given,
         : threshold_set           ? "--feature-threshold"
                                   : "--boundary keep"));
   }
+  if (given.no_prune && !(options.preserve_geometry && options.split_rule == SplitRule::lens)) {
+    out.emplace_back(
+        "--no-prune has no effect without --preserve-geometry and --split-rule lens (only they "
+        "remove added vertices again)");
+  }
   if (given.error_samples && !error_measured) {
     out.push_back(fmt::format("--error-samples has no effect {}", error_flag));
   }

@@ -90,13 +90,15 @@ struct GivenOptions {
   bool split_rule = false;
   bool boundary_split = false;
   bool error_samples = false;
+  bool no_prune = false;
 };
 
 /// One warning per option that was given but changes nothing in this run, so
 /// that such an invocation does not pass silently: --split-rule without
 /// --preserve-geometry or --feature-threshold (it places only their splits),
 /// --boundary-split with either of them or with --boundary keep (it places
-/// only Algorithm 1's boundary splits), --error-samples when no error is
+/// only Algorithm 1's boundary splits), --no-prune without --preserve-geometry
+/// and the lens rule (only they prune), --error-samples when no error is
 /// measured (`error_measured`: make's --measure-error, table without
 /// --no-error; `error_flag` names that flag for the message).
 std::vector<std::string> ignored_option_warnings(const GivenOptions& given,

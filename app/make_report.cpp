@@ -63,6 +63,7 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   j["parallel_swaps"] = r.parallel_swaps;
   j["passes"] = r.passes;
   j["vertices_added"] = r.vertices_added;
+  j["vertices_removed"] = r.vertices_removed;
   j["refined"] = {{"exposed2", r.refined.exposed2}, {"exposed3", r.refined.exposed3},
                   {"exposed4", r.refined.exposed4}, {"boundary", r.refined.boundary},
                   {"feature", r.refined.feature},   {"total", r.refined.total()}};
@@ -92,6 +93,7 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   opts["boundary"] = boundary_name(options.boundary);
   opts["preserve_geometry"] = options.preserve_geometry;
   opts["split_rule"] = split_rule_name(options.split_rule);
+  opts["prune"] = options.prune;
   opts["boundary_split"] =
       options.boundary_split == BoundarySplit::bisector ? "bisector" : "interval";
   opts["max_passes"] = options.max_passes;

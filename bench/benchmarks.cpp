@@ -267,6 +267,11 @@ void register_benchmarks(const std::vector<MeshCase>& cases) {
     preserve.preserve_geometry = true;
     configure(benchmark::RegisterBenchmark(("preserve_geometry/" + c.name).c_str(),
                                            bm_make_delaunay, c, preserve));
+    // What pruning costs and saves: the same run keeping every split's vertex.
+    MakeDelaunayOptions unpruned = preserve;
+    unpruned.prune = false;
+    configure(benchmark::RegisterBenchmark(("preserve_no_prune/" + c.name).c_str(),
+                                           bm_make_delaunay, c, unpruned));
     configure(benchmark::RegisterBenchmark(("write_obj/" + c.name).c_str(), bm_write, c, ".obj"));
     configure(benchmark::RegisterBenchmark(("write_ply/" + c.name).c_str(), bm_write, c, ".ply"));
   }

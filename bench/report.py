@@ -28,7 +28,7 @@ REFERENCES = [
     ("geometry-central (150k-edge mesh)", "3.8 M edges/s"),
     ("the paper's bone model, 150k edges", "6.3 s (0.024 M edges/s)"),
 ]
-KINDS = ["read", "build", "make_delaunay", "fifo_flips", "preserve_geometry", "write_obj",
+KINDS = ["read", "build", "make_delaunay", "fifo_flips", "preserve_geometry", "preserve_no_prune", "write_obj",
          "write_ply"]
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
@@ -387,14 +387,22 @@ def main():
               "reference points on horse.ply, measured when the issue was filed: 21 ms (power-of-two "
               "shell splitter, CGAL-based) and 147 ms (Liu et al. 2015 reimplementation).")
             w("")
-            w("| mesh | vertices | median | CPU | vertices added | flips | refine | verify | reps |")
-            w("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+            unpruned = {r["case"]: r for r in case_order(rows, "preserve_no_prune")}
+            w("*Without pruning*: the same run with `prune = false` (`preserve_no_prune/`), every "
+              "vertex the splits added kept (docs/design.md, 'Pruning').")
+            w("")
+            w("| mesh | vertices | median | CPU | vertices added | flips | refine | verify | reps "
+              "| without pruning: median | added |")
+            w("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
             for r in pres:
                 conv = "" if r.get("converged", 1) >= 1 else " (not converged)"
+                u = unpruned.get(r["case"])
+                tail = (f"| {fmt_ms(u['ms'])} | {fmt_int(u.get('vertices_added', 0))} |" if u
+                        else "| | |")
                 w(f"| {r['case']}{conv} | {fmt_int(r.get('vertices', 0))} | {fmt_ms(r['ms'])} "
                   f"| {fmt_ms(r.get('cpu_s', 0) * 1e3)} | {fmt_int(r.get('vertices_added', 0))} "
                   f"| {fmt_int(r.get('swaps', 0))} | {fmt_ms(r.get('s_refine', 0) * 1e3)} "
-                  f"| {fmt_ms(r.get('s_verify', 0) * 1e3)} | {r['repetitions']} |")
+                  f"| {fmt_ms(r.get('s_verify', 0) * 1e3)} | {r['repetitions']} " + tail)
             w("")
 
         def rate_table(kind, title, note, with_bytes):

@@ -70,6 +70,11 @@ def preserve(exe, mesh_dir, tmp, mesh, rule):
         st = json.loads(s)
         runs.append((rc, st))
     rc, st = runs[-1]
+    kept = None  # the lens rule without pruning, once (vertices only)
+    if rule == "lens":
+        krc, ks = run([exe, "make", mesh, "-o", out, "--preserve-geometry", "--split-rule", rule,
+                       "--no-prune", "--stats", "-", "--quiet"], mesh_dir)
+        kept = json.loads(ks)["vertices_added"] if krc == 0 else None
     crc, c = run([exe, "check", out, "--json"], mesh_dir)
     drc, d = run([exe, "distance", mesh, out, "--json", "--samples", str(DISTANCE_SAMPLES)], mesh_dir)
     d = json.loads(d) if drc == 0 else {}
@@ -79,6 +84,7 @@ def preserve(exe, mesh_dir, tmp, mesh, rule):
         "mesh": mesh, "rule": rule, "make_rc": rc, "converged": st["converged"], "mode": st["mode"],
         "input_vertices": st["input"]["vertices"], "output_vertices": st["output"]["vertices"],
         "vertices_added": st["vertices_added"], "split_points": st["split_points"],
+        "vertices_removed": st.get("vertices_removed", 0), "added_unpruned": kept,
         "swaps": st["swaps"], "boundary_splits": st["refined"]["boundary"],
         "ms": statistics.median(r[1]["seconds"]["delaunay"] for r in runs) * 1000.0,
         "verify_ms": statistics.median(r[1]["seconds"]["verify"] for r in runs) * 1000.0,
@@ -241,9 +247,14 @@ def preserve_section(data):
     w("**Where ours does not beat the references.** " + where_not(losses) + " " + " ".join(timing) + "\n")
     totals = {rule: sum(by[(m, rule)]["vertices_added"] for m in PRESERVE_MESHES) for rule in RULES}
     better = min(RULES, key=lambda k: totals[k])
+    unpruned = sum(by[(m, "lens")]["added_unpruned"] or 0 for m in PRESERVE_MESHES)
     w(f"Over these ten meshes the lens rule adds {totals['lens']} vertices and the shell rule "
       f"{totals['shell']}; `{better}` adds fewer; the default (no `--split-rule`) is "
-      f"`{data['default_split_rule']}`.\n")
+      f"`{data['default_split_rule']}`. Without pruning (`--no-prune`: every vertex the splits "
+      f"added is kept) the lens rule adds {unpruned}: "
+      + ", ".join(f"{m} {by[(m, 'lens')]['added_unpruned']} → {by[(m, 'lens')]['vertices_added']}"
+                  for m in PRESERVE_MESHES)
+      + " (docs/design.md, 'Pruning').\n")
     w("### Every other corpus mesh\n")
     w("No reference numbers exist for these (the shell splitter crashes on every mesh with boundary). "
       "*B-splits* = boundary edges split (Definition 4).\n")

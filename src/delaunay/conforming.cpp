@@ -273,6 +273,13 @@ private:
     detail::grow_to(label_, m_.num_faces(), kWild);
     detail::grow_to(segment_, m_.num_edges(), kNone);
     detail::grow_to(stamp_, m_.num_edges(), std::uint32_t{0});
+    if (prune_wanted_) detail::grow_to(lost_edge_, m_.num_vertices(), std::uint8_t{0});
+  }
+  // Pruning looks only at added vertices that lost an edge (a flip or split
+  // of an edge at them) since they were made: without that, the edge they
+  // split still sees the apexes that made it NLD, or ones at larger angles.
+  void mark_lost_edge(Vertex v) {
+    if (prune_wanted_ && v.idx() < lost_edge_.size()) lost_edge_[v.idx()] = 1;
   }
   void consider(Edge e);
   void queue(Edge e);  // e known to need work (found by a scan)
@@ -311,6 +318,14 @@ private:
   void split_planar(Edge e);
   void split_at(Edge e, const Vec3& x);
   void drain();
+  void drain_planar();
+  // Pruning (after the refinement): removes added vertex v if that leaves
+  // every edge locally Delaunay; true if it did.
+  void prune();
+  bool prune_vertex(Vertex v);
+  [[nodiscard]] bool flip_keeps_region(Edge e) const;
+  void take_live_splits(std::vector<std::uint32_t>& live);
+  void unsplit(Halfedge into, std::vector<std::uint32_t>& follow);
   [[nodiscard]] bool out_of_operations() const { return ops_ >= max_ops_ || stuck_; }
 
   HalfedgeMesh& m_;
@@ -338,6 +353,9 @@ private:
   double frame_scale_ = 1.0;  // 2^-frame_ when that is a double, else 0
   std::size_t max_surface_swaps_ = 0;
   std::vector<std::uint32_t> around_;
+  std::vector<std::uint32_t> prune_edges_, prune_live_;
+  bool prune_wanted_ = false;
+  std::vector<std::uint8_t> lost_edge_;  // per vertex (see mark_lost_edge)
   double t_flip_ = 0.0, t_split_ = 0.0;
 };
 
@@ -444,6 +462,8 @@ void Conformer::flip(Edge e, bool surface) {
     record_input_edges(m_.tip(m_.next(g)));
   }
   const double area_old = surface ? face_area(m_, pos_, Face(f0)) + face_area(m_, pos_, Face(f1)) : 0;
+  mark_lost_edge(m_.tail(h));
+  mark_lost_edge(m_.tip(h));
   m_.flip(e);
   if (surface) area_change_ += face_area(m_, pos_, Face(f0)) + face_area(m_, pos_, Face(f1)) - area_old;
   ++ops_;
@@ -475,6 +495,8 @@ void Conformer::split_at(Edge e, const Vec3& x) {
   const std::uint32_t seg = segment_[e.idx()];
   record_input_edges(a);
   record_input_edges(b);
+  mark_lost_edge(a);
+  mark_lost_edge(b);
   if (side0) record_input_edges(c);
   if (side1) record_input_edges(m_.tip(m_.next(h1)));
   const Vertex mid = m_.tip(split_edge(m_, pos_, e, x));
@@ -955,6 +977,213 @@ void Conformer::drain() {
   switch_to(!splitting);
 }
 
+// Planar flips only, until none is left: after pruning changed a region, its
+// constrained Delaunay triangulation again.
+void Conformer::drain_planar() {
+  while (!planar_.empty() && !out_of_operations()) {
+    const Edge e(planar_.back());
+    planar_.pop_back();
+    if (!needs_work(e)) continue;
+    if (planar_flip(e) && m_.can_flip(e)) {
+      flip(e, false);
+    } else {
+      consider(e);
+    }
+  }
+}
+
+// Empties the split queues; the edges of live entries (not stale, still not
+// locally Delaunay) go to `live`.
+void Conformer::take_live_splits(std::vector<std::uint32_t>& live) {
+  live.clear();
+  for (std::priority_queue<QueueEntry>* q : {&splits_, &forced_}) {
+    while (!q->empty()) {
+      const QueueEntry top = q->top();
+      q->pop();
+      if (top.edge < m_.num_edges() && top.stamp == stamp_[top.edge] && needs_work(Edge(top.edge)))
+        live.push_back(top.edge);
+    }
+  }
+}
+
+// Flipping e keeps its two faces a tiling of the same part of their plane:
+// the quad is strictly convex, so both new faces turn as the old ones do,
+// seen from a point off the plane (exact signs).
+bool Conformer::flip_keeps_region(Edge e) const {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  const Vec3& a = pos_[m_.tail(h)];
+  const Vec3& b = pos_[m_.tip(h)];
+  const Vec3& c = pos_[m_.tip(m_.next(h))];
+  const Vec3& d = pos_[m_.tip(m_.next(t))];
+  const Vec3 r = a + (b - a).cross(c - a);
+  const Sign s = orient3d(a, b, c, r);
+  return s != Sign::zero && orient3d(b, a, d, r) == s && orient3d(c, d, b, r) == s &&
+         orient3d(d, c, a, r) == s;
+}
+
+// m_.unsplit(into), with every array beside the mesh following its moves;
+// the edge indices in `follow` follow too.
+void Conformer::unsplit(Halfedge into, std::vector<std::uint32_t>& follow) {
+  const Halfedge start = m_.halfedge(m_.tip(into));
+  Halfedge g = start;
+  do {
+    mark_lost_edge(m_.tip(g));  // each loses its edge to the removed vertex
+    g = m_.rotate_cw(g);
+  } while (g != start);
+  const HalfedgeMesh::Moves mv = m_.unsplit(into);
+  ++ops_;
+  apply_moves(pos_.raw(), mv.vertices, mv.num_vertex_moves, m_.num_vertices());
+  apply_moves(segment_, mv.edges, mv.num_edge_moves, m_.num_edges());
+  apply_moves(stamp_, mv.edges, mv.num_edge_moves, m_.num_edges());
+  apply_moves(label_, mv.faces, mv.num_face_moves, m_.num_faces());
+  apply_moves(lost_edge_, mv.vertices, mv.num_vertex_moves, m_.num_vertices());
+  for (std::uint32_t& e : follow)
+    for (std::size_t i = 0; i < mv.num_edge_moves; ++i)
+      if (e == mv.edges[i].from) {
+        e = mv.edges[i].to;
+        break;
+      }
+}
+
+bool Conformer::prune_vertex(Vertex v) {
+  if (m_.is_isolated(v) || m_.is_boundary(v)) return false;
+  // Its two crease edges, to p and q; walking clockwise from [v, p], the
+  // faces up to [v, q] are one side (fan 0), the rest the other.
+  Halfedge hp, hq;
+  const Halfedge start = m_.halfedge(v);
+  Halfedge g = start;
+  do {
+    if (segment_[HalfedgeMesh::edge(g).idx()] != kNone) {
+      if (!hp.is_valid()) {
+        hp = g;
+      } else if (!hq.is_valid()) {
+        hq = g;
+      } else {
+        return false;
+      }
+    }
+    g = m_.rotate_cw(g);
+  } while (g != start);
+  if (!hq.is_valid() ||
+      segment_[HalfedgeMesh::edge(hp).idx()] != segment_[HalfedgeMesh::edge(hq).idx()])
+    return false;
+  const Vertex pv = m_.tip(hp), qv = m_.tip(hq);
+  const Vec3& p = pos_[pv];
+  const Vec3& q = pos_[qv];
+  // Without v, [p, q]'s apex in each fan is the vertex of its rim that sees
+  // it at the largest angle (the region's constrained Delaunay triangle on
+  // it), so the sum of the two largest angles must not exceed pi: the sum of
+  // their smallest cotangents >= 0. A rounded filter: the exact tests of
+  // the queues decide below.
+  double min_cot[2] = {std::numeric_limits<double>::infinity(),
+                       std::numeric_limits<double>::infinity()};
+  std::uint32_t lab[2] = {kNone, kNone};
+  int side = 0;
+  g = m_.rotate_cw(hp);
+  while (true) {
+    const std::uint32_t l = label(g);
+    if (l == kWild || (lab[side] != kNone && l != lab[side])) return false;
+    lab[side] = l;
+    if (g == hq) {
+      side = 1;
+    } else if (g == hp) {
+      break;
+    } else {
+      const Vec3& x = pos_[m_.tip(g)];
+      const Vec3 u = p - x, w = q - x;
+      min_cot[side] = std::min(min_cot[side], u.dot(w) / u.cross(w).norm());
+    }
+    g = m_.rotate_cw(g);
+  }
+  if (lab[0] == lab[1] || !(min_cot[0] + min_cot[1] >= -1e-9)) return false;
+
+  // Flip v's fans down to one face each side, then unsplit.
+  for (g = start;;) {
+    record_input_edges(m_.tip(g));
+    g = m_.rotate_cw(g);
+    if (g == start) break;
+  }
+  std::vector<std::uint32_t>& touched = prune_edges_;
+  touched.clear();
+  bool reduced = true;
+  while (m_.valence(v) > 4 && reduced && !out_of_operations()) {
+    reduced = false;
+    const Halfedge s0 = m_.halfedge(v);
+    g = s0;
+    do {
+      const Edge e = HalfedgeMesh::edge(g);
+      // Never the last face of a fan: that flip would join p and q through
+      // v, a straight angle (rounding would decide its orientation).
+      const Vertex c = m_.tip(m_.next(g)), d = m_.tip(m_.next(HalfedgeMesh::twin(g)));
+      const bool joins_pq = (c == pv && d == qv) || (c == qv && d == pv);
+      if (!joins_pq && segment_[e.idx()] == kNone && m_.can_flip(e) && flip_keeps_region(e)) {
+        mark_lost_edge(m_.tail(g));
+        mark_lost_edge(m_.tip(g));
+        m_.flip(e);
+        ++ops_;
+        ++rep_.swaps;
+        touched.push_back(e.idx());
+        reduced = true;
+        break;
+      }
+      g = m_.rotate_cw(g);
+    } while (g != s0);
+  }
+  const Halfedge into = HalfedgeMesh::twin(hp);  // p -> v; crease edges are never flipped
+  bool merged = false;
+  const Vec3 x = pos_[v];
+  if (m_.valence(v) == 4 && m_.can_unsplit(into)) {
+    // The merged faces (p, q, c) and (q, p, d) turn as (p, v, c) and
+    // (v, p, d) do, each seen from a point off its own plane.
+    const Vec3& c = pos_[m_.tip(m_.next(into))];
+    const Vec3& d = pos_[m_.tip(m_.next(hp))];
+    const Vec3 rc = p + (x - p).cross(c - p), rd = p + (p - x).cross(d - x);
+    const Sign sc = orient3d(p, x, c, rc), sd = orient3d(x, p, d, rd);
+    merged = sc != Sign::zero && sd != Sign::zero && orient3d(p, q, c, rc) == sc &&
+             orient3d(q, p, d, rd) == sd;
+  }
+  std::vector<std::uint32_t>& live = prune_live_;
+  if (merged) {
+    touched.push_back(HalfedgeMesh::edge(into).idx());
+    unsplit(into, touched);
+    for (const std::uint32_t e : touched) consider_quad(Edge(e));
+    drain_planar();
+    take_live_splits(live);
+    if (live.empty()) {
+      ++rep_.vertices_removed;
+      return true;
+    }
+    // Not locally Delaunay somewhere: v goes back where it was, and the
+    // regions' flips give back their triangulations (unique up to ties, so
+    // every crease sees the same apex angles as before).
+    split_at(Edge(touched.back()), x);
+    touched.pop_back();
+  } else {
+    for (const std::uint32_t e : touched) consider_quad(Edge(e));
+  }
+  drain_planar();
+  take_live_splits(live);
+  for (const std::uint32_t e : live) consider(Edge(e));
+  return false;
+}
+
+void Conformer::prune() {
+  const std::size_t n_in = rep_.input.vertices;
+  // Sweeps from the last added vertex down, each trying the vertices that
+  // lost an edge since they were last tried, until one removes nothing; each
+  // sweep but the last removes one or more, so they are at most the added
+  // vertices in number.
+  std::size_t removed;
+  do {
+    removed = rep_.vertices_removed;
+    for (std::size_t i = m_.num_vertices(); i-- > n_in && !out_of_operations();) {
+      if (!lost_edge_[i]) continue;
+      lost_edge_[i] = 0;
+      (void)prune_vertex(Vertex(static_cast<std::uint32_t>(i)));
+    }
+  } while (rep_.vertices_removed > removed && !out_of_operations());
+}
+
 void Conformer::run(const FaceCheck& check_face) {
   const auto t_start = Clock::now();
   rep_.conforming = true;
@@ -971,6 +1200,11 @@ void Conformer::run(const FaceCheck& check_face) {
   segment_.reserve(ne + 3 * (nv / 5));
   stamp_.reserve(ne + 3 * (nv / 5) + 1024);
   stamp_.assign(ne, 0);  // after the reserve, which would copy it otherwise
+  prune_wanted_ = opt_.prune && opt_.preserve_geometry && opt_.split_rule == SplitRule::lens;
+  if (prune_wanted_) {
+    lost_edge_.reserve(nv + nv / 5);
+    lost_edge_.assign(nv, 0);
+  }
 
   auto t0 = Clock::now();
   // Regions and input edge lengths are found where the refinement needs them.
@@ -997,6 +1231,7 @@ void Conformer::run(const FaceCheck& check_face) {
 
   rep_.status = MakeDelaunayStatus::converged;
   bool stats_current = true;
+  bool prune_pending = prune_wanted_;
   while (true) {
     if (planar_.empty() && surface_.empty() && splits_.empty() && forced_.empty()) {
       if (rep_.passes == 0) break;
@@ -1017,6 +1252,16 @@ void Conformer::run(const FaceCheck& check_face) {
     stats_current = false;
     const std::size_t swaps0 = rep_.swaps, splits0 = rep_.refined.total();
     drain();
+    // Pruning once, in the pass that first empties the queues; an undone
+    // removal re-queues what the regions' flips did not restore, if anything.
+    if (prune_pending && planar_.empty() && surface_.empty() && splits_.empty() &&
+        forced_.empty() && !out_of_operations()) {
+      prune_pending = false;
+      t0 = Clock::now();
+      prune();
+      t_split_ += seconds_since(t0);
+      drain();
+    }
     if (opt_.on_pass) {
       opt_.on_pass(PassProgress{rep_.passes, rep_.swaps - swaps0, rep_.refined.total() - splits0,
                                 m_.num_vertices(),

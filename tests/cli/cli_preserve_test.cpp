@@ -30,8 +30,10 @@ TEST_F(cli_preserve, ModeKeyAndSplitCountsAndSurfaceKept) {
     EXPECT_EQ(j["converged"], true);
     const auto added = j["vertices_added"].get<std::size_t>();
     EXPECT_GT(added, 0u) << "the knot has NLD creases";
-    EXPECT_EQ(j["refined"]["total"].get<std::size_t>(), added);
-    EXPECT_EQ(j["split_points"]["total"].get<std::size_t>(), added);
+    const auto removed = j["vertices_removed"].get<std::size_t>();
+    EXPECT_EQ(j["refined"]["total"].get<std::size_t>(), added + removed);
+    EXPECT_EQ(j["split_points"]["total"].get<std::size_t>(), added + removed);
+    EXPECT_EQ(j["options"]["prune"], true);
     if (rule == "shell") {
       EXPECT_EQ(j["split_points"]["lens_shell"], 0);
       EXPECT_EQ(j["split_points"]["lens_free"], 0);
@@ -41,6 +43,50 @@ TEST_F(cli_preserve, ModeKeyAndSplitCountsAndSurfaceKept) {
     const RunResult d = run_delmesh({"distance", in.string(), out.string(), "--json"});
     ASSERT_EQ(d.exit_code, 0) << d.describe();
     EXPECT_LE(parse_json(d.out)["hausdorff_pct"].get<double>(), 1e-10);
+  }
+}
+
+TEST_F(cli_preserve, PruningRemovesVerticesAndNoPruneKeepsThem) {
+  // The generated torus knot's creases leave some added vertices redundant
+  // (measured when this test was written: 49 of 889 removed again).
+  const fs::path in = tmp("knot.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  nlohmann::json j[2];
+  for (int keep = 0; keep < 2; ++keep) {
+    const fs::path out = tmp(keep ? "kept.obj" : "pruned.obj");
+    std::vector<std::string> cmd = {
+        "make", in.string(), "-o", out.string(), "--preserve-geometry", "--stats", "-", "--quiet"};
+    if (keep) cmd.push_back("--no-prune");
+    const RunResult r = run_delmesh(cmd);
+    ASSERT_EQ(r.exit_code, 0) << r.describe();
+    EXPECT_EQ(r.err, "");
+    j[keep] = parse_json(r.out);
+    EXPECT_EQ(j[keep]["options"]["prune"], keep == 0);
+    EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 0) << "not a Delaunay mesh";
+    const RunResult d = run_delmesh({"distance", in.string(), out.string(), "--json"});
+    ASSERT_EQ(d.exit_code, 0) << d.describe();
+    EXPECT_LE(parse_json(d.out)["hausdorff_pct"].get<double>(), 1e-10);
+  }
+  EXPECT_EQ(j[1]["vertices_removed"], 0);
+  const auto removed = j[0]["vertices_removed"].get<std::size_t>();
+  EXPECT_GT(removed, 0u);
+  // The same splits; pruning only takes vertices away.
+  EXPECT_EQ(j[0]["refined"]["total"], j[1]["refined"]["total"]);
+  EXPECT_EQ(j[0]["vertices_added"].get<std::size_t>() + removed,
+            j[1]["vertices_added"].get<std::size_t>());
+}
+
+TEST_F(cli_preserve, NoPruneWithoutEffectWarns) {
+  const fs::path in = tmp("knot.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{}, {"--preserve-geometry", "--split-rule", "shell"}}) {
+    std::vector<std::string> cmd = {"make",    in.string(), "-o", tmp("w.obj").string(),
+                                    "--quiet", "--no-prune"};
+    cmd.insert(cmd.end(), extra.begin(), extra.end());
+    const RunResult r = run_delmesh(cmd);
+    EXPECT_EQ(r.exit_code, 0) << r.describe();
+    EXPECT_NE(r.err.find("--no-prune has no effect"), std::string::npos) << r.err;
   }
 }
 

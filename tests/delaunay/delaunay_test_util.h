@@ -94,8 +94,10 @@ struct CheckedRun {
 ///    appended, isolated input vertices stay isolated;
 ///  - the report's counts equal the mesh's, before and after; vertices_added
 ///    equals the splits (1 per 2-exposed, boundary or feature split, 3 per 3-
-///    or 4-exposed repair), and the face and edge growth is what those splits
-///    make (2 faces and 3 edges per interior split, 1 and 2 per boundary one);
+///    or 4-exposed repair) less vertices_removed (pruned; only with
+///    preserve_geometry, prune and the lens rule), and the face and edge
+///    growth is what the net splits make (2 faces and 3 edges per interior
+///    split, 1 and 2 per boundary one);
 ///  - Euler characteristic, components and boundary loops are unchanged;
 ///  - nld_edges_before / nld_edges_remaining equal the independent check on
 ///    input / output, and status is converged exactly when none remain, in
@@ -165,12 +167,18 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
   EXPECT_EQ(r.output.isolated_vertices, isolated_out);
   EXPECT_EQ(r.vertices_added, mesh.num_vertices() - n_in);
   const RefinementCounts& k = r.refined;
-  EXPECT_EQ(r.vertices_added, k.exposed2 + k.boundary + k.feature + 3 * (k.exposed3 + k.exposed4));
+  // Pruning removes only vertices on creases (interior), each taking back
+  // the two faces and three edges its split made.
+  const std::size_t made = k.exposed2 + k.boundary + k.feature + 3 * (k.exposed3 + k.exposed4);
+  EXPECT_EQ(r.vertices_added + r.vertices_removed, made);
   EXPECT_EQ(k.total(), k.exposed2 + k.exposed3 + k.exposed4 + k.boundary + k.feature);
+  if (!options.preserve_geometry || !options.prune || options.split_rule != SplitRule::lens) {
+    EXPECT_EQ(r.vertices_removed, 0u);
+  }
   if (r.vertices_added >= k.boundary) {
-    const std::size_t interior_splits = r.vertices_added - k.boundary;
-    EXPECT_EQ(mesh.num_faces(), in.triangles.size() + 2 * interior_splits + k.boundary);
-    EXPECT_EQ(mesh.num_edges(), run.input_edges + 3 * interior_splits + 2 * k.boundary);
+    const std::size_t interior = r.vertices_added - k.boundary;  // net
+    EXPECT_EQ(mesh.num_faces(), in.triangles.size() + 2 * interior + k.boundary);
+    EXPECT_EQ(mesh.num_edges(), run.input_edges + 3 * interior + 2 * k.boundary);
   }
   if (options.boundary == BoundaryMode::keep) {
     EXPECT_EQ(k.boundary, 0u);

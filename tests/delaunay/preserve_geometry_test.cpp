@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -85,6 +86,32 @@ TEST_P(PreserveFamily, ShellRuleAlsoTerminatesAndAddsAtLeastAsManyVerticesOnAver
   EXPECT_LE(lens, shell);
 }
 
+// Pruning runs after the same refinement and only takes added vertices away:
+// the pruned output's vertices are a subset of the unpruned output's, bit for
+// bit, and it is a Delaunay mesh on the surface (run_checked, above).
+TEST_P(PreserveFamily, PruningOnlyRemovesAddedVertices) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const IndexedMesh in = generate(GetParam(), {.seed = seed});
+    const auto kept = run_checked(in, {.preserve_geometry = true, .prune = false});
+    const auto pruned = run_checked(in, {.preserve_geometry = true});
+    expect_preserving_run(in, pruned);
+    EXPECT_EQ(kept.report.vertices_removed, 0u);
+    EXPECT_EQ(pruned.report.refined.total(), kept.report.refined.total());
+    EXPECT_EQ(pruned.report.vertices_added + pruned.report.vertices_removed,
+              kept.report.vertices_added);
+    std::vector<std::array<double, 3>> all;
+    for (const Vec3& p : kept.m.positions.raw()) all.push_back({p.x(), p.y(), p.z()});
+    std::sort(all.begin(), all.end());
+    for (const Vec3& p : pruned.m.positions.raw()) {
+      ASSERT_TRUE(
+          std::binary_search(all.begin(), all.end(), std::array<double, 3>{p.x(), p.y(), p.z()}))
+          << "a vertex the unpruned run does not have";
+    }
+    if (testing::Test::HasFailure()) return;
+  }
+}
+
 // Item 4 of issue 3: every threshold terminates; above 1 the surface stays.
 TEST_P(PreserveFamily, EveryFeatureThresholdTerminates) {
   for (double t : {-1.0, 0.0, 0.5, 0.9, 0.99, 1.0, 1.5}) {
@@ -116,6 +143,17 @@ INSTANTIATE_TEST_SUITE_P(AllFamilies, PreserveFamily,
                          });
 
 // The budget of surface-moving swaps is respected; the run still converges.
+// Pruning does remove vertices (the family test above would pass if it
+// never did): over the families' first seeds.
+TEST(PreserveGeometry, PruningRemovesSomeVertices) {
+  std::size_t removed = 0;
+  for (const Family f : all_families())
+    for (std::uint64_t seed = 1; seed <= 5; ++seed)
+      removed += run_checked(generate(f, {.seed = seed}), {.preserve_geometry = true})
+                     .report.vertices_removed;
+  EXPECT_GT(removed, 0u);
+}
+
 TEST(PreserveGeometry, SurfaceSwapBudgetIsRespected) {
   const IndexedMesh in = generate(Family::torus_knot);
   const auto run = run_checked(in, {.feature_threshold = 0.5, .max_surface_swaps = 1});

@@ -93,6 +93,12 @@ struct MakeDelaunayOptions {
   /// Split point rule of the geometry-preserving refinement (also used for
   /// feature edges when feature_threshold is set). Default SplitRule::lens.
   SplitRule split_rule = SplitRule::lens;
+  /// With preserve_geometry and SplitRule::lens: after the refinement, remove
+  /// every added vertex on a crease that is no longer needed, where the edge
+  /// it split is locally Delaunay again without it and removing it leaves
+  /// every edge locally Delaunay (exact tests; docs/design.md, "Pruning").
+  /// Default true.
+  bool prune = true;
   /// With a feature threshold: the number of swaps that move the surface
   /// (non-planar swaps) after which no more are allowed and the run finishes
   /// as in preserve_geometry, so that it terminates for every threshold.
@@ -197,7 +203,11 @@ struct MakeDelaunayReport {
   /// With a feature threshold: max_surface_swaps was reached and the rest of
   /// the run preserved the geometry.
   bool surface_swaps_exhausted = false;
+  /// Output minus input vertices: those the splits made, less
+  /// `vertices_removed`.
   std::size_t vertices_added = 0;
+  /// Added vertices removed again by MakeDelaunayOptions::prune.
+  std::size_t vertices_removed = 0;
   std::size_t nld_edges_before = 0;     ///< edges not LD in the input (exact)
   std::size_t nld_edges_remaining = 0;  ///< edges not LD in the output (exact final scan)
   /// With status split_not_representable: the endpoints of the edge that could

@@ -200,7 +200,7 @@ def preserve_section(data):
     w("## Geometry-preserving mode\n")
     w("`delmesh make --preserve-geometry --split-rule lens|shell` (issue 3, section 3): swaps only "
       "where the four vertices are exactly coplanar, every other NLD edge and obtuse boundary edge "
-      "is split on itself. *Ratio* = output / input vertices. *ms* = `seconds.delaunay` (the "
+      "is split on itself. *Ratio* = output / input vertices (four decimals here, so that a ratio just below a reference's printed interval shows as such). *ms* = `seconds.delaunay` (the "
       f"algorithm, in one process started per run, including the region labelling, the statistics before and after and the final exact scan of every edge), median of {TIMING_RUNS} runs on this "
       "shared 2-core machine. *H* = symmetric Hausdorff distance to the input "
       f"(`delmesh distance --json --samples {DISTANCE_SAMPLES}`, `hausdorff_pct`, % of the bounding-box "
@@ -221,7 +221,7 @@ def preserve_section(data):
             for name, v in zip(("shell splitter", "Liu et al."), vs[rule]):
                 if v != "yes":
                     losses[rule].append((m, name, ratio(r), REF_SHELL[m] if name == "shell splitter" else REF_LIU[m], v))
-        w(f"| {m} | {L['input_vertices']} | {ratio(L):.3f} | {L['ms']:.1f} | {ratio(S):.3f} | {S['ms']:.1f} | "
+        w(f"| {m} | {L['input_vertices']} | {ratio(L):.4f} | {L['ms']:.1f} | {ratio(S):.4f} | {S['ms']:.1f} | "
           f"{REF_SHELL[m]} | {REF_LIU[m]} | {mark(vs['lens'][0])} / {mark(vs['lens'][1])} | "
           f"{mark(vs['shell'][0])} / {mark(vs['shell'][1])} | {fmt_pct(L['hausdorff_pct'])} | "
           f"{fmt_pct(S['hausdorff_pct'])} | {'yes' if ok(L) and ok(S) else 'NO'} |")

@@ -215,21 +215,6 @@ Halfedge HalfedgeMesh::split(Edge e) {
   return h;
 }
 
-namespace {
-
-// The halfedges of a split's star around m = tip(h), h = a -> m (split()'s
-// names): faces (a, m, c), (m, b, c) above and (b, m, d), (m, a, d) below;
-// a side without faces is a boundary.
-struct SplitStar {
-  Halfedge h, t;        // a -> m, m -> a
-  Halfedge k0, h1, h2;  // m -> c, b -> c, c -> a (above)
-  Halfedge n0;          // m -> b
-  Halfedge l0, t1, t2;  // m -> d, a -> d, d -> b (below)
-  bool above = false, below = false;
-};
-
-}  // namespace
-
 bool HalfedgeMesh::can_unsplit(Halfedge h) const {
   if (!h.is_valid() || h.idx() >= num_halfedges()) return false;
   const Halfedge t = twin(h);
@@ -265,67 +250,68 @@ bool HalfedgeMesh::can_unsplit(Halfedge h) const {
 
 HalfedgeMesh::Moves HalfedgeMesh::unsplit(Halfedge h) {
   DELMESH_ASSERT(can_unsplit(h));
-  SplitStar s;
-  s.h = h;
-  s.t = twin(h);
-  s.above = !is_boundary(s.h);
-  s.below = !is_boundary(s.t);
+  // split()'s names: h = a -> m, t = m -> a; faces (a, m, c), (m, b, c)
+  // above and (b, m, d), (m, a, d) below; a side without faces is a boundary.
+  const Halfedge t = twin(h);
+  const bool above = !is_boundary(h), below = !is_boundary(t);
   const Vertex m = tip(h);
-  if (s.above) {
-    s.k0 = next(h);
-    s.h2 = next(s.k0);
-    s.n0 = next(twin(s.k0));
-    s.h1 = next(s.n0);
+  Halfedge k0, h1, h2;  // m -> c, b -> c, c -> a
+  Halfedge n0;          // m -> b
+  Halfedge l0, t1, t2;  // m -> d, a -> d, d -> b
+  if (above) {
+    k0 = next(h);
+    h2 = next(k0);
+    n0 = next(twin(k0));
+    h1 = next(n0);
   }
-  if (s.below) {
-    s.t1 = next(s.t);
-    const Halfedge l1 = next(s.t1);
-    s.l0 = twin(l1);
-    s.t2 = next(s.l0);
-    if (!s.above) s.n0 = twin(next(s.t2));
+  if (below) {
+    t1 = next(t);
+    l0 = twin(next(t1));
+    t2 = next(l0);
+    if (!above) n0 = twin(next(t2));
   }
-  const Halfedge n1 = twin(s.n0);
-  const Vertex b = tip(s.n0);
+  const Halfedge n1 = twin(n0);
+  const Vertex b = tip(n0);
   // Boundary neighbours before anything changes.
-  const Halfedge before_n1 = s.above && !s.below ? prev(n1) : Halfedge();
-  const Halfedge after_n0 = !s.above ? next(s.n0) : Halfedge();
+  const Halfedge before_n1 = above && !below ? prev(n1) : Halfedge();
+  const Halfedge after_n0 = !above ? next(n0) : Halfedge();
 
   set_tip(h, b);  // h: a -> b; t: b -> a
-  if (s.above) {
+  if (above) {
     const Face f0 = face(h);
-    set_next(h, s.h1);
-    set_next(s.h1, s.h2);
-    set_next(s.h2, h);
-    set_face(s.h1, f0);
+    set_next(h, h1);
+    set_next(h1, h2);
+    set_next(h2, h);
+    set_face(h1, f0);
     set_face_halfedge(f0, h);
-    if (halfedge(tip(s.k0)) == twin(s.k0)) set_vertex_halfedge(tip(s.k0), s.h2);
+    if (halfedge(tip(k0)) == twin(k0)) set_vertex_halfedge(tip(k0), h2);
   } else {
     set_next(h, after_n0);
   }
-  if (s.below) {
-    const Face f1 = face(s.t);
-    set_next(s.t, s.t1);
-    set_next(s.t1, s.t2);
-    set_next(s.t2, s.t);
-    set_face(s.t2, f1);
-    set_face_halfedge(f1, s.t);
-    if (halfedge(tip(s.l0)) == twin(s.l0)) set_vertex_halfedge(tip(s.l0), s.t2);
+  if (below) {
+    const Face f1 = face(t);
+    set_next(t, t1);
+    set_next(t1, t2);
+    set_next(t2, t);
+    set_face(t2, f1);
+    set_face_halfedge(f1, t);
+    if (halfedge(tip(l0)) == twin(l0)) set_vertex_halfedge(tip(l0), t2);
   } else {
-    set_next(before_n1, s.t);
+    set_next(before_n1, t);
   }
-  if (halfedge(b) == n1) set_vertex_halfedge(b, s.t);
+  if (halfedge(b) == n1) set_vertex_halfedge(b, t);
 
   // The removed elements, now unreferenced; each is replaced by the last.
   Moves moves;
   std::array<std::uint32_t, 3> edges{};
   std::size_t ne = 0;
-  edges[ne++] = edge(s.n0).idx();
-  if (s.above) edges[ne++] = edge(s.k0).idx();
-  if (s.below) edges[ne++] = edge(s.l0).idx();
+  edges[ne++] = edge(n0).idx();
+  if (above) edges[ne++] = edge(k0).idx();
+  if (below) edges[ne++] = edge(l0).idx();
   std::array<std::uint32_t, 2> faces{};
   std::size_t nf = 0;
-  if (s.above) faces[nf++] = face(twin(s.k0)).idx();
-  if (s.below) faces[nf++] = face(s.l0).idx();
+  if (above) faces[nf++] = face(twin(k0)).idx();
+  if (below) faces[nf++] = face(l0).idx();
   std::sort(edges.begin(), edges.begin() + ne, std::greater<>());
   std::sort(faces.begin(), faces.begin() + nf, std::greater<>());
   for (std::size_t i = 0; i < ne; ++i) {

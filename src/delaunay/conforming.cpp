@@ -229,6 +229,22 @@ int best_cell(const Intervals& iv, int n, double lo, double hi, double& best_x) 
   return best;
 }
 
+// Orientation inside the plane of a reference triangle (a, b, c), exact: the
+// sign of orient3d against a point off that plane.
+class PlaneTurn {
+ public:
+  PlaneTurn(const Vec3& a, const Vec3& b, const Vec3& c)
+      : r_(a + (b - a).cross(c - a)), s_(orient3d(a, b, c, r_)) {}
+  // (x, y, z) turns as the reference does, which is not degenerate.
+  [[nodiscard]] bool same(const Vec3& x, const Vec3& y, const Vec3& z) const {
+    return s_ != Sign::zero && orient3d(x, y, z, r_) == s_;
+  }
+
+ private:
+  Vec3 r_;
+  Sign s_;
+};
+
 struct QueueEntry {
   double key;
   std::uint32_t edge;
@@ -279,7 +295,7 @@ private:
   // of an edge at them) since they were made: without that, the edge they
   // split still sees the apexes that made it NLD, or ones at larger angles.
   void mark_lost_edge(Vertex v) {
-    if (prune_wanted_ && v.idx() < lost_edge_.size()) lost_edge_[v.idx()] = 1;
+    if (v.idx() < lost_edge_.size()) lost_edge_[v.idx()] = 1;  // empty unless pruning
   }
   void consider(Edge e);
   void queue(Edge e);  // e known to need work (found by a scan)
@@ -397,9 +413,7 @@ bool Conformer::joins_region(Edge e) const {
   if (collinear(p, q, u) || collinear(q, p, v)) return false;
   // Not folded: (p, q, u) and (q, p, v) turn the same way seen from a point
   // off their common plane.
-  const Vec3 r = p + (q - p).cross(u - p);
-  const Sign s0 = orient3d(p, q, u, r);
-  return s0 != Sign::zero && orient3d(q, p, v, r) == s0;
+  return PlaneTurn(p, q, u).same(q, p, v);
 }
 
 std::uint32_t Conformer::resolve(std::uint32_t f) {
@@ -1015,10 +1029,8 @@ bool Conformer::flip_keeps_region(Edge e) const {
   const Vec3& b = pos_[m_.tip(h)];
   const Vec3& c = pos_[m_.tip(m_.next(h))];
   const Vec3& d = pos_[m_.tip(m_.next(t))];
-  const Vec3 r = a + (b - a).cross(c - a);
-  const Sign s = orient3d(a, b, c, r);
-  return s != Sign::zero && orient3d(b, a, d, r) == s && orient3d(c, d, b, r) == s &&
-         orient3d(d, c, a, r) == s;
+  const PlaneTurn turn(a, b, c);
+  return turn.same(b, a, d) && turn.same(c, d, b) && turn.same(d, c, a);
 }
 
 // m_.unsplit(into), with every array beside the mesh following its moves;
@@ -1098,11 +1110,11 @@ bool Conformer::prune_vertex(Vertex v) {
   if (lab[0] == lab[1] || !(min_cot[0] + min_cot[1] >= -1e-9)) return false;
 
   // Flip v's fans down to one face each side, then unsplit.
-  for (g = start;;) {
+  g = start;
+  do {
     record_input_edges(m_.tip(g));
     g = m_.rotate_cw(g);
-    if (g == start) break;
-  }
+  } while (g != start);
   std::vector<std::uint32_t>& touched = prune_edges_;
   touched.clear();
   bool reduced = true;
@@ -1137,10 +1149,7 @@ bool Conformer::prune_vertex(Vertex v) {
     // (v, p, d) do, each seen from a point off its own plane.
     const Vec3& c = pos_[m_.tip(m_.next(into))];
     const Vec3& d = pos_[m_.tip(m_.next(hp))];
-    const Vec3 rc = p + (x - p).cross(c - p), rd = p + (p - x).cross(d - x);
-    const Sign sc = orient3d(p, x, c, rc), sd = orient3d(x, p, d, rd);
-    merged = sc != Sign::zero && sd != Sign::zero && orient3d(p, q, c, rc) == sc &&
-             orient3d(q, p, d, rd) == sd;
+    merged = PlaneTurn(p, x, c).same(p, q, c) && PlaneTurn(x, p, d).same(q, p, d);
   }
   std::vector<std::uint32_t>& live = prune_live_;
   if (merged) {

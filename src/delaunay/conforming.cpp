@@ -12,10 +12,11 @@
 // terminates for every threshold.
 
 #include "conforming.h"
+#include "core/huge_arena.h"
 #include "excess_key.h"
+#include "geometry/power_scale.h"
 #include "scan.h"
 #include "split_point.h"
-#include "geometry/power_scale.h"
 
 #include <algorithm>
 #include <array>
@@ -254,9 +255,17 @@ struct QueueEntry {
 
 class Conformer {
 public:
-  Conformer(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
-      : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
-  void run(const FaceCheck& check_face);
+ Conformer(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
+     : m_(m),
+       pos_(pos),
+       opt_(opt),
+       rep_(rep),
+       label_(&arena_),
+       segment_(&arena_),
+       input_min_edge_(&arena_),
+       stamp_(&arena_),
+       lost_edge_(&arena_) {}
+ void run(const FaceCheck& check_face);
 
 private:
   [[nodiscard]] bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
@@ -348,14 +357,16 @@ private:
   Positions& pos_;
   const MakeDelaunayOptions& opt_;
   MakeDelaunayReport& rep_;
-  std::vector<std::uint32_t> label_;    // per face: region id, kWild or kUnknown
-  std::vector<std::uint32_t> segment_;  // per edge: index into segments_, or kNone
+  // The per-element arrays below, filled at the start (see run()).
+  detail::HugeArena arena_;
+  std::pmr::vector<std::uint32_t> label_;    // per face: region id, kWild or kUnknown
+  std::pmr::vector<std::uint32_t> segment_;  // per edge: index into segments_, or kNone
   std::vector<Segment> segments_;
   // Per input vertex: its shortest input edge, recorded before the first
   // operation that changes its star (NaN until then: the star is the input's).
-  std::vector<double> input_min_edge_;
+  std::pmr::vector<double> input_min_edge_;
   std::vector<std::uint32_t> region_stack_;
-  std::vector<std::uint32_t> stamp_;
+  std::pmr::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> planar_;  // planar flips to do (order is irrelevant)
   std::priority_queue<QueueEntry> surface_;  // surface-moving swaps, largest excess first
   std::priority_queue<QueueEntry> splits_;   // constraint edges to split, largest excess first
@@ -371,7 +382,7 @@ private:
   std::vector<std::uint32_t> around_;
   std::vector<std::uint32_t> prune_edges_, prune_live_;
   bool prune_wanted_ = false;
-  std::vector<std::uint8_t> lost_edge_;  // per vertex (see mark_lost_edge)
+  std::pmr::vector<std::uint8_t> lost_edge_;  // per vertex (see mark_lost_edge)
   double t_flip_ = 0.0, t_split_ = 0.0;
 };
 
@@ -551,7 +562,7 @@ void Conformer::record_all_input_edges() {
   // squares first, then what shortest_edge_at returns, the square root of
   // the same smallest square. Out of range, and for isolated vertices, NaN:
   // record_input_edges computes those as before.
-  std::vector<double>& r = input_min_edge_;
+  auto& r = input_min_edge_;
   std::fill(r.begin(), r.end(), std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < m_.num_edges(); ++i) {
     const Halfedge h = HalfedgeMesh::halfedge(Edge(static_cast<std::uint32_t>(i)), 0);
@@ -1205,13 +1216,24 @@ void Conformer::run(const FaceCheck& check_face) {
   const std::size_t nv = m_.num_vertices(), ne = m_.num_edges(), nf = m_.num_faces();
   m_.reserve(nv + nv / 5, ne + 3 * (nv / 5), nf + 2 * (nv / 5));
   pos_.reserve(nv + nv / 5);
-  label_.reserve(nf + 2 * (nv / 5));
-  segment_.reserve(ne + 3 * (nv / 5));
-  stamp_.reserve(ne + 3 * (nv / 5) + 1024);
-  stamp_.assign(ne, 0);  // after the reserve, which would copy it otherwise
   prune_wanted_ = opt_.prune && opt_.preserve_geometry && opt_.split_rule == SplitRule::lens;
+  const std::size_t face_room = nf + 2 * (nv / 5), edge_room = ne + 3 * (nv / 5),
+                    stamp_room = edge_room + 1024, vertex_room = prune_wanted_ ? nv + nv / 5 : 0;
+  // One block for the five arrays, all filled below: in a fresh process a
+  // 4 KiB page cost 13 us to fault here, and apart they are each too small
+  // for a huge page (horse.ply: 2.3 MiB together, 0.7 MiB the largest).
+  using A = detail::HugeArena;
+  arena_.reserve(A::footprint(face_room * sizeof(std::uint32_t)) +
+                 A::footprint(edge_room * sizeof(std::uint32_t)) +
+                 A::footprint(stamp_room * sizeof(std::uint32_t)) +
+                 A::footprint(nv * sizeof(double)) + A::footprint(vertex_room));
+  label_.reserve(face_room);
+  segment_.reserve(edge_room);
+  stamp_.reserve(stamp_room);
+  input_min_edge_.reserve(nv);
+  stamp_.assign(ne, 0);  // after the reserve, which would copy it otherwise
   if (prune_wanted_) {
-    lost_edge_.reserve(nv + nv / 5);
+    lost_edge_.reserve(vertex_room);
     lost_edge_.assign(nv, 0);
   }
 

@@ -1,1 +1,3 @@
 delmesh_add_test(core_tests halfedge_mesh_test.cpp huge_pages_test.cpp validate_test.cpp)
+# huge_pages_test.cpp checks an internal part (src/core/huge_arena.h).
+target_include_directories(core_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -55,16 +55,16 @@ std::vector<T> huge_copy(const std::vector<T>& v, std::size_t capacity = 0) {
 /// of the mesh, and doubling every mesh array on the first split would add
 /// most of the mesh's size to the peak memory.
 /// Amortized cost stays O(1) per element (at most 8 copies per element).
-template <class T>
-void reserve_more(std::vector<T>& v, std::size_t extra = 1) {
+template <class T, class A>
+void reserve_more(std::vector<T, A>& v, std::size_t extra = 1) {
   const std::size_t need = v.size() + extra;
   if (need <= v.capacity()) return;
   v.reserve(std::max(need, v.capacity() + v.capacity() / 8 + 256));
 }
 
 /// resize() with the same growth policy.
-template <class T>
-void grow_to(std::vector<T>& v, std::size_t n, const T& value) {
+template <class T, class A>
+void grow_to(std::vector<T, A>& v, std::size_t n, const T& value) {
   if (n <= v.size()) return;
   reserve_more(v, n - v.size());
   v.resize(n, value);

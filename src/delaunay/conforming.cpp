@@ -1250,6 +1250,9 @@ void Conformer::run(const FaceCheck& check_face) {
     nld = std::move(scan.nld);
   }
   rep_.nld_edges_before = nld.size();
+  // A segment per input edge split; doubling from empty copied them into
+  // fresh pages (horse.ply: 37 faults more in a fresh process).
+  segments_.reserve(2 * nld.size());
   for (std::uint32_t e : nld) queue(Edge(e));
   rep_.angles_before = stats.angles;
   rep_.area_before = stats.area;

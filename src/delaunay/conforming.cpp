@@ -23,6 +23,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <queue>
 #include <vector>
 
@@ -1206,6 +1207,11 @@ void Conformer::prune() {
 
 void Conformer::run(const FaceCheck& check_face) {
   const auto t_start = Clock::now();
+  // Started first, so that it is running by the first scan (ScanHelper);
+  // scan_mesh uses one thread below 20000 edges.
+  std::optional<ScanHelper> helper;
+  if (m_.num_edges() >= 20000) helper.emplace();
+  ScanHelper* const second = helper ? &*helper : nullptr;
   rep_.conforming = true;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   rep_.max_operations = max_ops_;
@@ -1245,7 +1251,7 @@ void Conformer::run(const FaceCheck& check_face) {
   SurfaceStats stats;
   std::vector<std::uint32_t> nld;
   {
-    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face});
+    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face, 0, second});
     stats = scan.stats;
     nld = std::move(scan.nld);
   }
@@ -1270,7 +1276,7 @@ void Conformer::run(const FaceCheck& check_face) {
     if (planar_.empty() && surface_.empty() && splits_.empty() && forced_.empty()) {
       if (rep_.passes == 0) break;
       t0 = Clock::now();
-      const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
+      const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}, 0, second});
       const std::size_t missed = scan.nld.size();
       for (std::uint32_t e : scan.nld) queue(Edge(e));
       stats = scan.stats;
@@ -1291,6 +1297,7 @@ void Conformer::run(const FaceCheck& check_face) {
     if (prune_pending && planar_.empty() && surface_.empty() && splits_.empty() &&
         forced_.empty() && !out_of_operations()) {
       prune_pending = false;
+      if (second != nullptr) second->expect_work();  // the final scan follows
       t0 = Clock::now();
       prune();
       t_split_ += seconds_since(t0);

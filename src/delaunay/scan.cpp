@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <chrono>
 #include <exception>
 #include <thread>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #if defined(__linux__)
 #include <pthread.h>
@@ -137,7 +142,106 @@ class OtherCpus {
   bool valid_ = false;
 };
 
+void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
 }  // namespace
+
+// The state machine of the helper: the caller moves idle -> spin
+// (expect_work) and idle/spin -> work (post), and takes work back to idle
+// if the helper has not claimed it (finish); the helper claims work -> busy
+// and ends busy -> idle.
+struct ScanHelper::Impl {
+  enum : int { kIdle, kSpin, kWork, kBusy, kStop };
+  using Clock = std::chrono::steady_clock;
+  // How long the helper spins before it sleeps: once started (the first
+  // scan follows within about a millisecond), after expect_work (the
+  // pruning of horse.ply takes about one), after a scan (a scan that missed
+  // edges is followed by another).
+  static constexpr auto kStartSpin = std::chrono::milliseconds(10);
+  static constexpr auto kExpectSpin = std::chrono::milliseconds(20);
+  static constexpr auto kAfterSpin = std::chrono::microseconds(500);
+
+  std::atomic<int> cmd{kIdle};
+  const std::function<void()>* work = nullptr;
+  OtherCpus cpus;
+  std::thread thread;
+
+  void loop() {
+    Clock::time_point spin_until = Clock::now() + kStartSpin;
+    for (;;) {
+      int c = cmd.load(std::memory_order_acquire);
+      switch (c) {
+        case kIdle:
+          if (Clock::now() < spin_until) {
+            for (int i = 0; i < 64; ++i) cpu_relax();
+          } else {
+            cmd.wait(kIdle, std::memory_order_acquire);
+          }
+          break;
+        case kSpin:
+          if (cmd.compare_exchange_strong(c, kIdle, std::memory_order_acq_rel))
+            spin_until = Clock::now() + kExpectSpin;
+          break;
+        case kWork:
+          if (cmd.compare_exchange_strong(c, kBusy, std::memory_order_acq_rel)) {
+            (*work)();  // catches its own exceptions (scan_mesh)
+            cmd.store(kIdle, std::memory_order_release);
+            cmd.notify_all();
+            spin_until = Clock::now() + kAfterSpin;
+          }
+          break;
+        case kStop:
+          return;
+        default:
+          break;
+      }
+    }
+  }
+};
+
+ScanHelper::ScanHelper() : impl_(std::make_unique<Impl>()) {
+  impl_->thread = std::thread([impl = impl_.get()] { impl->loop(); });
+  impl_->cpus.exclude_caller(impl_->thread);
+}
+
+ScanHelper::~ScanHelper() {
+  impl_->cmd.store(Impl::kStop, std::memory_order_release);
+  impl_->cmd.notify_all();
+  // A helper that has not started yet may then run on the caller's CPU.
+  impl_->cpus.include_all(impl_->thread);
+  impl_->thread.join();
+}
+
+void ScanHelper::expect_work() {
+  int idle = Impl::kIdle;
+  if (impl_->cmd.compare_exchange_strong(idle, Impl::kSpin, std::memory_order_acq_rel))
+    impl_->cmd.notify_all();
+}
+
+void ScanHelper::post(const std::function<void()>* work) {
+  // The caller may have moved to another CPU since the last scan.
+  impl_->cpus = OtherCpus();
+  impl_->cpus.exclude_caller(impl_->thread);
+  impl_->work = work;
+  impl_->cmd.store(Impl::kWork, std::memory_order_release);
+  impl_->cmd.notify_all();
+}
+
+void ScanHelper::finish() {
+  int c = Impl::kWork;
+  if (impl_->cmd.compare_exchange_strong(c, Impl::kIdle, std::memory_order_acq_rel)) return;
+  // Claimed: the helper is on its last chunk, which is short.
+  while ((c = impl_->cmd.load(std::memory_order_acquire)) == Impl::kBusy) {
+    for (int i = 0; i < 64 && impl_->cmd.load(std::memory_order_relaxed) == Impl::kBusy; ++i)
+      cpu_relax();
+  }
+}
 
 ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanOptions& options) {
   const std::size_t nf = mesh.num_faces();
@@ -164,6 +268,11 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   // `delmesh make` run.
   if (mesh.num_edges() < 20000) {
     work();
+  } else if (options.helper != nullptr) {
+    const std::function<void()> shared = work;
+    options.helper->post(&shared);
+    work();
+    options.helper->finish();
   } else {
     const OtherCpus cpus;
     std::thread other(work);

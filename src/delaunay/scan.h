@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "delmesh/geometry/mesh_geometry.h"
@@ -24,6 +25,34 @@ struct ScanResult {
 /// for a degenerate face), so that only an uncertified face needs exact tests.
 using FaceCheck = std::function<void(Face f, bool surely_proper)>;
 
+/// A second thread for the scans of one run, started before the first scan
+/// is due. In a fresh process on the 2-vCPU machine of docs/benchmarks.md a
+/// new thread began running 0.1 to 3 ms after it was made (the other vCPU
+/// had to be woken), about as long as a scan of horse.ply takes, so a thread
+/// made by the scan itself often came too late to take a share. The helper
+/// waits spinning for a while when it starts, after each scan and after
+/// expect_work(), and asleep otherwise. A scan it has not joined by the time
+/// the caller is done runs without it.
+class ScanHelper {
+ public:
+  ScanHelper();
+  ~ScanHelper();
+  ScanHelper(const ScanHelper&) = delete;
+  ScanHelper& operator=(const ScanHelper&) = delete;
+  /// A scan will come soon (within about 20 ms): wake up and spin.
+  void expect_work();
+
+  /// For scan_mesh: runs `work` on the helper once it gets there.
+  void post(const std::function<void()>* work);
+  /// For scan_mesh, after the caller's share: withdraws the work if the
+  /// helper has not begun it, else waits until it is done.
+  void finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 struct ScanOptions {
   bool check_boundary = true;  ///< boundary edges with an obtuse corner are NLD
   /// Called for every face with a corner that is not certainly acute: a
@@ -36,6 +65,8 @@ struct ScanOptions {
   /// vertex v's part is (v * part_mult) >> 32 (the borders of the parallel
   /// swap pass's parts).
   std::uint64_t part_mult = 0;
+  /// If set, the second thread of the scan (else one is made for it).
+  ScanHelper* helper = nullptr;
 };
 
 /// Every edge that is not locally Delaunay by the exact predicate (boundary

@@ -8,12 +8,14 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "delmesh/generate/generate.h"
@@ -298,6 +300,58 @@ TEST(Scan, ReportsTheLowestRefusedFace) {
     } catch (const std::runtime_error& e) {
       EXPECT_EQ(std::string(e.what()), std::to_string(low));
     }
+  }
+}
+
+TEST(ScanHelper, ScansWithAHelperMatchTheScansWithout) {
+  // One helper for many scans, as a run uses it: each result equal to a scan
+  // with a thread of its own and to the predicate on every edge, whether the
+  // helper is spinning (right after a scan or expect_work) or asleep.
+  const IndexedMesh in = generate(Family::planar_random, {.seed = 5, .target_faces = 30000});
+  ASSERT_GT(in.triangles.size(), 20000u);
+  const auto m = test::build(in);
+  const std::vector<std::uint32_t> expected = every_edge(m.mesh, m.positions, true);
+  ASSERT_FALSE(expected.empty());
+  const detail::ScanResult plain = detail::scan_mesh(m.mesh, m.positions, {});
+  detail::ScanHelper helper;
+  for (int run = 0; run < 12; ++run) {
+    SCOPED_TRACE(run);
+    if (run % 3 == 1) helper.expect_work();
+    if (run % 4 == 3) std::this_thread::sleep_for(std::chrono::milliseconds(15));  // asleep
+    std::mutex mutex;
+    std::set<std::uint32_t> checked;
+    detail::ScanOptions opt;
+    opt.helper = &helper;
+    opt.check_face = [&](Face f, bool) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      checked.insert(f.idx());
+    };
+    const detail::ScanResult scan = detail::scan_mesh(m.mesh, m.positions, opt);
+    EXPECT_EQ(scan.nld, expected);
+    EXPECT_EQ(scan.stats.area, plain.stats.area);
+    EXPECT_EQ(scan.stats.angles.min_deg, plain.stats.angles.min_deg);
+    EXPECT_EQ(scan.stats.angles.pct_above_120, plain.stats.angles.pct_above_120);
+    EXPECT_EQ(checked, checked_faces(m));
+  }
+}
+
+TEST(ScanHelper, RethrowsAndStaysUsable) {
+  const IndexedMesh in = generate(Family::planar_random, {.seed = 6, .target_faces = 30000});
+  const auto m = test::build(in);
+  detail::ScanHelper helper;
+  detail::ScanOptions refusing;
+  refusing.helper = &helper;
+  refusing.check_face = [](Face, bool) { throw std::runtime_error("refused"); };
+  EXPECT_THROW((void)detail::scan_mesh(m.mesh, m.positions, refusing), std::runtime_error);
+  detail::ScanOptions opt;
+  opt.helper = &helper;
+  EXPECT_EQ(detail::scan_mesh(m.mesh, m.positions, opt).nld, every_edge(m.mesh, m.positions, true));
+}
+
+TEST(ScanHelper, AnUnusedHelperStops) {
+  for (int i = 0; i < 20; ++i) {
+    detail::ScanHelper helper;
+    if (i % 2 == 1) helper.expect_work();
   }
 }
 

@@ -1233,15 +1233,17 @@ void Conformer::run(const FaceCheck& check_face) {
                  A::footprint(edge_room * sizeof(std::uint32_t)) +
                  A::footprint(stamp_room * sizeof(std::uint32_t)) +
                  A::footprint(nv * sizeof(double)) + A::footprint(vertex_room));
-  label_.reserve(face_room);
-  segment_.reserve(edge_room);
-  stamp_.reserve(stamp_room);
+  // In this order the last array's room for refinement lies in the block's
+  // tail, past its whole huge pages, where pages never touched cost nothing.
   input_min_edge_.reserve(nv);
-  stamp_.assign(ne, 0);  // after the reserve, which would copy it otherwise
   if (prune_wanted_) {
     lost_edge_.reserve(vertex_room);
     lost_edge_.assign(nv, 0);
   }
+  label_.reserve(face_room);
+  segment_.reserve(edge_room);
+  stamp_.reserve(stamp_room);
+  stamp_.assign(ne, 0);  // after the reserve, which would copy it otherwise
 
   auto t0 = Clock::now();
   // Regions and input edge lengths are found where the refinement needs them.

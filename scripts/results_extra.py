@@ -226,7 +226,13 @@ def preserve_section(data):
           f"{mark(vs['shell'][0])} / {mark(vs['shell'][1])} | {fmt_pct(L['hausdorff_pct'])} | "
           f"{fmt_pct(S['hausdorff_pct'])} | {'yes' if ok(L) and ok(S) else 'NO'} |")
     w("")
-    # Times against the references (only horse.ply has reference times).
+    # Times against the references (only horse.ply has reference times),
+    # printed in whole milliseconds: [t - 0.5, t + 0.5) is a tie.
+    def speed(ms, t):
+        if ms < t - 0.5:
+            return "faster than"
+        return "as fast as" if ms < t + 0.5 else "slower than"
+
     timing = []
     for m, (t_shell, t_liu) in REF_TIME_MS.items():
         L, S = by[(m, "lens")], by[(m, "shell")]
@@ -235,9 +241,11 @@ def preserve_section(data):
             f"ours took {L['ms']:.1f} ms with the lens rule (of which {L['verify_ms']:.1f} ms is "
             f"`seconds.verify`: the statistics and the exact scans before and after, and queueing what the first finds; regions are found during the refinement) and {S['ms']:.1f} ms with the shell rule "
             f"({S['verify_ms']:.1f} ms verify): "
-            + ", ".join(f"{rule} {'faster' if r['ms'] < t_shell else 'slower'} than the shell splitter and "
-                        f"{'faster' if r['ms'] < t_liu else 'slower'} than Liu et al's"
+            + ", ".join(f"{rule} {speed(r['ms'], t_shell)} the shell splitter and "
+                        f"{speed(r['ms'], t_liu)} Liu et al's"
                         for rule, r in (("lens", L), ("shell", S)))
+            + " (judged as the ratios are: a time within the reference's printed precision, "
+            "whole milliseconds, is a tie)"
             + ". (Reference times come from the issue, measured on the machine it was filed "
             "from, not from a run here. Times depend much on the machine: at commit 71c0a7d, on "
             "an earlier machine with cheap page faults, the lens rule took 19.0 ms on horse.ply, "

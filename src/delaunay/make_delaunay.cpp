@@ -12,7 +12,6 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
-#include <optional>
 #include <queue>
 #include <span>
 #include <vector>
@@ -591,10 +590,6 @@ std::size_t Runner::refine_phase() {
 void Runner::run(const detail::FaceCheck& check_face) {
   t_start_ = last_report_ = Clock::now();
   const auto t_start = t_start_;
-  // Started first, so that it is running by the first scan (ScanHelper).
-  std::optional<detail::ScanHelper> helper;
-  if (m_.num_edges() >= 20000) helper.emplace();
-  detail::ScanHelper* const second = helper ? &*helper : nullptr;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   rep_.max_operations = max_ops_;
   // With the room from_triangles leaves for refinement (a quarter more
@@ -614,7 +609,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
     std::uint64_t mult = 0;
     if (opt_.parallel_swaps && m_.num_edges() >= kPartsMinEdges)
       mult = (std::uint64_t{kParts} << 32) / m_.num_vertices();
-    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face, mult, second});
+    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face, mult});
     rep_.nld_edges_before = scan.nld.size();
     if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
       prepare_parts(mult, scan.mixed);
@@ -637,7 +632,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
       // computed alongside and kept if the scan finds nothing.
       if (rep_.passes == 0) break;  // the initial scan found nothing
       t0 = Clock::now();
-      const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}, 0, second});
+      const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
       const std::size_t missed = scan.nld.size();
       queue_all(scan.nld);
       stats = scan.stats;

@@ -39,7 +39,7 @@ void advise_huge_pages(const void* p, std::size_t bytes) noexcept {
 }
 
 HugeArena::~HugeArena() {
-  if (block_ != nullptr) ::operator delete (block_, size_, std::align_val_t{kHuge});
+  if (block_ != nullptr) ::operator delete (block_, std::align_val_t{kHuge});
 }
 
 void HugeArena::reserve(std::size_t bytes) {
@@ -67,8 +67,8 @@ void* HugeArena::do_allocate(std::size_t bytes, std::size_t alignment) {
   return ::operator new (bytes, std::align_val_t{alignment});
 }
 
-void HugeArena::do_deallocate(void* p, std::size_t bytes, std::size_t alignment) {
-  if (!owns(p)) ::operator delete (p, bytes, std::align_val_t{alignment});
+void HugeArena::do_deallocate(void* p, std::size_t /*bytes*/, std::size_t alignment) {
+  if (!owns(p)) ::operator delete (p, std::align_val_t{alignment});
 }
 
 }  // namespace delmesh::detail

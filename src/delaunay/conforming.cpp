@@ -1207,10 +1207,9 @@ void Conformer::prune() {
 
 void Conformer::run(const FaceCheck& check_face) {
   const auto t_start = Clock::now();
-  // Started first, so that it is running by the first scan (ScanHelper);
-  // scan_mesh uses one thread below 20000 edges.
+  // Started first, so that it is running by the first scan (ScanHelper).
   std::optional<ScanHelper> helper;
-  if (m_.num_edges() >= 20000) helper.emplace();
+  if (m_.num_edges() >= kScanTwoThreadsMinEdges) helper.emplace();
   ScanHelper* const second = helper ? &*helper : nullptr;
   rep_.conforming = true;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();

@@ -266,7 +266,7 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   // A plain thread rather than TBB: one fork needs no scheduler, and TBB's
   // start-up (its allocator, its worker) adds 0.7 MB to the peak memory of a
   // `delmesh make` run.
-  if (mesh.num_edges() < 20000) {
+  if (mesh.num_edges() < kScanTwoThreadsMinEdges) {
     work();
   } else if (options.helper != nullptr) {
     const std::function<void()> shared = work;

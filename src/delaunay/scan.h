@@ -2,6 +2,7 @@
 // Internal: the exact scans of make_delaunay (Algorithm 1's loop condition),
 // fused with the face statistics, since both visit every face.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -33,6 +34,9 @@ using FaceCheck = std::function<void(Face f, bool surely_proper)>;
 /// waits spinning for a while when it starts, after each scan and after
 /// expect_work(), and asleep otherwise. A scan it has not joined by the time
 /// the caller is done runs without it.
+/// Below this many edges a scan runs on the calling thread only.
+inline constexpr std::size_t kScanTwoThreadsMinEdges = 20000;
+
 class ScanHelper {
  public:
   ScanHelper();

@@ -20,7 +20,9 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -263,6 +265,7 @@ public:
        rep_(rep),
        label_(&arena_),
        segment_(&arena_),
+       segments_(&arena_),
        input_min_edge_(&arena_),
        stamp_(&arena_),
        lost_edge_(&arena_) {}
@@ -353,6 +356,20 @@ private:
   void take_live_splits(std::vector<std::uint32_t>& live);
   void unsplit(Halfedge into, std::vector<std::uint32_t>& follow);
   [[nodiscard]] bool out_of_operations() const { return ops_ >= max_ops_ || stuck_; }
+  [[gnu::always_inline]] void prefetch_edge(std::uint32_t e) const {
+    if (e >= stamp_.size()) return;  // a stale entry
+    __builtin_prefetch(stamp_.data() + e);
+    __builtin_prefetch(segment_.data() + e);
+    m_.prefetch(HalfedgeMesh::halfedge(Edge(e), 0));
+  }
+  [[gnu::always_inline]] void prefetch_edge_points(std::uint32_t e) const {
+    if (e >= stamp_.size()) return;
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(e), 0), t = HalfedgeMesh::twin(h);
+    __builtin_prefetch(&pos_[m_.tail(h)]);
+    __builtin_prefetch(&pos_[m_.tip(h)]);
+    m_.prefetch(m_.next(h));
+    m_.prefetch(m_.next(t));
+  }
 
   HalfedgeMesh& m_;
   Positions& pos_;
@@ -362,7 +379,7 @@ private:
   detail::HugeArena arena_;
   std::pmr::vector<std::uint32_t> label_;    // per face: region id, kWild or kUnknown
   std::pmr::vector<std::uint32_t> segment_;  // per edge: index into segments_, or kNone
-  std::vector<Segment> segments_;
+  std::pmr::vector<Segment> segments_;
   // Per input vertex: its shortest input edge, recorded before the first
   // operation that changes its star (NaN until then: the star is the input's).
   std::pmr::vector<double> input_min_edge_;
@@ -707,6 +724,15 @@ int lookahead_deficit(const Lookahead& la, double x) {
 }
 
 bool Conformer::split_constraint(Edge e, bool may_force) {
+  // The faces across the four other sides (side_geom, neighbour_info) are
+  // scattered in the arrays: their links are asked for first, so that the
+  // cache misses overlap rather than follow one another.
+  for (const Halfedge g : {HalfedgeMesh::halfedge(e, 0), HalfedgeMesh::halfedge(e, 1)}) {
+    if (m_.is_boundary(g)) continue;
+    const Halfedge a = m_.next(g), b = m_.next(a);
+    m_.prefetch(m_.next(HalfedgeMesh::twin(a)));
+    m_.prefetch(m_.next(HalfedgeMesh::twin(b)));
+  }
   if (segment_[e.idx()] == kNone) {
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);
     segment_[e.idx()] = static_cast<std::uint32_t>(segments_.size());
@@ -803,7 +829,10 @@ bool Conformer::split_constraint(Edge e, bool may_force) {
     int type;  // 0 isosceles, 1 shell, 2 middle of the widest best cell, 3 other cell
   };
   std::array<Candidate, 24> cands;
-  std::array<std::pair<double, double>, 24> cell_of{};  // a type-3 candidate's cell
+  struct Cell {
+    double lo, hi;
+  };
+  std::array<Cell, 24> cell_of;  // a type-3 candidate's cell (set with it; no zeroing)
   int nc = 0;
   for (const SideGeom* sd : {&s0, &s1}) {
     if (!sd->present) continue;
@@ -846,10 +875,9 @@ bool Conformer::split_constraint(Edge e, bool may_force) {
   // split plus two per neighbour its own best split would violate (weights
   // measured on the reference meshes).
   // Neighbour look-aheads, prepared when a candidate first needs them.
-  std::array<Lookahead, 6> looks;
-  std::array<bool, 6> prepared{};
+  std::array<std::optional<Lookahead>, 6> looks;  // unset: no zeroing of six
   auto look = [&](int i) -> const Lookahead& {
-    if (!prepared[i]) {
+    if (!looks[i]) {
       const SideGeom& sd = iv[i].side == 0 ? s0 : s1;
       const SideGeom& other = iv[i].side == 0 ? s1 : s0;
       const Halfedge fh = iv[i].side == 0 ? h0 : h1;
@@ -857,9 +885,8 @@ bool Conformer::split_constraint(Edge e, bool may_force) {
       const bool na_at_p = m_.tip(na) == pv || m_.tail(na) == pv;
       const Halfedge side = (na_at_p == iv[i].at_p) ? na : nb;
       looks[i] = prepare_lookahead(side, iv[i].at_p ? pv : qv, iv[i].at_p, sd, other, len);
-      prepared[i] = true;
     }
-    return looks[i];
+    return *looks[i];
   };
   // The cost of splitting at x, or some value above `bound` once it exceeds it.
   auto cost_at = [&](double x, int bound) {
@@ -981,6 +1008,10 @@ void Conformer::drain() {
     if (q.empty()) break;
     const QueueEntry top = q.top();
     q.pop();
+    // The next entry's edge is most often the next one worked on: its first
+    // reads (random in the arrays) are started while this one is.
+    const std::uint32_t next_edge = q.empty() ? kNone : q.top().edge;
+    if (next_edge != kNone) prefetch_edge(next_edge);
     const Edge e(top.edge);
     if (top.stamp != stamp_[top.edge] || !needs_work(e)) continue;
     if (&q == &surface_) {
@@ -998,6 +1029,8 @@ void Conformer::drain() {
       continue;
     }
     switch_to(true);
+    // By now the next entry's links have arrived: its points and apex links.
+    if (next_edge != kNone) prefetch_edge_points(next_edge);
     if (!split(e, &q == &forced_)) forced_.push(top);
   }
   switch_to(!splitting);
@@ -1224,16 +1257,24 @@ void Conformer::run(const FaceCheck& check_face) {
   prune_wanted_ = opt_.prune && opt_.preserve_geometry && opt_.split_rule == SplitRule::lens;
   const std::size_t face_room = nf + 2 * (nv / 5), edge_room = ne + 3 * (nv / 5),
                     stamp_room = edge_room + 1024, vertex_room = prune_wanted_ ? nv + nv / 5 : 0;
-  // One block for the five arrays, all filled below: in a fresh process a
-  // 4 KiB page cost 13 us to fault here, and apart they are each too small
-  // for a huge page (horse.ply: 2.3 MiB together, 0.7 MiB the largest).
+  // One block for the five arrays, all filled below, and the segments: in a
+  // fresh process a 4 KiB page cost 13 us to fault here, a 2 MiB one 0.15 ms,
+  // and apart the arrays are each too small for a huge page (horse.ply:
+  // 2.3 MiB together, 0.7 MiB the largest). The block is whole huge pages
+  // once it is above one MiB, so that what the refinement appends is in huge
+  // pages too (docs/design.md, "Page faults"); a huge page never touched
+  // costs nothing.
   using A = detail::HugeArena;
-  arena_.reserve(A::footprint(face_room * sizeof(std::uint32_t)) +
-                 A::footprint(edge_room * sizeof(std::uint32_t)) +
-                 A::footprint(stamp_room * sizeof(std::uint32_t)) +
-                 A::footprint(nv * sizeof(double)) + A::footprint(vertex_room));
-  // In this order the last array's room for refinement lies in the block's
-  // tail, past its whole huge pages, where pages never touched cost nothing.
+  const std::size_t segment_room = std::max<std::size_t>(1024, ne / 8);
+  std::size_t arena_bytes = A::footprint(face_room * sizeof(std::uint32_t)) +
+                            A::footprint(edge_room * sizeof(std::uint32_t)) +
+                            A::footprint(stamp_room * sizeof(std::uint32_t)) +
+                            A::footprint(nv * sizeof(double)) + A::footprint(vertex_room) +
+                            A::footprint(segment_room * sizeof(Segment));
+  constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  if (arena_bytes >= kHugePage / 2)
+    arena_bytes = (arena_bytes + kHugePage - 1) / kHugePage * kHugePage;
+  arena_.reserve(arena_bytes);
   input_min_edge_.reserve(nv);
   if (prune_wanted_) {
     lost_edge_.reserve(vertex_room);
@@ -1243,6 +1284,8 @@ void Conformer::run(const FaceCheck& check_face) {
   segment_.reserve(edge_room);
   stamp_.reserve(stamp_room);
   stamp_.assign(ne, 0);  // after the reserve, which would copy it otherwise
+  // A segment per input edge split.
+  segments_.reserve(segment_room);
 
   auto t0 = Clock::now();
   // Regions and input edge lengths are found where the refinement needs them.
@@ -1257,16 +1300,29 @@ void Conformer::run(const FaceCheck& check_face) {
     nld = std::move(scan.nld);
   }
   rep_.nld_edges_before = nld.size();
-  // A segment per input edge split; doubling from empty copied them into
-  // fresh pages (horse.ply: 37 faults more in a fresh process).
-  segments_.reserve(2 * nld.size());
-  for (std::uint32_t e : nld) queue(Edge(e));
+  // The input edge lengths, if recorded at once, on the helper while the
+  // NLD edges are queued (which reads neither them nor anything they write);
+  // on this thread if the helper has not got to it by then.
+  const bool record_all = nld.size() > ne / kEagerMinEdgeShare;
+  std::atomic<bool> recorded{false};
+  const std::function<void()> record = [&] {
+    record_all_input_edges();
+    recorded.store(true, std::memory_order_release);
+  };
+  if (record_all && second != nullptr) second->post(&record);
+  // Prefetched a few edges ahead, as in drain().
+  for (std::size_t i = 0; i < nld.size(); ++i) {
+    if (i + 16 < nld.size()) prefetch_edge(nld[i + 16]);
+    if (i + 8 < nld.size()) prefetch_edge_points(nld[i + 8]);
+    queue(Edge(nld[i]));
+  }
   rep_.angles_before = stats.angles;
   rep_.area_before = stats.area;
   rep_.seconds_verify += seconds_since(t0);
-  if (nld.size() > ne / kEagerMinEdgeShare) {
+  if (record_all) {
     t0 = Clock::now();
-    record_all_input_edges();
+    if (second != nullptr) second->finish();
+    if (!recorded.load(std::memory_order_acquire)) record_all_input_edges();
     t_split_ += seconds_since(t0);
   }
 

@@ -22,6 +22,7 @@
 #include "delmesh/core/validate.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/delaunay/make_delaunay.h"
+#include "delmesh/stats/angle_stats.h"
 #include "support/fixtures.h"
 #include "support/mesh_checks.h"
 
@@ -104,6 +105,8 @@ struct CheckedRun {
 ///    which case check_delaunay agrees;
 ///  - area_before / area_after match Heron's areas, and the surface area never
 ///    increases from one pass to the next (relative slack 1e-12 for rounding);
+///  - angles_before / angles_after equal a full pass of angle_stats over the
+///    input / output (the preserving runner updates them where faces changed);
 ///  - the per-pass progress adds up to the report.
 inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options = {}) {
   CheckedRun run;
@@ -114,6 +117,7 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
   const Topology topo_before = topology(mesh);
   const std::size_t nld_before = independent_violations(mesh, pos, options.boundary);
   const long double area_before = heron_area(mesh, pos);
+  const AngleStats angles_in = angle_stats(mesh, pos);
 
   auto caller = options.on_pass;
   const std::thread::id caller_thread = std::this_thread::get_id();
@@ -200,6 +204,17 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
   if (options.max_passes >= 0) {
     EXPECT_LE(r.passes, options.max_passes);
   }
+
+  // Angles.
+  auto expect_same_angles = [](const AngleStats& got, const AngleStats& want, const char* what) {
+    EXPECT_EQ(got.corners, want.corners) << what;
+    EXPECT_EQ(got.min_deg, want.min_deg) << what;
+    EXPECT_EQ(got.max_deg, want.max_deg) << what;
+    EXPECT_EQ(got.pct_below_30, want.pct_below_30) << what;
+    EXPECT_EQ(got.pct_above_120, want.pct_above_120) << what;
+  };
+  expect_same_angles(r.angles_before, angles_in, "angles_before");
+  expect_same_angles(r.angles_after, angle_stats(mesh, pos), "angles_after");
 
   // Areas.
   const long double area_after = heron_area(mesh, pos);

@@ -1,6 +1,7 @@
 #include "scan.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <chrono>
@@ -34,6 +35,10 @@ constexpr std::size_t kChunk = 4096;
 // 16 faces measured a little better than 8, 32 like 16).
 constexpr std::size_t kScanAhead = 16;
 
+// Faces per block whose NLD candidates are decided together, and how many
+// candidates ahead their far points are prefetched (scan_faces).
+constexpr std::size_t kDecideBlock = 256, kDecideAhead = 8;
+
 // One chunk's statistics, or the exception its face check threw. Written once
 // per chunk, a cache line each (per-face writes to neighbouring results made
 // the scans 40 % slower through false sharing).
@@ -54,6 +59,36 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
                 std::vector<std::uint64_t>& nld_bits) {
   FaceStatsAccumulator stats;
   auto first = [&](std::size_t i) { return m.halfedge(Face(static_cast<std::uint32_t>(i))); };
+  // The edges beside a corner that is not certainly acute, decided after each
+  // block of faces: the point across such an edge is three dependent reads
+  // away and random in the arrays, so it is prefetched a few edges ahead
+  // (decided face by face, each of those reads waited on the cache).
+  std::array<Halfedge, 3 * kDecideBlock> pending;
+  auto decide = [&](std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i + kDecideAhead < n) m.prefetch(m.next(HalfedgeMesh::twin(pending[i + kDecideAhead])));
+      if (i + kDecideAhead / 2 < n) {
+        const Halfedge t = HalfedgeMesh::twin(pending[i + kDecideAhead / 2]);
+        if (!m.is_boundary(t)) __builtin_prefetch(&pos[m.tip(m.next(t))]);
+      }
+      // h runs p -> q; the apex of its face is u.
+      const Halfedge h = pending[i], t = HalfedgeMesh::twin(h);
+      const Vec3 &p = pos[m.tail(h)], &q = pos[m.tip(h)], &u = pos[m.tip(m.next(h))];
+      bool ld = true;
+      if (m.is_boundary(t)) {
+        ld = !opt.check_boundary || cot_sign(p, q, u) != Sign::negative;
+      } else {
+        ld = delaunay_sign(p, q, u, pos[m.tip(m.next(t))]) != Sign::negative;
+      }
+      if (!ld) {
+        // Both threads may set bits of one word (edges of neighbouring chunks).
+        const std::uint32_t e = HalfedgeMesh::edge(h).idx();
+        std::atomic_ref<std::uint64_t>(nld_bits[e >> 6])
+            .fetch_or(std::uint64_t{1} << (e & 63), std::memory_order_relaxed);
+      }
+    }
+  };
+  std::size_t np = 0;
   for (std::size_t f = begin; f < end; ++f) {
     // Each stage one link further, for a nearer face: its first halfedge;
     // the next one and two corners; the third corner.
@@ -76,30 +111,20 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
     }
     const unsigned mask = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
     const unsigned acute = mask & FaceStatsAccumulator::kAcuteCorners;
-    if (acute == 0b111u) continue;
-    // Degenerate faces have a corner that is not certainly acute too.
-    if (opt.check_face)
-      opt.check_face(Face(static_cast<std::uint32_t>(f)),
-                     (mask & FaceStatsAccumulator::kSurelyProper) != 0);
-    for (int k = 0; k < 3; ++k) {
-      if ((acute >> k) & 1u) continue;
-      // hs[k] runs v[k] -> v[k+1]; the apex of this face is v[k+2].
-      const Halfedge h = hs[k], t = HalfedgeMesh::twin(h);
-      const Vec3 &p = *v[k], &q = *v[(k + 1) % 3], &u = *v[(k + 2) % 3];
-      bool ld = true;
-      if (m.is_boundary(t)) {
-        ld = !opt.check_boundary || cot_sign(p, q, u) != Sign::negative;
-      } else {
-        ld = delaunay_sign(p, q, u, pos[m.tip(m.next(t))]) != Sign::negative;
-      }
-      if (!ld) {
-        // Both threads may set bits of one word (edges of neighbouring chunks).
-        const std::uint32_t e = HalfedgeMesh::edge(h).idx();
-        std::atomic_ref<std::uint64_t>(nld_bits[e >> 6])
-            .fetch_or(std::uint64_t{1} << (e & 63), std::memory_order_relaxed);
-      }
+    if (acute != 0b111u) {
+      // Degenerate faces have a corner that is not certainly acute too.
+      if (opt.check_face)
+        opt.check_face(Face(static_cast<std::uint32_t>(f)),
+                       (mask & FaceStatsAccumulator::kSurelyProper) != 0);
+      for (int k = 0; k < 3; ++k)
+        if (((acute >> k) & 1u) == 0) pending[np++] = hs[k];
+    }
+    if ((f - begin) % kDecideBlock == kDecideBlock - 1) {
+      decide(np);
+      np = 0;
     }
   }
+  decide(np);
   out.stats = stats;
 }
 

@@ -476,7 +476,7 @@ def main():
     if rss:
         w("### Peak memory")
         w("")
-        w("Maximum resident set size from `/usr/bin/time -v` (one run each), per input face. "
+        w("Maximum resident set size from `/usr/bin/time -v` (the median of 5 runs each), per input face. "
           "It includes the process's fixed cost (code, libraries, allocator: "
           f"{baseline_kb / 1024:.1f} MiB for `delmesh --version`), which weighs most on small "
           "inputs; the column \"above baseline\" leaves it out.")

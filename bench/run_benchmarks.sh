@@ -5,7 +5,7 @@
 #  2. runs delmesh_bench (Google Benchmark) with JSON output;
 #  3. times `delmesh make IN -o OUT --quiet` against `delmesh convert IN OUT`
 #     with hyperfine on the large corpus meshes and a generated 10^6-face mesh;
-#  4. measures the peak RSS of both with /usr/bin/time -v;
+#  4. measures the peak RSS of both with /usr/bin/time -v (median of 5 runs);
 #  5. turns it all into docs/benchmarks.md (bench/report.py).
 #
 # Usage: bench/run_benchmarks.sh [--quick] [--skip-build] [--no-micro] [--no-cli]
@@ -27,6 +27,7 @@ build=${DELMESH_BENCH_BUILD:-$root/build-bench}
 shared=${DELMESH_SHARED:-$root/../shared}
 doc=${DELMESH_BENCH_OUT:-$root/docs/benchmarks.md}
 runs=${HYPERFINE_RUNS:-30}
+peak_runs=5  # peak RSS: the median of this many runs (odd)
 repetitions=5
 quick=0 skip_build=0 micro=1 cli=1
 for arg in "$@"; do
@@ -121,9 +122,16 @@ if ((cli)); then
       else
         argv=("$cli_exe" convert "$in" "$out_convert")
       fi
+      # The median of a few runs: one run's peak moved by 1-2 % from run to
+      # run (stanford-bunny.obj's make: 10 064 to 10 312 KiB in ten runs),
+      # as much as the margin of a target.
       status=0
-      /usr/bin/time -v -o "$work/time.txt" "${argv[@]}" >/dev/null 2>&1 || status=$?
-      kb=$(sed -n 's/^[[:space:]]*Maximum resident set size (kbytes): //p' "$work/time.txt")
+      peaks=()
+      for ((k = 0; k < peak_runs; k++)); do
+        /usr/bin/time -v -o "$work/time.txt" "${argv[@]}" >/dev/null 2>&1 || status=$?
+        peaks+=("$(sed -n 's/^[[:space:]]*Maximum resident set size (kbytes): //p' "$work/time.txt")")
+      done
+      kb=$(printf '%s\n' "${peaks[@]}" | sort -n | sed -n "$(((peak_runs + 1) / 2))p")
       printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$in" "$cmd" "${kb:-0}" "$status" >>"$results/cli.tsv"
     done
   done

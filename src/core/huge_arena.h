@@ -20,7 +20,8 @@ class HugeArena final : public std::pmr::memory_resource {
   ~HugeArena() override;
 
   /// Room for `bytes` (allocations are rounded to kAlign each), aligned to
-  /// 2 MiB, its whole huge pages advised. Call once, before any allocation.
+  /// 2 MiB, its whole huge pages advised; from half a huge page on, rounded
+  /// up to whole huge pages. Call once, before any allocation.
   void reserve(std::size_t bytes);
   /// What an allocation of `bytes` takes from the block.
   static constexpr std::size_t footprint(std::size_t bytes) {

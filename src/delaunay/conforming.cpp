@@ -1260,20 +1260,16 @@ void Conformer::run(const FaceCheck& check_face) {
   // One block for the five arrays, all filled below, and the segments: in a
   // fresh process a 4 KiB page cost 13 us to fault here, a 2 MiB one 0.15 ms,
   // and apart the arrays are each too small for a huge page (horse.ply:
-  // 2.3 MiB together, 0.7 MiB the largest). The block is whole huge pages
-  // once it is above one MiB, so that what the refinement appends is in huge
-  // pages too (docs/design.md, "Page faults"); a huge page never touched
-  // costs nothing.
+  // 2.3 MiB together, 0.7 MiB the largest). The arena makes the block whole
+  // huge pages once it is above one MiB, so that what the refinement appends
+  // is in huge pages too (docs/design.md, "Page faults").
   using A = detail::HugeArena;
   const std::size_t segment_room = std::max<std::size_t>(1024, ne / 8);
-  std::size_t arena_bytes = A::footprint(face_room * sizeof(std::uint32_t)) +
-                            A::footprint(edge_room * sizeof(std::uint32_t)) +
-                            A::footprint(stamp_room * sizeof(std::uint32_t)) +
-                            A::footprint(nv * sizeof(double)) + A::footprint(vertex_room) +
-                            A::footprint(segment_room * sizeof(Segment));
-  constexpr std::size_t kHugePage = std::size_t{2} << 20;
-  if (arena_bytes >= kHugePage / 2)
-    arena_bytes = (arena_bytes + kHugePage - 1) / kHugePage * kHugePage;
+  const std::size_t arena_bytes = A::footprint(face_room * sizeof(std::uint32_t)) +
+                                  A::footprint(edge_room * sizeof(std::uint32_t)) +
+                                  A::footprint(stamp_room * sizeof(std::uint32_t)) +
+                                  A::footprint(nv * sizeof(double)) + A::footprint(vertex_room) +
+                                  A::footprint(segment_room * sizeof(Segment));
   arena_.reserve(arena_bytes);
   input_min_edge_.reserve(nv);
   if (prune_wanted_) {

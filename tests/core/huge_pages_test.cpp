@@ -72,6 +72,24 @@ TEST(HugeArena, ArraysThatFitShareTheBlockInOrder) {
   for (const std::uint8_t x : c) ASSERT_EQ(x, 9);
 }
 
+TEST(HugeArena, BlocksFromOneMebibyteOnAreWholeHugePages) {
+  // Asked for 1.2 MiB, the block is 2 MiB: a second array of 0.75 MiB still
+  // comes from it, right after the first.
+  const std::size_t first = 1200 * 1024, second = 768 * 1024;
+  ASSERT_GT(first + second, HugeArena::footprint(first));
+  ASSERT_LE(first + second, kHugePage);
+  HugeArena arena;
+  arena.reserve(HugeArena::footprint(first));
+  std::pmr::vector<char> a(&arena), b(&arena);
+  a.reserve(first);
+  b.reserve(second);
+  EXPECT_EQ(b.data(), a.data() + HugeArena::footprint(first));
+  // Past the whole page, the heap.
+  std::pmr::vector<char> c(&arena);
+  c.reserve(kHugePage - HugeArena::footprint(first) - HugeArena::footprint(second) + 64);
+  EXPECT_TRUE(c.data() < a.data() || c.data() >= a.data() + kHugePage);
+}
+
 TEST(HugeArena, GrowthPastTheBlockGoesToTheHeapAndKeepsContents) {
   HugeArena arena;
   arena.reserve(HugeArena::footprint(1000 * 4));

@@ -10,11 +10,14 @@
 
 namespace delmesh::detail {
 
+/// The size of a transparent huge page on x86-64 Linux (2 MiB).
+inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
 /// Ranges shorter than this are left alone: a huge page that is touched is
 /// resident whole, so on a small mesh the unused room at the end of an array
 /// would count towards the peak memory, and a fault per 4 KiB page costs
 /// little there.
-inline constexpr std::size_t kHugeAdviceMin = std::size_t{4} << 20;
+inline constexpr std::size_t kHugeAdviceMin = 2 * kHugePage;
 
 /// Asks the kernel to back the whole 2 MiB pages inside `[p, p + bytes)` with
 /// transparent huge pages when they are first touched (Linux `madvise` with

@@ -13,6 +13,7 @@
 
 #include "conforming.h"
 #include "core/huge_arena.h"
+#include "core/page_toucher.h"
 #include "excess_key.h"
 #include "geometry/power_scale.h"
 #include "scan.h"
@@ -27,6 +28,7 @@
 #include <numbers>
 #include <optional>
 #include <queue>
+#include <type_traits>
 #include <vector>
 
 #include "delmesh/core/assert.h"
@@ -402,7 +404,76 @@ private:
   bool prune_wanted_ = false;
   std::pmr::vector<std::uint8_t> lost_edge_;  // per vertex (see mark_lost_edge)
   double t_flip_ = 0.0, t_split_ = 0.0;
+  // The room the splits append to, touched ahead on the helper while the
+  // refinement runs (start_touching()).
+  detail::PageToucher toucher_;
+  // toucher_'s range per mesh array, then pos_, label_, segment_, stamp_
+  std::array<int, 8> room_{};
+  std::array<std::byte*, 8> room_base_{};
+  ScanHelper* touch_helper_ = nullptr;  // non-null while touching
+  std::function<void()> touch_work_;
+  [[nodiscard]] bool room_ready();
+  void start_touching(ScanHelper* helper, std::size_t nld);
+  void stop_touching();
+  // Stops the touching when run() ends by an exception too, before the
+  // storage or the helper goes.
+  struct TouchGuard {
+    Conformer& c;
+    ~TouchGuard() { c.stop_touching(); }
+  };
 };
+
+void Conformer::start_touching(ScanHelper* helper, std::size_t nld) {
+  // At most the room for a few splits per NLD edge (horse.ply: 1.6), so that
+  // a large mesh with little to refine does not make its room resident.
+  const std::size_t splits = 3 * nld + 1024;
+  // Per split: 6 halfedges, 2 faces, 1 vertex, 3 edges (an interior edge).
+  auto add = [&](std::size_t i, std::byte* data, std::size_t used, std::size_t reserved,
+                 std::size_t per_split) {
+    room_base_[i] = data;
+    room_[i] = toucher_.add(data + used, data + std::min(reserved, used + splits * per_split));
+  };
+  const auto st = m_.storage();
+  const std::array<std::size_t, 4> mesh_per_split = {6 * 8, 6 * 4, 4, 2 * 4};
+  for (std::size_t i = 0; i < st.size(); ++i)
+    add(i, st[i].data, st[i].used, st[i].reserved, mesh_per_split[i]);
+  auto add_vector = [&](std::size_t i, auto& v, std::size_t per_split) {
+    using T = typename std::remove_reference_t<decltype(v)>::value_type;
+    add(i, reinterpret_cast<std::byte*>(v.data()), v.size() * sizeof(T), v.capacity() * sizeof(T),
+        per_split * sizeof(T));
+  };
+  add_vector(4, pos_.raw(), 1);
+  add_vector(5, label_, 2);
+  add_vector(6, segment_, 3);
+  add_vector(7, stamp_, 3);
+  touch_work_ = [this] { toucher_.run(); };
+  touch_helper_ = helper;
+  helper->post(&touch_work_);
+}
+
+void Conformer::stop_touching() {
+  if (touch_helper_ == nullptr) return;
+  toucher_.stop();
+  touch_helper_->finish();  // run() has returned, or was never begun
+  touch_helper_ = nullptr;
+}
+
+// Whether a split may append now: at most 6 halfedges (48 bytes of link_),
+// 2 faces and a vertex, below what the toucher has done.
+bool Conformer::room_ready() {
+  constexpr std::size_t kSplitBytes = 64;
+  const auto st = m_.storage();
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    DELMESH_ASSERT(st[i].data == room_base_[i]);  // no reallocation while touching
+    if (!toucher_.ready(room_[i], st[i].data + st[i].used + kSplitBytes)) return false;
+  }
+  auto ready = [&](std::size_t i, auto& v) {
+    DELMESH_ASSERT(reinterpret_cast<std::byte*>(v.data()) == room_base_[i]);
+    return toucher_.ready(room_[i],
+                          reinterpret_cast<std::byte*>(v.data() + v.size()) + kSplitBytes);
+  };
+  return ready(4, pos_.raw()) && ready(5, label_) && ready(6, segment_) && ready(7, stamp_);
+}
 
 bool Conformer::planar_flip(Edge e) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
@@ -542,6 +613,8 @@ void Conformer::split_at(Edge e, const Vec3& x) {
   mark_lost_edge(b);
   if (side0) record_input_edges(c);
   if (side1) record_input_edges(m_.tip(m_.next(h1)));
+  // Past what the helper has touched, the splits take their own faults.
+  if (touch_helper_ != nullptr && !room_ready()) stop_touching();
   const Vertex mid = m_.tip(split_edge(m_, pos_, e, x));
   ++ops_;
   grow();
@@ -1321,6 +1394,8 @@ void Conformer::run(const FaceCheck& check_face) {
     if (!recorded.load(std::memory_order_acquire)) record_all_input_edges();
     t_split_ += seconds_since(t0);
   }
+  const TouchGuard touch_guard{*this};
+  if (second != nullptr) start_touching(second, nld.size());
 
   rep_.status = MakeDelaunayStatus::converged;
   bool stats_current = true;
@@ -1328,6 +1403,7 @@ void Conformer::run(const FaceCheck& check_face) {
   while (true) {
     if (planar_.empty() && surface_.empty() && splits_.empty() && forced_.empty()) {
       if (rep_.passes == 0) break;
+      stop_touching();  // the helper is wanted for the scan
       t0 = Clock::now();
       const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}, 0, second});
       const std::size_t missed = scan.nld.size();
@@ -1350,6 +1426,7 @@ void Conformer::run(const FaceCheck& check_face) {
     if (prune_pending && planar_.empty() && surface_.empty() && splits_.empty() &&
         forced_.empty() && !out_of_operations()) {
       prune_pending = false;
+      stop_touching();
       if (second != nullptr) second->expect_work();  // the final scan follows
       t0 = Clock::now();
       prune();

@@ -5,8 +5,10 @@
 /// in VertexData / EdgeData, so extrinsic and intrinsic code share one mesh.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "delmesh/core/assert.h"
@@ -193,6 +195,25 @@ public:
   }
   [[gnu::always_inline]] void prefetch(Vertex v) const {
     __builtin_prefetch(vertex_halfedge_.data() + v.idx());
+  }
+
+  /// One of the mesh's arrays as storage: where it starts, the bytes in use
+  /// and the bytes reserved (capacity). See storage().
+  struct Storage {
+    std::byte* data;
+    std::size_t used, reserved;
+  };
+  /// The storage of the mesh's four arrays, for code that takes the page
+  /// faults of later appends ahead of time, on another thread
+  /// (detail::PageToucher in the preserving runner). Only the bytes past
+  /// `used` may be written through it, and only while nothing appends.
+  [[nodiscard]] std::array<Storage, 4> storage() {
+    auto of = [](auto& v) {
+      using T = typename std::remove_reference_t<decltype(v)>::value_type;
+      return Storage{reinterpret_cast<std::byte*>(v.data()), v.size() * sizeof(T),
+                     v.capacity() * sizeof(T)};
+    };
+    return {of(link_), of(face_), of(vertex_halfedge_), of(face_halfedge_)};
   }
 
   /// The faces as a triangle list, in face order.

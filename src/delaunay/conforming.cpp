@@ -200,27 +200,27 @@ int full_score(const Intervals& iv, int n) {
 }
 
 // The cells of the arrangement of the intervals' ends inside [lo, hi]: the
-// sorted cut points, lo and hi included; returns their count.
-int cell_cuts(const Intervals& iv, int n, double lo, double hi, std::array<double, 14>& cuts) {
+// sorted cut points, lo and hi included; returns their count (0 if the range
+// is empty). The ends strictly inside are the only ones sorted.
+using Cuts = std::array<double, 14>;
+int cell_cuts(const Intervals& iv, int n, double lo, double hi, Cuts& cuts) {
+  if (!(lo < hi)) return 0;
   int nc = 0;
   cuts[nc++] = lo;
-  cuts[nc++] = hi;
   for (int i = 0; i < n; ++i) {
     if (iv[i].lo > lo && iv[i].lo < hi) cuts[nc++] = iv[i].lo;
     if (iv[i].hi > lo && iv[i].hi < hi) cuts[nc++] = iv[i].hi;
   }
-  std::sort(cuts.begin(), cuts.begin() + nc);
+  std::sort(cuts.begin() + 1, cuts.begin() + nc);
+  cuts[nc++] = hi;
   return nc;
 }
 
-// Best score over the cells of the arrangement inside [lo, hi] (-1 if empty);
+// Best score over the cells given by cell_cuts (-1 if there are none);
 // best_x: the middle of the widest best cell.
-int best_cell(const Intervals& iv, int n, double lo, double hi, double& best_x) {
+int best_cell(const Intervals& iv, int n, const Cuts& cuts, int nc, double& best_x) {
   int best = -1;
   double best_width = -1;
-  if (!(lo < hi)) return best;
-  std::array<double, 14> cuts;
-  const int nc = cell_cuts(iv, n, lo, hi, cuts);
   for (int i = 0; i + 1 < nc; ++i) {
     const double width = cuts[i + 1] - cuts[i];
     if (!(width > 0)) continue;
@@ -792,7 +792,9 @@ int lookahead_deficit(const Lookahead& la, double x) {
   }
   if (common_lo < common_hi) return 0;
   double bx = 0;
-  const int best = best_cell(iv, n, lo, hi, bx);
+  Cuts cuts;
+  const int ncut = cell_cuts(iv, n, lo, hi, cuts);
+  const int best = best_cell(iv, n, cuts, ncut, bx);
   return best < 0 ? 8 : full_score(iv, n) - best;
 }
 
@@ -888,7 +890,9 @@ bool Conformer::split_constraint(Edge e, bool may_force) {
 
   // Best cell of the arrangement of interval endpoints inside [lo, hi].
   double best_x = 0.5 * len;
-  const int best_score = best_cell(iv, n, lo, hi, best_x);
+  Cuts cuts;
+  const int ncut = cell_cuts(iv, n, lo, hi, cuts);
+  const int best_score = best_cell(iv, n, cuts, ncut, best_x);
   // The candidates: isosceles points (at the distance of an apex from p or
   // from q: the new edge to that apex is the base of an isosceles triangle),
   // shell points of the input endpoints (they line up with the splits of the
@@ -914,15 +918,12 @@ bool Conformer::split_constraint(Edge e, bool may_force) {
   }
   for (int i = 0; i < ns; ++i) cands[nc++] = {shells[i], 1};
   if (best_score >= 0) cands[nc++] = {best_x, 2};
-  if (lo < hi) {  // every cell's middle: the look-ahead may prefer another cell
-    std::array<double, 14> cuts;
-    const int ncut = cell_cuts(iv, n, lo, hi, cuts);
-    for (int i = 0; i + 1 < ncut && nc < 24; ++i)
-      if (cuts[i + 1] > cuts[i]) {
-        cell_of[nc] = {cuts[i], cuts[i + 1]};
-        cands[nc++] = {0.5 * (cuts[i] + cuts[i + 1]), 3};
-      }
-  }
+  // Every cell's middle: the look-ahead may prefer another cell.
+  for (int i = 0; i + 1 < ncut && nc < 24; ++i)
+    if (cuts[i + 1] > cuts[i]) {
+      cell_of[nc] = {cuts[i], cuts[i + 1]};
+      cands[nc++] = {0.5 * (cuts[i] + cuts[i + 1]), 3};
+    }
   // Pass 1: halves kept and neighbours violated, per candidate.
   std::array<int, 24> must{}, violated{};
   int max_must = -1;

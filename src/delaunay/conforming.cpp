@@ -464,11 +464,12 @@ bool Conformer::room_ready() {
   constexpr std::size_t kSplitBytes = 64;
   const auto st = m_.storage();
   for (std::size_t i = 0; i < st.size(); ++i) {
-    DELMESH_ASSERT(st[i].data == room_base_[i]);  // no reallocation while touching
+    // No reallocation while touching (an array without a range may move).
+    DELMESH_ASSERT(room_[i] < 0 || st[i].data == room_base_[i]);
     if (!toucher_.ready(room_[i], st[i].data + st[i].used + kSplitBytes)) return false;
   }
   auto ready = [&](std::size_t i, auto& v) {
-    DELMESH_ASSERT(reinterpret_cast<std::byte*>(v.data()) == room_base_[i]);
+    DELMESH_ASSERT(room_[i] < 0 || reinterpret_cast<std::byte*>(v.data()) == room_base_[i]);
     return toucher_.ready(room_[i],
                           reinterpret_cast<std::byte*>(v.data() + v.size()) + kSplitBytes);
   };

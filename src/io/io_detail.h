@@ -42,6 +42,11 @@ std::string quote(std::string_view s);
 /// Throws "empty mesh" unless the mesh has faces.
 void require_faces(const std::string& name, const IndexedMesh& mesh);
 
+/// `data` without a leading UTF-8 byte order mark, which is not content.
+inline std::string_view without_bom(std::string_view data) {
+  return data.substr(0, 3) == "\xEF\xBB\xBF" ? data.substr(3) : data;
+}
+
 /// True for the bytes that separate tokens on a line (not '\n').
 inline bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
@@ -58,10 +63,7 @@ inline bool is_space(char c) { return is_blank(c) || c == '\n'; }
 class TextScanner {
 public:
   TextScanner(std::string_view data, const std::string& name)
-      : p_(data.data()), end_(data.data() + data.size()), name_(name) {
-    // A UTF-8 byte order mark is not content.
-    if (data.size() >= 3 && std::memcmp(p_, "\xEF\xBB\xBF", 3) == 0) p_ += 3;
-  }
+      : p_(without_bom(data).data()), end_(data.data() + data.size()), name_(name) {}
 
   bool at_end() const { return p_ == end_; }
   /// At '\n', '#' (a comment runs to the end of the line) or the end.

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -183,6 +185,36 @@ std::vector<std::string> write_to(io_detail::BufferedWriter& out, MeshFormat for
   return warnings;
 }
 
+// Classic Mac OS text ends its lines with '\r' alone, and the scanners split
+// lines at '\n' only: such a file becomes one line ("expected a number, found
+// 'v'"). Returns a copy with '\n' line ends, or nothing when the file needs
+// none. Only the text is converted: a PLY header, and its body only when the
+// header says ascii; a binary STL (it has NUL bytes) never.
+std::optional<std::string> with_lf_line_ends(std::string_view data, MeshFormat format) {
+  const auto has = [](std::string_view text, char c) {
+    return text.find(c) != std::string_view::npos;
+  };
+  const auto cr_to_lf = [](std::string_view text) {
+    std::string copy(text);
+    std::replace(copy.begin(), copy.end(), '\r', '\n');
+    return copy;
+  };
+  if (format != MeshFormat::ply) {
+    if (has(data, '\n') || !has(data, '\r') || has(data, '\0')) return std::nullopt;
+    return cr_to_lf(data);
+  }
+  const std::string_view body = io_detail::without_bom(data);
+  if (body.substr(0, 4) != "ply\r" || body.substr(4, 1) == "\n") return std::nullopt;
+  const std::size_t end = body.find("end_header\r");
+  if (end == std::string_view::npos) return cr_to_lf(body);  // the reader names what is missing
+  const std::size_t header_size = end + std::string_view("end_header\r").size();
+  std::string copy = cr_to_lf(body.substr(0, header_size));
+  const std::string_view rest = body.substr(header_size);
+  const bool ascii = copy.find("\nformat ascii") != std::string::npos;
+  copy += ascii && !has(rest, '\n') ? cr_to_lf(rest) : std::string(rest);
+  return copy;
+}
+
 }  // namespace
 
 MeshFormat format_from_path(const std::filesystem::path& path) {
@@ -208,6 +240,8 @@ const char* to_string(MeshFormat format) {
 ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format,
                                  const std::string& name) {
   if (data.empty()) io_detail::throw_file_error(name, "empty file");
+  if (const std::optional<std::string> converted = with_lf_line_ends(data, format))
+    return read_mesh_from_memory(*converted, format, name);
   ReadResult result;
   switch (format) {
     case MeshFormat::obj: result = io_detail::read_obj(data, name); break;

@@ -1,4 +1,6 @@
-// Wavefront OBJ: `v` and `f` lines; everything else that OBJ defines is skipped.
+// Wavefront OBJ: `v` and `f` lines; everything else that OBJ defines is
+// skipped, and a warning says which data was in the file (texture coordinates,
+// normals, colours, materials, groups, lines and points).
 
 #include <array>
 #include <charconv>
@@ -15,14 +17,14 @@ namespace delmesh::io_detail {
 
 namespace {
 
-// Keywords of the OBJ spec (and common extensions) that carry nothing we use.
+// Keywords of the OBJ spec (and common extensions) for free-form geometry and
+// rendering attributes: skipped, and counted together in the warning.
 bool is_ignored_keyword(std::string_view key) {
-  static constexpr std::array<std::string_view, 36> ignored = {
-      "vt",    "vn",   "vp",      "l",        "p",        "o",          "g",         "s",
-      "mg",    "usemtl", "mtllib", "cstype",  "deg",      "bmat",       "step",      "curv",
-      "curv2", "surf", "parm",    "trim",     "hole",     "scrv",       "sp",        "end",
-      "con",   "bevel", "c_interp", "d_interp", "lod",    "shadow_obj", "trace_obj", "ctech",
-      "stech", "maplib", "usemap", "call"};
+  static constexpr std::array<std::string_view, 26> ignored = {
+      "mg",   "cstype", "deg",      "bmat",     "step",   "curv",       "curv2",
+      "surf", "parm",   "trim",     "hole",     "scrv",   "sp",         "end",
+      "con",  "bevel",  "c_interp", "d_interp", "lod",    "shadow_obj", "trace_obj",
+      "ctech", "stech", "maplib",   "usemap",   "call"};
   for (const std::string_view k : ignored) {
     if (k == key) return true;
   }
@@ -44,6 +46,37 @@ const char* skip_optional_index(const TextScanner& in, const char* p) {
   return r.ptr;
 }
 
+// What an OBJ file carried that only positions and triangles survive: lines
+// (or corners) per kind, for one warning.
+struct DroppedObjData {
+  std::size_t texcoords = 0, normals = 0, parameters = 0, vertex_extras = 0;
+  std::size_t corner_texcoords = 0, corner_normals = 0;
+  std::size_t materials = 0, groups = 0, smoothing = 0, lines_points = 0, other = 0;
+
+  std::string warning(const std::string& name) const {
+    std::string list;
+    const auto add = [&](std::size_t n, std::string_view what) {
+      if (n == 0) return;
+      list += fmt::format("{}{}: {}", list.empty() ? "" : ", ", what, n);
+    };
+    add(texcoords, "texture coordinates (vt lines)");
+    add(normals, "normals (vn lines)");
+    add(parameters, "parameter-space vertices (vp lines)");
+    add(vertex_extras, "v lines with a weight or colour after x y z");
+    add(corner_texcoords, "face corners with a texture index");
+    add(corner_normals, "face corners with a normal index");
+    add(materials, "materials (mtllib, usemtl lines)");
+    add(groups, "groups and objects (g, o lines)");
+    add(smoothing, "smoothing groups (s lines)");
+    add(lines_points, "polylines and points (l, p lines)");
+    add(other, "free-form geometry and rendering attributes (other lines)");
+    if (list.empty()) return {};
+    return fmt::format(
+        "{}: only positions and triangles are read; dropped: {} (an output has none of them)",
+        name, list);
+  }
+};
+
 class ObjReader {
 public:
   ObjReader(std::string_view data, const std::string& name) : in_(data, name) {}
@@ -61,7 +94,10 @@ public:
           read_vertex();
         } else if (key == "f") {
           read_face();
-        } else if (!is_ignored_keyword(key)) {
+        } else if (count_dropped(key)) {
+        } else if (is_ignored_keyword(key)) {
+          ++dropped_.other;
+        } else {
           if (unknown_lines_ == 0) {
             first_unknown_ = quote(key);
             first_unknown_line_ = in_.line();
@@ -75,6 +111,9 @@ public:
       throw_line_error(in_.name(), max_index_line_,
                        fmt::format("vertex index {} is out of range: the file has {} vertices",
                                    max_index_, positions().size()));
+    }
+    if (std::string w = dropped_.warning(in_.name()); !w.empty()) {
+      result_.warnings.push_back(std::move(w));
     }
     if (unknown_lines_ > 0) {
       result_.warnings.push_back(fmt::format(
@@ -103,9 +142,12 @@ private:
       }
     }
     // A weight or a colour may follow; they must still be numbers.
+    bool extra = false;
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
       (void)in_.read_double("a number (vertex weight or colour)");
+      extra = true;
     }
+    dropped_.vertex_extras += extra;
     positions().push_back(p);
   }
 
@@ -138,8 +180,14 @@ private:
     if (r.ec != std::errc()) in_.fail_bad_number("a vertex index");
     p = r.ptr;
     if (p != end && *p == '/') {
-      p = skip_optional_index(in_, p + 1);
-      if (p != end && *p == '/') p = skip_optional_index(in_, p + 1);
+      const char* const t = p + 1;
+      p = skip_optional_index(in_, t);
+      dropped_.corner_texcoords += p != t;
+      if (p != end && *p == '/') {
+        const char* const n = p + 1;
+        p = skip_optional_index(in_, n);
+        dropped_.corner_normals += p != n;
+      }
     }
     if (p != end && !is_space(*p) && *p != '#') in_.fail_bad_number("a face entry (v, v/t, v//n or v/t/n)");
     in_.set_pos(p);
@@ -163,8 +211,24 @@ private:
     return static_cast<std::uint32_t>(count + index);
   }
 
+  // Keywords whose data the reader does not keep: counted for the warning.
+  bool count_dropped(std::string_view key) {
+    std::size_t* counter = key == "vt"                         ? &dropped_.texcoords
+                           : key == "vn"                       ? &dropped_.normals
+                           : key == "vp"                       ? &dropped_.parameters
+                           : key == "mtllib" || key == "usemtl" ? &dropped_.materials
+                           : key == "g" || key == "o"          ? &dropped_.groups
+                           : key == "s"                        ? &dropped_.smoothing
+                           : key == "l" || key == "p"          ? &dropped_.lines_points
+                                                               : nullptr;
+    if (counter == nullptr) return false;
+    ++*counter;
+    return true;
+  }
+
   TextScanner in_;
   ReadResult result_;
+  DroppedObjData dropped_;
   std::int64_t max_index_ = 0;  // checked at the end: OBJ allows forward references
   std::size_t max_index_line_ = 0;
   std::size_t unknown_lines_ = 0;

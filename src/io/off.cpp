@@ -38,6 +38,13 @@ public:
                            "header's counts are wrong?",
                            quote(in_.peek_token()), face_count_));
     }
+    if (vertices_with_extras_ + faces_with_extras_ > 0) {
+      result_.warnings.push_back(fmt::format(
+          "{}: only positions and triangles are read; dropped: the values after them on {} "
+          "vertex and {} face lines (colours, normals or texture coordinates; an output has "
+          "none of them)",
+          in_.name(), vertices_with_extras_, faces_with_extras_));
+    }
     return std::move(result_);
   }
 
@@ -104,10 +111,14 @@ private:
                          i, i == 1 ? one : many));
   }
 
-  void skip_extra_numbers() {
+  // Returns whether there were any, for the warning.
+  bool skip_extra_numbers() {
+    bool any = false;
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
       (void)in_.read_double("a number (a colour or normal)");
+      any = true;
     }
+    return any;
   }
 
   void read_vertex(std::size_t i) {
@@ -124,7 +135,7 @@ private:
                              quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
       }
     }
-    skip_extra_numbers();
+    vertices_with_extras_ += skip_extra_numbers();
     result_.mesh.positions.push_back(p);
     in_.next_line();
   }
@@ -149,7 +160,7 @@ private:
       }
       v = static_cast<std::uint32_t>(index);
     }
-    skip_extra_numbers();
+    faces_with_extras_ += skip_extra_numbers();
     result_.mesh.triangles.push_back(t);
     in_.next_line();
   }
@@ -158,6 +169,8 @@ private:
   ReadResult result_;
   std::size_t vertex_count_ = 0;
   std::size_t face_count_ = 0;
+  std::size_t vertices_with_extras_ = 0;
+  std::size_t faces_with_extras_ = 0;
 };
 
 }  // namespace

@@ -163,7 +163,7 @@ private:
 class PlyReader {
 public:
   PlyReader(std::string_view data, const std::string& name)
-      : data_(data), name_(name), in_(data, name) {}
+      : data_(without_bom(data)), name_(name), in_(data_, name) {}
 
   ReadResult read() {
     read_header();
@@ -252,6 +252,8 @@ private:
   }
 
   void read_element_line() {
+    if (elements_.size() == kMaxElements)
+      in_.fail(fmt::format("more than {} elements in the header: not a mesh file", kMaxElements));
     Element element;
     element.name = std::string(header_word("the element name"));
     element.line = in_.line();
@@ -281,6 +283,9 @@ private:
   }
 
   void read_property_line() {
+    if (++properties_ > kMaxProperties)
+      in_.fail(fmt::format("more than {} properties in the header: not a mesh file",
+                           kMaxProperties));
     Property property;
     in_.skip_blanks();
     if (in_.peek_token() == "list") {
@@ -592,9 +597,15 @@ private:
     }
   }
 
+  // A mesh needs a handful of each; the bounds keep a hostile header (millions
+  // of property lines) from costing several times its size in memory.
+  static constexpr std::size_t kMaxElements = 1024;
+  static constexpr std::size_t kMaxProperties = 16384;
+
   std::string_view data_;
   const std::string& name_;
   TextScanner in_;  // over the header; then at the body
+  std::size_t properties_ = 0;  // in every element so far
   Encoding encoding_ = Encoding::ascii;
   std::vector<Element> elements_;
   // Names seen so far, to reject duplicates without quadratic work.

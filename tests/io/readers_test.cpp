@@ -65,7 +65,21 @@ TEST(Obj, SlashFormsNegativeIndicesAndIgnoredLines) {
       "f -3 -2 -1";  // no final newline
   const ReadResult r = read(obj, MeshFormat::obj);
   expect_identical(unit_tetrahedron(), r.mesh);
-  EXPECT_TRUE(r.warnings.empty());
+  // Nothing but positions and triangles survives, and the warning says what
+  // was dropped, counted by hand from the file above.
+  ASSERT_EQ(r.warnings.size(), 1u);
+  const std::string& w = r.warnings[0];
+  for (const char* part :
+       {"texture coordinates (vt lines): 1", "normals (vn lines): 1",
+        "v lines with a weight or colour after x y z: 2", "face corners with a texture index: 6",
+        "face corners with a normal index: 6", "materials (mtllib, usemtl lines): 2",
+        "groups and objects (g, o lines): 2", "smoothing groups (s lines): 1"})
+    EXPECT_NE(w.find(part), std::string::npos) << part << " in: " << w;
+  EXPECT_EQ(w.find("unknown"), std::string::npos) << w;
+}
+
+TEST(Obj, PlainFileHasNoWarning) {
+  EXPECT_TRUE(read("v 0 0 0\nv 1 0 0\nv 0 1 0\n# c\nf 1 2 3\n", MeshFormat::obj).warnings.empty());
 }
 
 TEST(Obj, ForwardReferencesAllowedButCheckedAtEnd) {
@@ -115,7 +129,61 @@ TEST(Off, HeaderVariants) {
   const std::string spaced =
       "OFF\n4 4 0\n\n0 0 0 # a\n1 0 0 255 0 0\n\n0 1 0\n0 0 1\n# faces\n3 0 2 1 1 0 0\n3 0 1 3\n"
       "3 0 3 2\n\n3 1 2 3\n\n";
-  expect_identical(unit_tetrahedron(), read(spaced, MeshFormat::off).mesh);
+  const ReadResult r = read(spaced, MeshFormat::off);
+  expect_identical(unit_tetrahedron(), r.mesh);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("on 1 vertex and 1 face lines"), std::string::npos) << r.warnings[0];
+  EXPECT_TRUE(read("OFF\n" + std::string("4 4 0\n") + body, MeshFormat::off).warnings.empty());
+}
+
+// --- line ends and byte order marks, for every format --------------------------
+
+// The same file with its line ends turned into old Mac OS carriage returns
+// reads to the same mesh, and a UTF-8 byte order mark in front changes nothing.
+TEST(TextForms, CarriageReturnLineEndsAndByteOrderMark) {
+  IndexedMesh tet = unit_tetrahedron();
+  // A coordinate whose binary double holds the byte 0x0D, which a binary body
+  // must keep: 1 + 13 * 2^-52 is 0D 00 00 00 00 00 F0 3F in little endian.
+  tet.positions[1].x() = 1.0 + 13 * 0x1.0p-52;
+  const auto cr_only = [](std::string text) {
+    std::string out;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        out += '\r';
+      } else {
+        out += text[i];
+      }
+    }
+    return out;
+  };
+  struct Case {
+    MeshFormat format;
+    WriteOptions options;
+    const char* name;
+  };
+  for (const Case& c : {Case{MeshFormat::obj, {}, "obj"}, Case{MeshFormat::off, {}, "off"},
+                        Case{MeshFormat::ply, {.ply_ascii = true}, "ascii ply"}}) {
+    SCOPED_TRACE(c.name);
+    const std::string lf = write_mesh_to_memory(c.format, tet.positions, tet.triangles, c.options);
+    expect_identical(tet, read(cr_only(lf), c.format).mesh);
+    expect_identical(tet, read("\xEF\xBB\xBF" + lf, c.format).mesh);
+    expect_identical(tet, read("\xEF\xBB\xBF" + cr_only(lf), c.format).mesh);
+  }
+  // Binary PLY: only the header's line ends are carriage returns.
+  const std::string binary = write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles);
+  const std::size_t body = binary.find("end_header\n") + 11;
+  ASSERT_NE(binary.find('\r', body), std::string::npos) << "the body must hold a 0x0D byte";
+  const std::string cr_header = cr_only(binary.substr(0, body)) + binary.substr(body);
+  expect_identical(tet, read(cr_header, MeshFormat::ply).mesh);
+  expect_identical(tet, read("\xEF\xBB\xBF" + binary, MeshFormat::ply).mesh);
+  // ASCII STL (welded, so compared by its triangles' corners).
+  const std::string stl =
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nendsolid t\n";
+  const ReadResult from_lf = read(stl, MeshFormat::stl);
+  const ReadResult from_cr = read(cr_only(stl), MeshFormat::stl);
+  expect_identical(from_lf.mesh, from_cr.mesh);
+  EXPECT_EQ(from_cr.mesh.triangles.size(), 1u);
 }
 
 TEST(Off, Errors) {
@@ -320,6 +388,27 @@ TEST(Ply, HeaderErrors) {
                    "property float z\nelement face 1\nproperty list float int vertex_indices\n"
                    "end_header\n",
                    MeshFormat::ply, "integer");
+}
+
+// A header of millions of property lines is refused before it costs memory
+// (a 52 MB one once took 300 MB); real meshes have a handful.
+TEST(Ply, HugeHeadersAreRefused) {
+  std::string many_properties = "ply\nformat ascii 1.0\nelement vertex 0\n";
+  for (int i = 0; i < 20000; ++i) many_properties += "property float p" + std::to_string(i) + "\n";
+  many_properties += "end_header\n";
+  EXPECT_ERROR_HAS(many_properties, MeshFormat::ply, "more than 16384 properties");
+  std::string many_elements = "ply\nformat ascii 1.0\n";
+  for (int i = 0; i < 2000; ++i) many_elements += "element e" + std::to_string(i) + " 0\n";
+  many_elements += "end_header\n";
+  EXPECT_ERROR_HAS(many_elements, MeshFormat::ply, "more than 1024 elements");
+  // Comments cost nothing and are not limited.
+  std::string comments = "ply\nformat ascii 1.0\n";
+  for (int i = 0; i < 20000; ++i) comments += "comment " + std::to_string(i) + "\n";
+  comments +=
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(read(comments, MeshFormat::ply).mesh.triangles.size(), 1u);
 }
 
 // --- STL -------------------------------------------------------------------

@@ -32,9 +32,13 @@ inline Vec3 scaled(const Vec3& v, int k) {
 
 /// For computations on whole meshes: the k for which multiplying every
 /// coordinate by 2^k brings the largest to [1/2, 1), when it lies outside
-/// [2^-64, 2^64] and every coordinate of every span comes back bit for bit
-/// from 2^k and then 2^-k; 0 otherwise (nothing to do, or not exact).
-inline int positions_scale(std::initializer_list<std::span<const Vec3>> meshes) {
+/// [2^-64, 2^64] and (if `exact`) every coordinate of every span comes back
+/// bit for bit from 2^k and then 2^-k; 0 otherwise (nothing to do, or not
+/// exact). `exact = false` is for measurements, where a coordinate that the
+/// scaling rounds into the subnormals moves by less than 2^-1074 of the
+/// largest.
+inline int positions_scale(std::initializer_list<std::span<const Vec3>> meshes,
+                           bool exact = true) {
   double largest = 0.0;
   for (const auto& pos : meshes)
     for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
@@ -42,6 +46,7 @@ inline int positions_scale(std::initializer_list<std::span<const Vec3>> meshes) 
   (void)std::frexp(largest, &e);
   if (!(largest > 0) || !std::isfinite(largest) || (e >= -64 && e <= 64)) return 0;
   const int k = -e;
+  if (!exact) return k;
   for (const auto& pos : meshes)
     for (const Vec3& p : pos)
       for (int i = 0; i < 3; ++i)

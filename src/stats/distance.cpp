@@ -384,8 +384,10 @@ DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triang
   check_input(pos_b, tri_b, "B");
   // Coordinates near 1e200 or 1e-200 overflow or underflow the areas and the
   // squared distances: both meshes are measured scaled by one power of two
-  // (exact) and the lengths scaled back; the percentages do not change.
-  const int k = detail::positions_scale({pos_a, pos_b});
+  // and the lengths scaled back; the percentages do not change. The scaling
+  // need not give every coordinate back exactly (a measurement, not a
+  // decision), so a mesh that spans 1e-300 to 1e300 is measured too.
+  const int k = detail::positions_scale({pos_a, pos_b}, /*exact=*/false);
   if (k == 0) return unscaled_distance(pos_a, tri_a, pos_b, tri_b, options);
   std::vector<Vec3> a(pos_a.begin(), pos_a.end()), b(pos_b.begin(), pos_b.end());
   detail::scale_positions(a, k);
@@ -395,6 +397,12 @@ DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triang
                     &r.backward.mean, &r.backward.rms, &r.hausdorff, &r.bbox_diagonal, &r.mean,
                     &r.rms})
     *x = std::ldexp(*x, -k);
+  if (!std::isfinite(r.bbox_diagonal) || !std::isfinite(r.hausdorff)) {
+    throw InputError(fmt::format(
+        "the meshes span more than the double range (bounding-box diagonal {:.3g} of A, "
+        "distance {:.3g}): no length can be reported; scale them down",
+        r.bbox_diagonal, r.hausdorff));
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -482,5 +482,37 @@ TEST(mesh_distance, PowerOfTwoScalingScalesTheDistances) {
   }
 }
 
+// Near the top of the double range, with one coordinate so small that no
+// power of two scales every coordinate exactly (an unused vertex at 3e-300):
+// a mesh against itself is 0, against another the percentages are those at
+// unit size; a diagonal beyond the double range is an error, not inf or nan.
+TEST(mesh_distance, HugeCoordinatesWithoutAnExactScaling) {
+  const IndexedMesh a = geodesic_sphere(3), b = icosahedron();
+  const DistanceReport r0 = mesh_distance(a.positions, a.triangles, b.positions, b.triangles);
+  const auto scaled = [](IndexedMesh m, double s) {
+    for (Vec3& p : m.positions) p *= s;
+    m.positions.emplace_back(3e-300, 0.0, 0.0);
+    return m;
+  };
+  const double s = 4e307;  // the diagonal, about 2 sqrt(3) s, still fits
+  const IndexedMesh sa = scaled(a, s), sb = scaled(b, s);
+  const DistanceReport self = mesh_distance(sa.positions, sa.triangles, sa.positions, sa.triangles);
+  ASSERT_TRUE(std::isfinite(self.bbox_diagonal));
+  EXPECT_NEAR(self.bbox_diagonal, r0.bbox_diagonal * s, 1e-12 * r0.bbox_diagonal * s);
+  EXPECT_LE(self.hausdorff, 1e-12 * self.bbox_diagonal);
+  EXPECT_LE(self.hausdorff_pct, 1e-10);
+  const DistanceReport r = mesh_distance(sa.positions, sa.triangles, sb.positions, sb.triangles);
+  EXPECT_NEAR(r.hausdorff_pct, r0.hausdorff_pct, 1e-9 * r0.hausdorff_pct);
+  EXPECT_NEAR(r.rms_pct, r0.rms_pct, 1e-9 * r0.rms_pct);
+  EXPECT_NEAR(r.hausdorff, r0.hausdorff * s, 1e-9 * r0.hausdorff * s);
+  const IndexedMesh ta = scaled(a, 1e308), tb = scaled(b, 1e308);  // diagonal 3.5e308
+  try {
+    (void)mesh_distance(ta.positions, ta.triangles, tb.positions, tb.triangles);
+    ADD_FAILURE() << "a diagonal beyond the double range was reported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("double range"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace delmesh

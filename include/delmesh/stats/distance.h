@@ -86,7 +86,11 @@ struct DistanceReport {
 /// same share and edges get no samples.
 /// \throws InputError if a mesh has no position or no triangle, a triangle
 ///   index is out of range, or a coordinate is not finite (naming the mesh,
-///   "A" or "B", and the element).
+///   "A" or "B", and the element); or if the bounding-box diagonal or the
+///   Hausdorff distance exceeds the double range (meshes spanning more than
+///   about 1e308), which no length in the report could hold. Meshes at any
+///   other scale are measured scaled by a power of two, so 1e300 or 1e-300
+///   give the same percentages as at unit size.
 DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triangle> tri_a,
                              std::span<const Vec3> pos_b, std::span<const Triangle> tri_b,
                              const DistanceOptions& options = {});

@@ -23,7 +23,12 @@ build=${DELMESH_FUZZ_BUILD:-$root/build-fuzz}
 shared=${DELMESH_SHARED:-$root/../shared}
 jobs=${DELMESH_FUZZ_JOBS:-2}
 
-CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+launcher=()  # as in scripts/test.sh
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
   -DDELMESH_BUILD_FUZZ=ON -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_APP=OFF \
   -DDELMESH_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" --target fuzz_read_mesh fuzz_make_delaunay -j "$jobs"

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build git python3
   libeigen3-dev libgmp-dev libfmt-dev libtbb-dev libfast-float-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libspectra-dev libcgal-dev
-  clang libclang-rt-14-dev hyperfine time
+  clang libclang-rt-14-dev hyperfine time ccache
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -14,9 +14,18 @@ quick=0
 
 stage() { echo; echo "==== $* ===="; }
 
+# ccache makes recompiling unchanged sources (a fresh clone, another build
+# folder) a cache hit; paths are taken relative to the checkout so that clones
+# in other folders share the cache.
+launcher=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+
 stage "build (RelWithDebInfo, -Werror, assertions on)"
 cmake -S . -B build-test -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDELMESH_WERROR=ON \
-  -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_BENCH=ON
+  -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_BENCH=ON "${launcher[@]}"
 cmake --build build-test -j"$jobs"
 stage "tests"
 ctest --test-dir build-test -j"$jobs" --output-on-failure --timeout 900
@@ -25,7 +34,7 @@ ctest --test-dir build-test -j"$jobs" --output-on-failure --timeout 900
 
 stage "build with AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDELMESH_WERROR=ON \
-  -DDELMESH_SANITIZE=address,undefined -DDELMESH_BUILD_BENCH=OFF
+  -DDELMESH_SANITIZE=address,undefined -DDELMESH_BUILD_BENCH=OFF "${launcher[@]}"
 cmake --build build-asan -j"$jobs"
 stage "tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -37,8 +37,9 @@ std::string one_sided_text(const OneSidedDistance& d) {
 }
 
 int run_distance(const DistanceArgs& args) {
-  const LoadedMesh a = load_mesh(args.a);
-  const LoadedMesh b = load_mesh(args.b);
+  // Lenient: zero-area faces are sampled as segments or points (mesh_distance).
+  const LoadedMesh a = load_mesh(args.a, InputRule::lenient);
+  const LoadedMesh b = load_mesh(args.b, InputRule::lenient);
   const DistanceReport r = mesh_distance(a.mesh, a.positions, b.mesh, b.positions,
                                          {.samples = args.samples, .seed = args.seed});
 

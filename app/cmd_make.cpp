@@ -171,7 +171,7 @@ int run_make(const MakeArgs& args) {
   MakeDelaunayReport report;
   try {
     report = make_delaunay(loaded.mesh, loaded.positions, options);
-  } catch (const InputError& e) {  // a degenerate face no split can repair
+  } catch (const InputError& e) {  // validate_input (the demo mesh is not loaded)
     throw InputError(fmt::format("{}: {}", demo ? std::string("demo mesh") : args.input, e.what()));
   }
   timings.delaunay = delaunay_clock.seconds();

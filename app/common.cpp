@@ -75,7 +75,7 @@ void check_output_path(const fs::path& output, const std::vector<fs::path>& inpu
   check_plain_output_path(output, inputs);
 }
 
-LoadedMesh load_mesh(const fs::path& path) {
+LoadedMesh load_mesh(const fs::path& path, InputRule rule) {
   LoadedMesh result;
   Stopwatch read_clock;
   ReadResult read;
@@ -97,6 +97,11 @@ LoadedMesh load_mesh(const fs::path& path) {
                                     path.string(), e.what()));
   }
   result.positions = Positions(std::move(read.mesh.positions));
+  try {
+    if (rule == InputRule::validated) validate_input(result.mesh, result.positions);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", path.string(), e.what()));
+  }
   result.seconds_build = build_clock.seconds();
   // Kept, with their indices, so that per-vertex data still lines up; worth
   // saying, since they change the Euler characteristic and any vertex count.

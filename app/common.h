@@ -71,10 +71,17 @@ struct LoadedMesh {
   double seconds_build = 0.0;
 };
 
-/// read_mesh + HalfedgeMesh::from_triangles. Read warnings are printed on
-/// stderr. A file that cannot be read is a bad input: IoError from reading is
-/// rethrown as UsageError so that it exits 2.
-LoadedMesh load_mesh(const std::filesystem::path& path);
+/// How much load_mesh asks of the geometry.
+enum class InputRule {
+  validated,  ///< validate_input: what every algorithm needs (the default)
+  lenient,    ///< only what reading checks: for `distance`, which samples any surface
+};
+
+/// read_mesh + HalfedgeMesh::from_triangles + validate_input (unless
+/// lenient). Read warnings are printed on stderr. A file that cannot be read
+/// is a bad input: IoError from reading is rethrown as UsageError so that it
+/// exits 2; a validation failure is an InputError naming the file (exit 2).
+LoadedMesh load_mesh(const std::filesystem::path& path, InputRule rule = InputRule::validated);
 
 /// Writes `text` to stdout if `target` is "-", else atomically to the file.
 void write_text(const std::string& target, const std::string& text);

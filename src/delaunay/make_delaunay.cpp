@@ -683,54 +683,6 @@ void Runner::run(const detail::FaceCheck& check_face) {
   rep_.seconds_verify += seconds_since(t0);
 }
 
-// Inputs the algorithm cannot take, found before anything is changed:
-// check_positions first (the predicates need finite coordinates), then
-// check_face, which the runners' first scan calls for every face with a corner
-// that is not certainly acute (every degenerate face has one).
-void check_positions(const HalfedgeMesh& m, const Positions& pos) {
-  if (pos.size() != m.num_vertices())
-    throw InputError(fmt::format("{} positions for {} vertices", pos.size(), m.num_vertices()));
-  for (std::size_t i = 0; i < pos.size(); ++i)
-    if (!pos.raw()[i].allFinite())
-      throw InputError(fmt::format("vertex {} has a non-finite coordinate", i));
-}
-
-void check_face(const HalfedgeMesh& m, const Positions& pos, Face f, BoundaryMode mode,
-                bool conforming) {
-  const std::uint32_t i = f.idx();
-  const auto v = m.face_vertices(f);
-  const Vec3 &a = pos[v[0]], &b = pos[v[1]], &c = pos[v[2]];
-  if (a == b || b == c || a == c)
-    throw InputError(fmt::format(
-        "face {} ({}, {}, {}) is degenerate: two of its vertices have the same position", i,
-        v[0].idx(), v[1].idx(), v[2].idx()));
-  if (!collinear(a, b, c)) return;
-  // A collinear face is repaired by swapping the edge opposite its straight
-  // angle away; where that edge is a boundary edge (split mode) or cannot be
-  // swapped (its opposing edge exists), every split point would coincide
-  // with the apex, so the face is refused.
-  Halfedge h = m.halfedge(f);
-  for (int k = 0; k < 3; ++k, h = m.next(h)) {
-    const Vertex apex = m.tip(m.next(h));
-    if (cot_sign(pos[m.tail(h)], pos[m.tip(h)], pos[apex]) != Sign::negative) continue;
-    const Edge opposite = HalfedgeMesh::edge(h);
-    const bool on_boundary = m.is_boundary(opposite);
-    if (on_boundary && mode == BoundaryMode::keep) continue;
-    // The geometry-preserving flip of that edge needs a real face beside it.
-    const bool beside_collinear =
-        conforming && !on_boundary && [&] {
-          const Halfedge t = HalfedgeMesh::twin(h);
-          return collinear(pos[m.tail(t)], pos[m.tip(t)], pos[m.tip(m.next(t))]);
-        }();
-    if (on_boundary || !m.can_flip(opposite) || beside_collinear)
-      throw InputError(fmt::format(
-          "face {} ({}, {}, {}) is degenerate: vertex {} lies on its {} edge ({}, {}), which "
-          "cannot be swapped, so no split can make that edge Delaunay",
-          i, v[0].idx(), v[1].idx(), v[2].idx(), apex.idx(), on_boundary ? "boundary" : "interior",
-          m.tail(h).idx(), m.tip(h).idx()));
-  }
-}
-
 // Coordinates far from 1 are scaled by a power of two for the run and back
 // after it: the predicates are exact at any scale, but the split points and
 // the statistics use squared lengths and cross products, which overflow
@@ -780,12 +732,12 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   const auto t_start = Clock::now();
   const bool conforming = options.preserve_geometry ||
                           options.feature_threshold != -std::numeric_limits<double>::infinity();
-  check_positions(mesh, positions);
-  // A face the scan certified proper cannot be refused: only degenerate
-  // faces are (collinear ones in some cases; on the corpus most faces the
-  // scan hands over are obtuse, not degenerate).
+  // validate_input's rule, found before anything is changed: the positions
+  // first (the predicates need finite coordinates), then each face the first
+  // scan does not certify proper (a certified face has no zero angle).
+  validate_positions(mesh, positions);
   const detail::FaceCheck faces = [&](Face f, bool surely_proper) {
-    if (!surely_proper) check_face(mesh, positions, f, options.boundary, conforming);
+    if (!surely_proper) validate_face(mesh, positions, f);
   };
   MakeDelaunayReport rep;
   {

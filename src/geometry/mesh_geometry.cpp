@@ -4,6 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
+#include "delmesh/core/errors.h"
 #include "geometry/compensated_sum.h"
 #include "geometry/power_scale.h"
 
@@ -22,6 +25,31 @@ double angle_between(const Vec3& a, const Vec3& b) {
 }
 
 }  // namespace
+
+void validate_positions(const HalfedgeMesh& mesh, const Positions& pos) {
+  if (pos.size() != mesh.num_vertices())
+    throw InputError(fmt::format("{} positions for {} vertices", pos.size(), mesh.num_vertices()));
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (!pos.raw()[i].allFinite())
+      throw InputError(fmt::format("vertex {} (counting from 0) has a non-finite coordinate", i));
+}
+
+void validate_face(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
+  const auto v = mesh.face_vertices(f);
+  const Vec3 &a = pos[v[0]], &b = pos[v[1]], &c = pos[v[2]];
+  const bool coincident = a == b || b == c || a == c;
+  if (!coincident && !collinear(a, b, c)) return;
+  throw InputError(fmt::format(
+      "face {} (vertices {}, {}, {}; counting from 0) is degenerate (zero area): {}", f.idx(),
+      v[0].idx(), v[1].idx(), v[2].idx(),
+      coincident ? "two of its vertices have the same position" : "its vertices lie on one line"));
+}
+
+void validate_input(const HalfedgeMesh& mesh, const Positions& pos) {
+  validate_positions(mesh, pos);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    validate_face(mesh, pos, Face(static_cast<std::uint32_t>(f)));
+}
 
 double opposite_angle(const HalfedgeMesh& mesh, const Positions& pos, Halfedge h) {
   DELMESH_ASSERT(!mesh.is_boundary(h));

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "cli_test_util.h"
 
 namespace delmesh::cli_test {
@@ -14,7 +16,6 @@ namespace {
 enum class Expect {
   reject,           // exit 2, stderr names the problem, no output
   accept,           // exit 0, output is a Delaunay mesh
-  reject_or_clean,  // zero_area_face_collinear: exit 2 naming the face, or a clean output
   reject_or_warn,   // trailing bytes: exit 2, or exit 0 with a warning; both name the problem
 };
 
@@ -57,7 +58,7 @@ const std::map<std::string, Expectation>& expectations() {
       {"truncated.off", {Expect::reject, {"truncated"}}},
       {"truncated_mid_vertex.obj", {Expect::reject, {"line ends", "truncated", "expected"}}},
       {"zero_area_face_coincident_vertices.obj", {Expect::reject, {"degenerate"}}},
-      {"zero_area_face_collinear.off", {Expect::reject_or_clean, {"face"}}},
+      {"zero_area_face_collinear.off", {Expect::reject, {"degenerate"}}},
       {"isolated_vertices.obj", {Expect::accept, {}}},
       {"unwelded_seam_duplicate_vertices.obj", {Expect::accept, {}}},
       {"valid_tetrahedron.obj", {Expect::accept, {}}},
@@ -140,13 +141,6 @@ TEST_P(BadInputTest, MakeDoesWhatTheManifestSays) {
       }
       break;
     }
-    case Expect::reject_or_clean:
-      if (r.exit_code == 2) {
-        expect_rejected();
-      } else {
-        expect_clean_delaunay();
-      }
-      break;
     case Expect::reject_or_warn:
       if (r.exit_code == 2) {
         expect_rejected();
@@ -178,6 +172,68 @@ TEST_F(cli_bad_input, CheckAndConvertRejectMalformedInput) {
     const RunResult v = run_delmesh({"convert", input.string(), out.string()});
     EXPECT_EQ(v.exit_code, 2) << name << ": " << v.describe();
     EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// One input rule (validate_input) for every command and every make mode: the
+// same exit code and the same message for the same file, nothing written.
+// `distance` alone is lenient (it samples any surface). A strip a hair off the
+// line is accepted by all.
+TEST_F(cli_bad_input, EveryCommandGivesTheSameVerdictOnZeroAreaFaces) {
+  auto strip_obj = [](double lift) {
+    std::string text;
+    for (int i = 0; i <= 4; ++i) text += fmt::format("v {} 0 0\n", i);
+    for (int i = 0; i < 4; ++i) text += fmt::format("v {}.5 {} 0\n", i, lift);
+    for (int i = 0; i < 4; ++i) {
+      text += fmt::format("f {} {} {}\n", i + 1, i + 2, i + 6);
+      if (i < 3) text += fmt::format("f {} {} {}\n", i + 6, i + 2, i + 7);
+    }
+    return text;
+  };
+  std::vector<fs::path> inputs;
+  write_file(tmp("strip.obj"), strip_obj(0));
+  inputs.push_back(tmp("strip.obj"));
+  if (const auto meshes = meshes_dir()) {
+    inputs.push_back(*meshes / "bad" / "zero_area_face_collinear.off");
+    inputs.push_back(*meshes / "bad" / "zero_area_face_coincident_vertices.obj");
+  }
+  const fs::path out = tmp("out.obj");
+  const std::vector<std::vector<std::string>> commands = {
+      {"check"},
+      {"check", "--json"},
+      {"convert", "IN", out.string()},
+      {"idt"},
+      {"laplacian", "IN", "-o", tmp("L.mtx").string()},
+      {"voronoi", "IN", "-o", out.string()},
+      {"make", "IN", "-o", out.string()},
+      {"make", "IN", "-o", out.string(), "--boundary", "keep"},
+      {"make", "IN", "-o", out.string(), "--preserve-geometry"},
+      {"make", "IN", "-o", out.string(), "--feature-threshold", "0.5"}};
+  auto args_for = [](std::vector<std::string> c, const fs::path& in) {
+    if (c.size() == 1 || c[1] != "IN") c.emplace_back("IN");
+    for (auto& a : c)
+      if (a == "IN") a = in.string();
+    return c;
+  };
+  for (const fs::path& in : inputs) {
+    std::string first;
+    for (const auto& c : commands) {
+      const RunResult r = run_delmesh(args_for(c, in));
+      EXPECT_EQ(r.exit_code, 2) << r.describe();
+      EXPECT_TRUE(contains_ci(r.err, "is degenerate (zero area)")) << r.describe();
+      EXPECT_TRUE(contains_ci(r.err, "counting from 0")) << r.describe();
+      if (first.empty()) first = r.err;
+      EXPECT_EQ(r.err, first) << "not the same message as `check`: " << r.describe();
+      EXPECT_FALSE(fs::exists(out)) << r.describe();
+    }
+    const RunResult d = run_delmesh({"distance", in.string(), in.string()});
+    EXPECT_EQ(d.exit_code, 0) << d.describe();
+  }
+  write_file(tmp("needles.obj"), strip_obj(1e-9));
+  for (const auto& c : commands) {
+    if (c[0] == "make" || c[0] == "voronoi") continue;  // long runs; the library test covers them
+    const RunResult r = run_delmesh(args_for(c, tmp("needles.obj")));
+    EXPECT_NE(r.exit_code, 2) << r.describe();
   }
 }
 

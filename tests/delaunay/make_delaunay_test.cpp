@@ -204,42 +204,59 @@ TEST(MakeDelaunay, ThinSlabIsRepairedByTwoExposedSplits) {
   EXPECT_TRUE(found) << "first split point " << x.transpose() << " is no crossing point";
 }
 
-// A collinear face whose straight angle faces an edge that cannot be swapped
-// (here b_1 = vertex 6 on the segment [a_1, a_2], and [a_1, a_2] is 2-exposed)
-// cannot be repaired: its crossing point, and every other split point, would
-// be the apex itself. make_delaunay refuses it, naming the face, and leaves
-// the mesh untouched.
-TEST(MakeDelaunay, CollinearFaceOnAnUnswappableEdgeIsRefused) {
-  IndexedMesh in = test::thin_slab();
-  in.positions[6] = Vec3(3, 0, 0);
-  auto m = test::build(in);
-  ASSERT_TRUE(collinear(in.positions[1], in.positions[2], in.positions[6]));
-  ASSERT_GE(test::classify_nld_edges(m.mesh, m.positions).exposed2, 1u);
-  const std::size_t faces = m.mesh.num_faces();
-  try {
-    (void)make_delaunay(m.mesh, m.positions);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("degenerate"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("vertex 6"), std::string::npos) << msg;
-  }
-  EXPECT_EQ(m.mesh.num_faces(), faces);
-  EXPECT_EQ(m.positions.size(), in.positions.size());
+// Every option set make_delaunay has a mode for; validate_input's rule must
+// not depend on any of them.
+std::vector<MakeDelaunayOptions> every_mode() {
+  return {{},
+          {.boundary = BoundaryMode::keep},
+          {.preserve_geometry = true},
+          {.preserve_geometry = true, .boundary = BoundaryMode::keep},
+          {.feature_threshold = 0.5},
+          {.feature_threshold = 0.5, .boundary = BoundaryMode::keep}};
 }
 
-// A collinear face whose long edge can be swapped is repaired by the swap.
-TEST(MakeDelaunay, CollinearFaceOnASwappableEdgeIsSwappedAway) {
-  // Diamond whose upper apex lies on the diagonal [0, 1].
-  const IndexedMesh in{{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0.25, 0, 0), Vec3(0, -1, 0)},
-                       {{0, 1, 2}, {1, 0, 3}}};
-  // Faces (0,1,2) is collinear; (0,1,2) and (1,0,3) share [0, 1] whose
-  // opposite angle at 2 is straight. With the boundary kept, the swap is the
-  // whole repair.
-  const auto run = run_checked(in, {.boundary = BoundaryMode::keep});
-  EXPECT_TRUE(run.report.converged());
-  EXPECT_EQ(run.report.swaps, 1u);
-  EXPECT_EQ(run.report.refined.total(), 0u);
+// A collinear face is refused in every mode, whether the edge facing its
+// straight angle could be swapped (the diamond), is 2-exposed (the slab), is
+// a boundary edge (the single flat triangle), or every face is collinear
+// (the strip): naming the face, before the mesh is modified.
+TEST(MakeDelaunay, ZeroAreaFacesAreRefusedInEveryMode) {
+  IndexedMesh slab = test::thin_slab();
+  slab.positions[6] = Vec3(3, 0, 0);
+  ASSERT_TRUE(collinear(slab.positions[1], slab.positions[2], slab.positions[6]));
+  const IndexedMesh diamond{{Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0.25, 0, 0), Vec3(0, -1, 0)},
+                            {{0, 1, 2}, {1, 0, 3}}};
+  const IndexedMesh flat{{Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 0, 0)}, {{0, 1, 2}}};
+  IndexedMesh coincident = test::diamond(0.5);
+  coincident.positions[2] = coincident.positions[0];
+  for (const IndexedMesh& in : {slab, diamond, flat, coincident, test::collinear_strip(50)}) {
+    for (const MakeDelaunayOptions& opt : every_mode()) {
+      auto m = test::build(in);
+      try {
+        (void)make_delaunay(m.mesh, m.positions, opt);
+        ADD_FAILURE() << "expected InputError";
+      } catch (const InputError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("is degenerate (zero area)"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("counting from 0"), std::string::npos) << msg;
+      }
+      EXPECT_EQ(m.mesh.triangles(), in.triangles);
+      EXPECT_EQ(m.positions.raw(), in.positions);
+    }
+  }
+}
+
+// The same shapes a few ulps off the line have positive area: accepted in
+// every mode (the run's outcome aside; the budget keeps needles short).
+TEST(MakeDelaunay, NearlyCollinearFacesAreAcceptedInEveryMode) {
+  const double ulp = std::nextafter(0.0, 1.0) * 0x1p60;  // about 1e-306, exact
+  for (double lift : {1e-9, 4 * std::numeric_limits<double>::epsilon(), ulp}) {
+    const IndexedMesh in = test::collinear_strip(20, lift);
+    for (MakeDelaunayOptions opt : every_mode()) {
+      opt.max_operations = 2000;
+      auto m = test::build(in);
+      EXPECT_NO_THROW((void)make_delaunay(m.mesh, m.positions, opt)) << "lift " << lift;
+    }
+  }
 }
 
 // The whole mesh is the swap tet (4-exposed): repaired once like a 3-exposed
@@ -563,17 +580,6 @@ TEST(MakeDelaunay, RejectsCoincidentVertexFaceWithInputError) {
 }
 
 TEST(MakeDelaunay, RejectsOtherUnrepairableInputWithInputError) {
-  // A collinear face whose straight angle faces a boundary edge: with split,
-  // no split can make that edge Delaunay; with keep it is accepted.
-  const IndexedMesh flat{{Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 0, 0)}, {{0, 1, 2}}};
-  {
-    auto m = test::build(flat);
-    EXPECT_THROW((void)make_delaunay(m.mesh, m.positions), InputError);
-  }
-  {
-    auto m = test::build(flat);
-    EXPECT_NO_THROW((void)make_delaunay(m.mesh, m.positions, {.boundary = BoundaryMode::keep}));
-  }
   // Non-finite coordinates and a position count that does not match.
   for (double bad : {kInf, std::numeric_limits<double>::quiet_NaN()}) {
     IndexedMesh in = test::diamond(0.5);

@@ -12,10 +12,13 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
+#include <string>
 #include <numbers>
 #include <random>
 #include <vector>
 
+#include "delmesh/core/errors.h"
 #include "support/fixtures.h"
 #include "support/mesh_checks.h"
 
@@ -76,6 +79,43 @@ long double reference_crossing(const Vec3& p, const Vec3& q, const Vec3& u, cons
 // A planar convex quad: the parameter is where the diagonals really cross,
 // computed in exact rationals in the plane and then mapped into 3D by an
 // orthonormal frame.
+std::string input_error(const IndexedMesh& in) {
+  const auto m = test::build(in);
+  try {
+    validate_input(m.mesh, m.positions);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return {};
+}
+
+// Zero area exactly, not nearly: one ulp off the line is a proper face.
+TEST(ValidateInput, RefusesExactlyTheZeroAreaFaces) {
+  const Vec3 a(0.1, 0.2, 0.3), b(1.7, 2.9, 4.1);
+  const Vec3 on = a + 0.5 * (b - a);  // rounded, so maybe off the line: decide exactly
+  for (double dy : {0.0, std::numeric_limits<double>::epsilon(), -1e-300}) {
+    IndexedMesh in{{a, b, Vec3(on.x(), on.y() + dy, on.z())}, {{0, 1, 2}}};
+    const bool zero = collinear(in.positions[0], in.positions[1], in.positions[2]);
+    const std::string err = input_error(in);
+    EXPECT_EQ(!err.empty(), zero) << dy << ": " << err;
+  }
+  // A strip on one line, the same strip lifted by 1e-300, coincident corners.
+  EXPECT_NE(input_error(test::collinear_strip(5)).find("face 0 (vertices 0, 1, 6; counting from 0)"
+                                                       " is degenerate (zero area): its vertices "
+                                                       "lie on one line"),
+            std::string::npos);
+  EXPECT_EQ(input_error(test::collinear_strip(5, 1e-300)), "");
+  IndexedMesh twin = test::diamond(0.5);
+  twin.positions[3] = twin.positions[1];
+  EXPECT_NE(input_error(twin).find("two of its vertices have the same position"),
+            std::string::npos);
+  IndexedMesh nan = test::diamond(0.5);
+  nan.positions[2].z() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(input_error(nan).find("vertex 2 (counting from 0) has a non-finite coordinate"),
+            std::string::npos);
+  EXPECT_EQ(input_error(test::diamond(0.5)), "");
+}
+
 TEST(UnfoldedCrossing, PlanarConvexQuadIsTheIntersectionOfTheDiagonals) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);

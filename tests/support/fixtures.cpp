@@ -117,6 +117,19 @@ IndexedMesh obtuse_triangle() {
   return {{Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(1.5, 0.5, 0)}, {{0, 1, 2}}};
 }
 
+IndexedMesh collinear_strip(int n, double lift) {
+  IndexedMesh m;
+  for (int i = 0; i <= n; ++i) m.positions.emplace_back(i, 0, 0);
+  for (int i = 0; i < n; ++i) m.positions.emplace_back(i + 0.5, lift, 0);
+  const auto b = [](int i) { return static_cast<std::uint32_t>(i); };
+  const auto t = [n](int i) { return static_cast<std::uint32_t>(n + 1 + i); };
+  for (int i = 0; i < n; ++i) {
+    m.triangles.push_back({b(i), b(i + 1), t(i)});
+    if (i + 1 < n) m.triangles.push_back({t(i), b(i + 1), t(i + 1)});
+  }
+  return m;
+}
+
 IndexedMesh cylinder_quad(double r, double l, double eps) {
   // u, v on a line parallel to the axis (distance l + eps); p, q on the
   // circle through the mid-height, symmetric, at chord length l.

@@ -50,6 +50,10 @@ IndexedMesh folded_diamond(double h, double lift);
 /// the bisector foot of its obtuse angle is the midpoint (0,0,0), where both
 /// halves have exactly right angles.
 IndexedMesh obtuse_isosceles_triangle();
+/// A strip of 2n - 1 triangles between a bottom row (i, 0, 0), i = 0..n, and a
+/// top row (i + 1/2, lift, 0), i = 0..n-1. lift = 0 puts every vertex on one
+/// line (every face has zero area); a tiny lift gives needles, all proper.
+IndexedMesh collinear_strip(int n, double lift = 0.0);
 
 /// ../shared next to the source tree, or $DELMESH_SHARED; nullopt if absent.
 std::optional<std::filesystem::path> shared_dir();

@@ -244,14 +244,10 @@ struct MakeDelaunayReport {
 /// instead (docs/design.md, "Preserving the geometry").
 ///
 /// \pre `mesh` is valid (validate()).
-/// \throws InputError, before the mesh is modified, if
-///      `positions.size() != mesh.num_vertices()`, a coordinate is not finite,
-///      or a face is degenerate in a way no split can repair: two of its
-///      vertices at one position, or a collinear face whose straight angle
-///      faces an edge that cannot be swapped (a boundary edge in
-///      BoundaryMode::split, or an edge whose opposing edge exists; with
-///      preserve_geometry or a feature_threshold also an edge whose other
-///      face is collinear too).
+/// \throws InputError, before the mesh is modified, if the input breaks
+///      validate_input's rule (the same in every mode): a position count that
+///      does not match, a non-finite coordinate, or a face of zero area (two
+///      corners at one position or three on one line).
 /// Coordinates outside [2^-65, 2^64) in magnitude are scaled by a power of
 /// two for the run and back after it (exact; docs/design.md, "Scale"), so
 /// meshes near 1e200 or 1e-200 give the same result as at unit size.

@@ -42,6 +42,23 @@ Vec3 face_normal(const HalfedgeMesh& mesh, const Positions& pos, Face f);
 /// Length of edge e.
 double edge_length(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
 
+/// The input rule every command shares (make_delaunay in every mode, check,
+/// idt, laplacian, voronoi, convert): one position per vertex, every
+/// coordinate finite, and no face of zero area, i.e. no face with two corners
+/// at one position or three corners on one line (decided exactly, by
+/// `collinear`). A zero-area face has a straight or zero angle, whose
+/// cotangent is infinite, so neither the Laplacian nor a Delaunay repair can
+/// take it; a face a few ulps off a line is accepted. Messages number
+/// vertices and faces from 0, in file order.
+/// \throws InputError naming the first offending vertex or face.
+void validate_input(const HalfedgeMesh& mesh, const Positions& pos);
+/// The position part of validate_input (count and finiteness).
+/// \throws InputError
+void validate_positions(const HalfedgeMesh& mesh, const Positions& pos);
+/// The face part of validate_input, for one face (positions validated).
+/// \throws InputError
+void validate_face(const HalfedgeMesh& mesh, const Positions& pos, Face f);
+
 /// Splits e at `point` (HalfedgeMesh::split) and appends the point to `pos`.
 /// \returns the halfedge pointing at the new vertex.
 Halfedge split_edge(HalfedgeMesh& mesh, Positions& pos, Edge e, const Vec3& point);

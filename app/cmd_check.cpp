@@ -108,7 +108,7 @@ int run_check(const CheckArgs& args) {
     }
     std::cout << std::flush;
   }
-  return r.is_delaunay ? kExitOk : 1;
+  return r.is_delaunay ? kExitOk : kExitNotDelaunay;
 }
 
 }  // namespace
@@ -141,8 +141,9 @@ Command add_check_command(CLI::App& parent) {
       ->check(CLI::IsMember({"split", "keep"}))
       ->type_name("MODE");
   app->footer(
-      "Exit status: 0 Delaunay mesh; 1 not a Delaunay mesh (or internal error); 2 unreadable "
-      "or invalid input (malformed file, non-manifold or inconsistently oriented mesh).");
+      "Exit status: 0 Delaunay mesh; 1 internal error; 2 unreadable or invalid input "
+      "(malformed file, non-manifold or inconsistently oriented mesh, a zero-area face); 3 not "
+      "a Delaunay mesh (as make's 3: the property does not hold).");
   return {app, [args] { return run_guarded([&] { return run_check(*args); }); }};
 }
 

@@ -18,11 +18,13 @@
 
 namespace delmesh::cli {
 
-/// Process exit codes. `check` uses 1 for "not a Delaunay mesh".
+/// Process exit codes: 3 is "the result does not have the property" (make
+/// did not converge, check found a non-Delaunay mesh), never an error.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitNotConverged = 3;
+inline constexpr int kExitNotDelaunay = 3;
 
 /// Bad usage or bad input detected by the CLI itself (exit 2).
 class UsageError : public std::runtime_error {

@@ -34,9 +34,9 @@ int run(int argc, char** argv) {
   app.footer(
       "Formats (by extension, any case): .obj .off .ply .stl\n"
       "Run 'delmesh COMMAND --help' for the options of a command.\n"
-      "Exit status: 0 success; 1 internal or write error (check: not a Delaunay mesh);\n"
-      "2 bad input or usage (nothing is written); 3 did not converge: make's output (still\n"
-      "written) is not a Delaunay mesh (not converged within the limits, an edge too short for\n"
+      "Exit status: 0 success; 1 internal or write error; 2 bad input or usage (nothing is\n"
+      "written); 3 the property does not hold: check's mesh is not a Delaunay mesh, or make did\n"
+      "not converge: its output (still written) is not a Delaunay mesh (not converged within the limits, an edge too short for\n"
       "double precision to place its split point, or broken by STL float rounding); also idt,\n"
       "and table when no mesh was skipped.");
 

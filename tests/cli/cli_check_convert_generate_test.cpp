@@ -25,7 +25,7 @@ TEST_F(cli_check, NonDelaunayThenDelaunayAfterMake) {
   ASSERT_EQ(run_delmesh({"generate", "planar-random", "-o", planar.string()}).exit_code, 0);
 
   const RunResult before = run_delmesh({"check", "--json", planar.string()});
-  EXPECT_EQ(before.exit_code, 1) << before.describe();
+  EXPECT_EQ(before.exit_code, 3) << before.describe();
   const nlohmann::json b = parse_json(before.out);
   for (const auto& key : kCheckKeys) EXPECT_TRUE(b.contains(key)) << "missing key " << key;
   EXPECT_EQ(b["delaunay"], false);
@@ -38,7 +38,7 @@ TEST_F(cli_check, NonDelaunayThenDelaunayAfterMake) {
   EXPECT_LT(b["worst_edge"][0].get<int>(), b["vertices"].get<int>());
 
   const RunResult text = run_delmesh({"check", planar.string()});
-  EXPECT_EQ(text.exit_code, 1);
+  EXPECT_EQ(text.exit_code, 3);
   EXPECT_TRUE(contains_ci(text.out, "NOT a Delaunay mesh")) << text.out;
   EXPECT_TRUE(contains_ci(text.out, "worst edge")) << text.out;
 

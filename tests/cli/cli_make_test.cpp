@@ -145,7 +145,7 @@ TEST_F(cli_make, NotConvergedExits3AndStillWrites) {
   EXPECT_EQ(j["status"], "max_passes_reached");
   EXPECT_EQ(j["nld_edges"]["after"], 1);
   // The output is the unchanged input, so check says no.
-  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 1);
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 3);
 }
 
 TEST_F(cli_make, MaxOperationsExits3) {
@@ -183,7 +183,7 @@ TEST_F(cli_make, UnsplittableEdgeExits3AndNamesIt) {
   const nlohmann::json j = parse_json(r.out);
   EXPECT_EQ(j["status"], "split_not_representable");
   EXPECT_EQ(j["unsplittable_edge"], nlohmann::json::array({0, 1}));
-  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 1);
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 3);
   // Algorithm 1 splits the corner and converges.
   EXPECT_EQ(run_delmesh({"make", in.string(), "-o", out.string(), "--quiet"}).exit_code, 0);
   EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 0);
@@ -391,7 +391,7 @@ TEST_F(cli_make, BoundaryKeepLeavesObtuseBoundaryEdges) {
   EXPECT_EQ(ck["nld_interior_edges"], 0);
   // The default check also judges boundary edges: it fails exactly when some are obtuse.
   const RunResult check_default = run_delmesh({"check", kept.string()});
-  EXPECT_EQ(check_default.exit_code, ck["obtuse_boundary_edges"].get<int>() > 0 ? 1 : 0)
+  EXPECT_EQ(check_default.exit_code, ck["obtuse_boundary_edges"].get<int>() > 0 ? 3 : 0)
       << check_default.describe();
 
   const fs::path split = tmp("split.off");

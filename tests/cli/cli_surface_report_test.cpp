@@ -63,7 +63,7 @@ TEST_F(cli_surface_report, MakeReportsInputIntersectionsAndAgreesWithCheck) {
   // check on the input: the same 3 pairs; and on the written output, the
   // numbers make reported for it.
   const RunResult ci = run_delmesh({"check", "--json", "--surface-report", in.string()});
-  ASSERT_TRUE(ci.exit_code == 0 || ci.exit_code == 1) << ci.describe();
+  ASSERT_TRUE(ci.exit_code == 0 || ci.exit_code == 3) << ci.describe();
   const nlohmann::json jin = parse_json(ci.out);
   EXPECT_EQ(jin["self_intersections"], 3);
   EXPECT_EQ(jin["folded_edges"], s["folded_edges_input"]);
@@ -79,7 +79,7 @@ TEST_F(cli_surface_report, CheckHasFoldedEdgesAlwaysAndIntersectionsOnRequest) {
   const fs::path in = tmp("poked.obj");
   write_file(in, poked_tetrahedra_obj());
   const RunResult r = run_delmesh({"check", "--json", in.string()});
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.describe();
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.describe();
   const nlohmann::json j = parse_json(r.out);
   ASSERT_TRUE(j.contains("folded_edges")) << r.out;
   // The first tetrahedron's three edges at its slanted face fold (normals

@@ -35,10 +35,10 @@ int run(int argc, char** argv) {
       "Formats (by extension, any case): .obj .off .ply .stl\n"
       "Run 'delmesh COMMAND --help' for the options of a command.\n"
       "Exit status: 0 success; 1 internal or write error; 2 bad input or usage (nothing is\n"
-      "written); 3 the property does not hold: check's mesh is not a Delaunay mesh, or make did\n"
-      "not converge: its output (still written) is not a Delaunay mesh (not converged within the limits, an edge too short for\n"
-      "double precision to place its split point, or broken by STL float rounding); also idt,\n"
-      "and table when no mesh was skipped.");
+      "written); 3 the property does not hold: check's mesh is not a Delaunay mesh, or make's\n"
+      "output (still written) is not one (not converged within the limits, an edge too short\n"
+      "for double precision to place its split point, or broken by STL float rounding); also\n"
+      "idt, and table when no mesh was skipped.");
 
   const std::array<Command, 9> commands = {add_make_command(app),     add_check_command(app),
                                            add_convert_command(app),  add_generate_command(app),

@@ -191,6 +191,11 @@ int run_make(const MakeArgs& args) {
                        (options.boundary == BoundaryMode::split ? rc.obtuse_boundary_edges : 0);
   }
 
+  // Only --boundary keep leaves any (split mode converges without them).
+  const std::size_t obtuse_kept = options.boundary == BoundaryMode::keep
+                                      ? obtuse_boundary_edges(loaded.mesh, loaded.positions)
+                                      : 0;
+
   std::optional<DistanceReport> error;
   if (args.measure_error) {
     const Stopwatch error_clock;
@@ -219,7 +224,8 @@ int run_make(const MakeArgs& args) {
   if (!args.stats.empty()) {
     json j = stats_json(args.input, output, options, args.feature_threshold_option->count() > 0,
                         report, timings, clock.seconds(), warnings);
-    j["output_delaunay"] = output_delaunay;
+    j["output_delaunay"] = output_delaunay;  // as `check --boundary MODE` of the run
+    j["obtuse_boundary_edges_kept"] = obtuse_kept;
     if (error) {
       j["error"] = error_json(*error);
       j["seconds"]["error"] = timings.error;
@@ -270,9 +276,9 @@ int run_make(const MakeArgs& args) {
   }
   if (!args.quiet) {
     std::cerr << fmt::format(
-                     "delmesh: Delaunay mesh after {} pass{}: {} swaps ({:.1f}% of {} edges), {} "
+                     "delmesh: {} after {} pass{}: {} swaps ({:.1f}% of {} edges), {} "
                      "refinements, {} -> {} vertices; wrote {} ({:.2f} s)\n",
-                     report.passes, report.passes == 1 ? "" : "es", report.swaps,
+                     delaunay_verdict(options.boundary, obtuse_kept), report.passes, report.passes == 1 ? "" : "es", report.swaps,
                      percent(report.swaps, report.input.edges), report.input.edges,
                      report.refined.total(), report.input.vertices, report.output.vertices,
                      output.string(), clock.seconds())

@@ -42,6 +42,21 @@ double percent(std::size_t part, std::size_t whole) {
 
 
 
+std::size_t obtuse_boundary_edges(const HalfedgeMesh& mesh, const Positions& positions) {
+  std::size_t n = 0;
+  for (std::uint32_t e = 0; e < mesh.num_edges(); ++e)
+    n += mesh.is_boundary(Edge(e)) && !is_locally_delaunay(mesh, positions, Edge(e));
+  return n;
+}
+
+std::string delaunay_verdict(BoundaryMode boundary, std::size_t obtuse_kept) {
+  if (boundary == BoundaryMode::split || obtuse_kept == 0) return "Delaunay mesh";
+  return fmt::format(
+      "Delaunay mesh with {} obtuse boundary edge{} kept (--boundary keep; 'delmesh check "
+      "--boundary keep' agrees, plain 'check' counts them)",
+      obtuse_kept, obtuse_kept == 1 ? "" : "s");
+}
+
 json stats_json(const std::string& input, const fs::path& output, const MakeDelaunayOptions& options,
                 bool feature_threshold_set, const MakeDelaunayReport& r, const Timings& t,
                 double total_seconds, const std::vector<std::string>& warnings) {

@@ -27,6 +27,14 @@ struct Timings {
 
 double percent(std::size_t part, std::size_t whole);
 
+/// Boundary edges subtending an obtuse angle (exact): those --boundary keep
+/// leaves, which plain `check` counts against the mesh.
+std::size_t obtuse_boundary_edges(const HalfedgeMesh& mesh, const Positions& positions);
+
+/// "Delaunay mesh", naming the obtuse boundary edges kept, if any: what
+/// `check` with the same --boundary says of the output.
+std::string delaunay_verdict(BoundaryMode boundary, std::size_t obtuse_kept);
+
 /// The make --stats object. `input` empty means the demo mesh.
 json stats_json(const std::string& input, const std::filesystem::path& output,
                 const MakeDelaunayOptions& options, bool feature_threshold_set,

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "cli_test_util.h"
 #include "delmesh/io/mesh_io.h"
 
@@ -393,11 +395,26 @@ TEST_F(cli_make, BoundaryKeepLeavesObtuseBoundaryEdges) {
   const RunResult check_default = run_delmesh({"check", kept.string()});
   EXPECT_EQ(check_default.exit_code, ck["obtuse_boundary_edges"].get<int>() > 0 ? 3 : 0)
       << check_default.describe();
+  // The summary and the stats name the kept edges, as many as check counts.
+  const int obtuse = ck["obtuse_boundary_edges"].get<int>();
+  ASSERT_GT(obtuse, 0) << "nothing kept: the summary check below would be vacuous";
+  EXPECT_EQ(kj["obtuse_boundary_edges_kept"], obtuse);
+  EXPECT_EQ(kj["output_delaunay"], true);
+  const RunResult loud =
+      run_delmesh({"make", hemi.string(), "-o", kept.string(), "--boundary", "keep"});
+  EXPECT_TRUE(contains_ci(
+      loud.err, fmt::format("Delaunay mesh with {} obtuse boundary edges kept (--boundary keep; "
+                            "'delmesh check --boundary keep' agrees",
+                            obtuse)))
+      << loud.describe();
 
   const fs::path split = tmp("split.off");
   const RunResult s = run_delmesh({"make", hemi.string(), "-o", split.string(), "-q"});
   ASSERT_EQ(s.exit_code, 0) << s.describe();
   EXPECT_EQ(run_delmesh({"check", split.string()}).exit_code, 0);
+  const RunResult sj =
+      run_delmesh({"make", hemi.string(), "-o", split.string(), "--stats", "-", "-q"});
+  EXPECT_EQ(parse_json(sj.out)["obtuse_boundary_edges_kept"], 0);
 }
 
 TEST_F(cli_make, MeasureErrorIsZeroForPlanarSwapsAndPositiveForFolds) {

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -79,11 +80,24 @@ int run_laplacian(const LaplacianArgs& args) {
                        to_string(r.status), r.nld_edges_remaining)});
     }
     flips = r.flips;
-    laplacian = cotan_laplacian(r.triangulation.mesh, r.triangulation.lengths);
+    const IntrinsicTriangulation& tri = r.triangulation;
+    // The sign intrinsic_delaunay flips by; a boundary edge's only where its
+    // face is an input face (its angle then is the extrinsic one).
+    laplacian = cotan_laplacian(tri.mesh, tri.lengths, [&](Edge e) -> std::optional<Sign> {
+      if (!tri.mesh.is_boundary(e)) return intrinsic_delaunay_sign(tri, e);
+      Halfedge h = HalfedgeMesh::halfedge(e, 0);
+      if (tri.mesh.is_boundary(h)) h = HalfedgeMesh::twin(h);
+      if (tri.is_input_edge.size() != tri.mesh.num_edges()) return std::nullopt;
+      for (const Halfedge g : {h, tri.mesh.next(h), tri.mesh.next(tri.mesh.next(h))})
+        if (!tri.is_input_edge[HalfedgeMesh::edge(g)]) return std::nullopt;
+      return delaunay_edge_sign(tri.mesh, tri.positions, e);
+    });
     mass = lumped_mass(r.triangulation.mesh, r.triangulation.lengths);
   } else {
     const EdgeData<double> lengths = edge_lengths(loaded.mesh, loaded.positions);
-    laplacian = cotan_laplacian(loaded.mesh, lengths);
+    laplacian = cotan_laplacian(loaded.mesh, lengths, [&](Edge e) -> std::optional<Sign> {
+      return delaunay_edge_sign(loaded.mesh, loaded.positions, e);
+    });
     mass = lumped_mass(loaded.mesh, lengths);
   }
   const LaplacianSummary s = summarize(laplacian);
@@ -142,7 +156,8 @@ Command add_laplacian_command(CLI::App& parent) {
                 "non-negative weights on closed meshes");
   app->add_flag("--json", args->json,
                 "Print JSON on stdout: path, output, intrinsic, rows, nonzeros, negative_weights "
-                "(edge weights -L_ij < 0, once per pair), min_weight, symmetric, mass_total, "
+                "(edge weights -L_ij < 0, once per pair; signed by the exact predicate, so 0 "
+                "exactly when 'check' says Delaunay), min_weight, symmetric, mass_total, "
                 "mass (if written), intrinsic_flips (with --intrinsic)");
   app->footer(
       "Exit status: 0 written; 2 unreadable or invalid input, bad output path; 1 write "

@@ -65,15 +65,18 @@ double delaunay_excess(const HalfedgeMesh& mesh, const Positions& pos, Edge e) {
   return opposite_angle(mesh, pos, h) + opposite_angle(mesh, pos, t) - std::numbers::pi;
 }
 
-bool is_locally_delaunay(const HalfedgeMesh& mesh, const Positions& pos, Edge e) {
+Sign delaunay_edge_sign(const HalfedgeMesh& mesh, const Positions& pos, Edge e) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0);
   const Halfedge t = HalfedgeMesh::twin(h);
   const Vec3& p = pos[mesh.tail(h)];
   const Vec3& q = pos[mesh.tip(h)];
-  if (mesh.is_boundary(h)) return cot_sign(p, q, pos[mesh.tip(mesh.next(t))]) != Sign::negative;
-  if (mesh.is_boundary(t)) return cot_sign(p, q, pos[mesh.tip(mesh.next(h))]) != Sign::negative;
-  return delaunay_sign(p, q, pos[mesh.tip(mesh.next(h))], pos[mesh.tip(mesh.next(t))]) !=
-         Sign::negative;
+  if (mesh.is_boundary(h)) return cot_sign(p, q, pos[mesh.tip(mesh.next(t))]);
+  if (mesh.is_boundary(t)) return cot_sign(p, q, pos[mesh.tip(mesh.next(h))]);
+  return delaunay_sign(p, q, pos[mesh.tip(mesh.next(h))], pos[mesh.tip(mesh.next(t))]);
+}
+
+bool is_locally_delaunay(const HalfedgeMesh& mesh, const Positions& pos, Edge e) {
+  return delaunay_edge_sign(mesh, pos, e) != Sign::negative;
 }
 
 namespace {

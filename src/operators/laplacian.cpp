@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "delmesh/core/assert.h"
@@ -66,26 +67,41 @@ double triangle_area_from_lengths(double a, double b, double c) {
   return std::ldexp(0.25 * std::sqrt(p), 2 * e);
 }
 
-Eigen::SparseMatrix<double> cotan_laplacian(const HalfedgeMesh& mesh,
-                                            const EdgeData<double>& lengths) {
+Eigen::SparseMatrix<double> cotan_laplacian(
+    const HalfedgeMesh& mesh, const EdgeData<double>& lengths,
+    const std::function<std::optional<Sign>(Edge)>& exact_sign) {
   DELMESH_ASSERT(lengths.size() == mesh.num_edges());
   const auto n = static_cast<Eigen::Index>(mesh.num_vertices());
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(12 * mesh.num_faces());
+  // Per edge (half the cot opposite each of its halfedges), so that its sign
+  // can be set by the predicate; several edges between i and j still add up
+  // in L_ij, and a loop (i == j) cancels out.
+  std::vector<double> weight(mesh.num_edges(), 0.0);
+  std::vector<char> has_face(mesh.num_edges(), 0);  // of positive area; else no entry
   for (std::uint32_t fi = 0; fi < mesh.num_faces(); ++fi) {
     const Corner3 c = face_sides(mesh, lengths, Face(fi));
     if (!(c.area > 0.0)) continue;
     for (int k = 0; k < 3; ++k) {
-      // Half the cot opposite halfedge h = i -> j; per halfedge, so multi-edges
-      // add up and a loop (i == j) cancels out.
-      const double w = 0.5 * cot_opposite(c, k);
-      const auto i = static_cast<Eigen::Index>(mesh.tail(c.h[k]).idx());
-      const auto j = static_cast<Eigen::Index>(mesh.tip(c.h[k]).idx());
-      triplets.emplace_back(i, j, -w);
-      triplets.emplace_back(j, i, -w);
-      triplets.emplace_back(i, i, w);
-      triplets.emplace_back(j, j, w);
+      const std::uint32_t e = HalfedgeMesh::edge(c.h[k]).idx();
+      weight[e] += 0.5 * cot_opposite(c, k);
+      has_face[e] = 1;
     }
+  }
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(4 * mesh.num_edges());
+  for (std::uint32_t ei = 0; ei < mesh.num_edges(); ++ei) {
+    if (!has_face[ei]) continue;
+    double w = weight[ei];
+    if (const std::optional<Sign> s = exact_sign ? exact_sign(Edge(ei)) : std::nullopt) {
+      if (*s != Sign::negative && w < 0.0) w = 0.0;
+      if (*s == Sign::negative && !(w < 0.0)) w = -std::numeric_limits<double>::denorm_min();
+    }
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(ei), 0);
+    const auto i = static_cast<Eigen::Index>(mesh.tail(h).idx());
+    const auto j = static_cast<Eigen::Index>(mesh.tip(h).idx());
+    triplets.emplace_back(i, j, -w);
+    triplets.emplace_back(j, i, -w);
+    triplets.emplace_back(i, i, w);
+    triplets.emplace_back(j, j, w);
   }
   Eigen::SparseMatrix<double> laplacian(n, n);
   laplacian.setFromTriplets(triplets.begin(), triplets.end());

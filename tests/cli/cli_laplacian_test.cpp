@@ -90,6 +90,32 @@ TEST_F(cli_laplacian, IntrinsicRemovesNegativeWeights) {
   EXPECT_EQ(parse_market(read_bytes(l)).nonzeros, j["nonzeros"].get<long>());
 }
 
+// beetle.off --preserve-geometry left one weight at -6.9e-17 from rounding
+// on an edge check calls Delaunay with no tie: now every weight of a Delaunay
+// output is >= 0, and negative_weights agrees with check.
+TEST_F(cli_laplacian, NoNegativeWeightWhereCheckSaysDelaunay) {
+  DELMESH_REQUIRE_MESHES(meshes);
+  const fs::path out = tmp("beetle_dm.off"), l = tmp("L.mtx");
+  ASSERT_EQ(run_delmesh({"make", (meshes / "beetle.off").string(), "-o", out.string(),
+                         "--preserve-geometry", "-q"})
+                .exit_code,
+            0);
+  const RunResult c = run_delmesh({"check", "--json", out.string()});
+  ASSERT_EQ(c.exit_code, 0) << c.describe();
+  const RunResult r = run_delmesh({"laplacian", out.string(), "-o", l.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["negative_weights"].get<std::size_t>(), 0u);
+  EXPECT_GE(j["min_weight"].get<double>(), 0.0);
+  // The input is not Delaunay: its negative weights are its NLD edges.
+  const fs::path in = meshes / "beetle.off";
+  const nlohmann::json ci = parse_json(run_delmesh({"check", "--json", in.string()}).out);
+  const nlohmann::json li =
+      parse_json(run_delmesh({"laplacian", in.string(), "-o", l.string(), "--json"}).out);
+  EXPECT_EQ(li["negative_weights"], ci["nld_interior_edges"].get<std::size_t>() +
+                                        ci["obtuse_boundary_edges"].get<std::size_t>());
+}
+
 TEST_F(cli_laplacian, BadInputExitsTwoAndWritesNothing) {
   const fs::path l = tmp("L.mtx");
   const RunResult missing = run_delmesh({"laplacian", tmp("none.obj").string(), "-o", l.string()});

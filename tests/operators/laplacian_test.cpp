@@ -9,10 +9,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <cstdint>
+#include <numbers>
+#include <random>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "delmesh/delaunay/check.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/generate/generate.h"
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
@@ -86,6 +91,42 @@ TEST(cotan_laplacian, NoNegativeWeightOnDelaunayMeshes) {
     EXPECT_EQ(s.negative_weights, 0u) << c.name << " min weight " << s.min_weight;
     EXPECT_GE(s.min_weight, 0.0) << c.name;
   }
+}
+
+// Quads of four rounded points of one circle (a few ulps from co-circular),
+// flat or folded, and boundary right angles (Thales): with the exact sign, a
+// weight is negative exactly on the edges the predicate calls not Delaunay,
+// so negative_weights is 0 exactly when check says Delaunay.
+TEST(cotan_laplacian, ExactSignOnNearTies) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(0.0, std::numbers::pi / 2);
+  std::size_t rounded_wrong = 0, delaunay = 0, not_delaunay = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    // One point in each quarter, so that [0, 1] is a diagonal of a convex quad.
+    std::array<Vec3, 4> p;
+    for (int k = 0; k < 4; ++k) {
+      const double t = angle(rng) + k * std::numbers::pi / 2;
+      p[k] = Vec3(std::cos(t), std::sin(t), 0.0);
+    }
+    if (trial % 2) p[3].z() = 1e-9 * (trial % 4 - 2);  // folded a hair
+    const IndexedMesh in{{p[0], p[2], p[1], p[3]}, {{0, 2, 1}, {1, 3, 0}}};
+    const MeshWithPositions m = build(in);
+    const EdgeData<double> len = edge_lengths(m.mesh, m.positions);
+    const Sparse L = cotan_laplacian(m.mesh, len, [&](Edge e) -> std::optional<Sign> {
+      return delaunay_edge_sign(m.mesh, m.positions, e);
+    });
+    const LaplacianSummary s = summarize(L);
+    const CheckReport c = check_delaunay(m.mesh, m.positions, BoundaryMode::keep);
+    ASSERT_EQ(s.negative_weights, c.nld_interior_edges + c.obtuse_boundary_edges) << trial;
+    (c.nld_interior_edges == 0 ? delaunay : not_delaunay) += 1;
+    expect_symmetric_zero_rows(L, "near tie");
+    rounded_wrong +=
+        summarize(cotan_laplacian(m.mesh, len)).negative_weights != s.negative_weights;
+  }
+  // Both verdicts occur, and the rounded weights alone get some wrong.
+  EXPECT_GT(delaunay, 100u);
+  EXPECT_GT(not_delaunay, 100u);
+  EXPECT_GT(rounded_wrong, 0u) << "no near tie the rounding gets wrong: the test is vacuous";
 }
 
 TEST(cotan_laplacian, NegativeWeightsOnNonDelaunayInput) {

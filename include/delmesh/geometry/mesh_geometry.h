@@ -27,6 +27,10 @@ double delaunay_excess(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
 /// most pi, ties included), or boundary edge e subtends a non-obtuse angle
 /// (Definition 4).
 bool is_locally_delaunay(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
+/// Exact sign of the cotan weight of e: of cot(alpha) + cot(beta) for an
+/// interior edge (delaunay_sign), of cot(alpha) for a boundary edge
+/// (cot_sign). is_locally_delaunay(e) is `delaunay_edge_sign(e) != negative`.
+Sign delaunay_edge_sign(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
 
 /// Area of the triangle (a, b, c), with no overflow or underflow in the
 /// intermediates: +inf only when the area itself is beyond the double range

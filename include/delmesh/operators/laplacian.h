@@ -7,12 +7,15 @@
 /// be a Delta-complex (loops, several edges between two vertices).
 
 #include <cstddef>
+#include <functional>
+#include <optional>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 #include "delmesh/core/attributes.h"
 #include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/geometry/predicates.h"
 
 namespace delmesh {
 
@@ -24,16 +27,26 @@ namespace delmesh {
 /// every edge exactly when the mesh is (intrinsically) Delaunay (and boundary
 /// angles are non-obtuse).
 ///
-/// Contributions are accumulated per halfedge, never per vertex pair: several
+/// Contributions are accumulated per edge, never per vertex pair: several
 /// edges between i and j add up, and a loop (i = j) contributes nothing. The
 /// cotangent at the corner opposite side c of a triangle with sides a, b, c is
 /// (a^2 + b^2 - c^2) / (4 area), the area by Kahan's stable Heron formula. A
 /// face whose lengths give zero area (degenerate, or violating the triangle
 /// inequality by rounding) contributes nothing. Isolated vertices get an empty
 /// row.
+///
+/// Weights are rounded, so a tie (w = 0 exactly) or a near-tie can come out
+/// about 1e-16 on the wrong side of 0. Given `exact_sign` (the exact sign of
+/// w_e per edge, e.g. delaunay_edge_sign() on the positions, or nullopt where
+/// none is known), a weight whose rounded sign disagrees is replaced: by 0 on
+/// an edge whose exact sign is zero or positive (a locally Delaunay edge never
+/// weighs below 0), by minus the smallest positive double on one whose exact
+/// sign is negative. So the negative weights are exactly the edges the
+/// predicate calls not Delaunay; the change is below the rounding error.
 /// \pre `lengths.size() == mesh.num_edges()`, every length finite and >= 0.
-Eigen::SparseMatrix<double> cotan_laplacian(const HalfedgeMesh& mesh,
-                                            const EdgeData<double>& lengths);
+Eigen::SparseMatrix<double> cotan_laplacian(
+    const HalfedgeMesh& mesh, const EdgeData<double>& lengths,
+    const std::function<std::optional<Sign>(Edge)>& exact_sign = {});
 
 /// The lumped mass matrix, as its diagonal (one area per vertex): the mixed
 /// Voronoi areas of Meyer, Desbrun, Schroeder and Barr, "Discrete

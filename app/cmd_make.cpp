@@ -198,11 +198,18 @@ int run_make(const MakeArgs& args) {
 
   std::optional<DistanceReport> error;
   if (args.measure_error) {
+    // Seconds on large meshes: say so before, not only after.
+    const std::size_t faces = input_triangles.size() + loaded.mesh.num_faces();
+    if (!args.quiet && faces >= 200'000)
+      std::cerr << fmt::format("delmesh: measuring the geometric error ({} + {} faces)...\n",
+                               input_triangles.size(), loaded.mesh.num_faces())
+                << std::flush;
     const Stopwatch error_clock;
     error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(),
                           loaded.mesh.triangles(),
                           {.samples = args.error_samples});
     timings.error = error_clock.seconds();
+    if (!args.quiet) std::cerr << error_summary(*error, timings.error) << std::flush;
   }
 
   if (args.surface_report) {
@@ -352,7 +359,8 @@ Command add_make_command(CLI::App& parent) {
   app->add_flag("--measure-error", args->measure_error,
                 "Measure the geometric error against the input, Metro-style (symmetric Hausdorff, "
                 "mean and RMS distance in % of the input's bounding-box diagonal): adds 'error' to "
-                "the stats and fills the Error column of --table");
+                "the stats, fills the Error column of --table and prints a line on stderr (not "
+                "with --quiet; announced first on meshes over 200 000 faces)");
   args->error_samples_option =
       add_error_samples_option(*app, args->error_samples,
                                "With --measure-error: area samples per mesh")

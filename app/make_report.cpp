@@ -141,6 +141,14 @@ std::string table_row(const std::string& name, const MakeDelaunayReport& r, doub
       error ? fmt::format("{:.3f}%", error->hausdorff_pct) : std::string("n/a"));
 }
 
+std::string error_summary(const DistanceReport& error, double seconds) {
+  return fmt::format(
+      "delmesh: geometric error against the input: Hausdorff {:.3g}%, mean {:.3g}%, rms {:.3g}% "
+      "of the bounding-box diagonal ({} samples, {:.2f} s)\n",
+      error.hausdorff_pct, error.mean_pct, error.rms_pct,
+      error.forward.samples + error.backward.samples, seconds);
+}
+
 json error_json(const DistanceReport& error) {
   return {{"hausdorff_pct", error.hausdorff_pct}, {"mean_pct", error.mean_pct},
           {"rms_pct", error.rms_pct},             {"hausdorff", error.hausdorff},

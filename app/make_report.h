@@ -43,6 +43,8 @@ json stats_json(const std::string& input, const std::filesystem::path& output,
 
 /// The "error" object of the stats (Metro-style, against the input).
 json error_json(const DistanceReport& error);
+/// The stderr line of `make --measure-error`: error_json's percentages.
+std::string error_summary(const DistanceReport& error, double seconds);
 
 /// The "surface" object of the stats (make --surface-report): folded edges
 /// of the output (and input), self-intersecting face pairs of input and

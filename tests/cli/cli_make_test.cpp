@@ -417,6 +417,24 @@ TEST_F(cli_make, BoundaryKeepLeavesObtuseBoundaryEdges) {
   EXPECT_EQ(parse_json(sj.out)["obtuse_boundary_edges_kept"], 0);
 }
 
+// Without --stats or --table the measurement is still printed (stderr),
+// with the numbers the stats carry; --quiet silences it.
+TEST_F(cli_make, MeasureErrorPrintsItsLine) {
+  const fs::path in = tmp("knot.obj"), out = tmp("knot_dm.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  const RunResult r = run_delmesh({"make", in.string(), "-o", out.string(), "--measure-error",
+                                   "--error-samples", "20000"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "geometric error against the input: Hausdorff ")) << r.describe();
+  const RunResult s = run_delmesh({"make", in.string(), "-o", out.string(), "--measure-error",
+                                   "--error-samples", "20000", "--stats", "-", "-q"});
+  ASSERT_EQ(s.exit_code, 0) << s.describe();
+  EXPECT_FALSE(contains_ci(s.err, "geometric error")) << s.describe();
+  const double pct = parse_json(s.out)["error"]["hausdorff_pct"].get<double>();
+  ASSERT_GT(pct, 0.0) << "Algorithm 1 moves the knot's surface";
+  EXPECT_TRUE(contains_ci(r.err, fmt::format("Hausdorff {:.3g}%", pct))) << r.describe();
+}
+
 TEST_F(cli_make, MeasureErrorIsZeroForPlanarSwapsAndPositiveForFolds) {
   // Planar swaps with the boundary kept do not move the surface: no error.
   const fs::path plane = tmp("plane.off");

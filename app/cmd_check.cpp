@@ -44,7 +44,8 @@ int run_check(const CheckArgs& args) {
     const auto a = mesh.tail(h).idx();
     const auto b = mesh.tip(h).idx();
     worst = json::array({a, b});
-    worst_text = fmt::format("edge {} between vertices {} and {} ({})", r.worst_edge.idx(), a, b,
+    worst_text = fmt::format("edge {} between vertices {} and {} ({}, counting from 0)",
+                             r.worst_edge.idx(), a, b,
                              mesh.is_boundary(r.worst_edge) ? "boundary" : "interior");
   }
 

@@ -255,8 +255,8 @@ int run_make(const MakeArgs& args) {
   if (!report.converged()) {
     const std::string why =
         report.status == MakeDelaunayStatus::split_not_representable
-            ? fmt::format("; the edge between vertices {} and {} is too short for double "
-                          "precision to place its split point",
+            ? fmt::format("; the edge between vertices {} and {} (counting from 0) is too short "
+                          "for double precision to place its split point",
                           report.unsplittable[0].idx(), report.unsplittable[1].idx())
             : std::string();
     print_error(fmt::format(

@@ -93,7 +93,7 @@ LoadedMesh load_mesh(const fs::path& path, InputRule rule) {
     result.mesh = HalfedgeMesh::from_triangles(read.mesh.positions.size(), read.mesh.triangles);
   } catch (const TopologyError& e) {
     // The library counts from 0; OBJ's own indices start at 1.
-    throw TopologyError(fmt::format("{}: {} (faces and vertices numbered from 0, in file order)",
+    throw TopologyError(fmt::format("{}: {} (faces and vertices counting from 0, in file order)",
                                     path.string(), e.what()));
   }
   result.positions = Positions(std::move(read.mesh.positions));

@@ -45,7 +45,8 @@ void throw_line_error(const std::string& name, std::size_t line, std::string_vie
 
 void throw_element_error(const std::string& name, std::string_view kind, std::uint64_t index,
                          std::string_view what) {
-  throw InputError(fmt::format("{}: element {} {}: {}", name, kind, index, what));
+  throw InputError(
+      fmt::format("{}: element {} {}: {} (elements counting from 0)", name, kind, index, what));
 }
 
 void require_faces(const std::string& name, const IndexedMesh& mesh) {

@@ -73,7 +73,8 @@ public:
     }
     if (max_index_ > static_cast<std::int64_t>(positions().size())) {
       throw_line_error(in_.name(), max_index_line_,
-                       fmt::format("vertex index {} is out of range: the file has {} vertices",
+                       fmt::format("vertex index {} is out of range (OBJ counts from 1): the "
+                                   "file has {} vertices",
                                    max_index_, positions().size()));
     }
     if (unknown_lines_ > 0) {
@@ -97,7 +98,7 @@ private:
       const char* start = in_.pos();
       p[i] = in_.read_double(names[static_cast<std::size_t>(i)]);
       if (!std::isfinite(p[i])) {
-        in_.fail(fmt::format("non-finite coordinate {} in vertex {}",
+        in_.fail(fmt::format("non-finite coordinate {} in vertex {} (counting from 1, as OBJ)",
                              quote({start, static_cast<std::size_t>(in_.pos() - start)}),
                              positions().size() + 1));
       }
@@ -147,7 +148,7 @@ private:
     const auto count = static_cast<std::int64_t>(positions().size());
     if (index > 0) {
       if (index > static_cast<std::int64_t>(std::numeric_limits<std::uint32_t>::max())) {
-        in_.fail(fmt::format("vertex index {} is out of range", index));
+        in_.fail(fmt::format("vertex index {} is out of range (OBJ counts from 1)", index));
       }
       if (index > max_index_) {
         max_index_ = index;

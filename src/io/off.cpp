@@ -97,8 +97,8 @@ private:
     const char* one = is_face ? "face" : "vertex";
     const char* many = is_face ? "faces" : "vertices";
     if (started) {
-      in_.fail(fmt::format("truncated: header promises {} {}, file ends in {} {}", total, many,
-                           one, i + 1));
+      in_.fail(fmt::format("truncated: header promises {} {}, file ends in {} {} (counting from 0)",
+                           total, many, one, i));
     }
     in_.fail(fmt::format("truncated: header promises {} {}, file ends after {} {}", total, many,
                          i, i == 1 ? one : many));
@@ -120,7 +120,7 @@ private:
       const char* start = in_.pos();
       p[static_cast<Eigen::Index>(k)] = in_.read_double(names[k]);
       if (!std::isfinite(p[static_cast<Eigen::Index>(k)])) {
-        in_.fail(fmt::format("non-finite coordinate {} in vertex {}",
+        in_.fail(fmt::format("non-finite coordinate {} in vertex {} (counting from 0)",
                              quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
       }
     }
@@ -144,7 +144,8 @@ private:
       need_more(true, i, true);
       const std::int64_t index = in_.read_int("a vertex index");
       if (index < 0 || static_cast<std::uint64_t>(index) >= vertex_count_) {
-        in_.fail(fmt::format("vertex index {} is out of range: the file has {} vertices (0..{})",
+        in_.fail(fmt::format("vertex index {} is out of range: the file has {} vertices (0..{}, "
+                             "counting from 0)",
                              index, vertex_count_, static_cast<std::int64_t>(vertex_count_) - 1));
       }
       v = static_cast<std::uint32_t>(index);

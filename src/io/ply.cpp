@@ -125,7 +125,9 @@ public:
     return index >= 0 && static_cast<std::uint64_t>(index) < vertex_count_;
   }
   std::string range_message(std::int64_t index) const {
-    return fmt::format("vertex index {} is out of range: the file has {} vertices", index,
+    return fmt::format("vertex index {} is out of range: the file has {} vertices (counting "
+                       "from 0)",
+                       index,
                        vertex_count_);
   }
   void push(const Triangle& t) { triangles_.push_back(t); }
@@ -387,7 +389,7 @@ private:
               // The declared type decides, as in binary files.
               if (p.type == Scalar::f32) v = static_cast<double>(static_cast<float>(v));
               if (!std::isfinite(v)) {
-                in_.fail(fmt::format("non-finite coordinate {} in vertex {}",
+                in_.fail(fmt::format("non-finite coordinate {} in vertex {} (counting from 0)",
                                      quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
               }
               xyz[static_cast<std::size_t>(p.role) - static_cast<std::size_t>(Role::x)] = v;

@@ -159,7 +159,8 @@ private:
   std::string_view word() {
     in_.skip_space();
     if (in_.at_end()) {
-      in_.fail(fmt::format("truncated: file ends inside facet {}", result_.mesh.triangles.size()));
+      in_.fail(fmt::format("truncated: file ends inside facet {} (counting from 0)",
+                           result_.mesh.triangles.size()));
     }
     return in_.token();
   }

@@ -3,6 +3,7 @@
 // nothing written; the controls load and give a Delaunay mesh.
 
 #include <map>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,13 @@ TEST_P(BadInputTest, MakeDoesWhatTheManifestSays) {
     EXPECT_EQ(r.exit_code, 2) << r.describe();
     EXPECT_TRUE(names_problem(r.err, e.keywords));
     EXPECT_TRUE(contains_ci(r.err, "delmesh: error:")) << r.describe();
+    // A message naming a vertex or face by number says how it counts.
+    static const std::regex numbered(R"(\b(vertex|vertices|face|faces|facet|index) -?\d)");
+    if (std::regex_search(r.err, numbered)) {
+      EXPECT_TRUE(contains_ci(r.err, "counting from") || contains_ci(r.err, "counts from") ||
+                  contains_ci(r.err, "indices start at"))
+          << r.describe();
+    }
     if (name.starts_with("zero_area")) {
       EXPECT_TRUE(contains_ci(r.err, "face")) << "does not name the face: " << r.describe();
     }

@@ -86,6 +86,11 @@ TEST(Obj, Errors) {
   EXPECT_ERROR_HAS(v3 + "f 1 2 99999999999\n", MeshFormat::obj, "out of range");
   EXPECT_ERROR_HAS("v 0 0 nan\n", MeshFormat::obj, "f:1: non-finite coordinate 'nan'");
   EXPECT_ERROR_HAS("v 0 0 -inf\n", MeshFormat::obj, "non-finite");
+  // Each message says how it counts: OBJ's vertex numbers from 1, as the file.
+  EXPECT_ERROR_HAS("v 0 0 0\nv 0 0 nan\n", MeshFormat::obj,
+                   "in vertex 2 (counting from 1, as OBJ)");
+  EXPECT_ERROR_HAS("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", MeshFormat::obj,
+                   "vertex index 4 is out of range (OBJ counts from 1)");
   EXPECT_ERROR_HAS("v 0 0 1e999\n", MeshFormat::obj, "non-finite");
   EXPECT_ERROR_HAS("v 0 0 1.5.5\n", MeshFormat::obj, "'1.5.5'");
   EXPECT_ERROR_HAS("v 0 0\nf 1 1 1\n", MeshFormat::obj, "f:1: line ends where a z coordinate");
@@ -127,7 +132,7 @@ TEST(Off, Errors) {
   EXPECT_ERROR_HAS("OFF\n4 2 0\n" + v4 + "3 0 1 2\n", MeshFormat::off,
                    "truncated: header promises 2 faces, file ends after 1 face");
   EXPECT_ERROR_HAS("OFF\n4 2 0\n" + v4 + "3 0 1 2\n3 0", MeshFormat::off,
-                   "truncated: header promises 2 faces, file ends in face 2");
+                   "truncated: header promises 2 faces, file ends in face 1 (counting from 0)");
   EXPECT_ERROR_HAS("OFF\n5 1 0\n" + v4, MeshFormat::off, "truncated: header promises 5 vertices");
   EXPECT_ERROR_HAS("OFF\n4 1 0\n" + v4 + "3 0 1 2\n3 0 1 3\n", MeshFormat::off, "counts are wrong");
   EXPECT_ERROR_HAS("OFF\nfour four zero\n", MeshFormat::off, "f:2: expected the vertex count, found 'four'");
@@ -136,6 +141,7 @@ TEST(Off, Errors) {
   EXPECT_ERROR_HAS("NOPE\n", MeshFormat::off, "not an OFF file");
   EXPECT_ERROR_HAS("4OFF\n", MeshFormat::off, "only 3D");
   EXPECT_ERROR_HAS("OFF\n1 1 0\ninf 0 0\n", MeshFormat::off, "f:3: non-finite coordinate 'inf'");
+  EXPECT_ERROR_HAS("OFF\n2 1 0\n0 0 0\ninf 0 0\n", MeshFormat::off, "in vertex 1 (counting from 0)");
 }
 
 // --- PLY -------------------------------------------------------------------

@@ -171,7 +171,7 @@ int run_make(const MakeArgs& args) {
   MakeDelaunayReport report;
   try {
     report = make_delaunay(loaded.mesh, loaded.positions, options);
-  } catch (const InputError& e) {  // a degenerate face no split can repair
+  } catch (const InputError& e) {  // validate_input (the demo mesh is not loaded)
     throw InputError(fmt::format("{}: {}", demo ? std::string("demo mesh") : args.input, e.what()));
   }
   timings.delaunay = delaunay_clock.seconds();
@@ -191,13 +191,25 @@ int run_make(const MakeArgs& args) {
                        (options.boundary == BoundaryMode::split ? rc.obtuse_boundary_edges : 0);
   }
 
+  // Only --boundary keep leaves any (split mode converges without them).
+  const std::size_t obtuse_kept = options.boundary == BoundaryMode::keep
+                                      ? obtuse_boundary_edges(loaded.mesh, loaded.positions)
+                                      : 0;
+
   std::optional<DistanceReport> error;
   if (args.measure_error) {
+    // Seconds on large meshes: say so before, not only after.
+    const std::size_t faces = input_triangles.size() + loaded.mesh.num_faces();
+    if (!args.quiet && faces >= 200'000)
+      std::cerr << fmt::format("delmesh: measuring the geometric error ({} + {} faces)...\n",
+                               input_triangles.size(), loaded.mesh.num_faces())
+                << std::flush;
     const Stopwatch error_clock;
     error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(),
                           loaded.mesh.triangles(),
                           {.samples = args.error_samples});
     timings.error = error_clock.seconds();
+    if (!args.quiet) std::cerr << error_summary(*error, timings.error) << std::flush;
   }
 
   if (args.surface_report) {
@@ -219,7 +231,8 @@ int run_make(const MakeArgs& args) {
   if (!args.stats.empty()) {
     json j = stats_json(args.input, output, options, args.feature_threshold_option->count() > 0,
                         report, timings, clock.seconds(), warnings);
-    j["output_delaunay"] = output_delaunay;
+    j["output_delaunay"] = output_delaunay;  // as `check --boundary MODE` of the run
+    j["obtuse_boundary_edges_kept"] = obtuse_kept;
     if (error) {
       j["error"] = error_json(*error);
       j["seconds"]["error"] = timings.error;
@@ -242,8 +255,8 @@ int run_make(const MakeArgs& args) {
   if (!report.converged()) {
     const std::string why =
         report.status == MakeDelaunayStatus::split_not_representable
-            ? fmt::format("; the edge between vertices {} and {} is too short for double "
-                          "precision to place its split point",
+            ? fmt::format("; the edge between vertices {} and {} (counting from 0) is too short "
+                          "for double precision to place its split point",
                           report.unsplittable[0].idx(), report.unsplittable[1].idx())
             : std::string();
     print_error(fmt::format(
@@ -270,9 +283,9 @@ int run_make(const MakeArgs& args) {
   }
   if (!args.quiet) {
     std::cerr << fmt::format(
-                     "delmesh: Delaunay mesh after {} pass{}: {} swaps ({:.1f}% of {} edges), {} "
+                     "delmesh: {} after {} pass{}: {} swaps ({:.1f}% of {} edges), {} "
                      "refinements, {} -> {} vertices; wrote {} ({:.2f} s)\n",
-                     report.passes, report.passes == 1 ? "" : "es", report.swaps,
+                     delaunay_verdict(options.boundary, obtuse_kept), report.passes, report.passes == 1 ? "" : "es", report.swaps,
                      percent(report.swaps, report.input.edges), report.input.edges,
                      report.refined.total(), report.input.vertices, report.output.vertices,
                      output.string(), clock.seconds())
@@ -346,7 +359,8 @@ Command add_make_command(CLI::App& parent) {
   app->add_flag("--measure-error", args->measure_error,
                 "Measure the geometric error against the input, Metro-style (symmetric Hausdorff, "
                 "mean and RMS distance in % of the input's bounding-box diagonal): adds 'error' to "
-                "the stats and fills the Error column of --table");
+                "the stats, fills the Error column of --table and prints a line on stderr (not "
+                "with --quiet; announced first on meshes over 200 000 faces)");
   args->error_samples_option =
       add_error_samples_option(*app, args->error_samples,
                                "With --measure-error: area samples per mesh")

@@ -18,11 +18,13 @@
 
 namespace delmesh::cli {
 
-/// Process exit codes. `check` uses 1 for "not a Delaunay mesh".
+/// Process exit codes: 3 is "the result does not have the property" (make
+/// did not converge, check found a non-Delaunay mesh), never an error.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitNotConverged = 3;
+inline constexpr int kExitNotDelaunay = 3;
 
 /// Bad usage or bad input detected by the CLI itself (exit 2).
 class UsageError : public std::runtime_error {
@@ -71,10 +73,17 @@ struct LoadedMesh {
   double seconds_build = 0.0;
 };
 
-/// read_mesh + HalfedgeMesh::from_triangles. Read warnings are printed on
-/// stderr. A file that cannot be read is a bad input: IoError from reading is
-/// rethrown as UsageError so that it exits 2.
-LoadedMesh load_mesh(const std::filesystem::path& path);
+/// How much load_mesh asks of the geometry.
+enum class InputRule {
+  validated,  ///< validate_input: what every algorithm needs (the default)
+  lenient,    ///< only what reading checks: for `distance`, which samples any surface
+};
+
+/// read_mesh + HalfedgeMesh::from_triangles + validate_input (unless
+/// lenient). Read warnings are printed on stderr. A file that cannot be read
+/// is a bad input: IoError from reading is rethrown as UsageError so that it
+/// exits 2; a validation failure is an InputError naming the file (exit 2).
+LoadedMesh load_mesh(const std::filesystem::path& path, InputRule rule = InputRule::validated);
 
 /// Writes `text` to stdout if `target` is "-", else atomically to the file.
 void write_text(const std::string& target, const std::string& text);

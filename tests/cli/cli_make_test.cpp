@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "cli_test_util.h"
 #include "delmesh/io/mesh_io.h"
 
@@ -145,7 +147,7 @@ TEST_F(cli_make, NotConvergedExits3AndStillWrites) {
   EXPECT_EQ(j["status"], "max_passes_reached");
   EXPECT_EQ(j["nld_edges"]["after"], 1);
   // The output is the unchanged input, so check says no.
-  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 1);
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 3);
 }
 
 TEST_F(cli_make, MaxOperationsExits3) {
@@ -183,7 +185,7 @@ TEST_F(cli_make, UnsplittableEdgeExits3AndNamesIt) {
   const nlohmann::json j = parse_json(r.out);
   EXPECT_EQ(j["status"], "split_not_representable");
   EXPECT_EQ(j["unsplittable_edge"], nlohmann::json::array({0, 1}));
-  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 1);
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 3);
   // Algorithm 1 splits the corner and converges.
   EXPECT_EQ(run_delmesh({"make", in.string(), "-o", out.string(), "--quiet"}).exit_code, 0);
   EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 0);
@@ -391,13 +393,46 @@ TEST_F(cli_make, BoundaryKeepLeavesObtuseBoundaryEdges) {
   EXPECT_EQ(ck["nld_interior_edges"], 0);
   // The default check also judges boundary edges: it fails exactly when some are obtuse.
   const RunResult check_default = run_delmesh({"check", kept.string()});
-  EXPECT_EQ(check_default.exit_code, ck["obtuse_boundary_edges"].get<int>() > 0 ? 1 : 0)
+  EXPECT_EQ(check_default.exit_code, ck["obtuse_boundary_edges"].get<int>() > 0 ? 3 : 0)
       << check_default.describe();
+  // The summary and the stats name the kept edges, as many as check counts.
+  const int obtuse = ck["obtuse_boundary_edges"].get<int>();
+  ASSERT_GT(obtuse, 0) << "nothing kept: the summary check below would be vacuous";
+  EXPECT_EQ(kj["obtuse_boundary_edges_kept"], obtuse);
+  EXPECT_EQ(kj["output_delaunay"], true);
+  const RunResult loud =
+      run_delmesh({"make", hemi.string(), "-o", kept.string(), "--boundary", "keep"});
+  EXPECT_TRUE(contains_ci(
+      loud.err, fmt::format("Delaunay mesh with {} obtuse boundary edges kept (--boundary keep; "
+                            "'delmesh check --boundary keep' agrees",
+                            obtuse)))
+      << loud.describe();
 
   const fs::path split = tmp("split.off");
   const RunResult s = run_delmesh({"make", hemi.string(), "-o", split.string(), "-q"});
   ASSERT_EQ(s.exit_code, 0) << s.describe();
   EXPECT_EQ(run_delmesh({"check", split.string()}).exit_code, 0);
+  const RunResult sj =
+      run_delmesh({"make", hemi.string(), "-o", split.string(), "--stats", "-", "-q"});
+  EXPECT_EQ(parse_json(sj.out)["obtuse_boundary_edges_kept"], 0);
+}
+
+// Without --stats or --table the measurement is still printed (stderr),
+// with the numbers the stats carry; --quiet silences it.
+TEST_F(cli_make, MeasureErrorPrintsItsLine) {
+  const fs::path in = tmp("knot.obj"), out = tmp("knot_dm.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  const RunResult r = run_delmesh({"make", in.string(), "-o", out.string(), "--measure-error",
+                                   "--error-samples", "20000"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "geometric error against the input: Hausdorff ")) << r.describe();
+  const RunResult s = run_delmesh({"make", in.string(), "-o", out.string(), "--measure-error",
+                                   "--error-samples", "20000", "--stats", "-", "-q"});
+  ASSERT_EQ(s.exit_code, 0) << s.describe();
+  EXPECT_FALSE(contains_ci(s.err, "geometric error")) << s.describe();
+  const double pct = parse_json(s.out)["error"]["hausdorff_pct"].get<double>();
+  ASSERT_GT(pct, 0.0) << "Algorithm 1 moves the knot's surface";
+  EXPECT_TRUE(contains_ci(r.err, fmt::format("Hausdorff {:.3g}%", pct))) << r.describe();
 }
 
 TEST_F(cli_make, MeasureErrorIsZeroForPlanarSwapsAndPositiveForFolds) {

@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared fixtures and helpers for every test executable.
-add_library(delmesh_test_support STATIC support/fixtures.cpp support/mesh_checks.cpp)
+add_library(delmesh_test_support STATIC support/fixtures.cpp support/mesh_checks.cpp
+            support/output_nodes.cpp)
 target_include_directories(delmesh_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(delmesh_test_support PUBLIC delmesh GTest::gtest delmesh_flags ${GMPXX_LIBRARY} ${GMP_LIBRARY})
 target_include_directories(delmesh_test_support PUBLIC ${GMP_INCLUDE_DIR})

@@ -241,7 +241,7 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path,
     OstreamSink sink(stream);
     io_detail::BufferedWriter out(sink);
     warnings = write_to(out, format, positions, triangles, options);
-  });
+  }, {.force = options.force});
   return warnings;
 }
 
@@ -257,7 +257,7 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path, const Hal
     OstreamSink sink(stream);
     io_detail::BufferedWriter out(sink);
     warnings = write_to(out, format, positions, io_detail::FaceList(mesh), options);
-  });
+  }, {.force = options.force});
   return warnings;
 }
 

@@ -1,4 +1,5 @@
-// write_file_atomically: all or nothing, and no temporary file left behind.
+// write_file_atomically on regular files: all or nothing, and no temporary
+// file left behind (other kinds of target: atomic_file_targets_test.cpp).
 
 #include "delmesh/io/atomic_file.h"
 
@@ -67,19 +68,6 @@ TEST(AtomicFile, PendingTemporaryFilesCanBeRemoved) {
   EXPECT_EQ(slurp(path), "new");
 }
 
-TEST(AtomicFile, MissingFolderIsIoErrorNamingThePath) {
-  io_test::TempDir dir;
-  const auto path = dir.path() / "missing" / "out.txt";
-  try {
-    write_file_atomically(path, std::string_view("x"));
-    FAIL() << "no exception";
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
-  }
-  EXPECT_TRUE(dir.entries().empty());
-  EXPECT_FALSE(std::filesystem::exists(path));
-}
-
 // Replacing a file keeps its permissions; a link is written through, not
 // replaced, and the temporary file goes beside the file it points to.
 TEST(AtomicFile, KeepsPermissionsAndFollowsSymlinks) {
@@ -105,15 +93,6 @@ TEST(AtomicFile, KeepsPermissionsAndFollowsSymlinks) {
   for (const auto& e : fs::directory_iterator(dir.path() / "real"))
     in_real.push_back(e.path().filename().string());
   EXPECT_EQ(in_real, std::vector<std::string>{"mesh.obj"});
-}
-
-TEST(AtomicFile, TargetIsAFolderIsIoError) {
-  io_test::TempDir dir;
-  std::filesystem::create_directory(dir.path() / "sub");
-  std::filesystem::create_directory(dir.path() / "sub" / "inner");  // not empty: rename fails
-  EXPECT_THROW(write_file_atomically(dir.path() / "sub", std::string_view("x")), IoError);
-  std::vector<std::string> entries = dir.entries();
-  EXPECT_EQ(entries, std::vector<std::string>{"sub"});
 }
 
 }  // namespace

@@ -61,19 +61,23 @@ ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format, const
 struct WriteOptions {
   bool ply_float = false;  ///< PLY: write float coordinates instead of double
   bool ply_ascii = false;  ///< PLY: ascii instead of binary little endian
+  /// Replace a write-protected existing file too (OutputOptions::force).
+  bool force = false;
 };
 
 /// Writes the mesh in the format given by the path's extension. Text formats
 /// print each coordinate in the shortest form that reads back to the same
-/// double; PLY writes doubles unless ply_float. The file is written to a
-/// temporary file in the target folder and renamed, so a failed write leaves
-/// no partial file.
+/// double; PLY writes doubles unless ply_float. The path is written by
+/// write_file_atomically: a regular file goes to a temporary file in the
+/// target folder, renamed, so a failed write leaves no partial file; a device,
+/// FIFO or socket is written in place; a directory, a dangling link or a
+/// write-protected file (without `force`) is refused.
 /// Every vertex is written, referenced or not, so vertex i in memory is
 /// vertex i in the file; STL, which has no shared vertices, is the exception.
 /// STL is binary, with float coordinates.
 /// \returns warnings, e.g. that STL stores float coordinates only.
 /// \throws IoError if the file cannot be written (see write_file_atomically),
-///   InputError for an unknown extension, a triangle index out of range, or
+///   InputError for a refused path (see classify_output_path), an unknown extension, a triangle index out of range, or
 ///   (STL, PLY with ply_float) a coordinate outside the float range. Nothing
 ///   is written then.
 std::vector<std::string> write_mesh(const std::filesystem::path& path,

@@ -220,11 +220,13 @@ TEST(WriteMesh, ReplacesExistingFileAndLeavesNoTemporary) {
   expect_identical(mesh, read_mesh(path).mesh);
 }
 
-TEST(WriteMesh, MissingFolderIsIoError) {
+// A missing folder is a refused path (classify_output_path), like an unknown
+// extension: InputError, nothing written.
+TEST(WriteMesh, MissingFolderIsRefused) {
   io_test::TempDir dir;
   const IndexedMesh mesh = random_mesh(4, 10);
   EXPECT_THROW(write_mesh(dir.path() / "no" / "such" / "x.ply", mesh.positions, mesh.triangles),
-               IoError);
+               InputError);
   EXPECT_TRUE(dir.entries().empty());
   EXPECT_THROW(write_mesh(dir.path() / "x.xyz", mesh.positions, mesh.triangles), InputError);
   EXPECT_TRUE(dir.entries().empty());

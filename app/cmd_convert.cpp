@@ -14,14 +14,16 @@ namespace {
 struct ConvertArgs {
   std::string input;
   std::string output;
+  bool force = false;
 };
 
 int run_convert(const ConvertArgs& args) {
   const std::filesystem::path input(args.input);
   (void)format_from_path(input);
-  check_output_path(args.output, {input});
+  check_output_path(args.output, {input}, args.force);
   const LoadedMesh loaded = load_mesh(input);
-  print_warnings(write_mesh(args.output, loaded.mesh, loaded.positions.raw()));
+  print_warnings(
+      write_mesh(args.output, loaded.mesh, loaded.positions.raw(), {.force = args.force}));
   return kExitOk;
 }
 
@@ -37,12 +39,15 @@ Command add_convert_command(CLI::App& parent) {
       ->type_name("PATH")
       ->required();
   app->add_option("OUTPUT", args->output,
-                  "Output mesh (.obj .off .ply .stl); must not be the input; written atomically")
+                  "Output mesh (.obj .off .ply .stl); must not be the input; written as make -o "
+                  "is (atomically, or in place for a device, FIFO or socket)")
       ->type_name("PATH")
       ->required();
+  add_force_flag(*app, args->force);
   app->footer(
       "Exit status: 0 written; 1 internal error or the output could not be written; 2 bad "
-      "input or usage (nothing written).");
+      "input or usage, refused output path, write-protected output without --force (nothing "
+      "written).");
   return {app, [args] { return run_guarded([&] { return run_convert(*args); }); }};
 }
 

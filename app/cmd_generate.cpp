@@ -23,6 +23,7 @@ struct GenerateArgs {
   std::string output;
   bool list = false;
   bool json = false;
+  bool force = false;
   GenerateOptions options;
   CLI::Option* json_option = nullptr;
   CLI::Option* resolution_option = nullptr;
@@ -90,7 +91,7 @@ int run_generate(const GenerateArgs& args) {
   if (args.json_option->count() > 0) print_warnings({"--json has no effect without --list"});
   if (args.output.empty()) throw UsageError("generate: missing -o OUTPUT");
   const Family family = family_from_string(args.family);  // InputError lists the valid names
-  check_output_path(args.output, {});
+  check_output_path(args.output, {}, args.force);
   print_warnings(ignored_options(args, family));
 
   const IndexedMesh mesh = generate(family, args.options);
@@ -108,7 +109,7 @@ int run_generate(const GenerateArgs& args) {
     print_warnings({fmt::format("--faces {}: the {} family's nearest mesh has {} faces",
                                 args.options.target_faces, args.family, mesh.triangles.size())});
   }
-  print_warnings(write_mesh(args.output, mesh.positions, mesh.triangles));
+  print_warnings(write_mesh(args.output, mesh.positions, mesh.triangles, {.force = args.force}));
   return kExitOk;
 }
 
@@ -124,6 +125,7 @@ Command add_generate_command(CLI::App& parent) {
   app->add_option("FAMILY", args->family, "Mesh family: " + names)->type_name("NAME");
   app->add_option("-o,--output", args->output, "Output mesh (.obj .off .ply .stl)")
       ->type_name("OUTPUT");
+  add_force_flag(*app, args->force);
   app->add_flag("--list", args->list, "List the families, one per line, and exit");
   args->json_option =
       app->add_flag("--json", args->json, "With --list: print the names as a JSON array");
@@ -161,7 +163,8 @@ Command add_generate_command(CLI::App& parent) {
           ->capture_default_str();
   app->footer(
       "Exit status: 0 written; 1 internal error or the output could not be written; 2 "
-      "unknown family or bad usage (nothing written).");
+      "unknown family, bad usage, refused output path, write-protected output without --force "
+      "(nothing written).");
   return {app, [args] { return run_guarded([&] { return run_generate(*args); }); }};
 }
 

@@ -16,7 +16,6 @@
 #include "commands.h"
 #include "common.h"
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
-#include "delmesh/io/atomic_file.h"
 #include "delmesh/operators/laplacian.h"
 
 namespace delmesh::cli {
@@ -32,6 +31,7 @@ struct LaplacianArgs {
   std::string mass;
   bool intrinsic = false;
   bool json = false;
+  bool force = false;
 };
 
 // Matrix Market coordinate format, 1-based, shortest round-trip doubles.
@@ -61,9 +61,9 @@ Eigen::SparseMatrix<double> diagonal_matrix(const Eigen::VectorXd& d) {
 }
 
 int run_laplacian(const LaplacianArgs& args) {
-  check_plain_output_path(args.output, {fs::path(args.mesh)});
+  check_plain_output_path(args.output, {fs::path(args.mesh)}, {}, args.force);
   if (!args.mass.empty()) {
-    check_plain_output_path(args.mass, {fs::path(args.mesh)}, {fs::path(args.output)});
+    check_plain_output_path(args.mass, {fs::path(args.mesh)}, {fs::path(args.output)}, args.force);
   }
   const LoadedMesh loaded = load_mesh(args.mesh);
 
@@ -88,11 +88,16 @@ int run_laplacian(const LaplacianArgs& args) {
   }
   const LaplacianSummary s = summarize(laplacian);
 
-  write_file_atomically(args.output, [&](std::ostream& os) { write_market(os, laplacian); });
+  write_output(args.output, [&](std::ostream& os) { write_market(os, laplacian); }, args.force);
   if (!args.mass.empty()) {
     const Eigen::SparseMatrix<double> m = diagonal_matrix(mass);
-    write_file_atomically(args.mass, [&](std::ostream& os) { write_market(os, m); });
+    write_after(
+        fmt::format("the Laplacian WAS written to {}; the mass matrix was not", args.output), [&] {
+          write_output(args.mass, [&](std::ostream& os) { write_market(os, m); }, args.force);
+        });
   }
+  // A matrix on stdout keeps it to itself: the report goes to stderr then.
+  std::ostream& report = args.output == "-" || args.mass == "-" ? std::cerr : std::cout;
 
   const double mass_total = mass.sum();
   if (args.json) {
@@ -103,7 +108,7 @@ int run_laplacian(const LaplacianArgs& args) {
               {"mass_total", mass_total}};
     if (!args.mass.empty()) j["mass"] = args.mass;
     if (args.intrinsic) j["intrinsic_flips"] = flips;
-    std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+    report << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
     std::string text = fmt::format(
         "{}: cotan Laplacian of the {} -> {}\n"
@@ -116,7 +121,7 @@ int run_laplacian(const LaplacianArgs& args) {
         args.output, s.rows, s.nonzeros, s.symmetric ? "symmetric" : "NOT symmetric",
         s.negative_weights, s.min_weight, mass_total,
         args.mass.empty() ? std::string() : fmt::format(" -> {}", args.mass));
-    std::cout << text << std::flush;
+    report << text << std::flush;
   }
   return kExitOk;
 }
@@ -131,12 +136,15 @@ Command add_laplacian_command(CLI::App& parent) {
       "mesh, or of its intrinsic Delaunay triangulation, as a Matrix Market file; optionally "
       "the lumped mixed-Voronoi mass matrix (diagonal) too");
   app->add_option("MESH", args->mesh, "Mesh (.obj .off .ply .stl)")->type_name("PATH")->required();
-  app->add_option("-o,--output", args->output, "Laplacian, Matrix Market (coordinate real general)")
-      ->type_name("PATH")
+  app->add_option("-o,--output", args->output,
+                  "Laplacian, Matrix Market (coordinate real general); '-' for stdout (the "
+                  "report then goes to stderr). Written as make -o is")
+      ->type_name("PATH|-")
       ->required();
   app->add_option("--mass", args->mass,
-                  "Also write the lumped mass matrix (diagonal), Matrix Market")
-      ->type_name("PATH");
+                  "Also write the lumped mass matrix (diagonal), Matrix Market; '-' for stdout")
+      ->type_name("PATH|-");
+  add_force_flag(*app, args->force);
   app->add_flag("--intrinsic", args->intrinsic,
                 "Use the intrinsic Delaunay triangulation of the surface (edge lengths only): "
                 "non-negative weights on closed meshes");
@@ -145,8 +153,9 @@ Command add_laplacian_command(CLI::App& parent) {
                 "(edge weights -L_ij < 0, once per pair), min_weight, symmetric, mass_total, "
                 "mass (if written), intrinsic_flips (with --intrinsic)");
   app->footer(
-      "Exit status: 0 written; 2 unreadable or invalid input, bad output path; 1 write "
-      "or internal error.");
+      "Exit status: 0 written; 2 unreadable or invalid input, bad or refused output path, "
+      "write-protected output without --force (nothing written); 1 write or internal error (if "
+      "the mass matrix fails after the Laplacian, the message says the Laplacian was written).");
   return {app, [args] { return run_guarded([&] { return run_laplacian(*args); }); }};
 }
 

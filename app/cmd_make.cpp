@@ -47,6 +47,7 @@ struct MakeArgs {
   bool measure_error = false;
   std::size_t error_samples = 0;
   bool surface_report = false;
+  bool force = false;
   CLI::Option* feature_threshold_option = nullptr;
   CLI::Option* split_rule_option = nullptr;
   CLI::Option* boundary_split_option = nullptr;
@@ -98,11 +99,9 @@ int run_make(const MakeArgs& args) {
   const std::vector<fs::path> inputs =
       demo ? std::vector<fs::path>{} : std::vector{fs::path(args.input)};
   if (!demo) (void)format_from_path(args.input);
-  check_output_path(output, inputs);
+  check_output_path(output, inputs, args.force);
   const bool stats_to_stdout = args.stats == "-";
-  if (!args.stats.empty() && !stats_to_stdout) {
-    check_plain_output_path(args.stats, inputs, {output});
-  }
+  if (!args.stats.empty()) check_plain_output_path(args.stats, inputs, {output}, args.force);
 
   MakeDelaunayOptions options;
   if (args.feature_threshold_option->count() > 0) {
@@ -211,7 +210,7 @@ int run_make(const MakeArgs& args) {
   // the error measurement or the surface report leaves no output behind.
   const Stopwatch write_clock;
   const std::vector<std::string> write_warnings =
-      write_mesh(output, loaded.mesh, loaded.positions.raw());
+      write_mesh(output, loaded.mesh, loaded.positions.raw(), {.force = args.force});
   timings.write = write_clock.seconds();
   print_warnings(write_warnings);
   warnings.insert(warnings.end(), write_warnings.begin(), write_warnings.end());
@@ -228,7 +227,9 @@ int run_make(const MakeArgs& args) {
       j["surface"] = surface_json(loaded.mesh, input_surface, output_surface);
       j["seconds"]["surface"] = surface_seconds;
     }
-    write_text(args.stats, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+    const std::string text = j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+    write_after(fmt::format("the mesh WAS written to {}; the statistics were not", output.string()),
+                [&] { write_text(args.stats, text, args.force); });
   }
 
   if (demo || args.table) {
@@ -296,10 +297,15 @@ Command add_make_command(CLI::App& parent) {
   app->add_option("-o,--output", args->output,
                   "Output mesh; the format follows the extension. Required unless running the "
                   "demo. Must not be the input. Its folder must exist (else exit 2 before any "
-                  "work); written atomically, so a failed write (exit 1) leaves no partial file")
+                  "work); a regular file is written atomically (temporary file + rename), so a "
+                  "failed write (exit 1) leaves no partial file; a device, FIFO or socket (or a "
+                  "link to one) is written in place; a directory, dangling link or link loop is "
+                  "refused, and a write-protected file without --force (exit 2)")
       ->type_name("OUTPUT");
   app->add_option("--stats", args->stats,
-                  "Write statistics as JSON to FILE (atomically), or to stdout with '-'")
+                  "Write statistics as JSON to FILE (as -o is written), or to stdout with '-'. "
+                  "Written after the mesh: if this fails, exit 1 and the message says the mesh "
+                  "was written")
       ->type_name("FILE|-");
   args->feature_threshold_option =
       app->add_option("--feature-threshold", args->feature_threshold,
@@ -341,6 +347,7 @@ Command add_make_command(CLI::App& parent) {
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
+  add_force_flag(*app, args->force);
   app->add_flag("-q,--quiet", args->quiet,
                 "No progress lines and no summary (warnings and errors are still printed)");
   app->add_flag("--measure-error", args->measure_error,
@@ -365,9 +372,11 @@ Command add_make_command(CLI::App& parent) {
       "over a second) and a summary go to stderr.\n"
       "Exit status: 0 converged (the output is a Delaunay mesh; with --boundary keep, every "
       "interior edge is locally Delaunay: check it with 'check --boundary keep'); 1 internal error "
-      "or the output "
-      "could not be written; 2 bad input or usage, nothing written (unreadable or malformed "
-      "input, non-manifold mesh, unknown extension, output == input, missing output folder); 3 "
+      "or an output could not be written (if the statistics fail after the mesh, the message "
+      "says the mesh was written); 2 bad input or usage, nothing written (unreadable or "
+      "malformed input, non-manifold mesh, unknown extension, output == input, missing output "
+      "folder, a directory, dangling link or link loop as output, a write-protected output "
+      "without --force); 3 "
       "the output is not a Delaunay mesh: not converged within the limits, an edge too short "
       "for double precision to place its split point (status split_not_representable), or "
       "(.stl output) rounding to float broke it or merged vertices; the output and statistics are "

@@ -19,7 +19,6 @@
 #include "commands.h"
 #include "common.h"
 #include "delmesh/delaunay/check.h"
-#include "delmesh/io/atomic_file.h"
 #include "delmesh/operators/voronoi.h"
 
 namespace delmesh::cli {
@@ -34,6 +33,7 @@ struct VoronoiArgs {
   std::string output;
   std::string areas;
   bool json = false;
+  bool force = false;
 };
 
 // One `v` line per polyline point, one `l` element per Voronoi edge (1-based).
@@ -69,13 +69,14 @@ int run_voronoi(const VoronoiArgs& args) {
   std::string ext = fs::path(args.output).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext != ".obj")
+  if (ext != ".obj" && args.output != "-")
     throw UsageError(fmt::format("-o {}: the Voronoi edges are written as OBJ polylines; use a "
-                                 ".obj file name",
+                                 ".obj file name (or '-' for stdout)",
                                  args.output));
-  check_plain_output_path(args.output, {fs::path(args.mesh)});
+  check_plain_output_path(args.output, {fs::path(args.mesh)}, {}, args.force);
   if (!args.areas.empty()) {
-    check_plain_output_path(args.areas, {fs::path(args.mesh)}, {fs::path(args.output)});
+    check_plain_output_path(args.areas, {fs::path(args.mesh)}, {fs::path(args.output)},
+                            args.force);
   }
   const LoadedMesh loaded = load_mesh(args.mesh);
   const CheckReport check = check_delaunay(loaded.mesh, loaded.positions);
@@ -87,12 +88,16 @@ int run_voronoi(const VoronoiArgs& args) {
   }
   const VoronoiDiagram d = voronoi_diagram(loaded.mesh, loaded.positions);
 
-  write_file_atomically(args.output, [&](std::ostream& os) { write_polylines(os, d); });
+  write_output(args.output, [&](std::ostream& os) { write_polylines(os, d); }, args.force);
   if (!args.areas.empty()) {
     json areas = json::array();
     for (std::uint32_t v = 0; v < d.cell_areas.size(); ++v) areas.push_back(d.cell_areas[Vertex(v)]);
-    write_file_atomically(args.areas, areas.dump() + "\n");
+    write_after(
+        fmt::format("the Voronoi edges WERE written to {}; the cell areas were not", args.output),
+        [&] { write_text(args.areas, areas.dump() + "\n", args.force); });
   }
+  // Polylines or areas on stdout keep it to themselves: the report goes to stderr then.
+  std::ostream& report = args.output == "-" || args.areas == "-" ? std::cerr : std::cout;
 
   if (args.json) {
     json j = {{"path", args.mesh},
@@ -108,9 +113,9 @@ int run_voronoi(const VoronoiArgs& args) {
               {"clamped_to_boundary", d.clamped_to_boundary},
               {"truncated_walks", d.truncated_walks}};
     if (!args.areas.empty()) j["areas"] = args.areas;
-    std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+    report << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
-    std::cout << fmt::format(
+    report << fmt::format(
                      "{}: Voronoi diagram{} -> {}\n"
                      "  Voronoi vertices {}, edges {} ({} polyline points)\n"
                      "  cell area sum {} (surface area {}), min cell area {}{}\n",
@@ -136,18 +141,24 @@ Command add_voronoi_command(CLI::App& parent) {
       "still written, exit 0");
   app->add_option("MESH", args->mesh, "Mesh (.obj .off .ply .stl)")->type_name("PATH")->required();
   app->add_option("-o,--output", args->output,
-                  "Voronoi edges as OBJ (a .obj name): 'v' points and one 'l' polyline per mesh edge")
-      ->type_name("PATH")
+                  "Voronoi edges as OBJ (a .obj name, or '-' for stdout: the report then goes "
+                  "to stderr): 'v' points and one 'l' polyline per mesh edge. Written as make -o "
+                  "is")
+      ->type_name("PATH|-")
       ->required();
-  app->add_option("--areas", args->areas, "Also write the per-vertex cell areas as a JSON array")
-      ->type_name("PATH");
+  app->add_option("--areas", args->areas,
+                  "Also write the per-vertex cell areas as a JSON array; '-' for stdout")
+      ->type_name("PATH|-");
+  add_force_flag(*app, args->force);
   app->add_flag("--json", args->json,
                 "Print JSON on stdout: path, output, is_delaunay, voronoi_vertices, voronoi_edges, "
                 "polyline_points, cell_area_sum, surface_area, min_cell_area, "
                 "negative_weight_edges, clamped_to_boundary, truncated_walks, areas (if written)");
   app->footer(
       "Exit status: 0 written (also for a non-Delaunay mesh, with a warning); 2 unreadable or "
-      "invalid input, bad output path; 1 write or internal error.");
+      "invalid input, bad or refused output path, write-protected output without --force "
+      "(nothing written); 1 write or internal error (if the areas fail after the edges, the "
+      "message says the edges were written).");
   return {app, [args] { return run_guarded([&] { return run_voronoi(*args); }); }};
 }
 

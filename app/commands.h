@@ -24,6 +24,10 @@ CLI::Validator non_negative_integer();
 /// table so that both say the same.
 CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target);
 
+/// `--force` (replace a write-protected output file), for every command that
+/// writes files.
+CLI::Option* add_force_flag(CLI::App& app, bool& target);
+
 /// `--error-samples N`, shared by make and table; `what` starts the help text.
 CLI::Option* add_error_samples_option(CLI::App& app, std::size_t& target, const std::string& what);
 

@@ -39,8 +39,20 @@ bool same_file(const fs::path& a, const fs::path& b) {
 }
 
 void check_plain_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
-                             const std::vector<fs::path>& outputs) {
+                             const std::vector<fs::path>& outputs, bool force) {
   if (output.empty()) throw UsageError("empty output path");
+  if (output == "-") {
+    for (const auto& other : outputs) {
+      if (other == "-")
+        throw UsageError("two outputs would go to standard output ('-'); give one a file");
+    }
+    return;
+  }
+  // The writer's own rule, applied before any work (InputError: exit 2).
+  const OutputTarget target = classify_output_path(output);
+  // Only a file that is replaced can clobber an input or another output; a
+  // device, FIFO or socket is merely written to (`-o /dev/null --stats /dev/null`).
+  if (target.kind != OutputKind::new_file && target.kind != OutputKind::regular_file) return;
   for (const auto& in : inputs) {
     if (!in.empty() && same_file(output, in)) {
       throw UsageError(
@@ -50,29 +62,29 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
     }
   }
   for (const auto& other : outputs) {
-    if (!other.empty() && same_file(output, other)) {
+    if (!other.empty() && other != "-" && same_file(output, other)) {
       throw UsageError(fmt::format(
           "{}: the same file as the output {}; choose another path", output.string(),
           other.string()));
     }
   }
-  std::error_code ec;
-  if (fs::is_directory(output, ec)) {
-    throw UsageError(fmt::format("{}: cannot write: is a directory", output.string()));
-  }
-  const fs::path parent = output.has_parent_path() ? output.parent_path() : fs::path(".");
-  if (!fs::is_directory(parent, ec)) {
-    throw UsageError(
-        fs::exists(parent, ec)
-            ? fmt::format("{}: cannot write: {} is not a folder", output.string(), parent.string())
-            : fmt::format("{}: cannot write: the folder {} does not exist", output.string(),
-                          parent.string()));
+  if (target.write_protected && !force) {
+    std::error_code ec;
+    const auto mode = static_cast<unsigned>(fs::status(target.file, ec).permissions());
+    throw UsageError(fmt::format(
+        "{}: the file is write-protected (mode {:04o}); give --force to replace it", output.string(),
+        mode & 07777u));
   }
 }
 
-void check_output_path(const fs::path& output, const std::vector<fs::path>& inputs) {
+void check_output_path(const fs::path& output, const std::vector<fs::path>& inputs, bool force) {
+  if (output == "-") {
+    throw UsageError(
+        "-: a mesh's format follows its file name's extension, so a mesh cannot go to standard "
+        "output; give a file name (.obj .off .ply .stl)");
+  }
   (void)format_from_path(output);  // throws InputError for an unknown extension
-  check_plain_output_path(output, inputs);
+  check_plain_output_path(output, inputs, {}, force);
 }
 
 LoadedMesh load_mesh(const fs::path& path) {
@@ -117,13 +129,29 @@ LoadedMesh load_mesh(const fs::path& path) {
   return result;
 }
 
-void write_text(const std::string& target, const std::string& text) {
+void write_output(const std::string& target, const std::function<void(std::ostream&)>& write,
+                  bool force) {
   if (target == "-") {
-    std::cout << text << std::flush;
+    write(std::cout);
+    std::cout.flush();
     if (!std::cout) throw IoError("cannot write to standard output");
     return;
   }
-  write_file_atomically(fs::path(target), text);
+  write_file_atomically(fs::path(target), write, {.force = force});
+}
+
+void write_text(const std::string& target, const std::string& text, bool force) {
+  write_output(
+      target, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); },
+      force);
+}
+
+void write_after(const std::string& note, const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const Error& e) {  // IoError, or a path refused since the up-front check
+    throw IoError(fmt::format("{} ({})", e.what(), note));
+  }
 }
 
 void check_feature_threshold(double threshold, bool preserve_geometry) {
@@ -203,6 +231,13 @@ CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target) {
                   "non-obtuse) or 'bisector' (the paper's angle bisector)")
       ->check(CLI::IsMember({"interval", "bisector"}))
       ->type_name("POINT");
+}
+
+CLI::Option* add_force_flag(CLI::App& app, bool& target) {
+  return app.add_flag("--force", target,
+                      "Replace an output file that is write-protected (no write permission for "
+                      "you, or none at all). Without it such a file is refused: exit 2, nothing "
+                      "written");
 }
 
 CLI::Option* add_error_samples_option(CLI::App& app, std::size_t& target, const std::string& what) {

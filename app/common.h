@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -51,16 +52,20 @@ void print_warnings(const std::vector<std::string>& warnings);
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 
 /// Checks a mesh output path before any work is done: a known extension, not
-/// the same file as any of `inputs`, and an existing folder to write into.
+/// the same file as any of `inputs`, and a path that the writer accepts
+/// (delmesh::classify_output_path: no directory, dangling link, link loop,
+/// block device or missing folder; a write-protected file only with `force`,
+/// the --force flag). `-` is refused: a mesh's format follows its extension.
 /// \throws UsageError or delmesh::InputError (both exit 2).
 void check_output_path(const std::filesystem::path& output,
-                       const std::vector<std::filesystem::path>& inputs);
+                       const std::vector<std::filesystem::path>& inputs, bool force);
 
-/// Same for a non-mesh output file (a stats file): no extension check.
-/// `outputs` are the run's other output files, which it must not clobber.
+/// Same for a non-mesh output file (stats, matrices, areas): no extension
+/// check, and `-` (standard output) is accepted. `outputs` are the run's other
+/// output files, which it must not clobber (nor share stdout with).
 void check_plain_output_path(const std::filesystem::path& output,
                              const std::vector<std::filesystem::path>& inputs,
-                             const std::vector<std::filesystem::path>& outputs = {});
+                             const std::vector<std::filesystem::path>& outputs, bool force);
 
 /// A mesh read from a file and turned into a halfedge mesh.
 struct LoadedMesh {
@@ -76,8 +81,20 @@ struct LoadedMesh {
 /// rethrown as UsageError so that it exits 2.
 LoadedMesh load_mesh(const std::filesystem::path& path);
 
-/// Writes `text` to stdout if `target` is "-", else atomically to the file.
-void write_text(const std::string& target, const std::string& text);
+/// Writes what `write` puts in the stream to stdout if `target` is "-", else
+/// with delmesh::write_file_atomically (`force`: --force).
+/// \throws IoError if it does not get there.
+void write_output(const std::string& target, const std::function<void(std::ostream&)>& write,
+                  bool force);
+
+/// write_output for a text.
+void write_text(const std::string& target, const std::string& text, bool force);
+
+/// Runs `write`, the writing of a later output of a run whose earlier output
+/// is already in place. If it fails, the IoError (exit 1) ends with `note`
+/// in parentheses, e.g. "the mesh WAS written to out.obj; the statistics were
+/// not", so that the failure does not read as "nothing was written".
+void write_after(const std::string& note, const std::function<void()>& write);
 
 /// --feature-threshold T: any number (T > 1: never move the surface), not NaN,
 /// and not with --preserve-geometry, which never moves the surface anyway.

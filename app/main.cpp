@@ -34,7 +34,11 @@ int run(int argc, char** argv) {
   app.footer(
       "Formats (by extension, any case): .obj .off .ply .stl\n"
       "Run 'delmesh COMMAND --help' for the options of a command.\n"
-      "Exit status: 0 success; 1 internal or write error (check: not a Delaunay mesh);\n"
+      "Output paths: a regular file is replaced atomically (temporary file + rename); a\n"
+      "device, FIFO or socket is written in place; '-' is stdout (not for a mesh); a\n"
+      "directory, dangling link or link loop is refused; a write-protected file needs --force.\n"
+      "Exit status: 0 success; 1 internal or write error (check: not a Delaunay mesh; when a\n"
+      "later output such as make's --stats fails, the message says which were written);\n"
       "2 bad input or usage (nothing is written); 3 did not converge: make's output (still\n"
       "written) is not a Delaunay mesh (not converged within the limits, an edge too short for\n"
       "double precision to place its split point, or broken by STL float rounding); also idt,\n"

@@ -46,7 +46,11 @@ struct CaptureFile {
 
 }  // namespace
 
-RunResult run_delmesh(const std::vector<std::string>& args, const fs::path& cwd) {
+namespace {
+
+// Runs the binary with stdout on `stdout_fd` (-1: captured in result.out).
+RunResult run_with_stdout(const std::vector<std::string>& args, const fs::path& cwd,
+                          int stdout_fd) {
   RunResult result;
   CaptureFile out, err;
   if (out.fd < 0 || err.fd < 0) {
@@ -72,7 +76,7 @@ RunResult run_delmesh(const std::vector<std::string>& args, const fs::path& cwd)
   }
   if (pid == 0) {
     if (devnull >= 0) ::dup2(devnull, 0);
-    ::dup2(out.fd, 1);
+    ::dup2(stdout_fd >= 0 ? stdout_fd : out.fd, 1);
     ::dup2(err.fd, 2);
     if (!cwd_str.empty() && ::chdir(cwd_str.c_str()) != 0) ::_exit(126);
     ::execv(argv[0], argv.data());
@@ -87,9 +91,19 @@ RunResult run_delmesh(const std::vector<std::string>& args, const fs::path& cwd)
   } else if (WIFSIGNALED(status)) {
     result.exit_code = 128 + WTERMSIG(status);
   }
-  result.out = read_bytes(out.path);
+  if (stdout_fd < 0) result.out = read_bytes(out.path);
   result.err = read_bytes(err.path);
   return result;
+}
+
+}  // namespace
+
+RunResult run_delmesh(const std::vector<std::string>& args, const fs::path& cwd) {
+  return run_with_stdout(args, cwd, -1);
+}
+
+RunResult run_delmesh_with_stdout(const std::vector<std::string>& args, int stdout_fd) {
+  return run_with_stdout(args, {}, stdout_fd);
 }
 
 std::optional<fs::path> meshes_dir() {

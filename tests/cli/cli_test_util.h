@@ -30,6 +30,10 @@ struct RunResult {
 /// empty); stdout and stderr are captured in full.
 RunResult run_delmesh(const std::vector<std::string>& args, const fs::path& cwd = {});
 
+/// Same, with the child's stdout on the open descriptor `stdout_fd` (a pipe,
+/// a device node, a file opened for appending) instead of captured.
+RunResult run_delmesh_with_stdout(const std::vector<std::string>& args, int stdout_fd);
+
 /// ../shared/meshes (or $DELMESH_SHARED/meshes), nullopt if absent.
 std::optional<fs::path> meshes_dir();
 

@@ -1,0 +1,275 @@
+// Every writer option of the CLI pointed at what is not a plain new file: FIFOs,
+// device nodes and sockets are written in place and stay what they were;
+// directories, dangling links and link loops are refused before any work
+// (exit 2, nothing written); a write-protected file needs --force; '-' is
+// stdout; a later output failing after the mesh says the mesh was written.
+// Device nodes are made with mknod in the test's folder, never in /dev.
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_test_util.h"
+#include "support/output_nodes.h"
+
+namespace delmesh::cli_test {
+namespace {
+
+using test::FifoReader;
+using test::make_char_device;
+using test::Node;
+using test::node_of;
+using test::SocketReader;
+
+class cli_output_paths : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    write_file(in(), nld_diamond_obj());
+  }
+  [[nodiscard]] fs::path in() const { return tmp("diamond.obj"); }
+  [[nodiscard]] std::string in_str() const { return in().string(); }
+};
+
+// One writer option of one command: the arguments with the path last.
+struct Writer {
+  std::string name;
+  std::vector<std::string> args;  // the output path is appended
+};
+
+std::vector<Writer> writers(const std::string& mesh, const fs::path& dir) {
+  const std::string out = (dir / "other-out.obj").string();
+  return {{"make -o", {"make", mesh, "-q", "-o"}},
+          {"make --stats", {"make", mesh, "-q", "-o", out, "--stats"}},
+          {"convert", {"convert", mesh}},
+          {"generate -o", {"generate", "tetrahedron", "-o"}},
+          {"laplacian -o", {"laplacian", mesh, "-o"}},
+          {"laplacian --mass", {"laplacian", mesh, "-o", (dir / "l.mtx").string(), "--mass"}},
+          {"voronoi -o", {"voronoi", mesh, "-o"}},
+          {"voronoi --areas", {"voronoi", mesh, "-o", out, "--areas"}}};
+}
+
+std::vector<std::string> with(std::vector<std::string> args, const fs::path& path) {
+  args.push_back(path.string());
+  return args;
+}
+
+// A dangling link, a link loop and a directory, each named with a .obj
+// extension so that every writer gets as far as the path rule.
+TEST_F(cli_output_paths, RefusedTargetsExit2BeforeAnyWorkForEveryWriter) {
+  fs::create_symlink("missing.obj", tmp("dangling.obj"));
+  fs::create_symlink("loop-b.obj", tmp("loop-a.obj"));
+  fs::create_symlink("loop-a.obj", tmp("loop-b.obj"));
+  fs::create_directory(tmp("dir.obj"));
+  const std::vector<std::string> listing = list_dir(tmp());
+  const Node dangling = node_of(tmp("dangling.obj")), loop = node_of(tmp("loop-a.obj"));
+  const std::vector<std::pair<std::string, std::string>> targets = {
+      {"dangling.obj", "dangling symbolic link"},
+      {"loop-a.obj", "loop of symbolic links"},
+      {"dir.obj", "is a directory"}};
+  for (const Writer& w : writers(in_str(), tmp())) {
+    for (const auto& [name, message] : targets) {
+      const RunResult r = run_delmesh(with(w.args, tmp(name)));
+      EXPECT_EQ(r.exit_code, 2) << w.name << " " << name << ": " << r.describe();
+      EXPECT_TRUE(contains_ci(r.err, message)) << w.name << " " << name << ": " << r.describe();
+      EXPECT_TRUE(contains_ci(r.err, tmp(name).string())) << r.describe();
+      EXPECT_EQ(list_dir(tmp()), listing) << w.name << " " << name;
+    }
+  }
+  EXPECT_EQ(node_of(tmp("dangling.obj")), dangling);
+  EXPECT_EQ(node_of(tmp("loop-a.obj")), loop);
+  EXPECT_TRUE(fs::is_empty(tmp("dir.obj")));
+}
+
+TEST_F(cli_output_paths, WriteProtectedFileNeedsForceForEveryWriter) {
+  const fs::path ro = tmp("ro.obj");
+  const auto read_only = fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read;
+  for (const Writer& w : writers(in_str(), tmp())) {
+    write_file(ro, "keep me\n");
+    fs::permissions(ro, read_only);
+    const RunResult r = run_delmesh(with(w.args, ro));
+    EXPECT_EQ(r.exit_code, 2) << w.name << ": " << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "write-protected")) << w.name << ": " << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "--force")) << w.name << ": " << r.describe();
+    EXPECT_EQ(read_bytes(ro), "keep me\n") << w.name;
+
+    std::vector<std::string> forced = with(w.args, ro);
+    forced.emplace_back("--force");
+    const RunResult f = run_delmesh(forced);
+    EXPECT_EQ(f.exit_code, 0) << w.name << ": " << f.describe();
+    EXPECT_NE(read_bytes(ro), "keep me\n") << w.name;
+    EXPECT_EQ(fs::status(ro).permissions(), read_only) << w.name;  // kept
+    fs::remove(ro);
+  }
+  for (const std::string& name : list_dir(tmp()))
+    EXPECT_EQ(name.find(".tmp-"), std::string::npos) << "leftover " << name;
+}
+
+// Each writer into a FIFO named like its file (so that its extension rule
+// holds) and through a link to it: the data reaches the reader, the FIFO and
+// the link stay, nothing else appears.
+TEST_F(cli_output_paths, FifoTargetsAreWrittenInPlace) {
+  ASSERT_EQ(::mkfifo(tmp("pipe.obj").c_str(), 0600), 0);
+  fs::create_symlink("pipe.obj", tmp("link.obj"));
+  const Node fifo = node_of(tmp("pipe.obj")), link = node_of(tmp("link.obj"));
+  for (const Writer& w : writers(in_str(), tmp())) {
+    for (const char* name : {"pipe.obj", "link.obj"}) {
+      FifoReader reader(tmp("pipe.obj"));
+      const RunResult r = run_delmesh(with(w.args, tmp(name)));
+      EXPECT_EQ(r.exit_code, 0) << w.name << " " << name << ": " << r.describe();
+      const std::string& data = reader.finish();
+      EXPECT_FALSE(data.empty()) << w.name << " " << name;
+      if (w.name == "make --stats") {
+        EXPECT_EQ(parse_json(data).value("converged", false), true) << data.substr(0, 200);
+      }
+      if (w.name == "make -o") {
+        EXPECT_EQ(data.substr(0, 2), "v ") << data.substr(0, 200);
+      }
+      if (w.name.starts_with("laplacian")) {
+        EXPECT_TRUE(data.starts_with("%%MatrixMarket")) << data;
+      }
+    }
+  }
+  EXPECT_EQ(node_of(tmp("pipe.obj")), fifo);
+  EXPECT_EQ(node_of(tmp("link.obj")), link);
+  for (const std::string& name : list_dir(tmp()))
+    EXPECT_EQ(name.find(".tmp-"), std::string::npos) << "leftover " << name;
+}
+
+TEST_F(cli_output_paths, SocketTargetReceivesTheStats) {
+  const fs::path sock = tmp("stats.sock");
+  SocketReader reader(sock);
+  ASSERT_TRUE(reader.ok());
+  const Node before = node_of(sock);
+  const RunResult r =
+      run_delmesh({"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", sock.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_EQ(parse_json(reader.finish()).value("converged", false), true);
+  EXPECT_EQ(node_of(sock), before);
+}
+
+// A node with /dev/null's numbers as both the mesh (through a .obj link) and
+// the stats: exit 0, the node and the link unchanged, no file created.
+TEST_F(cli_output_paths, NullDeviceNodeIsWrittenNotReplaced) {
+  const fs::path null = tmp("null");
+  if (const std::string why = make_char_device(null, 3); !why.empty()) GTEST_SKIP() << why;
+  fs::create_symlink("null", tmp("out.obj"));
+  const Node node = node_of(null), link = node_of(tmp("out.obj"));
+  const std::vector<std::string> listing = list_dir(tmp());
+  const RunResult r = run_delmesh(
+      {"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", null.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_EQ(node_of(null), node);
+  EXPECT_TRUE(S_ISCHR(node_of(null).mode));
+  EXPECT_EQ(node_of(tmp("out.obj")), link);
+  EXPECT_EQ(list_dir(tmp()), listing);
+}
+
+// The stats fail after the mesh was written (a node with /dev/full's numbers,
+// as the file or as stdout): exit 1, and the message says the mesh WAS
+// written, where, and that the statistics were not.
+TEST_F(cli_output_paths, StatsFailingAfterTheMeshSayTheMeshWasWritten) {
+  const fs::path full = tmp("full");
+  if (const std::string why = make_char_device(full, 7); !why.empty()) GTEST_SKIP() << why;
+  const fs::path out = tmp("out.obj");
+  const RunResult r =
+      run_delmesh({"make", in_str(), "-q", "-o", out.string(), "--stats", full.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "the mesh was written to " + out.string())) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "the statistics were not")) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "no space left")) << r.describe();
+  EXPECT_TRUE(read_bytes(out).starts_with("v ")) << read_bytes(out);
+  fs::remove(out);
+
+  const int fd = ::open(full.c_str(), O_WRONLY);
+  ASSERT_GE(fd, 0);
+  const RunResult s = run_delmesh_with_stdout(
+      {"make", in_str(), "-q", "-o", out.string(), "--stats", "-"}, fd);
+  ::close(fd);
+  EXPECT_EQ(s.exit_code, 1) << s.describe();
+  EXPECT_TRUE(contains_ci(s.err, "the mesh was written to " + out.string())) << s.describe();
+  EXPECT_TRUE(contains_ci(s.err, "cannot write to standard output")) << s.describe();
+  EXPECT_TRUE(read_bytes(out).starts_with("v ")) << read_bytes(out);
+  EXPECT_TRUE(S_ISCHR(node_of(full).mode));
+}
+
+// `--stats /dev/stdout` goes to the descriptor itself: appended to a log that
+// stdout appends to (not replacing the log), and through a pipe.
+TEST_F(cli_output_paths, StatsToDevStdoutUseTheDescriptor) {
+  const fs::path log = tmp("log.txt");
+  write_file(log, "earlier line\n");
+  const Node before = node_of(log);
+  const int fd = ::open(log.c_str(), O_WRONLY | O_APPEND);
+  ASSERT_GE(fd, 0);
+  const RunResult r = run_delmesh_with_stdout(
+      {"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", "/dev/stdout"}, fd);
+  ::close(fd);
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_EQ(node_of(log), before);
+  const std::string text = read_bytes(log);
+  ASSERT_TRUE(text.starts_with("earlier line\n")) << text;
+  EXPECT_EQ(parse_json(text.substr(13)).value("converged", false), true);
+
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  std::string piped;
+  std::thread reader([&] { piped = test::read_all(fds[0]); });
+  const RunResult p = run_delmesh_with_stdout(
+      {"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", "/dev/stdout"}, fds[1]);
+  ::close(fds[1]);
+  reader.join();
+  ::close(fds[0]);
+  EXPECT_EQ(p.exit_code, 0) << p.describe();
+  EXPECT_EQ(parse_json(piped).value("converged", false), true) << piped;
+}
+
+TEST_F(cli_output_paths, DashIsStdoutForTheNonMeshWriters) {
+  const RunResult stats =
+      run_delmesh({"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", "-"});
+  EXPECT_EQ(stats.exit_code, 0) << stats.describe();
+  EXPECT_EQ(parse_json(stats.out).value("converged", false), true);
+
+  const RunResult l = run_delmesh({"laplacian", in_str(), "-o", "-", "--json"});
+  EXPECT_EQ(l.exit_code, 0) << l.describe();
+  EXPECT_TRUE(l.out.starts_with("%%MatrixMarket matrix coordinate real general\n4 4 ")) << l.out;
+  EXPECT_EQ(parse_json(l.err).value("rows", 0), 4) << l.err;  // the report moved to stderr
+
+  const RunResult m =
+      run_delmesh({"laplacian", in_str(), "-o", tmp("l.mtx").string(), "--mass", "-"});
+  EXPECT_EQ(m.exit_code, 0) << m.describe();
+  EXPECT_TRUE(m.out.starts_with("%%MatrixMarket matrix coordinate real general\n4 4 4\n")) << m.out;
+
+  const RunResult v = run_delmesh({"voronoi", in_str(), "-o", "-"});
+  EXPECT_EQ(v.exit_code, 0) << v.describe();
+  EXPECT_TRUE(v.out.starts_with("# delmesh voronoi:")) << v.out;
+  EXPECT_TRUE(contains_ci(v.err, "Voronoi diagram")) << v.err;
+
+  const RunResult a = run_delmesh({"voronoi", in_str(), "-o", tmp("v.obj").string(), "--areas", "-"});
+  EXPECT_EQ(a.exit_code, 0) << a.describe();
+  EXPECT_EQ(parse_json(a.out).size(), 4u) << a.out;
+
+  const RunResult both = run_delmesh({"laplacian", in_str(), "-o", "-", "--mass", "-"});
+  EXPECT_EQ(both.exit_code, 2) << both.describe();
+  EXPECT_TRUE(contains_ci(both.err, "standard output")) << both.describe();
+}
+
+TEST_F(cli_output_paths, DashIsRefusedForAMesh) {
+  const std::vector<std::string> listing = list_dir(tmp());
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"make", in_str(), "-o", "-"},
+        std::vector<std::string>{"convert", in_str(), "-"},
+        std::vector<std::string>{"generate", "tetrahedron", "-o", "-"}}) {
+    const RunResult r = run_delmesh(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "standard output")) << r.describe();
+    EXPECT_TRUE(r.out.empty()) << r.describe();
+  }
+  EXPECT_EQ(list_dir(tmp()), listing);
+}
+
+}  // namespace
+}  // namespace delmesh::cli_test

@@ -148,6 +148,13 @@ void check_indices(std::span<const Vec3> positions, std::span<const Triangle> tr
   }
 }
 
+void check_positions(const HalfedgeMesh& mesh, std::span<const Vec3> positions,
+                     const std::string& name) {
+  if (positions.size() != mesh.num_vertices())
+    throw InputError(fmt::format("cannot write {}: {} positions for {} vertices", name,
+                                 positions.size(), mesh.num_vertices()));
+}
+
 class OstreamSink final : public io_detail::ByteSink {
 public:
   explicit OstreamSink(std::ostream& out) : out_(out) {}
@@ -181,6 +188,16 @@ std::vector<std::string> write_to(io_detail::BufferedWriter& out, MeshFormat for
   }
   out.flush();
   return warnings;
+}
+
+// The writing itself, after the caller's checks.
+std::vector<std::string> write_to_stream(std::ostream& stream, MeshFormat format,
+                                         std::span<const Vec3> positions,
+                                         io_detail::FaceList triangles,
+                                         const WriteOptions& options) {
+  OstreamSink sink(stream);
+  io_detail::BufferedWriter out(sink);
+  return write_to(out, format, positions, triangles, options);
 }
 
 }  // namespace
@@ -230,18 +247,34 @@ ReadResult read_mesh(const std::filesystem::path& path) {
   return result;
 }
 
+std::vector<std::string> write_mesh(std::ostream& stream, MeshFormat format,
+                                    std::span<const Vec3> positions,
+                                    std::span<const Triangle> triangles,
+                                    const WriteOptions& options) {
+  check_indices(positions, triangles);
+  return write_to_stream(stream, format, positions, triangles, options);
+}
+
+std::vector<std::string> write_mesh(std::ostream& stream, MeshFormat format,
+                                    const HalfedgeMesh& mesh, std::span<const Vec3> positions,
+                                    const WriteOptions& options) {
+  check_positions(mesh, positions, "a stream");
+  return write_to_stream(stream, format, positions, io_detail::FaceList(mesh), options);
+}
+
 std::vector<std::string> write_mesh(const std::filesystem::path& path,
                                     std::span<const Vec3> positions,
                                     std::span<const Triangle> triangles,
                                     const WriteOptions& options) {
   const MeshFormat format = format_from_path(path);
-  check_indices(positions, triangles);
+  check_indices(positions, triangles);  // before the target is touched
   std::vector<std::string> warnings;
-  write_file_atomically(path, [&](std::ostream& stream) {
-    OstreamSink sink(stream);
-    io_detail::BufferedWriter out(sink);
-    warnings = write_to(out, format, positions, triangles, options);
-  }, {.force = options.force});
+  write_file_atomically(
+      path,
+      [&](std::ostream& stream) {
+        warnings = write_to_stream(stream, format, positions, triangles, options);
+      },
+      {.force = options.force});
   return warnings;
 }
 
@@ -249,15 +282,14 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path, const Hal
                                     std::span<const Vec3> positions,
                                     const WriteOptions& options) {
   const MeshFormat format = format_from_path(path);
-  if (positions.size() != mesh.num_vertices())
-    throw InputError(fmt::format("cannot write {}: {} positions for {} vertices", path.string(),
-                                 positions.size(), mesh.num_vertices()));
+  check_positions(mesh, positions, path.string());
   std::vector<std::string> warnings;
-  write_file_atomically(path, [&](std::ostream& stream) {
-    OstreamSink sink(stream);
-    io_detail::BufferedWriter out(sink);
-    warnings = write_to(out, format, positions, io_detail::FaceList(mesh), options);
-  }, {.force = options.force});
+  write_file_atomically(
+      path,
+      [&](std::ostream& stream) {
+        warnings = write_to_stream(stream, format, positions, io_detail::FaceList(mesh), options);
+      },
+      {.force = options.force});
   return warnings;
 }
 

@@ -258,11 +258,21 @@ TEST(WriteMesh, HalfedgeMeshOverloadWritesTheSameBytes) {
     SCOPED_TRACE(name);
     const auto path = dir.path() / name;
     write_mesh(path, mesh, positions);
-    EXPECT_EQ(slurp(path), write_mesh_to_memory(format_from_path(path), positions, list));
+    const std::string expected = write_mesh_to_memory(format_from_path(path), positions, list);
+    EXPECT_EQ(slurp(path), expected);
+    // The stream overloads (stdout in the CLI) write the same bytes.
+    std::ostringstream from_mesh, from_list;
+    write_mesh(from_mesh, format_from_path(path), mesh, positions);
+    write_mesh(from_list, format_from_path(path), positions, list);
+    EXPECT_EQ(from_mesh.str(), expected);
+    EXPECT_EQ(from_list.str(), expected);
   }
   positions.pop_back();
   EXPECT_THROW(write_mesh(dir.path() / "short.obj", mesh, positions), InputError);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "short.obj"));
+  std::ostringstream stream;
+  EXPECT_THROW(write_mesh(stream, MeshFormat::obj, mesh, positions), InputError);
+  EXPECT_TRUE(stream.str().empty());
 }
 
 // The reader takes the whole file in chunks; sizes at and around the chunk

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <ostream>
 #include <span>
 #include <string>
 #include <string_view>
@@ -92,6 +93,22 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path,
 /// \throws InputError if positions.size() != mesh.num_vertices(), and as
 ///   the overload above.
 std::vector<std::string> write_mesh(const std::filesystem::path& path, const HalfedgeMesh& mesh,
+                                    std::span<const Vec3> positions,
+                                    const WriteOptions& options = {});
+
+/// Writes the mesh to a stream (e.g. standard output) in `format`: the bytes
+/// write_mesh writes to a file, without the temporary file. Whether they got
+/// there is the stream's state (and `force` means nothing here).
+/// \throws InputError as write_mesh, before anything is written.
+std::vector<std::string> write_mesh(std::ostream& out, MeshFormat format,
+                                    std::span<const Vec3> positions,
+                                    std::span<const Triangle> triangles,
+                                    const WriteOptions& options = {});
+
+/// Same, from a halfedge mesh, as the path overload above.
+/// \throws InputError if positions.size() != mesh.num_vertices(), and as
+///   the overload above.
+std::vector<std::string> write_mesh(std::ostream& out, MeshFormat format, const HalfedgeMesh& mesh,
                                     std::span<const Vec3> positions,
                                     const WriteOptions& options = {});
 

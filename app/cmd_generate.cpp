@@ -24,6 +24,7 @@ struct GenerateArgs {
   bool list = false;
   bool json = false;
   bool force = false;
+  std::string mesh_format;
   GenerateOptions options;
   CLI::Option* json_option = nullptr;
   CLI::Option* resolution_option = nullptr;
@@ -91,7 +92,7 @@ int run_generate(const GenerateArgs& args) {
   if (args.json_option->count() > 0) print_warnings({"--json has no effect without --list"});
   if (args.output.empty()) throw UsageError("generate: missing -o OUTPUT");
   const Family family = family_from_string(args.family);  // InputError lists the valid names
-  check_output_path(args.output, {}, args.force);
+  const MeshFormat format = check_output_path(args.output, {}, args.force, args.mesh_format);
   print_warnings(ignored_options(args, family));
 
   const IndexedMesh mesh = generate(family, args.options);
@@ -109,7 +110,12 @@ int run_generate(const GenerateArgs& args) {
     print_warnings({fmt::format("--faces {}: the {} family's nearest mesh has {} faces",
                                 args.options.target_faces, args.family, mesh.triangles.size())});
   }
-  print_warnings(write_mesh(args.output, mesh.positions, mesh.triangles, {.force = args.force}));
+  std::vector<std::string> warnings;
+  write_output(
+      args.output,
+      [&](std::ostream& out) { warnings = write_mesh(out, format, mesh.positions, mesh.triangles); },
+      args.force);
+  print_warnings(warnings);
   return kExitOk;
 }
 
@@ -123,9 +129,11 @@ Command add_generate_command(CLI::App& parent) {
   for (const Family f : all_families())
     names += fmt::format("{}{}", names.empty() ? "" : ", ", to_string(f));
   app->add_option("FAMILY", args->family, "Mesh family: " + names)->type_name("NAME");
-  app->add_option("-o,--output", args->output, "Output mesh (.obj .off .ply .stl)")
+  app->add_option("-o,--output", args->output,
+                  "Output mesh (.obj .off .ply .stl), or '-' for stdout with --mesh-format")
       ->type_name("OUTPUT");
   add_force_flag(*app, args->force);
+  add_mesh_format_option(*app, args->mesh_format);
   app->add_flag("--list", args->list, "List the families, one per line, and exit");
   args->json_option =
       app->add_flag("--json", args->json, "With --list: print the names as a JSON array");

@@ -48,6 +48,7 @@ struct MakeArgs {
   std::size_t error_samples = 0;
   bool surface_report = false;
   bool force = false;
+  std::string mesh_format;
   CLI::Option* feature_threshold_option = nullptr;
   CLI::Option* split_rule_option = nullptr;
   CLI::Option* boundary_split_option = nullptr;
@@ -99,7 +100,7 @@ int run_make(const MakeArgs& args) {
   const std::vector<fs::path> inputs =
       demo ? std::vector<fs::path>{} : std::vector{fs::path(args.input)};
   if (!demo) (void)format_from_path(args.input);
-  check_output_path(output, inputs, args.force);
+  const MeshFormat output_format = check_output_path(output, inputs, args.force, args.mesh_format);
   const bool stats_to_stdout = args.stats == "-";
   if (!args.stats.empty()) check_plain_output_path(args.stats, inputs, {output}, args.force);
 
@@ -180,7 +181,7 @@ int run_make(const MakeArgs& args) {
   // one float point are welded by readers (often into a non-manifold mesh).
   bool output_delaunay = report.converged();
   std::size_t rounded_failures = 0, rounded_merged = 0;
-  if (output_delaunay && format_from_path(output) == MeshFormat::stl) {
+  if (output_delaunay && output_format == MeshFormat::stl) {
     Positions rounded = loaded.positions;
     for (Vec3& p : rounded.raw()) p = p.cast<float>().cast<double>();
     rounded_merged = stl_welded_vertices(loaded.positions.raw(), loaded.mesh.triangles()).merged;
@@ -209,8 +210,13 @@ int run_make(const MakeArgs& args) {
   // Written once everything else is computed, so that a run stopped during
   // the error measurement or the surface report leaves no output behind.
   const Stopwatch write_clock;
-  const std::vector<std::string> write_warnings =
-      write_mesh(output, loaded.mesh, loaded.positions.raw(), {.force = args.force});
+  std::vector<std::string> write_warnings;
+  write_output(
+      output.string(),
+      [&](std::ostream& out) {
+        write_warnings = write_mesh(out, output_format, loaded.mesh, loaded.positions.raw());
+      },
+      args.force);
   timings.write = write_clock.seconds();
   print_warnings(write_warnings);
   warnings.insert(warnings.end(), write_warnings.begin(), write_warnings.end());
@@ -236,8 +242,8 @@ int run_make(const MakeArgs& args) {
     const std::string name =
         demo ? std::string("torus-knot (demo)") : fs::path(args.input).filename().string();
     const std::string text = table_header() + table_row(name, report, timings.delaunay, error);
-    // Keep stdout pure JSON when the statistics go there.
-    (stats_to_stdout ? std::cerr : std::cout) << text << std::flush;
+    // Keep stdout pure JSON (or mesh) when the statistics (or the mesh) go there.
+    (stats_to_stdout || output == "-" ? std::cerr : std::cout) << text << std::flush;
   }
 
   if (!report.converged()) {
@@ -295,7 +301,8 @@ Command add_make_command(CLI::App& parent) {
                   "delmesh-demo.obj (or -o) and prints a Table 1 row")
       ->type_name("PATH");
   app->add_option("-o,--output", args->output,
-                  "Output mesh; the format follows the extension. Required unless running the "
+                  "Output mesh; the format follows the extension (or --mesh-format; '-' for "
+                  "stdout needs it). Required unless running the "
                   "demo. Must not be the input. Its folder must exist (else exit 2 before any "
                   "work); a regular file is written atomically (temporary file + rename), so a "
                   "failed write (exit 1) leaves no partial file; a device, FIFO or socket (or a "
@@ -348,6 +355,7 @@ Command add_make_command(CLI::App& parent) {
       ->type_name("N")
       ->capture_default_str();
   add_force_flag(*app, args->force);
+  add_mesh_format_option(*app, args->mesh_format);
   app->add_flag("-q,--quiet", args->quiet,
                 "No progress lines and no summary (warnings and errors are still printed)");
   app->add_flag("--measure-error", args->measure_error,

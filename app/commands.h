@@ -28,6 +28,10 @@ CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target);
 /// writes files.
 CLI::Option* add_force_flag(CLI::App& app, bool& target);
 
+/// `--mesh-format FORMAT` (obj, off, ply, stl: the format of a mesh output
+/// such as '-', which has no extension), for make, convert and generate.
+CLI::Option* add_mesh_format_option(CLI::App& app, std::string& target);
+
 /// `--error-samples N`, shared by make and table; `what` starts the help text.
 CLI::Option* add_error_samples_option(CLI::App& app, std::size_t& target, const std::string& what);
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -77,14 +78,30 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
   }
 }
 
-void check_output_path(const fs::path& output, const std::vector<fs::path>& inputs, bool force) {
-  if (output == "-") {
-    throw UsageError(
-        "-: a mesh's format follows its file name's extension, so a mesh cannot go to standard "
-        "output; give a file name (.obj .off .ply .stl)");
+MeshFormat check_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
+                             bool force, const std::string& mesh_format) {
+  MeshFormat format{};
+  if (mesh_format.empty()) {
+    if (output == "-") {
+      throw UsageError(
+          "-: a mesh on standard output needs --mesh-format obj|off|ply|stl (a file's format is "
+          "its extension)");
+    }
+    format = format_from_path(output);  // throws InputError for an unknown extension
+  } else {
+    format = format_from_path(fs::path("x." + mesh_format));  // validated by the parser
+    std::optional<MeshFormat> by_extension;
+    try {
+      by_extension = format_from_path(output);
+    } catch (const InputError&) {  // "-", a FIFO, /dev/stdout: the option says
+    }
+    if (by_extension && *by_extension != format) {
+      throw UsageError(fmt::format("{}: the extension says {}, --mesh-format says {}; give one",
+                                   output.string(), to_string(*by_extension), mesh_format));
+    }
   }
-  (void)format_from_path(output);  // throws InputError for an unknown extension
   check_plain_output_path(output, inputs, {}, force);
+  return format;
 }
 
 LoadedMesh load_mesh(const fs::path& path) {
@@ -238,6 +255,16 @@ CLI::Option* add_force_flag(CLI::App& app, bool& target) {
                       "Replace an output file that is write-protected (no write permission for "
                       "you, or none at all). Without it such a file is refused: exit 2, nothing "
                       "written");
+}
+
+CLI::Option* add_mesh_format_option(CLI::App& app, std::string& target) {
+  return app
+      .add_option("--mesh-format", target,
+                  "Format of the output mesh: obj, off, ply or stl. Needed for '-' (stdout); "
+                  "for a path without a known extension (a FIFO, /dev/stdout) it says the "
+                  "format; otherwise it must agree with the extension")
+      ->check(CLI::IsMember({"obj", "off", "ply", "stl"}))
+      ->type_name("FORMAT");
 }
 
 CLI::Option* add_error_samples_option(CLI::App& app, std::size_t& target, const std::string& what) {

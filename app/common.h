@@ -51,14 +51,18 @@ void print_warnings(const std::vector<std::string>& warnings);
 /// both exist, otherwise a comparison of their weakly canonical forms.
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 
-/// Checks a mesh output path before any work is done: a known extension, not
+/// Checks a mesh output path before any work is done: a known format, not
 /// the same file as any of `inputs`, and a path that the writer accepts
 /// (delmesh::classify_output_path: no directory, dangling link, link loop,
 /// block device or missing folder; a write-protected file only with `force`,
-/// the --force flag). `-` is refused: a mesh's format follows its extension.
+/// the --force flag). The format is `mesh_format` (--mesh-format: obj, off,
+/// ply, stl) if not empty, else the extension; `-` (standard output) needs
+/// --mesh-format, and a known extension must agree with it.
+/// \returns the format to write.
 /// \throws UsageError or delmesh::InputError (both exit 2).
-void check_output_path(const std::filesystem::path& output,
-                       const std::vector<std::filesystem::path>& inputs, bool force);
+MeshFormat check_output_path(const std::filesystem::path& output,
+                             const std::vector<std::filesystem::path>& inputs, bool force,
+                             const std::string& mesh_format);
 
 /// Same for a non-mesh output file (stats, matrices, areas): no extension
 /// check, and `-` (standard output) is accepted. `outputs` are the run's other

@@ -35,7 +35,7 @@ int run(int argc, char** argv) {
       "Formats (by extension, any case): .obj .off .ply .stl\n"
       "Run 'delmesh COMMAND --help' for the options of a command.\n"
       "Output paths: a regular file is replaced atomically (temporary file + rename); a\n"
-      "device, FIFO or socket is written in place; '-' is stdout (not for a mesh); a\n"
+      "device, FIFO or socket is written in place; '-' is stdout (a mesh: --mesh-format); a\n"
       "directory, dangling link or link loop is refused; a write-protected file needs --force.\n"
       "Exit status: 0 success; 1 internal or write error (check: not a Delaunay mesh; when a\n"
       "later output such as make's --stats fails, the message says which were written);\n"

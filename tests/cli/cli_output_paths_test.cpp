@@ -257,7 +257,10 @@ TEST_F(cli_output_paths, DashIsStdoutForTheNonMeshWriters) {
   EXPECT_TRUE(contains_ci(both.err, "standard output")) << both.describe();
 }
 
-TEST_F(cli_output_paths, DashIsRefusedForAMesh) {
+// A mesh on stdout needs --mesh-format (its format is otherwise its file
+// name's extension); with it, the bytes are those of the file, binary PLY
+// included.
+TEST_F(cli_output_paths, MeshOnStdoutNeedsMeshFormat) {
   const std::vector<std::string> listing = list_dir(tmp());
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"make", in_str(), "-o", "-"},
@@ -265,10 +268,53 @@ TEST_F(cli_output_paths, DashIsRefusedForAMesh) {
         std::vector<std::string>{"generate", "tetrahedron", "-o", "-"}}) {
     const RunResult r = run_delmesh(args);
     EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.describe();
-    EXPECT_TRUE(contains_ci(r.err, "standard output")) << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "--mesh-format")) << r.describe();
     EXPECT_TRUE(r.out.empty()) << r.describe();
   }
   EXPECT_EQ(list_dir(tmp()), listing);
+
+  for (const char* format : {"ply", "stl", "obj", "off"}) {
+    const std::string file = tmp(std::string("m.") + format).string();
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"make", in_str(), "-q"},
+          std::vector<std::string>{"convert", in_str()},
+          std::vector<std::string>{"generate", "cylinder", "--faces", "200"}}) {
+      std::vector<std::string> to_file = args, to_stdout = args;
+      if (args[0] != "convert") to_file.emplace_back("-o");
+      to_file.push_back(file);
+      if (args[0] != "convert") to_stdout.emplace_back("-o");
+      to_stdout.insert(to_stdout.end(), {"-", "--mesh-format", format});
+      ASSERT_EQ(run_delmesh(to_file).exit_code, 0) << args[0];
+      const RunResult r = run_delmesh(to_stdout);
+      EXPECT_EQ(r.exit_code, 0) << args[0] << " " << format << ": " << r.describe();
+      EXPECT_EQ(r.out, read_bytes(file)) << args[0] << " " << format;
+      fs::remove(file);
+    }
+  }
+
+  // Where the extension names a format, the option must agree with it.
+  const RunResult mismatch =
+      run_delmesh({"convert", in_str(), tmp("x.obj").string(), "--mesh-format", "ply"});
+  EXPECT_EQ(mismatch.exit_code, 2) << mismatch.describe();
+  EXPECT_TRUE(contains_ci(mismatch.err, "--mesh-format says ply")) << mismatch.describe();
+  // Mesh and stats cannot share stdout.
+  const RunResult both =
+      run_delmesh({"make", in_str(), "-o", "-", "--mesh-format", "ply", "--stats", "-"});
+  EXPECT_EQ(both.exit_code, 2) << both.describe();
+  EXPECT_TRUE(both.out.empty()) << both.describe();
+  EXPECT_EQ(list_dir(tmp()), listing);
+}
+
+// A FIFO has no extension to say the format: --mesh-format does.
+TEST_F(cli_output_paths, MeshIntoAFifoWithoutExtension) {
+  ASSERT_EQ(::mkfifo(tmp("pipe").c_str(), 0600), 0);
+  ASSERT_EQ(run_delmesh({"convert", in_str(), tmp("ref.ply").string()}).exit_code, 0);
+  FifoReader reader(tmp("pipe"));
+  const RunResult r =
+      run_delmesh({"convert", in_str(), tmp("pipe").string(), "--mesh-format", "ply"});
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_EQ(reader.finish(), read_bytes(tmp("ref.ply")));
+  EXPECT_TRUE(S_ISFIFO(node_of(tmp("pipe")).mode));
 }
 
 }  // namespace

@@ -97,7 +97,7 @@ int run_laplacian(const LaplacianArgs& args) {
         });
   }
   // A matrix on stdout keeps it to itself: the report goes to stderr then.
-  std::ostream& report = args.output == "-" || args.mass == "-" ? std::cerr : std::cout;
+  std::ostream& report = is_stdout(args.output) || is_stdout(args.mass) ? std::cerr : std::cout;
 
   const double mass_total = mass.sum();
   if (args.json) {

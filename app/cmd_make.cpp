@@ -101,7 +101,7 @@ int run_make(const MakeArgs& args) {
       demo ? std::vector<fs::path>{} : std::vector{fs::path(args.input)};
   if (!demo) (void)format_from_path(args.input);
   const MeshFormat output_format = check_output_path(output, inputs, args.force, args.mesh_format);
-  const bool stats_to_stdout = args.stats == "-";
+  const bool stats_to_stdout = is_stdout(args.stats);
   if (!args.stats.empty()) check_plain_output_path(args.stats, inputs, {output}, args.force);
 
   MakeDelaunayOptions options;
@@ -243,7 +243,7 @@ int run_make(const MakeArgs& args) {
         demo ? std::string("torus-knot (demo)") : fs::path(args.input).filename().string();
     const std::string text = table_header() + table_row(name, report, timings.delaunay, error);
     // Keep stdout pure JSON (or mesh) when the statistics (or the mesh) go there.
-    (stats_to_stdout || output == "-" ? std::cerr : std::cout) << text << std::flush;
+    (stats_to_stdout || is_stdout(output.string()) ? std::cerr : std::cout) << text << std::flush;
   }
 
   if (!report.converged()) {

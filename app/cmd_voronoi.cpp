@@ -97,7 +97,7 @@ int run_voronoi(const VoronoiArgs& args) {
         [&] { write_text(args.areas, areas.dump() + "\n", args.force); });
   }
   // Polylines or areas on stdout keep it to themselves: the report goes to stderr then.
-  std::ostream& report = args.output == "-" || args.areas == "-" ? std::cerr : std::cout;
+  std::ostream& report = is_stdout(args.output) || is_stdout(args.areas) ? std::cerr : std::cout;
 
   if (args.json) {
     json j = {{"path", args.mesh},

@@ -42,12 +42,12 @@ bool same_file(const fs::path& a, const fs::path& b) {
 void check_plain_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
                              const std::vector<fs::path>& outputs, bool force) {
   if (output.empty()) throw UsageError("empty output path");
-  if (output == "-") {
+  if (is_stdout(output.string())) {
     for (const auto& other : outputs) {
-      if (other == "-")
-        throw UsageError("two outputs would go to standard output ('-'); give one a file");
+      if (is_stdout(other.string()))
+        throw UsageError("two outputs would go to standard output; give one a file");
     }
-    return;
+    if (output == "-") return;
   }
   // The writer's own rule, applied before any work (InputError: exit 2).
   const OutputTarget target = classify_output_path(output);
@@ -144,6 +144,16 @@ LoadedMesh load_mesh(const fs::path& path) {
     result.warnings.push_back(std::move(w));
   }
   return result;
+}
+
+bool is_stdout(const std::string& target) {
+  if (target == "-") return true;
+  try {
+    const OutputTarget t = classify_output_path(target);
+    return t.kind == OutputKind::descriptor && t.descriptor == 1;
+  } catch (const Error&) {  // refused: not stdout, and the path check says why
+    return false;
+  }
 }
 
 void write_output(const std::string& target, const std::function<void(std::ostream&)>& write,

@@ -85,6 +85,11 @@ struct LoadedMesh {
 /// rethrown as UsageError so that it exits 2.
 LoadedMesh load_mesh(const std::filesystem::path& path);
 
+/// True if output `target` goes to standard output: `-`, or a name of
+/// descriptor 1 (`/dev/stdout`, `/dev/fd/1`), so that a command keeps its
+/// report off a stdout that carries a file.
+bool is_stdout(const std::string& target);
+
 /// Writes what `write` puts in the stream to stdout if `target` is "-", else
 /// with delmesh::write_file_atomically (`force`: --force).
 /// \throws IoError if it does not get there.

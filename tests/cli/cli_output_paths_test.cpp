@@ -227,6 +227,26 @@ TEST_F(cli_output_paths, StatsToDevStdoutUseTheDescriptor) {
   EXPECT_EQ(parse_json(piped).value("converged", false), true) << piped;
 }
 
+// /dev/stdout counts as stdout: the report and make's --table move to stderr,
+// and no two outputs share it.
+TEST_F(cli_output_paths, DevStdoutIsStdoutForTheReports) {
+  const RunResult m = run_delmesh(
+      {"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", "/dev/stdout", "--table"});
+  EXPECT_EQ(m.exit_code, 0) << m.describe();
+  EXPECT_EQ(parse_json(m.out).value("converged", false), true) << m.out;
+  EXPECT_TRUE(contains_ci(m.err, "| Mesh |")) << m.describe();
+
+  const RunResult l = run_delmesh({"laplacian", in_str(), "-o", "/dev/stdout", "--json"});
+  EXPECT_EQ(l.exit_code, 0) << l.describe();
+  EXPECT_TRUE(l.out.starts_with("%%MatrixMarket")) << l.out;
+  EXPECT_EQ(parse_json(l.err).value("rows", 0), 4) << l.err;
+
+  const RunResult both = run_delmesh({"voronoi", in_str(), "-o", "-", "--areas", "/dev/stdout"});
+  EXPECT_EQ(both.exit_code, 2) << both.describe();
+  EXPECT_TRUE(contains_ci(both.err, "standard output")) << both.describe();
+  EXPECT_TRUE(both.out.empty()) << both.describe();
+}
+
 TEST_F(cli_output_paths, DashIsStdoutForTheNonMeshWriters) {
   const RunResult stats =
       run_delmesh({"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", "-"});

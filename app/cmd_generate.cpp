@@ -113,7 +113,9 @@ int run_generate(const GenerateArgs& args) {
   std::vector<std::string> warnings;
   write_output(
       args.output,
-      [&](std::ostream& out) { warnings = write_mesh(out, format, mesh.positions, mesh.triangles); },
+      [&](std::ostream& out) {
+        warnings = write_mesh(out, format, mesh.positions, mesh.triangles);
+      },
       args.force);
   print_warnings(warnings);
   return kExitOk;

@@ -88,12 +88,14 @@ int run_laplacian(const LaplacianArgs& args) {
   }
   const LaplacianSummary s = summarize(laplacian);
 
-  write_output(args.output, [&](std::ostream& os) { write_market(os, laplacian); }, args.force);
+  write_output(
+      args.output, [&](std::ostream& os) { write_market(os, laplacian); }, args.force);
   if (!args.mass.empty()) {
     const Eigen::SparseMatrix<double> m = diagonal_matrix(mass);
     write_after(
         fmt::format("the Laplacian WAS written to {}; the mass matrix was not", args.output), [&] {
-          write_output(args.mass, [&](std::ostream& os) { write_market(os, m); }, args.force);
+          write_output(
+              args.mass, [&](std::ostream& os) { write_market(os, m); }, args.force);
         });
   }
   // A matrix on stdout keeps it to itself: the report goes to stderr then.

@@ -70,13 +70,13 @@ int run_voronoi(const VoronoiArgs& args) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext != ".obj" && args.output != "-")
-    throw UsageError(fmt::format("-o {}: the Voronoi edges are written as OBJ polylines; use a "
-                                 ".obj file name (or '-' for stdout)",
-                                 args.output));
+    throw UsageError(
+        fmt::format("-o {}: the Voronoi edges are written as OBJ polylines; use a "
+                    ".obj file name (or '-' for stdout)",
+                    args.output));
   check_plain_output_path(args.output, {fs::path(args.mesh)}, {}, args.force);
   if (!args.areas.empty()) {
-    check_plain_output_path(args.areas, {fs::path(args.mesh)}, {fs::path(args.output)},
-                            args.force);
+    check_plain_output_path(args.areas, {fs::path(args.mesh)}, {fs::path(args.output)}, args.force);
   }
   const LoadedMesh loaded = load_mesh(args.mesh);
   const CheckReport check = check_delaunay(loaded.mesh, loaded.positions);
@@ -88,7 +88,8 @@ int run_voronoi(const VoronoiArgs& args) {
   }
   const VoronoiDiagram d = voronoi_diagram(loaded.mesh, loaded.positions);
 
-  write_output(args.output, [&](std::ostream& os) { write_polylines(os, d); }, args.force);
+  write_output(
+      args.output, [&](std::ostream& os) { write_polylines(os, d); }, args.force);
   if (!args.areas.empty()) {
     json areas = json::array();
     for (std::uint32_t v = 0; v < d.cell_areas.size(); ++v) areas.push_back(d.cell_areas[Vertex(v)]);
@@ -116,14 +117,15 @@ int run_voronoi(const VoronoiArgs& args) {
     report << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
     report << fmt::format(
-                     "{}: Voronoi diagram{} -> {}\n"
-                     "  Voronoi vertices {}, edges {} ({} polyline points)\n"
-                     "  cell area sum {} (surface area {}), min cell area {}{}\n",
-                     args.mesh, check.is_delaunay ? "" : " (NOT a Delaunay mesh)", args.output,
-                     loaded.mesh.num_faces(), d.edge_polylines.size(), d.polyline_points,
-                     d.cell_area_sum, d.surface_area, d.min_cell_area,
-                     args.areas.empty() ? std::string() : fmt::format("\n  cell areas -> {}", args.areas))
-              << std::flush;
+                  "{}: Voronoi diagram{} -> {}\n"
+                  "  Voronoi vertices {}, edges {} ({} polyline points)\n"
+                  "  cell area sum {} (surface area {}), min cell area {}{}\n",
+                  args.mesh, check.is_delaunay ? "" : " (NOT a Delaunay mesh)", args.output,
+                  loaded.mesh.num_faces(), d.edge_polylines.size(), d.polyline_points,
+                  d.cell_area_sum, d.surface_area, d.min_cell_area,
+                  args.areas.empty() ? std::string()
+                                     : fmt::format("\n  cell areas -> {}", args.areas))
+           << std::flush;
   }
   return kExitOk;
 }

@@ -72,9 +72,9 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
   if (target.write_protected && !force) {
     std::error_code ec;
     const auto mode = static_cast<unsigned>(fs::status(target.file, ec).permissions());
-    throw UsageError(fmt::format(
-        "{}: the file is write-protected (mode {:04o}); give --force to replace it", output.string(),
-        mode & 07777u));
+    throw UsageError(
+        fmt::format("{}: the file is write-protected (mode {:04o}); give --force to replace it",
+                    output.string(), mode & 07777u));
   }
 }
 
@@ -169,7 +169,8 @@ void write_output(const std::string& target, const std::function<void(std::ostre
 
 void write_text(const std::string& target, const std::string& text, bool force) {
   write_output(
-      target, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); },
+      target,
+      [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); },
       force);
 }
 

@@ -97,17 +97,15 @@ private:
   bool released_ = false;
 };
 
-}  // namespace
-
-namespace {
-
 namespace fs = std::filesystem;
 
 [[noreturn]] void refuse(const fs::path& path, std::string_view why) {
   throw InputError(fmt::format("{}: cannot write: {}", path.string(), why));
 }
 
-std::string system_reason(int error) { return std::strerror(error); }
+std::string system_reason(int error) {
+  return std::strerror(error);
+}
 
 // `/dev/stdout`, `/dev/stderr`, `/dev/fd/N`, `/proc/self/fd/N` as given: the
 // descriptor N, else -1. Opening them would reopen what the descriptor refers
@@ -116,7 +114,8 @@ int named_descriptor(const fs::path& path) {
   const std::string s = path.lexically_normal().string();
   if (s == "/dev/stdout") return 1;
   if (s == "/dev/stderr") return 2;
-  for (const std::string_view prefix : {std::string_view("/dev/fd/"), std::string_view("/proc/self/fd/")}) {
+  for (const std::string_view prefix :
+       {std::string_view("/dev/fd/"), std::string_view("/proc/self/fd/")}) {
     if (s.size() <= prefix.size() || s.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string digits = s.substr(prefix.size());
     if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return -1;
@@ -145,13 +144,13 @@ bool is_write_protected(const fs::path& file, const struct stat& st) {
 // An output stream over a descriptor (a device, FIFO, socket, stdout): 64 KiB
 // buffered, write(2) retried on EINTR and short writes; the first error is kept.
 class DescriptorBuffer final : public std::streambuf {
-public:
+ public:
   explicit DescriptorBuffer(int fd) : fd_(fd), buffer_(std::size_t{1} << 16) {
     setp(buffer_.data(), buffer_.data() + buffer_.size());
   }
   [[nodiscard]] int error() const { return error_; }
 
-protected:
+ protected:
   int_type overflow(int_type ch) override {
     if (!drain()) return traits_type::eof();
     if (!traits_type::eq_int_type(ch, traits_type::eof())) {
@@ -162,7 +161,7 @@ protected:
   }
   int sync() override { return drain() ? 0 : -1; }
 
-private:
+ private:
   bool drain() {
     const char* p = pbase();
     while (error_ == 0 && p < pptr()) {
@@ -206,8 +205,8 @@ void open_stream(const fs::path& path, OwnedDescriptor& out) {
     out.fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
     if (out.fd < 0 ||
         ::connect(out.fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0) {
-      throw IoError(fmt::format("{}: cannot connect to the socket: {}", path.string(),
-                                system_reason(errno)));
+      throw IoError(
+          fmt::format("{}: cannot connect to the socket: {}", path.string(), system_reason(errno)));
     }
     return;
   }
@@ -290,8 +289,8 @@ OutputTarget classify_output_path(const std::filesystem::path& path) {
   if (::lstat(path.c_str(), &link) != 0) {
     const int error = errno;
     if (error == ENOENT || error == ENOTDIR) {
-      if (error == ENOTDIR || ::access(path.parent_path().empty() ? "." : path.parent_path().c_str(),
-                                       F_OK) != 0)
+      if (error == ENOTDIR ||
+          ::access(path.parent_path().empty() ? "." : path.parent_path().c_str(), F_OK) != 0)
         refuse_missing_folder(path);
       if (path.filename().empty() || path.filename() == "." || path.filename() == "..")
         refuse(path, "not a file name");
@@ -353,7 +352,9 @@ void write_file_atomically(const std::filesystem::path& path,
       if (target.write_protected && !options.force)
         refuse(path, "the file is write-protected; not replaced without force");
       [[fallthrough]];
-    case OutputKind::new_file: write_through_temporary(path, target, write); return;
+    case OutputKind::new_file:
+      write_through_temporary(path, target, write);
+      return;
   }
 }
 

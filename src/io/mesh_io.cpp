@@ -269,12 +269,11 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path,
   const MeshFormat format = format_from_path(path);
   check_indices(positions, triangles);  // before the target is touched
   std::vector<std::string> warnings;
-  write_file_atomically(
-      path,
-      [&](std::ostream& stream) {
-        warnings = write_to_stream(stream, format, positions, triangles, options);
-      },
-      {.force = options.force});
+  write_file_atomically(path,
+                        [&](std::ostream& stream) {
+                          warnings = write_to_stream(stream, format, positions, triangles, options);
+                        },
+                        {.force = options.force});
   return warnings;
 }
 
@@ -284,12 +283,12 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path, const Hal
   const MeshFormat format = format_from_path(path);
   check_positions(mesh, positions, path.string());
   std::vector<std::string> warnings;
-  write_file_atomically(
-      path,
-      [&](std::ostream& stream) {
-        warnings = write_to_stream(stream, format, positions, io_detail::FaceList(mesh), options);
-      },
-      {.force = options.force});
+  write_file_atomically(path,
+                        [&](std::ostream& stream) {
+                          warnings = write_to_stream(stream, format, positions,
+                                                     io_detail::FaceList(mesh), options);
+                        },
+                        {.force = options.force});
   return warnings;
 }
 

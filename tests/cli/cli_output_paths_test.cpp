@@ -145,8 +145,8 @@ TEST_F(cli_output_paths, SocketTargetReceivesTheStats) {
   SocketReader reader(sock);
   ASSERT_TRUE(reader.ok());
   const Node before = node_of(sock);
-  const RunResult r =
-      run_delmesh({"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", sock.string()});
+  const RunResult r = run_delmesh(
+      {"make", in_str(), "-q", "-o", tmp("out.obj").string(), "--stats", sock.string()});
   EXPECT_EQ(r.exit_code, 0) << r.describe();
   EXPECT_EQ(parse_json(reader.finish()).value("converged", false), true);
   EXPECT_EQ(node_of(sock), before);
@@ -187,8 +187,8 @@ TEST_F(cli_output_paths, StatsFailingAfterTheMeshSayTheMeshWasWritten) {
 
   const int fd = ::open(full.c_str(), O_WRONLY);
   ASSERT_GE(fd, 0);
-  const RunResult s = run_delmesh_with_stdout(
-      {"make", in_str(), "-q", "-o", out.string(), "--stats", "-"}, fd);
+  const RunResult s =
+      run_delmesh_with_stdout({"make", in_str(), "-q", "-o", out.string(), "--stats", "-"}, fd);
   ::close(fd);
   EXPECT_EQ(s.exit_code, 1) << s.describe();
   EXPECT_TRUE(contains_ci(s.err, "the mesh was written to " + out.string())) << s.describe();
@@ -268,7 +268,8 @@ TEST_F(cli_output_paths, DashIsStdoutForTheNonMeshWriters) {
   EXPECT_TRUE(v.out.starts_with("# delmesh voronoi:")) << v.out;
   EXPECT_TRUE(contains_ci(v.err, "Voronoi diagram")) << v.err;
 
-  const RunResult a = run_delmesh({"voronoi", in_str(), "-o", tmp("v.obj").string(), "--areas", "-"});
+  const RunResult a =
+      run_delmesh({"voronoi", in_str(), "-o", tmp("v.obj").string(), "--areas", "-"});
   EXPECT_EQ(a.exit_code, 0) << a.describe();
   EXPECT_EQ(parse_json(a.out).size(), 4u) << a.out;
 

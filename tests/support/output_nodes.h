@@ -29,7 +29,7 @@ std::string read_all(int fd);
 /// Reads the FIFO `path` to its end in a thread. Should no writer ever open
 /// it, finish() opens it for writing itself, so that the reader is not stuck.
 class FifoReader {
-public:
+ public:
   explicit FifoReader(std::filesystem::path path);
   ~FifoReader() { (void)finish(); }
   FifoReader(const FifoReader&) = delete;
@@ -37,7 +37,7 @@ public:
   /// Waits for the reader; what it read.
   const std::string& finish();
 
-private:
+ private:
   std::filesystem::path path_;
   std::string data_;
   std::thread thread_;
@@ -46,7 +46,7 @@ private:
 /// A listening AF_UNIX stream socket bound at `path`; accepts one connection
 /// in a thread and reads it to its end.
 class SocketReader {
-public:
+ public:
   explicit SocketReader(const std::filesystem::path& path);
   ~SocketReader() { (void)finish(); }
   SocketReader(const SocketReader&) = delete;
@@ -55,7 +55,7 @@ public:
   /// Stops waiting for a connection, waits for the reader; what it read.
   const std::string& finish();
 
-private:
+ private:
   int listen_fd_ = -1;
   bool ok_ = false;
   std::string data_;

@@ -78,8 +78,8 @@ struct WriteOptions {
 /// STL is binary, with float coordinates.
 /// \returns warnings, e.g. that STL stores float coordinates only.
 /// \throws IoError if the file cannot be written (see write_file_atomically),
-///   InputError for a refused path (see classify_output_path), an unknown extension, a triangle index out of range, or
-///   (STL, PLY with ply_float) a coordinate outside the float range. Nothing
+///   InputError for a refused path (see classify_output_path), an unknown extension, a triangle
+///   index out of range, or (STL, PLY with ply_float) a coordinate outside the float range. Nothing
 ///   is written then.
 std::vector<std::string> write_mesh(const std::filesystem::path& path,
                                     std::span<const Vec3> positions,

@@ -195,6 +195,22 @@ TEST_F(cli_output_paths, StatsFailingAfterTheMeshSayTheMeshWasWritten) {
   EXPECT_TRUE(contains_ci(s.err, "cannot write to standard output")) << s.describe();
   EXPECT_TRUE(read_bytes(out).starts_with("v ")) << read_bytes(out);
   EXPECT_TRUE(S_ISCHR(node_of(full).mode));
+
+  // The same for laplacian --mass after -o, and voronoi --areas after -o.
+  const RunResult l = run_delmesh(
+      {"laplacian", in_str(), "-o", tmp("l.mtx").string(), "--mass", full.string()});
+  EXPECT_EQ(l.exit_code, 1) << l.describe();
+  EXPECT_TRUE(contains_ci(l.err, "the Laplacian was written to " + tmp("l.mtx").string()))
+      << l.describe();
+  EXPECT_TRUE(contains_ci(l.err, "the mass matrix was not")) << l.describe();
+  EXPECT_TRUE(read_bytes(tmp("l.mtx")).starts_with("%%MatrixMarket"));
+  const RunResult v = run_delmesh(
+      {"voronoi", in_str(), "-o", tmp("v.obj").string(), "--areas", full.string()});
+  EXPECT_EQ(v.exit_code, 1) << v.describe();
+  EXPECT_TRUE(contains_ci(v.err, "the Voronoi edges were written to " + tmp("v.obj").string()))
+      << v.describe();
+  EXPECT_TRUE(contains_ci(v.err, "the cell areas were not")) << v.describe();
+  EXPECT_TRUE(read_bytes(tmp("v.obj")).starts_with("# delmesh voronoi"));
 }
 
 // `--stats /dev/stdout` goes to the descriptor itself: appended to a log that

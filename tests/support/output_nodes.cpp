@@ -37,23 +37,24 @@ std::string read_all(int fd) {
   }
 }
 
-FifoReader::FifoReader(fs::path path) : path_(std::move(path)) {
-  thread_ = std::thread([this] {
-    const int fd = ::open(path_.c_str(), O_RDONLY);
-    if (fd < 0) return;
-    data_ = read_all(fd);
-    ::close(fd);
-  });
+FifoReader::FifoReader(fs::path path) {
+  // Both ends held here (not passed on to a child): the reader blocks for data
+  // rather than seeing an end before any writer came, and the end comes when
+  // finish() lets go of its own write end, after the writer under test.
+  read_fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  write_fd_ = ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+  if (read_fd_ < 0 || write_fd_ < 0) {
+    ADD_FAILURE() << path << ": cannot open the FIFO: " << std::strerror(errno);
+    return;
+  }
+  (void)::fcntl(read_fd_, F_SETFL, ::fcntl(read_fd_, F_GETFL) & ~O_NONBLOCK);
+  thread_ = std::thread([this] { data_ = read_all(read_fd_); });
 }
 
 const std::string& FifoReader::finish() {
-  if (thread_.joinable()) {
-    // Succeeds only while the reader still waits in open: it then sees an
-    // empty stream instead of waiting for ever.
-    const int fd = ::open(path_.c_str(), O_WRONLY | O_NONBLOCK);
-    if (fd >= 0) ::close(fd);
-    thread_.join();
-  }
+  if (write_fd_ >= 0) ::close(std::exchange(write_fd_, -1));
+  if (thread_.joinable()) thread_.join();
+  if (read_fd_ >= 0) ::close(std::exchange(read_fd_, -1));
   return data_;
 }
 

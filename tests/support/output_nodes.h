@@ -26,19 +26,21 @@ Node node_of(const std::filesystem::path& path);
 /// Everything readable from `fd` until end of file.
 std::string read_all(int fd);
 
-/// Reads the FIFO `path` to its end in a thread. Should no writer ever open
-/// it, finish() opens it for writing itself, so that the reader is not stuck.
+/// Reads the FIFO `path` in a thread, from construction until finish() (call
+/// it once the writer under test is done); never stuck, also when no writer
+/// came or one replaced the FIFO.
 class FifoReader {
  public:
   explicit FifoReader(std::filesystem::path path);
   ~FifoReader() { (void)finish(); }
   FifoReader(const FifoReader&) = delete;
   FifoReader& operator=(const FifoReader&) = delete;
-  /// Waits for the reader; what it read.
+  /// Ends the reading; what was read.
   const std::string& finish();
 
  private:
-  std::filesystem::path path_;
+  int read_fd_ = -1;
+  int write_fd_ = -1;
   std::string data_;
   std::thread thread_;
 };

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -39,8 +40,20 @@ bool same_file(const fs::path& a, const fs::path& b) {
 }
 
 void check_plain_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
-                             const std::vector<fs::path>& outputs) {
+                             const std::vector<fs::path>& outputs, bool force) {
   if (output.empty()) throw UsageError("empty output path");
+  if (is_stdout(output.string())) {
+    for (const auto& other : outputs) {
+      if (is_stdout(other.string()))
+        throw UsageError("two outputs would go to standard output; give one a file");
+    }
+    if (output == "-") return;
+  }
+  // The writer's own rule, applied before any work (InputError: exit 2).
+  const OutputTarget target = classify_output_path(output);
+  // Only a file that is replaced can clobber an input or another output; a
+  // device, FIFO or socket is merely written to (`-o /dev/null --stats /dev/null`).
+  if (target.kind != OutputKind::new_file && target.kind != OutputKind::regular_file) return;
   for (const auto& in : inputs) {
     if (!in.empty() && same_file(output, in)) {
       throw UsageError(
@@ -50,29 +63,45 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
     }
   }
   for (const auto& other : outputs) {
-    if (!other.empty() && same_file(output, other)) {
+    if (!other.empty() && other != "-" && same_file(output, other)) {
       throw UsageError(fmt::format(
           "{}: the same file as the output {}; choose another path", output.string(),
           other.string()));
     }
   }
-  std::error_code ec;
-  if (fs::is_directory(output, ec)) {
-    throw UsageError(fmt::format("{}: cannot write: is a directory", output.string()));
-  }
-  const fs::path parent = output.has_parent_path() ? output.parent_path() : fs::path(".");
-  if (!fs::is_directory(parent, ec)) {
+  if (target.write_protected && !force) {
+    std::error_code ec;
+    const auto mode = static_cast<unsigned>(fs::status(target.file, ec).permissions());
     throw UsageError(
-        fs::exists(parent, ec)
-            ? fmt::format("{}: cannot write: {} is not a folder", output.string(), parent.string())
-            : fmt::format("{}: cannot write: the folder {} does not exist", output.string(),
-                          parent.string()));
+        fmt::format("{}: the file is write-protected (mode {:04o}); give --force to replace it",
+                    output.string(), mode & 07777u));
   }
 }
 
-void check_output_path(const fs::path& output, const std::vector<fs::path>& inputs) {
-  (void)format_from_path(output);  // throws InputError for an unknown extension
-  check_plain_output_path(output, inputs);
+MeshFormat check_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
+                             bool force, const std::string& mesh_format) {
+  MeshFormat format{};
+  if (mesh_format.empty()) {
+    if (output == "-") {
+      throw UsageError(
+          "-: a mesh on standard output needs --mesh-format obj|off|ply|stl (a file's format is "
+          "its extension)");
+    }
+    format = format_from_path(output);  // throws InputError for an unknown extension
+  } else {
+    format = format_from_path(fs::path("x." + mesh_format));  // validated by the parser
+    std::optional<MeshFormat> by_extension;
+    try {
+      by_extension = format_from_path(output);
+    } catch (const InputError&) {  // "-", a FIFO, /dev/stdout: the option says
+    }
+    if (by_extension && *by_extension != format) {
+      throw UsageError(fmt::format("{}: the extension says {}, --mesh-format says {}; give one",
+                                   output.string(), to_string(*by_extension), mesh_format));
+    }
+  }
+  check_plain_output_path(output, inputs, {}, force);
+  return format;
 }
 
 LoadedMesh load_mesh(const fs::path& path, InputRule rule) {
@@ -122,13 +151,40 @@ LoadedMesh load_mesh(const fs::path& path, InputRule rule) {
   return result;
 }
 
-void write_text(const std::string& target, const std::string& text) {
+bool is_stdout(const std::string& target) {
+  if (target == "-") return true;
+  try {
+    const OutputTarget t = classify_output_path(target);
+    return t.kind == OutputKind::descriptor && t.descriptor == 1;
+  } catch (const Error&) {  // refused: not stdout, and the path check says why
+    return false;
+  }
+}
+
+void write_output(const std::string& target, const std::function<void(std::ostream&)>& write,
+                  bool force) {
   if (target == "-") {
-    std::cout << text << std::flush;
+    write(std::cout);
+    std::cout.flush();
     if (!std::cout) throw IoError("cannot write to standard output");
     return;
   }
-  write_file_atomically(fs::path(target), text);
+  write_file_atomically(fs::path(target), write, {.force = force});
+}
+
+void write_text(const std::string& target, const std::string& text, bool force) {
+  write_output(
+      target,
+      [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); },
+      force);
+}
+
+void write_after(const std::string& note, const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const Error& e) {  // IoError, or a path refused since the up-front check
+    throw IoError(fmt::format("{} ({})", e.what(), note));
+  }
 }
 
 void check_feature_threshold(double threshold, bool preserve_geometry) {
@@ -208,6 +264,23 @@ CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target) {
                   "non-obtuse) or 'bisector' (the paper's angle bisector)")
       ->check(CLI::IsMember({"interval", "bisector"}))
       ->type_name("POINT");
+}
+
+CLI::Option* add_force_flag(CLI::App& app, bool& target) {
+  return app.add_flag("--force", target,
+                      "Replace an output file that is write-protected (no write permission for "
+                      "you, or none at all). Without it such a file is refused: exit 2, nothing "
+                      "written");
+}
+
+CLI::Option* add_mesh_format_option(CLI::App& app, std::string& target) {
+  return app
+      .add_option("--mesh-format", target,
+                  "Format of the output mesh: obj, off, ply or stl. Needed for '-' (stdout); "
+                  "for a path without a known extension (a FIFO, /dev/stdout) it says the "
+                  "format; otherwise it must agree with the extension")
+      ->check(CLI::IsMember({"obj", "off", "ply", "stl"}))
+      ->type_name("FORMAT");
 }
 
 CLI::Option* add_error_samples_option(CLI::App& app, std::size_t& target, const std::string& what) {

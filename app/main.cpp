@@ -34,7 +34,11 @@ int run(int argc, char** argv) {
   app.footer(
       "Formats (by extension, any case): .obj .off .ply .stl\n"
       "Run 'delmesh COMMAND --help' for the options of a command.\n"
-      "Exit status: 0 success; 1 internal or write error; 2 bad input or usage (nothing is\n"
+      "Output paths: a regular file is replaced atomically (temporary file + rename); a\n"
+      "device, FIFO or socket is written in place; '-' is stdout (a mesh: --mesh-format); a\n"
+      "directory, dangling link or link loop is refused; a write-protected file needs --force.\n"
+      "Exit status: 0 success; 1 internal or write error (when a later output such as make's\n"
+      "--stats fails, the message says which were written); 2 bad input or usage (nothing is\n"
       "written); 3 the property does not hold: check's mesh is not a Delaunay mesh, or make's\n"
       "output (still written) is not one (not converged within the limits, an edge too short\n"
       "for double precision to place its split point, or broken by STL float rounding); also\n"

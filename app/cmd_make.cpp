@@ -42,6 +42,7 @@ struct MakeArgs {
   std::string boundary_split = "interval";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
+  std::size_t max_vertices = 0;
   bool quiet = false;
   bool table = false;
   bool measure_error = false;
@@ -65,8 +66,9 @@ class ProgressPrinter {
     std::string line = p.done
                            ? fmt::format("pass {}: {} swaps, {} refinements, {} vertices, {:.2f} s",
                                          p.pass, p.swaps, p.refinements, p.vertices, p.seconds)
-                           : fmt::format("pass {} (running): {} swaps so far, {:.2f} s", p.pass,
-                                         p.swaps, p.seconds);
+                           : fmt::format("pass {} (running): {} swaps so far, {} refinements, "
+                                         "{} vertices, {:.2f} s",
+                                         p.pass, p.swaps, p.refinements, p.vertices, p.seconds);
     if (!live_ && clock_.seconds() > kProgressDelaySeconds) {
       live_ = true;
       for (const auto& held : held_) std::cerr << held << '\n';
@@ -117,6 +119,7 @@ int run_make(const MakeArgs& args) {
       args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
+  options.max_vertices = args.max_vertices;
   // Printed before the work starts; the stats list them too.
   const std::vector<std::string> usage_warnings = ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
@@ -239,6 +242,15 @@ int run_make(const MakeArgs& args) {
     (stats_to_stdout ? std::cerr : std::cout) << text << std::flush;
   }
 
+  if (report.status == MakeDelaunayStatus::max_vertices_reached) {
+    print_error(fmt::format(
+        "stopped: the mesh grew to {} vertices, the --max-vertices bound (the input had {}), "
+        "after {} swaps and {} refinements: the refinement was not going to end soon; {} edges "
+        "are still not locally Delaunay; the output {} was written anyway",
+        report.output.vertices, report.input.vertices, report.swaps, report.refined.total(),
+        report.nld_edges_remaining, output.string()));
+    return kExitNotConverged;
+  }
   if (!report.converged()) {
     const std::string why =
         report.status == MakeDelaunayStatus::split_not_representable
@@ -338,6 +350,12 @@ Command add_make_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--max-operations", args->max_operations,
                   "Give up (exit 3) after N swaps plus splits; 0 = 1000000 + 50 x input edges")
+      ->check(non_negative_integer())
+      ->type_name("N")
+      ->capture_default_str();
+  app->add_option("--max-vertices", args->max_vertices,
+                  "Give up (exit 3) once the mesh has N vertices (no split passes it); 0 = 16 x "
+                  "input vertices + 10000")
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();

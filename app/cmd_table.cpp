@@ -28,6 +28,7 @@ struct TableArgs {
   std::string boundary_split = "interval";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
+  std::size_t max_vertices = 0;
   std::string format = "md";
   bool no_error = false;
   bool measure_error = false;
@@ -75,6 +76,7 @@ int run_table(const TableArgs& args) {
       args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
+  options.max_vertices = args.max_vertices;
   if (args.measure_error && args.no_error)
     throw UsageError("table: --measure-error and --no-error contradict each other; give one");
   print_warnings(ignored_option_warnings(
@@ -186,6 +188,10 @@ Command add_table_command(CLI::App& parent) {
       ->type_name("N")
       ->capture_default_str();
   app->add_option("--max-operations", args->max_operations, "As for make; 0 = automatic")
+      ->check(non_negative_integer())
+      ->type_name("N")
+      ->capture_default_str();
+  app->add_option("--max-vertices", args->max_vertices, "As for make; 0 = automatic")
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();

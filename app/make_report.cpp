@@ -99,6 +99,8 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   opts["max_passes"] = options.max_passes;
   opts["max_operations"] = options.max_operations;  // 0: the library's default bound
   opts["max_operations_used"] = r.max_operations;    // the bound that applied
+  opts["max_vertices"] = options.max_vertices;       // 0: the library's default bound
+  opts["max_vertices_used"] = r.max_vertices;
   j["options"] = std::move(opts);
   j["warnings"] = warnings;
   return j;

@@ -348,6 +348,8 @@ private:
                                                    double len) const;
   void split_planar(Edge e);
   void split_at(Edge e, const Vec3& x);
+  // on_pass with done = false, at most once per progress_interval.
+  [[gnu::cold, gnu::noinline]] void report_running();
   void drain();
   void drain_planar();
   // Pruning (after the refinement): removes added vertex v if that leaves
@@ -357,7 +359,7 @@ private:
   [[nodiscard]] bool flip_keeps_region(Edge e) const;
   void take_live_splits(std::vector<std::uint32_t>& live);
   void unsplit(Halfedge into, std::vector<std::uint32_t>& follow);
-  [[nodiscard]] bool out_of_operations() const { return ops_ >= max_ops_ || stuck_; }
+  [[nodiscard]] bool out_of_operations() const { return ops_ >= max_ops_ || stuck_ || grown_; }
   [[gnu::always_inline]] void prefetch_edge(std::uint32_t e) const {
     if (e >= stamp_.size()) return;  // a stale entry
     __builtin_prefetch(stamp_.data() + e);
@@ -395,7 +397,12 @@ private:
   double area_change_ = 0.0;  // of the surface-moving swaps
   std::size_t ops_ = 0;
   std::size_t max_ops_ = 0;
+  std::size_t max_vertices_ = 0;
+  std::size_t pass_swaps0_ = 0, pass_splits0_ = 0;  // counts when the pass began
+  Clock::time_point t_start_ = Clock::now();
+  Clock::time_point last_report_ = t_start_;  // of on_pass, in or after a pass
   bool stuck_ = false;  // a split point was not representable
+  bool grown_ = false;  // a split would have passed max_vertices_
   int frame_ = 0;       // exponent of the current split's unit (rel())
   double frame_scale_ = 1.0;  // 2^-frame_ when that is a double, else 0
   std::size_t max_surface_swaps_ = 0;
@@ -599,6 +606,10 @@ void Conformer::flip(Edge e, bool surface) {
 void Conformer::split_at(Edge e, const Vec3& x) {
   const Halfedge h0 = HalfedgeMesh::halfedge(e, 0), h1 = HalfedgeMesh::twin(h0);
   const Vertex a = m_.tail(h0), b = m_.tip(h0);
+  if (m_.num_vertices() >= max_vertices_) {  // the run stops: max_vertices_reached
+    grown_ = true;
+    return;
+  }
   if (!split_point_ok(m_, pos_, e, x)) {  // the run stops: split_not_representable
     stuck_ = true;
     rep_.unsplittable = {a, b};
@@ -1048,11 +1059,27 @@ bool Conformer::split(Edge e, bool may_force) {
     ++rep_.refined.feature;
     made = split_constraint(e, may_force);
   }
-  if (!made || stuck_) {  // deferred, or not representable: not counted
+  if (!made || stuck_ || grown_) {  // deferred, not representable or no room: not counted
     rep_.refined = refined;
     rep_.split_points = points;
   }
   return made;
+}
+
+void Conformer::report_running() {
+  if (!opt_.on_pass) return;
+  const auto now = Clock::now();
+  if (std::chrono::duration<double>(now - last_report_).count() < opt_.progress_interval) return;
+  last_report_ = now;
+  PassProgress p{rep_.passes,
+                 rep_.swaps - pass_swaps0_,
+                 rep_.refined.total() - pass_splits0_,
+                 m_.num_vertices(),
+                 splits_.size() + forced_.size() + surface_.size(),
+                 rep_.area_before + area_change_,
+                 std::chrono::duration<double>(now - t_start_).count()};
+  p.done = false;
+  opt_.on_pass(p);
 }
 
 void Conformer::drain() {
@@ -1064,7 +1091,9 @@ void Conformer::drain() {
     t0 = Clock::now();
     splitting = s;
   };
+  std::size_t steps = 0;
   while (!out_of_operations()) {
+    if ((++steps & 63) == 0) report_running();
     if (!planar_.empty()) {
       const Edge e(planar_.back());
       planar_.pop_back();
@@ -1314,7 +1343,7 @@ void Conformer::prune() {
 }
 
 void Conformer::run(const FaceCheck& check_face) {
-  const auto t_start = Clock::now();
+  const auto t_start = t_start_ = last_report_ = Clock::now();
   // Started first, so that it is running by the first scan (ScanHelper).
   std::optional<ScanHelper> helper;
   if (m_.num_edges() >= kScanTwoThreadsMinEdges) helper.emplace();
@@ -1322,6 +1351,8 @@ void Conformer::run(const FaceCheck& check_face) {
   rep_.conforming = true;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   rep_.max_operations = max_ops_;
+  max_vertices_ = vertex_bound(opt_, m_.num_vertices());
+  rep_.max_vertices = max_vertices_;
   max_surface_swaps_ =
       opt_.max_surface_swaps ? opt_.max_surface_swaps : 10 * m_.num_edges() + 1000;
   rep_.input = mesh_counts(m_);
@@ -1421,7 +1452,8 @@ void Conformer::run(const FaceCheck& check_face) {
     }
     ++rep_.passes;
     stats_current = false;
-    const std::size_t swaps0 = rep_.swaps, splits0 = rep_.refined.total();
+    const std::size_t swaps0 = pass_swaps0_ = rep_.swaps;
+    const std::size_t splits0 = pass_splits0_ = rep_.refined.total();
     drain();
     // Pruning once, in the pass that first empties the queues; an undone
     // removal re-queues what the regions' flips did not restore, if anything.
@@ -1436,14 +1468,14 @@ void Conformer::run(const FaceCheck& check_face) {
       drain();
     }
     if (opt_.on_pass) {
+      last_report_ = Clock::now();
       opt_.on_pass(PassProgress{rep_.passes, rep_.swaps - swaps0, rep_.refined.total() - splits0,
                                 m_.num_vertices(),
                                 splits_.size() + forced_.size() + surface_.size(),
                                 rep_.area_before + area_change_, seconds_since(t_start)});
     }
     if (out_of_operations()) {
-      rep_.status = stuck_ ? MakeDelaunayStatus::split_not_representable
-                           : MakeDelaunayStatus::max_operations_reached;
+      rep_.status = stop_status(stuck_, grown_);
       break;
     }
   }

@@ -149,15 +149,17 @@ private:
   void prepare_parts(std::uint64_t mult, const std::vector<std::uint32_t>& mixed);
   std::size_t parallel_swaps();
   // During a long pass: on_pass with done = false, at most once per
-  // progress_interval (from the calling thread only), `swaps` so far.
-  [[gnu::cold, gnu::noinline]] void report_running(std::size_t swaps) {
+  // progress_interval (from the calling thread only), the pass's `swaps` and
+  // `refinements` so far.
+  [[gnu::cold, gnu::noinline]] void report_running(std::size_t swaps,
+                                                   std::size_t refinements = 0) {
     if (!opt_.on_pass) return;
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_report_).count() < opt_.progress_interval) return;
     last_report_ = now;
     PassProgress p{rep_.passes,
                    swaps,
-                   0,
+                   refinements,
                    m_.num_vertices(),
                    queue_.size(),
                    rep_.area_before + area_change_,
@@ -260,7 +262,7 @@ private:
   // Stage distances in pops (torus-knot-1M: 16 to 40 for the first all
   // measured alike; 64 was slower).
   static constexpr std::array<std::size_t, 5> kPf{32, 24, 16, 8, 4};
-  std::size_t refine_phase();
+  std::size_t refine_phase(std::size_t swaps);
   // False, and the run stops (split_not_representable), when no double lies
   // at the split point: it rounded onto an endpoint, or is not finite.
   bool splittable(Edge e, const Vec3& point) {
@@ -270,15 +272,22 @@ private:
     rep_.unsplittable = {m_.tail(h), m_.tip(h)};
     return false;
   }
+  // False, and the run stops (max_vertices_reached), when `added` more
+  // vertices would pass the growth bound.
+  bool may_grow(std::size_t added) {
+    if (m_.num_vertices() + added <= max_vertices_) return true;
+    grown_ = true;
+    return false;
+  }
   void split_at(Edge e, const Vec3& point, std::vector<std::uint32_t>& touched) {
-    if (!splittable(e, point)) return;
+    if (!may_grow(1) || !splittable(e, point)) return;
     const Halfedge h = split_edge(m_, pos_, e, point);
     collect_around(m_.tip(h), touched);
     ++ops_;
   }
   void refine_tet(Edge e);
   Vec3 boundary_split_point(Halfedge h) const;
-  bool out_of_operations() const { return ops_ >= max_ops_ || stuck_; }
+  bool out_of_operations() const { return ops_ >= max_ops_ || stuck_ || grown_; }
 
   HalfedgeMesh& m_;
   Positions& pos_;
@@ -293,7 +302,9 @@ private:
   std::vector<std::uint32_t> refine_;
   std::size_t ops_ = 0;
   std::size_t max_ops_ = 0;
+  std::size_t max_vertices_ = 0;
   bool stuck_ = false;  // a split point was not representable
+  bool grown_ = false;  // a split would have passed max_vertices_
   double area_change_ = 0.0;  // sum of the area changes of all swaps
   Clock::time_point t_start_ = Clock::now();
   Clock::time_point last_report_ = t_start_;  // of on_pass, in or after a pass
@@ -477,7 +488,7 @@ void Runner::refine_tet(Edge e) {
     const double tpar = unfolded_crossing_parameter(m_, pos_, e);
     const Vec3 x = pos_[p] + tpar * (pos_[q] - pos_[p]);
     split_at(e, x, touched);
-    if (stuck_) return;
+    if (stuck_ || grown_) return;
     ++rep_.refined.exposed2;
   } else {
     // 3-exposed: the endpoint whose faces are all in the tet has valence 3
@@ -506,6 +517,7 @@ void Runner::refine_tet(Edge e) {
       for (int i = 0; i < 3; ++i) points[i] = pos_[w] + (s / norms[i]) * dirs[i];
     }
     // All three or none, so that a stop leaves no half-done repair.
+    if (!may_grow(3)) return;
     for (int i = 0; i < 3; ++i)
       if (!splittable(edges[i], points[i])) return;
     for (int i = 0; i < 3; ++i) split_at(edges[i], points[i], touched);
@@ -556,10 +568,13 @@ Vec3 Runner::boundary_split_point(Halfedge h) const {
   return a + t * (b - a);
 }
 
-std::size_t Runner::refine_phase() {
-  std::size_t count = 0;
+std::size_t Runner::refine_phase(std::size_t swaps) {
+  std::size_t count = 0, steps = 0;
   std::vector<std::uint32_t> touched;
   while (!refine_.empty() && !out_of_operations()) {
+    // A repair's split cascade can run for minutes (issue 25). Reports here
+    // count a refinement at least, which tells them from the swap phase's.
+    if ((++steps & 15) == 0 && count > 0) report_running(swaps, count);
     const Edge e(refine_.back());
     refine_.pop_back();
     if (!needs_work(e)) continue;
@@ -572,12 +587,13 @@ std::size_t Runner::refine_phase() {
         Halfedge h = HalfedgeMesh::halfedge(e, 0);
         if (m_.is_boundary(h)) h = HalfedgeMesh::twin(h);
         split_at(e, boundary_split_point(h), touched);
-        if (stuck_) return count;
+        if (stuck_ || grown_) return count;
         ++rep_.refined.boundary;
         break;
       }
       case Blocked::unswappable:
         refine_tet(e);
+        if (stuck_ || grown_) return count;  // not made
         ++count;
         continue;
     }
@@ -592,6 +608,8 @@ void Runner::run(const detail::FaceCheck& check_face) {
   const auto t_start = t_start_;
   max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
   rep_.max_operations = max_ops_;
+  max_vertices_ = detail::vertex_bound(opt_, m_.num_vertices());
+  rep_.max_vertices = max_vertices_;
   // With the room from_triangles leaves for refinement (a quarter more
   // vertices, three edges each): growing the stamps on the first split
   // copied them into fresh pages (`seconds.refine` of horse.ply's 13 new
@@ -651,7 +669,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
     rep_.swaps += swaps;
     rep_.seconds_swap += seconds_since(t0);
     t0 = Clock::now();
-    const std::size_t refinements = refine_phase();
+    const std::size_t refinements = refine_phase(swaps);
     rep_.seconds_refine += seconds_since(t0);
     if (opt_.on_pass) {
       last_report_ = Clock::now();
@@ -659,8 +677,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
                                 rep_.area_before + area_change_, seconds_since(t_start)});
     }
     if (out_of_operations()) {
-      rep_.status = stuck_ ? MakeDelaunayStatus::split_not_representable
-                           : MakeDelaunayStatus::max_operations_reached;
+      rep_.status = detail::stop_status(stuck_, grown_);
       break;
     }
   }
@@ -770,6 +787,7 @@ const char* to_string(MakeDelaunayStatus status) {
     case MakeDelaunayStatus::converged: return "converged";
     case MakeDelaunayStatus::max_passes_reached: return "max_passes_reached";
     case MakeDelaunayStatus::max_operations_reached: return "max_operations_reached";
+    case MakeDelaunayStatus::max_vertices_reached: return "max_vertices_reached";
     case MakeDelaunayStatus::split_not_representable: return "split_not_representable";
   }
   return "unknown";

@@ -12,7 +12,8 @@ delmesh_add_test(cli_tests
   cli_voronoi_test.cpp
   cli_surface_report_test.cpp
   cli_preserve_test.cpp
-  cli_robustness_test.cpp)
+  cli_robustness_test.cpp
+  cli_termination_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE DELMESH_EXE="$<TARGET_FILE:delmesh_app>")
 add_dependencies(cli_tests delmesh_app)

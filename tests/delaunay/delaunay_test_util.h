@@ -252,18 +252,21 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
   EXPECT_EQ(swaps, r.swaps);
   EXPECT_EQ(refinements, k.total());
   // A report inside a pass belongs to the pass under way and counts no more
-  // swaps than it ends with, nor fewer than an earlier report of it.
-  std::size_t last_swaps = 0;
+  // swaps and refinements than it ends with, nor fewer than an earlier
+  // report of it.
+  std::size_t last_swaps = 0, last_refinements = 0;
   int last_pass = 0;
   for (const auto& [p, done_before] : run.running) {
     EXPECT_EQ(p.pass, static_cast<int>(done_before + 1));
-    if (p.pass != last_pass) last_swaps = 0;
+    if (p.pass != last_pass) last_swaps = last_refinements = 0;
     EXPECT_GE(p.swaps, last_swaps) << "pass " << p.pass;
+    EXPECT_GE(p.refinements, last_refinements) << "pass " << p.pass;
     if (done_before < run.passes.size()) {
       EXPECT_LE(p.swaps, run.passes[done_before].swaps);
+      EXPECT_LE(p.refinements, run.passes[done_before].refinements);
     }
-    EXPECT_EQ(p.refinements, 0u);
     last_swaps = p.swaps;
+    last_refinements = p.refinements;
     last_pass = p.pass;
   }
   if (!run.passes.empty()) {

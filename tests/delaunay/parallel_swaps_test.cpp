@@ -93,8 +93,9 @@ TEST(ParallelSwaps, TheOutputIsTheSameOnEveryRun) {
 
 // Progress inside a long pass (progress_interval 0: at every chance), on
 // the calling thread, consistent with the pass's end report (run_checked).
-// On one thread a report comes every 65 536 swaps; on two, after the parts
-// the calling thread runs.
+// On one thread the swap phase reports every 65 536 swaps (the refinement
+// phase every 16 steps, with its refinements); on two, after the parts the
+// calling thread runs.
 TEST(ParallelSwaps, ReportsProgressInsideThePass) {
   const IndexedMesh in = input({Family::planar_random, 70'000, 1});
   for (const bool parallel : {false, true}) {
@@ -104,7 +105,10 @@ TEST(ParallelSwaps, ReportsProgressInsideThePass) {
     ASSERT_TRUE(run.report.converged());
     ASSERT_FALSE(run.passes.empty());
     if (!parallel) {
-      EXPECT_EQ(run.running.size(), run.passes[0].swaps >> 16) << "one per 65 536 swaps";
+      // The refinement phase's reports count refinements; the swap phase's none.
+      std::size_t in_swaps = 0;
+      for (const auto& [p, done_before] : run.running) in_swaps += p.refinements == 0;
+      EXPECT_EQ(in_swaps, run.passes[0].swaps >> 16) << "one per 65 536 swaps";
     }
     // Without on_pass nothing is reported, and the mesh is the same.
     PlainRun plain = run_plain(in, {.parallel_swaps = parallel, .progress_interval = 0.0});

@@ -67,8 +67,8 @@ struct PassProgress {
   double area = 0.0;
   double seconds = 0.0;         ///< wall time since the run started
   /// false for a report from inside a pass that runs long (at most one per
-  /// MakeDelaunayOptions::progress_interval; `swaps` so far, `refinements`
-  /// 0, `remaining` and `area` as of the caller's thread's last step), true
+  /// MakeDelaunayOptions::progress_interval; `swaps` and `refinements` so
+  /// far, `remaining` and `area` as of the caller's thread's last step), true
   /// for the report at the end of the pass.
   bool done = true;
 };
@@ -114,6 +114,14 @@ struct MakeDelaunayOptions {
   /// 0 (default) means 1'000'000 + 50 * (input edges). A 3- or 4-exposed
   /// repair (three splits) may overshoot the bound by two.
   std::size_t max_operations = 0;
+  /// Growth bound: no split is made once the mesh has this many vertices
+  /// (isolated ones included), and the run ends with
+  /// MakeDelaunayStatus::max_vertices_reached. 0 (default) means
+  /// 16 * (input vertices) + 10'000: four times the most any corpus mesh or
+  /// generated family needs (docs/design.md, "Growth bound"). A split that
+  /// would pass it is not made, so the output never has more vertices than
+  /// this (or than the input, if that has more).
+  std::size_t max_vertices = 0;
   /// Swap mode: the first pass's swaps on two threads where the input has at
   /// least 100 000 edges and its first scan finds at least 16 384 NLD edges.
   /// The vertices are cut by index into 8 parts; each part has a queue,
@@ -130,8 +138,9 @@ struct MakeDelaunayOptions {
   /// display); may be empty.
   std::function<void(const PassProgress&)> on_pass = nullptr;
   /// Seconds between two reports inside a long pass (PassProgress::done
-  /// false); they are looked for every 65 536 swaps and after each part of
-  /// the first pass's threads. Default 1.
+  /// false); they are looked for every 65 536 swaps, after each part of
+  /// the first pass's threads, and every 16 splits (every 64 steps of the
+  /// geometry-preserving runner). Default 1.
   double progress_interval = 1.0;
 };
 
@@ -140,6 +149,10 @@ enum class MakeDelaunayStatus {
   converged,           ///< every edge is locally Delaunay (full exact scan)
   max_passes_reached,  ///< stopped after max_passes passes
   max_operations_reached,  ///< stopped after max_operations swaps and splits
+  /// Stopped because the mesh reached MakeDelaunayOptions::max_vertices
+  /// vertices (MakeDelaunayReport::max_vertices): the refinement was adding
+  /// vertices without end or far beyond any expected need.
+  max_vertices_reached,
   /// Stopped at an NLD edge too short for double precision to place its
   /// split point: the point rounds onto an endpoint, is not finite, or (with
   /// the geometry-preserving rules) lands more than 1/1024 of the edge's
@@ -193,6 +206,9 @@ struct MakeDelaunayReport {
   /// The bound on swaps plus splits that applied: options.max_operations, or
   /// its default for this mesh.
   std::size_t max_operations = 0;
+  /// The growth bound that applied: options.max_vertices, or its default for
+  /// this mesh.
+  std::size_t max_vertices = 0;
   RefinementCounts refined;
   /// True when the run used the geometry-preserving refinement: with
   /// preserve_geometry, or with a feature threshold (then `surface_swaps`
@@ -263,7 +279,7 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
 MeshCounts mesh_counts(const HalfedgeMesh& mesh);
 
 /// Name of a status, stable for JSON: "converged", "max_passes_reached",
-/// "max_operations_reached", "split_not_representable".
+/// "max_operations_reached", "max_vertices_reached", "split_not_representable".
 const char* to_string(MakeDelaunayStatus status);
 
 }  // namespace delmesh

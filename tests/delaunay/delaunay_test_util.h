@@ -73,6 +73,14 @@ inline std::size_t unreferenced_vertices(const IndexedMesh& in) {
   return static_cast<std::size_t>(std::count(used.begin(), used.end(), false));
 }
 
+/// Moves every z by a normal deviate of `sigma` (seeded): a planar mesh
+/// becomes nearly flat, no four of its points coplanar.
+inline void jitter_z(IndexedMesh& m, double sigma, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, sigma);
+  for (Vec3& p : m.positions) p.z() += normal(rng);
+}
+
 // --- a checked run ----------------------------------------------------------------------
 
 struct CheckedRun {

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <random>
 
 #include "delaunay_test_util.h"
 #include "delmesh/generate/generate.h"
@@ -21,10 +20,7 @@ using test::run_checked;
 // every face is its own region and every edge a crease.
 IndexedMesh jittered_planar(std::uint64_t seed, int points, double sigma) {
   IndexedMesh m = generate(Family::planar_random, {.seed = seed, .resolution = points});
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal(0.0, sigma);
-  if (sigma > 0)
-    for (Vec3& p : m.positions) p.z() += normal(rng);
+  if (sigma > 0) test::jitter_z(m, sigma, seed);
   return m;
 }
 

@@ -386,7 +386,8 @@ Command add_make_command(CLI::App& parent) {
       "or the output "
       "could not be written; 2 bad input or usage, nothing written (unreadable or malformed "
       "input, non-manifold mesh, unknown extension, output == input, missing output folder); 3 "
-      "the output is not a Delaunay mesh: not converged within the limits, an edge too short "
+      "the output is not a Delaunay mesh: not converged within the limits (--max-passes, "
+      "--max-operations, --max-vertices), an edge too short "
       "for double precision to place its split point (status split_not_representable), or "
       "(.stl output) rounding to float broke it or merged vertices; the output and statistics are "
       "still written.");

@@ -42,6 +42,7 @@ struct MakeArgs {
   std::string boundary_split = "interval";
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
+  std::size_t max_vertices = 0;
   bool quiet = false;
   bool table = false;
   bool measure_error = false;
@@ -67,8 +68,9 @@ class ProgressPrinter {
     std::string line = p.done
                            ? fmt::format("pass {}: {} swaps, {} refinements, {} vertices, {:.2f} s",
                                          p.pass, p.swaps, p.refinements, p.vertices, p.seconds)
-                           : fmt::format("pass {} (running): {} swaps so far, {:.2f} s", p.pass,
-                                         p.swaps, p.seconds);
+                           : fmt::format("pass {} (running): {} swaps so far, {} refinements, "
+                                         "{} vertices, {:.2f} s",
+                                         p.pass, p.swaps, p.refinements, p.vertices, p.seconds);
     if (!live_ && clock_.seconds() > kProgressDelaySeconds) {
       live_ = true;
       for (const auto& held : held_) std::cerr << held << '\n';
@@ -117,6 +119,7 @@ int run_make(const MakeArgs& args) {
       args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
+  options.max_vertices = args.max_vertices;
   // Printed before the work starts; the stats list them too.
   const std::vector<std::string> usage_warnings = ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
@@ -259,6 +262,15 @@ int run_make(const MakeArgs& args) {
     (stats_to_stdout || is_stdout(output.string()) ? std::cerr : std::cout) << text << std::flush;
   }
 
+  if (report.status == MakeDelaunayStatus::max_vertices_reached) {
+    print_error(fmt::format(
+        "stopped: the mesh grew to {} vertices, the --max-vertices bound (the input had {}), "
+        "after {} swaps and {} refinements: the refinement was not going to end soon; {} edges "
+        "are still not locally Delaunay; the output {} was written anyway",
+        report.output.vertices, report.input.vertices, report.swaps, report.refined.total(),
+        report.nld_edges_remaining, output.string()));
+    return kExitNotConverged;
+  }
   if (!report.converged()) {
     const std::string why =
         report.status == MakeDelaunayStatus::split_not_representable
@@ -367,6 +379,12 @@ Command add_make_command(CLI::App& parent) {
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
+  app->add_option("--max-vertices", args->max_vertices,
+                  "Give up (exit 3) once the mesh has N vertices (no split passes it); 0 = 16 x "
+                  "input vertices + 10000")
+      ->check(non_negative_integer())
+      ->type_name("N")
+      ->capture_default_str();
   add_force_flag(*app, args->force);
   add_mesh_format_option(*app, args->mesh_format);
   app->add_flag("-q,--quiet", args->quiet,
@@ -399,7 +417,8 @@ Command add_make_command(CLI::App& parent) {
       "malformed input, non-manifold mesh, unknown extension, output == input, missing output "
       "folder, a directory, dangling link or link loop as output, a write-protected output "
       "without --force); 3 "
-      "the output is not a Delaunay mesh: not converged within the limits, an edge too short "
+      "the output is not a Delaunay mesh: not converged within the limits (--max-passes, "
+      "--max-operations, --max-vertices), an edge too short "
       "for double precision to place its split point (status split_not_representable), or "
       "(.stl output) rounding to float broke it or merged vertices; the output and statistics are "
       "still written.");

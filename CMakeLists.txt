@@ -20,7 +20,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(TBB REQUIRED)
-find_package(CGAL REQUIRED)  # header-only; used by src/stats/distance.cpp alone
+find_package(CGAL REQUIRED)  # header-only; used by src/stats/ and src/delaunay/swap_displacement.cpp
 find_path(GMP_INCLUDE_DIR gmpxx.h REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)
 find_library(GMPXX_LIBRARY gmpxx REQUIRED)

@@ -43,6 +43,7 @@ struct MakeArgs {
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
   std::size_t max_vertices = 0;
+  double tolerance = 0.0;
   bool quiet = false;
   bool table = false;
   bool measure_error = false;
@@ -120,6 +121,8 @@ int run_make(const MakeArgs& args) {
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
   options.max_vertices = args.max_vertices;
+  check_tolerance(args.tolerance, args.preserve_geometry);
+  options.tolerance = args.tolerance;
   // Printed before the work starts; the stats list them too.
   const std::vector<std::string> usage_warnings = ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
@@ -289,6 +292,13 @@ int run_make(const MakeArgs& args) {
                      report.refined.total(), report.input.vertices, report.output.vertices,
                      output.string(), clock.seconds())
               << std::flush;
+    if (options.tolerance > 0) {
+      std::cerr << fmt::format(
+                       "delmesh: {} of the swaps moved the surface, by at most {:.3g} of the "
+                       "bounding-box diagonal (--tolerance {:g})\n",
+                       report.surface_swaps, report.surface_error_bound, options.tolerance)
+                << std::flush;
+    }
   }
   return kExitOk;
 }
@@ -352,6 +362,13 @@ Command add_make_command(CLI::App& parent) {
                   "Give up (exit 3) after N swaps plus splits; 0 = 1000000 + 50 x input edges")
       ->check(non_negative_integer())
       ->type_name("N")
+      ->capture_default_str();
+  app->add_option("--tolerance", args->tolerance,
+                  "With --preserve-geometry: let the surface move by at most D (a fraction of "
+                  "the bounding-box diagonal): an NLD crease is swapped where a bound on the "
+                  "output's Hausdorff distance to the input stays within D, split otherwise; "
+                  "0 (default) keeps the surface exactly. For noisy, nearly flat regions")
+      ->type_name("D")
       ->capture_default_str();
   app->add_option("--max-vertices", args->max_vertices,
                   "Give up (exit 3) once the mesh has N vertices (no split passes it); 0 = 16 x "

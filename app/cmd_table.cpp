@@ -29,6 +29,7 @@ struct TableArgs {
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
   std::size_t max_vertices = 0;
+  double tolerance = 0.0;
   std::string format = "md";
   bool no_error = false;
   bool measure_error = false;
@@ -77,6 +78,8 @@ int run_table(const TableArgs& args) {
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
   options.max_vertices = args.max_vertices;
+  check_tolerance(args.tolerance, args.preserve_geometry);
+  options.tolerance = args.tolerance;
   if (args.measure_error && args.no_error)
     throw UsageError("table: --measure-error and --no-error contradict each other; give one");
   print_warnings(ignored_option_warnings(
@@ -191,6 +194,8 @@ Command add_table_command(CLI::App& parent) {
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
+  app->add_option("--tolerance", args->tolerance, "As for make (with --preserve-geometry)")
+      ->type_name("D");
   app->add_option("--max-vertices", args->max_vertices, "As for make; 0 = automatic")
       ->check(non_negative_integer())
       ->type_name("N")

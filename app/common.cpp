@@ -126,6 +126,15 @@ void write_text(const std::string& target, const std::string& text) {
   write_file_atomically(fs::path(target), text);
 }
 
+void check_tolerance(double tolerance, bool preserve_geometry) {
+  if (!(tolerance >= 0) || !std::isfinite(tolerance))
+    throw UsageError(fmt::format("--tolerance: expected a finite number >= 0, got {}", tolerance));
+  if (tolerance > 0 && !preserve_geometry)
+    throw UsageError(
+        "--tolerance needs --preserve-geometry (it lets that mode move the surface by at most "
+        "D; without it every swap moves the surface as it must)");
+}
+
 void check_feature_threshold(double threshold, bool preserve_geometry) {
   if (std::isnan(threshold)) throw UsageError("--feature-threshold: expected a number, got nan");
   if (preserve_geometry) {

@@ -79,6 +79,10 @@ LoadedMesh load_mesh(const std::filesystem::path& path);
 /// Writes `text` to stdout if `target` is "-", else atomically to the file.
 void write_text(const std::string& target, const std::string& text);
 
+/// --tolerance D: a finite number >= 0, and only with --preserve-geometry
+/// (which it relaxes). \throws UsageError otherwise.
+void check_tolerance(double tolerance, bool preserve_geometry);
+
 /// --feature-threshold T: any number (T > 1: never move the surface), not NaN,
 /// and not with --preserve-geometry, which never moves the surface anyway.
 /// \throws UsageError otherwise.

@@ -74,6 +74,7 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
                          {"crossing", sp.crossing},     {"total", sp.total()}};
     j["surface_swaps"] = r.surface_swaps;
     j["surface_swaps_exhausted"] = r.surface_swaps_exhausted;
+    if (options.tolerance > 0) j["surface_error_bound"] = r.surface_error_bound;
   }
   j["nld_edges"] = {{"before", r.nld_edges_before}, {"after", r.nld_edges_remaining}};
   if (r.status == MakeDelaunayStatus::split_not_representable)
@@ -94,6 +95,7 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   opts["preserve_geometry"] = options.preserve_geometry;
   opts["split_rule"] = split_rule_name(options.split_rule);
   opts["prune"] = options.prune;
+  opts["tolerance"] = options.tolerance;
   opts["boundary_split"] =
       options.boundary_split == BoundarySplit::bisector ? "bisector" : "interval";
   opts["max_passes"] = options.max_passes;

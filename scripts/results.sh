@@ -3,7 +3,8 @@
 # (Table 1's columns plus the Metro-style error) next to the paper's rows, then
 # (scripts/results_extra.py) the geometry-preserving mode against the reference
 # implementations, the feature-threshold trade-off (and docs/feature_tradeoff.svg)
-# and the boundary split point. A few minutes on 2 cores; runs one job at a time.
+# and the boundary split point, and (scripts/tolerance_table.py) vertices against
+# make --tolerance. A few minutes on 2 cores; runs one job at a time.
 #   scripts/results.sh [BUILD_DIR]     (default: build, as made by scripts/setup.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,5 +23,6 @@ files=$(cd "$meshes" && ls *.obj *.off *.ply coarse/*.off | grep -v '^cow.obj$')
 python3 scripts/results_extra.py run "$build/app/delmesh" "$meshes" "$tmp" > "$tmp/extra.json"
 python3 scripts/results_extra.py svg "$tmp/extra.json" docs/feature_tradeoff.svg
 python3 scripts/results.py "$tmp/table.json" "$(git rev-parse --short HEAD)" "$tmp/extra.json" > "$tmp/results.md"
+python3 scripts/tolerance_table.py "$build/app/delmesh" "$meshes" "$(git rev-parse --short HEAD)" >> "$tmp/results.md"
 mv "$tmp/results.md" docs/results.md
 echo "wrote docs/results.md and docs/feature_tradeoff.svg"

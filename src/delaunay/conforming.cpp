@@ -9,7 +9,9 @@
 // With a feature threshold the same machinery runs, but an edge between two
 // regions whose normals agree to the threshold may also be swapped (moving
 // the surface), up to a budget; after it only planar flips remain, so the run
-// terminates for every threshold.
+// terminates for every threshold. With a tolerance (preserve_geometry) the
+// same holds for swaps whose accumulated bound on how far the surface moved
+// stays within it.
 
 #include "conforming.h"
 #include "core/huge_arena.h"
@@ -18,6 +20,7 @@
 #include "geometry/power_scale.h"
 #include "scan.h"
 #include "split_point.h"
+#include "swap_displacement.h"
 
 #include <algorithm>
 #include <array>
@@ -184,6 +187,18 @@ int lens_intervals(double len, const SideGeom& s0, const SideGeom& s1, Intervals
   return n;
 }
 
+// The bounding-box diagonal of the vertices that faces use (what `delmesh
+// distance` measures percentages against).
+double used_bbox_diagonal(const HalfedgeMesh& m, const Positions& pos) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::uint32_t v = 0; v < m.num_vertices(); ++v) {
+    if (m.is_isolated(Vertex(v))) continue;
+    lo = lo.cwiseMin(pos[Vertex(v)]);
+    hi = hi.cwiseMax(pos[Vertex(v)]);
+  }
+  return (hi - lo).stableNorm();
+}
+
 bool inside(const Interval& i, double x) { return x >= i.lo && x <= i.hi; }
 
 int score_at(const Intervals& iv, int n, double x) {
@@ -280,10 +295,22 @@ private:
     return !is_locally_delaunay(m_, pos_, e);
   }
   std::uint32_t label(Halfedge h) { return resolve(m_.face(h).idx()); }
-  [[nodiscard]] bool surface_swaps_allowed() const {
-    return !opt_.preserve_geometry && opt_.feature_threshold <= 1.0 &&
-           rep_.surface_swaps < max_surface_swaps_;
+  // Swaps that move the surface: by a feature threshold, or within a tolerance.
+  [[nodiscard]] bool surface_swap_mode() const {
+    return tolerance_ > 0 || (!opt_.preserve_geometry && opt_.feature_threshold <= 1.0);
   }
+  [[nodiscard]] bool surface_swaps_allowed() const {
+    return surface_swap_mode() && rep_.surface_swaps < max_surface_swaps_;
+  }
+  // The bound on how far a label's faces lie from the input surface (both
+  // ways, Hausdorff): 0 for input regions and their parts; a surface swap's
+  // two new labels get its sides' larger bound plus what the swap moves.
+  [[nodiscard]] double label_error(std::uint32_t l) const {
+    return l < label_error_.size() ? label_error_[l] : 0.0;
+  }
+  // label_error of e's faces after swapping it, rounded up; infinity where
+  // that certainly passes the tolerance.
+  [[nodiscard]] double error_after_swap(Edge e) const;
   // Flipping e keeps the surface: both faces in one region, or e is the
   // straight-angle edge of a collinear face (its apex lies on e).
   [[nodiscard]] bool planar_flip(Edge e);
@@ -406,6 +433,10 @@ private:
   int frame_ = 0;       // exponent of the current split's unit (rel())
   double frame_scale_ = 1.0;  // 2^-frame_ when that is a double, else 0
   std::size_t max_surface_swaps_ = 0;
+  // With a tolerance: in absolute units (0: none), and label_error's values.
+  double tolerance_ = 0.0;
+  double diagonal_ = 0.0;  // of the input's bounding box (vertices in use)
+  std::vector<double> label_error_;
   std::vector<std::uint32_t> around_;
   std::vector<std::uint32_t> prune_edges_, prune_live_;
   bool prune_wanted_ = false;
@@ -496,9 +527,25 @@ bool Conformer::planar_flip(Edge e) {
 
 bool Conformer::surface_flip(Edge e) const {
   if (!surface_swaps_allowed()) return false;
+  if (tolerance_ > 0) return error_after_swap(e) <= tolerance_;
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
   const double dot = face_normal(m_, pos_, m_.face(h)).dot(face_normal(m_, pos_, m_.face(t)));
   return dot >= opt_.feature_threshold;
+}
+
+double Conformer::error_after_swap(Edge e) const {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  const double before =
+      std::max(label_error(label_[m_.face(h).idx()]), label_error(label_[m_.face(t).idx()]));
+  const Vec3 &a = pos_[m_.tail(h)], &b = pos_[m_.tip(h)];
+  const Vec3 &c = pos_[m_.tip(m_.next(h))], &d = pos_[m_.tip(m_.next(t))];
+  // Most creases of a curved surface bend far more than the tolerance: the
+  // rounded filter says so without the exact kernel (ten times the run's
+  // time on horse.ply without it).
+  if (before + detail::swap_displacement_lower_bound(a, b, c, d) > tolerance_)
+    return std::numeric_limits<double>::infinity();
+  const double moved = detail::swap_displacement_bound(a, b, c, d);
+  return std::nextafter(before + moved, std::numeric_limits<double>::infinity());
 }
 
 // Regions: the faces joined by edges whose four vertices are exactly coplanar
@@ -584,6 +631,7 @@ void Conformer::flip(Edge e, bool surface) {
     record_input_edges(m_.tip(m_.next(g)));
   }
   const double area_old = surface ? face_area(m_, pos_, Face(f0)) + face_area(m_, pos_, Face(f1)) : 0;
+  const double error = surface && tolerance_ > 0 ? error_after_swap(e) : 0.0;
   mark_lost_edge(m_.tail(h));
   mark_lost_edge(m_.tip(h));
   m_.flip(e);
@@ -596,6 +644,10 @@ void Conformer::flip(Edge e, bool surface) {
     ++rep_.surface_swaps;
     label_[f0] = next_label_++;
     label_[f1] = next_label_++;
+    if (tolerance_ > 0) {
+      label_error_.resize(next_label_, 0.0);
+      label_error_[label_[f0]] = label_error_[label_[f1]] = error;
+    }
   } else {
     const std::uint32_t l = label_[f0] != kWild ? label_[f0] : label_[f1];
     label_[f0] = label_[f1] = l;
@@ -1355,6 +1407,11 @@ void Conformer::run(const FaceCheck& check_face) {
   rep_.max_vertices = max_vertices_;
   max_surface_swaps_ =
       opt_.max_surface_swaps ? opt_.max_surface_swaps : 10 * m_.num_edges() + 1000;
+  if (opt_.preserve_geometry && opt_.tolerance > 0) {
+    // Rounded down, so that a bound that passes the test is within D.
+    diagonal_ = used_bbox_diagonal(m_, pos_);
+    tolerance_ = opt_.tolerance * diagonal_ * (1 - 0x1.0p-40);
+  }
   rep_.input = mesh_counts(m_);
   // Room for a typical refinement (a fifth more vertices) without regrowth.
   const std::size_t nv = m_.num_vertices(), ne = m_.num_edges(), nf = m_.num_faces();
@@ -1479,8 +1536,11 @@ void Conformer::run(const FaceCheck& check_face) {
       break;
     }
   }
-  rep_.surface_swaps_exhausted = !opt_.preserve_geometry && opt_.feature_threshold <= 1.0 &&
-                                 rep_.surface_swaps >= max_surface_swaps_;
+  rep_.surface_swaps_exhausted = surface_swap_mode() && rep_.surface_swaps >= max_surface_swaps_;
+  if (tolerance_ > 0 && !label_error_.empty())
+    rep_.surface_error_bound =
+        std::nextafter(*std::max_element(label_error_.begin(), label_error_.end()) / diagonal_,
+                       std::numeric_limits<double>::infinity());
   rep_.seconds_swap = t_flip_;
   rep_.seconds_refine = t_split_;
 

@@ -799,6 +799,10 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   const bool conforming = options.preserve_geometry ||
                           options.feature_threshold != -std::numeric_limits<double>::infinity();
   check_positions(mesh, positions);
+  if (!(options.tolerance >= 0) || !std::isfinite(options.tolerance))
+    throw InputError(fmt::format("tolerance {} is not a finite number >= 0", options.tolerance));
+  if (options.tolerance > 0 && !options.preserve_geometry)
+    throw InputError("a tolerance applies only with preserve_geometry");
   // A face the scan certified proper cannot be refused: only degenerate
   // faces are (collinear ones in some cases; on the corpus most faces the
   // scan hands over are obtuse, not degenerate).

@@ -13,6 +13,7 @@ delmesh_add_test(cli_tests
   cli_surface_report_test.cpp
   cli_preserve_test.cpp
   cli_robustness_test.cpp
+  cli_tolerance_test.cpp
   cli_termination_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE DELMESH_EXE="$<TARGET_FILE:delmesh_app>")

@@ -20,17 +20,11 @@
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
 #include "delmesh/io/mesh_io.h"
 #include "support/fixtures.h"
+#include "support/sanitized.h"
 
 // Under AddressSanitizer (CI, Debug) make_delaunay and the reader are some 20
 // times slower: the whole corpus takes about 20 s there, igea.ply alone 7 s.
 // Meshes above 100'000 faces (igea.ply) are then skipped, with a message.
-#if defined(__SANITIZE_ADDRESS__)
-#define DELMESH_TEST_SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define DELMESH_TEST_SANITIZED 1
-#endif
-#endif
 
 namespace delmesh {
 namespace {

@@ -99,7 +99,18 @@ struct MakeDelaunayOptions {
   /// every edge locally Delaunay (exact tests; docs/design.md, "Pruning").
   /// Default true.
   bool prune = true;
-  /// With a feature threshold: the number of swaps that move the surface
+  /// With preserve_geometry: how far the surface may move, as a fraction of
+  /// the bounding-box diagonal of the vertices in use (as `delmesh distance`
+  /// reports it). An NLD edge between two regions is then swapped instead of
+  /// split where a bound on the Hausdorff distance of the new surface to the
+  /// input, accumulated over the swaps before it and rounded up (exact
+  /// point-triangle distances, docs/design.md "Tolerance"), stays at or below
+  /// this; every other one is split. So the output's Hausdorff distance to
+  /// the input is at most `tolerance` times the diagonal. Up to
+  /// max_surface_swaps such swaps, so it terminates for every value. 0
+  /// (default): the surface does not move. Must be finite and >= 0.
+  double tolerance = 0.0;
+  /// With a feature threshold or a tolerance: the number of swaps that move the surface
   /// (non-planar swaps) after which no more are allowed and the run finishes
   /// as in preserve_geometry, so that it terminates for every threshold.
   /// 0 (default) means 10 * (input edges) + 1000.
@@ -216,9 +227,13 @@ struct MakeDelaunayReport {
   bool conforming = false;
   SplitPointCounts split_points;  ///< of the geometry-preserving refinement
   std::size_t surface_swaps = 0;  ///< swaps whose four vertices were not coplanar
-  /// With a feature threshold: max_surface_swaps was reached and the rest of
-  /// the run preserved the geometry.
+  /// With a feature threshold or a tolerance: max_surface_swaps was reached
+  /// and the rest of the run preserved the geometry.
   bool surface_swaps_exhausted = false;
+  /// With a tolerance: the bound on the output's Hausdorff distance to the
+  /// input that the run accumulated, as a fraction of the bounding-box
+  /// diagonal (at most options.tolerance; 0 when nothing moved).
+  double surface_error_bound = 0.0;
   /// Output minus input vertices: those the splits made, less
   /// `vertices_removed`.
   std::size_t vertices_added = 0;
@@ -267,7 +282,8 @@ struct MakeDelaunayReport {
 ///      faces an edge that cannot be swapped (a boundary edge in
 ///      BoundaryMode::split, or an edge whose opposing edge exists; with
 ///      preserve_geometry or a feature_threshold also an edge whose other
-///      face is collinear too).
+///      face is collinear too); or if `options.tolerance` is negative, not
+///      finite, or positive without preserve_geometry.
 /// Coordinates outside [2^-65, 2^64) in magnitude are scaled by a power of
 /// two for the run and back after it (exact; docs/design.md, "Scale"), so
 /// meshes near 1e200 or 1e-200 give the same result as at unit size.

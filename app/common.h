@@ -114,6 +114,10 @@ void write_text(const std::string& target, const std::string& text, bool force);
 /// not", so that the failure does not read as "nothing was written".
 void write_after(const std::string& note, const std::function<void()>& write);
 
+/// --tolerance D: a finite number >= 0, and only with --preserve-geometry
+/// (which it relaxes). \throws UsageError otherwise.
+void check_tolerance(double tolerance, bool preserve_geometry);
+
 /// --feature-threshold T: any number (T > 1: never move the surface), not NaN,
 /// and not with --preserve-geometry, which never moves the surface anyway.
 /// \throws UsageError otherwise.

@@ -754,6 +754,10 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   // first (the predicates need finite coordinates), then each face the first
   // scan does not certify proper (a certified face has no zero angle).
   validate_positions(mesh, positions);
+  if (!(options.tolerance >= 0) || !std::isfinite(options.tolerance))
+    throw InputError(fmt::format("tolerance {} is not a finite number >= 0", options.tolerance));
+  if (options.tolerance > 0 && !options.preserve_geometry)
+    throw InputError("a tolerance applies only with preserve_geometry");
   const detail::FaceCheck faces = [&](Face f, bool surely_proper) {
     if (!surely_proper) validate_face(mesh, positions, f);
   };

@@ -1,6 +1,8 @@
 // delmesh make: read -> HalfedgeMesh::from_triangles -> make_delaunay -> write,
 // with progress, a summary, optional JSON statistics and a Table 1 row.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -275,12 +277,25 @@ int run_make(const MakeArgs& args) {
     return kExitNotConverged;
   }
   if (!report.converged()) {
-    const std::string why =
-        report.status == MakeDelaunayStatus::split_not_representable
-            ? fmt::format("; the edge between vertices {} and {} (counting from 0) is too short "
-                          "for double precision to place its split point",
-                          report.unsplittable[0].idx(), report.unsplittable[1].idx())
-            : std::string();
+    std::string why;
+    if (report.status == MakeDelaunayStatus::split_not_representable) {
+      // Say how long the edge is and how far the coordinates reach: on a mesh
+      // that spans 1 to 1e308 the edge is not short, the range is too wide.
+      const auto& pos = loaded.positions.raw();
+      const Vec3& a = pos[report.unsplittable[0].idx()];
+      const Vec3& b = pos[report.unsplittable[1].idx()];
+      double largest = 0.0;
+      for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+      const double length = (b - a).stableNorm();
+      why = fmt::format(
+          "; the edge between vertices {} and {} (counting from 0; {} long, the largest "
+          "coordinate {:.3g}) cannot be split in double precision: its split point would "
+          "coincide with a vertex or make a zero-area face (an edge a few ulps long, or "
+          "coordinates of too many orders of magnitude for one mesh)",
+          report.unsplittable[0].idx(), report.unsplittable[1].idx(),
+          std::isfinite(length) ? fmt::format("{:.3g}", length) : "beyond the double range",
+          largest);
+    }
     print_error(fmt::format(
         "not converged ({} after {} pass{}, {} swaps, {} refinements): {} edges are still not "
         "locally Delaunay{}; the output {} was written anyway",

@@ -35,7 +35,7 @@ TEST_F(cli_termination, WildScaleTetrahedronStopsAtTheGrowthBoundWithAMessage) {
   // Far from the operation guard that stopped it before (10^6 operations).
   EXPECT_LT(j["swaps"].get<std::size_t>() + j["refined"]["total"].get<std::size_t>(), 100'000u);
   ASSERT_TRUE(fs::exists(out));
-  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 1);  // not Delaunay
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 3);  // not Delaunay
 }
 
 TEST_F(cli_termination, MaxVerticesIsObeyedByMakeAndTable) {

@@ -114,8 +114,13 @@ void soak(const char* mode, std::uint64_t mode_seed, const MakeDelaunayOptions& 
     }
     EXPECT_LE(r.output.vertices, r.max_vertices);
     if (r.conforming && (options.preserve_geometry || options.feature_threshold > 1.0)) {
-      EXPECT_EQ(r.surface_swaps, 0u);
-      EXPECT_EQ(test::count_off_surface(in, run.m.mesh, run.m.positions, true, 1e-12), 0u);
+      if (options.tolerance == 0) {
+        EXPECT_EQ(r.surface_swaps, 0u);
+      }
+      EXPECT_LE(r.surface_error_bound, options.tolerance);
+      EXPECT_EQ(test::count_off_surface(in, run.m.mesh, run.m.positions, true,
+                                        std::max(1e-12, options.tolerance)),
+                0u);
     }
   }
   // The figures scripts/soak.sh collects for docs/reliability.md.
@@ -134,6 +139,11 @@ TEST(Soak, PreserveShell) {
 TEST(Soak, PreserveLensBoundaryKeep) {
   soak("preserve lens, boundary keep", 5,
        {.preserve_geometry = true, .boundary = BoundaryMode::keep}, true);
+}
+// With a tolerance the surface may move by up to it; jitter near or above it
+// leaves the exact mode's growth, which the bound may stop.
+TEST(Soak, PreserveTolerance) {
+  soak("preserve lens, tolerance 1e-6", 9, {.preserve_geometry = true, .tolerance = 1e-6}, true);
 }
 TEST(Soak, FeatureThresholds) {
   for (const double t : {0.5, 0.95, 1.01}) {

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <vector>
 
 #include "delaunay_test_util.h"
 #include "delmesh/generate/generate.h"
@@ -161,6 +163,45 @@ TEST(Progress, LongRefinementPassesReportMoreThanOnce) {
     std::size_t with_refinements = 0;
     for (const auto& [p, done_before] : run.running) with_refinements += p.refinements > 0;
     EXPECT_GT(with_refinements, 1u);
+  }
+}
+
+}  // namespace
+}  // namespace delmesh
+
+namespace delmesh {
+namespace {
+
+// One vertex at DBL_MAX, three at unit size: the long edges' split points
+// round onto each other (1 is lost against 1e308), which once gave 52 faces
+// with two vertices at one point. A run may stop there, but never writes a
+// face of zero area, in any mode.
+TEST(ExtremeRange, NoZeroAreaFaceInAnyMode) {
+  const double big = std::numeric_limits<double>::max();
+  IndexedMesh in;
+  in.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(big, big, big)};
+  in.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  const std::vector<MakeDelaunayOptions> modes = {
+      {}, {.preserve_geometry = true}, {.preserve_geometry = true, .split_rule = SplitRule::shell},
+      {.feature_threshold = 0.9}};
+  for (std::size_t k = 0; k < modes.size(); ++k) {
+    SCOPED_TRACE(k);
+    test::MeshWithPositions m = test::build(in);
+    const MakeDelaunayReport r = make_delaunay(m.mesh, m.positions, modes[k]);
+    EXPECT_EQ(test::validation_problems(m.mesh), "");
+    EXPECT_EQ(std::memcmp(m.positions.raw().data(), in.positions.data(), 4 * sizeof(Vec3)), 0);
+    std::size_t zero_area = 0;
+    for (const Triangle& t : m.mesh.triangles())
+      zero_area += collinear(m.positions[Vertex(t[0])], m.positions[Vertex(t[1])],
+                             m.positions[Vertex(t[2])]);
+    EXPECT_EQ(zero_area, 0u) << to_string(r.status);
+    if (r.converged()) {
+      EXPECT_TRUE(check_delaunay(m.mesh, m.positions).is_delaunay);
+    } else {
+      EXPECT_TRUE(r.status == MakeDelaunayStatus::split_not_representable ||
+                  r.status == MakeDelaunayStatus::max_vertices_reached)
+          << to_string(r.status);
+    }
   }
 }
 

@@ -322,10 +322,13 @@ int run_make(const MakeArgs& args) {
     std::cerr << fmt::format(
                      "delmesh: {} after {} pass{}: {} swaps ({:.1f}% of {} edges), {} "
                      "refinements, {} -> {} vertices; wrote {} ({:.2f} s)\n",
-                     delaunay_verdict(options.boundary, obtuse_kept), report.passes, report.passes == 1 ? "" : "es", report.swaps,
+                     delaunay_verdict(options.boundary, obtuse_kept), report.passes,
+                     report.passes == 1 ? "" : "es", report.swaps,
                      percent(report.swaps, report.input.edges), report.input.edges,
                      report.refined.total(), report.input.vertices, report.output.vertices,
-                     output.string(), clock.seconds())
+                     is_stdout(output.string()) ? std::string("the mesh to standard output")
+                                                : output.string(),
+                     clock.seconds())
               << std::flush;
     if (options.tolerance > 0) {
       std::cerr << fmt::format(

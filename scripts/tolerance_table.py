@@ -16,6 +16,8 @@ TOLERANCES = [0, 1e-9, 1e-6, 1e-4, 1e-2]
 JITTERS = [0, 1e-15, 1e-12, 1e-9, 1e-6, 1e-3]
 SEEDS = [1, 2, 3]
 POINTS = 400
+SIZES = [44, 84, 164]
+UNBOUNDED = ["--max-vertices", "1000000", "--max-operations", "20000000"]
 CORPUS = ["fandisk.off", "3holes.off", "plane_holes.obj", "spot.obj", "horse.ply",
           "armadillo.obj", "camelhead.off"]
 
@@ -24,9 +26,9 @@ def run(args):
     return subprocess.run(args, capture_output=True, text=True, check=False)
 
 
-def make(delmesh, src, dst, tolerance):
+def make(delmesh, src, dst, tolerance, extra=()):
     r = run([delmesh, "make", str(src), "-o", str(dst), "--preserve-geometry",
-             "--tolerance", repr(tolerance), "--stats", "-", "--quiet"])
+             "--tolerance", repr(tolerance), "--stats", "-", "--quiet", *extra])
     if r.returncode not in (0, 3):
         sys.exit(f"make {src} failed ({r.returncode}): {r.stderr}")
     return json.loads(r.stdout)
@@ -94,6 +96,33 @@ def main():
                 per_seed.append(cell(make(delmesh, src, tmp / "out.obj", d)))
             cells.append(" / ".join(per_seed))
         lines.append(f"| {sigma:g} | " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        "The exact mode (D = 0) on smaller jittered planes, run to the end (`--max-vertices",
+        f"{UNBOUNDED[1]} --max-operations {UNBOUNDED[3]}`): vertices added, seeds "
+        + " / ".join(map(str, SEEDS)) + ". Every face is its own plane and every edge a",
+        "crease, so the count does not depend on the jitter's size, and it grows about as",
+        "the square of the size (`docs/design.md`, \"Nearly flat input\").",
+        "",
+        "| points | " + " | ".join(f"jitter {j:g}" for j in JITTERS) + " |",
+        "|---:|" + "---:|" * len(JITTERS),
+    ]
+    for points in SIZES:
+        cells = []
+        for sigma in JITTERS:
+            per_seed = []
+            for seed in SEEDS:
+                flat = tmp / f"flat{seed}_{points}.obj"
+                if not flat.exists():
+                    r = run([delmesh, "generate", "planar-random", "-o", str(flat), "--seed",
+                             str(seed), "--resolution", str(points)])
+                    if r.returncode != 0:
+                        sys.exit(r.stderr)
+                src = tmp / f"j{seed}_{points}_{sigma:g}.obj"
+                jittered(flat, src, sigma, seed + 1000)
+                per_seed.append(cell(make(delmesh, src, tmp / "out.obj", 0, UNBOUNDED)))
+            cells.append(" / ".join(per_seed))
+        lines.append(f"| {points} | " + " | ".join(cells) + " |")
     lines += [
         "",
         "Corpus meshes: vertices added, and the Hausdorff distance to the input that",

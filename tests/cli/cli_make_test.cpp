@@ -180,7 +180,7 @@ TEST_F(cli_make, UnsplittableEdgeExits3AndNamesIt) {
                                    "--stats", "-", "--quiet"});
   EXPECT_EQ(r.exit_code, 3) << r.describe();
   EXPECT_TRUE(fs::exists(out));
-  EXPECT_TRUE(contains_ci(r.err, "too short for double precision to place its split point")) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "cannot be split in double precision")) << r.describe();
   EXPECT_TRUE(contains_ci(r.err, "vertices 0 and 1")) << r.describe();
   const nlohmann::json j = parse_json(r.out);
   EXPECT_EQ(j["status"], "split_not_representable");

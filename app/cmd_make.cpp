@@ -268,12 +268,19 @@ int run_make(const MakeArgs& args) {
   }
 
   if (report.status == MakeDelaunayStatus::max_vertices_reached) {
+    const std::string grew =
+        report.input.vertices >= report.max_vertices
+            ? fmt::format("the input already has {} vertices, at or above the --max-vertices "
+                          "bound {}, so no split could be made",
+                          report.input.vertices, report.max_vertices)
+            : fmt::format("the mesh grew to {} vertices, the --max-vertices bound (the input had "
+                          "{}), after {} swaps and {} refinements: the refinement was not going "
+                          "to end soon",
+                          report.output.vertices, report.input.vertices, report.swaps,
+                          report.refined.total());
     print_error(fmt::format(
-        "stopped: the mesh grew to {} vertices, the --max-vertices bound (the input had {}), "
-        "after {} swaps and {} refinements: the refinement was not going to end soon; {} edges "
-        "are still not locally Delaunay; the output {} was written anyway",
-        report.output.vertices, report.input.vertices, report.swaps, report.refined.total(),
-        report.nld_edges_remaining, output.string()));
+        "stopped: {}; {} edges are still not locally Delaunay; the output {} was written anyway",
+        grew, report.nld_edges_remaining, output.string()));
     return kExitNotConverged;
   }
   if (!report.converged()) {
@@ -374,6 +381,7 @@ Command add_make_command(CLI::App& parent) {
                       "are coplanar; split the others as --preserve-geometry does. Terminates "
                       "for every T: after 10 x input edges + 1000 surface-moving swaps only planar ones "
                       "remain. T > 1: never move the surface. Default: off")
+          ->check(not_empty())
           ->type_name("T");
   app->add_flag("--preserve-geometry", args->preserve_geometry,
                 "Keep the surface exactly: swap only edges whose four vertices are exactly "
@@ -412,6 +420,7 @@ Command add_make_command(CLI::App& parent) {
                   "the bounding-box diagonal): an NLD crease is swapped where a bound on the "
                   "output's Hausdorff distance to the input stays within D, split otherwise; "
                   "0 (default) keeps the surface exactly. For noisy, nearly flat regions")
+      ->check(not_empty())
       ->type_name("D")
       ->capture_default_str();
   app->add_option("--max-vertices", args->max_vertices,

@@ -172,6 +172,7 @@ Command add_table_command(CLI::App& parent) {
   args->feature_threshold_option =
       app->add_option("--feature-threshold", args->feature_threshold,
                       "As for make: swap only at a normal dot product of at least T")
+          ->check(not_empty())
           ->type_name("T");
   app->add_flag("--preserve-geometry", args->preserve_geometry,
                 "As for make: keep the surface exactly (coplanar swaps and splits only)");
@@ -195,6 +196,7 @@ Command add_table_command(CLI::App& parent) {
       ->type_name("N")
       ->capture_default_str();
   app->add_option("--tolerance", args->tolerance, "As for make (with --preserve-geometry)")
+      ->check(not_empty())
       ->type_name("D");
   app->add_option("--max-vertices", args->max_vertices, "As for make; 0 = automatic")
       ->check(non_negative_integer())

@@ -19,6 +19,8 @@ struct Command {
 /// Accepts only a plain non-negative decimal integer ("0", "42"), with a
 /// readable message otherwise (CLI11's range checks print the double range).
 CLI::Validator non_negative_integer();
+/// A value that is not empty (CLI11 reads "" as 0 for a number).
+CLI::Validator not_empty();
 
 /// `--boundary-split POINT` ('interval' or 'bisector'), shared by make and
 /// table so that both say the same.

@@ -1,5 +1,9 @@
 #include "common.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -47,12 +51,29 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
       if (is_stdout(other.string()))
         throw UsageError("two outputs would go to standard output; give one a file");
     }
-    if (output == "-") return;
+    if (output == "-") {
+      // As /dev/stdout is refused when descriptor 1 is closed: before any work.
+      if (::fcntl(STDOUT_FILENO, F_GETFD) == -1)
+        throw UsageError("-: standard output is closed; give a file");
+      return;
+    }
   }
   // The writer's own rule, applied before any work (InputError: exit 2).
   const OutputTarget target = classify_output_path(output);
   // Only a file that is replaced can clobber an input or another output; a
-  // device, FIFO or socket is merely written to (`-o /dev/null --stats /dev/null`).
+  // device is merely written to (`-o /dev/null --stats /dev/null`). A FIFO or
+  // socket, though, would get two outputs one after the other in one stream.
+  if (target.kind == OutputKind::stream) {
+    struct stat st {};
+    if (::stat(target.file.c_str(), &st) == 0 && !S_ISCHR(st.st_mode)) {
+      for (const auto& other : outputs) {
+        if (!other.empty() && other != "-" && same_file(output, other))
+          throw UsageError(fmt::format(
+              "{}: the same FIFO or socket as the output {}; the two would run together in it",
+              output.string(), other.string()));
+      }
+    }
+  }
   if (target.kind != OutputKind::new_file && target.kind != OutputKind::regular_file) return;
   for (const auto& in : inputs) {
     if (!in.empty() && same_file(output, in)) {
@@ -263,6 +284,14 @@ CLI::Validator non_negative_integer() {
         return digits ? std::string() : "expected a non-negative integer, got '" + value + "'";
       },
       "N>=0");
+}
+
+CLI::Validator not_empty() {
+  return CLI::Validator(
+      [](const std::string& value) -> std::string {
+        return value.empty() ? "expected a number, got an empty string" : std::string();
+      },
+      "");
 }
 
 CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target) {

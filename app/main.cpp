@@ -97,7 +97,8 @@ void on_fatal_signal(int sig) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) std::signal(sig, on_fatal_signal);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXFSZ})
+    std::signal(sig, on_fatal_signal);
   // Large blocks (mesh arrays, file buffers) straight from mmap, so that
   // freeing one returns it to the system at once. glibc otherwise raises the
   // threshold after the first such free and keeps later blocks in its heap,

@@ -31,7 +31,11 @@ namespace {
 std::filesystem::path temporary_path_for(const std::filesystem::path& target) {
   std::random_device device;
   std::uniform_int_distribution<unsigned long long> dist;
-  const std::string name = fmt::format(".{}.tmp-{}-{:016x}", target.filename().string(),
+  // The suffix adds about 30 bytes: a name near NAME_MAX (255) is shortened,
+  // so that every name that can be written can be written atomically.
+  std::string base = target.filename().string();
+  if (base.size() > 160) base.resize(160);
+  const std::string name = fmt::format(".{}.tmp-{}-{:016x}", base,
                                        static_cast<long long>(::getpid()), dist(device));
   return target.parent_path() / name;
 }
@@ -258,7 +262,13 @@ void write_through_temporary(const fs::path& path, const OutputTarget& target,
                                 std::strerror(error)));
     }
   }
-  if (fs::is_regular_file(existing)) fs::permissions(temp.path(), existing.permissions(), ec);
+  if (fs::is_regular_file(existing)) {
+    fs::permissions(temp.path(), existing.permissions(), ec);
+    // And its owner, where the process may (root), as install and rsync do;
+    // elsewhere the file becomes the writer's, as any rewrite would.
+    struct stat old {};
+    if (::stat(target.file.c_str(), &old) == 0) (void)::chown(temp.path().c_str(), old.st_uid, old.st_gid);
+  }
   // Shrinks the window in which a node put there meanwhile would be renamed over.
   struct stat now {};
   if (::lstat(target.file.c_str(), &now) == 0 && !S_ISREG(now.st_mode))

@@ -194,32 +194,50 @@ std::vector<std::string> write_to(io_detail::BufferedWriter& out, MeshFormat for
 }
 
 // Classic Mac OS text ends its lines with '\r' alone, and the scanners split
-// lines at '\n' only: such a file becomes one line ("expected a number, found
-// 'v'"). Returns a copy with '\n' line ends, or nothing when the file needs
-// none. Only the text is converted: a PLY header, and its body only when the
-// header says ascii; a binary STL (it has NUL bytes) never.
+// lines at '\n' only (a '\r' before it is a blank): such a file, or one that
+// mixes such line ends with others, would read as longer lines ("expected a
+// number, found 'v'"). Returns a copy with every lone '\r' made '\n', or
+// nothing when there is none. Only text is converted: a PLY header, and its
+// body only when the header says ascii; a file with NUL bytes (binary STL)
+// never.
+bool has_lone_cr(std::string_view text) {
+  for (std::size_t i = text.find('\r'); i != std::string_view::npos; i = text.find('\r', i + 1))
+    if (i + 1 == text.size() || text[i + 1] != '\n') return true;
+  return false;
+}
+
+std::string lone_cr_to_lf(std::string_view text) {
+  std::string copy(text);
+  for (std::size_t i = 0; i < copy.size(); ++i)
+    if (copy[i] == '\r' && (i + 1 == copy.size() || copy[i + 1] != '\n')) copy[i] = '\n';
+  return copy;
+}
+
 std::optional<std::string> with_lf_line_ends(std::string_view data, MeshFormat format) {
-  const auto has = [](std::string_view text, char c) {
-    return text.find(c) != std::string_view::npos;
-  };
-  const auto cr_to_lf = [](std::string_view text) {
-    std::string copy(text);
-    std::replace(copy.begin(), copy.end(), '\r', '\n');
-    return copy;
-  };
   if (format != MeshFormat::ply) {
-    if (has(data, '\n') || !has(data, '\r') || has(data, '\0')) return std::nullopt;
-    return cr_to_lf(data);
+    if (!has_lone_cr(data) || data.find('\0') != std::string_view::npos) return std::nullopt;
+    return lone_cr_to_lf(data);
   }
   const std::string_view body = io_detail::without_bom(data);
-  if (body.substr(0, 4) != "ply\r" || body.substr(4, 1) == "\n") return std::nullopt;
-  const std::size_t end = body.find("end_header\r");
-  if (end == std::string_view::npos) return cr_to_lf(body);  // the reader names what is missing
-  const std::size_t header_size = end + std::string_view("end_header\r").size();
-  std::string copy = cr_to_lf(body.substr(0, header_size));
+  if (body.substr(0, 3) != "ply") return std::nullopt;
+  // The header ends at the line end after "end_header", in the style of the
+  // first line ('\r\n', '\n' or '\r'): a binary body may start with either byte.
+  const std::size_t end = body.find("end_header");
+  if (end == std::string_view::npos) {
+    return has_lone_cr(body) ? std::optional(lone_cr_to_lf(body)) : std::nullopt;
+  }
+  const std::string_view line_end = body.substr(3, 2) == "\r\n" ? "\r\n"
+                                    : body.substr(3, 1) == "\r"  ? "\r"
+                                                                 : "\n";
+  std::size_t header_size = end + std::string_view("end_header").size();
+  if (body.substr(header_size, line_end.size()) == line_end) header_size += line_end.size();
+  const std::string_view header = body.substr(0, header_size);
   const std::string_view rest = body.substr(header_size);
-  const bool ascii = copy.find("\nformat ascii") != std::string::npos;
-  copy += ascii && !has(rest, '\n') ? cr_to_lf(rest) : std::string(rest);
+  const bool ascii = header.find("format ascii") != std::string_view::npos;
+  const bool header_cr = has_lone_cr(header), body_cr = ascii && has_lone_cr(rest);
+  if (!header_cr && !body_cr) return std::nullopt;
+  std::string copy = lone_cr_to_lf(header);
+  copy += body_cr ? lone_cr_to_lf(rest) : std::string(rest);
   return copy;
 }
 

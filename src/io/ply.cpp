@@ -366,8 +366,12 @@ private:
                        fmt::format("vertex count {} is too large", vertex_count_));
     }
     if (!skipped.empty()) {
+      // One readable line, also for a header of thousands of properties.
+      constexpr std::size_t kNamed = 16;
       std::string list;
-      for (const std::string& s : skipped) list += (list.empty() ? "" : ", ") + s;
+      for (std::size_t i = 0; i < std::min(skipped.size(), kNamed); ++i)
+        list += (list.empty() ? "" : ", ") + skipped[i];
+      if (skipped.size() > kNamed) list += fmt::format(" and {} more", skipped.size() - kNamed);
       result_.warnings.push_back(fmt::format("{}: skipped PLY data: {}", name_, list));
     }
   }

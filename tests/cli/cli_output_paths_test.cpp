@@ -355,4 +355,44 @@ TEST_F(cli_output_paths, MeshIntoAFifoWithoutExtension) {
 }
 
 }  // namespace
+// Found in a review: two outputs into one FIFO would run together; a closed
+// stdout is refused for '-' before any work, as for /dev/stdout; a name near
+// NAME_MAX is still written atomically; a replaced file keeps its owner.
+TEST_F(cli_output_paths, OneFifoTakesOneOutput) {
+  const fs::path fifo = tmp("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  fs::create_symlink(fifo, tmp("link"));
+  const RunResult r = run_delmesh({"make", in_str(), "-q", "-o", fifo.string(), "--mesh-format",
+                                   "obj", "--stats", tmp("link").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "same FIFO or socket")) << r.describe();
+  EXPECT_TRUE(S_ISFIFO(node_of(fifo).mode));
+}
+
+TEST_F(cli_output_paths, ClosedStdoutIsRefusedForDash) {
+  const fs::path out = tmp("out.obj");
+  const RunResult r = run_delmesh_with_stdout(
+      {"make", in_str(), "-q", "-o", out.string(), "--stats", "-"}, kClosedStdout);
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(cli_output_paths, LongNamesAndOwnersAreKept) {
+  const fs::path out = tmp(std::string(240, 'a') + ".obj");  // 244 bytes, under NAME_MAX
+  const RunResult r = run_delmesh({"make", in_str(), "-q", "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_TRUE(read_bytes(out).starts_with("v "));
+  EXPECT_EQ(list_dir(tmp()).size(), 2u);  // the input and the output, no temporary file
+  if (::geteuid() != 0) GTEST_SKIP() << "owners: only root may give a file to another user";
+  const fs::path owned = tmp("owned.obj");
+  write_file(owned, "x");
+  ASSERT_EQ(::chown(owned.c_str(), 65534, 65534), 0);
+  const RunResult o = run_delmesh({"make", in_str(), "-q", "-o", owned.string()});
+  EXPECT_EQ(o.exit_code, 0) << o.describe();
+  struct stat st {};
+  ASSERT_EQ(::stat(owned.c_str(), &st), 0);
+  EXPECT_EQ(st.st_uid, 65534u);
+  EXPECT_EQ(st.st_gid, 65534u);
+}
+
 }  // namespace delmesh::cli_test

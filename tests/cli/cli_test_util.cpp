@@ -48,7 +48,8 @@ struct CaptureFile {
 
 namespace {
 
-// Runs the binary with stdout on `stdout_fd` (-1: captured in result.out).
+// Runs the binary with stdout on `stdout_fd` (-1: captured in result.out;
+// kClosedStdout: descriptor 1 closed).
 RunResult run_with_stdout(const std::vector<std::string>& args, const fs::path& cwd,
                           int stdout_fd) {
   RunResult result;
@@ -76,7 +77,11 @@ RunResult run_with_stdout(const std::vector<std::string>& args, const fs::path& 
   }
   if (pid == 0) {
     if (devnull >= 0) ::dup2(devnull, 0);
-    ::dup2(stdout_fd >= 0 ? stdout_fd : out.fd, 1);
+    if (stdout_fd == kClosedStdout) {
+      ::close(1);
+    } else {
+      ::dup2(stdout_fd >= 0 ? stdout_fd : out.fd, 1);
+    }
     ::dup2(err.fd, 2);
     if (!cwd_str.empty() && ::chdir(cwd_str.c_str()) != 0) ::_exit(126);
     ::execv(argv[0], argv.data());

@@ -30,8 +30,12 @@ struct RunResult {
 /// empty); stdout and stderr are captured in full.
 RunResult run_delmesh(const std::vector<std::string>& args, const fs::path& cwd = {});
 
+/// For run_delmesh_with_stdout: the child runs with descriptor 1 closed.
+inline constexpr int kClosedStdout = -2;
+
 /// Same, with the child's stdout on the open descriptor `stdout_fd` (a pipe,
-/// a device node, a file opened for appending) instead of captured.
+/// a device node, a file opened for appending) instead of captured, or closed
+/// (kClosedStdout).
 RunResult run_delmesh_with_stdout(const std::vector<std::string>& args, int stdout_fd);
 
 /// ../shared/meshes (or $DELMESH_SHARED/meshes), nullopt if absent.

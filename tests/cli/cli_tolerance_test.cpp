@@ -70,7 +70,8 @@ TEST_F(CliTolerance, RefusedWhereItCannotApply) {
        {std::vector<std::string>{"--tolerance", "1e-3"},
         std::vector<std::string>{"--preserve-geometry", "--tolerance", "-1"},
         std::vector<std::string>{"--preserve-geometry", "--tolerance", "nan"},
-        std::vector<std::string>{"--preserve-geometry", "--tolerance", "inf"}}) {
+        std::vector<std::string>{"--preserve-geometry", "--tolerance", "inf"},
+        std::vector<std::string>{"--preserve-geometry", "--tolerance", ""}}) {
     std::vector<std::string> args = {"make", in.string(), "-o", out.string()};
     args.insert(args.end(), extra.begin(), extra.end());
     const RunResult r = run_delmesh(args);

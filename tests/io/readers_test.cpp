@@ -174,6 +174,22 @@ TEST(TextForms, CarriageReturnLineEndsAndByteOrderMark) {
     expect_identical(tet, read("\xEF\xBB\xBF" + lf, c.format).mesh);
     expect_identical(tet, read("\xEF\xBB\xBF" + cr_only(lf), c.format).mesh);
   }
+  // Line ends mixed in one file: '\r\n', lone '\r' and '\n'.
+  for (const Case& c : {Case{MeshFormat::obj, {}, "obj"}, Case{MeshFormat::off, {}, "off"},
+                        Case{MeshFormat::ply, {.ply_ascii = true}, "ascii ply"}}) {
+    SCOPED_TRACE(std::string("mixed ") + c.name);
+    std::string text = write_mesh_to_memory(c.format, tet.positions, tet.triangles, c.options);
+    int k = 0;
+    std::string mixed;
+    for (const char ch : text) {
+      if (ch == '\n') {
+        mixed += ++k % 3 == 0 ? "\r" : k % 3 == 1 ? "\r\n" : "\n";
+      } else {
+        mixed += ch;
+      }
+    }
+    expect_identical(tet, read(mixed, c.format).mesh);
+  }
   // Binary PLY: only the header's line ends are carriage returns.
   const std::string binary = write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles);
   const std::size_t body = binary.find("end_header\n") + 11;
@@ -407,6 +423,21 @@ TEST(Ply, HugeHeadersAreRefused) {
   for (int i = 0; i < 2000; ++i) many_elements += "element e" + std::to_string(i) + " 0\n";
   many_elements += "end_header\n";
   EXPECT_ERROR_HAS(many_elements, MeshFormat::ply, "more than 1024 elements");
+  // Thousands of skipped properties make one short warning.
+  std::string skipped = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                        "property float y\nproperty float z\n";
+  for (int i = 0; i < 3000; ++i) skipped += "property uchar p" + std::to_string(i) + "\n";
+  skipped += "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int v = 0; v < 3; ++v) {
+    skipped += std::to_string(v == 1) + " " + std::to_string(v == 2) + " 0";
+    for (int i = 0; i < 3000; ++i) skipped += " 7";
+    skipped += "\n";
+  }
+  skipped += "3 0 1 2\n";
+  const ReadResult r = read(skipped, MeshFormat::ply);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_LT(r.warnings[0].size(), 400u) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("and 2984 more"), std::string::npos) << r.warnings[0];
   // Comments cost nothing and are not limited.
   std::string comments = "ply\nformat ascii 1.0\n";
   for (int i = 0; i < 20000; ++i) comments += "comment " + std::to_string(i) + "\n";

@@ -97,7 +97,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 /// signal handler that then ends the process: it is async-signal-safe (no heap,
 /// no locks, `unlink` only), and the interrupted writes cannot finish. The
 /// library installs no handler; the `delmesh` program does, for SIGINT,
-/// SIGTERM, SIGHUP and SIGPIPE.
+/// SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ.
 void remove_pending_temporary_files() noexcept;
 
 }  // namespace delmesh

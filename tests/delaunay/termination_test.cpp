@@ -11,6 +11,7 @@
 
 #include "delaunay_test_util.h"
 #include "delmesh/generate/generate.h"
+#include "support/sanitized.h"
 
 namespace delmesh {
 namespace {
@@ -52,12 +53,15 @@ TEST(GrowthBound, DefaultIsSixteenTimesTheInputPlusTenThousand) {
 // "Nearly flat input"). The growth bound stops it with a status, the mesh
 // valid, its input vertices exact and every split on the surface.
 TEST(GrowthBound, NearlyFlatPreservingRunStopsAtTheBound) {
-  const IndexedMesh flat = jittered_planar(1, 1500, 0.0);
+  // Under AddressSanitizer a smaller mesh (400 points need some 65 000
+  // vertices, still far past their bound of 16 400).
+  const int points = test::kSanitized ? 400 : 1500;
+  const IndexedMesh flat = jittered_planar(1, points, 0.0);
   const auto f = run_checked(flat, {.preserve_geometry = true});
   ASSERT_TRUE(f.report.converged());
   EXPECT_LT(f.report.vertices_added, 200u);
 
-  const IndexedMesh in = jittered_planar(1, 1500, 1e-15);
+  const IndexedMesh in = jittered_planar(1, points, 1e-15);
   const auto run = run_checked(in, {.preserve_geometry = true});
   EXPECT_EQ(run.report.status, MakeDelaunayStatus::max_vertices_reached);
   EXPECT_EQ(run.report.max_vertices, 16 * in.positions.size() + 10'000);

@@ -39,7 +39,8 @@ IndexedMesh jittered_plane(std::uint64_t seed, int points, double sigma) {
 // of the input's bounding-box diagonal.
 double hausdorff_fraction(const IndexedMesh& in, const test::CheckedRun& run) {
   const DistanceReport d = mesh_distance(in.positions, in.triangles, run.m.positions.raw(),
-                                         run.m.mesh.triangles(), {.samples = 50000});
+                                         run.m.mesh.triangles(),
+                                         {.samples = kSanitized ? 10000u : 50000u});
   return d.hausdorff / d.bbox_diagonal;
 }
 
@@ -72,16 +73,20 @@ TEST(Tolerance, JitteredPlanesStayWithinTheTolerance) {
                                                       : std::vector<std::uint64_t>{1, 2};
   const std::vector<double> sigmas =
       kSanitized ? std::vector<double>{1e-15, 1e-6} : std::vector<double>{1e-15, 1e-9, 1e-6, 1e-3};
+  const int points = kSanitized ? 100 : 200;
+  const std::size_t bound = kSanitized ? 1500 : 4000;
+  const std::vector<double> tolerances =
+      kSanitized ? std::vector<double>{1e-9, 1e-1} : std::vector<double>{1e-9, 1e-6, 1e-3, 1e-1};
   for (const std::uint64_t seed : seeds) {
-    const IndexedMesh flat = generate(Family::planar_random, {.seed = seed, .resolution = 200});
+    const IndexedMesh flat = generate(Family::planar_random, {.seed = seed, .resolution = points});
     const auto f = run_checked(flat, {.preserve_geometry = true});
     ASSERT_TRUE(f.report.converged());
     for (const double sigma : sigmas) {
-      const IndexedMesh in = jittered_plane(seed, 200, sigma);
-      for (const double tolerance : {1e-9, 1e-6, 1e-3, 1e-1}) {
+      const IndexedMesh in = jittered_plane(seed, points, sigma);
+      for (const double tolerance : tolerances) {
         const auto run = expect_within(
             in, tolerance, "seed " + std::to_string(seed) + ", jitter " + std::to_string(sigma),
-            4000);
+            bound);
         if (tolerance >= 100 * sigma) {
           EXPECT_TRUE(run.report.converged()) << "jitter " << sigma << ", tolerance " << tolerance;
           EXPECT_LE(run.report.vertices_added, f.report.vertices_added + 10)
@@ -103,7 +108,10 @@ TEST(Tolerance, ZeroIsThePreservingMode) {
 
 // Generated curved surfaces converge within the tolerance.
 TEST(Tolerance, CurvedFamiliesStayWithinIt) {
-  for (const Family family : {Family::noisy_sphere, Family::torus_knot, Family::bumpy_torus}) {
+  const std::vector<Family> families =
+      kSanitized ? std::vector<Family>{Family::noisy_sphere}
+                 : std::vector<Family>{Family::noisy_sphere, Family::torus_knot, Family::bumpy_torus};
+  for (const Family family : families) {
     const IndexedMesh in = generate(family, {.seed = 4});
     for (const double tolerance : {1e-4, 1e-2}) {
       EXPECT_TRUE(expect_within(in, tolerance, to_string(family)).report.converged());

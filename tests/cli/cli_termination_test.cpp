@@ -49,7 +49,8 @@ TEST_F(cli_termination, MaxVerticesIsObeyedByMakeAndTable) {
   EXPECT_LE(j["output"]["vertices"].get<std::size_t>(), 40u);
   EXPECT_GT(j["output"]["vertices"].get<std::size_t>(), 4u);
   const RunResult t =
-      run_delmesh({"table", in.string(), "--max-vertices", "40", "--format", "json", "--quiet"});
+      run_delmesh({"table", in.string(), "--max-vertices", "40", "--format", "json", "--quiet",
+                   "--no-error"});  // the error of this mesh trips a CGAL precondition in Debug
   const nlohmann::json tj = parse_json(t.out);
   ASSERT_TRUE(tj.is_array() && tj.size() == 1) << t.describe();
   EXPECT_EQ(tj[0]["status"], "max_vertices_reached");

@@ -1,6 +1,7 @@
 // Algorithm 1 (Section 4.2.1): passes of prioritized Delaunay swaps followed by
 // refinement of what could not be swapped, until a full exact scan finds no
-// NLD edge. The stateful parts (queue, stamps, work lists) live in Runner.
+// NLD edge. The loop itself is run_passes (pass_driver.h); Runner is the swap
+// mode: the queue, stamps and work lists, the swap phase and TetRefine.
 
 #include "delmesh/delaunay/make_delaunay.h"
 
@@ -18,8 +19,8 @@
 
 #include "conforming.h"
 #include "excess_key.h"
+#include "pass_driver.h"
 #include "scan.h"
-#include "split_point.h"
 #include "swap_queue.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
@@ -42,21 +43,25 @@ constexpr std::size_t kPartsMinEdges = 100000, kPartsMinNld = 16384, kParts = 8;
 // Why an NLD edge cannot simply be swapped.
 enum class Blocked { none, boundary, unswappable };
 
-class Runner {
+class Runner : public detail::RunBudget {
 public:
   Runner(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
       : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
 
   void run(const detail::FaceCheck& check_face);
 
+  // The mode interface of run_passes.
+  SurfaceStats first_scan();
+  [[nodiscard]] bool idle() const {
+    return queue_.empty() && refine_.empty() && first_nld_.empty();
+  }
+  detail::ScanOptions rescan_options() const { return {check_boundary(), {}}; }
+  void queue_scan(const std::vector<std::uint32_t>& nld) { queue_all(nld); }
+  detail::PassCounts pass();
+  bool needs_work(Edge e) const { return detail::needs_work(m_, pos_, e, check_boundary()); }
+
 private:
   bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
-
-  // True if e must be handled: interior NLD, or (in split mode) an obtuse boundary edge.
-  bool needs_work(Edge e) const {
-    if (m_.is_boundary(e) && !check_boundary()) return false;
-    return !is_locally_delaunay(m_, pos_, e);
-  }
 
   Blocked blocked_reason(Edge e) const;
 
@@ -102,13 +107,10 @@ private:
   // Every edge whose opposite angles changed around vertex v (after a split):
   // the edges at v and the edges opposite v in its faces.
   void collect_around(Vertex v, std::vector<std::uint32_t>& out) const {
-    const Halfedge start = m_.halfedge(v);
-    Halfedge h = start;
-    do {
+    detail::for_each_outgoing(m_, v, [&](Halfedge h) {
       out.push_back(HalfedgeMesh::edge(h).idx());
       if (!m_.is_boundary(h)) out.push_back(HalfedgeMesh::edge(m_.next(h)).idx());
-      h = m_.rotate_cw(h);
-    } while (h != start);
+    });
   }
 
   std::size_t swap_phase();
@@ -151,21 +153,11 @@ private:
   // During a long pass: on_pass with done = false, at most once per
   // progress_interval (from the calling thread only), the pass's `swaps` and
   // `refinements` so far.
-  [[gnu::cold, gnu::noinline]] void report_running(std::size_t swaps,
-                                                   std::size_t refinements = 0) {
-    if (!opt_.on_pass) return;
-    const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_report_).count() < opt_.progress_interval) return;
-    last_report_ = now;
-    PassProgress p{rep_.passes,
-                   swaps,
-                   refinements,
-                   m_.num_vertices(),
-                   queue_.size(),
-                   rep_.area_before + area_change_,
-                   std::chrono::duration<double>(now - t_start_).count()};
-    p.done = false;
-    opt_.on_pass(p);
+  void report_running(std::size_t swaps, std::size_t refinements = 0) {
+    clock_.report_running(opt_, [&](double seconds) {
+      return PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), queue_.size(),
+                          rep_.area_before + area_change_, seconds};
+    });
   }
   void swap_part(std::uint32_t part, PartWorker& w, std::size_t budget);
   // Swaps e (swappable), adds the change of area to `area` where the passes
@@ -263,31 +255,16 @@ private:
   // measured alike; 64 was slower).
   static constexpr std::array<std::size_t, 5> kPf{32, 24, 16, 8, 4};
   std::size_t refine_phase(std::size_t swaps);
-  // False, and the run stops (split_not_representable), when no double lies
-  // at the split point: it rounded onto an endpoint, or is not finite.
-  bool splittable(Edge e, const Vec3& point) {
-    if (detail::split_point_ok(m_, pos_, e, point)) return true;
-    stuck_ = true;
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-    rep_.unsplittable = {m_.tail(h), m_.tip(h)};
-    return false;
-  }
-  // False, and the run stops (max_vertices_reached), when `added` more
-  // vertices would pass the growth bound.
-  bool may_grow(std::size_t added) {
-    if (m_.num_vertices() + added <= max_vertices_) return true;
-    grown_ = true;
-    return false;
-  }
+  // The one place a vertex is added (the run stops instead where no double
+  // lies at the point or the growth bound would be passed).
   void split_at(Edge e, const Vec3& point, std::vector<std::uint32_t>& touched) {
-    if (!may_grow(1) || !splittable(e, point)) return;
+    if (!may_grow(m_, 1) || !splittable(m_, pos_, e, point, rep_)) return;
     const Halfedge h = split_edge(m_, pos_, e, point);
     collect_around(m_.tip(h), touched);
     ++ops_;
   }
   void refine_tet(Edge e);
   Vec3 boundary_split_point(Halfedge h) const;
-  bool out_of_operations() const { return ops_ >= max_ops_ || stuck_ || grown_; }
 
   HalfedgeMesh& m_;
   Positions& pos_;
@@ -300,14 +277,9 @@ private:
   std::vector<std::uint32_t> first_nld_;  // the first scan's NLD edges, for parallel_swaps
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> refine_;
-  std::size_t ops_ = 0;
-  std::size_t max_ops_ = 0;
-  std::size_t max_vertices_ = 0;
-  bool stuck_ = false;  // a split point was not representable
-  bool grown_ = false;  // a split would have passed max_vertices_
   double area_change_ = 0.0;  // sum of the area changes of all swaps
-  Clock::time_point t_start_ = Clock::now();
-  Clock::time_point last_report_ = t_start_;  // of on_pass, in or after a pass
+  const detail::FaceCheck* check_face_ = nullptr;  // for the first scan
+  detail::ProgressClock clock_;
 };
 
 Blocked Runner::blocked_reason(Edge e) const {
@@ -517,9 +489,9 @@ void Runner::refine_tet(Edge e) {
       for (int i = 0; i < 3; ++i) points[i] = pos_[w] + (s / norms[i]) * dirs[i];
     }
     // All three or none, so that a stop leaves no half-done repair.
-    if (!may_grow(3)) return;
+    if (!may_grow(m_, 3)) return;
     for (int i = 0; i < 3; ++i)
-      if (!splittable(edges[i], points[i])) return;
+      if (!splittable(m_, pos_, edges[i], points[i], rep_)) return;
     for (int i = 0; i < 3; ++i) split_at(edges[i], points[i], touched);
     if (has_p && has_q) {
       ++rep_.refined.exposed4;
@@ -603,101 +575,48 @@ std::size_t Runner::refine_phase(std::size_t swaps) {
   return count;
 }
 
+SurfaceStats Runner::first_scan() {
+  const auto t0 = Clock::now();
+  // Two swap threads where the scan finds enough NLD edges for them: the
+  // vertices in kParts parts of (nearly) equal size, the part of vertex v
+  // (v * mult) >> 32 (no division per vertex).
+  std::uint64_t mult = 0;
+  if (opt_.parallel_swaps && m_.num_edges() >= kPartsMinEdges)
+    mult = (std::uint64_t{kParts} << 32) / m_.num_vertices();
+  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, mult});
+  rep_.nld_edges_before = scan.nld.size();
+  if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
+    prepare_parts(mult, scan.mixed);
+    first_nld_ = std::move(scan.nld);
+  } else {
+    queue_all(scan.nld);
+  }
+  rep_.seconds_verify += seconds_since(t0);
+  return scan.stats;
+}
+
+detail::PassCounts Runner::pass() {
+  auto t0 = Clock::now();
+  const std::size_t swaps = swap_phase();
+  rep_.swaps += swaps;
+  rep_.seconds_swap += seconds_since(t0);
+  t0 = Clock::now();
+  const std::size_t refinements = refine_phase(swaps);
+  rep_.seconds_refine += seconds_since(t0);
+  return {swaps, refinements, queue_.size(), area_change_};
+}
+
 void Runner::run(const detail::FaceCheck& check_face) {
-  t_start_ = last_report_ = Clock::now();
-  const auto t_start = t_start_;
-  max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
-  rep_.max_operations = max_ops_;
-  max_vertices_ = detail::vertex_bound(opt_, m_.num_vertices());
-  rep_.max_vertices = max_vertices_;
+  clock_.start();
+  check_face_ = &check_face;
+  set_limits(opt_, m_, rep_);
   // With the room from_triangles leaves for refinement (a quarter more
   // vertices, three edges each): growing the stamps on the first split
-  // copied them into fresh pages (`seconds.refine` of horse.ply's 13 new
-  // vertices: 2.6 to 3.8 ms, now under 0.3).
+  // copied them into fresh pages (docs/design.md, "Page faults").
   detail::reserve_huge(stamp_, m_.num_edges() + 3 * (m_.num_vertices() / 4));
   stamp_.assign(m_.num_edges(), 0);
   rep_.input = mesh_counts(m_);
-
-  auto t0 = Clock::now();
-  SurfaceStats stats;
-  {
-    // Two swap threads where the scan finds enough NLD edges for them: the
-    // vertices in kParts parts of (nearly) equal size, the part of vertex v
-    // (v * mult) >> 32 (no division per vertex).
-    std::uint64_t mult = 0;
-    if (opt_.parallel_swaps && m_.num_edges() >= kPartsMinEdges)
-      mult = (std::uint64_t{kParts} << 32) / m_.num_vertices();
-    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face, mult});
-    rep_.nld_edges_before = scan.nld.size();
-    if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
-      prepare_parts(mult, scan.mixed);
-      first_nld_ = std::move(scan.nld);
-    } else {
-      queue_all(scan.nld);
-    }
-    stats = scan.stats;
-  }
-  rep_.angles_before = stats.angles;
-  rep_.area_before = stats.area;
-  rep_.seconds_verify += seconds_since(t0);
-
-  rep_.status = MakeDelaunayStatus::converged;
-  bool stats_current = true;  // `stats` describes the current mesh
-  while (true) {
-    if (queue_.empty() && refine_.empty() && first_nld_.empty()) {
-      // Algorithm 1's loop condition, by a full exact scan, so that a queue
-      // that missed an edge cannot end the run; the final statistics are
-      // computed alongside and kept if the scan finds nothing.
-      if (rep_.passes == 0) break;  // the initial scan found nothing
-      t0 = Clock::now();
-      const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
-      const std::size_t missed = scan.nld.size();
-      queue_all(scan.nld);
-      stats = scan.stats;
-      rep_.seconds_verify += seconds_since(t0);
-      stats_current = missed == 0;
-      if (missed == 0) break;
-    }
-    if (rep_.passes >= opt_.max_passes) {
-      rep_.status = MakeDelaunayStatus::max_passes_reached;
-      break;
-    }
-    ++rep_.passes;
-    stats_current = false;
-    t0 = Clock::now();
-    const std::size_t swaps = swap_phase();
-    rep_.swaps += swaps;
-    rep_.seconds_swap += seconds_since(t0);
-    t0 = Clock::now();
-    const std::size_t refinements = refine_phase(swaps);
-    rep_.seconds_refine += seconds_since(t0);
-    if (opt_.on_pass) {
-      last_report_ = Clock::now();
-      opt_.on_pass(PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), queue_.size(),
-                                rep_.area_before + area_change_, seconds_since(t_start)});
-    }
-    if (out_of_operations()) {
-      rep_.status = detail::stop_status(stuck_, grown_);
-      break;
-    }
-  }
-
-  t0 = Clock::now();
-  if (rep_.status == MakeDelaunayStatus::converged) {
-    rep_.nld_edges_remaining = 0;  // confirmed by the last full scan
-  } else {
-    std::size_t remaining = 0;
-    for (std::size_t i = 0; i < m_.num_edges(); ++i)
-      remaining += needs_work(Edge(static_cast<std::uint32_t>(i)));
-    rep_.nld_edges_remaining = remaining;
-    if (remaining == 0) rep_.status = MakeDelaunayStatus::converged;
-  }
-  if (!stats_current) stats = surface_stats(m_, pos_);
-  rep_.angles_after = stats.angles;
-  rep_.area_after = stats.area;
-  rep_.output = mesh_counts(m_);
-  rep_.vertices_added = rep_.output.vertices - rep_.input.vertices;
-  rep_.seconds_verify += seconds_since(t0);
+  detail::run_passes(*this, m_, pos_, opt_, rep_, clock_);
 }
 
 // Coordinates far from 1 are scaled by a power of two for the run and back

@@ -15,15 +15,9 @@
 
 #include "delmesh/core/assert.h"
 #include "delmesh/core/growth.h"
+#include "queue_entry.h"
 
 namespace delmesh::detail {
-
-struct QueueEntry {
-  double key;  ///< excess_key: orders like the angle sum minus pi
-  std::uint32_t edge;
-  std::uint32_t stamp;  ///< the edge's stamp when queued; stale if it changed
-  bool operator<(const QueueEntry& o) const { return key < o.key; }
-};
 
 class SwapQueue {
 public:

@@ -8,6 +8,7 @@ delmesh_add_test(delaunay_tests
   preserve_geometry_test.cpp
   scale_test.cpp
   scan_test.cpp
+  lens_rule_test.cpp
   swap_queue_test.cpp
   swap_displacement_test.cpp
   termination_test.cpp

@@ -1,5 +1,5 @@
 target_sources(delmesh PRIVATE make_delaunay.cpp conforming.cpp conformer_split.cpp pruning.cpp
-  regions.cpp constraints.cpp conformer_storage.cpp lens_rule.cpp check.cpp scan.cpp
+  regions.cpp constraints.cpp conformer_storage.cpp lens_rule.cpp refine_points.cpp check.cpp scan.cpp
   swap_displacement.cpp)
 # CGAL's interval arithmetic needs -frounding-math; kept to this one file, as
 # in src/stats.

@@ -20,6 +20,8 @@
 #include "conforming.h"
 #include "excess_key.h"
 #include "pass_driver.h"
+#include "refine_points.h"
+#include "run_scale.h"
 #include "scan.h"
 #include "swap_queue.h"
 #include "delmesh/core/errors.h"
@@ -77,7 +79,8 @@ private:
   }
   // Queue an edge known to need work. Whether an interior edge can be
   // swapped is asked when it is popped, once (the mesh may change before then
-  // anyway): the opposing-edge search was a sixth of a swap.
+  // anyway): the opposing-edge search is a large part of a swap
+  // (docs/design.md, "Speed").
   void queue(Edge e) {
     if (m_.is_boundary(e)) {
       refine_.push_back(e.idx());
@@ -264,7 +267,14 @@ private:
     ++ops_;
   }
   void refine_tet(Edge e);
-  Vec3 boundary_split_point(Halfedge h) const;
+  // Definition 4's split point of boundary edge h (interior side).
+  Vec3 boundary_split_point(Halfedge h) const {
+    const Halfedge hb = m_.next(h), hc = m_.next(hb);  // b -> c, c -> a
+    return detail::boundary_split_point(pos_[m_.tail(h)], pos_[m_.tip(h)], pos_[m_.tip(hb)],
+                                        m_.is_boundary(HalfedgeMesh::edge(hc)),
+                                        m_.is_boundary(HalfedgeMesh::edge(hb)),
+                                        opt_.boundary_split);
+  }
 
   HalfedgeMesh& m_;
   Positions& pos_;
@@ -468,26 +478,13 @@ void Runner::refine_tet(Edge e) {
     const Vertex w = has_p ? p : q;
     DELMESH_ASSERT(m_.valence(w) == 3);
     std::array<Edge, 3> edges;
-    std::array<Vec3, 3> points;
-    {
-      // Lengths in units where the longest difference is in [1/2, 1)
-      // (exact; the ratios do not change), so that a valence-three vertex a
-      // few subnormals from its neighbours still gets its split points.
-      std::array<Vec3, 3> dirs;
-      Halfedge g = m_.halfedge(w);
-      for (int i = 0; i < 3; ++i, g = m_.rotate_cw(g)) {
-        edges[i] = HalfedgeMesh::edge(g);
-        dirs[i] = pos_[m_.tip(g)] - pos_[w];
-      }
-      const int k = detail::scale_exponent({dirs[0].x(), dirs[0].y(), dirs[0].z(), dirs[1].x(),
-                                            dirs[1].y(), dirs[1].z(), dirs[2].x(), dirs[2].y(),
-                                            dirs[2].z()});
-      std::array<double, 3> norms{};
-      for (int i = 0; i < 3; ++i)
-        norms[i] = detail::scaled(dirs[i], -k).norm();
-      const double s = 0.5 * std::min({norms[0], norms[1], norms[2]});
-      for (int i = 0; i < 3; ++i) points[i] = pos_[w] + (s / norms[i]) * dirs[i];
+    std::array<Vec3, 3> ends;
+    Halfedge g = m_.halfedge(w);
+    for (int i = 0; i < 3; ++i, g = m_.rotate_cw(g)) {
+      edges[i] = HalfedgeMesh::edge(g);
+      ends[i] = pos_[m_.tip(g)];
     }
+    const std::array<Vec3, 3> points = detail::exposed3_split_points(pos_[w], ends);
     // All three or none, so that a stop leaves no half-done repair.
     if (!may_grow(m_, 3)) return;
     for (int i = 0; i < 3; ++i)
@@ -500,44 +497,6 @@ void Runner::refine_tet(Edge e) {
     }
   }
   for (std::uint32_t x : touched) consider(Edge(x));
-}
-
-// Definition 4: boundary edge [a, b] (h = a -> b, interior side) sees an
-// obtuse angle C at its apex c. The split point x is chosen by the angle
-// phi = angle(a, c, x). Both new boundary edges stay non-obtuse for phi in
-// [C - 90, 90]; a neighbouring side that is itself a boundary edge must not
-// become obtuse either: [a, c] needs phi >= 90 - A (the angle at x in
-// (a, x, c) is 180 - A - phi), [c, b] needs phi <= 90 - A. We take the middle
-// of the allowed interval: with no boundary neighbour that is C / 2, the
-// paper's bisector; beside one boundary neighbour it keeps a margin, so no
-// cascade of splits runs into a sharp corner; for an ear (both neighbours on
-// the boundary) it is the foot of the perpendicular from c. docs/design.md.
-Vec3 Runner::boundary_split_point(Halfedge h) const {
-  const Halfedge hb = m_.next(h), hc = m_.next(hb);  // b -> c, c -> a
-  const Vec3& a = pos_[m_.tail(h)];
-  const Vec3& b = pos_[m_.tip(h)];
-  const Vec3& c = pos_[m_.tip(hb)];
-  // The sides in units where the largest is in [1/2, 1) (exact; angles and
-  // the parameter below do not change), so that a corner a few subnormals
-  // wide, or one near 1e200, still gets its split point.
-  Vec3 ba = b - a, ca = c - a, ac = a - c, bc = b - c;
-  const int k = detail::scale_exponent({ba.x(), ba.y(), ba.z(), ca.x(), ca.y(), ca.z(), bc.x(),
-                                        bc.y(), bc.z()});
-  for (Vec3* w : {&ba, &ca, &ac, &bc}) *w = detail::scaled(*w, -k);
-  if (opt_.boundary_split == BoundarySplit::bisector)
-    return a + (ac.norm() / (ac.norm() + bc.norm())) * (b - a);
-  const double angle_a = std::atan2(ba.cross(ca).norm(), ba.dot(ca));
-  const double angle_c = std::atan2(ac.cross(bc).norm(), ac.dot(bc));
-  const double right = std::numbers::pi / 2;
-  double lo = angle_c - right, hi = right;
-  if (m_.is_boundary(HalfedgeMesh::edge(hc))) lo = std::max(lo, right - angle_a);
-  if (m_.is_boundary(HalfedgeMesh::edge(hb))) hi = std::min(hi, right - angle_a);
-  const double phi = lo <= hi ? 0.5 * (lo + hi) : 0.5 * angle_c;
-  // Law of sines in (a, x, c): |ax| = |ac| sin(phi) / sin(A + phi).
-  const double ax = ca.norm() * std::sin(phi) / std::sin(angle_a + phi);
-  double t = ax / ba.norm();
-  if (!(t > 0.0 && t < 1.0)) t = ac.norm() / (ac.norm() + bc.norm());  // bisector
-  return a + t * (b - a);
 }
 
 std::size_t Runner::refine_phase(std::size_t swaps) {
@@ -619,31 +578,6 @@ void Runner::run(const detail::FaceCheck& check_face) {
   detail::run_passes(*this, m_, pos_, opt_, rep_, clock_);
 }
 
-// Coordinates far from 1 are scaled by a power of two for the run and back
-// after it: the predicates are exact at any scale, but the split points and
-// the statistics use squared lengths and cross products, which overflow
-// (coordinates near 1e200) or underflow (near 1e-200) in doubles. Scaling by
-// 2^k changes no decision or split point otherwise (docs/design.md). Only a
-// scaling that is exact for every coordinate, and so gives the input back bit
-// for bit, is applied.
-class RunScale {
- public:
-  explicit RunScale(Positions& pos) : pos_(pos), k_(detail::positions_scale({pos.raw()})) {
-    detail::scale_positions(pos_.raw(), k_);
-  }
-  RunScale(const RunScale&) = delete;
-  RunScale& operator=(const RunScale&) = delete;
-  // Also when the run throws: the input comes back as it was.
-  ~RunScale() { detail::scale_positions(pos_.raw(), -k_); }
-  [[nodiscard]] bool active() const { return k_ != 0; }
-  /// An area measured on the scaled mesh, in the input's units.
-  [[nodiscard]] double area(double a) const { return std::ldexp(a, -2 * k_); }
-
- private:
-  Positions& pos_;
-  int k_ = 0;
-};
-
 }  // namespace
 
 MeshCounts mesh_counts(const HalfedgeMesh& mesh) {
@@ -682,7 +616,7 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   };
   MakeDelaunayReport rep;
   {
-    const RunScale scale(positions);
+    const detail::RunScale scale(positions);
     MakeDelaunayOptions scaled_options;
     const MakeDelaunayOptions* opt = &options;
     if (scale.active() && options.on_pass) {  // progress in the input's units

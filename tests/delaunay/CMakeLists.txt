@@ -9,6 +9,7 @@ delmesh_add_test(delaunay_tests
   scale_test.cpp
   scan_test.cpp
   lens_rule_test.cpp
+  refine_points_test.cpp
   swap_queue_test.cpp
   swap_displacement_test.cpp
   termination_test.cpp

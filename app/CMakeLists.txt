@@ -16,5 +16,5 @@ add_executable(delmesh_app
   cmd_voronoi.cpp)
 set_target_properties(delmesh_app PROPERTIES OUTPUT_NAME delmesh)
 target_compile_definitions(delmesh_app PRIVATE DELMESH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(delmesh_app PRIVATE delmesh delmesh_flags CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(delmesh_app PRIVATE delmesh delmesh_flags CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)
 install(TARGETS delmesh_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

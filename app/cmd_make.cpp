@@ -45,6 +45,7 @@ struct MakeArgs {
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
   std::size_t max_vertices = 0;
+  int threads = 0;
   double tolerance = 0.0;
   bool quiet = false;
   bool table = false;
@@ -123,6 +124,8 @@ int run_make(const MakeArgs& args) {
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
   options.max_vertices = args.max_vertices;
+  options.threads = args.threads;
+  const ThreadAllowance allowance(args.threads);
   check_tolerance(args.tolerance, args.preserve_geometry);
   options.tolerance = args.tolerance;
   // Printed before the work starts; the stats list them too.
@@ -429,6 +432,7 @@ Command add_make_command(CLI::App& parent) {
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
+  add_threads_option(*app, args->threads);
   add_force_flag(*app, args->force);
   add_mesh_format_option(*app, args->mesh_format);
   app->add_flag("-q,--quiet", args->quiet,

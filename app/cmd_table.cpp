@@ -29,6 +29,7 @@ struct TableArgs {
   int max_passes = MakeDelaunayOptions{}.max_passes;
   std::size_t max_operations = 0;
   std::size_t max_vertices = 0;
+  int threads = 0;
   double tolerance = 0.0;
   std::string format = "md";
   bool no_error = false;
@@ -78,6 +79,8 @@ int run_table(const TableArgs& args) {
   options.max_passes = args.max_passes;
   options.max_operations = args.max_operations;
   options.max_vertices = args.max_vertices;
+  options.threads = args.threads;
+  const ThreadAllowance allowance(args.threads);
   check_tolerance(args.tolerance, args.preserve_geometry);
   options.tolerance = args.tolerance;
   if (args.measure_error && args.no_error)
@@ -202,6 +205,7 @@ Command add_table_command(CLI::App& parent) {
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
+  add_threads_option(*app, args->threads);
   app->add_option("--format", args->format,
                   "md (Markdown table, default), csv, or json (a list with one object per mesh: "
                   "'mesh' and the keys of make --stats)")

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -29,6 +30,20 @@ CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target);
 /// `--force` (replace a write-protected output file), for every command that
 /// writes files.
 CLI::Option* add_force_flag(CLI::App& app, bool& target);
+// --threads N: 0 = every CPU the process may use (MakeDelaunayOptions::threads).
+CLI::Option* add_threads_option(CLI::App& app, int& target);
+// For the duration of a command: lets TBB run `threads` threads where that
+// is more than the CPUs (the user asked for them, e.g. to compare outputs).
+class ThreadAllowance {
+ public:
+  explicit ThreadAllowance(int threads);
+  ~ThreadAllowance();
+  ThreadAllowance(const ThreadAllowance&) = delete;
+  ThreadAllowance& operator=(const ThreadAllowance&) = delete;
+
+ private:
+  std::shared_ptr<void> control_;
+};
 
 /// `--mesh-format FORMAT` (obj, off, ply, stl: the format of a mesh output
 /// such as '-', which has no extension), for make, convert and generate.

@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <tbb/global_control.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -310,6 +312,27 @@ CLI::Option* add_force_flag(CLI::App& app, bool& target) {
                       "you, or none at all). Without it such a file is refused: exit 2, nothing "
                       "written");
 }
+
+CLI::Option* add_threads_option(CLI::App& app, int& target) {
+  return app
+      .add_option("--threads", target,
+                  "Threads for the scans and the parallel first pass: 0 (default) = every CPU "
+                  "the process may use, 1 = one. The output is the same for every N, byte for "
+                  "byte")
+      ->check(non_negative_integer())
+      ->type_name("N")
+      ->capture_default_str();
+}
+
+ThreadAllowance::ThreadAllowance(int threads) {
+  const auto limit = static_cast<int>(
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  if (threads > limit)
+    control_ = std::make_shared<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                     static_cast<std::size_t>(threads));
+}
+
+ThreadAllowance::~ThreadAllowance() = default;
 
 CLI::Option* add_mesh_format_option(CLI::App& app, std::string& target) {
   return app

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/prefetch.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/halfedge_mesh.h"
 #include "delmesh/core/growth.h"
@@ -214,7 +215,7 @@ HalfedgeMesh HalfedgeMesh::from_triangles(std::size_t num_vertices,
   constexpr std::size_t kAhead = 8;  // faces: the row reads miss the cache
   for (std::size_t f = 0, d = 0; f < nf; ++f) {
     if (f + kAhead < nf)
-      for (int i = 0; i < 3; ++i) __builtin_prefetch(&out_tip[offset[tri[f + kAhead][i]]]);
+      for (int i = 0; i < 3; ++i) detail::prefetch(&out_tip[offset[tri[f + kAhead][i]]]);
     for (int i = 0; i < 3; ++i, ++d) {
       const std::uint32_t a = tri[f][i], b = tri[f][(i + 1) % 3];
       if (a > b) continue;

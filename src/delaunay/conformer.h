@@ -9,6 +9,7 @@
 #include <memory_resource>
 #include <vector>
 
+#include "core/prefetch.h"
 #include "conformer_storage.h"
 #include "constraints.h"
 #include "delmesh/delaunay/make_delaunay.h"
@@ -23,11 +24,13 @@ namespace delmesh::detail {
 
 class Conformer : public RunBudget {
  public:
-  Conformer(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
+  Conformer(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep,
+            Workers& workers)
       : m_(m),
         pos_(pos),
         opt_(opt),
         rep_(rep),
+        workers_(workers),
         storage_(m, pos),
         regions_(m, pos, storage_.resource()),
         constraints_(m, pos, storage_.resource()),
@@ -41,10 +44,7 @@ class Conformer : public RunBudget {
   // The mode interface of run_passes.
   SurfaceStats first_scan();
   [[nodiscard]] bool idle() const { return queues_.empty(); }
-  ScanOptions rescan_options() {
-    storage_.stop_touching();  // the helper is wanted for the scan
-    return {check_boundary(), {}, 0, helper_};
-  }
+  ScanOptions rescan_options() { return {check_boundary(), {}, 0, &workers_}; }
   void queue_scan(const std::vector<std::uint32_t>& nld) {
     for (std::uint32_t e : nld) queue(Edge(e));
   }
@@ -124,23 +124,24 @@ class Conformer : public RunBudget {
 
   [[gnu::always_inline]] void prefetch_edge(std::uint32_t e) const {
     if (e >= queues_.stamps().size()) return;  // a stale entry
-    __builtin_prefetch(queues_.stamps().data() + e);
-    __builtin_prefetch(constraints_.per_edge().data() + e);
-    m_.prefetch(HalfedgeMesh::halfedge(Edge(e), 0));
+    detail::prefetch(queues_.stamps().data() + e);
+    detail::prefetch(constraints_.per_edge().data() + e);
+    detail::prefetch(m_, HalfedgeMesh::halfedge(Edge(e), 0));
   }
   [[gnu::always_inline]] void prefetch_edge_points(std::uint32_t e) const {
     if (e >= queues_.stamps().size()) return;
     const Halfedge h = HalfedgeMesh::halfedge(Edge(e), 0), t = HalfedgeMesh::twin(h);
-    __builtin_prefetch(&pos_[m_.tail(h)]);
-    __builtin_prefetch(&pos_[m_.tip(h)]);
-    m_.prefetch(m_.next(h));
-    m_.prefetch(m_.next(t));
+    detail::prefetch(&pos_[m_.tail(h)]);
+    detail::prefetch(&pos_[m_.tip(h)]);
+    detail::prefetch(m_, m_.next(h));
+    detail::prefetch(m_, m_.next(t));
   }
 
   HalfedgeMesh& m_;
   Positions& pos_;
   const MakeDelaunayOptions& opt_;
   MakeDelaunayReport& rep_;
+  Workers& workers_;  // for the scans
   // First: the arrays of the parts below are allocated from it.
   ConformerStorage storage_;
   Regions regions_;
@@ -148,7 +149,6 @@ class Conformer : public RunBudget {
   RefineQueues queues_;
   std::pmr::vector<std::uint8_t> lost_edge_;  // per vertex (see mark_lost_edge)
   const FaceCheck* check_face_ = nullptr;     // for the first scan
-  ScanHelper* helper_ = nullptr;              // the scans' second thread, if any
   ProgressClock clock_;
   double area_change_ = 0.0;  // of the surface-moving swaps
   std::size_t pass_swaps0_ = 0, pass_splits0_ = 0;  // counts when the pass began

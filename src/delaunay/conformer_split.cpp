@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/prefetch.h"
 #include "conformer.h"
 #include "geometry/power_scale.h"
 
@@ -25,7 +26,6 @@ void Conformer::split_at(Edge e, const Vec3& x) {
   mark_lost_edge(b);
   if (side0) record_input_edges(c);
   if (side1) record_input_edges(m_.tip(m_.next(h1)));
-  storage_.before_split();
   const Vertex mid = m_.tip(split_edge(m_, pos_, e, x));
   ++ops_;
   grow();
@@ -148,8 +148,8 @@ bool Conformer::split_constraint(Edge e, bool may_force) {
   for (const Halfedge g : {HalfedgeMesh::halfedge(e, 0), HalfedgeMesh::halfedge(e, 1)}) {
     if (m_.is_boundary(g)) continue;
     const Halfedge a = m_.next(g), b = m_.next(a);
-    m_.prefetch(m_.next(HalfedgeMesh::twin(a)));
-    m_.prefetch(m_.next(HalfedgeMesh::twin(b)));
+    detail::prefetch(m_, m_.next(HalfedgeMesh::twin(a)));
+    detail::prefetch(m_, m_.next(HalfedgeMesh::twin(b)));
   }
   const Segment s = constraints_.segment_of(e);
   const Halfedge h0 = HalfedgeMesh::halfedge(e, 0), h1 = HalfedgeMesh::twin(h0);

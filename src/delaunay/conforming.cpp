@@ -215,33 +215,25 @@ void Conformer::drain_planar() {
 
 SurfaceStats Conformer::first_scan() {
   auto t0 = Clock::now();
-  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, 0, helper_});
-  std::vector<std::uint32_t> nld = std::move(scan.nld);
+  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, 0, &workers_});
+  const std::vector<std::uint32_t> nld = std::move(scan.nld);
   rep_.nld_edges_before = nld.size();
-  // The input edge lengths, if recorded at once, on the helper while the
-  // NLD edges are queued (which reads neither them nor anything they write);
-  // on this thread if the helper has not got to it by then.
+  // The input edge lengths, if recorded at once, beside the queueing of the
+  // NLD edges, which reads neither them nor anything they write.
   const bool record_all = nld.size() > m_.num_edges() / kEagerMinEdgeShare;
-  std::atomic<bool> recorded{false};
-  const std::function<void()> record = [&] {
-    constraints_.record_all_input_edges();
-    recorded.store(true, std::memory_order_release);
-  };
-  if (record_all && helper_ != nullptr) helper_->post(&record);
-  // Prefetched a few edges ahead, as in drain().
-  for (std::size_t i = 0; i < nld.size(); ++i) {
-    if (i + 16 < nld.size()) prefetch_edge(nld[i + 16]);
-    if (i + 8 < nld.size()) prefetch_edge_points(nld[i + 8]);
-    queue(Edge(nld[i]));
-  }
+  workers_.for_each(record_all ? 2 : 1, [&](std::size_t item) {
+    if (item == 1) {
+      constraints_.record_all_input_edges();
+      return;
+    }
+    // Prefetched a few edges ahead, as in drain().
+    for (std::size_t i = 0; i < nld.size(); ++i) {
+      if (i + 16 < nld.size()) prefetch_edge(nld[i + 16]);
+      if (i + 8 < nld.size()) prefetch_edge_points(nld[i + 8]);
+      queue(Edge(nld[i]));
+    }
+  });
   rep_.seconds_verify += seconds_since(t0);
-  if (record_all) {
-    t0 = Clock::now();
-    if (helper_ != nullptr) helper_->finish();
-    if (!recorded.load(std::memory_order_acquire)) constraints_.record_all_input_edges();
-    t_split_ += seconds_since(t0);
-  }
-  if (helper_ != nullptr) storage_.start_touching(helper_, nld.size());
   return scan.stats;
 }
 
@@ -253,8 +245,6 @@ PassCounts Conformer::pass() {
   // removal re-queues what the regions' flips did not restore, if anything.
   if (prune_pending_ && queues_.empty() && !out_of_operations()) {
     prune_pending_ = false;
-    storage_.stop_touching();
-    if (helper_ != nullptr) helper_->expect_work();  // the final scan follows
     const auto t0 = Clock::now();
     prune();
     t_split_ += seconds_since(t0);
@@ -265,10 +255,6 @@ PassCounts Conformer::pass() {
 
 void Conformer::run(const FaceCheck& check_face) {
   clock_.start();
-  // Started first, so that it is running by the first scan (ScanHelper).
-  std::optional<ScanHelper> helper;
-  if (m_.num_edges() >= kScanTwoThreadsMinEdges) helper.emplace();
-  helper_ = helper ? &*helper : nullptr;
   check_face_ = &check_face;
   rep_.conforming = true;
   set_limits(opt_, m_, rep_);
@@ -284,7 +270,6 @@ void Conformer::run(const FaceCheck& check_face) {
   prune_pending_ = prune_wanted_;
   // Regions and input edge lengths are found where the refinement needs them.
   storage_.reserve(prune_wanted_, kUnknown, kNone);
-  const ConformerStorage::TouchGuard touch_guard{storage_};
 
   run_passes(*this, m_, pos_, opt_, rep_, clock_);
 
@@ -299,8 +284,8 @@ void Conformer::run(const FaceCheck& check_face) {
 }
 
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
-                    MakeDelaunayReport& report, const FaceCheck& check_face) {
-  Conformer(mesh, positions, options, report).run(check_face);
+                    MakeDelaunayReport& report, const FaceCheck& check_face, Workers& workers) {
+  Conformer(mesh, positions, options, report, workers).run(check_face);
 }
 
 }  // namespace delmesh::detail

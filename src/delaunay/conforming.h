@@ -9,8 +9,9 @@ namespace delmesh::detail {
 
 // Fills `report` (all but seconds_total) like make_delaunay's own runner.
 // `check_face` (it throws InputError on a face no split can repair) is called
-// by the first scan (see ScanOptions), before anything is changed.
+// by the first scan (see ScanOptions), before anything is changed; the scans
+// run on `workers`.
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,
-                    MakeDelaunayReport& report, const FaceCheck& check_face);
+                    MakeDelaunayReport& report, const FaceCheck& check_face, Workers& workers);
 
 }  // namespace delmesh::detail

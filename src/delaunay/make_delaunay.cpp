@@ -3,6 +3,7 @@
 // NLD edge. The loop itself is run_passes (pass_driver.h); Runner is the swap
 // mode: the queue, stamps and work lists, the swap phase and TetRefine.
 
+#include "core/prefetch.h"
 #include "delmesh/delaunay/make_delaunay.h"
 
 #include <fmt/format.h>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "conforming.h"
+#include "core/workers.h"
 #include "excess_key.h"
 #include "pass_driver.h"
 #include "refine_points.h"
@@ -37,18 +39,25 @@ using detail::ScanResult;
 using detail::seconds_since;
 using detail::QueueEntry;
 
-// The first pass swaps on two threads on meshes of at least this many edges
-// whose first scan finds at least this many NLD edges (below, the threads'
-// start and the merge cost more than they save), in about this many parts.
-constexpr std::size_t kPartsMinEdges = 100000, kPartsMinNld = 16384, kParts = 8;
+// The first pass is cut into parts on meshes of at least this many edges
+// whose first scan finds at least this many NLD edges (below, the merge costs
+// more than the parts save). The number of parts depends on the mesh only
+// (never on the threads, so neither does the output): one per kPartVertices
+// vertices, at least kMinParts, and at most kMaxParts (part numbers are
+// bytes).
+constexpr std::size_t kPartsMinEdges = 100000, kPartsMinNld = 16384;
+constexpr std::size_t kMinParts = 8, kMaxParts = 254, kPartVertices = 65536;
+// The first scan's NLD edges are keyed in this many slices, merged in order.
+constexpr std::size_t kKeySlices = 16;
 
 // Why an NLD edge cannot simply be swapped.
 enum class Blocked { none, boundary, unswappable };
 
 class Runner : public detail::RunBudget {
 public:
-  Runner(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
-      : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
+  Runner(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep,
+         detail::Workers& workers)
+      : m_(m), pos_(pos), opt_(opt), rep_(rep), workers_(workers) {}
 
   void run(const detail::FaceCheck& check_face);
 
@@ -57,7 +66,7 @@ public:
   [[nodiscard]] bool idle() const {
     return queue_.empty() && refine_.empty() && first_nld_.empty();
   }
-  detail::ScanOptions rescan_options() const { return {check_boundary(), {}}; }
+  detail::ScanOptions rescan_options() const { return {check_boundary(), {}, 0, &workers_}; }
   void queue_scan(const std::vector<std::uint32_t>& nld) { queue_all(nld); }
   detail::PassCounts pass();
   bool needs_work(Edge e) const { return detail::needs_work(m_, pos_, e, check_boundary()); }
@@ -118,16 +127,15 @@ private:
 
   std::size_t swap_phase();
 
-  // The first pass's swaps on two threads (docs/design.md, "Two swap
-  // threads"). The vertices are cut into kParts parts of consecutive
-  // indices; a vertex is a core vertex of its part when no neighbour is in
+  // The first pass's swaps in parts that the workers take as they go
+  // (docs/design.md, "Parallel first pass"). The vertices are cut into parts
+  // of consecutive indices; a vertex is a core vertex of its part when no neighbour is in
   // another. A part's queue holds only edges whose quad has four core
   // vertices of that part: such a swap changes faces whose vertices are all
   // of the part, and makes its four vertices neighbours of each other only,
-  // so a core vertex stays one, and no part reads what another writes. The
-  // two threads take parts as they go; every other NLD edge waits for the
-  // sequential queue.
-  // A cache line apart: two threads pop and count in neighbouring parts.
+  // so a core vertex stays one, and no part reads what another writes.
+  // Every other NLD edge waits for the sequential queue.
+  // A cache line apart: two workers pop and count in neighbouring parts.
   struct alignas(64) PartWorker {
     detail::SwapQueue queue;
     std::vector<QueueEntry> deferred;  // NLD edges of no part's core
@@ -194,35 +202,35 @@ private:
   // when its turn comes. Hints only: the mesh may change before then.
   [[gnu::always_inline]] void prefetch_ahead(const detail::SwapQueue& queue) const {
     const HalfedgeMesh& m = m_;
-    auto pos = [&](Halfedge g) { __builtin_prefetch(&pos_[m.tip(g)]); };
+    auto pos = [&](Halfedge g) { detail::prefetch(&pos_[m.tip(g)]); };
     auto stamp = [&](Halfedge g) {
-      __builtin_prefetch(stamp_.data() + HalfedgeMesh::edge(g).idx());
+      detail::prefetch(stamp_.data() + HalfedgeMesh::edge(g).idx());
     };
     auto out = [&](Halfedge g) { return m.next(HalfedgeMesh::twin(g)); };
     const QueueEntry* q;
     if ((q = queue.run_ahead(kPf[0]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0);
-      m.prefetch(h);
+      detail::prefetch(m, h);
       stamp(h);
     }
     if ((q = queue.run_ahead(kPf[1]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
-      m.prefetch(m.next(h));
-      m.prefetch(m.next(t));
+      detail::prefetch(m, m.next(h));
+      detail::prefetch(m, m.next(t));
       pos(h);
       pos(t);
-      m.prefetch(m.tip(h));
-      m.prefetch(m.tip(t));
+      detail::prefetch(m, m.tip(h));
+      detail::prefetch(m, m.tip(t));
     }
     if ((q = queue.run_ahead(kPf[2]))) {
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
       const Halfedge h1 = m.next(h), t1 = m.next(t);
-      m.prefetch(m.next(h1));
-      m.prefetch(m.next(t1));
+      detail::prefetch(m, m.next(h1));
+      detail::prefetch(m, m.next(t1));
       pos(h1);
       pos(t1);
-      m.prefetch(out(h1));
-      m.prefetch(out(t1));
+      detail::prefetch(m, out(h1));
+      detail::prefetch(m, out(t1));
       stamp(h1);
       stamp(t1);
     }
@@ -230,8 +238,8 @@ private:
       const Halfedge h = HalfedgeMesh::halfedge(Edge(q->edge), 0), t = HalfedgeMesh::twin(h);
       const Halfedge h1 = m.next(h), t1 = m.next(t);
       const Halfedge h2 = m.next(h1), t2 = m.next(t1);
-      m.prefetch(out(h2));
-      m.prefetch(out(t2));
+      detail::prefetch(m, out(h2));
+      detail::prefetch(m, out(t2));
       pos(out(h1));
       pos(out(t1));
       stamp(h2);
@@ -242,7 +250,7 @@ private:
       const Halfedge o1 = out(m.next(m.next(h)));
       pos(o1);
       pos(out(m.next(m.next(t))));
-      m.prefetch(out(o1));
+      detail::prefetch(m, out(o1));
     }
     // can_flip walks around the apex c of the first face, from c -> a; the
     // stages above reach its first two steps, these the next ones.
@@ -250,7 +258,7 @@ private:
       if ((q = queue.run_ahead(kPf[4] - k))) {
         Halfedge g = m.next(m.next(HalfedgeMesh::halfedge(Edge(q->edge), 0)));
         for (std::size_t i = 0; i < k + 2; ++i) g = out(g);
-        m.prefetch(g);
+        detail::prefetch(m, g);
       }
     }
   }
@@ -280,6 +288,7 @@ private:
   Positions& pos_;
   const MakeDelaunayOptions& opt_;
   MakeDelaunayReport& rep_;
+  detail::Workers& workers_;
   detail::SwapQueue queue_;
   std::uint64_t part_mult_ = 0;  // vertex v is in part (v * part_mult_) >> 32
   std::uint32_t num_parts_ = 0;
@@ -351,18 +360,18 @@ void Runner::swap_part(std::uint32_t part, PartWorker& w, std::size_t budget) {
 std::size_t Runner::parallel_swaps() {
   const std::vector<std::uint32_t> nld = std::move(first_nld_);
   first_nld_ = {};
-  // Each thread keys half of the scan's list (read only: nothing is swapped
-  // yet, so it may read the whole mesh), noting each entry's part.
+  // The scan's list keyed in slices (read only: nothing is swapped yet, so a
+  // slice may read the whole mesh), noting each entry's part.
   struct Keyed {
     std::vector<QueueEntry> entries;
     std::vector<std::uint8_t> part;  // per entry: owner(), or kNoPart
     std::vector<std::uint32_t> refine;
   };
-  Keyed keyed[2];
-  const std::size_t mid = nld.size() / 2;
-  detail::run_on_two([&](int i) {
+  std::vector<Keyed> keyed(kKeySlices);
+  workers_.for_each(kKeySlices, [&](std::size_t i) {
     Keyed& k = keyed[i];
-    const std::size_t begin = i == 0 ? 0 : mid, end = i == 0 ? mid : nld.size();
+    const std::size_t begin = nld.size() * i / kKeySlices;
+    const std::size_t end = nld.size() * (i + 1) / kKeySlices;
     detail::reserve_huge(k.entries, end - begin);
     k.part.reserve(end - begin);
     for (std::size_t j = begin; j < end; ++j) {
@@ -385,28 +394,28 @@ std::size_t Runner::parallel_swaps() {
   for (std::uint32_t p = 0; p < num_parts_; ++p) start[p + 1] += start[p];
   std::vector<QueueEntry> runs = detail::huge_vector<QueueEntry>(start[num_parts_]);
   std::vector<QueueEntry> scatter = detail::huge_vector<QueueEntry>(start[num_parts_]);
-  // The threads take the parts as they go (one may run on a busier CPU);
-  // what a part does depends on nothing but the part, so neither does the
-  // result. A part's entries come in the scan's order.
-  std::vector<PartWorker> workers(num_parts_);
+  {
+    std::vector<std::size_t> at(start.begin(), start.end() - 1);
+    for (const Keyed& k : keyed)
+      for (std::size_t j = 0; j < k.entries.size(); ++j)
+        if (k.part[j] != kNoPart) runs[at[k.part[j]]++] = k.entries[j];
+  }
+  // What a part does depends on nothing but the part, so the result depends
+  // neither on which worker took it nor on how many there are. A part's
+  // entries come in the scan's order.
+  std::vector<PartWorker> parts(num_parts_);
   const std::size_t budget = (max_ops_ - std::min(max_ops_, ops_)) / num_parts_;
-  std::atomic<std::uint32_t> next{0};
   std::atomic<std::size_t> done_swaps{0};  // of the parts finished, for progress
-  detail::run_on_two([&](int thread) {
-    for (std::uint32_t p = next.fetch_add(1); p < num_parts_; p = next.fetch_add(1)) {
-      std::size_t at = start[p];
-      for (const Keyed& k : keyed)
-        for (std::size_t j = 0; j < k.entries.size(); ++j)
-          if (k.part[j] == p) runs[at++] = k.entries[j];
-      const std::span<QueueEntry> run(runs.data() + start[p], at - start[p]);
-      detail::SwapQueue::sort_run(run, {scatter.data() + start[p], run.size()});
-      workers[p].queue.bulk_sorted(run);
-      swap_part(p, workers[p], budget);
-      done_swaps.fetch_add(workers[p].swaps, std::memory_order_relaxed);
-      // Thread 0 is the caller's (run_on_two), so on_pass stays on it; it
-      // reads only the shared counter and the report, which no part writes.
-      if (thread == 0) report_running(done_swaps.load(std::memory_order_relaxed));
-    }
+  workers_.for_each(num_parts_, [&](std::size_t item) {
+    const auto p = static_cast<std::uint32_t>(item);
+    const std::span<QueueEntry> run(runs.data() + start[p], start[p + 1] - start[p]);
+    detail::SwapQueue::sort_run(run, {scatter.data() + start[p], run.size()});
+    parts[p].queue.bulk_sorted(run);
+    swap_part(p, parts[p], budget);
+    done_swaps.fetch_add(parts[p].swaps, std::memory_order_relaxed);
+    // on_pass stays on the caller's thread; it reads only the shared
+    // counter and the report, which no part writes.
+    if (workers_.on_caller()) report_running(done_swaps.load(std::memory_order_relaxed));
   });
   // The rest, in a fixed order, for the sequential queue and the refinement.
   std::vector<QueueEntry> rest;
@@ -416,7 +425,7 @@ std::size_t Runner::parallel_swaps() {
       if (k.part[j] == kNoPart) rest.push_back(k.entries[j]);
     refine_.insert(refine_.end(), k.refine.begin(), k.refine.end());
   }
-  for (PartWorker& w : workers) {
+  for (PartWorker& w : parts) {
     rest.insert(rest.end(), w.deferred.begin(), w.deferred.end());
     refine_.insert(refine_.end(), w.refine.begin(), w.refine.end());
     swaps += w.swaps;
@@ -536,13 +545,15 @@ std::size_t Runner::refine_phase(std::size_t swaps) {
 
 SurfaceStats Runner::first_scan() {
   const auto t0 = Clock::now();
-  // Two swap threads where the scan finds enough NLD edges for them: the
-  // vertices in kParts parts of (nearly) equal size, the part of vertex v
+  // A first pass in parts where the scan finds enough NLD edges for them:
+  // the vertices in parts of (nearly) equal size, the part of vertex v
   // (v * mult) >> 32 (no division per vertex).
   std::uint64_t mult = 0;
-  if (opt_.parallel_swaps && m_.num_edges() >= kPartsMinEdges)
-    mult = (std::uint64_t{kParts} << 32) / m_.num_vertices();
-  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, mult});
+  if (opt_.parallel_swaps && m_.num_edges() >= kPartsMinEdges) {
+    const std::size_t parts = std::clamp(m_.num_vertices() / kPartVertices, kMinParts, kMaxParts);
+    mult = (std::uint64_t{parts} << 32) / m_.num_vertices();
+  }
+  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, mult, &workers_});
   rep_.nld_edges_before = scan.nld.size();
   if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
     prepare_parts(mult, scan.mixed);
@@ -607,6 +618,9 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   // first (the predicates need finite coordinates), then each face the first
   // scan does not certify proper (a certified face has no zero angle).
   validate_positions(mesh, positions);
+  if (options.threads < 0)
+    throw InputError(
+        fmt::format("threads {} is negative (0 = all the caller's cores)", options.threads));
   if (!(options.tolerance >= 0) || !std::isfinite(options.tolerance))
     throw InputError(fmt::format("tolerance {} is not a finite number >= 0", options.tolerance));
   if (options.tolerance > 0 && !options.preserve_geometry)
@@ -628,10 +642,11 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
       };
       opt = &scaled_options;
     }
+    detail::Workers workers(options.threads);
     if (conforming) {
-      detail::run_conforming(mesh, positions, *opt, rep, faces);
+      detail::run_conforming(mesh, positions, *opt, rep, faces, workers);
     } else {
-      Runner(mesh, positions, *opt, rep).run(faces);
+      Runner(mesh, positions, *opt, rep, workers).run(faces);
     }
     rep.area_before = scale.area(rep.area_before);
     rep.area_after = scale.area(rep.area_after);

@@ -13,8 +13,10 @@ delmesh_add_test(delaunay_tests
   swap_queue_test.cpp
   swap_displacement_test.cpp
   termination_test.cpp
+  threads_test.cpp
   soak_test.cpp
   tolerance_test.cpp)
 target_include_directories(delaunay_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # scan_test.cpp and swap_queue_test.cpp check internal parts (src/delaunay/).
 target_include_directories(delaunay_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(delaunay_tests PRIVATE TBB::tbb)

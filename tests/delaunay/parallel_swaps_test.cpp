@@ -1,8 +1,9 @@
-// The first pass's swaps on two threads (MakeDelaunayOptions::parallel_swaps):
-// on meshes large enough for them, every run is checked by run_checked
+// The first pass's swaps in parts (MakeDelaunayOptions::parallel_swaps): on
+// meshes large enough for them, every run is checked by run_checked
 // (validity, exact input vertices, counts, topology, area, the independent
-// Delaunay check), the threads' share of the swaps is reported, the output is
-// the same on every run, and a run on one thread gives a Delaunay mesh too.
+// Delaunay check), the parts' share of the swaps is reported, the output is
+// the same on every run, and a run in one queue gives a Delaunay mesh too.
+// threads_test.cpp compares thread counts.
 
 #include <gtest/gtest.h>
 
@@ -81,9 +82,9 @@ TEST(ParallelSwaps, TheOutputIsTheSameOnEveryRun) {
   for (const LargeCase& c : large_cases()) {
     SCOPED_TRACE(name(c));
     const IndexedMesh in = input(c);
-    const PlainRun first = run_plain(in);
+    const PlainRun first = run_plain(in, {.threads = 2});
     for (int i = 0; i < 3; ++i) {
-      const PlainRun again = run_plain(in);
+      const PlainRun again = run_plain(in, {.threads = 2});
       EXPECT_EQ(again.report.swaps, first.report.swaps);
       EXPECT_EQ(again.report.parallel_swaps, first.report.parallel_swaps);
       EXPECT_TRUE(same_mesh(again.m, first.m));
@@ -101,7 +102,7 @@ TEST(ParallelSwaps, ReportsProgressInsideThePass) {
   for (const bool parallel : {false, true}) {
     SCOPED_TRACE(parallel ? "two threads" : "one thread");
     const test::CheckedRun run =
-        run_checked(in, {.parallel_swaps = parallel, .progress_interval = 0.0});
+        run_checked(in, {.parallel_swaps = parallel, .progress_interval = 0.0, .threads = 2});
     ASSERT_TRUE(run.report.converged());
     ASSERT_FALSE(run.passes.empty());
     if (!parallel) {
@@ -111,7 +112,8 @@ TEST(ParallelSwaps, ReportsProgressInsideThePass) {
       EXPECT_EQ(in_swaps, run.passes[0].swaps >> 16) << "one per 65 536 swaps";
     }
     // Without on_pass nothing is reported, and the mesh is the same.
-    PlainRun plain = run_plain(in, {.parallel_swaps = parallel, .progress_interval = 0.0});
+    PlainRun plain =
+        run_plain(in, {.parallel_swaps = parallel, .progress_interval = 0.0, .threads = 2});
     EXPECT_TRUE(same_mesh(plain.m, run.m));
   }
 }

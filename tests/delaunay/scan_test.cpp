@@ -8,14 +8,14 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
+#include <atomic>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 #include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "delmesh/generate/generate.h"
@@ -95,15 +95,18 @@ TEST(Scan, MatchesThePredicateOnEveryEdgeOfEveryFamily) {
 }
 
 TEST(Scan, MatchesThePredicateOnTwoThreads) {
-  // Above the size where the scan splits over two threads.
+  // Above the size where the scan splits over its workers.
   const IndexedMesh in = generate(Family::planar_random, {.seed = 3, .target_faces = 30000});
   ASSERT_GT(in.triangles.size(), 20000u);
   expect_scan_matches(in);
-  // Chunks go to whichever thread is free; the sums must not depend on it.
+  // Chunks go to whichever worker is free; the sums must not depend on it.
   const auto m = test::build(in);
   const double area = detail::scan_mesh(m.mesh, m.positions, {}).stats.area;
+  detail::Workers two(2);
+  detail::ScanOptions opt;
+  opt.workers = &two;
   for (int run = 0; run < 10; ++run)
-    EXPECT_EQ(detail::scan_mesh(m.mesh, m.positions, {}).stats.area, area);
+    EXPECT_EQ(detail::scan_mesh(m.mesh, m.positions, opt).stats.area, area);
 }
 
 TEST(Scan, RightAnglesAndUlpTies) {
@@ -289,8 +292,10 @@ TEST(Scan, ReportsTheLowestRefusedFace) {
       *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() * 3 / 4));
   const std::uint32_t low =
       *visited.lower_bound(static_cast<std::uint32_t>(in.triangles.size() / 8));
+  detail::Workers two(2);
   for (int run = 0; run < 5; ++run) {
     detail::ScanOptions opt;
+    opt.workers = run % 2 == 0 ? &two : nullptr;
     opt.check_face = [&](Face f, bool) {
       if (f.idx() == low || f.idx() == high) throw std::runtime_error(std::to_string(f.idx()));
     };
@@ -303,56 +308,78 @@ TEST(Scan, ReportsTheLowestRefusedFace) {
   }
 }
 
-TEST(ScanHelper, ScansWithAHelperMatchTheScansWithout) {
-  // One helper for many scans, as a run uses it: each result equal to a scan
-  // with a thread of its own and to the predicate on every edge, whether the
-  // helper is spinning (right after a scan or expect_work) or asleep.
+TEST(ScanWorkers, EveryWorkerCountGivesTheSameScan) {
+  // Each result equal, bit for bit, to the one-thread scan and to the
+  // predicate on every edge, for worker counts below, at and above the
+  // machine's; one Workers object serves many scans, as a run uses it.
   const IndexedMesh in = generate(Family::planar_random, {.seed = 5, .target_faces = 30000});
-  ASSERT_GT(in.triangles.size(), 20000u);
+  ASSERT_GT(in.triangles.size(), 2 * detail::kScanParallelMinEdges / 3);
   const auto m = test::build(in);
   const std::vector<std::uint32_t> expected = every_edge(m.mesh, m.positions, true);
   ASSERT_FALSE(expected.empty());
   const detail::ScanResult plain = detail::scan_mesh(m.mesh, m.positions, {});
-  detail::ScanHelper helper;
-  for (int run = 0; run < 12; ++run) {
-    SCOPED_TRACE(run);
-    if (run % 3 == 1) helper.expect_work();
-    if (run % 4 == 3) std::this_thread::sleep_for(std::chrono::milliseconds(15));  // asleep
-    std::mutex mutex;
-    std::set<std::uint32_t> checked;
-    detail::ScanOptions opt;
-    opt.helper = &helper;
-    opt.check_face = [&](Face f, bool) {
-      const std::lock_guard<std::mutex> lock(mutex);
-      checked.insert(f.idx());
-    };
-    const detail::ScanResult scan = detail::scan_mesh(m.mesh, m.positions, opt);
-    EXPECT_EQ(scan.nld, expected);
-    EXPECT_EQ(scan.stats.area, plain.stats.area);
-    EXPECT_EQ(scan.stats.angles.min_deg, plain.stats.angles.min_deg);
-    EXPECT_EQ(scan.stats.angles.pct_above_120, plain.stats.angles.pct_above_120);
-    EXPECT_EQ(checked, checked_faces(m));
+  for (const int threads : {1, 2, 3, 8, 0}) {
+    detail::Workers workers(threads);
+    for (int run = 0; run < 3; ++run) {
+      SCOPED_TRACE(::testing::Message() << "threads " << threads << " run " << run);
+      std::mutex mutex;
+      std::set<std::uint32_t> checked;
+      detail::ScanOptions opt;
+      opt.workers = &workers;
+      opt.check_face = [&](Face f, bool) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        checked.insert(f.idx());
+      };
+      const detail::ScanResult scan = detail::scan_mesh(m.mesh, m.positions, opt);
+      EXPECT_EQ(scan.nld, expected);
+      EXPECT_EQ(scan.stats.area, plain.stats.area);
+      EXPECT_EQ(scan.stats.angles.min_deg, plain.stats.angles.min_deg);
+      EXPECT_EQ(scan.stats.angles.max_deg, plain.stats.angles.max_deg);
+      EXPECT_EQ(scan.stats.angles.pct_above_120, plain.stats.angles.pct_above_120);
+      EXPECT_EQ(checked, checked_faces(m));
+    }
   }
 }
 
-TEST(ScanHelper, RethrowsAndStaysUsable) {
+TEST(ScanWorkers, RethrowsAndStaysUsable) {
   const IndexedMesh in = generate(Family::planar_random, {.seed = 6, .target_faces = 30000});
   const auto m = test::build(in);
-  detail::ScanHelper helper;
+  detail::Workers workers(3);
   detail::ScanOptions refusing;
-  refusing.helper = &helper;
+  refusing.workers = &workers;
   refusing.check_face = [](Face, bool) { throw std::runtime_error("refused"); };
   EXPECT_THROW((void)detail::scan_mesh(m.mesh, m.positions, refusing), std::runtime_error);
   detail::ScanOptions opt;
-  opt.helper = &helper;
+  opt.workers = &workers;
   EXPECT_EQ(detail::scan_mesh(m.mesh, m.positions, opt).nld, every_edge(m.mesh, m.positions, true));
 }
 
-TEST(ScanHelper, AnUnusedHelperStops) {
-  for (int i = 0; i < 20; ++i) {
-    detail::ScanHelper helper;
-    if (i % 2 == 1) helper.expect_work();
+TEST(Workers, OneThreadRunsItemsInOrderOnTheCaller) {
+  detail::Workers one(1);
+  EXPECT_EQ(one.count(), 1);
+  std::vector<std::size_t> order;
+  one.for_each(50, [&](std::size_t i) {
+    EXPECT_TRUE(one.on_caller());
+    order.push_back(i);
+  });
+  std::vector<std::size_t> expected(50);
+  std::iota(expected.begin(), expected.end(), std::size_t{0});
+  EXPECT_EQ(order, expected);
+}
+
+TEST(Workers, ManyThreadsRunEveryItemOnce) {
+  for (const int threads : {2, 3, 8}) {
+    detail::Workers workers(threads);
+    EXPECT_EQ(workers.count(), threads);
+    std::vector<std::atomic<int>> seen(1000);
+    workers.for_each(seen.size(), [&](std::size_t i) { seen[i].fetch_add(1); });
+    for (const auto& s : seen) EXPECT_EQ(s.load(), 1);
+    EXPECT_THROW(workers.for_each(10, [](std::size_t i) {
+      if (i == 7) throw std::runtime_error("item 7");
+    }),
+                 std::runtime_error);
   }
+  EXPECT_GE(detail::Workers(0).count(), 1);
 }
 
 }  // namespace

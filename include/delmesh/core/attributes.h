@@ -18,11 +18,16 @@ public:
   ElementData() = default;
   explicit ElementData(std::size_t n, const T& value = T()) : data_(n, value) {}
   explicit ElementData(std::vector<T> values) : data_(std::move(values)) {}
-  /// A copy's storage is advised as a built mesh's is (detail::reserve_huge)
-  /// and has the source's capacity (the readers' room for refinement).
+  /// A copy has the source's capacity (the readers' room for refinement),
+  /// so that its first append does not copy it again.
   ElementData(const ElementData& other) { *this = other; }
   ElementData& operator=(const ElementData& other) {
-    if (this != &other) data_ = detail::huge_copy(other.data_, other.data_.capacity());
+    if (this != &other) {
+      std::vector<T> copy;
+      copy.reserve(other.data_.capacity());
+      copy.assign(other.data_.begin(), other.data_.end());
+      data_ = std::move(copy);
+    }
     return *this;
   }
   ElementData(ElementData&&) noexcept = default;

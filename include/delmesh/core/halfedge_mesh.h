@@ -17,6 +17,10 @@
 
 namespace delmesh {
 
+namespace detail {
+struct MeshAccess;  // src/core/prefetch.h: cache hints on the arrays
+}  // namespace detail
+
 /// Index-based halfedge structure, an array per field (next and tip of a
 /// halfedge side by side, since they are read together). The two halfedges
 /// of an edge e are 2e and 2e+1, so twin(h) = h ^ 1 and edge(h) = h / 2. A
@@ -185,41 +189,13 @@ public:
   /// Reserves storage for the given totals (vertices, edges, faces).
   void reserve(std::size_t vertices, std::size_t edges, std::size_t faces);
 
-  /// Hints that halfedge h's entries (and its twin's, which share their cache
-  /// lines), or vertex v's, are read soon; no effect on the mesh. Always
-  /// inlined: GCC deletes a call to a function that only prefetches, as one
-  /// without effects.
-  [[gnu::always_inline]] void prefetch(Halfedge h) const {
-    __builtin_prefetch(link_.data() + h.idx());
-    __builtin_prefetch(face_.data() + h.idx());
-  }
-  [[gnu::always_inline]] void prefetch(Vertex v) const {
-    __builtin_prefetch(vertex_halfedge_.data() + v.idx());
-  }
 
-  /// One of the mesh's arrays as storage: where it starts, the bytes in use
-  /// and the bytes reserved (capacity). See storage().
-  struct Storage {
-    std::byte* data;
-    std::size_t used, reserved;
-  };
-  /// The storage of the mesh's four arrays, for code that takes the page
-  /// faults of later appends ahead of time, on another thread
-  /// (detail::PageToucher in the preserving runner). Only the bytes past
-  /// `used` may be written through it, and only while nothing appends.
-  [[nodiscard]] std::array<Storage, 4> storage() {
-    auto of = [](auto& v) {
-      using T = typename std::remove_reference_t<decltype(v)>::value_type;
-      return Storage{reinterpret_cast<std::byte*>(v.data()), v.size() * sizeof(T),
-                     v.capacity() * sizeof(T)};
-    };
-    return {of(link_), of(face_), of(vertex_halfedge_), of(face_halfedge_)};
-  }
 
   /// The faces as a triangle list, in face order.
   [[nodiscard]] std::vector<Triangle> triangles() const;
 
 private:
+  friend struct detail::MeshAccess;
   friend class MeshValidator;
 
   Halfedge new_edge(Vertex a, Vertex b);  // returns a -> b

@@ -133,26 +133,36 @@ struct MakeDelaunayOptions {
   /// would pass it is not made, so the output never has more vertices than
   /// this (or than the input, if that has more).
   std::size_t max_vertices = 0;
-  /// Swap mode: the first pass's swaps on two threads where the input has at
+  /// Swap mode: the first pass's swaps in parts where the input has at
   /// least 100 000 edges and its first scan finds at least 16 384 NLD edges.
-  /// The vertices are cut by index into 8 parts; each part has a queue,
-  /// largest excess first, of the NLD edges whose four quad vertices are in
-  /// it and have no neighbour in another part, the threads take the parts
-  /// as they go, and the rest follow in one queue (docs/design.md, "Two swap
-  /// threads"). The output does not depend on timing or on the machine;
-  /// where the order of swaps matters (ties, curved surfaces) it can differ
-  /// from that of a run with false, which does every swap in one queue.
-  /// Default true.
+  /// The vertices are cut by index into parts (one per 65 536 vertices, at
+  /// least 8); each part has a queue, largest excess first, of the NLD edges
+  /// whose four quad vertices are in it and have no neighbour in another
+  /// part; the parts run side by side on the `threads`, and the rest follow
+  /// in one queue (docs/design.md, "Parallel first pass"). The output does
+  /// not depend on timing, on the machine or on `threads`; where the order of
+  /// swaps matters (ties, curved surfaces) it can differ from that of a run
+  /// with false, which does every swap in one queue. Default true.
   bool parallel_swaps = true;
   /// Called after every pass, and about once a second inside a long pass
   /// (PassProgress::done false), on the calling thread (for progress
   /// display); may be empty.
   std::function<void(const PassProgress&)> on_pass = nullptr;
   /// Seconds between two reports inside a long pass (PassProgress::done
-  /// false); they are looked for every 65 536 swaps, after each part of
-  /// the first pass's threads, and every 16 splits (every 64 steps of the
+  /// false); they are looked for every 65 536 swaps, after each part
+  /// of the first pass, and every 16 splits (every 64 steps of the
   /// geometry-preserving runner). Default 1.
   double progress_interval = 1.0;
+  /// The threads the run may use for its scans and its parallel first pass:
+  /// 0 = as many as the calling thread's TBB arena has (all the process's
+  /// CPUs unless the caller limited them), 1 = the calling thread only (no
+  /// thread is started; TBB is not used), n = a TBB task arena of n threads
+  /// (at most TBB's max_allowed_parallelism, by default the CPU count; a
+  /// caller's tbb::global_control may raise it).
+  /// The output is the same for every value, byte for byte. Default 1: a
+  /// library call starts no thread it was not asked for. Must be >= 0
+  /// (InputError).
+  int threads = 1;
 };
 
 /// How a run ended.
@@ -210,8 +220,9 @@ struct MakeDelaunayReport {
   MeshCounts input;
   MeshCounts output;
   std::size_t swaps = 0;  ///< Delaunay swaps performed (Section 4.2.2)
-  /// Of `swaps`, those made on the two threads of the first pass
-  /// (MakeDelaunayOptions::parallel_swaps); 0 when that pass ran on one.
+  /// Of `swaps`, those made in the parts of the first pass
+  /// (MakeDelaunayOptions::parallel_swaps); 0 when that pass was not cut
+  /// into parts. It does not depend on MakeDelaunayOptions::threads.
   std::size_t parallel_swaps = 0;
   int passes = 0;         ///< outer iterations of Algorithm 1 (#P in Table 1)
   /// The bound on swaps plus splits that applied: options.max_operations, or

@@ -1,4 +1,4 @@
-target_sources(delmesh PRIVATE make_delaunay.cpp conforming.cpp check.cpp scan.cpp swap_displacement.cpp)
+target_sources(delmesh PRIVATE make_delaunay.cpp conforming.cpp check.cpp provenance.cpp scan.cpp swap_displacement.cpp)
 # CGAL's interval arithmetic needs -frounding-math; kept to this one file, as
 # in src/stats.
 set_source_files_properties(swap_displacement.cpp TARGET_DIRECTORY delmesh PROPERTIES

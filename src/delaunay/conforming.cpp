@@ -17,6 +17,7 @@
 #include "core/huge_arena.h"
 #include "core/page_toucher.h"
 #include "excess_key.h"
+#include "provenance.h"
 #include "geometry/power_scale.h"
 #include "scan.h"
 #include "split_point.h"
@@ -450,6 +451,7 @@ private:
   std::array<std::byte*, 8> room_base_{};
   ScanHelper* touch_helper_ = nullptr;  // non-null while touching
   std::function<void()> touch_work_;
+  std::unique_ptr<Provenance> prov_ = Provenance::make(m_, opt_, true);
   [[nodiscard]] bool room_ready();
   void start_touching(ScanHelper* helper, std::size_t nld);
   void stop_touching();
@@ -642,6 +644,7 @@ void Conformer::flip(Edge e, bool surface) {
   if (surface) {
     // The two new faces are planes of their own.
     ++rep_.surface_swaps;
+    if (prov_) prov_->on_surface_swap(Face(f0), Face(f1));
     label_[f0] = next_label_++;
     label_[f1] = next_label_++;
     if (tolerance_ > 0) {
@@ -680,6 +683,7 @@ void Conformer::split_at(Edge e, const Vec3& x) {
   // Past what the helper has touched, the splits take their own faults.
   if (touch_helper_ != nullptr && !room_ready()) stop_touching();
   const Vertex mid = m_.tip(split_edge(m_, pos_, e, x));
+  if (prov_) prov_->on_split(m_, pos_, h0, seg == kNone ? std::array<Vertex, 2>{} : std::array{segments_[seg].a, segments_[seg].b});
   ++ops_;
   grow();
   around_.clear();
@@ -1244,6 +1248,7 @@ void Conformer::unsplit(Halfedge into, std::vector<std::uint32_t>& follow) {
     g = m_.rotate_cw(g);
   } while (g != start);
   const HalfedgeMesh::Moves mv = m_.unsplit(into);
+  if (prov_) prov_->on_unsplit(mv, m_);
   ++ops_;
   apply_moves(pos_.raw(), mv.vertices, mv.num_vertex_moves, m_.num_vertices());
   apply_moves(segment_, mv.edges, mv.num_edge_moves, m_.num_edges());
@@ -1558,6 +1563,7 @@ void Conformer::run(const FaceCheck& check_face) {
   rep_.output = mesh_counts(m_);
   rep_.vertices_added = rep_.output.vertices - rep_.input.vertices;
   rep_.seconds_verify += seconds_since(t0);
+  if (prov_) prov_->finish(rep_);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 
 #include "conforming.h"
 #include "excess_key.h"
+#include "provenance.h"
 #include "scan.h"
 #include "split_point.h"
 #include "swap_queue.h"
@@ -282,6 +283,7 @@ private:
   void split_at(Edge e, const Vec3& point, std::vector<std::uint32_t>& touched) {
     if (!may_grow(1) || !splittable(e, point)) return;
     const Halfedge h = split_edge(m_, pos_, e, point);
+    if (prov_) prov_->on_split(m_, pos_, h);
     collect_around(m_.tip(h), touched);
     ++ops_;
   }
@@ -308,6 +310,7 @@ private:
   double area_change_ = 0.0;  // sum of the area changes of all swaps
   Clock::time_point t_start_ = Clock::now();
   Clock::time_point last_report_ = t_start_;  // of on_pass, in or after a pass
+  std::unique_ptr<detail::Provenance> prov_ = detail::Provenance::make(m_, opt_, false);
 };
 
 Blocked Runner::blocked_reason(Edge e) const {
@@ -698,6 +701,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
   rep_.output = mesh_counts(m_);
   rep_.vertices_added = rep_.output.vertices - rep_.input.vertices;
   rep_.seconds_verify += seconds_since(t0);
+  if (prov_) prov_->finish(rep_);
 }
 
 // Coordinates far from 1 are scaled by a power of two for the run and back

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <string>
@@ -34,6 +36,37 @@
 #endif
 
 namespace delmesh::test {
+
+/// The corpus meshes under shared/meshes and shared/meshes/coarse (names
+/// relative to shared/meshes, sorted; cow.obj left out), or {"none"} when
+/// the folder is absent, for a parameterized suite that then skips.
+inline std::vector<std::string> corpus_names() {
+  std::vector<std::string> names;
+  if (const auto shared = shared_dir()) {
+    const auto dir = *shared / "meshes";
+    for (const char* sub : {"", "coarse"}) {
+      if (!std::filesystem::is_directory(dir / sub)) continue;
+      for (const auto& e : std::filesystem::directory_iterator(dir / sub)) {
+        const std::string ext = e.path().extension().string();
+        if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl") continue;
+        const std::string name = e.path().filename().string();
+        if (name == "cow.obj") continue;  // non-manifold (MANIFEST)
+        names.push_back(std::string(sub).empty() ? name : std::string(sub) + "/" + name);
+      }
+    }
+  }
+  std::sort(names.begin(), names.end());
+  if (names.empty()) names.emplace_back("none");
+  return names;
+}
+
+/// A gtest parameter name for a corpus name ("coarse/knot.off" -> "coarse_knot_off").
+inline std::string corpus_param_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string s = info.param;
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
 
 // --- references ---------------------------------------------------------------------
 

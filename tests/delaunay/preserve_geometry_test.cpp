@@ -191,26 +191,6 @@ TEST(PreserveGeometry, PlanarInputBecomesEmptyCircleTriangulation) {
 
 // --- corpus ----------------------------------------------------------------------------
 
-std::vector<std::string> corpus() {
-  std::vector<std::string> names;
-  if (const auto shared = test::shared_dir()) {
-    const auto dir = *shared / "meshes";
-    for (const char* sub : {"", "coarse"}) {
-      if (!std::filesystem::is_directory(dir / sub)) continue;
-      for (const auto& e : std::filesystem::directory_iterator(dir / sub)) {
-        const std::string ext = e.path().extension().string();
-        if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".stl") continue;
-        const std::string name = e.path().filename().string();
-        if (name == "cow.obj") continue;  // non-manifold (MANIFEST)
-        names.push_back(std::string(sub).empty() ? name : std::string(sub) + "/" + name);
-      }
-    }
-  }
-  std::sort(names.begin(), names.end());
-  if (names.empty()) names.emplace_back("none");
-  return names;
-}
-
 class PreserveCorpus : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PreserveCorpus, TerminatesDelaunayOnTheSurface) {
@@ -236,13 +216,8 @@ TEST_P(PreserveCorpus, FeatureThresholdNearOneTerminates) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, PreserveCorpus, ::testing::ValuesIn(corpus()),
-                         [](const auto& param_info) {
-                           std::string s = param_info.param;
-                           for (char& c : s)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return s;
-                         });
+INSTANTIATE_TEST_SUITE_P(Corpus, PreserveCorpus, ::testing::ValuesIn(test::corpus_names()),
+                         test::corpus_param_name);
 
 }  // namespace
 }  // namespace delmesh

@@ -9,7 +9,9 @@
 #include <cstddef>
 #include <functional>
 #include <limits>
+#include <vector>
 
+#include "delmesh/delaunay/surface_point.h"
 #include "delmesh/geometry/mesh_geometry.h"
 #include "delmesh/stats/angle_stats.h"
 
@@ -153,6 +155,13 @@ struct MakeDelaunayOptions {
   /// the first pass's threads, and every 16 splits (every 64 steps of the
   /// geometry-preserving runner). Default 1.
   double progress_interval = 1.0;
+  /// Record where each added vertex lies on the input surface (or, where the
+  /// surface moved, on the mesh when it was made) in
+  /// MakeDelaunayReport::provenance. Costs a copy of the input's
+  /// connectivity in the geometry-preserving modes and a point location per
+  /// split inside a region; off, nothing (docs/design.md, "Provenance").
+  /// Default false.
+  bool record_provenance = false;
 };
 
 /// How a run ended.
@@ -252,6 +261,19 @@ struct MakeDelaunayReport {
   double seconds_refine = 0.0;  ///< in refinement phases
   double seconds_verify = 0.0;  ///< final exact scan and statistics
   double seconds_total = 0.0;
+  /// With MakeDelaunayOptions::record_provenance: one record per added
+  /// vertex in the output (and per removed one that a later record refers
+  /// to), in the order the vertices were made, so that every vertex a record
+  /// refers to is an input vertex or comes earlier (SurfacePoint). In the
+  /// geometry-preserving mode without surface-moving swaps every record names
+  /// an input face or edge; Algorithm 1's TetRefine splits, and splits on
+  /// edges a surface-moving swap made, name the edge of the mesh they split
+  /// (SurfacePointOn::current_edge). Empty otherwise.
+  std::vector<SurfacePoint> provenance;
+  /// Scratch slots that `provenance` uses above output.vertices: removed
+  /// vertices that later records refer to (only with pruning after
+  /// surface-moving swaps, with a tolerance). Usually 0.
+  std::size_t provenance_scratch = 0;
   [[nodiscard]] bool converged() const { return status == MakeDelaunayStatus::converged; }
 };
 

@@ -36,6 +36,7 @@ struct MakeArgs {
   std::string input;
   std::string output;
   std::string stats;
+  std::string provenance;
   double feature_threshold = 0.0;
   std::string boundary = "split";
   bool preserve_geometry = false;
@@ -108,6 +109,8 @@ int run_make(const MakeArgs& args) {
   const MeshFormat output_format = check_output_path(output, inputs, args.force, args.mesh_format);
   const bool stats_to_stdout = is_stdout(args.stats);
   if (!args.stats.empty()) check_plain_output_path(args.stats, inputs, {output}, args.force);
+  if (!args.provenance.empty())
+    check_plain_output_path(args.provenance, inputs, {output, args.stats}, args.force);
 
   MakeDelaunayOptions options;
   if (args.feature_threshold_option->count() > 0) {
@@ -125,6 +128,7 @@ int run_make(const MakeArgs& args) {
   options.max_vertices = args.max_vertices;
   check_tolerance(args.tolerance, args.preserve_geometry);
   options.tolerance = args.tolerance;
+  options.record_provenance = !args.provenance.empty();
   // Printed before the work starts; the stats list them too.
   const std::vector<std::string> usage_warnings = ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
@@ -259,12 +263,20 @@ int run_make(const MakeArgs& args) {
                 [&] { write_text(args.stats, text, args.force); });
   }
 
+  if (!args.provenance.empty()) {
+    const std::string text = provenance_json(report);
+    write_after(fmt::format("the mesh WAS written to {}; the provenance was not", output.string()),
+                [&] { write_text(args.provenance, text, args.force); });
+  }
+
   if (demo || args.table) {
     const std::string name =
         demo ? std::string("torus-knot (demo)") : fs::path(args.input).filename().string();
     const std::string text = table_header() + table_row(name, report, timings.delaunay, error);
     // Keep stdout pure JSON (or mesh) when the statistics (or the mesh) go there.
-    (stats_to_stdout || is_stdout(output.string()) ? std::cerr : std::cout) << text << std::flush;
+    (stats_to_stdout || is_stdout(args.provenance) || is_stdout(output.string()) ? std::cerr
+                                                                                 : std::cout)
+        << text << std::flush;
   }
 
   if (report.status == MakeDelaunayStatus::max_vertices_reached) {
@@ -373,6 +385,15 @@ Command add_make_command(CLI::App& parent) {
                   "Write statistics as JSON to FILE (as -o is written), or to stdout with '-'. "
                   "Written after the mesh: if this fails, exit 1 and the message says the mesh "
                   "was written")
+      ->type_name("FILE|-");
+  app->add_option("--provenance", args->provenance,
+                  "Write where each added vertex lies as a JSON array to FILE (as --stats is "
+                  "written), or to stdout with '-': one object per vertex, {\"vertex\": its "
+                  "index in the output, \"kind\": tetrefine|boundary|feature|preserve, and "
+                  "\"face\": input face, \"barycentric\": [b0, b1, b2], or \"edge\": [a, b] "
+                  "(input vertices), \"t\", or \"output_edge\": [p, q] (output vertices: the "
+                  "edge split where the surface had moved; earlier in the array), \"t\"}. "
+                  "Written after the mesh and the statistics")
       ->type_name("FILE|-");
   args->feature_threshold_option =
       app->add_option("--feature-threshold", args->feature_threshold,

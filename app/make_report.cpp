@@ -3,6 +3,7 @@
 #include "make_report.h"
 
 #include <fmt/format.h>
+#include <iterator>
 
 #include "common.h"
 #include "delmesh/generate/generate.h"
@@ -197,6 +198,34 @@ std::string surface_summary(const SurfaceQualityReport& input, const SurfaceQual
       "output {}\n",
       output.folded_edges, input.folded_edges, input.self_intersections.intersecting_pairs,
       output.self_intersections.intersecting_pairs);
+}
+
+std::string provenance_json(const MakeDelaunayReport& r) {
+  // Written directly: a run can add a million vertices, and a json tree of
+  // them costs several times the text.
+  std::string out = "[";
+  out.reserve(96 * r.provenance.size() + 4);
+  const char* sep = "\n";
+  for (const SurfacePoint& p : r.provenance) {
+    out += sep;
+    sep = ",\n";
+    fmt::format_to(std::back_inserter(out), R"({{"vertex": {}, "kind": "{}", )", p.vertex.idx(),
+                   to_string(p.kind));
+    switch (p.on) {
+      case SurfacePointOn::input_face:
+        fmt::format_to(std::back_inserter(out), R"("face": {}, "barycentric": [{}, {}, {}]}})",
+                       p.face.idx(), p.weights[0], p.weights[1], p.weights[2]);
+        break;
+      case SurfacePointOn::input_edge:
+      case SurfacePointOn::current_edge:
+        fmt::format_to(std::back_inserter(out), R"("{}": [{}, {}], "t": {}}})",
+                       p.on == SurfacePointOn::input_edge ? "edge" : "output_edge",
+                       p.from[0].idx(), p.from[1].idx(), p.weights[1]);
+        break;
+    }
+  }
+  out += "\n]\n";
+  return out;
 }
 
 }  // namespace delmesh::cli

@@ -56,6 +56,16 @@ json surface_json(const HalfedgeMesh& output_mesh, const SurfaceQualityReport& i
 /// One line for stderr summarizing surface_json's numbers.
 std::string surface_summary(const SurfaceQualityReport& input, const SurfaceQualityReport& output);
 
+/// The make --provenance text: a JSON array with one object per record of
+/// `r.provenance`, one per line, in its order (every vertex an object refers
+/// to is an input vertex or the "vertex" of an earlier one): "vertex" (its
+/// index in the output), "kind" (to_string(SplitKind)), and where it lies:
+/// "face" (input face index) and "barycentric" [b0, b1, b2] (the face's
+/// corners in the input's order), or "edge" [a, b] (input vertices) and "t",
+/// or "output_edge" [p, q] (vertices of the output, the edge it split when
+/// the surface had moved there) and "t"; the point is (1 - t) a + t b.
+std::string provenance_json(const MakeDelaunayReport& r);
+
 /// Markdown header (two lines) and one row in the columns of Table 1.
 std::string table_header();
 // Seconds in the tables (md and csv): three significant digits.

@@ -683,7 +683,10 @@ void Conformer::split_at(Edge e, const Vec3& x) {
   // Past what the helper has touched, the splits take their own faults.
   if (touch_helper_ != nullptr && !room_ready()) stop_touching();
   const Vertex mid = m_.tip(split_edge(m_, pos_, e, x));
-  if (prov_) prov_->on_split(m_, pos_, h0, seg == kNone ? std::array<Vertex, 2>{} : std::array{segments_[seg].a, segments_[seg].b});
+  if (prov_) {  // with the ends of the input (or constraint) edge e is a piece of
+    const Segment s = seg == kNone ? Segment{} : segments_[seg];
+    prov_->on_split(m_, pos_, h0, {s.a, s.b});
+  }
   ++ops_;
   grow();
   around_.clear();

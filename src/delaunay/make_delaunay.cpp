@@ -1,6 +1,7 @@
 // Algorithm 1 (Section 4.2.1): passes of prioritized Delaunay swaps followed by
 // refinement of what could not be swapped, until a full exact scan finds no
-// NLD edge. The stateful parts (queue, stamps, work lists) live in Runner.
+// NLD edge. The loop itself is run_passes (pass_driver.h); Runner is the swap
+// mode: the queue, stamps and work lists, the swap phase and TetRefine.
 
 #include "delmesh/delaunay/make_delaunay.h"
 
@@ -18,9 +19,11 @@
 
 #include "conforming.h"
 #include "excess_key.h"
+#include "pass_driver.h"
 #include "provenance.h"
+#include "refine_points.h"
+#include "run_scale.h"
 #include "scan.h"
-#include "split_point.h"
 #include "swap_queue.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
@@ -43,21 +46,25 @@ constexpr std::size_t kPartsMinEdges = 100000, kPartsMinNld = 16384, kParts = 8;
 // Why an NLD edge cannot simply be swapped.
 enum class Blocked { none, boundary, unswappable };
 
-class Runner {
+class Runner : public detail::RunBudget {
 public:
   Runner(HalfedgeMesh& m, Positions& pos, const MakeDelaunayOptions& opt, MakeDelaunayReport& rep)
       : m_(m), pos_(pos), opt_(opt), rep_(rep) {}
 
   void run(const detail::FaceCheck& check_face);
 
+  // The mode interface of run_passes.
+  SurfaceStats first_scan();
+  [[nodiscard]] bool idle() const {
+    return queue_.empty() && refine_.empty() && first_nld_.empty();
+  }
+  detail::ScanOptions rescan_options() const { return {check_boundary(), {}}; }
+  void queue_scan(const std::vector<std::uint32_t>& nld) { queue_all(nld); }
+  detail::PassCounts pass();
+  bool needs_work(Edge e) const { return detail::needs_work(m_, pos_, e, check_boundary()); }
+
 private:
   bool check_boundary() const { return opt_.boundary == BoundaryMode::split; }
-
-  // True if e must be handled: interior NLD, or (in split mode) an obtuse boundary edge.
-  bool needs_work(Edge e) const {
-    if (m_.is_boundary(e) && !check_boundary()) return false;
-    return !is_locally_delaunay(m_, pos_, e);
-  }
 
   Blocked blocked_reason(Edge e) const;
 
@@ -73,7 +80,8 @@ private:
   }
   // Queue an edge known to need work. Whether an interior edge can be
   // swapped is asked when it is popped, once (the mesh may change before then
-  // anyway): the opposing-edge search was a sixth of a swap.
+  // anyway): the opposing-edge search is a large part of a swap
+  // (docs/design.md, "Speed").
   void queue(Edge e) {
     if (m_.is_boundary(e)) {
       refine_.push_back(e.idx());
@@ -103,13 +111,10 @@ private:
   // Every edge whose opposite angles changed around vertex v (after a split):
   // the edges at v and the edges opposite v in its faces.
   void collect_around(Vertex v, std::vector<std::uint32_t>& out) const {
-    const Halfedge start = m_.halfedge(v);
-    Halfedge h = start;
-    do {
+    detail::for_each_outgoing(m_, v, [&](Halfedge h) {
       out.push_back(HalfedgeMesh::edge(h).idx());
       if (!m_.is_boundary(h)) out.push_back(HalfedgeMesh::edge(m_.next(h)).idx());
-      h = m_.rotate_cw(h);
-    } while (h != start);
+    });
   }
 
   std::size_t swap_phase();
@@ -152,21 +157,11 @@ private:
   // During a long pass: on_pass with done = false, at most once per
   // progress_interval (from the calling thread only), the pass's `swaps` and
   // `refinements` so far.
-  [[gnu::cold, gnu::noinline]] void report_running(std::size_t swaps,
-                                                   std::size_t refinements = 0) {
-    if (!opt_.on_pass) return;
-    const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_report_).count() < opt_.progress_interval) return;
-    last_report_ = now;
-    PassProgress p{rep_.passes,
-                   swaps,
-                   refinements,
-                   m_.num_vertices(),
-                   queue_.size(),
-                   rep_.area_before + area_change_,
-                   std::chrono::duration<double>(now - t_start_).count()};
-    p.done = false;
-    opt_.on_pass(p);
+  void report_running(std::size_t swaps, std::size_t refinements = 0) {
+    clock_.report_running(opt_, [&](double seconds) {
+      return PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), queue_.size(),
+                          rep_.area_before + area_change_, seconds};
+    });
   }
   void swap_part(std::uint32_t part, PartWorker& w, std::size_t budget);
   // Swaps e (swappable), adds the change of area to `area` where the passes
@@ -264,32 +259,24 @@ private:
   // measured alike; 64 was slower).
   static constexpr std::array<std::size_t, 5> kPf{32, 24, 16, 8, 4};
   std::size_t refine_phase(std::size_t swaps);
-  // False, and the run stops (split_not_representable), when no double lies
-  // at the split point: it rounded onto an endpoint, or is not finite.
-  bool splittable(Edge e, const Vec3& point) {
-    if (detail::split_point_ok(m_, pos_, e, point)) return true;
-    stuck_ = true;
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-    rep_.unsplittable = {m_.tail(h), m_.tip(h)};
-    return false;
-  }
-  // False, and the run stops (max_vertices_reached), when `added` more
-  // vertices would pass the growth bound.
-  bool may_grow(std::size_t added) {
-    if (m_.num_vertices() + added <= max_vertices_) return true;
-    grown_ = true;
-    return false;
-  }
+  // The one place a vertex is added (the run stops instead where no double
+  // lies at the point or the growth bound would be passed).
   void split_at(Edge e, const Vec3& point, std::vector<std::uint32_t>& touched) {
-    if (!may_grow(1) || !splittable(e, point)) return;
+    if (!may_grow(m_, 1) || !splittable(m_, pos_, e, point, rep_)) return;
     const Halfedge h = split_edge(m_, pos_, e, point);
     if (prov_) prov_->on_split(m_, pos_, h);
     collect_around(m_.tip(h), touched);
     ++ops_;
   }
   void refine_tet(Edge e);
-  Vec3 boundary_split_point(Halfedge h) const;
-  bool out_of_operations() const { return ops_ >= max_ops_ || stuck_ || grown_; }
+  // Definition 4's split point of boundary edge h (interior side).
+  Vec3 boundary_split_point(Halfedge h) const {
+    const Halfedge hb = m_.next(h), hc = m_.next(hb);  // b -> c, c -> a
+    return detail::boundary_split_point(pos_[m_.tail(h)], pos_[m_.tip(h)], pos_[m_.tip(hb)],
+                                        m_.is_boundary(HalfedgeMesh::edge(hc)),
+                                        m_.is_boundary(HalfedgeMesh::edge(hb)),
+                                        opt_.boundary_split);
+  }
 
   HalfedgeMesh& m_;
   Positions& pos_;
@@ -302,14 +289,10 @@ private:
   std::vector<std::uint32_t> first_nld_;  // the first scan's NLD edges, for parallel_swaps
   std::vector<std::uint32_t> stamp_;
   std::vector<std::uint32_t> refine_;
-  std::size_t ops_ = 0;
-  std::size_t max_ops_ = 0;
-  std::size_t max_vertices_ = 0;
-  bool stuck_ = false;  // a split point was not representable
-  bool grown_ = false;  // a split would have passed max_vertices_
   double area_change_ = 0.0;  // sum of the area changes of all swaps
-  Clock::time_point t_start_ = Clock::now();
-  Clock::time_point last_report_ = t_start_;  // of on_pass, in or after a pass
+  const detail::FaceCheck* check_face_ = nullptr;  // for the first scan
+  detail::ProgressClock clock_;
+  // Where each added vertex lies (MakeDelaunayOptions::record_provenance).
   std::unique_ptr<detail::Provenance> prov_ = detail::Provenance::make(m_, opt_, false);
 };
 
@@ -499,30 +482,17 @@ void Runner::refine_tet(Edge e) {
     const Vertex w = has_p ? p : q;
     DELMESH_ASSERT(m_.valence(w) == 3);
     std::array<Edge, 3> edges;
-    std::array<Vec3, 3> points;
-    {
-      // Lengths in units where the longest difference is in [1/2, 1)
-      // (exact; the ratios do not change), so that a valence-three vertex a
-      // few subnormals from its neighbours still gets its split points.
-      std::array<Vec3, 3> dirs;
-      Halfedge g = m_.halfedge(w);
-      for (int i = 0; i < 3; ++i, g = m_.rotate_cw(g)) {
-        edges[i] = HalfedgeMesh::edge(g);
-        dirs[i] = pos_[m_.tip(g)] - pos_[w];
-      }
-      const int k = detail::scale_exponent({dirs[0].x(), dirs[0].y(), dirs[0].z(), dirs[1].x(),
-                                            dirs[1].y(), dirs[1].z(), dirs[2].x(), dirs[2].y(),
-                                            dirs[2].z()});
-      std::array<double, 3> norms{};
-      for (int i = 0; i < 3; ++i)
-        norms[i] = detail::scaled(dirs[i], -k).norm();
-      const double s = 0.5 * std::min({norms[0], norms[1], norms[2]});
-      for (int i = 0; i < 3; ++i) points[i] = pos_[w] + (s / norms[i]) * dirs[i];
+    std::array<Vec3, 3> ends;
+    Halfedge g = m_.halfedge(w);
+    for (int i = 0; i < 3; ++i, g = m_.rotate_cw(g)) {
+      edges[i] = HalfedgeMesh::edge(g);
+      ends[i] = pos_[m_.tip(g)];
     }
+    const std::array<Vec3, 3> points = detail::exposed3_split_points(pos_[w], ends);
     // All three or none, so that a stop leaves no half-done repair.
-    if (!may_grow(3)) return;
+    if (!may_grow(m_, 3)) return;
     for (int i = 0; i < 3; ++i)
-      if (!splittable(edges[i], points[i])) return;
+      if (!splittable(m_, pos_, edges[i], points[i], rep_)) return;
     for (int i = 0; i < 3; ++i) split_at(edges[i], points[i], touched);
     if (has_p && has_q) {
       ++rep_.refined.exposed4;
@@ -531,44 +501,6 @@ void Runner::refine_tet(Edge e) {
     }
   }
   for (std::uint32_t x : touched) consider(Edge(x));
-}
-
-// Definition 4: boundary edge [a, b] (h = a -> b, interior side) sees an
-// obtuse angle C at its apex c. The split point x is chosen by the angle
-// phi = angle(a, c, x). Both new boundary edges stay non-obtuse for phi in
-// [C - 90, 90]; a neighbouring side that is itself a boundary edge must not
-// become obtuse either: [a, c] needs phi >= 90 - A (the angle at x in
-// (a, x, c) is 180 - A - phi), [c, b] needs phi <= 90 - A. We take the middle
-// of the allowed interval: with no boundary neighbour that is C / 2, the
-// paper's bisector; beside one boundary neighbour it keeps a margin, so no
-// cascade of splits runs into a sharp corner; for an ear (both neighbours on
-// the boundary) it is the foot of the perpendicular from c. docs/design.md.
-Vec3 Runner::boundary_split_point(Halfedge h) const {
-  const Halfedge hb = m_.next(h), hc = m_.next(hb);  // b -> c, c -> a
-  const Vec3& a = pos_[m_.tail(h)];
-  const Vec3& b = pos_[m_.tip(h)];
-  const Vec3& c = pos_[m_.tip(hb)];
-  // The sides in units where the largest is in [1/2, 1) (exact; angles and
-  // the parameter below do not change), so that a corner a few subnormals
-  // wide, or one near 1e200, still gets its split point.
-  Vec3 ba = b - a, ca = c - a, ac = a - c, bc = b - c;
-  const int k = detail::scale_exponent({ba.x(), ba.y(), ba.z(), ca.x(), ca.y(), ca.z(), bc.x(),
-                                        bc.y(), bc.z()});
-  for (Vec3* w : {&ba, &ca, &ac, &bc}) *w = detail::scaled(*w, -k);
-  if (opt_.boundary_split == BoundarySplit::bisector)
-    return a + (ac.norm() / (ac.norm() + bc.norm())) * (b - a);
-  const double angle_a = std::atan2(ba.cross(ca).norm(), ba.dot(ca));
-  const double angle_c = std::atan2(ac.cross(bc).norm(), ac.dot(bc));
-  const double right = std::numbers::pi / 2;
-  double lo = angle_c - right, hi = right;
-  if (m_.is_boundary(HalfedgeMesh::edge(hc))) lo = std::max(lo, right - angle_a);
-  if (m_.is_boundary(HalfedgeMesh::edge(hb))) hi = std::min(hi, right - angle_a);
-  const double phi = lo <= hi ? 0.5 * (lo + hi) : 0.5 * angle_c;
-  // Law of sines in (a, x, c): |ax| = |ac| sin(phi) / sin(A + phi).
-  const double ax = ca.norm() * std::sin(phi) / std::sin(angle_a + phi);
-  double t = ax / ba.norm();
-  if (!(t > 0.0 && t < 1.0)) t = ac.norm() / (ac.norm() + bc.norm());  // bisector
-  return a + t * (b - a);
 }
 
 std::size_t Runner::refine_phase(std::size_t swaps) {
@@ -606,128 +538,50 @@ std::size_t Runner::refine_phase(std::size_t swaps) {
   return count;
 }
 
+SurfaceStats Runner::first_scan() {
+  const auto t0 = Clock::now();
+  // Two swap threads where the scan finds enough NLD edges for them: the
+  // vertices in kParts parts of (nearly) equal size, the part of vertex v
+  // (v * mult) >> 32 (no division per vertex).
+  std::uint64_t mult = 0;
+  if (opt_.parallel_swaps && m_.num_edges() >= kPartsMinEdges)
+    mult = (std::uint64_t{kParts} << 32) / m_.num_vertices();
+  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, mult});
+  rep_.nld_edges_before = scan.nld.size();
+  if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
+    prepare_parts(mult, scan.mixed);
+    first_nld_ = std::move(scan.nld);
+  } else {
+    queue_all(scan.nld);
+  }
+  rep_.seconds_verify += seconds_since(t0);
+  return scan.stats;
+}
+
+detail::PassCounts Runner::pass() {
+  auto t0 = Clock::now();
+  const std::size_t swaps = swap_phase();
+  rep_.swaps += swaps;
+  rep_.seconds_swap += seconds_since(t0);
+  t0 = Clock::now();
+  const std::size_t refinements = refine_phase(swaps);
+  rep_.seconds_refine += seconds_since(t0);
+  return {swaps, refinements, queue_.size(), area_change_};
+}
+
 void Runner::run(const detail::FaceCheck& check_face) {
-  t_start_ = last_report_ = Clock::now();
-  const auto t_start = t_start_;
-  max_ops_ = opt_.max_operations ? opt_.max_operations : 1'000'000 + 50 * m_.num_edges();
-  rep_.max_operations = max_ops_;
-  max_vertices_ = detail::vertex_bound(opt_, m_.num_vertices());
-  rep_.max_vertices = max_vertices_;
+  clock_.start();
+  check_face_ = &check_face;
+  set_limits(opt_, m_, rep_);
   // With the room from_triangles leaves for refinement (a quarter more
   // vertices, three edges each): growing the stamps on the first split
-  // copied them into fresh pages (`seconds.refine` of horse.ply's 13 new
-  // vertices: 2.6 to 3.8 ms, now under 0.3).
+  // copied them into fresh pages (docs/design.md, "Page faults").
   detail::reserve_huge(stamp_, m_.num_edges() + 3 * (m_.num_vertices() / 4));
   stamp_.assign(m_.num_edges(), 0);
   rep_.input = mesh_counts(m_);
-
-  auto t0 = Clock::now();
-  SurfaceStats stats;
-  {
-    // Two swap threads where the scan finds enough NLD edges for them: the
-    // vertices in kParts parts of (nearly) equal size, the part of vertex v
-    // (v * mult) >> 32 (no division per vertex).
-    std::uint64_t mult = 0;
-    if (opt_.parallel_swaps && m_.num_edges() >= kPartsMinEdges)
-      mult = (std::uint64_t{kParts} << 32) / m_.num_vertices();
-    ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), check_face, mult});
-    rep_.nld_edges_before = scan.nld.size();
-    if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
-      prepare_parts(mult, scan.mixed);
-      first_nld_ = std::move(scan.nld);
-    } else {
-      queue_all(scan.nld);
-    }
-    stats = scan.stats;
-  }
-  rep_.angles_before = stats.angles;
-  rep_.area_before = stats.area;
-  rep_.seconds_verify += seconds_since(t0);
-
-  rep_.status = MakeDelaunayStatus::converged;
-  bool stats_current = true;  // `stats` describes the current mesh
-  while (true) {
-    if (queue_.empty() && refine_.empty() && first_nld_.empty()) {
-      // Algorithm 1's loop condition, by a full exact scan, so that a queue
-      // that missed an edge cannot end the run; the final statistics are
-      // computed alongside and kept if the scan finds nothing.
-      if (rep_.passes == 0) break;  // the initial scan found nothing
-      t0 = Clock::now();
-      const ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), {}});
-      const std::size_t missed = scan.nld.size();
-      queue_all(scan.nld);
-      stats = scan.stats;
-      rep_.seconds_verify += seconds_since(t0);
-      stats_current = missed == 0;
-      if (missed == 0) break;
-    }
-    if (rep_.passes >= opt_.max_passes) {
-      rep_.status = MakeDelaunayStatus::max_passes_reached;
-      break;
-    }
-    ++rep_.passes;
-    stats_current = false;
-    t0 = Clock::now();
-    const std::size_t swaps = swap_phase();
-    rep_.swaps += swaps;
-    rep_.seconds_swap += seconds_since(t0);
-    t0 = Clock::now();
-    const std::size_t refinements = refine_phase(swaps);
-    rep_.seconds_refine += seconds_since(t0);
-    if (opt_.on_pass) {
-      last_report_ = Clock::now();
-      opt_.on_pass(PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), queue_.size(),
-                                rep_.area_before + area_change_, seconds_since(t_start)});
-    }
-    if (out_of_operations()) {
-      rep_.status = detail::stop_status(stuck_, grown_);
-      break;
-    }
-  }
-
-  t0 = Clock::now();
-  if (rep_.status == MakeDelaunayStatus::converged) {
-    rep_.nld_edges_remaining = 0;  // confirmed by the last full scan
-  } else {
-    std::size_t remaining = 0;
-    for (std::size_t i = 0; i < m_.num_edges(); ++i)
-      remaining += needs_work(Edge(static_cast<std::uint32_t>(i)));
-    rep_.nld_edges_remaining = remaining;
-    if (remaining == 0) rep_.status = MakeDelaunayStatus::converged;
-  }
-  if (!stats_current) stats = surface_stats(m_, pos_);
-  rep_.angles_after = stats.angles;
-  rep_.area_after = stats.area;
-  rep_.output = mesh_counts(m_);
-  rep_.vertices_added = rep_.output.vertices - rep_.input.vertices;
-  rep_.seconds_verify += seconds_since(t0);
+  detail::run_passes(*this, m_, pos_, opt_, rep_, clock_);
   if (prov_) prov_->finish(rep_);
 }
-
-// Coordinates far from 1 are scaled by a power of two for the run and back
-// after it: the predicates are exact at any scale, but the split points and
-// the statistics use squared lengths and cross products, which overflow
-// (coordinates near 1e200) or underflow (near 1e-200) in doubles. Scaling by
-// 2^k changes no decision or split point otherwise (docs/design.md). Only a
-// scaling that is exact for every coordinate, and so gives the input back bit
-// for bit, is applied.
-class RunScale {
- public:
-  explicit RunScale(Positions& pos) : pos_(pos), k_(detail::positions_scale({pos.raw()})) {
-    detail::scale_positions(pos_.raw(), k_);
-  }
-  RunScale(const RunScale&) = delete;
-  RunScale& operator=(const RunScale&) = delete;
-  // Also when the run throws: the input comes back as it was.
-  ~RunScale() { detail::scale_positions(pos_.raw(), -k_); }
-  [[nodiscard]] bool active() const { return k_ != 0; }
-  /// An area measured on the scaled mesh, in the input's units.
-  [[nodiscard]] double area(double a) const { return std::ldexp(a, -2 * k_); }
-
- private:
-  Positions& pos_;
-  int k_ = 0;
-};
 
 }  // namespace
 
@@ -767,7 +621,7 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   };
   MakeDelaunayReport rep;
   {
-    const RunScale scale(positions);
+    const detail::RunScale scale(positions);
     MakeDelaunayOptions scaled_options;
     const MakeDelaunayOptions* opt = &options;
     if (scale.active() && options.on_pass) {  // progress in the input's units

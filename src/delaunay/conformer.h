@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <memory_resource>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "geometry/power_scale.h"
 #include "lens_rule.h"
 #include "pass_driver.h"
+#include "provenance.h"
 #include "refine_queues.h"
 #include "regions.h"
 #include "scan.h"
@@ -150,6 +152,8 @@ class Conformer : public RunBudget {
   std::pmr::vector<std::uint8_t> lost_edge_;  // per vertex (see mark_lost_edge)
   const FaceCheck* check_face_ = nullptr;     // for the first scan
   ProgressClock clock_;
+  // Where each added vertex lies (MakeDelaunayOptions::record_provenance).
+  std::unique_ptr<Provenance> prov_ = Provenance::make(m_, opt_, true);
   double area_change_ = 0.0;  // of the surface-moving swaps
   std::size_t pass_swaps0_ = 0, pass_splits0_ = 0;  // counts when the pass began
   bool prune_wanted_ = false, prune_pending_ = false;

@@ -27,6 +27,10 @@ void Conformer::split_at(Edge e, const Vec3& x) {
   if (side0) record_input_edges(c);
   if (side1) record_input_edges(m_.tip(m_.next(h1)));
   const Vertex mid = m_.tip(split_edge(m_, pos_, e, x));
+  if (prov_) {  // with the ends of the input (or constraint) edge e is a piece of
+    const Segment s = seg == kNone ? Segment{} : constraints_.segments()[seg];
+    prov_->on_split(m_, pos_, h0, {s.a, s.b});
+  }
   ++ops_;
   grow();
   // The halves keep the segment and the faces their regions; every edge

@@ -121,6 +121,7 @@ void Conformer::flip(Edge e, bool surface) {
   constraints_.set(e, kNone);
   if (surface) {
     ++rep_.surface_swaps;
+    if (prov_) prov_->on_surface_swap(Face(f0), Face(f1));
     regions_.set(f0, regions_.fresh());
     regions_.set(f1, regions_.fresh());
     if (tolerance_ > 0) {
@@ -281,6 +282,7 @@ void Conformer::run(const FaceCheck& check_face) {
                        std::numeric_limits<double>::infinity());
   rep_.seconds_swap = t_flip_;
   rep_.seconds_refine = t_split_;
+  if (prov_) prov_->finish(rep_);
 }
 
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,

@@ -22,6 +22,7 @@
 #include "core/workers.h"
 #include "excess_key.h"
 #include "pass_driver.h"
+#include "provenance.h"
 #include "refine_points.h"
 #include "run_scale.h"
 #include "scan.h"
@@ -271,6 +272,7 @@ private:
   void split_at(Edge e, const Vec3& point, std::vector<std::uint32_t>& touched) {
     if (!may_grow(m_, 1) || !splittable(m_, pos_, e, point, rep_)) return;
     const Halfedge h = split_edge(m_, pos_, e, point);
+    if (prov_) prov_->on_split(m_, pos_, h);
     collect_around(m_.tip(h), touched);
     ++ops_;
   }
@@ -299,6 +301,8 @@ private:
   double area_change_ = 0.0;  // sum of the area changes of all swaps
   const detail::FaceCheck* check_face_ = nullptr;  // for the first scan
   detail::ProgressClock clock_;
+  // Where each added vertex lies (MakeDelaunayOptions::record_provenance).
+  std::unique_ptr<detail::Provenance> prov_ = detail::Provenance::make(m_, opt_, false);
 };
 
 Blocked Runner::blocked_reason(Edge e) const {
@@ -587,6 +591,7 @@ void Runner::run(const detail::FaceCheck& check_face) {
   stamp_.assign(m_.num_edges(), 0);
   rep_.input = mesh_counts(m_);
   detail::run_passes(*this, m_, pos_, opt_, rep_, clock_);
+  if (prov_) prov_->finish(rep_);
 }
 
 }  // namespace

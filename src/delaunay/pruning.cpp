@@ -30,6 +30,7 @@ void Conformer::unsplit(Halfedge into, std::vector<std::uint32_t>& follow) {
   // Each neighbour loses its edge to the removed vertex.
   for_each_outgoing(m_, m_.tip(into), [&](Halfedge g) { mark_lost_edge(m_.tip(g)); });
   const HalfedgeMesh::Moves mv = m_.unsplit(into);
+  if (prov_) prov_->on_unsplit(mv, m_);
   ++ops_;
   apply_moves(pos_.raw(), mv.vertices, mv.num_vertex_moves, m_.num_vertices());
   apply_moves(constraints_.per_edge(), mv.edges, mv.num_edge_moves, m_.num_edges());

@@ -26,9 +26,13 @@ double angle_between(const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-void validate_positions(const HalfedgeMesh& mesh, const Positions& pos) {
+void validate_position_count(const HalfedgeMesh& mesh, const Positions& pos) {
   if (pos.size() != mesh.num_vertices())
     throw InputError(fmt::format("{} positions for {} vertices", pos.size(), mesh.num_vertices()));
+}
+
+void validate_positions(const HalfedgeMesh& mesh, const Positions& pos) {
+  validate_position_count(mesh, pos);
   for (std::size_t i = 0; i < pos.size(); ++i)
     if (!pos.raw()[i].allFinite())
       throw InputError(fmt::format("vertex {} (counting from 0) has a non-finite coordinate", i));
@@ -106,6 +110,7 @@ double face_area(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
 }
 
 double surface_area(const HalfedgeMesh& mesh, const Positions& pos) {
+  validate_position_count(mesh, pos);
   // Compensated, so that the sum stays stable on 10^6 faces.
   detail::CompensatedSum sum;
   for (std::size_t i = 0; i < mesh.num_faces(); ++i)

@@ -9,6 +9,7 @@
 
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
 
+#include <fmt/format.h>
 #include <gmpxx.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "delmesh/core/errors.h"
 #include "geometry/power_scale.h"
 
 namespace delmesh {
@@ -205,6 +207,7 @@ Sign quad_sign(const IntrinsicTriangulation& tri, Edge e) {
 }  // namespace
 
 EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positions) {
+  validate_position_count(mesh, positions);
   EdgeData<double> len(mesh.num_edges());
   for (std::uint32_t i = 0; i < mesh.num_edges(); ++i) {
     len[Edge(i)] = edge_length(mesh, positions, Edge(i));
@@ -226,6 +229,21 @@ Sign intrinsic_delaunay_sign(const IntrinsicTriangulation& tri, Edge e) {
 }
 
 namespace {
+
+// The sizes the flip loop relies on, checked at the API edge like the
+// position count of the (mesh, positions) overload.
+void validate_triangulation(const IntrinsicTriangulation& tri) {
+  const HalfedgeMesh& m = tri.mesh;
+  if (tri.lengths.size() != m.num_edges())
+    throw InputError(fmt::format("{} lengths for {} edges", tri.lengths.size(), m.num_edges()));
+  if (tri.positions.size() != 0) validate_position_count(m, tri.positions);
+  if (tri.is_input_edge.size() == 0) return;
+  if (tri.is_input_edge.size() != m.num_edges())
+    throw InputError(fmt::format("{} input-edge marks for {} edges", tri.is_input_edge.size(),
+                                 m.num_edges()));
+  if (tri.positions.size() == 0)
+    throw InputError("input-edge marks without positions");
+}
 
 // The flip loop, on a triangulation the report takes over (moved, not copied).
 IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOptions& options) {
@@ -305,7 +323,7 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
 
 IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
                                    const IntrinsicOptions& options) {
-  DELMESH_ASSERT(positions.size() == mesh.num_vertices());
+  validate_position_count(mesh, positions);
   return lawson_flips(IntrinsicTriangulation{mesh, edge_lengths(mesh, positions), positions,
                                              EdgeData<char>(mesh.num_edges(), 1)},
                       options);
@@ -313,6 +331,7 @@ IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& po
 
 IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
                                    const IntrinsicOptions& options) {
+  validate_triangulation(input);
   return lawson_flips(input, options);
 }
 

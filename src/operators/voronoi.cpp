@@ -329,6 +329,7 @@ VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Position
 
 VoronoiDiagram voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positions,
                                const VoronoiOptions& options) {
+  validate_position_count(mesh, positions);
   // Coordinates near 1e200 or 1e-200 overflow or underflow the squared sides
   // and the layouts: the diagram is built on the positions scaled by a power
   // of two (exact) and scaled back (docs/design.md, "Scale").

@@ -5,6 +5,7 @@
 namespace delmesh {
 
 SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos) {
+  validate_position_count(mesh, pos);
   detail::FaceStatsAccumulator acc;
   for (std::size_t i = 0; i < mesh.num_faces(); ++i) {
     const Halfedge h0 = mesh.halfedge(Face(static_cast<std::uint32_t>(i)));

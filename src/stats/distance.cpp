@@ -410,10 +410,14 @@ DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triang
 DistanceReport mesh_distance(const HalfedgeMesh& mesh_a, const Positions& pos_a,
                              const HalfedgeMesh& mesh_b, const Positions& pos_b,
                              const DistanceOptions& options) {
-  if (pos_a.size() < mesh_a.num_vertices() || pos_b.size() < mesh_b.num_vertices()) {
-    throw InputError(fmt::format("mesh {}: fewer positions than vertices",
-                                 pos_a.size() < mesh_a.num_vertices() ? "A" : "B"));
-  }
+  // validate_position_count's rule and message, naming the mesh.
+  const auto check = [](const char* name, const HalfedgeMesh& mesh, const Positions& pos) {
+    if (pos.size() != mesh.num_vertices())
+      throw InputError(fmt::format("mesh {}: {} positions for {} vertices", name, pos.size(),
+                                   mesh.num_vertices()));
+  };
+  check("A", mesh_a, pos_a);
+  check("B", mesh_b, pos_b);
   const std::vector<Triangle> tri_a = mesh_a.triangles();
   const std::vector<Triangle> tri_b = mesh_b.triangles();
   return mesh_distance(pos_a.raw(), tri_a, pos_b.raw(), tri_b, options);

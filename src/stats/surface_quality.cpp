@@ -116,7 +116,7 @@ CgalMesh to_cgal(const HalfedgeMesh& mesh, const Positions& pos) {
 }  // namespace
 
 std::vector<Edge> folded_edges(const HalfedgeMesh& mesh, const Positions& pos) {
-  DELMESH_ASSERT(pos.size() >= mesh.num_vertices());
+  validate_position_count(mesh, pos);
   std::vector<Edge> folded;
   for (std::size_t i = 0; i < mesh.num_edges(); ++i) {
     const Edge e(static_cast<Edge::Index>(i));
@@ -134,7 +134,7 @@ std::vector<Edge> folded_edges(const HalfedgeMesh& mesh, const Positions& pos) {
 
 SelfIntersectionReport self_intersections(const HalfedgeMesh& mesh, const Positions& pos,
                                           const SelfIntersectionOptions& options) {
-  DELMESH_ASSERT(pos.size() >= mesh.num_vertices());
+  validate_position_count(mesh, pos);
   const auto start = std::chrono::steady_clock::now();
   const CgalMesh cgal_mesh = to_cgal(mesh, pos);
 

@@ -17,6 +17,7 @@
 
 #include "delaunay/delaunay_test_util.h"
 #include "delmesh/core/errors.h"
+#include "support/mesh_checks.h"
 
 namespace delmesh {
 namespace {
@@ -620,6 +621,17 @@ TEST(MakeDelaunay, MutationSuiteKeepsEveryFixtureValid) {
           EXPECT_TRUE(run.report.converged());
         }
       }
+}
+
+// Every mode checks the position count before it changes anything.
+TEST(MakeDelaunay, PositionCountThrowsInEveryMode) {
+  for (const MakeDelaunayOptions& options :
+       {MakeDelaunayOptions{}, MakeDelaunayOptions{.preserve_geometry = true},
+        MakeDelaunayOptions{.feature_threshold = 0.9}}) {
+    test::expect_position_count_errors(test::diamond(0.5), [&](HalfedgeMesh& m, Positions& p) {
+      (void)make_delaunay(m, p, options);
+    });
+  }
 }
 
 }  // namespace

@@ -432,5 +432,17 @@ TEST(MeshGeometry, DelaunayExcessOfKnownQuads) {
   }
 }
 
+// The API edge's rule, and the whole-mesh function of this header.
+TEST(PositionCount, ValidateAndSurfaceAreaThrow) {
+  test::expect_position_count_errors(test::diamond(),
+                                     [](HalfedgeMesh& m, Positions& p) { validate_position_count(m, p); });
+  test::expect_position_count_errors(test::diamond(),
+                                     [](HalfedgeMesh& m, Positions& p) { validate_positions(m, p); });
+  test::expect_position_count_errors(test::diamond(),
+                                     [](HalfedgeMesh& m, Positions& p) { (void)surface_area(m, p); });
+  const test::MeshWithPositions b = build(test::diamond());
+  EXPECT_NO_THROW(validate_position_count(b.mesh, b.positions));
+}
+
 }  // namespace
 }  // namespace delmesh

@@ -12,11 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "delmesh/core/errors.h"
 #include "delmesh/core/validate.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/generate/generate.h"
 #include "delmesh/intrinsic/proper.h"
 #include "support/fixtures.h"
+#include "support/mesh_checks.h"
 
 namespace delmesh {
 namespace {
@@ -431,6 +433,38 @@ TEST(IntrinsicDelaunay, MaxFlipsIsReported) {
   const IntrinsicReport rest = intrinsic_delaunay(r.triangulation);
   EXPECT_TRUE(rest.converged());
   expect_metric_ok(rest.triangulation);
+}
+
+TEST(IntrinsicDelaunay, PositionCountThrows) {
+  test::expect_position_count_errors(test::diamond(0.5), [](HalfedgeMesh& m, Positions& p) {
+    (void)intrinsic_delaunay(m, p);
+  });
+  test::expect_position_count_errors(test::diamond(0.5), [](HalfedgeMesh& m, Positions& p) {
+    (void)edge_lengths(m, p);
+  });
+  // A triangulation whose parts disagree in size.
+  test::expect_position_count_errors(test::diamond(0.5), [](HalfedgeMesh& m, Positions& p) {
+    (void)intrinsic_delaunay(IntrinsicTriangulation{
+        m, EdgeData<double>(m.num_edges(), 1.0), p, EdgeData<char>(m.num_edges(), 1)});
+  });
+  const test::MeshWithPositions b = build(test::diamond(0.5));
+  const EdgeData<double> len = edge_lengths(b.mesh, b.positions);
+  EdgeData<double> short_len = len;
+  short_len.raw().pop_back();
+  EXPECT_THROW((void)intrinsic_delaunay(IntrinsicTriangulation{b.mesh, short_len}), InputError);
+  EXPECT_THROW((void)intrinsic_delaunay(IntrinsicTriangulation{
+                   b.mesh, len, b.positions, EdgeData<char>(b.mesh.num_edges() - 1, 1)}),
+               InputError);
+  EXPECT_THROW((void)intrinsic_delaunay(
+                   IntrinsicTriangulation{b.mesh, len, {}, EdgeData<char>(b.mesh.num_edges(), 1)}),
+               InputError);
+  // Lengths only, and lengths with positions and marks: both accepted (the
+  // diamond's one interior edge is not Delaunay).
+  EXPECT_EQ(intrinsic_delaunay(IntrinsicTriangulation{b.mesh, len}).flips, 1u);
+  EXPECT_EQ(intrinsic_delaunay(IntrinsicTriangulation{b.mesh, len, b.positions,
+                                                      EdgeData<char>(b.mesh.num_edges(), 1)})
+                .flips,
+            1u);
 }
 
 }  // namespace

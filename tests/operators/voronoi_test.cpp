@@ -14,10 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "delmesh/core/errors.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/generate/generate.h"
 #include "support/fixtures.h"
+#include "support/mesh_checks.h"
 
 namespace delmesh {
 namespace {
@@ -183,6 +185,12 @@ TEST(voronoi_diagram, ObtuseFaceCircumcentreIsFoundAcrossAnEdge) {
     EXPECT_NEAR((c - m.positions[v[1]]).norm(), (c - m.positions[v[2]]).norm(), 1e-12);
   }
   expect_on_surface(m, d, "diamond(0.8)");
+}
+
+TEST(Voronoi, PositionCountThrows) {
+  test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
+    (void)voronoi_diagram(m, p);
+  });
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "delmesh/generate/generate.h"
 #include "support/fixtures.h"
+#include "support/mesh_checks.h"
 
 namespace delmesh {
 namespace {
@@ -74,6 +75,15 @@ TEST(SurfaceStats, CollinearFaceHasAStraightAngle) {
   EXPECT_DOUBLE_EQ(s.angles.max_deg, 180.0);
   EXPECT_DOUBLE_EQ(s.angles.min_deg, 0.0);
   EXPECT_NEAR(s.area, 1.0, 1e-15);
+}
+
+TEST(AngleStats, PositionCountThrows) {
+  test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
+    (void)angle_stats(m, p);
+  });
+  test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
+    (void)surface_stats(m, p);
+  });
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 
 #include "delmesh/core/errors.h"
 #include "support/fixtures.h"
+#include "support/mesh_checks.h"
 
 namespace delmesh {
 namespace {
@@ -452,6 +453,16 @@ TEST(MeshDistance, RejectsBadInput) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("mesh B"), std::string::npos) << e.what();
   }
+}
+
+TEST(MeshDistance, PositionCountThrowsNamingTheMesh) {
+  const test::MeshWithPositions ok = test::build(test::diamond());
+  test::expect_position_count_errors(test::diamond(), [&](HalfedgeMesh& m, Positions& p) {
+    (void)mesh_distance(m, p, ok.mesh, ok.positions, {.samples = 16});
+  });
+  test::expect_position_count_errors(test::diamond(), [&](HalfedgeMesh& m, Positions& p) {
+    (void)mesh_distance(ok.mesh, ok.positions, m, p, {.samples = 16});
+  });
 }
 
 }  // namespace

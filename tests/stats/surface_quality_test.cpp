@@ -20,6 +20,7 @@
 
 #include "delmesh/core/errors.h"
 #include "support/fixtures.h"
+#include "support/mesh_checks.h"
 
 namespace delmesh {
 namespace {
@@ -293,6 +294,22 @@ TEST(SurfaceQualityReport, ComparesInputAndOutput) {
   const SurfaceComparison c = compare_surfaces(in.mesh, in.positions, out.mesh, out.positions);
   EXPECT_EQ(c.input.self_intersections.intersecting_pairs, 3u);
   EXPECT_EQ(c.output.self_intersections.intersecting_pairs, 0u);
+}
+
+TEST(SurfaceQuality, PositionCountThrows) {
+  const MeshWithPositions ok = build(test::diamond());
+  test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
+    (void)folded_edges(m, p);
+  });
+  test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
+    (void)self_intersections(m, p);
+  });
+  test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
+    (void)surface_quality(m, p, {.self_intersections = false});
+  });
+  test::expect_position_count_errors(test::diamond(), [&](HalfedgeMesh& m, Positions& p) {
+    (void)compare_surfaces(ok.mesh, ok.positions, m, p);
+  });
 }
 
 }  // namespace

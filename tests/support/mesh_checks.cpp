@@ -1,6 +1,7 @@
 #include "support/mesh_checks.h"
 
 #include <gmpxx.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
@@ -9,9 +10,32 @@
 #include <utility>
 #include <vector>
 
+#include "delmesh/core/errors.h"
 #include "delmesh/core/validate.h"
+#include "support/fixtures.h"
 
 namespace delmesh::test {
+
+void expect_position_count_errors(const IndexedMesh& indexed,
+                                  const std::function<void(HalfedgeMesh&, Positions&)>& run) {
+  const std::size_t n = indexed.positions.size();
+  ASSERT_GT(n, 1u);
+  for (const std::size_t count : {n - 1, n + 1}) {
+    MeshWithPositions b = build(indexed);
+    b.positions.raw().resize(count, Vec3(0.25, 0.5, 0.75));
+    const std::string expected = std::to_string(count) + " positions for " + std::to_string(n) +
+                                 " vertices";
+    try {
+      run(b.mesh, b.positions);
+      ADD_FAILURE() << "no InputError for " << count << " positions, " << n << " vertices";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(what.size() >= expected.size() &&
+                  what.compare(what.size() - expected.size(), expected.size(), expected) == 0)
+          << what;
+    }
+  }
+}
 namespace {
 
 mpq_class sq_len(const Vec3& a, const Vec3& b) {

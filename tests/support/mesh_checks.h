@@ -4,12 +4,20 @@
 // lengths (law of cosines, Heron) in GMP rationals.
 
 #include <cstddef>
+#include <functional>
 #include <string>
 
 #include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/core/indexed_mesh.h"
 #include "delmesh/geometry/mesh_geometry.h"
 
 namespace delmesh::test {
+
+/// The API edge's position-count rule: calls `run` on `indexed` with one
+/// position too few and with one too many, and expects an InputError whose
+/// message is "N positions for M vertices" (with a prefix at most) each time.
+void expect_position_count_errors(const IndexedMesh& indexed,
+                                  const std::function<void(HalfedgeMesh&, Positions&)>& run);
 
 /// Exact sign of cot(alpha) + cot(beta) for interior edge e (or of cot(gamma)
 /// for a boundary edge), from squared lengths: -1, 0, +1.

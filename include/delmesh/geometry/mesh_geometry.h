@@ -39,6 +39,7 @@ double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c);
 /// Area of face f (triangle_area of its corners).
 double face_area(const HalfedgeMesh& mesh, const Positions& pos, Face f);
 /// Sum of all face areas (compensated; +inf if it exceeds the double range).
+/// \throws InputError as validate_position_count.
 double surface_area(const HalfedgeMesh& mesh, const Positions& pos);
 /// Unit normal of face f (zero vector for a degenerate face), for any finite
 /// coordinates.
@@ -59,6 +60,12 @@ void validate_input(const HalfedgeMesh& mesh, const Positions& pos);
 /// The position part of validate_input (count and finiteness).
 /// \throws InputError
 void validate_positions(const HalfedgeMesh& mesh, const Positions& pos);
+/// The count part of validate_positions: every public function that takes a
+/// whole mesh and its positions checks this first (make_delaunay,
+/// intrinsic_delaunay, edge_lengths, voronoi_diagram, surface_area, the stats).
+/// \throws InputError "N positions for M vertices" unless
+///      `pos.size() == mesh.num_vertices()`.
+void validate_position_count(const HalfedgeMesh& mesh, const Positions& pos);
 /// The face part of validate_input, for one face (positions validated).
 /// \throws InputError
 void validate_face(const HalfedgeMesh& mesh, const Positions& pos, Face f);

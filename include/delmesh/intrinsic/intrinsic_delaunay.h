@@ -78,7 +78,8 @@ struct IntrinsicReport {
 };
 
 /// Edge lengths of a mesh with positions (rounded Euclidean distances).
-/// \pre `positions.size() == mesh.num_vertices()`.
+/// \throws InputError unless `positions.size() == mesh.num_vertices()`
+///      (validate_position_count()).
 EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positions);
 
 /// Exact sign of cot(alpha) + cot(beta) for interior edge e, alpha and beta the
@@ -121,8 +122,9 @@ Sign intrinsic_delaunay_sign(const IntrinsicTriangulation& tri, Edge e);
 ///     |    \ /             \|/    |
 ///     |     d               d     |
 ///
-/// \pre `mesh` is valid and `positions.size() == mesh.num_vertices()`, with no
-///      degenerate face.
+/// \pre `mesh` is valid, with no degenerate face.
+/// \throws InputError unless `positions.size() == mesh.num_vertices()`
+///      (validate_position_count()).
 /// Not converging within max_flips is reported in `status`, never thrown.
 IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
                                    const IntrinsicOptions& options = {});
@@ -130,6 +132,9 @@ IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& po
 /// Same, starting from an existing intrinsic triangulation (copied, with its
 /// positions and input-edge marks if it has them: a run stopped by max_flips
 /// resumes with the same decisions).
+/// \throws InputError if the sizes disagree: lengths not one per edge,
+///      positions neither empty nor one per vertex, input-edge marks neither
+///      empty nor one per edge, or marks without positions.
 IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
                                    const IntrinsicOptions& options = {});
 

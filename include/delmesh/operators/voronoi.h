@@ -60,8 +60,9 @@ struct VoronoiDiagram {
 /// intrinsic Delaunay triangulation and the cells are well-formed); on another
 /// mesh the result is still computed but cells may overlap or have negative
 /// area. Isolated vertices get area 0 and are skipped by min_cell_area.
-/// \pre `mesh` is valid, `positions.size() == mesh.num_vertices()`, no
-///      degenerate face.
+/// \pre `mesh` is valid, no degenerate face.
+/// \throws InputError unless `positions.size() == mesh.num_vertices()`
+///      (validate_position_count()).
 VoronoiDiagram voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positions,
                                const VoronoiOptions& options = {});
 

@@ -21,6 +21,8 @@ struct AngleStats {
 /// A corner counts as below 30 (above 120) degrees when its cosine is above
 /// cos 30 (below cos 120); min and max are exact atan2 angles of the extreme
 /// corners.
+/// \throws InputError unless pos.size() == mesh.num_vertices()
+///   (validate_position_count()).
 AngleStats angle_stats(const HalfedgeMesh& mesh, const Positions& pos);
 
 /// Angle statistics and total area in one pass over the faces.
@@ -28,6 +30,7 @@ struct SurfaceStats {
   AngleStats angles;
   double area = 0.0;  ///< sum of face areas (Kahan summation)
 };
+/// \throws as angle_stats().
 SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos);
 
 }  // namespace delmesh

@@ -96,8 +96,8 @@ DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triang
                              const DistanceOptions& options = {});
 
 /// The same for two halfedge meshes with their positions (faces in face order).
-/// \throws InputError as above, or if a positions array is shorter than its
-///   mesh's vertex count.
+/// \throws InputError as above, or if a mesh's position count is not its
+///   vertex count (as validate_position_count(), naming mesh A or B).
 DistanceReport mesh_distance(const HalfedgeMesh& mesh_a, const Positions& pos_a,
                              const HalfedgeMesh& mesh_b, const Positions& pos_b,
                              const DistanceOptions& options = {});

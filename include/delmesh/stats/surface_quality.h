@@ -22,7 +22,8 @@ namespace delmesh {
 /// floating-point filter with a GMP fallback): exactly 90 degrees is not a
 /// fold, and a degenerate face (zero normal) folds nothing. Boundary edges
 /// never fold. Edges in increasing index order.
-/// \pre pos.size() >= mesh.num_vertices().
+/// \throws InputError unless pos.size() == mesh.num_vertices()
+///   (validate_position_count()).
 std::vector<Edge> folded_edges(const HalfedgeMesh& mesh, const Positions& pos);
 
 /// Options of self_intersections(). Usable with designated initializers,
@@ -58,9 +59,9 @@ struct SelfIntersectionReport {
 /// index: two faces touching at distinct vertices with equal coordinates
 /// intersect. Unreferenced vertices are ignored. Runs sequentially: about
 /// 0.5 s for igea.ply's 270k faces (docs/design.md, "Surface report").
-/// \pre pos.size() >= mesh.num_vertices().
-/// \throws InputError if a coordinate of a vertex used by a face is not
-///   finite.
+/// \throws InputError unless pos.size() == mesh.num_vertices()
+///   (validate_position_count()), or if a coordinate of a vertex used by a
+///   face is not finite.
 SelfIntersectionReport self_intersections(const HalfedgeMesh& mesh, const Positions& pos,
                                           const SelfIntersectionOptions& options = {});
 
@@ -86,7 +87,7 @@ struct SurfaceQualityReport {
 };
 
 /// folded_edges() and, if asked, self_intersections() of one mesh.
-/// \pre and \throws as self_intersections().
+/// \throws as self_intersections().
 SurfaceQualityReport surface_quality(const HalfedgeMesh& mesh, const Positions& pos,
                                      const SurfaceQualityOptions& options = {});
 
@@ -100,7 +101,7 @@ struct SurfaceComparison {
 };
 
 /// surface_quality() of both meshes with the same options.
-/// \pre and \throws as self_intersections(), for each mesh.
+/// \throws as self_intersections(), for each mesh.
 SurfaceComparison compare_surfaces(const HalfedgeMesh& input_mesh, const Positions& input_pos,
                                    const HalfedgeMesh& output_mesh, const Positions& output_pos,
                                    const SurfaceQualityOptions& options = {});

@@ -5,7 +5,9 @@ project(delmesh VERSION 0.1.0 LANGUAGES CXX
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-option(DELMESH_BUILD_APP "Build the delmesh command-line program" ON)
+# As a subproject (add_subdirectory) delmesh is the library alone, and the
+# consumer's build type is left as it is (tests/package/subproject).
+option(DELMESH_BUILD_APP "Build the delmesh command-line program" ${PROJECT_IS_TOP_LEVEL})
 option(DELMESH_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(DELMESH_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DELMESH_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
@@ -13,7 +15,7 @@ option(DELMESH_WERROR "Treat warnings as errors" OFF)
 option(DELMESH_ENABLE_ASSERTS "Keep DELMESH_ASSERT in optimized builds" OFF)
 set(DELMESH_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 

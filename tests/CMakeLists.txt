@@ -40,3 +40,12 @@ if(NOT DELMESH_SANITIZE AND NOT DELMESH_BUILD_FUZZ)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
   set_tests_properties(package.find_package PROPERTIES TIMEOUT 600)
 endif()
+
+# add_subdirectory(delmesh) from a consumer: the library alone, the consumer's
+# build type kept (configure only).
+add_test(NAME package.add_subdirectory
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/subproject
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/subproject-test "-DGENERATOR=${CMAKE_GENERATOR}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_subproject.cmake)
+set_tests_properties(package.add_subdirectory PROPERTIES TIMEOUT 300)

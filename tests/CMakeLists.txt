@@ -49,3 +49,28 @@ add_test(NAME package.add_subdirectory
                  -DWORK_DIR=${CMAKE_BINARY_DIR}/subproject-test "-DGENERATOR=${CMAKE_GENERATOR}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_subproject.cmake)
 set_tests_properties(package.add_subdirectory PROPERTIES TIMEOUT 300)
+
+# The README's C++ examples, compiled as written with -Wall -Wextra -Wpedantic
+# -Werror whatever DELMESH_WERROR says: a documented designated initializer
+# such as {.feature_threshold = 0.9} warns under GCC's -Wextra as soon as an
+# options struct has a member without a default (-Wmissing-field-initializers).
+set(readme_examples ${CMAKE_CURRENT_BINARY_DIR}/readme_examples.cpp)
+add_custom_command(OUTPUT ${readme_examples}
+  COMMAND ${CMAKE_COMMAND} -DMARKDOWN=${PROJECT_SOURCE_DIR}/README.md -DOUTPUT=${readme_examples}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/readme/extract_examples.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_SOURCE_DIR}/readme/extract_examples.cmake
+  COMMENT "Extracting the C++ examples of README.md")
+add_library(readme_examples OBJECT ${readme_examples})
+target_link_libraries(readme_examples PRIVATE delmesh)
+target_compile_options(readme_examples PRIVATE -Wall -Wextra -Wpedantic -Werror)
+add_test(NAME readme.examples
+         COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target readme_examples)
+# The same with Clang where the build uses another compiler (syntax only).
+find_program(DELMESH_CLANGXX NAMES clang++)
+if(DELMESH_CLANGXX AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  add_test(NAME readme.examples_clang
+           COMMAND ${DELMESH_CLANGXX} -std=c++20 -Wall -Wextra -Wpedantic -Werror -fsyntax-only
+                   -I${PROJECT_SOURCE_DIR}/include -I${eigen_include} ${readme_examples})
+  set_tests_properties(readme.examples_clang PROPERTIES DEPENDS readme.examples)
+endif()

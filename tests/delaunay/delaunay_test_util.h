@@ -26,13 +26,6 @@
 #include "support/fixtures.h"
 #include "support/mesh_checks.h"
 
-// GCC 12 reports -Wmissing-field-initializers for designated initializers that
-// leave out trailing members, e.g. `{.feature_threshold = 0.9}`, the usage
-// make_delaunay.h documents; the tests use exactly that form.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#endif
-
 namespace delmesh::test {
 
 // --- references ---------------------------------------------------------------------

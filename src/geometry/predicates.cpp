@@ -126,6 +126,126 @@ bool collinear_exact(const Vec3& a, const Vec3& b, const Vec3& c) {
   return sgn(by * cz - bz * cy) == 0 && sgn(bz * cx - bx * cz) == 0 && sgn(bx * cy - by * cx) == 0;
 }
 
+// --- delaunay_sign_from_lengths ---------------------------------------------
+//
+// The sides of one triangle: l0 is the shared side e, the corner opposite it
+// lies between l1 and l2.
+struct Sides {
+  double l0, l1, l2;
+};
+
+// Squared lengths outside [kLengthTiny, kLengthHuge] go exact: the filter's
+// largest term is a product of four squared lengths, which then neither
+// underflows nor overflows, so the relative error bounds hold (the range of
+// filter.h would let it overflow).
+constexpr double kLengthTiny = 1e-60;
+constexpr double kLengthHuge = 1e60;
+
+bool length_square_in_range(double square) {
+  return square >= kLengthTiny && square <= kLengthHuge;
+}
+
+Sign negate(Sign s) { return static_cast<Sign>(-as_int(s)); }
+
+// Case analysis shared by the filter and the exact path. Per triangle i,
+// d_i = x + y - z (= 2 l1 l2 cos) and Q_i = 4xy - d_i^2 (= 16 area^2); the
+// value is d1 / sqrt(Q1) + d2 / sqrt(Q2). A triangle with Q <= 0 is degenerate
+// and contributes infinity with the sign of d (d != 0 there, since lengths are
+// positive). Otherwise the sign is that of d1 sqrt(Q2) + d2 sqrt(Q1); with
+// mixed signs, of the positive term's square minus the other's.
+template <class Compare>
+Sign combine_lengths(Sign s1, Sign s2, bool degenerate1, bool degenerate2, Compare&& compare) {
+  if (degenerate1 && degenerate2) {
+    if (s1 == Sign::negative && s2 == Sign::negative) return Sign::negative;
+    if (s1 == Sign::positive && s2 == Sign::positive) return Sign::positive;
+    return Sign::zero;  // +inf - inf: a tie
+  }
+  if (degenerate1) return s1;
+  if (degenerate2) return s2;
+  const int t1 = as_int(s1), t2 = as_int(s2);
+  if (t1 >= 0 && t2 >= 0) return (t1 > 0 || t2 > 0) ? Sign::positive : Sign::zero;
+  if (t1 <= 0 && t2 <= 0) return (t1 < 0 || t2 < 0) ? Sign::negative : Sign::zero;
+  return compare(t1 > 0);
+}
+
+Sign lengths_sign_exact(const Sides& c1, const Sides& c2) {
+  ++counters.exact;
+  auto square = [](double l) {
+    const mpq_class q(l);
+    return mpq_class(q * q);
+  };
+  const mpq_class z1 = square(c1.l0), x1 = square(c1.l1), y1 = square(c1.l2);
+  const mpq_class z2 = square(c2.l0), x2 = square(c2.l1), y2 = square(c2.l2);
+  const mpq_class d1 = x1 + y1 - z1, d2 = x2 + y2 - z2;
+  const mpq_class q1 = 4 * x1 * y1 - d1 * d1, q2 = 4 * x2 * y2 - d2 * d2;
+  return combine_lengths(sign_of(d1), sign_of(d2), sgn(q1) <= 0, sgn(q2) <= 0,
+                         [&](bool first_positive) {
+                           const mpq_class e = d1 * d1 * q2 - d2 * d2 * q1;
+                           const Sign s = sign_of(e);
+                           return first_positive ? s : negate(s);
+                         });
+}
+
+// Error bounds, as multiples of eps times the same expression on absolute
+// values (x, y, z carry one rounding each): d = (x + y) - z has depth 3, bound
+// 4; Q = 4xy - d^2 inherits 2 * 4 from d^2 plus 3 roundings, bound 16; E =
+// d1^2 Q2 - d2^2 Q1 adds the relative errors of d^2 (9) and Q (16) and three
+// roundings, bound 32. The constants are rounded up generously: a larger bound
+// only sends more cases to the exact path.
+Sign lengths_sign(const Sides& c1, const Sides& c2) {
+  // Only a degenerate input (coincident vertices) can bring a non-finite
+  // length; GMP cannot represent it, so it is left undecided (a tie).
+  for (const double l : {c1.l0, c1.l1, c1.l2, c2.l0, c2.l1, c2.l2}) {
+    if (!std::isfinite(l)) return Sign::zero;
+  }
+  const double z1 = c1.l0 * c1.l0, x1 = c1.l1 * c1.l1, y1 = c1.l2 * c1.l2;
+  const double z2 = c2.l0 * c2.l0, x2 = c2.l1 * c2.l1, y2 = c2.l2 * c2.l2;
+  for (const double square : {z1, x1, y1, z2, x2, y2}) {
+    if (!length_square_in_range(square)) return lengths_sign_exact(c1, c2);
+  }
+  const double d1 = x1 + y1 - z1, d2 = x2 + y2 - z2;
+  const double d1abs = x1 + y1 + z1, d2abs = x2 + y2 + z2;
+  if (std::abs(d1) <= 4 * kEps * d1abs || std::abs(d2) <= 4 * kEps * d2abs) {
+    return lengths_sign_exact(c1, c2);
+  }
+  const double q1 = 4 * x1 * y1 - d1 * d1, q2 = 4 * x2 * y2 - d2 * d2;
+  const double q1abs = 4 * x1 * y1 + d1abs * d1abs, q2abs = 4 * x2 * y2 + d2abs * d2abs;
+  if (std::abs(q1) <= 16 * kEps * q1abs || std::abs(q2) <= 16 * kEps * q2abs) {
+    return lengths_sign_exact(c1, c2);
+  }
+  const Sign s1 = sign_of(d1), s2 = sign_of(d2);
+  bool undecided = false;
+  const Sign s = combine_lengths(s1, s2, q1 < 0, q2 < 0, [&](bool first_positive) {
+    const double e = d1 * d1 * q2 - d2 * d2 * q1;
+    const double eabs = d1abs * d1abs * q2abs + d2abs * d2abs * q1abs;
+    if (!std::isfinite(eabs) || std::abs(e) <= 32 * kEps * eabs) {
+      undecided = true;
+      return Sign::zero;
+    }
+    const Sign se = sign_of(e);
+    return first_positive ? se : negate(se);
+  });
+  if (undecided) return lengths_sign_exact(c1, c2);
+  ++counters.filtered;
+  return s;
+}
+
+// --- normals_dot_sign ----------------------------------------------------------
+//
+// With e = q - p, a = u - p, b = v - p the face normals are n0 = e x a and
+// n1 = b x e, and by Lagrange's identity n0 . n1 = (e.a)(e.b) - (e.e)(a.b): a
+// polynomial of degree 4 in the coordinates, no cross product needed. The
+// expression tree has depth 6 (difference, product, two sums for each dot
+// product, then a product and a difference), so the rounding error is below
+// gamma_6 * E_abs (Higham, ch. 3) with E_abs the same expression on absolute
+// values; 8 eps leaves room for the rounding of E_abs itself.
+
+Sign normals_dot_sign_exact(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
+  ++counters.exact;
+  const ExactVec e = exact_diff(q, p), a = exact_diff(u, p), b = exact_diff(v, p);
+  return sign_of(mpq_class(exact_dot(e, a) * exact_dot(e, b) - exact_dot(e, e) * exact_dot(a, b)));
+}
+
 }  // namespace
 
 PredicateCounters& predicate_counters() { return counters; }
@@ -234,6 +354,26 @@ bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
     return false;
   ++counters.exact;
   return collinear_exact(a, b, c);
+}
+
+Sign delaunay_sign_from_lengths(double e, double a, double b, double c, double d) {
+  return lengths_sign({e, a, b}, {e, c, d});
+}
+
+Sign normals_dot_sign(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
+  const Vec3 e = q - p, a = u - p, b = v - p;
+  const Vec3 ae = e.cwiseAbs(), aa = a.cwiseAbs(), ab = b.cwiseAbs();
+  const double ea = e.dot(a), eb = e.dot(b), ee = e.dot(e), ab_dot = a.dot(b);
+  const double ea_abs = ae.dot(aa), eb_abs = ae.dot(ab), ee_abs = ee, ab_abs = aa.dot(ab);
+  if (in_range(ea_abs) && in_range(eb_abs) && in_range(ee_abs) && in_range(ab_abs)) {
+    const double value = ea * eb - ee * ab_dot;
+    const double bound = 8 * kEps * (ea_abs * eb_abs + ee_abs * ab_abs);
+    if (std::abs(value) > bound) {
+      ++counters.filtered;
+      return sign_of(value);
+    }
+  }
+  return normals_dot_sign_exact(p, q, u, v);
 }
 
 }  // namespace delmesh

@@ -3,14 +3,12 @@
 // an edge whose two triangles are made of input edges is decided by the
 // extrinsic predicate on the positions (the intrinsic cot formula on exact
 // squared lengths is the same real number as dot / |cross| on the positions).
-// Elsewhere it is an exact predicate on the stored doubles (floating filter
-// with a forward error bound, GMP fallback), written like
-// src/geometry/predicates.cpp; new lengths are rounded.
+// Elsewhere it is the exact predicate on the stored doubles,
+// delaunay_sign_from_lengths (geometry/predicates.h); new lengths are rounded.
 
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
 
 #include <fmt/format.h>
-#include <gmpxx.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,27 +22,6 @@
 namespace delmesh {
 namespace {
 
-constexpr double kEps = 0x1p-53;  // unit roundoff of double
-// Squared lengths outside [kTiny, kHuge] go exact: the filter's largest term is
-// a product of four squared lengths, which then neither underflows nor
-// overflows, so the relative error bounds hold.
-constexpr double kTiny = 1e-60;
-constexpr double kHuge = 1e60;
-
-Sign sign_of(double x) {
-  return x > 0 ? Sign::positive : (x < 0 ? Sign::negative : Sign::zero);
-}
-Sign sign_of(const mpq_class& x) {
-  const int s = sgn(x);
-  return s > 0 ? Sign::positive : (s < 0 ? Sign::negative : Sign::zero);
-}
-int as_int(Sign s) {
-  return static_cast<int>(s);
-}
-Sign negate(Sign s) {
-  return static_cast<Sign>(-as_int(s));
-}
-
 // The lengths of one triangle seen from one of its halfedges h: l0 = |h|,
 // l1 = |next(h)|, l2 = |next(next(h))|. The corner opposite h is between the
 // sides l1 and l2.
@@ -55,93 +32,6 @@ Corner corner(const HalfedgeMesh& m, const EdgeData<double>& len, Halfedge h) {
   const Halfedge h1 = m.next(h);
   const Halfedge h2 = m.next(h1);
   return {len[HalfedgeMesh::edge(h)], len[HalfedgeMesh::edge(h1)], len[HalfedgeMesh::edge(h2)]};
-}
-
-// Case analysis shared by the filter and the exact path. Per triangle i,
-// d_i = x + y - z (= 2 l1 l2 cos) and Q_i = 4xy - d_i^2 (= 16 area^2); the
-// value is d1 / sqrt(Q1) + d2 / sqrt(Q2). A triangle with Q <= 0 is degenerate
-// and contributes infinity with the sign of d (d != 0 there, since lengths are
-// positive). Otherwise the sign is that of d1 sqrt(Q2) + d2 sqrt(Q1); with
-// mixed signs, of the positive term's square minus the other's.
-template <class Compare>
-Sign combine(Sign s1, Sign s2, bool degenerate1, bool degenerate2, Compare&& compare) {
-  if (degenerate1 && degenerate2) {
-    if (s1 == Sign::negative && s2 == Sign::negative) return Sign::negative;
-    if (s1 == Sign::positive && s2 == Sign::positive) return Sign::positive;
-    return Sign::zero;  // +inf - inf: a tie
-  }
-  if (degenerate1) return s1;
-  if (degenerate2) return s2;
-  const int t1 = as_int(s1), t2 = as_int(s2);
-  if (t1 >= 0 && t2 >= 0) return (t1 > 0 || t2 > 0) ? Sign::positive : Sign::zero;
-  if (t1 <= 0 && t2 <= 0) return (t1 < 0 || t2 < 0) ? Sign::negative : Sign::zero;
-  return compare(t1 > 0);
-}
-
-Sign sign_exact(const Corner& c1, const Corner& c2) {
-  ++predicate_counters().exact;
-  auto square = [](double l) {
-    const mpq_class q(l);
-    return mpq_class(q * q);
-  };
-  const mpq_class z1 = square(c1.l0), x1 = square(c1.l1), y1 = square(c1.l2);
-  const mpq_class z2 = square(c2.l0), x2 = square(c2.l1), y2 = square(c2.l2);
-  const mpq_class d1 = x1 + y1 - z1, d2 = x2 + y2 - z2;
-  const mpq_class q1 = 4 * x1 * y1 - d1 * d1, q2 = 4 * x2 * y2 - d2 * d2;
-  return combine(sign_of(d1), sign_of(d2), sgn(q1) <= 0, sgn(q2) <= 0, [&](bool first_positive) {
-    const mpq_class e = d1 * d1 * q2 - d2 * d2 * q1;
-    const Sign s = sign_of(e);
-    return first_positive ? s : negate(s);
-  });
-}
-
-bool in_range(double square) {
-  return square >= kTiny && square <= kHuge;
-}
-
-// Error bounds, as multiples of eps times the same expression on absolute
-// values (x, y, z carry one rounding each): d = (x + y) - z has depth 3, bound
-// 4; Q = 4xy - d^2 inherits 2 * 4 from d^2 plus 3 roundings, bound 16; E =
-// d1^2 Q2 - d2^2 Q1 adds the relative errors of d^2 (9) and Q (16) and three
-// roundings, bound 32. The constants are rounded up generously: a larger bound
-// only sends more cases to the exact path.
-Sign sign_filtered(const Corner& c1, const Corner& c2) {
-  // Only a degenerate input (coincident vertices) can bring a non-finite
-  // length; GMP cannot represent it, so it is left undecided (a tie).
-  for (const double l : {c1.l0, c1.l1, c1.l2, c2.l0, c2.l1, c2.l2}) {
-    if (!std::isfinite(l)) return Sign::zero;
-  }
-  const double z1 = c1.l0 * c1.l0, x1 = c1.l1 * c1.l1, y1 = c1.l2 * c1.l2;
-  const double z2 = c2.l0 * c2.l0, x2 = c2.l1 * c2.l1, y2 = c2.l2 * c2.l2;
-  if (!in_range(z1) || !in_range(x1) || !in_range(y1) || !in_range(z2) || !in_range(x2) ||
-      !in_range(y2)) {
-    return sign_exact(c1, c2);
-  }
-  const double d1 = x1 + y1 - z1, d2 = x2 + y2 - z2;
-  const double d1abs = x1 + y1 + z1, d2abs = x2 + y2 + z2;
-  if (std::abs(d1) <= 4 * kEps * d1abs || std::abs(d2) <= 4 * kEps * d2abs) {
-    return sign_exact(c1, c2);
-  }
-  const double q1 = 4 * x1 * y1 - d1 * d1, q2 = 4 * x2 * y2 - d2 * d2;
-  const double q1abs = 4 * x1 * y1 + d1abs * d1abs, q2abs = 4 * x2 * y2 + d2abs * d2abs;
-  if (std::abs(q1) <= 16 * kEps * q1abs || std::abs(q2) <= 16 * kEps * q2abs) {
-    return sign_exact(c1, c2);
-  }
-  const Sign s1 = sign_of(d1), s2 = sign_of(d2);
-  bool undecided = false;
-  const Sign s = combine(s1, s2, q1 < 0, q2 < 0, [&](bool first_positive) {
-    const double e = d1 * d1 * q2 - d2 * d2 * q1;
-    const double eabs = d1abs * d1abs * q2abs + d2abs * d2abs * q1abs;
-    if (!std::isfinite(eabs) || std::abs(e) <= 32 * kEps * eabs) {
-      undecided = true;
-      return Sign::zero;
-    }
-    const Sign se = sign_of(e);
-    return first_positive ? se : negate(se);
-  });
-  if (undecided) return sign_exact(c1, c2);
-  ++predicate_counters().filtered;
-  return s;
 }
 
 // Area from three side lengths, Kahan's arrangement of Heron's formula
@@ -201,7 +91,7 @@ Sign quad_sign(const IntrinsicTriangulation& tri, Edge e) {
     return delaunay_sign(pos[m.tip(h2)], pos[m.tip(h)], pos[m.tip(h1)], pos[m.tip(t1)]);
   }
   const EdgeData<double>& len = tri.lengths;
-  return sign_filtered({len[e], len[e1], len[e2]}, {len[e], len[f1], len[f2]});
+  return delaunay_sign_from_lengths(len[e], len[e1], len[e2], len[f1], len[f2]);
 }
 
 }  // namespace
@@ -218,7 +108,8 @@ EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positio
 Sign intrinsic_delaunay_sign(const HalfedgeMesh& mesh, const EdgeData<double>& lengths, Edge e) {
   if (mesh.is_boundary(e)) return Sign::positive;
   const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-  return sign_filtered(corner(mesh, lengths, h), corner(mesh, lengths, HalfedgeMesh::twin(h)));
+  const Corner c1 = corner(mesh, lengths, h), c2 = corner(mesh, lengths, HalfedgeMesh::twin(h));
+  return delaunay_sign_from_lengths(c1.l0, c1.l1, c1.l2, c2.l1, c2.l2);
 }
 
 Sign intrinsic_delaunay_sign(const IntrinsicTriangulation& tri, Edge e) {

@@ -1,12 +1,12 @@
-// Folded edges (an exact sign of the dot product of two face normals) and
-// self-intersections (CGAL's Polygon_mesh_processing on a Surface_mesh with
-// exact predicates). docs/design.md, "Surface report".
+// Folded edges (normals_dot_sign in geometry/predicates.h: the exact sign of
+// the dot product of two face normals) and self-intersections (CGAL's
+// Polygon_mesh_processing on a Surface_mesh with exact predicates).
+// docs/design.md, "Surface report".
 
 #include "delmesh/stats/surface_quality.h"
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <iterator>
 #include <string>
 
@@ -14,65 +14,12 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 #include <fmt/format.h>
-#include <gmpxx.h>
 
-#include "delmesh/core/assert.h"
 #include "delmesh/core/errors.h"
 
 namespace delmesh {
 
 namespace {
-
-// --- folds: sign of n0 . n1 --------------------------------------------------
-//
-// Edge [p, q] with faces (p, q, u) and (q, p, v). With e = q - p, a = u - p,
-// b = v - p the face normals are n0 = e x a and n1 = b x e, and by Lagrange's
-// identity n0 . n1 = (e.a)(e.b) - (e.e)(a.b): a polynomial of degree 4 in the
-// coordinates, no cross product needed.
-//
-// Filter as in src/geometry/predicates.cpp (whose helpers are private to that
-// file): the expression tree has depth 6 (difference, product, two sums for
-// each dot product, then a product and a difference), so the rounding error
-// is below gamma_6 * E_abs (Higham, ch. 3) with E_abs the same expression on
-// absolute values; 8 eps leaves room for the rounding of E_abs itself.
-// Magnitudes outside [kTiny, kHuge], where the relative bound may fail
-// (underflow, overflow), and near-zero values go to exact rationals.
-
-constexpr double kEps = 0x1p-53;
-constexpr double kTiny = 1e-90;
-constexpr double kHuge = 1e90;
-
-bool in_range(double abs_value) {
-  return abs_value >= kTiny && abs_value <= kHuge;
-}
-
-int normal_dot_sign_exact(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
-  mpq_class e[3], a[3], b[3];
-  for (int i = 0; i < 3; ++i) {
-    const mpq_class pi(p[i]);
-    e[i] = mpq_class(q[i]) - pi;
-    a[i] = mpq_class(u[i]) - pi;
-    b[i] = mpq_class(v[i]) - pi;
-  }
-  const auto dot = [](const mpq_class* x, const mpq_class* y) {
-    return mpq_class(x[0] * y[0] + x[1] * y[1] + x[2] * y[2]);
-  };
-  return sgn(dot(e, a) * dot(e, b) - dot(e, e) * dot(a, b));
-}
-
-// Sign (-1, 0, +1) of n0 . n1 for the faces (p, q, u) and (q, p, v).
-int normal_dot_sign(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
-  const Vec3 e = q - p, a = u - p, b = v - p;
-  const Vec3 ae = e.cwiseAbs(), aa = a.cwiseAbs(), ab = b.cwiseAbs();
-  const double ea = e.dot(a), eb = e.dot(b), ee = e.dot(e), ab_dot = a.dot(b);
-  const double ea_abs = ae.dot(aa), eb_abs = ae.dot(ab), ee_abs = ee, ab_abs = aa.dot(ab);
-  if (in_range(ea_abs) && in_range(eb_abs) && in_range(ee_abs) && in_range(ab_abs)) {
-    const double value = ea * eb - ee * ab_dot;
-    const double bound = 8 * kEps * (ea_abs * eb_abs + ee_abs * ab_abs);
-    if (std::abs(value) > bound) return value > 0 ? 1 : -1;
-  }
-  return normal_dot_sign_exact(p, q, u, v);
-}
 
 // --- self-intersections: CGAL ------------------------------------------------
 
@@ -127,7 +74,7 @@ std::vector<Edge> folded_edges(const HalfedgeMesh& mesh, const Positions& pos) {
     const Vec3& q = pos[mesh.tip(h)];
     const Vec3& u = pos[mesh.tip(mesh.next(h))];
     const Vec3& v = pos[mesh.tip(mesh.next(t))];
-    if (normal_dot_sign(p, q, u, v) < 0) folded.push_back(e);
+    if (normals_dot_sign(p, q, u, v) == Sign::negative) folded.push_back(e);
   }
   return folded;
 }

@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <thread>
 #include <utility>
@@ -661,6 +662,142 @@ TEST(PredicateCounters, AreThreadLocal) {
   worker.join();
   EXPECT_EQ(c.exact, 0u);
   EXPECT_EQ(c.filtered, 0u);
+}
+
+
+// --- delaunay_sign_from_lengths ---------------------------------------------
+
+// Reference: cot(alpha) + cot(beta) summed in 4096-bit floating point, each
+// cotangent as (x + y - z) / sqrt(4xy - (x + y - z)^2) with a rounded square
+// root; nullopt where that sum is too close to zero to trust, or a triangle is
+// degenerate.
+std::optional<int> lengths_reference(double e, double a, double b, double c, double d) {
+  constexpr unsigned kBits = 4096;
+  auto cot = [&](double z0, double x0, double y0) -> std::optional<mpf_class> {
+    const mpf_class z(z0 * 1.0, kBits), x(x0, kBits), y(y0, kBits);
+    const mpf_class dd(x * x + y * y - z * z, kBits);
+    const mpf_class q(4 * x * x * y * y - dd * dd, kBits);
+    if (sgn(q) <= 0) return std::nullopt;
+    return mpf_class(dd / sqrt(q), kBits);
+  };
+  const auto c1 = cot(e, a, b), c2 = cot(e, c, d);
+  if (!c1 || !c2) return std::nullopt;
+  const mpf_class sum(*c1 + *c2, kBits);
+  const mpf_class scale(abs(*c1) + abs(*c2) + 1, kBits);
+  if (abs(sum) <= scale * mpf_class(std::ldexp(1.0, -3000), kBits)) return std::nullopt;
+  return sgn(sum);
+}
+
+TEST(DelaunaySignFromLengths, AgreesWithHighPrecisionSumOnRandomQuads) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> len(0.1, 10.0);
+  int checked = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const double e = len(rng), a = len(rng), b = len(rng), c = len(rng), d = len(rng);
+    const std::optional<int> expected = lengths_reference(e, a, b, c, d);
+    if (!expected) continue;
+    ASSERT_EQ(as_int(delaunay_sign_from_lengths(e, a, b, c, d)), *expected)
+        << e << " " << a << " " << b << " " << c << " " << d;
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+}
+
+// Sides 3, 4, 5 have exact squares and a right angle opposite 5; a side moved
+// by an ulp or two decides. With f(b) = cot of the angle opposite 5 in the
+// triangle (5, 3, b): f(4) = 0, f'(4) = 1/3 > 0 and f''(4) = -1/6 < 0, so
+// f(4 + 2u) + f(4 - u) > 0 (first order), f(4 + u) + f(4 - 2u) < 0, and
+// f(4 + u) + f(4 - u) = f''(4) u^2 + ... < 0 (second order: about 1e-31).
+TEST(DelaunaySignFromLengths, RightAnglesAreTiesAndUlpsDecide) {
+  const double u = std::ldexp(1.0, -50);  // one ulp of 4 upwards, two downwards
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 3, 4, 3, 4), Sign::zero);
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 4, 3, 3, 4), Sign::zero);
+  EXPECT_EQ(delaunay_sign_from_lengths(std::nextafter(5.0, 6.0), 3, 4, 3, 4), Sign::negative);
+  EXPECT_EQ(delaunay_sign_from_lengths(std::nextafter(5.0, 4.0), 3, 4, 3, 4), Sign::positive);
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 3, std::nextafter(4.0, 5.0), 3, 4), Sign::positive);
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 3, 4, 3, std::nextafter(4.0, 3.0)), Sign::negative);
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 3, 4 + 2 * u, 3, 4 - u), Sign::positive);
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 3, 4 + u, 3, 4 - 2 * u), Sign::negative);
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 3, 4 + u, 3, 4 - u), Sign::negative);
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 4 - u, 3, 4 + u, 3), Sign::negative);
+  // The same quads at 2^-300 and 2^300: outside the filter's range, exact.
+  for (const int k : {-300, 300}) {
+    const auto s = [k](double x) { return std::ldexp(x, k); };
+    EXPECT_EQ(delaunay_sign_from_lengths(s(5), s(3), s(4), s(3), s(4)), Sign::zero);
+    EXPECT_EQ(delaunay_sign_from_lengths(s(5), s(3), s(4 + u), s(3), s(4 - u)), Sign::negative);
+    EXPECT_EQ(delaunay_sign_from_lengths(s(5), s(3), s(4 + 2 * u), s(3), s(4 - u)),
+              Sign::positive);
+  }
+}
+
+TEST(DelaunaySignFromLengths, DegenerateTrianglesFollowTheDocumentedInfinities) {
+  // (3; 1, 2): straight angle opposite 3 (-inf); (1; 2, 3): zero angle (+inf).
+  EXPECT_EQ(delaunay_sign_from_lengths(3, 1, 2, 3, 3), Sign::negative);
+  EXPECT_EQ(delaunay_sign_from_lengths(3, 3, 3, 1, 2), Sign::negative);
+  EXPECT_EQ(delaunay_sign_from_lengths(1, 2, 3, 1, 1), Sign::positive);
+  EXPECT_EQ(delaunay_sign_from_lengths(3, 1, 2, 1, 2), Sign::negative);  // -inf - inf
+  EXPECT_EQ(delaunay_sign_from_lengths(1, 2, 3, 2, 3), Sign::positive);  // +inf + inf
+  EXPECT_EQ(delaunay_sign_from_lengths(2, 1, 3, 1, 1), Sign::zero);  // +inf - inf
+  // Sides that break the triangle inequality (rounded lengths can): as the
+  // degenerate triangle with the same sign of x + y - z.
+  EXPECT_EQ(delaunay_sign_from_lengths(2, 1, 4, 2, 2), Sign::positive);
+  EXPECT_EQ(delaunay_sign_from_lengths(5, 1, 2, 4, 4), Sign::negative);
+  // One ulp short of straight: a needle, still a huge negative cotangent.
+  EXPECT_EQ(delaunay_sign_from_lengths(std::nextafter(3.0, 2.0), 1, 2, 3, 3), Sign::negative);
+  EXPECT_EQ(delaunay_sign_from_lengths(kInf, 1, 2, 3, 3), Sign::zero);
+  EXPECT_EQ(delaunay_sign_from_lengths(3, 1, 2, std::nan(""), 3), Sign::zero);
+}
+
+// --- normals_dot_sign ----------------------------------------------------------
+
+// Reference: the two normals as exact cross products, then their dot product
+// (not Lagrange's identity).
+int normals_reference(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
+  auto diff = [](const Vec3& a, const Vec3& b) {
+    return std::array<mpq_class, 3>{mpq_class(a.x()) - b.x(), mpq_class(a.y()) - b.y(),
+                                    mpq_class(a.z()) - b.z()};
+  };
+  auto cross = [](const std::array<mpq_class, 3>& a, const std::array<mpq_class, 3>& b) {
+    return std::array<mpq_class, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                                    a[0] * b[1] - a[1] * b[0]};
+  };
+  const auto n0 = cross(diff(q, p), diff(u, p));  // face (p, q, u)
+  const auto n1 = cross(diff(p, q), diff(v, q));  // face (q, p, v)
+  return sgn(mpq_class(n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2]));
+}
+
+TEST(NormalsDotSign, AgreesWithExactCrossProductsOnRandomQuads) {
+  std::mt19937_64 rng(1224);
+  std::uniform_real_distribution<double> x(-1.0, 1.0);
+  auto point = [&] { return Vec3(x(rng), x(rng), x(rng)); };
+  for (int i = 0; i < 4000; ++i) {
+    const Vec3 p = point(), q = point(), u = point(), v = point();
+    ASSERT_EQ(as_int(normals_dot_sign(p, q, u, v)), normals_reference(p, q, u, v));
+  }
+}
+
+// Faces (p, q, u) and (q, p, v) at exactly 90 degrees, around (1, 1, 1) so
+// that an ulp of a coordinate is an ulp of 1: v moved by an ulp in y tilts the
+// second face towards the first (a fold) or away from it.
+TEST(NormalsDotSign, RightDihedralIsZeroAndOneUlpDecides) {
+  const Vec3 p(1, 1, 1), q(2, 1, 1), u(1, 2, 1);
+  const double up = std::nextafter(1.0, 2.0), down = std::nextafter(1.0, 0.0);
+  EXPECT_EQ(normals_dot_sign(p, q, u, Vec3(1, 1, 2)), Sign::zero);
+  EXPECT_EQ(normals_reference(p, q, u, Vec3(1, up, 2)), -1);  // the hand derivation, checked
+  EXPECT_EQ(normals_dot_sign(p, q, u, Vec3(1, up, 2)), Sign::negative);
+  EXPECT_EQ(normals_dot_sign(p, q, u, Vec3(1, down, 2)), Sign::positive);
+  // Flat (dihedral 180 degrees) and folded flat (0 degrees).
+  EXPECT_EQ(normals_dot_sign(p, q, u, Vec3(1, 0, 1)), Sign::positive);
+  EXPECT_EQ(normals_dot_sign(p, q, u, Vec3(1, 3, 1)), Sign::negative);
+  // A degenerate face (u on the line pq) has a zero normal.
+  EXPECT_EQ(normals_dot_sign(p, q, Vec3(3, 1, 1), Vec3(1, 1, 2)), Sign::zero);
+  // Far out of the filter's range: exact, same answers.
+  for (const int k : {-400, 400}) {
+    const auto s = [k](const Vec3& a) { return Vec3(std::ldexp(a.x(), k), std::ldexp(a.y(), k),
+                                                    std::ldexp(a.z(), k)); };
+    EXPECT_EQ(normals_dot_sign(s(p), s(q), s(u), s(Vec3(1, up, 2))), Sign::negative);
+    EXPECT_EQ(normals_dot_sign(s(p), s(q), s(u), s(Vec3(1, down, 2))), Sign::positive);
+  }
 }
 
 }  // namespace

@@ -35,6 +35,24 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 /// collinear (or coincide).
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
 
+/// Sign of cot(alpha) + cot(beta) from side lengths alone: alpha is the angle
+/// opposite the side of length e in the triangle with sides (e, a, b), beta the
+/// one opposite e in (e, c, d), as for an edge of an intrinsic triangulation
+/// whose two triangles are laid out on either side of it. With x, y the
+/// squared lengths of the other two sides and z = e^2, cot = (x + y - z) /
+/// sqrt(4xy - (x + y - z)^2); the sign is that of the exact real expression on
+/// the given doubles (negative: not Delaunay; zero: a tie). A degenerate
+/// triangle (4xy - (x + y - z)^2 <= 0) counts as an angle 0 (+infinity) or pi
+/// (-infinity) by the sign of x + y - z; +inf - inf is a tie. A non-finite
+/// length gives zero.
+Sign delaunay_sign_from_lengths(double e, double a, double b, double c, double d);
+
+/// Sign of n0 . n1, the dot product of the (unnormalized) normals of the faces
+/// (p, q, u) and (q, p, v) that share the edge [p, q]: negative when the two
+/// faces meet at a dihedral angle below 90 degrees (a fold), zero at exactly
+/// 90 degrees or when a face is degenerate (zero normal).
+Sign normals_dot_sign(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v);
+
 /// Counters of how often the filters had to fall back to exact arithmetic
 /// (process-wide, thread-local). For benchmarks and tests.
 struct PredicateCounters {

@@ -226,31 +226,65 @@ void check_feature_threshold(double threshold, bool preserve_geometry) {
   }
 }
 
+namespace {
+
+// What a run of make or table does, as the table below asks it.
+struct RunModes {
+  const MakeDelaunayOptions& options;
+  bool threshold_set;
+  bool error_measured;
+  std::string_view error_flag;
+  [[nodiscard]] bool conforming() const { return options.preserve_geometry || threshold_set; }
+};
+
+// The one table of options that can be given and do nothing: which option,
+// when the run ignores it, and the warning that says why. Rows in the order
+// the warnings are printed (and listed in the stats).
+struct IgnoredOption {
+  bool GivenOptions::*given;
+  bool (*ignored)(const RunModes&);
+  std::string (*warning)(const RunModes&);
+};
+
+constexpr IgnoredOption kIgnoredOptions[] = {
+    {&GivenOptions::split_rule, [](const RunModes& r) { return !r.conforming(); },
+     [](const RunModes&) {
+       return std::string(
+           "--split-rule has no effect without --preserve-geometry or --feature-threshold "
+           "(Algorithm 1 splits only swap tets and boundary edges, at their own points)");
+     }},
+    {&GivenOptions::boundary_split,
+     [](const RunModes& r) { return r.conforming() || r.options.boundary == BoundaryMode::keep; },
+     [](const RunModes& r) {
+       return fmt::format(
+           "--boundary-split has no effect with {} (it places only Algorithm 1's boundary splits)",
+           r.options.preserve_geometry ? "--preserve-geometry"
+           : r.threshold_set           ? "--feature-threshold"
+                                       : "--boundary keep");
+     }},
+    {&GivenOptions::no_prune,
+     [](const RunModes& r) {
+       return !(r.options.preserve_geometry && r.options.split_rule == SplitRule::lens);
+     },
+     [](const RunModes&) {
+       return std::string(
+           "--no-prune has no effect without --preserve-geometry and --split-rule lens (only "
+           "they remove added vertices again)");
+     }},
+    {&GivenOptions::error_samples, [](const RunModes& r) { return !r.error_measured; },
+     [](const RunModes& r) { return fmt::format("--error-samples has no effect {}", r.error_flag); }},
+};
+
+}  // namespace
+
 std::vector<std::string> ignored_option_warnings(const GivenOptions& given,
                                                  const MakeDelaunayOptions& options,
                                                  bool threshold_set, bool error_measured,
                                                  std::string_view error_flag) {
+  const RunModes run{options, threshold_set, error_measured, error_flag};
   std::vector<std::string> out;
-  const bool conforming = options.preserve_geometry || threshold_set;
-  if (given.split_rule && !conforming) {
-    out.emplace_back(
-        "--split-rule has no effect without --preserve-geometry or --feature-threshold (Algorithm "
-        "1 splits only swap tets and boundary edges, at their own points)");
-  }
-  if (given.boundary_split && (conforming || options.boundary == BoundaryMode::keep)) {
-    out.push_back(fmt::format(
-        "--boundary-split has no effect with {} (it places only Algorithm 1's boundary splits)",
-        options.preserve_geometry ? "--preserve-geometry"
-        : threshold_set           ? "--feature-threshold"
-                                  : "--boundary keep"));
-  }
-  if (given.no_prune && !(options.preserve_geometry && options.split_rule == SplitRule::lens)) {
-    out.emplace_back(
-        "--no-prune has no effect without --preserve-geometry and --split-rule lens (only they "
-        "remove added vertices again)");
-  }
-  if (given.error_samples && !error_measured) {
-    out.push_back(fmt::format("--error-samples has no effect {}", error_flag));
+  for (const IgnoredOption& row : kIgnoredOptions) {
+    if (given.*row.given && row.ignored(run)) out.push_back(row.warning(run));
   }
   return out;
 }

@@ -133,7 +133,8 @@ struct GivenOptions {
 };
 
 /// One warning per option that was given but changes nothing in this run, so
-/// that such an invocation does not pass silently: --split-rule without
+/// that such an invocation does not pass silently; the rules are one table in
+/// common.cpp (kIgnoredOptions), one row per option: --split-rule without
 /// --preserve-geometry or --feature-threshold (it places only their splits),
 /// --boundary-split with either of them or with --boundary keep (it places
 /// only Algorithm 1's boundary splits), --no-prune without --preserve-geometry

@@ -73,8 +73,16 @@ struct PassProgress {
   bool done = true;
 };
 
-/// Options; every field has a default, so `{.feature_threshold = 0.9}` works.
+/// Options; every field has a default, so `{.feature_threshold = 0.9}` works
+/// (tests/readme compiles that form with -Wextra -Werror: a new field needs a
+/// default member initializer). One struct for the three modes, in groups
+/// below; a field outside its mode's group does nothing (the CLI warns about
+/// those, app/common.cpp). Fields are never reordered: designated
+/// initializers must follow declaration order.
 struct MakeDelaunayOptions {
+  /// \name Mode: Algorithm 1 (default), feature preservation, or geometry
+  /// preservation
+  ///@{
   /// Feature preservation (Section 5): an NLD edge whose two unit face normals
   /// have a dot product below this value is split on itself (by `split_rule`,
   /// as in preserve_geometry) instead of being swapped. A quad whose four
@@ -90,6 +98,11 @@ struct MakeDelaunayOptions {
   /// folded) are swapped; every other NLD edge, and every obtuse boundary edge,
   /// is split by `split_rule`. Always terminates (docs/design.md). Default off.
   bool preserve_geometry = false;
+  ///@}
+
+  /// \name Geometry-preserving refinement: preserve_geometry, or a feature
+  /// threshold (prune and tolerance: preserve_geometry only)
+  ///@{
   /// Split point rule of the geometry-preserving refinement (also used for
   /// feature edges when feature_threshold is set). Default SplitRule::lens.
   SplitRule split_rule = SplitRule::lens;
@@ -115,10 +128,18 @@ struct MakeDelaunayOptions {
   /// as in preserve_geometry, so that it terminates for every threshold.
   /// 0 (default) means 10 * (input edges) + 1000.
   std::size_t max_surface_swaps = 0;
+  ///@}
+
+  /// \name Boundary: every mode (boundary_split: Algorithm 1 only)
+  ///@{
   /// Boundary handling (Definition 4). Default: split.
   BoundaryMode boundary = BoundaryMode::split;
   /// Split point of obtuse boundary edges in the swap mode. Default interval.
   BoundarySplit boundary_split = BoundarySplit::interval;
+  ///@}
+
+  /// \name Budgets: every mode
+  ///@{
   /// Outer passes of Algorithm 1 before giving up. Default 100.
   int max_passes = 100;
   /// Bound on swaps plus splits, since refinement can cascade inside one pass.
@@ -133,6 +154,10 @@ struct MakeDelaunayOptions {
   /// would pass it is not made, so the output never has more vertices than
   /// this (or than the input, if that has more).
   std::size_t max_vertices = 0;
+  ///@}
+
+  /// \name Algorithm 1 only
+  ///@{
   /// Swap mode: the first pass's swaps on two threads where the input has at
   /// least 100 000 edges and its first scan finds at least 16 384 NLD edges.
   /// The vertices are cut by index into 8 parts; each part has a queue,
@@ -144,6 +169,10 @@ struct MakeDelaunayOptions {
   /// from that of a run with false, which does every swap in one queue.
   /// Default true.
   bool parallel_swaps = true;
+  ///@}
+
+  /// \name Progress: every mode
+  ///@{
   /// Called after every pass, and about once a second inside a long pass
   /// (PassProgress::done false), on the calling thread (for progress
   /// display); may be empty.
@@ -153,6 +182,7 @@ struct MakeDelaunayOptions {
   /// the first pass's threads, and every 16 splits (every 64 steps of the
   /// geometry-preserving runner). Default 1.
   double progress_interval = 1.0;
+  ///@}
 };
 
 /// How a run ended.

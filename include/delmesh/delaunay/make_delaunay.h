@@ -75,8 +75,16 @@ struct PassProgress {
   bool done = true;
 };
 
-/// Options; every field has a default, so `{.feature_threshold = 0.9}` works.
+/// Options; every field has a default, so `{.feature_threshold = 0.9}` works
+/// (tests/readme compiles that form with -Wextra -Werror: a new field needs a
+/// default member initializer). One struct for the three modes, in groups
+/// below; a field outside its mode's group does nothing (the CLI warns about
+/// those, app/common.cpp). Fields are never reordered: designated
+/// initializers must follow declaration order.
 struct MakeDelaunayOptions {
+  /// \name Mode: Algorithm 1 (default), feature preservation, or geometry
+  /// preservation
+  ///@{
   /// Feature preservation (Section 5): an NLD edge whose two unit face normals
   /// have a dot product below this value is split on itself (by `split_rule`,
   /// as in preserve_geometry) instead of being swapped. A quad whose four
@@ -92,6 +100,11 @@ struct MakeDelaunayOptions {
   /// folded) are swapped; every other NLD edge, and every obtuse boundary edge,
   /// is split by `split_rule`. Always terminates (docs/design.md). Default off.
   bool preserve_geometry = false;
+  ///@}
+
+  /// \name Geometry-preserving refinement: preserve_geometry, or a feature
+  /// threshold (prune and tolerance: preserve_geometry only)
+  ///@{
   /// Split point rule of the geometry-preserving refinement (also used for
   /// feature edges when feature_threshold is set). Default SplitRule::lens.
   SplitRule split_rule = SplitRule::lens;
@@ -117,10 +130,18 @@ struct MakeDelaunayOptions {
   /// as in preserve_geometry, so that it terminates for every threshold.
   /// 0 (default) means 10 * (input edges) + 1000.
   std::size_t max_surface_swaps = 0;
+  ///@}
+
+  /// \name Boundary: every mode (boundary_split: Algorithm 1 only)
+  ///@{
   /// Boundary handling (Definition 4). Default: split.
   BoundaryMode boundary = BoundaryMode::split;
   /// Split point of obtuse boundary edges in the swap mode. Default interval.
   BoundarySplit boundary_split = BoundarySplit::interval;
+  ///@}
+
+  /// \name Budgets: every mode
+  ///@{
   /// Outer passes of Algorithm 1 before giving up. Default 100.
   int max_passes = 100;
   /// Bound on swaps plus splits, since refinement can cascade inside one pass.
@@ -135,6 +156,10 @@ struct MakeDelaunayOptions {
   /// would pass it is not made, so the output never has more vertices than
   /// this (or than the input, if that has more).
   std::size_t max_vertices = 0;
+  ///@}
+
+  /// \name Algorithm 1 only
+  ///@{
   /// Swap mode: the first pass's swaps in parts where the input has at
   /// least 100 000 edges and its first scan finds at least 16 384 NLD edges.
   /// The vertices are cut by index into parts (one per 65 536 vertices, at
@@ -146,6 +171,10 @@ struct MakeDelaunayOptions {
   /// swaps matters (ties, curved surfaces) it can differ from that of a run
   /// with false, which does every swap in one queue. Default true.
   bool parallel_swaps = true;
+  ///@}
+
+  /// \name Progress: every mode
+  ///@{
   /// Called after every pass, and about once a second inside a long pass
   /// (PassProgress::done false), on the calling thread (for progress
   /// display); may be empty.
@@ -155,6 +184,10 @@ struct MakeDelaunayOptions {
   /// of the first pass, and every 16 splits (every 64 steps of the
   /// geometry-preserving runner). Default 1.
   double progress_interval = 1.0;
+  ///@}
+
+  /// \name Threads and outputs: every mode
+  ///@{
   /// The threads the run may use for its scans and its parallel first pass:
   /// 0 = as many as the calling thread's TBB arena has (all the process's
   /// CPUs unless the caller limited them), 1 = the calling thread only (no
@@ -172,6 +205,7 @@ struct MakeDelaunayOptions {
   /// split inside a region; off, nothing (docs/design.md, "Provenance").
   /// Default false.
   bool record_provenance = false;
+  ///@}
 };
 
 /// How a run ended.

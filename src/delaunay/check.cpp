@@ -3,6 +3,7 @@
 namespace delmesh {
 
 CheckReport check_delaunay(const HalfedgeMesh& mesh, const Positions& pos, BoundaryMode boundary) {
+  validate_position_count(mesh, pos);
   CheckReport r;
   for (std::size_t i = 0; i < mesh.num_edges(); ++i) {
     const Edge e(static_cast<std::uint32_t>(i));

@@ -13,6 +13,7 @@
 
 #include "delaunay/delaunay_test_util.h"
 #include "delmesh/generate/generate.h"
+#include "support/mesh_checks.h"
 
 namespace delmesh {
 namespace {
@@ -85,6 +86,12 @@ void expect_check_agrees(const IndexedMesh& in) {
     EXPECT_NEAR(static_cast<double>(reference_excess(m.mesh, m.positions, r.worst_edge)),
                 static_cast<double>(worst), 1e-7);
   }
+}
+
+TEST(CheckDelaunay, WrongPositionCountThrows) {
+  test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
+    (void)check_delaunay(m, p, BoundaryMode::split);
+  });
 }
 
 TEST(CheckDelaunay, AgreesWithIndependentCheckOnGeneratedMeshes) {

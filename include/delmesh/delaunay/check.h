@@ -27,6 +27,7 @@ struct CheckReport {
 
 /// Checks every edge. With `boundary == BoundaryMode::keep` obtuse boundary
 /// edges are counted but do not make the mesh fail.
+/// \throws InputError as validate_position_count.
 CheckReport check_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
                            BoundaryMode boundary = BoundaryMode::split);
 

@@ -260,10 +260,13 @@ void register_benchmarks(const std::vector<MeshCase>& cases) {
           benchmark::RegisterBenchmark(("read/" + c.name).c_str(), bm_read, c, std::size_t{0}));
     }
     configure(benchmark::RegisterBenchmark(("build/" + c.name).c_str(), bm_build, c));
+    // Every CPU, as the CLI runs (the library's own default is one thread).
+    MakeDelaunayOptions swap;
+    swap.threads = 0;
     configure(benchmark::RegisterBenchmark(("make_delaunay/" + c.name).c_str(), bm_make_delaunay,
-                                           c, MakeDelaunayOptions{}));
+                                           c, swap));
     configure(benchmark::RegisterBenchmark(("fifo_flips/" + c.name).c_str(), bm_fifo_flips, c));
-    MakeDelaunayOptions preserve;
+    MakeDelaunayOptions preserve = swap;
     preserve.preserve_geometry = true;
     configure(benchmark::RegisterBenchmark(("preserve_geometry/" + c.name).c_str(),
                                            bm_make_delaunay, c, preserve));

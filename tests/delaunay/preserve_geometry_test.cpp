@@ -4,7 +4,9 @@
 // Delaunay mesh by the independent exact check (run_checked), input vertices
 // keep their bits, every output face lies on the input surface within 1e-12
 // of the bounding-box diagonal, and the Metro distance between input and
-// output is zero up to rounding.
+// output is zero up to rounding. Under AddressSanitizer fewer seeds and only
+// the corpus meshes below 20000 faces (test::kSanitized): the main stage runs
+// them all, the sanitizer needs each code path once.
 
 #include <gtest/gtest.h>
 
@@ -20,13 +22,21 @@
 #include "delmesh/generate/generate.h"
 #include "delmesh/io/mesh_io.h"
 #include "delmesh/stats/distance.h"
+#include "support/sanitized.h"
 
 namespace delmesh {
 namespace {
 
+using test::kSanitized;
 using test::run_checked;
 
 constexpr double kSurfaceTolerance = 1e-12;  // of the bounding-box diagonal
+
+// Seeds per family (of 50, 10, 10 and 5 in the main stage) and the largest
+// corpus mesh under AddressSanitizer.
+constexpr std::uint64_t kSeeds50 = kSanitized ? 5 : 50, kSeeds10 = kSanitized ? 3 : 10,
+                        kSeeds5 = kSanitized ? 2 : 5;
+constexpr std::size_t kSanitizedMaxFaces = 20000;
 
 double diagonal(const IndexedMesh& in) {
   Vec3 lo = in.positions[0], hi = in.positions[0];
@@ -62,7 +72,7 @@ void expect_preserving_run(const IndexedMesh& in, const test::CheckedRun& run) {
 class PreserveFamily : public ::testing::TestWithParam<Family> {};
 
 TEST_P(PreserveFamily, FiftySeedsTerminateDelaunayOnTheSurface) {
-  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+  for (std::uint64_t seed = 1; seed <= kSeeds50; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const IndexedMesh in = generate(GetParam(), {.seed = seed});
     const auto run = run_checked(in, {.preserve_geometry = true});
@@ -73,7 +83,7 @@ TEST_P(PreserveFamily, FiftySeedsTerminateDelaunayOnTheSurface) {
 
 TEST_P(PreserveFamily, ShellRuleAlsoTerminatesAndAddsAtLeastAsManyVerticesOnAverage) {
   std::size_t lens = 0, shell = 0;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+  for (std::uint64_t seed = 1; seed <= kSeeds10; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const IndexedMesh in = generate(GetParam(), {.seed = seed});
     const auto run = run_checked(in, {.preserve_geometry = true, .split_rule = SplitRule::shell});
@@ -90,7 +100,7 @@ TEST_P(PreserveFamily, ShellRuleAlsoTerminatesAndAddsAtLeastAsManyVerticesOnAver
 // the pruned output's vertices are a subset of the unpruned output's, bit for
 // bit, and it is a Delaunay mesh on the surface (run_checked, above).
 TEST_P(PreserveFamily, PruningOnlyRemovesAddedVertices) {
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+  for (std::uint64_t seed = 1; seed <= kSeeds10; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const IndexedMesh in = generate(GetParam(), {.seed = seed});
     const auto kept = run_checked(in, {.preserve_geometry = true, .prune = false});
@@ -115,7 +125,7 @@ TEST_P(PreserveFamily, PruningOnlyRemovesAddedVertices) {
 // Item 4 of issue 3: every threshold terminates; above 1 the surface stays.
 TEST_P(PreserveFamily, EveryFeatureThresholdTerminates) {
   for (double t : {-1.0, 0.0, 0.5, 0.9, 0.99, 1.0, 1.5}) {
-    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    for (std::uint64_t seed = 1; seed <= kSeeds5; ++seed) {
       SCOPED_TRACE("threshold " + std::to_string(t) + " seed " + std::to_string(seed));
       const IndexedMesh in = generate(GetParam(), {.seed = seed});
       const auto run = run_checked(in, {.feature_threshold = t});
@@ -217,6 +227,8 @@ TEST_P(PreserveCorpus, TerminatesDelaunayOnTheSurface) {
   const auto shared = test::shared_dir();
   if (!shared || GetParam() == "none") GTEST_SKIP() << "shared/meshes not found (set DELMESH_SHARED)";
   const IndexedMesh in = read_mesh(*shared / "meshes" / GetParam()).mesh;
+  if (kSanitized && in.triangles.size() > kSanitizedMaxFaces)
+    GTEST_SKIP() << "over " << kSanitizedMaxFaces << " faces: main stage only";
   const auto run = run_checked(in, {.preserve_geometry = true});
   expect_preserving_run(in, run);
 }
@@ -228,6 +240,7 @@ TEST_P(PreserveCorpus, FeatureThresholdNearOneTerminates) {
   if (GetParam() != "coarse/knot_coarse.off" && GetParam() != "beetle.off" &&
       GetParam() != "coarse/horse_coarse.off")
     GTEST_SKIP() << "thresholds are exercised on knot_coarse, horse_coarse and beetle";
+  if (kSanitized && GetParam() == "beetle.off") GTEST_SKIP() << "beetle: main stage only";
   const IndexedMesh in = read_mesh(*shared / "meshes" / GetParam()).mesh;
   for (double t : {0.9, 0.99, 1.0, 1.5}) {
     SCOPED_TRACE("threshold " + std::to_string(t));

@@ -20,6 +20,7 @@
 
 #include "delmesh/core/errors.h"
 #include "support/fixtures.h"
+#include "support/sanitized.h"
 
 namespace delmesh {
 namespace {
@@ -127,11 +128,15 @@ double circumradius(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 constexpr double kIcosahedronInradius = 0.7946544722917661;
 
+// Face samples where any count shows the property: automatic (0, at least
+// 10^5), or 10^4 under AddressSanitizer, where CGAL's queries are slow.
+constexpr std::size_t kAnySamples = test::kSanitized ? 10000 : 0;
+
 // --- a mesh against itself ---------------------------------------------------
 
 TEST(MeshDistance, MeshAgainstItselfIsZero) {
   for (const IndexedMesh& m : {geodesic_sphere(8), grid(7, 5, 2.0, 1.0)}) {
-    const DistanceReport r = distance(m, m);
+    const DistanceReport r = distance(m, m, {.samples = kAnySamples});
     EXPECT_LE(r.forward.max, 1e-12 * r.bbox_diagonal);
     EXPECT_LE(r.backward.max, 1e-12 * r.bbox_diagonal);
     EXPECT_LE(r.hausdorff_pct, 1e-10);
@@ -217,7 +222,7 @@ TEST(MeshDistance, GeodesicSphereAgainstInscribedIcosahedronWithinDiscretization
       rho = std::max(rho, std::asin(circumradius(sphere.positions[t[0]], sphere.positions[t[1]],
                                                  sphere.positions[t[2]])));
     }
-    const DistanceReport r = distance(sphere, icosahedron());
+    const DistanceReport r = distance(sphere, icosahedron(), {.samples = kAnySamples});
     const double gap = 1.0 - kIcosahedronInradius;
     EXPECT_LE(r.forward.max, gap + 1e-12) << n;
     EXPECT_GE(r.forward.max, gap - 2.0 * rho * rho) << n;
@@ -464,7 +469,8 @@ namespace {
 // the areas and squared distances left the double range).
 TEST(mesh_distance, PowerOfTwoScalingScalesTheDistances) {
   const IndexedMesh a = geodesic_sphere(3), b = icosahedron();
-  const DistanceReport r0 = mesh_distance(a.positions, a.triangles, b.positions, b.triangles);
+  const DistanceOptions o{.samples = kAnySamples};
+  const DistanceReport r0 = mesh_distance(a.positions, a.triangles, b.positions, b.triangles, o);
   ASSERT_GT(r0.hausdorff, 0.0);
   for (const int k : {-600, 600}) {
     IndexedMesh sa = a, sb = b;
@@ -472,7 +478,7 @@ TEST(mesh_distance, PowerOfTwoScalingScalesTheDistances) {
       for (Vec3& p : m->positions)
         for (int i = 0; i < 3; ++i) p[i] = std::ldexp(p[i], k);
     const DistanceReport r =
-        mesh_distance(sa.positions, sa.triangles, sb.positions, sb.triangles);
+        mesh_distance(sa.positions, sa.triangles, sb.positions, sb.triangles, o);
     EXPECT_EQ(r.forward.samples, r0.forward.samples) << k;
     EXPECT_EQ(r.hausdorff, std::ldexp(r0.hausdorff, k)) << k;
     EXPECT_EQ(r.mean, std::ldexp(r0.mean, k)) << k;
@@ -488,7 +494,8 @@ TEST(mesh_distance, PowerOfTwoScalingScalesTheDistances) {
 // unit size; a diagonal beyond the double range is an error, not inf or nan.
 TEST(mesh_distance, HugeCoordinatesWithoutAnExactScaling) {
   const IndexedMesh a = geodesic_sphere(3), b = icosahedron();
-  const DistanceReport r0 = mesh_distance(a.positions, a.triangles, b.positions, b.triangles);
+  const DistanceOptions o{.samples = kAnySamples};
+  const DistanceReport r0 = mesh_distance(a.positions, a.triangles, b.positions, b.triangles, o);
   const auto scaled = [](IndexedMesh m, double s) {
     for (Vec3& p : m.positions) p *= s;
     m.positions.emplace_back(3e-300, 0.0, 0.0);
@@ -496,12 +503,13 @@ TEST(mesh_distance, HugeCoordinatesWithoutAnExactScaling) {
   };
   const double s = 4e307;  // the diagonal, about 2 sqrt(3) s, still fits
   const IndexedMesh sa = scaled(a, s), sb = scaled(b, s);
-  const DistanceReport self = mesh_distance(sa.positions, sa.triangles, sa.positions, sa.triangles);
+  const DistanceReport self =
+      mesh_distance(sa.positions, sa.triangles, sa.positions, sa.triangles, o);
   ASSERT_TRUE(std::isfinite(self.bbox_diagonal));
   EXPECT_NEAR(self.bbox_diagonal, r0.bbox_diagonal * s, 1e-12 * r0.bbox_diagonal * s);
   EXPECT_LE(self.hausdorff, 1e-12 * self.bbox_diagonal);
   EXPECT_LE(self.hausdorff_pct, 1e-10);
-  const DistanceReport r = mesh_distance(sa.positions, sa.triangles, sb.positions, sb.triangles);
+  const DistanceReport r = mesh_distance(sa.positions, sa.triangles, sb.positions, sb.triangles, o);
   EXPECT_NEAR(r.hausdorff_pct, r0.hausdorff_pct, 1e-9 * r0.hausdorff_pct);
   EXPECT_NEAR(r.rms_pct, r0.rms_pct, 1e-9 * r0.rms_pct);
   EXPECT_NEAR(r.hausdorff, r0.hausdorff * s, 1e-9 * r0.hausdorff * s);

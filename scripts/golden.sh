@@ -65,21 +65,22 @@ EOF
   exit $?
 fi
 
+# --keep and --extra anywhere; the first two other arguments are BINARY and
+# OUTDIR, the rest go to make.
 keep=0
 extra=()
+pos=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --keep) keep=1; shift ;;
     --extra) [ $# -ge 2 ] || usage; read -r -a more <<<"$2"; extra+=("${more[@]}"); shift 2 ;;
     -h|--help) usage ;;
-    *) break ;;
+    *) if [ ${#pos[@]} -lt 2 ]; then pos+=("$1"); else extra+=("$1"); fi; shift ;;
   esac
 done
-[ $# -ge 2 ] || usage
-bin=$(realpath "$1")
-outdir=$2
-shift 2
-extra+=("$@")
+[ ${#pos[@]} -eq 2 ] || usage
+bin=$(realpath "${pos[0]}")
+outdir=${pos[1]}
 [ -x "$bin" ] || { echo "golden.sh: $bin is not executable" >&2; exit 2; }
 meshes=$(realpath "$(dirname "$0")/../../shared/meshes" 2>/dev/null || true)
 [ -d "$meshes" ] || meshes=/work/shared/meshes

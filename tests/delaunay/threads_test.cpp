@@ -71,7 +71,9 @@ void expect_thread_counts_agree(const IndexedMesh& in, const std::vector<Mode>& 
   for (const Mode& mode : ms) {
     SCOPED_TRACE(mode.name);
     const Outcome one = run(in, mode.options, 1);
-    for (const int threads : {2, 3, 8}) {
+    // Under ASan one count beside 1 (the main stage runs all).
+    const std::vector<int> counts = test::kSanitized ? std::vector<int>{3} : std::vector<int>{2, 3, 8};
+    for (const int threads : counts) {
       SCOPED_TRACE(::testing::Message() << threads << " threads");
       expect_same(run(in, mode.options, threads), one);
     }
@@ -98,7 +100,9 @@ TEST(Threads, EveryFamilyGivesTheSameOutputOnEveryThreadCount) {
     for (int seed = 1; seed <= seeds; ++seed) {
       SCOPED_TRACE(::testing::Message() << to_string(f) << " seed " << seed);
       expect_thread_counts_agree(
-          generate(f, {.seed = static_cast<std::uint64_t>(seed), .target_faces = 30'000}), modes());
+          generate(f, {.seed = static_cast<std::uint64_t>(seed),
+                       .target_faces = test::kSanitized ? std::size_t{10'000} : std::size_t{30'000}}),
+          modes());
     }
   }
 }

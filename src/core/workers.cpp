@@ -36,11 +36,12 @@ void Workers::for_each(std::size_t n, const std::function<void(std::size_t)>& it
   // enough (a chunk of faces, a part of the mesh) that TBB's own splitting
   // would only add to their cost.
   arena_->arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) item(i);
-                      },
-                      tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) item(i);
+        },
+        tbb::simple_partitioner());
   });
 }
 

@@ -72,7 +72,8 @@ void expect_thread_counts_agree(const IndexedMesh& in, const std::vector<Mode>& 
     SCOPED_TRACE(mode.name);
     const Outcome one = run(in, mode.options, 1);
     // Under ASan one count beside 1 (the main stage runs all).
-    const std::vector<int> counts = test::kSanitized ? std::vector<int>{3} : std::vector<int>{2, 3, 8};
+    const std::vector<int> counts =
+        test::kSanitized ? std::vector<int>{3} : std::vector<int>{2, 3, 8};
     for (const int threads : counts) {
       SCOPED_TRACE(::testing::Message() << threads << " threads");
       expect_same(run(in, mode.options, threads), one);
@@ -100,8 +101,9 @@ TEST(Threads, EveryFamilyGivesTheSameOutputOnEveryThreadCount) {
     for (int seed = 1; seed <= seeds; ++seed) {
       SCOPED_TRACE(::testing::Message() << to_string(f) << " seed " << seed);
       expect_thread_counts_agree(
-          generate(f, {.seed = static_cast<std::uint64_t>(seed),
-                       .target_faces = test::kSanitized ? std::size_t{10'000} : std::size_t{30'000}}),
+          generate(f,
+                   {.seed = static_cast<std::uint64_t>(seed),
+                    .target_faces = test::kSanitized ? std::size_t{10'000} : std::size_t{30'000}}),
           modes());
     }
   }
@@ -127,7 +129,8 @@ class ThreadsCorpus : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ThreadsCorpus, SameOutputOnEveryThreadCount) {
   const auto shared = test::shared_dir();
-  if (!shared || GetParam() == "none") GTEST_SKIP() << "shared/meshes not found (set DELMESH_SHARED)";
+  if (!shared || GetParam() == "none")
+    GTEST_SKIP() << "shared/meshes not found (set DELMESH_SHARED)";
   const IndexedMesh in = read_mesh(*shared / "meshes" / GetParam()).mesh;
   if (test::kSanitized && in.triangles.size() > 20'000)
     GTEST_SKIP() << "large corpus meshes run in the main stage";

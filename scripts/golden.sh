@@ -25,8 +25,10 @@
 # the output's path under OUTDIR/out. The JSON outputs (stats, --json reports,
 # areas) are hashed without what is not part of the result: "seconds"
 # (timings), file paths ("path", "input_path", "output_path", "output",
-# "areas", "mass" where they are strings), "version", and what the thread
-# count may change ("parallel_swaps", "threads"). Exit statuses go to
+# "areas", "mass" where they are strings), "version", "threads", and
+# "parallel_swaps" (so that manifests of the two-thread design before issue
+# 26 compare with any --threads; tests/delaunay/threads_test.cpp checks that
+# it does not change with the thread count). Exit statuses go to
 # exit_codes.txt (hashed too), stderr to stderr.log and each run's seconds to
 # times.txt (neither hashed). The outputs are deleted once hashed unless
 # --keep is given (a few GB).

@@ -26,6 +26,7 @@
 #include "run_scale.h"
 #include "scan.h"
 #include "swap_queue.h"
+#include "swap_runner.h"
 #include "delmesh/core/errors.h"
 #include "delmesh/core/growth.h"
 #include "geometry/power_scale.h"

@@ -17,6 +17,7 @@
 #include "excess_key.h"
 #include "pass_driver.h"
 #include "provenance.h"
+#include "refine_points.h"
 #include "scan.h"
 #include "swap_queue.h"
 #include "delmesh/core/growth.h"

@@ -5,6 +5,7 @@
 #include "delaunay/scan.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <array>
@@ -368,6 +369,11 @@ TEST(Workers, OneThreadRunsItemsInOrderOnTheCaller) {
 }
 
 TEST(Workers, ManyThreadsRunEveryItemOnce) {
+  // More threads than CPUs only where TBB's limit allows them.
+  EXPECT_LE(detail::Workers(1000).count(),
+            static_cast<int>(tbb::global_control::active_value(
+                tbb::global_control::max_allowed_parallelism)));
+  const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);
   for (const int threads : {2, 3, 8}) {
     detail::Workers workers(threads);
     EXPECT_EQ(workers.count(), threads);

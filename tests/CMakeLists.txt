@@ -74,3 +74,16 @@ if(DELMESH_CLANGXX AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                    -I${PROJECT_SOURCE_DIR}/include -I${eigen_include} ${readme_examples})
   set_tests_properties(readme.examples_clang PROPERTIES DEPENDS readme.examples)
 endif()
+
+# Public headers: each compiles on its own, and none uses a GCC-only
+# construct (builtins, attributes, pragmas), since MSVC must read them too.
+file(GLOB_RECURSE delmesh_public_headers ${PROJECT_SOURCE_DIR}/include/delmesh/*.h)
+add_test(NAME headers.portable
+         COMMAND sh -c "! grep -nE '__builtin|__attribute__|\\[\\[gnu::|#pragma GCC' \"$@\"" sh
+                 ${delmesh_public_headers})
+if(DELMESH_CLANGXX)
+  get_target_property(eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  add_test(NAME headers.self_contained_clang
+           COMMAND sh -c "for h in \"$@\"; do ${DELMESH_CLANGXX} -std=c++20 -Wall -Wextra -Wpedantic -Werror -Wno-pragma-once-outside-header -fsyntax-only -x c++ -I${PROJECT_SOURCE_DIR}/include -I${eigen_include} \"$h\" || exit 1; done" sh
+                   ${delmesh_public_headers})
+endif()

@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -33,7 +34,9 @@ CLI::Option* add_force_flag(CLI::App& app, bool& target);
 // --threads N: 0 = every CPU the process may use (MakeDelaunayOptions::threads).
 CLI::Option* add_threads_option(CLI::App& app, int& target);
 // For the duration of a command: lets TBB run `threads` threads where that
-// is more than the CPUs (the user asked for them, e.g. to compare outputs).
+// is more than the CPUs (the user asked for them, e.g. to compare outputs),
+// and, with more than one, sets TBB up on a thread of its own while the input
+// is read (TBB's first arena took 1.4 to 2.3 ms to initialize here).
 class ThreadAllowance {
  public:
   explicit ThreadAllowance(int threads);
@@ -43,6 +46,7 @@ class ThreadAllowance {
 
  private:
   std::shared_ptr<void> control_;
+  std::thread warm_up_;
 };
 
 /// `--mesh-format FORMAT` (obj, off, ply, stl: the format of a mesh output

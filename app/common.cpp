@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cctype>
@@ -364,9 +365,12 @@ ThreadAllowance::ThreadAllowance(int threads) {
   if (threads > limit)
     control_ = std::make_shared<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                      static_cast<std::size_t>(threads));
+  if (threads != 1 && limit > 1) warm_up_ = std::thread([] { tbb::task_arena(2).initialize(); });
 }
 
-ThreadAllowance::~ThreadAllowance() = default;
+ThreadAllowance::~ThreadAllowance() {
+  if (warm_up_.joinable()) warm_up_.join();
+}
 
 CLI::Option* add_mesh_format_option(CLI::App& app, std::string& target) {
   return app

@@ -57,8 +57,7 @@ bool HalfedgeMesh::can_flip(Edge e) const {
   const Vertex d = tip(next(t));
   if (tip(bc) == d) return false;
   // Is d a neighbour of c? The walk around c starts at c -> a, which is at
-  // hand, rather than at c's own halfedge, one dependent load further (the
-  // swap phase of torus-knot-100k: 6 % faster).
+  // hand, rather than at c's own halfedge, one dependent load further.
   const Halfedge start = next(bc);
   Halfedge g = start;
   do {

@@ -22,9 +22,7 @@ namespace {
 constexpr std::size_t kChunk = 4096;
 
 // Faces ahead whose halfedges (twice this) and positions are prefetched: the
-// loads of a face's corners waited on the cache (make_delaunay benchmark,
-// interleaved: verify on armadillo.obj 7.3 -> 4.3 ms, igea.ply 12.9 -> 10.8;
-// 16 faces measured a little better than 8, 32 like 16).
+// loads of a face's corners waited on the cache (docs/design.md, "Speed").
 constexpr std::size_t kScanAhead = 16;
 
 // Faces per block whose NLD candidates are decided together, and how many
@@ -32,8 +30,8 @@ constexpr std::size_t kScanAhead = 16;
 constexpr std::size_t kDecideBlock = 256, kDecideAhead = 8;
 
 // One chunk's statistics, or the exception its face check threw. Written once
-// per chunk, a cache line each (per-face writes to neighbouring results made
-// the scans 40 % slower through false sharing).
+// per chunk, a cache line each: per-face writes to neighbouring results
+// share cache lines between workers (docs/design.md, "Speed").
 struct alignas(64) ChunkResult {
   FaceStatsAccumulator stats;
   std::exception_ptr error;
@@ -128,9 +126,8 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   std::vector<ChunkResult> chunks(num_chunks);
   // A bit per edge, set by whichever face decides it NLD: the edges come out
   // by increasing index (the order of an edge-by-edge scan), each once, and
-  // the workers need no lists of their own (a sort of such lists was 7 % of a
-  // make on a torus-knot mesh, where a third of the edges are NLD; growing
-  // them cost page faults).
+  // the workers need no lists of their own to sort and merge (docs/design.md,
+  // "Speed").
   std::vector<std::uint64_t> bits((mesh.num_edges() + 63) / 64, 0);
   auto scan_chunk = [&](std::size_t c) {
     try {

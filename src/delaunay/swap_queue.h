@@ -75,14 +75,11 @@ public:
   }
 
   /// Sorts by decreasing key; equal keys (-0 equals +0) keep their order.
-  /// A radix sort on the keys' bits (std::sort took 4 ms for the 50k NLD
-  /// edges of torus-knot-100k, a six-pass radix sort 0.4): three passes on
+  /// A radix sort on the keys' bits (docs/design.md, "Speed"): three passes on
   /// the top 33 bits (sign, exponent, 21 bits of mantissa), stable, then each
   /// run of entries whose top bits agree, still in the order given, sorted
   /// stably by the whole key. Such runs are rare and short unless keys tie,
-  /// and the result is that of a stable sort on the whole key
-  /// (torus-knot-1M: 12 ms, against 14 with six passes on all 64 bits; the
-  /// scatter into a fresh buffer, page faults included, is most of it).
+  /// and the result is that of a stable sort on the whole key.
   static void sort_run(std::vector<QueueEntry>& v) {
     if (v.size() < 256) {
       sort_run(std::span<QueueEntry>(v), {});

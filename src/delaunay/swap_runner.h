@@ -247,8 +247,7 @@ private:
       }
     }
   }
-  // Stage distances in pops (torus-knot-1M: 16 to 40 for the first all
-  // measured alike; 64 was slower).
+  // Stage distances in pops (docs/design.md, "Speed").
   static constexpr std::array<std::size_t, 5> kPf{32, 24, 16, 8, 4};
   std::size_t refine_phase(std::size_t swaps);
   // The one place a vertex is added (the run stops instead where no double

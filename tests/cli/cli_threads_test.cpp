@@ -1,0 +1,67 @@
+// delmesh make/table --threads N: the output file and the stats' counts are
+// the same for every N (1, 2, 3, 8: more than the CPUs here), on a mesh large
+// enough for the parallel first pass and in the preserving mode; a negative
+// N is a usage error with nothing written.
+
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "cli_test_util.h"
+
+namespace delmesh::cli_test {
+namespace {
+
+using cli_threads = CliTest;  // suite names start with "cli" for ctest -R cli
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST_F(cli_threads, EveryThreadCountWritesTheSameFiles) {
+  const fs::path in = tmp("knot.ply");
+  // Over 100 000 edges with over 16 384 NLD ones: the first pass runs in parts.
+  ASSERT_EQ(
+      run_delmesh({"generate", "torus-knot", "--faces", "80000", "-o", in.string()}).exit_code, 0);
+  for (const char* mode : {"", "--preserve-geometry"}) {
+    SCOPED_TRACE(mode);
+    std::string first;
+    nlohmann::json first_stats;
+    for (const char* threads : {"1", "2", "3", "8"}) {
+      SCOPED_TRACE(threads);
+      const fs::path out = tmp(std::string("out") + threads + ".ply");
+      const fs::path stats = tmp(std::string("stats") + threads + ".json");
+      std::vector<std::string> args{"make",      in.string(), "-o",      out.string(),  "--quiet",
+                                    "--threads", threads,     "--stats", stats.string()};
+      if (*mode) args.emplace_back(mode);
+      ASSERT_EQ(run_delmesh(args).exit_code, 0);
+      nlohmann::json j = nlohmann::json::parse(bytes(stats));
+      j.erase("seconds");
+      j.erase("output_path");
+      j.erase("stats_path");
+      if (first.empty()) {
+        first = bytes(out);
+        first_stats = j;
+        if (!*mode) EXPECT_GT(j.at("parallel_swaps").get<std::size_t>(), 0u);
+        continue;
+      }
+      EXPECT_EQ(bytes(out), first);
+      EXPECT_EQ(j.at("swaps"), first_stats.at("swaps"));
+      EXPECT_EQ(j.at("parallel_swaps"), first_stats.at("parallel_swaps"));
+      EXPECT_EQ(j.at("output"), first_stats.at("output"));
+      EXPECT_EQ(j.at("angles"), first_stats.at("angles"));
+    }
+  }
+}
+
+TEST_F(cli_threads, NegativeCountIsAUsageError) {
+  const fs::path in = tmp("t.obj"), out = tmp("out.obj");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", in.string()}).exit_code, 0);
+  EXPECT_EQ(run_delmesh({"make", in.string(), "-o", out.string(), "--threads", "-1"}).exit_code, 2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run_delmesh({"table", in.string(), "--threads", "x"}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace delmesh::cli_test

@@ -43,7 +43,9 @@ TEST_F(cli_threads, EveryThreadCountWritesTheSameFiles) {
       if (first.empty()) {
         first = bytes(out);
         first_stats = j;
-        if (!*mode) EXPECT_GT(j.at("parallel_swaps").get<std::size_t>(), 0u);
+        if (!*mode) {
+          EXPECT_GT(j.at("parallel_swaps").get<std::size_t>(), 0u);
+        }
         continue;
       }
       EXPECT_EQ(bytes(out), first);

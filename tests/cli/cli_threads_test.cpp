@@ -6,8 +6,10 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "cli_test_util.h"
+#include "support/sanitized.h"
 
 namespace delmesh::cli_test {
 namespace {
@@ -28,7 +30,11 @@ TEST_F(cli_threads, EveryThreadCountWritesTheSameFiles) {
     SCOPED_TRACE(mode);
     std::string first;
     nlohmann::json first_stats;
-    for (const char* threads : {"1", "2", "3", "8"}) {
+    // Under ASan 1 and 3 only (the main stage runs all four).
+    const std::vector<const char*> counts = test::kSanitized
+                                                ? std::vector<const char*>{"1", "3"}
+                                                : std::vector<const char*>{"1", "2", "3", "8"};
+    for (const char* threads : counts) {
       SCOPED_TRACE(threads);
       const fs::path out = tmp(std::string("out") + threads + ".ply");
       const fs::path stats = tmp(std::string("stats") + threads + ".json");

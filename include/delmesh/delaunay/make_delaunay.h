@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <functional>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "delmesh/delaunay/surface_point.h"
@@ -205,6 +206,21 @@ struct MakeDelaunayOptions {
   /// split inside a region; off, nothing (docs/design.md, "Provenance").
   /// Default false.
   bool record_provenance = false;
+  ///@}
+
+  /// \name Fixed edges: every mode
+  ///@{
+  /// Edges of the input mesh that are never swapped: texture, normal or
+  /// material seams (seam_edges, delmesh/attributes/carry.h), or any edge
+  /// the caller wants kept. Like a feature edge, each is split where it is
+  /// not locally Delaunay (or, on the boundary, obtuse), so the output's
+  /// edges along it are its pieces and the output is still a Delaunay mesh.
+  /// Non-empty: the geometry-preserving refinement runs, with the mode's
+  /// rules for every other edge (without preserve_geometry or a feature
+  /// threshold, every other NLD edge may be swapped, as in Algorithm 1);
+  /// MakeDelaunayReport::conforming is then true. The span must stay valid
+  /// during the call; an edge out of range throws InputError. Default empty.
+  std::span<const Edge> fixed_edges = {};
   ///@}
 };
 

@@ -22,6 +22,51 @@ namespace {
 
 using json = nlohmann::ordered_json;  // keys in a readable order
 
+const char* kind_name(AttributeKind k) {
+  switch (k) {
+    case AttributeKind::generic: return "generic";
+    case AttributeKind::normal: return "normal";
+    case AttributeKind::color: return "color";
+    case AttributeKind::texcoord: return "texcoord";
+  }
+  return "generic";
+}
+
+const char* type_name(ScalarType t) {
+  switch (t) {
+    case ScalarType::int8: return "int8";
+    case ScalarType::uint8: return "uint8";
+    case ScalarType::int16: return "int16";
+    case ScalarType::uint16: return "uint16";
+    case ScalarType::int32: return "int32";
+    case ScalarType::uint32: return "uint32";
+    case ScalarType::float32: return "float32";
+    case ScalarType::float64: return "float64";
+  }
+  return "float64";
+}
+
+// What the file carries besides positions and triangles.
+json attributes_json(const MeshAttributes& a) {
+  const auto entry = [](const auto& attribute) {
+    return json{{"name", attribute.name},
+                {"kind", kind_name(attribute.kind)},
+                {"channels", attribute.channels},
+                {"type", type_name(attribute.type)}};
+  };
+  json vertex = json::array(), corner = json::array();
+  for (const VertexAttribute& v : a.vertex) vertex.push_back(entry(v));
+  for (const CornerAttribute& c : a.corner) {
+    json e = entry(c);
+    e["entries"] = c.entries();
+    corner.push_back(std::move(e));
+  }
+  return json{{"vertex", std::move(vertex)},
+              {"corner", std::move(corner)},
+              {"materials", a.materials.size()},
+              {"material_libraries", a.material_libraries}};
+}
+
 struct CheckArgs {
   std::string mesh;
   bool json = false;
@@ -74,7 +119,8 @@ int run_check(const CheckArgs& args) {
               {"max_excess_rad", r.max_excess_rad},
               {"max_excess_deg", max_excess_deg},
               {"worst_edge", worst},
-              {"folded_edges", surface.folded_edges}};
+              {"folded_edges", surface.folded_edges},
+              {"attributes", attributes_json(loaded.attributes)}};
     if (args.surface_report) {
       j["self_intersections"] = surface.self_intersections.intersecting_pairs;
     }
@@ -127,7 +173,10 @@ Command add_check_command(CLI::App& parent) {
                 "Print JSON on stdout: delaunay, vertices, edges, faces, interior_edges, "
                 "boundary_edges, nld_interior_edges, obtuse_boundary_edges, ties, max_excess_rad, "
                 "max_excess_deg, worst_edge ([a, b] vertex indices or null), folded_edges, "
-                "boundary, path (and self_intersections with --surface-report)");
+                "boundary, path, attributes ({vertex: [{name, kind, channels, type}], corner: "
+                "[{name, kind, channels, type, entries}], materials: count, material_libraries: "
+                "[names]}: what the file carries besides positions and triangles) (and "
+                "self_intersections with --surface-report)");
   app->add_flag("--surface-report", args->surface_report,
                 "Also count pairs of self-intersecting faces (exact, CGAL; about 0.5 s for "
                 "270k faces); JSON adds self_intersections. Folded edges (adjacent face normals "

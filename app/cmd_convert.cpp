@@ -1,5 +1,7 @@
 // delmesh convert: read, build the halfedge mesh (which validates topology),
-// write. Nothing else: it is the I/O floor the benchmarks compare against.
+// write, attributes included (the target format's writer warns about what it
+// cannot store). Nothing else: it is the I/O floor the benchmarks compare
+// against.
 
 #include <memory>
 #include <string>
@@ -27,7 +29,8 @@ int run_convert(const ConvertArgs& args) {
   write_output(
       args.output,
       [&](std::ostream& out) {
-        warnings = write_mesh(out, format, loaded.mesh, loaded.positions.raw());
+        warnings = write_mesh(out, format, loaded.mesh, loaded.positions.raw(),
+                              {.attributes = &loaded.attributes});
       },
       args.force);
   print_warnings(warnings);
@@ -42,7 +45,8 @@ Command add_convert_command(CLI::App& parent) {
       "convert",
       "Read a mesh, check that it is a manifold, consistently oriented triangle "
       "mesh, and write it in the format of OUTPUT's extension or --mesh-format (positions "
-      "unchanged)");
+      "unchanged; normals, colours, texture coordinates and materials kept where the format "
+      "can store them, a warning names the rest)");
   app->add_option("INPUT", args->input, "Input mesh (.obj .off .ply .stl)")
       ->type_name("PATH")
       ->required();

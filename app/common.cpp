@@ -150,6 +150,7 @@ LoadedMesh load_mesh(const fs::path& path, InputRule rule) {
                                     path.string(), e.what()));
   }
   result.positions = Positions(std::move(read.mesh.positions));
+  result.attributes = std::move(read.attributes);
   try {
     if (rule == InputRule::validated) validate_input(result.mesh, result.positions);
   } catch (const InputError& e) {

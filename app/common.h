@@ -77,6 +77,7 @@ void check_plain_output_path(const std::filesystem::path& output,
 struct LoadedMesh {
   HalfedgeMesh mesh;
   Positions positions;
+  MeshAttributes attributes;  ///< as read (ReadResult::attributes)
   std::vector<std::string> warnings;
   double seconds_read = 0.0;
   double seconds_build = 0.0;

@@ -66,5 +66,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   check_contract(result);
   check_round_trip(result.mesh);  // must not throw
+  // The attributes a reader returns fit its mesh: a writer takes them.
+  try {
+    (void)delmesh::write_mesh_to_memory(delmesh::MeshFormat::ply, result.mesh.positions,
+                                        result.mesh.triangles, {.attributes = &result.attributes});
+  } catch (const delmesh::InputError&) {
+    bug("a reader returned attributes that do not fit its mesh");
+  }
   return 0;
 }

@@ -315,16 +315,82 @@ ReadResult read_off(std::string_view data, const std::string& name);
 ReadResult read_ply(std::string_view data, const std::string& name);
 ReadResult read_stl(std::string_view data, const std::string& name);
 
-// Writers may assume every triangle index is < positions.size() (checked by
-// the dispatcher) and return their warnings.
+// Writers may assume every triangle index is < positions.size() and that
+// `attributes`, if not null, is consistent with the mesh (check_attributes:
+// both checked by the dispatcher), and return their warnings.
 std::vector<std::string> write_obj(BufferedWriter& out, std::span<const Vec3> positions,
-                                   FaceList triangles);
+                                   FaceList triangles, const MeshAttributes* attributes);
 std::vector<std::string> write_off(BufferedWriter& out, std::span<const Vec3> positions,
-                                   FaceList triangles);
+                                   FaceList triangles, const MeshAttributes* attributes);
 std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> positions,
                                    FaceList triangles, const WriteOptions& options);
 std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> positions,
-                                   FaceList triangles);
+                                   FaceList triangles, const MeshAttributes* attributes);
+
+// ---------------------------------------------------------------------------
+// Attributes
+
+/// Null for a null or empty set, so that writers test one pointer.
+inline const MeshAttributes* nonempty(const MeshAttributes* a) {
+  return a != nullptr && !a->empty() ? a : nullptr;
+}
+
+/// \throws InputError unless every vertex attribute has `vertices` rows and
+/// at least one channel, every corner attribute `faces` corners that name
+/// existing entries, and face_material is empty or has `faces` entries, each
+/// kNoMaterial or a material.
+void check_attributes(const MeshAttributes& a, std::size_t vertices, std::size_t faces);
+
+/// What a writer could not store, gathered into one warning.
+class DroppedAttributes {
+public:
+  void add(std::string what) { list_.push_back(std::move(what)); }
+  void vertex(const VertexAttribute& a) { add("vertex attribute '" + a.name + "'"); }
+  void corner(const CornerAttribute& a) { add("corner attribute '" + a.name + "'"); }
+  /// The face materials and material library names, if any.
+  void materials(const MeshAttributes& a);
+  /// Everything in `a`.
+  void all(const MeshAttributes& a);
+  /// "<format> cannot store ...; dropped: a, b" into `warnings`, if any.
+  void report(std::string_view format, std::vector<std::string>& warnings) const;
+
+private:
+  std::vector<std::string> list_;
+};
+
+/// The first vertex attribute of `kind` whose width is in [lo, hi], or null.
+const VertexAttribute* find_vertex_attribute(const MeshAttributes& a, AttributeKind kind,
+                                             std::size_t lo, std::size_t hi);
+/// The same for corner attributes.
+const CornerAttribute* find_corner_attribute(const MeshAttributes& a, AttributeKind kind,
+                                             std::size_t lo, std::size_t hi);
+
+/// True for the integer ScalarTypes.
+inline bool is_integer_type(ScalarType t) {
+  return t != ScalarType::float32 && t != ScalarType::float64;
+}
+
+/// The largest value of an integer type (1 for the float types): what a
+/// colour of that type is divided by to give 0..1.
+inline double integer_max(ScalarType t) {
+  switch (t) {
+    case ScalarType::int8: return 127.0;
+    case ScalarType::uint8: return 255.0;
+    case ScalarType::int16: return 32767.0;
+    case ScalarType::uint16: return 65535.0;
+    case ScalarType::int32: return 2147483647.0;
+    case ScalarType::uint32: return 4294967295.0;
+    case ScalarType::float32:
+    case ScalarType::float64: break;
+  }
+  return 1.0;
+}
+
+/// `value` as a writer of type `t` stores it: rounded to the nearest integer
+/// and clamped to the type's range, or rounded to float (float32; a value
+/// outside the float range is clamped to it). `changed` is incremented when
+/// the result differs.
+double to_stored(double value, ScalarType t, std::size_t& changed);
 
 // stl_welded_vertices among the vertices marked in `used` (one per vertex).
 StlWelds stl_welds(std::span<const Vec3> positions, const std::vector<char>& used);

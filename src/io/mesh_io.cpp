@@ -12,6 +12,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "delmesh/io/atomic_file.h"
 #include "io/io_detail.h"
@@ -90,6 +91,101 @@ std::string float_rounding_warning(std::span<const Vec3> positions, std::string_
                      format, changed);
 }
 
+void check_attributes(const MeshAttributes& a, std::size_t vertices, std::size_t faces) {
+  for (const VertexAttribute& v : a.vertex) {
+    if (v.width() == 0 || v.values.size() != vertices * v.width())
+      throw InputError(fmt::format("cannot write vertex attribute '{}': {} values for {} vertices "
+                                   "of {} channels",
+                                   v.name, v.values.size(), vertices, v.width()));
+  }
+  for (const CornerAttribute& c : a.corner) {
+    if (c.width() == 0 || c.values.size() % c.width() != 0 || c.corners.size() != faces)
+      throw InputError(fmt::format("cannot write corner attribute '{}': {} values of {} channels "
+                                   "and {} faces' corners for {} faces",
+                                   c.name, c.values.size(), c.width(), c.corners.size(), faces));
+    const std::size_t n = c.entries();
+    for (std::size_t f = 0; f < faces; ++f)
+      for (const std::uint32_t e : c.corners[f])
+        if (e >= n)
+          throw InputError(fmt::format("cannot write corner attribute '{}': face {} uses entry {} "
+                                       "of {}",
+                                       c.name, f, e, n));
+  }
+  if (!a.face_material.empty()) {
+    if (a.face_material.size() != faces)
+      throw InputError(fmt::format("cannot write materials: {} face materials for {} faces",
+                                   a.face_material.size(), faces));
+    for (std::size_t f = 0; f < faces; ++f)
+      if (a.face_material[f] != kNoMaterial && a.face_material[f] >= a.materials.size())
+        throw InputError(fmt::format("cannot write materials: face {} uses material {} of {}", f,
+                                     a.face_material[f], a.materials.size()));
+  }
+}
+
+void DroppedAttributes::materials(const MeshAttributes& a) {
+  if (!a.face_material.empty()) add(fmt::format("face materials ({} names)", a.materials.size()));
+  if (!a.material_libraries.empty())
+    add(fmt::format("material libraries ({})", a.material_libraries.size()));
+}
+
+void DroppedAttributes::all(const MeshAttributes& a) {
+  for (const VertexAttribute& v : a.vertex) vertex(v);
+  for (const CornerAttribute& c : a.corner) corner(c);
+  materials(a);
+}
+
+void DroppedAttributes::report(std::string_view format, std::vector<std::string>& warnings) const {
+  if (list_.empty()) return;
+  warnings.push_back(fmt::format("{} cannot store these attributes; dropped: {}", format,
+                                 fmt::join(list_, ", ")));
+}
+
+const VertexAttribute* find_vertex_attribute(const MeshAttributes& a, AttributeKind kind,
+                                             std::size_t lo, std::size_t hi) {
+  for (const VertexAttribute& v : a.vertex)
+    if (v.kind == kind && v.width() >= lo && v.width() <= hi) return &v;
+  return nullptr;
+}
+
+const CornerAttribute* find_corner_attribute(const MeshAttributes& a, AttributeKind kind,
+                                             std::size_t lo, std::size_t hi) {
+  for (const CornerAttribute& c : a.corner)
+    if (c.kind == kind && c.width() >= lo && c.width() <= hi) return &c;
+  return nullptr;
+}
+
+namespace {
+template <class T>
+double clamp_round(double value) {
+  const double lo = static_cast<double>(std::numeric_limits<T>::lowest());
+  const double hi = static_cast<double>(std::numeric_limits<T>::max());
+  if (std::isnan(value)) return 0.0;
+  return std::clamp(std::nearbyint(value), lo, hi);
+}
+}  // namespace
+
+double to_stored(double value, ScalarType t, std::size_t& changed) {
+  double r = value;
+  switch (t) {
+    case ScalarType::int8: r = clamp_round<std::int8_t>(value); break;
+    case ScalarType::uint8: r = clamp_round<std::uint8_t>(value); break;
+    case ScalarType::int16: r = clamp_round<std::int16_t>(value); break;
+    case ScalarType::uint16: r = clamp_round<std::uint16_t>(value); break;
+    case ScalarType::int32: r = clamp_round<std::int32_t>(value); break;
+    case ScalarType::uint32: r = clamp_round<std::uint32_t>(value); break;
+    case ScalarType::float32: {
+      const double m = static_cast<double>(std::numeric_limits<float>::max());
+      r = std::isfinite(value) ? static_cast<double>(static_cast<float>(std::clamp(value, -m, m)))
+                               : value;
+      break;
+    }
+    case ScalarType::float64: break;
+  }
+  // NaN never equals itself: count it changed only when it became a number.
+  if (r != value && !(std::isnan(r) && std::isnan(value))) ++changed;
+  return r;
+}
+
 }  // namespace io_detail
 
 namespace {
@@ -158,6 +254,11 @@ void check_positions(const HalfedgeMesh& mesh, std::span<const Vec3> positions,
                                  positions.size(), mesh.num_vertices()));
 }
 
+void check_attributes(const WriteOptions& options, std::size_t vertices, std::size_t faces) {
+  if (const MeshAttributes* a = io_detail::nonempty(options.attributes))
+    io_detail::check_attributes(*a, vertices, faces);
+}
+
 class OstreamSink final : public io_detail::ByteSink {
 public:
   explicit OstreamSink(std::ostream& out) : out_(out) {}
@@ -183,11 +284,12 @@ std::vector<std::string> write_to(io_detail::BufferedWriter& out, MeshFormat for
                                   io_detail::FaceList triangles,
                                   const WriteOptions& options) {
   std::vector<std::string> warnings;
+  const MeshAttributes* attributes = io_detail::nonempty(options.attributes);
   switch (format) {
-    case MeshFormat::obj: warnings = io_detail::write_obj(out, positions, triangles); break;
-    case MeshFormat::off: warnings = io_detail::write_off(out, positions, triangles); break;
+    case MeshFormat::obj: warnings = io_detail::write_obj(out, positions, triangles, attributes); break;
+    case MeshFormat::off: warnings = io_detail::write_off(out, positions, triangles, attributes); break;
     case MeshFormat::ply: warnings = io_detail::write_ply(out, positions, triangles, options); break;
-    case MeshFormat::stl: warnings = io_detail::write_stl(out, positions, triangles); break;
+    case MeshFormat::stl: warnings = io_detail::write_stl(out, positions, triangles, attributes); break;
   }
   out.flush();
   return warnings;
@@ -305,6 +407,7 @@ std::vector<std::string> write_mesh(std::ostream& stream, MeshFormat format,
                                     std::span<const Triangle> triangles,
                                     const WriteOptions& options) {
   check_indices(positions, triangles);
+  check_attributes(options, positions.size(), triangles.size());
   return write_to_stream(stream, format, positions, triangles, options);
 }
 
@@ -312,6 +415,7 @@ std::vector<std::string> write_mesh(std::ostream& stream, MeshFormat format,
                                     const HalfedgeMesh& mesh, std::span<const Vec3> positions,
                                     const WriteOptions& options) {
   check_positions(mesh, positions, "a stream");
+  check_attributes(options, positions.size(), mesh.num_faces());
   return write_to_stream(stream, format, positions, io_detail::FaceList(mesh), options);
 }
 
@@ -321,6 +425,7 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path,
                                     const WriteOptions& options) {
   const MeshFormat format = format_from_path(path);
   check_indices(positions, triangles);  // before the target is touched
+  check_attributes(options, positions.size(), triangles.size());
   std::vector<std::string> warnings;
   write_file_atomically(path,
                         [&](std::ostream& stream) {
@@ -335,6 +440,7 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path, const Hal
                                     const WriteOptions& options) {
   const MeshFormat format = format_from_path(path);
   check_positions(mesh, positions, path.string());
+  check_attributes(options, positions.size(), mesh.num_faces());
   std::vector<std::string> warnings;
   write_file_atomically(path,
                         [&](std::ostream& stream) {
@@ -357,6 +463,7 @@ std::string write_mesh_to_memory(MeshFormat format, std::span<const Vec3> positi
                                  std::span<const Triangle> triangles,
                                  const WriteOptions& options) {
   check_indices(positions, triangles);
+  check_attributes(options, positions.size(), triangles.size());
   std::string result;
   StringSink sink(result);
   io_detail::BufferedWriter out(sink);

@@ -1,12 +1,15 @@
-// Wavefront OBJ: `v` and `f` lines; everything else that OBJ defines is
-// skipped, and a warning says which data was in the file (texture coordinates,
-// normals, colours, materials, groups, lines and points).
+// Wavefront OBJ: `v` and `f` lines, with texture coordinates and normals
+// (`vt`, `vn` and the face entries' indices), vertex colours (`v x y z r g b`),
+// `mtllib` and `usemtl`. Everything else that OBJ defines is skipped, and a
+// warning says which data was in the file (groups, smoothing, lines and points,
+// free-form geometry).
 
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -35,23 +38,55 @@ bool starts_number(const char* p, const char* end) {
   return p != end && ((*p >= '0' && *p <= '9') || *p == '-' || *p == '+');
 }
 
-// Parses an optional integer (a texture or normal index) at p; returns the
-// position after it. Fails on a malformed one.
-const char* skip_optional_index(const TextScanner& in, const char* p) {
+// Parses an optional integer (a texture or normal index) at p into `index`
+// (left 0, which OBJ never uses, when there is none); returns the position
+// after it. Fails on a malformed one.
+const char* parse_optional_index(const TextScanner& in, const char* p, std::int64_t& index) {
   if (!starts_number(p, in.end())) return p;
   if (*p == '+') ++p;
-  std::int64_t ignored = 0;
-  const auto r = std::from_chars(p, in.end(), ignored);
+  const auto r = std::from_chars(p, in.end(), index);
   if (r.ec != std::errc()) in.fail_bad_number("a texture or normal index");
+  if (index == 0) in.fail("texture or normal index 0 is invalid: OBJ indices start at 1");
   return r.ptr;
 }
+
+// A vt or vn table and the per-face indices into it, as the reader collects
+// them: a face's corners either all name an entry or none does.
+struct CornerTable {
+  std::vector<double> values;  // `stride` per line
+  std::size_t lines = 0;
+  std::size_t width = 0;       // the most values on a line
+  std::vector<std::array<std::uint32_t, 3>> corners;  // of the faces that have them
+  std::size_t faces_without = 0;
+  std::size_t first_without_line = 0;
+  std::int64_t max_index = 0;  // checked at the end, as vertex indices
+  std::size_t max_index_line = 0;
+
+  // Resolves a 1-based or negative relative index; fails for one out of range
+  // (positive ones: at the end, as OBJ allows them before their line).
+  std::uint32_t resolve(const TextScanner& in, std::int64_t index, std::string_view what) {
+    const auto count = static_cast<std::int64_t>(lines);
+    if (index > 0) {
+      if (index > static_cast<std::int64_t>(std::numeric_limits<std::uint32_t>::max()))
+        in.fail(fmt::format("{} index {} is out of range (OBJ counts from 1)", what, index));
+      if (index > max_index) {
+        max_index = index;
+        max_index_line = in.line();
+      }
+      return static_cast<std::uint32_t>(index - 1);
+    }
+    if (index < -count)
+      in.fail(fmt::format("relative {} index {} is out of range: only {} so far", what, index,
+                          count));
+    return static_cast<std::uint32_t>(count + index);
+  }
+};
 
 // What an OBJ file carried that only positions and triangles survive: lines
 // (or corners) per kind, for one warning.
 struct DroppedObjData {
   std::size_t texcoords = 0, normals = 0, parameters = 0, vertex_extras = 0;
-  std::size_t corner_texcoords = 0, corner_normals = 0;
-  std::size_t materials = 0, groups = 0, smoothing = 0, lines_points = 0, other = 0;
+  std::size_t groups = 0, smoothing = 0, lines_points = 0, other = 0;
 
   std::string warning(const std::string& name) const {
     std::string list;
@@ -62,18 +97,13 @@ struct DroppedObjData {
     add(texcoords, "texture coordinates (vt lines)");
     add(normals, "normals (vn lines)");
     add(parameters, "parameter-space vertices (vp lines)");
-    add(vertex_extras, "v lines with a weight or colour after x y z");
-    add(corner_texcoords, "face corners with a texture index");
-    add(corner_normals, "face corners with a normal index");
-    add(materials, "materials (mtllib, usemtl lines)");
+    add(vertex_extras, "v lines with values after x y z (not 1, 3 or 4 on every v line)");
     add(groups, "groups and objects (g, o lines)");
     add(smoothing, "smoothing groups (s lines)");
     add(lines_points, "polylines and points (l, p lines)");
     add(other, "free-form geometry and rendering attributes (other lines)");
     if (list.empty()) return {};
-    return fmt::format(
-        "{}: only positions and triangles are read; dropped: {} (an output has none of them)",
-        name, list);
+    return fmt::format("{}: not read, dropped: {} (an output has none of them)", name, list);
   }
 };
 
@@ -94,6 +124,14 @@ public:
           read_vertex();
         } else if (key == "f") {
           read_face();
+        } else if (key == "vt") {
+          read_table_line(texcoords_, 1, 3, "a texture coordinate");
+        } else if (key == "vn") {
+          read_table_line(normals_, 3, 3, "a normal coordinate");
+        } else if (key == "mtllib") {
+          read_mtllib();
+        } else if (key == "usemtl") {
+          read_usemtl();
         } else if (count_dropped(key)) {
         } else if (is_ignored_keyword(key)) {
           ++dropped_.other;
@@ -113,6 +151,9 @@ public:
                                    "file has {} vertices",
                                    max_index_, positions().size()));
     }
+    finish_corner(texcoords_, "texcoord", AttributeKind::texcoord, {"u", "v", "w"}, "texture");
+    finish_corner(normals_, "normal", AttributeKind::normal, {"nx", "ny", "nz"}, "normal");
+    finish_vertex_extras();
     if (std::string w = dropped_.warning(in_.name()); !w.empty()) {
       result_.warnings.push_back(std::move(w));
     }
@@ -127,6 +168,7 @@ public:
 private:
   std::vector<Vec3>& positions() { return result_.mesh.positions; }
   std::vector<Triangle>& triangles() { return result_.mesh.triangles; }
+  MeshAttributes& attributes() { return result_.attributes; }
 
   void read_vertex() {
     static constexpr std::array<std::string_view, 3> names = {
@@ -142,22 +184,34 @@ private:
                              positions().size() + 1));
       }
     }
-    // A weight or a colour may follow; they must still be numbers.
-    bool extra = false;
+    // A weight (1 value) or a colour (3 or 4) may follow; they must still be
+    // numbers, and are kept when every v line has the same count.
+    std::size_t extras = 0;
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
-      (void)in_.read_double("a number (vertex weight or colour)");
-      extra = true;
+      const double x = in_.read_double("a number (vertex weight or colour)");
+      if (extras < 4) extra_values_.push_back(x);
+      ++extras;
     }
-    dropped_.vertex_extras += extra;
+    if (extras > 0) {
+      ++dropped_.vertex_extras;
+      if (dropped_.vertex_extras == 1) extras_width_ = extras;
+      if (extras != extras_width_ || extras > 4) extras_consistent_ = false;
+    }
     positions().push_back(p);
   }
 
   void read_face() {
     Triangle t{};
+    std::array<std::int64_t, 3> tex{}, nor{};
     std::size_t corners = 0;
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
-      const std::uint32_t v = read_face_corner();
-      if (corners < 3) t[corners] = v;
+      std::int64_t ti = 0, ni = 0;
+      const std::uint32_t v = read_face_corner(ti, ni);
+      if (corners < 3) {
+        t[corners] = v;
+        tex[corners] = ti;
+        nor[corners] = ni;
+      }
       ++corners;
     }
     if (corners > 3) {
@@ -167,11 +221,16 @@ private:
     if (corners < 3) {
       in_.fail(fmt::format("face at line {} has {} vertices; a face needs 3", in_.line(), corners));
     }
+    face_corners(texcoords_, tex, "texture");
+    face_corners(normals_, nor, "normal");
+    if (!attributes().face_material.empty() || material_ != kNoMaterial)
+      attributes().face_material.push_back(material_);
     triangles().push_back(t);
   }
 
-  // One `v`, `v/t`, `v//n` or `v/t/n` entry; returns the 0-based vertex.
-  std::uint32_t read_face_corner() {
+  // One `v`, `v/t`, `v//n` or `v/t/n` entry; returns the 0-based vertex, and
+  // the texture and normal indices as written (0 if absent).
+  std::uint32_t read_face_corner(std::int64_t& tex, std::int64_t& nor) {
     const char* p = in_.pos();
     const char* const end = in_.end();
     if (!starts_number(p, end)) in_.fail_bad_number("a vertex index");
@@ -181,14 +240,8 @@ private:
     if (r.ec != std::errc()) in_.fail_bad_number("a vertex index");
     p = r.ptr;
     if (p != end && *p == '/') {
-      const char* const t = p + 1;
-      p = skip_optional_index(in_, t);
-      dropped_.corner_texcoords += p != t;
-      if (p != end && *p == '/') {
-        const char* const n = p + 1;
-        p = skip_optional_index(in_, n);
-        dropped_.corner_normals += p != n;
-      }
+      p = parse_optional_index(in_, p + 1, tex);
+      if (p != end && *p == '/') p = parse_optional_index(in_, p + 1, nor);
     }
     if (p != end && !is_space(*p) && *p != '#') in_.fail_bad_number("a face entry (v, v/t, v//n or v/t/n)");
     in_.set_pos(p);
@@ -212,12 +265,121 @@ private:
     return static_cast<std::uint32_t>(count + index);
   }
 
+  // A face's texture or normal indices: all three or none.
+  void face_corners(CornerTable& table, const std::array<std::int64_t, 3>& index,
+                    std::string_view what) {
+    const int given = (index[0] != 0) + (index[1] != 0) + (index[2] != 0);
+    if (given == 0) {
+      if (table.faces_without++ == 0) table.first_without_line = in_.line();
+      return;
+    }
+    if (given != 3)
+      in_.fail(fmt::format("face at line {} gives a {} index for some corners only", in_.line(),
+                           what));
+    std::array<std::uint32_t, 3> c{};
+    for (std::size_t k = 0; k < 3; ++k) c[k] = table.resolve(in_, index[k], what);
+    table.corners.push_back(c);
+  }
+
+  void read_table_line(CornerTable& table, std::size_t lo, std::size_t hi, std::string_view what) {
+    std::size_t n = 0;
+    for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
+      if (n == hi) in_.fail(fmt::format("more than {} values where {} was expected", hi, what));
+      const char* start = in_.pos();
+      const double x = in_.read_double(what);
+      if (!std::isfinite(x))
+        in_.fail(fmt::format("non-finite value {}", quote({start, static_cast<std::size_t>(in_.pos() - start)})));
+      table.values.push_back(x);
+      ++n;
+    }
+    if (n < lo) (void)in_.read_double(what);  // fails: the line ends early
+    table.width = std::max(table.width, n);
+    for (; n < 3; ++n) table.values.push_back(0.0);  // OBJ's default for v and w
+    ++table.lines;
+  }
+
+  void read_mtllib() {
+    for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks())
+      attributes().material_libraries.emplace_back(in_.token());
+  }
+
+  void read_usemtl() {
+    in_.skip_blanks();
+    const char* start = in_.pos();
+    while (!in_.at_eol()) {
+      (void)in_.token();
+      in_.skip_blanks();
+    }
+    std::string_view name(start, static_cast<std::size_t>(in_.pos() - start));
+    while (!name.empty() && is_blank(name.back())) name.remove_suffix(1);
+    if (name.empty()) {
+      material_ = kNoMaterial;  // a bare `usemtl` (as we write it): no material
+      return;
+    }
+    MeshAttributes& a = attributes();
+    if (a.face_material.empty() && material_ == kNoMaterial)
+      a.face_material.assign(triangles().size(), kNoMaterial);
+    const auto [it, added] =
+        material_index_.try_emplace(std::string(name), static_cast<std::uint32_t>(a.materials.size()));
+    if (added) a.materials.emplace_back(name);
+    material_ = it->second;
+  }
+
+  void finish_corner(CornerTable& table, const char* name, AttributeKind kind,
+                     std::array<const char*, 3> channels, std::string_view what) {
+    std::size_t& dropped_lines = kind == AttributeKind::texcoord ? dropped_.texcoords : dropped_.normals;
+    dropped_lines = table.lines;  // until kept
+    if (table.corners.empty()) return;
+    if (table.max_index > static_cast<std::int64_t>(table.lines)) {
+      throw_line_error(in_.name(), table.max_index_line,
+                       fmt::format("{} index {} is out of range (OBJ counts from 1): the file has "
+                                   "{} of them",
+                                   what, table.max_index, table.lines));
+    }
+    const std::size_t faces = triangles().size();
+    if (table.corners.size() != faces) {
+      result_.warnings.push_back(fmt::format(
+          "{}: dropped the {} indices: {} faces give them but {} do not (the first, line {})",
+          in_.name(), what, table.corners.size(), table.faces_without, table.first_without_line));
+      return;
+    }
+    CornerAttribute c;
+    c.name = name;
+    c.kind = kind;
+    c.channels.assign(channels.begin(), channels.begin() + static_cast<std::ptrdiff_t>(table.width));
+    c.type = ScalarType::float64;
+    c.values.reserve(table.lines * table.width);
+    for (std::size_t j = 0; j < table.lines; ++j)
+      for (std::size_t k = 0; k < table.width; ++k) c.values.push_back(table.values[3 * j + k]);
+    c.corners = std::move(table.corners);
+    attributes().corner.push_back(std::move(c));
+    dropped_lines = 0;
+  }
+
+  void finish_vertex_extras() {
+    const std::size_t n = positions().size();
+    if (dropped_.vertex_extras == 0) return;
+    if (dropped_.vertex_extras != n || !extras_consistent_ ||
+        (extras_width_ != 1 && extras_width_ != 3 && extras_width_ != 4))
+      return;  // counted in the warning
+    VertexAttribute a;
+    if (extras_width_ == 1) {
+      a.name = "weight";
+      a.channels = {"w"};
+    } else {
+      a.name = "color";
+      a.kind = AttributeKind::color;
+      a.channels = {"red", "green", "blue"};
+      if (extras_width_ == 4) a.channels.emplace_back("alpha");
+    }
+    a.values = std::move(extra_values_);
+    attributes().vertex.push_back(std::move(a));
+    dropped_.vertex_extras = 0;
+  }
+
   // Keywords whose data the reader does not keep: counted for the warning.
   bool count_dropped(std::string_view key) {
-    std::size_t* counter = key == "vt"                         ? &dropped_.texcoords
-                           : key == "vn"                       ? &dropped_.normals
-                           : key == "vp"                       ? &dropped_.parameters
-                           : key == "mtllib" || key == "usemtl" ? &dropped_.materials
+    std::size_t* counter = key == "vp"                         ? &dropped_.parameters
                            : key == "g" || key == "o"          ? &dropped_.groups
                            : key == "s"                        ? &dropped_.smoothing
                            : key == "l" || key == "p"          ? &dropped_.lines_points
@@ -235,6 +397,12 @@ private:
   std::size_t unknown_lines_ = 0;
   std::size_t first_unknown_line_ = 0;
   std::string first_unknown_;
+  CornerTable texcoords_, normals_;
+  std::vector<double> extra_values_;
+  std::size_t extras_width_ = 0;
+  bool extras_consistent_ = true;
+  std::uint32_t material_ = kNoMaterial;
+  std::unordered_map<std::string, std::uint32_t> material_index_;
 };
 
 }  // namespace
@@ -243,8 +411,120 @@ ReadResult read_obj(std::string_view data, const std::string& name) {
   return ObjReader(data, name).read();
 }
 
+namespace {
+
+// The values a vt or vn line gives: a corner attribute's table, or a vertex
+// attribute (one entry per vertex, index = vertex index).
+struct ObjTable {
+  const std::vector<double>* values = nullptr;
+  std::size_t width = 0;
+  const CornerAttribute* corner = nullptr;  // null: per vertex
+  explicit operator bool() const { return values != nullptr; }
+  std::uint32_t entry(std::size_t f, std::size_t k, const Triangle& t) const {
+    return corner != nullptr ? corner->corners[f][k] : t[k];
+  }
+};
+
+ObjTable obj_table(const MeshAttributes& a, AttributeKind kind, std::size_t lo, std::size_t hi) {
+  if (const CornerAttribute* c = find_corner_attribute(a, kind, lo, hi)) return {&c->values, c->width(), c};
+  if (const VertexAttribute* v = find_vertex_attribute(a, kind, lo, hi)) return {&v->values, v->width(), nullptr};
+  return {};
+}
+
+void write_table(BufferedWriter& out, std::string_view key, const ObjTable& table) {
+  if (!table) return;
+  const std::vector<double>& v = *table.values;
+  for (std::size_t i = 0; i + table.width <= v.size(); i += table.width) {
+    out.write(key);
+    for (std::size_t c = 0; c < table.width; ++c) {
+      out.put(' ');
+      out.number(v[i + c]);
+    }
+    out.put('\n');
+  }
+}
+
+std::vector<std::string> write_obj_with_attributes(BufferedWriter& out,
+                                                   std::span<const Vec3> positions,
+                                                   FaceList triangles, const MeshAttributes& a) {
+  const ObjTable vt = obj_table(a, AttributeKind::texcoord, 1, 3);
+  const ObjTable vn = obj_table(a, AttributeKind::normal, 3, 3);
+  const VertexAttribute* color = find_vertex_attribute(a, AttributeKind::color, 3, 4);
+  const VertexAttribute* weight = nullptr;
+  if (color == nullptr) {
+    for (const VertexAttribute& v : a.vertex)
+      if (v.kind == AttributeKind::generic && v.name == "weight" && v.width() == 1) weight = &v;
+  }
+  const VertexAttribute* extra = color != nullptr ? color : weight;
+  DroppedAttributes dropped;
+  for (const VertexAttribute& v : a.vertex)
+    if (&v != extra && (vt.corner != nullptr || &v.values != vt.values) &&
+        (vn.corner != nullptr || &v.values != vn.values))
+      dropped.vertex(v);
+  for (const CornerAttribute& c : a.corner)
+    if (&c != vt.corner && &c != vn.corner) dropped.corner(c);
+
+  for (const std::string& lib : a.material_libraries) {
+    out.write("mtllib ");
+    out.write(lib);
+    out.put('\n');
+  }
+  const double scale = color != nullptr ? integer_max(color->type) : 1.0;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const Vec3& p = positions[i];
+    out.write("v ");
+    if (extra == nullptr) {
+      out.line3(p.x(), p.y(), p.z());
+      continue;
+    }
+    out.number(p.x());
+    out.put(' ');
+    out.number(p.y());
+    out.put(' ');
+    out.number(p.z());
+    for (std::size_t c = 0; c < extra->width(); ++c) {
+      out.put(' ');
+      out.number(extra->values[i * extra->width() + c] / scale);
+    }
+    out.put('\n');
+  }
+  write_table(out, "vt", vt);
+  write_table(out, "vn", vn);
+  std::uint32_t material = kNoMaterial;
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    if (!a.face_material.empty() && a.face_material[f] != material) {
+      material = a.face_material[f];
+      out.write("usemtl");
+      if (material != kNoMaterial) {
+        out.put(' ');
+        out.write(a.materials[material]);
+      }
+      out.put('\n');
+    }
+    const Triangle t = triangles[f];
+    out.put('f');
+    for (std::size_t k = 0; k < 3; ++k) {
+      out.put(' ');
+      out.number(t[k] + std::uint64_t{1});
+      if (vt || vn) out.put('/');
+      if (vt) out.number(vt.entry(f, k, t) + std::uint64_t{1});
+      if (vn) {
+        out.put('/');
+        out.number(vn.entry(f, k, t) + std::uint64_t{1});
+      }
+    }
+    out.put('\n');
+  }
+  std::vector<std::string> warnings;
+  dropped.report("OBJ", warnings);
+  return warnings;
+}
+
+}  // namespace
+
 std::vector<std::string> write_obj(BufferedWriter& out, std::span<const Vec3> positions,
-                                   FaceList triangles) {
+                                   FaceList triangles, const MeshAttributes* attributes) {
+  if (attributes != nullptr) return write_obj_with_attributes(out, positions, triangles, *attributes);
   for (const Vec3& p : positions) {
     out.write("v ");
     out.line3(p.x(), p.y(), p.z());

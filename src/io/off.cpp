@@ -1,12 +1,15 @@
-// Object File Format: an optional `OFF` keyword, counts, then one vertex and
-// one face per line. Colours or normals after the values on a line (COFF,
-// NOFF, per-face colours) are skipped; comments and blank lines may appear
-// anywhere.
+// Object File Format: an optional `[ST][C][N]OFF` keyword, counts, then one
+// vertex and one face per line. The prefixes say what follows x y z on a
+// vertex line, in this order: N a normal, C a colour (3 or 4 values), ST
+// texture coordinates (Geomview's OFF). Other values after a line's values
+// (per-face colours, or values a keyword does not announce) are skipped with
+// a warning; comments and blank lines may appear anywhere.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <charconv>
 #include <limits>
 
 #include <fmt/format.h>
@@ -30,7 +33,14 @@ public:
     // Never trust a count for an allocation: a vertex takes at least 6 bytes.
     detail::reserve_huge(result_.mesh.positions, with_room(std::min(vertex_count_, remaining / 6)));
     detail::reserve_huge(result_.mesh.triangles, std::min(face_count_, remaining / 8));
+    if (normals_ || colors_ || texcoords_) {
+      const std::size_t n = std::min(vertex_count_, remaining / 6);
+      if (normals_) normal_values_.reserve(3 * n);
+      if (colors_) color_values_.reserve(4 * n);
+      if (texcoords_) texcoord_values_.reserve(2 * n);
+    }
     for (std::size_t i = 0; i < vertex_count_; ++i) read_vertex(i);
+    keep_attributes();
     for (std::size_t i = 0; i < face_count_; ++i) read_face(i);
     in_.skip_space_and_comments();
     if (!in_.at_end()) {
@@ -40,9 +50,8 @@ public:
     }
     if (vertices_with_extras_ + faces_with_extras_ > 0) {
       result_.warnings.push_back(fmt::format(
-          "{}: only positions and triangles are read; dropped: the values after them on {} "
-          "vertex and {} face lines (colours, normals or texture coordinates; an output has "
-          "none of them)",
+          "{}: dropped: the values after what the keyword announces on {} vertex and {} face "
+          "lines (colours, normals or texture coordinates; an output has none of them)",
           in_.name(), vertices_with_extras_, faces_with_extras_));
     }
     return std::move(result_);
@@ -68,6 +77,9 @@ private:
       if (prefix.find_first_not_of("STCN") != std::string_view::npos) {
         in_.fail(fmt::format("not an OFF file: unknown keyword {}", quote(key)));
       }
+      texcoords_ = prefix.find("ST") != std::string_view::npos;
+      colors_ = prefix.find('C') != std::string_view::npos;
+      normals_ = prefix.find('N') != std::string_view::npos;
       in_.skip_blanks();
       if (in_.at_eol()) {
         in_.next_line();
@@ -135,9 +147,93 @@ private:
                              quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
       }
     }
-    vertices_with_extras_ += skip_extra_numbers();
+    if (normals_ || colors_ || texcoords_) {
+      read_vertex_attributes(i);
+    } else {
+      vertices_with_extras_ += skip_extra_numbers();
+    }
     result_.mesh.positions.push_back(p);
     in_.next_line();
+  }
+
+  // x y z [nx ny nz] [r g b [a]] [s t]: what the keyword's prefixes announce.
+  void read_vertex_attributes(std::size_t i) {
+    if (normals_) {
+      for (const char* what : {"a normal's nx", "a normal's ny", "a normal's nz"})
+        normal_values_.push_back(finite_value(i, what));
+    }
+    // The values after the normal, read before they are assigned: a colour
+    // has 3 or 4 of them, and ST takes the last 2.
+    std::array<double, 7> rest{};
+    std::array<bool, 7> integral{};
+    std::size_t n = 0;
+    for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
+      if (n == rest.size()) {
+        (void)in_.read_double("a number");
+        ++n;
+        continue;
+      }
+      const std::string_view token = in_.peek_token();
+      integral[n] = token.find_first_of(".eEnNiI") == std::string_view::npos;
+      rest[n++] = finite_value(i, "a colour or texture coordinate");
+    }
+    const std::size_t st = texcoords_ ? 2 : 0;
+    std::size_t c = 0;
+    if (colors_) {
+      c = n >= st ? n - st : 0;
+      if (c != 3 && c != 4)
+        in_.fail(fmt::format("vertex {} (counting from 0) has {} values after its position{}; a "
+                             "colour needs 3 or 4{}",
+                             i, n + (normals_ ? 3 : 0), normals_ ? " (normal included)" : "",
+                             texcoords_ ? ", then 2 texture coordinates" : ""));
+      if (color_width_ == 0) color_width_ = c;
+      if (c != color_width_)
+        in_.fail(fmt::format("vertex {} (counting from 0) has a colour of {} values, the vertices "
+                             "before it {}",
+                             i, c, color_width_));
+      for (std::size_t k = 0; k < c; ++k) {
+        color_values_.push_back(rest[k]);
+        colors_integral_ = colors_integral_ && integral[k] && rest[k] >= 0 && rest[k] <= 255;
+      }
+    }
+    if (texcoords_) {
+      if (n < c + 2)
+        in_.fail(fmt::format("vertex {} (counting from 0) lacks its 2 texture coordinates", i));
+      texcoord_values_.push_back(rest[c]);
+      texcoord_values_.push_back(rest[c + 1]);
+    }
+    vertices_with_extras_ += n > c + st;
+  }
+
+  double finite_value(std::size_t i, std::string_view what) {
+    const char* start = in_.pos();
+    const double x = in_.read_double(what);
+    if (!std::isfinite(x))
+      in_.fail(fmt::format("non-finite value {} in vertex {} (counting from 0)",
+                           quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
+    return x;
+  }
+
+  void keep_attributes() {
+    MeshAttributes& a = result_.attributes;
+    const auto add = [&](const char* name, AttributeKind kind, std::vector<std::string> channels,
+                         ScalarType type, std::vector<double>& values) {
+      VertexAttribute v;
+      v.name = name;
+      v.kind = kind;
+      v.channels = std::move(channels);
+      v.type = type;
+      v.values = std::move(values);
+      a.vertex.push_back(std::move(v));
+    };
+    if (normals_) add("normal", AttributeKind::normal, {"nx", "ny", "nz"}, ScalarType::float64, normal_values_);
+    if (colors_ && color_width_ != 0) {
+      std::vector<std::string> channels = {"red", "green", "blue"};
+      if (color_width_ == 4) channels.emplace_back("alpha");
+      add("color", AttributeKind::color, std::move(channels),
+          colors_integral_ ? ScalarType::uint8 : ScalarType::float64, color_values_);
+    }
+    if (texcoords_) add("texcoord", AttributeKind::texcoord, {"u", "v"}, ScalarType::float64, texcoord_values_);
   }
 
   void read_face(std::size_t i) {
@@ -172,6 +268,10 @@ private:
   std::size_t face_count_ = 0;
   std::size_t vertices_with_extras_ = 0;
   std::size_t faces_with_extras_ = 0;
+  bool normals_ = false, colors_ = false, texcoords_ = false;  // the keyword's N, C, ST
+  std::vector<double> normal_values_, color_values_, texcoord_values_;
+  std::size_t color_width_ = 0;
+  bool colors_integral_ = true;
 };
 
 }  // namespace
@@ -180,22 +280,87 @@ ReadResult read_off(std::string_view data, const std::string& name) {
   return OffReader(data, name).read();
 }
 
+namespace {
+
+// A colour value of a float type, written so that it reads back as a float
+// colour (with a decimal point: "1" would read as an integer colour).
+void float_color(BufferedWriter& out, double x) {
+  std::array<char, 40> buffer{};
+  const auto r = std::to_chars(buffer.data(), buffer.data() + 32, x);
+  std::string_view text(buffer.data(), static_cast<std::size_t>(r.ptr - buffer.data()));
+  out.write(text);
+  if (text.find_first_of(".eEnNiI") == std::string_view::npos) out.write(".0");
+}
+
+}  // namespace
+
 std::vector<std::string> write_off(BufferedWriter& out, std::span<const Vec3> positions,
-                                   FaceList triangles) {
+                                   FaceList triangles, const MeshAttributes* attributes) {
+  const VertexAttribute* normal = nullptr;
+  const VertexAttribute* color = nullptr;
+  const VertexAttribute* texcoord = nullptr;
+  std::vector<std::string> warnings;
+  if (attributes != nullptr) {
+    const MeshAttributes& a = *attributes;
+    normal = find_vertex_attribute(a, AttributeKind::normal, 3, 3);
+    color = find_vertex_attribute(a, AttributeKind::color, 3, 4);
+    texcoord = find_vertex_attribute(a, AttributeKind::texcoord, 2, 2);
+    DroppedAttributes dropped;
+    for (const VertexAttribute& v : a.vertex)
+      if (&v != normal && &v != color && &v != texcoord) dropped.vertex(v);
+    for (const CornerAttribute& c : a.corner) dropped.corner(c);
+    dropped.materials(a);
+    dropped.report("OFF", warnings);
+  }
+  if (texcoord != nullptr) out.write("ST");
+  if (color != nullptr) out.write("C");
+  if (normal != nullptr) out.write("N");
   out.write("OFF\n");
   out.number(positions.size());
   out.put(' ');
   out.number(triangles.size());
   out.write(" 0\n");
-  for (const Vec3& p : positions) {
-    out.line3(p.x(), p.y(), p.z());
+  if (normal == nullptr && color == nullptr && texcoord == nullptr) {
+    for (const Vec3& p : positions) {
+      out.line3(p.x(), p.y(), p.z());
+    }
+  } else {
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const Vec3& p = positions[i];
+      out.number(p.x());
+      out.put(' ');
+      out.number(p.y());
+      out.put(' ');
+      out.number(p.z());
+      for (const VertexAttribute* attribute : {normal, color, texcoord}) {
+        if (attribute == nullptr) continue;
+        const std::size_t w = attribute->width();
+        for (std::size_t c = 0; c < w; ++c) {
+          const double x = attribute->values[i * w + c];
+          out.put(' ');
+          if (attribute != color) {
+            out.number(x);
+          } else if (color->type == ScalarType::uint8) {
+            out.number(static_cast<std::int64_t>(to_stored(x, ScalarType::uint8, changed)));
+          } else {
+            float_color(out, x / integer_max(color->type));  // other integer types as 0..1
+          }
+        }
+      }
+      out.put('\n');
+    }
+    if (changed > 0)
+      warnings.push_back(fmt::format("OFF stores integer colours as 0..255: {} colour values "
+                                     "were rounded or clamped",
+                                     changed));
   }
   for (std::size_t f = 0; f < triangles.size(); ++f) {
     const Triangle t = triangles[f];
     out.write("3 ");
     out.line3(t[0], t[1], t[2]);
   }
-  return {};
+  return warnings;
 }
 
 }  // namespace delmesh::io_detail

@@ -2,7 +2,9 @@
 // come from the x, y, z properties of `vertex` (any scalar type); triangles
 // from the `vertex_indices` (or `vertex_index`) list of `face`, and from the
 // `vertex_indices` list of `tristrips` (-1 restarts a strip). Every other
-// property and element is skipped.
+// scalar vertex property is an attribute (normals, colours and texture
+// coordinates grouped by their names), and so is the face list `texcoord`;
+// every other property and element is skipped, with a warning.
 //
 // Binary bodies are read in two passes: the first walks the layout the header
 // describes (list counts included) and checks that it ends exactly where the
@@ -42,6 +44,7 @@ public:
       check_binary_layout();
       read_binary_body();
     }
+    finish_attributes();
     return std::move(result_);
   }
 
@@ -194,6 +197,12 @@ private:
         } else if (element.name == "tristrips" && p.is_list && p.name == "vertex_indices") {
           p.role = Role::strip_list;
           used = true;
+        } else if (element.name == "vertex" && !p.is_list) {
+          p.role = Role::vertex_attribute;  // grouped below
+        } else if (element.name == "face" && p.is_list && p.name == "texcoord" &&
+                   face_texcoord_ == nullptr) {
+          p.role = Role::face_texcoord;
+          face_texcoord_ = &p;
         } else if (element.name == "vertex" || element.name == "face") {
           skipped.push_back(element.name + "." + p.name);
         }
@@ -212,6 +221,7 @@ private:
       }
       if (element.name == "vertex") {
         vertex_element_ = e;
+        group_vertex_attributes(element);
         for (const Role r : {Role::x, Role::y, Role::z}) {
           if (std::none_of(element.properties.begin(), element.properties.end(),
                            [r](const Property& p) { return p.role == r; })) {
@@ -242,6 +252,119 @@ private:
     }
   }
 
+  // Makes the vertex attributes: the names of each group below, when all are
+  // there with one type, are one attribute; every other scalar property is a
+  // generic attribute of its own. Channels are in the group's order.
+  void group_vertex_attributes(Element& element) {
+    struct Group {
+      const char* name;
+      AttributeKind kind;
+      std::array<const char*, 4> channels;  // the last one optional, or null
+      std::size_t required;
+    };
+    static constexpr std::array<Group, 8> groups = {{
+        {"normal", AttributeKind::normal, {"nx", "ny", "nz", nullptr}, 3},
+        {"color", AttributeKind::color, {"red", "green", "blue", "alpha"}, 3},
+        {"color", AttributeKind::color, {"r", "g", "b", "a"}, 3},
+        {"color", AttributeKind::color,
+         {"diffuse_red", "diffuse_green", "diffuse_blue", "diffuse_alpha"}, 3},
+        {"texcoord", AttributeKind::texcoord, {"u", "v", nullptr, nullptr}, 2},
+        {"texcoord", AttributeKind::texcoord, {"s", "t", nullptr, nullptr}, 2},
+        {"texcoord", AttributeKind::texcoord, {"texture_u", "texture_v", nullptr, nullptr}, 2},
+        {"texcoord", AttributeKind::texcoord, {"texcoord_u", "texcoord_v", nullptr, nullptr}, 2},
+    }};
+    const auto find = [&](const char* name) -> Property* {
+      for (Property& p : element.properties)
+        if (p.role == Role::vertex_attribute && !p.is_list && p.name == name &&
+            p.slot == kUnassigned)
+          return &p;
+      return nullptr;
+    };
+    for (Property& p : element.properties) p.slot = kUnassigned;
+    std::vector<VertexAttribute>& out = result_.attributes.vertex;
+    const auto add = [&](std::string name, AttributeKind kind, std::span<Property* const> props) {
+      VertexAttribute a;
+      a.name = std::move(name);
+      a.kind = kind;
+      a.type = to_scalar_type(props[0]->type);
+      for (Property* p : props) {
+        a.channels.push_back(p->name);
+        p->slot = static_cast<std::uint32_t>(row_.size());
+        row_.push_back(0.0);
+      }
+      offsets_.push_back(static_cast<std::uint32_t>(row_.size() - props.size()));
+      out.push_back(std::move(a));
+    };
+    for (const Group& g : groups) {
+      if (std::any_of(out.begin(), out.end(),
+                      [&](const VertexAttribute& a) { return a.name == g.name; }))
+        continue;  // one of each: a second set of names stays generic
+      std::array<Property*, 4> props{};
+      std::size_t n = 0;
+      for (; n < g.channels.size() && g.channels[n] != nullptr; ++n) {
+        props[n] = find(g.channels[n]);
+        if (props[n] == nullptr || props[n]->type != props[0]->type) break;
+      }
+      if (n < g.required) continue;
+      add(g.name, g.kind, std::span<Property* const>(props.data(), n));
+    }
+    for (Property& p : element.properties) {
+      if (p.role != Role::vertex_attribute || p.slot != kUnassigned) continue;
+      Property* one = &p;
+      add(p.name, AttributeKind::generic, std::span<Property* const>(&one, 1));
+    }
+    for (VertexAttribute& a : out)
+      a.values.reserve(a.width() * static_cast<std::size_t>(std::min<std::uint64_t>(
+                                       element.count, body_size() / 4 + 1)));
+  }
+
+  // After vertex i's properties: its attribute values from the row.
+  void push_vertex_attributes() {
+    std::vector<VertexAttribute>& attributes = result_.attributes.vertex;
+    for (std::size_t a = 0; a < attributes.size(); ++a) {
+      const double* first = row_.data() + offsets_[a];
+      attributes[a].values.insert(attributes[a].values.end(), first, first + attributes[a].width());
+    }
+  }
+
+  void check_attribute_value(const Element& element, std::uint64_t i, const Property& p, double v) {
+    if (!std::isfinite(v))
+      throw_element_error(name_, element.name, i,
+                          fmt::format("non-finite value {} of property {}", v, p.name));
+  }
+
+  [[noreturn]] void bad_texcoord_count(const Element& element, std::uint64_t i, std::int64_t n) {
+    throw_element_error(name_, element.name, i,
+                        fmt::format("texcoord list of {} values: a triangle's texcoord needs 6 "
+                                    "(u v per corner)",
+                                    n));
+  }
+
+  // The face texcoords read, as a corner attribute (face f: entries 3f+k).
+  void finish_attributes() {
+    if (face_texcoord_ == nullptr) return;
+    const std::size_t faces = texcoord_values_.size() / 6;
+    if (faces != result_.mesh.triangles.size()) {
+      result_.warnings.push_back(fmt::format(
+          "{}: dropped face texcoord: {} faces have one but the file gives {} triangles "
+          "(tristrips have none)",
+          name_, faces, result_.mesh.triangles.size()));
+      return;
+    }
+    CornerAttribute c;
+    c.name = "texcoord";
+    c.kind = AttributeKind::texcoord;
+    c.channels = {"u", "v"};
+    c.type = to_scalar_type(face_texcoord_->type);
+    c.values = std::move(texcoord_values_);
+    c.corners.resize(faces);
+    for (std::size_t f = 0; f < faces; ++f) {
+      const auto e = static_cast<std::uint32_t>(3 * f);
+      c.corners[f] = {e, e + 1, e + 2};
+    }
+    result_.attributes.corner.push_back(std::move(c));
+  }
+
   // --- ascii --------------------------------------------------------------
 
   void read_ascii_body() {
@@ -258,6 +381,11 @@ private:
             ascii_need(element, i);
             if (p.role == Role::skip) {
               (void)ascii_value(p.type, "a property value");
+            } else if (p.role == Role::vertex_attribute) {
+              double v = ascii_value(p.type, "a property value");
+              if (p.type == Scalar::f32) v = static_cast<double>(static_cast<float>(v));
+              check_attribute_value(element, i, p, v);
+              row_[p.slot] = v;
             } else {
               const char* start = in_.pos();
               double v = in_.read_double("a coordinate");
@@ -282,9 +410,17 @@ private:
             in_.fail(fmt::format("face at line {} has {} vertices; a face needs 3", in_.line(), n));
           }
           if (p.role == Role::strip_list) sink.strip_restart();
+          if (p.role == Role::face_texcoord && n != 6) bad_texcoord_count(element, i, n);
           Triangle t{};
           for (std::int64_t k = 0; k < n; ++k) {
             ascii_need(element, i);
+            if (p.role == Role::face_texcoord) {
+              double v = ascii_value(p.type, "a texcoord value");
+              if (p.type == Scalar::f32) v = static_cast<double>(static_cast<float>(v));
+              check_attribute_value(element, i, p, v);
+              texcoord_values_.push_back(v);
+              continue;
+            }
             if (p.role == Role::skip) {
               (void)ascii_value(p.type, "a list item");
               continue;
@@ -303,7 +439,10 @@ private:
           }
           if (p.role == Role::face_list) sink.push(t);
         }
-        if (is_vertex) result_.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+        if (is_vertex) {
+          result_.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+          if (!row_.empty()) push_vertex_attributes();
+        }
       }
     }
     in_.skip_space();
@@ -415,7 +554,11 @@ private:
       for (std::uint64_t i = 0; i < element.count; ++i) {
         for (const Property& prop : element.properties) {
           if (!prop.is_list) {
-            if (prop.role != Role::skip) {
+            if (prop.role == Role::vertex_attribute) {
+              const double v = load_real(p, prop.type, sw);
+              check_attribute_value(element, i, prop, v);
+              row_[prop.slot] = v;
+            } else if (prop.role != Role::skip) {
               const double v = load_real(p, prop.type, sw);
               if (!std::isfinite(v)) {
                 throw_element_error(name_, element.name, i,
@@ -449,6 +592,13 @@ private:
               t[k] = static_cast<std::uint32_t>(index);
             }
             sink.push(t);
+          } else if (prop.role == Role::face_texcoord) {
+            if (n != 6) bad_texcoord_count(element, i, n);
+            for (std::size_t k = 0; k < 6; ++k) {
+              const double v = load_real(p + k * item, prop.type, sw);
+              check_attribute_value(element, i, prop, v);
+              texcoord_values_.push_back(v);
+            }
           } else if (prop.role == Role::strip_list) {
             sink.strip_restart();
             for (std::int64_t k = 0; k < n; ++k) {
@@ -464,7 +614,10 @@ private:
           }
           p += static_cast<std::size_t>(n) * item;
         }
-        if (is_vertex) result_.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+        if (is_vertex) {
+          result_.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+          if (!row_.empty()) push_vertex_attributes();
+        }
       }
     }
   }
@@ -484,6 +637,11 @@ private:
   std::unordered_set<std::string> element_names_;
   std::unordered_set<std::string> property_names_;  // of the last element
   const Property* face_list_ = nullptr;
+  const Property* face_texcoord_ = nullptr;
+  static constexpr std::uint32_t kUnassigned = std::numeric_limits<std::uint32_t>::max();
+  std::vector<double> row_;              // one vertex's attribute values, by Property::slot
+  std::vector<std::uint32_t> offsets_;   // where each vertex attribute starts in row_
+  std::vector<double> texcoord_values_;  // 6 per face
   std::optional<std::size_t> vertex_element_;
   std::uint64_t vertex_count_ = 0;
   ReadResult result_;
@@ -495,6 +653,89 @@ ReadResult read_ply(std::string_view data, const std::string& name) {
   return PlyReader(data, name).read();
 }
 
+namespace {
+
+const char* ply_type_name(ScalarType t) {
+  switch (t) {
+    case ScalarType::int8: return "char";
+    case ScalarType::uint8: return "uchar";
+    case ScalarType::int16: return "short";
+    case ScalarType::uint16: return "ushort";
+    case ScalarType::int32: return "int";
+    case ScalarType::uint32: return "uint";
+    case ScalarType::float32: return "float";
+    case ScalarType::float64: return "double";
+  }
+  return "double";
+}
+
+// One value in type t, binary little endian or ascii; `changed` counts values
+// the type cannot hold exactly.
+void put_value(BufferedWriter& out, double x, ScalarType t, bool ascii, std::size_t& changed) {
+  const double v = to_stored(x, t, changed);
+  if (ascii) {
+    if (is_integer_type(t)) {
+      out.number(static_cast<std::int64_t>(v));
+    } else if (t == ScalarType::float32) {
+      out.number(static_cast<float>(v));
+    } else {
+      out.number(v);
+    }
+    return;
+  }
+  switch (t) {
+    case ScalarType::int8: out.little_endian(static_cast<std::int8_t>(v)); break;
+    case ScalarType::uint8: out.little_endian(static_cast<std::uint8_t>(v)); break;
+    case ScalarType::int16: out.little_endian(static_cast<std::int16_t>(v)); break;
+    case ScalarType::uint16: out.little_endian(static_cast<std::uint16_t>(v)); break;
+    case ScalarType::int32: out.little_endian(static_cast<std::int32_t>(v)); break;
+    case ScalarType::uint32: out.little_endian(static_cast<std::uint32_t>(v)); break;
+    case ScalarType::float32: out.little_endian(static_cast<float>(v)); break;
+    case ScalarType::float64: out.little_endian(v); break;
+  }
+}
+
+// What of the attributes a PLY file holds: the vertex attributes whose
+// channel names are free (not x, y, z, not taken), and a 2-channel corner
+// texcoord.
+struct PlyAttributes {
+  std::vector<const VertexAttribute*> vertex;
+  const CornerAttribute* texcoord = nullptr;
+};
+
+PlyAttributes ply_attributes(const MeshAttributes* a, std::vector<std::string>& warnings) {
+  PlyAttributes kept;
+  if (a == nullptr) return kept;
+  DroppedAttributes dropped;
+  std::unordered_set<std::string> names = {"x", "y", "z"};
+  for (const VertexAttribute& v : a->vertex) {
+    bool free = true;
+    std::unordered_set<std::string> mine;
+    for (const std::string& c : v.channels) {
+      const bool word = !c.empty() && c.find_first_of(" \t\r\n") == std::string::npos;
+      free = free && word && !names.contains(c) && mine.insert(c).second;
+    }
+    if (!free) {
+      dropped.add("vertex attribute '" + v.name + "' (its channel names are taken or not words)");
+      continue;
+    }
+    names.insert(mine.begin(), mine.end());
+    kept.vertex.push_back(&v);
+  }
+  for (const CornerAttribute& c : a->corner) {
+    if (kept.texcoord == nullptr && c.kind == AttributeKind::texcoord && c.width() == 2) {
+      kept.texcoord = &c;
+    } else {
+      dropped.corner(c);
+    }
+  }
+  dropped.materials(*a);
+  dropped.report("PLY", warnings);
+  return kept;
+}
+
+}  // namespace
+
 std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> positions,
                                    FaceList triangles,
                                    const WriteOptions& options) {
@@ -503,15 +744,57 @@ std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> po
     std::string w = float_rounding_warning(positions, "PLY (float)");
     if (!w.empty()) warnings.push_back(std::move(w));
   }
+  const PlyAttributes attributes = ply_attributes(nonempty(options.attributes), warnings);
   const bool wide = positions.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
   const char* real = options.ply_float ? "float" : "double";
+  std::string vertex_properties;
+  for (const VertexAttribute* a : attributes.vertex)
+    for (const std::string& c : a->channels)
+      vertex_properties += fmt::format("property {} {}\n", ply_type_name(a->type), c);
+  const ScalarType texcoord_type =
+      attributes.texcoord == nullptr || attributes.texcoord->type == ScalarType::float64
+          ? ScalarType::float64
+          : ScalarType::float32;  // an integer texcoord is written as float
+  const std::string face_properties =
+      attributes.texcoord == nullptr
+          ? std::string()
+          : fmt::format("property list uchar {} texcoord\n", ply_type_name(texcoord_type));
   out.write(fmt::format("ply\nformat {} 1.0\ncomment written by delmesh\nelement vertex {}\n"
-                        "property {} x\nproperty {} y\nproperty {} z\nelement face {}\n"
-                        "property list uchar {} vertex_indices\nend_header\n",
+                        "property {} x\nproperty {} y\nproperty {} z\n{}element face {}\n"
+                        "property list uchar {} vertex_indices\n{}end_header\n",
                         options.ply_ascii ? "ascii" : "binary_little_endian", positions.size(),
-                        real, real, real, triangles.size(), wide ? "uint" : "int"));
-  if (options.ply_ascii) {
-    for (const Vec3& p : positions) {
+                        real, real, real, vertex_properties, triangles.size(),
+                        wide ? "uint" : "int", face_properties));
+  std::size_t changed = 0;
+  const bool ascii = options.ply_ascii;
+  const auto vertex_attributes = [&](std::size_t i) {
+    for (const VertexAttribute* a : attributes.vertex) {
+      const std::size_t w = a->width();
+      for (std::size_t c = 0; c < w; ++c) {
+        if (ascii) out.put(' ');
+        put_value(out, a->values[i * w + c], a->type, ascii, changed);
+      }
+    }
+  };
+  const auto face_texcoord = [&](std::size_t f) {
+    const CornerAttribute& c = *attributes.texcoord;
+    if (ascii) {
+      out.write(" 6");
+    } else {
+      out.little_endian(std::uint8_t{6});
+    }
+    for (const std::uint32_t e : c.corners[f]) {
+      for (std::size_t k = 0; k < 2; ++k) {
+        if (ascii) out.put(' ');
+        put_value(out, c.values[2 * e + k], texcoord_type, ascii, changed);
+      }
+    }
+  };
+  const bool extra_vertex = !attributes.vertex.empty();
+  const bool extra_face = attributes.texcoord != nullptr;
+  if (ascii) {
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const Vec3& p = positions[i];
       for (int k = 0; k < 3; ++k) {
         if (k > 0) out.put(' ');
         if (options.ply_float) {
@@ -520,29 +803,47 @@ std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> po
           out.number(p[k]);
         }
       }
+      if (extra_vertex) vertex_attributes(i);
       out.put('\n');
     }
     for (std::size_t f = 0; f < triangles.size(); ++f) {
       const Triangle t = triangles[f];
       out.write("3 ");
-      out.line3(t[0], t[1], t[2]);
-    }
-    return warnings;
-  }
-  for (const Vec3& p : positions) {
-    for (int k = 0; k < 3; ++k) {
-      if (options.ply_float) {
-        out.little_endian(static_cast<float>(p[k]));
-      } else {
-        out.little_endian(p[k]);
+      if (!extra_face) {
+        out.line3(t[0], t[1], t[2]);
+        continue;
       }
+      out.number(t[0]);
+      out.put(' ');
+      out.number(t[1]);
+      out.put(' ');
+      out.number(t[2]);
+      face_texcoord(f);
+      out.put('\n');
+    }
+  } else {
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const Vec3& p = positions[i];
+      for (int k = 0; k < 3; ++k) {
+        if (options.ply_float) {
+          out.little_endian(static_cast<float>(p[k]));
+        } else {
+          out.little_endian(p[k]);
+        }
+      }
+      if (extra_vertex) vertex_attributes(i);
+    }
+    for (std::size_t f = 0; f < triangles.size(); ++f) {
+      const Triangle t = triangles[f];
+      out.little_endian(std::uint8_t{3});
+      for (const std::uint32_t v : t) out.little_endian(v);  // same bytes as int when < 2^31
+      if (extra_face) face_texcoord(f);
     }
   }
-  for (std::size_t f = 0; f < triangles.size(); ++f) {
-    const Triangle t = triangles[f];
-    out.little_endian(std::uint8_t{3});
-    for (const std::uint32_t v : t) out.little_endian(v);  // same bytes as int when < 2^31
-  }
+  if (changed > 0)
+    warnings.push_back(fmt::format("PLY: {} attribute values were rounded to their property's "
+                                   "type",
+                                   changed));
   return warnings;
 }
 

@@ -36,7 +36,7 @@ inline std::size_t size_of(Scalar s) {
   return 1;
 }
 
-bool is_integer(Scalar s) { return s != Scalar::f32 && s != Scalar::f64; }
+inline bool is_integer(Scalar s) { return s != Scalar::f32 && s != Scalar::f64; }
 
 inline std::optional<Scalar> parse_scalar(std::string_view name) {
   struct Entry {
@@ -87,7 +87,17 @@ inline std::int64_t load_integer(const char* p, Scalar type, bool swap) {
 }
 
 // What a property is used for.
-enum class Role : std::uint8_t { skip, x, y, z, face_list, strip_list };
+enum class Role : std::uint8_t {
+  skip, x, y, z, face_list, strip_list,
+  vertex_attribute,  // a channel of a vertex attribute: Property::slot
+  face_texcoord,     // the face list `texcoord`
+};
+
+/// The ScalarType a PLY type is kept as (the same order).
+inline ScalarType to_scalar_type(Scalar s) {
+  static_assert(static_cast<int>(Scalar::f64) == static_cast<int>(ScalarType::float64));
+  return static_cast<ScalarType>(static_cast<std::uint8_t>(s));
+}
 
 struct Property {
   std::string name;
@@ -95,6 +105,7 @@ struct Property {
   Scalar type = Scalar::f32;        // the value type, or the list's item type
   Scalar count_type = Scalar::u8;   // lists only
   Role role = Role::skip;
+  std::uint32_t slot = 0;  // vertex_attribute: where in the row of attribute values
 };
 
 struct Element {

@@ -336,7 +336,7 @@ std::vector<std::string> vertex_list_warnings(std::span<const Vec3> positions, F
 }  // namespace
 
 std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> positions,
-                                   FaceList triangles) {
+                                   FaceList triangles, const MeshAttributes* attributes) {
   if (triangles.size() > std::numeric_limits<std::uint32_t>::max()) {
     throw InputError(fmt::format("cannot write STL: {} triangles is more than it can count",
                                  triangles.size()));
@@ -379,6 +379,11 @@ std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> po
                                    changed));
   }
   for (std::string& w : vertex_list_warnings(positions, triangles)) warnings.push_back(std::move(w));
+  if (attributes != nullptr) {
+    DroppedAttributes dropped;
+    dropped.all(*attributes);
+    dropped.report("STL", warnings);
+  }
   return warnings;
 }
 

@@ -65,14 +65,22 @@ TEST(Obj, SlashFormsNegativeIndicesAndIgnoredLines) {
       "f -3 -2 -1";  // no final newline
   const ReadResult r = read(obj, MeshFormat::obj);
   expect_identical(unit_tetrahedron(), r.mesh);
-  // Nothing but positions and triangles survives, and the warning says what
-  // was dropped, counted by hand from the file above.
-  ASSERT_EQ(r.warnings.size(), 1u);
-  const std::string& w = r.warnings[0];
+  // Kept: the material library and the material (every face after usemtl m).
+  EXPECT_EQ(r.attributes.material_libraries, std::vector<std::string>{"x.mtl"});
+  EXPECT_EQ(r.attributes.materials, std::vector<std::string>{"m"});
+  EXPECT_EQ(r.attributes.face_material, std::vector<std::uint32_t>(4, 0));
+  // Texture and normal indices on only some faces, a weight and a colour on
+  // only some v lines: dropped, and the warnings say what was dropped,
+  // counted by hand from the file above.
+  EXPECT_TRUE(r.attributes.vertex.empty());
+  EXPECT_TRUE(r.attributes.corner.empty());
+  std::string w;
+  for (const std::string& s : r.warnings) w += s + "\n";
   for (const char* part :
        {"texture coordinates (vt lines): 1", "normals (vn lines): 1",
-        "v lines with a weight or colour after x y z: 2", "face corners with a texture index: 6",
-        "face corners with a normal index: 6", "materials (mtllib, usemtl lines): 2",
+        "v lines with values after x y z (not 1, 3 or 4 on every v line): 2",
+        "dropped the texture indices: 2 faces give them but 2 do not (the first, line 15)",
+        "dropped the normal indices: 2 faces give them but 2 do not (the first, line 16)",
         "groups and objects (g, o lines): 2", "smoothing groups (s lines): 1"})
     EXPECT_NE(w.find(part), std::string::npos) << part << " in: " << w;
   EXPECT_EQ(w.find("unknown"), std::string::npos) << w;
@@ -126,7 +134,7 @@ TEST(Off, HeaderVariants) {
   const std::string body = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
   for (const std::string header :
        {"OFF\n4 4 0\n", "OFF\n4 4 6\n", "OFF 4 4 0\n", "OFF\r\n\r\n# c\n4 4 1500\n\n", "4 4 0\n",
-        "OFF\n4 4\n", "COFF\n4 4 0\n"}) {
+        "OFF\n4 4\n"}) {
     SCOPED_TRACE(header);
     expect_identical(unit_tetrahedron(), read(header + body, MeshFormat::off).mesh);
   }
@@ -286,8 +294,16 @@ TEST(Ply, AsciiLittleAndBigEndianAgree) {
   expect_identical(expected, ascii.mesh);
   expect_identical(expected, little.mesh);
   expect_identical(expected, big.mesh);
+  // A lone `red` is no colour: a generic attribute of its own, in its type.
+  for (const ReadResult* r : {&ascii, &little, &big}) {
+    ASSERT_EQ(r->attributes.vertex.size(), 1u);
+    EXPECT_EQ(r->attributes.vertex[0].name, "red");
+    EXPECT_EQ(r->attributes.vertex[0].kind, AttributeKind::generic);
+    EXPECT_EQ(r->attributes.vertex[0].type, ScalarType::uint8);
+    EXPECT_EQ(r->attributes.vertex[0].values, std::vector<double>(4, 200.0));
+  }
   ASSERT_FALSE(big.warnings.empty());
-  EXPECT_NE(big.warnings[0].find("vertex.red"), std::string::npos) << big.warnings[0];
+  EXPECT_EQ(big.warnings[0].find("vertex.red"), std::string::npos) << big.warnings[0];
   EXPECT_NE(big.warnings[0].find("material"), std::string::npos) << big.warnings[0];
 }
 
@@ -423,17 +439,14 @@ TEST(Ply, HugeHeadersAreRefused) {
   for (int i = 0; i < 2000; ++i) many_elements += "element e" + std::to_string(i) + " 0\n";
   many_elements += "end_header\n";
   EXPECT_ERROR_HAS(many_elements, MeshFormat::ply, "more than 1024 elements");
-  // Thousands of skipped properties make one short warning.
+  // Thousands of skipped (face) properties make one short warning.
   std::string skipped = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                        "property float y\nproperty float z\n";
+                        "property float y\nproperty float z\n"
+                        "element face 1\nproperty list uchar int vertex_indices\n";
   for (int i = 0; i < 3000; ++i) skipped += "property uchar p" + std::to_string(i) + "\n";
-  skipped += "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
-  for (int v = 0; v < 3; ++v) {
-    skipped += std::to_string(v == 1) + " " + std::to_string(v == 2) + " 0";
-    for (int i = 0; i < 3000; ++i) skipped += " 7";
-    skipped += "\n";
-  }
-  skipped += "3 0 1 2\n";
+  skipped += "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2";
+  for (int i = 0; i < 3000; ++i) skipped += " 7";
+  skipped += "\n";
   const ReadResult r = read(skipped, MeshFormat::ply);
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_LT(r.warnings[0].size(), 400u) << r.warnings[0];

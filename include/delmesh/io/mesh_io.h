@@ -14,6 +14,7 @@
 
 #include "delmesh/core/halfedge_mesh.h"
 #include "delmesh/core/indexed_mesh.h"
+#include "delmesh/core/mesh_attributes.h"
 
 namespace delmesh {
 
@@ -31,7 +32,12 @@ const char* to_string(MeshFormat format);
 struct ReadResult {
   IndexedMesh mesh;
   MeshFormat format = MeshFormat::obj;
-  /// Non-fatal remarks (e.g. STL vertices welded, PLY properties skipped).
+  /// What the file carries besides positions and triangles (see "Attributes"
+  /// at read_mesh); empty for a file with none. Per-face data is indexed like
+  /// mesh.triangles, per-vertex data like mesh.positions.
+  MeshAttributes attributes;
+  /// Non-fatal remarks (e.g. STL vertices welded, PLY properties skipped,
+  /// attributes the reader does not keep: every one is named here).
   std::vector<std::string> warnings;
 };
 
@@ -49,6 +55,39 @@ struct ReadResult {
 /// (`vertex_indices` or `vertex_index`) and/or `tristrips` (-1 restarts),
 /// other properties and elements skipped; STL ascii or binary, told apart by
 /// the binary size 84 + 50 n.
+///
+/// Attributes (ReadResult::attributes; anything else a file carries is named
+/// in a warning):
+/// - OBJ: `vt u [v [w]]` and `vn x y z` with the face entries' texture and
+///   normal indices (absolute or negative relative) become the corner
+///   attributes "texcoord" (channels u, v[, w]; a missing v or w is 0) and
+///   "normal" (nx, ny, nz), table = the vt/vn lines in file order. Either every
+///   face gives such an index or none does: when only some faces do, that
+///   corner attribute is dropped with a warning; a face whose corners mix is an
+///   InputError, as is an index out of range. `mtllib` file names become
+///   material_libraries, `usemtl` names materials and face_material (faces
+///   before the first `usemtl`: kNoMaterial). `v x y z r g b [a]` gives the
+///   vertex attribute "color" (red, green, blue[, alpha]), `v x y z w` the
+///   generic "weight" (w), when every `v` line has the same count. Text
+///   values are kept as float64. `g`, `o`, `s`, `l`, `p`, `vp` and free-form
+///   statements are dropped with a warning.
+/// - PLY: vertex properties nx ny nz ("normal"); red green blue [alpha], r g b
+///   [a], diffuse_red diffuse_green diffuse_blue [diffuse_alpha] ("color");
+///   u v, s t, texture_u texture_v, texcoord_u texcoord_v ("texcoord"); any
+///   other scalar vertex property: a generic attribute named as the property.
+///   A group whose properties have different types is read as generic ones.
+///   Channels are named as the properties, type as declared (ScalarType). The
+///   face list `texcoord` (6 values per triangle) is the corner attribute
+///   "texcoord" whose face f uses entries 3f, 3f+1, 3f+2; another length is
+///   an InputError. Other face properties and elements: dropped, with a
+///   warning. Attribute values must be finite.
+/// - OFF: the keyword's prefixes ST, C, N ([ST][C][N]OFF) give per vertex
+///   line `x y z [nx ny nz] [r g b [a]] [s t]` ("normal", "color", "texcoord"
+///   with channels u, v). Colours are 3 or 4 values, the same count on every
+///   line (else InputError); integers 0..255 give type uint8, anything else
+///   float64. Values after a face's indices (face colours) are dropped, with a
+///   warning.
+/// - STL: none (the attribute byte count of binary STL is ignored).
 /// \throws IoError if the file cannot be read.
 /// \throws InputError naming the file, the line (text) or element (binary) and
 ///   what is wrong, for any malformed content. Never crashes or hangs.
@@ -64,6 +103,27 @@ struct WriteOptions {
   bool ply_ascii = false;  ///< PLY: ascii instead of binary little endian
   /// Replace a write-protected existing file too (OutputOptions::force).
   bool force = false;
+  /// Attributes to write with the mesh, or none. Not owned; must outlive the
+  /// call. Per-vertex values must have positions.size() rows, corner and
+  /// face_material entries one per triangle (else InputError, nothing
+  /// written). What the format cannot store is dropped and named in a
+  /// returned warning:
+  /// - OBJ: corner "texcoord"/"normal" as vt/vn lines and `f v/t/n` indices;
+  ///   a vertex texcoord or normal (when there is no corner one of its kind)
+  ///   as vt/vn with index = vertex index; a vertex colour (3 or 4 channels)
+  ///   as `v x y z r g b [a]`; mtllib and usemtl lines (faces in their order,
+  ///   a usemtl line where the material changes). Other attributes dropped.
+  /// - PLY: every vertex attribute, one property per channel, named and typed
+  ///   as the attribute says (integer types rounded and clamped, float32
+  ///   rounded: a warning counts changed values); a corner "texcoord" of 2
+  ///   channels as the face list `texcoord`. Materials and other corner
+  ///   attributes dropped.
+  /// - OFF: a vertex normal (3 channels), colour (3 or 4) and texcoord (2) as
+  ///   NOFF/COFF/STOFF values; integer-typed colours are written as integers,
+  ///   others with a decimal point. Corner attributes, materials and other
+  ///   vertex attributes dropped.
+  /// - STL: everything dropped.
+  const MeshAttributes* attributes = nullptr;
 };
 
 /// Writes the mesh in the format given by the path's extension. Text formats

@@ -49,6 +49,7 @@
 #include <vector>
 
 #include "delmesh/core/indexed_mesh.h"
+#include "delmesh/core/mesh_attributes.h"
 
 namespace delmesh {
 
@@ -140,5 +141,67 @@ struct GenerateOptions {
 ///   non-finite noise or noise > 1, more than 1000 necks, spikes or bumps, or
 ///   target_faces or resolutions asking for more than 10^8 faces.
 IndexedMesh generate(Family family, const GenerateOptions& options = {});
+
+/// A mesh and what a textured file would carry with it.
+struct TexturedMesh {
+  IndexedMesh mesh;
+  MeshAttributes attributes;
+};
+
+/// Textured families (generate_textured): UV charts with seams, per-vertex
+/// normals and colours, as a modelling tool exports them. Each reads
+/// `resolution`, `resolution2`, `noise` and `seed` of GenerateOptions (not
+/// `target_faces`: give generate_attributes a generated mesh for that).
+enum class TexturedFamily {
+  /// A latitude-longitude unit sphere: `resolution` bands from pole to pole
+  /// (default 12, at least 3), `resolution2` sectors (default 24, at least
+  /// 3), each quad split along a random diagonal, radial noise (default
+  /// 0.05 of the band height, Irwin-Hall). Corner UVs (u along the
+  /// longitude, v from the south pole) cut along the meridian u = 0, whose
+  /// vertices have two UVs, and at the poles, which have one per face.
+  uv_sphere,
+  /// A torus of radii 1 and 0.4: `resolution` major segments (default 32,
+  /// at least 3), `resolution2` minor ones (default 12, at least 3), random
+  /// diagonals, 3D jitter (default 0.05 of the minor segment). Corner UVs (u
+  /// around the axis, v around the tube) cut along two circles: a vertex on
+  /// one has two UVs, the vertex on both four.
+  uv_torus,
+  /// The cube [-1, 1]^3, each side a grid of `resolution` x `resolution`
+  /// cells (default 4, at least 1) split along random diagonals, vertices
+  /// moved within their side (default noise 0.3 of a cell; cube edges and
+  /// corners stay on them), so the sides stay planar and hold NLD edges.
+  /// One UV chart per side (the projection on it, so affine), laid out 3 x 2
+  /// in [0, 1]^2: the 12 cube edges are seams. One material per axis
+  /// ("x", "y", "z").
+  cube,
+};
+
+/// "uv-sphere", "uv-torus", "cube".
+const char* to_string(TexturedFamily family);
+
+/// A textured mesh of the family, with the corner UVs it describes and
+/// generate_attributes' normals and colours. Deterministic like generate().
+/// \throws InputError for a resolution below the family's minimum or above
+///   4096, or a noise that is not finite or above 1.
+TexturedMesh generate_textured(TexturedFamily family, const GenerateOptions& options = {});
+
+/// What generate_attributes makes.
+struct AttributeOptions {
+  /// Corner attribute "texcoord": a box projection, each face on the chart of
+  /// its normal's dominant axis and sign (six charts, laid out 3 x 2 in
+  /// [0, 1]^2, each the projection of the bounding box), so faces of
+  /// different charts meet along seams. Affine in the position on each chart.
+  bool texcoords = true;
+  /// Vertex attribute "normal": area-weighted unit vertex normals.
+  bool normals = true;
+  /// Vertex attribute "color": RGB as uint8 (0..255), smooth functions of the
+  /// position.
+  bool colors = true;
+};
+
+/// Attributes for any mesh (e.g. a generated one, or horse.ply), for the
+/// tests and the benchmarks. Deterministic like generate().
+/// \pre every triangle indexes `mesh.positions`.
+MeshAttributes generate_attributes(const IndexedMesh& mesh, const AttributeOptions& options = {});
 
 }  // namespace delmesh

@@ -37,3 +37,8 @@ if(DELMESH_SPECTRA_INCLUDE_DIR)
 else()
   message(STATUS "delmesh_laplacian_study: Spectra not found; left out")
 endif()
+
+# delmesh_attributes_study: vertices added and run time with attributes
+# (seams fixed, carried) against without; docs/benchmarks.md, "Attributes".
+add_executable(delmesh_attributes_study attributes_study.cpp)
+target_link_libraries(delmesh_attributes_study PRIVATE delmesh delmesh_flags)

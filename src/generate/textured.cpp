@@ -38,6 +38,13 @@ std::uint32_t add_uv(CornerAttribute& a, double u, double v) {
   return static_cast<std::uint32_t>(a.values.size() / 2 - 1);
 }
 
+// A quad's two triangles (indices into its four corners, in order), split
+// along a random diagonal.
+using QuadSplit = std::array<std::array<int, 3>, 2>;
+QuadSplit random_split(gen::Rng& rng) {
+  return rng.uniform() < 0.5 ? QuadSplit{{{0, 1, 2}, {0, 2, 3}}} : QuadSplit{{{0, 1, 3}, {1, 2, 3}}};
+}
+
 int resolution(const char* name, int value, int fallback, int minimum) {
   if (value == 0) return fallback;
   if (value < minimum || value > 4096)
@@ -92,13 +99,8 @@ TexturedMesh uv_sphere(const GenerateOptions& o, gen::Rng& rng) {
                                            vid(i, j + 1)};
       const std::array<std::uint32_t, 4> e{eid(i, j), eid(i + 1, j), eid(i + 1, j + 1),
                                            eid(i, j + 1)};
-      if (rng.uniform() < 0.5) {
-        face(v[0], v[1], v[2], e[0], e[1], e[2]);
-        face(v[0], v[2], v[3], e[0], e[2], e[3]);
-      } else {
-        face(v[0], v[1], v[3], e[0], e[1], e[3]);
-        face(v[1], v[2], v[3], e[1], e[2], e[3]);
-      }
+      for (const auto& t : random_split(rng))
+        face(v[t[0]], v[t[1]], v[t[2]], e[t[0]], e[t[1]], e[t[2]]);
     }
   }
   for (int j = 0; j < sectors; ++j) {
@@ -149,10 +151,7 @@ TexturedMesh uv_torus(const GenerateOptions& o, gen::Rng& rng) {
         v[k] = vid(i + di[k], j + dj[k]);
         e[k] = eid(i + di[k], j + dj[k]);
       }
-      const std::array<std::array<int, 3>, 2> split =
-          rng.uniform() < 0.5 ? std::array<std::array<int, 3>, 2>{{{0, 1, 2}, {0, 2, 3}}}
-                              : std::array<std::array<int, 3>, 2>{{{0, 1, 3}, {1, 2, 3}}};
-      for (const auto& t : split) {
+      for (const auto& t : random_split(rng)) {
         b.add_triangle(v[t[0]], v[t[1]], v[t[2]]);
         corners.push_back({e[t[0]], e[t[1]], e[t[2]]});
       }
@@ -219,11 +218,7 @@ TexturedMesh cube(const GenerateOptions& o, gen::Rng& rng) {
           }
           // Counter-clockwise about +e_axis; reversed on the negative side.
           if (!sign) std::swap(v[1], v[3]);
-          const bool diagonal = rng.uniform() < 0.5;
-          const std::array<std::array<int, 3>, 2> split =
-              diagonal ? std::array<std::array<int, 3>, 2>{{{0, 1, 2}, {0, 2, 3}}}
-                       : std::array<std::array<int, 3>, 2>{{{0, 1, 3}, {1, 2, 3}}};
-          for (const auto& t : split) {
+          for (const auto& t : random_split(rng)) {
             b.add_triangle(v[t[0]], v[t[1]], v[t[2]]);
             corners.push_back({entry(v[t[0]]), entry(v[t[1]]), entry(v[t[2]])});
             material.push_back(static_cast<std::uint32_t>(axis));

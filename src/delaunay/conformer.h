@@ -68,7 +68,13 @@ class Conformer : public RunBudget {
   // Regions::error of e's faces after swapping it, rounded up; infinity
   // where that certainly passes the tolerance.
   [[nodiscard]] double error_after_swap(Edge e) const;
-  [[nodiscard]] bool planar_flip(Edge e) { return regions_.planar_flip(e); }
+  [[nodiscard]] bool planar_flip(Edge e) { return !is_fixed(e) && regions_.planar_flip(e); }
+  // A piece of a fixed edge: its segment is one of the first fixed_segments_
+  // (made before the run; the pieces of a split keep their segment).
+  [[nodiscard]] bool is_fixed(Edge e) const {
+    return fixed_segments_ != 0 && constraints_.of(e) < fixed_segments_;
+  }
+  void fix_edges();
   [[nodiscard]] bool surface_flip(Edge e) const;
   void record_input_edges(Vertex v) { constraints_.record_input_edges(v); }
   void grow();
@@ -160,6 +166,7 @@ class Conformer : public RunBudget {
   int frame_ = 0;             // exponent of the current split's unit (rel())
   double frame_scale_ = 1.0;  // 2^-frame_ when that is a double, else 0
   std::size_t max_surface_swaps_ = 0;
+  std::uint32_t fixed_segments_ = 0;  // see is_fixed
   // With a tolerance: in absolute units (0: none).
   double tolerance_ = 0.0;
   double diagonal_ = 0.0;  // of the input's bounding box (vertices in use)

@@ -55,7 +55,7 @@ void Conformer::grow() {
 }
 
 bool Conformer::surface_flip(Edge e) const {
-  if (!surface_swaps_allowed()) return false;
+  if (!surface_swaps_allowed() || is_fixed(e)) return false;
   if (tolerance_ > 0) return error_after_swap(e) <= tolerance_;
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
   const double dot = face_normal(m_, pos_, m_.face(h)).dot(face_normal(m_, pos_, m_.face(t)));
@@ -271,6 +271,7 @@ void Conformer::run(const FaceCheck& check_face) {
   prune_pending_ = prune_wanted_;
   // Regions and input edge lengths are found where the refinement needs them.
   storage_.reserve(prune_wanted_, kUnknown, kNone);
+  fix_edges();
 
   run_passes(*this, m_, pos_, opt_, rep_, clock_);
 
@@ -283,6 +284,19 @@ void Conformer::run(const FaceCheck& check_face) {
   rep_.seconds_swap = t_flip_;
   rep_.seconds_refine = t_split_;
   if (prov_) prov_->finish(rep_);
+}
+
+// Each fixed edge ends its regions and gets a segment now, so that it is a
+// constraint from the start and its pieces stay one (is_fixed).
+void Conformer::fix_edges() {
+  if (opt_.fixed_edges.empty()) return;
+  std::vector<std::uint8_t> fixed(m_.num_edges(), 0);
+  for (const Edge e : opt_.fixed_edges) {
+    fixed[e.idx()] = 1;
+    (void)constraints_.segment_of(e);
+  }
+  fixed_segments_ = static_cast<std::uint32_t>(constraints_.segments().size());
+  regions_.set_fixed(std::move(fixed));
 }
 
 void run_conforming(HalfedgeMesh& mesh, Positions& positions, const MakeDelaunayOptions& options,

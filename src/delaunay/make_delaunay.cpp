@@ -15,6 +15,7 @@
 #include <numbers>
 #include <queue>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "conforming.h"
@@ -223,7 +224,7 @@ const char* to_string(MakeDelaunayStatus status) {
 MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
                                  const MakeDelaunayOptions& options) {
   const auto t_start = Clock::now();
-  const bool conforming = options.preserve_geometry ||
+  const bool conforming = options.preserve_geometry || !options.fixed_edges.empty() ||
                           options.feature_threshold != -std::numeric_limits<double>::infinity();
   // validate_input's rule, found before anything is changed: the positions
   // first (the predicates need finite coordinates), then each face the first
@@ -236,6 +237,11 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
     throw InputError(fmt::format("tolerance {} is not a finite number >= 0", options.tolerance));
   if (options.tolerance > 0 && !options.preserve_geometry)
     throw InputError("a tolerance applies only with preserve_geometry");
+  for (const Edge e : options.fixed_edges)
+    if (!e.is_valid() || e.idx() >= mesh.num_edges())
+      throw InputError(fmt::format("fixed edge {} is out of range (the mesh has {} edges)",
+                                   e.is_valid() ? std::to_string(e.idx()) : "(invalid)",
+                                   mesh.num_edges()));
   const detail::FaceCheck faces = [&](Face f, bool surely_proper) {
     if (!surely_proper) validate_face(mesh, positions, f);
   };

@@ -30,6 +30,8 @@ bool Regions::flip_keeps_region(Edge e) const {
 
 bool Regions::joins_region(Edge e) const {
   if (m_.is_boundary(e)) return false;
+  // Both faces are untouched input faces here, so e is the input's edge e.
+  if (e.idx() < fixed_.size() && fixed_[e.idx()]) return false;
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
   const Vec3& p = pos_[m_.tail(h)];
   const Vec3& q = pos_[m_.tip(h)];

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory_resource>
+#include <utility>
 #include <vector>
 
 #include "delmesh/geometry/mesh_geometry.h"
@@ -73,6 +74,9 @@ class Regions {
   [[nodiscard]] bool planar_flip(Edge e);
   // Flipping e keeps its two faces a tiling of the same part of their plane.
   [[nodiscard]] bool flip_keeps_region(Edge e) const;
+  // Per input edge: 1 where it is a fixed edge (MakeDelaunayOptions::
+  // fixed_edges), which ends a region like a crease; empty: none.
+  void set_fixed(std::vector<std::uint8_t> fixed) { fixed_ = std::move(fixed); }
 
  private:
   std::uint32_t resolve_region(std::uint32_t f);
@@ -84,6 +88,7 @@ class Regions {
   std::vector<std::uint32_t> stack_;
   std::uint32_t next_label_ = 0;
   std::vector<double> error_;  // per label (see error())
+  std::vector<std::uint8_t> fixed_;  // per input edge (see set_fixed)
 };
 
 }  // namespace delmesh::detail

@@ -6,6 +6,7 @@ delmesh_add_test(delaunay_tests
   planar_oracle_test.cpp
   properties_test.cpp
   preserve_geometry_test.cpp
+  fixed_edges_test.cpp
   provenance_test.cpp
   scale_test.cpp
   scan_test.cpp

@@ -222,7 +222,7 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
     EXPECT_EQ(k.boundary, 0u);
   }
   if (options.feature_threshold == -std::numeric_limits<double>::infinity() &&
-      !options.preserve_geometry) {
+      !options.preserve_geometry && options.fixed_edges.empty()) {
     EXPECT_EQ(k.feature, 0u);
   }
   EXPECT_EQ(topology(mesh), topo_before);

@@ -367,9 +367,9 @@ std::optional<Case> read_obj(const std::string& name) {
 
 const std::vector<std::pair<std::string, MakeDelaunayOptions>>& modes() {
   static const std::vector<std::pair<std::string, MakeDelaunayOptions>> m{
-      // Swap and feature modes join once MakeDelaunayOptions::fixed_edges is
-      // implemented (seams are swapped away without it).
+      {"swap", {}},
       {"preserve", {.preserve_geometry = true}},
+      {"feature", {.feature_threshold = 0.9}},
   };
   return m;
 }
@@ -525,20 +525,47 @@ TEST(Carry, GeneratedTexturedEveryMode) {
   }
 }
 
-// Planar input with a UV field that is not affine (u = x^2 + y): planar flips
-// would change it; the overload fixes the kinks, so the texture stays.
-TEST(Carry, DISABLED_NonAffineTextureOnAPlane) {
-  IndexedMesh m = generate(Family::planar_random, {.resolution = 300});
+// A jittered planar grid (random diagonals, so planar flips to make) with a
+// UV field that is not affine (u = x^2 + y): planar flips would change the
+// texture; the overload fixes the kinks, so it stays. (On planar-random's
+// slivers, every edge a kink, the refinement reaches the growth bound.)
+TEST(Carry, NonAffineTextureOnAPlane) {
+  const int n = 12;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  IndexedMesh m;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const bool inside_i = i > 0 && i < n, inside_j = j > 0 && j < n;
+      m.positions.emplace_back((i + (inside_i ? jitter(rng) : 0.0)) / n,
+                               (j + (inside_j ? jitter(rng) : 0.0)) / n, 0.0);
+    }
+  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const std::uint32_t a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      if (rng() % 2) {
+        m.triangles.push_back({a, b, c});
+        m.triangles.push_back({a, c, d});
+      } else {
+        m.triangles.push_back({a, b, d});
+        m.triangles.push_back({b, c, d});
+      }
+    }
   MeshAttributes a;
   VertexAttribute uv;
   uv.name = "texcoord";
   uv.kind = AttributeKind::texcoord;
   uv.channels = {"u", "v"};
-  for (const Vec3& p : m.positions) uv.values.insert(uv.values.end(), {p.x() * p.x() + p.y(), p.y() * p.x()});
+  for (const Vec3& p : m.positions)
+    uv.values.insert(uv.values.end(), {p.x() * p.x() + p.y(), p.y() * p.x()});
   a.vertex.push_back(uv);
-  const CarryRun r = run({"planar", m, a}, {.preserve_geometry = true});
+  const CarryRun r = run({"grid", m, a}, {.preserve_geometry = true});
   expect_valid_delaunay(r);
   expect_same_texture(r, 4);
+  // Without the attributes the same run flips: the kinks are what kept it.
+  auto plain = test::build(m);
+  EXPECT_GT(make_delaunay(plain.mesh, plain.positions, {.preserve_geometry = true}).swaps, 0u);
 }
 
 // Materials that do not follow the UV seams (two halves of the torus).

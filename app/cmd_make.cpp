@@ -17,6 +17,7 @@
 #include "commands.h"
 #include "common.h"
 #include "make_report.h"
+#include "delmesh/attributes/carry.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/generate/generate.h"
 #include "delmesh/stats/angle_stats.h"
@@ -54,6 +55,7 @@ struct MakeArgs {
   std::size_t error_samples = 0;
   bool surface_report = false;
   bool force = false;
+  bool drop_attributes = false;
   std::string mesh_format;
   CLI::Option* feature_threshold_option = nullptr;
   CLI::Option* split_rule_option = nullptr;
@@ -182,14 +184,30 @@ int run_make(const MakeArgs& args) {
     surface_seconds += surface_clock.seconds();
   }
 
+  // Attributes are carried unless dropped: seams become fixed edges, added
+  // vertices get values interpolated where they lie.
+  MeshAttributes& attributes = loaded.attributes;
+  const std::vector<std::string> attribute_names = describe_attributes(attributes);
+  if (args.drop_attributes && !attributes.empty()) {
+    warnings.push_back(
+        fmt::format("--drop-attributes: not written: {}", fmt::join(attribute_names, ", ")));
+    print_warnings({warnings.back()});
+    attributes = {};
+  }
+  CarryReport carry;
+
   const Stopwatch delaunay_clock;
   MakeDelaunayReport report;
   try {
-    report = make_delaunay(loaded.mesh, loaded.positions, options);
+    report = attributes.empty()
+                 ? make_delaunay(loaded.mesh, loaded.positions, options)
+                 : make_delaunay(loaded.mesh, loaded.positions, attributes, options, &carry);
   } catch (const InputError& e) {  // validate_input (the demo mesh is not loaded)
     throw InputError(fmt::format("{}: {}", demo ? std::string("demo mesh") : args.input, e.what()));
   }
   timings.delaunay = delaunay_clock.seconds();
+  print_warnings(carry.warnings);
+  warnings.insert(warnings.end(), carry.warnings.begin(), carry.warnings.end());
 
   // STL keeps only float coordinates, so check what was actually written:
   // the rounded mesh may no longer be Delaunay, and two vertices rounded to
@@ -241,7 +259,10 @@ int run_make(const MakeArgs& args) {
   write_output(
       output.string(),
       [&](std::ostream& out) {
-        write_warnings = write_mesh(out, output_format, loaded.mesh, loaded.positions.raw());
+        WriteOptions write_options;
+        write_options.attributes = attributes.empty() ? nullptr : &attributes;
+        write_warnings =
+            write_mesh(out, output_format, loaded.mesh, loaded.positions.raw(), write_options);
       },
       args.force);
   timings.write = write_clock.seconds();
@@ -253,6 +274,11 @@ int run_make(const MakeArgs& args) {
                         report, timings, clock.seconds(), warnings);
     j["output_delaunay"] = output_delaunay;  // as `check --boundary MODE` of the run
     j["obtuse_boundary_edges_kept"] = obtuse_kept;
+    j["attributes"] = {{"input", attribute_names},
+                       {"carried", !attributes.empty()},
+                       {"seam_edges", carry.seam_edges},
+                       {"renormalised", carry.renormalised},
+                       {"clamped", carry.clamped}};
     if (error) {
       j["error"] = error_json(*error);
       j["seconds"]["error"] = timings.error;
@@ -407,6 +433,14 @@ Command add_make_command(CLI::App& parent) {
                       "remain. T > 1: never move the surface. Default: off")
           ->check(not_empty())
           ->type_name("T");
+  app->add_flag("--drop-attributes", args->drop_attributes,
+                "Write the output without the input's attributes (normals, colours, texture "
+                "coordinates, other vertex properties, materials). By default they are kept: "
+                "input vertices keep their values, an added vertex gets the input's values "
+                "interpolated where it lies (normals renormalised, colours clamped), and an "
+                "edge whose two sides carry different corner values or materials (a seam) is "
+                "never swapped, only split, so texture layouts stay valid (this makes the run "
+                "use the geometry-preserving refinement's machinery; docs/design.md)");
   app->add_flag("--preserve-geometry", args->preserve_geometry,
                 "Keep the surface exactly: swap only edges whose four vertices are exactly "
                 "coplanar, split every other NLD edge (creases) and obtuse boundary edge on "

@@ -128,6 +128,16 @@ MeshFormat check_output_path(const fs::path& output, const std::vector<fs::path>
   return format;
 }
 
+std::vector<std::string> describe_attributes(const MeshAttributes& a) {
+  std::vector<std::string> out;
+  for (const VertexAttribute& v : a.vertex) out.push_back("vertex " + v.name);
+  for (const CornerAttribute& c : a.corner) out.push_back("corner " + c.name);
+  if (!a.materials.empty())
+    out.push_back(fmt::format("{} material{}", a.materials.size(), a.materials.size() == 1 ? "" : "s"));
+  for (const std::string& lib : a.material_libraries) out.push_back("mtllib " + lib);
+  return out;
+}
+
 LoadedMesh load_mesh(const fs::path& path, InputRule rule) {
   LoadedMesh result;
   Stopwatch read_clock;

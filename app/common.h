@@ -74,6 +74,10 @@ void check_plain_output_path(const std::filesystem::path& output,
                              const std::vector<std::filesystem::path>& outputs, bool force);
 
 /// A mesh read from a file and turned into a halfedge mesh.
+/// One short phrase per attribute a mesh carries ("vertex color", "corner
+/// texcoord", "2 materials", "mtllib cube.mtl"), for messages and JSON.
+std::vector<std::string> describe_attributes(const MeshAttributes& attributes);
+
 struct LoadedMesh {
   HalfedgeMesh mesh;
   Positions positions;

@@ -540,6 +540,7 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   const HalfedgeMesh input = mesh;
   MakeDelaunayReport report = make_delaunay(mesh, positions, run);
   attributes = carry_attributes(input, attributes, mesh, report, carry_report);
+  if (carry_report != nullptr) carry_report->seam_edges = edges.size();
   return report;
 }
 

@@ -29,6 +29,9 @@ struct CarryReport {
   std::size_t renormalised = 0;  ///< interpolated normals scaled back to unit length
   std::size_t clamped = 0;       ///< interpolated colour channels clamped to their range
   std::vector<std::string> warnings;
+  /// Edges the make_delaunay overload kept fixed: the seams (and, with
+  /// preserve_geometry, the planar edges a flip would bend the texture at).
+  std::size_t seam_edges = 0;
 };
 
 /// The attributes of `output`, the mesh a make_delaunay run made from

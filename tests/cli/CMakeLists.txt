@@ -16,6 +16,7 @@ delmesh_add_test(cli_tests
   cli_output_paths_test.cpp
   cli_tolerance_test.cpp
   cli_termination_test.cpp
+  cli_attributes_test.cpp
   cli_provenance_test.cpp
   cli_threads_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)

@@ -512,6 +512,57 @@ TEST(Carry, BoxChartsEveryMode) {
   }
 }
 
+// A current-edge record (the surface moved) whose end has two wedges (a
+// vertex on a cube edge, where two charts meet): the new vertex takes the
+// end's wedge in its own chart, also when a flip has taken it away from it.
+// The report is made here by hand, as a run would make it.
+TEST(Carry, CurrentEdgeEndOnASeam) {
+  const Case c = textured(TexturedFamily::cube, {.resolution = 3});
+  for (const bool flip : {false, true}) {
+    SCOPED_TRACE(flip ? "flipped away" : "adjacent");
+    CarryRun r;
+    r.in = test::build(c.mesh);
+    r.out = test::build(c.mesh);
+    r.in_attrs = c.attributes;
+    const std::vector<Edge> seams = seam_edges(r.in.mesh, c.attributes);
+    const std::set<Edge> seam_set(seams.begin(), seams.end());
+    std::set<std::uint32_t> on_seam;
+    for (const Edge e : seams)
+      for (int k = 0; k < 2; ++k) on_seam.insert(r.in.mesh.tip(HalfedgeMesh::halfedge(e, k)).idx());
+    std::size_t made = 0;
+    for (std::uint32_t e = 0; e < r.in.mesh.num_edges(); ++e) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(e));
+      const Vertex p = r.in.mesh.tail(h), q = r.in.mesh.tip(h);
+      if (seam_set.count(Edge(e)) || on_seam.count(p.idx()) + on_seam.count(q.idx()) != 1) continue;
+      // Split the output's edge [p, q] (still there: only split edges change).
+      const Halfedge g = r.out.mesh.find_halfedge(p, q);
+      if (!g.is_valid()) continue;
+      const Vec3 x = 0.5 * (r.out.positions[p] + r.out.positions[q]);
+      const Halfedge into = split_edge(r.out.mesh, r.out.positions, HalfedgeMesh::edge(g), x);
+      const Vertex m = r.out.mesh.tip(into);
+      SurfacePoint sp;
+      sp.vertex = m;
+      sp.kind = SplitKind::feature;
+      sp.on = SurfacePointOn::current_edge;
+      sp.from = {p, q, Vertex()};
+      sp.weights = {0.5, 0.5, 0.0};
+      r.report.provenance.push_back(sp);
+      const Vertex end = on_seam.count(p.idx()) ? p : q;
+      if (flip) {
+        const Edge pm = HalfedgeMesh::edge(r.out.mesh.find_halfedge(end, m));
+        if (r.out.mesh.can_flip(pm)) r.out.mesh.flip(pm);
+      }
+      ++made;
+    }
+    ASSERT_GT(made, 50u);
+    r.out_attrs = carry_attributes(r.in.mesh, c.attributes, r.out.mesh, r.report, &r.carry);
+    EXPECT_TRUE(r.carry.warnings.empty());
+    expect_attributes_kept(r);
+    expect_seams_kept(r);
+    expect_box_charts(r, r.in.positions);
+  }
+}
+
 TEST(Carry, GeneratedTexturedEveryMode) {
   for (const Case& c : generated_cases()) {
     for (const auto& [mode, options] : modes()) {

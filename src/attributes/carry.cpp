@@ -117,13 +117,14 @@ void index_records(const MakeDelaunayReport& report, std::size_t n_in,
 class CornerCarry {
 public:
   CornerCarry(const HalfedgeMesh& input, const MeshAttributes& attrs, const HalfedgeMesh& output,
-              const MakeDelaunayReport& report, Fixer& fixer, CarryReport& carry_report)
+              const MakeDelaunayReport& report, std::vector<bool> in_seam, Fixer& fixer,
+              CarryReport& carry_report)
       : in_(input), attrs_(attrs), out_(output), prov_(report.provenance),
         fixer_(fixer), carry_report_(carry_report), n_in_(input.num_vertices()),
-        n_out_(output.num_vertices()), n_all_(n_out_ + report.provenance_scratch) {}
+        n_out_(output.num_vertices()), n_all_(n_out_ + report.provenance_scratch),
+        in_seam_(std::move(in_seam)) {}
 
   void run(MeshAttributes& result) {
-    in_seam_ = attributes::seam_flags(in_, attrs_);
     in_w_ = attributes::find_wedges(in_, in_seam_);
     locate_on_seams();
     find_seam_pieces();
@@ -441,7 +442,8 @@ private:
   CarryReport& carry_report_;
   const std::size_t n_in_, n_out_, n_all_;
 
-  std::vector<bool> in_seam_, out_seam_;
+  const std::vector<bool> in_seam_;
+  std::vector<bool> out_seam_;
   Wedges in_w_, out_w_;
   std::vector<std::uint32_t> seam_of_;  // per added vertex: the input seam it is on
   std::vector<double> t_;               // and its parameter from tail(halfedge(seam))
@@ -456,15 +458,13 @@ private:
   std::size_t searches_failed_ = 0;
 };
 
-}  // namespace
-
-MeshAttributes carry_attributes(const HalfedgeMesh& input, const MeshAttributes& attributes,
-                                const HalfedgeMesh& output, const MakeDelaunayReport& report,
-                                CarryReport* carry_report) {
+// carry_attributes with the input's seams already found (the overload has).
+MeshAttributes carry(const HalfedgeMesh& input, const MeshAttributes& attributes,
+                     std::vector<bool> in_seam, const HalfedgeMesh& output,
+                     const MakeDelaunayReport& report, CarryReport* carry_report) {
   CarryReport local;
   CarryReport& cr = carry_report != nullptr ? *carry_report : local;
   cr = CarryReport{};
-  attributes::check_attribute_sizes(input, attributes);
   const std::size_t n_in = input.num_vertices(), n_out = output.num_vertices();
   if (n_out < n_in)
     throw InputError(fmt::format("the output has {} vertices, fewer than the input's {}", n_out, n_in));
@@ -505,11 +505,20 @@ MeshAttributes carry_attributes(const HalfedgeMesh& input, const MeshAttributes&
     out.vertex.push_back(std::move(b));
   }
   if (!attributes.corner.empty() || !attributes.face_material.empty()) {
-    CornerCarry carry(input, attributes, output, report, fixer, cr);
-    carry.run(out);
+    CornerCarry corners(input, attributes, output, report, std::move(in_seam), fixer, cr);
+    corners.run(out);
   }
   fixer.finish();
   return out;
+}
+
+}  // namespace
+
+MeshAttributes carry_attributes(const HalfedgeMesh& input, const MeshAttributes& attributes,
+                                const HalfedgeMesh& output, const MakeDelaunayReport& report,
+                                CarryReport* carry_report) {
+  return carry(input, attributes, attributes::seam_flags(input, attributes), output, report,
+               carry_report);
 }
 
 MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
@@ -539,7 +548,7 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   if (!edges.empty()) run.fixed_edges = edges;
   const HalfedgeMesh input = mesh;
   MakeDelaunayReport report = make_delaunay(mesh, positions, run);
-  attributes = carry_attributes(input, attributes, mesh, report, carry_report);
+  attributes = carry(input, attributes, std::move(fixed), mesh, report, carry_report);
   return report;
 }
 

@@ -118,11 +118,19 @@ std::vector<bool> seam_flags(const HalfedgeMesh& mesh, const MeshAttributes& att
 
 Wedges find_wedges(const HalfedgeMesh& mesh, const std::vector<bool>& seam) {
   Wedges w;
-  const std::size_t nv = mesh.num_vertices();
+  const std::size_t nv = mesh.num_vertices(), nf = mesh.num_faces();
+  // A vertex on no seam has one wedge: its corners are found face by face,
+  // which reads the mesh in order; only seam vertices are walked around.
+  std::vector<bool> on_seam(nv, false);
+  for (std::uint32_t e = 0; e < seam.size(); ++e) {
+    if (!seam[e]) continue;
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(e));
+    on_seam[mesh.tail(h).idx()] = on_seam[mesh.tip(h).idx()] = true;
+  }
   w.begin.assign(nv + 1, 0);
-  w.of_corner.assign(3 * mesh.num_faces(), kNone);
-  w.start.reserve(nv + nv / 4);
-  w.first_face.reserve(nv + nv / 4);
+  w.of_corner.assign(3 * nf, kNone);
+  w.start.reserve(nv + nv / 8);
+  w.first_face.reserve(nv + nv / 8);
   auto open = [&](Halfedge start) {
     w.start.push_back(start);
     w.first_face.emplace_back();
@@ -132,6 +140,10 @@ Wedges find_wedges(const HalfedgeMesh& mesh, const std::vector<bool>& seam) {
     w.begin[vi] = static_cast<std::uint32_t>(w.start.size());
     const Halfedge h0 = mesh.halfedge(Vertex(vi));
     if (!h0.is_valid()) continue;
+    if (!on_seam[vi]) {
+      open(mesh.is_boundary(h0) ? h0 : Halfedge());
+      continue;
+    }
     Halfedge start = h0;
     if (!mesh.is_boundary(h0)) {
       start = Halfedge();
@@ -158,6 +170,15 @@ Wedges find_wedges(const HalfedgeMesh& mesh, const std::vector<bool>& seam) {
     }
   }
   w.begin[nv] = static_cast<std::uint32_t>(w.start.size());
+  for (std::uint32_t fi = 0; fi < nf; ++fi) {
+    const auto fv = mesh.face_vertices(Face(fi));
+    for (int c = 0; c < 3; ++c) {
+      if (on_seam[fv[c].idx()]) continue;
+      const std::uint32_t wedge = w.begin[fv[c].idx()];
+      w.of_corner[corner_id(Face(fi), c)] = wedge;
+      if (!w.first_face[wedge].is_valid()) w.first_face[wedge] = Face(fi);
+    }
+  }
   return w;
 }
 

@@ -145,12 +145,14 @@ private:
   void locate_on_seams() {
     seam_of_.assign(n_all_ - n_in_, kNone);
     t_.assign(n_all_ - n_in_, 0.0);
+    edge_of_.assign(n_all_ - n_in_, Halfedge());
     for (const SurfacePoint& p : prov_) {
       if (p.on != SurfacePointOn::input_edge) continue;
       const Halfedge h = input_halfedge(p);
       const Edge e = HalfedgeMesh::edge(h);
-      if (!in_seam_[e.idx()]) continue;
       const std::size_t i = p.vertex.idx() - n_in_;
+      edge_of_[i] = h;
+      if (!in_seam_[e.idx()]) continue;
       seam_of_[i] = e.idx();
       // The parameter from tail(halfedge(e, 0)).
       t_[i] = h == HalfedgeMesh::halfedge(e) ? p.weights[1] : p.weights[0];
@@ -268,26 +270,28 @@ private:
     }
   }
 
-  // The value of attribute k at input vertex u on input face f.
-  const double* input_value(std::size_t k, Face f, Vertex u) const {
-    const int c = corner_in(in_, f, u);
-    if (c < 0)
-      throw InputError(fmt::format("provenance names vertex {} on input face {}, not its corner",
-                                   u.idx(), f.idx()));
-    const CornerAttribute& a = attrs_.corner[k];
-    return a.values.data() + a.corners[f.idx()][c] * a.width();
-  }
-
   // Wedge value = sum of weights times the input face's corner values.
   void interpolate_on(std::uint32_t wedge, Face f, const SurfacePoint& p) {
     source_[wedge] = f;
+    // The corner of f at each from[i] (an input face's record lists them in order).
+    std::array<int, 3> corner{0, 1, 2};
+    if (p.on != SurfacePointOn::input_face) {
+      const auto fv = in_.face_vertices(f);
+      for (int i = 0; i < 3; ++i) {
+        if (!p.from[i].is_valid() || p.weights[i] == 0) continue;
+        corner[i] = static_cast<int>(std::find(fv.begin(), fv.end(), p.from[i]) - fv.begin());
+        if (corner[i] == 3)
+          throw InputError(fmt::format("provenance names vertex {} on input face {}, not its corner",
+                                       p.from[i].idx(), f.idx()));
+      }
+    }
     for (std::size_t k = 0; k < attrs_.corner.size(); ++k) {
       const CornerAttribute& a = attrs_.corner[k];
       double* out = value(k, wedge);
       std::fill_n(out, a.width(), 0.0);
       for (int i = 0; i < 3; ++i) {
         if (!p.from[i].is_valid() || p.weights[i] == 0) continue;
-        const double* x = input_value(k, f, p.from[i]);
+        const double* x = a.values.data() + a.corners[f.idx()][corner[i]] * a.width();
         for (std::size_t c = 0; c < a.width(); ++c) out[c] += p.weights[i] * x[c];
       }
       fixer_.fix(a.kind, a.type, out, a.width());
@@ -311,7 +315,7 @@ private:
         for (std::uint32_t j = wb; j < we; ++j) interpolate_on(j, p.face, p);
         return;
       case SurfacePointOn::input_edge: {
-        const Halfedge h = input_halfedge(p);
+        const Halfedge h = edge_of_[v.idx() - n_in_];
         const std::uint32_t e = HalfedgeMesh::edge(h).idx();
         if (!in_seam_[e]) {
           const Face f = in_.is_boundary(h) ? in_.face(HalfedgeMesh::twin(h)) : in_.face(h);
@@ -416,13 +420,15 @@ private:
     for (std::uint32_t fi = 0; fi < nf; ++fi) {
       const Face f(fi);
       const auto fv = out_.face_vertices(f);
+      std::array<Vertex, 3> fin{};
+      if (fi < nf_in) fin = in_.face_vertices(f);
       for (int c = 0; c < 3; ++c) {
         const std::uint32_t j = out_w_.of_corner[corner_id(f, c)];
-        // A face that is still the input's keeps its own entries.
+        // A corner of a face that still has its input corner keeps its entry.
         int own = -1;
         if (fv[c].idx() < n_in_ && fi < nf_in) {
-          own = corner_in(in_, f, fv[c]);
-          if (own >= 0 && in_w_.of_corner[corner_id(f, own)] != in_wedge_[j]) own = -1;
+          own = static_cast<int>(std::find(fin.begin(), fin.end(), fv[c]) - fin.begin());
+          if (own == 3 || in_w_.of_corner[corner_id(f, own)] != in_wedge_[j]) own = -1;
         }
         for (std::size_t k = 0; k < attrs_.corner.size(); ++k)
           result.corner[k].corners[fi][c] =
@@ -447,6 +453,7 @@ private:
   Wedges in_w_, out_w_;
   std::vector<std::uint32_t> seam_of_;  // per added vertex: the input seam it is on
   std::vector<double> t_;               // and its parameter from tail(halfedge(seam))
+  std::vector<Halfedge> edge_of_;       // per added vertex on an input edge: from[0] -> from[1]
   std::vector<std::uint32_t> piece_on_;  // per output edge: the input seam it lies on
   std::vector<std::uint32_t> begin_;     // per vertex (scratch included): its wedges
   std::vector<Face> source_;             // per wedge: an input face of its values

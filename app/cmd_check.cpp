@@ -77,7 +77,7 @@ struct CheckArgs {
 
 int run_check(const CheckArgs& args) {
   const BoundaryMode mode = parse_boundary(args.boundary);
-  const LoadedMesh loaded = load_mesh(args.mesh);
+  const LoadedMesh loaded = load_mesh(args.mesh, InputRule::validated, AttributeUse::kept);
   const HalfedgeMesh& mesh = loaded.mesh;
   const CheckReport r = check_delaunay(mesh, loaded.positions, mode);
   const double max_excess_deg = r.max_excess_rad * 180.0 / std::numbers::pi;

@@ -24,7 +24,7 @@ int run_convert(const ConvertArgs& args) {
   const std::filesystem::path input(args.input);
   (void)format_from_path(input);
   const MeshFormat format = check_output_path(args.output, {input}, args.force, args.mesh_format);
-  const LoadedMesh loaded = load_mesh(input);
+  const LoadedMesh loaded = load_mesh(input, InputRule::validated, AttributeUse::kept);
   std::vector<std::string> warnings;
   write_output(
       args.output,

@@ -128,7 +128,7 @@ MeshFormat check_output_path(const fs::path& output, const std::vector<fs::path>
   return format;
 }
 
-LoadedMesh load_mesh(const fs::path& path, InputRule rule) {
+LoadedMesh load_mesh(const fs::path& path, InputRule rule, AttributeUse use) {
   LoadedMesh result;
   Stopwatch read_clock;
   ReadResult read;
@@ -151,6 +151,13 @@ LoadedMesh load_mesh(const fs::path& path, InputRule rule) {
   }
   result.positions = Positions(std::move(read.mesh.positions));
   result.attributes = std::move(read.attributes);
+  if (use == AttributeUse::dropped && !result.attributes.empty()) {
+    std::string w = fmt::format("{}: this command does not carry attributes to its output; "
+                                "dropped: {}",
+                                path.string(), describe_attributes(result.attributes));
+    print_warnings({w});
+    result.warnings.push_back(std::move(w));
+  }
   try {
     if (rule == InputRule::validated) validate_input(result.mesh, result.positions);
   } catch (const InputError& e) {

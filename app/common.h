@@ -89,11 +89,18 @@ enum class InputRule {
   lenient,    ///< only what reading checks: for `distance`, which samples any surface
 };
 
+/// What the command does with the file's attributes (LoadedMesh::attributes).
+enum class AttributeUse {
+  dropped,  ///< not carried to an output: load_mesh warns, naming them (the default)
+  kept,     ///< written or reported by the command: no warning
+};
+
 /// read_mesh + HalfedgeMesh::from_triangles + validate_input (unless
 /// lenient). Read warnings are printed on stderr. A file that cannot be read
 /// is a bad input: IoError from reading is rethrown as UsageError so that it
 /// exits 2; a validation failure is an InputError naming the file (exit 2).
-LoadedMesh load_mesh(const std::filesystem::path& path, InputRule rule = InputRule::validated);
+LoadedMesh load_mesh(const std::filesystem::path& path, InputRule rule = InputRule::validated,
+                     AttributeUse use = AttributeUse::dropped);
 
 /// True if output `target` goes to standard output: `-`, or a name of
 /// descriptor 1 (`/dev/stdout`, `/dev/fd/1`), so that a command keeps its

@@ -451,6 +451,16 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path, const Hal
   return warnings;
 }
 
+std::string describe_attributes(const MeshAttributes& a) {
+  std::vector<std::string> list;
+  for (const VertexAttribute& v : a.vertex) list.push_back("vertex attribute '" + v.name + "'");
+  for (const CornerAttribute& c : a.corner) list.push_back("corner attribute '" + c.name + "'");
+  if (!a.face_material.empty()) list.push_back(fmt::format("face materials ({} names)", a.materials.size()));
+  if (!a.material_libraries.empty())
+    list.push_back(fmt::format("material libraries ({})", a.material_libraries.size()));
+  return fmt::format("{}", fmt::join(list, ", "));
+}
+
 StlWelds stl_welded_vertices(std::span<const Vec3> positions, std::span<const Triangle> triangles) {
   check_indices(positions, triangles);
   std::vector<char> used(positions.size(), 0);

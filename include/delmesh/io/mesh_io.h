@@ -172,6 +172,11 @@ std::vector<std::string> write_mesh(std::ostream& out, MeshFormat format, const 
                                     std::span<const Vec3> positions,
                                     const WriteOptions& options = {});
 
+/// What `a` holds, for a message: "vertex attribute 'color', corner attribute
+/// 'texcoord', face materials (2 names), material libraries (1)"; empty if
+/// nothing.
+std::string describe_attributes(const MeshAttributes& a);
+
 /// What stl_welded_vertices finds.
 struct StlWelds {
   std::size_t merged = 0;    ///< vertices welded into an earlier one

@@ -111,6 +111,14 @@ void check_attributes(const MeshAttributes& a, std::size_t vertices, std::size_t
                                        "of {}",
                                        c.name, f, e, n));
   }
+  // A name is written on a line of its own (OBJ mtllib, usemtl): no line ends.
+  const auto check_name = [](const std::string& name, std::string_view what) {
+    if (name.find_first_of(std::string_view("\n\r\0", 3)) != std::string::npos)
+      throw InputError(fmt::format("cannot write {} {}: it holds a line end or NUL byte", what,
+                                   quote(name)));
+  };
+  for (const std::string& m : a.materials) check_name(m, "material name");
+  for (const std::string& m : a.material_libraries) check_name(m, "material library name");
   if (!a.face_material.empty()) {
     if (a.face_material.size() != faces)
       throw InputError(fmt::format("cannot write materials: {} face materials for {} faces",

@@ -610,6 +610,9 @@ TEST(WriteAttributes, InconsistentAttributesAreRefusedBeforeWriting) {
   m.materials = {"a"};
   m.face_material = {0, 0, 1, 0};
   refused(m, "face 2 uses material 1 of 1");
+  MeshAttributes bad_name;
+  bad_name.material_libraries = {"a.mtl\nv 1 2 3"};
+  refused(bad_name, "cannot write material library name 'a.mtl\\x0av 1 2 3': it holds a line end");
 }
 
 // Across formats: what the target stores survives, the rest is named.
@@ -712,6 +715,58 @@ TEST(CorpusAttributes, ReadWriteReadBack) {
   }
   const ReadResult cube = read_mesh(dir / "cube_no_bottom.obj");
   EXPECT_NE(corner_attribute(cube.attributes, "texcoord"), nullptr);
+}
+
+// Across formats, on real files: what the target stores comes back equal,
+// the rest is named in the writer's warning.
+TEST(CorpusAttributes, AcrossFormats) {
+  const std::filesystem::path dir = meshes_dir();
+  if (dir.empty()) GTEST_SKIP() << "shared/meshes not found (set DELMESH_SHARED)";
+  const auto convert = [](const ReadResult& r, MeshFormat to, std::vector<std::string>& warnings) {
+    std::ostringstream out;
+    warnings = write_mesh(out, to, r.mesh.positions, r.mesh.triangles, {.attributes = &r.attributes});
+    return read(out.str(), to);
+  };
+  std::vector<std::string> w;
+  if (std::filesystem::exists(dir / "spot.obj")) {
+    const ReadResult spot = read_mesh(dir / "spot.obj");
+    const ReadResult ply = convert(spot, MeshFormat::ply, w);
+    EXPECT_TRUE(w.empty()) << all(w);
+    expect_same_bits(corner_values(*corner_attribute(spot.attributes, "texcoord")),
+                     corner_values(*corner_attribute(ply.attributes, "texcoord")));
+    (void)convert(spot, MeshFormat::off, w);
+    EXPECT_TRUE(any_warning_has(w, "OFF cannot store these attributes; dropped: corner attribute "
+                                   "'texcoord'"))
+        << all(w);
+  }
+  if (std::filesystem::exists(dir / "cube_no_bottom.obj")) {
+    const ReadResult cube = read_mesh(dir / "cube_no_bottom.obj");
+    const ReadResult ply = convert(cube, MeshFormat::ply, w);
+    EXPECT_TRUE(any_warning_has(w, "PLY cannot store these attributes; dropped: corner attribute "
+                                   "'normal'"))
+        << all(w);
+    EXPECT_NE(corner_attribute(ply.attributes, "texcoord"), nullptr);
+  }
+  if (std::filesystem::exists(dir / "horse.ply")) {
+    const ReadResult horse = read_mesh(dir / "horse.ply");
+    const VertexAttribute* n = vertex_attribute(horse.attributes, "normal");
+    ASSERT_NE(n, nullptr);
+    for (const MeshFormat to : {MeshFormat::off, MeshFormat::obj}) {
+      const ReadResult back = convert(horse, to, w);
+      EXPECT_TRUE(w.empty()) << all(w);
+      if (to == MeshFormat::off) {
+        ASSERT_NE(vertex_attribute(back.attributes, "normal"), nullptr);
+        expect_same_bits(n->values, vertex_attribute(back.attributes, "normal")->values);
+      } else {  // OBJ: a vn table indexed by vertex
+        const CornerAttribute* c = corner_attribute(back.attributes, "normal");
+        ASSERT_NE(c, nullptr);
+        for (std::size_t f = 0; f < back.mesh.triangles.size(); ++f)
+          for (std::size_t k = 0; k < 3; ++k)
+            ASSERT_EQ(c->corners[f][k], back.mesh.triangles[f][k]);
+        expect_same_bits(n->values, c->values);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -160,7 +160,7 @@ int run_make(const MakeArgs& args) {
     loaded.positions = Positions(generated.positions);
     timings.build = build_clock.seconds();
   } else {
-    loaded = load_mesh(args.input);
+    loaded = load_mesh(args.input, InputRule::validated, AttributeUse::kept);
     timings.read = loaded.seconds_read;
     timings.build = loaded.seconds_build;
   }

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ struct GenerateArgs {
   bool list = false;
   bool json = false;
   bool force = false;
+  bool attributes = false;
   std::string mesh_format;
   GenerateOptions options;
   CLI::Option* json_option = nullptr;
@@ -71,6 +73,23 @@ std::vector<std::string> ignored_options(const GenerateArgs& args, Family family
   return out;
 }
 
+constexpr TexturedFamily kTextured[] = {TexturedFamily::uv_sphere, TexturedFamily::uv_torus,
+                                        TexturedFamily::cube};
+
+// The textured family of that name, if it is one.
+std::optional<TexturedFamily> textured_family(const std::string& name) {
+  for (const TexturedFamily f : kTextured)
+    if (name == to_string(f)) return f;
+  return std::nullopt;
+}
+
+std::vector<std::string> all_names() {
+  std::vector<std::string> names;
+  for (const Family f : all_families()) names.emplace_back(to_string(f));
+  for (const TexturedFamily f : kTextured) names.emplace_back(to_string(f));
+  return names;
+}
+
 int run_generate(const GenerateArgs& args) {
   if (args.list) {
     if (!args.family.empty() || !args.output.empty())
@@ -78,11 +97,9 @@ int run_generate(const GenerateArgs& args) {
           {"--list prints the family names and writes nothing: FAMILY and -o have "
            "no effect"});
     if (args.json) {
-      nlohmann::json names = nlohmann::json::array();
-      for (const Family f : all_families()) names.push_back(to_string(f));
-      std::cout << names.dump() << '\n';
+      std::cout << nlohmann::json(all_names()).dump() << '\n';
     } else {
-      for (const Family f : all_families()) std::cout << to_string(f) << '\n';
+      for (const std::string& name : all_names()) std::cout << name << '\n';
     }
     std::cout << std::flush;
     return kExitOk;
@@ -91,11 +108,34 @@ int run_generate(const GenerateArgs& args) {
     throw UsageError("generate: missing FAMILY (see 'delmesh generate --list')");
   if (args.json_option->count() > 0) print_warnings({"--json has no effect without --list"});
   if (args.output.empty()) throw UsageError("generate: missing -o OUTPUT");
-  const Family family = family_from_string(args.family);  // InputError lists the valid names
+  const std::optional<TexturedFamily> textured = textured_family(args.family);
+  if (textured && args.faces_option->count() > 0)
+    throw UsageError(fmt::format("generate: --faces does not apply to the textured family {} "
+                                 "(use --resolution and --resolution2)",
+                                 args.family));
+  // InputError lists the valid names (the textured ones are named here).
+  Family family{};
+  if (!textured) {
+    try {
+      family = family_from_string(args.family);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}; textured: uv-sphere, uv-torus, cube", e.what()));
+    }
+  }
   const MeshFormat format = check_output_path(args.output, {}, args.force, args.mesh_format);
-  print_warnings(ignored_options(args, family));
-
-  const IndexedMesh mesh = generate(family, args.options);
+  if (!textured) print_warnings(ignored_options(args, family));
+  if (textured == TexturedFamily::cube && args.resolution2_option->count() > 0)
+    print_warnings({"--resolution2 has no effect on the cube family"});
+  IndexedMesh mesh;
+  MeshAttributes attributes;
+  if (textured) {
+    TexturedMesh t = generate_textured(*textured, args.options);
+    mesh = std::move(t.mesh);
+    attributes = std::move(t.attributes);
+  } else {
+    mesh = generate(family, args.options);
+    if (args.attributes) attributes = generate_attributes(mesh);
+  }
   try {
     (void)HalfedgeMesh::from_triangles(mesh.positions.size(), mesh.triangles);
   } catch (const TopologyError& e) {
@@ -106,7 +146,8 @@ int run_generate(const GenerateArgs& args) {
   // --faces is a target; the smallest and largest resolutions bound it.
   const auto target = static_cast<double>(args.options.target_faces);
   const auto faces = static_cast<double>(mesh.triangles.size());
-  if (target > 0 && options_of(family).faces && std::abs(faces - target) > 0.1 * target) {
+  if (!textured && target > 0 && options_of(family).faces &&
+      std::abs(faces - target) > 0.1 * target) {
     print_warnings({fmt::format("--faces {}: the {} family's nearest mesh has {} faces",
                                 args.options.target_faces, args.family, mesh.triangles.size())});
   }
@@ -114,7 +155,9 @@ int run_generate(const GenerateArgs& args) {
   write_output(
       args.output,
       [&](std::ostream& out) {
-        warnings = write_mesh(out, format, mesh.positions, mesh.triangles);
+        WriteOptions w;
+        w.attributes = attributes.empty() ? nullptr : &attributes;
+        warnings = write_mesh(out, format, mesh.positions, mesh.triangles, w);
       },
       args.force);
   print_warnings(warnings);
@@ -130,7 +173,14 @@ Command add_generate_command(CLI::App& parent) {
   std::string names;
   for (const Family f : all_families())
     names += fmt::format("{}{}", names.empty() ? "" : ", ", to_string(f));
-  app->add_option("FAMILY", args->family, "Mesh family: " + names)->type_name("NAME");
+  app->add_option("FAMILY", args->family,
+                  "Mesh family: " + names +
+                      "; textured (corner UVs with seams, vertex normals and colours; the "
+                      "cube also has materials): uv-sphere, uv-torus, cube")
+      ->type_name("NAME");
+  app->add_flag("--attributes", args->attributes,
+                "Also write vertex normals, vertex colours (uint8) and box-projection corner "
+                "UVs (six charts, so seams where they meet), for trying attributes out");
   app->add_option("-o,--output", args->output,
                   "Output mesh (.obj .off .ply .stl), or '-' for stdout with --mesh-format")
       ->type_name("OUTPUT");

@@ -187,7 +187,7 @@ int run_make(const MakeArgs& args) {
   // Attributes are carried unless dropped: seams become fixed edges, added
   // vertices get values interpolated where they lie.
   MeshAttributes& attributes = loaded.attributes;
-  const std::vector<std::string> attribute_names = describe_attributes(attributes);
+  const std::vector<std::string> attribute_names = attribute_phrases(attributes);
   if (args.drop_attributes && !attributes.empty()) {
     warnings.push_back(
         fmt::format("--drop-attributes: not written: {}", fmt::join(attribute_names, ", ")));

@@ -128,7 +128,7 @@ MeshFormat check_output_path(const fs::path& output, const std::vector<fs::path>
   return format;
 }
 
-std::vector<std::string> describe_attributes(const MeshAttributes& a) {
+std::vector<std::string> attribute_phrases(const MeshAttributes& a) {
   std::vector<std::string> out;
   for (const VertexAttribute& v : a.vertex) out.push_back("vertex " + v.name);
   for (const CornerAttribute& c : a.corner) out.push_back("corner " + c.name);

@@ -76,7 +76,7 @@ void check_plain_output_path(const std::filesystem::path& output,
 /// A mesh read from a file and turned into a halfedge mesh.
 /// One short phrase per attribute a mesh carries ("vertex color", "corner
 /// texcoord", "2 materials", "mtllib cube.mtl"), for messages and JSON.
-std::vector<std::string> describe_attributes(const MeshAttributes& attributes);
+std::vector<std::string> attribute_phrases(const MeshAttributes& attributes);
 
 struct LoadedMesh {
   HalfedgeMesh mesh;

@@ -3,6 +3,7 @@
 // bit-exact, the statistics name them, --drop-attributes drops them with a
 // warning, and the output is still Delaunay.
 
+#include <algorithm>
 #include <set>
 #include <string>
 #include <vector>
@@ -145,6 +146,35 @@ TEST_F(cli_attributes, RealTexturedObjKeepsItsSeams) {
   ASSERT_GE(b->values.size(), a->values.size());
   EXPECT_TRUE(std::equal(a->values.begin(), a->values.end(), b->values.begin()));
   EXPECT_EQ(run_delmesh({"check", output.string()}).exit_code, 0);
+}
+
+
+TEST_F(cli_attributes, GenerateWritesTexturedFamiliesAndAttributes) {
+  const RunResult list = run_delmesh({"generate", "--list", "--json"});
+  ASSERT_EQ(list.exit_code, 0);
+  const auto names = parse_json(list.out).get<std::vector<std::string>>();
+  for (const char* n : {"uv-sphere", "uv-torus", "cube", "torus-knot"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  for (const char* family : {"uv-sphere", "uv-torus", "cube"}) {
+    const fs::path out = tmp(std::string(family) + ".obj");
+    ASSERT_EQ(run_delmesh({"generate", family, "-o", out.string()}).exit_code, 0) << family;
+    const ReadResult r = read_mesh(out);
+    EXPECT_NE(corner_attribute(r.attributes, "texcoord"), nullptr) << family;
+    EXPECT_NE(vertex_attribute(r.attributes, "color"), nullptr) << family;
+  }
+  const fs::path ply = tmp("knot.ply");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "--attributes", "-o", ply.string()}).exit_code, 0);
+  const ReadResult r = read_mesh(ply);
+  EXPECT_NE(vertex_attribute(r.attributes, "normal"), nullptr);
+  EXPECT_NE(vertex_attribute(r.attributes, "color"), nullptr);
+  EXPECT_NE(corner_attribute(r.attributes, "texcoord"), nullptr);
+  // Without --attributes: the same file as before attributes existed (none).
+  const fs::path bare = tmp("bare.ply");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", bare.string()}).exit_code, 0);
+  EXPECT_TRUE(read_mesh(bare).attributes.empty());
+  const RunResult bad = run_delmesh({"generate", "cube", "--faces", "100", "-o", tmp("c.obj").string()});
+  EXPECT_EQ(bad.exit_code, 2) << bad.describe();
+  EXPECT_FALSE(fs::exists(tmp("c.obj")));
 }
 
 }  // namespace

@@ -122,7 +122,8 @@ std::vector<std::string> listed_families() {
 TEST_F(cli_generate, ListsEveryFamily) {
   const std::vector<std::string> expected = {"torus-knot", "noisy-sphere",  "thin-slab",
                                              "cylinder",   "planar-random", "tetrahedron",
-                                             "hemisphere", "bumpy-torus"};
+                                             "hemisphere", "bumpy-torus", "uv-sphere",
+                                             "uv-torus",   "cube"};
   EXPECT_EQ(listed_families(), expected);
   const RunResult j = run_delmesh({"generate", "--list", "--json"});
   EXPECT_EQ(parse_json(j.out), nlohmann::json(expected));
@@ -183,6 +184,11 @@ TEST_F(cli_generate, WarnsExactlyForTheOptionsAFamilyIgnores) {
       const fs::path out = tmp(family + "-opt.obj");
       const RunResult r =
           run_delmesh({"generate", family, option[0], option[1], "-o", out.string()});
+      const bool textured = family == "uv-sphere" || family == "uv-torus" || family == "cube";
+      if (textured && option[0] == "--faces") {  // a usage error: they have no target size
+        EXPECT_EQ(r.exit_code, 2) << r.describe();
+        continue;
+      }
       ASSERT_EQ(r.exit_code, 0) << r.describe();
       const bool warned = contains_ci(r.err, option[0] + " has no effect");
       EXPECT_EQ(warned, read_bytes(out) == read_bytes(base)) << r.describe();
@@ -199,6 +205,8 @@ TEST_F(cli_generate, WarnsExactlyForTheOptionsAFamilyIgnores) {
 TEST_F(cli_generate, WarnsWhenTheFaceTargetIsOutOfReach) {
   for (const auto& family : listed_families()) {
     if (family == "tetrahedron") continue;  // ignores --faces (test above)
+    // The textured families refuse --faces (test above).
+    if (family == "uv-sphere" || family == "uv-torus" || family == "cube") continue;
     SCOPED_TRACE(family);
     const fs::path out = tmp(family + ".obj");
     const RunResult tiny = run_delmesh({"generate", family, "--faces", "1", "-o", out.string()});

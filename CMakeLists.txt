@@ -95,3 +95,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/delmeshConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/delmeshConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/delmeshConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/delmesh)
+# The MIT licence, where Debian keeps it (share/doc/<package>/copyright).
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME copyright)

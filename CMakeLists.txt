@@ -97,3 +97,5 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/delmeshConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/delmesh)
 # The MIT licence, where Debian keeps it (share/doc/<package>/copyright).
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME copyright)
+
+include(cmake/packaging.cmake)  # man page, cpack -G DEB (top level only)

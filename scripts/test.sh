@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Builds and runs the whole test suite:
 #   1. warnings as errors, optimized with assertions on, every test (ctest);
-#   2. the same tests under AddressSanitizer + UndefinedBehaviorSanitizer;
-#   3. the libFuzzer targets (the readers; from_triangles and make_delaunay), briefly.
+#   2. the Debian package of that build: cpack, apt-get install, use, remove
+#      (scripts/package_test.sh; skipped without root or passwordless sudo);
+#   3. the same tests under AddressSanitizer + UndefinedBehaviorSanitizer;
+#   4. the libFuzzer targets (the readers; from_triangles and make_delaunay), briefly.
 #   scripts/test.sh [--quick]   --quick: step 1 only
 # Corpus tests read ../shared/meshes when it exists and skip otherwise.
 set -euo pipefail
@@ -31,6 +33,9 @@ stage "tests"
 ctest --test-dir build-test -j"$jobs" --output-on-failure --timeout 900
 
 [ "$quick" = 1 ] && exit 0
+
+stage "Debian package (cpack -G DEB in build-test, apt-get install, use, remove)"
+scripts/package_test.sh build-test
 
 stage "build with AddressSanitizer + UndefinedBehaviorSanitizer"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDELMESH_WERROR=ON \

@@ -10,8 +10,8 @@ delmesh=$1
 output=$2
 
 # CLI11's layout: a description line, "Usage: ...", headings such as
-# "Options:", entries "  NAMES<2+ spaces>TEXT" (TEXT on the next lines,
-# indented, when NAMES is long), then free text (the footer).
+# "Options:", entries "  NAMES<spaces>TEXT" with TEXT from column 31 (on the
+# next line, indented, when NAMES is longer), then free text (the footer).
 to_roff() {
   awk '
     function esc(s) {
@@ -21,8 +21,12 @@ to_roff() {
     }
     function out(s) { if (!(s == ".PP" && last == ".PP")) print s; last = s }
     function flush() {
+      # A name of exactly 27 characters is followed by one space only.
+      if (single && text == "" && substr(names, 28, 1) == " ") {
+        text = substr(names, 29); names = substr(names, 1, 27)
+      }
       if (names != "") { out(".TP"); out("\\fB" esc(names) "\\fR"); out(esc(text)) }
-      names = ""; text = ""
+      names = ""; text = ""; single = 0
     }
     /^Usage: / { flush(); out(".PP"); out("Usage: \\fB" esc(substr($0, 8)) "\\fR"); next }
     /^[A-Z][A-Za-z ]*:$/ { flush(); out(".PP"); out("\\fB" esc($0) "\\fR"); in_list = 1; next }
@@ -33,7 +37,7 @@ to_roff() {
       if (match($0, /   */)) {
         names = substr($0, 1, RSTART - 1); text = substr($0, RSTART + RLENGTH)
       } else {
-        names = $0; text = ""
+        names = $0; text = ""; single = 1
       }
       next
     }

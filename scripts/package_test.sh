@@ -68,6 +68,7 @@ cleanup() {
     fi
   fi
   rm -rf "$work"
+  echo "package stage: ${SECONDS} s"
   exit "$rc"
 }
 trap cleanup EXIT
@@ -90,10 +91,18 @@ version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
 /usr/bin/delmesh check "$work/out.obj" > /dev/null || fail "delmesh check of make's output: exit $?"
 echo "delmesh make and check from /usr/bin: ok"
 
-man_path=$(man -w delmesh 2>/dev/null || true)
-[ "$man_path" = /usr/share/man/man1/delmesh.1.gz ] || fail "man -w delmesh gives '$man_path'"
-gzip -dc "$man_path" | grep -q '^\.SS "delmesh make"' || fail "the man page has no 'delmesh make' section"
-echo "man page $man_path: ok"
+man_page=/usr/share/man/man1/delmesh.1.gz
+if [ ! -e "$man_page" ] && cat /etc/dpkg/dpkg.cfg /etc/dpkg/dpkg.cfg.d/* 2>/dev/null \
+     | grep -q '^path-exclude=*/usr/share/man'; then
+  echo "dpkg excludes /usr/share/man on this machine (a slim image): man page not checked"
+else
+  if command -v man >/dev/null; then
+    man_path=$(man -w delmesh 2>/dev/null || true)
+    [ "$man_path" = "$man_page" ] || fail "man -w delmesh gives '$man_path', not $man_page"
+  fi
+  gzip -dc "$man_page" | grep -q '^\.SS "delmesh make"' || fail "$man_page has no 'delmesh make' section"
+  echo "man page $man_page: ok"
+fi
 
 # A consumer project finds the installed CMake package in /usr.
 launcher=()
@@ -108,13 +117,18 @@ cmake --build "$work/consumer" > "$work/consumer.log" 2>&1 || { cat "$work/consu
 echo "find_package(delmesh) from /usr: ok"
 
 if grep -q '^DELMESH_PYTHON:BOOL=ON$' "$build/CMakeCache.txt"; then
-  module=$(cd "$work" && env -u PYTHONPATH /usr/bin/python3 -c 'import delmesh; print(delmesh.__file__)') \
-    || fail "python3 -c 'import delmesh'"
+  # The module's own example (its docstring), run from the installed copy.
+  module=$(cd "$work" && env -u PYTHONPATH /usr/bin/python3 -c '
+import delmesh
+V, F = delmesh.generate("torus-knot")
+V2, F2, info = delmesh.make_delaunay(V, F)
+assert info["converged"] and delmesh.check(V2, F2)["is_delaunay"], "not a Delaunay mesh"
+print(delmesh.__file__)') || fail "python3: import delmesh and make_delaunay"
   case "$module" in
-    /usr/lib/python3/dist-packages/delmesh/*) echo "import delmesh from $module: ok" ;;
+    /usr/lib/python3/dist-packages/delmesh/*) echo "import delmesh and make_delaunay from $module: ok" ;;
     *) fail "import delmesh found $module, not the package's" ;;
   esac
 else
   echo "Python module not built (DELMESH_PYTHON off): import not checked"
 fi
-echo "package test passed in ${SECONDS} s"
+echo "package test passed"

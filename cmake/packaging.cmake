@@ -74,8 +74,8 @@ if(DELMESH_PYTHON)
   else()
     set(python_dep python3)
   endif()
-  set(CPACK_DEBIAN_PACKAGE_DEPENDS "${python_dep}, python3-numpy")
-  string(APPEND CPACK_DEBIAN_PACKAGE_RECOMMENDS ", python3-scipy")
+  # As pyproject.toml says: numpy and scipy (the matrices), meshio optional.
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "${python_dep}, python3-numpy, python3-scipy")
   set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-meshio")
 endif()
 

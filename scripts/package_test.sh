@@ -117,8 +117,18 @@ cmake --build "$work/consumer" > "$work/consumer.log" 2>&1 || { cat "$work/consu
 echo "find_package(delmesh) from /usr: ok"
 
 if grep -q '^DELMESH_PYTHON:BOOL=ON$' "$build/CMakeCache.txt"; then
+  # A module under /usr/local (scripts/setup.sh puts one there) or in the
+  # user's site comes first on sys.path: say so, and check the package's alone.
+  first=$(cd "$work" && env -u PYTHONPATH /usr/bin/python3 -c 'import delmesh; print(delmesh.__file__)' 2>&1) \
+    || fail "python3 -c 'import delmesh': $first"
+  case "$first" in
+    /usr/lib/python3/dist-packages/delmesh/*) ;;
+    *) echo "note: python3 imports delmesh from $first before the package's; checking the package's alone" ;;
+  esac
   # The module's own example (its docstring), run from the installed copy.
   module=$(cd "$work" && env -u PYTHONPATH /usr/bin/python3 -c '
+import sys
+sys.path = [p for p in sys.path if p.startswith("/usr/lib/")]
 import delmesh
 V, F = delmesh.generate("torus-knot")
 V2, F2, info = delmesh.make_delaunay(V, F)

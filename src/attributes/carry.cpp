@@ -54,30 +54,41 @@ public:
   explicit Fixer(CarryReport& report) : report_(report) {}
   void fix(AttributeKind kind, ScalarType type, double* v, std::size_t width) {
     if (kind == AttributeKind::normal && width == 3) {
-      const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-      if (n > 0 && std::isfinite(n)) {
-        if (n != 1) {
-          for (std::size_t c = 0; c < 3; ++c) v[c] /= n;
-          ++report_.renormalised;
-        }
-      } else {
-        ++zero_normals_;
-      }
+      normalise(v);
+    } else {
+      if (kind == AttributeKind::color) clamp_color(type, v, width);
+      if (is_integer(type))
+        for (std::size_t c = 0; c < width; ++c) v[c] = std::round(v[c]);
+    }
+    // A new value is what the file will hold: a float32 channel gets a
+    // float now, so that the writer has nothing left to round.
+    if (type == ScalarType::float32)
+      for (std::size_t c = 0; c < width; ++c) v[c] = static_cast<float>(v[c]);
+  }
+
+ private:
+  void normalise(double* v) {
+    const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(n > 0) || !std::isfinite(n)) {
+      ++zero_normals_;
       return;
     }
-    const bool integer = is_integer(type);
-    if (kind == AttributeKind::color) {
-      const double hi = type_max(type);
-      for (std::size_t c = 0; c < width; ++c) {
-        if (v[c] < 0 || v[c] > hi) {
-          v[c] = std::clamp(v[c], 0.0, hi);
-          ++report_.clamped;
-        }
+    if (n != 1) {
+      for (std::size_t c = 0; c < 3; ++c) v[c] /= n;
+      ++report_.renormalised;
+    }
+  }
+  void clamp_color(ScalarType type, double* v, std::size_t width) {
+    const double hi = type_max(type);
+    for (std::size_t c = 0; c < width; ++c) {
+      if (v[c] < 0 || v[c] > hi) {
+        v[c] = std::clamp(v[c], 0.0, hi);
+        ++report_.clamped;
       }
     }
-    if (integer)
-      for (std::size_t c = 0; c < width; ++c) v[c] = std::round(v[c]);
   }
+
+ public:
   void finish() {
     if (zero_normals_ > 0)
       report_.warnings.push_back(fmt::format(

@@ -40,16 +40,25 @@ struct CarryReport {
 /// faces.
 /// \pre `input` is the mesh before the run (a copy), `attributes` its
 ///   attributes, `output` the mesh after it and `report` its report.
-/// \throws InputError if sizes do not match, or if the report has no
-///   provenance while the output has added vertices.
+/// \throws InputError if sizes do not match, if the report has no
+///   provenance while the output has added vertices, or if a seam was not
+///   kept (a run without the seams as fixed edges).
 MeshAttributes carry_attributes(const HalfedgeMesh& input, const MeshAttributes& attributes,
                                 const HalfedgeMesh& output, const MakeDelaunayReport& report,
                                 CarryReport* carry_report = nullptr);
 
 /// make_delaunay with attributes: finds the seams, runs with them as fixed
-/// edges and record_provenance on (both added to `options`), and replaces
-/// `attributes` by the output's (carry_attributes). With empty attributes
-/// this is make_delaunay(mesh, positions, options).
+/// edges and record_provenance on (both added to `options`; the caller's
+/// fixed_edges are kept), and replaces `attributes` by the output's
+/// (carry_attributes). With preserve_geometry it also fixes the texture
+/// kinks: edges between coplanar faces across which a texture-coordinate
+/// attribute is not affine (relative tolerance 1e-12), where a planar flip
+/// would change the interpolated texture; so in that mode the output's
+/// interpolated UVs equal the input's at every surface point (docs/design.md,
+/// "Attributes through a run"). With empty attributes this is
+/// make_delaunay(mesh, positions, options).
+/// \throws InputError, before the mesh is modified, if the attributes' sizes
+///   do not match the mesh, or as make_delaunay.
 MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
                                  MeshAttributes& attributes,
                                  const MakeDelaunayOptions& options = {},

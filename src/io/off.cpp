@@ -168,7 +168,7 @@ private:
     std::array<bool, 7> integral{};
     std::size_t n = 0;
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
-      if (n == rest.size()) {
+      if (n >= rest.size()) {  // too many: counted for the message
         (void)in_.read_double("a number");
         ++n;
         continue;

@@ -510,6 +510,11 @@ TEST(OffAttributes, WrongCountsOfValuesNameTheLine) {
                    MeshFormat::off, "f:4: vertex 1 (counting from 0) has 2 values after its position");
   EXPECT_ERROR_HAS("COFF\n4 4 0\n0 0 0 1 0 0\n1 0 0 1 0 0 1\n0 1 0 1 1 1\n0 0 1 0 0 0\n" + faces,
                    MeshFormat::off, "f:4: vertex 1 (counting from 0) has a colour of 4 values, the vertices before it 3");
+  // Many more values than a colour and texcoords take (found by fuzzing).
+  EXPECT_ERROR_HAS("STCNOFF\n4 4 0\n0 0 0 0 0 1 1 1 1 0 0\n1 0 0 0 0 1 "
+                   "1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1"  // 20 values
+                   "\n0 1 0 0 0 1 1 1 1 0 0\n0 0 1 0 0 1 1 1 1 0 0\n" + faces,
+                   MeshFormat::off, "f:4: vertex 1 (counting from 0) has 23 values after its position");
   EXPECT_ERROR_HAS("NOFF\n4 4 0\n0 0 0 1 0 0\n1 0 0 1 0\n0 1 0 1 1 1\n0 0 1 0 0 0\n" + faces,
                    MeshFormat::off, "f:4: line ends where a normal's nz");
   EXPECT_ERROR_HAS("STOFF\n4 4 0\n0 0 0 1 0\n1 0 0 1\n0 1 0 1 1\n0 0 1 0 0\n" + faces,

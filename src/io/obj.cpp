@@ -82,8 +82,8 @@ struct CornerTable {
   }
 };
 
-// What an OBJ file carried that only positions and triangles survive: lines
-// (or corners) per kind, for one warning.
+// What an OBJ file carried that the reader does not keep: lines per kind,
+// for one warning.
 struct DroppedObjData {
   std::size_t texcoords = 0, normals = 0, parameters = 0, vertex_extras = 0;
   std::size_t groups = 0, smoothing = 0, lines_points = 0, other = 0;

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <queue>
 #include <span>
@@ -184,7 +185,8 @@ detail::PassCounts Runner::pass() {
   t0 = Clock::now();
   const std::size_t refinements = refine_phase(swaps);
   rep_.seconds_refine += seconds_since(t0);
-  return {swaps, refinements, queue_.size(), area_change_};
+  return {swaps, refinements, queue_.size(),
+          opt_.progress_area ? area_change_ : std::numeric_limits<double>::quiet_NaN()};
 }
 
 void Runner::run(const detail::FaceCheck& check_face) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -152,7 +153,9 @@ private:
   void report_running(std::size_t swaps, std::size_t refinements = 0) {
     clock_.report_running(opt_, [&](double seconds) {
       return PassProgress{rep_.passes, swaps, refinements, m_.num_vertices(), queue_.size(),
-                          rep_.area_before + area_change_, seconds};
+                          opt_.progress_area ? rep_.area_before + area_change_
+                                             : std::numeric_limits<double>::quiet_NaN(),
+                          seconds};
     });
   }
   void swap_part(std::uint32_t part, PartWorker& w, std::size_t budget);
@@ -164,7 +167,7 @@ private:
   // happen, the final full scan would find it.
   template <class Recheck>
   void swap_and_recheck(Edge e, double& area, Recheck&& recheck) {
-    if (opt_.on_pass) {
+    if (opt_.on_pass && opt_.progress_area) {
       const Halfedge fh = HalfedgeMesh::halfedge(e, 0);
       const Face f0 = m_.face(fh), f1 = m_.face(HalfedgeMesh::twin(fh));
       const double area_old = face_area(m_, pos_, f0) + face_area(m_, pos_, f1);

@@ -17,6 +17,7 @@
 
 #include "delaunay/delaunay_test_util.h"
 #include "delmesh/core/errors.h"
+#include "delmesh/generate/generate.h"
 #include "support/mesh_checks.h"
 
 namespace delmesh {
@@ -631,6 +632,44 @@ TEST(MakeDelaunay, PositionCountThrowsInEveryMode) {
     test::expect_position_count_errors(test::diamond(0.5), [&](HalfedgeMesh& m, Positions& p) {
       (void)make_delaunay(m, p, options);
     });
+  }
+}
+
+}  // namespace
+}  // namespace delmesh
+
+namespace delmesh {
+namespace {
+
+// progress_area = false: the same output and the same reports, bit for bit,
+// except the swap mode's area, which is NaN.
+TEST(MakeDelaunay, ProgressWithoutTheAreaChangesNothingElse) {
+  for (const bool preserve : {false, true}) {
+    const IndexedMesh in = generate(Family::torus_knot, {.seed = 3, .target_faces = 20000});
+    std::vector<PassProgress> with, without;
+    std::vector<Vec3> out[2];
+    for (const bool area : {true, false}) {
+      test::MeshWithPositions m = test::build(in);
+      MakeDelaunayOptions o{.preserve_geometry = preserve};
+      o.progress_area = area;
+      auto& log = area ? with : without;
+      o.on_pass = [&log](const PassProgress& p) {
+        if (p.done) log.push_back(p);
+      };
+      const MakeDelaunayReport r = make_delaunay(m.mesh, m.positions, o);
+      EXPECT_TRUE(r.converged());
+      out[area] = m.positions.raw();
+    }
+    EXPECT_EQ(out[0], out[1]);
+    ASSERT_EQ(with.size(), without.size());
+    for (std::size_t i = 0; i < with.size(); ++i) {
+      EXPECT_EQ(with[i].swaps, without[i].swaps);
+      EXPECT_EQ(with[i].vertices, without[i].vertices);
+      EXPECT_TRUE(std::isfinite(with[i].area));
+      if (!preserve) {
+        EXPECT_TRUE(std::isnan(without[i].area));
+      }
+    }
   }
 }
 

@@ -222,6 +222,15 @@ struct MakeDelaunayOptions {
   /// during the call; an edge out of range throws InputError. Default empty.
   std::span<const Edge> fixed_edges = {};
   ///@}
+
+  /// \name Progress: every mode
+  ///@{
+  /// With on_pass: keep PassProgress::area up to date. The swap mode then
+  /// computes four face areas per swap; false saves that (PassProgress::area
+  /// is NaN in the swap mode's reports), for a caller that only wants the
+  /// calls, e.g. to check for an interrupt (the Python module). Default true.
+  bool progress_area = true;
+  ///@}
 };
 
 /// How a run ended.

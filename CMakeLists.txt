@@ -13,6 +13,7 @@ option(DELMESH_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(DELMESH_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(DELMESH_WERROR "Treat warnings as errors" OFF)
 option(DELMESH_ENABLE_ASSERTS "Keep DELMESH_ASSERT in optimized builds" OFF)
+option(DELMESH_PYTHON "Build the Python module (pybind11, numpy; docs/python.md)" OFF)
 set(DELMESH_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -62,9 +63,14 @@ add_subdirectory(src/delaunay)
 add_subdirectory(src/generate)
 add_subdirectory(src/intrinsic)
 add_subdirectory(src/operators)
+add_subdirectory(src/arrays)
 
 if(DELMESH_BUILD_APP)
   add_subdirectory(app)
+endif()
+
+if(DELMESH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(DELMESH_BUILD_TESTS)

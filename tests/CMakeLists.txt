@@ -26,6 +26,7 @@ add_subdirectory(generate)
 add_subdirectory(stats)
 add_subdirectory(intrinsic)
 add_subdirectory(operators)
+add_subdirectory(arrays)
 if(DELMESH_BUILD_APP)
   add_subdirectory(cli)
 endif()
@@ -86,4 +87,19 @@ if(DELMESH_CLANGXX)
   add_test(NAME headers.self_contained_clang
            COMMAND sh -c "for h in \"$@\"; do ${DELMESH_CLANGXX} -std=c++20 -Wall -Wextra -Wpedantic -Werror -Wno-pragma-once-outside-header -fsyntax-only -x c++ -I${PROJECT_SOURCE_DIR}/include -I${eigen_include} \"$h\" || exit 1; done" sh
                    ${delmesh_public_headers})
+endif()
+
+# The Python suite (tests/python) on the package in the build tree, against
+# this build's CLI. pytest exits 5 when it collected nothing: skipped, not
+# passed.
+if(DELMESH_PYTHON)
+  add_test(NAME python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set(python_test_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  if(TARGET delmesh_app)
+    list(APPEND python_test_env "DELMESH_CLI=$<TARGET_FILE:delmesh_app>")
+  endif()
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${python_test_env}"
+    SKIP_RETURN_CODE 5 TIMEOUT 900)
 endif()

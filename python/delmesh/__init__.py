@@ -1,0 +1,298 @@
+"""delmesh: Delaunay meshes from manifold triangle meshes, on numpy arrays.
+
+Dyer, Zhang and Moeller, "On Voronoi-Delaunay duality and Delaunay meshes"
+(SPM 2007): every edge of the output is locally Delaunay, so the cotan
+Laplacian built on it has no negative weight.
+
+Meshes are two arrays, as libigl, potpourri3d, gpytoolbox, trimesh and
+meshio use them: ``V`` (n x 3 float64 positions) and ``F`` (m x 3 integer
+vertex indices, counting from 0, counter-clockwise seen from outside).
+C-contiguous float64 ``V`` and int32 ``F`` are read in place; other real
+dtypes are converted once. Every function releases the GIL while it works.
+Bad input raises :class:`InputError` (a ``ValueError``) with the message of
+the ``delmesh`` command line. See docs/python.md.
+
+    >>> import delmesh
+    >>> V, F = delmesh.generate("torus-knot")
+    >>> V2, F2, info = delmesh.make_delaunay(V, F)
+    >>> info["converged"], delmesh.check(V2, F2)["is_delaunay"]
+    (True, True)
+"""
+
+from __future__ import annotations
+
+import os as _os
+
+import numpy as _np
+
+from . import _delmesh
+from ._delmesh import Error, InputError, IoError
+
+__version__ = _delmesh.version
+for _e in (Error, InputError, IoError):
+    _e.__module__ = "delmesh"
+__all__ = [
+    "Attributes", "Error", "InputError", "IoError", "check", "cotan_laplacian", "distance",
+    "families", "from_meshio", "generate", "intrinsic_delaunay", "make_delaunay", "mass_matrix",
+    "read", "to_meshio", "voronoi_areas", "write",
+]
+
+#: The generator families, as ``delmesh generate`` spells them.
+families = tuple(_delmesh.families)
+
+_CHANNELS = {
+    "normal": ["nx", "ny", "nz"],
+    "color": ["red", "green", "blue", "alpha"],
+    "texcoord": ["u", "v", "w"],
+}
+
+
+class Attributes(dict):
+    """Per-vertex attributes: a dict ``{name: (n, k) float64 array}``.
+
+    ``read(..., attributes=True)`` returns one and ``make_delaunay`` returns
+    the output's in ``info["attributes"]``; any plain dict of arrays works
+    as input. The names ``"normal"`` (3 channels, renormalised after
+    interpolation), ``"color"`` (3 or 4, clamped to their range) and
+    ``"texcoord"`` (2 or 3) have their meaning; any other name is a generic
+    float channel. Beyond the dict:
+
+    ``info``      {name: {"kind", "channels", "type"}}: how each is stored
+                  in a file (PLY property names, scalar type).
+    ``corner``    {name: {"values": (j, k), "corners": (m, 3), "kind",
+                  "channels", "type"}}: per-corner attributes (OBJ vt/vn
+                  indices, PLY face texcoord lists): a table and, per face,
+                  the table entry of each corner. Seams are edges where they
+                  differ; make_delaunay never swaps a seam away.
+    ``materials``, ``face_material`` (m,), ``material_libraries``: OBJ
+                  usemtl / mtllib.
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.info = {}
+        self.corner = {}
+        self.materials = []
+        self.face_material = _np.zeros(0, dtype=_np.uint32)
+        self.material_libraries = []
+        self.carry = None
+
+    @classmethod
+    def _from_raw(cls, raw):
+        a = cls(raw["vertex"])
+        a.info = dict(raw["info"])
+        a.corner = dict(raw["corner"])
+        a.materials = list(raw["materials"])
+        a.face_material = raw["face_material"]
+        a.material_libraries = list(raw["material_libraries"])
+        a.carry = raw.get("carry")
+        return a
+
+    def __repr__(self):
+        parts = [f"{k}: {_np.shape(v)}" for k, v in self.items()]
+        parts += [f"corner {k}: {_np.shape(c['values'])}" for k, c in self.corner.items()]
+        return "Attributes({" + ", ".join(parts) + "})"
+
+
+def _attributes_to_raw(attributes):
+    """Any mapping of per-vertex arrays (or an Attributes) to what the
+    extension takes: kinds and channel names inferred from the names where
+    the mapping does not say."""
+    info = dict(getattr(attributes, "info", {}) or {})
+    vertex = {}
+    for name, value in attributes.items():
+        a = _np.asarray(value, dtype=_np.float64)
+        if a.ndim == 1:
+            a = a.reshape(-1, 1)
+        if a.ndim != 2:
+            raise InputError(f"attribute {name}: shape {a.shape}; expected (n, k)")
+        vertex[name] = _np.ascontiguousarray(a)
+        if name not in info:
+            kind = name if name in _CHANNELS else "generic"
+            k = a.shape[1]
+            channels = (_CHANNELS[kind][:k] if kind != "generic" and k <= len(_CHANNELS[kind])
+                        else ([name] if k == 1 else [f"{name}_{i}" for i in range(k)]))
+            if kind != "generic" and k > len(_CHANNELS[kind]):
+                kind = "generic"
+            info[name] = {"kind": kind, "channels": channels, "type": "float64"}
+    return {
+        "vertex": vertex,
+        "info": info,
+        "corner": dict(getattr(attributes, "corner", {}) or {}),
+        "materials": list(getattr(attributes, "materials", []) or []),
+        "face_material": _np.asarray(getattr(attributes, "face_material", []), dtype=_np.uint32),
+        "material_libraries": list(getattr(attributes, "material_libraries", []) or []),
+    }
+
+
+def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boundary="split",
+                  threads=0, attributes=None, provenance=True, split_rule="lens", prune=True,
+                  tolerance=0.0, boundary_split="interval", max_passes=100, max_operations=0,
+                  max_vertices=0):
+    """Turn a manifold triangle mesh into a Delaunay mesh (``delmesh make``).
+
+    Every interior edge of the output is locally Delaunay (its opposite
+    angles sum to at most pi, decided by exact predicates) and, with
+    ``boundary="split"``, every boundary edge subtends a non-obtuse angle.
+    Input vertices keep their indices and exact coordinates; added vertices
+    come after them.
+
+    Parameters
+    ----------
+    V : (n, 3) array of float64 (other real dtypes are converted)
+    F : (m, 3) array of int (int32 is read in place, int64 narrowed)
+    preserve_geometry : keep the surface exactly (split instead of swapping
+        every edge whose quad is not planar). Default False: Algorithm 1
+        (Delaunay swaps, TetRefine), the surface may move.
+    feature_threshold : split instead of swapping an edge whose face normals
+        have a dot product below this (Section 5); None (default): swap all.
+    boundary : "split" (default) obtuse boundary edges, or "keep" them.
+    threads : 0 (default) all cores, 1 the calling thread only, n threads.
+        The result does not depend on it.
+    attributes : per-vertex arrays {name: (n, k)} (or an :class:`Attributes`
+        from :func:`read`) carried to the output: input vertices keep their
+        values, added ones get them interpolated where they lie; seams of
+        corner attributes are never swapped away.
+    provenance : record where each added vertex lies (default True).
+    split_rule, prune, tolerance, boundary_split, max_passes,
+    max_operations, max_vertices : as the ``delmesh make`` options of the
+        same names (0 = the library's default bound).
+
+    Returns
+    -------
+    V2 : (n2, 3) float64, F2 : (m2, 3) int32, info : dict
+        ``info`` has the keys of ``delmesh make --json`` stats ("status",
+        "converged", "swaps", "passes", "vertices_added", "refined",
+        "nld_edges", "angles", "area", "seconds", "options", ...), plus
+        "provenance" (arrays "vertex", "kind", "on", "face", "from",
+        "weights": added vertex ``vertex`` lies at sum_i weights[i] *
+        position(from[i]); "on" names whether that is an input face, an
+        input edge or an edge of the mesh when the surface had moved) and
+        "attributes" (the output's :class:`Attributes`, or None).
+
+    Raises
+    ------
+    InputError
+        A wrong shape or dtype, a non-finite coordinate, an index out of
+        range, a non-manifold or badly oriented mesh, a zero-area face.
+    KeyboardInterrupt
+        Ctrl-C, honoured at the next pass boundary (about once a second).
+
+    Not converging (``info["converged"]`` False) is reported, not raised.
+    """
+    raw = None if attributes is None else _attributes_to_raw(attributes)
+    V2, F2, info = _delmesh.make_delaunay(
+        V, F, bool(preserve_geometry), None if feature_threshold is None else float(feature_threshold),
+        boundary, int(threads), raw, bool(provenance), split_rule, bool(prune), float(tolerance),
+        boundary_split, int(max_passes), int(max_operations), int(max_vertices))
+    if info["attributes"] is not None:
+        info["attributes"] = Attributes._from_raw(info["attributes"])
+    return V2, F2, info
+
+
+def check(V, F, *, boundary="split"):
+    """Check every edge with exact predicates (``delmesh check``).
+
+    Returns a dict: "is_delaunay", "interior_edges", "boundary_edges",
+    "nld_interior_edges", "obtuse_boundary_edges", "ties",
+    "max_excess_rad", "worst_edge" (an edge index, or None). With
+    ``boundary="keep"`` obtuse boundary edges are counted but do not make
+    the mesh fail.
+    """
+    return _delmesh.check(V, F, boundary)
+
+
+def intrinsic_delaunay(V, F, *, max_flips=0):
+    """The intrinsic Delaunay triangulation of the surface (``delmesh idt``).
+
+    The surface (its metric) is unchanged; only the triangulation is, by
+    intrinsic edge flips. Returns ``(F2, L, info)``: ``F2`` (m, 3) int32 faces
+    (a Delta-complex: a face may repeat a vertex, two faces may share their
+    vertices), ``L`` (m, 3) float64 the length of the side opposite each
+    corner (libigl's ``l``), ``info`` {"status", "converged", "flips",
+    "nld_edges_remaining", "ties", "unflippable", "area"}.
+    """
+    return _delmesh.intrinsic_delaunay(V, F, int(max_flips))
+
+
+def cotan_laplacian(V, F, *, intrinsic=False):
+    """The cotan Laplacian as a ``scipy.sparse.csr_matrix`` (n x n).
+
+    ``L[i, j] = -(cot a + cot b) / 2`` for every edge (i, j) and rows sum
+    to zero: positive semi-definite (docs/laplacian.md). A positive
+    off-diagonal entry is a negative edge weight, which happens exactly on
+    edges that are not locally Delaunay (signs decided exactly). With
+    ``intrinsic=True`` it is built on the intrinsic Delaunay triangulation
+    (no negative weight, same surface).
+    """
+    import scipy.sparse
+
+    data, indices, indptr, shape = _delmesh.cotan_laplacian(V, F, bool(intrinsic))
+    return scipy.sparse.csr_matrix((data, indices, indptr), shape=shape, copy=False)
+
+
+def mass_matrix(V, F, *, intrinsic=False):
+    """The lumped (mixed Voronoi, Meyer et al. 2003) mass matrix as a
+    diagonal ``scipy.sparse.csr_matrix``; its entries sum to the area."""
+    import scipy.sparse
+
+    return scipy.sparse.diags(_delmesh.mass_matrix(V, F, bool(intrinsic)), format="csr")
+
+
+def voronoi_areas(V, F):
+    """Voronoi cell area of every vertex on the mesh's surface (n,), as
+    ``delmesh voronoi`` computes it; all positive on a Delaunay mesh."""
+    return _delmesh.voronoi_areas(V, F)
+
+
+def distance(VA, FA, VB, FB, *, samples=0, seed=1):
+    """Metro distance between two triangle meshes (``delmesh distance``).
+
+    Returns a dict with the keys of ``delmesh distance --json``
+    ("hausdorff", "hausdorff_pct", "forward", "backward", "mean", "rms",
+    "bbox_diagonal", ...). ``samples`` 0: automatic. Not a geodesic
+    distance: for those see the heat-method example in docs/python.md.
+    """
+    return _delmesh.distance(VA, FA, VB, FB, int(samples), int(seed))
+
+
+def read(path, *, attributes=False):
+    """Read a mesh file (.obj .off .ply .stl) as ``(V, F)``, or
+    ``(V, F, attributes)`` with ``attributes=True`` (an :class:`Attributes`:
+    normals, colours, texture coordinates, other PLY properties, OBJ
+    corner attributes and materials, as the file has them).
+
+    Raises InputError (malformed content, naming file and line) or IoError.
+    """
+    V, F, raw, _warnings = _delmesh.read(_os.fspath(path))
+    if attributes:
+        return V, F, Attributes._from_raw(raw)
+    return V, F
+
+
+def write(path, V, F, *, attributes=None, ply_ascii=False, ply_float=False, force=False):
+    """Write a mesh file, format by extension, atomically (as ``delmesh
+    make -o``). ``attributes``: an :class:`Attributes` or dict of per-vertex
+    arrays to write with it. Returns the writer's warnings (a list)."""
+    raw = None if attributes is None else _attributes_to_raw(attributes)
+    return _delmesh.write(_os.fspath(path), V, F, raw, bool(ply_ascii), bool(ply_float), bool(force))
+
+
+def generate(family, *, seed=1, resolution=0, resolution2=0, noise=None, target_faces=0,
+             necks=None, spikes=None, bumps=None):
+    """A procedural mesh ``(V, F)`` of one of :data:`families`
+    (``delmesh generate``): deterministic for a seed on every platform.
+
+    ``resolution``/``resolution2`` 0 and ``noise``/``necks``/``spikes``/
+    ``bumps`` None mean the family's defaults; ``target_faces`` > 0 asks
+    for about that many faces (benchmarks).
+    """
+    def opt(x):
+        return -1 if x is None else int(x)
+
+    return _delmesh.generate(family, int(seed), int(resolution), int(resolution2),
+                             -1.0 if noise is None else float(noise), int(target_faces),
+                             opt(necks), opt(spikes), opt(bumps))
+
+
+from ._meshio import from_meshio, to_meshio  # noqa: E402

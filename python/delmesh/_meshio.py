@@ -1,0 +1,37 @@
+"""meshio interoperation: per-vertex attributes <-> point_data."""
+
+from __future__ import annotations
+
+import numpy as _np
+
+
+def from_meshio(mesh):
+    """``(V, F, attributes)`` from a ``meshio.Mesh``: its triangle cells
+    (any other cell type raises InputError) and its point_data as
+    per-vertex attributes (a (n,) array becomes (n, 1))."""
+    from . import Attributes, InputError
+
+    tris = [c.data for c in mesh.cells if c.type == "triangle"]
+    others = sorted({c.type for c in mesh.cells if c.type != "triangle"})
+    if others:
+        raise InputError(f"meshio mesh has {', '.join(others)} cells; delmesh takes triangles only")
+    if not tris:
+        raise InputError("meshio mesh has no triangle cells")
+    V = _np.ascontiguousarray(mesh.points, dtype=_np.float64)
+    if V.ndim != 2 or V.shape[1] != 3:
+        raise InputError(f"meshio points have shape {V.shape}; expected (n, 3)")
+    F = _np.ascontiguousarray(_np.concatenate(tris), dtype=_np.int64)
+    attrs = Attributes()
+    for name, value in mesh.point_data.items():
+        a = _np.asarray(value, dtype=_np.float64)
+        attrs[name] = a.reshape(len(a), -1)
+    return V, F, attrs
+
+
+def to_meshio(V, F, attributes=None):
+    """A ``meshio.Mesh`` of triangles, with per-vertex ``attributes``
+    (a dict or :class:`delmesh.Attributes`) as point_data."""
+    import meshio
+
+    point_data = {k: _np.asarray(v) for k, v in (attributes or {}).items()}
+    return meshio.Mesh(_np.asarray(V), [("triangle", _np.asarray(F))], point_data=point_data)

@@ -1,0 +1,255 @@
+#include "convert.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include <pybind11/stl.h>
+
+#include "delmesh/core/errors.h"
+
+namespace delmesh::python {
+
+namespace {
+
+std::string shape_str(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += fmt::format("{}{}", i ? ", " : "", a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+py::array as_array(const py::handle& obj, const char* name) {
+  try {
+    return py::array::ensure(obj);
+  } catch (...) {
+  }
+  throw InputError(fmt::format("{} is not an array", name));
+}
+
+void check_shape(const py::array& a, const char* name, const char* rows) {
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw InputError(fmt::format("{} has shape {}; expected ({}, 3)", name, shape_str(a), rows));
+}
+
+std::string dtype_str(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
+
+}  // namespace
+
+VertexArray vertices_in(const py::handle& v, const char* name) {
+  py::array a = as_array(v, name);
+  if (!a.ptr()) throw InputError(fmt::format("{} is not an array", name));
+  check_shape(a, name, "n");
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw InputError(fmt::format("{} has dtype {}; expected float64 (or a real type that converts)",
+                                 name, dtype_str(a)));
+  using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  py::array d = Doubles::check_(a) ? a : py::array(Doubles::ensure(a));
+  if (!d) throw InputError(fmt::format("{} does not convert to float64", name));
+  const auto* data = static_cast<const double*>(d.data());
+  return {d, {data, static_cast<std::size_t>(d.size())}};
+}
+
+FaceArray faces_in(const py::handle& f, const char* name) {
+  py::array a = as_array(f, name);
+  check_shape(a, name, "m");
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw InputError(fmt::format("{} has dtype {}; expected an integer type (int32 or int64)", name,
+                                 dtype_str(a)));
+  FaceArray out;
+  const auto n = static_cast<std::size_t>(a.size());
+  const bool contiguous = (a.flags() & py::array::c_style) != 0;
+  if (contiguous && a.itemsize() == 4) {
+    // int32 or uint32 in place; a negative int32 reads as a huge uint32, so
+    // refuse it here with its own value.
+    const auto* data = static_cast<const std::uint32_t*>(a.data());
+    if (kind == 'i') {
+      const auto* s = static_cast<const std::int32_t*>(a.data());
+      const auto* bad = std::find_if(s, s + n, [](std::int32_t x) { return x < 0; });
+      if (bad != s + n)
+        throw InputError(fmt::format("{}: face {} has the negative vertex index {}", name,
+                                     (bad - s) / 3, *bad));
+    }
+    out.owner = a;
+    out.triangles = {data, n};
+    return out;
+  }
+  using Int64 = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+  const py::array w = Int64::ensure(a);
+  if (!w) throw InputError(fmt::format("{} does not convert to int64", name));
+  const auto* s = static_cast<const std::int64_t*>(w.data());
+  out.narrowed.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s[i] < 0 || s[i] > static_cast<std::int64_t>(UINT32_MAX))
+      throw InputError(fmt::format("{}: face {} has the vertex index {}, out of range", name, i / 3,
+                                   s[i]));
+    out.narrowed[i] = static_cast<std::uint32_t>(s[i]);
+  }
+  out.triangles = out.narrowed;
+  return out;
+}
+
+py::array faces_out(std::vector<std::uint32_t>&& triangles) {
+  const auto m = static_cast<py::ssize_t>(triangles.size() / 3);
+  auto* heap = new std::vector<std::uint32_t>(std::move(triangles));
+  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<std::uint32_t>*>(p); });
+  return py::array_t<std::int32_t>({m, py::ssize_t{3}},
+                                   reinterpret_cast<const std::int32_t*>(heap->data()), owner);
+}
+
+// --- attributes ------------------------------------------------------------
+
+namespace {
+
+const char* kind_name(AttributeKind k) {
+  switch (k) {
+    case AttributeKind::normal: return "normal";
+    case AttributeKind::color: return "color";
+    case AttributeKind::texcoord: return "texcoord";
+    case AttributeKind::generic: break;
+  }
+  return "generic";
+}
+
+AttributeKind kind_from(const std::string& s) {
+  if (s == "normal") return AttributeKind::normal;
+  if (s == "color") return AttributeKind::color;
+  if (s == "texcoord") return AttributeKind::texcoord;
+  if (s == "generic") return AttributeKind::generic;
+  throw InputError(fmt::format("attribute kind '{}': expected generic, normal, color or texcoord", s));
+}
+
+constexpr std::pair<ScalarType, const char*> kTypes[] = {
+    {ScalarType::int8, "int8"},       {ScalarType::uint8, "uint8"},
+    {ScalarType::int16, "int16"},     {ScalarType::uint16, "uint16"},
+    {ScalarType::int32, "int32"},     {ScalarType::uint32, "uint32"},
+    {ScalarType::float32, "float32"}, {ScalarType::float64, "float64"}};
+
+const char* type_name(ScalarType t) {
+  for (const auto& [type, name] : kTypes)
+    if (type == t) return name;
+  return "float64";
+}
+
+ScalarType type_from(const std::string& s) {
+  for (const auto& [type, name] : kTypes)
+    if (s == name) return type;
+  throw InputError(fmt::format("attribute type '{}' is not a numpy scalar type delmesh writes", s));
+}
+
+py::dict meta(const std::string& kind, const std::vector<std::string>& channels, ScalarType type) {
+  py::dict d;
+  d["kind"] = kind;
+  d["channels"] = py::cast(channels);
+  d["type"] = type_name(type);
+  return d;
+}
+
+// A (rows, width) float64 copy of a Python array, checked.
+std::vector<double> table(const py::handle& obj, std::size_t rows, std::size_t width,
+                          const std::string& what) {
+  using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  const Doubles a = Doubles::ensure(obj);
+  if (!a) throw InputError(fmt::format("attribute {}: not a float array", what));
+  const bool ok = (a.ndim() == 2 && static_cast<std::size_t>(a.shape(0)) == rows &&
+                   static_cast<std::size_t>(a.shape(1)) == width) ||
+                  (a.ndim() == 1 && width == 1 && static_cast<std::size_t>(a.shape(0)) == rows);
+  if (!ok)
+    throw InputError(fmt::format("attribute {}: shape {}; expected ({}, {})", what,
+                                 shape_str(a), rows, width));
+  return {a.data(), a.data() + a.size()};
+}
+
+}  // namespace
+
+py::dict attributes_to_raw(const MeshAttributes& a) {
+  py::dict vertex, info, corner;
+  for (const VertexAttribute& v : a.vertex) {
+    const std::size_t w = v.width();
+    const auto rows = static_cast<py::ssize_t>(w ? v.values.size() / w : 0);
+    vertex[py::str(v.name)] =
+        py::array_t<double>({rows, static_cast<py::ssize_t>(w)}, v.values.data());
+    info[py::str(v.name)] = meta(kind_name(v.kind), v.channels, v.type);
+  }
+  for (const CornerAttribute& c : a.corner) {
+    py::dict d = meta(kind_name(c.kind), c.channels, c.type);
+    d["values"] = py::array_t<double>(
+        {static_cast<py::ssize_t>(c.entries()), static_cast<py::ssize_t>(c.width())},
+        c.values.data());
+    d["corners"] = py::array_t<std::uint32_t>(
+        {static_cast<py::ssize_t>(c.corners.size()), py::ssize_t{3}},
+        reinterpret_cast<const std::uint32_t*>(c.corners.data()));
+    corner[py::str(c.name)] = d;
+  }
+  py::dict raw;
+  raw["vertex"] = vertex;
+  raw["info"] = info;
+  raw["corner"] = corner;
+  raw["materials"] = py::cast(a.materials);
+  raw["face_material"] = py::array_t<std::uint32_t>(
+      static_cast<py::ssize_t>(a.face_material.size()), a.face_material.data());
+  raw["material_libraries"] = py::cast(a.material_libraries);
+  return raw;
+}
+
+MeshAttributes attributes_from_raw(const py::dict& raw, std::size_t vertices, std::size_t faces) {
+  MeshAttributes a;
+  const py::dict info = raw.contains("info") ? py::dict(raw["info"]) : py::dict();
+  if (raw.contains("vertex")) {
+    for (const auto& [key, value] : py::dict(raw["vertex"])) {
+      const auto name = key.cast<std::string>();
+      if (!info.contains(key)) throw InputError(fmt::format("attribute {}: no kind", name));
+      const py::dict m = info[key];
+      VertexAttribute v;
+      v.name = name;
+      v.kind = kind_from(m["kind"].cast<std::string>());
+      v.channels = m["channels"].cast<std::vector<std::string>>();
+      v.type = type_from(m["type"].cast<std::string>());
+      v.values = table(value, vertices, v.width(), name);
+      a.vertex.push_back(std::move(v));
+    }
+  }
+  if (raw.contains("corner")) {
+    for (const auto& [key, value] : py::dict(raw["corner"])) {
+      const auto name = key.cast<std::string>();
+      const py::dict d = py::reinterpret_borrow<py::dict>(value);
+      CornerAttribute c;
+      c.name = name;
+      c.kind = kind_from(d["kind"].cast<std::string>());
+      c.channels = d["channels"].cast<std::vector<std::string>>();
+      c.type = type_from(d["type"].cast<std::string>());
+      const py::array values = py::array::ensure(d["values"]);
+      if (!values || values.ndim() != 2)
+        throw InputError(fmt::format("corner attribute {}: values must be 2-D", name));
+      c.values = table(values, static_cast<std::size_t>(values.shape(0)), c.width(), name);
+      const FaceArray corners = faces_in(d["corners"], ("corner attribute " + name).c_str());
+      if (corners.triangles.size() != 3 * faces)
+        throw InputError(fmt::format("corner attribute {}: {} faces for {}", name,
+                                     corners.triangles.size() / 3, faces));
+      c.corners.resize(faces);
+      std::memcpy(c.corners.data(), corners.triangles.data(), corners.triangles.size_bytes());
+      const std::size_t entries = c.entries();
+      for (const std::uint32_t j : corners.triangles)
+        if (j >= entries)
+          throw InputError(fmt::format("corner attribute {}: entry {} out of range ({} entries)",
+                                       name, j, entries));
+      a.corner.push_back(std::move(c));
+    }
+  }
+  if (raw.contains("materials")) a.materials = raw["materials"].cast<std::vector<std::string>>();
+  if (raw.contains("face_material")) {
+    const py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast> fm =
+        py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast>::ensure(
+            raw["face_material"]);
+    if (fm.size() > 0 && static_cast<std::size_t>(fm.size()) != faces)
+      throw InputError(fmt::format("face_material: {} entries for {} faces", fm.size(), faces));
+    a.face_material.assign(fm.data(), fm.data() + fm.size());
+  }
+  if (raw.contains("material_libraries"))
+    a.material_libraries = raw["material_libraries"].cast<std::vector<std::string>>();
+  return a;
+}
+
+}  // namespace delmesh::python

@@ -1,0 +1,115 @@
+// read, write and generate.
+
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "bindings.h"
+#include "convert.h"
+#include "delmesh/core/errors.h"
+#include "delmesh/generate/generate.h"
+#include "delmesh/io/mesh_io.h"
+
+namespace delmesh::python {
+
+namespace {
+
+// The reader's own buffers become the arrays (Vec3 and Triangle are packed
+// triples): no copy out.
+template <class T, class Element>
+py::array adopt_packed(std::vector<Element>&& values) {
+  static_assert(sizeof(Element) == 3 * sizeof(T));
+  const auto rows = static_cast<py::ssize_t>(values.size());
+  auto* heap = new std::vector<Element>(std::move(values));
+  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<Element>*>(p); });
+  return py::array_t<T>({rows, py::ssize_t{3}}, reinterpret_cast<const T*>(heap->data()), owner);
+}
+
+py::tuple mesh_out(IndexedMesh&& m) {
+  return py::make_tuple(adopt_packed<double>(std::move(m.positions)),
+                        adopt_packed<std::int32_t>(std::move(m.triangles)));
+}
+
+// ReadResult::attributes and WriteOptions::attributes come with issue 27's
+// readers; until then a file's attributes read as empty and writing them is
+// refused (the `requires` keeps this compiling both ways).
+template <class R>
+py::object read_attributes(const R& r) {
+  if constexpr (requires { r.attributes; }) {
+    return attributes_to_raw(r.attributes);
+  } else {
+    return attributes_to_raw(MeshAttributes{});
+  }
+}
+
+template <class W>
+void set_attributes(W& options, const MeshAttributes* a) {
+  if constexpr (requires { options.attributes = a; }) {
+    options.attributes = a;
+  } else {
+    if (a && !a->empty())
+      throw Error("this build of delmesh cannot write attributes (WriteOptions::attributes)");
+  }
+}
+
+py::tuple read(const std::filesystem::path& path) {
+  ReadResult r = without_gil([&] { return read_mesh(path); });
+  py::object attrs = read_attributes(r);
+  const std::vector<std::string> warnings = std::move(r.warnings);
+  py::tuple vf = mesh_out(std::move(r.mesh));
+  return py::make_tuple(vf[0], vf[1], attrs, py::cast(warnings));
+}
+
+std::vector<std::string> write(const std::filesystem::path& path, const py::handle& v,
+                               const py::handle& f, const py::object& attributes, bool ply_ascii,
+                               bool ply_float, bool force) {
+  const VertexArray va = vertices_in(v);
+  const FaceArray fa = faces_in(f);
+  std::optional<MeshAttributes> attrs;
+  if (!attributes.is_none())
+    attrs = attributes_from_raw(py::dict(attributes), va.rows(), fa.triangles.size() / 3);
+  WriteOptions o{.ply_float = ply_float, .ply_ascii = ply_ascii, .force = force};
+  set_attributes(o, attrs ? &*attrs : nullptr);
+  return without_gil([&] {
+    // The writers take Vec3s: one bulk copy; triangles are read in place.
+    std::vector<Vec3> positions(va.rows());
+    if (!positions.empty()) std::memcpy(positions.data()->data(), va.xyz.data(), va.xyz.size_bytes());
+    const std::span<const Triangle> tri(reinterpret_cast<const Triangle*>(fa.triangles.data()),
+                                        fa.triangles.size() / 3);
+    return write_mesh(path, positions, tri, o);
+  });
+}
+
+py::tuple gen(const std::string& family, std::uint64_t seed, int resolution, int resolution2,
+              double noise, std::size_t target_faces, int necks, int spikes, int bumps) {
+  const Family fam = family_from_string(family);
+  const GenerateOptions o{.seed = seed,
+                          .resolution = resolution,
+                          .resolution2 = resolution2,
+                          .noise = noise,
+                          .target_faces = target_faces,
+                          .necks = necks,
+                          .spikes = spikes,
+                          .bumps = bumps};
+  return mesh_out(without_gil([&] { return generate(fam, o); }));
+}
+
+}  // namespace
+
+void add_io(py::module_& m) {
+  using namespace pybind11::literals;
+  m.def("read", &read, "path"_a);
+  m.def("write", &write, "path"_a, "V"_a, "F"_a, "attributes"_a, "ply_ascii"_a, "ply_float"_a,
+        "force"_a);
+  m.def("generate", &gen, "family"_a, "seed"_a, "resolution"_a, "resolution2"_a, "noise"_a,
+        "target_faces"_a, "necks"_a, "spikes"_a, "bumps"_a);
+  std::vector<std::string> families;
+  for (const Family f : all_families()) families.emplace_back(to_string(f));
+  m.attr("families") = py::cast(families);
+}
+
+}  // namespace delmesh::python

@@ -1,0 +1,117 @@
+"""Every bad input raises delmesh.InputError (a ValueError) with the CLI's
+message, and the interpreter survives."""
+
+import numpy as np
+import pytest
+
+import delmesh
+
+V_OK = np.array([[-1.0, 0, 0], [1, 0, 0], [0, 0.5, 0], [0, -0.5, 0]])
+F_OK = np.array([[0, 1, 2], [1, 0, 3]], dtype=np.int32)
+
+
+def write_off(path, V, F):
+    lines = ["OFF", f"{len(V)} {len(F)} 0"]
+    lines += [" ".join(repr(float(x)) for x in p) for p in V]
+    lines += ["3 " + " ".join(str(int(i)) for i in f) for f in F]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def cli_message(cli, tmp_path, V, F, command="check"):
+    """What `delmesh check` says of the mesh in an OFF file, without the
+    file name the CLI puts first."""
+    path = tmp_path / "bad.off"
+    write_off(path, V, F)
+    r = cli(command, path, check=False)
+    assert r.returncode == 2, r.stderr
+    line = r.stderr.strip().splitlines()[-1]
+    prefix = f"delmesh: error: {path}: "
+    assert line.startswith(prefix), line
+    msg = line[len(prefix):]
+    return msg.replace(" (faces and vertices counting from 0, in file order)", "")
+
+
+BAD_MESHES = {
+    "nan": (np.array([[-1.0, 0, 0], [1, 0, 0], [0, np.nan, 0], [0, -0.5, 0]]), F_OK),
+    "inf": (np.array([[-1.0, 0, 0], [1, 0, 0], [0, 0.5, 0], [0, -np.inf, 0]]), F_OK),
+    "out_of_range": (V_OK, np.array([[0, 1, 2], [1, 0, 7]])),
+    "repeated_vertex": (V_OK, np.array([[0, 1, 2], [1, 1, 3]])),
+    "duplicate_face": (V_OK, np.array([[0, 1, 2], [0, 1, 2]])),
+    "non_manifold_edge": (np.vstack([V_OK, [[0, 0, 1.0]]]), np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]])),
+    "badly_oriented": (V_OK, np.array([[0, 1, 2], [0, 1, 3]])),
+    "zero_area": (np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]]), np.array([[0, 1, 2], [0, 3, 1]])),
+}
+
+
+# The CLI's readers stop these at the file line; arrays have none, so they
+# get the library's message, which names the same vertex or face.
+READER_CAUGHT = {
+    "nan": "vertex 2 (counting from 0) has a non-finite coordinate",
+    "inf": "vertex 3 (counting from 0) has a non-finite coordinate",
+    "out_of_range": "face 1 (1, 0, 7): vertex index 7 out of range (the mesh has 4 vertices)",
+}
+FUNCTIONS = ["make_delaunay", "check", "intrinsic_delaunay", "cotan_laplacian", "mass_matrix",
+             "voronoi_areas"]
+
+
+@pytest.mark.parametrize("case", sorted(set(BAD_MESHES) - set(READER_CAUGHT)))
+@pytest.mark.parametrize("fn", FUNCTIONS)
+def test_bad_mesh_raises_the_cli_message(cli, tmp_path, case, fn):
+    V, F = BAD_MESHES[case]
+    with pytest.raises(delmesh.InputError) as e:
+        getattr(delmesh, fn)(V, F)
+    assert isinstance(e.value, ValueError)
+    assert str(e.value) == cli_message(cli, tmp_path, V, F)
+
+
+@pytest.mark.parametrize("case", sorted(READER_CAUGHT))
+@pytest.mark.parametrize("fn", FUNCTIONS)
+def test_bad_values_raise_the_library_message(case, fn):
+    V, F = BAD_MESHES[case]
+    with pytest.raises(delmesh.InputError) as e:
+        getattr(delmesh, fn)(V, F)
+    assert str(e.value) == READER_CAUGHT[case]
+
+
+@pytest.mark.parametrize("V,F,match", [
+    (V_OK[:, :2], F_OK, r"V has shape \(4, 2\); expected \(n, 3\)"),
+    (V_OK.ravel(), F_OK, r"V has shape \(12,\); expected \(n, 3\)"),
+    (V_OK, F_OK[:, :2], r"F has shape \(2, 2\); expected \(m, 3\)"),
+    (V_OK.astype(str), F_OK, "V has dtype <U"),
+    (V_OK.astype(complex), F_OK, "V has dtype complex128"),
+    (V_OK, F_OK.astype(float), "F has dtype float64; expected an integer type"),
+    (V_OK, np.array([[0, 1, 2], [1, 0, -1]], dtype=np.int32), "negative vertex index -1"),
+    (V_OK, np.array([[0, 1, 2], [1, 0, -1]], dtype=np.int64), "vertex index -1, out of range"),
+    (V_OK, np.array([[0, 1, 2], [1, 0, 2**40]]), "out of range"),
+    (V_OK, np.zeros((0, 3), dtype=np.int32), "the mesh has no faces"),
+    (object(), F_OK, "V"),
+])
+def test_bad_arrays(V, F, match):
+    with pytest.raises(delmesh.InputError, match=match):
+        delmesh.make_delaunay(V, F)
+
+
+@pytest.mark.parametrize("kw,match", [
+    ({"boundary": "cut"}, "boundary 'cut'"),
+    ({"threads": -1}, "threads -1 is negative"),
+    ({"tolerance": 0.1}, "a tolerance applies only with preserve_geometry"),
+    ({"feature_threshold": float("nan")}, "NaN"),
+    ({"feature_threshold": 0.5, "preserve_geometry": True}, "exclude each other"),
+    ({"split_rule": "x"}, "split_rule 'x'"),
+])
+def test_bad_options(kw, match):
+    with pytest.raises(delmesh.InputError, match=match):
+        delmesh.make_delaunay(V_OK, F_OK, **kw)
+
+
+def test_io_errors(tmp_path):
+    with pytest.raises(delmesh.IoError):
+        delmesh.read(tmp_path / "missing.obj")
+    bad = tmp_path / "bad.obj"
+    bad.write_text("v 0 0 0\nv 1 0 0\nf 1 2 3\n")
+    with pytest.raises(delmesh.InputError, match="bad.obj"):
+        delmesh.read(bad)
+    with pytest.raises(delmesh.InputError, match="unknown mesh format"):
+        delmesh.write(tmp_path / "x.xyz", V_OK, F_OK)
+    with pytest.raises(delmesh.InputError):
+        delmesh.generate("no-such-family")

@@ -1,0 +1,110 @@
+"""read, write, generate, attributes and meshio."""
+
+import numpy as np
+import pytest
+
+import delmesh
+
+
+@pytest.mark.parametrize("ext", ["obj", "off", "ply"])
+def test_write_read_round_trip_is_exact(tmp_path, ext):
+    V, F = delmesh.generate("noisy-sphere")
+    path = tmp_path / f"m.{ext}"
+    delmesh.write(path, V, F)
+    V2, F2 = delmesh.read(path)
+    assert V2.tobytes() == V.tobytes() and np.array_equal(F2, F)
+
+
+def test_read_matches_the_cli(meshes, cli, tmp_path):
+    path = meshes / "horse.ply"
+    if not path.exists():
+        pytest.skip("horse.ply absent")
+    out = tmp_path / "h.off"
+    cli("convert", path, out)
+    V, F = delmesh.read(path)
+    Vc, Fc = delmesh.read(out)
+    assert V.tobytes() == Vc.tobytes() and F.tobytes() == Fc.tobytes()
+
+
+def test_generate_every_family_is_deterministic():
+    assert "torus-knot" in delmesh.families and len(delmesh.families) == 8
+    for family in delmesh.families:
+        a, b = delmesh.generate(family, seed=5), delmesh.generate(family, seed=5)
+        assert a[0].tobytes() == b[0].tobytes() and np.array_equal(a[1], b[1])
+        assert a[1].max() < len(a[0])
+    V, F = delmesh.generate("torus-knot", target_faces=10000)
+    assert abs(len(F) - 10000) < 500
+
+
+def test_arrays_own_their_memory():
+    V, F = delmesh.generate("cylinder")
+    V2, F2, info = delmesh.make_delaunay(V, F)
+    del info
+    assert V2.flags.c_contiguous and F2.flags.c_contiguous and V2.flags.writeable
+    V2 += 1  # writable, and survives its creator
+    assert np.all(np.isfinite(V2))
+
+
+def test_meshio_round_trip(tmp_path):
+    meshio = pytest.importorskip("meshio")
+    V, F = delmesh.generate("hemisphere")
+    q = np.linalg.norm(V, axis=1)
+    m = delmesh.to_meshio(V, F, {"quality": q[:, None]})
+    path = tmp_path / "m.vtk"
+    meshio.write(path, m)
+    V2, F2, attrs = delmesh.from_meshio(meshio.read(path))
+    assert V2.tobytes() == V.tobytes() and np.array_equal(F2, F)
+    assert np.array_equal(attrs["quality"], q[:, None])
+    quad = meshio.Mesh(V, [("quad", np.array([[0, 1, 2, 3]]))])
+    with pytest.raises(delmesh.InputError, match="quad"):
+        delmesh.from_meshio(quad)
+
+
+def _has_attribute_io():
+    V, F = delmesh.generate("tetrahedron")
+    try:
+        import tempfile, os
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "t.ply")
+            delmesh.write(p, V, F, attributes={"quality": np.ones(len(V))})
+            return "quality" in delmesh.read(p, attributes=True)[2]
+    except delmesh.Error:
+        return False
+
+
+def _has_carry():
+    V, F = delmesh.generate("tetrahedron")
+    try:
+        delmesh.make_delaunay(V, F, attributes={"quality": np.ones(len(V))})
+        return True
+    except delmesh.Error:
+        return False
+
+
+@pytest.mark.skipif(not _has_attribute_io(), reason="readers/writers without attributes (io-attrs)")
+def test_attributes_round_trip(tmp_path):
+    V, F = delmesh.generate("noisy-sphere")
+    n = V / np.linalg.norm(V, axis=1)[:, None]
+    col = np.round(255 * np.abs(n))
+    path = tmp_path / "a.ply"
+    delmesh.write(path, V, F, attributes={"normal": n, "color": col, "quality": V[:, 2]})
+    V2, F2, a = delmesh.read(path, attributes=True)
+    assert np.array_equal(a["normal"], n) and np.array_equal(a["quality"][:, 0], V[:, 2])
+    assert np.array_equal(a["color"], col)
+    assert a.info["normal"]["kind"] == "normal"
+
+
+@pytest.mark.skipif(not _has_carry(), reason="no attribute carrying in this build (carry)")
+def test_attributes_carried_through_make():
+    V, F = delmesh.generate("hemisphere")
+    attrs = {"normal": V / np.linalg.norm(V, axis=1)[:, None], "height": V[:, 2]}
+    V2, F2, info = delmesh.make_delaunay(V, F, preserve_geometry=True, attributes=attrs)
+    out = info["attributes"]
+    assert set(out) == {"normal", "height"}
+    assert out["normal"].shape == (len(V2), 3)
+    # Input vertices keep their values bit for bit; added ones interpolate a
+    # linear function exactly (to rounding) where the surface is preserved.
+    assert np.array_equal(out["normal"][: len(V)], attrs["normal"])
+    assert np.array_equal(out["height"][: len(V), 0], V[:, 2])
+    assert np.allclose(out["height"][:, 0], V2[:, 2], atol=1e-12)
+    assert np.allclose(np.linalg.norm(out["normal"], axis=1), 1.0, atol=1e-12)

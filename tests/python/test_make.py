@@ -1,0 +1,167 @@
+"""make_delaunay, check and intrinsic_delaunay against the CLI and the
+definition of a Delaunay mesh."""
+
+import json
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import delmesh
+
+CORPUS = ["spot.obj", "torus.obj", "3holes.off", "plane_holes.obj", "bob_small.ply",
+          "knot_vcg_simplified.ply", "coarse/horse_coarse.off", "hand_lowres.obj", "fandisk.off"]
+
+
+def test_generated_mesh_becomes_delaunay():
+    V, F = delmesh.generate("torus-knot")
+    assert not delmesh.check(V, F)["is_delaunay"]
+    V2, F2, info = delmesh.make_delaunay(V, F)
+    assert info["converged"] and info["status"] == "converged"
+    c = delmesh.check(V2, F2)
+    assert c["is_delaunay"] and c["nld_interior_edges"] == 0
+    # Input vertices keep their indices and exact coordinates.
+    assert np.array_equal(V2[: len(V)], V)
+    assert V2.dtype == np.float64 and F2.dtype == np.int32
+    assert info["output"]["vertices"] == len(V2) and info["output"]["faces"] == len(F2)
+    assert info["vertices_added"] == len(V2) - len(V)
+
+
+@pytest.mark.parametrize("name", CORPUS)
+@pytest.mark.parametrize("mode", [[], ["--preserve-geometry"], ["--feature-threshold", "0.5"]])
+def test_equals_the_cli_byte_for_byte(meshes, cli, tmp_path, name, mode):
+    path = meshes / name
+    if not path.exists():
+        pytest.skip(f"{name} absent")
+    out, stats = tmp_path / "out.ply", tmp_path / "stats.json"
+    cli("make", path, "-o", out, "--stats", stats, "--quiet", *mode)
+    V, F = delmesh.read(path)
+    kw = {}
+    if mode and mode[0] == "--preserve-geometry":
+        kw["preserve_geometry"] = True
+    elif mode:
+        kw["feature_threshold"] = float(mode[1])
+    V2, F2, info = delmesh.make_delaunay(V, F, **kw)
+    Vc, Fc = delmesh.read(out)  # binary PLY of doubles: exact
+    assert V2.tobytes() == Vc.tobytes()
+    assert F2.tobytes() == Fc.tobytes()
+    s = json.loads(stats.read_text())
+    for key in ["status", "converged", "mode", "input", "output", "swaps", "parallel_swaps",
+                "passes", "vertices_added", "vertices_removed", "refined", "nld_edges", "angles",
+                "area"]:
+        assert info[key] == s[key], key
+    for key in ["split_points", "surface_swaps"]:
+        assert info.get(key) == s.get(key), key
+    for key in s["options"]:
+        if key in info["options"]:
+            assert info["options"][key] == s["options"][key], key
+
+
+def test_provenance_places_added_vertices():
+    V, F = delmesh.generate("hemisphere")
+    V2, F2, info = delmesh.make_delaunay(V, F, preserve_geometry=True)
+    p = info["provenance"]
+    added = len(V2) - len(V)
+    assert added > 0 and len(p["vertex"]) >= added
+    on_face = p["on"] == p["on_names"].index("input_face")
+    on_edge = p["on"] == p["on_names"].index("input_edge")
+    assert np.all(on_face | on_edge)  # geometry preserved: every record names the input
+    # The recorded weights put each vertex where it is, to rounding.
+    frm = np.where(p["from"] >= 0, p["from"], 0)
+    pos = np.einsum("ki,kij->kj", p["weights"], V2[frm])
+    assert np.allclose(pos, V2[p["vertex"]], atol=1e-12)
+    faces = F[p["face"][on_face]]
+    assert np.array_equal(faces, p["from"][on_face])
+    _, _, off = delmesh.make_delaunay(V, F, provenance=False)
+    assert "provenance" not in off
+
+
+def test_threads_do_not_change_the_result():
+    V, F = delmesh.generate("bumpy-torus", target_faces=20000)
+    a = delmesh.make_delaunay(V, F, threads=1)
+    b = delmesh.make_delaunay(V, F, threads=0)
+    assert a[0].tobytes() == b[0].tobytes() and a[1].tobytes() == b[1].tobytes()
+
+
+def test_inputs_convert_and_are_not_modified():
+    V, F = delmesh.generate("cylinder")
+    V0, F0 = V.copy(), F.copy()
+    ref = delmesh.make_delaunay(V, F)
+    for v, f in [(V.astype(np.float32).astype(np.float64), F), (np.asfortranarray(V), F),
+                 (V, F.astype(np.int64)), (V, F.astype(np.uint32)), (V, F.tolist()),
+                 (V[::1], np.asfortranarray(F))]:
+        r = delmesh.make_delaunay(v, f)
+        if v.tobytes() == V.tobytes():
+            assert r[0].tobytes() == ref[0].tobytes() and r[1].tobytes() == ref[1].tobytes()
+    assert np.array_equal(V, V0) and np.array_equal(F, F0)
+
+
+def test_boundary_keep_and_check():
+    V, F = delmesh.generate("hemisphere")
+    V2, F2, info = delmesh.make_delaunay(V, F, boundary="keep")
+    assert info["refined"]["boundary"] == 0
+    assert delmesh.check(V2, F2, boundary="keep")["is_delaunay"]
+    assert not delmesh.check(V2, F2)["is_delaunay"]  # obtuse boundary edges kept
+
+
+def test_intrinsic_delaunay_keeps_the_metric():
+    V, F = delmesh.generate("noisy-sphere")
+    F2, L, info = delmesh.intrinsic_delaunay(V, F)
+    assert info["converged"] and info["flips"] > 0
+    assert F2.shape == F.shape and L.shape == F.shape
+    # Heron on the side lengths: the area does not change.
+    a, b, c = L.T
+    s = (a + b + c) / 2
+    area = np.sqrt(np.maximum(s * (s - a) * (s - b) * (s - c), 0)).sum()
+    tri = V[F]
+    area0 = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1).sum()
+    assert area == pytest.approx(area0, rel=1e-9)
+    assert info["area"] == pytest.approx(area0, rel=1e-9)
+
+
+def test_gil_is_released():
+    V, F = delmesh.generate("torus-knot", target_faces=300000)
+    ticks = []
+    done = threading.Event()
+
+    def tick():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.005)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    start = time.perf_counter()
+    delmesh.make_delaunay(V, F, threads=1)
+    end = time.perf_counter()
+    done.set()
+    t.join()
+    during = [x for x in ticks if start < x < end]
+    # The other thread ran all along (it would be frozen under the GIL).
+    assert len(during) >= 0.3 * (end - start) / 0.005
+
+
+def test_ctrl_c_interrupts_at_a_pass_boundary():
+    import _thread
+
+    V, F = delmesh.generate("torus-knot", target_faces=3000000)
+    start = time.perf_counter()
+    delmesh.make_delaunay(V, F, threads=1, provenance=False)
+    full = time.perf_counter() - start
+    # Ctrl-C a quarter into the same run: without the check in on_pass the
+    # KeyboardInterrupt would come when the call returns, after `full`.
+    timer = threading.Timer(0.25 * full, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            delmesh.make_delaunay(V, F, threads=1, provenance=False)
+    finally:
+        timer.cancel()
+    elapsed = time.perf_counter() - start
+    assert elapsed < 0.25 * full + 1.0 + 0.2 * full  # the next report, a second at most
+    assert elapsed < full
+    # The interpreter is fine afterwards.
+    assert delmesh.check(*delmesh.generate("tetrahedron"))["interior_edges"] == 6

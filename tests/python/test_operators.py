@@ -1,0 +1,100 @@
+"""The operators on numpy arrays: Laplacian signs on Delaunay output, the
+heat method on input and output, mass, Voronoi areas, distance."""
+
+import numpy as np
+import pytest
+import scipy.sparse
+
+import delmesh
+from heat import heat_geodesic
+
+
+def off_diagonal(L):
+    C = L.tocoo()
+    keep = C.row != C.col
+    return C.row[keep], C.col[keep], C.data[keep]
+
+
+def test_laplacian_of_the_output_has_no_negative_weight():
+    for family in delmesh.families:
+        V, F = delmesh.generate(family)
+        V2, F2, _ = delmesh.make_delaunay(V, F)
+        L = delmesh.cotan_laplacian(V2, F2)
+        assert isinstance(L, scipy.sparse.csr_matrix) and L.shape == (len(V2), len(V2))
+        _, _, w = off_diagonal(L)
+        assert np.all(w <= 0), family  # weight = -L_ij >= 0, signs decided exactly
+        assert abs(L - L.T).max() == 0
+        assert np.abs(np.asarray(L.sum(axis=1))).max() <= 1e-12 * abs(L).max()
+        # The input had negative weights (positive entries), the same count
+        # the exact check finds NLD edges (boundary edges: obtuse angles).
+        _, _, w_in = off_diagonal(delmesh.cotan_laplacian(V, F))
+        c = delmesh.check(V, F)
+        assert np.count_nonzero(w_in > 0) // 2 == c["nld_interior_edges"] + c["obtuse_boundary_edges"]
+
+
+def test_output_laplacian_corpus(meshes):
+    for name in ["spot.obj", "3holes.off", "knot_vcg_simplified.ply", "fandisk.off"]:
+        if not (meshes / name).exists():
+            continue
+        V, F = delmesh.read(meshes / name)
+        V2, F2, info = delmesh.make_delaunay(V, F, preserve_geometry=True)
+        assert info["converged"]
+        _, _, w = off_diagonal(delmesh.cotan_laplacian(V2, F2))
+        assert np.all(w <= 0), name
+
+
+def test_intrinsic_laplacian_has_no_negative_weight():
+    V, F = delmesh.generate("noisy-sphere")
+    _, _, w = off_diagonal(delmesh.cotan_laplacian(V, F, intrinsic=True))
+    assert np.all(w <= 0)
+    _, _, w_ext = off_diagonal(delmesh.cotan_laplacian(V, F))
+    assert np.any(w_ext > 0)
+
+
+def test_mass_and_voronoi_areas_sum_to_the_area():
+    V, F = delmesh.generate("bumpy-torus")
+    V2, F2, info = delmesh.make_delaunay(V, F)
+    M = delmesh.mass_matrix(V2, F2)
+    assert M.shape == (len(V2), len(V2)) and M.nnz == len(V2)
+    assert M.diagonal().sum() == pytest.approx(info["area"]["after"], rel=1e-12)
+    A = delmesh.voronoi_areas(V2, F2)
+    assert np.all(A > 0)
+    assert A.sum() == pytest.approx(info["area"]["after"], rel=1e-9)
+
+
+def test_heat_method_on_a_plane_recovers_euclidean_distance():
+    """Planar mesh: the geodesic distance is the Euclidean one. The Delaunay
+    output's heat-method distance is close to it; the sliver-ridden input's
+    is worse."""
+    V, F = delmesh.generate("planar-random", resolution=400, seed=3)
+    source = int(np.argmin(np.linalg.norm(V[:, :2] - 0.5, axis=1)))
+    V2, F2, info = delmesh.make_delaunay(V, F)
+    assert np.array_equal(V2[: len(V)], V)
+
+    def error(V, F):
+        d = heat_geodesic(V, F, delmesh.cotan_laplacian(V, F), delmesh.mass_matrix(V, F), source)
+        exact = np.linalg.norm(V - V[source], axis=1)
+        return np.abs(d - exact)[: len(V)].max()
+
+    e_in, e_out = error(V, F), error(V2, F2)
+    assert e_out < 0.05
+    assert e_out < e_in
+
+
+def test_heat_method_intrinsic_equals_extrinsic_on_a_delaunay_mesh():
+    V, F = delmesh.generate("hemisphere")
+    V2, F2, _ = delmesh.make_delaunay(V, F)
+    Le, Li = delmesh.cotan_laplacian(V2, F2), delmesh.cotan_laplacian(V2, F2, intrinsic=True)
+    # A Delaunay mesh is its own intrinsic Delaunay triangulation.
+    assert abs(Le - Li).max() <= 1e-12 * abs(Le).max()
+
+
+def test_distance_of_a_mesh_to_its_delaunay_version():
+    V, F = delmesh.generate("torus-knot")
+    d0 = delmesh.distance(V, F, V, F, samples=2000)
+    assert d0["hausdorff"] <= 1e-12 * d0["bbox_diagonal"]
+    V2, F2, _ = delmesh.make_delaunay(V, F, preserve_geometry=True)
+    d = delmesh.distance(V, F, V2, F2, samples=2000)
+    assert d["hausdorff_pct"] < 1e-9  # the surface is preserved
+    V3, F3, _ = delmesh.make_delaunay(V, F)
+    assert delmesh.distance(V, F, V3, F3, samples=2000)["hausdorff"] > 0

@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libgmp-dev libfmt-dev libtbb-dev libfast-float-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev libspectra-dev libcgal-dev
   clang libclang-rt-14-dev hyperfine time ccache
+  pybind11-dev python3-dev python3-numpy python3-scipy python3-meshio python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -25,7 +25,7 @@ fi
 
 stage "build (RelWithDebInfo, -Werror, assertions on)"
 cmake -S . -B build-test -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDELMESH_WERROR=ON \
-  -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_BENCH=ON "${launcher[@]}"
+  -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_BENCH=ON -DDELMESH_PYTHON=ON "${launcher[@]}"
 cmake --build build-test -j"$jobs"
 stage "tests"
 ctest --test-dir build-test -j"$jobs" --output-on-failure --timeout 900

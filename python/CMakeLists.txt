@@ -47,3 +47,7 @@ install(TARGETS delmesh_python LIBRARY DESTINATION ${DELMESH_PYTHON_INSTALL_DIR}
 foreach(f IN LISTS delmesh_python_files)
   install(FILES delmesh/${f} DESTINATION ${DELMESH_PYTHON_INSTALL_DIR}/delmesh COMPONENT python)
 endforeach()
+
+# The C++ side of bench/python_overhead.py (the library call on arrays).
+add_executable(delmesh_arrays_make ${PROJECT_SOURCE_DIR}/bench/arrays_make.cpp)
+target_link_libraries(delmesh_arrays_make PRIVATE delmesh delmesh_flags)

@@ -128,7 +128,7 @@ def _attributes_to_raw(attributes):
 def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boundary="split",
                   threads=0, attributes=None, provenance=True, split_rule="lens", prune=True,
                   tolerance=0.0, boundary_split="interval", max_passes=100, max_operations=0,
-                  max_vertices=0):
+                  max_vertices=0, interruptible=True):
     """Turn a manifold triangle mesh into a Delaunay mesh (``delmesh make``).
 
     Every interior edge of the output is locally Delaunay (its opposite
@@ -157,6 +157,10 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
     split_rule, prune, tolerance, boundary_split, max_passes,
     max_operations, max_vertices : as the ``delmesh make`` options of the
         same names (0 = the library's default bound).
+    interruptible : honour Ctrl-C during the run (default True): the run
+        checks for it after every pass and about once a second. It costs the
+        library's per-swap area bookkeeping (a few percent on swap-heavy
+        meshes); False runs exactly as the C++ call without a callback.
 
     Returns
     -------
@@ -184,7 +188,8 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
     V2, F2, info = _delmesh.make_delaunay(
         V, F, bool(preserve_geometry), None if feature_threshold is None else float(feature_threshold),
         boundary, int(threads), raw, bool(provenance), split_rule, bool(prune), float(tolerance),
-        boundary_split, int(max_passes), int(max_operations), int(max_vertices))
+        boundary_split, int(max_passes), int(max_operations), int(max_vertices),
+        bool(interruptible))
     if info["attributes"] is not None:
         info["attributes"] = Attributes._from_raw(info["attributes"])
     return V2, F2, info

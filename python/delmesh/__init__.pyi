@@ -43,6 +43,7 @@ def make_delaunay(
     max_passes: int = ...,
     max_operations: int = ...,
     max_vertices: int = ...,
+    interruptible: bool = ...,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32], dict[str, Any]]: ...
 def check(V: _V, F: _F, *, boundary: Literal["split", "keep"] = ...) -> dict[str, Any]: ...
 def intrinsic_delaunay(

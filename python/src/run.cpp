@@ -163,7 +163,7 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
                std::optional<double> feature_threshold, const std::string& boundary, int threads,
                const py::object& attributes, bool provenance, const std::string& split_rule,
                bool prune, double tolerance, const std::string& boundary_split, int max_passes,
-               std::size_t max_operations, std::size_t max_vertices) {
+               std::size_t max_operations, std::size_t max_vertices, bool interruptible) {
   // The CLI's option checks (app/common.cpp), in its words.
   if (feature_threshold && std::isnan(*feature_threshold))
     throw InputError("feature_threshold is NaN");
@@ -188,7 +188,10 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
   o.max_vertices = max_vertices;
   o.threads = threads;
   o.record_provenance = provenance;
-  o.on_pass = interrupt_check();
+  // The library's only way back to the caller during a run. It also makes
+  // the swap runner track the surface area per swap (PassProgress::area):
+  // a few percent of a swap-heavy run (docs/benchmarks.md), hence optional.
+  if (interruptible) o.on_pass = interrupt_check();
 
   const VertexArray va = vertices_in(v);
   const FaceArray fa = faces_in(f);
@@ -281,7 +284,7 @@ void add_run(py::module_& m) {
   using namespace pybind11::literals;
   m.def("make_delaunay", &make, "V"_a, "F"_a, "preserve_geometry"_a, "feature_threshold"_a,
         "boundary"_a, "threads"_a, "attributes"_a, "provenance"_a, "split_rule"_a, "prune"_a,
-        "tolerance"_a, "boundary_split"_a, "max_passes"_a, "max_operations"_a, "max_vertices"_a);
+        "tolerance"_a, "boundary_split"_a, "max_passes"_a, "max_operations"_a, "max_vertices"_a, "interruptible"_a);
   m.def("check", &check, "V"_a, "F"_a, "boundary"_a);
   m.def("intrinsic_delaunay", &intrinsic, "V"_a, "F"_a, "max_flips"_a);
 }

@@ -6,7 +6,11 @@ import pytest
 import scipy.sparse
 
 import delmesh
-from heat import heat_geodesic
+import pathlib
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "python" / "examples"))
+from heat_geodesics import heat_geodesic  # noqa: E402
 
 
 def off_diagonal(L):

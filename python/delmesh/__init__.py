@@ -33,7 +33,7 @@ for _e in (Error, InputError, IoError):
     _e.__module__ = "delmesh"
 __all__ = [
     "Attributes", "Error", "InputError", "IoError", "check", "cotan_laplacian", "distance",
-    "families", "from_meshio", "generate", "intrinsic_delaunay", "make_delaunay", "mass_matrix",
+    "families", "from_meshio", "generate", "generate_textured", "intrinsic_delaunay", "make_delaunay", "mass_matrix",
     "read", "to_meshio", "voronoi_areas", "write",
 ]
 
@@ -298,6 +298,16 @@ def generate(family, *, seed=1, resolution=0, resolution2=0, noise=None, target_
     return _delmesh.generate(family, int(seed), int(resolution), int(resolution2),
                              -1.0 if noise is None else float(noise), int(target_faces),
                              opt(necks), opt(spikes), opt(bumps))
+
+
+def generate_textured(family, *, seed=1, resolution=0, resolution2=0, noise=None):
+    """A textured procedural mesh ``(V, F, attributes)``: ``family`` one of
+    "uv-sphere", "uv-torus", "cube", with UV charts and seams (corner
+    attribute "texcoord") and per-vertex normals and colours, as a modelling
+    tool exports them. Deterministic for a seed."""
+    V, F, raw = _delmesh.generate_textured(family, int(seed), int(resolution), int(resolution2),
+                                           -1.0 if noise is None else float(noise))
+    return V, F, Attributes._from_raw(raw)
 
 
 from ._meshio import from_meshio, to_meshio  # noqa: E402

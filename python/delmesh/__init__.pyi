@@ -85,6 +85,14 @@ def generate(
     spikes: int | None = ...,
     bumps: int | None = ...,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32]]: ...
+def generate_textured(
+    family: Literal["uv-sphere", "uv-torus", "cube"],
+    *,
+    seed: int = ...,
+    resolution: int = ...,
+    resolution2: int = ...,
+    noise: float | None = ...,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32], Attributes]: ...
 def from_meshio(
     mesh: meshio.Mesh,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64], Attributes]: ...

@@ -1,10 +1,13 @@
 // read, write and generate.
 
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <filesystem>
 #include <optional>
 #include <string>
 
+#include <fmt/format.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
@@ -98,6 +101,23 @@ py::tuple gen(const std::string& family, std::uint64_t seed, int resolution, int
   return mesh_out(without_gil([&] { return generate(fam, o); }));
 }
 
+py::tuple gen_textured(const std::string& family, std::uint64_t seed, int resolution,
+                       int resolution2, double noise) {
+  constexpr TexturedFamily kAll[] = {TexturedFamily::uv_sphere, TexturedFamily::uv_torus,
+                                     TexturedFamily::cube};
+  const auto* f = std::find_if(std::begin(kAll), std::end(kAll),
+                               [&](TexturedFamily x) { return family == to_string(x); });
+  if (f == std::end(kAll))
+    throw InputError(fmt::format("unknown textured family '{}': expected uv-sphere, uv-torus or cube",
+                                 family));
+  const GenerateOptions o{.seed = seed, .resolution = resolution, .resolution2 = resolution2,
+                          .noise = noise};
+  TexturedMesh t = without_gil([&] { return generate_textured(*f, o); });
+  py::object attrs = attributes_to_raw(t.attributes);
+  py::tuple vf = mesh_out(std::move(t.mesh));
+  return py::make_tuple(vf[0], vf[1], attrs);
+}
+
 }  // namespace
 
 void add_io(py::module_& m) {
@@ -107,6 +127,8 @@ void add_io(py::module_& m) {
         "force"_a);
   m.def("generate", &gen, "family"_a, "seed"_a, "resolution"_a, "resolution2"_a, "noise"_a,
         "target_faces"_a, "necks"_a, "spikes"_a, "bumps"_a);
+  m.def("generate_textured", &gen_textured, "family"_a, "seed"_a, "resolution"_a, "resolution2"_a,
+        "noise"_a);
   std::vector<std::string> families;
   for (const Family f : all_families()) families.emplace_back(to_string(f));
   m.attr("families") = py::cast(families);

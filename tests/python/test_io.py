@@ -108,3 +108,35 @@ def test_attributes_carried_through_make():
     assert np.array_equal(out["height"][: len(V), 0], V[:, 2])
     assert np.allclose(out["height"][:, 0], V2[:, 2], atol=1e-12)
     assert np.allclose(np.linalg.norm(out["normal"], axis=1), 1.0, atol=1e-12)
+
+
+@pytest.mark.skipif(not _has_carry(), reason="no attribute carrying in this build (carry)")
+@pytest.mark.parametrize("family", ["uv-sphere", "uv-torus", "cube"])
+def test_textured_mesh_keeps_its_seams_and_round_trips(tmp_path, family):
+    V, F, attrs = delmesh.generate_textured(family, seed=2)
+    uv = attrs.corner["texcoord"]
+    assert uv["corners"].shape == F.shape
+    V2, F2, info = delmesh.make_delaunay(V, F, preserve_geometry=True, attributes=attrs)
+    out = info["attributes"]
+    uv2 = out.corner["texcoord"]
+    assert uv2["corners"].shape == F2.shape
+    # Every corner of the output at an input vertex has one of the UVs that
+    # vertex had in the input: the seams are on the same sides.
+    before = {}
+    for f in range(len(F)):
+        for c in range(3):
+            before.setdefault(int(F[f, c]), set()).add(tuple(uv["values"][uv["corners"][f, c]]))
+    for f in range(len(F2)):
+        for c in range(3):
+            v = int(F2[f, c])
+            if v < len(V):
+                assert tuple(uv2["values"][uv2["corners"][f, c]]) in before[v]
+    # Normals and colours of input vertices bit for bit.
+    for name in attrs:
+        assert np.array_equal(out[name][: len(V)], attrs[name]), name
+    path = tmp_path / "t.obj"
+    delmesh.write(path, V2, F2, attributes=out)
+    V3, F3, back = delmesh.read(path, attributes=True)
+    assert V3.tobytes() == V2.tobytes() and np.array_equal(F3, F2)
+    assert np.array_equal(back.corner["texcoord"]["values"][back.corner["texcoord"]["corners"]],
+                          uv2["values"][uv2["corners"]])

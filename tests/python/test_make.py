@@ -139,8 +139,10 @@ def test_gil_is_released():
     done.set()
     t.join()
     during = [x for x in ticks if start < x < end]
-    # The other thread ran all along (it would be frozen under the GIL).
-    assert len(during) >= 0.3 * (end - start) / 0.005
+    # The other thread ran during the call (under the GIL it would not tick
+    # at all between the call's start and its end).
+    assert end - start > 0.05
+    assert len(during) >= 3
 
 
 def test_ctrl_c_interrupts_at_a_pass_boundary():

@@ -16,10 +16,6 @@ pybind11_add_module(delmesh_python MODULE
   src/module.cpp src/convert.cpp src/run.cpp src/operators.cpp src/io.cpp)
 target_link_libraries(delmesh_python PRIVATE delmesh delmesh_flags fmt::fmt)
 target_compile_definitions(delmesh_python PRIVATE DELMESH_VERSION_STRING="${PROJECT_VERSION}")
-# Attributes through a run need the carry implementation (issue 27, part 2).
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/attributes/CMakeLists.txt)
-  target_compile_definitions(delmesh_python PRIVATE DELMESH_PYTHON_HAVE_CARRY)
-endif()
 set_target_properties(delmesh_python PROPERTIES
   OUTPUT_NAME _delmesh
   LIBRARY_OUTPUT_DIRECTORY ${DELMESH_PYTHON_PACKAGE_DIR})

@@ -37,31 +37,9 @@ py::tuple mesh_out(IndexedMesh&& m) {
                         adopt_packed<std::int32_t>(std::move(m.triangles)));
 }
 
-// ReadResult::attributes and WriteOptions::attributes come with issue 27's
-// readers; until then a file's attributes read as empty and writing them is
-// refused (the `requires` keeps this compiling both ways).
-template <class R>
-py::object read_attributes(const R& r) {
-  if constexpr (requires { r.attributes; }) {
-    return attributes_to_raw(r.attributes);
-  } else {
-    return attributes_to_raw(MeshAttributes{});
-  }
-}
-
-template <class W>
-void set_attributes(W& options, const MeshAttributes* a) {
-  if constexpr (requires { options.attributes = a; }) {
-    options.attributes = a;
-  } else {
-    if (a && !a->empty())
-      throw Error("this build of delmesh cannot write attributes (WriteOptions::attributes)");
-  }
-}
-
 py::tuple read(const std::filesystem::path& path) {
   ReadResult r = without_gil([&] { return read_mesh(path); });
-  py::object attrs = read_attributes(r);
+  py::object attrs = attributes_to_raw(r.attributes);
   const std::vector<std::string> warnings = std::move(r.warnings);
   py::tuple vf = mesh_out(std::move(r.mesh));
   return py::make_tuple(vf[0], vf[1], attrs, py::cast(warnings));
@@ -76,7 +54,7 @@ std::vector<std::string> write(const std::filesystem::path& path, const py::hand
   if (!attributes.is_none())
     attrs = attributes_from_raw(py::dict(attributes), va.rows(), fa.triangles.size() / 3);
   WriteOptions o{.ply_float = ply_float, .ply_ascii = ply_ascii, .force = force};
-  set_attributes(o, attrs ? &*attrs : nullptr);
+  o.attributes = attrs ? &*attrs : nullptr;
   return without_gil([&] {
     // The writers take Vec3s: one bulk copy; triangles are read in place.
     std::vector<Vec3> positions(va.rows());

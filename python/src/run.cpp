@@ -204,7 +204,6 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
     report = std::move(r.report);
     out = std::move(r.mesh);
   } else {
-#ifdef DELMESH_PYTHON_HAVE_CARRY
     MeshAttributes attrs =
         attributes_from_raw(py::dict(attributes), va.rows(), fa.triangles.size() / 3);
     CarryReport carry;
@@ -222,9 +221,6 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
     c["clamped"] = carry.clamped;
     c["warnings"] = py::cast(carry.warnings);
     carried.attr("__setitem__")("carry", c);
-#else
-    throw Error("this build of delmesh has no attribute carrying (src/attributes missing)");
-#endif
   }
   py::dict info = report_dict(report, o);
   if (provenance) info["provenance"] = provenance_dict(report.provenance);

@@ -60,28 +60,6 @@ def test_meshio_round_trip(tmp_path):
         delmesh.from_meshio(quad)
 
 
-def _has_attribute_io():
-    V, F = delmesh.generate("tetrahedron")
-    try:
-        import tempfile, os
-        with tempfile.TemporaryDirectory() as d:
-            p = os.path.join(d, "t.ply")
-            delmesh.write(p, V, F, attributes={"quality": np.ones(len(V))})
-            return "quality" in delmesh.read(p, attributes=True)[2]
-    except delmesh.Error:
-        return False
-
-
-def _has_carry():
-    V, F = delmesh.generate("tetrahedron")
-    try:
-        delmesh.make_delaunay(V, F, attributes={"quality": np.ones(len(V))})
-        return True
-    except delmesh.Error:
-        return False
-
-
-@pytest.mark.skipif(not _has_attribute_io(), reason="readers/writers without attributes (io-attrs)")
 def test_attributes_round_trip(tmp_path):
     V, F = delmesh.generate("noisy-sphere")
     n = V / np.linalg.norm(V, axis=1)[:, None]
@@ -94,7 +72,6 @@ def test_attributes_round_trip(tmp_path):
     assert a.info["normal"]["kind"] == "normal"
 
 
-@pytest.mark.skipif(not _has_carry(), reason="no attribute carrying in this build (carry)")
 def test_attributes_carried_through_make():
     V, F = delmesh.generate("hemisphere")
     attrs = {"normal": V / np.linalg.norm(V, axis=1)[:, None], "height": V[:, 2]}
@@ -110,7 +87,6 @@ def test_attributes_carried_through_make():
     assert np.allclose(np.linalg.norm(out["normal"], axis=1), 1.0, atol=1e-12)
 
 
-@pytest.mark.skipif(not _has_carry(), reason="no attribute carrying in this build (carry)")
 @pytest.mark.parametrize("family", ["uv-sphere", "uv-torus", "cube"])
 def test_textured_mesh_keeps_its_seams_and_round_trips(tmp_path, family):
     V, F, attrs = delmesh.generate_textured(family, seed=2)

@@ -158,9 +158,9 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
     max_operations, max_vertices : as the ``delmesh make`` options of the
         same names (0 = the library's default bound).
     interruptible : honour Ctrl-C during the run (default True): the run
-        checks for it after every pass and about once a second. It costs the
-        library's per-swap area bookkeeping (a few percent on swap-heavy
-        meshes); False runs exactly as the C++ call without a callback.
+        checks for it after every pass and about once a second (with
+        MakeDelaunayOptions::progress_area off, so the check costs nothing
+        measurable); False leaves the check out.
 
     Returns
     -------

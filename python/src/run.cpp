@@ -191,7 +191,10 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
   // The library's only way back to the caller during a run. It also makes
   // the swap runner track the surface area per swap (PassProgress::area):
   // a few percent of a swap-heavy run (docs/benchmarks.md), hence optional.
-  if (interruptible) o.on_pass = interrupt_check();
+  if (interruptible) {
+    o.on_pass = interrupt_check();
+    o.progress_area = false;  // only the calls are wanted, not the per-swap area
+  }
 
   const VertexArray va = vertices_in(v);
   const FaceArray fa = faces_in(f);

@@ -37,8 +37,10 @@ def test_equals_the_cli_byte_for_byte(meshes, cli, tmp_path, name, mode):
         pytest.skip(f"{name} absent")
     out, stats = tmp_path / "out.ply", tmp_path / "stats.json"
     cli("make", path, "-o", out, "--stats", stats, "--quiet", *mode)
-    V, F = delmesh.read(path)
-    kw = {}
+    # The CLI carries the file's attributes (UV seams are fixed edges), so
+    # the Python call gets them too.
+    V, F, attrs = delmesh.read(path, attributes=True)
+    kw = {"attributes": attrs}
     if mode and mode[0] == "--preserve-geometry":
         kw["preserve_geometry"] = True
     elif mode:

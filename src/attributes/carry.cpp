@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <tuple>
 
@@ -477,20 +478,23 @@ private:
 };
 
 // carry_attributes with the input's seams already found (the overload has).
-MeshAttributes carry(const HalfedgeMesh& input, const MeshAttributes& attributes,
-                     std::vector<bool> in_seam, const HalfedgeMesh& output,
-                     const MakeDelaunayReport& report, CarryReport* carry_report) {
+// `input` (n_in vertices, f_in faces) is needed only for corner attributes
+// and materials: without them it may be null.
+MeshAttributes carry(const HalfedgeMesh* input, std::size_t n_in, std::size_t f_in,
+                     const MeshAttributes& attributes, std::vector<bool> in_seam,
+                     const HalfedgeMesh& output, const MakeDelaunayReport& report,
+                     CarryReport* carry_report) {
   CarryReport local;
   CarryReport& cr = carry_report != nullptr ? *carry_report : local;
   cr = CarryReport{};
-  const std::size_t n_in = input.num_vertices(), n_out = output.num_vertices();
+  const std::size_t n_out = output.num_vertices();
   if (n_out < n_in)
     throw InputError(fmt::format("the output has {} vertices, fewer than the input's {}", n_out, n_in));
   if (report.provenance.size() != n_out - n_in + report.provenance_scratch)
     throw InputError(fmt::format(
         "the report has {} provenance records for {} added vertices (run with record_provenance)",
         report.provenance.size(), n_out - n_in));
-  if (input.num_faces() == 0 && output.num_faces() != 0)
+  if (f_in == 0 && output.num_faces() != 0)
     throw InputError("the input has no face");
   const std::size_t n_all = n_out + report.provenance_scratch;
   index_records(report, n_in, n_all);
@@ -523,7 +527,7 @@ MeshAttributes carry(const HalfedgeMesh& input, const MeshAttributes& attributes
     out.vertex.push_back(std::move(b));
   }
   if (!attributes.corner.empty() || !attributes.face_material.empty()) {
-    CornerCarry corners(input, attributes, output, report, std::move(in_seam), fixer, cr);
+    CornerCarry corners(*input, attributes, output, report, std::move(in_seam), fixer, cr);
     corners.run(out);
   }
   fixer.finish();
@@ -535,7 +539,8 @@ MeshAttributes carry(const HalfedgeMesh& input, const MeshAttributes& attributes
 MeshAttributes carry_attributes(const HalfedgeMesh& input, const MeshAttributes& attributes,
                                 const HalfedgeMesh& output, const MakeDelaunayReport& report,
                                 CarryReport* carry_report) {
-  return carry(input, attributes, attributes::seam_flags(input, attributes), output, report,
+  return carry(&input, input.num_vertices(), input.num_faces(), attributes,
+               attributes::seam_flags(input, attributes), output, report,
                carry_report);
 }
 
@@ -564,9 +569,14 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   MakeDelaunayOptions run = options;
   run.record_provenance = true;
   if (!edges.empty()) run.fixed_edges = edges;
-  const HalfedgeMesh input = mesh;
+  // Only corner data and materials need the input's connectivity (wedges).
+  const bool corners = !attributes.corner.empty() || !attributes.face_material.empty();
+  const std::size_t n_in = mesh.num_vertices(), f_in = mesh.num_faces();
+  std::optional<HalfedgeMesh> input;
+  if (corners) input = mesh;
   MakeDelaunayReport report = make_delaunay(mesh, positions, run);
-  attributes = carry(input, attributes, std::move(fixed), mesh, report, carry_report);
+  attributes = carry(input ? &*input : nullptr, n_in, f_in, attributes, std::move(fixed), mesh,
+                     report, carry_report);
   if (carry_report != nullptr) carry_report->seam_edges = edges.size();
   return report;
 }

@@ -24,4 +24,4 @@ echo "== delmesh make (built-in demo) =="
 build/app/delmesh make
 echo
 echo "Built build/app/delmesh; the demo wrote delmesh-demo.obj. Try: build/app/delmesh --help"
-echo "Installed the Python module: python3 -c 'import delmesh; help(delmesh)' (docs/python.md)"
+echo "Installed the Python module: /usr/bin/python3 -c 'import delmesh; help(delmesh)' (docs/python.md)"

@@ -198,7 +198,8 @@ Command add_generate_command(CLI::App& parent) {
              "--resolution", args->options.resolution,
              "First resolution: torus-knot rings, noisy-sphere geodesic frequency, thin-slab "
              "segments, cylinder vertex rings, planar-random points, hemisphere latitude "
-             "rings, bumpy-torus major segments; 0 = family default")
+             "rings, bumpy-torus major segments, uv-sphere bands, uv-torus major segments, "
+             "cube cells per side; 0 = family default")
           ->type_name("N")
           ->check(non_negative_integer())
           ->capture_default_str();
@@ -206,7 +207,8 @@ Command add_generate_command(CLI::App& parent) {
       app->add_option(
              "--resolution2", args->options.resolution2,
              "Second resolution: torus-knot sides of the tube, cylinder sectors, bumpy-torus "
-             "minor segments (other families have none); 0 = family default")
+             "minor segments, uv-sphere sectors, uv-torus minor segments (other families have "
+             "none); 0 = family default")
           ->type_name("M")
           ->check(non_negative_integer())
           ->capture_default_str();

@@ -165,7 +165,7 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
     Returns
     -------
     V2 : (n2, 3) float64, F2 : (m2, 3) int32, info : dict
-        ``info`` has the keys of ``delmesh make --json`` stats ("status",
+        ``info`` has the keys of ``delmesh make --stats`` ("status",
         "converged", "swaps", "passes", "vertices_added", "refined",
         "nld_edges", "angles", "area", "seconds", "options", ...), plus
         "provenance" (arrays "vertex", "kind", "on", "face", "from",

@@ -46,7 +46,7 @@ py::dict pair(const py::object& before, const py::object& after) {
 
 const char* boundary_name(BoundaryMode b) { return b == BoundaryMode::keep ? "keep" : "split"; }
 
-// The keys of `delmesh make --json` (app/make_report.cpp) that a library
+// The keys of `delmesh make --stats` (app/make_report.cpp) that a library
 // call has: no paths, no read/write timings.
 py::dict report_dict(const MakeDelaunayReport& r, const MakeDelaunayOptions& o) {
   py::dict j;

@@ -30,8 +30,19 @@ def from_meshio(mesh):
 
 def to_meshio(V, F, attributes=None):
     """A ``meshio.Mesh`` of triangles, with per-vertex ``attributes``
-    (a dict or :class:`delmesh.Attributes`) as point_data."""
+    (a dict or :class:`delmesh.Attributes`) as point_data. Corner
+    attributes and materials have no place there: a UserWarning names
+    them."""
+    import warnings
+
     import meshio
 
+    dropped = [f"corner attribute '{name}'" for name in getattr(attributes, "corner", {})]
+    materials = getattr(attributes, "materials", [])
+    if materials:
+        dropped.append(f"face materials ({len(materials)} names)")
+    if dropped:
+        warnings.warn(f"to_meshio: point_data cannot store these attributes; dropped: {', '.join(dropped)}",
+                      UserWarning, stacklevel=2)
     point_data = {k: _np.asarray(v) for k, v in (attributes or {}).items()}
     return meshio.Mesh(_np.asarray(V), [("triangle", _np.asarray(F))], point_data=point_data)

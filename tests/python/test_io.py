@@ -55,6 +55,10 @@ def test_meshio_round_trip(tmp_path):
     V2, F2, attrs = delmesh.from_meshio(meshio.read(path))
     assert V2.tobytes() == V.tobytes() and np.array_equal(F2, F)
     assert np.array_equal(attrs["quality"], q[:, None])
+    Vt, Ft, textured = delmesh.generate_textured("cube")
+    with pytest.warns(UserWarning, match=r"dropped: corner attribute 'texcoord', face materials \(3 names\)"):
+        mt = delmesh.to_meshio(Vt, Ft, textured)
+    assert sorted(mt.point_data) == sorted(textured)  # the per-vertex ones stay
     quad = meshio.Mesh(V, [("quad", np.array([[0, 1, 2, 3]]))])
     with pytest.raises(delmesh.InputError, match="quad"):
         delmesh.from_meshio(quad)

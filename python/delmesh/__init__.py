@@ -295,9 +295,15 @@ def generate(family, *, seed=1, resolution=0, resolution2=0, noise=None, target_
     def opt(x):
         return -1 if x is None else int(x)
 
+    if family in _TEXTURED:  # the CLI's generate takes them, so a user tries them here
+        raise InputError(f"{family!r} is a textured family: use delmesh.generate_textured, "
+                         "which returns its attributes too")
     return _delmesh.generate(family, int(seed), int(resolution), int(resolution2),
                              -1.0 if noise is None else float(noise), int(target_faces),
                              opt(necks), opt(spikes), opt(bumps))
+
+
+_TEXTURED = ("uv-sphere", "uv-torus", "cube")
 
 
 def generate_textured(family, *, seed=1, resolution=0, resolution2=0, noise=None):

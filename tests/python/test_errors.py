@@ -115,3 +115,7 @@ def test_io_errors(tmp_path):
         delmesh.write(tmp_path / "x.xyz", V_OK, F_OK)
     with pytest.raises(delmesh.InputError):
         delmesh.generate("no-such-family")
+    for family in ("uv-sphere", "uv-torus", "cube"):
+        with pytest.raises(delmesh.InputError, match="generate_textured"):
+            delmesh.generate(family)
+        delmesh.generate_textured(family)

@@ -94,6 +94,9 @@ class Attributes(dict):
         return "Attributes({" + ", ".join(parts) + "})"
 
 
+_STORED_TYPES = ("int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64")
+
+
 def _attributes_to_raw(attributes):
     """Any mapping of per-vertex arrays (or an Attributes) to what the
     extension takes: kinds and channel names inferred from the names where
@@ -101,7 +104,8 @@ def _attributes_to_raw(attributes):
     info = dict(getattr(attributes, "info", {}) or {})
     vertex = {}
     for name, value in attributes.items():
-        a = _np.asarray(value, dtype=_np.float64)
+        src = _np.asarray(value)
+        a = _np.asarray(src, dtype=_np.float64)
         if a.ndim == 1:
             a = a.reshape(-1, 1)
         if a.ndim != 2:
@@ -114,7 +118,10 @@ def _attributes_to_raw(attributes):
                         else ([name] if k == 1 else [f"{name}_{i}" for i in range(k)]))
             if kind != "generic" and k > len(_CHANNELS[kind]):
                 kind = "generic"
-            info[name] = {"kind": kind, "channels": channels, "type": "float64"}
+            # The array's own type, where a file can hold it: uint8 colours
+            # keep their 0..255 range (clamped and rounded there, not to [0, 1]).
+            stored = src.dtype.name if src.dtype.name in _STORED_TYPES else "float64"
+            info[name] = {"kind": kind, "channels": channels, "type": stored}
     return {
         "vertex": vertex,
         "info": info,

@@ -91,6 +91,21 @@ def test_attributes_carried_through_make():
     assert np.allclose(np.linalg.norm(out["normal"], axis=1), 1.0, atol=1e-12)
 
 
+def test_plain_uint8_colours_keep_their_range():
+    # A dict of uint8 colours (as trimesh holds them): added vertices get
+    # colours in 0..255, not clamped to [0, 1].
+    V, F = delmesh.generate("torus-knot")
+    col = np.random.default_rng(3).integers(0, 256, (len(V), 3)).astype(np.uint8)
+    V2, F2, info = delmesh.make_delaunay(V, F, attributes={"color": col})
+    assert len(V2) > len(V)
+    out = info["attributes"]
+    assert out.info["color"]["type"] == "uint8"
+    assert np.array_equal(out["color"][: len(V)], col)
+    added = out["color"][len(V):]
+    assert added.max() > 1 and np.array_equal(added, np.round(added))
+    assert added.min() >= 0 and added.max() <= 255
+
+
 @pytest.mark.parametrize("family", ["uv-sphere", "uv-torus", "cube"])
 def test_textured_mesh_keeps_its_seams_and_round_trips(tmp_path, family):
     V, F, attrs = delmesh.generate_textured(family, seed=2)

@@ -94,6 +94,9 @@ class Attributes(dict):
         return "Attributes({" + ", ".join(parts) + "})"
 
 
+_STORED_TYPES = ("int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64")
+
+
 def _attributes_to_raw(attributes):
     """Any mapping of per-vertex arrays (or an Attributes) to what the
     extension takes: kinds and channel names inferred from the names where
@@ -101,7 +104,8 @@ def _attributes_to_raw(attributes):
     info = dict(getattr(attributes, "info", {}) or {})
     vertex = {}
     for name, value in attributes.items():
-        a = _np.asarray(value, dtype=_np.float64)
+        src = _np.asarray(value)
+        a = _np.asarray(src, dtype=_np.float64)
         if a.ndim == 1:
             a = a.reshape(-1, 1)
         if a.ndim != 2:
@@ -114,7 +118,10 @@ def _attributes_to_raw(attributes):
                         else ([name] if k == 1 else [f"{name}_{i}" for i in range(k)]))
             if kind != "generic" and k > len(_CHANNELS[kind]):
                 kind = "generic"
-            info[name] = {"kind": kind, "channels": channels, "type": "float64"}
+            # The array's own type, where a file can hold it: uint8 colours
+            # keep their 0..255 range (clamped and rounded there, not to [0, 1]).
+            stored = src.dtype.name if src.dtype.name in _STORED_TYPES else "float64"
+            info[name] = {"kind": kind, "channels": channels, "type": stored}
     return {
         "vertex": vertex,
         "info": info,
@@ -165,7 +172,7 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
     Returns
     -------
     V2 : (n2, 3) float64, F2 : (m2, 3) int32, info : dict
-        ``info`` has the keys of ``delmesh make --json`` stats ("status",
+        ``info`` has the keys of ``delmesh make --stats`` ("status",
         "converged", "swaps", "passes", "vertices_added", "refined",
         "nld_edges", "angles", "area", "seconds", "options", ...), plus
         "provenance" (arrays "vertex", "kind", "on", "face", "from",
@@ -295,9 +302,15 @@ def generate(family, *, seed=1, resolution=0, resolution2=0, noise=None, target_
     def opt(x):
         return -1 if x is None else int(x)
 
+    if family in _TEXTURED:  # the CLI's generate takes them, so a user tries them here
+        raise InputError(f"{family!r} is a textured family: use delmesh.generate_textured, "
+                         "which returns its attributes too")
     return _delmesh.generate(family, int(seed), int(resolution), int(resolution2),
                              -1.0 if noise is None else float(noise), int(target_faces),
                              opt(necks), opt(spikes), opt(bumps))
+
+
+_TEXTURED = ("uv-sphere", "uv-torus", "cube")
 
 
 def generate_textured(family, *, seed=1, resolution=0, resolution2=0, noise=None):

@@ -55,6 +55,10 @@ def test_meshio_round_trip(tmp_path):
     V2, F2, attrs = delmesh.from_meshio(meshio.read(path))
     assert V2.tobytes() == V.tobytes() and np.array_equal(F2, F)
     assert np.array_equal(attrs["quality"], q[:, None])
+    Vt, Ft, textured = delmesh.generate_textured("cube")
+    with pytest.warns(UserWarning, match=r"dropped: corner attribute 'texcoord', face materials \(3 names\)"):
+        mt = delmesh.to_meshio(Vt, Ft, textured)
+    assert sorted(mt.point_data) == sorted(textured)  # the per-vertex ones stay
     quad = meshio.Mesh(V, [("quad", np.array([[0, 1, 2, 3]]))])
     with pytest.raises(delmesh.InputError, match="quad"):
         delmesh.from_meshio(quad)
@@ -85,6 +89,21 @@ def test_attributes_carried_through_make():
     assert np.array_equal(out["height"][: len(V), 0], V[:, 2])
     assert np.allclose(out["height"][:, 0], V2[:, 2], atol=1e-12)
     assert np.allclose(np.linalg.norm(out["normal"], axis=1), 1.0, atol=1e-12)
+
+
+def test_plain_uint8_colours_keep_their_range():
+    # A dict of uint8 colours (as trimesh holds them): added vertices get
+    # colours in 0..255, not clamped to [0, 1].
+    V, F = delmesh.generate("torus-knot")
+    col = np.random.default_rng(3).integers(0, 256, (len(V), 3)).astype(np.uint8)
+    V2, F2, info = delmesh.make_delaunay(V, F, attributes={"color": col})
+    assert len(V2) > len(V)
+    out = info["attributes"]
+    assert out.info["color"]["type"] == "uint8"
+    assert np.array_equal(out["color"][: len(V)], col)
+    added = out["color"][len(V):]
+    assert added.max() > 1 and np.array_equal(added, np.round(added))
+    assert added.min() >= 0 and added.max() <= 255
 
 
 @pytest.mark.parametrize("family", ["uv-sphere", "uv-torus", "cube"])

@@ -124,6 +124,10 @@ int run_generate(const GenerateArgs& args) {
   }
   const MeshFormat format = check_output_path(args.output, {}, args.force, args.mesh_format);
   if (!textured) print_warnings(ignored_options(args, family));
+  if (textured && args.attributes)
+    print_warnings({fmt::format("--attributes has no effect on the textured family {} (it has "
+                                "its own UVs, normals and colours)",
+                                args.family)});
   if (textured == TexturedFamily::cube && args.resolution2_option->count() > 0)
     print_warnings({"--resolution2 has no effect on the cube family"});
   IndexedMesh mesh;

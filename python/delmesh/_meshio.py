@@ -8,7 +8,8 @@ import numpy as _np
 def from_meshio(mesh):
     """``(V, F, attributes)`` from a ``meshio.Mesh``: its triangle cells
     (any other cell type raises InputError) and its point_data as
-    per-vertex attributes (a (n,) array becomes (n, 1))."""
+    per-vertex attributes (a (n,) array becomes (n, 1); integer and float32
+    arrays keep their type, others become float64)."""
     from . import Attributes, InputError
 
     tris = [c.data for c in mesh.cells if c.type == "triangle"]
@@ -23,7 +24,11 @@ def from_meshio(mesh):
     F = _np.ascontiguousarray(_np.concatenate(tris), dtype=_np.int64)
     attrs = Attributes()
     for name, value in mesh.point_data.items():
-        a = _np.asarray(value, dtype=_np.float64)
+        # Integer and float32 arrays keep their type (uint8 colours stay in
+        # 0..255, as make_delaunay then treats them); anything else is float64.
+        a = _np.asarray(value)
+        if not (_np.issubdtype(a.dtype, _np.integer) or a.dtype == _np.float32):
+            a = a.astype(_np.float64)
         attrs[name] = a.reshape(len(a), -1)
     return V, F, attrs
 

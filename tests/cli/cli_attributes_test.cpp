@@ -172,6 +172,14 @@ TEST_F(cli_attributes, GenerateWritesTexturedFamiliesAndAttributes) {
   const fs::path bare = tmp("bare.ply");
   ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", bare.string()}).exit_code, 0);
   EXPECT_TRUE(read_mesh(bare).attributes.empty());
+  // A textured family has its own attributes: --attributes changes nothing
+  // and says so.
+  const fs::path c1 = tmp("c1.obj"), c2 = tmp("c2.obj");
+  ASSERT_EQ(run_delmesh({"generate", "cube", "-o", c1.string()}).exit_code, 0);
+  const RunResult flagged = run_delmesh({"generate", "cube", "--attributes", "-o", c2.string()});
+  ASSERT_EQ(flagged.exit_code, 0);
+  EXPECT_TRUE(contains_ci(flagged.err, "--attributes has no effect")) << flagged.err;
+  EXPECT_EQ(read_bytes(c1), read_bytes(c2));
   const RunResult bad = run_delmesh({"generate", "cube", "--faces", "100", "-o", tmp("c.obj").string()});
   EXPECT_EQ(bad.exit_code, 2) << bad.describe();
   EXPECT_FALSE(fs::exists(tmp("c.obj")));

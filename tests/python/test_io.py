@@ -59,6 +59,13 @@ def test_meshio_round_trip(tmp_path):
     with pytest.warns(UserWarning, match=r"dropped: corner attribute 'texcoord', face materials \(3 names\)"):
         mt = delmesh.to_meshio(Vt, Ft, textured)
     assert sorted(mt.point_data) == sorted(textured)  # the per-vertex ones stay
+    # uint8 colours keep their type through meshio, so a run keeps 0..255.
+    C = (np.arange(len(V) * 3) % 256).astype(np.uint8).reshape(-1, 3)
+    Vc, Fc, ac = delmesh.from_meshio(meshio.Mesh(V, [("triangle", F)], point_data={"color": C}))
+    assert ac["color"].dtype == np.uint8 and np.array_equal(ac["color"], C)
+    V3, F3, info = delmesh.make_delaunay(Vc, Fc, attributes=ac)
+    out = info["attributes"]["color"]
+    assert np.array_equal(out[: len(V)], C) and out.max() > 1 and out.min() >= 0
     quad = meshio.Mesh(V, [("quad", np.array([[0, 1, 2, 3]]))])
     with pytest.raises(delmesh.InputError, match="quad"):
         delmesh.from_meshio(quad)

@@ -188,7 +188,15 @@ private:
     // numbers, and are kept when every v line has the same count.
     std::size_t extras = 0;
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
+      const char* start = in_.pos();
       const double x = in_.read_double("a number (vertex weight or colour)");
+      // Kept values are carried through a run and written back: a NaN would
+      // come out as a file the PLY reader refuses.
+      if (!std::isfinite(x)) {
+        in_.fail(fmt::format("non-finite value {} after the coordinates of vertex {} (counting from 1, as OBJ)",
+                             quote({start, static_cast<std::size_t>(in_.pos() - start)}),
+                             positions().size() + 1));
+      }
       if (extras < 4) extra_values_.push_back(x);
       ++extras;
     }

@@ -214,6 +214,12 @@ TEST(ObjAttributes, MalformedAttributeData) {
   EXPECT_ERROR_HAS(v + "vn 0 1\nf 1 2 3\n", MeshFormat::obj, "f:4: line ends where a normal");
   EXPECT_ERROR_HAS(v + "vt 0 0 0 0\nf 1 2 3\n", MeshFormat::obj, "f:4: more than 3 values");
   EXPECT_ERROR_HAS(v + "vt 0 nan\nf 1 2 3\n", MeshFormat::obj, "f:4: non-finite value 'nan'");
+  // A colour after the coordinates is carried and written back: a NaN there
+  // would make a PLY the reader refuses.
+  EXPECT_ERROR_HAS("v 0 0 0 nan 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 0 0\nf 1 2 3\n", MeshFormat::obj,
+                   "f:1: non-finite value 'nan' after the coordinates of vertex 1");
+  EXPECT_ERROR_HAS("v 0 0 0 1 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 -inf 0\nf 1 2 3\n", MeshFormat::obj,
+                   "f:3: non-finite value '-inf' after the coordinates of vertex 3");
 }
 
 TEST(ObjAttributes, RoundTripKeepsEveryValueAndTheFaceOrder) {

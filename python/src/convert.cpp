@@ -1,6 +1,7 @@
 #include "convert.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -159,6 +160,13 @@ std::vector<double> table(const py::handle& obj, std::size_t rows, std::size_t w
   if (!ok)
     throw InputError(fmt::format("attribute {}: shape {}; expected ({}, {})", what,
                                  shape_str(a), rows, width));
+  // The readers refuse non-finite attribute values, so a NaN let in here would
+  // be carried into a file that cannot be read back.
+  const double* const d = a.data();
+  for (py::ssize_t i = 0; i < a.size(); ++i)
+    if (!std::isfinite(d[i]))
+      throw InputError(fmt::format("attribute {}: row {} (counting from 0) has the non-finite value {}",
+                                   what, static_cast<std::size_t>(i) / std::max<std::size_t>(width, 1), d[i]));
   return {a.data(), a.data() + a.size()};
 }
 

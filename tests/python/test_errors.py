@@ -115,3 +115,18 @@ def test_io_errors(tmp_path):
         delmesh.write(tmp_path / "x.xyz", V_OK, F_OK)
     with pytest.raises(delmesh.InputError):
         delmesh.generate("no-such-family")
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+def test_non_finite_attribute_values(tmp_path, value):
+    """The readers refuse a non-finite attribute value; so must the arrays, or
+    make_delaunay would carry it and write would make a file that cannot be
+    read back."""
+    q = np.ones((len(V_OK), 1))
+    q[2, 0] = value
+    with pytest.raises(delmesh.InputError, match="attribute q: row 2"):
+        delmesh.make_delaunay(V_OK, F_OK, attributes={"q": q})
+    path = tmp_path / "q.ply"
+    with pytest.raises(delmesh.InputError, match="attribute q: row 2"):
+        delmesh.write(path, V_OK, F_OK, attributes={"q": q})
+    assert not path.exists()

@@ -12,6 +12,8 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -53,11 +55,13 @@ double type_max(ScalarType t) {
 class Fixer {
 public:
   explicit Fixer(CarryReport& report) : report_(report) {}
-  void fix(AttributeKind kind, ScalarType type, double* v, std::size_t width) {
+  // `input` holds the attribute's input values (any number of rows).
+  void fix(AttributeKind kind, ScalarType type, double* v, std::size_t width,
+           const std::vector<double>& input) {
     if (kind == AttributeKind::normal && width == 3) {
       normalise(v);
     } else {
-      if (kind == AttributeKind::color) clamp_color(type, v, width);
+      if (kind == AttributeKind::color) clamp_color(color_max(type, input), v, width);
       if (is_integer(type))
         for (std::size_t c = 0; c < width; ++c) v[c] = std::round(v[c]);
     }
@@ -79,8 +83,20 @@ public:
       ++report_.renormalised;
     }
   }
-  void clamp_color(ScalarType type, double* v, std::size_t width) {
-    const double hi = type_max(type);
+  // A float colour is in [0, 1], unless the file's colours are not: files
+  // with float colours in 0..255 exist, and clamping their new vertices to 1
+  // would make them white. Interpolation stays in the input's range, so this
+  // trims only rounding.
+  double color_max(ScalarType type, const std::vector<double>& input) {
+    if (is_integer(type)) return type_max(type);
+    for (const auto& [values, hi] : float_color_max_)
+      if (values == &input) return hi;
+    double hi = 1.0;
+    for (const double x : input) hi = std::max(hi, x);
+    float_color_max_.emplace_back(&input, hi);
+    return hi;
+  }
+  void clamp_color(double hi, double* v, std::size_t width) {
     for (std::size_t c = 0; c < width; ++c) {
       if (v[c] < 0 || v[c] > hi) {
         v[c] = std::clamp(v[c], 0.0, hi);
@@ -100,6 +116,7 @@ public:
 private:
   CarryReport& report_;
   std::size_t zero_normals_ = 0;
+  std::vector<std::pair<const std::vector<double>*, double>> float_color_max_;
 };
 
 // Checks that every record names a new vertex once, and refers only to input
@@ -306,7 +323,7 @@ private:
         const double* x = a.values.data() + a.corners[f.idx()][corner[i]] * a.width();
         for (std::size_t c = 0; c < a.width(); ++c) out[c] += p.weights[i] * x[c];
       }
-      fixer_.fix(a.kind, a.type, out, a.width());
+      fixer_.fix(a.kind, a.type, out, a.width(), a.values);
     }
   }
 
@@ -356,7 +373,7 @@ private:
             double* out = value(k, j);
             for (std::size_t c = 0; c < a.width(); ++c)
               out[c] = p.weights[0] * value(k, from[0])[c] + p.weights[1] * value(k, from[1])[c];
-            fixer_.fix(a.kind, a.type, out, a.width());
+            fixer_.fix(a.kind, a.type, out, a.width(), a.values);
           }
         }
         return;
@@ -521,7 +538,7 @@ MeshAttributes carry(const HalfedgeMesh* input, std::size_t n_in, std::size_t f_
         const double* y = b.values.data() + p.from[i].idx() * w;
         for (std::size_t c = 0; c < w; ++c) x[c] += p.weights[i] * y[c];
       }
-      fixer.fix(a.kind, a.type, x, w);
+      fixer.fix(a.kind, a.type, x, w, a.values);
     }
     b.values.resize(n_out * w);
     out.vertex.push_back(std::move(b));

@@ -467,6 +467,30 @@ TEST(Carry, AffineVertexFieldsEveryMode) {
   }
 }
 
+// Float colours in 0..255 (some scanners write them so; an OFF file mixing
+// integer and float colours reads so) are interpolated, not clamped to 1.
+TEST(Carry, FloatColoursBeyondOneAreNotClampedToOne) {
+  IndexedMesh m = generate(Family::torus_knot);
+  MeshAttributes a;
+  VertexAttribute c;
+  c.name = "color";
+  c.kind = AttributeKind::color;
+  c.channels = {"red", "green", "blue"};
+  c.type = ScalarType::float64;
+  for (const Vec3& p : m.positions) c.values.insert(c.values.end(), {128 + 20 * p.x(), 128 + 20 * p.y(), 0.5});
+  a.vertex.push_back(c);
+  const CarryRun r = run({"torus-knot", m, a}, {});
+  ASSERT_GT(r.report.vertices_added, 0u);
+  const VertexAttribute& q = r.out_attrs.vertex.front();
+  ASSERT_EQ(q.values.size(), 3 * r.out.mesh.num_vertices());
+  EXPECT_EQ(std::memcmp(c.values.data(), q.values.data(), c.values.size() * sizeof(double)), 0);
+  for (std::size_t v = 0; v < r.out.mesh.num_vertices(); ++v) {
+    const Vec3& p = r.out.positions[Vertex(static_cast<std::uint32_t>(v))];
+    EXPECT_NEAR(q.values[3 * v], 128 + 20 * p.x(), 1e-9) << v;
+    EXPECT_NEAR(q.values[3 * v + 1], 128 + 20 * p.y(), 1e-9) << v;
+  }
+}
+
 // Box-projected charts are affine in the position: every output corner's UV
 // is its chart's projection of the vertex, the chart read off the face's
 // atlas cell. A corner on the wrong side of a seam takes another chart's

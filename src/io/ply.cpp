@@ -17,6 +17,7 @@
 #include <limits>
 #include <optional>
 #include <unordered_set>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -331,6 +332,27 @@ private:
     if (!std::isfinite(v))
       throw_element_error(name_, element.name, i,
                           fmt::format("non-finite value {} of property {}", v, p.name));
+    // Only an ascii file can hold an integer its type cannot (binary ones
+    // cannot): kept, it would come back clamped on writing.
+    const auto [lo, hi] = integer_range(p.type);
+    if (v < lo || v > hi)
+      throw_element_error(name_, element.name, i,
+                          fmt::format("value {} of property {} is outside its type's range [{}, {}]",
+                                      v, p.name, lo, hi));
+  }
+
+  static std::pair<double, double> integer_range(Scalar t) {
+    switch (t) {
+      case Scalar::i8: return {-128.0, 127.0};
+      case Scalar::u8: return {0.0, 255.0};
+      case Scalar::i16: return {-32768.0, 32767.0};
+      case Scalar::u16: return {0.0, 65535.0};
+      case Scalar::i32: return {-2147483648.0, 2147483647.0};
+      case Scalar::u32: return {0.0, 4294967295.0};
+      case Scalar::f32:
+      case Scalar::f64: break;
+    }
+    return {-HUGE_VAL, HUGE_VAL};
   }
 
   [[noreturn]] void bad_texcoord_count(const Element& element, std::uint64_t i, std::int64_t n) {

@@ -441,6 +441,25 @@ TEST(PlyAttributes, RoundTripBinaryAndAsciiInEveryType) {
   EXPECT_EQ(r.attributes.vertex[0].values, std::vector<double>(nv, static_cast<double>(0.1f)));
 }
 
+// An ascii file can hold an integer its property's type cannot; kept, it
+// would be written back clamped (the input's value lost).
+TEST(PlyAttributes, AsciiIntegersOutsideTheirTypeAreRefused) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "property short q\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string face = "3 0 1 2\n";
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0 0 0\n1 0 0 256 0 0 0\n0 1 0 0 0 0 0\n" + face, MeshFormat::ply,
+                   "element vertex 1: value 256 of property red is outside its type's range [0, 255]");
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0 -1 0\n1 0 0 0 0 0 0\n0 1 0 0 0 0 0\n" + face, MeshFormat::ply,
+                   "element vertex 0: value -1 of property blue is outside its type's range [0, 255]");
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0 0 0\n1 0 0 0 0 0 0\n0 1 0 0 0 0 -32769\n" + face, MeshFormat::ply,
+                   "element vertex 2: value -32769 of property q is outside its type's range [-32768, 32767]");
+  const ReadResult r = read(head + "0 0 0 255 0 0 -32768\n1 0 0 0 0 0 32767\n0 1 0 0 0 0 0\n" + face,
+           MeshFormat::ply);
+  ASSERT_EQ(r.attributes.vertex.size(), 2u);
+}
+
 TEST(PlyAttributes, MalformedTexcoordListsNameTheElement) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"

@@ -214,6 +214,12 @@ TEST(ObjAttributes, MalformedAttributeData) {
   EXPECT_ERROR_HAS(v + "vn 0 1\nf 1 2 3\n", MeshFormat::obj, "f:4: line ends where a normal");
   EXPECT_ERROR_HAS(v + "vt 0 0 0 0\nf 1 2 3\n", MeshFormat::obj, "f:4: more than 3 values");
   EXPECT_ERROR_HAS(v + "vt 0 nan\nf 1 2 3\n", MeshFormat::obj, "f:4: non-finite value 'nan'");
+  // A colour after the coordinates is carried and written back: a NaN there
+  // would make a PLY the reader refuses.
+  EXPECT_ERROR_HAS("v 0 0 0 nan 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 0 0\nf 1 2 3\n", MeshFormat::obj,
+                   "f:1: non-finite value 'nan' after the coordinates of vertex 1");
+  EXPECT_ERROR_HAS("v 0 0 0 1 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 -inf 0\nf 1 2 3\n", MeshFormat::obj,
+                   "f:3: non-finite value '-inf' after the coordinates of vertex 3");
 }
 
 TEST(ObjAttributes, RoundTripKeepsEveryValueAndTheFaceOrder) {
@@ -433,6 +439,25 @@ TEST(PlyAttributes, RoundTripBinaryAndAsciiInEveryType) {
   EXPECT_TRUE(any_warning_has(w, fmt::format("PLY: {} attribute values were rounded", nv))) << all(w);
   const ReadResult r = round_trip(mesh, f32, MeshFormat::ply);
   EXPECT_EQ(r.attributes.vertex[0].values, std::vector<double>(nv, static_cast<double>(0.1f)));
+}
+
+// An ascii file can hold an integer its property's type cannot; kept, it
+// would be written back clamped (the input's value lost).
+TEST(PlyAttributes, AsciiIntegersOutsideTheirTypeAreRefused) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "property short q\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string face = "3 0 1 2\n";
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0 0 0\n1 0 0 256 0 0 0\n0 1 0 0 0 0 0\n" + face, MeshFormat::ply,
+                   "element vertex 1: value 256 of property red is outside its type's range [0, 255]");
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0 -1 0\n1 0 0 0 0 0 0\n0 1 0 0 0 0 0\n" + face, MeshFormat::ply,
+                   "element vertex 0: value -1 of property blue is outside its type's range [0, 255]");
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0 0 0\n1 0 0 0 0 0 0\n0 1 0 0 0 0 -32769\n" + face, MeshFormat::ply,
+                   "element vertex 2: value -32769 of property q is outside its type's range [-32768, 32767]");
+  const ReadResult r = read(head + "0 0 0 255 0 0 -32768\n1 0 0 0 0 0 32767\n0 1 0 0 0 0 0\n" + face,
+           MeshFormat::ply);
+  ASSERT_EQ(r.attributes.vertex.size(), 2u);
 }
 
 TEST(PlyAttributes, MalformedTexcoordListsNameTheElement) {

@@ -320,6 +320,10 @@ private:
     }
     std::string_view name(start, static_cast<std::size_t>(in_.pos() - start));
     while (!name.empty() && is_blank(name.back())) name.remove_suffix(1);
+    // Lone '\r's stay in a file with NUL bytes; a name holding one could not
+    // be written back on a line of its own.
+    if (name.find('\r') != std::string_view::npos)
+      in_.fail(fmt::format("material name {} holds a carriage return", quote(name)));
     if (name.empty()) {
       material_ = kNoMaterial;  // a bare `usemtl` (as we write it): no material
       return;

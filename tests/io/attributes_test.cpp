@@ -220,6 +220,10 @@ TEST(ObjAttributes, MalformedAttributeData) {
                    "f:1: non-finite value 'nan' after the coordinates of vertex 1");
   EXPECT_ERROR_HAS("v 0 0 0 1 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 -inf 0\nf 1 2 3\n", MeshFormat::obj,
                    "f:3: non-finite value '-inf' after the coordinates of vertex 3");
+  // A name no OBJ line can write back (found by fuzz_read_mesh): lone '\r's
+  // stay in a file with a NUL byte (here in a comment), as in a binary file.
+  EXPECT_ERROR_HAS(v + "usemtl a\r\rb\nf 1 2 3\n# " + '\0' + "\n", MeshFormat::obj,
+                   "f:4: material name 'a\\x0d\\x0db' holds a carriage return");
 }
 
 TEST(ObjAttributes, RoundTripKeepsEveryValueAndTheFaceOrder) {

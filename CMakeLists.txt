@@ -65,6 +65,7 @@ add_subdirectory(src/generate)
 add_subdirectory(src/intrinsic)
 add_subdirectory(src/operators)
 add_subdirectory(src/arrays)
+add_subdirectory(src/repair)
 
 if(DELMESH_BUILD_APP)
   add_subdirectory(app)

@@ -7,7 +7,19 @@
 // given box-projected UVs, normals and colours (generate_attributes).
 // Prints one tab-separated row per (mesh, mode) on stdout.
 //
-// Usage: delmesh_attributes_study [--repeat N] [--generated] MESH...
+// With --parts, one row per (mesh, mode) of where the time goes instead:
+// the input copy, seam_edges, the plain run, the run recording provenance,
+// that with the seams fixed, and the whole overload (medians).
+//
+// With --per-vertex, the generated UVs are stored per vertex (each vertex
+// takes the values of one of its corners), as from arrays: no seams.
+//
+// With --only none|plain|whole and --mode swap|preserve|feature-0.9, one call
+// (or none: the setup only) and no output, for instruction counts: run under
+// `valgrind --tool=callgrind` and subtract the setup's count.
+//
+// Usage: delmesh_attributes_study [--repeat N] [--generated] [--parts] [--per-vertex]
+//                                 [--only PART --mode MODE] MESH...
 //   MESH: a path, or gen:FAMILY:FACES (generate), or textured:FAMILY
 //   (generate_textured).
 
@@ -77,7 +89,7 @@ Input read_obj_with_corners(const std::string& path) {
   return in;
 }
 
-Input load(const std::string& name, bool generated) {
+Input load(const std::string& name, bool generated, bool per_vertex) {
   Input in;
   if (name.rfind("gen:", 0) == 0) {
     const std::size_t colon = name.find(':', 4);
@@ -100,6 +112,22 @@ Input load(const std::string& name, bool generated) {
     generated = true;
   }
   if (generated) in.attributes = generate_attributes(in.mesh);
+  if (per_vertex) {
+    for (const CornerAttribute& c : in.attributes.corner) {
+      VertexAttribute v;
+      v.name = c.name;
+      v.kind = c.kind;
+      v.channels = c.channels;
+      v.type = c.type;
+      v.values.assign(in.mesh.positions.size() * c.width(), 0.0);
+      for (std::size_t f = 0; f < in.mesh.triangles.size(); ++f)
+        for (int k = 0; k < 3; ++k)
+          std::copy_n(c.values.begin() + c.corners[f][k] * c.width(), c.width(),
+                      v.values.begin() + in.mesh.triangles[f][k] * c.width());
+      in.attributes.vertex.push_back(std::move(v));
+    }
+    in.attributes.corner.clear();
+  }
   return in;
 }
 
@@ -112,11 +140,60 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+struct Mode {
+  const char* name;
+  MakeDelaunayOptions options;
+};
+
+// Median seconds of `part` over `repeat` calls, each given a fresh copy of
+// the mesh, positions and attributes (not timed).
+template <class Part>
+double time_part(int repeat, const HalfedgeMesh& base, const Input& in, Part part) {
+  std::vector<double> t;
+  for (int r = 0; r < repeat; ++r) {
+    HalfedgeMesh m = base;
+    Positions p(in.mesh.positions);
+    MeshAttributes a = in.attributes;
+    const auto t0 = std::chrono::steady_clock::now();
+    part(m, p, a);
+    t.push_back(seconds_since(t0));
+  }
+  return median(t);
+}
+
+void print_parts(const std::string& name, const Input& in, const HalfedgeMesh& base,
+                 const Mode& mode, int repeat) {
+  const std::vector<Edge> seams = seam_edges(base, in.attributes);
+  MakeDelaunayOptions prov = mode.options;
+  prov.record_provenance = true;
+  MakeDelaunayOptions fixed = prov;
+  fixed.fixed_edges = seams;
+  const double copy = time_part(repeat, base, in, [](HalfedgeMesh& m, Positions&, MeshAttributes&) {
+    const HalfedgeMesh c = m;
+    if (c.num_faces() != m.num_faces()) std::abort();
+  });
+  const double find = time_part(repeat, base, in, [](HalfedgeMesh& m, Positions&, MeshAttributes& a) {
+    if (seam_edges(m, a).size() > m.num_edges()) std::abort();
+  });
+  const auto run = [&](const MakeDelaunayOptions& o) {
+    return time_part(repeat, base, in,
+                     [&](HalfedgeMesh& m, Positions& p, MeshAttributes&) { make_delaunay(m, p, o); });
+  };
+  const double plain = run(mode.options), with_prov = run(prov), with_fixed = run(fixed);
+  const double whole = time_part(repeat, base, in, [&](HalfedgeMesh& m, Positions& p, MeshAttributes& a) {
+    make_delaunay(m, p, a, mode.options);
+  });
+  std::printf("%s\t%s\t%.4f\t%.4f\t%.4f\t%.4f\t%.4f\t%.4f\t%.2f\n", name.c_str(), mode.name, copy,
+              find, plain, with_prov, with_fixed, whole, whole / plain);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int repeat = 3;
-  bool generated = false;
+  bool generated = false, parts = false, per_vertex = false;
+  std::string only, only_mode = "swap";
   std::vector<std::string> meshes;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -124,26 +201,46 @@ int main(int argc, char** argv) {
       repeat = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--generated") {
       generated = true;
+    } else if (a == "--parts") {
+      parts = true;
+    } else if (a == "--per-vertex") {
+      per_vertex = true;
+    } else if (a == "--only" && i + 1 < argc) {
+      only = argv[++i];
+    } else if (a == "--mode" && i + 1 < argc) {
+      only_mode = argv[++i];
     } else {
       meshes.push_back(a);
     }
   }
-  struct Mode {
-    const char* name;
-    MakeDelaunayOptions options;
-  };
   const std::vector<Mode> modes{{"swap", {}},
                                 {"preserve", {.preserve_geometry = true}},
                                 {"feature-0.9", {.feature_threshold = 0.9}}};
-  std::printf("mesh\tmode\tfaces\tseams\tadded_plain\tadded_attributes\tseconds_plain\t"
-              "seconds_attributes\tratio\n");
+  if (parts && only.empty())
+    std::printf("mesh\tmode\tcopy\tseam_edges\tplain\tprovenance\tprovenance_fixed\twhole\tratio\n");
+  else if (only.empty())
+    std::printf("mesh\tmode\tfaces\tseams\tadded_plain\tadded_attributes\tseconds_plain\t"
+                "seconds_attributes\tratio\n");
   try {
     for (const std::string& name : meshes) {
-      const Input in = load(name, generated);
+      const Input in = load(name, generated, per_vertex);
       const HalfedgeMesh base =
           HalfedgeMesh::from_triangles(in.mesh.positions.size(), in.mesh.triangles);
       const std::size_t seams = seam_edges(base, in.attributes).size();
       for (const Mode& mode : modes) {
+        if (!only.empty()) {
+          if (only_mode != mode.name) continue;
+          HalfedgeMesh m = base;
+          Positions p(in.mesh.positions);
+          MeshAttributes a = in.attributes;
+          if (only == "plain") make_delaunay(m, p, mode.options);
+          if (only == "whole") make_delaunay(m, p, a, mode.options);
+          continue;
+        }
+        if (parts) {
+          print_parts(name, in, base, mode, repeat);
+          continue;
+        }
         std::vector<double> plain, with;
         std::size_t added_plain = 0, added_with = 0;
         for (int r = 0; r < repeat; ++r) {

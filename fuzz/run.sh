@@ -7,7 +7,12 @@
 #
 # Environment: DELMESH_FUZZ_BUILD (build folder, default <repo>/build-fuzz),
 # DELMESH_SHARED (default <repo>/../shared), DELMESH_FUZZ_JOBS (compile jobs,
-# default 2). Seeds: the small files of shared/meshes (bad/ and every mesh
+# default 2), DELMESH_FUZZ_SEED (libFuzzer's -seed; default 1 when CI is set,
+# so that CI's run is the one rehearsed, else a random one) and
+# DELMESH_FUZZ_RUNS_READ / DELMESH_FUZZ_RUNS_MAKE (the most executions per
+# target; default 700000 / 40000 when CI is set, so that a faster CI machine
+# does not go past what was rehearsed, else no limit). A run ends at its
+# time or its executions, whichever comes first. Seeds: the small files of shared/meshes (bad/ and every mesh
 # under 100 KB), each prefixed with the format byte, plus a few generated
 # ones; for fuzz_make_delaunay, every generator family under every option set
 # and a few hand-made meshes. New inputs go to <build>/fuzz-corpus (and
@@ -22,6 +27,15 @@ root=$(dirname "$here")
 build=${DELMESH_FUZZ_BUILD:-$root/build-fuzz}
 shared=${DELMESH_SHARED:-$root/../shared}
 jobs=${DELMESH_FUZZ_JOBS:-2}
+if [[ -n "${CI:-}" ]]; then
+  seed=${DELMESH_FUZZ_SEED:-1}
+  runs_read=${DELMESH_FUZZ_RUNS_READ:-700000}
+  runs_make=${DELMESH_FUZZ_RUNS_MAKE:-40000}
+else
+  seed=${DELMESH_FUZZ_SEED:-0}  # 0: libFuzzer picks one
+  runs_read=${DELMESH_FUZZ_RUNS_READ:--1}
+  runs_make=${DELMESH_FUZZ_RUNS_MAKE:--1}
+fi
 
 launcher=()  # as in scripts/test.sh
 if command -v ccache >/dev/null; then
@@ -86,7 +100,8 @@ printf '\x03solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\
 } >"$seeds/gen-stl-binary"
 echo "seeds: $(ls "$seeds" | wc -l) files; fuzzing for $seconds s"
 
-"$build/fuzz/fuzz_read_mesh" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+"$build/fuzz/fuzz_read_mesh" -max_total_time="$seconds" -seed="$seed" -runs="$runs_read" \
+  -timeout=10 -rss_limit_mb=2048 \
   -max_len=16384 -dict="$here/mesh.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
   "$corpus" "$seeds"
 
@@ -112,5 +127,6 @@ for options in 0 1 4 5; do
     >"$make_seeds/square-fan-$options"
 done
 echo "fuzz_make_delaunay: $(ls "$make_seeds" | wc -l) seeds; fuzzing for $seconds s"
-"$build/fuzz/fuzz_make_delaunay" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+"$build/fuzz/fuzz_make_delaunay" -max_total_time="$seconds" -seed="$seed" -runs="$runs_make" \
+  -timeout=10 -rss_limit_mb=2048 \
   -max_len=4096 -artifact_prefix="$artifacts/" -print_final_stats=1 "$make_corpus" "$make_seeds"

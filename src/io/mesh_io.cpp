@@ -384,10 +384,11 @@ const char* to_string(MeshFormat format) {
 }
 
 ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format,
-                                 const std::string& name) {
+                                 const std::string& name, const ReadOptions& options) {
   if (data.empty()) io_detail::throw_file_error(name, "empty file");
   if (const std::optional<std::string> converted = with_lf_line_ends(data, format))
-    return read_mesh_from_memory(*converted, format, name);
+    return read_mesh_from_memory(*converted, format, name, options);
+  (void)options;  // TODO(polygons): passed to the readers
   ReadResult result;
   switch (format) {
     case MeshFormat::obj: result = io_detail::read_obj(data, name); break;
@@ -400,12 +401,12 @@ ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format,
   return result;
 }
 
-ReadResult read_mesh(const std::filesystem::path& path) {
+ReadResult read_mesh(const std::filesystem::path& path, const ReadOptions& options) {
   const MeshFormat format = format_from_path(path);
   ReadResult result;
   {
     const std::string data = read_whole_file(path);  // freed before returning
-    result = read_mesh_from_memory(data, format, path.string());
+    result = read_mesh_from_memory(data, format, path.string(), options);
   }
   return result;
 }

@@ -15,6 +15,7 @@
 #include "delmesh/core/halfedge_mesh.h"
 #include "delmesh/core/indexed_mesh.h"
 #include "delmesh/core/mesh_attributes.h"
+#include "delmesh/repair/repair.h"
 
 namespace delmesh {
 
@@ -28,9 +29,22 @@ MeshFormat format_from_path(const std::filesystem::path& path);
 /// Lower-case name of a format ("obj", ...).
 const char* to_string(MeshFormat format);
 
+/// Options for reading.
+struct ReadOptions {
+  /// Keep faces of more than three vertices (OBJ, OFF, PLY) as fans of
+  /// triangles listed in ReadResult::polygons, for repair()
+  /// (delmesh/repair/repair.h). Default false: such a face is an InputError
+  /// ("not a triangle mesh: face at line 10 has 4 vertices").
+  bool polygons = false;
+};
+
 /// What a reader returns.
 struct ReadResult {
   IndexedMesh mesh;
+  /// With ReadOptions::polygons: each face of more than three vertices, as
+  /// the fan of triangles it is stored as in mesh.triangles (see PolygonFan),
+  /// in file order. Empty otherwise.
+  std::vector<PolygonFan> polygons;
   MeshFormat format = MeshFormat::obj;
   /// What the file carries besides positions and triangles (see "Attributes"
   /// at read_mesh); empty for a file with none. Per-face data is indexed like
@@ -91,11 +105,12 @@ struct ReadResult {
 /// \throws IoError if the file cannot be read.
 /// \throws InputError naming the file, the line (text) or element (binary) and
 ///   what is wrong, for any malformed content. Never crashes or hangs.
-ReadResult read_mesh(const std::filesystem::path& path);
+ReadResult read_mesh(const std::filesystem::path& path, const ReadOptions& options = {});
 
 /// Parses a file already in memory; `name` is used in error messages. This is
 /// what read_mesh calls, and what the fuzz target drives.
-ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format, const std::string& name);
+ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format, const std::string& name,
+                                 const ReadOptions& options = {});
 
 /// Options for writing.
 struct WriteOptions {

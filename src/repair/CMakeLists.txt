@@ -1,0 +1,1 @@
+target_sources(delmesh PRIVATE repair.cpp)

@@ -13,7 +13,9 @@ add_executable(delmesh_app
   cmd_table.cpp
   cmd_idt.cpp
   cmd_laplacian.cpp
-  cmd_voronoi.cpp)
+  cmd_voronoi.cpp
+  cmd_repair.cpp
+  repair_report.cpp)
 set_target_properties(delmesh_app PROPERTIES OUTPUT_NAME delmesh)
 target_compile_definitions(delmesh_app PRIVATE DELMESH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(delmesh_app PRIVATE delmesh delmesh_flags CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt TBB::tbb)

@@ -17,6 +17,7 @@
 #include "commands.h"
 #include "common.h"
 #include "make_report.h"
+#include "repair_report.h"
 #include "delmesh/attributes/carry.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/generate/generate.h"
@@ -56,6 +57,8 @@ struct MakeArgs {
   bool surface_report = false;
   bool force = false;
   bool drop_attributes = false;
+  bool repair = false;
+  RepairOptions repair_options;
   std::string mesh_format;
   CLI::Option* feature_threshold_option = nullptr;
   CLI::Option* split_rule_option = nullptr;
@@ -160,7 +163,11 @@ int run_make(const MakeArgs& args) {
     loaded.positions = Positions(generated.positions);
     timings.build = build_clock.seconds();
   } else {
-    loaded = load_mesh(args.input, InputRule::validated, AttributeUse::kept);
+    loaded = load_mesh(args.input, InputRule::validated, AttributeUse::kept,
+                       {.options = args.repair ? &args.repair_options : nullptr,
+                        .hint = "`delmesh make --repair` fixes this"});
+    if (loaded.repair && !args.quiet)
+      std::cerr << fmt::format("delmesh: {}\n", repair_summary(*loaded.repair)) << std::flush;
     timings.read = loaded.seconds_read;
     timings.build = loaded.seconds_build;
   }
@@ -274,6 +281,7 @@ int run_make(const MakeArgs& args) {
                         report, timings, clock.seconds(), warnings);
     j["output_delaunay"] = output_delaunay;  // as `check --boundary MODE` of the run
     j["obtuse_boundary_edges_kept"] = obtuse_kept;
+    if (loaded.repair) j["repair"] = repair_json(*loaded.repair, false);
     j["attributes"] = {{"input", attribute_names},
                        {"carried", !attributes.empty()},
                        {"seam_edges", carry.seam_edges},
@@ -441,6 +449,11 @@ Command add_make_command(CLI::App& parent) {
                 "edge whose two sides carry different corner values or materials (a seam) is "
                 "never swapped, only split, so texture layouts stay valid (this makes the run "
                 "use the geometry-preserving refinement's machinery; docs/design.md)");
+  app->add_flag("--repair", args->repair,
+                "Repair the input first, as `delmesh repair` does (polygons, duplicates, "
+                "zero-area faces, non-manifold edges and vertices, orientation); the statistics "
+                "then have a \"repair\" object. Without it, such an input is refused (exit 2)");
+  add_repair_options(*app, args->repair_options, true);
   app->add_flag("--preserve-geometry", args->preserve_geometry,
                 "Keep the surface exactly: swap only edges whose four vertices are exactly "
                 "coplanar, split every other NLD edge (creases) and obtuse boundary edge on "

@@ -65,5 +65,6 @@ Command add_idt_command(CLI::App& parent);
 Command add_table_command(CLI::App& parent);
 Command add_laplacian_command(CLI::App& parent);
 Command add_voronoi_command(CLI::App& parent);
+Command add_repair_command(CLI::App& parent);
 
 }  // namespace delmesh::cli

@@ -138,26 +138,53 @@ std::vector<std::string> attribute_phrases(const MeshAttributes& a) {
   return out;
 }
 
-LoadedMesh load_mesh(const fs::path& path, InputRule rule, AttributeUse use) {
+LoadedMesh load_mesh(const fs::path& path, InputRule rule, AttributeUse use,
+                     const LoadRepair& repair) {
   LoadedMesh result;
   Stopwatch read_clock;
   ReadResult read;
+  const auto with_hint = [&](const std::string& what) {
+    return fmt::format("{}; {}", what, repair.hint);
+  };
   try {
-    read = read_mesh(path);
+    read = read_mesh(path, {.polygons = repair.options != nullptr});
   } catch (const IoError& e) {
     throw UsageError(e.what());
+  } catch (const InputError& e) {
+    // A face of more than three vertices is the one reading error a repair
+    // fixes: the file reads with polygons kept.
+    bool polygons = false;
+    try {
+      polygons = repair.options == nullptr && !read_mesh(path, {.polygons = true}).polygons.empty();
+    } catch (const Error&) {
+    }
+    if (polygons) throw InputError(with_hint(e.what()));
+    throw;
   }
   result.seconds_read = read_clock.seconds();
   print_warnings(read.warnings);
   result.warnings = std::move(read.warnings);
+  result.file_vertices = read.mesh.positions.size();
+  result.file_faces = read.mesh.triangles.size();
+  for (const PolygonFan& p : read.polygons) result.file_faces -= p.size - 3;
 
   Stopwatch build_clock;
+  if (repair.options != nullptr) {
+    RepairResult r = delmesh::repair(read.mesh, read.polygons, read.attributes, *repair.options);
+    read.mesh = std::move(r.mesh);
+    read.attributes = std::move(r.attributes);
+    result.repair = std::move(r.report);
+  }
   try {
     result.mesh = HalfedgeMesh::from_triangles(read.mesh.positions.size(), read.mesh.triangles);
   } catch (const TopologyError& e) {
+    if (repair.options != nullptr)  // repair's promise broken: a bug, not bad input
+      throw std::runtime_error(fmt::format("{}: the repaired mesh is not valid: {}", path.string(),
+                                           e.what()));
     // The library counts from 0; OBJ's own indices start at 1.
-    throw TopologyError(fmt::format("{}: {} (faces and vertices counting from 0, in file order)",
-                                    path.string(), e.what()));
+    throw TopologyError(
+        with_hint(fmt::format("{}: {} (faces and vertices counting from 0, in file order)",
+                              path.string(), e.what())));
   }
   result.positions = Positions(std::move(read.mesh.positions));
   result.attributes = std::move(read.attributes);
@@ -171,7 +198,11 @@ LoadedMesh load_mesh(const fs::path& path, InputRule rule, AttributeUse use) {
   try {
     if (rule == InputRule::validated) validate_input(result.mesh, result.positions);
   } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: {}", path.string(), e.what()));
+    // validate_input's errors are zero-area faces, which a repair removes.
+    const std::string what = fmt::format("{}: {}", path.string(), e.what());
+    if (repair.options != nullptr)
+      throw std::runtime_error(fmt::format("the repaired mesh is not valid: {}", what));
+    throw InputError(with_hint(what));
   }
   result.seconds_build = build_clock.seconds();
   // Kept, with their indices, so that per-vertex data still lines up; worth

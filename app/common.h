@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/geometry/mesh_geometry.h"
 #include "delmesh/io/mesh_io.h"
+#include "delmesh/repair/repair.h"
 
 namespace delmesh::cli {
 
@@ -81,7 +83,10 @@ std::vector<std::string> attribute_phrases(const MeshAttributes& attributes);
 struct LoadedMesh {
   HalfedgeMesh mesh;
   Positions positions;
-  MeshAttributes attributes;  ///< as read (ReadResult::attributes)
+  MeshAttributes attributes;  ///< as read (ReadResult::attributes), or repaired
+  /// With LoadRepair::options: what repair() did, and the file's counts.
+  std::optional<RepairReport> repair;
+  std::size_t file_vertices = 0, file_faces = 0;
   std::vector<std::string> warnings;
   double seconds_read = 0.0;
   double seconds_build = 0.0;
@@ -99,12 +104,23 @@ enum class AttributeUse {
   kept,     ///< written or reported by the command: no warning
 };
 
+/// Whether load_mesh repairs (delmesh/repair/repair.h), and otherwise what
+/// an error that a repair would fix says to do.
+struct LoadRepair {
+  const RepairOptions* options = nullptr;  ///< repair with these, or not at all
+  /// Appended to an error repair would fix (polygons, non-manifold, badly
+  /// oriented, duplicate or zero-area faces), e.g. "make --repair fixes this".
+  std::string hint = "`delmesh repair` fixes this";
+};
+
 /// read_mesh + HalfedgeMesh::from_triangles + validate_input (unless
 /// lenient). Read warnings are printed on stderr. A file that cannot be read
 /// is a bad input: IoError from reading is rethrown as UsageError so that it
 /// exits 2; a validation failure is an InputError naming the file (exit 2).
+/// With a repair: read with polygons, repair() (its summary on stderr), then
+/// the same.
 LoadedMesh load_mesh(const std::filesystem::path& path, InputRule rule = InputRule::validated,
-                     AttributeUse use = AttributeUse::dropped);
+                     AttributeUse use = AttributeUse::dropped, const LoadRepair& repair = {});
 
 /// True if output `target` goes to standard output: `-`, or a name of
 /// descriptor 1 (`/dev/stdout`, `/dev/fd/1`), so that a command keeps its

@@ -360,6 +360,63 @@ Sign delaunay_sign_from_lengths(double e, double a, double b, double c, double d
   return lengths_sign({e, a, b}, {e, c, d});
 }
 
+Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
+  const double l = (bx - ax) * (cy - ay), r = (by - ay) * (cx - ax);
+  const double det = l - r, k = std::abs(l) + std::abs(r);
+  // Shewchuk's ccwerrboundA is (3 + 16 eps) eps.
+  if (in_range(k) && std::abs(det) > 4 * kEps * k) {
+    ++counters.filtered;
+    return sign_of(det);
+  }
+  if (k == 0 && std::isfinite(det)) {  // both products exactly zero
+    ++counters.filtered;
+    return Sign::zero;
+  }
+  ++counters.exact;
+  const mpq_class e = (mpq_class(bx) - ax) * (mpq_class(cy) - ay) - (mpq_class(by) - ay) * (mpq_class(cx) - ax);
+  return sign_of(e);
+}
+
+Sign volume_sign(std::span<const Vec3> positions,
+                 std::span<const std::array<std::uint32_t, 3>> triangles) {
+  if (triangles.empty()) return Sign::zero;
+  // Relative to one vertex, so that the terms are small where the surface is.
+  const Vec3 o = positions[triangles[0][0]];
+  double sum = 0, comp = 0, perm = 0, abs_sum = 0;
+  bool in = true;
+  for (const auto& t : triangles) {
+    const Vec3 a = positions[t[0]] - o, b = positions[t[1]] - o, c = positions[t[2]] - o;
+    const double det = a.dot(b.cross(c));
+    const double k = std::abs(a.x()) * (std::abs(b.y() * c.z()) + std::abs(b.z() * c.y())) +
+                     std::abs(a.y()) * (std::abs(b.z() * c.x()) + std::abs(b.x() * c.z())) +
+                     std::abs(a.z()) * (std::abs(b.x() * c.y()) + std::abs(b.y() * c.x()));
+    in = in && (k == 0 || in_range(k));
+    perm += k;
+    abs_sum += std::abs(det);
+    // Neumaier's compensated sum: its error is 2 eps |sum| + O(n eps^2).
+    const double s = sum + det;
+    comp += std::abs(sum) >= std::abs(det) ? (sum - s) + det : (det - s) + sum;
+    sum = s;
+  }
+  const double total = sum + comp;
+  // Each term: the differences and the products, within 16 eps of its
+  // absolute-value form; the sum's own error on top.
+  const auto n = static_cast<double>(triangles.size());
+  const double bound = 16 * kEps * perm + 4 * kEps * std::abs(total) + 4 * n * kEps * kEps * abs_sum;
+  if (in && std::isfinite(perm) && std::abs(total) > bound) {
+    ++counters.filtered;
+    return sign_of(total);
+  }
+  ++counters.exact;
+  mpq_class exact = 0;
+  for (const auto& t : triangles) {
+    const ExactVec a = exact_diff(positions[t[0]], o), b = exact_diff(positions[t[1]], o),
+                   c = exact_diff(positions[t[2]], o);
+    exact += exact_dot(a, exact_cross(b, c));
+  }
+  return sign_of(exact);
+}
+
 Sign normals_dot_sign(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
   const Vec3 e = q - p, a = u - p, b = v - p;
   const Vec3 ae = e.cwiseAbs(), aa = a.cwiseAbs(), ab = b.cwiseAbs();

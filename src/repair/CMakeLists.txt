@@ -1,1 +1,1 @@
-target_sources(delmesh PRIVATE repair.cpp)
+target_sources(delmesh PRIVATE repair.cpp weld.cpp triangulate.cpp topology.cpp zero_area.cpp)

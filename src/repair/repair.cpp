@@ -1,11 +1,251 @@
-// repair(): see delmesh/repair/repair.h. (Being written: for now the input
-// comes back unchanged.)
+// repair(): the steps in order (delmesh/repair/repair.h), the last ones
+// (small components, compacting) and the attributes of the result.
 
 #include "delmesh/repair/repair.h"
 
+#include <algorithm>
 #include <numeric>
+#include <unordered_set>
+
+#include <fmt/format.h>
+
+#include "delmesh/core/errors.h"
+#include "repair/soup.h"
 
 namespace delmesh {
+namespace {
+
+using repair_detail::kNone;
+using repair_detail::Log;
+using repair_detail::Soup;
+
+void check_input(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
+                 const MeshAttributes& attributes) {
+  const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
+  for (std::size_t t = 0; t < nt; ++t)
+    for (const std::uint32_t v : mesh.triangles[t])
+      if (v >= nv)
+        throw InputError(fmt::format("triangle {} uses vertex {} of {}", t, v, nv));
+  std::size_t end = 0;
+  for (const PolygonFan& p : polygons) {
+    if (p.size < 4 || p.first < end || p.first + std::size_t{p.size} - 2 > nt)
+      throw InputError(fmt::format("polygon at triangle {} of {} vertices does not fit the {} "
+                                   "triangles after the previous one",
+                                   p.first, p.size, nt));
+    end = p.first + std::size_t{p.size} - 2;
+    for (std::size_t k = 1; k + 2 < p.size; ++k) {
+      const Triangle &a = mesh.triangles[p.first + k - 1], &b = mesh.triangles[p.first + k];
+      if (b[0] != a[0] || b[1] != a[2])
+        throw InputError(fmt::format("polygon at triangle {}: triangle {} does not continue its fan",
+                                     p.first, p.first + k));
+    }
+  }
+  for (const VertexAttribute& a : attributes.vertex)
+    if (a.width() == 0 || a.values.size() != nv * a.width())
+      throw InputError(fmt::format("vertex attribute '{}' does not fit {} vertices", a.name, nv));
+  for (const CornerAttribute& a : attributes.corner)
+    if (a.width() == 0 || a.corners.size() != nt)
+      throw InputError(fmt::format("corner attribute '{}' does not fit {} triangles", a.name, nt));
+  if (!attributes.face_material.empty() && attributes.face_material.size() != nt)
+    throw InputError(fmt::format("face materials do not fit {} triangles", nt));
+}
+
+// Per input triangle, its input face: a polygon's triangles share one.
+std::vector<std::uint32_t> faces_of_triangles(std::size_t nt, std::span<const PolygonFan> polygons) {
+  std::vector<std::uint32_t> face(nt);
+  std::uint32_t f = 0;
+  std::size_t t = 0;
+  for (const PolygonFan& p : polygons) {
+    for (; t < p.first; ++t) face[t] = f++;
+    for (std::size_t k = 0; k + 2 < p.size; ++k) face[t++] = f;
+    ++f;
+  }
+  for (; t < nt; ++t) face[t] = f++;
+  return face;
+}
+
+struct TriangleKey {
+  std::size_t operator()(const Triangle& t) const {
+    return (std::size_t{t[0]} * 0x9e3779b97f4a7c15ull) ^ (std::size_t{t[1]} * 0xc2b2ae3d27d4eb4full) ^
+           std::size_t{t[2]};
+  }
+};
+
+// Steps 2 to 4: the welded triangles, polygons triangulated, faces with a
+// repeated vertex and repeats of earlier faces dropped.
+void build_soup(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
+                const std::vector<std::uint32_t>& weld, Soup& s, Log& log) {
+  std::unordered_set<Triangle, TriangleKey> seen;
+  const auto add = [&](Triangle t, std::array<std::uint32_t, 3> corner, std::uint32_t source) {
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) {
+      log.report.repeated_vertex_faces.push_back(log.face_of[source]);
+      return;
+    }
+    Triangle key = t;
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second) {
+      log.report.duplicate_faces.push_back(log.face_of[source]);
+      return;
+    }
+    s.tris.push_back(t);
+    s.corner.push_back(corner);
+    s.source.push_back(source);
+  };
+  std::size_t next_polygon = 0;
+  for (std::uint32_t t = 0; t < mesh.triangles.size();) {
+    if (next_polygon < polygons.size() && polygons[next_polygon].first == t) {
+      const PolygonFan& p = polygons[next_polygon++];
+      // The loop (v0, v1, then the third corner of each fan triangle), with
+      // each corner's input corner; consecutive repeats (after welding) go.
+      std::vector<std::uint32_t> loop, corner;
+      for (std::uint32_t k = 0; k < p.size; ++k) {
+        const std::uint32_t c = k < 2 ? 3 * t + k : 3 * (t + k - 2) + 2;
+        const std::uint32_t v = weld[mesh.triangles[c / 3][c % 3]];
+        if (!loop.empty() && loop.back() == v) continue;
+        loop.push_back(v);
+        corner.push_back(c);
+      }
+      while (loop.size() > 1 && loop.back() == loop.front()) {
+        loop.pop_back();
+        corner.pop_back();
+      }
+      log.report.triangulated.push_back(log.face_of[t]);
+      if (loop.size() < 3) {
+        log.report.repeated_vertex_faces.push_back(log.face_of[t]);
+      } else if (loop.size() == 3) {
+        add({loop[0], loop[1], loop[2]}, {corner[0], corner[1], corner[2]}, t);
+      } else {
+        std::vector<Vec3> points;
+        for (const std::uint32_t v : loop) points.push_back(mesh.positions[v]);
+        for (const auto& e : repair_detail::ear_clip(points))
+          add({loop[e[0]], loop[e[1]], loop[e[2]]}, {corner[e[0]], corner[e[1]], corner[e[2]]}, t);
+      }
+      t += p.size - 2;
+      continue;
+    }
+    const Triangle& in = mesh.triangles[t];
+    add({weld[in[0]], weld[in[1]], weld[in[2]]}, {3 * t, 3 * t + 1, 3 * t + 2}, t);
+    ++t;
+  }
+  s.flipped.assign(s.tris.size(), false);
+}
+
+// Components by shared edges; drops the small ones when asked, and counts.
+void components(Soup& s, Log& log, std::size_t min_faces) {
+  const std::size_t nt = s.tris.size();
+  std::vector<std::uint32_t> parent(nt);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> sides;
+  for (std::uint32_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = s.tris[t][k], b = s.tris[t][(k + 1) % 3];
+      sides.emplace_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b), t);
+    }
+  std::sort(sides.begin(), sides.end());
+  std::vector<std::uint32_t> open(nt, 0);  // sides without a partner, per face
+  for (std::size_t i = 0; i < sides.size(); ++i) {
+    const bool joined = (i + 1 < sides.size() && sides[i + 1].first == sides[i].first) ||
+                        (i > 0 && sides[i - 1].first == sides[i].first);
+    if (!joined) ++open[sides[i].second];
+    if (i + 1 < sides.size() && sides[i + 1].first == sides[i].first) {
+      const std::uint32_t a = find(sides[i].second), b = find(sides[i + 1].second);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<std::size_t> size(nt, 0), boundary(nt, 0);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    ++size[find(t)];
+    boundary[find(t)] += open[t];
+  }
+  std::size_t out = 0;
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const std::uint32_t r = find(t);
+    if (size[r] < min_faces) {
+      log.report.dropped_component_faces.push_back(log.face(s, t));
+      continue;
+    }
+    if (r == t) {
+      ++log.report.components;
+      log.report.closed_components += boundary[r] == 0;
+    }
+    s.tris[out] = s.tris[t];
+    s.corner[out] = s.corner[t];
+    s.flipped[out] = s.flipped[t];
+    s.source[out] = s.source[t];
+    ++out;
+  }
+  s.tris.resize(out);
+  s.corner.resize(out);
+  s.flipped.resize(out);
+  s.source.resize(out);
+}
+
+void compact(Soup& s, RepairReport& report) {
+  std::vector<std::uint32_t> index(s.positions.size(), kNone);
+  for (const Triangle& t : s.tris)
+    for (const std::uint32_t v : t) index[v] = 0;
+  std::uint32_t n = 0;
+  for (std::size_t v = 0; v < index.size(); ++v) {
+    if (index[v] == kNone) {
+      report.removed_vertices.push_back(s.vertex_origin[v]);
+      continue;
+    }
+    index[v] = n;
+    s.positions[n] = s.positions[v];
+    s.vertex_origin[n] = s.vertex_origin[v];
+    ++n;
+  }
+  s.positions.resize(n);
+  s.vertex_origin.resize(n);
+  for (Triangle& t : s.tris)
+    for (std::uint32_t& v : t) v = index[v];
+}
+
+void sort_unique(std::vector<std::uint32_t>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+void sort_unique(std::vector<std::array<std::uint32_t, 2>>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+MeshAttributes carry(const MeshAttributes& in, const Soup& s) {
+  MeshAttributes out;
+  out.materials = in.materials;
+  out.material_libraries = in.material_libraries;
+  for (const VertexAttribute& a : in.vertex) {
+    VertexAttribute b = a;
+    const std::size_t w = a.width();
+    b.values.resize(s.positions.size() * w);
+    for (std::size_t v = 0; v < s.positions.size(); ++v)
+      std::copy_n(a.values.begin() + std::size_t{s.vertex_origin[v]} * w, w, b.values.begin() + v * w);
+    out.vertex.push_back(std::move(b));
+  }
+  for (const CornerAttribute& a : in.corner) {
+    CornerAttribute b;
+    b.name = a.name;
+    b.kind = a.kind;
+    b.channels = a.channels;
+    b.type = a.type;
+    b.values = a.values;
+    b.corners.resize(s.tris.size());
+    for (std::size_t t = 0; t < s.tris.size(); ++t)
+      for (int k = 0; k < 3; ++k) b.corners[t][k] = a.corners[s.corner[t][k] / 3][s.corner[t][k] % 3];
+    out.corner.push_back(std::move(b));
+  }
+  if (!in.face_material.empty()) {
+    out.face_material.resize(s.tris.size());
+    for (std::size_t t = 0; t < s.tris.size(); ++t) out.face_material[t] = in.face_material[s.source[t]];
+  }
+  return out;
+}
+
+}  // namespace
 
 bool RepairReport::changed() const {
   return !triangulated.empty() || !welded.empty() || !repeated_vertex_faces.empty() ||
@@ -16,14 +256,42 @@ bool RepairReport::changed() const {
 
 RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
                     const MeshAttributes& attributes, const RepairOptions& options) {
-  (void)polygons;
-  (void)options;
-  RepairResult r{mesh, attributes, {}};
-  r.report.vertex_origin.resize(mesh.positions.size());
-  std::iota(r.report.vertex_origin.begin(), r.report.vertex_origin.end(), 0u);
-  r.report.face_origin.resize(mesh.triangles.size());
-  std::iota(r.report.face_origin.begin(), r.report.face_origin.end(), 0u);
-  return r;
+  check_input(mesh, polygons, attributes);
+  RepairResult result;
+  RepairReport& report = result.report;
+  Log log{report, faces_of_triangles(mesh.triangles.size(), polygons)};
+  Soup s;
+  s.positions = mesh.positions;
+  s.vertex_origin.resize(mesh.positions.size());
+  std::iota(s.vertex_origin.begin(), s.vertex_origin.end(), 0u);
+  const std::vector<std::uint32_t> weld =
+      repair_detail::weld_vertices(mesh, options.weld_tolerance, report);
+  build_soup(mesh, polygons, weld, s, log);
+  repair_detail::make_manifold(s, log, options.orient_outward);
+  // A removed face can leave a pinched vertex behind: once more then (flips
+  // make no new degenerate face, so the second time removes nothing).
+  if (repair_detail::remove_zero_area_faces(s, log))
+    repair_detail::make_manifold(s, log, options.orient_outward);
+  components(s, log, options.min_component_faces);
+  if (options.compact) compact(s, report);
+
+  for (std::size_t t = 0; t < s.tris.size(); ++t)
+    if (s.flipped[t]) report.flipped_faces.push_back(log.face(s, t));
+  for (auto* list : {&report.triangulated, &report.repeated_vertex_faces, &report.duplicate_faces,
+                     &report.zero_area_faces, &report.flipped_faces, &report.detached_faces,
+                     &report.split_vertices, &report.dropped_component_faces,
+                     &report.removed_vertices})
+    sort_unique(*list);
+  sort_unique(report.nonmanifold_edges);
+  sort_unique(report.cut_edges);
+  std::sort(report.welded.begin(), report.welded.end());
+  report.vertex_origin = s.vertex_origin;
+  report.face_origin.resize(s.tris.size());
+  for (std::size_t t = 0; t < s.tris.size(); ++t) report.face_origin[t] = log.face(s, t);
+  result.attributes = carry(attributes, s);
+  result.mesh.positions = std::move(s.positions);
+  result.mesh.triangles = std::move(s.tris);
+  return result;
 }
 
 }  // namespace delmesh

@@ -2,6 +2,7 @@
 // inputs make `delmesh make` exit 2 with a message naming the problem and
 // nothing written; the controls load and give a Delaunay mesh.
 
+#include <algorithm>
 #include <map>
 #include <regex>
 #include <string>
@@ -159,6 +160,51 @@ TEST_P(BadInputTest, MakeDoesWhatTheManifestSays) {
       }
       break;
   }
+}
+
+// The rejected inputs that are meshes with defects (not broken files): what
+// `make --repair` and `delmesh repair` fix (issue 28).
+bool repairable(const std::string& name) {
+  static const std::vector<std::string> names = {
+      "duplicated_face.off", "inconsistent_orientation.obj", "mixed_tri_quad_pentagon.obj",
+      "quad_mesh_cube.obj", "quad_mesh_cube.off", "moebius_strip_nonorientable.obj",
+      "nonmanifold_edge_three_faces.obj", "nonmanifold_vertex_bowtie.obj",
+      "nonmanifold_vertex_two_cones.obj", "repeated_vertex_index_in_face.obj",
+      "zero_area_face_coincident_vertices.obj", "zero_area_face_collinear.off"};
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+TEST_P(BadInputTest, MakeRepairFixesTheMeshesAndStillRejectsTheRest) {
+  DELMESH_REQUIRE_MESHES(meshes);
+  const std::string name = GetParam();
+  const auto it = expectations().find(name);
+  ASSERT_NE(it, expectations().end());
+  const fs::path input = meshes / "bad" / name;
+  const fs::path out = tmp("out.obj");
+  const fs::path stats = tmp("stats.json");
+  const RunResult plain = run_delmesh({"make", input.string(), "-o", out.string(), "--quiet"});
+  const RunResult r = run_delmesh(
+      {"make", "--repair", input.string(), "-o", out.string(), "--stats", stats.string(), "--quiet"});
+  ASSERT_LT(r.exit_code, 128) << "crashed: " << r.describe();
+  EXPECT_FALSE(contains_ci(r.err, "internal error")) << r.describe();
+  if (it->second.expect != Expect::accept && !repairable(name)) {
+    // Broken files: the verdict without --repair.
+    EXPECT_EQ(r.exit_code, plain.exit_code) << r.describe();
+    if (r.exit_code == 2) EXPECT_FALSE(fs::exists(out)) << "output written on failure";
+    EXPECT_FALSE(contains_ci(plain.err, "--repair")) << "a hint that would not help: " << plain.describe();
+    return;
+  }
+  if (repairable(name)) {
+    EXPECT_EQ(plain.exit_code, 2) << plain.describe();
+    EXPECT_TRUE(contains_ci(plain.err, "make --repair")) << "no hint: " << plain.describe();
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 0);
+  const nlohmann::json j = parse_json(read_bytes(stats));
+  ASSERT_TRUE(j.contains("repair"));
+  EXPECT_EQ(j["repair"]["changed"].get<bool>(), repairable(name) || name.starts_with("unwelded"))
+      << j["repair"].dump();
 }
 
 INSTANTIATE_TEST_SUITE_P(cli, BadInputTest, ::testing::ValuesIn(bad_files()),

@@ -6,6 +6,10 @@
 /// answer is the sign of the exact real expression on the given doubles.
 /// See docs/design.md, "Exact predicates".
 
+#include <array>
+#include <cstdint>
+#include <span>
+
 #include "delmesh/geometry/vec.h"
 
 namespace delmesh {
@@ -34,6 +38,20 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 /// True if the exact cross product (b - a) x (c - a) is zero: a, b, c are
 /// collinear (or coincide).
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// Orientation of the plane points a, b, c: the sign of
+/// (bx - ax)(cy - ay) - (by - ay)(cx - ax); positive when they turn
+/// counter-clockwise, zero when collinear. For polygons projected on a
+/// coordinate plane (repair's ear clipping).
+Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy);
+
+/// Sign of the signed volume of the triangles (each a, b, c indexing
+/// `positions`): of the sum over them of det[a, b, c], six times the volume a
+/// closed, consistently oriented surface encloses (positive: its normals
+/// point outward). Exact; the fallback sums in rationals.
+/// \pre every index is in range.
+Sign volume_sign(std::span<const Vec3> positions,
+                 std::span<const std::array<std::uint32_t, 3>> triangles);
 
 /// Sign of cot(alpha) + cot(beta) from side lengths alone: alpha is the angle
 /// opposite the side of length e in the triangle with sides (e, a, b), beta the

@@ -1,0 +1,80 @@
+// `delmesh repair`: what it writes, what --json says, what it refuses.
+
+#include <string>
+
+#include "cli_test_util.h"
+
+namespace delmesh::cli_test {
+namespace {
+
+using cli_repair = CliTest;
+
+// A square pyramid: a quad base, four sides, one of them reversed, and the
+// apex's copy where the last side should meet it (an unwelded vertex).
+constexpr const char* kPyramid =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1\nv 0.5 0.5 1\n"
+    "f 1 4 3 2\n"  // the base, facing down
+    "f 1 2 5\nf 2 3 5\nf 3 4 5\n"
+    "f 1 4 6\n";  // reversed, and on the copy of the apex
+
+TEST_F(cli_repair, RepairsWritesAndReportsInJson) {
+  const fs::path in = tmp("pyramid.obj"), out = tmp("fixed.ply");
+  write_file(in, kPyramid);
+  const RunResult r = run_delmesh({"repair", in.string(), out.string(), "--json", "--origins"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  const nlohmann::json& rep = j["repair"];
+  EXPECT_TRUE(rep["changed"].get<bool>());
+  EXPECT_EQ(rep["triangulated"]["faces"], nlohmann::json::array({0}));
+  EXPECT_EQ(rep["welded"]["vertices"], nlohmann::json::parse("[[5, 4]]"));
+  EXPECT_EQ(rep["flipped_faces"]["faces"], nlohmann::json::array({4}));
+  EXPECT_EQ(rep["closed_components"], 1);
+  EXPECT_EQ(j["faces"]["input"], 5);
+  EXPECT_EQ(j["faces"]["output"], 6);
+  EXPECT_EQ(j["vertices"]["output"], 6);  // the welded copy keeps its index, unused
+  ASSERT_EQ(rep["face_origin"].size(), 6u);
+  EXPECT_EQ(rep["face_origin"][0], 0);
+  EXPECT_EQ(rep["face_origin"][1], 0);  // the base's two triangles
+  EXPECT_EQ(rep["vertex_origin"].size(), 6u);
+  // A valid, closed mesh now: make takes it as it is.
+  const RunResult c = run_delmesh({"check", "--json", out.string()});
+  EXPECT_NE(c.exit_code, 2) << c.describe();
+  EXPECT_EQ(parse_json(c.out)["boundary_edges"], 0);
+  EXPECT_TRUE(contains_ci(r.err, "1 polygon triangulated")) << r.describe();
+}
+
+TEST_F(cli_repair, RefusesWhatIsNotAMeshAndWritesNothing) {
+  const fs::path in = tmp("garbage.obj"), out = tmp("out.obj");
+  write_file(in, "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
+  const RunResult r = run_delmesh({"repair", in.string(), out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path good = tmp("good.obj");
+  write_file(good, kPyramid);
+  EXPECT_EQ(run_delmesh({"repair", good.string(), out.string(), "--origins"}).exit_code, 2);
+  EXPECT_EQ(run_delmesh({"repair", good.string(), good.string()}).exit_code, 2);
+  EXPECT_EQ(read_bytes(good), kPyramid) << "the input was touched";
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(cli_repair, MakeNamesRepairWhereItHelpsAndRepairsWithTheFlag) {
+  const fs::path in = tmp("pyramid.obj"), out = tmp("out.obj"), stats = tmp("stats.json");
+  write_file(in, kPyramid);
+  const RunResult plain = run_delmesh({"make", in.string(), "-o", out.string()});
+  EXPECT_EQ(plain.exit_code, 2) << plain.describe();
+  EXPECT_TRUE(contains_ci(plain.err, "make --repair")) << plain.describe();
+  EXPECT_FALSE(fs::exists(out));
+  const RunResult r =
+      run_delmesh({"make", "--repair", in.string(), "-o", out.string(), "--stats", stats.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(read_bytes(stats));
+  EXPECT_EQ(j["repair"]["triangulated"]["count"], 1);
+  EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 0);
+  // check and convert say `delmesh repair`.
+  const RunResult c = run_delmesh({"check", in.string()});
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_TRUE(contains_ci(c.err, "delmesh repair")) << c.describe();
+}
+
+}  // namespace
+}  // namespace delmesh::cli_test

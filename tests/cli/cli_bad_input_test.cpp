@@ -190,7 +190,9 @@ TEST_P(BadInputTest, MakeRepairFixesTheMeshesAndStillRejectsTheRest) {
   if (it->second.expect != Expect::accept && !repairable(name)) {
     // Broken files: the verdict without --repair.
     EXPECT_EQ(r.exit_code, plain.exit_code) << r.describe();
-    if (r.exit_code == 2) EXPECT_FALSE(fs::exists(out)) << "output written on failure";
+    if (r.exit_code == 2) {
+      EXPECT_FALSE(fs::exists(out)) << "output written on failure";
+    }
     EXPECT_FALSE(contains_ci(plain.err, "--repair")) << "a hint that would not help: " << plain.describe();
     return;
   }

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <unordered_set>
 
 #include <fmt/format.h>
@@ -71,20 +73,13 @@ struct TriangleKey {
   }
 };
 
-// Steps 2 to 4: the welded triangles, polygons triangulated, faces with a
-// repeated vertex and repeats of earlier faces dropped.
+// The welded triangles, polygons triangulated, faces with a repeated vertex
+// dropped.
 void build_soup(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
                 const std::vector<std::uint32_t>& weld, Soup& s, Log& log) {
-  std::unordered_set<Triangle, TriangleKey> seen;
   const auto add = [&](Triangle t, std::array<std::uint32_t, 3> corner, std::uint32_t source) {
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) {
       log.report.repeated_vertex_faces.push_back(log.face_of[source]);
-      return;
-    }
-    Triangle key = t;
-    std::sort(key.begin(), key.end());
-    if (!seen.insert(key).second) {
-      log.report.duplicate_faces.push_back(log.face_of[source]);
       return;
     }
     s.tris.push_back(t);
@@ -130,40 +125,65 @@ void build_soup(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
   s.flipped.assign(s.tris.size(), false);
 }
 
-// Components by shared edges; drops the small ones when asked, and counts.
-void components(Soup& s, Log& log, std::size_t min_faces) {
-  const std::size_t nt = s.tris.size();
-  std::vector<std::uint32_t> parent(nt);
-  std::iota(parent.begin(), parent.end(), 0u);
-  const auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> sides;
-  for (std::uint32_t t = 0; t < nt; ++t)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = s.tris[t][k], b = s.tris[t][(k + 1) % 3];
-      sides.emplace_back((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b), t);
+// Repeats of earlier faces (the same three vertices, in any order) dropped.
+void drop_duplicates(Soup& s, Log& log) {
+  std::unordered_set<Triangle, TriangleKey> seen;
+  std::size_t out = 0;
+  for (std::size_t t = 0; t < s.tris.size(); ++t) {
+    Triangle key = s.tris[t];
+    std::sort(key.begin(), key.end());
+    if (!seen.insert(key).second) {
+      log.report.duplicate_faces.push_back(log.face(s, t));
+      continue;
     }
-  std::sort(sides.begin(), sides.end());
-  std::vector<std::uint32_t> open(nt, 0);  // sides without a partner, per face
-  for (std::size_t i = 0; i < sides.size(); ++i) {
-    const bool joined = (i + 1 < sides.size() && sides[i + 1].first == sides[i].first) ||
-                        (i > 0 && sides[i - 1].first == sides[i].first);
-    if (!joined) ++open[sides[i].second];
-    if (i + 1 < sides.size() && sides[i + 1].first == sides[i].first) {
-      const std::uint32_t a = find(sides[i].second), b = find(sides[i + 1].second);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
+    s.tris[out] = s.tris[t];
+    s.corner[out] = s.corner[t];
+    s.flipped[out] = s.flipped[t];
+    s.source[out] = s.source[t];
+    ++out;
   }
-  std::vector<std::size_t> size(nt, 0), boundary(nt, 0);
-  for (std::uint32_t t = 0; t < nt; ++t) {
-    ++size[find(t)];
-    boundary[find(t)] += open[t];
+  s.tris.resize(out);
+  s.corner.resize(out);
+  s.flipped.resize(out);
+  s.source.resize(out);
+}
+
+// Components by shared edges (of the valid mesh `m` built from the soup);
+// drops the small ones when asked, and counts.
+void components(Soup& s, Log& log, const HalfedgeMesh& m, std::size_t min_faces) {
+  const std::size_t nt = s.tris.size();
+  std::vector<std::uint32_t> root(nt, kNone), queue;
+  std::vector<std::size_t> size, boundary;
+  for (std::uint32_t start = 0; start < nt; ++start) {
+    if (root[start] != kNone) continue;
+    root[start] = start;
+    queue.assign(1, start);
+    std::size_t open = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      Halfedge h = m.halfedge(Face(queue[q]));
+      for (int k = 0; k < 3; ++k, h = m.next(h)) {
+        const Halfedge t = HalfedgeMesh::twin(h);
+        if (m.is_boundary(t)) {
+          ++open;
+          continue;
+        }
+        const std::uint32_t g = m.face(t).idx();
+        if (root[g] == kNone) {
+          root[g] = start;
+          queue.push_back(g);
+        }
+      }
+    }
+    if (size.size() < nt) {
+      size.resize(nt, 0);
+      boundary.resize(nt, 0);
+    }
+    size[start] = queue.size();
+    boundary[start] = open;
   }
   std::size_t out = 0;
   for (std::uint32_t t = 0; t < nt; ++t) {
-    const std::uint32_t r = find(t);
+    const std::uint32_t r = root[t];
     if (size[r] < min_faces) {
       log.report.dropped_component_faces.push_back(log.face(s, t));
       continue;
@@ -259,7 +279,7 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
   check_input(mesh, polygons, attributes);
   RepairResult result;
   RepairReport& report = result.report;
-  Log log{report, faces_of_triangles(mesh.triangles.size(), polygons)};
+  Log log{report, faces_of_triangles(mesh.triangles.size(), polygons), &mesh};
   Soup s;
   s.positions = mesh.positions;
   s.vertex_origin.resize(mesh.positions.size());
@@ -267,12 +287,31 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
   const std::vector<std::uint32_t> weld =
       repair_detail::weld_vertices(mesh, options.weld_tolerance, report);
   build_soup(mesh, polygons, weld, s, log);
-  repair_detail::make_manifold(s, log, options.orient_outward);
+  // Most meshes need nothing more than that: then from_triangles, which
+  // checks every topological rule, takes them as they are (fast: no sort).
+  try {
+    const HalfedgeMesh m = HalfedgeMesh::from_triangles(s.positions.size(), s.tris);
+    if (options.orient_outward) repair_detail::orient_outward(s, m);
+  } catch (const TopologyError&) {
+    drop_duplicates(s, log);
+    repair_detail::make_manifold(s, log, options.orient_outward);
+  }
   // A removed face can leave a pinched vertex behind: once more then (flips
   // make no new degenerate face, so the second time removes nothing).
   if (repair_detail::remove_zero_area_faces(s, log))
     repair_detail::make_manifold(s, log, options.orient_outward);
-  components(s, log, options.min_component_faces);
+  HalfedgeMesh valid;
+  try {
+    valid = HalfedgeMesh::from_triangles(s.positions.size(), s.tris);
+  } catch (const TopologyError& e) {  // a bug here, not bad input
+    throw std::logic_error(std::string("repair left an invalid mesh: ") + e.what());
+  }
+  components(s, log, valid, options.min_component_faces);
+  // A weld undone by splitting a pinch (split_fans) is no weld.
+  std::vector<bool> used(s.positions.size(), false);
+  for (const Triangle& t : s.tris)
+    for (const std::uint32_t v : t) used[v] = true;
+  std::erase_if(report.welded, [&](const auto& w) { return used[w[0]]; });
   if (options.compact) compact(s, report);
 
   for (std::size_t t = 0; t < s.tris.size(); ++t)

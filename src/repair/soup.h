@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "delmesh/core/halfedge_mesh.h"
 #include "delmesh/core/indexed_mesh.h"
 #include "delmesh/repair/repair.h"
 
@@ -43,6 +44,7 @@ struct Soup {
 struct Log {
   RepairReport& report;
   std::vector<std::uint32_t> face_of;  // per input triangle: its input face
+  const IndexedMesh* input = nullptr;  // before welding
   [[nodiscard]] std::uint32_t face(const Soup& s, std::size_t t) const { return face_of[s.source[t]]; }
 };
 
@@ -60,6 +62,10 @@ std::vector<std::array<std::uint32_t, 3>> ear_clip(std::span<const Vec3> loop);
 // per vertex; consistent orientation (outward for closed components when
 // asked). Detaches, cuts, splits and reverses as needed, and records it.
 void make_manifold(Soup& soup, Log& log, bool orient_outward);
+
+// Turns each closed component of a valid mesh (`mesh`, built from the soup)
+// outward: the exact sign of its volume.
+void orient_outward(Soup& soup, const HalfedgeMesh& mesh);
 
 // Removes the faces of zero area: a flip with the neighbour across the long
 // side where there is one, else the face goes. Returns whether a face was

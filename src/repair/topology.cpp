@@ -169,8 +169,10 @@ void orient(Soup& s, Log& log, std::vector<Join>& joins, bool outward) {
   }
 }
 
-// One vertex per fan: corners joined across an uncut join share a fan; the
-// fan with the first corner keeps the vertex, every other gets a copy.
+// One vertex per fan: corners joined across an uncut join share a fan. The
+// vertex stays with the first fan that had it in the input; another fan takes
+// back the input vertex its first corner had if that was welded into this one
+// (a weld that only made a pinch is undone), else gets a copy.
 void split_fans(Soup& s, Log& log, const std::vector<Join>& joins) {
   const std::size_t nt = s.tris.size();
   UnionFind fans(3 * nt);
@@ -179,15 +181,30 @@ void split_fans(Soup& s, Log& log, const std::vector<Join>& joins) {
     for (const std::uint32_t v : {j.a, j.b})
       fans.unite(3 * j.t1 + corner_of(s, j.t1, v), 3 * j.t2 + corner_of(s, j.t2, v));
   }
+  const auto input_vertex = [&](std::uint32_t c) {
+    const std::uint32_t corner = s.corner[c / 3][c % 3];
+    return log.input->triangles[corner / 3][corner % 3];
+  };
+  // Fans (by root) with a corner that had their vertex in the input, and
+  // vertices with such a fan.
+  std::vector<bool> home(3 * nt, false), has_home(s.positions.size(), false);
+  for (std::uint32_t c = 0; c < 3 * nt; ++c) {
+    const std::uint32_t v = s.tris[c / 3][c % 3];
+    if (input_vertex(c) == v) home[fans.find(c)] = has_home[v] = true;
+  }
   std::vector<std::uint32_t> vertex_of(3 * nt, kNone);
   std::vector<bool> taken(s.positions.size(), false);
   for (std::uint32_t c = 0; c < 3 * nt; ++c) {
     const std::uint32_t r = fans.find(c);
     std::uint32_t& v = s.tris[c / 3][c % 3];
     if (vertex_of[r] == kNone) {
-      if (!taken[v]) {
+      const std::uint32_t own = input_vertex(c);
+      if (!taken[v] && (home[r] || !has_home[v])) {
         taken[v] = true;
         vertex_of[r] = v;
+      } else if (own != v && !taken[own] && s.positions[own] == s.positions[v]) {
+        taken[own] = true;
+        vertex_of[r] = own;
       } else {
         log.report.split_vertices.push_back(s.vertex_origin[v]);
         vertex_of[r] = s.add_copy(v);
@@ -225,6 +242,38 @@ bool detach_leftovers(Soup& s, Log& log) {
 }
 
 }  // namespace
+
+void orient_outward(Soup& s, const HalfedgeMesh& m) {
+  std::vector<std::uint8_t> seen(m.num_faces(), 0);
+  std::vector<std::uint32_t> queue;
+  std::vector<Triangle> faces;
+  for (std::uint32_t root = 0; root < m.num_faces(); ++root) {
+    if (seen[root]) continue;
+    seen[root] = 1;
+    queue.assign(1, root);
+    bool closed = true;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      Halfedge h = m.halfedge(Face(queue[q]));
+      for (int k = 0; k < 3; ++k, h = m.next(h)) {
+        const Halfedge t = HalfedgeMesh::twin(h);
+        if (m.is_boundary(t)) {
+          closed = false;
+          continue;
+        }
+        const std::uint32_t g = m.face(t).idx();
+        if (!seen[g]) {
+          seen[g] = 1;
+          queue.push_back(g);
+        }
+      }
+    }
+    if (!closed) continue;
+    faces.clear();
+    for (const std::uint32_t f : queue) faces.push_back(s.tris[f]);
+    if (volume_sign(s.positions, faces) == Sign::negative)
+      for (const std::uint32_t f : queue) s.reverse(f);
+  }
+}
 
 void make_manifold(Soup& soup, Log& log, bool orient_outward) {
   // Each round that detaches gives some face fresh vertices, which it then

@@ -184,6 +184,28 @@ TEST(Repair, PinchedVerticesAreSplitOnePerFan) {
   EXPECT_EQ(r.report.vertex_origin.back(), va);
 }
 
+TEST(Repair, AWeldThatWouldOnlyPinchIsUndone) {
+  // The same two spheres, touching at coincident but distinct vertices (as
+  // in beetle.off): welding them would make a pinch, which is split again
+  // into the input's own two vertices. Nothing changes.
+  const IndexedMesh a = family(Family::noisy_sphere, 1);
+  const IndexedMesh b = family(Family::noisy_sphere, 2);
+  const Vec3 shift = a.positions[0] - b.positions[5];
+  IndexedMesh m = a;
+  const auto offset = static_cast<std::uint32_t>(a.positions.size());
+  for (const Vec3& p : b.positions) m.positions.push_back(p + shift);
+  m.positions[offset + 5] = a.positions[0];
+  for (Triangle t : b.triangles) {
+    for (std::uint32_t& v : t) v += offset;
+    m.triangles.push_back(t);
+  }
+  const RepairResult r = repair(m);
+  expect_valid(m, r, m.triangles.size());
+  EXPECT_FALSE(r.report.changed());
+  EXPECT_EQ(r.mesh.triangles, m.triangles);
+  EXPECT_EQ(r.mesh.positions.size(), m.positions.size());
+}
+
 TEST(Repair, EdgesWithMoreThanTwoFacesAreSplitApart) {
   const IndexedMesh good = family(Family::noisy_sphere);
   IndexedMesh bad = good;

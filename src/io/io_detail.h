@@ -3,6 +3,7 @@
 // readers, the buffered writer shared by the writers, and the per-format entry
 // points that mesh_io.cpp dispatches to.
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -310,10 +311,35 @@ std::string float_rounding_warning(std::span<const Vec3> positions, std::string_
 // ---------------------------------------------------------------------------
 // Per-format entry points (one .cpp each).
 
-ReadResult read_obj(std::string_view data, const std::string& name);
-ReadResult read_off(std::string_view data, const std::string& name);
-ReadResult read_ply(std::string_view data, const std::string& name);
+ReadResult read_obj(std::string_view data, const std::string& name, const ReadOptions& options);
+ReadResult read_off(std::string_view data, const std::string& name, const ReadOptions& options);
+ReadResult read_ply(std::string_view data, const std::string& name, const ReadOptions& options);
 ReadResult read_stl(std::string_view data, const std::string& name);
+
+// ---------------------------------------------------------------------------
+// Polygons (ReadOptions::polygons)
+
+/// Why a face of `n` vertices cannot be stored after `triangles` triangles
+/// (PolygonFan holds 32-bit values), or empty when it can (always for a
+/// triangle, which has no PolygonFan).
+std::string fan_limit_problem(std::size_t triangles, std::size_t n);
+
+/// Appends the fan of a face's corner values `c` (3 or more: vertices, or
+/// the corners' table entries), (c0, c[k], c[k+1]) for k = 1 .. n-2, to
+/// `out`: every per-face array of a polygon follows its fan this way.
+inline void push_fan(std::span<const std::uint32_t> c, std::vector<std::array<std::uint32_t, 3>>& out) {
+  for (std::size_t k = 1; k + 1 < c.size(); ++k) out.push_back({c[0], c[k], c[k + 1]});
+}
+
+/// Appends face `v` (3 or more vertices) to `triangles` as its fan and, when
+/// it has more than 3, its PolygonFan to `polygons`.
+/// \pre fan_limit_problem(triangles.size(), v.size()) is empty.
+inline void push_face(std::span<const std::uint32_t> v, std::vector<Triangle>& triangles,
+                      std::vector<PolygonFan>& polygons) {
+  if (v.size() > 3)
+    polygons.push_back({static_cast<std::uint32_t>(triangles.size()), static_cast<std::uint32_t>(v.size())});
+  push_fan(v, triangles);
+}
 
 // Writers may assume every triangle index is < positions.size() and that
 // `attributes`, if not null, is consistent with the mesh (check_attributes:

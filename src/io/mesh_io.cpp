@@ -194,6 +194,16 @@ double to_stored(double value, ScalarType t, std::size_t& changed) {
   return r;
 }
 
+std::string fan_limit_problem(std::size_t triangles, std::size_t n) {
+  constexpr std::size_t max = std::numeric_limits<std::uint32_t>::max();
+  if (n <= 3) return {};  // not a polygon: no PolygonFan
+  if (n > max || triangles > max - (n - 2))
+    return fmt::format("a face of {} vertices after {} triangles is more than a polygon list can "
+                       "hold (2^32 - 1 triangles)",
+                       n, triangles);
+  return {};
+}
+
 }  // namespace io_detail
 
 namespace {
@@ -388,13 +398,12 @@ ReadResult read_mesh_from_memory(std::string_view data, MeshFormat format,
   if (data.empty()) io_detail::throw_file_error(name, "empty file");
   if (const std::optional<std::string> converted = with_lf_line_ends(data, format))
     return read_mesh_from_memory(*converted, format, name, options);
-  (void)options;  // TODO(polygons): passed to the readers
   ReadResult result;
   switch (format) {
-    case MeshFormat::obj: result = io_detail::read_obj(data, name); break;
-    case MeshFormat::off: result = io_detail::read_off(data, name); break;
-    case MeshFormat::ply: result = io_detail::read_ply(data, name); break;
-    case MeshFormat::stl: result = io_detail::read_stl(data, name); break;
+    case MeshFormat::obj: result = io_detail::read_obj(data, name, options); break;
+    case MeshFormat::off: result = io_detail::read_off(data, name, options); break;
+    case MeshFormat::ply: result = io_detail::read_ply(data, name, options); break;
+    case MeshFormat::stl: result = io_detail::read_stl(data, name); break;  // triangles only
   }
   result.format = format;
   io_detail::require_faces(name, result.mesh);

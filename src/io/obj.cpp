@@ -4,6 +4,7 @@
 // warning says which data was in the file (groups, smoothing, lines and points,
 // free-form geometry).
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -56,7 +57,8 @@ struct CornerTable {
   std::vector<double> values;  // `stride` per line
   std::size_t lines = 0;
   std::size_t width = 0;       // the most values on a line
-  std::vector<std::array<std::uint32_t, 3>> corners;  // of the faces that have them
+  std::vector<std::array<std::uint32_t, 3>> corners;  // of the triangles that have them
+  std::size_t faces_with = 0;  // faces as in the file (a polygon is one)
   std::size_t faces_without = 0;
   std::size_t first_without_line = 0;
   std::int64_t max_index = 0;  // checked at the end, as vertex indices
@@ -109,7 +111,8 @@ struct DroppedObjData {
 
 class ObjReader {
 public:
-  ObjReader(std::string_view data, const std::string& name) : in_(data, name) {}
+  ObjReader(std::string_view data, const std::string& name, const ReadOptions& options)
+      : in_(data, name), polygons_(options.polygons) {}
 
   ReadResult read() {
     // A first guess from the file size keeps reallocation rare.
@@ -209,31 +212,30 @@ private:
   }
 
   void read_face() {
-    Triangle t{};
-    std::array<std::int64_t, 3> tex{}, nor{};
-    std::size_t corners = 0;
+    face_vertices_.clear();
+    face_tex_.clear();
+    face_nor_.clear();
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
       std::int64_t ti = 0, ni = 0;
-      const std::uint32_t v = read_face_corner(ti, ni);
-      if (corners < 3) {
-        t[corners] = v;
-        tex[corners] = ti;
-        nor[corners] = ni;
-      }
-      ++corners;
+      face_vertices_.push_back(read_face_corner(ti, ni));
+      face_tex_.push_back(ti);
+      face_nor_.push_back(ni);
     }
-    if (corners > 3) {
+    const std::size_t corners = face_vertices_.size();
+    if (corners > 3 && !polygons_) {
       in_.fail(fmt::format("not a triangle mesh: face at line {} has {} vertices", in_.line(),
                            corners));
     }
     if (corners < 3) {
       in_.fail(fmt::format("face at line {} has {} vertices; a face needs 3", in_.line(), corners));
     }
-    face_corners(texcoords_, tex, "texture");
-    face_corners(normals_, nor, "normal");
+    if (const std::string problem = fan_limit_problem(triangles().size(), corners); !problem.empty())
+      in_.fail(problem);
+    face_corners(texcoords_, face_tex_, "texture");
+    face_corners(normals_, face_nor_, "normal");
     if (!attributes().face_material.empty() || material_ != kNoMaterial)
-      attributes().face_material.push_back(material_);
-    triangles().push_back(t);
+      attributes().face_material.insert(attributes().face_material.end(), corners - 2, material_);
+    push_face(face_vertices_, triangles(), result_.polygons);
   }
 
   // One `v`, `v/t`, `v//n` or `v/t/n` entry; returns the 0-based vertex, and
@@ -273,20 +275,23 @@ private:
     return static_cast<std::uint32_t>(count + index);
   }
 
-  // A face's texture or normal indices: all three or none.
-  void face_corners(CornerTable& table, const std::array<std::int64_t, 3>& index,
+  // A face's texture or normal indices: for every corner or none; a
+  // polygon's go to its fan triangles as its vertices do.
+  void face_corners(CornerTable& table, const std::vector<std::int64_t>& index,
                     std::string_view what) {
-    const int given = (index[0] != 0) + (index[1] != 0) + (index[2] != 0);
+    const auto given = static_cast<std::size_t>(
+        std::count_if(index.begin(), index.end(), [](std::int64_t i) { return i != 0; }));
     if (given == 0) {
       if (table.faces_without++ == 0) table.first_without_line = in_.line();
       return;
     }
-    if (given != 3)
+    if (given != index.size())
       in_.fail(fmt::format("face at line {} gives a {} index for some corners only", in_.line(),
                            what));
-    std::array<std::uint32_t, 3> c{};
-    for (std::size_t k = 0; k < 3; ++k) c[k] = table.resolve(in_, index[k], what);
-    table.corners.push_back(c);
+    face_entries_.clear();
+    for (const std::int64_t i : index) face_entries_.push_back(table.resolve(in_, i, what));
+    push_fan(face_entries_, table.corners);
+    ++table.faces_with;
   }
 
   void read_table_line(CornerTable& table, std::size_t lo, std::size_t hi, std::string_view what) {
@@ -352,7 +357,7 @@ private:
     if (table.corners.size() != faces) {
       result_.warnings.push_back(fmt::format(
           "{}: dropped the {} indices: {} faces give them but {} do not (the first, line {})",
-          in_.name(), what, table.corners.size(), table.faces_without, table.first_without_line));
+          in_.name(), what, table.faces_with, table.faces_without, table.first_without_line));
       return;
     }
     CornerAttribute c;
@@ -415,12 +420,16 @@ private:
   bool extras_consistent_ = true;
   std::uint32_t material_ = kNoMaterial;
   std::unordered_map<std::string, std::uint32_t> material_index_;
+  bool polygons_ = false;  // ReadOptions::polygons
+  // One face's corners as read (reused: no allocation per face).
+  std::vector<std::uint32_t> face_vertices_, face_entries_;
+  std::vector<std::int64_t> face_tex_, face_nor_;
 };
 
 }  // namespace
 
-ReadResult read_obj(std::string_view data, const std::string& name) {
-  return ObjReader(data, name).read();
+ReadResult read_obj(std::string_view data, const std::string& name, const ReadOptions& options) {
+  return ObjReader(data, name, options).read();
 }
 
 namespace {

@@ -25,7 +25,8 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 class OffReader {
 public:
-  OffReader(std::string_view data, const std::string& name) : in_(data, name) {}
+  OffReader(std::string_view data, const std::string& name, const ReadOptions& options)
+      : in_(data, name), polygons_(options.polygons) {}
 
   ReadResult read() {
     read_header();
@@ -240,14 +241,20 @@ private:
     in_.skip_empty_lines();
     need_more(true, i, false);
     const std::int64_t k = in_.read_int("a face's vertex count");
-    if (k > 3) {
+    if (k > 3 && !polygons_) {
       in_.fail(fmt::format("not a triangle mesh: face at line {} has {} vertices", in_.line(), k));
     }
     if (k < 3) {
       in_.fail(fmt::format("face at line {} has {} vertices; a face needs 3", in_.line(), k));
     }
-    Triangle t{};
-    for (std::uint32_t& v : t) {
+    const auto n = static_cast<std::size_t>(k);
+    if (const std::string problem = fan_limit_problem(result_.mesh.triangles.size(), n);
+        !problem.empty())
+      in_.fail(problem);
+    // Never trust a count for an allocation: an index takes at least 2 bytes.
+    face_.clear();
+    face_.reserve(std::min(n, static_cast<std::size_t>(in_.end() - in_.pos()) / 2 + 1));
+    for (std::size_t c = 0; c < n; ++c) {
       need_more(true, i, true);
       const std::int64_t index = in_.read_int("a vertex index");
       if (index < 0 || static_cast<std::uint64_t>(index) >= vertex_count_) {
@@ -255,10 +262,10 @@ private:
                              "counting from 0)",
                              index, vertex_count_, static_cast<std::int64_t>(vertex_count_) - 1));
       }
-      v = static_cast<std::uint32_t>(index);
+      face_.push_back(static_cast<std::uint32_t>(index));
     }
     faces_with_extras_ += skip_extra_numbers();
-    result_.mesh.triangles.push_back(t);
+    push_face(face_, result_.mesh.triangles, result_.polygons);
     in_.next_line();
   }
 
@@ -272,12 +279,14 @@ private:
   std::vector<double> normal_values_, color_values_, texcoord_values_;
   std::size_t color_width_ = 0;
   bool colors_integral_ = true;
+  bool polygons_ = false;              // ReadOptions::polygons
+  std::vector<std::uint32_t> face_;    // one face's vertices (reused)
 };
 
 }  // namespace
 
-ReadResult read_off(std::string_view data, const std::string& name) {
-  return OffReader(data, name).read();
+ReadResult read_off(std::string_view data, const std::string& name, const ReadOptions& options) {
+  return OffReader(data, name, options).read();
 }
 
 namespace {

@@ -33,8 +33,8 @@ using namespace ply;  // the reader's own types (ply_types.h)
 
 class PlyReader {
 public:
-  PlyReader(std::string_view data, const std::string& name)
-      : data_(without_bom(data)), name_(name), in_(data_, name) {}
+  PlyReader(std::string_view data, const std::string& name, const ReadOptions& options)
+      : data_(without_bom(data)), name_(name), in_(data_, name), polygons_(options.polygons) {}
 
   ReadResult read() {
     read_header();
@@ -362,15 +362,39 @@ private:
                                     n));
   }
 
-  // The face texcoords read, as a corner attribute (face f: entries 3f+k).
+  // True for the element whose items carry the face texcoord list.
+  static bool has_face_texcoord(const Element& element) {
+    return std::any_of(element.properties.begin(), element.properties.end(),
+                       [](const Property& p) { return p.role == Role::face_texcoord; });
+  }
+
+  // After face i: its texcoord entries (one per corner, from `first`) to its
+  // fan triangles, as its vertices. A polygon of n vertices has 2n values.
+  void face_texcoord_corners(const Element& element, std::uint64_t i, std::size_t first) {
+    const std::size_t values = texcoord_values_.size() - first;
+    if (values != 2 * face_size_) {
+      if (face_size_ == 3) bad_texcoord_count(element, i, static_cast<std::int64_t>(values));
+      throw_element_error(name_, element.name, i,
+                          fmt::format("texcoord list of {} values: a face of {} vertices needs "
+                                      "{} (u v per corner)",
+                                      values, face_size_, 2 * face_size_));
+    }
+    face_.clear();
+    for (std::size_t k = 0; k < face_size_; ++k)
+      face_.push_back(static_cast<std::uint32_t>(first / 2 + k));
+    push_fan(face_, texcoord_corners_);
+    ++texcoord_faces_;
+  }
+
+  // The face texcoords read, as a corner attribute (face f of a triangle
+  // file: entries 3f+k).
   void finish_attributes() {
     if (face_texcoord_ == nullptr) return;
-    const std::size_t faces = texcoord_values_.size() / 6;
-    if (faces != result_.mesh.triangles.size()) {
+    if (texcoord_corners_.size() != result_.mesh.triangles.size()) {
       result_.warnings.push_back(fmt::format(
           "{}: dropped face texcoord: {} faces have one but the file gives {} triangles "
           "(tristrips have none)",
-          name_, faces, result_.mesh.triangles.size()));
+          name_, texcoord_faces_, result_.mesh.triangles.size()));
       return;
     }
     CornerAttribute c;
@@ -379,11 +403,7 @@ private:
     c.channels = {"u", "v"};
     c.type = to_scalar_type(face_texcoord_->type);
     c.values = std::move(texcoord_values_);
-    c.corners.resize(faces);
-    for (std::size_t f = 0; f < faces; ++f) {
-      const auto e = static_cast<std::uint32_t>(3 * f);
-      c.corners[f] = {e, e + 1, e + 2};
-    }
+    c.corners = std::move(texcoord_corners_);
     result_.attributes.corner.push_back(std::move(c));
   }
 
@@ -396,8 +416,10 @@ private:
     for (const Element& element : elements_) {
       TriangleSink sink(result_.mesh.triangles, vertex_count_);
       const bool is_vertex = element.name == "vertex";
+      const bool texcoords = has_face_texcoord(element);
       if (element.properties.empty()) continue;  // items without bytes: nothing to read
       for (std::uint64_t i = 0; i < element.count; ++i) {
+        const std::size_t texcoord_first = texcoord_values_.size();
         for (const Property& p : element.properties) {
           if (!p.is_list) {
             ascii_need(element, i);
@@ -424,16 +446,25 @@ private:
           ascii_need(element, i);
           const std::int64_t n = in_.read_int("a list count");
           if (n < 0) in_.fail(fmt::format("negative list count {}", n));
-          if (p.role == Role::face_list && n != 3) {
+          if (p.role == Role::face_list && n != 3 && (n < 3 || !polygons_)) {
             if (n > 3) {
               in_.fail(fmt::format("not a triangle mesh: face at line {} has {} vertices",
                                    in_.line(), n));
             }
             in_.fail(fmt::format("face at line {} has {} vertices; a face needs 3", in_.line(), n));
           }
+          if (p.role == Role::face_list) {
+            const auto size = static_cast<std::size_t>(n);
+            if (const std::string problem = fan_limit_problem(result_.mesh.triangles.size(), size);
+                !problem.empty())
+              in_.fail(problem);
+            face_size_ = size;
+            face_.clear();
+            // Never trust a count for an allocation: an index takes 2 bytes.
+            face_.reserve(std::min(size, static_cast<std::size_t>(in_.end() - in_.pos()) / 2 + 1));
+          }
           if (p.role == Role::strip_list) sink.strip_restart();
-          if (p.role == Role::face_texcoord && n != 6) bad_texcoord_count(element, i, n);
-          Triangle t{};
+          if (p.role == Role::face_texcoord && n != 6 && !polygons_) bad_texcoord_count(element, i, n);
           for (std::int64_t k = 0; k < n; ++k) {
             ascii_need(element, i);
             if (p.role == Role::face_texcoord) {
@@ -454,13 +485,14 @@ private:
             }
             if (!sink.valid(index)) in_.fail(sink.range_message(index));
             if (p.role == Role::face_list) {
-              t[static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(index);
+              face_.push_back(static_cast<std::uint32_t>(index));
             } else {
               sink.strip_push(static_cast<std::uint32_t>(index));
             }
           }
-          if (p.role == Role::face_list) sink.push(t);
+          if (p.role == Role::face_list) push_face(face_, result_.mesh.triangles, result_.polygons);
         }
+        if (texcoords) face_texcoord_corners(element, i, texcoord_first);
         if (is_vertex) {
           result_.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
           if (!row_.empty()) push_vertex_attributes();
@@ -571,9 +603,11 @@ private:
                                        [](const Property& p) { return p.role != Role::skip; });
       if (!is_used) continue;
       TriangleSink sink(result_.mesh.triangles, vertex_count_);
+      const bool texcoords = has_face_texcoord(element);
       const char* p = body() + element.body_offset;
       std::array<double, 3> xyz{};
       for (std::uint64_t i = 0; i < element.count; ++i) {
+        const std::size_t texcoord_first = texcoord_values_.size();
         for (const Property& prop : element.properties) {
           if (!prop.is_list) {
             if (prop.role == Role::vertex_attribute) {
@@ -594,7 +628,9 @@ private:
           const std::int64_t n = load_integer(p, prop.count_type, sw);
           p += size_of(prop.count_type);
           const std::size_t item = size_of(prop.type);
-          if (prop.role == Role::face_list) {
+          if (prop.role == Role::face_list && n > 3 && polygons_) {
+            read_binary_polygon(element, i, p, prop, static_cast<std::size_t>(n), sink);
+          } else if (prop.role == Role::face_list) {
             if (n != 3) {
               if (n > 3) {
                 throw_element_error(name_, element.name, i,
@@ -613,10 +649,11 @@ private:
               }
               t[k] = static_cast<std::uint32_t>(index);
             }
+            face_size_ = 3;
             sink.push(t);
           } else if (prop.role == Role::face_texcoord) {
-            if (n != 6) bad_texcoord_count(element, i, n);
-            for (std::size_t k = 0; k < 6; ++k) {
+            if (n != 6 && !polygons_) bad_texcoord_count(element, i, n);
+            for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
               const double v = load_real(p + k * item, prop.type, sw);
               check_attribute_value(element, i, prop, v);
               texcoord_values_.push_back(v);
@@ -636,12 +673,33 @@ private:
           }
           p += static_cast<std::size_t>(n) * item;
         }
+        if (texcoords) face_texcoord_corners(element, i, texcoord_first);
         if (is_vertex) {
           result_.mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
           if (!row_.empty()) push_vertex_attributes();
         }
       }
     }
+  }
+
+  // Face i's list of n > 3 indices at p (the layout pass checked that they
+  // are there) as a polygon.
+  void read_binary_polygon(const Element& element, std::uint64_t i, const char* p,
+                           const Property& prop, std::size_t n, const TriangleSink& sink) {
+    if (const std::string problem = fan_limit_problem(result_.mesh.triangles.size(), n);
+        !problem.empty())
+      throw_element_error(name_, element.name, i, problem);
+    const bool sw = swap();
+    const std::size_t item = size_of(prop.type);
+    face_.clear();
+    face_.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::int64_t index = load_integer(p + k * item, prop.type, sw);
+      if (!sink.valid(index)) throw_element_error(name_, element.name, i, sink.range_message(index));
+      face_.push_back(static_cast<std::uint32_t>(index));
+    }
+    face_size_ = n;
+    push_face(face_, result_.mesh.triangles, result_.polygons);
   }
 
   // A mesh needs a handful of each; the bounds keep a hostile header (millions
@@ -663,7 +721,12 @@ private:
   static constexpr std::uint32_t kUnassigned = std::numeric_limits<std::uint32_t>::max();
   std::vector<double> row_;              // one vertex's attribute values, by Property::slot
   std::vector<std::uint32_t> offsets_;   // where each vertex attribute starts in row_
-  std::vector<double> texcoord_values_;  // 6 per face
+  std::vector<double> texcoord_values_;  // 2 per face corner
+  std::vector<std::array<std::uint32_t, 3>> texcoord_corners_;  // per triangle
+  std::size_t texcoord_faces_ = 0;       // faces with a texcoord list
+  bool polygons_ = false;                // ReadOptions::polygons
+  std::vector<std::uint32_t> face_;      // one polygon's vertices (reused)
+  std::size_t face_size_ = 0;            // the vertex count of the face being read
   std::optional<std::size_t> vertex_element_;
   std::uint64_t vertex_count_ = 0;
   ReadResult result_;
@@ -671,8 +734,8 @@ private:
 
 }  // namespace
 
-ReadResult read_ply(std::string_view data, const std::string& name) {
-  return PlyReader(data, name).read();
+ReadResult read_ply(std::string_view data, const std::string& name, const ReadOptions& options) {
+  return PlyReader(data, name, options).read();
 }
 
 namespace {

@@ -5,4 +5,5 @@ delmesh_add_test(io_tests
   atomic_file_targets_test.cpp
   corpus_test.cpp
   mesh_io_test.cpp
+  polygons_test.cpp
   readers_test.cpp)

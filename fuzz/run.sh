@@ -53,7 +53,8 @@ artifacts=$build/fuzz-artifacts
 rm -rf "$seeds"
 mkdir -p "$seeds" "$corpus" "$artifacts"
 
-# The target reads the format from the first byte: 0 obj, 1 off, 2 ply, 3 stl.
+# The target reads the format from the first byte: 0 obj, 1 off, 2 ply, 3 stl;
+# plus 4 for ReadOptions::polygons (the polygon-* seeds below).
 format_byte() {
   case "${1,,}" in
     *.obj) printf '\x00' ;;
@@ -70,6 +71,9 @@ if [[ -d "$shared/meshes" ]]; then
     # (not captured with $(...), which would drop the NUL byte of obj)
     if format_byte "$file" >/dev/null; then
       { format_byte "$file"; cat "$file"; } >"$seeds/shared-$n"
+      if [[ "$file" == */bad/* ]]; then  # polygon mode too (quads, a pentagon)
+        { printf "\\x0$(($(format_byte "$file" | od -An -tu1) + 4))"; cat "$file"; } >"$seeds/polygon-$n"
+      fi
       n=$((n + 1))
     fi
   done < <(find "$shared/meshes" -type f \( -path '*/bad/*' -o -size -100k \) -print0)

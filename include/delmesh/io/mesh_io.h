@@ -33,8 +33,15 @@ const char* to_string(MeshFormat format);
 struct ReadOptions {
   /// Keep faces of more than three vertices (OBJ, OFF, PLY) as fans of
   /// triangles listed in ReadResult::polygons, for repair()
-  /// (delmesh/repair/repair.h). Default false: such a face is an InputError
-  /// ("not a triangle mesh: face at line 10 has 4 vertices").
+  /// (delmesh/repair/repair.h). A face v0 .. v[n-1] becomes the triangles
+  /// (v0, v[k], v[k+1]), k = 1 .. n-2, in place in the file's face order, and
+  /// so does everything per face: corner attributes (fan triangle k takes the
+  /// face's corners 0, k, k+1: OBJ vt/vn entries, the PLY face `texcoord` list,
+  /// which has 2n values for such a face) and OBJ materials (every fan
+  /// triangle gets the face's). The vertices are kept as read (a repeated one
+  /// too); faces of fewer than three vertices are still errors. STL has only
+  /// triangles. Default false: such a face is an InputError ("not a triangle
+  /// mesh: face at line 10 has 4 vertices").
   bool polygons = false;
 };
 
@@ -43,7 +50,9 @@ struct ReadResult {
   IndexedMesh mesh;
   /// With ReadOptions::polygons: each face of more than three vertices, as
   /// the fan of triangles it is stored as in mesh.triangles (see PolygonFan),
-  /// in file order. Empty otherwise.
+  /// in file order: sorted by `first`, disjoint, each of size >= 4 covering
+  /// triangles [first, first + size - 2). Triangles of the file are not
+  /// listed. Empty otherwise, and always for STL.
   std::vector<PolygonFan> polygons;
   MeshFormat format = MeshFormat::obj;
   /// What the file carries besides positions and triangles (see "Attributes"
@@ -55,8 +64,10 @@ struct ReadResult {
   std::vector<std::string> warnings;
 };
 
-/// Reads a mesh file. Every face must be a triangle (polygons are rejected,
-/// not triangulated); coordinates must be finite; indices must be in range;
+/// Reads a mesh file. Every face must be a triangle, unless
+/// ReadOptions::polygons (then a polygon is kept as its fan of triangles and
+/// listed in ReadResult::polygons; by default it is rejected, not
+/// triangulated); coordinates must be finite; indices must be in range;
 /// there must be at least one face. Vertices keep their file order, unused
 /// ones included (STL: bit-identical corners are welded, in order of first
 /// appearance). Topological defects (non-manifold, badly oriented, repeated
@@ -93,7 +104,8 @@ struct ReadResult {
 ///   Channels are named as the properties, type as declared (ScalarType). The
 ///   face list `texcoord` (6 values per triangle) is the corner attribute
 ///   "texcoord" whose face f uses entries 3f, 3f+1, 3f+2; another length is
-///   an InputError. Other face properties and elements: dropped, with a
+///   an InputError (with ReadOptions::polygons: 2n values for a face of n
+///   vertices, one entry per corner in file order). Other face properties and elements: dropped, with a
 ///   warning. Attribute values must be finite.
 /// - OFF: the keyword's prefixes ST, C, N ([ST][C][N]OFF) give per vertex
 ///   line `x y z [nx ny nz] [r g b [a]] [s t]` ("normal", "color", "texcoord"

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -212,16 +213,30 @@ private:
   }
 
   void read_face() {
-    face_vertices_.clear();
-    face_tex_.clear();
-    face_nor_.clear();
+    // A triangle stays in these arrays (the common case, and the only one
+    // without ReadOptions::polygons); a polygon's corners go to the vectors.
+    Triangle t{};
+    std::array<std::int64_t, 3> tex{}, nor{};
+    std::size_t corners = 0;
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
       std::int64_t ti = 0, ni = 0;
-      face_vertices_.push_back(read_face_corner(ti, ni));
-      face_tex_.push_back(ti);
-      face_nor_.push_back(ni);
+      const std::uint32_t v = read_face_corner(ti, ni);
+      if (corners < 3) {
+        t[corners] = v;
+        tex[corners] = ti;
+        nor[corners] = ni;
+      } else if (polygons_) {
+        if (corners == 3) {
+          face_vertices_.assign(t.begin(), t.end());
+          face_tex_.assign(tex.begin(), tex.end());
+          face_nor_.assign(nor.begin(), nor.end());
+        }
+        face_vertices_.push_back(v);
+        face_tex_.push_back(ti);
+        face_nor_.push_back(ni);
+      }
+      ++corners;
     }
-    const std::size_t corners = face_vertices_.size();
     if (corners > 3 && !polygons_) {
       in_.fail(fmt::format("not a triangle mesh: face at line {} has {} vertices", in_.line(),
                            corners));
@@ -229,13 +244,20 @@ private:
     if (corners < 3) {
       in_.fail(fmt::format("face at line {} has {} vertices; a face needs 3", in_.line(), corners));
     }
-    if (const std::string problem = fan_limit_problem(triangles().size(), corners); !problem.empty())
-      in_.fail(problem);
-    face_corners(texcoords_, face_tex_, "texture");
-    face_corners(normals_, face_nor_, "normal");
+    const bool polygon = corners > 3;
+    if (polygon) {
+      if (const std::string problem = fan_limit_problem(triangles().size(), corners); !problem.empty())
+        in_.fail(problem);
+    }
+    face_corners(texcoords_, polygon ? std::span<const std::int64_t>(face_tex_) : tex, "texture");
+    face_corners(normals_, polygon ? std::span<const std::int64_t>(face_nor_) : nor, "normal");
     if (!attributes().face_material.empty() || material_ != kNoMaterial)
       attributes().face_material.insert(attributes().face_material.end(), corners - 2, material_);
-    push_face(face_vertices_, triangles(), result_.polygons);
+    if (polygon) {
+      push_face(face_vertices_, triangles(), result_.polygons);
+    } else {
+      triangles().push_back(t);
+    }
   }
 
   // One `v`, `v/t`, `v//n` or `v/t/n` entry; returns the 0-based vertex, and
@@ -277,7 +299,7 @@ private:
 
   // A face's texture or normal indices: for every corner or none; a
   // polygon's go to its fan triangles as its vertices do.
-  void face_corners(CornerTable& table, const std::vector<std::int64_t>& index,
+  void face_corners(CornerTable& table, std::span<const std::int64_t> index,
                     std::string_view what) {
     const auto given = static_cast<std::size_t>(
         std::count_if(index.begin(), index.end(), [](std::int64_t i) { return i != 0; }));
@@ -288,10 +310,16 @@ private:
     if (given != index.size())
       in_.fail(fmt::format("face at line {} gives a {} index for some corners only", in_.line(),
                            what));
+    ++table.faces_with;
+    if (index.size() == 3) {
+      std::array<std::uint32_t, 3> c{};
+      for (std::size_t k = 0; k < 3; ++k) c[k] = table.resolve(in_, index[k], what);
+      table.corners.push_back(c);
+      return;
+    }
     face_entries_.clear();
     for (const std::int64_t i : index) face_entries_.push_back(table.resolve(in_, i, what));
     push_fan(face_entries_, table.corners);
-    ++table.faces_with;
   }
 
   void read_table_line(CornerTable& table, std::size_t lo, std::size_t hi, std::string_view what) {

@@ -247,6 +247,14 @@ private:
     if (k < 3) {
       in_.fail(fmt::format("face at line {} has {} vertices; a face needs 3", in_.line(), k));
     }
+    if (k == 3) {
+      Triangle t{};
+      for (std::uint32_t& v : t) v = read_vertex_index(i);
+      faces_with_extras_ += skip_extra_numbers();
+      result_.mesh.triangles.push_back(t);
+      in_.next_line();
+      return;
+    }
     const auto n = static_cast<std::size_t>(k);
     if (const std::string problem = fan_limit_problem(result_.mesh.triangles.size(), n);
         !problem.empty())
@@ -254,19 +262,22 @@ private:
     // Never trust a count for an allocation: an index takes at least 2 bytes.
     face_.clear();
     face_.reserve(std::min(n, static_cast<std::size_t>(in_.end() - in_.pos()) / 2 + 1));
-    for (std::size_t c = 0; c < n; ++c) {
-      need_more(true, i, true);
-      const std::int64_t index = in_.read_int("a vertex index");
-      if (index < 0 || static_cast<std::uint64_t>(index) >= vertex_count_) {
-        in_.fail(fmt::format("vertex index {} is out of range: the file has {} vertices (0..{}, "
-                             "counting from 0)",
-                             index, vertex_count_, static_cast<std::int64_t>(vertex_count_) - 1));
-      }
-      face_.push_back(static_cast<std::uint32_t>(index));
-    }
+    for (std::size_t c = 0; c < n; ++c) face_.push_back(read_vertex_index(i));
     faces_with_extras_ += skip_extra_numbers();
     push_face(face_, result_.mesh.triangles, result_.polygons);
     in_.next_line();
+  }
+
+  // The next vertex index of face i.
+  std::uint32_t read_vertex_index(std::size_t i) {
+    need_more(true, i, true);
+    const std::int64_t index = in_.read_int("a vertex index");
+    if (index < 0 || static_cast<std::uint64_t>(index) >= vertex_count_) {
+      in_.fail(fmt::format("vertex index {} is out of range: the file has {} vertices (0..{}, "
+                           "counting from 0)",
+                           index, vertex_count_, static_cast<std::int64_t>(vertex_count_) - 1));
+    }
+    return static_cast<std::uint32_t>(index);
   }
 
   TextScanner in_;

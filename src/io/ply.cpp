@@ -455,16 +455,19 @@ private:
           }
           if (p.role == Role::face_list) {
             const auto size = static_cast<std::size_t>(n);
-            if (const std::string problem = fan_limit_problem(result_.mesh.triangles.size(), size);
-                !problem.empty())
-              in_.fail(problem);
             face_size_ = size;
-            face_.clear();
-            // Never trust a count for an allocation: an index takes 2 bytes.
-            face_.reserve(std::min(size, static_cast<std::size_t>(in_.end() - in_.pos()) / 2 + 1));
+            if (size > 3) {
+              if (const std::string problem = fan_limit_problem(result_.mesh.triangles.size(), size);
+                  !problem.empty())
+                in_.fail(problem);
+              face_.clear();
+              // Never trust a count for an allocation: an index takes 2 bytes.
+              face_.reserve(std::min(size, static_cast<std::size_t>(in_.end() - in_.pos()) / 2 + 1));
+            }
           }
           if (p.role == Role::strip_list) sink.strip_restart();
           if (p.role == Role::face_texcoord && n != 6 && !polygons_) bad_texcoord_count(element, i, n);
+          Triangle t{};
           for (std::int64_t k = 0; k < n; ++k) {
             ascii_need(element, i);
             if (p.role == Role::face_texcoord) {
@@ -484,13 +487,19 @@ private:
               continue;
             }
             if (!sink.valid(index)) in_.fail(sink.range_message(index));
-            if (p.role == Role::face_list) {
+            if (p.role == Role::face_list && n == 3) {
+              t[static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(index);
+            } else if (p.role == Role::face_list) {
               face_.push_back(static_cast<std::uint32_t>(index));
             } else {
               sink.strip_push(static_cast<std::uint32_t>(index));
             }
           }
-          if (p.role == Role::face_list) push_face(face_, result_.mesh.triangles, result_.polygons);
+          if (p.role == Role::face_list && n == 3) {
+            sink.push(t);
+          } else if (p.role == Role::face_list) {
+            push_face(face_, result_.mesh.triangles, result_.polygons);
+          }
         }
         if (texcoords) face_texcoord_corners(element, i, texcoord_first);
         if (is_vertex) {

@@ -53,7 +53,8 @@ void check_polygons(const delmesh::ReadResult& r, bool polygons) {
     const delmesh::Triangle& t0 = r.mesh.triangles[fan.first];
     for (std::size_t k = fan.first + 1; k < end; ++k) {
       if (r.mesh.triangles[k][0] != t0[0]) bug("a fan's triangles do not share their first corner");
-      if (r.mesh.triangles[k][1] != r.mesh.triangles[k - 1][2]) bug("a fan's triangles are not chained");
+      if (r.mesh.triangles[k][1] != r.mesh.triangles[k - 1][2])
+        bug("a fan's triangles are not chained");
     }
   }
 }

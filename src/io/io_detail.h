@@ -327,7 +327,8 @@ std::string fan_limit_problem(std::size_t triangles, std::size_t n);
 /// Appends the fan of a face's corner values `c` (3 or more: vertices, or
 /// the corners' table entries), (c0, c[k], c[k+1]) for k = 1 .. n-2, to
 /// `out`: every per-face array of a polygon follows its fan this way.
-inline void push_fan(std::span<const std::uint32_t> c, std::vector<std::array<std::uint32_t, 3>>& out) {
+inline void push_fan(std::span<const std::uint32_t> c,
+                     std::vector<std::array<std::uint32_t, 3>>& out) {
   for (std::size_t k = 1; k + 1 < c.size(); ++k) out.push_back({c[0], c[k], c[k + 1]});
 }
 
@@ -337,7 +338,8 @@ inline void push_fan(std::span<const std::uint32_t> c, std::vector<std::array<st
 inline void push_face(std::span<const std::uint32_t> v, std::vector<Triangle>& triangles,
                       std::vector<PolygonFan>& polygons) {
   if (v.size() > 3)
-    polygons.push_back({static_cast<std::uint32_t>(triangles.size()), static_cast<std::uint32_t>(v.size())});
+    polygons.push_back(
+        {static_cast<std::uint32_t>(triangles.size()), static_cast<std::uint32_t>(v.size())});
   push_fan(v, triangles);
 }
 

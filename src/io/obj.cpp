@@ -246,8 +246,8 @@ private:
     }
     const bool polygon = corners > 3;
     if (polygon) {
-      if (const std::string problem = fan_limit_problem(triangles().size(), corners); !problem.empty())
-        in_.fail(problem);
+      const std::string problem = fan_limit_problem(triangles().size(), corners);
+      if (!problem.empty()) in_.fail(problem);
     }
     face_corners(texcoords_, polygon ? std::span<const std::int64_t>(face_tex_) : tex, "texture");
     face_corners(normals_, polygon ? std::span<const std::int64_t>(face_nor_) : nor, "normal");

@@ -457,16 +457,17 @@ private:
             const auto size = static_cast<std::size_t>(n);
             face_size_ = size;
             if (size > 3) {
-              if (const std::string problem = fan_limit_problem(result_.mesh.triangles.size(), size);
-                  !problem.empty())
-                in_.fail(problem);
+              const std::string problem = fan_limit_problem(result_.mesh.triangles.size(), size);
+              if (!problem.empty()) in_.fail(problem);
               face_.clear();
               // Never trust a count for an allocation: an index takes 2 bytes.
-              face_.reserve(std::min(size, static_cast<std::size_t>(in_.end() - in_.pos()) / 2 + 1));
+              const auto left = static_cast<std::size_t>(in_.end() - in_.pos());
+              face_.reserve(std::min(size, left / 2 + 1));
             }
           }
           if (p.role == Role::strip_list) sink.strip_restart();
-          if (p.role == Role::face_texcoord && n != 6 && !polygons_) bad_texcoord_count(element, i, n);
+          if (p.role == Role::face_texcoord && n != 6 && !polygons_)
+            bad_texcoord_count(element, i, n);
           Triangle t{};
           for (std::int64_t k = 0; k < n; ++k) {
             ascii_need(element, i);
@@ -704,7 +705,8 @@ private:
     face_.reserve(n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::int64_t index = load_integer(p + k * item, prop.type, sw);
-      if (!sink.valid(index)) throw_element_error(name_, element.name, i, sink.range_message(index));
+      if (!sink.valid(index))
+        throw_element_error(name_, element.name, i, sink.range_message(index));
       face_.push_back(static_cast<std::uint32_t>(index));
     }
     face_size_ = n;

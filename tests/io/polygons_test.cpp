@@ -25,8 +25,10 @@ namespace {
 using io_test::Bytes;
 
 constexpr ReadOptions kPolygons{.polygons = true};
+constexpr MeshFormat kPly = MeshFormat::ply;
 
-ReadResult read(const std::string& data, MeshFormat format, const ReadOptions& options = kPolygons) {
+ReadResult read(const std::string& data, MeshFormat format,
+                const ReadOptions& options = kPolygons) {
   return read_mesh_from_memory(data, format, "test", options);
 }
 
@@ -149,7 +151,8 @@ void expect_mixed_texcoords(const ReadResult& r) {
       const std::uint32_t e = t->corners[f][k];
       ASSERT_LT(2 * e + 1, t->values.size());
       EXPECT_EQ(t->values[2 * e], kMixedTexcoordU[f][k]) << "triangle " << f << " corner " << k;
-      EXPECT_EQ(t->values[2 * e + 1], -kMixedTexcoordU[f][k]) << "triangle " << f << " corner " << k;
+      EXPECT_EQ(t->values[2 * e + 1], -kMixedTexcoordU[f][k])
+          << "triangle " << f << " corner " << k;
     }
   }
 }
@@ -190,11 +193,11 @@ TEST(Polygons, PlyAsciiMixedFacesInFileOrder) {
 TEST(Polygons, PlyBinaryEveryCountTypeAndByteOrder) {
   for (const bool big : {false, true}) {
     SCOPED_TRACE(big ? "big endian" : "little endian");
-    expect_mixed(read(mixed_binary_ply<std::uint8_t, std::int32_t>(big, "uchar", "int"), MeshFormat::ply));
-    expect_mixed(read(mixed_binary_ply<std::int32_t, std::int32_t>(big, "int", "int"), MeshFormat::ply));
-    expect_mixed(read(mixed_binary_ply<std::uint32_t, std::uint32_t>(big, "uint", "uint"), MeshFormat::ply));
-    expect_mixed(read(mixed_binary_ply<std::uint16_t, std::uint8_t>(big, "ushort", "uchar"), MeshFormat::ply));
-    expect_mixed(read(mixed_binary_ply<std::int8_t, std::int16_t>(big, "char", "short"), MeshFormat::ply));
+    expect_mixed(read(mixed_binary_ply<std::uint8_t, std::int32_t>(big, "uchar", "int"), kPly));
+    expect_mixed(read(mixed_binary_ply<std::int32_t, std::int32_t>(big, "int", "int"), kPly));
+    expect_mixed(read(mixed_binary_ply<std::uint32_t, std::uint32_t>(big, "uint", "uint"), kPly));
+    expect_mixed(read(mixed_binary_ply<std::uint16_t, std::uint8_t>(big, "ushort", "uchar"), kPly));
+    expect_mixed(read(mixed_binary_ply<std::int8_t, std::int16_t>(big, "char", "short"), kPly));
   }
 }
 
@@ -362,11 +365,11 @@ TEST(Polygons, PlyBinaryTexcoordsFollowTheFans) {
       SCOPED_TRACE(::testing::Message() << (big ? "big" : "little") << " endian, texcoord "
                                         << (where == Texcoord::before ? "before" : "after"));
       const ReadResult r =
-          read(mixed_binary_ply<std::uint8_t, std::int32_t>(big, "uchar", "int", where), MeshFormat::ply);
+          read(mixed_binary_ply<std::uint8_t, std::int32_t>(big, "uchar", "int", where), kPly);
       expect_mixed(r);
       expect_mixed_texcoords(r);
       const ReadResult i =
-          read(mixed_binary_ply<std::int32_t, std::uint32_t>(big, "int", "uint", where), MeshFormat::ply);
+          read(mixed_binary_ply<std::int32_t, std::uint32_t>(big, "int", "uint", where), kPly);
       expect_mixed(i);
       expect_mixed_texcoords(i);
     }
@@ -468,7 +471,8 @@ TEST(Polygons, HostileCountsAreErrorsNotAllocations) {
 
 TEST(Polygons, OffChecksStayAsTheyAre) {
   const std::string off = "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
-  EXPECT_NE(error_of(off + "4 0 1 2 4\n", MeshFormat::off, kPolygons).find("vertex index 4 is out of range"),
+  EXPECT_NE(error_of(off + "4 0 1 2 4\n", MeshFormat::off, kPolygons)
+                .find("vertex index 4 is out of range"),
             std::string::npos);
   EXPECT_EQ(error_of(off + "4 0 1 2\n", MeshFormat::off, kPolygons),
             "test:7: line ends where a vertex index was expected");

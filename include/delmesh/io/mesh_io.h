@@ -105,8 +105,8 @@ struct ReadResult {
 ///   face list `texcoord` (6 values per triangle) is the corner attribute
 ///   "texcoord" whose face f uses entries 3f, 3f+1, 3f+2; another length is
 ///   an InputError (with ReadOptions::polygons: 2n values for a face of n
-///   vertices, one entry per corner in file order). Other face properties and elements: dropped, with a
-///   warning. Attribute values must be finite.
+///   vertices, one entry per corner in file order). Other face properties
+///   and elements: dropped, with a warning. Attribute values must be finite.
 /// - OFF: the keyword's prefixes ST, C, N ([ST][C][N]OFF) give per vertex
 ///   line `x y z [nx ny nz] [r g b [a]] [s t]` ("normal", "color", "texcoord"
 ///   with channels u, v). Colours are 3 or 4 values, the same count on every

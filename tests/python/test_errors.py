@@ -28,6 +28,11 @@ def cli_message(cli, tmp_path, V, F, command="check"):
     prefix = f"delmesh: error: {path}: "
     assert line.startswith(prefix), line
     msg = line[len(prefix):]
+    # Every mesh here is one repair fixes; the CLI says so, naming a command
+    # (arrays go through delmesh.repair instead).
+    hint = "; `delmesh repair` fixes this"
+    assert msg.endswith(hint), msg
+    msg = msg[: -len(hint)]
     return msg.replace(" (faces and vertices counting from 0, in file order)", "")
 
 

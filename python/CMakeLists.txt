@@ -13,7 +13,7 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 set(DELMESH_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/delmesh)
 
 pybind11_add_module(delmesh_python MODULE
-  src/module.cpp src/convert.cpp src/run.cpp src/operators.cpp src/io.cpp)
+  src/module.cpp src/convert.cpp src/run.cpp src/operators.cpp src/io.cpp src/repair.cpp)
 target_link_libraries(delmesh_python PRIVATE delmesh delmesh_flags fmt::fmt)
 target_compile_definitions(delmesh_python PRIVATE DELMESH_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(delmesh_python PROPERTIES

@@ -34,7 +34,7 @@ for _e in (Error, InputError, IoError):
 __all__ = [
     "Attributes", "Error", "InputError", "IoError", "check", "cotan_laplacian", "distance",
     "families", "from_meshio", "generate", "generate_textured", "intrinsic_delaunay", "make_delaunay", "mass_matrix",
-    "read", "to_meshio", "voronoi_areas", "write",
+    "read", "repair", "to_meshio", "voronoi_areas", "write",
 ]
 
 #: The generator families, as ``delmesh generate`` spells them.
@@ -197,6 +197,86 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
         boundary, int(threads), raw, bool(provenance), split_rule, bool(prune), float(tolerance),
         boundary_split, int(max_passes), int(max_operations), int(max_vertices),
         bool(interruptible))
+    if info["attributes"] is not None:
+        info["attributes"] = Attributes._from_raw(info["attributes"])
+    return V2, F2, info
+
+
+def repair(V, F, *, polygons=None, attributes=None, weld_tolerance=0.0, min_component_faces=0,
+           compact=False, orient_outward=True):
+    """Make a messy triangle (or polygon) soup a manifold, consistently
+    oriented mesh that :func:`make_delaunay` accepts (``delmesh repair``).
+
+    In order: weld duplicate vertices; drop faces with a repeated vertex and
+    duplicate faces; triangulate polygons (ear clipping); remove zero-area
+    faces (by a flip, or on the boundary by removing them); detach the faces
+    beyond two at an edge; orient each component consistently (cutting a
+    non-orientable one), outward for closed ones; split pinched vertices into
+    one vertex per fan; drop small components and compact when asked. Every
+    geometric decision is exact. Input vertices keep their indices and exact
+    coordinates (unless ``compact``); vertex copies come after them.
+
+    Parameters
+    ----------
+    V : (n, 3) array of float64 (other real dtypes are converted)
+    F : (m, 3) array of int: the triangles (may be empty, ``(0, 3)``).
+    polygons : optional sequence of faces, each a sequence of vertex indices,
+        after the triangles in face order: polygon ``k`` is face ``m + k``.
+        Faces of 4+ vertices are triangulated; a 3-vertex entry is taken as
+        a triangle (so a mixed face list can go here whole); fewer than 3
+        raise InputError.
+    attributes : per-vertex arrays {name: (n, k)} (or an :class:`Attributes`
+        from :func:`read`) carried to the output: each output vertex takes
+        the values of ``vertex_origin``'s vertex, bit for bit. Corner
+        attributes and face materials (per row of ``F``) are carried too,
+        but only without ``polygons`` (InputError otherwise).
+    weld_tolerance : weld vertices closer than this fraction of the
+        bounding-box diagonal. 0 (default): bit-identical positions only;
+        negative: no welding.
+    min_component_faces : drop connected components with fewer faces than
+        this. 0 (default): keep every one.
+    compact : remove the vertices no face uses, renumbering the rest in
+        order. Default False: every input vertex keeps its row.
+    orient_outward : orient closed components outward (positive volume).
+        Default True; False keeps most faces' own orientation.
+
+    Returns
+    -------
+    V2 : (n2, 3) float64, F2 : (m2, 3) int32, info : dict
+        ``info`` has the keys of the "repair" object of ``delmesh repair
+        --json``: "changed" (bool), "components", "closed_components", and
+        per kind ("welded", "triangulated", "repeated_vertex_faces",
+        "duplicate_faces", "zero_area_faces", "nonmanifold_edges",
+        "detached_faces", "cut_edges", "flipped_faces", "split_vertices",
+        "dropped_component_faces", "removed_vertices") a dict {"count",
+        "faces" | "vertices" | "edges"}: sorted input face indices (a polygon
+        is one face, ``m + k``), input vertex indices, or ``[a, b]`` pairs
+        (edges: smaller vertex first; "welded": [vertex, welded into]).
+        Beyond those: "vertex_origin" ((n2,) int64: ``V2[i] ==
+        V[vertex_origin[i]]``), "face_origin" ((m2,) int64: the input face
+        of each output triangle) and "attributes" (the carried
+        :class:`Attributes`, or None).
+
+    Raises
+    ------
+    InputError
+        A wrong shape or dtype, a non-finite coordinate, an index out of
+        range (in ``F`` or ``polygons``), a polygon of fewer than 3
+        vertices, attributes that do not fit.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> V = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
+    >>> F = np.zeros((0, 3), dtype=int)
+    >>> V2, F2, info = delmesh.repair(V, F, polygons=[[0, 1, 2, 3]])
+    >>> len(F2), info["triangulated"]
+    (2, {'count': 1, 'faces': [0]})
+    """
+    raw = None if attributes is None else _attributes_to_raw(attributes)
+    polys = None if polygons is None else list(polygons)
+    V2, F2, info = _delmesh.repair(V, F, polys, raw, float(weld_tolerance),
+                                   int(min_component_faces), bool(compact), bool(orient_outward))
     if info["attributes"] is not None:
         info["attributes"] = Attributes._from_raw(info["attributes"])
     return V2, F2, info

@@ -1,6 +1,6 @@
 # Type stubs of delmesh (docs/python.md).
 from os import PathLike
-from typing import Any, Literal, Mapping, overload
+from typing import Any, Literal, Mapping, Sequence, overload
 
 import meshio
 import numpy as np
@@ -44,6 +44,17 @@ def make_delaunay(
     max_operations: int = ...,
     max_vertices: int = ...,
     interruptible: bool = ...,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32], dict[str, Any]]: ...
+def repair(
+    V: _V,
+    F: _F,
+    *,
+    polygons: Sequence[Sequence[int]] | None = ...,
+    attributes: Mapping[str, npt.ArrayLike] | None = ...,
+    weld_tolerance: float = ...,
+    min_component_faces: int = ...,
+    compact: bool = ...,
+    orient_outward: bool = ...,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32], dict[str, Any]]: ...
 def check(V: _V, F: _F, *, boundary: Literal["split", "keep"] = ...) -> dict[str, Any]: ...
 def intrinsic_delaunay(

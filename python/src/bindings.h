@@ -15,6 +15,7 @@ namespace py = pybind11;
 void add_run(py::module_& m);        // make_delaunay, check, intrinsic_delaunay (run.cpp)
 void add_operators(py::module_& m);  // Laplacian, mass, Voronoi areas, distance (operators.cpp)
 void add_io(py::module_& m);         // read, write, generate (io.cpp)
+void add_repair(py::module_& m);     // repair (repair.cpp)
 
 /// Thrown from an on_pass callback when Python has a signal pending
 /// (Ctrl-C); the KeyboardInterrupt is then set in the interpreter.

@@ -17,4 +17,5 @@ PYBIND11_MODULE(_delmesh, m) {
   delmesh::python::add_run(m);
   delmesh::python::add_operators(m);
   delmesh::python::add_io(m);
+  delmesh::python::add_repair(m);
 }

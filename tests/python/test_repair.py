@@ -3,6 +3,7 @@ accepted by make_delaunay, with the report naming exactly the damage done."""
 
 import doctest
 import json
+import math
 from collections import Counter
 
 import numpy as np
@@ -235,3 +236,63 @@ def test_what_make_delaunay_refuses_repair_fixes(case):
     assert info["changed"] and len(F2) > 0
     assert np.array_equal(V2[: len(V)], V)
     delmesh.make_delaunay(V2, F2)  # raises if repair left it invalid
+
+
+def test_bad_corpus_as_the_cli_repairs_it(cli, meshes, tmp_path):
+    """Every file of meshes/bad/ both read: the same report, origins and
+    mesh (bit for bit) as `delmesh repair`."""
+    compared = 0
+    for path in sorted((meshes / "bad").iterdir()):
+        try:
+            V, F = delmesh.read(path)
+        except (delmesh.InputError, delmesh.IoError):
+            continue  # a reader's refusal (polygons too, until the readers keep them)
+        out = tmp_path / (path.stem + ".ply")
+        r = cli("repair", path, out, "--json", "--origins", "-q", check=False)
+        if r.returncode == 2:
+            with pytest.raises(delmesh.InputError):
+                delmesh.repair(V, F)
+            continue
+        assert r.returncode == 0, r.stderr
+        expected = json.loads(r.stdout)["repair"]
+        V2, F2, info = delmesh.repair(V, F)
+        got = {k: v for k, v in info.items() if k != "attributes"}
+        got["vertex_origin"] = got["vertex_origin"].tolist()
+        got["face_origin"] = got["face_origin"].tolist()
+        assert got == expected, path.name
+        if len(F2):
+            Vc, Fc = delmesh.read(out)
+            assert np.array_equal(V2, Vc) and np.array_equal(F2, Fc), path.name
+        compared += 1
+    assert compared >= 8
+
+
+def faces_of(path):
+    """(V, faces) of a plain OBJ or OFF polygon file, faces in file order."""
+    words = [line.split() for line in path.read_text().splitlines()]
+    words = [w for w in words if w and not w[0].startswith("#")]
+    if path.suffix == ".off":
+        n, m = int(words[1][0]), int(words[1][1])
+        V = np.array(words[2:2 + n], dtype=np.float64)
+        return V, [[int(i) for i in w[1:1 + int(w[0])]] for w in words[2 + n:2 + n + m]]
+    V = np.array([w[1:4] for w in words if w[0] == "v"], dtype=np.float64)
+    return V, [[int(i.split("/")[0]) - 1 for i in w[1:]] for w in words if w[0] == "f"]
+
+
+PENTAGONAL_PRISM = 2.5 * math.sin(0.4 * math.pi)  # a unit-circumradius pentagon, height 1
+
+
+@pytest.mark.parametrize("name, volume", [("quad_mesh_cube.off", 1.0),
+                                          ("mixed_tri_quad_pentagon.obj", PENTAGONAL_PRISM)])
+def test_a_polygon_file_as_one_mixed_face_list(meshes, name, volume):
+    V, faces = faces_of(meshes / "bad" / name)
+    V2, F2, info = delmesh.repair(V, np.zeros((0, 3), dtype=int), polygons=faces)
+    # With F empty, face k of the report is the file's face k.
+    assert info["triangulated"]["faces"] == [k for k, f in enumerate(faces) if len(f) > 3]
+    assert len(F2) == sum(len(f) - 2 for f in faces)
+    assert info["components"] == 1 and info["closed_components"] == 1
+    assert np.array_equal(V2, V)
+    assert_manifold_oriented(V2, F2)
+    assert signed_volume(V2, F2) == pytest.approx(volume)
+    for t, f in zip(F2, info["face_origin"]):
+        assert set(t) <= set(faces[f])

@@ -296,3 +296,22 @@ def test_a_polygon_file_as_one_mixed_face_list(meshes, name, volume):
     assert signed_volume(V2, F2) == pytest.approx(volume)
     for t, f in zip(F2, info["face_origin"]):
         assert set(t) <= set(faces[f])
+
+
+def test_corner_attributes_and_materials_follow_their_faces():
+    V, F, a = delmesh.generate_textured("cube")
+    F = F.copy()
+    F[[0, 7]] = F[[0, 7]][:, ::-1]  # two faces reversed: repair turns them back
+    corners = a.corner["texcoord"]["corners"].copy()
+    corners[[0, 7]] = corners[[0, 7]][:, ::-1]  # their corners with them
+    a.corner["texcoord"] = dict(a.corner["texcoord"], corners=corners)
+    V2, F2, info = delmesh.repair(V, F, attributes=a)
+    assert info["flipped_faces"]["faces"] == [0, 7]
+    out = info["attributes"]
+    c2, fo = out.corner["texcoord"]["corners"], info["face_origin"]
+    assert np.array_equal(out.corner["texcoord"]["values"], a.corner["texcoord"]["values"])
+    for t, f in enumerate(fo):
+        # Each corner keeps its entry: the same vertex -> entry map as the input face.
+        assert dict(zip(F2[t], c2[t])) == dict(zip(F[f], corners[f]))
+    assert np.array_equal(out.face_material, a.face_material[fo])
+    assert out.materials == a.materials

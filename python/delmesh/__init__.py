@@ -274,7 +274,10 @@ def repair(V, F, *, polygons=None, attributes=None, weld_tolerance=0.0, min_comp
     (2, {'count': 1, 'faces': [0]})
     """
     raw = None if attributes is None else _attributes_to_raw(attributes)
-    polys = None if polygons is None else list(polygons)
+    try:
+        polys = None if polygons is None else list(polygons)
+    except TypeError:  # as V and F that are not arrays
+        raise InputError(f"polygons is not a sequence of faces: {type(polygons).__name__}") from None
     V2, F2, info = _delmesh.repair(V, F, polys, raw, float(weld_tolerance),
                                    int(min_component_faces), bool(compact), bool(orient_outward))
     if info["attributes"] is not None:

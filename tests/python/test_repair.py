@@ -197,6 +197,7 @@ def test_polygons_with_corner_attributes_refused():
     ([[0, 1, 2]], [[0, 1]], "face 1 .polygon 0. has 2 vertices"),
     ([[0, 1, 2]], [[0, 1.5, 2, 3]], "not a sequence of integers"),
     ([[0, 1, 2]], ["0123"], "not a sequence of integers"),
+    ([[0, 1, 2]], 5, "polygons is not a sequence of faces: int"),
 ])
 def test_bad_input_raises_input_error(F, polygons, message):
     with pytest.raises(delmesh.InputError, match=message):

@@ -1,23 +1,28 @@
-// libFuzzer target: building a mesh from a face list, then make_delaunay,
-// intrinsic_delaunay, the Laplacian and the Voronoi diagram on it, on small
-// meshes with exact degeneracies (points on a coarse grid, on each other's
-// lines and planes, one ulp off them).
+// libFuzzer target: make_delaunay on meshes the bytes build by a small
+// generator (a perturbed grid of up to 512 faces, a sequence of edge flips,
+// near-ties: points moved by a few ulps onto co-circular or coplanar
+// positions, wild scales, with or without boundary), on the generator
+// families with the same edits, and on raw face lists with exact
+// degeneracies; with intrinsic_delaunay, the Laplacian and the Voronoi
+// diagram on some of them.
 //
-// Input: byte 0 picks the make_delaunay options; byte 1 the source:
-//   bit 7 clear: n = 3 + byte1 % 29 vertices of 4 bytes each (three grid
+// Input: byte 0 the make_delaunay options, byte 1 more of them (see
+// options_from); byte 2 the source:
+//   0x00-0x7f: a grid (grid_mesh: kind, diagonals, scale from byte 2; then
+//     bytes 3-7 the cells across and along (up to 16 x 16), the noise, a seed, a scale);
+//   0x80-0xbf: a generator family (byte 2 % 8) with a seed (byte 3) at a
+//     small resolution (byte 4);
+//   0xc0-0xff: raw: n = 3 + byte2 % 29 vertices of 4 bytes each (three grid
 //     coordinates, int8 / 4, and a byte that nudges each by an ulp or not),
-//     then faces of 3 bytes each (indices mod n);
-//   bit 7 set: a generator family (byte1 % 8) with a seed (byte 2) at a small
-//     resolution (byte 3), then pairs of bytes (vertex, edit) that snap a
-//     vertex to the grid, onto the midpoint of two others, onto another's
-//     coordinate, or an ulp away.
+//     then faces of 3 bytes each (indices mod n).
+// After a grid or a family, the rest are edits of 2 or 3 bytes (edit()).
 // Contract: building throws delmesh::Error or gives a mesh that validate()
 // accepts; make_delaunay throws InputError (and leaves the mesh as it was) or
 // returns a valid mesh with the same topology, the input vertices
-// bit-identical and no more area (the same with preserve_geometry), and when
-// it says "converged" an independent exact check agrees; the intrinsic
-// triangulation, its operators and the Voronoi diagram are finite (details
-// at each check).
+// bit-identical and no more area (the same with preserve_geometry); when it
+// says "converged" the independent exact check agrees; when it stops, its
+// status names a bound it reached; the intrinsic triangulation, its
+// operators and the Voronoi diagram are finite (details at each check).
 
 #include <algorithm>
 #include <bit>
@@ -86,7 +91,113 @@ delmesh::IndexedMesh raw_mesh(Bytes& in, std::uint8_t source) {
   return m;
 }
 
-bool generated_mesh(Bytes& in, std::uint8_t source, delmesh::IndexedMesh& m) {
+// A small deterministic random source for the grid's noise, so that one
+// seed byte perturbs every vertex (splitmix64).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : s_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1p-53; }  // [0, 1)
+
+ private:
+  std::uint64_t s_;
+};
+
+// A grid of nx x ny cells, each split along one diagonal. Kind (source bits
+// 0-1): a square (one boundary loop), a height field (random heights), a
+// cylinder (x wraps: two loops) or a torus (both wrap: closed). Diagonals
+// (bits 2-3): all one way, alternating, random, or the longer one of the
+// perturbed quad (many NLD edges). Scale (bits 4-5): none; 2^e with e from
+// the scale byte (exact: ties stay ties); a scale and an offset that are not
+// powers of two; or coordinates rounded to eighths (many exact ties).
+delmesh::IndexedMesh grid_mesh(Bytes& in, std::uint8_t source) {
+  const unsigned kind = source & 3u, diagonals = (source >> 2) & 3u, scaling = (source >> 4) & 3u;
+  const bool wrap_x = kind >= 2, wrap_y = kind == 3;
+  const std::uint8_t bx = in.next(), by = in.next(), noise = in.next(), seed = in.next(),
+                     scale = in.next();
+  // Cells: 1 + (b % 16) >> (b >> 6), so that most inputs are small (fast).
+  const std::size_t nx = std::max<std::size_t>(1 + ((bx & 15u) >> (bx >> 6)), wrap_x ? 3 : 1);
+  const std::size_t ny = std::max<std::size_t>(1 + ((by & 15u) >> (by >> 6)), wrap_y ? 3 : 1);
+  const std::size_t cols = wrap_x ? nx : nx + 1, rows = wrap_y ? ny : ny + 1;
+  Rng rng(seed);
+  // noise % 8: amplitude 0, or 0.4 / 8^k of the spacing; noise >> 3: up to
+  // 3 ulps more on every coordinate (near-ties of the unperturbed grid).
+  const double amp = (noise & 7u) == 0 ? 0.0 : 0.4 * std::ldexp(1.0, -3 * ((noise & 7) - 1));
+  const unsigned ulps = (noise >> 3) & 3u;
+  delmesh::IndexedMesh m;
+  m.positions.reserve(cols * rows);
+  constexpr double two_pi = 6.283185307179586;
+  for (std::size_t j = 0; j < rows; ++j) {
+    for (std::size_t i = 0; i < cols; ++i) {
+      const double u = static_cast<double>(i) + amp * (2 * rng.uniform() - 1);
+      const double v = static_cast<double>(j) + amp * (2 * rng.uniform() - 1);
+      Vec3 p;
+      switch (kind) {
+        case 0: p = Vec3(u, v, 0); break;
+        case 1: p = Vec3(u, v, 0.5 * rng.uniform()); break;
+        case 2: {
+          const double t = two_pi * u / static_cast<double>(nx);
+          p = Vec3(std::cos(t), std::sin(t), 0.5 * v);
+          break;
+        }
+        default: {
+          const double t = two_pi * u / static_cast<double>(nx);
+          const double s = two_pi * v / static_cast<double>(ny);
+          const double r = 2 + std::cos(s);
+          p = Vec3(r * std::cos(t), r * std::sin(t), std::sin(s));
+          break;
+        }
+      }
+      for (int k = 0; k < 3; ++k)
+        for (unsigned q = rng.next() % (ulps + 1); q > 0; --q) p[k] = nudge(p[k], 1 + (q & 1u));
+      m.positions.push_back(p);
+    }
+  }
+  const int e = std::clamp(4 * static_cast<int>(static_cast<std::int8_t>(scale)), -1000, 1000);
+  for (Vec3& p : m.positions) {
+    switch (scaling) {
+      case 1: p *= std::ldexp(1.0, e); break;
+      case 2: p = p * (1.0 + scale / 7.0) + Vec3(0.1, -3.3, 1e3 * (scale & 1u)); break;
+      case 3:
+        for (int k = 0; k < 3; ++k) p[k] = std::round(8 * p[k]) / 8;
+        break;
+      default: break;
+    }
+  }
+  auto at = [&](std::size_t i, std::size_t j) {
+    return static_cast<std::uint32_t>((j % rows) * cols + i % cols);
+  };
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      const std::uint32_t a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      bool ac = true;
+      switch (diagonals) {
+        case 1: ac = (i + j) % 2 == 0; break;
+        case 2: ac = (rng.next() & 1u) != 0; break;
+        case 3:
+          ac = (m.positions[a] - m.positions[c]).squaredNorm() >
+               (m.positions[b] - m.positions[d]).squaredNorm();
+          break;
+        default: break;
+      }
+      if (ac) {
+        m.triangles.push_back({a, b, c});
+        m.triangles.push_back({a, c, d});
+      } else {
+        m.triangles.push_back({a, b, d});
+        m.triangles.push_back({b, c, d});
+      }
+    }
+  }
+  return m;
+}
+
+bool family_mesh(Bytes& in, std::uint8_t source, delmesh::IndexedMesh& m) {
   const auto families = delmesh::all_families();
   delmesh::GenerateOptions g;
   g.seed = in.next();
@@ -98,43 +209,139 @@ bool generated_mesh(Bytes& in, std::uint8_t source, delmesh::IndexedMesh& m) {
   } catch (const delmesh::Error&) {
     return false;  // a resolution the family refuses
   }
-  const std::size_t n = m.positions.size();
-  while (in.left() >= 2) {
-    const std::size_t v = in.next() % n;
-    const std::uint8_t edit = in.next();
-    Vec3& p = m.positions[v];
-    const Vec3 a = m.positions[(v + 1 + edit / 4) % n], b = m.positions[(v + 7 + edit) % n];
-    switch (edit & 3u) {
-      case 0:  // onto the grid of eighths
-        for (int k = 0; k < 3; ++k) p[k] = std::round(8 * p[k]) / 8;
-        break;
-      case 1:  // midpoint of two others: collinear faces where they are its neighbours
-        p = 0.5 * (a + b);
-        break;
-      case 2:  // another vertex's coordinate on one axis: coplanar quads
-        p[edit % 3] = a[edit % 3];
-        break;
-      default:  // an ulp off
-        p[(edit >> 2) % 3] = nudge(p[(edit >> 2) % 3], 1 + (edit >> 4) % 2);
-        break;
-    }
-  }
   return true;
 }
 
-delmesh::MakeDelaunayOptions options_from(std::uint8_t b) {
+// The circumcentre of triangle abc (in its plane), or false when abc is
+// (nearly) degenerate.
+bool circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, Vec3& centre) {
+  const Vec3 ab = b - a, ac = c - a, n = ab.cross(ac);
+  const double n2 = n.squaredNorm();
+  if (!(n2 > 0) || !std::isfinite(n2)) return false;
+  centre = a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2 * n2);
+  return centre.allFinite();
+}
+
+// One edit of a built mesh. Byte `op`: bits 0-2 the kind, bits 3-7 its
+// detail; then an edge or vertex index of one or two bytes.
+//   0, 1: flip an edge (where the flip keeps the mesh valid);
+//   2: move the far vertex d of an edge's quad (a, b, c, d) onto the circle
+//      through a, b, c (a co-circular tie), then `op >> 3` % 8 - 4 ulps;
+//   3: the same onto the plane of a, b, c (a coplanar tie);
+//   4: a vertex's coordinate moved by up to 15 ulps;
+//   5: a vertex rounded onto the grid of eighths;
+//   6: a vertex onto the midpoint of one of its edges' far ends, an ulp off
+//      (near-collinear corners);
+//   7: one coordinate of a vertex set to another's (axis-plane ties).
+void edit(Bytes& in, HalfedgeMesh& mesh, std::vector<Vec3>& pos) {
+  const std::uint8_t op = in.next();
+  const std::size_t ne = mesh.num_edges(), nv = pos.size();
+  const unsigned detail = op >> 3;
+  auto edge_arg = [&] {
+    const std::size_t hi = in.next();
+    return delmesh::Edge(static_cast<std::uint32_t>((hi << 8 | in.next()) % ne));
+  };
+  auto vertex_arg = [&] {
+    const std::size_t hi = in.next();
+    return (hi << 8 | in.next()) % nv;
+  };
+  auto ulp_walk = [](double x, int steps) {
+    for (; steps > 0; --steps) x = std::nextafter(x, HUGE_VAL);
+    for (; steps < 0; ++steps) x = std::nextafter(x, -HUGE_VAL);
+    return x;
+  };
+  switch (op & 7u) {
+    case 0:
+    case 1: {
+      const delmesh::Edge e = edge_arg();
+      if (mesh.can_flip(e)) mesh.flip(e);
+      break;
+    }
+    case 2:
+    case 3: {
+      const delmesh::Edge e = edge_arg();
+      if (mesh.is_boundary(e)) break;
+      const delmesh::Halfedge h = HalfedgeMesh::halfedge(e, static_cast<int>(detail & 1u));
+      const Vec3 a = pos[mesh.tail(h).idx()], b = pos[mesh.tip(h).idx()];
+      const Vec3 c = pos[mesh.tip(mesh.next(h)).idx()];
+      Vec3& d = pos[mesh.tip(mesh.next(HalfedgeMesh::twin(h))).idx()];
+      const Vec3 n = (b - a).cross(c - a);
+      if (!(n.squaredNorm() > 0) || !n.allFinite()) break;
+      const Vec3 unit = n.normalized();
+      Vec3 target = d - unit * unit.dot(d - a);  // onto the plane
+      if ((op & 7u) == 2) {
+        Vec3 centre;
+        if (!circumcentre(a, b, c, centre)) break;
+        const Vec3 out = target - centre;
+        if (!(out.squaredNorm() > 0)) break;
+        target = centre + out.normalized() * (a - centre).norm();
+      }
+      if (!target.allFinite()) break;
+      d = target;
+      d[detail % 3] = ulp_walk(d[detail % 3], static_cast<int>((detail >> 2) % 8) - 4);
+      break;
+    }
+    case 4: {
+      Vec3& p = pos[vertex_arg()];
+      p[detail % 3] = ulp_walk(p[detail % 3], static_cast<int>(detail >> 2) % 8 * 2 - 7);
+      break;
+    }
+    case 5: {
+      Vec3& p = pos[vertex_arg()];
+      for (int k = 0; k < 3; ++k) p[k] = std::round(8 * p[k]) / 8;
+      break;
+    }
+    case 6: {
+      const std::size_t v = vertex_arg();
+      delmesh::Halfedge h = mesh.halfedge(delmesh::Vertex(static_cast<std::uint32_t>(v)));
+      if (!h.is_valid()) break;
+      for (unsigned k = detail % 4; k > 0; --k) h = mesh.rotate_cw(h);
+      const delmesh::Halfedge g = mesh.next(h);  // tip(h) -> tip(g): an edge of a fan face
+      if (mesh.is_boundary(h)) break;
+      Vec3& p = pos[v];
+      p = 0.5 * (pos[mesh.tip(h).idx()] + pos[mesh.tip(g).idx()]);
+      p[detail % 3] = ulp_walk(p[detail % 3], (detail & 4u) ? 1 : -1);
+      break;
+    }
+    default: {
+      const std::size_t v = vertex_arg(), w = (v + 1 + detail) % nv;
+      pos[v][detail % 3] = pos[w][detail % 3];
+      break;
+    }
+  }
+}
+
+// Byte 0: bit 0 boundary keep, bit 1 bisector splits, bits 2-3 the mode
+// (swap, preserve_geometry, a feature threshold, preserve_geometry with the
+// shell rule), bit 4 two threads, bit 5 no pruning, bit 6 a tolerance (with
+// preserve_geometry), bit 7 the intrinsic and Voronoi checks. Byte 1: bits
+// 0-3 the threshold, (k - 8) / 7, or a small budget's size; bits 4-5 the
+// budget: 4000 operations, 1 + k operations, k more vertices, 1 + k % 2
+// passes; bit 6 parallel_swaps off.
+delmesh::MakeDelaunayOptions options_from(std::uint8_t b, std::uint8_t c, std::size_t vertices) {
   delmesh::MakeDelaunayOptions o;
   o.boundary = (b & 1u) ? delmesh::BoundaryMode::keep : delmesh::BoundaryMode::split;
   o.boundary_split = (b & 2u) ? delmesh::BoundarySplit::bisector : delmesh::BoundarySplit::interval;
+  const unsigned k = c & 15u;
   switch ((b >> 2) & 3u) {
     case 1: o.preserve_geometry = true; break;
-    case 2: o.feature_threshold = static_cast<double>(static_cast<int>(b >> 4) - 8) / 7.0; break;
+    case 2: o.feature_threshold = static_cast<double>(static_cast<int>(k) - 8) / 7.0; break;
     case 3: o.preserve_geometry = true; o.split_rule = delmesh::SplitRule::shell; break;
     default: break;
   }
+  if (b & 0x10u) o.threads = 2;
+  if (b & 0x20u) o.prune = false;
+  if ((b & 0x40u) && o.preserve_geometry) o.tolerance = std::ldexp(1.0, -static_cast<int>(4 + k));
+  if (c & 0x40u) o.parallel_swaps = false;
   // Small meshes: a bound that a converging run stays far from, and that keeps
-  // each input fast.
+  // each input fast; or a small budget, to exercise the stops.
   o.max_operations = 4000;
+  switch ((c >> 4) & 3u) {
+    case 1: o.max_operations = 1 + k; break;
+    case 2: o.max_vertices = vertices + k; break;
+    case 3: o.max_passes = 1 + static_cast<int>(k % 2); break;
+    default: break;
+  }
   return o;
 }
 
@@ -189,13 +396,27 @@ void check_intrinsic(const HalfedgeMesh& mesh, const delmesh::Positions& pos) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes in(data, size);
-  if (size < 2) return 0;
-  const std::uint8_t opts = in.next(), source = in.next();
+  if (size < 3) return 0;
+  const std::uint8_t opts = in.next(), opts2 = in.next(), source = in.next();
   delmesh::IndexedMesh input;
-  if (source & 0x80u) {
-    if (!generated_mesh(in, source & 0x7fu, input)) return 0;
+  const bool raw = source >= 0xc0u;
+  if (raw) {
+    input = raw_mesh(in, source & 0x3fu);
+  } else if (source & 0x80u) {
+    if (!family_mesh(in, source & 0x7fu, input)) return 0;
   } else {
-    input = raw_mesh(in, source);
+    input = grid_mesh(in, source);
+  }
+  HalfedgeMesh mesh;
+  try {
+    mesh = HalfedgeMesh::from_triangles(input.positions.size(), input.triangles);
+  } catch (const delmesh::Error&) {
+    if (!raw) bug("from_triangles refused a generated mesh");
+    return 0;  // refused with a message: fine
+  }
+  if (!raw && mesh.num_edges() > 0) {
+    while (in.left() > 0) edit(in, mesh, input.positions);
+    input.triangles = mesh.triangles();
   }
 
   // To reproduce a finding with the CLI: the input mesh, as the target built it.
@@ -205,20 +426,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const delmesh::Error&) {
     }
   }
-  HalfedgeMesh mesh;
-  try {
-    mesh = HalfedgeMesh::from_triangles(input.positions.size(), input.triangles);
-  } catch (const delmesh::Error&) {
-    return 0;  // refused with a message: fine
-  }
-  if (!delmesh::validate(mesh).ok()) bug("from_triangles accepted a mesh validate() refuses");
+  if (!delmesh::validate(mesh).ok()) bug("from_triangles (and flips) gave a mesh validate() refuses");
 
   delmesh::Positions pos(input.positions);
-  check_intrinsic(mesh, pos);
+  const bool extra = (opts & 0x80u) != 0;
+  if (extra) check_intrinsic(mesh, pos);
   const std::size_t n0 = pos.size(), f0 = mesh.num_faces();
   const long long chi0 = euler(mesh);
   const std::size_t loops0 = boundary_loops(mesh);
-  const delmesh::MakeDelaunayOptions opt = options_from(opts);
+  const delmesh::MakeDelaunayOptions opt = options_from(opts, opts2, n0);
   delmesh::MakeDelaunayReport rep;
   try {
     rep = delmesh::make_delaunay(mesh, pos, opt);
@@ -242,9 +458,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (boundary_loops(mesh) != loops0) bug("the number of boundary loops changed");
   if (rep.output.vertices != mesh.num_vertices() || rep.output.faces != mesh.num_faces())
     bug("the report's counts differ from the mesh");
-  if (rep.status == delmesh::MakeDelaunayStatus::converged &&
-      !delmesh::check_delaunay(mesh, pos, opt.boundary).is_delaunay)
-    bug("converged, but the independent check finds an edge not locally Delaunay");
+  switch (rep.status) {
+    case delmesh::MakeDelaunayStatus::converged:
+      if (!delmesh::check_delaunay(mesh, pos, opt.boundary).is_delaunay)
+        bug("converged, but the independent check finds an edge not locally Delaunay");
+      if (rep.nld_edges_remaining != 0) bug("converged, with NLD edges remaining");
+      break;
+    case delmesh::MakeDelaunayStatus::max_passes_reached:
+      if (rep.passes < opt.max_passes) bug("max_passes_reached before max_passes");
+      break;
+    case delmesh::MakeDelaunayStatus::max_operations_reached:
+      if (rep.swaps + rep.refined.total() + rep.split_points.total() < rep.max_operations)
+        bug("max_operations_reached before max_operations");
+      break;
+    case delmesh::MakeDelaunayStatus::max_vertices_reached:
+      break;
+    case delmesh::MakeDelaunayStatus::split_not_representable:
+      if (!rep.unsplittable[0].is_valid() || !rep.unsplittable[1].is_valid())
+        bug("split_not_representable without the edge");
+      break;
+    default:
+      bug("a status that is none of the documented ones");
+  }
+  if (mesh.num_vertices() > std::max(n0, rep.max_vertices)) bug("more vertices than max_vertices");
   // Areas (Theorem 3: swaps never add area; splits and planar flips keep it):
   // a gross check, with slack for the rounding of split points, in units of
   // the squared bounding-box diagonal, since fuzzed meshes may have almost
@@ -257,13 +493,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double slack = 1e-9 * (rep.area_before + (hi - lo).squaredNorm());
   if (std::isfinite(slack)) {
     if (rep.area_after > rep.area_before + slack) bug("the area grew");
-    if (opt.preserve_geometry && rep.area_after < rep.area_before - slack)
-      bug("the geometry-preserving mode lost area");
+    if (opt.preserve_geometry && opt.tolerance == 0 && rep.area_after < rep.area_before - slack)
+      bug("the geometry-preserving mode (no tolerance) lost area");
   }
   // The Voronoi diagram of a converged output: every point finite. (Not the
   // sum of the cell areas: on fuzzed meshes with vertices an ulp apart the
   // signed per-edge terms reach 1e12 and cancel only in exact arithmetic.)
-  if (rep.status == delmesh::MakeDelaunayStatus::converged) {
+  // Only where the bounding box is within 2^+-60: voronoi_diagram does not
+  // scale its input, and its circumcentres (fourth powers of the
+  // coordinates) overflow near 1e72 (a known finding: docs/reliability.md).
+  const double diagonal = (hi - lo).norm();
+  if (extra && rep.status == delmesh::MakeDelaunayStatus::converged && diagonal < 0x1p60 &&
+      diagonal > 0x1p-60) {
     delmesh::VoronoiOptions vo;
     vo.max_walk_steps = 4 * mesh.num_faces() + 16;
     const delmesh::VoronoiDiagram d = delmesh::voronoi_diagram(mesh, pos, vo);

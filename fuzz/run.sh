@@ -105,25 +105,39 @@ echo "seeds: $(ls "$seeds" | wc -l) files; fuzzing for $seconds s"
   -max_len=16384 -dict="$here/mesh.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
   "$corpus" "$seeds"
 
-# fuzz_make_delaunay: byte 0 the options, byte 1 the source (see the target).
+# fuzz_make_delaunay: bytes 0-1 the options, byte 2 the source (see the target).
 make_seeds=$build/fuzz-seeds-make
 make_corpus=$build/fuzz-corpus-make
 rm -rf "$make_seeds"
 mkdir -p "$make_seeds" "$make_corpus"
 bytes() { for x in "$@"; do printf "\\x$(printf %02x "$x")"; done; }
+# Edits after a grid or a family: a flip, a co-circular and a coplanar tie, ulps,
+# a snap, a near-collinear vertex, an axis-plane tie, another flip.
+edits=(0 0 5 2 0 9 35 0 17 4 0 3 5 0 8 6 0 2 7 0 11 1 0 40)
 for family in 0 1 2 3 4 5 6 7; do
   for options in 0 1 4 5 12 36 200; do
-    { bytes "$options" $((128 + family)) 3 0; bytes 5 1 9 3 17 6; } >"$make_seeds/gen-$family-$options"
+    { bytes "$options" 0 $((128 + family)) 3 0; bytes "${edits[@]}"; } >"$make_seeds/gen-$family-$options"
   done
 done
+# Grids: every kind (square, height field, cylinder, torus) x diagonal rule x
+# scaling, with option sets, budgets and noise levels going round.
+grid_options=(0 1 4 5 8 12 16 36 68 129 132 2)
+grid_options2=(0 0 0 136 0 0 20 0 0 40 56 0)
+i=0
+for source in $(seq 0 63); do
+  o=${grid_options[$((i % 12))]} o2=${grid_options2[$((i % 12))]}
+  { bytes "$o" "$o2" "$source" $((3 + i % 13)) $((2 + i % 7)) $(((i * 5) % 32)) "$i" $((i % 3 == 0 ? 200 : 60))
+    bytes "${edits[@]}"; } >"$make_seeds/grid-$source"
+  i=$((i + 1))
+done
 for options in 0 4 8; do
-  { bytes "$options" 1; bytes 0 0 0 0 16 0 0 0 0 16 0 0 0 0 16 0; bytes 0 2 1 0 1 3 0 3 2 1 2 3; } \
+  { bytes "$options" 0 $((0xc0 + 1)); bytes 0 0 0 0 16 0 0 0 0 16 0 0 0 0 16 0; bytes 0 2 1 0 1 3 0 3 2 1 2 3; } \
     >"$make_seeds/tetrahedron-$options"
-  { bytes "$options" 3; bytes 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0
+  { bytes "$options" 0 $((0xc0 + 3)); bytes 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0
     bytes 0 2 4 2 1 4 1 3 4 3 0 4 2 0 5 1 2 5 3 1 5 0 3 5; } >"$make_seeds/octahedron-$options"
 done
 for options in 0 1 4 5; do
-  { bytes "$options" 2; bytes 0 0 0 0 16 0 0 0 16 16 0 0 0 16 0 0 8 8 0 0; bytes 0 1 4 1 2 4 2 3 4 3 0 4; } \
+  { bytes "$options" 0 $((0xc0 + 2)); bytes 0 0 0 0 16 0 0 0 16 16 0 0 0 16 0 0 8 8 0 0; bytes 0 1 4 1 2 4 2 3 4 3 0 4; } \
     >"$make_seeds/square-fan-$options"
 done
 echo "fuzz_make_delaunay: $(ls "$make_seeds" | wc -l) seeds; fuzzing for $seconds s"

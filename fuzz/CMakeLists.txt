@@ -25,3 +25,9 @@ target_compile_options(fuzz_make_delaunay PRIVATE -fsanitize=fuzzer,address,unde
                        ${delmesh_fuzz_sanitizers})
 target_link_options(fuzz_make_delaunay PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(fuzz_make_delaunay PRIVATE delmesh delmesh_flags)
+
+add_executable(fuzz_repair fuzz_repair.cpp)
+target_compile_options(fuzz_repair PRIVATE -fsanitize=fuzzer,address,undefined
+                       ${delmesh_fuzz_sanitizers})
+target_link_options(fuzz_repair PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_repair PRIVATE delmesh delmesh_flags)

@@ -468,7 +468,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (rep.passes < opt.max_passes) bug("max_passes_reached before max_passes");
       break;
     case delmesh::MakeDelaunayStatus::max_operations_reached:
-      if (rep.swaps + rep.refined.total() + rep.split_points.total() < rep.max_operations)
+      // Algorithm 1 counts a swap or a split as an operation (a 3-exposed
+      // repair is three splits: count vertices); the geometry-preserving
+      // runner also counts its pruning, which the report does not total.
+      if (!rep.conforming && rep.swaps + rep.vertices_added < rep.max_operations)
         bug("max_operations_reached before max_operations");
       break;
     case delmesh::MakeDelaunayStatus::max_vertices_reached:

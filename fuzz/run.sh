@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the fuzz targets with clang in their own build folder and runs each:
-# fuzz_read_mesh (the readers) and fuzz_make_delaunay (from_triangles and
-# make_delaunay on small meshes with exact degeneracies).
+# fuzz_read_mesh (the readers), fuzz_make_delaunay (make_delaunay on grids,
+# flips and near-ties the bytes build, on the generator families and on raw
+# face lists) and fuzz_repair (repair on triangle and polygon soups, then
+# make_delaunay on its output).
 #
 #   fuzz/run.sh [SECONDS]      fuzzing time per target, default 60
 #
@@ -9,14 +11,16 @@
 # DELMESH_SHARED (default <repo>/../shared), DELMESH_FUZZ_JOBS (compile jobs,
 # default 2), DELMESH_FUZZ_SEED (libFuzzer's -seed; default 1 when CI is set,
 # so that CI's run is the one rehearsed, else a random one) and
-# DELMESH_FUZZ_RUNS_READ / DELMESH_FUZZ_RUNS_MAKE (the most executions per
-# target; default 700000 / 40000 when CI is set, so that a faster CI machine
+# DELMESH_FUZZ_RUNS_READ / DELMESH_FUZZ_RUNS_MAKE / DELMESH_FUZZ_RUNS_REPAIR
+# (the most executions per target; default 700000 / 40000 / 40000 when CI is set, so that a faster CI machine
 # does not go past what was rehearsed, else no limit). A run ends at its
 # time or its executions, whichever comes first. Seeds: the small files of shared/meshes (bad/ and every mesh
 # under 100 KB), each prefixed with the format byte, plus a few generated
-# ones; for fuzz_make_delaunay, every generator family under every option set
-# and a few hand-made meshes. New inputs go to <build>/fuzz-corpus (and
-# fuzz-corpus-make); crashes to <build>/fuzz-artifacts.
+# ones; for fuzz_make_delaunay, every grid kind, diagonal rule and scaling
+# and every generator family under option sets, with edits, and a few
+# hand-made meshes; for fuzz_repair, grids with each kind of damage and a few
+# hand-made soups. New inputs go to <build>/fuzz-corpus (and
+# fuzz-corpus-make, fuzz-corpus-repair); crashes to <build>/fuzz-artifacts.
 # Exits non-zero if the fuzzer finds a crash, a leak, a timeout or an
 # exception other than delmesh::Error.
 set -euo pipefail
@@ -31,10 +35,12 @@ if [[ -n "${CI:-}" ]]; then
   seed=${DELMESH_FUZZ_SEED:-1}
   runs_read=${DELMESH_FUZZ_RUNS_READ:-700000}
   runs_make=${DELMESH_FUZZ_RUNS_MAKE:-40000}
+  runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:-40000}
 else
   seed=${DELMESH_FUZZ_SEED:-0}  # 0: libFuzzer picks one
   runs_read=${DELMESH_FUZZ_RUNS_READ:--1}
   runs_make=${DELMESH_FUZZ_RUNS_MAKE:--1}
+  runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:--1}
 fi
 
 launcher=()  # as in scripts/test.sh
@@ -45,7 +51,7 @@ fi
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
   -DDELMESH_BUILD_FUZZ=ON -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_APP=OFF \
   -DDELMESH_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" --target fuzz_read_mesh fuzz_make_delaunay -j "$jobs"
+cmake --build "$build" --target fuzz_read_mesh fuzz_make_delaunay fuzz_repair -j "$jobs"
 
 seeds=$build/fuzz-seeds
 corpus=$build/fuzz-corpus
@@ -144,3 +150,33 @@ echo "fuzz_make_delaunay: $(ls "$make_seeds" | wc -l) seeds; fuzzing for $second
 "$build/fuzz/fuzz_make_delaunay" -max_total_time="$seconds" -seed="$seed" -runs="$runs_make" \
   -timeout=10 -rss_limit_mb=2048 \
   -max_len=4096 -artifact_prefix="$artifacts/" -print_final_stats=1 "$make_corpus" "$make_seeds"
+
+# fuzz_repair: byte 0 the repair options, byte 1 the source (see the target).
+repair_seeds=$build/fuzz-seeds-repair
+repair_corpus=$build/fuzz-corpus-repair
+rm -rf "$repair_seeds"
+mkdir -p "$repair_seeds" "$repair_corpus"
+# Grids (flat, height field, torus) with each damage kind, then all of them.
+for source in 0 1 2 3; do
+  for kind in $(seq 0 12); do
+    options=$(((kind * 37 + source * 11) % 128))
+    { bytes "$options" "$source" 4 3 "$kind"; bytes "$kind" 5 9 $((kind + 16)) 12 2 $((kind + 48)) 3 7; } \
+      >"$repair_seeds/grid-$source-$kind"
+  done
+  { bytes 64 "$source" 5 5 9; for kind in $(seq 0 12); do bytes $((kind + 16 * (kind % 3))) $((kind * 7)) $((kind * 13)); done; } \
+    >"$repair_seeds/grid-$source-all"
+done
+# Raw soups: a cube of quads (polygons), a bow-tie (pinched vertex), three
+# faces at an edge, a triangle twice (once flipped), a zero-area face, a
+# pentagon that crosses itself. Coordinates are int8 / 16.
+{ bytes 0 $((0x80 + 5)); bytes 0 0 0 16 0 0 16 16 0 0 16 0 0 0 16 16 0 16 16 16 16 0 16 16
+  bytes 1 0 3 2 1 1 4 5 6 7 1 0 1 5 4 1 1 2 6 5 1 2 3 7 6 1 3 0 4 7; } >"$repair_seeds/cube-quads"
+{ bytes 0 $((0x80 + 2)); bytes 0 0 0 16 0 0 0 16 0 240 0 0 0 240 0; bytes 0 0 1 2 0 0 3 4; } >"$repair_seeds/bow-tie"
+{ bytes 0 $((0x80 + 2)); bytes 0 0 0 16 0 0 0 16 0 0 240 0 0 0 16; bytes 0 0 1 2 0 1 0 3 0 0 1 4; } >"$repair_seeds/three-at-an-edge"
+{ bytes 3 $((0x80 + 0)); bytes 0 0 0 16 0 0 0 16 0; bytes 0 0 1 2 0 0 2 1; } >"$repair_seeds/twice-flipped"
+{ bytes 4 $((0x80 + 1)); bytes 0 0 0 16 0 0 0 16 0 8 0 0; bytes 0 0 1 2 0 0 3 1; } >"$repair_seeds/zero-area"
+{ bytes 8 $((0x80 + 2)); bytes 0 0 0 16 0 0 16 16 0 0 16 0 8 8 8; bytes 2 0 2 1 3 4; } >"$repair_seeds/crossed-pentagon"
+echo "fuzz_repair: $(ls "$repair_seeds" | wc -l) seeds; fuzzing for $seconds s"
+"$build/fuzz/fuzz_repair" -max_total_time="$seconds" -seed="$seed" -runs="$runs_repair" \
+  -timeout=10 -rss_limit_mb=2048 \
+  -max_len=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 "$repair_corpus" "$repair_seeds"

@@ -42,3 +42,9 @@ endif()
 # (seams fixed, carried) against without; docs/benchmarks.md, "Attributes".
 add_executable(delmesh_attributes_study attributes_study.cpp)
 target_link_libraries(delmesh_attributes_study PRIVATE delmesh delmesh_flags)
+
+# delmesh_soak: generated meshes by the thousand through make_delaunay and
+# repair, every output verified, each case in a child process with a time
+# limit; scripts/soak.sh runs it and docs/reliability.md has the numbers.
+add_executable(delmesh_soak soak.cpp)
+target_link_libraries(delmesh_soak PRIVATE delmesh delmesh_flags)

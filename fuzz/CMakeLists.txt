@@ -31,3 +31,9 @@ target_compile_options(fuzz_repair PRIVATE -fsanitize=fuzzer,address,undefined
                        ${delmesh_fuzz_sanitizers})
 target_link_options(fuzz_repair PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(fuzz_repair PRIVATE delmesh delmesh_flags)
+
+add_executable(fuzz_arrays fuzz_arrays.cpp)
+target_compile_options(fuzz_arrays PRIVATE -fsanitize=fuzzer,address,undefined
+                       ${delmesh_fuzz_sanitizers})
+target_link_options(fuzz_arrays PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_arrays PRIVATE delmesh delmesh_flags)

@@ -2,17 +2,21 @@
 # Builds the fuzz targets with clang in their own build folder and runs each:
 # fuzz_read_mesh (the readers), fuzz_make_delaunay (make_delaunay on grids,
 # flips and near-ties the bytes build, on the generator families and on raw
-# face lists) and fuzz_repair (repair on triangle and polygon soups, then
-# make_delaunay on its output).
+# face lists), fuzz_repair (repair on triangle and polygon soups, then
+# make_delaunay on its output) and fuzz_arrays (the array entry points the
+# Python module calls, delmesh/arrays.h, on arrays of any length, NaNs, huge
+# values and bad indices).
 #
-#   fuzz/run.sh [SECONDS]      fuzzing time per target, default 60
+#   fuzz/run.sh [SECONDS]      fuzzing time of fuzz_read_mesh and
+#                              fuzz_make_delaunay, default 60; fuzz_repair and
+#                              fuzz_arrays get a third of it each
 #
 # Environment: DELMESH_FUZZ_BUILD (build folder, default <repo>/build-fuzz),
 # DELMESH_SHARED (default <repo>/../shared), DELMESH_FUZZ_JOBS (compile jobs,
 # default 2), DELMESH_FUZZ_SEED (libFuzzer's -seed; default 1 when CI is set,
 # so that CI's run is the one rehearsed, else a random one) and
-# DELMESH_FUZZ_RUNS_READ / DELMESH_FUZZ_RUNS_MAKE / DELMESH_FUZZ_RUNS_REPAIR
-# (the most executions per target; default 700000 / 40000 / 40000 when CI is set, so that a faster CI machine
+# DELMESH_FUZZ_RUNS_READ / _MAKE / _REPAIR / _ARRAYS (the most executions
+# per target; default 700000 / 40000 / 40000 / 40000 when CI is set, so that a faster CI machine
 # does not go past what was rehearsed, else no limit). A run ends at its
 # time or its executions, whichever comes first. Seeds: the small files of shared/meshes (bad/ and every mesh
 # under 100 KB), each prefixed with the format byte, plus a few generated
@@ -36,11 +40,13 @@ if [[ -n "${CI:-}" ]]; then
   runs_read=${DELMESH_FUZZ_RUNS_READ:-700000}
   runs_make=${DELMESH_FUZZ_RUNS_MAKE:-40000}
   runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:-40000}
+  runs_arrays=${DELMESH_FUZZ_RUNS_ARRAYS:-40000}
 else
   seed=${DELMESH_FUZZ_SEED:-0}  # 0: libFuzzer picks one
   runs_read=${DELMESH_FUZZ_RUNS_READ:--1}
   runs_make=${DELMESH_FUZZ_RUNS_MAKE:--1}
   runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:--1}
+  runs_arrays=${DELMESH_FUZZ_RUNS_ARRAYS:--1}
 fi
 
 launcher=()  # as in scripts/test.sh
@@ -51,7 +57,7 @@ fi
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
   -DDELMESH_BUILD_FUZZ=ON -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_APP=OFF \
   -DDELMESH_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" --target fuzz_read_mesh fuzz_make_delaunay fuzz_repair -j "$jobs"
+cmake --build "$build" --target fuzz_read_mesh fuzz_make_delaunay fuzz_repair fuzz_arrays -j "$jobs"
 
 seeds=$build/fuzz-seeds
 corpus=$build/fuzz-corpus
@@ -151,6 +157,10 @@ echo "fuzz_make_delaunay: $(ls "$make_seeds" | wc -l) seeds; fuzzing for $second
   -timeout=10 -rss_limit_mb=2048 \
   -max_len=4096 -artifact_prefix="$artifacts/" -print_final_stats=1 "$make_corpus" "$make_seeds"
 
+# The two newer targets get a third of the time each, so that the four
+# together stay within about three times SECONDS.
+short=$(((seconds + 2) / 3))
+
 # fuzz_repair: byte 0 the repair options, byte 1 the source (see the target).
 repair_seeds=$build/fuzz-seeds-repair
 repair_corpus=$build/fuzz-corpus-repair
@@ -176,7 +186,25 @@ done
 { bytes 3 $((0x80 + 0)); bytes 0 0 0 16 0 0 0 16 0; bytes 0 0 1 2 0 0 2 1; } >"$repair_seeds/twice-flipped"
 { bytes 4 $((0x80 + 1)); bytes 0 0 0 16 0 0 0 16 0 8 0 0; bytes 0 0 1 2 0 0 3 1; } >"$repair_seeds/zero-area"
 { bytes 8 $((0x80 + 2)); bytes 0 0 0 16 0 0 16 16 0 0 16 0 8 8 8; bytes 2 0 2 1 3 4; } >"$repair_seeds/crossed-pentagon"
-echo "fuzz_repair: $(ls "$repair_seeds" | wc -l) seeds; fuzzing for $seconds s"
-"$build/fuzz/fuzz_repair" -max_total_time="$seconds" -seed="$seed" -runs="$runs_repair" \
+echo "fuzz_repair: $(ls "$repair_seeds" | wc -l) seeds; fuzzing for $short s"
+"$build/fuzz/fuzz_repair" -max_total_time="$short" -seed="$seed" -runs="$runs_repair" \
   -timeout=10 -rss_limit_mb=2048 \
   -max_len=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 "$repair_corpus" "$repair_seeds"
+
+# fuzz_arrays: byte 0 the function, byte 1 the number of doubles (see the target).
+arrays_seeds=$build/fuzz-seeds-arrays
+arrays_corpus=$build/fuzz-corpus-arrays
+rm -rf "$arrays_seeds"
+mkdir -p "$arrays_seeds" "$arrays_corpus"
+for what in 0 1 2 3 4 5 8 10 16 24 40 64; do
+  # a tetrahedron; the same with a NaN, a huge value, an index out of range
+  { bytes "$what" 12 0 8 0 0 0 0 0 0 8 0 0 0; bytes 0 1 2 0 2 3 0 3 1 1 3 2; } >"$arrays_seeds/tet-$what"
+  { bytes "$what" 12 0 8 0 0 0 224 0 0 8 0 0 0; bytes 0 1 2 0 2 3 0 3 1 1 3 2; } >"$arrays_seeds/nan-$what"
+  { bytes "$what" 12 0 8 0 0 0 0 0 0 200 0 0 0; bytes 0 1 2 0 2 3 0 3 1 1 3 2; } >"$arrays_seeds/huge-$what"
+  { bytes "$what" 11 0 8 0 0 0 0 0 0 8 0 0; bytes 0 1 2 0 2 255 255 255 255 255 0 3 1 1 3 2; } \
+    >"$arrays_seeds/range-$what"
+done
+echo "fuzz_arrays: $(ls "$arrays_seeds" | wc -l) seeds; fuzzing for $short s"
+"$build/fuzz/fuzz_arrays" -max_total_time="$short" -seed="$seed" -runs="$runs_arrays" \
+  -timeout=10 -rss_limit_mb=2048 \
+  -max_len=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 "$arrays_corpus" "$arrays_seeds"

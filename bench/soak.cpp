@@ -2,7 +2,7 @@
 // (default, preserve_geometry, a feature threshold) and repair (on meshes
 // damaged on purpose), every output verified; each case in a child process
 // with a wall-clock limit, so that a crash or a run that does not end is
-// counted and named, not fatal. scripts/soak.sh runs it; the numbers go to
+// counted and named, not fatal. scripts/soak_cases.sh runs it; the numbers go to
 // docs/reliability.md.
 //
 //   delmesh_soak [--cases N] [--seed S] [--first K] [--timeout SECONDS]

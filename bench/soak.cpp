@@ -40,6 +40,7 @@
 #include "delmesh/delaunay/check.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/generate/generate.h"
+#include "delmesh/io/mesh_io.h"
 #include "delmesh/geometry/predicates.h"
 #include "delmesh/repair/repair.h"
 
@@ -124,8 +125,13 @@ void near_ties(IndexedMesh& m, Rng& rng, std::size_t count) {
 }
 
 // Wild scales: a power of two (exact), or a factor and an offset that are not.
+// What the case did, for --verbose.
+std::string describe;
+
 void rescale(IndexedMesh& m, Rng& rng) {
-  switch (rng.below(4)) {
+  const std::size_t kind = rng.below(4);
+  describe += " scale kind " + std::to_string(kind);
+  switch (kind) {
     case 0: {
       const int e = static_cast<int>(rng.below(1201)) - 600;  // 2^-600 .. 2^600
       for (Vec3& p : m.positions) p *= std::ldexp(1.0, e);
@@ -263,11 +269,20 @@ int run_case(std::uint64_t seed, std::size_t k, Mode mode, std::map<std::string,
   near_ties(m, rng, ties);
   rescale(m, rng);
   info["faces"] = m.triangles.size();
+  describe += " faces " + std::to_string(m.triangles.size()) + " near-ties " + std::to_string(ties) +
+              " noise " + std::to_string(g.noise);
+  // DELMESH_SOAK_DUMP=file: the case's generated input (before any damage),
+  // for the CLI or a viewer.
+  if (const char* dump = std::getenv("DELMESH_SOAK_DUMP"))
+    delmesh::write_mesh(dump, m.positions, m.triangles);
 
   delmesh::MakeDelaunayOptions o;
   if (rng.below(2)) o.boundary = delmesh::BoundaryMode::keep;
   if (mode == Mode::preserve) o.preserve_geometry = true;
   if (mode == Mode::feature) o.feature_threshold = -1 + 2 * rng.uniform();
+  if (std::getenv("DELMESH_SOAK_VERBOSE"))
+    std::fprintf(stderr, "case %zu:%s boundary %s threshold %.17g\n", k, describe.c_str(),
+                 o.boundary == delmesh::BoundaryMode::keep ? "keep" : "split", o.feature_threshold);
   if (mode != Mode::repair) {
     HalfedgeMesh mesh = HalfedgeMesh::from_triangles(m.positions.size(), m.triangles);
     // Near-ties may have made a face of zero area: then InputError is the

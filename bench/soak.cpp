@@ -202,6 +202,8 @@ Soup damage(const IndexedMesh& m, Rng& rng, std::map<std::string, std::size_t>& 
     std::rotate(g.begin(), g.begin() + static_cast<std::ptrdiff_t>(rng.below(g.size())), g.end());
     faces.push_back(std::move(g));
   }
+  describe += " damage: flips " + std::to_string(flips) + " duplicates " + std::to_string(dups) +
+              " quads " + std::to_string(merged) + " pinches " + std::to_string(pinches);
   damages["flipped"] += flips;
   damages["duplicated"] += dups;
   damages["quads"] += merged;
@@ -320,6 +322,10 @@ int run_case(std::uint64_t seed, std::size_t k, Mode mode, std::map<std::string,
     if (delmesh::collinear(out.positions[t[0]], out.positions[t[1]], out.positions[t[2]]))
       fail("an output face has zero area");
   }
+  if (std::getenv("DELMESH_SOAK_VERBOSE"))
+    std::fprintf(stderr, "case %zu:%s -> %zu faces\n", k, describe.c_str(), out.triangles.size());
+  // Nothing left is a documented outcome (repair.h); counted apart.
+  if (out.triangles.empty()) return 5;
   HalfedgeMesh mesh;
   try {
     mesh = HalfedgeMesh::from_triangles(nv, out.triangles);
@@ -365,7 +371,7 @@ int main(int argc, char** argv) {
     }
   }
   struct Tally {
-    std::size_t cases = 0, converged = 0, stopped = 0, zero_area = 0, failed = 0, crashed = 0,
+    std::size_t cases = 0, converged = 0, stopped = 0, zero_area = 0, empty = 0, failed = 0, crashed = 0,
                 timed_out = 0, faces = 0;
     double seconds = 0, slowest = 0;
   };
@@ -427,6 +433,7 @@ int main(int argc, char** argv) {
         case 0: ++t.converged; break;
         case 3: ++t.stopped; findings.push_back(id + ": stopped, " + why); break;
         case 4: ++t.zero_area; break;
+        case 5: ++t.empty; findings.push_back(id + ": repair left no face"); break;
         default: ++t.failed; findings.push_back(id + ": verification failed"); break;
       }
     }
@@ -436,12 +443,12 @@ int main(int argc, char** argv) {
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("seed %llu, cases %zu..%zu, limit %u s per case, %.1f s in all\n",
               static_cast<unsigned long long>(seed), first, first + cases - 1, timeout, total);
-  std::printf("| mode | cases | converged | stopped | zero-area input | failed | crashed | timed out | faces (mean) | s (mean) | s (slowest) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| mode | cases | converged | stopped | zero-area input | nothing left | failed | crashed | timed out | faces (mean) | s (mean) | s (slowest) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   bool bad = false;
   for (const auto& [m, t] : tally) {
-    std::printf("| %s | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %.0f | %.4f | %.2f |\n", m.c_str(), t.cases,
-                t.converged, t.stopped, t.zero_area, t.failed, t.crashed, t.timed_out,
+    std::printf("| %s | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %.0f | %.4f | %.2f |\n", m.c_str(), t.cases,
+                t.converged, t.stopped, t.zero_area, t.empty, t.failed, t.crashed, t.timed_out,
                 static_cast<double>(t.faces) / static_cast<double>(std::max<std::size_t>(1, t.cases)),
                 t.seconds / static_cast<double>(std::max<std::size_t>(1, t.cases)), t.slowest);
     bad = bad || t.failed || t.crashed || t.timed_out;

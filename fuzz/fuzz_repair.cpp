@@ -15,7 +15,7 @@
 // has zero area (exact), vertex_origin and face_origin have one entry per
 // output vertex and face and each names an input element, every vertex has
 // its origin's exact coordinates (and, without compact, an input vertex keeps
-// its index); make_delaunay accepts the output and ends, Delaunay by the
+// its index); unless no face is left (documented), make_delaunay accepts the output and ends, Delaunay by the
 // independent check when it says converged.
 
 #include <algorithm>
@@ -287,6 +287,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (delmesh::collinear(out.positions[t[0]], out.positions[t[1]], out.positions[t[2]]))
       bug("an output face has zero area");
 
+  if (out.triangles.empty()) return 0;  // nothing left: documented (repair.h)
   delmesh::HalfedgeMesh mesh;
   try {
     mesh = delmesh::HalfedgeMesh::from_triangles(nv, out.triangles);

@@ -16,7 +16,7 @@
 # default 2), DELMESH_FUZZ_SEED (libFuzzer's -seed; default 1 when CI is set,
 # so that CI's run is the one rehearsed, else a random one) and
 # DELMESH_FUZZ_RUNS_READ / _MAKE / _REPAIR / _ARRAYS (the most executions
-# per target; default 700000 / 5000 / RUNS_REPAIR / 6000 when CI is set (what
+# per target; default 700000 / 5000 / 2000 / 6000 when CI is set (what
 # 60 s and 20 s reached on the 2 shared cores, seed 1), so that a faster CI machine
 # does not go past what was rehearsed, else no limit). A run ends at its
 # time or its executions, whichever comes first. Seeds: the small files of shared/meshes (bad/ and every mesh
@@ -40,7 +40,7 @@ if [[ -n "${CI:-}" ]]; then
   seed=${DELMESH_FUZZ_SEED:-1}
   runs_read=${DELMESH_FUZZ_RUNS_READ:-700000}
   runs_make=${DELMESH_FUZZ_RUNS_MAKE:-5000}
-  runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:-40000}
+  runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:-2000}
   runs_arrays=${DELMESH_FUZZ_RUNS_ARRAYS:-6000}
 else
   seed=${DELMESH_FUZZ_SEED:-0}  # 0: libFuzzer picks one

@@ -40,8 +40,8 @@
 #include "delmesh/delaunay/check.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/generate/generate.h"
-#include "delmesh/io/mesh_io.h"
 #include "delmesh/geometry/predicates.h"
+#include "delmesh/io/mesh_io.h"
 #include "delmesh/repair/repair.h"
 
 namespace {
@@ -69,10 +69,14 @@ class Rng {  // splitmix64
 enum class Mode { make, preserve, feature, repair };
 const char* name(Mode m) {
   switch (m) {
-    case Mode::make: return "make";
-    case Mode::preserve: return "preserve";
-    case Mode::feature: return "feature";
-    default: return "repair";
+    case Mode::make:
+      return "make";
+    case Mode::preserve:
+      return "preserve";
+    case Mode::feature:
+      return "feature";
+    default:
+      return "repair";
   }
 }
 
@@ -138,12 +142,14 @@ void rescale(IndexedMesh& m, Rng& rng) {
       break;
     }
     case 1: {
-      const double f = std::pow(10.0, static_cast<double>(rng.below(41)) - 20) * (1 + rng.uniform());
+      const double f =
+          std::pow(10.0, static_cast<double>(rng.below(41)) - 20) * (1 + rng.uniform());
       const Vec3 o(rng.uniform() * 1e3, -rng.uniform() * 1e6, 0.5);
       for (Vec3& p : m.positions) p = p * f + o * f;
       break;
     }
-    default: break;  // unit size, half of the time
+    default:
+      break;  // unit size, half of the time
   }
 }
 
@@ -217,7 +223,8 @@ Soup damage(const IndexedMesh& m, Rng& rng, std::map<std::string, std::size_t>& 
     if (f.size() > 3)
       s.polygons.push_back({static_cast<std::uint32_t>(s.mesh.triangles.size()),
                             static_cast<std::uint32_t>(f.size())});
-    for (std::size_t k = 1; k + 1 < f.size(); ++k) s.mesh.triangles.push_back({f[0], f[k], f[k + 1]});
+    for (std::size_t k = 1; k + 1 < f.size(); ++k)
+      s.mesh.triangles.push_back({f[0], f[k], f[k + 1]});
   }
   s.faces = faces.size();
   return s;
@@ -234,7 +241,8 @@ bool same_bits(const Vec3& a, const Vec3& b) {
 
 // make_delaunay and the checks: valid, input vertices bit-exact, Delaunay by
 // the independent check when converged. Returns the exit code.
-int run_make(HalfedgeMesh& mesh, const std::vector<Vec3>& input, const delmesh::MakeDelaunayOptions& o) {
+int run_make(HalfedgeMesh& mesh, const std::vector<Vec3>& input,
+             const delmesh::MakeDelaunayOptions& o) {
   delmesh::Positions pos(input);
   delmesh::MakeDelaunayReport rep;
   try {
@@ -257,7 +265,8 @@ int run_make(HalfedgeMesh& mesh, const std::vector<Vec3>& input, const delmesh::
   return 0;
 }
 
-int run_case(std::uint64_t seed, std::size_t k, Mode mode, std::map<std::string, std::size_t>& info) {
+int run_case(std::uint64_t seed, std::size_t k, Mode mode,
+             std::map<std::string, std::size_t>& info) {
   Rng rng(seed * 0x100000001b3ull + k);
   const auto families = delmesh::all_families();
   const delmesh::Family family = families[k % families.size()];
@@ -271,8 +280,8 @@ int run_case(std::uint64_t seed, std::size_t k, Mode mode, std::map<std::string,
   near_ties(m, rng, ties);
   rescale(m, rng);
   info["faces"] = m.triangles.size();
-  describe += " faces " + std::to_string(m.triangles.size()) + " near-ties " + std::to_string(ties) +
-              " noise " + std::to_string(g.noise);
+  describe += " faces " + std::to_string(m.triangles.size()) + " near-ties " +
+              std::to_string(ties) + " noise " + std::to_string(g.noise);
   // DELMESH_SOAK_DUMP=file: the case's generated input (before any damage),
   // for the CLI or a viewer.
   if (const char* dump = std::getenv("DELMESH_SOAK_DUMP"))
@@ -307,12 +316,15 @@ int run_case(std::uint64_t seed, std::size_t k, Mode mode, std::map<std::string,
   const IndexedMesh& out = r.mesh;
   const std::size_t nv = out.positions.size();
   if (r.report.vertex_origin.size() != nv) fail("vertex_origin: not one entry per vertex");
-  if (r.report.face_origin.size() != out.triangles.size()) fail("face_origin: not one entry per face");
+  if (r.report.face_origin.size() != out.triangles.size())
+    fail("face_origin: not one entry per face");
   for (std::size_t v = 0; v < nv; ++v) {
     const std::uint32_t o2 = r.report.vertex_origin[v];
     if (o2 >= s.mesh.positions.size()) fail("a vertex_origin entry names no input vertex");
-    if (!ro.compact && v < s.mesh.positions.size() && o2 != v) fail("an input vertex lost its index");
-    if (!same_bits(out.positions[v], s.mesh.positions[o2])) fail("a vertex is not at its origin's exact position");
+    if (!ro.compact && v < s.mesh.positions.size() && o2 != v)
+      fail("an input vertex lost its index");
+    if (!same_bits(out.positions[v], s.mesh.positions[o2]))
+      fail("a vertex is not at its origin's exact position");
   }
   for (const std::uint32_t f : r.report.face_origin)
     if (f >= s.faces) fail("a face_origin entry names no input face");
@@ -353,26 +365,37 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--cases") cases = std::stoull(value());
-    else if (a == "--first") first = std::stoull(value());
-    else if (a == "--seed") seed = std::stoull(value());
-    else if (a == "--timeout") timeout = static_cast<unsigned>(std::stoul(value()));
+    if (a == "--cases")
+      cases = std::stoull(value());
+    else if (a == "--first")
+      first = std::stoull(value());
+    else if (a == "--seed")
+      seed = std::stoull(value());
+    else if (a == "--timeout")
+      timeout = static_cast<unsigned>(std::stoul(value()));
     else if (a == "--modes") {
       modes.clear();
       const std::string list = value();
       for (const char* m : {"make", "preserve", "feature", "repair"})
         if (list.find(m) != std::string::npos)
-          modes.push_back(m[0] == 'm' ? Mode::make : m[0] == 'p' ? Mode::preserve
-                          : m[0] == 'f' ? Mode::feature : Mode::repair);
-      if (modes.empty()) { std::fprintf(stderr, "delmesh_soak: no mode in --modes\n"); return 2; }
+          modes.push_back(m[0] == 'm'   ? Mode::make
+                          : m[0] == 'p' ? Mode::preserve
+                          : m[0] == 'f' ? Mode::feature
+                                        : Mode::repair);
+      if (modes.empty()) {
+        std::fprintf(stderr, "delmesh_soak: no mode in --modes\n");
+        return 2;
+      }
     } else {
-      std::fprintf(stderr, "usage: delmesh_soak [--cases N] [--seed S] [--first K] [--timeout S] [--modes LIST]\n");
+      std::fprintf(
+          stderr,
+          "usage: delmesh_soak [--cases N] [--seed S] [--first K] [--timeout S] [--modes LIST]\n");
       return 2;
     }
   }
   struct Tally {
-    std::size_t cases = 0, converged = 0, stopped = 0, zero_area = 0, empty = 0, failed = 0, crashed = 0,
-                timed_out = 0, faces = 0;
+    std::size_t cases = 0, converged = 0, stopped = 0, zero_area = 0, empty = 0, failed = 0,
+                crashed = 0, timed_out = 0, faces = 0;
     double seconds = 0, slowest = 0;
   };
   std::map<std::string, Tally> tally;
@@ -381,12 +404,18 @@ int main(int argc, char** argv) {
   for (std::size_t k = first; k < first + cases; ++k) {
     const Mode mode = modes[(k / 8) % modes.size()];
     int fds[2];
-    if (pipe(fds) != 0) { std::perror("pipe"); return 1; }
+    if (pipe(fds) != 0) {
+      std::perror("pipe");
+      return 1;
+    }
     std::fflush(stdout);
     std::fflush(stderr);
     const auto c0 = std::chrono::steady_clock::now();
     const pid_t pid = fork();
-    if (pid < 0) { std::perror("fork"); return 1; }
+    if (pid < 0) {
+      std::perror("fork");
+      return 1;
+    }
     if (pid == 0) {
       close(fds[0]);
       alarm(timeout);
@@ -412,7 +441,8 @@ int main(int argc, char** argv) {
     close(fds[0]);
     int st = 0;
     waitpid(pid, &st, 0);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
     Tally& t = tally[name(mode)];
     ++t.cases;
     t.faces += faces;
@@ -430,11 +460,24 @@ int main(int argc, char** argv) {
       }
     } else {
       switch (WEXITSTATUS(st)) {
-        case 0: ++t.converged; break;
-        case 3: ++t.stopped; findings.push_back(id + ": stopped, " + why); break;
-        case 4: ++t.zero_area; break;
-        case 5: ++t.empty; findings.push_back(id + ": repair left no face"); break;
-        default: ++t.failed; findings.push_back(id + ": verification failed"); break;
+        case 0:
+          ++t.converged;
+          break;
+        case 3:
+          ++t.stopped;
+          findings.push_back(id + ": stopped, " + why);
+          break;
+        case 4:
+          ++t.zero_area;
+          break;
+        case 5:
+          ++t.empty;
+          findings.push_back(id + ": repair left no face");
+          break;
+        default:
+          ++t.failed;
+          findings.push_back(id + ": verification failed");
+          break;
       }
     }
     if ((k - first + 1) % 1000 == 0)
@@ -443,14 +486,17 @@ int main(int argc, char** argv) {
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("seed %llu, cases %zu..%zu, limit %u s per case, %.1f s in all\n",
               static_cast<unsigned long long>(seed), first, first + cases - 1, timeout, total);
-  std::printf("| mode | cases | converged | stopped | zero-area input | nothing left | failed | crashed | timed out | faces (mean) | s (mean) | s (slowest) |\n");
+  std::printf(
+      "| mode | cases | converged | stopped | zero-area input | nothing left | failed | crashed | "
+      "timed out | faces (mean) | s (mean) | s (slowest) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   bool bad = false;
   for (const auto& [m, t] : tally) {
-    std::printf("| %s | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %.0f | %.4f | %.2f |\n", m.c_str(), t.cases,
-                t.converged, t.stopped, t.zero_area, t.empty, t.failed, t.crashed, t.timed_out,
-                static_cast<double>(t.faces) / static_cast<double>(std::max<std::size_t>(1, t.cases)),
-                t.seconds / static_cast<double>(std::max<std::size_t>(1, t.cases)), t.slowest);
+    std::printf(
+        "| %s | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %.0f | %.4f | %.2f |\n", m.c_str(),
+        t.cases, t.converged, t.stopped, t.zero_area, t.empty, t.failed, t.crashed, t.timed_out,
+        static_cast<double>(t.faces) / static_cast<double>(std::max<std::size_t>(1, t.cases)),
+        t.seconds / static_cast<double>(std::max<std::size_t>(1, t.cases)), t.slowest);
     bad = bad || t.failed || t.crashed || t.timed_out;
   }
   for (const std::string& f : findings) std::printf("- %s\n", f.c_str());

@@ -46,8 +46,10 @@ double value(std::uint8_t b) {
                                             1e-300};
       return specials[b & 7u];
     }
-    case 6: return std::ldexp(static_cast<double>(b & 31u), 900);  // huge, finite
-    default: return static_cast<double>(static_cast<std::int8_t>(b << 1)) / 16;
+    case 6:
+      return std::ldexp(static_cast<double>(b & 31u), 900);  // huge, finite
+    default:
+      return static_cast<double>(static_cast<std::int8_t>(b << 1)) / 16;
   }
 }
 
@@ -115,8 +117,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         break;
       }
       case 1:
-        (void)delmesh::check_delaunay(xyz, tri,
-                                      (what & 0x40u) ? delmesh::BoundaryMode::keep : delmesh::BoundaryMode::split);
+        (void)delmesh::check_delaunay(
+            xyz, tri, (what & 0x40u) ? delmesh::BoundaryMode::keep : delmesh::BoundaryMode::split);
         break;
       case 2: {
         delmesh::OperatorOptions oo;

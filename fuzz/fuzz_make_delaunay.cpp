@@ -9,17 +9,19 @@
 // Input: byte 0 the make_delaunay options, byte 1 more of them (see
 // options_from); byte 2 the source:
 //   0x00-0x7f: a grid (grid_mesh: kind, diagonals, scale from byte 2; then
-//     bytes 3-7 the cells across and along (up to 16 x 16), the noise, a seed, a scale);
+//     bytes 3-7 the cells across and along (up to 16 x 16), the noise, a
+//     seed, a scale);
 //   0x80-0xbf: a generator family (byte 2 % 8) with a seed (byte 3) at a
 //     small resolution (byte 4);
-//   0xc0-0xff: raw: n = 3 + byte2 % 29 vertices of 4 bytes each (three grid
+//   0xc0-0xff: raw: n = 3 + (byte2 & 63) % 29 vertices of 4 bytes each (three grid
 //     coordinates, int8 / 4, and a byte that nudges each by an ulp or not),
 //     then faces of 3 bytes each (indices mod n).
-// After a grid or a family, the rest are edits of 2 or 3 bytes (edit()).
+// After a grid or a family, the rest are edits of 3 bytes each (edit()).
 // Contract: building throws delmesh::Error or gives a mesh that validate()
 // accepts; make_delaunay throws InputError (and leaves the mesh as it was) or
 // returns a valid mesh with the same topology, the input vertices
-// bit-identical and no more area (the same with preserve_geometry); when it
+// bit-identical and no more area (no less with preserve_geometry and no
+// tolerance); when it
 // says "converged" the independent exact check agrees; when it stops, its
 // status names a bound it reached; the intrinsic triangulation, its
 // operators and the Voronoi diagram are finite (details at each check).
@@ -69,13 +71,18 @@ class Bytes {
 
 double nudge(double x, unsigned how) {
   switch (how & 3u) {
-    case 1: return std::nextafter(x, HUGE_VAL);
-    case 2: return std::nextafter(x, -HUGE_VAL);
-    default: return x;
+    case 1:
+      return std::nextafter(x, HUGE_VAL);
+    case 2:
+      return std::nextafter(x, -HUGE_VAL);
+    default:
+      return x;
   }
 }
 
-double grid(std::uint8_t b) { return static_cast<double>(static_cast<std::int8_t>(b)) / 4.0; }
+double grid(std::uint8_t b) {
+  return static_cast<double>(static_cast<std::int8_t>(b)) / 4.0;
+}
 
 delmesh::IndexedMesh raw_mesh(Bytes& in, std::uint8_t source) {
   delmesh::IndexedMesh m;
@@ -139,8 +146,12 @@ delmesh::IndexedMesh grid_mesh(Bytes& in, std::uint8_t source) {
       const double v = static_cast<double>(j) + amp * (2 * rng.uniform() - 1);
       Vec3 p;
       switch (kind) {
-        case 0: p = Vec3(u, v, 0); break;
-        case 1: p = Vec3(u, v, 0.5 * rng.uniform()); break;
+        case 0:
+          p = Vec3(u, v, 0);
+          break;
+        case 1:
+          p = Vec3(u, v, 0.5 * rng.uniform());
+          break;
         case 2: {
           const double t = two_pi * u / static_cast<double>(nx);
           p = Vec3(std::cos(t), std::sin(t), 0.5 * v);
@@ -162,12 +173,17 @@ delmesh::IndexedMesh grid_mesh(Bytes& in, std::uint8_t source) {
   const int e = std::clamp(4 * static_cast<int>(static_cast<std::int8_t>(scale)), -1000, 1000);
   for (Vec3& p : m.positions) {
     switch (scaling) {
-      case 1: p *= std::ldexp(1.0, e); break;
-      case 2: p = p * (1.0 + scale / 7.0) + Vec3(0.1, -3.3, 1e3 * (scale & 1u)); break;
+      case 1:
+        p *= std::ldexp(1.0, e);
+        break;
+      case 2:
+        p = p * (1.0 + scale / 7.0) + Vec3(0.1, -3.3, 1e3 * (scale & 1u));
+        break;
       case 3:
         for (int k = 0; k < 3; ++k) p[k] = std::round(8 * p[k]) / 8;
         break;
-      default: break;
+      default:
+        break;
     }
   }
   auto at = [&](std::size_t i, std::size_t j) {
@@ -178,13 +194,18 @@ delmesh::IndexedMesh grid_mesh(Bytes& in, std::uint8_t source) {
       const std::uint32_t a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
       bool ac = true;
       switch (diagonals) {
-        case 1: ac = (i + j) % 2 == 0; break;
-        case 2: ac = (rng.next() & 1u) != 0; break;
+        case 1:
+          ac = (i + j) % 2 == 0;
+          break;
+        case 2:
+          ac = (rng.next() & 1u) != 0;
+          break;
         case 3:
           ac = (m.positions[a] - m.positions[c]).squaredNorm() >
                (m.positions[b] - m.positions[d]).squaredNorm();
           break;
-        default: break;
+        default:
+          break;
       }
       if (ac) {
         m.triangles.push_back({a, b, c});
@@ -325,10 +346,18 @@ delmesh::MakeDelaunayOptions options_from(std::uint8_t b, std::uint8_t c, std::s
   o.boundary_split = (b & 2u) ? delmesh::BoundarySplit::bisector : delmesh::BoundarySplit::interval;
   const unsigned k = c & 15u;
   switch ((b >> 2) & 3u) {
-    case 1: o.preserve_geometry = true; break;
-    case 2: o.feature_threshold = static_cast<double>(static_cast<int>(k) - 8) / 7.0; break;
-    case 3: o.preserve_geometry = true; o.split_rule = delmesh::SplitRule::shell; break;
-    default: break;
+    case 1:
+      o.preserve_geometry = true;
+      break;
+    case 2:
+      o.feature_threshold = static_cast<double>(static_cast<int>(k) - 8) / 7.0;
+      break;
+    case 3:
+      o.preserve_geometry = true;
+      o.split_rule = delmesh::SplitRule::shell;
+      break;
+    default:
+      break;
   }
   if (b & 0x10u) o.threads = 2;
   if (b & 0x20u) o.prune = false;
@@ -338,10 +367,17 @@ delmesh::MakeDelaunayOptions options_from(std::uint8_t b, std::uint8_t c, std::s
   // each input fast; or a small budget, to exercise the stops.
   o.max_operations = 4000;
   switch ((c >> 4) & 3u) {
-    case 1: o.max_operations = 1 + k; break;
-    case 2: o.max_vertices = vertices + k; break;
-    case 3: o.max_passes = 1 + static_cast<int>(k % 2); break;
-    default: break;
+    case 1:
+      o.max_operations = 1 + k;
+      break;
+    case 2:
+      o.max_vertices = vertices + k;
+      break;
+    case 3:
+      o.max_passes = 1 + static_cast<int>(k % 2);
+      break;
+    default:
+      break;
   }
   return o;
 }
@@ -445,7 +481,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const delmesh::Error&) {
     }
   }
-  if (!delmesh::validate(mesh).ok()) bug("from_triangles (and flips) gave a mesh validate() refuses");
+  if (!delmesh::validate(mesh).ok())
+    bug("from_triangles (and flips) gave a mesh validate() refuses");
 
   delmesh::Positions pos(input.positions);
   const bool extra = (opts & 0x80u) != 0;

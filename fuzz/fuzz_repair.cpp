@@ -15,8 +15,8 @@
 // has zero area (exact), vertex_origin and face_origin have one entry per
 // output vertex and face and each names an input element, every vertex has
 // its origin's exact coordinates (and, without compact, an input vertex keeps
-// its index); unless no face is left (documented), make_delaunay accepts the output and ends, Delaunay by the
-// independent check when it says converged.
+// its index); unless no face is left (documented), make_delaunay accepts the output and ends,
+// Delaunay by the independent check when it says converged.
 
 #include <algorithm>
 #include <bit>
@@ -205,8 +205,8 @@ void damage(Bytes& in, Soup& s) {
       std::swap(f, s.faces.back());
       break;
     default:  // a corner of this face moved by a few ulps
-      s.positions[f[detail % f.size()]][detail % 3] =
-          std::nextafter(s.positions[f[detail % f.size()]][detail % 3], (detail & 4u) ? HUGE_VAL : -HUGE_VAL);
+      s.positions[f[detail % f.size()]][detail % 3] = std::nextafter(
+          s.positions[f[detail % f.size()]][detail % 3], (detail & 4u) ? HUGE_VAL : -HUGE_VAL);
       break;
   }
 }
@@ -214,10 +214,17 @@ void damage(Bytes& in, Soup& s) {
 delmesh::RepairOptions options_from(std::uint8_t b) {
   delmesh::RepairOptions o;
   switch (b & 3u) {
-    case 1: o.weld_tolerance = -1; break;
-    case 2: o.weld_tolerance = 1e-9; break;
-    case 3: o.weld_tolerance = 0.01; break;
-    default: break;
+    case 1:
+      o.weld_tolerance = -1;
+      break;
+    case 2:
+      o.weld_tolerance = 1e-9;
+      break;
+    case 3:
+      o.weld_tolerance = 0.01;
+      break;
+    default:
+      break;
   }
   o.compact = (b & 4u) != 0;
   o.orient_outward = (b & 8u) == 0;
@@ -246,7 +253,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (f.size() > 3)
       polygons.push_back({static_cast<std::uint32_t>(input.triangles.size()),
                           static_cast<std::uint32_t>(f.size())});
-    for (std::size_t k = 1; k + 1 < f.size(); ++k) input.triangles.push_back({f[0], f[k], f[k + 1]});
+    for (std::size_t k = 1; k + 1 < f.size(); ++k)
+      input.triangles.push_back({f[0], f[k], f[k + 1]});
   }
   const std::size_t n_in = input.positions.size(), faces_in = soup.faces.size();
   if (const char* dump = std::getenv("DELMESH_FUZZ_DUMP")) {
@@ -271,7 +279,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const std::uint32_t i : t)
       if (i >= nv) bug("an output index is out of range");
   if (rep.vertex_origin.size() != nv) bug("vertex_origin does not have one entry per vertex");
-  if (rep.face_origin.size() != out.triangles.size()) bug("face_origin does not have one entry per face");
+  if (rep.face_origin.size() != out.triangles.size())
+    bug("face_origin does not have one entry per face");
   for (std::size_t v = 0; v < nv; ++v) {
     const std::uint32_t o = rep.vertex_origin[v];
     if (o >= n_in) bug("a vertex_origin entry names no input vertex");

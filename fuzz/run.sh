@@ -1,22 +1,31 @@
 #!/usr/bin/env bash
 # Builds the fuzz targets with clang in their own build folder and runs each:
-# fuzz_read_mesh (the readers) and fuzz_make_delaunay (from_triangles and
-# make_delaunay on small meshes with exact degeneracies).
+# fuzz_read_mesh (the readers), fuzz_make_delaunay (make_delaunay on grids,
+# flips and near-ties the bytes build, on the generator families and on raw
+# face lists), fuzz_repair (repair on triangle and polygon soups, then
+# make_delaunay on its output) and fuzz_arrays (the array entry points the
+# Python module calls, delmesh/arrays.h, on arrays of any length, NaNs, huge
+# values and bad indices).
 #
-#   fuzz/run.sh [SECONDS]      fuzzing time per target, default 60
+#   fuzz/run.sh [SECONDS]      fuzzing time of fuzz_read_mesh and
+#                              fuzz_make_delaunay, default 60; fuzz_repair and
+#                              fuzz_arrays get a third of it each
 #
 # Environment: DELMESH_FUZZ_BUILD (build folder, default <repo>/build-fuzz),
 # DELMESH_SHARED (default <repo>/../shared), DELMESH_FUZZ_JOBS (compile jobs,
 # default 2), DELMESH_FUZZ_SEED (libFuzzer's -seed; default 1 when CI is set,
 # so that CI's run is the one rehearsed, else a random one) and
-# DELMESH_FUZZ_RUNS_READ / DELMESH_FUZZ_RUNS_MAKE (the most executions per
-# target; default 700000 / 40000 when CI is set, so that a faster CI machine
+# DELMESH_FUZZ_RUNS_READ / _MAKE / _REPAIR / _ARRAYS (the most executions
+# per target; default 700000 / 5000 / 2000 / 6000 when CI is set (what
+# 60 s and 20 s reached on the 2 shared cores, seed 1), so that a faster CI machine
 # does not go past what was rehearsed, else no limit). A run ends at its
 # time or its executions, whichever comes first. Seeds: the small files of shared/meshes (bad/ and every mesh
 # under 100 KB), each prefixed with the format byte, plus a few generated
-# ones; for fuzz_make_delaunay, every generator family under every option set
-# and a few hand-made meshes. New inputs go to <build>/fuzz-corpus (and
-# fuzz-corpus-make); crashes to <build>/fuzz-artifacts.
+# ones; for fuzz_make_delaunay, every grid kind, diagonal rule and scaling
+# and every generator family under option sets, with edits, and a few
+# hand-made meshes; for fuzz_repair, grids with each kind of damage and a few
+# hand-made soups. New inputs go to <build>/fuzz-corpus (and
+# fuzz-corpus-make, fuzz-corpus-repair); crashes to <build>/fuzz-artifacts.
 # Exits non-zero if the fuzzer finds a crash, a leak, a timeout or an
 # exception other than delmesh::Error.
 set -euo pipefail
@@ -30,11 +39,15 @@ jobs=${DELMESH_FUZZ_JOBS:-2}
 if [[ -n "${CI:-}" ]]; then
   seed=${DELMESH_FUZZ_SEED:-1}
   runs_read=${DELMESH_FUZZ_RUNS_READ:-700000}
-  runs_make=${DELMESH_FUZZ_RUNS_MAKE:-40000}
+  runs_make=${DELMESH_FUZZ_RUNS_MAKE:-5000}
+  runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:-2000}
+  runs_arrays=${DELMESH_FUZZ_RUNS_ARRAYS:-6000}
 else
   seed=${DELMESH_FUZZ_SEED:-0}  # 0: libFuzzer picks one
   runs_read=${DELMESH_FUZZ_RUNS_READ:--1}
   runs_make=${DELMESH_FUZZ_RUNS_MAKE:--1}
+  runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:--1}
+  runs_arrays=${DELMESH_FUZZ_RUNS_ARRAYS:--1}
 fi
 
 launcher=()  # as in scripts/test.sh
@@ -45,7 +58,7 @@ fi
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
   -DDELMESH_BUILD_FUZZ=ON -DDELMESH_ENABLE_ASSERTS=ON -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_APP=OFF \
   -DDELMESH_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" --target fuzz_read_mesh fuzz_make_delaunay -j "$jobs"
+cmake --build "$build" --target fuzz_read_mesh fuzz_make_delaunay fuzz_repair fuzz_arrays -j "$jobs"
 
 seeds=$build/fuzz-seeds
 corpus=$build/fuzz-corpus
@@ -109,28 +122,94 @@ echo "seeds: $(ls "$seeds" | wc -l) files; fuzzing for $seconds s"
   -max_len=16384 -dict="$here/mesh.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
   "$corpus" "$seeds"
 
-# fuzz_make_delaunay: byte 0 the options, byte 1 the source (see the target).
+# fuzz_make_delaunay: bytes 0-1 the options, byte 2 the source (see the target).
 make_seeds=$build/fuzz-seeds-make
 make_corpus=$build/fuzz-corpus-make
 rm -rf "$make_seeds"
 mkdir -p "$make_seeds" "$make_corpus"
 bytes() { for x in "$@"; do printf "\\x$(printf %02x "$x")"; done; }
+# Edits after a grid or a family: a flip, a co-circular and a coplanar tie, ulps,
+# a snap, a near-collinear vertex, an axis-plane tie, another flip.
+edits=(0 0 5 2 0 9 35 0 17 4 0 3 5 0 8 6 0 2 7 0 11 1 0 40)
 for family in 0 1 2 3 4 5 6 7; do
   for options in 0 1 4 5 12 36 200; do
-    { bytes "$options" $((128 + family)) 3 0; bytes 5 1 9 3 17 6; } >"$make_seeds/gen-$family-$options"
+    { bytes "$options" 0 $((128 + family)) 3 0; bytes "${edits[@]}"; } >"$make_seeds/gen-$family-$options"
   done
 done
+# Grids: every kind (square, height field, cylinder, torus) x diagonal rule x
+# scaling, with option sets, budgets and noise levels going round.
+grid_options=(0 1 4 5 8 12 16 36 68 129 132 2)
+grid_options2=(0 0 0 136 0 0 20 0 0 40 56 0)
+i=0
+for source in $(seq 0 63); do
+  o=${grid_options[$((i % 12))]} o2=${grid_options2[$((i % 12))]}
+  { bytes "$o" "$o2" "$source" $((3 + i % 13)) $((2 + i % 7)) $(((i * 5) % 32)) "$i" $((i % 3 == 0 ? 200 : 60))
+    bytes "${edits[@]}"; } >"$make_seeds/grid-$source"
+  i=$((i + 1))
+done
 for options in 0 4 8; do
-  { bytes "$options" 1; bytes 0 0 0 0 16 0 0 0 0 16 0 0 0 0 16 0; bytes 0 2 1 0 1 3 0 3 2 1 2 3; } \
+  { bytes "$options" 0 $((0xc0 + 1)); bytes 0 0 0 0 16 0 0 0 0 16 0 0 0 0 16 0; bytes 0 2 1 0 1 3 0 3 2 1 2 3; } \
     >"$make_seeds/tetrahedron-$options"
-  { bytes "$options" 3; bytes 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0
+  { bytes "$options" 0 $((0xc0 + 3)); bytes 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0 0 0 0 16 0 0 0 240 0
     bytes 0 2 4 2 1 4 1 3 4 3 0 4 2 0 5 1 2 5 3 1 5 0 3 5; } >"$make_seeds/octahedron-$options"
 done
 for options in 0 1 4 5; do
-  { bytes "$options" 2; bytes 0 0 0 0 16 0 0 0 16 16 0 0 0 16 0 0 8 8 0 0; bytes 0 1 4 1 2 4 2 3 4 3 0 4; } \
+  { bytes "$options" 0 $((0xc0 + 2)); bytes 0 0 0 0 16 0 0 0 16 16 0 0 0 16 0 0 8 8 0 0; bytes 0 1 4 1 2 4 2 3 4 3 0 4; } \
     >"$make_seeds/square-fan-$options"
 done
 echo "fuzz_make_delaunay: $(ls "$make_seeds" | wc -l) seeds; fuzzing for $seconds s"
 "$build/fuzz/fuzz_make_delaunay" -max_total_time="$seconds" -seed="$seed" -runs="$runs_make" \
   -timeout=10 -rss_limit_mb=2048 \
   -max_len=4096 -artifact_prefix="$artifacts/" -print_final_stats=1 "$make_corpus" "$make_seeds"
+
+# The two newer targets get a third of the time each, so that the four
+# together stay within about three times SECONDS.
+short=$(((seconds + 2) / 3))
+
+# fuzz_repair: byte 0 the repair options, byte 1 the source (see the target).
+repair_seeds=$build/fuzz-seeds-repair
+repair_corpus=$build/fuzz-corpus-repair
+rm -rf "$repair_seeds"
+mkdir -p "$repair_seeds" "$repair_corpus"
+# Grids (flat, height field, torus) with each damage kind, then all of them.
+for source in 0 1 2 3; do
+  for kind in $(seq 0 12); do
+    options=$(((kind * 37 + source * 11) % 128))
+    { bytes "$options" "$source" 4 3 "$kind"; bytes "$kind" 5 9 $((kind + 16)) 12 2 $((kind + 48)) 3 7; } \
+      >"$repair_seeds/grid-$source-$kind"
+  done
+  { bytes 64 "$source" 5 5 9; for kind in $(seq 0 12); do bytes $((kind + 16 * (kind % 3))) $((kind * 7)) $((kind * 13)); done; } \
+    >"$repair_seeds/grid-$source-all"
+done
+# Raw soups: a cube of quads (polygons), a bow-tie (pinched vertex), three
+# faces at an edge, a triangle twice (once flipped), a zero-area face, a
+# pentagon that crosses itself. Coordinates are int8 / 16.
+{ bytes 0 $((0x80 + 5)); bytes 0 0 0 16 0 0 16 16 0 0 16 0 0 0 16 16 0 16 16 16 16 0 16 16
+  bytes 1 0 3 2 1 1 4 5 6 7 1 0 1 5 4 1 1 2 6 5 1 2 3 7 6 1 3 0 4 7; } >"$repair_seeds/cube-quads"
+{ bytes 0 $((0x80 + 2)); bytes 0 0 0 16 0 0 0 16 0 240 0 0 0 240 0; bytes 0 0 1 2 0 0 3 4; } >"$repair_seeds/bow-tie"
+{ bytes 0 $((0x80 + 2)); bytes 0 0 0 16 0 0 0 16 0 0 240 0 0 0 16; bytes 0 0 1 2 0 1 0 3 0 0 1 4; } >"$repair_seeds/three-at-an-edge"
+{ bytes 3 $((0x80 + 0)); bytes 0 0 0 16 0 0 0 16 0; bytes 0 0 1 2 0 0 2 1; } >"$repair_seeds/twice-flipped"
+{ bytes 4 $((0x80 + 1)); bytes 0 0 0 16 0 0 0 16 0 8 0 0; bytes 0 0 1 2 0 0 3 1; } >"$repair_seeds/zero-area"
+{ bytes 8 $((0x80 + 2)); bytes 0 0 0 16 0 0 16 16 0 0 16 0 8 8 8; bytes 2 0 2 1 3 4; } >"$repair_seeds/crossed-pentagon"
+echo "fuzz_repair: $(ls "$repair_seeds" | wc -l) seeds; fuzzing for $short s"
+"$build/fuzz/fuzz_repair" -max_total_time="$short" -seed="$seed" -runs="$runs_repair" \
+  -timeout=10 -rss_limit_mb=2048 \
+  -max_len=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 "$repair_corpus" "$repair_seeds"
+
+# fuzz_arrays: byte 0 the function, byte 1 the number of doubles (see the target).
+arrays_seeds=$build/fuzz-seeds-arrays
+arrays_corpus=$build/fuzz-corpus-arrays
+rm -rf "$arrays_seeds"
+mkdir -p "$arrays_seeds" "$arrays_corpus"
+for what in 0 1 2 3 4 5 8 10 16 24 40 64; do
+  # a tetrahedron; the same with a NaN, a huge value, an index out of range
+  { bytes "$what" 12 0 8 0 0 0 0 0 0 8 0 0 0; bytes 0 1 2 0 2 3 0 3 1 1 3 2; } >"$arrays_seeds/tet-$what"
+  { bytes "$what" 12 0 8 0 0 0 224 0 0 8 0 0 0; bytes 0 1 2 0 2 3 0 3 1 1 3 2; } >"$arrays_seeds/nan-$what"
+  { bytes "$what" 12 0 8 0 0 0 0 0 0 200 0 0 0; bytes 0 1 2 0 2 3 0 3 1 1 3 2; } >"$arrays_seeds/huge-$what"
+  { bytes "$what" 11 0 8 0 0 0 0 0 0 8 0 0; bytes 0 1 2 0 2 255 255 255 255 255 0 3 1 1 3 2; } \
+    >"$arrays_seeds/range-$what"
+done
+echo "fuzz_arrays: $(ls "$arrays_seeds" | wc -l) seeds; fuzzing for $short s"
+"$build/fuzz/fuzz_arrays" -max_total_time="$short" -seed="$seed" -runs="$runs_arrays" \
+  -timeout=10 -rss_limit_mb=2048 \
+  -max_len=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 "$arrays_corpus" "$arrays_seeds"

@@ -241,10 +241,33 @@ bool same_bits(const Vec3& a, const Vec3& b) {
 
 // make_delaunay and the checks: valid, input vertices bit-exact, Delaunay by
 // the independent check when converged. Returns the exit code.
+// Coordinates beyond 2^+-64 that no power of two scales exactly: the
+// geometry-preserving refinement refuses them (make_delaunay.h).
+bool unscalable(const std::vector<Vec3>& input) {
+  double largest = 0;
+  for (const Vec3& p : input) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  int e = 0;
+  (void)std::frexp(largest, &e);
+  if (!(largest > 0) || (e >= -64 && e <= 64)) return false;
+  for (const Vec3& p : input)
+    for (int i = 0; i < 3; ++i)
+      if (std::ldexp(std::ldexp(p[i], -e), e) != p[i]) return true;
+  return false;
+}
+
 int run_make(HalfedgeMesh& mesh, const std::vector<Vec3>& input,
              const delmesh::MakeDelaunayOptions& o) {
   delmesh::Positions pos(input);
   delmesh::MakeDelaunayReport rep;
+  const bool refinement = o.preserve_geometry || o.feature_threshold > -1e300;
+  if (refinement && unscalable(input)) {
+    try {
+      (void)delmesh::make_delaunay(mesh, pos, o);
+    } catch (const delmesh::InputError&) {
+      return 6;  // the documented refusal
+    }
+    fail("the refinement ran at coordinates it cannot scale");
+  }
   try {
     rep = delmesh::make_delaunay(mesh, pos, o);
   } catch (const delmesh::Error& e) {
@@ -394,7 +417,8 @@ int main(int argc, char** argv) {
     }
   }
   struct Tally {
-    std::size_t cases = 0, converged = 0, stopped = 0, zero_area = 0, empty = 0, failed = 0,
+    std::size_t cases = 0, converged = 0, stopped = 0, zero_area = 0, empty = 0, refused = 0,
+                failed = 0,
                 crashed = 0, timed_out = 0, faces = 0;
     double seconds = 0, slowest = 0;
   };
@@ -474,6 +498,9 @@ int main(int argc, char** argv) {
           ++t.empty;
           findings.push_back(id + ": repair left no face");
           break;
+        case 6:
+          ++t.refused;
+          break;
         default:
           ++t.failed;
           findings.push_back(id + ": verification failed");
@@ -487,14 +514,15 @@ int main(int argc, char** argv) {
   std::printf("seed %llu, cases %zu..%zu, limit %u s per case, %.1f s in all\n",
               static_cast<unsigned long long>(seed), first, first + cases - 1, timeout, total);
   std::printf(
-      "| mode | cases | converged | stopped | zero-area input | nothing left | failed | crashed | "
-      "timed out | faces (mean) | s (mean) | s (slowest) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| mode | cases | converged | stopped | zero-area input | nothing left | range refused | failed | "
+      "crashed | timed out | faces (mean) | s (mean) | s (slowest) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   bool bad = false;
   for (const auto& [m, t] : tally) {
     std::printf(
-        "| %s | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %.0f | %.4f | %.2f |\n", m.c_str(),
-        t.cases, t.converged, t.stopped, t.zero_area, t.empty, t.failed, t.crashed, t.timed_out,
+        "| %s | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %.0f | %.4f | %.2f |\n", m.c_str(),
+        t.cases, t.converged, t.stopped, t.zero_area, t.empty, t.refused, t.failed, t.crashed,
+        t.timed_out,
         static_cast<double>(t.faces) / static_cast<double>(std::max<std::size_t>(1, t.cases)),
         t.seconds / static_cast<double>(std::max<std::size_t>(1, t.cases)), t.slowest);
     bad = bad || t.failed || t.crashed || t.timed_out;

@@ -53,24 +53,6 @@ double value(std::uint8_t b) {
   }
 }
 
-// A known finding (docs/reliability.md, "The forked soak"): where
-// make_delaunay cannot scale the coordinates by a power of two exactly (the
-// largest magnitude outside [2^-64, 2^64] and a coordinate that would lose
-// bits), the geometry-preserving runner computes with overflowing doubles and
-// crashes (NaN into GMP, a bad edge in Constraints). Until that is fixed,
-// such inputs run Algorithm 1 only (delete this to reproduce it).
-bool known_unscalable(const double* xs, std::size_t n) {
-  double largest = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(xs[i])) largest = std::max(largest, std::fabs(xs[i]));
-  int e = 0;
-  (void)std::frexp(largest, &e);
-  if (!(largest > 0) || (e >= -64 && e <= 64)) return false;
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(xs[i]) && std::ldexp(std::ldexp(xs[i], -e), e) != xs[i]) return true;
-  return false;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -101,11 +83,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (o.preserve_geometry && (what & 0x20u)) o.tolerance = 0.01;
         o.boundary = (what & 0x40u) ? delmesh::BoundaryMode::keep : delmesh::BoundaryMode::split;
         o.max_operations = 2000;
-        if (known_unscalable(xyz.data(), xyz.size())) {
-          o.preserve_geometry = false;
-          o.feature_threshold = -std::numeric_limits<double>::infinity();
-          o.tolerance = 0;
-        }
         const delmesh::MakeDelaunayArraysResult r = delmesh::make_delaunay(xyz, tri, o);
         if (r.mesh.xyz.size() < xyz.size() || r.mesh.xyz.size() % 3 != 0)
           bug("make_delaunay returned fewer coordinates than it was given");

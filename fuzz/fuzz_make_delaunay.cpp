@@ -382,24 +382,6 @@ delmesh::MakeDelaunayOptions options_from(std::uint8_t b, std::uint8_t c, std::s
   return o;
 }
 
-// A known finding (docs/reliability.md, "The forked soak"): where
-// make_delaunay cannot scale the coordinates by a power of two exactly (the
-// largest magnitude outside [2^-64, 2^64] and a coordinate that would lose
-// bits), the geometry-preserving runner computes with overflowing doubles and
-// crashes (NaN into GMP, a bad edge in Constraints). Until that is fixed,
-// such inputs run Algorithm 1 only (delete this to reproduce it).
-bool known_unscalable(const double* xs, std::size_t n) {
-  double largest = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(xs[i])) largest = std::max(largest, std::fabs(xs[i]));
-  int e = 0;
-  (void)std::frexp(largest, &e);
-  if (!(largest > 0) || (e >= -64 && e <= 64)) return false;
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(xs[i]) && std::ldexp(std::ldexp(xs[i], -e), e) != xs[i]) return true;
-  return false;
-}
-
 std::size_t boundary_loops(const HalfedgeMesh& m) {
   std::vector<char> seen(m.num_halfedges(), 0);
   std::size_t loops = 0;
@@ -491,12 +473,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const long long chi0 = euler(mesh);
   const std::size_t loops0 = boundary_loops(mesh);
   delmesh::MakeDelaunayOptions opt = options_from(opts, opts2, n0);
-  if (known_unscalable(input.positions.empty() ? nullptr : input.positions[0].data(),
-                       3 * input.positions.size())) {
-    opt.preserve_geometry = false;
-    opt.feature_threshold = -std::numeric_limits<double>::infinity();
-    opt.tolerance = 0;
-  }
   delmesh::MakeDelaunayReport rep;
   try {
     rep = delmesh::make_delaunay(mesh, pos, opt);

@@ -205,6 +205,14 @@ void Runner::run(const detail::FaceCheck& check_face) {
 
 }  // namespace detail
 
+namespace {
+double largest_coordinate(const Positions& positions) {
+  double largest = 0;
+  for (const Vec3& p : positions.raw()) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  return largest;
+}
+}  // namespace
+
 MeshCounts mesh_counts(const HalfedgeMesh& mesh) {
   MeshCounts c{mesh.num_vertices(), mesh.num_edges(), mesh.num_faces(), 0};
   for (std::size_t i = 0; i < mesh.num_vertices(); ++i)
@@ -239,6 +247,20 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
     throw InputError(fmt::format("tolerance {} is not a finite number >= 0", options.tolerance));
   if (options.tolerance > 0 && !options.preserve_geometry)
     throw InputError("a tolerance applies only with preserve_geometry");
+  // The geometry-preserving refinement builds points from cross products and
+  // squared lengths: where a power of two cannot bring the coordinates near 1
+  // without losing bits (RunScale), they overflow (found by the soak: NaN
+  // into the exact predicates, broken constraints). Algorithm 1 has no such
+  // constructions; the refinement refuses before anything is changed.
+  if (conforming && detail::positions_scale({positions.raw()}, false) != 0 &&
+      detail::positions_scale({positions.raw()}) == 0)
+    throw InputError(fmt::format(
+        "the coordinates reach {:g}, beside ones too small to scale with them by a power of two "
+        "without losing bits: the geometry-preserving refinement (preserve_geometry, a feature "
+        "threshold, fixed edges or attribute seams) works only where a power of two brings every "
+        "coordinate within 2^-64 .. 2^64 exactly; translate or scale the mesh, or use Algorithm 1 "
+        "alone",
+        largest_coordinate(positions)));
   for (const Edge e : options.fixed_edges)
     if (!e.is_valid() || e.idx() >= mesh.num_edges())
       throw InputError(fmt::format("fixed edge {} is out of range (the mesh has {} edges)",

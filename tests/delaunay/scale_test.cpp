@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "delaunay_test_util.h"
+#include "delmesh/core/errors.h"
 #include "delmesh/generate/generate.h"
 
 namespace delmesh {
@@ -64,6 +65,42 @@ TEST(MakeDelaunayScale, PowerOfTwoScalingGivesTheSameMeshScaled) {
           EXPECT_EQ(r.area_before, std::ldexp(r0.area_before, 2 * k));
           EXPECT_EQ(r.area_after, std::ldexp(r0.area_after, 2 * k));
         }
+      }
+    }
+  }
+}
+
+// Coordinates that no power of two brings near 1 exactly (huge ones beside
+// ones at the bottom of the range): the geometry-preserving refinement would
+// overflow its constructions (the soak's crashes, docs/reliability.md), so it
+// refuses with an InputError and changes nothing; Algorithm 1 runs.
+TEST(MakeDelaunayScale, UnscalableCoordinatesAreRefusedByTheRefinementOnly) {
+  std::vector<IndexedMesh> meshes;
+  for (const Family f : {Family::noisy_sphere, Family::cylinder, Family::planar_random}) {
+    IndexedMesh m = scaled(generate(f, {.seed = 3}), 600);
+    m.positions[1].x() = 5e-324;  // ulp-sized: 2^-600 would lose it
+    meshes.push_back(m);
+  }
+  // fuzz_arrays' input: one triangle from the subnormals to DBL_MAX.
+  meshes.push_back({{{0, 5e-324, 1e-300}, {3.875, 0, 0}, {0, 1.7976931348623157e308, 0}}, {{0, 1, 2}}});
+  for (const IndexedMesh& m : meshes) {
+    for (const ModeCase& mode : modes()) {
+      SCOPED_TRACE(std::string(mode.name) + " " + std::to_string(m.triangles.size()) + " faces");
+      auto run = test::build(m);
+      const std::vector<Triangle> before = run.mesh.triangles();
+      if (mode.options.preserve_geometry || mode.options.feature_threshold > -1) {
+        EXPECT_THROW((void)make_delaunay(run.mesh, run.positions, mode.options), InputError);
+        EXPECT_EQ(run.mesh.triangles(), before);
+        EXPECT_EQ(run.positions.raw(), m.positions);
+        continue;
+      }
+      const MakeDelaunayReport r = make_delaunay(run.mesh, run.positions, mode.options);
+      EXPECT_EQ(test::validation_problems(run.mesh), "");
+      for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        EXPECT_EQ(run.positions.raw()[i], m.positions[i]);
+      }
+      if (r.converged()) {
+        EXPECT_TRUE(check_delaunay(run.mesh, run.positions, mode.options.boundary).is_delaunay);
       }
     }
   }

@@ -372,10 +372,16 @@ struct MakeDelaunayReport {
 ///      does not match, a non-finite coordinate, or a face of zero area (two
 ///      corners at one position or three on one line); or if
 ///      `options.tolerance` is negative, not finite, or positive without
-///      preserve_geometry.
+///      preserve_geometry; or if the geometry-preserving refinement would
+///      run (preserve_geometry, a finite feature_threshold, fixed_edges) on
+///      coordinates that the scaling below cannot apply to.
 /// Coordinates outside [2^-65, 2^64) in magnitude are scaled by a power of
 /// two for the run and back after it (exact; docs/design.md, "Scale"), so
-/// meshes near 1e200 or 1e-200 give the same result as at unit size.
+/// meshes near 1e200 or 1e-200 give the same result as at unit size. Only
+/// a scaling exact for every coordinate is applied: beside coordinates that
+/// it would push below the smallest double (e.g. 1e200 beside 1e-300), the
+/// run stays unscaled, which Algorithm 1 handles and the refinement, whose
+/// constructions would overflow, refuses.
 /// Not converging is reported in `status`, never thrown.
 MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
                                  const MakeDelaunayOptions& options = {});

@@ -16,9 +16,10 @@
 # default 2), DELMESH_FUZZ_SEED (libFuzzer's -seed; default 1 when CI is set,
 # so that CI's run is the one rehearsed, else a random one) and
 # DELMESH_FUZZ_RUNS_READ / _MAKE / _REPAIR / _ARRAYS (the most executions
-# per target; default 700000 / 5000 / 2000 / 6000 when CI is set (what
-# 60 s and 20 s reached on the 2 shared cores, seed 1), so that a faster CI machine
-# does not go past what was rehearsed, else no limit). A run ends at its
+# per target; default 400000 / 3000 / 1500 / 3000 when CI is set: below
+# what 60 s and 20 s reach on the 2 shared cores under load, seed 1, so that
+# CI and its rehearsal both end at the count and run the same inputs; else
+# no limit). A run ends at its
 # time or its executions, whichever comes first. Seeds: the small files of shared/meshes (bad/ and every mesh
 # under 100 KB), each prefixed with the format byte, plus a few generated
 # ones; for fuzz_make_delaunay, every grid kind, diagonal rule and scaling
@@ -38,10 +39,10 @@ shared=${DELMESH_SHARED:-$root/../shared}
 jobs=${DELMESH_FUZZ_JOBS:-2}
 if [[ -n "${CI:-}" ]]; then
   seed=${DELMESH_FUZZ_SEED:-1}
-  runs_read=${DELMESH_FUZZ_RUNS_READ:-700000}
-  runs_make=${DELMESH_FUZZ_RUNS_MAKE:-5000}
-  runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:-2000}
-  runs_arrays=${DELMESH_FUZZ_RUNS_ARRAYS:-6000}
+  runs_read=${DELMESH_FUZZ_RUNS_READ:-400000}
+  runs_make=${DELMESH_FUZZ_RUNS_MAKE:-3000}
+  runs_repair=${DELMESH_FUZZ_RUNS_REPAIR:-1500}
+  runs_arrays=${DELMESH_FUZZ_RUNS_ARRAYS:-3000}
 else
   seed=${DELMESH_FUZZ_SEED:-0}  # 0: libFuzzer picks one
   runs_read=${DELMESH_FUZZ_RUNS_READ:--1}

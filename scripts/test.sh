@@ -45,7 +45,7 @@ stage "tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1800
 
-stage "fuzzing the readers and make_delaunay"
+stage "fuzzing the readers, make_delaunay, repair and the arrays entry"
 if [ -x fuzz/run.sh ]; then
   fuzz/run.sh "${DELMESH_FUZZ_SECONDS:-60}"
 else

@@ -278,8 +278,14 @@ TEST_F(cli_bad_input, EveryCommandGivesTheSameVerdictOnZeroAreaFaces) {
       EXPECT_EQ(r.exit_code, 2) << r.describe();
       EXPECT_TRUE(contains_ci(r.err, "is degenerate (zero area)")) << r.describe();
       EXPECT_TRUE(contains_ci(r.err, "counting from 0")) << r.describe();
-      if (first.empty()) first = r.err;
-      EXPECT_EQ(r.err, first) << "not the same message as `check`: " << r.describe();
+      // The same verdict, then the way out: the command's own repair hint.
+      const std::string hint = c[0] == "make" ? "; `delmesh make --repair` fixes this"
+                                              : "; `delmesh repair` fixes this";
+      const std::size_t at = r.err.find(hint);
+      EXPECT_NE(at, std::string::npos) << r.describe();
+      const std::string verdict = r.err.substr(0, at);
+      if (first.empty()) first = verdict;
+      EXPECT_EQ(verdict, first) << "not the same message as `check`: " << r.describe();
       EXPECT_FALSE(fs::exists(out)) << r.describe();
     }
     const RunResult d = run_delmesh({"distance", in.string(), in.string()});

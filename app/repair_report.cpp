@@ -26,9 +26,10 @@ void add_repair_options(CLI::App& app, RepairOptions& options, bool for_make) {
   app.add_flag("--compact", options.compact,
                "Remove the vertices no face uses, renumbering the others" + with +
                    ". By default every input vertex keeps its index");
-  app.add_flag("--keep-orientation{false}", options.orient_outward,
-               "Do not turn closed components outward" + with +
-                   " (the orientation is still made consistent, keeping most faces' own)");
+  app.add_flag_callback(
+      "--keep-orientation", [&options] { options.orient_outward = false; },
+      "Do not turn closed components outward" + with +
+          " (the orientation is still made consistent, keeping most faces' own)");
 }
 
 std::string repair_summary(const RepairReport& r) {

@@ -43,6 +43,19 @@ TEST_F(cli_repair, RepairsWritesAndReportsInJson) {
   EXPECT_TRUE(contains_ci(r.err, "1 polygon triangulated")) << r.describe();
 }
 
+TEST_F(cli_repair, ClosedSurfacesTurnOutwardUnlessTheOrientationIsKept) {
+  // A tetrahedron whose every face points inward.
+  const fs::path in = tmp("inward.obj"), out = tmp("out.obj");
+  write_file(in, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 4 2\nf 1 3 4\nf 2 4 3\n");
+  const RunResult turned = run_delmesh({"repair", "--json", in.string(), out.string()});
+  ASSERT_EQ(turned.exit_code, 0) << turned.describe();
+  EXPECT_EQ(parse_json(turned.out)["repair"]["flipped_faces"]["count"], 4);
+  const RunResult kept =
+      run_delmesh({"repair", "--json", "--keep-orientation", in.string(), out.string()});
+  ASSERT_EQ(kept.exit_code, 0) << kept.describe();
+  EXPECT_FALSE(parse_json(kept.out)["repair"]["changed"].get<bool>());
+}
+
 TEST_F(cli_repair, RefusesWhatIsNotAMeshAndWritesNothing) {
   const fs::path in = tmp("garbage.obj"), out = tmp("out.obj");
   write_file(in, "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");

@@ -171,6 +171,11 @@ LoadedMesh load_mesh(const fs::path& path, InputRule rule, AttributeUse use,
   Stopwatch build_clock;
   if (repair.options != nullptr) {
     RepairResult r = delmesh::repair(read.mesh, read.polygons, read.attributes, *repair.options);
+    if (r.mesh.triangles.empty())
+      throw InputError(fmt::format(
+          "{}: no face is left after the repair: all {} were dropped (zero area, a repeated "
+          "vertex, duplicates or small components)",
+          path.string(), result.file_faces));
     read.mesh = std::move(r.mesh);
     read.attributes = std::move(r.attributes);
     result.repair = std::move(r.report);

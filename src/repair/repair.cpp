@@ -204,6 +204,24 @@ void components(Soup& s, Log& log, const HalfedgeMesh& m, std::size_t min_faces)
   s.source.resize(out);
 }
 
+// Renumbers the vertex copies (after the input's n) without the unused ones.
+void drop_unused_copies(Soup& s, std::size_t n, const std::vector<bool>& used) {
+  std::vector<std::uint32_t> index(s.positions.size());
+  std::iota(index.begin(), index.end(), 0u);
+  std::size_t out = n;
+  for (std::size_t v = n; v < s.positions.size(); ++v) {
+    if (!used[v]) continue;
+    index[v] = static_cast<std::uint32_t>(out);
+    s.positions[out] = s.positions[v];
+    s.vertex_origin[out] = s.vertex_origin[v];
+    ++out;
+  }
+  s.positions.resize(out);
+  s.vertex_origin.resize(out);
+  for (Triangle& t : s.tris)
+    for (std::uint32_t& v : t) v = index[v];
+}
+
 void compact(Soup& s, RepairReport& report) {
   std::vector<std::uint32_t> index(s.positions.size(), kNone);
   for (const Triangle& t : s.tris)
@@ -300,18 +318,25 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
   // make no new degenerate face, so the second time removes nothing).
   if (repair_detail::remove_zero_area_faces(s, log))
     repair_detail::make_manifold(s, log, options.orient_outward);
-  HalfedgeMesh valid;
-  try {
-    valid = HalfedgeMesh::from_triangles(s.positions.size(), s.tris);
-  } catch (const TopologyError& e) {  // a bug here, not bad input
-    throw std::logic_error(std::string("repair left an invalid mesh: ") + e.what());
+  // Nothing may be left (every face had zero area or a repeated vertex).
+  if (!s.tris.empty()) {
+    HalfedgeMesh valid;
+    try {
+      valid = HalfedgeMesh::from_triangles(s.positions.size(), s.tris);
+    } catch (const TopologyError& e) {  // a bug here, not bad input
+      throw std::logic_error(std::string("repair left an invalid mesh: ") + e.what());
+    }
+    components(s, log, valid, options.min_component_faces);
   }
-  components(s, log, valid, options.min_component_faces);
-  // A weld undone by splitting a pinch (split_fans) is no weld.
+  // A weld undone by splitting a pinch (split_fans) is no weld; a copy whose
+  // faces were all removed later is no split.
   std::vector<bool> used(s.positions.size(), false);
   for (const Triangle& t : s.tris)
     for (const std::uint32_t v : t) used[v] = true;
   std::erase_if(report.welded, [&](const auto& w) { return used[w[0]]; });
+  drop_unused_copies(s, mesh.positions.size(), used);
+  report.split_vertices.assign(s.vertex_origin.begin() + static_cast<std::ptrdiff_t>(mesh.positions.size()),
+                               s.vertex_origin.end());
   if (options.compact) compact(s, report);
 
   for (std::size_t t = 0; t < s.tris.size(); ++t)

@@ -1,6 +1,7 @@
 // `delmesh repair`: what it writes, what --json says, what it refuses.
 
 #include <string>
+#include <vector>
 
 #include "cli_test_util.h"
 
@@ -54,6 +55,18 @@ TEST_F(cli_repair, ClosedSurfacesTurnOutwardUnlessTheOrientationIsKept) {
       run_delmesh({"repair", "--json", "--keep-orientation", in.string(), out.string()});
   ASSERT_EQ(kept.exit_code, 0) << kept.describe();
   EXPECT_FALSE(parse_json(kept.out)["repair"]["changed"].get<bool>());
+}
+
+TEST_F(cli_repair, NothingLeftIsABadInputAndWritesNothing) {
+  const fs::path in = tmp("line.obj"), out = tmp("out.obj");
+  write_file(in, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"repair", in.string(), out.string()}, {"make", "--repair", in.string(), "-o", out.string()}}) {
+    const RunResult r = run_delmesh(args);
+    EXPECT_EQ(r.exit_code, 2) << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "no face is left after the repair")) << r.describe();
+    EXPECT_FALSE(fs::exists(out));
+  }
 }
 
 TEST_F(cli_repair, RefusesWhatIsNotAMeshAndWritesNothing) {

@@ -437,6 +437,21 @@ TEST(Repair, SmallComponentsAreDroppedOnlyWhenAskedAndCompactRenumbers) {
   EXPECT_EQ(dropped.mesh.triangles.size(), big);
 }
 
+TEST(Repair, NothingLeftIsAnEmptyMeshNotAnError) {
+  // Two faces of zero area (collinear, and two corners at one point).
+  IndexedMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {0, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 3, 4}};
+  const RepairResult r = repair(m, {}, {}, {.weld_tolerance = -1});
+  EXPECT_TRUE(r.mesh.triangles.empty());
+  EXPECT_EQ(r.report.zero_area_faces, (std::vector<std::uint32_t>{0, 1}));
+  EXPECT_EQ(r.report.components, 0u);
+  EXPECT_EQ(r.mesh.positions, m.positions);
+  // Small components dropped to nothing: the same.
+  const IndexedMesh t = family(Family::tetrahedron);
+  EXPECT_TRUE(repair(t, {}, {}, {.min_component_faces = 5}).mesh.triangles.empty());
+}
+
 TEST(Repair, BadPreconditionsAreInputErrors) {
   IndexedMesh m = family(Family::tetrahedron);
   m.triangles.push_back({0, 1, 9});

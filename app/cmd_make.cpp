@@ -203,6 +203,11 @@ int run_make(const MakeArgs& args) {
   }
   CarryReport carry;
 
+  // Only the statistics file and the Table 1 row have them.
+  const bool want_statistics = !args.stats.empty() || demo || args.table;
+  StatisticsPasses statistics;
+  if (want_statistics) statistics.input(loaded.mesh, loaded.positions);
+
   const Stopwatch delaunay_clock;
   MakeDelaunayReport report;
   try {
@@ -213,6 +218,8 @@ int run_make(const MakeArgs& args) {
     throw InputError(fmt::format("{}: {}", demo ? std::string("demo mesh") : args.input, e.what()));
   }
   timings.delaunay = delaunay_clock.seconds();
+  if (want_statistics) statistics.output(loaded.mesh, loaded.positions, report);
+  timings.statistics = statistics.seconds;
   print_warnings(carry.warnings);
   warnings.insert(warnings.end(), carry.warnings.begin(), carry.warnings.end());
 

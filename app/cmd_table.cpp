@@ -108,9 +108,13 @@ int run_table(const TableArgs& args) {
       }
       SurfaceQualityReport input_surface, output_surface;
       if (args.surface_report) input_surface = surface_quality(loaded.mesh, loaded.positions);
+      StatisticsPasses statistics;  // the angle columns
+      statistics.input(loaded.mesh, loaded.positions);
       const Stopwatch delaunay_clock;
-      const MakeDelaunayReport report = make_delaunay(loaded.mesh, loaded.positions, options);
+      MakeDelaunayReport report = make_delaunay(loaded.mesh, loaded.positions, options);
       timings.delaunay = delaunay_clock.seconds();
+      statistics.output(loaded.mesh, loaded.positions, report);
+      timings.statistics = statistics.seconds;
       if (args.surface_report) output_surface = surface_quality(loaded.mesh, loaded.positions);
       std::optional<DistanceReport> error;
       if (!args.no_error) {

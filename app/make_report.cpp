@@ -37,6 +37,23 @@ json angles_json(const AngleStats& a) {
 
 }  // namespace
 
+void StatisticsPasses::input(const HalfedgeMesh& mesh, const Positions& positions) {
+  const Stopwatch clock;
+  before = surface_stats(mesh, positions);
+  seconds += clock.seconds();
+}
+
+void StatisticsPasses::output(const HalfedgeMesh& mesh, const Positions& positions,
+                              MakeDelaunayReport& report) {
+  const Stopwatch clock;
+  const SurfaceStats after = surface_stats(mesh, positions);
+  report.angles_before = before.angles;
+  report.area_before = before.area;
+  report.angles_after = after.angles;
+  report.area_after = after.area;
+  seconds += clock.seconds();
+}
+
 double percent(std::size_t part, std::size_t whole) {
   return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
 }
@@ -100,7 +117,7 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
   j["seconds"] = {
       {"read", t.read},         {"build", t.build},           {"delaunay", t.delaunay},
       {"swap", r.seconds_swap}, {"refine", r.seconds_refine}, {"verify", r.seconds_verify},
-      {"write", t.write},       {"total", total_seconds}};
+      {"statistics", t.statistics}, {"write", t.write}, {"total", total_seconds}};
   json opts;
   if (feature_threshold_set) {
     opts["feature_threshold"] = options.feature_threshold;

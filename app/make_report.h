@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "delmesh/delaunay/make_delaunay.h"
+#include "delmesh/stats/angle_stats.h"
 #include "delmesh/stats/distance.h"
 #include "delmesh/stats/surface_quality.h"
 
@@ -23,9 +24,21 @@ struct Timings {
   double delaunay = 0.0;
   double write = 0.0;
   double error = 0.0;
+  double statistics = 0.0;  // the angle and area passes of the statistics file
 };
 
 double percent(std::size_t part, std::size_t whole);
+
+/// The angles and areas of the statistics by passes of their own around a
+/// make_delaunay run (which then skips them: MakeDelaunayOptions::statistics
+/// false), so that seconds.delaunay is the run alone. `seconds` is their time.
+struct StatisticsPasses {
+  void input(const HalfedgeMesh& mesh, const Positions& positions);
+  /// Sets the report's angles_* and area_* (before: input()'s).
+  void output(const HalfedgeMesh& mesh, const Positions& positions, MakeDelaunayReport& report);
+  SurfaceStats before;
+  double seconds = 0.0;
+};
 
 /// Boundary edges subtending an obtuse angle (exact): those --boundary keep
 /// leaves, which plain `check` counts against the mesh.

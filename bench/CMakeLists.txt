@@ -6,6 +6,7 @@ find_package(benchmark REQUIRED)
 add_executable(delmesh_bench
   main.cpp
   cases.cpp
+  floors.cpp
   benchmarks.cpp)
 target_link_libraries(delmesh_bench PRIVATE delmesh delmesh_flags benchmark::benchmark)
 # The corpus folder beside the repository; the environment variable
@@ -48,3 +49,9 @@ target_link_libraries(delmesh_attributes_study PRIVATE delmesh delmesh_flags)
 # limit; scripts/soak.sh runs it and docs/reliability.md has the numbers.
 add_executable(delmesh_soak soak.cpp)
 target_link_libraries(delmesh_soak PRIVATE delmesh delmesh_flags)
+
+# delmesh_floor_study: one make_delaunay call, or one run of a floor
+# (bench/floors.h), on one mesh: interleaved wall-clock medians, or a single
+# run for instruction counts under callgrind (docs/benchmarks.md, "Floors").
+add_executable(delmesh_floor_study floor_study.cpp floors.cpp)
+target_link_libraries(delmesh_floor_study PRIVATE delmesh delmesh_flags)

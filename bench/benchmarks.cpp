@@ -12,6 +12,7 @@
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/geometry/mesh_geometry.h"
 #include "delmesh/io/mesh_io.h"
+#include "floors.h"
 
 namespace delmesh::bench {
 namespace {
@@ -148,24 +149,6 @@ void bm_make_delaunay(benchmark::State& state, const MeshCase& c,
   state.counters["s_verify"] = verify_s / n;
 }
 
-// The floor the reference figure describes: a bare first-in-first-
-// out flip loop, one thread, rounded predicate (no exact fallback), no
-// priority, no refinement, no final scan. Not a Delaunay tool (it stops at
-// edges it cannot flip and may leave rounding-level ties either way); it
-// shows how fast any flip algorithm can be on a mesh that needs this many
-// swaps (docs/benchmarks.md).
-bool fifo_nld(const HalfedgeMesh& m, const Positions& pos, Edge e) {
-  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
-  auto cot = [&](Halfedge g) {  // at the apex of g's face
-    const Vec3& a = pos[m.tail(g)];
-    const Vec3& b = pos[m.tip(g)];
-    const Vec3& c = pos[m.tip(m.next(g))];
-    const Vec3 u = a - c, v = b - c;
-    return u.dot(v) / u.cross(v).norm();
-  };
-  return cot(h) + cot(t) < 0.0;
-}
-
 void bm_fifo_flips(benchmark::State& state, const MeshCase& c) {
   const LoadedMesh* m = load_or_skip(state, c);
   if (m == nullptr) return;
@@ -173,40 +156,8 @@ void bm_fifo_flips(benchmark::State& state, const MeshCase& c) {
   Timer timer;
   for (auto _ : state) {
     HalfedgeMesh mesh = m->mesh;  // copies: untimed
-    const std::size_t n = mesh.num_edges();
-    std::vector<std::uint32_t> ring;
-    ring.reserve(n);
-    std::vector<std::uint8_t> queued(n, 0);
     timer.start();
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (mesh.is_boundary(Edge(i))) continue;
-      ring.push_back(i);
-      queued[i] = 1;
-    }
-    // A ring buffer of capacity n: each edge is in it at most once.
-    std::size_t head = 0, size = ring.size();
-    ring.resize(n);
-    swaps = 0;
-    auto push = [&](Halfedge g) {
-      const Edge x = HalfedgeMesh::edge(g);
-      if (queued[x.idx()] || mesh.is_boundary(x)) return;
-      queued[x.idx()] = 1;
-      ring[(head + size++) % n] = x.idx();
-    };
-    while (size > 0) {
-      const Edge e(ring[head]);
-      head = (head + 1) % n;
-      --size;
-      queued[e.idx()] = 0;
-      if (!fifo_nld(mesh, m->positions, e) || !mesh.can_flip(e)) continue;
-      mesh.flip(e);
-      ++swaps;
-      const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
-      push(mesh.next(h));
-      push(mesh.next(mesh.next(h)));
-      push(mesh.next(t));
-      push(mesh.next(mesh.next(t)));
-    }
+    swaps = fifo_flips(mesh, m->positions);
     timer.stop(state);
     benchmark::DoNotOptimize(mesh);
   }

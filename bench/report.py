@@ -19,8 +19,10 @@ import sys
 # Targets from the issue, and reference points measured earlier on this machine.
 TARGET_EDGES_PER_S = 10e6  # make_delaunay, meshes over 100k edges
 TARGET_EDGES_MIN = 100_000
-TARGET_MAKE_OVER_CONVERT = 1.5
-TARGET_BYTES_PER_FACE = 150
+TARGET_MAKE_OVER_CONVERT = 1.3  # issue 29 (was 1.5)
+TARGET_BYTES_PER_FACE = 120  # issue 29 (was 150)
+TARGET_OVER_FIFO = 1.5  # issue 29: make_delaunay / fifo_flips, meshes over 10^4 edges
+TARGET_FIFO_EDGES_MIN = 10_000
 REFERENCES = [
     ("bare FIFO flip loop, no refinement (150k-edge mesh)", "19 M edges/s"),
     ("fastest public extrinsic flipper (150k-edge mesh)", "27 M edges/s"),
@@ -220,6 +222,26 @@ def case_order(rows, kind):
     return corpus + gen
 
 
+def load_counts(results):
+    """counts.tsv of run_benchmarks.sh step 5: floor rows (mesh, none, fifo,
+    make, make with statistics) and cli rows (mesh, make, convert)."""
+    floors, cli = [], []
+    try:
+        with open(os.path.join(results, "counts.tsv")) as f:
+            for line in f:
+                p = line.rstrip("\n").split("\t")
+                try:
+                    if p[0] == "floor" and len(p) == 6:
+                        floors.append((p[1], *[int(x.replace(",", "")) for x in p[2:]]))
+                    elif p[0] == "cli" and len(p) == 4:
+                        cli.append((p[1], *[int(x.replace(",", "")) for x in p[2:]]))
+                except ValueError:
+                    continue  # a run that failed: no count
+    except OSError:
+        pass
+    return floors, cli
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--root", required=True)
@@ -233,6 +255,7 @@ def main():
     context, rows, skipped = load_micro(os.path.join(args.results, "micro.json"))
     hf = load_hyperfine(args.results)
     rss = load_rss(args.results)
+    count_floors, count_cli = load_counts(args.results)
     baseline_kb = rss.pop(BASELINE, {}).get("version", {}).get("kb", 0)
     loadavg = []
     for part in ("micro", "cli"):
@@ -301,6 +324,14 @@ def main():
         w(f"| make_delaunay >= 10 M input edges/s (meshes over 100k edges) | {r['case']} "
           f"({fmt_int(r['edges'])} edges) | {eps / 1e6:.2f} M edges/s wall, "
           f"{eps_cpu / 1e6:.2f} by CPU time | {status} |")
+    for r in case_order(rows, "make_delaunay"):
+        f = rows.get(("fifo_flips", r["case"]))
+        if not f or r.get("edges", 0) <= TARGET_FIFO_EDGES_MIN or not f.get("ms"):
+            continue
+        ratio = r["ms"] / f["ms"]
+        w(f"| make_delaunay within {TARGET_OVER_FIFO}x of `fifo_flips/` (meshes over 10^4 edges) "
+          f"| {r['case']} ({fmt_int(r['edges'])} edges) | {ratio:.2f}x ({fmt_ms(r['ms'])} vs "
+          f"{fmt_ms(f['ms'])}) | {mark(ratio <= TARGET_OVER_FIFO)} |")
     for name, cmds in hf.items():
         if "make" in cmds and "convert" in cmds and cmds["convert"]["median"] > 0:
             ratio = cmds["make"]["median"] / cmds["convert"]["median"]
@@ -308,18 +339,24 @@ def main():
             status = mark(ratio <= TARGET_MAKE_OVER_CONVERT)
             if ratio > TARGET_MAKE_OVER_CONVERT >= cpu_ratio:
                 status = "met by CPU time only"
-            w(f"| `delmesh make` within 1.5x of `delmesh convert` | {name} | {ratio:.2f}x wall, "
+            w(f"| `delmesh make` within {TARGET_MAKE_OVER_CONVERT}x of `delmesh convert` | {name} | {ratio:.2f}x wall, "
               f"{cpu_ratio:.2f}x CPU | {status} |")
     for name, entry in rss.items():
         faces = faces_of(name, entry["path"])
         if "make" in entry and faces:
             bpf = entry["make"]["kb"] * 1024 / faces
-            w(f"| peak memory of `delmesh make` <= 150 bytes per input face | {name} "
-              f"({fmt_int(faces)} faces) | {bpf:.0f} B/face | {mark(bpf <= TARGET_BYTES_PER_FACE)} |")
+            floor = ""
+            if "convert" in entry:
+                cpf = entry["convert"]["kb"] * 1024 / faces
+                floor = f"; `convert` {cpf:.0f} B/face"
+                if baseline_kb:
+                    floor += f", the process alone ({baseline_kb} KiB) {baseline_kb * 1024 / faces:.0f}"
+            w(f"| peak memory of `delmesh make` <= {TARGET_BYTES_PER_FACE} bytes per input face | {name} "
+              f"({fmt_int(faces)} faces) | {bpf:.0f} B/face{floor} | {mark(bpf <= TARGET_BYTES_PER_FACE)} |")
     if not hf:
-        w("| `delmesh make` within 1.5x of `delmesh convert` | | not measured (no CLI) | |")
+        w(f"| `delmesh make` within {TARGET_MAKE_OVER_CONVERT}x of `delmesh convert` | | not measured (no CLI) | |")
     if not rss:
-        w("| peak memory <= 150 bytes per input face | | not measured (no CLI) | |")
+        w(f"| peak memory <= {TARGET_BYTES_PER_FACE} bytes per input face | | not measured (no CLI) | |")
     w("")
     w("Reference points for make_delaunay, measured earlier on this machine:")
     w("")
@@ -335,8 +372,9 @@ def main():
         w("")
         w("`make_delaunay` with default options (boundary split, no feature preservation), on a "
           "copy of the built mesh made outside the timed region. M edges/s counts input edges. "
-          "Swap, refine and verify are the report's phase timings (verify: the initial and final "
-          "exact scans with the angle statistics, run on two threads). CPU is the process CPU "
+          "Swap, refine and verify are the report's phase timings (verify: the first exact scan "
+          "and the final check; without statistics, the library's default since issue 29, the "
+          "check re-tests only the edges the run changed; scans run on two threads). CPU is the process CPU "
           "time of the call (all threads), so M edges/s by CPU is a lower bound for an idle "
           "machine, and the wall figure is too when the load average is above the core count.")
         w("")
@@ -377,6 +415,40 @@ def main():
                 w(f"| {r['case']} | {fmt_int(edges)} | {fmt_int(r.get('swaps', 0))} "
                   f"| {per_edge:.2f} | {fmt_ms(r['ms'])} | {r.get('edges_per_s', 0) / 1e6:.2f} "
                   f"| {md.get('edges_per_s', 0) / 1e6:.2f} | {ratio:.2f} |")
+            w("")
+
+        if count_floors:
+            w("### The floor by instruction count")
+            w("")
+            w("Instructions (callgrind, millions) of one call on one thread, the process's setup "
+              "(reading and building the mesh: `delmesh_floor_study --only none`) subtracted: "
+              "`make_delaunay` with default options (no statistics, exact, every edge's verdict "
+              "certified at the end), the same with `statistics = true` (the angle and area "
+              "passes fused into its scans, as before issue 29), and the FIFO loop above. Unlike "
+              "the wall times, these do not move with the load of the machine, but they count a "
+              "cache miss as one instruction: the FIFO loop's sequential order misses less than "
+              "the priority order (Section 4.2.1) that Algorithm 1 follows.")
+            w("")
+            w("| mesh | FIFO | make_delaunay | ratio | with statistics | ratio |")
+            w("|---|---:|---:|---:|---:|---:|")
+            for name, none, fifo, make, stats in count_floors:
+                f, m, s = (fifo - none) / 1e6, (make - none) / 1e6, (stats - none) / 1e6
+                w(f"| {name} | {f:.1f} | {m:.1f} | {m / f:.2f} | {s:.1f} | {s / f:.2f} |")
+            w("")
+        if count_cli:
+            w("### `delmesh make` against `delmesh convert` by instruction count")
+            w("")
+            w("Whole processes, one thread (`make --threads 1 --quiet`; `convert` reads, checks, "
+              "builds and writes the same mesh). With the FIFO loop's count in place of "
+              "make_delaunay's (the table above), make could not go below the last column.")
+            w("")
+            w("| mesh | make (M) | convert (M) | ratio | floor: convert + FIFO |")
+            w("|---|---:|---:|---:|---:|")
+            fifo_of = {name: fifo - none for name, none, fifo, _m, _s in count_floors}
+            for name, make, convert in count_cli:
+                floor = (f"{(convert + fifo_of[name]) / convert:.2f}" if name in fifo_of else "")
+                w(f"| {name} | {make / 1e6:.0f} | {convert / 1e6:.0f} | {make / convert:.2f} "
+                  f"| {floor} |")
             w("")
 
         pres = case_order(rows, "preserve_geometry")

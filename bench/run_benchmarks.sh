@@ -6,13 +6,18 @@
 #  3. times `delmesh make IN -o OUT --quiet` against `delmesh convert IN OUT`
 #     with hyperfine on the large corpus meshes and a generated 10^6-face mesh;
 #  4. measures the peak RSS of both with /usr/bin/time -v (median of 5 runs);
-#  5. turns it all into docs/benchmarks.md (bench/report.py).
+#  5. counts instructions (callgrind) of make_delaunay against the bare FIFO
+#     floor (delmesh_floor_study) and of `delmesh make` against `delmesh
+#     convert`, one thread: the ratios that the load of a shared machine does
+#     not move;
+#  6. turns it all into docs/benchmarks.md (bench/report.py).
 #
-# Usage: bench/run_benchmarks.sh [--quick] [--skip-build] [--no-micro] [--no-cli]
+# Usage: bench/run_benchmarks.sh [--quick] [--skip-build] [--no-micro] [--no-cli] [--no-counts]
 #   --quick       fewer repetitions and hyperfine runs, no 10^6-face cases (a smoke run)
 #   --skip-build  use the binaries already in the build folder
 #   --no-micro    reuse the Google Benchmark JSON of an earlier run
 #   --no-cli      skip hyperfine and peak memory (e.g. while the CLI is not built)
+#   --no-counts   skip the instruction counts (step 5; they need valgrind)
 # Environment: DELMESH_SHARED (default ../shared beside the repository),
 #   DELMESH_BENCH_BUILD (default build-bench), DELMESH_BENCH_OUT (default
 #   docs/benchmarks.md), HYPERFINE_RUNS (default 30; with 10, the noise on this
@@ -29,14 +34,15 @@ doc=${DELMESH_BENCH_OUT:-$root/docs/benchmarks.md}
 runs=${HYPERFINE_RUNS:-30}
 peak_runs=5  # peak RSS: the median of this many runs (odd)
 repetitions=5
-quick=0 skip_build=0 micro=1 cli=1
+quick=0 skip_build=0 micro=1 cli=1 counts=1
 for arg in "$@"; do
   case $arg in
     --quick) quick=1 ;;
     --skip-build) skip_build=1 ;;
     --no-micro) micro=0 ;;
     --no-cli) cli=0 ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    --no-counts) counts=0 ;;
+    -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
     *) echo "run_benchmarks.sh: unknown argument $arg" >&2; exit 2 ;;
   esac
 done
@@ -58,7 +64,7 @@ if ((!skip_build)); then
   log "building Release in $build"
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DDELMESH_BUILD_TESTS=OFF -DDELMESH_BUILD_FUZZ=OFF -DDELMESH_BUILD_BENCH=ON >/dev/null
-  cmake --build "$build" -j2 --target delmesh_bench
+  cmake --build "$build" -j2 --target delmesh_bench delmesh_floor_study
   if ((cli)) && ! cmake --build "$build" -j2 --target delmesh_app; then
     echo "run_benchmarks.sh: the CLI does not build yet; skipping the CLI measurements" >&2
     cli=0
@@ -137,7 +143,53 @@ if ((cli)); then
   done
 fi
 
-# --- 5. the report ------------------------------------------------------
+# --- 5. instruction counts ----------------------------------------------
+: >"$results/counts.tsv"
+floor_exe=$build/bench/delmesh_floor_study
+if ((counts)) && command -v valgrind >/dev/null && [[ -x $floor_exe ]]; then
+  # Instructions of one run, under callgrind (a single thread, so the count
+  # does not depend on the load or the thread count).
+  count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 | sed -n 's/.*Collected : //p'; }
+  floor_inputs=()
+  for f in igea.ply horse.ply armadillo.obj stanford-bunny.obj beetle.off knot_orig.ply; do
+    [[ -f $shared/meshes/$f ]] && floor_inputs+=("$shared/meshes/$f")
+  done
+  if [[ -x $cli_exe ]]; then
+    mkdir -p "$results/inputs"
+    sizes=(100000)
+    ((quick)) || sizes+=(1000000)
+    for family in torus-knot planar-random bumpy-torus; do
+      for n in "${sizes[@]}"; do
+        [[ $family != torus-knot && $n == 1000000 ]] && continue  # the slowest under callgrind
+        g=$results/inputs/$family-$((n / 1000))k.ply
+        [[ $n == 1000000 ]] && g=$results/inputs/$family-1M.ply
+        [[ -f $g ]] || "$cli_exe" generate "$family" -o "$g" --faces "$n" >/dev/null
+        floor_inputs+=("$g")
+      done
+    done
+  fi
+  for in in "${floor_inputs[@]}"; do
+    log "instruction counts: $(basename "$in")"
+    none=$(count "$floor_exe" --only none "$in")
+    fifo=$(count "$floor_exe" --only fifo "$in")
+    make=$(count "$floor_exe" --only make "$in")
+    stats=$(count "$floor_exe" --only make --stats "$in")
+    printf 'floor\t%s\t%s\t%s\t%s\t%s\n' "$(basename "$in")" "$none" "$fifo" "$make" "$stats" \
+      >>"$results/counts.tsv"
+  done
+  if [[ -x $cli_exe ]]; then
+    for in in "${floor_inputs[@]}"; do
+      case $(basename "$in") in horse.ply|torus-knot-1M.ply|torus-knot-100k.ply) ;; *) continue ;; esac
+      log "instruction counts, CLI: $(basename "$in")"
+      ext=${in##*.}
+      make=$(count "$cli_exe" make "$in" -o "$work/count-make.$ext" --quiet --threads 1)
+      convert=$(count "$cli_exe" convert "$in" "$work/count-convert.$ext")
+      printf 'cli\t%s\t%s\t%s\n' "$(basename "$in")" "$make" "$convert" >>"$results/counts.tsv"
+    done
+  fi
+fi
+
+# --- 6. the report ------------------------------------------------------
 log "writing $doc"
 mkdir -p "$(dirname "$doc")"
 python3 "$root/bench/report.py" --root "$root" --build "$build" --results "$results" \

@@ -363,6 +363,9 @@ delmesh::MakeDelaunayOptions options_from(std::uint8_t b, std::uint8_t c, std::s
   if (b & 0x20u) o.prune = false;
   if ((b & 0x40u) && o.preserve_geometry) o.tolerance = std::ldexp(1.0, -static_cast<int>(4 + k));
   if (c & 0x40u) o.parallel_swaps = false;
+  // Both final checks: the full scan with statistics, the certified edges'
+  // re-test without.
+  o.statistics = (c & 0x80u) != 0;
   // Small meshes: a bound that a converging run stays far from, and that keeps
   // each input fast; or a small budget, to exercise the stops.
   o.max_operations = 4000;
@@ -532,7 +535,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     hi = hi.cwiseMax(p);
   }
   const double slack = 1e-9 * (rep.area_before + (hi - lo).squaredNorm());
-  if (std::isfinite(slack)) {
+  if (opt.statistics && std::isfinite(slack)) {
     if (rep.area_after > rep.area_before + slack) bug("the area grew");
     if (opt.preserve_geometry && opt.tolerance == 0 && rep.area_after < rep.area_before - slack)
       bug("the geometry-preserving mode (no tolerance) lost area");

@@ -188,6 +188,7 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
   o.max_vertices = max_vertices;
   o.threads = threads;
   o.record_provenance = provenance;
+  o.statistics = true;  // info["angles"], info["area"]
   // The library's only way back to the caller during a run. It also makes
   // the swap runner track the surface area per swap (PassProgress::area):
   // a few percent of a swap-heavy run (docs/benchmarks.md), hence optional.

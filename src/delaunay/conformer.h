@@ -46,7 +46,9 @@ class Conformer : public RunBudget {
   // The mode interface of run_passes.
   SurfaceStats first_scan();
   [[nodiscard]] bool idle() const { return queues_.empty(); }
-  ScanOptions rescan_options() { return {check_boundary(), {}, 0, &workers_}; }
+  ScanResult check_all() {
+    return scan_mesh(m_, pos_, {check_boundary(), {}, 0, &workers_, opt_.statistics});
+  }
   void queue_scan(const std::vector<std::uint32_t>& nld) {
     for (std::uint32_t e : nld) queue(Edge(e));
   }

@@ -216,7 +216,8 @@ void Conformer::drain_planar() {
 
 SurfaceStats Conformer::first_scan() {
   auto t0 = Clock::now();
-  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, 0, &workers_});
+  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, 0, &workers_,
+                                         first_scan_statistics(opt_)});
   const std::vector<std::uint32_t> nld = std::move(scan.nld);
   rep_.nld_edges_before = nld.size();
   // The input edge lengths, if recorded at once, beside the queueing of the

@@ -165,8 +165,12 @@ SurfaceStats Runner::first_scan() {
     const std::size_t parts = std::clamp(m_.num_vertices() / kPartVertices, kMinParts, kMaxParts);
     mult = (std::uint64_t{parts} << 32) / m_.num_vertices();
   }
-  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, mult, &workers_});
+  ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, mult, &workers_,
+                                         first_scan_statistics(opt_)});
   rep_.nld_edges_before = scan.nld.size();
+  detail::reserve_huge(unverified_, stamp_.capacity());
+  unverified_.assign(m_.num_edges(), 0);
+  for (const std::uint32_t e : scan.nld) unverified_[e] = 1;
   if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
     prepare_parts(mult, scan.mixed);
     first_nld_ = std::move(scan.nld);
@@ -175,6 +179,25 @@ SurfaceStats Runner::first_scan() {
   }
   rep_.seconds_verify += seconds_since(t0);
   return scan.stats;
+}
+
+ScanResult Runner::check_all() {
+  // With statistics, a full scan computes them alongside; otherwise only the
+  // edges not certified since the first scan are tested (changed()).
+  if (opt_.statistics) return scan_mesh(m_, pos_, {check_boundary(), {}, 0, &workers_});
+  ScanResult r;
+  const std::size_t n = m_.num_edges(), known = std::min(n, unverified_.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i < known && unverified_[i] == 0) continue;
+    const Edge e(static_cast<std::uint32_t>(i));
+    if (needs_work(e)) {
+      r.nld.push_back(e.idx());
+      changed(e);
+    } else {
+      certified(e);
+    }
+  }
+  return r;
 }
 
 detail::PassCounts Runner::pass() {

@@ -26,6 +26,7 @@ void Runner::swap_part(std::uint32_t part, PartWorker& w, std::size_t budget) {
   auto consider_here = [&](Edge x) {
     if (!needs_work(x)) {
       ++stamp_[x.idx()];
+      certified(x);  // a byte of its own: no other part writes it
       return;
     }
     if (m_.is_boundary(x)) {

@@ -135,28 +135,37 @@ struct PassCounts {
 // Fills `rep` (all but seconds_total and what the mode reports itself) by
 // Algorithm 1's loop over `mode`, which provides:
 //   SurfaceStats first_scan();        the first exact scan; queues its NLD edges
+//                                     (statistics: first_scan_statistics(opt))
 //   bool idle() const;                nothing queued
-//   ScanOptions rescan_options();     for a later full scan (the loop condition)
+//   ScanResult check_all();           the loop condition: every NLD edge, by
+//                                     increasing index (statistics: opt.statistics)
 //   void queue_scan(const std::vector<std::uint32_t>& nld);   a later scan's edges
 //   PassCounts pass();                one pass: swaps, then refinement
 //   bool out_of_operations() const;   MakeDelaunayStatus stop_status() const;
 //   bool needs_work(Edge) const;
+// Whether the first scan computes the statistics: when the caller asked, or
+// for the area of the progress reports (PassProgress::area starts from it).
+inline bool first_scan_statistics(const MakeDelaunayOptions& opt) {
+  return opt.statistics || (opt.on_pass && opt.progress_area);
+}
+
 template <class Mode>
 void run_passes(Mode& mode, const HalfedgeMesh& m, const Positions& pos,
                 const MakeDelaunayOptions& opt, MakeDelaunayReport& rep, ProgressClock& clock) {
   SurfaceStats stats = mode.first_scan();
-  rep.angles_before = stats.angles;
+  if (opt.statistics) rep.angles_before = stats.angles;
   rep.area_before = stats.area;
   rep.status = MakeDelaunayStatus::converged;
   bool stats_current = true;  // `stats` describes the current mesh
   while (true) {
     if (mode.idle()) {
-      // Algorithm 1's loop condition, by a full exact scan, so that a queue
-      // that missed an edge cannot end the run; the final statistics are
-      // computed alongside and kept if the scan finds nothing.
+      // Algorithm 1's loop condition, by exact tests of every edge (or of
+      // every edge not certified since the first scan), so that a queue that
+      // missed an edge cannot end the run; the final statistics are computed
+      // alongside and kept if the check finds nothing.
       if (rep.passes == 0) break;  // the initial scan found nothing
       const auto t0 = Clock::now();
-      const ScanResult scan = scan_mesh(m, pos, mode.rescan_options());
+      const ScanResult scan = mode.check_all();
       const std::size_t missed = scan.nld.size();
       mode.queue_scan(scan.nld);
       stats = scan.stats;
@@ -192,9 +201,13 @@ void run_passes(Mode& mode, const HalfedgeMesh& m, const Positions& pos,
     rep.nld_edges_remaining = remaining;
     if (remaining == 0) rep.status = MakeDelaunayStatus::converged;
   }
-  if (!stats_current) stats = surface_stats(m, pos);
-  rep.angles_after = stats.angles;
-  rep.area_after = stats.area;
+  if (opt.statistics) {
+    if (!stats_current) stats = surface_stats(m, pos);
+    rep.angles_after = stats.angles;
+    rep.area_after = stats.area;
+  } else {
+    rep.area_before = 0.0;  // computed only for the progress reports
+  }
   rep.output = mesh_counts(m);
   rep.vertices_added = rep.output.vertices - rep.input.vertices;
   rep.seconds_verify += seconds_since(t0);

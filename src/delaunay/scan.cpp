@@ -18,8 +18,8 @@ namespace {
 // Faces per chunk: small enough that a worker starting late only means the
 // others take more chunks; large enough that the per-chunk results cost
 // nothing. The chunks, and so the merged result, do not depend on the
-// number of workers.
-constexpr std::size_t kChunk = 4096;
+// number of workers; they are surface_stats' too (kFaceChunk).
+constexpr std::size_t kChunk = kFaceChunk;
 
 // Faces ahead whose halfedges (twice this) and positions are prefetched: the
 // loads of a face's corners waited on the cache (docs/design.md, "Speed").
@@ -44,6 +44,7 @@ struct alignas(64) ChunkResult {
 // such a corner, from that corner's face; the statistics compute the corner
 // dots anyway. An edge with two such corners is decided from both faces and
 // listed once by scan_mesh.
+template <bool kStatistics>
 void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& opt,
                 std::size_t begin, std::size_t end, ChunkResult& out,
                 std::vector<std::uint64_t>& nld_bits) {
@@ -99,7 +100,12 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
       if (part(m.tip(hs[0])) != p0 || part(m.tip(hs[1])) != p0)
         out.mixed.push_back(static_cast<std::uint32_t>(f));
     }
-    const unsigned mask = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
+    unsigned mask;
+    if constexpr (kStatistics) {
+      mask = stats.add(hs[0], hs[1], hs[2], *v[0], *v[1], *v[2]);
+    } else {
+      mask = FaceStatsAccumulator::classify(*v[0], *v[1], *v[2]);
+    }
     const unsigned acute = mask & FaceStatsAccumulator::kAcuteCorners;
     if (acute != 0b111u) {
       // Degenerate faces have a corner that is not certainly acute too.
@@ -131,7 +137,12 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   std::vector<std::uint64_t> bits((mesh.num_edges() + 63) / 64, 0);
   auto scan_chunk = [&](std::size_t c) {
     try {
-      scan_faces(mesh, pos, options, c * kChunk, std::min(nf, (c + 1) * kChunk), chunks[c], bits);
+      const std::size_t begin = c * kChunk, end = std::min(nf, (c + 1) * kChunk);
+      if (options.statistics) {
+        scan_faces<true>(mesh, pos, options, begin, end, chunks[c], bits);
+      } else {
+        scan_faces<false>(mesh, pos, options, begin, end, chunks[c], bits);
+      }
     } catch (...) {
       chunks[c].error = std::current_exception();
     }
@@ -157,7 +168,8 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   for (std::size_t w = 0; w < bits.size(); ++w)
     for (std::uint64_t b = bits[w]; b != 0; b &= b - 1)
       nld.push_back(static_cast<std::uint32_t>(64 * w + std::countr_zero(b)));
-  return {std::move(nld), stats.finish(mesh, pos), std::move(mixed)};
+  return {std::move(nld), options.statistics ? stats.finish(mesh, pos) : SurfaceStats{},
+          std::move(mixed)};
 }
 
 }  // namespace delmesh::detail

@@ -16,7 +16,7 @@ namespace delmesh::detail {
 
 struct ScanResult {
   std::vector<std::uint32_t> nld;  ///< edges that need work, by increasing index
-  SurfaceStats stats;              ///< of the whole mesh
+  SurfaceStats stats;              ///< of the whole mesh (ScanOptions::statistics)
   /// With ScanOptions::part_mult: the faces with vertices in two parts, by
   /// increasing index.
   std::vector<std::uint32_t> mixed;
@@ -45,6 +45,9 @@ struct ScanOptions {
   std::uint64_t part_mult = 0;
   /// The threads the scan may use; null: the calling thread only.
   Workers* workers = nullptr;
+  /// Compute ScanResult::stats; false: they stay zero, and a face costs only
+  /// the classification of its corners.
+  bool statistics = true;
 };
 
 /// Every edge that is not locally Delaunay by the exact predicate (boundary

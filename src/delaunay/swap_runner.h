@@ -52,7 +52,7 @@ public:
   [[nodiscard]] bool idle() const {
     return queue_.empty() && refine_.empty() && first_nld_.empty();
   }
-  detail::ScanOptions rescan_options() const { return {check_boundary(), {}, 0, &workers_}; }
+  ScanResult check_all();
   void queue_scan(const std::vector<std::uint32_t>& nld) { queue_all(nld); }
   detail::PassCounts pass();
   bool needs_work(Edge e) const { return detail::needs_work(m_, pos_, e, check_boundary()); }
@@ -68,9 +68,21 @@ private:
   void consider(Edge e) {
     if (!needs_work(e)) {
       if (e.idx() < stamp_.size()) ++stamp_[e.idx()];
+      certified(e);
       return;
     }
     queue(e);
+  }
+  // The certificate behind check_all without statistics: a byte per edge,
+  // 0 only where the last exact test since e's faces last changed found it
+  // locally Delaunay. Positions never change, so such an edge is still LD.
+  // Every change to an edge's faces (a swap, a split) marks it first.
+  void changed(Edge e) {
+    if (unverified_.size() <= e.idx()) detail::grow_to(unverified_, m_.num_edges(), std::uint8_t{1});
+    unverified_[e.idx()] = 1;
+  }
+  void certified(Edge e) {
+    if (e.idx() < unverified_.size()) unverified_[e.idx()] = 0;
   }
   // Queue an edge known to need work. Whether an interior edge can be
   // swapped is asked when it is popped, once (the mesh may change before then
@@ -177,10 +189,12 @@ private:
       m_.flip(e);
     }
     const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
-    recheck(HalfedgeMesh::edge(m_.next(h)));
-    recheck(HalfedgeMesh::edge(m_.next(m_.next(h))));
-    recheck(HalfedgeMesh::edge(m_.next(t)));
-    recheck(HalfedgeMesh::edge(m_.next(m_.next(t))));
+    const std::array<Edge, 4> sides{
+        HalfedgeMesh::edge(m_.next(h)), HalfedgeMesh::edge(m_.next(m_.next(h))),
+        HalfedgeMesh::edge(m_.next(t)), HalfedgeMesh::edge(m_.next(m_.next(t)))};
+    changed(e);  // LD by Lemma 6, but left to check_all to confirm
+    for (const Edge x : sides) changed(x);
+    for (const Edge x : sides) recheck(x);
   }
   // The swap phase pops the run in key order, which is random in space, so
   // nearly every swap starts with cache and TLB misses along chains of
@@ -259,7 +273,9 @@ private:
     if (!may_grow(m_, 1) || !splittable(m_, pos_, e, point, rep_)) return;
     const Halfedge h = split_edge(m_, pos_, e, point);
     if (prov_) prov_->on_split(m_, pos_, h);
+    const std::size_t first = touched.size();
     collect_around(m_.tip(h), touched);
+    for (std::size_t i = first; i < touched.size(); ++i) changed(Edge(touched[i]));
     ++ops_;
   }
   void refine_tet(Edge e);
@@ -283,6 +299,7 @@ private:
   std::vector<std::uint64_t> border_;     // a bit per vertex: not a core vertex
   std::vector<std::uint32_t> first_nld_;  // the first scan's NLD edges, for parallel_swaps
   std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint8_t> unverified_;  // see changed()
   std::vector<std::uint32_t> refine_;
   double area_change_ = 0.0;  // sum of the area changes of all swaps
   const detail::FaceCheck* check_face_ = nullptr;  // for the first scan

@@ -14,6 +14,11 @@
 
 namespace delmesh::detail {
 
+/// Faces per accumulator, merged in order: by make_delaunay's scans (a chunk
+/// per worker task) and by surface_stats alike, so that both sum the areas
+/// in the same order and agree bit for bit.
+inline constexpr std::size_t kFaceChunk = 4096;
+
 class FaceStatsAccumulator {
  public:
   /// Bits of add()'s result: the corners certainly acute, and kSurelyProper.
@@ -25,6 +30,24 @@ class FaceStatsAccumulator {
   /// edges cannot be NLD: an edge is NLD only beside a corner that is not;
   /// and kSurelyProper when the three points are certainly distinct and not
   /// on a line.
+  /// add()'s result without the statistics: the classification alone, for
+  /// scans whose caller did not ask for them.
+  static unsigned classify(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, bc = c - b, ca = a - c;
+    const double lab = ab.squaredNorm(), lbc = bc.squaredNorm(), lca = ca.squaredNorm();
+    if (!(std::min(lab, std::min(lbc, lca)) >= kTiny && std::max(lab, std::max(lbc, lca)) <= kHuge))
+      return 0;  // nothing certified: every corner goes to the exact tests
+    const double ds[3] = {-ca.dot(bc), -ab.dot(ca), -bc.dot(ab)};
+    const double ls[3] = {lca * lbc, lab * lca, lbc * lab};
+    unsigned acute = 0, straight = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double dd = ds[k] * std::abs(ds[k]);
+      acute |= static_cast<unsigned>(dot_certainly_positive(dd, ls[k])) << k;
+      straight |= static_cast<unsigned>(!cosine_surely_below_one(dd, ls[k])) << k;
+    }
+    return acute | ((straight & ~acute) == 0 ? kSurelyProper : 0u);
+  }
+
   unsigned add(Halfedge h0, Halfedge h1, Halfedge h2, const Vec3& a, const Vec3& b, const Vec3& c) {
     // Corners are classified by their signed squared cosine d |d| / (l1 l2),
     // which orders like the cosine; it is compared with each bound as

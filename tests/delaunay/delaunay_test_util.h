@@ -141,8 +141,21 @@ struct CheckedRun {
 ///    increases from one pass to the next (relative slack 1e-12 for rounding);
 ///  - angles_before / angles_after equal a full pass of angle_stats over the
 ///    input / output (the preserving runner updates them where faces changed);
-///  - the per-pass progress adds up to the report.
+///  - the per-pass progress adds up to the report;
+///  - a second run without statistics and without progress (the library's
+///    default, whose final check re-tests only the edges the run changed)
+///    gives the same mesh, bit for bit, and the same counts, with zero
+///    statistics.
 inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options = {}) {
+  MeshWithPositions plain = build(in);
+  MakeDelaunayReport pr;
+  {
+    MakeDelaunayOptions o = options;
+    o.statistics = false;
+    o.on_pass = {};
+    EXPECT_NO_THROW(pr = make_delaunay(plain.mesh, plain.positions, o));
+  }
+  options.statistics = true;
   CheckedRun run;
   run.m = build(in);
   HalfedgeMesh& mesh = run.m.mesh;
@@ -307,6 +320,20 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
     EXPECT_EQ(run.passes.back().vertices, mesh.num_vertices());
     EXPECT_NEAR(run.passes.back().area, r.area_after, 1e-12 * r.area_after);
   }
+
+  // The default run: no statistics, no progress.
+  EXPECT_EQ(plain.mesh.triangles(), mesh.triangles()) << "statistics changed the output";
+  EXPECT_TRUE(plain.positions.raw() == pos.raw()) << "statistics changed the output";
+  EXPECT_EQ(pr.status, r.status);
+  EXPECT_EQ(pr.swaps, r.swaps);
+  EXPECT_EQ(pr.passes, r.passes);
+  EXPECT_EQ(pr.refined.total(), k.total());
+  EXPECT_EQ(pr.nld_edges_before, r.nld_edges_before);
+  EXPECT_EQ(pr.nld_edges_remaining, r.nld_edges_remaining);
+  EXPECT_EQ(pr.angles_before.corners, 0u);
+  EXPECT_EQ(pr.angles_after.corners, 0u);
+  EXPECT_EQ(pr.area_before, 0.0);
+  EXPECT_EQ(pr.area_after, 0.0);
   return run;
 }
 

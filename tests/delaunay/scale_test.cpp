@@ -27,11 +27,13 @@ struct ModeCase {
 };
 
 std::vector<ModeCase> modes() {
-  MakeDelaunayOptions preserve;
+  MakeDelaunayOptions swap;
+  swap.statistics = true;  // the areas are compared too
+  MakeDelaunayOptions preserve = swap;
   preserve.preserve_geometry = true;
-  MakeDelaunayOptions feature;
+  MakeDelaunayOptions feature = swap;
   feature.feature_threshold = 0.9;
-  return {{"swap", {}}, {"preserve", preserve}, {"feature 0.9", feature}};
+  return {{"swap", swap}, {"preserve", preserve}, {"feature 0.9", feature}};
 }
 
 // Coordinates near 2^±900 overflow or underflow every squared length; those

@@ -44,6 +44,7 @@ struct Outcome {
 Outcome run(const IndexedMesh& in, MakeDelaunayOptions options, int threads) {
   auto m = test::build(in);
   options.threads = threads;
+  options.statistics = true;  // compared too
   Outcome r;
   r.report = make_delaunay(m.mesh, m.positions, options);
   for (const auto& t : m.mesh.triangles()) r.triangles.push_back({t[0], t[1], t[2]});

@@ -231,6 +231,19 @@ struct MakeDelaunayOptions {
   /// calls, e.g. to check for an interrupt (the Python module). Default true.
   bool progress_area = true;
   ///@}
+
+  /// \name Statistics: every mode
+  ///@{
+  /// Fill MakeDelaunayReport::angles_before, angles_after, area_before and
+  /// area_after (a pass over the faces before and after the run). Off, they
+  /// are zero (AngleStats::corners 0), the first exact scan decides the
+  /// edges only, and the final check that every edge is locally Delaunay
+  /// re-tests exactly the edges whose faces the run changed: every other edge
+  /// has the four vertices, and so the exact verdict, it had in the first scan
+  /// (docs/design.md, "Verification"). The output is the same either way.
+  /// The CLI asks for them when it prints or writes them. Default false.
+  bool statistics = false;
+  ///@}
 };
 
 /// How a run ended.

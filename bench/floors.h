@@ -1,0 +1,19 @@
+#pragma once
+// The floors issue 29 measures delmesh against: bare loops that any flip
+// algorithm needs at least, with none of delmesh's guarantees.
+
+#include <cstddef>
+
+#include "delmesh/core/halfedge_mesh.h"
+#include "delmesh/geometry/mesh_geometry.h"
+
+namespace delmesh::bench {
+
+/// The extrinsic floor: a first-in-first-out flip loop over every interior
+/// edge, one thread, the rounded cotangent test (no exact fallback), no
+/// priority, no refinement, no final scan, no statistics. Not a Delaunay tool:
+/// it stops at edges it cannot flip and may leave rounding-level ties either
+/// way. Returns the number of flips.
+std::size_t fifo_flips(HalfedgeMesh& mesh, const Positions& positions);
+
+}  // namespace delmesh::bench

@@ -32,6 +32,8 @@ REFERENCES = [
 ]
 KINDS = ["read", "build", "make_delaunay", "fifo_flips", "preserve_geometry", "preserve_no_prune", "write_obj",
          "write_ply"]
+KEPT_MARKER = ("<!-- Below: sections written by other scripts (scripts/report_bench.sh, "
+               "scripts/intrinsic.sh); bench/report.py keeps them. -->")
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
@@ -580,10 +582,23 @@ def main():
     w("build-bench/bench/delmesh_bench --benchmark_filter='make_delaunay/.*' --benchmark_repetitions=5")
     w("```")
     w("")
-    w("Raw results stay in `build-bench/bench-results/` (micro.json, hyperfine-*.json, cli.tsv).")
+    w("Raw results stay in `build-bench/bench-results/` (micro.json, hyperfine-*.json, cli.tsv, "
+      "counts.tsv).")
     w("")
+    # Sections other scripts write (the report page, the intrinsic floor)
+    # follow this marker; they are kept as they are.
+    kept = ""
+    try:
+        with open(args.output) as f:
+            old = f.read()
+        at = old.find(KEPT_MARKER)
+        if at >= 0:
+            kept = old[at:]
+    except OSError:
+        pass
     with open(args.output, "w") as f:
         f.write("\n".join(L))
+        f.write("\n" + (kept or KEPT_MARKER + "\n"))
     return 0
 
 

@@ -10,6 +10,7 @@
 #include <memory_resource>
 #include <vector>
 
+#include "certificate.h"
 #include "core/prefetch.h"
 #include "conformer_storage.h"
 #include "constraints.h"
@@ -46,9 +47,7 @@ class Conformer : public RunBudget {
   // The mode interface of run_passes.
   SurfaceStats first_scan();
   [[nodiscard]] bool idle() const { return queues_.empty(); }
-  ScanResult check_all() {
-    return scan_mesh(m_, pos_, {check_boundary(), {}, 0, &workers_, opt_.statistics});
-  }
+  ScanResult check_all();
   void queue_scan(const std::vector<std::uint32_t>& nld) {
     for (std::uint32_t e : nld) queue(Edge(e));
   }
@@ -87,8 +86,20 @@ class Conformer : public RunBudget {
     if (v.idx() < lost_edge_.size()) lost_edge_[v.idx()] = 1;  // empty unless pruning
   }
   void consider(Edge e) {
-    if (needs_work(e)) queue(e);
+    if (needs_work(e)) {
+      queue(e);
+    } else {
+      certified(e);
+    }
   }
+  // check_all's certificate (certificate.h): every flip, split and unsplit
+  // marks the edges whose faces it changes.
+  void changed(Edge e) { certificate_.changed(e, m_.num_edges()); }
+  void certified(Edge e) { certificate_.certified(e); }
+  // The quad of e: e and the four sides of its faces.
+  void changed_quad(Edge e);
+  // The edges at v and those opposite v in its faces.
+  void changed_around(Vertex v);
   void queue(Edge e);  // e known to need work
   void flip(Edge e, bool surface);
   void consider_quad(Edge e);
@@ -173,6 +184,7 @@ class Conformer : public RunBudget {
   double tolerance_ = 0.0;
   double diagonal_ = 0.0;  // of the input's bounding box (vertices in use)
   std::vector<std::uint32_t> around_;
+  EdgeCertificate certificate_;
   std::vector<std::uint32_t> prune_edges_, prune_live_;
   double t_flip_ = 0.0, t_split_ = 0.0;
 };

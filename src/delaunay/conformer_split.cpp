@@ -48,6 +48,7 @@ void Conformer::split_at(Edge e, const Vec3& x) {
     }
     around_.push_back(ge.idx());
   });
+  for (std::uint32_t x2 : around_) changed(Edge(x2));
   for (std::uint32_t x2 : around_) consider(Edge(x2));
 }
 

@@ -90,6 +90,32 @@ void Conformer::queue(Edge e) {
   queues_.push(queues_.splits, m_, pos_, e);
 }
 
+void Conformer::changed_quad(Edge e) {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  changed(e);
+  for (const Halfedge g : {h, t}) {
+    if (m_.is_boundary(g)) continue;
+    changed(HalfedgeMesh::edge(m_.next(g)));
+    changed(HalfedgeMesh::edge(m_.next(m_.next(g))));
+  }
+}
+
+void Conformer::changed_around(Vertex v) {
+  for_each_outgoing(m_, v, [&](Halfedge g) {
+    changed(HalfedgeMesh::edge(g));
+    if (!m_.is_boundary(g)) changed(HalfedgeMesh::edge(m_.next(g)));
+  });
+}
+
+ScanResult Conformer::check_all() {
+  // With statistics, a full scan computes them alongside; otherwise only the
+  // edges not certified since the first scan are tested (changed()).
+  if (opt_.statistics) return scan_mesh(m_, pos_, {check_boundary(), {}, 0, &workers_});
+  ScanResult r;
+  r.nld = certificate_.check(m_.num_edges(), [this](Edge e) { return needs_work(e); });
+  return r;
+}
+
 void Conformer::consider_quad(Edge e) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
   consider(e);
@@ -115,6 +141,7 @@ void Conformer::flip(Edge e, bool surface) {
   mark_lost_edge(m_.tail(h));
   mark_lost_edge(m_.tip(h));
   m_.flip(e);
+  changed_quad(e);
   if (surface) area_change_ += face_area(m_, pos_, Face(f0)) + face_area(m_, pos_, Face(f1)) - area_old;
   ++ops_;
   ++rep_.swaps;
@@ -220,6 +247,7 @@ SurfaceStats Conformer::first_scan() {
                                          first_scan_statistics(opt_)});
   const std::vector<std::uint32_t> nld = std::move(scan.nld);
   rep_.nld_edges_before = nld.size();
+  certificate_.start(m_.num_edges(), nld, 0);
   // The input edge lengths, if recorded at once, beside the queueing of the
   // NLD edges, which reads neither them nor anything they write.
   const bool record_all = nld.size() > m_.num_edges() / kEagerMinEdgeShare;

@@ -168,9 +168,7 @@ SurfaceStats Runner::first_scan() {
   ScanResult scan = scan_mesh(m_, pos_, {check_boundary(), *check_face_, mult, &workers_,
                                          first_scan_statistics(opt_)});
   rep_.nld_edges_before = scan.nld.size();
-  detail::reserve_huge(unverified_, stamp_.capacity());
-  unverified_.assign(m_.num_edges(), 0);
-  for (const std::uint32_t e : scan.nld) unverified_[e] = 1;
+  certificate_.start(m_.num_edges(), scan.nld, stamp_.capacity());
   if (mult != 0 && scan.nld.size() >= kPartsMinNld) {
     prepare_parts(mult, scan.mixed);
     first_nld_ = std::move(scan.nld);
@@ -186,17 +184,7 @@ ScanResult Runner::check_all() {
   // edges not certified since the first scan are tested (changed()).
   if (opt_.statistics) return scan_mesh(m_, pos_, {check_boundary(), {}, 0, &workers_});
   ScanResult r;
-  const std::size_t n = m_.num_edges(), known = std::min(n, unverified_.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i < known && unverified_[i] == 0) continue;
-    const Edge e(static_cast<std::uint32_t>(i));
-    if (needs_work(e)) {
-      r.nld.push_back(e.idx());
-      changed(e);
-    } else {
-      certified(e);
-    }
-  }
+  r.nld = certificate_.check(m_.num_edges(), [this](Edge e) { return needs_work(e); });
   return r;
 }
 

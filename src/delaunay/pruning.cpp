@@ -29,20 +29,27 @@ void Conformer::take_live_splits(std::vector<std::uint32_t>& live) {
 void Conformer::unsplit(Halfedge into, std::vector<std::uint32_t>& follow) {
   // Each neighbour loses its edge to the removed vertex.
   for_each_outgoing(m_, m_.tip(into), [&](Halfedge g) { mark_lost_edge(m_.tip(g)); });
+  // Marked before, so that the marks move with the edges: the merged edge
+  // takes the slot of one at the removed vertex.
+  changed_around(m_.tip(into));
+  detail::grow_to(certificate_.marks(), m_.num_edges(), std::uint8_t{1});
   const HalfedgeMesh::Moves mv = m_.unsplit(into);
   if (prov_) prov_->on_unsplit(mv, m_);
   ++ops_;
   apply_moves(pos_.raw(), mv.vertices, mv.num_vertex_moves, m_.num_vertices());
   apply_moves(constraints_.per_edge(), mv.edges, mv.num_edge_moves, m_.num_edges());
   apply_moves(queues_.stamps(), mv.edges, mv.num_edge_moves, m_.num_edges());
+  apply_moves(certificate_.marks(), mv.edges, mv.num_edge_moves, m_.num_edges());
   apply_moves(regions_.labels(), mv.faces, mv.num_face_moves, m_.num_faces());
   apply_moves(lost_edge_, mv.vertices, mv.num_vertex_moves, m_.num_vertices());
-  for (std::uint32_t& e : follow)
+  for (std::uint32_t& e : follow) {
     for (std::size_t i = 0; i < mv.num_edge_moves; ++i)
       if (e == mv.edges[i].from) {
         e = mv.edges[i].to;
         break;
       }
+    if (e < m_.num_edges()) changed(Edge(e));  // the merged edge among them
+  }
 }
 
 namespace {
@@ -93,6 +100,7 @@ bool Conformer::flatten_fans(Vertex v, Vertex pv, Vertex qv) {
         mark_lost_edge(m_.tail(g));
         mark_lost_edge(m_.tip(g));
         m_.flip(e);
+        changed_quad(e);
         ++ops_;
         ++rep_.swaps;
         touched.push_back(e.idx());

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/prefetch.h"
+#include "certificate.h"
 #include "core/workers.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "excess_key.h"
@@ -73,17 +74,10 @@ private:
     }
     queue(e);
   }
-  // The certificate behind check_all without statistics: a byte per edge,
-  // 0 only where the last exact test since e's faces last changed found it
-  // locally Delaunay. Positions never change, so such an edge is still LD.
-  // Every change to an edge's faces (a swap, a split) marks it first.
-  void changed(Edge e) {
-    if (unverified_.size() <= e.idx()) detail::grow_to(unverified_, m_.num_edges(), std::uint8_t{1});
-    unverified_[e.idx()] = 1;
-  }
-  void certified(Edge e) {
-    if (e.idx() < unverified_.size()) unverified_[e.idx()] = 0;
-  }
+  // check_all's certificate (certificate.h): every change to an edge's
+  // faces (a swap, a split) marks it first.
+  void changed(Edge e) { certificate_.changed(e, m_.num_edges()); }
+  void certified(Edge e) { certificate_.certified(e); }
   // Queue an edge known to need work. Whether an interior edge can be
   // swapped is asked when it is popped, once (the mesh may change before then
   // anyway): the opposing-edge search is a large part of a swap
@@ -299,7 +293,7 @@ private:
   std::vector<std::uint64_t> border_;     // a bit per vertex: not a core vertex
   std::vector<std::uint32_t> first_nld_;  // the first scan's NLD edges, for parallel_swaps
   std::vector<std::uint32_t> stamp_;
-  std::vector<std::uint8_t> unverified_;  // see changed()
+  detail::EdgeCertificate certificate_;
   std::vector<std::uint32_t> refine_;
   double area_change_ = 0.0;  // sum of the area changes of all swaps
   const detail::FaceCheck* check_face_ = nullptr;  // for the first scan

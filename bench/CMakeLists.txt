@@ -6,7 +6,8 @@ find_package(benchmark REQUIRED)
 add_executable(delmesh_bench
   main.cpp
   cases.cpp
-  benchmarks.cpp)
+  benchmarks.cpp
+  intrinsic_floor.cpp)
 target_link_libraries(delmesh_bench PRIVATE delmesh delmesh_flags benchmark::benchmark)
 # The corpus folder beside the repository; the environment variable
 # DELMESH_SHARED overrides it at run time.

@@ -18,6 +18,10 @@
 #include "benchmarks.h"
 #include "cases.h"
 
+namespace delmesh::bench {
+void register_intrinsic_floor(const std::vector<MeshCase>& cases);  // intrinsic_floor.cpp
+}  // namespace delmesh::bench
+
 namespace {
 
 // Seconds per benchmark (per repetition) unless --benchmark_min_time is given.
@@ -64,6 +68,7 @@ int main(int argc, char** argv) {
                "delmesh_bench: built without the mesh generator; generated cases skipped\n");
 #endif
   bench::register_benchmarks(cases);
+  bench::register_intrinsic_floor(cases);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   bench::remove_scratch_dir();

@@ -11,12 +11,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
+#include <chrono>
 #include <cmath>
-#include <deque>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
 #include "delmesh/core/errors.h"
+#include "geometry/filter.h"
 #include "geometry/power_scale.h"
 
 namespace delmesh {
@@ -34,43 +37,69 @@ Corner corner(const HalfedgeMesh& m, const EdgeData<double>& len, Halfedge h) {
   return {len[HalfedgeMesh::edge(h)], len[HalfedgeMesh::edge(h1)], len[HalfedgeMesh::edge(h2)]};
 }
 
+// 2^k, for |k| <= 1000 (a normal double).
+double pow2(int k) { return std::bit_cast<double>(static_cast<std::uint64_t>(1023 + k) << 52); }
+
+// x 2^k, the same double as std::ldexp(x, k) (both are the correctly rounded
+// product), by one multiplication while 2^k is a normal double.
+double scale_by(double x, int k) { return k < -1000 || k > 1000 ? std::ldexp(x, k) : x * pow2(k); }
+
+// Kahan's product of four sums, a >= b >= c: 16 area^2.
+double heron_product(double a, double b, double c) {
+  return (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+}
+
 // Area from three side lengths, Kahan's arrangement of Heron's formula
 // (stable for needle-like triangles); 0 if the sides violate the triangle
 // inequality.
 // The sides are scaled to at most 1 first (exactly, by a power of two), so
-// that the product of four sums neither overflows nor underflows.
+// that the product of four sums neither overflows nor underflows. With the
+// largest side in [2^-100, 2^100] and a product of at least 2^-596, every
+// intermediate is a normal double with and without that scaling, which then
+// changes no bit of the result and is skipped.
 double heron(double a, double b, double c) {
-  const int e = detail::scale_exponent({a, b, c});
-  a = std::ldexp(a, -e);
-  b = std::ldexp(b, -e);
-  c = std::ldexp(c, -e);
   if (a < b) std::swap(a, b);
   if (b < c) std::swap(b, c);
   if (a < b) std::swap(a, b);
-  const double p = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
-  return p > 0 ? std::ldexp(0.25 * std::sqrt(p), 2 * e) : 0.0;
+  if (a >= 0x1p-100 && a <= 0x1p100) {
+    const double p = heron_product(a, b, c);
+    if (p >= 0x1p-596) return 0.25 * std::sqrt(p);
+  }
+  const int e = detail::scale_exponent({a, b, c});
+  const double p = heron_product(scale_by(a, -e), scale_by(b, -e), scale_by(c, -e));
+  return p > 0 ? scale_by(0.25 * std::sqrt(p), 2 * e) : 0.0;
 }
 
 // Length of the edge [c, d] that replaces interior edge e = [a, b], from the
 // two triangles (a, b, c) and (b, a, d) unfolded into the plane with a at the
 // origin and b on the positive x axis, c above and d below.
-double flipped_length(const HalfedgeMesh& m, const EdgeData<double>& len, Edge e) {
-  const Halfedge h = HalfedgeMesh::halfedge(e, 0);  // a -> b
-  const Halfedge t = HalfedgeMesh::twin(h);         // b -> a
-  double lab = len[e];
-  double lbc = len[HalfedgeMesh::edge(m.next(h))];
-  double lca = len[HalfedgeMesh::edge(m.next(m.next(h)))];
-  double lad = len[HalfedgeMesh::edge(m.next(t))];
-  double ldb = len[HalfedgeMesh::edge(m.next(m.next(t)))];
+double flipped_length(double lab, double lbc, double lca, double lad, double ldb) {
   // In units of 2^s, the quad's largest side in [1/2, 1): the squares below
-  // stay in range for lengths near 1e200 or 1e-200 (exact scaling).
-  const int s = detail::scale_exponent({lab, lbc, lca, lad, ldb});
-  for (double* l : {&lab, &lbc, &lca, &lad, &ldb}) *l = std::ldexp(*l, -s);
+  // stay in range for lengths near 1e200 or 1e-200 (exact scaling). With
+  // every side in [2^-100, 2^100] no intermediate of the layout is
+  // subnormal, scaled or not, so only hypot's arguments are scaled: the same
+  // bits (docs/design.md, "The intrinsic flip loop at its floor").
+  // On the bits: positive doubles order as integers, NaN and negative
+  // values above +infinity.
+  const std::uint64_t bits[] = {std::bit_cast<std::uint64_t>(lab), std::bit_cast<std::uint64_t>(lbc),
+                                std::bit_cast<std::uint64_t>(lca), std::bit_cast<std::uint64_t>(lad),
+                                std::bit_cast<std::uint64_t>(ldb)};
+  const std::uint64_t lo = std::min({bits[0], bits[1], bits[2], bits[3], bits[4]});
+  const std::uint64_t hi = std::max({bits[0], bits[1], bits[2], bits[3], bits[4]});
+  const bool unscaled =
+      lo >= std::bit_cast<std::uint64_t>(0x1p-100) && hi <= std::bit_cast<std::uint64_t>(0x1p100);
+  const int s = unscaled ? static_cast<int>(hi >> 52) - 1022  // hi in [2^(s-1), 2^s)
+                         : detail::scale_exponent({lab, lbc, lca, lad, ldb});
+  if (!unscaled) {
+    for (double* l : {&lab, &lbc, &lca, &lad, &ldb}) *l = scale_by(*l, -s);
+  }
   const double cx = (lab * lab + lca * lca - lbc * lbc) / (2 * lab);
   const double cy = 2 * heron(lab, lbc, lca) / lab;
   const double dx = (lab * lab + lad * lad - ldb * ldb) / (2 * lab);
   const double dy = -2 * heron(lab, lad, ldb) / lab;
-  return std::ldexp(std::hypot(cx - dx, cy - dy), s);
+  if (!unscaled) return scale_by(std::hypot(cx - dx, cy - dy), s);
+  const double down = pow2(-s);
+  return std::hypot((cx - dx) * down, (cy - dy) * down) * pow2(s);
 }
 
 // The predicate of intrinsic_delaunay_sign(tri, e) for an interior edge, the
@@ -98,11 +127,19 @@ Sign quad_sign(const IntrinsicTriangulation& tri, Edge e) {
 
 EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positions) {
   validate_position_count(mesh, positions);
-  EdgeData<double> len(mesh.num_edges());
-  for (std::uint32_t i = 0; i < mesh.num_edges(); ++i) {
-    len[Edge(i)] = edge_length(mesh, positions, Edge(i));
+  const auto n = static_cast<std::uint32_t>(mesh.num_edges());
+  std::vector<double> len(n);
+  const Vec3* const pos = positions.raw().data();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    // edge_length() without a call per edge: the same expression, and the
+    // function itself for the rare squares it scales.
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(i));
+    const double sq = (pos[mesh.tip(h).idx()] - pos[mesh.tail(h).idx()]).squaredNorm();
+    len[i] = Eigen::numext::sqrt(sq);
+    if (!(sq > 1e-290 && sq < 1e290)) [[unlikely]]
+      len[i] = edge_length(mesh, positions, Edge(i));
   }
-  return len;
+  return EdgeData<double>(std::move(len));
 }
 
 Sign intrinsic_delaunay_sign(const HalfedgeMesh& mesh, const EdgeData<double>& lengths, Edge e) {
@@ -136,8 +173,121 @@ void validate_triangulation(const IntrinsicTriangulation& tri) {
     throw InputError("input-edge marks without positions");
 }
 
+// True if every input edge's stored length is the one edge_lengths() takes
+// from the positions, the condition under which length_filter() may decide
+// an input quad.
+bool lengths_from_positions(const IntrinsicTriangulation& tri) {
+  if (tri.is_input_edge.size() == 0) return true;
+  for (std::uint32_t i = 0; i < tri.mesh.num_edges(); ++i) {
+    const Edge e(i);
+    if (tri.is_input_edge[e] && tri.lengths[e] != edge_length(tri.mesh, tri.positions, e))
+      return false;
+  }
+  return true;
+}
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_between(Clock::time_point t0, Clock::time_point t1) {
+  return std::chrono::duration<double>(t1 - t0).count();
+}
+
+// What the flip loop knows of an edge. A recorded sign (delaunay, tie, nld)
+// stays the predicate's answer until the edge's quad changes: its two faces,
+// the five lengths and input marks on them. Only a flip changes quads, those
+// of the flipped edge, which the loop decides at once, and of the four sides,
+// which it queues. So every edge not queued has the sign a full exact scan
+// would find, and the final check evaluates the predicate only on edges still
+// queued when max_flips stops the loop (docs/design.md, "The intrinsic flip
+// loop at its floor").
+enum EdgeState : std::uint8_t { kDelaunay, kTie, kNld, kQueued, kBoundary };
+
+EdgeState state_of(Sign s) {
+  return s == Sign::negative ? kNld : (s == Sign::zero ? kTie : kDelaunay);
+}
+
+// The quad of interior edge e = [a, b]: h = a -> b in (a, b, c), t = b -> a
+// in (b, a, d), and the lengths of e, [b, c], [c, a], [a, d], [d, b].
+struct Quad {
+  Halfedge h, h1, h2, t, t1, t2;
+  double ab, bc, ca, ad, db;
+};
+[[gnu::always_inline]] inline Quad gather(const HalfedgeMesh& m, const EdgeData<double>& len, Edge e) {
+  Quad q;
+  q.h = HalfedgeMesh::halfedge(e, 0);
+  q.t = HalfedgeMesh::twin(q.h);
+  q.h1 = m.next(q.h);
+  q.h2 = m.next(q.h1);
+  q.t1 = m.next(q.t);
+  q.t2 = m.next(q.t1);
+  q.ab = len[e];
+  q.bc = len[HalfedgeMesh::edge(q.h1)];
+  q.ca = len[HalfedgeMesh::edge(q.h2)];
+  q.ad = len[HalfedgeMesh::edge(q.t1)];
+  q.db = len[HalfedgeMesh::edge(q.t2)];
+  return q;
+}
+
+// Filter of the flip decision on the quad's five stored lengths: +1 or -1
+// when the rounded evaluation certifies the sign of cot(alpha) + cot(beta),
+// 0 when it cannot (then the exact predicate decides). Certified for two
+// readings of the lengths at once: the stored doubles themselves (what
+// delaunay_sign_from_lengths decides) and, for an input quad, the exact
+// squared distances between the positions they were rounded from (what
+// delaunay_sign decides): such a stored length l = fl(sqrt(fl(|p - q|^2)))
+// gives fl(l * l) within gamma_8 (8 eps, relative) of the exact square.
+// The bounds are those of lengths_sign (predicates.cpp: 4, 16, 32 eps on d,
+// Q, E) plus that perturbation (d is of degree 1 in the squares, Q of degree
+// 2, E of degree 4: 8, 16, 32 eps more), rounded up: 32, 64, 128 eps of the
+// same expressions on absolute values. For d, an absolute 2^-1000 more covers
+// squares that underflow, and a bound that overflows (or NaN) certifies
+// nothing; Q and E are evaluated only with sums of squares in [1e-60, 1e60],
+// where nothing overflows and a certified d or Q is above 1e-140, so the terms
+// of E are normal doubles. A certified sign is never a tie.
+[[gnu::always_inline]] inline int length_filter(const Quad& q) {
+  using detail::kEps;
+  constexpr double kUnderflow = 0x1p-1000;
+  const double z = q.ab * q.ab, x1 = q.bc * q.bc, y1 = q.ca * q.ca;
+  const double x2 = q.ad * q.ad, y2 = q.db * q.db;
+  const double d1 = x1 + y1 - z, d2 = x2 + y2 - z;
+  const double a1 = x1 + y1 + z, a2 = x2 + y2 + z;
+  const double r1 = 32 * kEps * a1 + kUnderflow, r2 = 32 * kEps * a2 + kUnderflow;
+  const bool pos1 = d1 > r1, pos2 = d2 > r2;
+  if (pos1 && pos2) return 1;  // both opposite angles acute
+  const bool neg1 = -d1 > r1, neg2 = -d2 > r2;
+  if (neg1 && neg2) return -1;  // both obtuse
+  if (!((pos1 && neg2) || (neg1 && pos2))) return 0;
+  constexpr double lo = 1e-60, hi = 1e60;
+  if (!(a1 >= lo && a1 <= hi && a2 >= lo && a2 <= hi)) return 0;
+  // Mixed: the sign of d1 sqrt(Q2) + d2 sqrt(Q1), Q = 4xy - d^2 = 16 area^2,
+  // both triangles certainly non-degenerate.
+  const double q1 = 4 * x1 * y1 - d1 * d1, q2 = 4 * x2 * y2 - d2 * d2;
+  const double b1 = 4 * x1 * y1 + a1 * a1, b2 = 4 * x2 * y2 + a2 * a2;
+  if (!(q1 > 64 * kEps * b1 && q2 > 64 * kEps * b2)) return 0;
+  const double e = d1 * d1 * q2 - d2 * d2 * q1;
+  const double eabs = a1 * a1 * b2 + a2 * a2 * b1;
+  if (!(std::abs(e) > 128 * kEps * eabs)) return 0;
+  return (e > 0) == pos1 ? 1 : -1;
+}
+
+// The flip decision: the filter, or the exact predicate of quad_sign when it
+// cannot tell or the input lengths are not the positions' (then an input
+// quad is decided on the positions alone). Same answer as
+// intrinsic_delaunay_sign(tri, e).
+[[gnu::always_inline]] inline Sign loop_sign(const IntrinsicTriangulation& tri, bool use_filter,
+                                             Edge e, const Quad& q) {
+  if (use_filter) {
+    const int f = length_filter(q);
+    if (f != 0) return f > 0 ? Sign::positive : Sign::negative;
+  }
+  return quad_sign(tri, e);
+}
+
 // The flip loop, on a triangulation the report takes over (moved, not copied).
-IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOptions& options) {
+// `start` is when the caller began (copies and lengths count as set-up);
+// `filter_input_quads` is lengths_from_positions(input).
+IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOptions& options,
+                             Clock::time_point start, bool filter_input_quads) {
   IntrinsicReport report;
   report.triangulation = std::move(input);
   IntrinsicTriangulation& tri = report.triangulation;
@@ -146,27 +296,38 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
   DELMESH_ASSERT(len.size() == m.num_edges());
   DELMESH_ASSERT(tri.is_input_edge.size() == 0 || (tri.is_input_edge.size() == m.num_edges() &&
                                                    tri.positions.size() == m.num_vertices()));
-  const std::size_t max_flips =
-      options.max_flips > 0 ? options.max_flips : 1'000'000 + 100 * m.num_edges();
+  const auto n = static_cast<std::uint32_t>(m.num_edges());
+  const std::size_t max_flips = options.max_flips > 0 ? options.max_flips : 1'000'000 + 100 * n;
 
-  // FIFO of edges to test; an edge is queued at most once at a time.
-  std::deque<Edge> queue;
-  std::vector<char> queued(m.num_edges(), 0);
-  for (std::uint32_t i = 0; i < m.num_edges(); ++i) {
-    if (!m.is_boundary(Edge(i))) {
-      queue.push_back(Edge(i));
-      queued[i] = 1;
+  // FIFO of edges to test, a ring of capacity n: an edge is queued at most
+  // once at a time (state kQueued).
+  std::vector<std::uint32_t> ring(n);
+  std::vector<std::uint8_t> state(n);
+  std::uint32_t head = 0, size = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (m.is_boundary(Edge(i))) {
+      state[i] = kBoundary;
+    } else {
+      state[i] = kQueued;
+      ring[size++] = i;
     }
   }
-  while (!queue.empty()) {
-    const Edge e = queue.front();
-    queue.pop_front();
-    queued[e.idx()] = 0;
-    if (intrinsic_delaunay_sign(tri, e) != Sign::negative) continue;
+  const bool use_filter = filter_input_quads || tri.is_input_edge.size() == 0;
+  const Clock::time_point loop_start = Clock::now();
+  report.seconds_setup = seconds_between(start, loop_start);
+
+  while (size > 0) {
+    const Edge e(ring[head]);
+    if (++head == n) head = 0;
+    --size;
+    const Quad q = gather(m, len, e);
+    const Sign s = loop_sign(tri, use_filter, e, q);
+    state[e.idx()] = state_of(s);
+    if (s != Sign::negative) continue;
     // A self-folded edge (both sides in one face) cannot be flipped; it is
     // Delaunay anyway in exact arithmetic (its opposite angles are two
     // corners of one triangle), so this needs rounded or degenerate lengths.
-    if (!m.can_flip_topologically(e)) {
+    if (m.face(q.h) == m.face(q.t)) {
       ++report.unflippable;
       continue;
     }
@@ -174,7 +335,7 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
       report.status = IntrinsicStatus::max_flips_reached;
       break;
     }
-    const double new_length = flipped_length(m, len, e);
+    const double new_length = flipped_length(q.ab, q.bc, q.ca, q.ad, q.db);
     if (!(new_length > 0.0) || !std::isfinite(new_length)) {  // degenerate input
       ++report.unflippable;
       continue;
@@ -184,29 +345,47 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
     // The new edge is known by its rounded length only.
     if (tri.is_input_edge.size() != 0) tri.is_input_edge[e] = 0;
     ++report.flips;
-    // The four sides of the quad may have lost their Delaunay property.
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-    const Halfedge t = HalfedgeMesh::twin(h);
-    for (const Halfedge s : {m.next(h), m.next(m.next(h)), m.next(t), m.next(m.next(t))}) {
-      const Edge se = HalfedgeMesh::edge(s);
-      if (!queued[se.idx()] && !m.is_boundary(se)) {
-        queue.push_back(se);
-        queued[se.idx()] = 1;
-      }
+    // The new edge [c, d], h = c -> d in (c, d, b), t = d -> c in (d, c, a).
+    Quad flipped = q;
+    flipped.h1 = q.t2, flipped.h2 = q.h1, flipped.t1 = q.h2, flipped.t2 = q.t1;
+    flipped.ab = new_length, flipped.bc = q.db, flipped.ca = q.bc, flipped.ad = q.ca,
+    flipped.db = q.ad;
+    state[e.idx()] = state_of(loop_sign(tri, use_filter, e, flipped));
+    // The four sides of the quad may have lost their Delaunay property. In
+    // the order of the new faces, next(h), next(next(h)), next(t),
+    // next(next(t)): the order decides which flips the run makes.
+    for (const Halfedge side : {q.t2, q.h1, q.h2, q.t1}) {
+      const std::uint32_t x = HalfedgeMesh::edge(side).idx();
+      if (state[x] >= kQueued) continue;  // queued already, or boundary
+      state[x] = kQueued;
+      std::uint32_t slot = head + size++;
+      if (slot >= n) slot -= n;
+      ring[slot] = x;
     }
   }
+  const Clock::time_point loop_end = Clock::now();
+  report.seconds_flips = seconds_between(loop_start, loop_end);
 
-  for (std::uint32_t i = 0; i < m.num_edges(); ++i) {
-    const Edge e(i);
-    if (m.is_boundary(e)) continue;
-    const Sign s = intrinsic_delaunay_sign(tri, e);
-    if (s == Sign::negative) ++report.nld_edges_remaining;
-    if (s == Sign::zero) ++report.ties;
+  // The final exact check: recorded signs are current (see EdgeState), so
+  // only edges still queued after max_flips take the predicate.
+  for (; size > 0; --size) {
+    state[ring[head]] = state_of(quad_sign(tri, Edge(ring[head])));
+    if (++head == n) head = 0;
   }
-  // "converged" only when the scan agrees: the queue can empty with an edge
+  std::size_t nld = 0, ties = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {  // vectorized
+    nld += state[i] == kNld;
+    ties += state[i] == kTie;
+  }
+  report.nld_edges_remaining = nld;
+  report.ties = ties;
+  // "converged" only when the check agrees: the queue can empty with an edge
   // left NLD by rounding, which the fuzz target found (docs/design.md).
   if (report.status == IntrinsicStatus::converged && report.nld_edges_remaining > 0)
     report.status = IntrinsicStatus::nld_edges_remain;
+  const Clock::time_point end = Clock::now();
+  report.seconds_verify = seconds_between(loop_end, end);
+  report.seconds_total = seconds_between(start, end);
   return report;
 }
 
@@ -214,16 +393,18 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
 
 IntrinsicReport intrinsic_delaunay(const HalfedgeMesh& mesh, const Positions& positions,
                                    const IntrinsicOptions& options) {
+  const Clock::time_point start = Clock::now();
   validate_position_count(mesh, positions);
   return lawson_flips(IntrinsicTriangulation{mesh, edge_lengths(mesh, positions), positions,
                                              EdgeData<char>(mesh.num_edges(), 1)},
-                      options);
+                      options, start, true);
 }
 
 IntrinsicReport intrinsic_delaunay(const IntrinsicTriangulation& input,
                                    const IntrinsicOptions& options) {
+  const Clock::time_point start = Clock::now();
   validate_triangulation(input);
-  return lawson_flips(input, options);
+  return lawson_flips(input, options, start, lengths_from_positions(input));
 }
 
 double intrinsic_face_area(const IntrinsicTriangulation& tri, Face f) {

@@ -73,6 +73,16 @@ struct IntrinsicReport {
   /// (degenerate input: coincident vertices). 0 for valid input in practice;
   /// such edges stay in nld_edges_remaining.
   std::size_t unflippable = 0;
+  /// Wall time, in seconds, of the phases: set-up (copying the mesh and the
+  /// positions, the edge lengths, the queue of all interior edges), the flip
+  /// loop (which decides every edge it tests or creates, exactly), and the
+  /// final check (the exact predicate on the edges still queued when
+  /// max_flips stopped the loop, and the counts of NLD edges and ties); their
+  /// sum is at most seconds_total, the whole call.
+  double seconds_setup = 0.0;
+  double seconds_flips = 0.0;
+  double seconds_verify = 0.0;
+  double seconds_total = 0.0;
   IntrinsicTriangulation triangulation;  ///< the result
   [[nodiscard]] bool converged() const { return status == IntrinsicStatus::converged; }
 };

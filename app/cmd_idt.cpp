@@ -45,9 +45,12 @@ std::string list_text(const Range& items, Format&& format) {
 }
 
 int run_idt(const IdtArgs& args) {
+  const Stopwatch clock;
   const LoadedMesh loaded = load_mesh(args.mesh);
   const IntrinsicReport r = intrinsic_delaunay(loaded.mesh, loaded.positions);
+  const Stopwatch proper_clock;
   const ProperReport p = check_proper(r.triangulation);
+  const double proper_seconds = proper_clock.seconds();
 
   if (args.json) {
     json triangles = json::array(), low = json::array(), multi = json::array();
@@ -72,7 +75,15 @@ int run_idt(const IdtArgs& args) {
                     {"nld_edges_remaining", r.nld_edges_remaining},
                     {"vertices", r.triangulation.mesh.num_vertices()},
                     {"edges", r.triangulation.mesh.num_edges()},
-                    {"faces", r.triangulation.mesh.num_faces()}};
+                    {"faces", r.triangulation.mesh.num_faces()},
+                    {"seconds",
+                     {{"read", loaded.seconds_read},
+                      {"build", loaded.seconds_build},
+                      {"setup", r.seconds_setup},
+                      {"flips", r.seconds_flips},
+                      {"verify", r.seconds_verify},
+                      {"proper", proper_seconds},
+                      {"total", clock.seconds()}}}};
     std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
     std::string text = fmt::format(
@@ -123,7 +134,9 @@ Command add_idt_command(CLI::App& parent) {
                 "Print JSON on stdout: path, status, flips, proper, violations.{"
                 "repeated_vertex_triangles, low_valence_vertices, multi_edges} (counts), "
                 "details.{same keys} (lists: [a,b,c], v, [a,b]), ties, nld_edges_remaining, "
-                "vertices, edges, faces");
+                "vertices, edges, faces, seconds.{read, build, setup, flips, verify, proper, total} "
+                "(setup: copies, edge lengths and the queue; flips: the flip loop; verify: the "
+                "final exact check; proper: the properness check; total: the whole command)");
   app->footer(
       "Exit status: 0 done (proper or not); 2 unreadable or invalid input; 3 not Delaunay: "
       "the flip bound was reached (status max_flips_reached), or no flip was left but edges "

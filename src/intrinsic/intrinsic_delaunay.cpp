@@ -385,7 +385,8 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
     report.status = IntrinsicStatus::nld_edges_remain;
   const Clock::time_point end = Clock::now();
   report.seconds_verify = seconds_between(loop_end, end);
-  report.seconds_total = seconds_between(start, end);
+  // The three phases partition the call; their sum is its time.
+  report.seconds_total = report.seconds_setup + report.seconds_flips + report.seconds_verify;
   return report;
 }
 

@@ -53,5 +53,28 @@ TEST_F(cli_intrinsic, IdtJsonCountsMatchTheirDetails) {
   EXPECT_GT(total, 0u) << "the knot's necks should make the intrinsic triangulation improper";
 }
 
+// The phases are disjoint parts of the run: each present and non-negative,
+// together no more than the whole command.
+TEST_F(cli_intrinsic, IdtJsonSecondsArePhasesOfTheTotal) {
+  const fs::path knot = tmp("knot.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "--faces", "40000", "-o", knot.string()})
+                .exit_code,
+            0);
+  const RunResult r = run_delmesh({"idt", "--json", knot.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  ASSERT_NE(find_dotted(j, "seconds.total"), nullptr) << r.out;
+  const double total = j["seconds"]["total"].get<double>();
+  double sum = 0.0;
+  for (const char* phase : {"read", "build", "setup", "flips", "verify", "proper"}) {
+    ASSERT_NE(find_dotted(j, std::string("seconds.") + phase), nullptr) << phase;
+    const double s = j["seconds"][phase].get<double>();
+    EXPECT_GE(s, 0.0) << phase;
+    sum += s;
+  }
+  EXPECT_GT(j["seconds"]["flips"].get<double>(), 0.0) << "a run with flips takes time";
+  EXPECT_LE(sum, total);
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

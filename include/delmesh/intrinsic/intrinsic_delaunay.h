@@ -77,8 +77,8 @@ struct IntrinsicReport {
   /// positions, the edge lengths, the queue of all interior edges), the flip
   /// loop (which decides every edge it tests or creates, exactly), and the
   /// final check (the exact predicate on the edges still queued when
-  /// max_flips stopped the loop, and the counts of NLD edges and ties); their
-  /// sum is at most seconds_total, the whole call.
+  /// max_flips stopped the loop, and the counts of NLD edges and ties); they
+  /// partition the call, whose time seconds_total is their sum.
   double seconds_setup = 0.0;
   double seconds_flips = 0.0;
   double seconds_verify = 0.0;

@@ -244,30 +244,55 @@ struct Quad {
 // nothing; Q and E are evaluated only with sums of squares in [1e-60, 1e60],
 // where nothing overflows and a certified d or Q is above 1e-140, so the terms
 // of E are normal doubles. A certified sign is never a tie.
+struct FirstStage {
+  double x1, y1, x2, y2, d1, d2, a1, a2, r1, r2;  // r: the error bound of d
+};
+
+// The second stage, when the signs of d1 and d2 differ or one is below its
+// bound: the sign of d1 sqrt(Q2) + d2 sqrt(Q1), Q = 4xy - d^2 = 16 area^2
+// (error below 64 eps (4xy + a^2)).
+[[gnu::noinline]] int second_stage(const FirstStage& f) {
+  using detail::kEps;
+  constexpr double lo = 1e-60, hi = 1e60;
+  if (!(f.a1 >= lo && f.a1 <= hi && f.a2 >= lo && f.a2 <= hi)) return 0;
+  const double q1 = 4 * f.x1 * f.y1 - f.d1 * f.d1, q2 = 4 * f.x2 * f.y2 - f.d2 * f.d2;
+  const double b1 = 4 * f.x1 * f.y1 + f.a1 * f.a1, b2 = 4 * f.x2 * f.y2 + f.a2 * f.a2;
+  const bool sure1 = std::abs(f.d1) > f.r1, sure2 = std::abs(f.d2) > f.r2;
+  if (sure1 && sure2) {  // mixed signs, both triangles certainly non-degenerate
+    if (!(q1 > 64 * kEps * b1 && q2 > 64 * kEps * b2)) return 0;
+    const double e = f.d1 * f.d1 * q2 - f.d2 * f.d2 * q1;
+    const double eabs = f.a1 * f.a1 * b2 + f.a2 * f.a2 * b1;
+    if (!(std::abs(e) > 128 * kEps * eabs)) return 0;
+    return (e > 0) == (f.d1 > 0) ? 1 : -1;
+  }
+  if (!sure1 && !sure2) return 0;
+  // One angle within rounding of 90 degrees (u), the other (c) certain: the
+  // sign is c's if |D_u| sqrt(Q_c) < |D_c| sqrt(Q_u) for the exact values,
+  // which the bounds |D_u| <= |d_u| + r_u, |D_c| >= |d_c| - r_c and Q within
+  // 64 eps b ensure, with 16 eps for the rounding of the two sides.
+  const double du = sure1 ? f.d2 : f.d1, ru = sure1 ? f.r2 : f.r1;
+  const double dc = sure1 ? f.d1 : f.d2, rc = sure1 ? f.r1 : f.r2;
+  const double qu = sure1 ? q2 : q1, bu = sure1 ? b2 : b1;
+  const double qc = sure1 ? q1 : q2, bc = sure1 ? b1 : b2;
+  const double qu_low = qu - 64 * kEps * bu, qc_high = qc + 64 * kEps * bc;
+  if (!(qu_low > 0)) return 0;
+  const double mu = std::abs(du) + ru, mc = std::abs(dc) - rc;
+  if (!(mu * mu * qc_high * (1 + 16 * kEps) < mc * mc * qu_low * (1 - 16 * kEps))) return 0;
+  return dc > 0 ? 1 : -1;
+}
+
 [[gnu::always_inline]] inline int length_filter(const Quad& q) {
   using detail::kEps;
   constexpr double kUnderflow = 0x1p-1000;
-  const double z = q.ab * q.ab, x1 = q.bc * q.bc, y1 = q.ca * q.ca;
-  const double x2 = q.ad * q.ad, y2 = q.db * q.db;
-  const double d1 = x1 + y1 - z, d2 = x2 + y2 - z;
-  const double a1 = x1 + y1 + z, a2 = x2 + y2 + z;
-  const double r1 = 32 * kEps * a1 + kUnderflow, r2 = 32 * kEps * a2 + kUnderflow;
-  const bool pos1 = d1 > r1, pos2 = d2 > r2;
-  if (pos1 && pos2) return 1;  // both opposite angles acute
-  const bool neg1 = -d1 > r1, neg2 = -d2 > r2;
-  if (neg1 && neg2) return -1;  // both obtuse
-  if (!((pos1 && neg2) || (neg1 && pos2))) return 0;
-  constexpr double lo = 1e-60, hi = 1e60;
-  if (!(a1 >= lo && a1 <= hi && a2 >= lo && a2 <= hi)) return 0;
-  // Mixed: the sign of d1 sqrt(Q2) + d2 sqrt(Q1), Q = 4xy - d^2 = 16 area^2,
-  // both triangles certainly non-degenerate.
-  const double q1 = 4 * x1 * y1 - d1 * d1, q2 = 4 * x2 * y2 - d2 * d2;
-  const double b1 = 4 * x1 * y1 + a1 * a1, b2 = 4 * x2 * y2 + a2 * a2;
-  if (!(q1 > 64 * kEps * b1 && q2 > 64 * kEps * b2)) return 0;
-  const double e = d1 * d1 * q2 - d2 * d2 * q1;
-  const double eabs = a1 * a1 * b2 + a2 * a2 * b1;
-  if (!(std::abs(e) > 128 * kEps * eabs)) return 0;
-  return (e > 0) == pos1 ? 1 : -1;
+  FirstStage f;
+  const double z = q.ab * q.ab;
+  f.x1 = q.bc * q.bc, f.y1 = q.ca * q.ca, f.x2 = q.ad * q.ad, f.y2 = q.db * q.db;
+  f.d1 = f.x1 + f.y1 - z, f.d2 = f.x2 + f.y2 - z;
+  f.a1 = f.x1 + f.y1 + z, f.a2 = f.x2 + f.y2 + z;
+  f.r1 = 32 * kEps * f.a1 + kUnderflow, f.r2 = 32 * kEps * f.a2 + kUnderflow;
+  if (f.d1 > f.r1 && f.d2 > f.r2) return 1;     // both opposite angles acute
+  if (-f.d1 > f.r1 && -f.d2 > f.r2) return -1;  // both obtuse
+  return second_stage(f);
 }
 
 // The flip decision: the filter, or the exact predicate of quad_sign when it

@@ -111,6 +111,41 @@ TEST(FlipLoop, ExactTiesAndTheirNeighbours) {
   }
 }
 
+// An exact right angle at c (Thales: c on the circle over [a, b]) against an
+// acute, an obtuse and a near-right angle at d, flat and lifted: the rounded
+// d at c is no help, the other angle decides.
+TEST(FlipLoop, ARightAngleAgainstTheOtherSide) {
+  for (const int k : {0, -200, 200, -700, 700}) {
+    const double s = std::ldexp(1.0, k);
+    const Vec3 a(-5 * s, 0, 0), b(5 * s, 0, 0), c(3 * s, 4 * s, 0);
+    for (const Vec3& d : {Vec3(0, -20 * s, 0), Vec3(0, -1 * s, 0), Vec3(1 * s, -3 * s, 4 * s),
+                          Vec3(-4 * s, nudge(-3 * s, 1), 0), Vec3(0, -5 * s, nudge(0.0, 1)),
+                          Vec3(0.5 * s, -0.5 * s, 6 * s)}) {
+      expect_exact_decision(quad(a, b, c, d), "right angle, 2^" + std::to_string(k) + " d " +
+                                                  std::to_string(d.y() / s));
+    }
+  }
+}
+
+// Both angles near 90 degrees, c's in a thin triangle (near a on the circle
+// over [a, b]) and d's in a fat one: c's term d_c sqrt(Q_d) weighs more than
+// its rounded d suggests, so the second stage must not let d's side decide
+// unless it truly outweighs c's.
+TEST(FlipLoop, NearRightAnglesInAThinAndAFatTriangle) {
+  const double pi = std::acos(-1.0);
+  for (const double gap : {1e-2, 1e-4, 1e-6}) {
+    const Vec3 a(-1, 0, 0), b(1, 0, 0), c(std::cos(pi - gap), std::sin(pi - gap), 0);
+    for (int ulps = -64; ulps <= 64; ++ulps) {
+      for (const double x : {0.0, 0.3}) {
+        const Vec3 d(x, nudge(-std::sqrt(1 - x * x), ulps), 0);
+        expect_exact_decision(quad(a, b, c, d), "gap " + std::to_string(gap) + " x " +
+                                                    std::to_string(x) + " ulps " +
+                                                    std::to_string(ulps));
+      }
+    }
+  }
+}
+
 // A sliver: c at height eps over [a, b] (an angle near pi) against d near the
 // circle's far side at -1/eps (an angle near 0), for eps down to 1e-12.
 TEST(FlipLoop, SliversAgainstTheFarSideOfTheirCircle) {

@@ -57,7 +57,7 @@ double heron_product(double a, double b, double c) {
 // largest side in [2^-100, 2^100] and a product of at least 2^-596, every
 // intermediate is a normal double with and without that scaling, which then
 // changes no bit of the result and is skipped.
-double heron(double a, double b, double c) {
+[[gnu::always_inline]] inline double heron(double a, double b, double c) {
   if (a < b) std::swap(a, b);
   if (b < c) std::swap(b, c);
   if (a < b) std::swap(a, b);
@@ -244,15 +244,27 @@ struct Quad {
 // nothing; Q and E are evaluated only with sums of squares in [1e-60, 1e60],
 // where nothing overflows and a certified d or Q is above 1e-140, so the terms
 // of E are normal doubles. A certified sign is never a tie.
+// The first stage: the signs of d1 and d2, with r the error bound of d.
 struct FirstStage {
-  double x1, y1, x2, y2, d1, d2, a1, a2, r1, r2;  // r: the error bound of d
+  double x1, y1, x2, y2, d1, d2, a1, a2, r1, r2;
+  FirstStage(double ab, double bc, double ca, double ad, double db) {
+    constexpr double kUnderflow = 0x1p-1000;
+    const double z = ab * ab;
+    x1 = bc * bc, y1 = ca * ca, x2 = ad * ad, y2 = db * db;
+    d1 = x1 + y1 - z, d2 = x2 + y2 - z;
+    a1 = x1 + y1 + z, a2 = x2 + y2 + z;
+    r1 = 32 * detail::kEps * a1 + kUnderflow, r2 = 32 * detail::kEps * a2 + kUnderflow;
+  }
 };
 
 // The second stage, when the signs of d1 and d2 differ or one is below its
 // bound: the sign of d1 sqrt(Q2) + d2 sqrt(Q1), Q = 4xy - d^2 = 16 area^2
 // (error below 64 eps (4xy + a^2)).
-[[gnu::noinline]] int second_stage(const FirstStage& f) {
+// Not inlined: rare, and the first stage is recomputed (from registers)
+// rather than stored for it.
+[[gnu::noinline]] int second_stage(double ab, double bc, double ca, double ad, double db) {
   using detail::kEps;
+  const FirstStage f(ab, bc, ca, ad, db);
   constexpr double lo = 1e-60, hi = 1e60;
   if (!(f.a1 >= lo && f.a1 <= hi && f.a2 >= lo && f.a2 <= hi)) return 0;
   const double q1 = 4 * f.x1 * f.y1 - f.d1 * f.d1, q2 = 4 * f.x2 * f.y2 - f.d2 * f.d2;
@@ -273,8 +285,8 @@ struct FirstStage {
   const double du = sure1 ? f.d2 : f.d1, ru = sure1 ? f.r2 : f.r1;
   const double dc = sure1 ? f.d1 : f.d2, rc = sure1 ? f.r1 : f.r2;
   const double qu = sure1 ? q2 : q1, bu = sure1 ? b2 : b1;
-  const double qc = sure1 ? q1 : q2, bc = sure1 ? b1 : b2;
-  const double qu_low = qu - 64 * kEps * bu, qc_high = qc + 64 * kEps * bc;
+  const double qc = sure1 ? q1 : q2, bcert = sure1 ? b1 : b2;
+  const double qu_low = qu - 64 * kEps * bu, qc_high = qc + 64 * kEps * bcert;
   if (!(qu_low > 0)) return 0;
   const double mu = std::abs(du) + ru, mc = std::abs(dc) - rc;
   if (!(mu * mu * qc_high * (1 + 16 * kEps) < mc * mc * qu_low * (1 - 16 * kEps))) return 0;
@@ -282,17 +294,10 @@ struct FirstStage {
 }
 
 [[gnu::always_inline]] inline int length_filter(const Quad& q) {
-  using detail::kEps;
-  constexpr double kUnderflow = 0x1p-1000;
-  FirstStage f;
-  const double z = q.ab * q.ab;
-  f.x1 = q.bc * q.bc, f.y1 = q.ca * q.ca, f.x2 = q.ad * q.ad, f.y2 = q.db * q.db;
-  f.d1 = f.x1 + f.y1 - z, f.d2 = f.x2 + f.y2 - z;
-  f.a1 = f.x1 + f.y1 + z, f.a2 = f.x2 + f.y2 + z;
-  f.r1 = 32 * kEps * f.a1 + kUnderflow, f.r2 = 32 * kEps * f.a2 + kUnderflow;
+  const FirstStage f(q.ab, q.bc, q.ca, q.ad, q.db);
   if (f.d1 > f.r1 && f.d2 > f.r2) return 1;     // both opposite angles acute
   if (-f.d1 > f.r1 && -f.d2 > f.r2) return -1;  // both obtuse
-  return second_stage(f);
+  return second_stage(q.ab, q.bc, q.ca, q.ad, q.db);
 }
 
 // The flip decision: the filter, or the exact predicate of quad_sign when it
@@ -327,7 +332,9 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
   // FIFO of edges to test, a ring of capacity n: an edge is queued at most
   // once at a time (state kQueued).
   std::vector<std::uint32_t> ring(n);
-  std::vector<std::uint8_t> state(n);
+  // An enum, not a char type: a store to a char may alias every array, so
+  // each would make the loop reload their addresses.
+  std::vector<EdgeState> state(n);
   std::uint32_t head = 0, size = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     if (m.is_boundary(Edge(i))) {

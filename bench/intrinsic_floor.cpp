@@ -141,16 +141,18 @@ void bm_intrinsic_floor(benchmark::State& state, const MeshCase& c) {
 void bm_intrinsic_delaunay(benchmark::State& state, const MeshCase& c) {
   const LoadedMesh* m = load_or_skip(state, c);
   if (m == nullptr) return;
-  IntrinsicReport last;
+  std::size_t flips = 0;
+  bool converged = false;
   for (auto _ : state) {
     const Clock::time_point t0 = Clock::now();
     IntrinsicReport r = intrinsic_delaunay(m->mesh, m->positions);
     state.SetIterationTime(seconds_since(t0));
     benchmark::DoNotOptimize(r.triangulation.lengths.raw().data());
-    last = std::move(r);
+    flips = r.flips;  // and r goes before the next call, as the floor's result
+    converged = r.converged();
   }
-  set_counters(state, *m, last.flips);
-  state.counters["converged"] = last.converged() ? 1 : 0;
+  set_counters(state, *m, flips);
+  state.counters["converged"] = converged ? 1 : 0;
 }
 
 }  // namespace

@@ -259,10 +259,28 @@ struct FirstStage {
 
 // The second stage, when the signs of d1 and d2 differ or one is below its
 // bound: the sign of d1 sqrt(Q2) + d2 sqrt(Q1), Q = 4xy - d^2 = 16 area^2
-// (error below 64 eps (4xy + a^2)).
-// Not inlined: rare, and the first stage is recomputed (from registers)
-// rather than stored for it.
-[[gnu::noinline]] int second_stage(double ab, double bc, double ca, double ad, double db) {
+// (error below 64 eps (4xy + a^2)). Mixed signs are common (one obtuse
+// angle) and stay inline; the near-right angle is rare and out of line.
+[[gnu::noinline]] int near_right_angle(double ab, double bc, double ca, double ad, double db);
+
+[[gnu::always_inline]] inline int second_stage(const FirstStage& f, const Quad& q) {
+  using detail::kEps;
+  constexpr double lo = 1e-60, hi = 1e60;
+  const bool sure1 = std::abs(f.d1) > f.r1, sure2 = std::abs(f.d2) > f.r2;
+  if (!(sure1 && sure2)) return near_right_angle(q.ab, q.bc, q.ca, q.ad, q.db);
+  // Mixed signs, both triangles certainly non-degenerate.
+  if (!(f.a1 >= lo && f.a1 <= hi && f.a2 >= lo && f.a2 <= hi)) return 0;
+  const double q1 = 4 * f.x1 * f.y1 - f.d1 * f.d1, q2 = 4 * f.x2 * f.y2 - f.d2 * f.d2;
+  const double b1 = 4 * f.x1 * f.y1 + f.a1 * f.a1, b2 = 4 * f.x2 * f.y2 + f.a2 * f.a2;
+  if (!(q1 > 64 * kEps * b1 && q2 > 64 * kEps * b2)) return 0;
+  const double e = f.d1 * f.d1 * q2 - f.d2 * f.d2 * q1;
+  const double eabs = f.a1 * f.a1 * b2 + f.a2 * f.a2 * b1;
+  if (!(std::abs(e) > 128 * kEps * eabs)) return 0;
+  return (e > 0) == (f.d1 > 0) ? 1 : -1;
+}
+
+// The first stage recomputed (from registers) rather than stored for it.
+int near_right_angle(double ab, double bc, double ca, double ad, double db) {
   using detail::kEps;
   const FirstStage f(ab, bc, ca, ad, db);
   constexpr double lo = 1e-60, hi = 1e60;
@@ -270,14 +288,7 @@ struct FirstStage {
   const double q1 = 4 * f.x1 * f.y1 - f.d1 * f.d1, q2 = 4 * f.x2 * f.y2 - f.d2 * f.d2;
   const double b1 = 4 * f.x1 * f.y1 + f.a1 * f.a1, b2 = 4 * f.x2 * f.y2 + f.a2 * f.a2;
   const bool sure1 = std::abs(f.d1) > f.r1, sure2 = std::abs(f.d2) > f.r2;
-  if (sure1 && sure2) {  // mixed signs, both triangles certainly non-degenerate
-    if (!(q1 > 64 * kEps * b1 && q2 > 64 * kEps * b2)) return 0;
-    const double e = f.d1 * f.d1 * q2 - f.d2 * f.d2 * q1;
-    const double eabs = f.a1 * f.a1 * b2 + f.a2 * f.a2 * b1;
-    if (!(std::abs(e) > 128 * kEps * eabs)) return 0;
-    return (e > 0) == (f.d1 > 0) ? 1 : -1;
-  }
-  if (!sure1 && !sure2) return 0;
+  if (sure1 == sure2) return 0;  // both below their bounds (both certain: not here)
   // One angle within rounding of 90 degrees (u), the other (c) certain: the
   // sign is c's if |D_u| sqrt(Q_c) < |D_c| sqrt(Q_u) for the exact values,
   // which the bounds |D_u| <= |d_u| + r_u, |D_c| >= |d_c| - r_c and Q within
@@ -297,7 +308,7 @@ struct FirstStage {
   const FirstStage f(q.ab, q.bc, q.ca, q.ad, q.db);
   if (f.d1 > f.r1 && f.d2 > f.r2) return 1;     // both opposite angles acute
   if (-f.d1 > f.r1 && -f.d2 > f.r2) return -1;  // both obtuse
-  return second_stage(q.ab, q.bc, q.ca, q.ad, q.db);
+  return second_stage(f, q);
 }
 
 // The flip decision: the filter, or the exact predicate of quad_sign when it

@@ -17,6 +17,9 @@ exe=$(realpath "$build/app/delmesh")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 out=docs/intrinsic.md
+# The measured sections after the generated table (from "## Speed" on) are
+# kept as they are: bench/intrinsic_floor.cpp's figures, not this script's.
+kept=$(sed -n '/^## Speed/,$p' "$out" 2>/dev/null || true)
 {
   echo "# Physical vs intrinsic Delaunay triangulation, on the corpus"
   echo
@@ -52,5 +55,6 @@ PY
   echo "(rounded square roots, which would see each tie off by a rounding error and flip"
   echo "it), so the ties stay ties and every make output needs 0 intrinsic flips"
   echo "(docs/design.md, \"The intrinsic side\")."
+  if [ -n "$kept" ]; then echo; printf '%s\n' "$kept"; fi
 } > "$out"
 echo "wrote $out"

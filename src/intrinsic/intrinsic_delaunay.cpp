@@ -5,6 +5,8 @@
 // squared lengths is the same real number as dot / |cross| on the positions).
 // Elsewhere it is the exact predicate on the stored doubles,
 // delaunay_sign_from_lengths (geometry/predicates.h); new lengths are rounded.
+// In the flip loop both sit behind one filter on the stored lengths whose
+// certificate holds for either reading (length_filter below).
 
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
 

@@ -52,7 +52,7 @@ struct IntrinsicOptions {
 enum class IntrinsicStatus {
   converged,          ///< every interior edge is intrinsically Delaunay (exact)
   max_flips_reached,  ///< stopped after max_flips flips
-  /// No flip is left to make, but the final exact scan finds edges that are
+  /// No flip is left to make, but the final exact check finds edges that are
   /// not Delaunay (nld_edges_remaining): unflippable ones, or edges a flip
   /// created whose rounded length puts them just past a tie. Only on
   /// near-degenerate input (e.g. two vertices an ulp apart).
@@ -63,7 +63,7 @@ enum class IntrinsicStatus {
 struct IntrinsicReport {
   IntrinsicStatus status = IntrinsicStatus::converged;
   std::size_t flips = 0;  ///< intrinsic edge flips performed
-  /// Interior edges not Delaunay at the end (exact final scan); 0 when converged.
+  /// Interior edges not Delaunay at the end (exact final check); 0 when converged.
   std::size_t nld_edges_remaining = 0;
   /// Interior edges exactly at the limit (cot sum exactly zero) at the end:
   /// Delaunay, but the Delaunay triangulation is not unique there.

@@ -265,6 +265,12 @@ py::tuple intrinsic(const py::handle& v, const py::handle& f, std::size_t max_fl
   info["ties"] = r.report.ties;
   info["unflippable"] = r.report.unflippable;
   info["area"] = intrinsic_surface_area(r.report.triangulation);
+  py::dict sec;  // the library's phases, as `idt --json`'s seconds.{setup,flips,verify}
+  sec["setup"] = r.report.seconds_setup;
+  sec["flips"] = r.report.seconds_flips;
+  sec["verify"] = r.report.seconds_verify;
+  sec["total"] = r.report.seconds_total;
+  info["seconds"] = sec;
   const auto m = static_cast<py::ssize_t>(r.lengths.size() / 3);
   return py::make_tuple(faces_out(std::move(r.triangles)), adopt(std::move(r.lengths), {m, 3}),
                         info);

@@ -121,6 +121,9 @@ def test_intrinsic_delaunay_keeps_the_metric():
     area0 = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1).sum()
     assert area == pytest.approx(area0, rel=1e-9)
     assert info["area"] == pytest.approx(area0, rel=1e-9)
+    sec = info["seconds"]
+    assert all(sec[k] >= 0 for k in ("setup", "flips", "verify", "total"))
+    assert sec["setup"] + sec["flips"] + sec["verify"] <= sec["total"] * (1 + 1e-12)
 
 
 def test_gil_is_released():

@@ -7,7 +7,8 @@ add_executable(delmesh_bench
   main.cpp
   cases.cpp
   floors.cpp
-  benchmarks.cpp)
+  benchmarks.cpp
+  intrinsic_floor.cpp)
 target_link_libraries(delmesh_bench PRIVATE delmesh delmesh_flags benchmark::benchmark)
 # The corpus folder beside the repository; the environment variable
 # DELMESH_SHARED overrides it at run time.

@@ -66,5 +66,6 @@ Command add_table_command(CLI::App& parent);
 Command add_laplacian_command(CLI::App& parent);
 Command add_voronoi_command(CLI::App& parent);
 Command add_repair_command(CLI::App& parent);
+Command add_report_command(CLI::App& parent);
 
 }  // namespace delmesh::cli

@@ -43,7 +43,9 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DDELMESH_WERROR=ON \
 cmake --build build-asan -j"$jobs"
 stage "tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1800
+  ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1800 -E '^browser\.'
+# (the browser test ran in the first stage: Chromium's own run under the
+# sanitizers' slowdown would add minutes and test nothing new in delmesh)
 
 stage "fuzzing the readers, make_delaunay, repair and the arrays entry"
 if [ -x fuzz/run.sh ]; then

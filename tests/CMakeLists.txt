@@ -105,3 +105,18 @@ if(DELMESH_PYTHON)
   set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${python_test_env}"
     SKIP_RETURN_CODE 5 TIMEOUT 900)
 endif()
+
+# The report page: unit tests of its JavaScript (node), and the page in
+# headless Chromium (skips, exit 77, without chromium or playwright-core).
+find_program(DELMESH_NODE_FOR_TESTS NAMES node nodejs)
+if(DELMESH_NODE_FOR_TESTS)
+  add_test(NAME web.unit COMMAND ${DELMESH_NODE_FOR_TESTS} --test test/
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+endif()
+if(DELMESH_HAVE_REPORT_PAGE AND TARGET delmesh_app)
+  add_test(NAME browser.report
+           COMMAND ${DELMESH_NODE_FOR_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.mjs
+                   $<TARGET_FILE:delmesh_app> ${PROJECT_SOURCE_DIR}/web
+                   ${CMAKE_CURRENT_BINARY_DIR}/browser ${CMAKE_SOURCE_DIR}/../shared/meshes)
+  set_tests_properties(browser.report PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

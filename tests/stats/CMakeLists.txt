@@ -1,5 +1,6 @@
 # tests for stats
-delmesh_add_test(stats_tests angle_stats_test.cpp distance_test.cpp surface_quality_test.cpp)
+delmesh_add_test(stats_tests angle_stats_test.cpp distance_test.cpp point_distance_test.cpp
+                 surface_quality_test.cpp)
 
 # Not a test: times mesh_distance on a 10^5-face mesh (run by hand).
 add_executable(distance_timing distance_timing.cpp)

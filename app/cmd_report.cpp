@@ -1,0 +1,339 @@
+// delmesh report: one self-contained HTML page with the input and the output
+// in 3D (three.js, bundled at build time by web/build.mjs), their NLD edges,
+// added vertices, folds, self-intersections and Voronoi cells, the angle
+// histograms, the Table 1 row and the statistics.
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "common.h"
+#include "make_report.h"
+#include "report_page.h"
+#include "delmesh/attributes/carry.h"
+#include "delmesh/delaunay/check.h"
+#include "delmesh/stats/distance.h"
+
+namespace delmesh::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Above this many output faces the Voronoi cells are left out: their
+// polylines would be most of the page (about 100 bytes a face).
+constexpr std::size_t kMaxVoronoiFaces = 250000;
+
+struct ReportArgs {
+  std::string input;
+  std::string output_mesh;
+  std::string html;
+  std::size_t max_faces = 2000000;
+  bool json = false;
+  bool force = false;
+  bool quiet = false;
+  bool surface_report = false;
+  bool measure_error = false;
+  std::string view = "iso";
+  // make's options that change the run
+  double feature_threshold = 0.0;
+  std::string boundary = "split";
+  bool preserve_geometry = false;
+  std::string split_rule = "lens";
+  double tolerance = 0.0;
+  int max_passes = MakeDelaunayOptions{}.max_passes;
+  std::size_t max_operations = 0;
+  std::size_t max_vertices = 0;
+  int threads = 0;
+  CLI::Option* feature_threshold_option = nullptr;
+};
+
+MakeDelaunayOptions make_options(const ReportArgs& args) {
+  MakeDelaunayOptions options;
+  if (args.feature_threshold_option->count() > 0) {
+    check_feature_threshold(args.feature_threshold, args.preserve_geometry);
+    options.feature_threshold = args.feature_threshold;
+  }
+  options.boundary = parse_boundary(args.boundary);
+  options.preserve_geometry = args.preserve_geometry;
+  options.split_rule = parse_split_rule(args.split_rule);
+  check_tolerance(args.tolerance, args.preserve_geometry);
+  options.tolerance = args.tolerance;
+  options.max_passes = args.max_passes;
+  options.max_operations = args.max_operations;
+  options.max_vertices = args.max_vertices;
+  options.threads = args.threads;
+  options.record_provenance = true;  // the kinds of the added vertices
+  return options;
+}
+
+json side_counts(const SideLayers& s, std::size_t shown_faces, bool decimated) {
+  return {{"vertices", s.vertices},
+          {"faces", s.faces},
+          {"shown_faces", shown_faces},
+          {"decimated", decimated}};
+}
+
+int run_report(const ReportArgs& args) {
+  const Stopwatch clock;
+  if (!have_report_page())
+    throw UsageError(
+        "report: this delmesh was built without the report page (node and web/node_modules "
+        "were missing at configure time: run 'npm ci' in web/ and configure again)");
+  const bool compare = !args.output_mesh.empty();
+  std::vector<fs::path> inputs = {fs::path(args.input)};
+  if (compare) inputs.emplace_back(args.output_mesh);
+  check_plain_output_path(args.html, inputs, {}, args.force);
+  const MakeDelaunayOptions options = make_options(args);
+  const ThreadAllowance allowance(args.threads);
+
+  LoadedMesh in = load_mesh(args.input, InputRule::validated,
+                            compare ? AttributeUse::dropped : AttributeUse::kept);
+  const HalfedgeMesh input_mesh = in.mesh;
+  const Positions input_pos = in.positions;
+  const std::vector<Triangle> input_triangles = input_mesh.triangles();
+  const Vec3 centre = page_centre(input_pos);
+  std::vector<std::string> notes;
+
+  // The output: made here (as make does, attributes carried so that seams
+  // are kept), or read.
+  json make_stats = nullptr;
+  std::string table;
+  std::optional<MakeDelaunayReport> report;
+  HalfedgeMesh out_mesh;
+  Positions out_pos;
+  Timings timings{in.seconds_read, in.seconds_build};
+  if (compare) {
+    LoadedMesh out = load_mesh(args.output_mesh);
+    out_mesh = std::move(out.mesh);
+    out_pos = std::move(out.positions);
+  } else {
+    out_mesh = in.mesh;
+    out_pos = in.positions;
+    CarryReport carry;
+    const Stopwatch delaunay_clock;
+    report = in.attributes.empty()
+                 ? make_delaunay(out_mesh, out_pos, options)
+                 : make_delaunay(out_mesh, out_pos, in.attributes, options, &carry);
+    timings.delaunay = delaunay_clock.seconds();
+    print_warnings(carry.warnings);
+    std::optional<DistanceReport> error;
+    if (args.measure_error) {
+      const Stopwatch error_clock;
+      error = mesh_distance(input_pos.raw(), input_triangles, out_pos.raw(), out_mesh.triangles());
+      timings.error = error_clock.seconds();
+    }
+    make_stats = stats_json(args.input, fs::path(args.html), options,
+                            args.feature_threshold_option->count() > 0, *report, timings,
+                            clock.seconds(), carry.warnings);
+    make_stats.erase("output_path");  // no mesh is written
+    if (error) make_stats["error"] = error_json(*error);
+    table = table_header() +
+            table_row(fs::path(args.input).filename().string(), *report, timings.delaunay, error);
+    if (!report->converged())
+      notes.push_back(fmt::format("make did not converge ({}): {} edges are still not locally "
+                                  "Delaunay in the output.",
+                                  to_string(report->status), report->nld_edges_remaining));
+  }
+
+  // Input vertices keep their indices and coordinates in an output of make.
+  const bool same_start = out_pos.size() >= input_pos.size() &&
+                          std::equal(input_pos.raw().begin(), input_pos.raw().end(),
+                                     out_pos.raw().begin());
+  if (!same_start) {
+    notes.push_back(fmt::format(
+        "{} does not start with the {} vertices of {} at their coordinates, so it is not its "
+        "output: no vertex is marked as added.",
+        args.output_mesh, input_pos.size(), args.input));
+    print_warnings({notes.back()});
+  }
+
+  const Stopwatch layers_clock;
+  SideLayers input_side = basic_layers(input_mesh, input_pos, centre, options.boundary);
+  SideLayers output_side = basic_layers(out_mesh, out_pos, centre, options.boundary);
+  add_output_layers(output_side, out_mesh, out_pos, centre,
+                    same_start ? input_pos.size() : out_pos.size(),
+                    report ? std::span<const SurfacePoint>(report->provenance)
+                           : std::span<const SurfacePoint>(),
+                    input_pos.raw(), input_triangles);
+  if (args.surface_report) {
+    add_self_intersections(input_side, input_mesh, input_pos, centre);
+    add_self_intersections(output_side, out_mesh, out_pos, centre);
+  }
+  if (out_mesh.num_faces() <= kMaxVoronoiFaces) {
+    add_voronoi(output_side, out_mesh, out_pos, centre);
+  } else {
+    notes.push_back(fmt::format("The Voronoi cells are not shown above {} output faces.",
+                                kMaxVoronoiFaces));
+  }
+
+  json data;
+  data["meshes"]["input"] = side_json("input", input_mesh, input_pos, centre, input_side,
+                                      args.max_faces, notes);
+  data["meshes"]["output"] = side_json("output", out_mesh, out_pos, centre, output_side,
+                                       args.max_faces, notes);
+  const double layers_seconds = layers_clock.seconds();
+
+  json added = {{"total", output_side.added.size() / 3}};
+  for (std::size_t k = 0; k < kAddedKindNames.size(); ++k)
+    added[kAddedKindNames[k]] = std::count(output_side.added_kind.begin(),
+                                           output_side.added_kind.end(), k);
+  json r;
+  r["version"] = DELMESH_VERSION;
+  r["three"] = three_version();
+  r["mode"] = compare ? "compare" : "make";
+  r["input_path"] = args.input;
+  r["output_path"] = compare ? json(args.output_mesh) : json(nullptr);
+  r["html"] = args.html;
+  r["input"] = side_counts(input_side, data["meshes"]["input"]["shown_faces"],
+                           data["meshes"]["input"]["decimated"]);
+  r["output"] = side_counts(output_side, data["meshes"]["output"]["shown_faces"],
+                            data["meshes"]["output"]["decimated"]);
+  r["nld_edges"] = {{"input", input_side.nld.size() / 6}, {"output", output_side.nld.size() / 6}};
+  r["added_vertices"] = added;
+  r["folded_edges"] = {{"input", input_side.folded.size() / 6},
+                       {"output", output_side.folded.size() / 6}};
+  if (args.surface_report) {
+    r["self_intersecting_faces"] = {{"input", input_side.self_intersecting->size() / 9},
+                                    {"output", output_side.self_intersecting->size() / 9}};
+    r["self_intersecting_pairs"] = {{"input", input_side.self_intersecting_pairs},
+                                    {"output", output_side.self_intersecting_pairs}};
+  } else {
+    r["self_intersecting_faces"] = nullptr;
+  }
+  r["voronoi_segments"] = output_side.voronoi ? json(output_side.voronoi->size() / 6) : json(nullptr);
+  float max_distance = 0.0f;
+  for (const float d : *output_side.distance) max_distance = std::max(max_distance, d);
+  r["max_distance_to_input"] = max_distance;
+  r["max_faces"] = args.max_faces;
+  r["table"] = table.empty() ? json(nullptr) : json(table);
+  r["notes"] = notes;
+  data["notes"] = notes;
+  data["view"] = args.view;
+
+  const Stopwatch write_clock;
+  // The seconds are known only once the page is written; the page carries
+  // those up to the writing.
+  r["seconds"] = {{"make", timings.delaunay}, {"layers", layers_seconds}};
+  json stats = {{"report", r}, {"make", make_stats}};
+  data["stats"] = stats;
+  write_output(
+      args.html, [&](std::ostream& os) { write_page(os, data); }, args.force);
+  stats["report"]["seconds"]["write"] = write_clock.seconds();
+  stats["report"]["seconds"]["total"] = clock.seconds();
+
+  std::ostream& text = is_stdout(args.html) ? std::cerr : std::cout;
+  if (args.json) {
+    text << stats.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+  } else if (!args.quiet) {
+    std::cerr << fmt::format(
+                     "delmesh: report {} ({} NLD edges in the input, {} in the output, {} added "
+                     "vertices; {:.2f} s)\n",
+                     is_stdout(args.html) ? std::string("to standard output") : args.html,
+                     input_side.nld.size() / 6, output_side.nld.size() / 6,
+                     output_side.added.size() / 3, clock.seconds())
+              << std::flush;
+  }
+  if (report && !report->converged()) {
+    print_error(fmt::format("not converged ({}): {} edges are still not locally Delaunay; the "
+                            "report {} was written anyway",
+                            to_string(report->status), report->nld_edges_remaining, args.html));
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_report_command(CLI::App& parent) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "report",
+      "Write one self-contained HTML page (no network needed to view it) that shows INPUT and "
+      "the Delaunay mesh made from it (or OUTPUT) side by side in 3D with one camera: the "
+      "input's NLD edges in red, the added vertices by kind, folded edges, self-intersecting "
+      "faces, the output's Voronoi cells, colouring by angle, cotan-weight sign and distance "
+      "to the input, angle histograms, the Table 1 row and the statistics");
+  app->add_option("INPUT", args->input, "Input mesh (.obj .off .ply .stl)")
+      ->type_name("PATH")
+      ->required();
+  app->add_option("OUTPUT", args->output_mesh,
+                  "A mesh made from INPUT (e.g. by delmesh make): compare the two instead of "
+                  "running make. INPUT's vertices keep their indices in it, so the vertices past "
+                  "INPUT's count are the added ones (their kind is then unknown)")
+      ->type_name("PATH");
+  app->add_option("-o,--output", args->html,
+                  "The page (.html), written as make -o is (atomically; '-' for stdout)")
+      ->type_name("PAGE")
+      ->required();
+  app->add_option("--max-faces", args->max_faces,
+                  "Face budget per mesh: above it the surface is shown as a preview (vertex "
+                  "clustering) while the highlighted elements stay exact; the page says so")
+      ->check(non_negative_integer())
+      ->type_name("N")
+      ->capture_default_str();
+  app->add_option("--view", args->view,
+                  "Initial camera: front, back, left, right, top, iso, or AZIMUTH,ELEVATION in "
+                  "degrees")
+      ->type_name("VIEW")
+      ->capture_default_str();
+  app->add_flag("--surface-report", args->surface_report,
+                "Also find the self-intersecting faces of both meshes (exact, CGAL; as make "
+                "--surface-report). Folded edges are always shown");
+  app->add_flag("--measure-error", args->measure_error,
+                "Fill the Error column of the Table 1 row (as make --measure-error)");
+  app->add_flag("--json", args->json,
+                "Print the statistics the page embeds on stdout: {\"report\": {version, three, "
+                "mode (make|compare), input_path, output_path, html, input and output "
+                "{vertices, faces, shown_faces, decimated}, nld_edges {input, output}, "
+                "added_vertices {total, tetrefine, boundary, feature, preserve, added}, "
+                "folded_edges {input, output}, self_intersecting_faces {input, output} (with "
+                "--surface-report, else null), self_intersecting_pairs, voronoi_segments (segments of the Voronoi polylines, null "
+                "above 250000 output faces), max_distance_to_input, max_faces, table (the "
+                "Table 1 row as Markdown, null when comparing), notes, seconds {make, layers, "
+                "write, total}}, \"make\": make's --stats object (null when comparing)}");
+  app->add_flag("-q,--quiet", args->quiet, "No summary line on stderr");
+  add_force_flag(*app, args->force);
+  // make's options that change the run (make --help says more).
+  args->feature_threshold_option =
+      app->add_option("--feature-threshold", args->feature_threshold,
+                      "As make --feature-threshold")
+          ->check(not_empty())
+          ->type_name("T");
+  app->add_flag("--preserve-geometry", args->preserve_geometry, "As make --preserve-geometry");
+  app->add_option("--split-rule", args->split_rule, "As make --split-rule")
+      ->check(CLI::IsMember({"lens", "shell"}))
+      ->type_name("RULE");
+  app->add_option("--tolerance", args->tolerance, "As make --tolerance")
+      ->check(not_empty())
+      ->type_name("D");
+  app->add_option("--boundary", args->boundary, "As make --boundary (split or keep)")
+      ->check(CLI::IsMember({"split", "keep"}))
+      ->type_name("MODE");
+  app->add_option("--max-passes", args->max_passes, "As make --max-passes")
+      ->check(non_negative_integer())
+      ->type_name("N");
+  app->add_option("--max-operations", args->max_operations, "As make --max-operations")
+      ->check(non_negative_integer())
+      ->type_name("N");
+  app->add_option("--max-vertices", args->max_vertices, "As make --max-vertices")
+      ->check(non_negative_integer())
+      ->type_name("N");
+  add_threads_option(*app, args->threads);
+  app->footer(
+      "The page embeds three.js and the data (Float32/Uint32 arrays in base64): about 2.2 MB "
+      "plus some 40 bytes per face. Open it in any browser with WebGL; it needs no network.\n"
+      "Exit status: 0 written; 1 internal or write error; 2 bad input or usage, nothing "
+      "written (also when this delmesh was built without the page); 3 make did not converge "
+      "(the page is written anyway).");
+  return {app, [args] { return run_guarded([&] { return run_report(*args); }); }};
+}
+
+}  // namespace delmesh::cli

@@ -1,0 +1,26 @@
+#pragma once
+/// \file
+/// Distances from given points to a triangle surface, e.g. from the faces of
+/// make_delaunay's output to its input (the report's "distance to the input"
+/// colouring, app/cmd_report.cpp).
+
+#include <span>
+#include <vector>
+
+#include "delmesh/core/indexed_mesh.h"
+#include "delmesh/geometry/vec.h"
+
+namespace delmesh {
+
+/// For each of `points`, the distance to the closest point of the triangles
+/// `tri` over `pos` (exact closest points up to rounding, CGAL's AABB tree;
+/// the queries run in parallel with TBB, the result does not depend on the
+/// thread count). Triangles with collinear corners are skipped: a point's
+/// distance is then measured to the other triangles.
+/// \returns one distance per point, in the units of the coordinates.
+/// \throws InputError if `tri` has no triangle with three non-collinear
+///   corners while `points` is not empty, or an index is out of range.
+std::vector<double> distances_to_surface(std::span<const Vec3> points, std::span<const Vec3> pos,
+                                         std::span<const Triangle> tri);
+
+}  // namespace delmesh

@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "common.h"
 #include "make_report.h"
+#include "repair_report.h"
 #include "report_page.h"
 #include "delmesh/attributes/carry.h"
 #include "delmesh/delaunay/check.h"
@@ -28,8 +29,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // Above this many output faces the Voronoi cells are left out: their
-// polylines would be most of the page (about 100 bytes a face).
-constexpr std::size_t kMaxVoronoiFaces = 250000;
+// polylines would be most of the page (about 100 bytes a face: 10 of the
+// 18 MB of a 10^5-face run's page).
+constexpr std::size_t kMaxVoronoiFaces = 50000;
 
 struct ReportArgs {
   std::string input;
@@ -41,6 +43,8 @@ struct ReportArgs {
   bool quiet = false;
   bool surface_report = false;
   bool measure_error = false;
+  bool repair = false;
+  RepairOptions repair_options;
   std::string view = "iso";
   // make's options that change the run
   double feature_threshold = 0.0;
@@ -94,8 +98,14 @@ int run_report(const ReportArgs& args) {
   const MakeDelaunayOptions options = make_options(args);
   const ThreadAllowance allowance(args.threads);
 
+  if (compare && args.repair)
+    throw UsageError("report: --repair only without OUTPUT (a repaired input renumbers vertices)");
   LoadedMesh in = load_mesh(args.input, InputRule::validated,
-                            compare ? AttributeUse::dropped : AttributeUse::kept);
+                            compare ? AttributeUse::dropped : AttributeUse::kept,
+                            {.options = args.repair ? &args.repair_options : nullptr,
+                             .hint = "`delmesh report --repair` fixes this"});
+  if (in.repair && !args.quiet)
+    std::cerr << fmt::format("delmesh: {}\n", repair_summary(*in.repair)) << std::flush;
   const HalfedgeMesh input_mesh = in.mesh;
   const Positions input_pos = in.positions;
   const std::vector<Triangle> input_triangles = input_mesh.triangles();
@@ -134,6 +144,7 @@ int run_report(const ReportArgs& args) {
                             args.feature_threshold_option->count() > 0, *report, timings,
                             clock.seconds(), carry.warnings);
     make_stats.erase("output_path");  // no mesh is written
+    if (in.repair) make_stats["repair"] = repair_json(*in.repair, false);
     if (error) make_stats["error"] = error_json(*error);
     table = table_header() +
             table_row(fs::path(args.input).filename().string(), *report, timings.delaunay, error);
@@ -177,8 +188,10 @@ int run_report(const ReportArgs& args) {
   json data;
   data["meshes"]["input"] = side_json("input", input_mesh, input_pos, centre, input_side,
                                       args.max_faces, notes);
+  const SharedBase base{input_pos.size(), input_triangles};
+  const bool share = same_start && input_mesh.num_faces() <= args.max_faces;
   data["meshes"]["output"] = side_json("output", out_mesh, out_pos, centre, output_side,
-                                       args.max_faces, notes);
+                                       args.max_faces, notes, share ? &base : nullptr);
   const double layers_seconds = layers_clock.seconds();
 
   json added = {{"total", output_side.added.size() / 3}};
@@ -296,7 +309,7 @@ Command add_report_command(CLI::App& parent) {
                 "added_vertices {total, tetrefine, boundary, feature, preserve, added}, "
                 "folded_edges {input, output}, self_intersecting_faces {input, output} (with "
                 "--surface-report, else null), self_intersecting_pairs, voronoi_segments (segments of the Voronoi polylines, null "
-                "above 250000 output faces), max_distance_to_input, max_faces, table (the "
+                "above 50000 output faces), max_distance_to_input, max_faces, table (the "
                 "Table 1 row as Markdown, null when comparing), notes, seconds {make, layers, "
                 "write, total}}, \"make\": make's --stats object (null when comparing)}");
   app->add_flag("-q,--quiet", args->quiet, "No summary line on stderr");
@@ -326,6 +339,10 @@ Command add_report_command(CLI::App& parent) {
   app->add_option("--max-vertices", args->max_vertices, "As make --max-vertices")
       ->check(non_negative_integer())
       ->type_name("N");
+  app->add_flag("--repair", args->repair,
+                "Repair the input first, as make --repair does (the page then shows the "
+                "repaired input)");
+  add_repair_options(*app, args->repair_options, true);
   add_threads_option(*app, args->threads);
   app->footer(
       "The page embeds three.js and the data (Float32/Uint32 arrays in base64): about 2.2 MB "

@@ -275,7 +275,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
 
 json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
                const Vec3& centre, const SideLayers& side, std::size_t max_faces,
-               std::vector<std::string>& notes) {
+               std::vector<std::string>& notes, const SharedBase* base) {
   const std::vector<Triangle> tri = mesh.triangles();
   std::vector<float> positions;
   std::vector<std::uint32_t> triangles;
@@ -283,7 +283,28 @@ json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
   std::vector<std::uint8_t> sign = side.sign;
   std::optional<std::vector<float>> distance = side.distance;
   const bool decimated = tri.size() > max_faces;
-  if (!decimated) {
+  json j;
+  if (!decimated && base) {
+    // The output starts with the input's vertices, and a face the run did
+    // not touch keeps its index: send what differs.
+    positions.reserve(3 * (pos.size() - base->vertices));
+    for (std::size_t v = base->vertices; v < pos.size(); ++v)
+      push_point(positions, pos.raw()[v], centre);
+    std::vector<std::uint32_t> changed, changed_triangles, appended;
+    const std::size_t common = std::min(tri.size(), base->triangles.size());
+    for (std::size_t f = 0; f < common; ++f) {
+      if (tri[f] == base->triangles[f]) continue;
+      changed.push_back(static_cast<std::uint32_t>(f));
+      changed_triangles.insert(changed_triangles.end(), tri[f].begin(), tri[f].end());
+    }
+    for (std::size_t f = common; f < tri.size(); ++f)
+      appended.insert(appended.end(), tri[f].begin(), tri[f].end());
+    j["shared_vertices"] = base->vertices;
+    j["triangle_patch"] = {{"faces", tri.size()},
+                           {"changed", encode(changed)},
+                           {"changed_triangles", encode(changed_triangles)},
+                           {"appended", encode(appended)}};
+  } else if (!decimated) {
     positions.reserve(3 * pos.size());
     for (const Vec3& p : pos.raw()) push_point(positions, p, centre);
     triangles.reserve(3 * tri.size());
@@ -311,13 +332,12 @@ json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
         "and Voronoi edges are exact.",
         name, tri.size(),
         triangles.size() / 3, max_faces));
-  json j;
   j["vertices"] = side.vertices;
   j["faces"] = side.faces;
   j["decimated"] = decimated;
-  j["shown_faces"] = triangles.size() / 3;
+  j["shown_faces"] = decimated ? triangles.size() / 3 : tri.size();
   j["positions"] = encode(positions);
-  j["triangles"] = encode(triangles);
+  j["triangles"] = base && !decimated ? json(nullptr) : encode(triangles);
   j["nld"] = encode(side.nld);
   j["folded"] = encode(side.folded);
   j["selfint"] = encode(side.self_intersecting);

@@ -88,10 +88,22 @@ Vec3 page_centre(const Positions& pos);
 /// The side's JSON for the page: its arrays base64-encoded; above
 /// `max_faces` faces the surface is a vertex-clustering preview (at most
 /// max_faces faces) while the layers stay exact, and a note says so.
-/// `name` ("input", "output") names the side in the note.
+/// What the output shares with the input side of the page: its first
+/// `vertices` vertices, and the faces whose index and corners are the same.
+struct SharedBase {
+  std::size_t vertices = 0;
+  const std::vector<Triangle>& triangles;
+};
+
+/// `name` ("input", "output") names the side in the note. With `base` (the
+/// input side, itself not a preview), a side that is not a preview sends
+/// only its vertices past base->vertices ("shared_vertices") and its faces
+/// that differ ("triangle_patch": "faces" in all, "changed" face indices and
+/// their "changed_triangles", "appended" faces past the input's count).
 nlohmann::ordered_json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
                                  const Vec3& centre, const SideLayers& side,
-                                 std::size_t max_faces, std::vector<std::string>& notes);
+                                 std::size_t max_faces, std::vector<std::string>& notes,
+                                 const SharedBase* base = nullptr);
 
 /// Writes the page: the template around `data` (escaped for a <script>).
 void write_page(std::ostream& out, const nlohmann::ordered_json& data);

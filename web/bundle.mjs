@@ -61,6 +61,28 @@ export function parseModule(text, name) {
   return { body: body.join('\n'), imports, exports };
 }
 
+// Removes documentation comments laid out the usual way (a line "/**",
+// lines that do not close it, a line "*/"), except licence notices: half of
+// three.core.js is JSDoc, which the page would parse on every load. A block
+// in any other layout is kept as it is.
+export function stripDocComments(text) {
+  const lines = text.split('\n');
+  const out = [];
+  for (let i = 0; i < lines.length; ++i) {
+    if (/^\s*\/\*\*\s*$/.test(lines[i])) {
+      let j = i + 1;
+      while (j < lines.length && !lines[j].includes('*/')) ++j;
+      const block = lines.slice(i, j + 1);
+      if (j < lines.length && /^\s*\*\/\s*$/.test(lines[j]) && !block.some((l) => l.includes('@license'))) {
+        i = j;
+        continue;
+      }
+    }
+    out.push(lines[i]);
+  }
+  return out.join('\n');
+}
+
 // Bundles the module graph from `entry`; `aliases` maps bare specifiers
 // ('three') to files. Returns the text of one classic script.
 export function bundle(entry, aliases = {}) {
@@ -71,7 +93,7 @@ export function bundle(entry, aliases = {}) {
   const visit = (file, stack) => {
     if (modules.has(file)) return;
     if (stack.includes(file)) throw new Error(`bundle: import cycle through ${file}`);
-    const parsed = parseModule(readFileSync(file, 'utf8'), file);
+    const parsed = parseModule(stripDocComments(readFileSync(file, 'utf8')), file);
     const deps = [];
     for (const spec of [...parsed.imports.map((i) => i.from),
                         ...parsed.exports.filter((e) => e.from).map((e) => e.from)]) {

@@ -63,9 +63,17 @@ export function compareCounts(shown, stats) {
 }
 
 function report(mesh, html, extra = []) {
-  const out = execFileSync(delmesh, ['report', mesh, ...extra, '-o', html, '--json', '--surface-report', '-q'],
-                           { encoding: 'utf8', maxBuffer: 1 << 28 });
-  return JSON.parse(out);
+  const run = (more) => JSON.parse(execFileSync(delmesh,
+    ['report', mesh, ...extra, ...more, '-o', html, '--json', '--surface-report', '-q'],
+    { encoding: 'utf8', maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'pipe'] }));
+  try {
+    return run([]);
+  } catch (e) {
+    // An input make refuses (exit 2, nothing written) is shown repaired, as make --repair runs.
+    if (e.status !== 2 || !/--repair` fixes this/.test(e.stderr)) throw e;
+    if (existsSync(html)) fail(`${mesh}: exit 2, yet ${html} was written`);
+    return run(['--repair']);
+  }
 }
 
 // Pixel statistics of PNG screenshots, decoded by the browser in a page of
@@ -110,7 +118,7 @@ async function pixelTools(browser) {
 }
 
 async function checkPage(browser, pixels, name, html, stats, { toggles }) {
-  const context = await browser.newContext({ viewport: { width: 1200, height: 900 } });
+  const context = await browser.newContext({ viewport: { width: 960, height: 700 } });
   const page = await context.newPage();
   const errors = [];
   const requests = [];
@@ -220,6 +228,7 @@ async function main() {
   for (const [i, c] of cases.entries()) {
     const html = path.join(workDir, `report-${i}.html`);
     let stats;
+    const started = Date.now();
     try {
       stats = report(c.mesh, html, c.extra);
     } catch (e) {
@@ -229,9 +238,10 @@ async function main() {
     }
     if (c.decimated && !(stats.report.output.decimated && stats.report.output.shown_faces <= 5000))
       fail(`${c.name}: no preview within the budget (${JSON.stringify(stats.report.output)})`);
+    const written = (Date.now() - started) / 1000;
     const seconds = await checkPage(browser, pixels, c.name, html, stats, c);
     console.log(`ok ${c.name}: ${stats.report.nld_edges.input} NLD edges, ${stats.report.added_vertices.total} added, ` +
-                `${(statSync(html).size / 1e6).toFixed(1)} MB, ready in ${seconds.toFixed(1)} s`);
+                `${(statSync(html).size / 1e6).toFixed(1)} MB written in ${written.toFixed(1)} s, ready in ${seconds.toFixed(1)} s`);
   }
   await browser.close();
   if (failures) {

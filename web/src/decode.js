@@ -24,3 +24,28 @@ export function decodeArray(encoded) {
   // A fresh buffer is aligned for any element type.
   return new Type(bytes.buffer, 0, encoded.count);
 }
+
+// The output's positions: the input's first `shared` vertices, then its own.
+export function sharedPositions(inputPositions, shared, own) {
+  const out = new Float32Array(3 * shared + own.length);
+  out.set(inputPositions.subarray(0, 3 * shared));
+  out.set(own, 3 * shared);
+  return out;
+}
+
+// The output's triangles from the input's and a patch: the first
+// min(faces, input faces) faces as in the input except `changed` (face
+// indices) with `changedTriangles`, then the `appended` faces.
+export function patchTriangles(inputTriangles, { faces, changed, changedTriangles, appended }) {
+  const out = new Uint32Array(3 * faces);
+  const common = Math.min(faces, inputTriangles.length / 3);
+  out.set(inputTriangles.subarray(0, 3 * common));
+  changed.forEach((f, i) => {
+    if (f >= common) throw new Error(`patched face ${f} is past the ${common} common faces`);
+    out.set(changedTriangles.subarray(3 * i, 3 * i + 3), 3 * f);
+  });
+  if (3 * common + appended.length !== out.length)
+    throw new Error(`the patch gives ${common + appended.length / 3} faces, not ${faces}`);
+  out.set(appended, 3 * common);
+  return out;
+}

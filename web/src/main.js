@@ -4,7 +4,7 @@
 // <script id="delmesh-data"> (layout: docs/design.md, "The report page").
 
 import * as THREE from 'three';
-import { decodeArray } from './decode.js';
+import { decodeArray, sharedPositions, patchTriangles } from './decode.js';
 import { angleColors, signColors, distanceColors } from './colormap.js';
 import { histogramSvg, parseMarkdownTable, escapeXml } from './histogram.js';
 import { orbitState, cameraPosition, bindPointer, parseView } from './orbit.js';
@@ -21,9 +21,18 @@ function segments(array, color) {
   return new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color }));
 }
 
-function buildSide(mesh, canvas, side) {
-  const positions = decodeArray(mesh.positions);
-  const triangles = decodeArray(mesh.triangles);
+// The surface of a side; the output may be sent as a patch on the input's.
+function surfaceArrays(mesh, input) {
+  if (mesh.shared_vertices === undefined)
+    return [decodeArray(mesh.positions), decodeArray(mesh.triangles)];
+  const p = mesh.triangle_patch;
+  return [sharedPositions(input.positions, mesh.shared_vertices, decodeArray(mesh.positions)),
+    patchTriangles(input.triangles, { faces: p.faces, changed: decodeArray(p.changed),
+      changedTriangles: decodeArray(p.changed_triangles), appended: decodeArray(p.appended) })];
+}
+
+function buildSide(mesh, canvas, side, input) {
+  const [positions, triangles] = surfaceArrays(mesh, input);
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
   geometry.setIndex(new THREE.BufferAttribute(triangles, 1));
@@ -93,7 +102,8 @@ function buildSide(mesh, canvas, side) {
   };
   const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(1);
-  return { side, scene, camera, renderer, surface, wire, layers, counts, scalars, geometry, canvas, vertices: positions.length / 3 };
+  return { side, scene, camera, renderer, surface, wire, layers, counts, scalars, geometry, canvas,
+    vertices: positions.length / 3, positions, triangles };
 }
 
 function setColors(view, mode) {
@@ -134,6 +144,7 @@ function main() {
   if (render) document.body.classList.add('render');
   const views = [];
   const sides = render ? render.sides : ['input', 'output'];
+  let inputArrays = null;
   for (const side of sides) {
     const canvas = document.createElement('canvas');
     canvas.className = 'view';
@@ -143,7 +154,14 @@ function main() {
     box.innerHTML = `<div class="caption">${side === 'input' ? 'input' : 'output'}: ${data.meshes[side].vertices} vertices, ${data.meshes[side].faces} faces${data.meshes[side].decimated ? ` (preview: ${data.meshes[side].shown_faces} faces)` : ''}</div>`;
     box.appendChild(canvas);
     $('views').appendChild(box);
-    views.push(buildSide(data.meshes[side], canvas, side));
+    // The output's patch needs the input's arrays, even when only the output is shown.
+    if (side === 'output' && data.meshes.output.shared_vertices !== undefined && !inputArrays) {
+      const [positions, triangles] = surfaceArrays(data.meshes.input, null);
+      inputArrays = { positions, triangles };
+    }
+    const view = buildSide(data.meshes[side], canvas, side, inputArrays);
+    if (side === 'input') inputArrays = { positions: view.positions, triangles: view.triangles };
+    views.push(view);
   }
   // One camera state for both views, framed on the input.
   const sphere = views[0].geometry.boundingSphere;

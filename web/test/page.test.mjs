@@ -5,11 +5,11 @@ import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import vm from 'node:vm';
-import { base64ToBytes, decodeArray } from '../src/decode.js';
+import { base64ToBytes, decodeArray, sharedPositions, patchTriangles } from '../src/decode.js';
 import { rampColor, angleColors, signColors, distanceColors, SIGN_COLORS } from '../src/colormap.js';
 import { rebin, percentBelow, histogramSvg, parseMarkdownTable } from '../src/histogram.js';
 import { orbitState, cameraPosition, rotate, zoom, parseView } from '../src/orbit.js';
-import { bundle, parseModule } from '../bundle.mjs';
+import { bundle, parseModule, stripDocComments } from '../bundle.mjs';
 import { scriptSafe, cppPieces } from '../build.mjs';
 
 const b64 = (typed) => Buffer.from(typed.buffer, typed.byteOffset, typed.byteLength).toString('base64');
@@ -130,4 +130,27 @@ test('scriptSafe keeps a script element closed, and cppPieces splits at line end
   const pieces = cppPieces(text, 60);
   assert.equal((pieces.match(/R"dmpage\(/g) || []).length, 2);
   assert.throws(() => cppPieces('x)dmpage"y\n'), /delimiter/);
+});
+
+test('stripDocComments removes laid-out JSDoc blocks only, and keeps licences', () => {
+  const text = [
+    '/**', ' * @license MIT', ' */', 'const a = 1;', '  /**', '   * Docs.', '   */', 'const b = 2;',
+    '/**', ' * not closed on a line of its own */ const c = 3;', 'const s = `/**`;',
+  ].join('\n');
+  const out = stripDocComments(text).split('\n');
+  assert.deepEqual(out, ['/**', ' * @license MIT', ' */', 'const a = 1;', 'const b = 2;',
+    '/**', ' * not closed on a line of its own */ const c = 3;', 'const s = `/**`;']);
+});
+
+test('sharedPositions and patchTriangles rebuild the output from the input', () => {
+  const input = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0]);
+  assert.deepEqual([...sharedPositions(input, 4, new Float32Array([2, 2, 2]))], [...input, 2, 2, 2]);
+  const tri = new Uint32Array([0, 1, 2, 1, 3, 2]);
+  // A swap changed face 1, a split appended a face.
+  const out = patchTriangles(tri, { faces: 3, changed: new Uint32Array([1]), changedTriangles: new Uint32Array([1, 4, 2]), appended: new Uint32Array([4, 3, 2]) });
+  assert.deepEqual([...out], [0, 1, 2, 1, 4, 2, 4, 3, 2]);
+  // Fewer faces than the input: truncated.
+  assert.deepEqual([...patchTriangles(tri, { faces: 1, changed: new Uint32Array(), changedTriangles: new Uint32Array(), appended: new Uint32Array() })], [0, 1, 2]);
+  assert.throws(() => patchTriangles(tri, { faces: 3, changed: new Uint32Array(), changedTriangles: new Uint32Array(), appended: new Uint32Array() }), /gives 2 faces/);
+  assert.throws(() => patchTriangles(tri, { faces: 1, changed: new Uint32Array([1]), changedTriangles: new Uint32Array([0, 0, 0]), appended: new Uint32Array() }), /past the 1 common/);
 });

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <tbb/parallel_invoke.h>
 
 #include "commands.h"
 #include "common.h"
@@ -167,13 +168,18 @@ int run_report(const ReportArgs& args) {
   }
 
   const Stopwatch layers_clock;
-  SideLayers input_side = basic_layers(input_mesh, input_pos, centre, options.boundary);
-  SideLayers output_side = basic_layers(out_mesh, out_pos, centre, options.boundary);
-  add_output_layers(output_side, out_mesh, out_pos, centre,
-                    same_start ? input_pos.size() : out_pos.size(),
-                    report ? std::span<const SurfacePoint>(report->provenance)
-                           : std::span<const SurfacePoint>(),
-                    input_pos.raw(), input_triangles);
+  SideLayers input_side, output_side;
+  // Three independent parts (the distances' search tree is the longest).
+  tbb::parallel_invoke(
+      [&] { add_basic_layers(input_side, input_mesh, input_pos, centre, options.boundary); },
+      [&] { add_basic_layers(output_side, out_mesh, out_pos, centre, options.boundary); },
+      [&] {
+        add_output_layers(output_side, out_mesh, out_pos, centre,
+                          same_start ? input_pos.size() : out_pos.size(),
+                          report ? std::span<const SurfacePoint>(report->provenance)
+                                 : std::span<const SurfacePoint>(),
+                          input_pos.raw(), input_triangles);
+      });
   if (args.surface_report) {
     add_self_intersections(input_side, input_mesh, input_pos, centre);
     add_self_intersections(output_side, out_mesh, out_pos, centre);

@@ -31,9 +31,9 @@ void push_point(std::vector<float>& out, const Vec3& p, const Vec3& centre) {
 template <class T>
 json encode(std::span<const T> values, const char* type) {
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(values.data());
-  return {{"type", type},
-          {"count", values.size()},
-          {"data", base64({bytes, values.size() * sizeof(T)})}};
+  json j = {{"type", type}, {"count", values.size()}};
+  j["data"] = base64({bytes, values.size() * sizeof(T)});  // moved, not copied from a list
+  return j;
 }
 json encode(const std::vector<float>& v) { return encode<float>(v, "f32"); }
 json encode(const std::vector<std::uint32_t>& v) { return encode<std::uint32_t>(v, "u32"); }
@@ -158,9 +158,8 @@ Vec3 page_centre(const Positions& pos) {
   return 0.5 * (lo + hi);
 }
 
-SideLayers basic_layers(const HalfedgeMesh& mesh, const Positions& pos, const Vec3& centre,
-                        BoundaryMode boundary) {
-  SideLayers side;
+void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                      const Vec3& centre, BoundaryMode boundary) {
   side.vertices = mesh.num_vertices();
   side.faces = mesh.num_faces();
   side.min_angle.assign(mesh.num_vertices(), 180.0f);
@@ -196,7 +195,6 @@ SideLayers basic_layers(const HalfedgeMesh& mesh, const Positions& pos, const Ve
     push_point(side.folded, p[mesh.tail(h).idx()], centre);
     push_point(side.folded, p[mesh.tip(h).idx()], centre);
   }
-  return side;
 }
 
 void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
@@ -248,13 +246,12 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
     query_vertex.push_back(static_cast<std::uint32_t>(v));
     query_face.push_back(std::numeric_limits<std::uint32_t>::max());
   }
-  // Faces of the output that are faces of the input are on it: distance 0.
-  std::unordered_set<SortedFace, SortedFaceHash> input_faces;
-  input_faces.reserve(input_triangles.size());
-  for (const Triangle& t : input_triangles) input_faces.insert(sorted(t));
+  // A face the run left alone keeps its index and corners, and lies on the
+  // input: distance 0. (A face moved to another index is measured, at
+  // about 0: the comparison is only a shortcut.)
   const std::vector<Triangle> tri = mesh.triangles();
   for (std::uint32_t f = 0; f < tri.size(); ++f) {
-    if (input_faces.contains(sorted(tri[f]))) continue;
+    if (f < input_triangles.size() && tri[f] == input_triangles[f]) continue;
     const auto& p = pos.raw();
     queries.push_back((p[tri[f][0]] + p[tri[f][1]] + p[tri[f][2]]) / 3.0);
     query_vertex.push_back(std::numeric_limits<std::uint32_t>::max());
@@ -358,18 +355,18 @@ json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
 
 void write_page(std::ostream& out, const json& data) {
 #ifdef DELMESH_HAVE_REPORT_PAGE
-  std::string text = data.dump(-1, ' ', false, json::error_handler_t::replace);
-  // Inside <script>, "</" could close the element (a path named "</script>"):
-  // JSON reads "<\/" as the same two characters.
-  std::string escaped;
-  escaped.reserve(text.size() + 16);
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    escaped += text[i];
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') escaped += '\\';
-  }
+  const std::string text = data.dump(-1, ' ', false, json::error_handler_t::replace);
   for (const std::string_view piece : kReportPagePrefix)
     out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
-  out.write(escaped.data(), static_cast<std::streamsize>(escaped.size()));
+  // Inside <script>, "</" could close the element (a path named "</script>"):
+  // JSON reads "<\/" as the same two characters.
+  std::size_t from = 0;
+  for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 1)) {
+    out.write(text.data() + from, static_cast<std::streamsize>(at + 1 - from));
+    out.put('\\');
+    from = at + 1;
+  }
+  out.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));
   for (const std::string_view piece : kReportPageSuffix)
     out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
 #else

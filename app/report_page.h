@@ -59,11 +59,12 @@ struct SideLayers {
   std::size_t self_intersecting_pairs = 0;
 };
 
-/// The per-mesh layers every side has: NLD edges (interior, and obtuse
-/// boundary edges with BoundaryMode::split, as check counts them), folded
-/// edges, per-vertex smallest angle and cotan-weight sign, the histogram.
-SideLayers basic_layers(const HalfedgeMesh& mesh, const Positions& pos, const Vec3& centre,
-                        BoundaryMode boundary);
+/// Adds the layers every side has: NLD edges (interior, and obtuse boundary
+/// edges with BoundaryMode::split, as check counts them), folded edges,
+/// per-vertex smallest angle and cotan-weight sign, the histogram. Each add_*
+/// fills its own members, so that they can run at the same time.
+void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                      const Vec3& centre, BoundaryMode boundary);
 
 /// Adds the self-intersecting faces (exact, CGAL: as make --surface-report).
 void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
@@ -74,7 +75,7 @@ void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& po
 /// Adds the vertices past `input_vertices` with their kinds (from the
 /// provenance records, else kAddedUnknown) and the per-vertex distance to
 /// the input surface: 0 at input vertices, and at an output face that is not
-/// an input face the distance of its centroid (and of an added vertex) to
+/// the input's face of the same index the distance of its centroid (and of an added vertex) to
 /// the input, each vertex taking the largest around it.
 void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
                        const Vec3& centre, std::size_t input_vertices,

@@ -138,7 +138,9 @@ function countRows(stats, views) {
 }
 
 function main() {
+  const timings = { start: performance.now() };
   const data = JSON.parse($('delmesh-data').textContent);
+  timings.parsed = performance.now();
   const stats = data.stats;
   const render = data.render ?? null;
   if (render) document.body.classList.add('render');
@@ -163,6 +165,7 @@ function main() {
     if (side === 'input') inputArrays = { positions: view.positions, triangles: view.triangles };
     views.push(view);
   }
+  timings.built = performance.now();
   // One camera state for both views, framed on the input.
   const sphere = views[0].geometry.boundingSphere;
   const [az, el] = parseView(render?.view ?? data.view ?? 'iso');
@@ -227,7 +230,9 @@ function main() {
   $('notes').innerHTML = notes.map((n) => `<li>${escapeXml(n)}</li>`).join('');
   $('notes').hidden = notes.length === 0;
   draw();
-  window.delmeshPage = { counts: Object.fromEntries(views.map((v) => [v.side, v.counts])) };
+  timings.drawn = performance.now();
+  // Milliseconds since the navigation started, for web/measure_ready.mjs.
+  window.delmeshPage = { counts: Object.fromEntries(views.map((v) => [v.side, v.counts])), timings };
   document.body.dataset.ready = 'true';
 }
 

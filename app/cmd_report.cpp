@@ -3,8 +3,21 @@
 // added vertices, folds, self-intersections and Voronoi cells, the angle
 // histograms, the Table 1 row and the statistics.
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -86,16 +99,26 @@ json side_counts(const SideLayers& s, std::size_t shown_faces, bool decimated) {
           {"decimated", decimated}};
 }
 
-int run_report(const ReportArgs& args) {
-  const Stopwatch clock;
+// The page's data and statistics, before they are written.
+struct BuiltPage {
+  json data;
+  json stats;
+  std::optional<MakeDelaunayReport> report;
+  std::size_t nld_input = 0, nld_output = 0, added = 0;
+};
+
+std::vector<fs::path> input_paths(const ReportArgs& args) {
   if (!have_report_page())
     throw UsageError(
-        "report: this delmesh was built without the report page (node and web/node_modules "
-        "were missing at configure time: run 'npm ci' in web/ and configure again)");
-  const bool compare = !args.output_mesh.empty();
+        "this delmesh was built without the report page (node and web/node_modules were "
+        "missing at configure time: run 'npm ci' in web/ and configure again)");
   std::vector<fs::path> inputs = {fs::path(args.input)};
-  if (compare) inputs.emplace_back(args.output_mesh);
-  check_plain_output_path(args.html, inputs, {}, args.force);
+  if (!args.output_mesh.empty()) inputs.emplace_back(args.output_mesh);
+  return inputs;
+}
+
+BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
+  const bool compare = !args.output_mesh.empty();
   const MakeDelaunayOptions options = make_options(args);
   const ThreadAllowance allowance(args.threads);
 
@@ -237,14 +260,39 @@ int run_report(const ReportArgs& args) {
   data["notes"] = notes;
   data["view"] = args.view;
 
-  const Stopwatch write_clock;
   // The seconds are known only once the page is written; the page carries
   // those up to the writing.
   r["seconds"] = {{"make", timings.delaunay}, {"layers", layers_seconds}};
-  json stats = {{"report", r}, {"make", make_stats}};
-  data["stats"] = stats;
+  BuiltPage page;
+  page.stats = {{"report", r}, {"make", make_stats}};
+  data["stats"] = page.stats;
+  page.data = std::move(data);
+  page.report = std::move(report);
+  page.nld_input = input_side.nld.size() / 6;
+  page.nld_output = output_side.nld.size() / 6;
+  page.added = output_side.added.size() / 3;
+  return page;
+}
+
+int exit_status(const BuiltPage& page, const std::string& written) {
+  const auto& report = page.report;
+  if (report && !report->converged()) {
+    print_error(fmt::format("not converged ({}): {} edges are still not locally Delaunay; {} "
+                            "was written anyway",
+                            to_string(report->status), report->nld_edges_remaining, written));
+    return kExitNotConverged;
+  }
+  return kExitOk;
+}
+
+int run_report(const ReportArgs& args) {
+  const Stopwatch clock;
+  check_plain_output_path(args.html, input_paths(args), {}, args.force);
+  BuiltPage page = build_page(args, clock);
+  const Stopwatch write_clock;
   write_output(
-      args.html, [&](std::ostream& os) { write_page(os, data); }, args.force);
+      args.html, [&](std::ostream& os) { write_page(os, page.data); }, args.force);
+  json& stats = page.stats;
   stats["report"]["seconds"]["write"] = write_clock.seconds();
   stats["report"]["seconds"]["total"] = clock.seconds();
 
@@ -256,19 +304,223 @@ int run_report(const ReportArgs& args) {
                      "delmesh: report {} ({} NLD edges in the input, {} in the output, {} added "
                      "vertices; {:.2f} s)\n",
                      is_stdout(args.html) ? std::string("to standard output") : args.html,
-                     input_side.nld.size() / 6, output_side.nld.size() / 6,
-                     output_side.added.size() / 3, clock.seconds())
+                     page.nld_input, page.nld_output, page.added, clock.seconds())
               << std::flush;
   }
-  if (report && !report->converged()) {
-    print_error(fmt::format("not converged ({}): {} edges are still not locally Delaunay; the "
-                            "report {} was written anyway",
-                            to_string(report->status), report->nld_edges_remaining, args.html));
-    return kExitNotConverged;
-  }
-  return kExitOk;
+  return exit_status(page, fmt::format("the report {}", args.html));
 }
 
+// The options report and render share: the meshes, the page and the run.
+void add_page_options(CLI::App& app, ReportArgs& args) {
+  app.add_option("INPUT", args.input, "Input mesh (.obj .off .ply .stl)")
+      ->type_name("PATH")
+      ->required();
+  app.add_option("OUTPUT", args.output_mesh,
+                  "A mesh made from INPUT (e.g. by delmesh make): compare the two instead of "
+                  "running make. INPUT's vertices keep their indices in it, so the vertices past "
+                  "INPUT's count are the added ones (their kind is then unknown)")
+      ->type_name("PATH");
+  app.add_option("--max-faces", args.max_faces,
+                  "Face budget per mesh: above it the surface is shown as a preview (vertex "
+                  "clustering) while the highlighted elements stay exact; the page says so")
+      ->check(non_negative_integer())
+      ->type_name("N")
+      ->capture_default_str();
+  app.add_option("--view", args.view,
+                  "Initial camera: front, back, left, right, top, iso, or AZIMUTH,ELEVATION in "
+                  "degrees")
+      ->type_name("VIEW")
+      ->capture_default_str();
+  app.add_flag("--surface-report", args.surface_report,
+                "Also find the self-intersecting faces of both meshes (exact, CGAL; as make "
+                "--surface-report). Folded edges are always shown");
+  app.add_flag("--measure-error", args.measure_error,
+                "Fill the Error column of the Table 1 row (as make --measure-error)");
+  app.add_flag("-q,--quiet", args.quiet, "No summary line on stderr");
+  add_force_flag(app, args.force);
+  // make's options that change the run (make --help says more).
+  args.feature_threshold_option =
+      app.add_option("--feature-threshold", args.feature_threshold,
+                      "As make --feature-threshold")
+          ->check(not_empty())
+          ->type_name("T");
+  app.add_flag("--preserve-geometry", args.preserve_geometry, "As make --preserve-geometry");
+  app.add_option("--split-rule", args.split_rule, "As make --split-rule")
+      ->check(CLI::IsMember({"lens", "shell"}))
+      ->type_name("RULE");
+  app.add_option("--tolerance", args.tolerance, "As make --tolerance")
+      ->check(not_empty())
+      ->type_name("D");
+  app.add_option("--boundary", args.boundary, "As make --boundary (split or keep)")
+      ->check(CLI::IsMember({"split", "keep"}))
+      ->type_name("MODE");
+  app.add_option("--max-passes", args.max_passes, "As make --max-passes")
+      ->check(non_negative_integer())
+      ->type_name("N");
+  app.add_option("--max-operations", args.max_operations, "As make --max-operations")
+      ->check(non_negative_integer())
+      ->type_name("N");
+  app.add_option("--max-vertices", args.max_vertices, "As make --max-vertices")
+      ->check(non_negative_integer())
+      ->type_name("N");
+  app.add_flag("--repair", args.repair,
+                "Repair the input first, as make --repair does (the page then shows the "
+                "repaired input)");
+  add_repair_options(app, args.repair_options, true);
+  add_threads_option(app, args.threads);
+}
+
+
+// --- delmesh render: the page in headless Chromium, as a PNG ---------------
+
+struct RenderArgs {
+  ReportArgs page;
+  std::string png;
+  std::string size = "1200x600";
+  std::string sides = "both";
+  std::string layers = "nld,added";
+  std::string color = "none";
+};
+
+// Chromium: $DELMESH_CHROMIUM, else the first of the usual names on PATH.
+std::string find_chromium() {
+  if (const char* given = std::getenv("DELMESH_CHROMIUM"); given && *given) {
+    if (::access(given, X_OK) != 0)
+      throw UsageError(fmt::format("render: DELMESH_CHROMIUM={} is not an executable", given));
+    return given;
+  }
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  for (const char* name : {"chromium", "chromium-browser", "google-chrome", "google-chrome-stable",
+                           "chrome-headless-shell"}) {
+    std::size_t from = 0;
+    while (from <= dirs.size()) {
+      const std::size_t to = std::min(dirs.find(':', from), dirs.size());
+      const fs::path candidate = fs::path(dirs.substr(from, to - from)) / name;
+      if (to > from && ::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+      from = to + 1;
+    }
+  }
+  throw UsageError(
+      "render: no Chromium found (install Debian's chromium, or set DELMESH_CHROMIUM to a "
+      "Chromium or Chrome binary)");
+}
+
+// A temporary folder, removed with everything in it when done.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "delmesh-render-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr)
+      throw IoError(fmt::format("cannot make a temporary folder: {}", std::strerror(errno)));
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// Runs `argv` with stdout and stderr to /dev/null; kills it after `seconds`.
+int run_quietly(const std::vector<std::string>& argv, double seconds) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (err != 0) throw IoError(fmt::format("cannot run {}: {}", argv[0], std::strerror(err)));
+  const Stopwatch clock;
+  int status = 0;
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (clock.seconds() > seconds) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      throw IoError(fmt::format("{} did not finish within {:.0f} s", argv[0], seconds));
+    }
+    ::usleep(20000);
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run_render(const RenderArgs& args) {
+  const Stopwatch clock;
+  check_plain_output_path(args.png, input_paths(args.page), {}, args.page.force);
+  int width = 0, height = 0;
+  if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 ||
+      height < 16 || width > 8192 || height > 8192)
+    throw UsageError(fmt::format("render: --size {}: give WIDTHxHEIGHT in pixels, 16 to 8192",
+                                 args.size));
+  json layers = json::object();
+  std::size_t from = 0;
+  while (from < args.layers.size()) {
+    const std::size_t to = std::min(args.layers.find(',', from), args.layers.size());
+    const std::string name = args.layers.substr(from, to - from);
+    if (!std::set<std::string>{"wireframe", "nld", "added", "folded", "selfint", "voronoi", ""}
+             .contains(name))
+      throw UsageError(fmt::format(
+          "render: --layers: unknown layer '{}' (wireframe, nld, added, folded, selfint, voronoi)",
+          name));
+    if (!name.empty()) layers[name] = true;
+    from = to + 1;
+  }
+  for (const char* name : {"wireframe", "nld", "added", "folded", "selfint", "voronoi"})
+    if (!layers.contains(name)) layers[name] = false;
+  const std::string chromium = find_chromium();
+
+  BuiltPage page = build_page(args.page, clock);
+  const json sides = args.sides == "both" ? json::array({"input", "output"})
+                                          : json::array({args.sides});
+  page.data["render"] = {{"sides", sides},
+                         {"view", args.page.view},
+                         {"layers", layers},
+                         {"color", args.color}};
+  const TempDir dir;
+  const fs::path html = dir.path() / "page.html";
+  const fs::path shot = dir.path() / "shot.png";
+  {
+    std::ofstream out(html, std::ios::binary);
+    write_page(out, page.data);
+    out.close();
+    if (!out) throw IoError(fmt::format("cannot write {}", html.string()));
+  }
+  std::vector<std::string> argv = {chromium,
+                                   "--headless",
+                                   "--use-angle=swiftshader",
+                                   "--enable-unsafe-swiftshader",
+                                   "--hide-scrollbars",
+                                   "--no-first-run",
+                                   "--disable-extensions",
+                                   "--user-data-dir=" + (dir.path() / "profile").string(),
+                                   fmt::format("--window-size={},{}", width, height),
+                                   "--screenshot=" + shot.string()};
+  if (::geteuid() == 0) argv.emplace_back("--no-sandbox");  // Chromium refuses root otherwise
+  argv.push_back("file://" + html.string());
+  const int code = run_quietly(argv, 300.0);
+  std::ifstream in(shot, std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (code != 0 || png.size() < 8 || png.compare(1, 3, "PNG") != 0)
+    throw IoError(fmt::format("{} exited with {} and wrote no screenshot", chromium, code));
+  write_text(args.png, png, args.page.force);
+  if (!args.page.quiet)
+    std::cerr << fmt::format("delmesh: rendered {} ({}x{}, {:.2f} s)\n",
+                             is_stdout(args.png) ? std::string("to standard output") : args.png,
+                             width, height, clock.seconds())
+              << std::flush;
+  return exit_status(page, args.png);
+}
 }  // namespace
 
 Command add_report_command(CLI::App& parent) {
@@ -280,34 +532,11 @@ Command add_report_command(CLI::App& parent) {
       "input's NLD edges in red, the added vertices by kind, folded edges, self-intersecting "
       "faces, the output's Voronoi cells, colouring by angle, cotan-weight sign and distance "
       "to the input, angle histograms, the Table 1 row and the statistics");
-  app->add_option("INPUT", args->input, "Input mesh (.obj .off .ply .stl)")
-      ->type_name("PATH")
-      ->required();
-  app->add_option("OUTPUT", args->output_mesh,
-                  "A mesh made from INPUT (e.g. by delmesh make): compare the two instead of "
-                  "running make. INPUT's vertices keep their indices in it, so the vertices past "
-                  "INPUT's count are the added ones (their kind is then unknown)")
-      ->type_name("PATH");
+  add_page_options(*app, *args);
   app->add_option("-o,--output", args->html,
                   "The page (.html), written as make -o is (atomically; '-' for stdout)")
       ->type_name("PAGE")
       ->required();
-  app->add_option("--max-faces", args->max_faces,
-                  "Face budget per mesh: above it the surface is shown as a preview (vertex "
-                  "clustering) while the highlighted elements stay exact; the page says so")
-      ->check(non_negative_integer())
-      ->type_name("N")
-      ->capture_default_str();
-  app->add_option("--view", args->view,
-                  "Initial camera: front, back, left, right, top, iso, or AZIMUTH,ELEVATION in "
-                  "degrees")
-      ->type_name("VIEW")
-      ->capture_default_str();
-  app->add_flag("--surface-report", args->surface_report,
-                "Also find the self-intersecting faces of both meshes (exact, CGAL; as make "
-                "--surface-report). Folded edges are always shown");
-  app->add_flag("--measure-error", args->measure_error,
-                "Fill the Error column of the Table 1 row (as make --measure-error)");
   app->add_flag("--json", args->json,
                 "Print the statistics the page embeds on stdout: {\"report\": {version, three, "
                 "mode (make|compare), input_path, output_path, html, input and output "
@@ -318,45 +547,47 @@ Command add_report_command(CLI::App& parent) {
                 "above 50000 output faces), max_distance_to_input, max_faces, table (the "
                 "Table 1 row as Markdown, null when comparing), notes, seconds {make, layers, "
                 "write, total}}, \"make\": make's --stats object (null when comparing)}");
-  app->add_flag("-q,--quiet", args->quiet, "No summary line on stderr");
-  add_force_flag(*app, args->force);
-  // make's options that change the run (make --help says more).
-  args->feature_threshold_option =
-      app->add_option("--feature-threshold", args->feature_threshold,
-                      "As make --feature-threshold")
-          ->check(not_empty())
-          ->type_name("T");
-  app->add_flag("--preserve-geometry", args->preserve_geometry, "As make --preserve-geometry");
-  app->add_option("--split-rule", args->split_rule, "As make --split-rule")
-      ->check(CLI::IsMember({"lens", "shell"}))
-      ->type_name("RULE");
-  app->add_option("--tolerance", args->tolerance, "As make --tolerance")
-      ->check(not_empty())
-      ->type_name("D");
-  app->add_option("--boundary", args->boundary, "As make --boundary (split or keep)")
-      ->check(CLI::IsMember({"split", "keep"}))
-      ->type_name("MODE");
-  app->add_option("--max-passes", args->max_passes, "As make --max-passes")
-      ->check(non_negative_integer())
-      ->type_name("N");
-  app->add_option("--max-operations", args->max_operations, "As make --max-operations")
-      ->check(non_negative_integer())
-      ->type_name("N");
-  app->add_option("--max-vertices", args->max_vertices, "As make --max-vertices")
-      ->check(non_negative_integer())
-      ->type_name("N");
-  app->add_flag("--repair", args->repair,
-                "Repair the input first, as make --repair does (the page then shows the "
-                "repaired input)");
-  add_repair_options(*app, args->repair_options, true);
-  add_threads_option(*app, args->threads);
   app->footer(
-      "The page embeds three.js and the data (Float32/Uint32 arrays in base64): about 2.2 MB "
-      "plus some 40 bytes per face. Open it in any browser with WebGL; it needs no network.\n"
+      "The page embeds three.js and the data (Float32/Uint32 arrays in base64): about 1.5 MB "
+      "plus 30 to 60 bytes per face. Open it in any browser with WebGL; it needs no network.\n"
       "Exit status: 0 written; 1 internal or write error; 2 bad input or usage, nothing "
       "written (also when this delmesh was built without the page); 3 make did not converge "
       "(the page is written anyway).");
   return {app, [args] { return run_guarded([&] { return run_report(*args); }); }};
+}
+
+Command add_render_command(CLI::App& parent) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* app = parent.add_subcommand(
+      "render",
+      "Write a PNG picture of INPUT and the Delaunay mesh made from it (or OUTPUT), drawn by "
+      "the report page in headless Chromium (Debian's chromium; DELMESH_CHROMIUM names "
+      "another): for scripts and docs");
+  add_page_options(*app, args->page);
+  app->add_option("-o,--output", args->png, "The picture (.png), written as make -o is")
+      ->type_name("PNG")
+      ->required();
+  app->add_option("--size", args->size, "Picture size in pixels")
+      ->type_name("WxH")
+      ->capture_default_str();
+  app->add_option("--sides", args->sides, "Which meshes: both (side by side), input or output")
+      ->check(CLI::IsMember({"both", "input", "output"}))
+      ->type_name("SIDES")
+      ->capture_default_str();
+  app->add_option("--layers", args->layers,
+                  "Comma-separated layers to draw: wireframe, nld, added, folded, selfint "
+                  "(needs --surface-report), voronoi")
+      ->type_name("LIST")
+      ->capture_default_str();
+  app->add_option("--color", args->color, "Colouring: none, angle, sign or distance")
+      ->check(CLI::IsMember({"none", "angle", "sign", "distance"}))
+      ->type_name("MODE")
+      ->capture_default_str();
+  app->footer(
+      "Exit status: 0 written; 1 internal or write error, or Chromium failed; 2 bad input or "
+      "usage, or no Chromium (nothing written); 3 make did not converge (the picture is "
+      "written anyway).");
+  return {app, [args] { return run_guarded([&] { return run_render(*args); }); }};
 }
 
 }  // namespace delmesh::cli

@@ -67,5 +67,6 @@ Command add_laplacian_command(CLI::App& parent);
 Command add_voronoi_command(CLI::App& parent);
 Command add_repair_command(CLI::App& parent);
 Command add_report_command(CLI::App& parent);
+Command add_render_command(CLI::App& parent);
 
 }  // namespace delmesh::cli

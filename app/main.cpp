@@ -44,11 +44,11 @@ int run(int argc, char** argv) {
       "for double precision to place its split point, or broken by STL float rounding); also\n"
       "idt, and table when no mesh was skipped.");
 
-  const std::array<Command, 11> commands = {
+  const std::array<Command, 12> commands = {
       add_make_command(app),      add_check_command(app),    add_repair_command(app),
       add_convert_command(app),   add_generate_command(app), add_distance_command(app),
       add_table_command(app),     add_idt_command(app),      add_laplacian_command(app),
-      add_voronoi_command(app),   add_report_command(app)};
+      add_voronoi_command(app),   add_report_command(app),   add_render_command(app)};
   // CLI11 reports a mistyped command as "a subcommand is required": name it.
   const auto known = [&](const char* name) {
     for (const CLI::App* sub : app.get_subcommands({}))
@@ -57,7 +57,8 @@ int run(int argc, char** argv) {
   };
   if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
     print_error(fmt::format("unknown command '{}'; the commands are make, check, convert, "
-                            "generate, distance, table, idt, laplacian, voronoi, report (see delmesh "
+                            "generate, distance, table, idt, laplacian, voronoi, report, render (see "
+                            "delmesh "
                             "--help)",
                             argv[1]));
     return kExitBadInput;

@@ -218,6 +218,16 @@ function main() {
   recolor();
   apply();
 
+  if (render) {
+    // A picture says what its marks are.
+    for (const v of views) {
+      const c = v.counts, parts = [v.side];
+      if (toggles.nld) parts.push(`${c.nld ?? 0} NLD edges (red)`);
+      if (toggles.added && v.side === 'output') parts.push(`${c.added ?? 0} added vertices`);
+      if (toggles.voronoi && v.side === 'output') parts.push('Voronoi cells');
+      v.canvas.parentElement.querySelector('.caption').textContent = parts.join(', ');
+    }
+  }
   $('counts').innerHTML = countRows(stats, views);
   $('hist-before').innerHTML = histogramSvg(data.meshes.input.angle_histogram, { title: 'corner angles, input (degrees)' });
   $('hist-after').innerHTML = histogramSvg(data.meshes.output.angle_histogram, { title: 'corner angles, output (degrees)', color: '#3a9a5a' });

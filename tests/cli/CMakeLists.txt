@@ -19,7 +19,8 @@ delmesh_add_test(cli_tests
   cli_attributes_test.cpp
   cli_provenance_test.cpp
   cli_threads_test.cpp
-  cli_repair_test.cpp)
+  cli_repair_test.cpp
+  cli_report_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE DELMESH_EXE="$<TARGET_FILE:delmesh_app>")
 add_dependencies(cli_tests delmesh_app)

@@ -47,8 +47,11 @@ function buildSide(mesh, canvas, side, input) {
     vertexColors: true, side: THREE.DoubleSide,
     polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
   scene.add(surface);
-  const wire = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color: 0x303030, wireframe: true, transparent: true, opacity: 0.35 }));
+  const wire = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial({ color: 0x808080, wireframe: true }));
   wire.visible = false;
+  // Opaque, so that the highlighted layers (renderOrder 2) draw over it:
+  // three draws transparent objects after every opaque one.
+  wire.renderOrder = 1;
   scene.add(wire);
   scene.add(new THREE.AmbientLight(0xffffff, 0.55));
   const camera = new THREE.PerspectiveCamera(35, 1, 1e-3, 1e3);
@@ -63,9 +66,9 @@ function buildSide(mesh, canvas, side, input) {
     const array = decodeArray(mesh[key]);
     if (!array) return;
     counts[name] = array.length / 6;
-    layers[name] = segments(array, LAYER_COLORS[name]);
-    scene.add(layers[name]);
+    addLayer(name, segments(array, LAYER_COLORS[name]));
   };
+  const addLayer = (name, obj) => { obj.renderOrder = 2; layers[name] = obj; scene.add(obj); };
   addSegments('nld', 'nld');
   addSegments('folded', 'folded');
   addSegments('voronoi', 'voronoi');
@@ -74,8 +77,7 @@ function buildSide(mesh, canvas, side, input) {
     counts.selfint = selfint.length / 9;
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(selfint, 3));
-    layers.selfint = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: LAYER_COLORS.selfint, side: THREE.DoubleSide, depthFunc: THREE.AlwaysDepth }));
-    scene.add(layers.selfint);
+    addLayer('selfint', new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: LAYER_COLORS.selfint, side: THREE.DoubleSide, depthFunc: THREE.AlwaysDepth })));
   }
   const added = decodeArray(mesh.added);
   if (added) {
@@ -92,8 +94,7 @@ function buildSide(mesh, canvas, side, input) {
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(added, 3));
     g.setAttribute('color', new THREE.BufferAttribute(c, 3));
-    layers.added = new THREE.Points(g, new THREE.PointsMaterial({ size: 6, sizeAttenuation: false, vertexColors: true }));
-    scene.add(layers.added);
+    addLayer('added', new THREE.Points(g, new THREE.PointsMaterial({ size: 6, sizeAttenuation: false, vertexColors: true })));
   }
   const scalars = {
     angle: decodeArray(mesh.min_angle),

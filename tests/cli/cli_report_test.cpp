@@ -1,0 +1,118 @@
+// delmesh report and render: the page embeds the statistics --json prints,
+// its arrays hold as many elements as the counts say (and as make's own
+// statistics), bad input and refused paths write nothing (exit 2), a
+// compared OUTPUT that is not the input's output marks no vertex, and render
+// without a Chromium exits 2. The page in a browser: tests/browser/.
+
+#include <cstdlib>
+#include <string>
+
+#include "cli_test_util.h"
+
+namespace delmesh::cli_test {
+namespace {
+
+using cli_report = CliTest;
+
+constexpr std::string_view kDataOpen = R"(<script id="delmesh-data" type="application/json">)";
+
+// The page's data object (the JSON between its script tags, "<\/" unescaped by the parser).
+nlohmann::json page_data(const fs::path& html) {
+  const std::string text = read_bytes(html);
+  const std::size_t from = text.find(kDataOpen);
+  EXPECT_NE(from, std::string::npos);
+  const std::size_t begin = from + kDataOpen.size();
+  const std::size_t end = text.find("</script>", begin);
+  EXPECT_NE(end, std::string::npos);
+  return parse_json(text.substr(begin, end - begin));
+}
+
+// Decoded byte length of a base64 array against its declared count.
+std::size_t decoded_bytes(const nlohmann::json& array) {
+  const std::string data = array["data"];
+  std::size_t pad = 0;
+  while (pad < data.size() && data[data.size() - 1 - pad] == '=') ++pad;
+  return data.size() / 4 * 3 - pad;
+}
+
+bool page_missing(const RunResult& r) {
+  return r.exit_code == 2 && contains_ci(r.err, "built without the report page");
+}
+
+TEST_F(cli_report, PageCarriesTheStatisticsAndArraysOfTheirCounts) {
+  const fs::path in = tmp("knot.obj"), html = tmp("knot.html");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  const RunResult r = run_delmesh({"report", in.string(), "-o", html.string(), "--json", "-q"});
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json stats = parse_json(r.out);
+  const nlohmann::json data = page_data(html);
+  // The same statistics, but for the seconds of writing the page itself.
+  nlohmann::json printed = stats, embedded = data["stats"];
+  printed["report"].erase("seconds");
+  embedded["report"].erase("seconds");
+  EXPECT_EQ(printed, embedded);
+  const auto& rep = stats["report"];
+  // make's own counts against the page's arrays.
+  EXPECT_EQ(rep["nld_edges"]["input"], stats["make"]["nld_edges"]["before"]);
+  EXPECT_EQ(rep["added_vertices"]["total"], stats["make"]["vertices_added"]);
+  EXPECT_GT(rep["nld_edges"]["input"].get<int>(), 0);
+  EXPECT_EQ(rep["nld_edges"]["output"], 0);
+  const auto& input = data["meshes"]["input"];
+  const auto& output = data["meshes"]["output"];
+  EXPECT_EQ(input["nld"]["count"], 6 * rep["nld_edges"]["input"].get<std::size_t>());
+  EXPECT_EQ(output["added"]["count"], 3 * rep["added_vertices"]["total"].get<std::size_t>());
+  EXPECT_EQ(output["added_kind"]["count"], rep["added_vertices"]["total"]);
+  EXPECT_EQ(input["positions"]["count"], 3 * stats["make"]["input"]["vertices"].get<std::size_t>());
+  EXPECT_EQ(input["triangles"]["count"], 3 * stats["make"]["input"]["faces"].get<std::size_t>());
+  for (const auto* side : {&input, &output})
+    for (const char* key : {"positions", "nld", "min_angle", "sign"})
+      EXPECT_EQ(decoded_bytes((*side)[key]),
+                (*side)[key]["count"].get<std::size_t>() * ((*side)[key]["type"] == "u8" ? 1 : 4))
+          << key;
+  std::size_t corners = 0;
+  for (const auto& c : output["angle_histogram"]) corners += c.get<std::size_t>();
+  EXPECT_EQ(corners, 3 * stats["make"]["output"]["faces"].get<std::size_t>());
+}
+
+TEST_F(cli_report, BadInputAndRefusedPathsWriteNothing) {
+  const fs::path bad = tmp("bad.obj"), html = tmp("bad.html");
+  write_file(bad, "v 0 0 0\nv 1 0 0\nf 1 2 3\n");
+  const RunResult r = run_delmesh({"report", bad.string(), "-o", html.string()});
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_FALSE(fs::exists(html));
+  const fs::path in = tmp("knot.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  EXPECT_EQ(run_delmesh({"report", in.string(), "-o", tmp("missing/x.html").string()}).exit_code, 2);
+  EXPECT_EQ(run_delmesh({"report", in.string(), "-o", in.string()}).exit_code, 2);
+  EXPECT_EQ(list_dir(tmp()).size(), 2u);  // bad.obj, knot.obj
+}
+
+TEST_F(cli_report, ComparedMeshThatIsNotTheOutputMarksNothing) {
+  const fs::path a = tmp("a.obj"), b = tmp("b.obj"), html = tmp("ab.html");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "noisy-sphere", "-o", b.string()}).exit_code, 0);
+  const RunResult r = run_delmesh({"report", a.string(), b.string(), "-o", html.string(), "--json"});
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json stats = parse_json(r.out);
+  EXPECT_EQ(stats["report"]["mode"], "compare");
+  EXPECT_EQ(stats["report"]["added_vertices"]["total"], 0);
+  EXPECT_TRUE(stats["make"].is_null());
+  EXPECT_TRUE(contains_ci(r.err, "not its output"));
+}
+
+TEST_F(cli_report, RenderWithoutChromiumExits2) {
+  const fs::path in = tmp("knot.obj"), png = tmp("knot.png");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  ::setenv("DELMESH_CHROMIUM", tmp("no-such-chromium").c_str(), 1);
+  const RunResult r = run_delmesh({"render", in.string(), "-o", png.string()});
+  ::unsetenv("DELMESH_CHROMIUM");
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_FALSE(fs::exists(png));
+}
+
+}  // namespace
+}  // namespace delmesh::cli_test

@@ -28,9 +28,11 @@ install(TARGETS delmesh_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # JavaScript with three.js from web/node_modules ('npm ci' in web/) into a
 # generated source, so that the binary needs no file at run time. Without
 # node or node_modules the program is built without it and `report` says so.
+option(DELMESH_REPORT_PAGE "Bundle the report page into delmesh (needs node and web/node_modules)" ON)
 set(DELMESH_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
 find_program(DELMESH_NODE NAMES node nodejs)
-if(DELMESH_NODE AND EXISTS ${DELMESH_WEB_DIR}/node_modules/three/build/three.module.js)
+if(DELMESH_REPORT_PAGE AND DELMESH_NODE AND
+   EXISTS ${DELMESH_WEB_DIR}/node_modules/three/build/three.module.js)
   file(GLOB DELMESH_WEB_SOURCES CONFIGURE_DEPENDS ${DELMESH_WEB_DIR}/src/*)
   set(page_cpp ${CMAKE_CURRENT_BINARY_DIR}/report_page_template.cpp)
   add_custom_command(
@@ -49,5 +51,5 @@ if(DELMESH_NODE AND EXISTS ${DELMESH_WEB_DIR}/node_modules/three/build/three.mod
   message(STATUS "delmesh report: page bundled with ${DELMESH_NODE}")
 else()
   set(DELMESH_HAVE_REPORT_PAGE OFF PARENT_SCOPE)
-  message(STATUS "delmesh report: disabled (needs node and 'npm ci' in web/)")
+  message(STATUS "delmesh report: disabled (DELMESH_REPORT_PAGE off, or no node or no 'npm ci' in web/)")
 endif()

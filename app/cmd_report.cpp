@@ -110,8 +110,9 @@ struct BuiltPage {
 std::vector<fs::path> input_paths(const ReportArgs& args) {
   if (!have_report_page())
     throw UsageError(
-        "this delmesh was built without the report page (node and web/node_modules were "
-        "missing at configure time: run 'npm ci' in web/ and configure again)");
+        "this delmesh was built without the report page (node or web/node_modules was "
+        "missing at configure time, or DELMESH_REPORT_PAGE was off: run 'npm ci' in web/ and "
+        "configure again)");
   std::vector<fs::path> inputs = {fs::path(args.input)};
   if (!args.output_mesh.empty()) inputs.emplace_back(args.output_mesh);
   return inputs;

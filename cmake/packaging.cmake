@@ -61,6 +61,8 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # program does not.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libeigen3-dev, libfmt-dev, libtbb-dev, libgmp-dev")
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "")
+# `delmesh render` draws the report page in a headless Chromium.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "chromium")
 if(DELMESH_PYTHON)
   if(DELMESH_PYTHON_INSTALL_DIR AND IS_ABSOLUTE "${DELMESH_PYTHON_INSTALL_DIR}")
     message(WARNING "DELMESH_PYTHON_INSTALL_DIR should be relative to the install prefix "
@@ -76,7 +78,7 @@ if(DELMESH_PYTHON)
   endif()
   # As pyproject.toml says: numpy and scipy (the matrices), meshio optional.
   set(CPACK_DEBIAN_PACKAGE_DEPENDS "${python_dep}, python3-numpy, python3-scipy")
-  set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-meshio")
+  set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-meshio, chromium")
 endif()
 
 include(CPack)

@@ -136,6 +136,9 @@ async function checkPage(browser, pixels, name, html, stats, { toggles }) {
   if (errors.length) fail(`${name}: console errors: ${errors.join(' | ').slice(0, 400)}`);
   if (requests.length) fail(`${name}: network requests: ${requests.join(', ')}`);
 
+  const decimated = stats.report.input.decimated || stats.report.output.decimated;
+  const notes = await page.textContent('#notes');
+  if (decimated !== /shown as a preview/.test(notes)) fail(`${name}: the page's notes do not say whether the surface is a preview: '${notes}'`);
   const shown = await page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#counts td[id]')].map((td) => [td.id, td.textContent])));
   for (const m of compareCounts(shown, stats)) fail(`${name}: ${m}`);
 

@@ -154,16 +154,21 @@ async function checkPage(browser, pixels, name, html, stats, { toggles }) {
   if (toggles) {
     const variants = [];
     const labels = [];
-    const flip = async (id) => { await page.click(`#${id}`); await page.waitForTimeout(50); };
+    // Each change is followed by a redraw; wait for it rather than for a
+    // fixed time, which a loaded machine overruns.
+    const frames = () => page.evaluate(() => window.delmeshPage.frames);
+    const redrawn = async (before) => page.waitForFunction((n) => window.delmeshPage.frames > n, before, { timeout: 60000 });
+    const flip = async (id) => { const n = await frames(); await page.click(`#${id}`); await redrawn(n); };
+    const colour = async (mode) => { const n = await frames(); await page.selectOption('#color-mode', mode); await redrawn(n); };
     for (const id of ['toggle-nld', 'toggle-wireframe', 'toggle-added', 'toggle-voronoi']) {
       if (await page.isDisabled(`#${id}`)) continue;
       await flip(id); variants.push(await shot()); labels.push(id); await flip(id);
     }
     for (const mode of ['angle', 'sign', 'distance']) {
-      await page.selectOption('#color-mode', mode); await page.waitForTimeout(50);
+      await colour(mode);
       variants.push(await shot()); labels.push(`colour ${mode}`);
     }
-    await page.selectOption('#color-mode', 'none');
+    await colour('none');
     const { stats: vs, diffs } = await pixels([base, ...variants]);
     labels.forEach((label, i) => {
       if (label === 'toggle-added' && stats.report.added_vertices.total === 0) return;
@@ -176,11 +181,14 @@ async function checkPage(browser, pixels, name, html, stats, { toggles }) {
     // Dragging one view moves the other: the cameras are linked.
     const box = await page.locator('#view-input').boundingBox();
     const before = await page.locator('#view-output').screenshot();
+    const n = await frames();
     await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
     await page.mouse.down();
     await page.mouse.move(box.x + box.width / 2 + 120, box.y + box.height / 2, { steps: 4 });
     await page.mouse.up();
-    await page.waitForTimeout(50);
+    await redrawn(n);
+    // The last move's frame may still be pending: wait for the page to be idle.
+    await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
     const after = await page.locator('#view-output').screenshot();
     const { diffs: [moved] } = await pixels([before, after]);
     if (moved < 50) fail(`${name}: dragging the input view changed ${moved} pixels of the output view`);

@@ -173,8 +173,11 @@ function main() {
   let state = orbitState(sphere.center.toArray(), sphere.radius, az, el);
   const near = sphere.radius * 0.01;
   let pending = false;
+  let frames = 0;
   const draw = () => {
     pending = false;
+    frames += 1;
+    if (window.delmeshPage) window.delmeshPage.frames = frames;
     for (const v of views) {
       const w = v.canvas.clientWidth, h = v.canvas.clientHeight;
       if (v.canvas.width !== w || v.canvas.height !== h) v.renderer.setSize(w, h, false);
@@ -243,7 +246,8 @@ function main() {
   draw();
   timings.drawn = performance.now();
   // Milliseconds since the navigation started, for web/measure_ready.mjs.
-  window.delmeshPage = { counts: Object.fromEntries(views.map((v) => [v.side, v.counts])), timings };
+  // frames: how many times the views were drawn, so that a test can wait for a redraw.
+  window.delmeshPage = { counts: Object.fromEntries(views.map((v) => [v.side, v.counts])), timings, frames };
   document.body.dataset.ready = 'true';
 }
 

@@ -32,8 +32,8 @@ REFERENCES = [
 ]
 KINDS = ["read", "build", "make_delaunay", "fifo_flips", "preserve_geometry", "preserve_no_prune", "write_obj",
          "write_ply"]
-KEPT_MARKER = ("<!-- Below: sections written by other scripts (scripts/report_bench.sh, "
-               "scripts/intrinsic.sh); bench/report.py keeps them. -->")
+KEPT_MARKER = ("<!-- Below: sections written by hand or by other scripts "
+               "(scripts/report_bench.sh, scripts/intrinsic.sh); bench/report.py keeps them. -->")
 TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
 
 
@@ -585,8 +585,9 @@ def main():
     w("Raw results stay in `build-bench/bench-results/` (micro.json, hyperfine-*.json, cli.tsv, "
       "counts.tsv).")
     w("")
-    # Sections other scripts write (the report page, the intrinsic floor)
-    # follow this marker; they are kept as they are.
+    # Sections written by hand or by other scripts (the report page, the
+    # intrinsic floor, earlier issues' studies) follow this marker; they are
+    # kept as they are.
     kept = ""
     try:
         with open(args.output) as f:

@@ -92,15 +92,19 @@ version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
 echo "delmesh make and check from /usr/bin: ok"
 
 man_page=/usr/share/man/man1/delmesh.1.gz
-if [ ! -e "$man_page" ] && cat /etc/dpkg/dpkg.cfg /etc/dpkg/dpkg.cfg.d/* 2>/dev/null \
-     | grep -q '^path-exclude=*/usr/share/man'; then
+if [ ! -e "$man_page" ] && grep -qs '^path-exclude=*/usr/share/man' /etc/dpkg/dpkg.cfg /etc/dpkg/dpkg.cfg.d/*; then
   echo "dpkg excludes /usr/share/man on this machine (a slim image): man page not checked"
 else
   if command -v man >/dev/null; then
     man_path=$(man -w delmesh 2>/dev/null || true)
     [ "$man_path" = "$man_page" ] || fail "man -w delmesh gives '$man_path', not $man_page"
   fi
-  gzip -dc "$man_page" | grep -q '^\.SS "delmesh make"' || fail "$man_page has no 'delmesh make' section"
+  # Into a file first: `gzip -dc | grep -q` fails under pipefail whenever grep
+  # exits at its match before gzip has written the rest (SIGPIPE), a race.
+  gzip -dc "$man_page" > "$work/delmesh.1" || fail "gzip -dc $man_page: exit $?"
+  for c in $(/usr/bin/delmesh --help | awk '/^Subcommands:$/ { on = 1; next } on && /^  [^ ]/ { print $1 } on && /^$/ { exit }'); do
+    grep -q "^\.SS \"delmesh $c\"" "$work/delmesh.1" || fail "$man_page has no 'delmesh $c' section"
+  done
   echo "man page $man_page: ok"
 fi
 

@@ -102,6 +102,7 @@ json side_counts(const SideLayers& s, std::size_t shown_faces, bool decimated) {
 // The page's data and statistics, before they are written.
 struct BuiltPage {
   json data;
+  PageBlobs blobs;  // the data's arrays
   json stats;
   std::optional<MakeDelaunayReport> report;
   std::size_t nld_input = 0, nld_output = 0, added = 0;
@@ -131,8 +132,8 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
                              .hint = "`delmesh report --repair` fixes this"});
   if (in.repair && !args.quiet)
     std::cerr << fmt::format("delmesh: {}\n", repair_summary(*in.repair)) << std::flush;
-  const HalfedgeMesh input_mesh = in.mesh;
-  const Positions input_pos = in.positions;
+  const HalfedgeMesh input_mesh = std::move(in.mesh);
+  const Positions input_pos = std::move(in.positions);
   const std::vector<Triangle> input_triangles = input_mesh.triangles();
   const Vec3 centre = page_centre(input_pos);
   std::vector<std::string> notes;
@@ -150,8 +151,8 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
     out_mesh = std::move(out.mesh);
     out_pos = std::move(out.positions);
   } else {
-    out_mesh = in.mesh;
-    out_pos = in.positions;
+    out_mesh = input_mesh;
+    out_pos = input_pos;
     CarryReport carry;
     StatisticsPasses statistics;  // the stats' angles and the Table 1 row
     statistics.input(out_mesh, out_pos);
@@ -166,7 +167,7 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
     std::optional<DistanceReport> error;
     if (args.measure_error) {
       const Stopwatch error_clock;
-      error = mesh_distance(input_pos.raw(), input_triangles, out_pos.raw(), out_mesh.triangles());
+      error = mesh_distance(input_pos.raw(), input_triangles, out_pos.raw(), out_mesh.triangles());  // once, when asked
       timings.error = error_clock.seconds();
     }
     make_stats = stats_json(args.input, fs::path(args.html), options,
@@ -196,13 +197,19 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   }
 
   const Stopwatch layers_clock;
+  const std::vector<Triangle> out_triangles = out_mesh.triangles();
   SideLayers input_side, output_side;
   // Three independent parts (the distances' search tree is the longest).
   tbb::parallel_invoke(
-      [&] { add_basic_layers(input_side, input_mesh, input_pos, centre, options.boundary); },
-      [&] { add_basic_layers(output_side, out_mesh, out_pos, centre, options.boundary); },
       [&] {
-        add_output_layers(output_side, out_mesh, out_pos, centre,
+        add_basic_layers(input_side, input_mesh, input_pos, input_triangles, centre,
+                         options.boundary);
+      },
+      [&] {
+        add_basic_layers(output_side, out_mesh, out_pos, out_triangles, centre, options.boundary);
+      },
+      [&] {
+        add_output_layers(output_side, out_mesh, out_pos, out_triangles, centre,
                           same_start ? input_pos.size() : out_pos.size(),
                           report ? std::span<const SurfacePoint>(report->provenance)
                                  : std::span<const SurfacePoint>(),
@@ -219,19 +226,21 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
                                 kMaxVoronoiFaces));
   }
 
+  // Counted before side_json moves the layers into the page.
+  const SideCounts in_counts = side_counts_of(input_side), out_counts = side_counts_of(output_side);
+  BuiltPage page;
   json data;
-  data["meshes"]["input"] = side_json("input", input_mesh, input_pos, centre, input_side,
-                                      args.max_faces, notes);
+  data["meshes"]["input"] = side_json("input", input_pos, input_triangles, centre, input_side,
+                                      args.max_faces, notes, page.blobs);
   const SharedBase base{input_pos.size(), input_triangles};
   const bool share = same_start && input_mesh.num_faces() <= args.max_faces;
-  data["meshes"]["output"] = side_json("output", out_mesh, out_pos, centre, output_side,
-                                       args.max_faces, notes, share ? &base : nullptr);
+  data["meshes"]["output"] = side_json("output", out_pos, out_triangles, centre, output_side,
+                                       args.max_faces, notes, page.blobs, share ? &base : nullptr);
   const double layers_seconds = layers_clock.seconds();
 
-  json added = {{"total", output_side.added.size() / 3}};
+  json added = {{"total", out_counts.added}};
   for (std::size_t k = 0; k < kAddedKindNames.size(); ++k)
-    added[kAddedKindNames[k]] = std::count(output_side.added_kind.begin(),
-                                           output_side.added_kind.end(), k);
+    added[kAddedKindNames[k]] = out_counts.added_kinds[k];
   json r;
   r["version"] = DELMESH_VERSION;
   r["three"] = three_version();
@@ -243,22 +252,20 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
                            data["meshes"]["input"]["decimated"]);
   r["output"] = side_counts(output_side, data["meshes"]["output"]["shown_faces"],
                             data["meshes"]["output"]["decimated"]);
-  r["nld_edges"] = {{"input", input_side.nld.size() / 6}, {"output", output_side.nld.size() / 6}};
+  r["nld_edges"] = {{"input", in_counts.nld}, {"output", out_counts.nld}};
   r["added_vertices"] = added;
-  r["folded_edges"] = {{"input", input_side.folded.size() / 6},
-                       {"output", output_side.folded.size() / 6}};
+  r["folded_edges"] = {{"input", in_counts.folded}, {"output", out_counts.folded}};
   if (args.surface_report) {
-    r["self_intersecting_faces"] = {{"input", input_side.self_intersecting->size() / 9},
-                                    {"output", output_side.self_intersecting->size() / 9}};
+    r["self_intersecting_faces"] = {{"input", *in_counts.self_intersecting},
+                                    {"output", *out_counts.self_intersecting}};
     r["self_intersecting_pairs"] = {{"input", input_side.self_intersecting_pairs},
                                     {"output", output_side.self_intersecting_pairs}};
   } else {
     r["self_intersecting_faces"] = nullptr;
   }
-  r["voronoi_segments"] = output_side.voronoi ? json(output_side.voronoi->size() / 6) : json(nullptr);
-  float max_distance = 0.0f;
-  for (const float d : *output_side.distance) max_distance = std::max(max_distance, d);
-  r["max_distance_to_input"] = max_distance;
+  r["voronoi_segments"] =
+      out_counts.voronoi_segments ? json(*out_counts.voronoi_segments) : json(nullptr);
+  r["max_distance_to_input"] = out_counts.max_distance;
   r["max_faces"] = args.max_faces;
   r["table"] = table.empty() ? json(nullptr) : json(table);
   r["notes"] = notes;
@@ -268,14 +275,13 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   // The seconds are known only once the page is written; the page carries
   // those up to the writing.
   r["seconds"] = {{"make", timings.delaunay}, {"layers", layers_seconds}};
-  BuiltPage page;
   page.stats = {{"report", r}, {"make", make_stats}};
   data["stats"] = page.stats;
   page.data = std::move(data);
   page.report = std::move(report);
-  page.nld_input = input_side.nld.size() / 6;
-  page.nld_output = output_side.nld.size() / 6;
-  page.added = output_side.added.size() / 3;
+  page.nld_input = in_counts.nld;
+  page.nld_output = out_counts.nld;
+  page.added = out_counts.added;
   return page;
 }
 
@@ -296,7 +302,7 @@ int run_report(const ReportArgs& args) {
   BuiltPage page = build_page(args, clock);
   const Stopwatch write_clock;
   write_output(
-      args.html, [&](std::ostream& os) { write_page(os, page.data); }, args.force);
+      args.html, [&](std::ostream& os) { write_page(os, page.data, page.blobs); }, args.force);
   json& stats = page.stats;
   stats["report"]["seconds"]["write"] = write_clock.seconds();
   stats["report"]["seconds"]["total"] = clock.seconds();
@@ -497,7 +503,7 @@ int run_render(const RenderArgs& args) {
   const fs::path shot = dir.path() / "shot.png";
   {
     std::ofstream out(html, std::ios::binary);
-    write_page(out, page.data);
+    write_page(out, page.data, page.blobs);
     out.close();
     if (!out) throw IoError(fmt::format("cannot write {}", html.string()));
   }

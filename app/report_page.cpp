@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -29,18 +30,39 @@ void push_point(std::vector<float>& out, const Vec3& p, const Vec3& centre) {
 }
 
 template <class T>
-json encode(std::span<const T> values, const char* type) {
-  const auto* bytes = reinterpret_cast<const std::uint8_t*>(values.data());
-  json j = {{"type", type}, {"count", values.size()}};
-  j["data"] = base64({bytes, values.size() * sizeof(T)});  // moved, not copied from a list
-  return j;
+constexpr const char* type_name() {
+  if constexpr (std::is_same_v<T, float>) return "f32";
+  if constexpr (std::is_same_v<T, std::uint32_t>) return "u32";
+  if constexpr (std::is_same_v<T, std::uint8_t>) return "u8";
 }
-json encode(const std::vector<float>& v) { return encode<float>(v, "f32"); }
-json encode(const std::vector<std::uint32_t>& v) { return encode<std::uint32_t>(v, "u32"); }
-json encode(const std::vector<std::uint8_t>& v) { return encode<std::uint8_t>(v, "u8"); }
+
 template <class T>
-json encode(const std::optional<std::vector<T>>& v) {
-  return v ? encode(*v) : json(nullptr);
+json add_optional(PageBlobs& blobs, std::optional<std::vector<T>>& v) {
+  return v ? blobs.add(std::move(*v)) : json(nullptr);
+}
+
+constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+// Base64 of `bytes` into `out`, which has room for 4 * ceil(n / 3) characters.
+char* base64_into(std::span<const std::uint8_t> bytes, char* out) {
+  std::size_t i = 0;
+  for (; i + 3 <= bytes.size(); i += 3) {
+    const std::uint32_t x = std::uint32_t{bytes[i]} << 16 | std::uint32_t{bytes[i + 1]} << 8 |
+                            bytes[i + 2];
+    *out++ = kDigits[x >> 18];
+    *out++ = kDigits[(x >> 12) & 63];
+    *out++ = kDigits[(x >> 6) & 63];
+    *out++ = kDigits[x & 63];
+  }
+  if (i < bytes.size()) {
+    const bool two = i + 1 < bytes.size();
+    const std::uint32_t x = std::uint32_t{bytes[i]} << 16 | (two ? std::uint32_t{bytes[i + 1]} << 8 : 0);
+    *out++ = kDigits[x >> 18];
+    *out++ = kDigits[(x >> 12) & 63];
+    *out++ = two ? kDigits[(x >> 6) & 63] : '=';
+    *out++ = '=';
+  }
+  return out;
 }
 
 // A face as its sorted corner indices, to compare faces of two meshes.
@@ -69,7 +91,7 @@ struct Preview {
   std::vector<std::uint32_t> triangles;
 };
 
-Preview cluster_preview(const std::vector<Triangle>& tri, const Positions& pos,
+Preview cluster_preview(std::span<const Triangle> tri, const Positions& pos,
                         std::size_t max_faces) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Vec3& p : pos.raw()) {
@@ -124,28 +146,51 @@ const char* three_version() {
 }
 
 std::string base64(std::span<const std::uint8_t> bytes) {
-  static constexpr char kDigits[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 3 <= bytes.size(); i += 3) {
-    const std::uint32_t x = std::uint32_t{bytes[i]} << 16 | std::uint32_t{bytes[i + 1]} << 8 |
-                            bytes[i + 2];
-    out += kDigits[x >> 18];
-    out += kDigits[(x >> 12) & 63];
-    out += kDigits[(x >> 6) & 63];
-    out += kDigits[x & 63];
-  }
-  if (i < bytes.size()) {
-    const bool two = i + 1 < bytes.size();
-    const std::uint32_t x = std::uint32_t{bytes[i]} << 16 | (two ? std::uint32_t{bytes[i + 1]} << 8 : 0);
-    out += kDigits[x >> 18];
-    out += kDigits[(x >> 12) & 63];
-    out += two ? kDigits[(x >> 6) & 63] : '=';
-    out += '=';
-  }
+  std::string out((bytes.size() + 2) / 3 * 4, '\0');
+  base64_into(bytes, out.data());
   return out;
+}
+
+template <class T>
+json PageBlobs::add(std::vector<T> values) {
+  auto owner = std::make_shared<const std::vector<T>>(std::move(values));
+  const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(owner->data()),
+                                            owner->size() * sizeof(T));
+  const std::size_t chars = (bytes.size() + 2) / 3 * 4;
+  json j = {{"type", type_name<T>()}, {"count", owner->size()}, {"offset", chars_}, {"chars", chars}};
+  blobs_.push_back({std::move(owner), bytes});
+  chars_ += chars;
+  return j;
+}
+template json PageBlobs::add(std::vector<float>);
+template json PageBlobs::add(std::vector<std::uint32_t>);
+template json PageBlobs::add(std::vector<std::uint8_t>);
+
+void PageBlobs::write(std::ostream& out) const {
+  // In pieces of 48 KiB (64 KiB of text): whole groups of three bytes, so
+  // that only an array's last piece is padded.
+  constexpr std::size_t kPiece = 3 * 16384;
+  std::vector<char> text(kPiece / 3 * 4);
+  for (const Blob& b : blobs_) {
+    for (std::size_t from = 0; from < b.bytes.size(); from += kPiece) {
+      const char* end = base64_into(b.bytes.subspan(from, std::min(kPiece, b.bytes.size() - from)),
+                                    text.data());
+      out.write(text.data(), end - text.data());
+    }
+  }
+}
+
+SideCounts side_counts_of(const SideLayers& side) {
+  SideCounts c;
+  c.nld = side.nld.size() / 6;
+  c.folded = side.folded.size() / 6;
+  c.added = side.added.size() / 3;
+  if (side.voronoi) c.voronoi_segments = side.voronoi->size() / 6;
+  if (side.self_intersecting) c.self_intersecting = side.self_intersecting->size() / 9;
+  for (const std::uint8_t k : side.added_kind) ++c.added_kinds.at(k);
+  if (side.distance)
+    for (const float d : *side.distance) c.max_distance = std::max(c.max_distance, d);
+  return c;
 }
 
 Vec3 page_centre(const Positions& pos) {
@@ -159,13 +204,13 @@ Vec3 page_centre(const Positions& pos) {
 }
 
 void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                      const Vec3& centre, BoundaryMode boundary) {
+                      std::span<const Triangle> tri, const Vec3& centre, BoundaryMode boundary) {
   side.vertices = mesh.num_vertices();
   side.faces = mesh.num_faces();
   side.min_angle.assign(mesh.num_vertices(), 180.0f);
   side.sign.assign(mesh.num_vertices(), 0);
   const auto& p = pos.raw();
-  for (const Triangle& t : mesh.triangles()) {
+  for (const Triangle& t : tri) {
     for (int k = 0; k < 3; ++k) {
       const Vec3 a = p[t[(k + 1) % 3]] - p[t[k]];
       const Vec3 b = p[t[(k + 2) % 3]] - p[t[k]];
@@ -228,36 +273,62 @@ void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& po
 }
 
 void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                       const Vec3& centre, std::size_t input_vertices,
-                       std::span<const SurfacePoint> provenance,
+                       std::span<const Triangle> tri, const Vec3& centre,
+                       std::size_t input_vertices, std::span<const SurfacePoint> provenance,
                        std::span<const Vec3> input_positions,
                        std::span<const Triangle> input_triangles) {
   const std::size_t n = mesh.num_vertices();
+  const auto& p = pos.raw();
   std::vector<std::uint8_t> kind(n, kAddedUnknown);
   for (const SurfacePoint& s : provenance)
     if (s.vertex.idx() < n) kind[s.vertex.idx()] = static_cast<std::uint8_t>(s.kind);
-  std::vector<Vec3> queries;
+  // Each search starts from a vertex of the input near its point: a vertex
+  // that has its input index and coordinates, and a face there, lies on the
+  // input surface.
+  std::vector<bool> in_face(input_positions.size(), false);
+  for (const Triangle& t : input_triangles)
+    for (const std::uint32_t v : t)
+      if (v < in_face.size()) in_face[v] = true;
+  const auto on_input = [&](std::uint32_t v) {
+    return v < input_positions.size() && in_face[v] && p[v] == input_positions[v];
+  };
+  bool hinted = true;
+  std::vector<Vec3> queries, hints;
   std::vector<std::uint32_t> query_vertex;  // per query: its vertex, or all ones for a face
   std::vector<std::uint32_t> query_face;
   for (std::size_t v = input_vertices; v < n; ++v) {
-    push_point(side.added, pos.raw()[v], centre);
+    push_point(side.added, p[v], centre);
     side.added_kind.push_back(kind[v]);
-    queries.push_back(pos.raw()[v]);
+    queries.push_back(p[v]);
     query_vertex.push_back(static_cast<std::uint32_t>(v));
     query_face.push_back(std::numeric_limits<std::uint32_t>::max());
+    std::optional<Vec3> hint;
+    const Halfedge first = mesh.halfedge(Vertex(static_cast<std::uint32_t>(v)));
+    if (first.is_valid()) {
+      Halfedge h = first;
+      do {
+        if (on_input(mesh.tip(h).idx())) hint = p[mesh.tip(h).idx()];
+        h = mesh.rotate_cw(h);
+      } while (!hint && h != first);
+    }
+    hinted = hinted && hint.has_value();
+    hints.push_back(hint.value_or(Vec3::Zero()));
   }
   // A face the run left alone keeps its index and corners, and lies on the
   // input: distance 0. (A face moved to another index is measured, at
   // about 0: the comparison is only a shortcut.)
-  const std::vector<Triangle> tri = mesh.triangles();
   for (std::uint32_t f = 0; f < tri.size(); ++f) {
     if (f < input_triangles.size() && tri[f] == input_triangles[f]) continue;
-    const auto& p = pos.raw();
     queries.push_back((p[tri[f][0]] + p[tri[f][1]] + p[tri[f][2]]) / 3.0);
     query_vertex.push_back(std::numeric_limits<std::uint32_t>::max());
     query_face.push_back(f);
+    const auto corner = std::find_if(tri[f].begin(), tri[f].end(), on_input);
+    hinted = hinted && corner != tri[f].end();
+    hints.push_back(corner != tri[f].end() ? p[*corner] : Vec3::Zero());
   }
-  const std::vector<double> d = distances_to_surface(queries, input_positions, input_triangles);
+  if (!hinted) hints.clear();  // CGAL then finds a start of its own for each
+  const std::vector<double> d =
+      distances_to_surface(queries, input_positions, input_triangles, hints);
   std::vector<float> distance(n, 0.0f);
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const auto value = static_cast<float>(d[i]);
@@ -270,17 +341,16 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   side.distance = std::move(distance);
 }
 
-json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
-               const Vec3& centre, const SideLayers& side, std::size_t max_faces,
-               std::vector<std::string>& notes, const SharedBase* base) {
-  const std::vector<Triangle> tri = mesh.triangles();
+json side_json(const char* name, const Positions& pos, std::span<const Triangle> tri,
+               const Vec3& centre, SideLayers& side, std::size_t max_faces,
+               std::vector<std::string>& notes, PageBlobs& blobs, const SharedBase* base) {
   std::vector<float> positions;
   std::vector<std::uint32_t> triangles;
-  std::vector<float> min_angle = side.min_angle;
-  std::vector<std::uint8_t> sign = side.sign;
-  std::optional<std::vector<float>> distance = side.distance;
   const bool decimated = tri.size() > max_faces;
   json j;
+  j["vertices"] = side.vertices;
+  j["faces"] = side.faces;
+  j["decimated"] = decimated;
   if (!decimated && base) {
     // The output starts with the input's vertices, and a face the run did
     // not touch keeps its index: send what differs.
@@ -298,9 +368,9 @@ json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
       appended.insert(appended.end(), tri[f].begin(), tri[f].end());
     j["shared_vertices"] = base->vertices;
     j["triangle_patch"] = {{"faces", tri.size()},
-                           {"changed", encode(changed)},
-                           {"changed_triangles", encode(changed_triangles)},
-                           {"appended", encode(appended)}};
+                           {"changed", blobs.add(std::move(changed))},
+                           {"changed_triangles", blobs.add(std::move(changed_triangles))},
+                           {"appended", blobs.add(std::move(appended))}};
   } else if (!decimated) {
     positions.reserve(3 * pos.size());
     for (const Vec3& p : pos.raw()) push_point(positions, p, centre);
@@ -312,40 +382,40 @@ json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
     for (const std::uint32_t v : preview.representative) push_point(positions, pos.raw()[v], centre);
     triangles = std::move(preview.triangles);
     // Each preview vertex shows the worst of its cluster.
-    min_angle.assign(m, 180.0f);
-    sign.assign(m, 0);
-    if (distance) distance->assign(m, 0.0f);
+    std::vector<float> min_angle(m, 180.0f);
+    std::vector<std::uint8_t> sign(m, 0);
+    std::optional<std::vector<float>> distance;
+    if (side.distance) distance.emplace(m, 0.0f);
     for (std::size_t v = 0; v < pos.size(); ++v) {
       const std::uint32_t c = preview.cluster[v];
       min_angle[c] = std::min(min_angle[c], side.min_angle[v]);
       sign[c] = std::max(sign[c], side.sign[v]);
       if (distance) (*distance)[c] = std::max((*distance)[c], (*side.distance)[v]);
     }
-  }
-  if (decimated)
+    side.min_angle = std::move(min_angle);
+    side.sign = std::move(sign);
+    side.distance = std::move(distance);
     notes.push_back(fmt::format(
         "The surface of the {} ({} faces) is shown as a preview of {} faces (vertex clustering; "
         "--max-faces {}); the NLD edges, added vertices, folded edges, self-intersecting faces "
         "and Voronoi edges are exact.",
-        name, tri.size(),
-        triangles.size() / 3, max_faces));
-  j["vertices"] = side.vertices;
-  j["faces"] = side.faces;
-  j["decimated"] = decimated;
+        name, tri.size(), triangles.size() / 3, max_faces));
+  }
   j["shown_faces"] = decimated ? triangles.size() / 3 : tri.size();
-  j["positions"] = encode(positions);
-  j["triangles"] = base && !decimated ? json(nullptr) : encode(triangles);
-  j["nld"] = encode(side.nld);
-  j["folded"] = encode(side.folded);
-  j["selfint"] = encode(side.self_intersecting);
-  j["voronoi"] = encode(side.voronoi);
-  j["min_angle"] = encode(min_angle);
-  j["sign"] = encode(sign);
-  j["distance"] = encode(distance);
+  j["positions"] = blobs.add(std::move(positions));
+  j["triangles"] = base && !decimated ? json(nullptr) : blobs.add(std::move(triangles));
+  j["nld"] = blobs.add(std::move(side.nld));
+  j["folded"] = blobs.add(std::move(side.folded));
+  j["selfint"] = add_optional(blobs, side.self_intersecting);
+  j["voronoi"] = add_optional(blobs, side.voronoi);
+  j["min_angle"] = blobs.add(std::move(side.min_angle));
+  j["sign"] = blobs.add(std::move(side.sign));
+  const bool output = side.distance.has_value();
+  j["distance"] = add_optional(blobs, side.distance);
   j["angle_histogram"] = side.angle_histogram;
-  if (side.distance) {
-    j["added"] = encode(side.added);
-    j["added_kind"] = encode(side.added_kind);
+  if (output) {
+    j["added"] = blobs.add(std::move(side.added));
+    j["added_kind"] = blobs.add(std::move(side.added_kind));
     j["kind_names"] = kAddedKindNames;
   } else {
     j["added"] = nullptr;
@@ -353,7 +423,7 @@ json side_json(const char* name, const HalfedgeMesh& mesh, const Positions& pos,
   return j;
 }
 
-void write_page(std::ostream& out, const json& data) {
+void write_page(std::ostream& out, const json& data, const PageBlobs& blobs) {
 #ifdef DELMESH_HAVE_REPORT_PAGE
   const std::string text = data.dump(-1, ' ', false, json::error_handler_t::replace);
   for (const std::string_view piece : kReportPagePrefix)
@@ -367,11 +437,15 @@ void write_page(std::ostream& out, const json& data) {
     from = at + 1;
   }
   out.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));
+  for (const std::string_view piece : kReportPageMiddle)
+    out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+  blobs.write(out);  // base64 has no '<'
   for (const std::string_view piece : kReportPageSuffix)
     out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
 #else
   (void)out;
   (void)data;
+  (void)blobs;
 #endif
 }
 

@@ -29,8 +29,11 @@ Point to_point(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 }  // namespace
 
 std::vector<double> distances_to_surface(std::span<const Vec3> points, std::span<const Vec3> pos,
-                                         std::span<const Triangle> tri) {
+                                         std::span<const Triangle> tri,
+                                         std::span<const Vec3> hints) {
   std::vector<double> out(points.size(), 0.0);
+  if (!hints.empty() && hints.size() != points.size())
+    throw InputError(fmt::format("{} hints for {} points", hints.size(), points.size()));
   if (points.empty()) return out;
   std::vector<CgalTriangle> triangles;
   triangles.reserve(tri.size());
@@ -44,10 +47,16 @@ std::vector<double> distances_to_surface(std::span<const Vec3> points, std::span
   }
   if (triangles.empty()) throw InputError("no triangle with three non-collinear corners");
   Tree tree(triangles.begin(), triangles.end());
-  tree.accelerate_distance_queries();
+  // Without hints CGAL builds a point tree to find where each search starts;
+  // hints near the answer make it unnecessary and the searches shorter
+  // (docs/design.md, "The report page": 0.26 s against 0.94 s).
+  if (hints.empty()) tree.accelerate_distance_queries();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i)
-      out[i] = std::sqrt(tree.squared_distance(to_point(points[i])));
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const Point q = to_point(points[i]);
+      out[i] = std::sqrt(hints.empty() ? tree.squared_distance(q)
+                                       : tree.squared_distance(q, to_point(hints[i])));
+    }
   });
   return out;
 }

@@ -4,8 +4,11 @@
 // compared OUTPUT that is not the input's output marks no vertex, and render
 // without a Chromium exits 2. The page in a browser: tests/browser/.
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_test_util.h"
 
@@ -15,21 +18,42 @@ namespace {
 using cli_report = CliTest;
 
 constexpr std::string_view kDataOpen = R"(<script id="delmesh-data" type="application/json">)";
+constexpr std::string_view kBlobsOpen = R"(<script id="delmesh-blobs" type="text/plain">)";
+
+// The text of the page's first <script> that opens with `open`.
+std::string script_text(const std::string& page, std::string_view open) {
+  const std::size_t from = page.find(open);
+  EXPECT_NE(from, std::string::npos) << open;
+  if (from == std::string::npos) return {};
+  const std::size_t begin = from + open.size();
+  const std::size_t end = page.find("</script>", begin);
+  EXPECT_NE(end, std::string::npos);
+  return page.substr(begin, end - begin);
+}
 
 // The page's data object (the JSON between its script tags, "<\/" unescaped by the parser).
 nlohmann::json page_data(const fs::path& html) {
-  const std::string text = read_bytes(html);
-  const std::size_t from = text.find(kDataOpen);
-  EXPECT_NE(from, std::string::npos);
-  const std::size_t begin = from + kDataOpen.size();
-  const std::size_t end = text.find("</script>", begin);
-  EXPECT_NE(end, std::string::npos);
-  return parse_json(text.substr(begin, end - begin));
+  return parse_json(script_text(read_bytes(html), kDataOpen));
 }
 
-// Decoded byte length of a base64 array against its declared count.
-std::size_t decoded_bytes(const nlohmann::json& array) {
-  const std::string data = array["data"];
+// Every array descriptor {type, count, offset, chars} in `j`, in page order.
+void collect_arrays(const nlohmann::json& j, std::vector<nlohmann::json>& out) {
+  if (j.is_object() && j.contains("type") && j.contains("count") && j.contains("offset")) {
+    out.push_back(j);
+    return;
+  }
+  if (j.is_structured())
+    for (const auto& item : j) collect_arrays(item, out);
+}
+
+// Decoded byte length of a base64 array of the page's blobs.
+std::size_t decoded_bytes(const nlohmann::json& array, const std::string& blobs) {
+  const std::size_t offset = array["offset"], chars = array["chars"];
+  EXPECT_LE(offset + chars, blobs.size());
+  const std::string data = blobs.substr(offset, chars);
+  EXPECT_EQ(data.find_first_not_of(
+                "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/="),
+            std::string::npos);
   std::size_t pad = 0;
   while (pad < data.size() && data[data.size() - 1 - pad] == '=') ++pad;
   return data.size() / 4 * 3 - pad;
@@ -65,11 +89,25 @@ TEST_F(cli_report, PageCarriesTheStatisticsAndArraysOfTheirCounts) {
   EXPECT_EQ(output["added_kind"]["count"], rep["added_vertices"]["total"]);
   EXPECT_EQ(input["positions"]["count"], 3 * stats["make"]["input"]["vertices"].get<std::size_t>());
   EXPECT_EQ(input["triangles"]["count"], 3 * stats["make"]["input"]["faces"].get<std::size_t>());
-  for (const auto* side : {&input, &output})
-    for (const char* key : {"positions", "nld", "min_angle", "sign"})
-      EXPECT_EQ(decoded_bytes((*side)[key]),
-                (*side)[key]["count"].get<std::size_t>() * ((*side)[key]["type"] == "u8" ? 1 : 4))
-          << key;
+  // Every array's base64 is its own stretch of the blobs script, each right
+  // after the one before, with as many bytes as its count says.
+  const std::string blobs = script_text(read_bytes(html), kBlobsOpen);
+  std::vector<nlohmann::json> arrays;
+  collect_arrays(data["meshes"], arrays);
+  ASSERT_GE(arrays.size(), 14u);  // positions, triangles or a patch, nld, ... per side
+  std::vector<std::pair<std::size_t, std::size_t>> stretches;
+  for (const auto& a : arrays) {
+    EXPECT_EQ(decoded_bytes(a, blobs),
+              a["count"].get<std::size_t>() * (a["type"] == "u8" ? 1 : 4)) << a.dump();
+    stretches.emplace_back(a["offset"], a["chars"]);
+  }
+  std::sort(stretches.begin(), stretches.end());
+  std::size_t end = 0;
+  for (const auto& [offset, chars] : stretches) {
+    EXPECT_EQ(offset, end);
+    end = offset + chars;
+  }
+  EXPECT_EQ(end, blobs.size());
   std::size_t corners = 0;
   for (const auto& c : output["angle_histogram"]) corners += c.get<std::size_t>();
   EXPECT_EQ(corners, 3 * stats["make"]["output"]["faces"].get<std::size_t>());

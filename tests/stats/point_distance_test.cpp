@@ -1,11 +1,15 @@
 #include "delmesh/stats/point_distance.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "delmesh/core/errors.h"
+#include "delmesh/generate/generate.h"
 
 namespace delmesh {
 namespace {
@@ -41,6 +45,60 @@ TEST(DistancesToSurface, SkipsCollinearTrianglesAndRefusesOnlyThose) {
   EXPECT_THROW((void)distances_to_surface(far_along, pos, std::vector<Triangle>{{0, 1, 9}}),
                InputError);
   EXPECT_TRUE(distances_to_surface({}, pos, std::vector<Triangle>{}).empty());
+}
+
+// The oracle: distance to a triangle as the smallest of the distance to its
+// plane (when the foot is inside, by barycentric signs) and to its sides.
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * d)).norm();
+}
+double triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a);
+  const Vec3 foot = p - n * ((p - a).dot(n) / n.squaredNorm());
+  const double u = (b - a).cross(foot - a).dot(n), v = (c - b).cross(foot - b).dot(n),
+               w = (a - c).cross(foot - c).dot(n);
+  const double sides = std::min({segment_distance(p, a, b), segment_distance(p, b, c),
+                                 segment_distance(p, c, a)});
+  return u >= 0 && v >= 0 && w >= 0 ? std::min(sides, (p - foot).norm()) : sides;
+}
+
+// Hints change where each search starts, not what it finds: with a hint at
+// a random vertex of the surface (often on the far side of a torus knot's
+// tube, or of the sphere), at the nearest vertex, or with none, every
+// distance is the brute-force one.
+TEST(DistancesToSurface, HintsOnTheSurfaceGiveTheBruteForceDistances) {
+  for (const Family family : {Family::torus_knot, Family::noisy_sphere}) {
+    const IndexedMesh m = generate(family, {.seed = 5});
+    SCOPED_TRACE(to_string(family));
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> offset(-0.05, 0.05);
+    std::uniform_int_distribution<std::size_t> any(0, m.positions.size() - 1);
+    std::vector<Vec3> points, far_hints, near_hints;
+    for (std::size_t i = 0; i < 300; ++i) {
+      const std::size_t v = any(rng);
+      points.push_back(m.positions[v] + Vec3(offset(rng), offset(rng), offset(rng)));
+      near_hints.push_back(m.positions[v]);
+      far_hints.push_back(m.positions[any(rng)]);
+    }
+    const std::vector<double> none = distances_to_surface(points, m.positions, m.triangles);
+    const std::vector<double> near =
+        distances_to_surface(points, m.positions, m.triangles, near_hints);
+    const std::vector<double> far = distances_to_surface(points, m.positions, m.triangles, far_hints);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      double brute = std::numeric_limits<double>::infinity();
+      for (const Triangle& t : m.triangles)
+        brute = std::min(brute, triangle_distance(points[i], m.positions[t[0]], m.positions[t[1]],
+                                                  m.positions[t[2]]));
+      EXPECT_NEAR(none[i], brute, 1e-12) << i;
+      EXPECT_NEAR(near[i], brute, 1e-12) << i;
+      EXPECT_NEAR(far[i], brute, 1e-12) << i;
+    }
+  }
+  EXPECT_THROW((void)distances_to_surface(std::vector<Vec3>{{0, 0, 1}}, kSquare, kSquareFaces,
+                                          std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}}),
+               InputError);
 }
 
 }  // namespace

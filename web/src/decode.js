@@ -3,22 +3,33 @@
 
 const TYPES = { f32: Float32Array, u32: Uint32Array, u8: Uint8Array };
 
-// base64 text -> bytes. atob exists in every browser and in node >= 16.
+// base64 text -> bytes: Uint8Array.fromBase64 where the browser has it
+// (Chromium 140 on; several times faster on a page of 10^6 faces), else
+// atob, which every browser and node >= 16 have.
 export function base64ToBytes(text) {
+  if (typeof Uint8Array.fromBase64 === 'function') return Uint8Array.fromBase64(text);
   const raw = atob(text);
   const bytes = new Uint8Array(raw.length);
   for (let i = 0; i < raw.length; ++i) bytes[i] = raw.charCodeAt(i);
   return bytes;
 }
 
-// {type: 'f32' | 'u32' | 'u8', count, data: base64} -> the typed array, or
-// null for a missing array. Throws when the byte length disagrees with the
-// count, so that a truncated page fails loudly instead of drawing garbage.
-export function decodeArray(encoded) {
+// {type: 'f32' | 'u32' | 'u8', count, offset, chars} -> the typed array
+// whose base64 is blobs.substring(offset, offset + chars) (the page's
+// <script id="delmesh-blobs">), or {type, count, data: base64}; null for a
+// missing array. Throws when the byte length disagrees with the count, so
+// that a truncated page fails loudly instead of drawing garbage.
+export function decodeArray(encoded, blobs = '') {
   if (encoded === null || encoded === undefined) return null;
   const Type = TYPES[encoded.type];
   if (!Type) throw new Error(`unknown array type '${encoded.type}'`);
-  const bytes = base64ToBytes(encoded.data);
+  let text = encoded.data;
+  if (typeof text !== 'string') {
+    if (encoded.offset + encoded.chars > blobs.length)
+      throw new Error(`array of ${encoded.count} ${encoded.type} runs past the page's data`);
+    text = blobs.substring(encoded.offset, encoded.offset + encoded.chars);
+  }
+  const bytes = base64ToBytes(text);
   if (bytes.length !== encoded.count * Type.BYTES_PER_ELEMENT)
     throw new Error(`array of ${encoded.count} ${encoded.type} has ${bytes.length} bytes`);
   // A fresh buffer is aligned for any element type.

@@ -1,7 +1,8 @@
 // The delmesh report page: the input and the output side by side with one
 // camera, the highlighted elements as separate layers, toggles, colourings,
 // histograms, the Table 1 row and the statistics. The data is the JSON in
-// <script id="delmesh-data"> (layout: docs/design.md, "The report page").
+// <script id="delmesh-data">, its arrays' base64 in <script id="delmesh-blobs">
+// (layout: docs/design.md, "The report page").
 
 import * as THREE from 'three';
 import { decodeArray, sharedPositions, patchTriangles } from './decode.js';
@@ -15,6 +16,10 @@ const SURFACE_GREY = [0.78, 0.78, 0.8];
 
 const $ = (id) => document.getElementById(id);
 
+// The base64 text of every array (<script id="delmesh-blobs">), read once.
+let blobs = '';
+const decode = (encoded) => decodeArray(encoded, blobs);
+
 function segments(array, color) {
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(array, 3));
@@ -24,11 +29,11 @@ function segments(array, color) {
 // The surface of a side; the output may be sent as a patch on the input's.
 function surfaceArrays(mesh, input) {
   if (mesh.shared_vertices === undefined)
-    return [decodeArray(mesh.positions), decodeArray(mesh.triangles)];
+    return [decode(mesh.positions), decode(mesh.triangles)];
   const p = mesh.triangle_patch;
-  return [sharedPositions(input.positions, mesh.shared_vertices, decodeArray(mesh.positions)),
-    patchTriangles(input.triangles, { faces: p.faces, changed: decodeArray(p.changed),
-      changedTriangles: decodeArray(p.changed_triangles), appended: decodeArray(p.appended) })];
+  return [sharedPositions(input.positions, mesh.shared_vertices, decode(mesh.positions)),
+    patchTriangles(input.triangles, { faces: p.faces, changed: decode(p.changed),
+      changedTriangles: decode(p.changed_triangles), appended: decode(p.appended) })];
 }
 
 function buildSide(mesh, canvas, side, input) {
@@ -63,7 +68,7 @@ function buildSide(mesh, canvas, side, input) {
   const layers = {};
   const counts = {};
   const addSegments = (name, key) => {
-    const array = decodeArray(mesh[key]);
+    const array = decode(mesh[key]);
     if (!array) return;
     counts[name] = array.length / 6;
     addLayer(name, segments(array, LAYER_COLORS[name]));
@@ -72,16 +77,16 @@ function buildSide(mesh, canvas, side, input) {
   addSegments('nld', 'nld');
   addSegments('folded', 'folded');
   addSegments('voronoi', 'voronoi');
-  const selfint = decodeArray(mesh.selfint);
+  const selfint = decode(mesh.selfint);
   if (selfint) {
     counts.selfint = selfint.length / 9;
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(selfint, 3));
     addLayer('selfint', new THREE.Mesh(g, new THREE.MeshBasicMaterial({ color: LAYER_COLORS.selfint, side: THREE.DoubleSide, depthFunc: THREE.AlwaysDepth })));
   }
-  const added = decodeArray(mesh.added);
+  const added = decode(mesh.added);
   if (added) {
-    const kinds = decodeArray(mesh.added_kind);
+    const kinds = decode(mesh.added_kind);
     const names = mesh.kind_names;
     counts.added = added.length / 3;
     counts.kinds = Object.fromEntries(names.map((n) => [n, 0]));
@@ -97,9 +102,9 @@ function buildSide(mesh, canvas, side, input) {
     addLayer('added', new THREE.Points(g, new THREE.PointsMaterial({ size: 6, sizeAttenuation: false, vertexColors: true })));
   }
   const scalars = {
-    angle: decodeArray(mesh.min_angle),
-    sign: decodeArray(mesh.sign),
-    distance: decodeArray(mesh.distance),
+    angle: decode(mesh.min_angle),
+    sign: decode(mesh.sign),
+    distance: decode(mesh.distance),
   };
   const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(1);
@@ -141,6 +146,7 @@ function countRows(stats, views) {
 function main() {
   const timings = { start: performance.now() };
   const data = JSON.parse($('delmesh-data').textContent);
+  blobs = $('delmesh-blobs')?.textContent ?? '';
   timings.parsed = performance.now();
   const stats = data.stats;
   const render = data.render ?? null;

@@ -30,6 +30,18 @@ test('decodeArray refuses a count that disagrees with the bytes, and unknown typ
   assert.throws(() => decodeArray({ type: 'f64', count: 1, data: b64(f) }), /unknown array type/);
 });
 
+test('decodeArray reads its stretch of the blobs text, and refuses one past its end', () => {
+  const f = new Float32Array([1.5, -2.25, 7]);  // 12 bytes: 16 characters
+  const k = new Uint8Array([9, 8]);             // 2 bytes: 4 characters, padded
+  const u = new Uint32Array([5, 4294967295]);   // 8 bytes: 12 characters, padded
+  const blobs = b64(f) + b64(k) + b64(u);
+  assert.deepEqual(decodeArray({ type: 'f32', count: 3, offset: 0, chars: 16 }, blobs), f);
+  assert.deepEqual(decodeArray({ type: 'u8', count: 2, offset: 16, chars: 4 }, blobs), k);
+  assert.deepEqual(decodeArray({ type: 'u32', count: 2, offset: 20, chars: 12 }, blobs), u);
+  assert.throws(() => decodeArray({ type: 'u32', count: 2, offset: 24, chars: 12 }, blobs), /runs past/);
+  assert.throws(() => decodeArray({ type: 'u32', count: 3, offset: 20, chars: 12 }, blobs), /has 8 bytes/);
+});
+
 test('base64ToBytes decodes every byte value', () => {
   const all = Uint8Array.from({ length: 256 }, (_, i) => i);
   assert.deepEqual(base64ToBytes(Buffer.from(all).toString('base64')), all);

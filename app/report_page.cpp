@@ -293,7 +293,8 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
     return v < input_positions.size() && in_face[v] && p[v] == input_positions[v];
   };
   bool hinted = true;
-  std::vector<Vec3> queries, hints;
+  std::vector<Vec3> queries;
+  std::vector<std::uint32_t> hints;  // per query: an input vertex near it
   std::vector<std::uint32_t> query_vertex;  // per query: its vertex, or all ones for a face
   std::vector<std::uint32_t> query_face;
   for (std::size_t v = input_vertices; v < n; ++v) {
@@ -302,17 +303,17 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
     queries.push_back(p[v]);
     query_vertex.push_back(static_cast<std::uint32_t>(v));
     query_face.push_back(std::numeric_limits<std::uint32_t>::max());
-    std::optional<Vec3> hint;
+    std::optional<std::uint32_t> hint;
     const Halfedge first = mesh.halfedge(Vertex(static_cast<std::uint32_t>(v)));
     if (first.is_valid()) {
       Halfedge h = first;
       do {
-        if (on_input(mesh.tip(h).idx())) hint = p[mesh.tip(h).idx()];
+        if (on_input(mesh.tip(h).idx())) hint = mesh.tip(h).idx();
         h = mesh.rotate_cw(h);
       } while (!hint && h != first);
     }
     hinted = hinted && hint.has_value();
-    hints.push_back(hint.value_or(Vec3::Zero()));
+    hints.push_back(hint.value_or(0));
   }
   // A face the run left alone keeps its index and corners, and lies on the
   // input: distance 0. (A face moved to another index is measured, at
@@ -324,7 +325,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
     query_face.push_back(f);
     const auto corner = std::find_if(tri[f].begin(), tri[f].end(), on_input);
     hinted = hinted && corner != tri[f].end();
-    hints.push_back(corner != tri[f].end() ? p[*corner] : Vec3::Zero());
+    hints.push_back(corner != tri[f].end() ? *corner : 0);
   }
   if (!hinted) hints.clear();  // CGAL then finds a start of its own for each
   const std::vector<double> d =

@@ -113,6 +113,23 @@ TEST_F(cli_report, PageCarriesTheStatisticsAndArraysOfTheirCounts) {
   EXPECT_EQ(corners, 3 * stats["make"]["output"]["faces"].get<std::size_t>());
 }
 
+// A flat mesh of long slivers (planar-random's sweep): make's output lies in
+// the plane of its input, so every distance to the input is exactly 0, and
+// the page must say so (the searches stop at 0 instead of visiting every
+// box of the slivers).
+TEST_F(cli_report, FlatSliverMeshIsAtDistanceZeroFromItsOutput) {
+  const fs::path in = tmp("flat.ply"), html = tmp("flat.html");
+  ASSERT_EQ(run_delmesh({"generate", "planar-random", "--faces", "20000", "-o", in.string()})
+                .exit_code,
+            0);
+  const RunResult r = run_delmesh({"report", in.string(), "-o", html.string(), "--json", "-q"});
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json stats = parse_json(r.out);
+  EXPECT_GT(stats["make"]["swaps"].get<std::size_t>(), 1000u);
+  EXPECT_EQ(stats["report"]["max_distance_to_input"].get<double>(), 0.0);
+}
+
 TEST_F(cli_report, BadInputAndRefusedPathsWriteNothing) {
   const fs::path bad = tmp("bad.obj"), html = tmp("bad.html");
   write_file(bad, "v 0 0 0\nv 1 0 0\nf 1 2 3\n");

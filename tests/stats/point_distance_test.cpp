@@ -66,21 +66,24 @@ double triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
 
 // Hints change where each search starts, not what it finds: with a hint at
 // a random vertex of the surface (often on the far side of a torus knot's
-// tube, or of the sphere), at the nearest vertex, or with none, every
-// distance is the brute-force one.
+// tube, or of the sphere), at the vertex the point was placed near, or with
+// none, every distance is the brute-force one; so on a flat mesh of long
+// slivers (planar-random), where most points lie on the surface.
 TEST(DistancesToSurface, HintsOnTheSurfaceGiveTheBruteForceDistances) {
-  for (const Family family : {Family::torus_knot, Family::noisy_sphere}) {
+  for (const Family family : {Family::torus_knot, Family::noisy_sphere, Family::planar_random}) {
     const IndexedMesh m = generate(family, {.seed = 5});
     SCOPED_TRACE(to_string(family));
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> offset(-0.05, 0.05);
     std::uniform_int_distribution<std::size_t> any(0, m.positions.size() - 1);
-    std::vector<Vec3> points, far_hints, near_hints;
+    std::vector<Vec3> points;
+    std::vector<std::uint32_t> far_hints, near_hints;
     for (std::size_t i = 0; i < 300; ++i) {
       const std::size_t v = any(rng);
-      points.push_back(m.positions[v] + Vec3(offset(rng), offset(rng), offset(rng)));
-      near_hints.push_back(m.positions[v]);
-      far_hints.push_back(m.positions[any(rng)]);
+      const double dz = family == Family::planar_random ? 0.0 : offset(rng);  // in the plane
+      points.push_back(m.positions[v] + Vec3(offset(rng), offset(rng), dz));
+      near_hints.push_back(static_cast<std::uint32_t>(v));
+      far_hints.push_back(static_cast<std::uint32_t>(any(rng)));
     }
     const std::vector<double> none = distances_to_surface(points, m.positions, m.triangles);
     const std::vector<double> near =
@@ -97,7 +100,10 @@ TEST(DistancesToSurface, HintsOnTheSurfaceGiveTheBruteForceDistances) {
     }
   }
   EXPECT_THROW((void)distances_to_surface(std::vector<Vec3>{{0, 0, 1}}, kSquare, kSquareFaces,
-                                          std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}}),
+                                          std::vector<std::uint32_t>{0, 1}),
+               InputError);
+  EXPECT_THROW((void)distances_to_surface(std::vector<Vec3>{{0, 0, 1}}, kSquare, kSquareFaces,
+                                          std::vector<std::uint32_t>{4}),
                InputError);
 }
 

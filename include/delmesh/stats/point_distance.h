@@ -4,6 +4,7 @@
 /// make_delaunay's output to its input (the report's "distance to the input"
 /// colouring, app/cmd_report.cpp).
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -17,17 +18,19 @@ namespace delmesh {
 /// the queries run in parallel with TBB, the result does not depend on the
 /// thread count). Triangles with collinear corners are skipped: a point's
 /// distance is then measured to the other triangles.
-/// \param hints empty, or one point per query that lies on the surface (a
-///   corner of one of `tri`, say) and is near the query: each search then
-///   starts from its hint instead of from the nearest of a point tree CGAL
-///   would first build over the surface. The distances are the same up to
-///   rounding; a hint off the surface can make a distance too large.
+/// \param hints empty, or one vertex index into `pos` per query, a vertex
+///   near it: each search then starts from the closest point to the query
+///   on the triangles at that vertex, instead of from the nearest of a point
+///   tree CGAL would first build over the surface. The distances are the
+///   same; only the time changes. A vertex on no triangle with three
+///   non-collinear corners gets CGAL's start.
 /// \returns one distance per point, in the units of the coordinates.
 /// \throws InputError if `tri` has no triangle with three non-collinear
-///   corners while `points` is not empty, or an index is out of range, or
-///   `hints` is neither empty nor of the size of `points`.
+///   corners while `points` is not empty, or an index (of a triangle or a
+///   hint) is out of range, or `hints` is neither empty nor of the size of
+///   `points`.
 std::vector<double> distances_to_surface(std::span<const Vec3> points, std::span<const Vec3> pos,
                                          std::span<const Triangle> tri,
-                                         std::span<const Vec3> hints = {});
+                                         std::span<const std::uint32_t> hints = {});
 
 }  // namespace delmesh

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -25,7 +26,8 @@
 #include <vector>
 
 #include <fmt/format.h>
-#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include "commands.h"
 #include "common.h"
@@ -99,6 +101,21 @@ json side_counts(const SideLayers& s, std::size_t shown_faces, bool decimated) {
           {"decimated", decimated}};
 }
 
+// Tasks beside the main thread's work, waited for also when that throws
+// (their lambdas refer to its locals).
+struct Background {
+  tbb::task_group group;
+  Background() = default;
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+  ~Background() {
+    try {
+      group.wait();
+    } catch (...) {  // a task's exception: the main thread's is on its way
+    }
+  }
+};
+
 // The page's data and statistics, before they are written.
 struct BuiltPage {
   json data;
@@ -138,6 +155,19 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   const Vec3 centre = page_centre(input_pos);
   std::vector<std::string> notes;
 
+  // The input's search tree for the distances is built while make runs
+  // (on another thread when there is one; make runs isolated from it).
+  std::optional<SurfaceDistance> surface;
+  std::exception_ptr surface_error;
+  Background background;
+  background.group.run([&] {
+    try {
+      surface.emplace(input_pos.raw(), input_triangles);
+    } catch (...) {
+      surface_error = std::current_exception();
+    }
+  });
+
   // The output: made here (as make does, attributes carried so that seams
   // are kept), or read.
   json make_stats = nullptr;
@@ -157,9 +187,11 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
     StatisticsPasses statistics;  // the stats' angles and the Table 1 row
     statistics.input(out_mesh, out_pos);
     const Stopwatch delaunay_clock;
-    report = in.attributes.empty()
-                 ? make_delaunay(out_mesh, out_pos, options)
-                 : make_delaunay(out_mesh, out_pos, in.attributes, options, &carry);
+    tbb::this_task_arena::isolate([&] {
+      report = in.attributes.empty()
+                   ? make_delaunay(out_mesh, out_pos, options)
+                   : make_delaunay(out_mesh, out_pos, in.attributes, options, &carry);
+    });
     timings.delaunay = delaunay_clock.seconds();
     statistics.output(out_mesh, out_pos, *report);
     timings.statistics = statistics.seconds;
@@ -199,22 +231,27 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   const Stopwatch layers_clock;
   const std::vector<Triangle> out_triangles = out_mesh.triangles();
   SideLayers input_side, output_side;
-  // Three independent parts (the distances' search tree is the longest).
-  tbb::parallel_invoke(
-      [&] {
-        add_basic_layers(input_side, input_mesh, input_pos, input_triangles, centre,
-                         options.boundary);
-      },
-      [&] {
-        add_basic_layers(output_side, out_mesh, out_pos, out_triangles, centre, options.boundary);
-      },
-      [&] {
-        add_output_layers(output_side, out_mesh, out_pos, out_triangles, centre,
-                          same_start ? input_pos.size() : out_pos.size(),
-                          report ? std::span<const SurfacePoint>(report->provenance)
-                                 : std::span<const SurfacePoint>(),
-                          input_pos.raw(), input_triangles);
-      });
+  // Independent parts, beside the search tree if it is still being built.
+  {
+    Background layers;
+    layers.group.run([&] {
+      add_basic_layers(input_side, input_mesh, input_pos, input_triangles, centre,
+                       options.boundary);
+    });
+    layers.group.run([&] {
+      add_basic_layers(output_side, out_mesh, out_pos, out_triangles, centre, options.boundary);
+    });
+    layers.group.wait();
+  }
+  background.group.wait();
+  add_output_layers(output_side, out_mesh, out_pos, out_triangles, centre,
+                    same_start ? input_pos.size() : out_pos.size(),
+                    report ? std::span<const SurfacePoint>(report->provenance)
+                           : std::span<const SurfacePoint>(),
+                    input_pos.raw(), input_triangles, [&]() -> SurfaceDistance& {
+                      if (surface_error) std::rethrow_exception(surface_error);
+                      return *surface;
+                    });
   if (args.surface_report) {
     add_self_intersections(input_side, input_mesh, input_pos, centre);
     add_self_intersections(output_side, out_mesh, out_pos, centre);

@@ -276,7 +276,8 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
                        std::span<const Triangle> tri, const Vec3& centre,
                        std::size_t input_vertices, std::span<const SurfacePoint> provenance,
                        std::span<const Vec3> input_positions,
-                       std::span<const Triangle> input_triangles) {
+                       std::span<const Triangle> input_triangles,
+                       const std::function<SurfaceDistance&()>& input_surface) {
   const std::size_t n = mesh.num_vertices();
   const auto& p = pos.raw();
   std::vector<std::uint8_t> kind(n, kAddedUnknown);
@@ -329,7 +330,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   }
   if (!hinted) hints.clear();  // CGAL then finds a start of its own for each
   const std::vector<double> d =
-      distances_to_surface(queries, input_positions, input_triangles, hints);
+      queries.empty() ? std::vector<double>() : input_surface()(queries, hints);
   std::vector<float> distance(n, 0.0f);
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const auto value = static_cast<float>(d[i]);

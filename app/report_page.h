@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -20,6 +21,7 @@
 #include "delmesh/core/halfedge_mesh.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/geometry/mesh_geometry.h"
+#include "delmesh/stats/point_distance.h"
 
 namespace delmesh::cli {
 
@@ -113,13 +115,15 @@ void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& po
 /// the input surface: 0 at input vertices, and at an output face that is not
 /// the input's face of the same index the distance of its centroid (and of an added vertex) to
 /// the input, each vertex taking the largest around it. `tri` is
-/// mesh.triangles().
+/// mesh.triangles(); `input_surface` gives the input's search tree (asked
+/// for only when some point is to be measured).
 void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
                        std::span<const Triangle> tri, const Vec3& centre,
                        std::size_t input_vertices,
                        std::span<const SurfacePoint> provenance,
                        std::span<const Vec3> input_positions,
-                       std::span<const Triangle> input_triangles);
+                       std::span<const Triangle> input_triangles,
+                       const std::function<SurfaceDistance&()>& input_surface);
 
 /// The centre of the bounding box of `pos` (the page's origin).
 Vec3 page_centre(const Positions& pos);

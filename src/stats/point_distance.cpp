@@ -1,5 +1,6 @@
 #include "delmesh/stats/point_distance.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -59,56 +60,24 @@ double search(const Tree& tree, const Point& query, const Point& start) {
 
 }  // namespace
 
-std::vector<double> distances_to_surface(std::span<const Vec3> points, std::span<const Vec3> pos,
-                                         std::span<const Triangle> tri,
-                                         std::span<const std::uint32_t> hints) {
-  std::vector<double> out(points.size(), 0.0);
-  if (!hints.empty() && hints.size() != points.size())
-    throw InputError(fmt::format("{} hints for {} points", hints.size(), points.size()));
-  for (const std::uint32_t v : hints)
-    if (v >= pos.size()) throw InputError(fmt::format("hint vertex {} of {}", v, pos.size()));
-  if (points.empty()) return out;
+struct SurfaceDistance::Impl {
+  std::span<const Vec3> pos;
+  std::span<const Triangle> tri;
   std::vector<CgalTriangle> triangles;
-  std::vector<std::uint32_t> kept;  // per triangle: its index in `tri`
-  triangles.reserve(tri.size());
-  for (std::size_t f = 0; f < tri.size(); ++f) {
-    for (const std::uint32_t v : tri[f])
-      if (v >= pos.size())
-        throw InputError(fmt::format("triangle {} refers to vertex {} of {}", f, v, pos.size()));
-    const CgalTriangle t(to_point(pos[tri[f][0]]), to_point(pos[tri[f][1]]),
-                         to_point(pos[tri[f][2]]));
-    if (t.is_degenerate()) continue;
-    triangles.push_back(t);
-    if (!hints.empty()) kept.push_back(static_cast<std::uint32_t>(f));
-  }
-  if (triangles.empty()) throw InputError("no triangle with three non-collinear corners");
-  // The kept triangles at each vertex (compressed rows), for the hints.
-  std::vector<std::uint32_t> first, around;
-  if (!hints.empty()) {
-    first.assign(pos.size() + 1, 0);
-    for (const std::uint32_t f : kept)
-      for (const std::uint32_t v : tri[f]) ++first[v + 1];
-    for (std::size_t v = 0; v < pos.size(); ++v) first[v + 1] += first[v];
-    around.resize(first.back());
-    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
-    for (std::uint32_t k = 0; k < kept.size(); ++k)
-      for (const std::uint32_t v : tri[kept[k]]) around[fill[v]++] = k;
-  }
-  Tree tree(triangles.begin(), triangles.end());
-  // Without hints CGAL builds a point tree to find where each search starts;
-  // starting from the closest point on the triangles at a vertex near the
-  // query makes it unnecessary and the searches short, often empty
-  // (docs/design.md, "The report page").
-  if (hints.empty()) tree.accelerate_distance_queries();
-  const Kernel::Construct_projected_point_3 project;
-  // The start: the closest point on the triangles at the hint vertex, then
-  // on a triangle across a side of the closest so far while that comes
-  // closer (each step is strictly closer, so the walk ends; the cap only
-  // bounds it). On a flat mesh of long slivers the tree cannot tell the few
-  // triangles that hold a point from the many whose boxes do, and the walk
-  // finds the one that does (docs/design.md, "The report page").
-  const auto walk = [&](const Point& q, std::uint32_t v) {
+  std::vector<std::uint32_t> kept;          // per triangle: its index in `tri`
+  std::vector<std::uint32_t> first, around;  // the triangles at each vertex (rows)
+  Tree tree;
+  bool point_tree = false;
+
+  // The start of a search from hint vertex v: the closest point on the
+  // triangles at v, then on a triangle across a side of the closest so far
+  // while that comes closer (each step is strictly closer, so the walk ends;
+  // the cap only bounds it). On a flat mesh of long slivers the tree cannot
+  // tell the few triangles that hold a point from the many whose boxes do,
+  // and the walk finds the one that does (docs/design.md, "The report page").
+  [[nodiscard]] Point walk(const Point& q, std::uint32_t v) const {
     constexpr int kSteps = 1 << 16;
+    const Kernel::Construct_projected_point_3 project;
     std::uint32_t best = around[first[v]];
     Point start = project(triangles[best], q);
     FT d = CGAL::squared_distance(q, start);
@@ -140,19 +109,78 @@ std::vector<double> distances_to_surface(std::span<const Vec3> points, std::span
       if (best == from) break;
     }
     return start;
-  };
+  }
+};
+
+SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Triangle> tri)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.pos = pos;
+  m.tri = tri;
+  m.triangles.reserve(tri.size());
+  m.kept.reserve(tri.size());
+  for (std::size_t f = 0; f < tri.size(); ++f) {
+    for (const std::uint32_t v : tri[f])
+      if (v >= pos.size())
+        throw InputError(fmt::format("triangle {} refers to vertex {} of {}", f, v, pos.size()));
+    const CgalTriangle t(to_point(pos[tri[f][0]]), to_point(pos[tri[f][1]]),
+                         to_point(pos[tri[f][2]]));
+    if (t.is_degenerate()) continue;
+    m.triangles.push_back(t);
+    m.kept.push_back(static_cast<std::uint32_t>(f));
+  }
+  if (m.triangles.empty()) throw InputError("no triangle with three non-collinear corners");
+  m.first.assign(pos.size() + 1, 0);
+  for (const std::uint32_t f : m.kept)
+    for (const std::uint32_t v : tri[f]) ++m.first[v + 1];
+  for (std::size_t v = 0; v < pos.size(); ++v) m.first[v + 1] += m.first[v];
+  m.around.resize(m.first.back());
+  std::vector<std::uint32_t> fill(m.first.begin(), m.first.end() - 1);
+  for (std::uint32_t k = 0; k < m.kept.size(); ++k)
+    for (const std::uint32_t v : tri[m.kept[k]]) m.around[fill[v]++] = k;
+  m.tree.insert(m.triangles.begin(), m.triangles.end());
+  m.tree.build();
+}
+
+SurfaceDistance::~SurfaceDistance() = default;
+SurfaceDistance::SurfaceDistance(SurfaceDistance&&) noexcept = default;
+SurfaceDistance& SurfaceDistance::operator=(SurfaceDistance&&) noexcept = default;
+
+std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
+                                                std::span<const std::uint32_t> hints) {
+  Impl& m = *impl_;
+  if (!hints.empty() && hints.size() != points.size())
+    throw InputError(fmt::format("{} hints for {} points", hints.size(), points.size()));
+  for (const std::uint32_t v : hints)
+    if (v >= m.pos.size()) throw InputError(fmt::format("hint vertex {} of {}", v, m.pos.size()));
+  std::vector<double> out(points.size(), 0.0);
+  // Without hints CGAL builds a point tree to find where each search starts;
+  // a walk from a vertex near the query makes it unnecessary and the
+  // searches short, often empty (docs/design.md, "The report page").
+  const bool any_unhinted =
+      hints.empty() || std::any_of(hints.begin(), hints.end(),
+                                   [&](std::uint32_t v) { return m.first[v] == m.first[v + 1]; });
+  if (any_unhinted && !points.empty() && !m.point_tree) {
+    m.tree.accelerate_distance_queries();
+    m.point_tree = true;
+  }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const Point q = to_point(points[i]);
-      const std::uint32_t v = hints.empty() ? 0 : hints[i];
-      if (hints.empty() || first[v] == first[v + 1]) {
-        out[i] = search(tree, q, tree.best_hint(q).first);  // CGAL's start
-        continue;
-      }
-      out[i] = search(tree, q, walk(q, v));
+      const bool hinted = !hints.empty() && m.first[hints[i]] != m.first[hints[i] + 1];
+      out[i] = search(m.tree, q, hinted ? m.walk(q, hints[i]) : m.tree.best_hint(q).first);
     }
   });
   return out;
+}
+
+std::vector<double> distances_to_surface(std::span<const Vec3> points, std::span<const Vec3> pos,
+                                         std::span<const Triangle> tri,
+                                         std::span<const std::uint32_t> hints) {
+  if (!hints.empty() && hints.size() != points.size())
+    throw InputError(fmt::format("{} hints for {} points", hints.size(), points.size()));
+  if (points.empty()) return {};
+  return SurfaceDistance(pos, tri)(points, hints);
 }
 
 }  // namespace delmesh

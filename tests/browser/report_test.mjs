@@ -7,7 +7,7 @@
 //   node report_test.mjs DELMESH WEB_DIR WORK_DIR [MESH_DIR]
 
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readdirSync, statSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, rmSync, statSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 
@@ -66,6 +66,7 @@ function report(mesh, html, extra = []) {
   const run = (more) => JSON.parse(execFileSync(delmesh,
     ['report', mesh, ...extra, ...more, '-o', html, '--json', '--surface-report', '-q'],
     { encoding: 'utf8', maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'pipe'] }));
+  rmSync(html, { force: true });  // a page of an earlier run would pass for a written one
   try {
     return run([]);
   } catch (e) {

@@ -107,5 +107,28 @@ TEST(DistancesToSurface, HintsOnTheSurfaceGiveTheBruteForceDistances) {
                InputError);
 }
 
+// One tree for several sets of points, hinted or not, in any order: the
+// same distances as a fresh search each time; bad surfaces and hints refused.
+TEST(SurfaceDistance, AnswersSeveralSetsAsFreshSearchesDo) {
+  const IndexedMesh m = generate(Family::torus_knot, {.seed = 2});
+  std::vector<Vec3> a, b;
+  std::vector<std::uint32_t> hints;
+  for (std::size_t v = 0; v < m.positions.size(); v += 7) {
+    a.push_back(m.positions[v] * 1.01);
+    b.push_back(m.positions[v] + Vec3(0.02, -0.01, 0.03));
+    hints.push_back(static_cast<std::uint32_t>(v));
+  }
+  SurfaceDistance surface(m.positions, m.triangles);
+  const std::vector<double> first = surface(a, hints);
+  const std::vector<double> second = surface(b);
+  const std::vector<double> third = surface(a);
+  EXPECT_EQ(first, distances_to_surface(a, m.positions, m.triangles));
+  EXPECT_EQ(second, distances_to_surface(b, m.positions, m.triangles, hints));
+  EXPECT_EQ(third, first);
+  EXPECT_THROW((void)surface(a, std::vector<std::uint32_t>{0}), InputError);
+  const std::vector<Vec3> line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  EXPECT_THROW((void)SurfaceDistance(line, std::vector<Triangle>{{0, 1, 2}}), InputError);
+}
+
 }  // namespace
 }  // namespace delmesh

@@ -5,6 +5,7 @@
 /// colouring, app/cmd_report.cpp).
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -12,6 +13,29 @@
 #include "delmesh/geometry/vec.h"
 
 namespace delmesh {
+
+/// Distances to one triangle surface, `tri` over `pos`, for several sets of
+/// points: CGAL's AABB tree over the triangles is built once, here. The
+/// surface's arrays must outlive the object. Triangles with collinear
+/// corners are skipped.
+/// \throws InputError if `tri` has no triangle with three non-collinear
+///   corners, or an index is out of range.
+class SurfaceDistance {
+ public:
+  SurfaceDistance(std::span<const Vec3> pos, std::span<const Triangle> tri);
+  ~SurfaceDistance();
+  SurfaceDistance(SurfaceDistance&&) noexcept;
+  SurfaceDistance& operator=(SurfaceDistance&&) noexcept;
+
+  /// As distances_to_surface(points, pos, tri, hints). Not to be called
+  /// from two threads at once (it runs its queries in parallel itself).
+  std::vector<double> operator()(std::span<const Vec3> points,
+                                 std::span<const std::uint32_t> hints = {});
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// For each of `points`, the distance to the closest point of the triangles
 /// `tri` over `pos` (exact closest points up to rounding, CGAL's AABB tree;

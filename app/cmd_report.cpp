@@ -199,7 +199,7 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
     std::optional<DistanceReport> error;
     if (args.measure_error) {
       const Stopwatch error_clock;
-      error = mesh_distance(input_pos.raw(), input_triangles, out_pos.raw(), out_mesh.triangles());  // once, when asked
+      error = mesh_distance(input_pos.raw(), input_triangles, out_pos.raw(), out_mesh.triangles());
       timings.error = error_clock.seconds();
     }
     make_stats = stats_json(args.input, fs::path(args.html), options,

@@ -135,7 +135,7 @@ def _attributes_to_raw(attributes):
 def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boundary="split",
                   threads=0, attributes=None, provenance=True, split_rule="lens", prune=True,
                   tolerance=0.0, boundary_split="interval", max_passes=100, max_operations=0,
-                  max_vertices=0, interruptible=True):
+                  max_vertices=0, interruptible=True, statistics=True):
     """Turn a manifold triangle mesh into a Delaunay mesh (``delmesh make``).
 
     Every interior edge of the output is locally Delaunay (its opposite
@@ -168,6 +168,11 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
         checks for it after every pass and about once a second (with
         MakeDelaunayOptions::progress_area off, so the check costs nothing
         measurable); False leaves the check out.
+    statistics : compute the angle statistics and the surface area before
+        and after (default True: ``info["angles"]``, ``info["area"]``, as
+        ``delmesh make --stats``). False skips those passes over every face
+        (``MakeDelaunayOptions::statistics``) and sets both keys to None;
+        the output is the same.
 
     Returns
     -------
@@ -196,7 +201,7 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
         V, F, bool(preserve_geometry), None if feature_threshold is None else float(feature_threshold),
         boundary, int(threads), raw, bool(provenance), split_rule, bool(prune), float(tolerance),
         boundary_split, int(max_passes), int(max_operations), int(max_vertices),
-        bool(interruptible))
+        bool(interruptible), bool(statistics))
     if info["attributes"] is not None:
         info["attributes"] = Attributes._from_raw(info["attributes"])
     return V2, F2, info

@@ -44,6 +44,7 @@ def make_delaunay(
     max_operations: int = ...,
     max_vertices: int = ...,
     interruptible: bool = ...,
+    statistics: bool = ...,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32], dict[str, Any]]: ...
 def repair(
     V: _V,

@@ -85,8 +85,13 @@ py::dict report_dict(const MakeDelaunayReport& r, const MakeDelaunayOptions& o) 
   j["nld_edges"] = pair(py::int_(r.nld_edges_before), py::int_(r.nld_edges_remaining));
   if (r.status == MakeDelaunayStatus::split_not_representable)
     j["unsplittable_edge"] = py::make_tuple(r.unsplittable[0].idx(), r.unsplittable[1].idx());
-  j["angles"] = pair(angles(r.angles_before), angles(r.angles_after));
-  j["area"] = pair(py::float_(r.area_before), py::float_(r.area_after));
+  if (o.statistics) {
+    j["angles"] = pair(angles(r.angles_before), angles(r.angles_after));
+    j["area"] = pair(py::float_(r.area_before), py::float_(r.area_after));
+  } else {  // not computed (statistics=False)
+    j["angles"] = py::none();
+    j["area"] = py::none();
+  }
   py::dict sec;
   sec["swap"] = r.seconds_swap;
   sec["refine"] = r.seconds_refine;
@@ -163,7 +168,8 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
                std::optional<double> feature_threshold, const std::string& boundary, int threads,
                const py::object& attributes, bool provenance, const std::string& split_rule,
                bool prune, double tolerance, const std::string& boundary_split, int max_passes,
-               std::size_t max_operations, std::size_t max_vertices, bool interruptible) {
+               std::size_t max_operations, std::size_t max_vertices, bool interruptible,
+               bool statistics) {
   // The CLI's option checks (app/common.cpp), in its words.
   if (feature_threshold && std::isnan(*feature_threshold))
     throw InputError("feature_threshold is NaN");
@@ -188,7 +194,7 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
   o.max_vertices = max_vertices;
   o.threads = threads;
   o.record_provenance = provenance;
-  o.statistics = true;  // info["angles"], info["area"]
+  o.statistics = statistics;  // info["angles"], info["area"]
   // The library's only way back to the caller during a run. It also makes
   // the swap runner track the surface area per swap (PassProgress::area):
   // a few percent of a swap-heavy run (docs/benchmarks.md), hence optional.
@@ -290,7 +296,8 @@ void add_run(py::module_& m) {
   using namespace pybind11::literals;
   m.def("make_delaunay", &make, "V"_a, "F"_a, "preserve_geometry"_a, "feature_threshold"_a,
         "boundary"_a, "threads"_a, "attributes"_a, "provenance"_a, "split_rule"_a, "prune"_a,
-        "tolerance"_a, "boundary_split"_a, "max_passes"_a, "max_operations"_a, "max_vertices"_a, "interruptible"_a);
+        "tolerance"_a, "boundary_split"_a, "max_passes"_a, "max_operations"_a, "max_vertices"_a, "interruptible"_a,
+        "statistics"_a);
   m.def("check", &check, "V"_a, "F"_a, "boundary"_a);
   m.def("intrinsic_delaunay", &intrinsic, "V"_a, "F"_a, "max_flips"_a);
 }

@@ -87,6 +87,17 @@ def test_threads_do_not_change_the_result():
     assert a[0].tobytes() == b[0].tobytes() and a[1].tobytes() == b[1].tobytes()
 
 
+def test_statistics_false_skips_them_and_changes_nothing_else():
+    V, F = delmesh.generate("torus-knot")
+    a = delmesh.make_delaunay(V, F)
+    b = delmesh.make_delaunay(V, F, statistics=False)
+    assert a[0].tobytes() == b[0].tobytes() and a[1].tobytes() == b[1].tobytes()
+    assert b[2]["angles"] is None and b[2]["area"] is None
+    assert a[2]["angles"]["after"]["min"] > 0 and a[2]["area"]["before"] > 0
+    for key in ("status", "swaps", "passes", "vertices_added", "nld_edges", "refined"):
+        assert a[2][key] == b[2][key], key
+
+
 def test_inputs_convert_and_are_not_modified():
     V, F = delmesh.generate("cylinder")
     V0, F0 = V.copy(), F.copy()

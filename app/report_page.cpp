@@ -293,7 +293,6 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   const auto on_input = [&](std::uint32_t v) {
     return v < input_positions.size() && in_face[v] && p[v] == input_positions[v];
   };
-  bool hinted = true;
   std::vector<Vec3> queries;
   std::vector<std::uint32_t> hints;  // per query: an input vertex near it
   std::vector<std::uint32_t> query_vertex;  // per query: its vertex, or all ones for a face
@@ -313,8 +312,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
         h = mesh.rotate_cw(h);
       } while (!hint && h != first);
     }
-    hinted = hinted && hint.has_value();
-    hints.push_back(hint.value_or(0));
+    hints.push_back(hint.value_or(kNoHint));
   }
   // A face the run left alone keeps its index and corners, and lies on the
   // input: distance 0. (A face moved to another index is measured, at
@@ -325,10 +323,8 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
     query_vertex.push_back(std::numeric_limits<std::uint32_t>::max());
     query_face.push_back(f);
     const auto corner = std::find_if(tri[f].begin(), tri[f].end(), on_input);
-    hinted = hinted && corner != tri[f].end();
-    hints.push_back(corner != tri[f].end() ? *corner : 0);
+    hints.push_back(corner != tri[f].end() ? *corner : kNoHint);
   }
-  if (!hinted) hints.clear();  // CGAL then finds a start of its own for each
   const std::vector<double> d =
       queries.empty() ? std::vector<double>() : input_surface()(queries, hints);
   std::vector<float> distance(n, 0.0f);
@@ -430,12 +426,13 @@ void write_page(std::ostream& out, const json& data, const PageBlobs& blobs) {
   const std::string text = data.dump(-1, ' ', false, json::error_handler_t::replace);
   for (const std::string_view piece : kReportPagePrefix)
     out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
-  // Inside <script>, "</" could close the element (a path named "</script>"):
-  // JSON reads "<\/" as the same two characters.
+  // Inside <script>, "</script" would close the element and "<!--<script"
+  // would keep the real end tag from closing it (a path of that name). '<'
+  // occurs in JSON text only inside strings, where "\u003c" means the same.
   std::size_t from = 0;
-  for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 1)) {
-    out.write(text.data() + from, static_cast<std::streamsize>(at + 1 - from));
-    out.put('\\');
+  for (std::size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1)) {
+    out.write(text.data() + from, static_cast<std::streamsize>(at - from));
+    out.write("\\u003c", 6);
     from = at + 1;
   }
   out.write(text.data() + from, static_cast<std::streamsize>(text.size() - from));

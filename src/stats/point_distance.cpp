@@ -78,10 +78,12 @@ struct SurfaceDistance::Impl {
   [[nodiscard]] Point walk(const Point& q, std::uint32_t v) const {
     constexpr int kSteps = 1 << 16;
     const Kernel::Construct_projected_point_3 project;
+    // The vertex itself first: exact, and a query on it is done. A
+    // projection that overflows (NaN) never counts as closer.
     std::uint32_t best = around[first[v]];
-    Point start = project(triangles[best], q);
+    Point start = to_point(pos[v]);
     FT d = CGAL::squared_distance(q, start);
-    for (std::uint32_t k = first[v] + 1; k < first[v + 1]; ++k) {
+    for (std::uint32_t k = first[v]; k < first[v + 1]; ++k) {
       const Point p = project(triangles[around[k]], q);
       if (const FT e = CGAL::squared_distance(q, p); e < d) {
         d = e;
@@ -152,14 +154,17 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
   if (!hints.empty() && hints.size() != points.size())
     throw InputError(fmt::format("{} hints for {} points", hints.size(), points.size()));
   for (const std::uint32_t v : hints)
-    if (v >= m.pos.size()) throw InputError(fmt::format("hint vertex {} of {}", v, m.pos.size()));
+    if (v >= m.pos.size() && v != kNoHint)
+      throw InputError(fmt::format("hint vertex {} of {}", v, m.pos.size()));
   std::vector<double> out(points.size(), 0.0);
+  const auto hinted = [&](std::size_t i) {
+    return !hints.empty() && hints[i] != kNoHint && m.first[hints[i]] != m.first[hints[i] + 1];
+  };
   // Without hints CGAL builds a point tree to find where each search starts;
   // a walk from a vertex near the query makes it unnecessary and the
   // searches short, often empty (docs/design.md, "The report page").
-  const bool any_unhinted =
-      hints.empty() || std::any_of(hints.begin(), hints.end(),
-                                   [&](std::uint32_t v) { return m.first[v] == m.first[v + 1]; });
+  bool any_unhinted = false;
+  for (std::size_t i = 0; i < points.size() && !any_unhinted; ++i) any_unhinted = !hinted(i);
   if (any_unhinted && !points.empty() && !m.point_tree) {
     m.tree.accelerate_distance_queries();
     m.point_tree = true;
@@ -167,8 +172,7 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const Point q = to_point(points[i]);
-      const bool hinted = !hints.empty() && m.first[hints[i]] != m.first[hints[i] + 1];
-      out[i] = search(m.tree, q, hinted ? m.walk(q, hints[i]) : m.tree.best_hint(q).first);
+      out[i] = search(m.tree, q, hinted(i) ? m.walk(q, hints[i]) : m.tree.best_hint(q).first);
     }
   });
   return out;

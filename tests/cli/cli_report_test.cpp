@@ -31,7 +31,7 @@ std::string script_text(const std::string& page, std::string_view open) {
   return page.substr(begin, end - begin);
 }
 
-// The page's data object (the JSON between its script tags, "<\/" unescaped by the parser).
+// The page's data object (the JSON between its script tags).
 nlohmann::json page_data(const fs::path& html) {
   return parse_json(script_text(read_bytes(html), kDataOpen));
 }
@@ -128,6 +128,24 @@ TEST_F(cli_report, FlatSliverMeshIsAtDistanceZeroFromItsOutput) {
   const nlohmann::json stats = parse_json(r.out);
   EXPECT_GT(stats["make"]["swaps"].get<std::size_t>(), 1000u);
   EXPECT_EQ(stats["report"]["max_distance_to_input"].get<double>(), 0.0);
+}
+
+// The page's data is a <script> element's text: a path holding "</script"
+// would end it and one holding "<!--<script" would keep the real end tag
+// from ending it. No '<' may reach the text; the JSON still gives the path.
+TEST_F(cli_report, PathsWithScriptTagsStayInsideTheData) {
+  fs::create_directory(tmp("x<"));
+  for (const fs::path& in : {tmp("x<") / "script><b>.obj", tmp("a<!--<script>.obj")}) {
+    const fs::path html = tmp("page.html");
+    const std::string name = in.string();
+    ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", in.string()}).exit_code, 0);
+    const RunResult r = run_delmesh({"report", in.string(), "-o", html.string(), "-q", "--force"});
+    if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+    ASSERT_EQ(r.exit_code, 0) << r.describe();
+    const std::string text = script_text(read_bytes(html), kDataOpen);
+    EXPECT_EQ(text.find('<'), std::string::npos) << name;
+    EXPECT_EQ(parse_json(text)["stats"]["report"]["input_path"], in.string()) << name;
+  }
 }
 
 TEST_F(cli_report, BadInputAndRefusedPathsWriteNothing) {

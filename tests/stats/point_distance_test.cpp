@@ -122,9 +122,23 @@ TEST(SurfaceDistance, AnswersSeveralSetsAsFreshSearchesDo) {
   const std::vector<double> first = surface(a, hints);
   const std::vector<double> second = surface(b);
   const std::vector<double> third = surface(a);
-  EXPECT_EQ(first, distances_to_surface(a, m.positions, m.triangles));
-  EXPECT_EQ(second, distances_to_surface(b, m.positions, m.triangles, hints));
-  EXPECT_EQ(third, first);
+  // Hinted or not, the same up to rounding; the same search, the same bits.
+  const std::vector<double> fresh_a = distances_to_surface(a, m.positions, m.triangles);
+  const std::vector<double> fresh_b = distances_to_surface(b, m.positions, m.triangles, hints);
+  ASSERT_EQ(first.size(), fresh_a.size());
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_NEAR(first[i], fresh_a[i], 1e-15) << i;
+    EXPECT_NEAR(second[i], fresh_b[i], 1e-15) << i;
+  }
+  EXPECT_EQ(third, fresh_a);
+  // Queries without a hint among hinted ones, and queries on a vertex.
+  std::vector<std::uint32_t> some = hints;
+  for (std::size_t i = 0; i < some.size(); i += 2) some[i] = kNoHint;
+  const std::vector<double> mixed = surface(a, some);
+  for (std::size_t i = 0; i < mixed.size(); ++i) EXPECT_NEAR(mixed[i], fresh_a[i], 1e-15) << i;
+  std::vector<Vec3> on_vertex;
+  for (const std::uint32_t v : hints) on_vertex.push_back(m.positions[v]);
+  for (const double d : surface(on_vertex, hints)) EXPECT_EQ(d, 0.0);
   EXPECT_THROW((void)surface(a, std::vector<std::uint32_t>{0}), InputError);
   const std::vector<Vec3> line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   EXPECT_THROW((void)SurfaceDistance(line, std::vector<Triangle>{{0, 1, 2}}), InputError);

@@ -14,6 +14,9 @@
 
 namespace delmesh {
 
+/// A query without a hint vertex (see distances_to_surface).
+inline constexpr std::uint32_t kNoHint = 0xffffffffu;
+
 /// Distances to one triangle surface, `tri` over `pos`, for several sets of
 /// points: CGAL's AABB tree over the triangles is built once, here. The
 /// surface's arrays must outlive the object. Triangles with collinear
@@ -43,11 +46,11 @@ class SurfaceDistance {
 /// thread count). Triangles with collinear corners are skipped: a point's
 /// distance is then measured to the other triangles.
 /// \param hints empty, or one vertex index into `pos` per query, a vertex
-///   near it: each search then starts from the closest point to the query
-///   on the triangles at that vertex, instead of from the nearest of a point
-///   tree CGAL would first build over the surface. The distances are the
-///   same; only the time changes. A vertex on no triangle with three
-///   non-collinear corners gets CGAL's start.
+///   near it: each search then starts from the vertex, or from a closer
+///   point on the triangles around it, instead of from the nearest of a
+///   point tree CGAL would first build over the surface. The distances are
+///   the same up to rounding; only the time changes. kNoHint, or a vertex on
+///   no triangle with three non-collinear corners, gets CGAL's start.
 /// \returns one distance per point, in the units of the coordinates.
 /// \throws InputError if `tri` has no triangle with three non-collinear
 ///   corners while `points` is not empty, or an index (of a triangle or a

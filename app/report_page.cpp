@@ -145,12 +145,6 @@ const char* three_version() {
 #endif
 }
 
-std::string base64(std::span<const std::uint8_t> bytes) {
-  std::string out((bytes.size() + 2) / 3 * 4, '\0');
-  base64_into(bytes, out.data());
-  return out;
-}
-
 template <class T>
 json PageBlobs::add(std::vector<T> values) {
   auto owner = std::make_shared<const std::vector<T>>(std::move(values));

@@ -155,7 +155,4 @@ nlohmann::ordered_json side_json(const char* name, const Positions& pos,
 /// and `blobs`.
 void write_page(std::ostream& out, const nlohmann::ordered_json& data, const PageBlobs& blobs);
 
-/// RFC 4648 base64 of `bytes`.
-std::string base64(std::span<const std::uint8_t> bytes);
-
 }  // namespace delmesh::cli

@@ -55,16 +55,6 @@ class Timer {
   double cpu_ = 0.0;
 };
 
-// Loads the case, or marks the benchmark skipped and returns null.
-const LoadedMesh* load_or_skip(benchmark::State& state, const MeshCase& c) {
-  try {
-    return &load(c);
-  } catch (const std::exception& e) {
-    state.SkipWithError(("cannot load " + c.name + ": " + e.what()).c_str());
-    return nullptr;
-  }
-}
-
 // Input sizes, the same on every benchmark so that the report can show them.
 void set_size_counters(benchmark::State& state, const LoadedMesh& m) {
   state.counters["faces"] = static_cast<double>(m.mesh.num_faces());
@@ -198,6 +188,15 @@ benchmark::internal::Benchmark* configure(benchmark::internal::Benchmark* b) {
 }
 
 }  // namespace
+
+const LoadedMesh* load_or_skip(benchmark::State& state, const MeshCase& c) {
+  try {
+    return &load(c);
+  } catch (const std::exception& e) {
+    state.SkipWithError(("cannot load " + c.name + ": " + e.what()).c_str());
+    return nullptr;
+  }
+}
 
 void register_benchmarks(const std::vector<MeshCase>& cases) {
   for (const MeshCase& c : cases) {

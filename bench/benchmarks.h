@@ -9,6 +9,8 @@
 
 #include <vector>
 
+#include <benchmark/benchmark.h>
+
 #include "cases.h"
 
 namespace delmesh::bench {
@@ -18,5 +20,8 @@ namespace delmesh::bench {
 /// build/NAME, make_delaunay/NAME, fifo_flips/NAME (the bare FIFO floor),
 /// preserve_geometry/NAME, write_obj/NAME, write_ply/NAME.
 void register_benchmarks(const std::vector<MeshCase>& cases);
+
+/// Loads the case, or marks the benchmark skipped and returns null.
+const LoadedMesh* load_or_skip(benchmark::State& state, const MeshCase& c);
 
 }  // namespace delmesh::bench

@@ -11,12 +11,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "benchmarks.h"
 #include "cases.h"
 #include "delmesh/core/attributes.h"
 #include "delmesh/intrinsic/intrinsic_delaunay.h"
@@ -104,15 +104,6 @@ double floor_flipped_length(double ab, double bc, double ca, double ad, double d
     push(t1);
   }
   return r;
-}
-
-const LoadedMesh* load_or_skip(benchmark::State& state, const MeshCase& c) {
-  try {
-    return &load(c);
-  } catch (const std::exception& e) {
-    state.SkipWithError(("cannot load " + c.name + ": " + e.what()).c_str());
-    return nullptr;
-  }
 }
 
 void set_counters(benchmark::State& state, const LoadedMesh& m, std::size_t flips) {

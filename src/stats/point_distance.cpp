@@ -1,6 +1,5 @@
 #include "delmesh/stats/point_distance.h"
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>

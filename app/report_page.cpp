@@ -182,8 +182,7 @@ SideCounts side_counts_of(const SideLayers& side) {
   if (side.voronoi) c.voronoi_segments = side.voronoi->size() / 6;
   if (side.self_intersecting) c.self_intersecting = side.self_intersecting->size() / 9;
   for (const std::uint8_t k : side.added_kind) ++c.added_kinds.at(k);
-  if (side.distance)
-    for (const float d : *side.distance) c.max_distance = std::max(c.max_distance, d);
+  c.max_distance = side.max_distance;
   return c;
 }
 
@@ -322,7 +321,10 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   const std::vector<double> d =
       queries.empty() ? std::vector<double>() : input_surface()(queries, hints);
   std::vector<float> distance(n, 0.0f);
+  side.max_distance = 0.0;
   for (std::size_t i = 0; i < queries.size(); ++i) {
+    // The JSON's maximum from the doubles: a float overflows at 3.4e38.
+    side.max_distance = std::max(side.max_distance, d[i]);
     const auto value = static_cast<float>(d[i]);
     if (query_face[i] == std::numeric_limits<std::uint32_t>::max()) {
       distance[query_vertex[i]] = std::max(distance[query_vertex[i]], value);

@@ -59,6 +59,7 @@ struct SideLayers {
   std::vector<float> min_angle;            ///< per vertex: smallest corner angle, degrees
   std::vector<std::uint8_t> sign;          ///< per vertex: 0 every cotan weight > 0, 1 a 0, 2 a < 0
   std::optional<std::vector<float>> distance;  ///< per vertex: distance to the input
+  double max_distance = 0.0;  ///< the largest distance, before rounding to float
   std::array<std::uint64_t, 180> angle_histogram{};  ///< corner angles in 1-degree bins
   std::size_t self_intersecting_pairs = 0;
 };
@@ -92,7 +93,7 @@ struct SideCounts {
   std::size_t nld = 0, folded = 0, added = 0;
   std::optional<std::size_t> self_intersecting, voronoi_segments;
   std::array<std::size_t, 5> added_kinds{};
-  float max_distance = 0.0f;
+  double max_distance = 0.0;
 };
 SideCounts side_counts_of(const SideLayers& side);
 

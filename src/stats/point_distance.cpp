@@ -1,115 +1,105 @@
 #include "delmesh/stats/point_distance.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "box_tree.h"
 #include "delmesh/core/errors.h"
+#include "delmesh/geometry/predicates.h"
 
 namespace delmesh {
 
 namespace {
 
-using Kernel = CGAL::Simple_cartesian<double>;
-using Point = Kernel::Point_3;
-using FT = Kernel::FT;
-using CgalTriangle = Kernel::Triangle_3;
-using Primitive =
-    CGAL::AABB_triangle_primitive<Kernel, std::vector<CgalTriangle>::const_iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
-
-Point to_point(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
-
-// CGAL's closest-point search (a traversal traits for AABB_tree::traversal,
-// as its own Projection_traits) that stops once the query is found on the
-// surface: nothing is closer than 0. CGAL's own search goes on through every
-// box that holds the query, and on a flat mesh of long slivers most boxes do.
-class ClosestPointSearch {
- public:
-  using Traits = Tree::AABB_traits;
-  ClosestPointSearch(const Point& query, const Point& start, const Traits& traits)
-      : query_(query), closest_(start), traits_(traits) {}
-  [[nodiscard]] bool go_further() const { return closest_ != query_; }
-  void intersection(const Point& query, const Tree::Primitive& primitive) {
-    closest_ = traits_.closest_point_object()(query, primitive, closest_);
-  }
-  [[nodiscard]] bool do_intersect(const Point& query, const CGAL::AABB_node<Traits>& node) const {
-    return traits_.compare_distance_object()(query, node.bbox(), closest_) == CGAL::SMALLER;
-  }
-  [[nodiscard]] const Point& closest() const { return closest_; }
-
- private:
-  Point query_, closest_;
-  const Traits& traits_;
-};
-
-double search(const Tree& tree, const Point& query, const Point& start) {
-  ClosestPointSearch s(query, start, tree.traits());
-  if (s.go_further()) tree.traversal(query, s);
-  return std::sqrt(CGAL::squared_distance(query, s.closest()));
+// The squared distance from p to the triangle abc (not degenerate): the
+// closest point by the Voronoi regions of the triangle's corners and sides
+// (as in Ericson, Real-Time Collision Detection, 5.1.5), inside by the
+// distance to the plane. A point on a side or in the plane is at 0 exactly
+// (the exact predicates say so), as on a flat mesh.
+double squared_distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const auto to_side = [&p](const Vec3& u, const Vec3& v, double t) {
+    return collinear(u, v, p) ? 0.0 : (p - u - t * (v - u)).squaredNorm();
+  };
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.squaredNorm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return to_side(a, b, d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.squaredNorm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return to_side(a, c, d2 / (d2 - d6));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return to_side(b, c, (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  if (orient3d(a, b, c, p) == Sign::zero) return 0.0;
+  const Vec3 n = ab.cross(ac);
+  const double h = n.dot(ap);
+  return h * h / n.squaredNorm();
 }
 
 }  // namespace
 
 struct SurfaceDistance::Impl {
-  std::span<const Vec3> pos;
+  std::span<const Vec3> pos;  // the caller's, or `scaled`
+  // The distances' products reach the sixth power of the coordinates
+  // (squared distance to the plane): far from 1 (beyond 2^-64 or 2^64) the
+  // coordinates are scaled by a power of two, which is exact, and so are
+  // the queries and the results.
+  std::vector<Vec3> scaled;
+  double scale = 1.0;
   std::span<const Triangle> tri;
-  std::vector<CgalTriangle> triangles;
-  std::vector<std::uint32_t> kept;          // per triangle: its index in `tri`
-  std::vector<std::uint32_t> first, around;  // the triangles at each vertex (rows)
-  Tree tree;
-  bool point_tree = false;
+  std::vector<std::uint32_t> kept;           // the triangles searched: indices into `tri`
+  std::vector<std::uint32_t> first, around;  // the kept triangles at each vertex (rows)
+  detail::BoxTree tree;                      // over the kept triangles
 
-  // The start of a search from hint vertex v: the closest point on the
-  // triangles at v, then on a triangle across a side of the closest so far
-  // while that comes closer (each step is strictly closer, so the walk ends;
-  // the cap only bounds it). On a flat mesh of long slivers the tree cannot
-  // tell the few triangles that hold a point from the many whose boxes do,
-  // and the walk finds the one that does (docs/design.md, "The report page").
-  [[nodiscard]] Point walk(const Point& q, std::uint32_t v) const {
-    constexpr int kSteps = 1 << 16;
-    const Kernel::Construct_projected_point_3 project;
-    // The vertex itself first: exact, and a query on it is done. A
-    // projection that overflows (NaN) never counts as closer.
-    std::uint32_t best = around[first[v]];
-    Point start = to_point(pos[v]);
-    FT d = CGAL::squared_distance(q, start);
-    for (std::uint32_t k = first[v]; k < first[v + 1]; ++k) {
-      const Point p = project(triangles[around[k]], q);
-      if (const FT e = CGAL::squared_distance(q, p); e < d) {
-        d = e;
-        start = p;
-        best = around[k];
-      }
-    }
-    for (int step = 0; step < kSteps && d > 0; ++step) {
-      const std::uint32_t from = best;
-      const Triangle& t = tri[kept[from]];
-      for (int side = 0; side < 3; ++side) {
-        const std::uint32_t a = t[side], b = t[(side + 1) % 3];
-        for (std::uint32_t k = first[a]; k < first[a + 1]; ++k) {
-          const std::uint32_t g = around[k];
-          const Triangle& u = tri[kept[g]];
-          if (g == from || (u[0] != b && u[1] != b && u[2] != b)) continue;
-          const Point p = project(triangles[g], q);
-          if (const FT e = CGAL::squared_distance(q, p); e < d) {
-            d = e;
-            start = p;
-            best = g;
-          }
+  [[nodiscard]] double squared_distance(const Vec3& q, std::uint32_t k) const {
+    const Triangle& t = tri[kept[k]];
+    return squared_distance_to_triangle(q, pos[t[0]], pos[t[1]], pos[t[2]]);
+  }
+
+  // The distance from q to the surface, given the squared distance d to a
+  // point of it: the tree looks only inside the sphere that d leaves, and
+  // stops when the query is on the surface. (A distance that overflows to
+  // NaN never counts as closer.)
+  [[nodiscard]] double search(const Vec3& q, double d) const {
+    const std::array<double, 3> at = {q.x(), q.y(), q.z()};
+    tree.nearest(at, d, [&](std::uint32_t k) {
+      // The triangle's own box first: it is cheaper than the distance.
+      const Triangle& t = tri[kept[k]];
+      detail::Box b;
+      for (const std::uint32_t v : t) {
+        for (int i = 0; i < 3; ++i) {
+          b.lo[i] = std::min(b.lo[i], pos[v][i]);
+          b.hi[i] = std::max(b.hi[i], pos[v][i]);
         }
       }
-      if (best == from) break;
-    }
-    return start;
+      if (detail::BoxTree::squared_distance(at, b) < d)
+        if (const double e = squared_distance(q, k); e < d) d = e;
+      return d;
+    });
+    return std::sqrt(d);
+  }
+
+  // The start of a search from hint vertex v, as a squared distance: to v
+  // (0 for a query on it) or to the closest of the triangles at v. From a
+  // start that close the tree looks into a few boxes only, and on a flat
+  // mesh it is often 0 at once.
+  [[nodiscard]] double start(const Vec3& q, std::uint32_t v) const {
+    double d = (q - pos[v]).squaredNorm();
+    for (std::uint32_t k = first[v]; k < first[v + 1]; ++k)
+      d = std::min(d, squared_distance(q, around[k]));
+    return d;
   }
 };
 
@@ -117,20 +107,33 @@ SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Tria
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.pos = pos;
+  double largest = 0.0;
+  for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  if (largest > 0 && std::isfinite(largest) && std::abs(std::ilogb(largest)) > 64) {
+    m.scale = std::ldexp(1.0, -std::ilogb(largest));
+    m.scaled.reserve(pos.size());
+    for (const Vec3& p : pos) m.scaled.push_back(p * m.scale);
+    m.pos = m.scaled;
+  }
   m.tri = tri;
-  m.triangles.reserve(tri.size());
   m.kept.reserve(tri.size());
+  std::vector<detail::Box> boxes;
+  boxes.reserve(tri.size());
   for (std::size_t f = 0; f < tri.size(); ++f) {
     for (const std::uint32_t v : tri[f])
       if (v >= pos.size())
         throw InputError(fmt::format("triangle {} refers to vertex {} of {}", f, v, pos.size()));
-    const CgalTriangle t(to_point(pos[tri[f][0]]), to_point(pos[tri[f][1]]),
-                         to_point(pos[tri[f][2]]));
-    if (t.is_degenerate()) continue;
-    m.triangles.push_back(t);
+    if (collinear(m.pos[tri[f][0]], m.pos[tri[f][1]], m.pos[tri[f][2]])) continue;
     m.kept.push_back(static_cast<std::uint32_t>(f));
+    detail::Box& b = boxes.emplace_back();
+    for (const std::uint32_t v : tri[f]) {
+      for (int k = 0; k < 3; ++k) {
+        b.lo[k] = std::min(b.lo[k], m.pos[v][k]);
+        b.hi[k] = std::max(b.hi[k], m.pos[v][k]);
+      }
+    }
   }
-  if (m.triangles.empty()) throw InputError("no triangle with three non-collinear corners");
+  if (m.kept.empty()) throw InputError("no triangle with three non-collinear corners");
   m.first.assign(pos.size() + 1, 0);
   for (const std::uint32_t f : m.kept)
     for (const std::uint32_t v : tri[f]) ++m.first[v + 1];
@@ -139,8 +142,7 @@ SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Tria
   std::vector<std::uint32_t> fill(m.first.begin(), m.first.end() - 1);
   for (std::uint32_t k = 0; k < m.kept.size(); ++k)
     for (const std::uint32_t v : tri[m.kept[k]]) m.around[fill[v]++] = k;
-  m.tree.insert(m.triangles.begin(), m.triangles.end());
-  m.tree.build();
+  m.tree = detail::BoxTree(boxes);
 }
 
 SurfaceDistance::~SurfaceDistance() = default;
@@ -159,19 +161,14 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
   const auto hinted = [&](std::size_t i) {
     return !hints.empty() && hints[i] != kNoHint && m.first[hints[i]] != m.first[hints[i] + 1];
   };
-  // Without hints CGAL builds a point tree to find where each search starts;
-  // a walk from a vertex near the query makes it unnecessary and the
-  // searches short, often empty (docs/design.md, "The report page").
-  bool any_unhinted = false;
-  for (std::size_t i = 0; i < points.size() && !any_unhinted; ++i) any_unhinted = !hinted(i);
-  if (any_unhinted && !points.empty() && !m.point_tree) {
-    m.tree.accelerate_distance_queries();
-    m.point_tree = true;
-  }
+  // Without a hint the search starts from a corner of the surface, and the
+  // tree finds the rest.
+  const Vec3& anywhere = m.pos[m.tri[m.kept[0]][0]];
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const Point q = to_point(points[i]);
-      out[i] = search(m.tree, q, hinted(i) ? m.walk(q, hints[i]) : m.tree.best_hint(q).first);
+      const Vec3 q = points[i] * m.scale;
+      out[i] = m.search(q, hinted(i) ? m.start(q, hints[i]) : (q - anywhere).squaredNorm()) /
+               m.scale;
     }
   });
   return out;

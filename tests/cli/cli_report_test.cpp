@@ -5,10 +5,14 @@
 // without a Chromium exits 2. The page in a browser: tests/browser/.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "cli_test_util.h"
 
@@ -51,9 +55,9 @@ std::size_t decoded_bytes(const nlohmann::json& array, const std::string& blobs)
   const std::size_t offset = array["offset"], chars = array["chars"];
   EXPECT_LE(offset + chars, blobs.size());
   const std::string data = blobs.substr(offset, chars);
-  EXPECT_EQ(data.find_first_not_of(
-                "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/="),
-            std::string::npos);
+  EXPECT_EQ(
+      data.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/="),
+      std::string::npos);
   std::size_t pad = 0;
   while (pad < data.size() && data[data.size() - 1 - pad] == '=') ++pad;
   return data.size() / 4 * 3 - pad;
@@ -97,8 +101,8 @@ TEST_F(cli_report, PageCarriesTheStatisticsAndArraysOfTheirCounts) {
   ASSERT_GE(arrays.size(), 14u);  // positions, triangles or a patch, nld, ... per side
   std::vector<std::pair<std::size_t, std::size_t>> stretches;
   for (const auto& a : arrays) {
-    EXPECT_EQ(decoded_bytes(a, blobs),
-              a["count"].get<std::size_t>() * (a["type"] == "u8" ? 1 : 4)) << a.dump();
+    EXPECT_EQ(decoded_bytes(a, blobs), a["count"].get<std::size_t>() * (a["type"] == "u8" ? 1 : 4))
+        << a.dump();
     stretches.emplace_back(a["offset"], a["chars"]);
   }
   std::sort(stretches.begin(), stretches.end());
@@ -119,15 +123,56 @@ TEST_F(cli_report, PageCarriesTheStatisticsAndArraysOfTheirCounts) {
 // box of the slivers).
 TEST_F(cli_report, FlatSliverMeshIsAtDistanceZeroFromItsOutput) {
   const fs::path in = tmp("flat.ply"), html = tmp("flat.html");
-  ASSERT_EQ(run_delmesh({"generate", "planar-random", "--faces", "20000", "-o", in.string()})
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_delmesh({"generate", "planar-random", "--faces", "20000", "-o", in.string()}).exit_code,
+      0);
   const RunResult r = run_delmesh({"report", in.string(), "-o", html.string(), "--json", "-q"});
   if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
   ASSERT_EQ(r.exit_code, 0) << r.describe();
   const nlohmann::json stats = parse_json(r.out);
   EXPECT_GT(stats["make"]["swaps"].get<std::size_t>(), 1000u);
   EXPECT_EQ(stats["report"]["max_distance_to_input"].get<double>(), 0.0);
+}
+
+// Coordinates near the ends of the double range (2^-1000, 2^1000): the
+// report runs, and its largest distance to the input is the unit mesh's
+// times the power of two, exactly (the distances used to underflow to a
+// refusal at 1e-300 and overflow beyond 1e150).
+TEST_F(cli_report, PowerOfTwoScalesScaleTheDistanceExactly) {
+  const fs::path unit = tmp("unit.obj");
+  ASSERT_EQ(
+      run_delmesh({"generate", "torus-knot", "--faces", "3000", "-o", unit.string()}).exit_code, 0);
+  const auto run = [&](const fs::path& in) {
+    return run_delmesh(
+        {"report", in.string(), "-o", tmp("page.html").string(), "--json", "-q", "--force"});
+  };
+  const RunResult first = run(unit);
+  if (page_missing(first)) GTEST_SKIP() << "delmesh built without the report page";
+  ASSERT_EQ(first.exit_code, 0) << first.describe();
+  const nlohmann::json base = parse_json(first.out);
+  const double d = base["report"]["max_distance_to_input"].get<double>();
+  ASSERT_GT(d, 0.0);
+  for (const int e : {-1000, 1000}) {
+    SCOPED_TRACE(e);
+    std::string text;
+    std::istringstream lines(read_bytes(unit));
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("v ", 0) == 0) {
+        std::istringstream v(line.substr(2));
+        double x = 0, y = 0, z = 0;
+        v >> x >> y >> z;
+        line = fmt::format("v {} {} {}", std::ldexp(x, e), std::ldexp(y, e), std::ldexp(z, e));
+      }
+      text += line + "\n";
+    }
+    const fs::path scaled = tmp("scaled.obj");
+    write_file(scaled, text);
+    const RunResult r = run(scaled);
+    ASSERT_EQ(r.exit_code, 0) << r.describe();
+    const nlohmann::json s = parse_json(r.out);
+    EXPECT_EQ(s["report"]["max_distance_to_input"].get<double>(), std::ldexp(d, e));
+    EXPECT_EQ(s["report"]["nld_edges"], base["report"]["nld_edges"]);
+  }
 }
 
 // The page's data is a <script> element's text: a path holding "</script"
@@ -157,7 +202,8 @@ TEST_F(cli_report, BadInputAndRefusedPathsWriteNothing) {
   EXPECT_FALSE(fs::exists(html));
   const fs::path in = tmp("knot.obj");
   ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
-  EXPECT_EQ(run_delmesh({"report", in.string(), "-o", tmp("missing/x.html").string()}).exit_code, 2);
+  EXPECT_EQ(run_delmesh({"report", in.string(), "-o", tmp("missing/x.html").string()}).exit_code,
+            2);
   EXPECT_EQ(run_delmesh({"report", in.string(), "-o", in.string()}).exit_code, 2);
   EXPECT_EQ(list_dir(tmp()).size(), 2u);  // bad.obj, knot.obj
 }
@@ -166,7 +212,8 @@ TEST_F(cli_report, ComparedMeshThatIsNotTheOutputMarksNothing) {
   const fs::path a = tmp("a.obj"), b = tmp("b.obj"), html = tmp("ab.html");
   ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", a.string()}).exit_code, 0);
   ASSERT_EQ(run_delmesh({"generate", "noisy-sphere", "-o", b.string()}).exit_code, 0);
-  const RunResult r = run_delmesh({"report", a.string(), b.string(), "-o", html.string(), "--json"});
+  const RunResult r =
+      run_delmesh({"report", a.string(), b.string(), "-o", html.string(), "--json"});
   if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
   ASSERT_EQ(r.exit_code, 0) << r.describe();
   const nlohmann::json stats = parse_json(r.out);

@@ -21,8 +21,8 @@ const std::vector<Triangle> kSquareFaces = {{0, 1, 2}, {0, 2, 3}};
 TEST(DistancesToSurface, MatchesTheClosedFormForTheUnitSquare) {
   // Above the inside: the height; beside it: the distance to the nearest
   // side or corner, worked out by hand.
-  const std::vector<Vec3> points = {{0.5, 0.5, 0.25}, {0.2, 0.9, -2.0}, {2.0, 0.5, 0.0},
-                                    {2.0, 2.0, 1.0}, {0.3, 0.3, 0.0}};
+  const std::vector<Vec3> points = {
+      {0.5, 0.5, 0.25}, {0.2, 0.9, -2.0}, {2.0, 0.5, 0.0}, {2.0, 2.0, 1.0}, {0.3, 0.3, 0.0}};
   const std::vector<double> d = distances_to_surface(points, kSquare, kSquareFaces);
   ASSERT_EQ(d.size(), points.size());
   EXPECT_NEAR(d[0], 0.25, 1e-15);
@@ -59,8 +59,8 @@ double triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
   const Vec3 foot = p - n * ((p - a).dot(n) / n.squaredNorm());
   const double u = (b - a).cross(foot - a).dot(n), v = (c - b).cross(foot - b).dot(n),
                w = (a - c).cross(foot - c).dot(n);
-  const double sides = std::min({segment_distance(p, a, b), segment_distance(p, b, c),
-                                 segment_distance(p, c, a)});
+  const double sides =
+      std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
   return u >= 0 && v >= 0 && w >= 0 ? std::min(sides, (p - foot).norm()) : sides;
 }
 
@@ -88,7 +88,8 @@ TEST(DistancesToSurface, HintsOnTheSurfaceGiveTheBruteForceDistances) {
     const std::vector<double> none = distances_to_surface(points, m.positions, m.triangles);
     const std::vector<double> near =
         distances_to_surface(points, m.positions, m.triangles, near_hints);
-    const std::vector<double> far = distances_to_surface(points, m.positions, m.triangles, far_hints);
+    const std::vector<double> far =
+        distances_to_surface(points, m.positions, m.triangles, far_hints);
     for (std::size_t i = 0; i < points.size(); ++i) {
       double brute = std::numeric_limits<double>::infinity();
       for (const Triangle& t : m.triangles)
@@ -142,6 +143,73 @@ TEST(SurfaceDistance, AnswersSeveralSetsAsFreshSearchesDo) {
   EXPECT_THROW((void)surface(a, std::vector<std::uint32_t>{0}), InputError);
   const std::vector<Vec3> line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   EXPECT_THROW((void)SurfaceDistance(line, std::vector<Triangle>{{0, 1, 2}}), InputError);
+}
+
+// Points on the surface of a flat mesh are at 0 exactly, not at a rounding
+// error: corners, midpoints of sides (shared by two triangles, or on the
+// boundary) and points inside, on an integer grid in the tilted plane
+// x + 2y + 3z = 0 (so that no coordinate is constant) and on a sliver fan.
+TEST(DistancesToSurface, PointsOnAFlatMeshAreAtZeroExactly) {
+  std::vector<Vec3> pos;
+  std::vector<Triangle> tri;
+  constexpr int n = 12;
+  // (u, v) on the grid: x = 6u, y = 6v, z = -(6u + 12v) / 3 = -2u - 4v.
+  const auto at = [](double u, double v) { return Vec3(6 * u, 6 * v, -2 * u - 4 * v); };
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) pos.push_back(at(i, j));
+  const auto id = [](int i, int j) { return static_cast<std::uint32_t>(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      tri.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      tri.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  std::vector<Vec3> points;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      points.push_back(at(i, j));
+      points.push_back(at(i + 0.5, j));        // a side (a boundary one when j = 0)
+      points.push_back(at(i + 0.5, j + 0.5));  // the diagonal
+      points.push_back(at(i + 0.75, j + 0.25));
+    }
+  }
+  for (const double d : distances_to_surface(points, pos, tri)) EXPECT_EQ(d, 0.0);
+  // A fan of slivers from (0, 0, 0) to points along x = 1000 in z = 0.
+  std::vector<Vec3> fan = {{0, 0, 0}};
+  std::vector<Triangle> slivers;
+  for (int k = 0; k <= 200; ++k) fan.push_back({1000, k * 0.001, 0});
+  for (std::uint32_t k = 1; k <= 200; ++k) slivers.push_back({0, k, k + 1});
+  std::vector<Vec3> inside;
+  for (int k = 0; k < 200; ++k) inside.push_back({500, k * 0.0005 + 0.00025, 0});
+  for (const double d : distances_to_surface(inside, fan, slivers)) EXPECT_EQ(d, 0.0);
+}
+
+// Scaling a mesh and its points by a power of two scales every distance by
+// it exactly, down to 2^-1000 and up to 2^1000: the squares (and the sixth
+// powers inside) would underflow or overflow without the internal scaling.
+TEST(DistancesToSurface, PowerOfTwoScalesScaleTheDistancesExactly) {
+  const IndexedMesh m = generate(Family::torus_knot, {.seed = 3});
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> hints;
+  for (std::size_t v = 0; v < m.positions.size(); v += 5) {
+    points.push_back(m.positions[v] + Vec3(0.01, -0.02, 0.015));
+    hints.push_back(static_cast<std::uint32_t>(v));
+  }
+  const std::vector<double> unit = distances_to_surface(points, m.positions, m.triangles, hints);
+  for (const int e : {-1000, -300, -70, 70, 300, 1000}) {
+    SCOPED_TRACE(e);
+    const double s = std::ldexp(1.0, e);
+    std::vector<Vec3> pos = m.positions, scaled_points = points;
+    for (Vec3& p : pos) p *= s;
+    for (Vec3& p : scaled_points) p *= s;
+    const std::vector<double> d = distances_to_surface(scaled_points, pos, m.triangles, hints);
+    const std::vector<double> unhinted = distances_to_surface(scaled_points, pos, m.triangles);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      ASSERT_GT(unit[i], 0.0);
+      EXPECT_EQ(d[i], unit[i] * s) << i;
+      EXPECT_NEAR(unhinted[i] / s, unit[i], 1e-15) << i;
+    }
+  }
 }
 
 }  // namespace

@@ -18,9 +18,9 @@ namespace delmesh {
 inline constexpr std::uint32_t kNoHint = 0xffffffffu;
 
 /// Distances to one triangle surface, `tri` over `pos`, for several sets of
-/// points: CGAL's AABB tree over the triangles is built once, here. The
-/// surface's arrays must outlive the object. Triangles with collinear
-/// corners are skipped.
+/// points: the box tree over the triangles is built once, here (in parallel
+/// on the caller's TBB arena). The surface's arrays must outlive the object.
+/// Triangles with collinear corners (exact predicate) are skipped.
 /// \throws InputError if `tri` has no triangle with three non-collinear
 ///   corners, or an index is out of range.
 class SurfaceDistance {
@@ -41,16 +41,20 @@ class SurfaceDistance {
 };
 
 /// For each of `points`, the distance to the closest point of the triangles
-/// `tri` over `pos` (exact closest points up to rounding, CGAL's AABB tree;
-/// the queries run in parallel with TBB, the result does not depend on the
-/// thread count). Triangles with collinear corners are skipped: a point's
-/// distance is then measured to the other triangles.
+/// `tri` over `pos` (exact closest points up to rounding: every triangle whose
+/// box is closer than the best so far is measured; a point on a side or in
+/// the plane of a triangle, by the exact predicates, is at 0 exactly). The
+/// queries run in parallel with TBB; the result does not depend on the
+/// thread count. Coordinates beyond 2^-64 and 2^64 are scaled by a power of
+/// two inside, so that the squares neither underflow nor overflow. Triangles
+/// with collinear corners are skipped: a point's distance is then measured
+/// to the other triangles.
 /// \param hints empty, or one vertex index into `pos` per query, a vertex
-///   near it: each search then starts from the vertex, or from a closer
-///   point on the triangles around it, instead of from the nearest of a
-///   point tree CGAL would first build over the surface. The distances are
-///   the same up to rounding; only the time changes. kNoHint, or a vertex on
-///   no triangle with three non-collinear corners, gets CGAL's start.
+///   near it: each search then starts from the closest of the vertex and
+///   the triangles around it, so that the tree looks into few boxes. The
+///   distances are the same up to rounding; only the time changes. kNoHint,
+///   or a vertex on no triangle with three non-collinear corners, starts
+///   from any corner.
 /// \returns one distance per point, in the units of the coordinates.
 /// \throws InputError if `tri` has no triangle with three non-collinear
 ///   corners while `points` is not empty, or an index (of a triangle or a

@@ -1,0 +1,114 @@
+#include "box_tree.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <utility>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
+namespace delmesh::detail {
+
+namespace {
+
+Box merge(const Box& a, const Box& b) {
+  Box m;
+  for (int k = 0; k < 3; ++k) {
+    m.lo[k] = std::min(a.lo[k], b.lo[k]);
+    m.hi[k] = std::max(a.hi[k], b.hi[k]);
+  }
+  return m;
+}
+
+}  // namespace
+
+namespace {
+
+struct Item {
+  std::array<double, 3> centre;
+  std::uint32_t id;
+};
+
+// Items [first, last) under heap node `node` of a tree with `leaves`
+// leaves; the children's halves are fixed by the heap layout. Splits at the
+// middle along the longest extent of the items' centres, as CGAL's AABB
+// tree does, so that boxes stay tight (the centres are kept beside the
+// ids: a split reads them in order, not through the ids).
+void split(std::span<Item> items, std::size_t leaves, std::size_t node, std::size_t first,
+           std::size_t last) {
+  if (node >= leaves || last - first <= BoxTree::kLeaf) return;
+  const std::size_t under = leaves >> (std::bit_width(node) - 1);
+  const std::size_t begin_leaf = (node << (std::bit_width(leaves) - std::bit_width(node))) - leaves;
+  const std::size_t mid = std::min(last, (begin_leaf + under / 2) * BoxTree::kLeaf);
+  if (mid > first && mid < last) {
+    // The extent of about a thousand of the centres (all of a small node)
+    // picks the axis as well as all of them would.
+    const std::size_t stride = std::max<std::size_t>(1, (last - first) / 1024);
+    Box c;
+    for (std::size_t i = first; i < last; i += stride) {
+      for (int k = 0; k < 3; ++k) {
+        c.lo[k] = std::min(c.lo[k], items[i].centre[k]);
+        c.hi[k] = std::max(c.hi[k], items[i].centre[k]);
+      }
+    }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (c.hi[k] - c.lo[k] > c.hi[axis] - c.lo[axis]) axis = k;
+    std::nth_element(items.begin() + first, items.begin() + mid, items.begin() + last,
+                     [axis](const Item& a, const Item& b) {
+                       return a.centre[axis] < b.centre[axis] ||
+                              (a.centre[axis] == b.centre[axis] && a.id < b.id);
+                     });
+  }
+  const std::size_t cut = std::max(first, mid);
+  const auto left = [&] { split(items, leaves, 2 * node, first, cut); };
+  const auto right = [&] { split(items, leaves, 2 * node + 1, cut, last); };
+  if (last - first > 20000) {
+    tbb::parallel_invoke(left, right);
+  } else {
+    left();
+    right();
+  }
+}
+
+}  // namespace
+
+BoxTree::BoxTree(std::span<const Box> boxes) {
+  const std::size_t n = boxes.size();
+  if (n == 0) return;
+  leaves_ = std::bit_ceil((n + kLeaf - 1) / kLeaf);
+  {
+    std::vector<Item> items(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const Box& b = boxes[i];
+        // Halves keep the sum finite near the largest doubles.
+        items[i] = {
+            {b.lo[0] / 2 + b.hi[0] / 2, b.lo[1] / 2 + b.hi[1] / 2, b.lo[2] / 2 + b.hi[2] / 2},
+            static_cast<std::uint32_t>(i)};
+      }
+    });
+    split(items, leaves_, 1, 0, n);
+    order_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) order_[i] = items[i].id;
+  }
+  nodes_.assign(2 * leaves_, Box{});
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves_, 1024), [&](const auto& r) {
+    for (std::size_t leaf = r.begin(); leaf != r.end(); ++leaf) {
+      Box b;
+      for (std::size_t i = leaf * kLeaf; i < std::min(n, (leaf + 1) * kLeaf); ++i)
+        b = merge(b, boxes[order_[i]]);
+      nodes_[leaves_ + leaf] = b;
+    }
+  });
+  for (std::size_t level = leaves_ / 2; level >= 1; level /= 2) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(level, 2 * level, 4096), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i)
+        nodes_[i] = merge(nodes_[2 * i], nodes_[2 * i + 1]);
+    });
+  }
+}
+
+}  // namespace delmesh::detail

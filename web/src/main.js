@@ -9,6 +9,7 @@ import { decodeArray, sharedPositions, patchTriangles } from './decode.js';
 import { angleColors, signColors, distanceColors } from './colormap.js';
 import { histogramSvg, parseMarkdownTable, escapeXml } from './histogram.js';
 import { orbitState, cameraPosition, bindPointer, parseView } from './orbit.js';
+import { antialiasFor } from './quality.js';
 
 const KIND_COLORS = { tetrefine: '#1f5fff', boundary: '#00c000', feature: '#ff8c00', preserve: '#b000b0', added: '#202020' };
 const LAYER_COLORS = { nld: '#e00000', folded: '#ff00ff', selfint: '#ff00ff', voronoi: '#009090' };
@@ -36,7 +37,7 @@ function surfaceArrays(mesh, input) {
       changedTriangles: decode(p.changed_triangles), appended: decode(p.appended) })];
 }
 
-function buildSide(mesh, canvas, side, input) {
+function buildSide(mesh, canvas, side, input, antialias) {
   const [positions, triangles] = surfaceArrays(mesh, input);
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
@@ -106,7 +107,7 @@ function buildSide(mesh, canvas, side, input) {
     sign: decode(mesh.sign),
     distance: decode(mesh.distance),
   };
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+  const renderer = new THREE.WebGLRenderer({ canvas, antialias, preserveDrawingBuffer: true });
   renderer.setPixelRatio(1);
   return { side, scene, camera, renderer, surface, wire, layers, counts, scalars, geometry, canvas,
     vertices: positions.length / 3, positions, triangles };
@@ -154,6 +155,7 @@ function main() {
   const views = [];
   const sides = render ? render.sides : ['input', 'output'];
   let inputArrays = null;
+  const antialias = antialiasFor(data.meshes);
   for (const side of sides) {
     const canvas = document.createElement('canvas');
     canvas.className = 'view';
@@ -168,7 +170,7 @@ function main() {
       const [positions, triangles] = surfaceArrays(data.meshes.input, null);
       inputArrays = { positions, triangles };
     }
-    const view = buildSide(data.meshes[side], canvas, side, inputArrays);
+    const view = buildSide(data.meshes[side], canvas, side, inputArrays, antialias);
     if (side === 'input') inputArrays = { positions: view.positions, triangles: view.triangles };
     views.push(view);
   }

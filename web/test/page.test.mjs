@@ -9,6 +9,7 @@ import { base64ToBytes, decodeArray, sharedPositions, patchTriangles } from '../
 import { rampColor, angleColors, signColors, distanceColors, SIGN_COLORS } from '../src/colormap.js';
 import { rebin, percentBelow, histogramSvg, parseMarkdownTable } from '../src/histogram.js';
 import { orbitState, cameraPosition, rotate, zoom, parseView } from '../src/orbit.js';
+import { ANTIALIAS_BUDGET, drawnElements, antialiasFor } from '../src/quality.js';
 import { bundle, parseModule, stripDocComments } from '../bundle.mjs';
 import { scriptSafe, cppPieces } from '../build.mjs';
 
@@ -99,6 +100,19 @@ test('histogramSvg draws one bar per non-empty 2-degree bin and the 30/120 marks
   const tallest = heights.reduce((a, b) => (b[1] > a[1] ? b : a));
   const x30 = Number(/class="mark" x1="([\d.]+)"/.exec(svg)[1]);
   assert.ok(tallest[0] > x30, 'the 60-degree bar is right of the 30-degree mark');
+});
+
+test('antialiasing only while the drawn triangles and segments fit the budget', () => {
+  const side = (faces, nldSegments) => ({ shown_faces: faces, nld: { count: 6 * nldSegments }, folded: { count: 0 }, voronoi: null });
+  const small = { input: side(1000, 10), output: side(1200, 0) };
+  assert.equal(drawnElements(small), 2210);
+  assert.equal(antialiasFor(small), true);
+  const edge = { input: side(ANTIALIAS_BUDGET / 2, 0), output: side(ANTIALIAS_BUDGET / 2, 0) };
+  assert.equal(antialiasFor(edge), true);
+  edge.output.nld.count = 6;
+  assert.equal(antialiasFor(edge), false);
+  // A render page may carry one side only.
+  assert.equal(antialiasFor({ output: side(ANTIALIAS_BUDGET + 1, 0) }), false);
 });
 
 test('parseMarkdownTable reads the header and the rows', () => {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "delmesh/core/growth.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
@@ -26,8 +28,10 @@ Box merge(const Box& a, const Box& b) {
 
 namespace {
 
+// Floats are enough to order the items (SurfaceDistance scales coordinates
+// beyond 2^-64 and 2^64), and half the size of doubles.
 struct Item {
-  std::array<double, 3> centre;
+  std::array<float, 3> centre;
   std::uint32_t id;
 };
 
@@ -49,8 +53,8 @@ void split(std::span<Item> items, std::size_t leaves, std::size_t node, std::siz
     Box c;
     for (std::size_t i = first; i < last; i += stride) {
       for (int k = 0; k < 3; ++k) {
-        c.lo[k] = std::min(c.lo[k], items[i].centre[k]);
-        c.hi[k] = std::max(c.hi[k], items[i].centre[k]);
+        c.lo[k] = std::min(c.lo[k], double{items[i].centre[k]});
+        c.hi[k] = std::max(c.hi[k], double{items[i].centre[k]});
       }
     }
     int axis = 0;
@@ -75,31 +79,30 @@ void split(std::span<Item> items, std::size_t leaves, std::size_t node, std::siz
 
 }  // namespace
 
-BoxTree::BoxTree(std::span<const Box> boxes) {
-  const std::size_t n = boxes.size();
+BoxTree::BoxTree(std::size_t n, const std::function<Box(std::uint32_t)>& box) {
   if (n == 0) return;
   leaves_ = std::bit_ceil((n + kLeaf - 1) / kLeaf);
   {
-    std::vector<Item> items(n);
+    std::vector<Item> items = huge_vector<Item>(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        const Box& b = boxes[i];
+        const Box b = box(static_cast<std::uint32_t>(i));
+        Item& item = items[i];
         // Halves keep the sum finite near the largest doubles.
-        items[i] = {
-            {b.lo[0] / 2 + b.hi[0] / 2, b.lo[1] / 2 + b.hi[1] / 2, b.lo[2] / 2 + b.hi[2] / 2},
-            static_cast<std::uint32_t>(i)};
+        for (int k = 0; k < 3; ++k) item.centre[k] = static_cast<float>(b.lo[k] / 2 + b.hi[k] / 2);
+        item.id = static_cast<std::uint32_t>(i);
       }
     });
     split(items, leaves_, 1, 0, n);
     order_.resize(n);
     for (std::size_t i = 0; i < n; ++i) order_[i] = items[i].id;
   }
-  nodes_.assign(2 * leaves_, Box{});
+  nodes_ = huge_vector<Box>(2 * leaves_);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves_, 1024), [&](const auto& r) {
     for (std::size_t leaf = r.begin(); leaf != r.end(); ++leaf) {
       Box b;
       for (std::size_t i = leaf * kLeaf; i < std::min(n, (leaf + 1) * kLeaf); ++i)
-        b = merge(b, boxes[order_[i]]);
+        b = merge(b, box(order_[i]));
       nodes_[leaves_ + leaf] = b;
     }
   });

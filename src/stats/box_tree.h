@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <span>
 #include <utility>
@@ -32,8 +33,9 @@ class BoxTree {
   static constexpr std::size_t kLeaf = 4;
 
   BoxTree() = default;
-  /// One box per item; runs on the caller's TBB arena.
-  explicit BoxTree(std::span<const Box> boxes);
+  /// Over items 0 to n - 1, `box(item)` giving each one's box (called twice
+  /// per item, from several threads); runs on the caller's TBB arena.
+  BoxTree(std::size_t n, const std::function<Box(std::uint32_t)>& box);
 
   /// Squared distance from q to b (0 inside; +inf for an empty box).
   [[nodiscard]] static double squared_distance(const std::array<double, 3>& q, const Box& b) {

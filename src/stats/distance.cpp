@@ -393,9 +393,9 @@ DistanceReport mesh_distance(std::span<const Vec3> pos_a, std::span<const Triang
   detail::scale_positions(a, k);
   detail::scale_positions(b, k);
   DistanceReport r = unscaled_distance(a, tri_a, b, tri_b, options);
-  for (double* x : {&r.forward.max, &r.forward.mean, &r.forward.rms, &r.backward.max,
-                    &r.backward.mean, &r.backward.rms, &r.hausdorff, &r.bbox_diagonal, &r.mean,
-                    &r.rms})
+  for (double* x :
+       {&r.forward.max, &r.forward.mean, &r.forward.rms, &r.backward.max, &r.backward.mean,
+        &r.backward.rms, &r.hausdorff, &r.bbox_diagonal, &r.mean, &r.rms})
     *x = std::ldexp(*x, -k);
   if (!std::isfinite(r.bbox_diagonal) || !std::isfinite(r.hausdorff)) {
     throw InputError(fmt::format(

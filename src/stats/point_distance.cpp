@@ -11,6 +11,7 @@
 
 #include "box_tree.h"
 #include "delmesh/core/errors.h"
+#include "delmesh/core/growth.h"
 #include "delmesh/geometry/predicates.h"
 
 namespace delmesh {
@@ -116,33 +117,37 @@ SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Tria
     m.pos = m.scaled;
   }
   m.tri = tri;
-  m.kept.reserve(tri.size());
-  std::vector<detail::Box> boxes;
-  boxes.reserve(tri.size());
-  for (std::size_t f = 0; f < tri.size(); ++f) {
+  for (std::size_t f = 0; f < tri.size(); ++f)
     for (const std::uint32_t v : tri[f])
       if (v >= pos.size())
         throw InputError(fmt::format("triangle {} refers to vertex {} of {}", f, v, pos.size()));
-    if (collinear(m.pos[tri[f][0]], m.pos[tri[f][1]], m.pos[tri[f][2]])) continue;
-    m.kept.push_back(static_cast<std::uint32_t>(f));
-    detail::Box& b = boxes.emplace_back();
-    for (const std::uint32_t v : tri[f]) {
-      for (int k = 0; k < 3; ++k) {
-        b.lo[k] = std::min(b.lo[k], m.pos[v][k]);
-        b.hi[k] = std::max(b.hi[k], m.pos[v][k]);
-      }
-    }
-  }
+  std::vector<std::uint8_t> flat(tri.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tri.size(), 4096), [&](const auto& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f)
+      flat[f] = collinear(m.pos[tri[f][0]], m.pos[tri[f][1]], m.pos[tri[f][2]]) ? 1 : 0;
+  });
+  detail::reserve_huge(m.kept, tri.size());
+  for (std::size_t f = 0; f < tri.size(); ++f)
+    if (flat[f] == 0) m.kept.push_back(static_cast<std::uint32_t>(f));
   if (m.kept.empty()) throw InputError("no triangle with three non-collinear corners");
   m.first.assign(pos.size() + 1, 0);
   for (const std::uint32_t f : m.kept)
     for (const std::uint32_t v : tri[f]) ++m.first[v + 1];
   for (std::size_t v = 0; v < pos.size(); ++v) m.first[v + 1] += m.first[v];
-  m.around.resize(m.first.back());
+  m.around = detail::huge_vector<std::uint32_t>(m.first.back());
   std::vector<std::uint32_t> fill(m.first.begin(), m.first.end() - 1);
   for (std::uint32_t k = 0; k < m.kept.size(); ++k)
     for (const std::uint32_t v : tri[m.kept[k]]) m.around[fill[v]++] = k;
-  m.tree = detail::BoxTree(boxes);
+  m.tree = detail::BoxTree(m.kept.size(), [&m](std::uint32_t k) {
+    detail::Box b;
+    for (const std::uint32_t v : m.tri[m.kept[k]]) {
+      for (int i = 0; i < 3; ++i) {
+        b.lo[i] = std::min(b.lo[i], m.pos[v][i]);
+        b.hi[i] = std::max(b.hi[i], m.pos[v][i]);
+      }
+    }
+    return b;
+  });
 }
 
 SurfaceDistance::~SurfaceDistance() = default;
@@ -167,8 +172,8 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const Vec3 q = points[i] * m.scale;
-      out[i] = m.search(q, hinted(i) ? m.start(q, hints[i]) : (q - anywhere).squaredNorm()) /
-               m.scale;
+      out[i] =
+          m.search(q, hinted(i) ? m.start(q, hints[i]) : (q - anywhere).squaredNorm()) / m.scale;
     }
   });
   return out;

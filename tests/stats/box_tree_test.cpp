@@ -43,7 +43,7 @@ TEST(BoxTree, VisitsEveryBoxCloserThanTheBoundOnce) {
        {std::size_t{1}, std::size_t{5}, std::size_t{1000}, std::size_t{30001}}) {
     SCOPED_TRACE(n);
     const std::vector<Box> boxes = adversary_boxes(n, 11);
-    const BoxTree tree(boxes);
+    const BoxTree tree(boxes.size(), [&](std::uint32_t i) { return boxes[i]; });
     std::mt19937_64 rng(4);
     std::uniform_real_distribution<double> u(-1.2, 1.2);
     for (int query = 0; query < 200; ++query) {
@@ -78,14 +78,14 @@ TEST(BoxTree, VisitsEveryBoxCloserThanTheBoundOnce) {
 // brings the bound to 0.
 TEST(BoxTree, StopsAtZero) {
   const std::vector<Box> boxes = adversary_boxes(2000, 3);
-  const BoxTree tree(boxes);
+  const BoxTree tree(boxes.size(), [&](std::uint32_t i) { return boxes[i]; });
   int visits = 0;
   tree.nearest({0, 0, 0}, 0.0, [&](std::uint32_t) { return ++visits, 1.0; });
   EXPECT_EQ(visits, 0);
   tree.nearest({0, 0, 0}, std::numeric_limits<double>::infinity(),
                [&](std::uint32_t) { return ++visits, 0.0; });
   EXPECT_EQ(visits, 1);
-  const BoxTree empty(std::vector<Box>{});
+  const BoxTree empty(0, [](std::uint32_t) { return Box{}; });
   empty.nearest({0, 0, 0}, 1.0, [&](std::uint32_t) { return ++visits, 0.0; });
   EXPECT_EQ(visits, 1);
 }

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "delmesh/core/growth.h"
 #include "delmesh/operators/voronoi.h"
 #include "delmesh/stats/point_distance.h"
 #include "delmesh/stats/surface_quality.h"
@@ -200,8 +201,8 @@ void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Position
                       std::span<const Triangle> tri, const Vec3& centre, BoundaryMode boundary) {
   side.vertices = mesh.num_vertices();
   side.faces = mesh.num_faces();
-  side.min_angle.assign(mesh.num_vertices(), 180.0f);
-  side.sign.assign(mesh.num_vertices(), 0);
+  side.min_angle = detail::huge_vector<float>(mesh.num_vertices(), 180.0f);
+  side.sign = detail::huge_vector<std::uint8_t>(mesh.num_vertices(), 0);
   const auto& p = pos.raw();
   for (const Triangle& t : tri) {
     for (int k = 0; k < 3; ++k) {
@@ -290,6 +291,11 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   std::vector<std::uint32_t> hints;  // per query: an input vertex near it
   std::vector<std::uint32_t> query_vertex;  // per query: its vertex, or all ones for a face
   std::vector<std::uint32_t> query_face;
+  const std::size_t most = n - std::min(n, input_vertices) + tri.size();
+  detail::reserve_huge(queries, most);
+  detail::reserve_huge(hints, most);
+  detail::reserve_huge(query_vertex, most);
+  detail::reserve_huge(query_face, most);
   for (std::size_t v = input_vertices; v < n; ++v) {
     push_point(side.added, p[v], centre);
     side.added_kind.push_back(kind[v]);
@@ -320,7 +326,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   }
   const std::vector<double> d =
       queries.empty() ? std::vector<double>() : input_surface()(queries, hints);
-  std::vector<float> distance(n, 0.0f);
+  std::vector<float> distance = detail::huge_vector<float>(n, 0.0f);
   side.max_distance = 0.0;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     // The JSON's maximum from the doubles: a float overflows at 3.4e38.
@@ -348,11 +354,13 @@ json side_json(const char* name, const Positions& pos, std::span<const Triangle>
   if (!decimated && base) {
     // The output starts with the input's vertices, and a face the run did
     // not touch keeps its index: send what differs.
-    positions.reserve(3 * (pos.size() - base->vertices));
+    detail::reserve_huge(positions, 3 * (pos.size() - base->vertices));
     for (std::size_t v = base->vertices; v < pos.size(); ++v)
       push_point(positions, pos.raw()[v], centre);
     std::vector<std::uint32_t> changed, changed_triangles, appended;
     const std::size_t common = std::min(tri.size(), base->triangles.size());
+    detail::reserve_huge(changed, common);
+    detail::reserve_huge(changed_triangles, 3 * common);
     for (std::size_t f = 0; f < common; ++f) {
       if (tri[f] == base->triangles[f]) continue;
       changed.push_back(static_cast<std::uint32_t>(f));
@@ -366,9 +374,9 @@ json side_json(const char* name, const Positions& pos, std::span<const Triangle>
                            {"changed_triangles", blobs.add(std::move(changed_triangles))},
                            {"appended", blobs.add(std::move(appended))}};
   } else if (!decimated) {
-    positions.reserve(3 * pos.size());
+    detail::reserve_huge(positions, 3 * pos.size());
     for (const Vec3& p : pos.raw()) push_point(positions, p, centre);
-    triangles.reserve(3 * tri.size());
+    detail::reserve_huge(triangles, 3 * tri.size());
     for (const Triangle& t : tri) triangles.insert(triangles.end(), t.begin(), t.end());
   } else {
     Preview preview = cluster_preview(tri, pos, max_faces);

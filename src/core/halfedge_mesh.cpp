@@ -400,7 +400,7 @@ void HalfedgeMesh::reserve(std::size_t vertices, std::size_t edges, std::size_t 
 }
 
 std::vector<Triangle> HalfedgeMesh::triangles() const {
-  std::vector<Triangle> out(num_faces());
+  std::vector<Triangle> out = detail::huge_vector<Triangle>(num_faces());
   for (std::size_t f = 0; f < num_faces(); ++f) {
     const auto v = face_vertices(Face(static_cast<std::uint32_t>(f)));
     out[f] = {v[0].idx(), v[1].idx(), v[2].idx()};

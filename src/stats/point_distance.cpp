@@ -162,7 +162,7 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
   for (const std::uint32_t v : hints)
     if (v >= m.pos.size() && v != kNoHint)
       throw InputError(fmt::format("hint vertex {} of {}", v, m.pos.size()));
-  std::vector<double> out(points.size(), 0.0);
+  std::vector<double> out = detail::huge_vector<double>(points.size(), 0.0);
   const auto hinted = [&](std::size_t i) {
     return !hints.empty() && hints[i] != kNoHint && m.first[hints[i]] != m.first[hints[i] + 1];
   };

@@ -16,14 +16,14 @@
 
 #include "commands.h"
 #include "common.h"
-#include "make_report.h"
-#include "repair_report.h"
 #include "delmesh/attributes/carry.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/generate/generate.h"
 #include "delmesh/stats/angle_stats.h"
 #include "delmesh/stats/distance.h"
 #include "delmesh/stats/surface_quality.h"
+#include "make_report.h"
+#include "repair_report.h"
 
 namespace delmesh::cli {
 
@@ -34,22 +34,11 @@ namespace fs = std::filesystem;
 constexpr const char* kDemoOutput = "delmesh-demo.obj";
 constexpr double kProgressDelaySeconds = 1.0;
 
-struct MakeArgs {
+struct MakeArgs : MakeRunArgs {
   std::string input;
   std::string output;
   std::string stats;
   std::string provenance;
-  double feature_threshold = 0.0;
-  std::string boundary = "split";
-  bool preserve_geometry = false;
-  std::string split_rule = "lens";
-  bool no_prune = false;
-  std::string boundary_split = "interval";
-  int max_passes = MakeDelaunayOptions{}.max_passes;
-  std::size_t max_operations = 0;
-  std::size_t max_vertices = 0;
-  int threads = 0;
-  double tolerance = 0.0;
   bool quiet = false;
   bool table = false;
   bool measure_error = false;
@@ -60,7 +49,6 @@ struct MakeArgs {
   bool repair = false;
   RepairOptions repair_options;
   std::string mesh_format;
-  CLI::Option* feature_threshold_option = nullptr;
   CLI::Option* split_rule_option = nullptr;
   CLI::Option* boundary_split_option = nullptr;
   CLI::Option* error_samples_option = nullptr;
@@ -78,9 +66,10 @@ class ProgressPrinter {
     std::string line = p.done
                            ? fmt::format("pass {}: {} swaps, {} refinements, {} vertices, {:.2f} s",
                                          p.pass, p.swaps, p.refinements, p.vertices, p.seconds)
-                           : fmt::format("pass {} (running): {} swaps so far, {} refinements, "
-                                         "{} vertices, {:.2f} s",
-                                         p.pass, p.swaps, p.refinements, p.vertices, p.seconds);
+                           : fmt::format(
+                                 "pass {} (running): {} swaps so far, {} refinements, "
+                                 "{} vertices, {:.2f} s",
+                                 p.pass, p.swaps, p.refinements, p.vertices, p.seconds);
     if (!live_ && clock_.seconds() > kProgressDelaySeconds) {
       live_ = true;
       for (const auto& held : held_) std::cerr << held << '\n';
@@ -118,31 +107,14 @@ int run_make(const MakeArgs& args) {
   if (!args.provenance.empty())
     check_plain_output_path(args.provenance, inputs, {output, args.stats}, args.force);
 
-  MakeDelaunayOptions options;
-  if (args.feature_threshold_option->count() > 0) {
-    check_feature_threshold(args.feature_threshold, args.preserve_geometry);
-    options.feature_threshold = args.feature_threshold;
-  }
-  options.boundary = parse_boundary(args.boundary);
-  options.preserve_geometry = args.preserve_geometry;
-  options.split_rule = parse_split_rule(args.split_rule);
-  options.prune = !args.no_prune;
-  options.boundary_split =
-      args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
-  options.max_passes = args.max_passes;
-  options.max_operations = args.max_operations;
-  options.max_vertices = args.max_vertices;
-  options.threads = args.threads;
+  MakeDelaunayOptions options = make_delaunay_options(args);
   const ThreadAllowance allowance(args.threads);
-  check_tolerance(args.tolerance, args.preserve_geometry);
-  options.tolerance = args.tolerance;
   options.record_provenance = !args.provenance.empty();
   // Printed before the work starts; the stats list them too.
   const std::vector<std::string> usage_warnings = ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
        args.error_samples_option->count() > 0, args.no_prune},
-      options, args.feature_threshold_option->count() > 0, args.measure_error,
-      "without --measure-error");
+      options, args.threshold_set(), args.measure_error, "without --measure-error");
   print_warnings(usage_warnings);
   ProgressPrinter progress(!args.quiet, clock);
   // Without progress, no callback: the library then skips the per-pass area.
@@ -253,8 +225,7 @@ int run_make(const MakeArgs& args) {
                 << std::flush;
     const Stopwatch error_clock;
     error = mesh_distance(input_positions, input_triangles, loaded.positions.raw(),
-                          loaded.mesh.triangles(),
-                          {.samples = args.error_samples});
+                          loaded.mesh.triangles(), {.samples = args.error_samples});
     timings.error = error_clock.seconds();
     if (!args.quiet) std::cerr << error_summary(*error, timings.error) << std::flush;
   }
@@ -284,8 +255,8 @@ int run_make(const MakeArgs& args) {
   warnings.insert(warnings.end(), write_warnings.begin(), write_warnings.end());
 
   if (!args.stats.empty()) {
-    json j = stats_json(args.input, output, options, args.feature_threshold_option->count() > 0,
-                        report, timings, clock.seconds(), warnings);
+    json j = stats_json(args.input, output, options, args.threshold_set(), report, timings,
+                        clock.seconds(), warnings);
     j["output_delaunay"] = output_delaunay;  // as `check --boundary MODE` of the run
     j["obtuse_boundary_edges_kept"] = obtuse_kept;
     if (loaded.repair) j["repair"] = repair_json(*loaded.repair, false);
@@ -326,14 +297,16 @@ int run_make(const MakeArgs& args) {
   if (report.status == MakeDelaunayStatus::max_vertices_reached) {
     const std::string grew =
         report.input.vertices >= report.max_vertices
-            ? fmt::format("the input already has {} vertices, at or above the --max-vertices "
-                          "bound {}, so no split could be made",
-                          report.input.vertices, report.max_vertices)
-            : fmt::format("the mesh grew to {} vertices, the --max-vertices bound (the input had "
-                          "{}), after {} swaps and {} refinements: the refinement was not going "
-                          "to end soon",
-                          report.output.vertices, report.input.vertices, report.swaps,
-                          report.refined.total());
+            ? fmt::format(
+                  "the input already has {} vertices, at or above the --max-vertices "
+                  "bound {}, so no split could be made",
+                  report.input.vertices, report.max_vertices)
+            : fmt::format(
+                  "the mesh grew to {} vertices, the --max-vertices bound (the input had "
+                  "{}), after {} swaps and {} refinements: the refinement was not going "
+                  "to end soon",
+                  report.output.vertices, report.input.vertices, report.swaps,
+                  report.refined.total());
     print_error(fmt::format(
         "stopped: {}; {} edges are still not locally Delaunay; the output {} was written anyway",
         grew, report.nld_edges_remaining, output.string()));
@@ -440,12 +413,13 @@ Command add_make_command(CLI::App& parent) {
                   "Written after the mesh and the statistics")
       ->type_name("FILE|-");
   args->feature_threshold_option =
-      app->add_option("--feature-threshold", args->feature_threshold,
-                      "Feature preservation (Section 5): swap an NLD edge only where its face "
-                      "normals have a dot product of at least T (e.g. 0.9) or its four vertices "
-                      "are coplanar; split the others as --preserve-geometry does. Terminates "
-                      "for every T: after 10 x input edges + 1000 surface-moving swaps only planar ones "
-                      "remain. T > 1: never move the surface. Default: off")
+      app->add_option(
+             "--feature-threshold", args->feature_threshold,
+             "Feature preservation (Section 5): swap an NLD edge only where its face "
+             "normals have a dot product of at least T (e.g. 0.9) or its four vertices "
+             "are coplanar; split the others as --preserve-geometry does. Terminates "
+             "for every T: after 10 x input edges + 1000 surface-moving swaps only planar ones "
+             "remain. T > 1: never move the surface. Default: off")
           ->check(not_empty())
           ->type_name("T");
   app->add_flag("--drop-attributes", args->drop_attributes,

@@ -17,11 +17,11 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <set>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -31,12 +31,12 @@
 
 #include "commands.h"
 #include "common.h"
-#include "make_report.h"
-#include "repair_report.h"
-#include "report_page.h"
 #include "delmesh/attributes/carry.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/stats/distance.h"
+#include "make_report.h"
+#include "repair_report.h"
+#include "report_page.h"
 
 namespace delmesh::cli {
 
@@ -49,7 +49,7 @@ namespace fs = std::filesystem;
 // 18 MB of a 10^5-face run's page).
 constexpr std::size_t kMaxVoronoiFaces = 50000;
 
-struct ReportArgs {
+struct ReportArgs : MakeRunArgs {
   std::string input;
   std::string output_mesh;
   std::string html;
@@ -62,34 +62,10 @@ struct ReportArgs {
   bool repair = false;
   RepairOptions repair_options;
   std::string view = "iso";
-  // make's options that change the run
-  double feature_threshold = 0.0;
-  std::string boundary = "split";
-  bool preserve_geometry = false;
-  std::string split_rule = "lens";
-  double tolerance = 0.0;
-  int max_passes = MakeDelaunayOptions{}.max_passes;
-  std::size_t max_operations = 0;
-  std::size_t max_vertices = 0;
-  int threads = 0;
-  CLI::Option* feature_threshold_option = nullptr;
 };
 
 MakeDelaunayOptions make_options(const ReportArgs& args) {
-  MakeDelaunayOptions options;
-  if (args.feature_threshold_option->count() > 0) {
-    check_feature_threshold(args.feature_threshold, args.preserve_geometry);
-    options.feature_threshold = args.feature_threshold;
-  }
-  options.boundary = parse_boundary(args.boundary);
-  options.preserve_geometry = args.preserve_geometry;
-  options.split_rule = parse_split_rule(args.split_rule);
-  check_tolerance(args.tolerance, args.preserve_geometry);
-  options.tolerance = args.tolerance;
-  options.max_passes = args.max_passes;
-  options.max_operations = args.max_operations;
-  options.max_vertices = args.max_vertices;
-  options.threads = args.threads;
+  MakeDelaunayOptions options = make_delaunay_options(args);
   options.record_provenance = true;  // the kinds of the added vertices
   return options;
 }
@@ -202,24 +178,24 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
       error = mesh_distance(input_pos.raw(), input_triangles, out_pos.raw(), out_mesh.triangles());
       timings.error = error_clock.seconds();
     }
-    make_stats = stats_json(args.input, fs::path(args.html), options,
-                            args.feature_threshold_option->count() > 0, *report, timings,
-                            clock.seconds(), carry.warnings);
+    make_stats = stats_json(args.input, fs::path(args.html), options, args.threshold_set(), *report,
+                            timings, clock.seconds(), carry.warnings);
     make_stats.erase("output_path");  // no mesh is written
     if (in.repair) make_stats["repair"] = repair_json(*in.repair, false);
     if (error) make_stats["error"] = error_json(*error);
     table = table_header() +
             table_row(fs::path(args.input).filename().string(), *report, timings.delaunay, error);
     if (!report->converged())
-      notes.push_back(fmt::format("make did not converge ({}): {} edges are still not locally "
-                                  "Delaunay in the output.",
-                                  to_string(report->status), report->nld_edges_remaining));
+      notes.push_back(
+          fmt::format("make did not converge ({}): {} edges are still not locally "
+                      "Delaunay in the output.",
+                      to_string(report->status), report->nld_edges_remaining));
   }
 
   // Input vertices keep their indices and coordinates in an output of make.
-  const bool same_start = out_pos.size() >= input_pos.size() &&
-                          std::equal(input_pos.raw().begin(), input_pos.raw().end(),
-                                     out_pos.raw().begin());
+  const bool same_start =
+      out_pos.size() >= input_pos.size() &&
+      std::equal(input_pos.raw().begin(), input_pos.raw().end(), out_pos.raw().begin());
   if (!same_start) {
     notes.push_back(fmt::format(
         "{} does not start with the {} vertices of {} at their coordinates, so it is not its "
@@ -244,14 +220,14 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
     layers.group.wait();
   }
   background.group.wait();
-  add_output_layers(output_side, out_mesh, out_pos, out_triangles, centre,
-                    same_start ? input_pos.size() : out_pos.size(),
-                    report ? std::span<const SurfacePoint>(report->provenance)
-                           : std::span<const SurfacePoint>(),
-                    input_pos.raw(), input_triangles, [&]() -> SurfaceDistance& {
-                      if (surface_error) std::rethrow_exception(surface_error);
-                      return *surface;
-                    });
+  add_output_layers(
+      output_side, out_mesh, out_pos, out_triangles, centre,
+      same_start ? input_pos.size() : out_pos.size(),
+      report ? std::span<const SurfacePoint>(report->provenance) : std::span<const SurfacePoint>(),
+      input_pos.raw(), input_triangles, [&]() -> SurfaceDistance& {
+        if (surface_error) std::rethrow_exception(surface_error);
+        return *surface;
+      });
   if (args.surface_report) {
     add_self_intersections(input_side, input_mesh, input_pos, centre);
     add_self_intersections(output_side, out_mesh, out_pos, centre);
@@ -259,8 +235,8 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   if (out_mesh.num_faces() <= kMaxVoronoiFaces) {
     add_voronoi(output_side, out_mesh, out_pos, centre);
   } else {
-    notes.push_back(fmt::format("The Voronoi cells are not shown above {} output faces.",
-                                kMaxVoronoiFaces));
+    notes.push_back(
+        fmt::format("The Voronoi cells are not shown above {} output faces.", kMaxVoronoiFaces));
   }
 
   // Counted before side_json moves the layers into the page.
@@ -325,9 +301,10 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
 int exit_status(const BuiltPage& page, const std::string& written) {
   const auto& report = page.report;
   if (report && !report->converged()) {
-    print_error(fmt::format("not converged ({}): {} edges are still not locally Delaunay; {} "
-                            "was written anyway",
-                            to_string(report->status), report->nld_edges_remaining, written));
+    print_error(
+        fmt::format("not converged ({}): {} edges are still not locally Delaunay; {} "
+                    "was written anyway",
+                    to_string(report->status), report->nld_edges_remaining, written));
     return kExitNotConverged;
   }
   return kExitOk;
@@ -364,32 +341,31 @@ void add_page_options(CLI::App& app, ReportArgs& args) {
       ->type_name("PATH")
       ->required();
   app.add_option("OUTPUT", args.output_mesh,
-                  "A mesh made from INPUT (e.g. by delmesh make): compare the two instead of "
-                  "running make. INPUT's vertices keep their indices in it, so the vertices past "
-                  "INPUT's count are the added ones (their kind is then unknown)")
+                 "A mesh made from INPUT (e.g. by delmesh make): compare the two instead of "
+                 "running make. INPUT's vertices keep their indices in it, so the vertices past "
+                 "INPUT's count are the added ones (their kind is then unknown)")
       ->type_name("PATH");
   app.add_option("--max-faces", args.max_faces,
-                  "Face budget per mesh: above it the surface is shown as a preview (vertex "
-                  "clustering) while the highlighted elements stay exact; the page says so")
+                 "Face budget per mesh: above it the surface is shown as a preview (vertex "
+                 "clustering) while the highlighted elements stay exact; the page says so")
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
   app.add_option("--view", args.view,
-                  "Initial camera: front, back, left, right, top, iso, or AZIMUTH,ELEVATION in "
-                  "degrees")
+                 "Initial camera: front, back, left, right, top, iso, or AZIMUTH,ELEVATION in "
+                 "degrees")
       ->type_name("VIEW")
       ->capture_default_str();
   app.add_flag("--surface-report", args.surface_report,
-                "Also find the self-intersecting faces of both meshes (exact, CGAL; as make "
-                "--surface-report). Folded edges are always shown");
+               "Also find the self-intersecting faces of both meshes (exact, CGAL; as make "
+               "--surface-report). Folded edges are always shown");
   app.add_flag("--measure-error", args.measure_error,
-                "Fill the Error column of the Table 1 row (as make --measure-error)");
+               "Fill the Error column of the Table 1 row (as make --measure-error)");
   app.add_flag("-q,--quiet", args.quiet, "No summary line on stderr");
   add_force_flag(app, args.force);
   // make's options that change the run (make --help says more).
   args.feature_threshold_option =
-      app.add_option("--feature-threshold", args.feature_threshold,
-                      "As make --feature-threshold")
+      app.add_option("--feature-threshold", args.feature_threshold, "As make --feature-threshold")
           ->check(not_empty())
           ->type_name("T");
   app.add_flag("--preserve-geometry", args.preserve_geometry, "As make --preserve-geometry");
@@ -412,12 +388,11 @@ void add_page_options(CLI::App& app, ReportArgs& args) {
       ->check(non_negative_integer())
       ->type_name("N");
   app.add_flag("--repair", args.repair,
-                "Repair the input first, as make --repair does (the page then shows the "
-                "repaired input)");
+               "Repair the input first, as make --repair does (the page then shows the "
+               "repaired input)");
   add_repair_options(app, args.repair_options, true);
   add_threads_option(app, args.threads);
 }
-
 
 // --- delmesh render: the page in headless Chromium, as a PNG ---------------
 
@@ -507,10 +482,10 @@ int run_render(const RenderArgs& args) {
   const Stopwatch clock;
   check_plain_output_path(args.png, input_paths(args.page), {}, args.page.force);
   int width = 0, height = 0;
-  if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 ||
-      height < 16 || width > 8192 || height > 8192)
-    throw UsageError(fmt::format("render: --size {}: give WIDTHxHEIGHT in pixels, 16 to 8192",
-                                 args.size));
+  if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
+      width > 8192 || height > 8192)
+    throw UsageError(
+        fmt::format("render: --size {}: give WIDTHxHEIGHT in pixels, 16 to 8192", args.size));
   json layers = json::object();
   std::size_t from = 0;
   while (from < args.layers.size()) {
@@ -529,12 +504,10 @@ int run_render(const RenderArgs& args) {
   const std::string chromium = find_chromium();
 
   BuiltPage page = build_page(args.page, clock);
-  const json sides = args.sides == "both" ? json::array({"input", "output"})
-                                          : json::array({args.sides});
-  page.data["render"] = {{"sides", sides},
-                         {"view", args.page.view},
-                         {"layers", layers},
-                         {"color", args.color}};
+  const json sides =
+      args.sides == "both" ? json::array({"input", "output"}) : json::array({args.sides});
+  page.data["render"] = {
+      {"sides", sides}, {"view", args.page.view}, {"layers", layers}, {"color", args.color}};
   const TempDir dir;
   const fs::path html = dir.path() / "page.html";
   const fs::path shot = dir.path() / "shot.png";
@@ -591,7 +564,8 @@ Command add_report_command(CLI::App& parent) {
                 "{vertices, faces, shown_faces, decimated}, nld_edges {input, output}, "
                 "added_vertices {total, tetrefine, boundary, feature, preserve, added}, "
                 "folded_edges {input, output}, self_intersecting_faces {input, output} (with "
-                "--surface-report, else null), self_intersecting_pairs, voronoi_segments (segments of the Voronoi polylines, null "
+                "--surface-report, else null), self_intersecting_pairs, voronoi_segments (segments "
+                "of the Voronoi polylines, null "
                 "above 50000 output faces), max_distance_to_input, max_faces, table (the "
                 "Table 1 row as Markdown, null when comparing), notes, seconds {make, layers, "
                 "write, total}}, \"make\": make's --stats object (null when comparing)}");

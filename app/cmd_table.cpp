@@ -11,32 +11,20 @@
 
 #include "commands.h"
 #include "common.h"
-#include "make_report.h"
 #include "delmesh/stats/surface_quality.h"
+#include "make_report.h"
 
 namespace delmesh::cli {
 namespace {
 
-struct TableArgs {
+struct TableArgs : MakeRunArgs {
   std::vector<std::string> meshes;
-  double feature_threshold = 0.0;
-  std::string boundary = "split";
-  bool preserve_geometry = false;
   bool surface_report = false;
-  std::string split_rule = "lens";
-  bool no_prune = false;
-  std::string boundary_split = "interval";
-  int max_passes = MakeDelaunayOptions{}.max_passes;
-  std::size_t max_operations = 0;
-  std::size_t max_vertices = 0;
-  int threads = 0;
-  double tolerance = 0.0;
   std::string format = "md";
   bool no_error = false;
   bool measure_error = false;
   std::size_t error_samples = 0;
   bool quiet = false;
-  CLI::Option* feature_threshold_option = nullptr;
   CLI::Option* split_rule_option = nullptr;
   CLI::Option* boundary_split_option = nullptr;
   CLI::Option* error_samples_option = nullptr;
@@ -64,25 +52,9 @@ std::string csv_row(const std::string& name, const MakeDelaunayReport& r, double
 }
 
 int run_table(const TableArgs& args) {
-  MakeDelaunayOptions options;
-  const bool threshold_set = args.feature_threshold_option->count() > 0;
-  if (threshold_set) {
-    check_feature_threshold(args.feature_threshold, args.preserve_geometry);
-    options.feature_threshold = args.feature_threshold;
-  }
-  options.boundary = parse_boundary(args.boundary);
-  options.preserve_geometry = args.preserve_geometry;
-  options.split_rule = parse_split_rule(args.split_rule);
-  options.prune = !args.no_prune;
-  options.boundary_split =
-      args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
-  options.max_passes = args.max_passes;
-  options.max_operations = args.max_operations;
-  options.max_vertices = args.max_vertices;
-  options.threads = args.threads;
+  const MakeDelaunayOptions options = make_delaunay_options(args);
+  const bool threshold_set = args.threshold_set();
   const ThreadAllowance allowance(args.threads);
-  check_tolerance(args.tolerance, args.preserve_geometry);
-  options.tolerance = args.tolerance;
   if (args.measure_error && args.no_error)
     throw UsageError("table: --measure-error and --no-error contradict each other; give one");
   print_warnings(ignored_option_warnings(
@@ -90,7 +62,8 @@ int run_table(const TableArgs& args) {
        args.error_samples_option->count() > 0, args.no_prune},
       options, threshold_set, !args.no_error, "with --no-error"));
 
-  std::string text = args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
+  std::string text =
+      args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
   json list = json::array();
   bool bad_input = false, not_converged = false;
   for (std::size_t i = 0; i < args.meshes.size(); ++i) {
@@ -141,7 +114,8 @@ int run_table(const TableArgs& args) {
         json j = stats_json(path, {}, options, threshold_set, report, timings, clock.seconds(),
                             loaded.warnings);
         j.erase("output_path");
-        if (args.surface_report) j["surface"] = surface_json(loaded.mesh, input_surface, output_surface);
+        if (args.surface_report)
+          j["surface"] = surface_json(loaded.mesh, input_surface, output_surface);
         if (error) {
           j["error"] = error_json(*error);
           j["seconds"]["error"] = timings.error;
@@ -171,8 +145,9 @@ int run_table(const TableArgs& args) {
 Command add_table_command(CLI::App& parent) {
   auto args = std::make_shared<TableArgs>();
   CLI::App* app = parent.add_subcommand(
-      "table", "Run make (without writing) on each mesh and print one row per mesh in the columns "
-               "of the paper's Table 1, plus vertices added, seconds and the Metro-style error");
+      "table",
+      "Run make (without writing) on each mesh and print one row per mesh in the columns "
+      "of the paper's Table 1, plus vertices added, seconds and the Metro-style error");
   app->add_option("MESH", args->meshes, "Meshes (.obj .off .ply .stl)")
       ->type_name("PATH")
       ->required();

@@ -14,6 +14,7 @@
 #include <optional>
 #include <system_error>
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include "commands.h"
@@ -88,9 +89,8 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
   }
   for (const auto& other : outputs) {
     if (!other.empty() && other != "-" && same_file(output, other)) {
-      throw UsageError(fmt::format(
-          "{}: the same file as the output {}; choose another path", output.string(),
-          other.string()));
+      throw UsageError(fmt::format("{}: the same file as the output {}; choose another path",
+                                   output.string(), other.string()));
     }
   }
   if (target.write_protected && !force) {
@@ -133,7 +133,8 @@ std::vector<std::string> attribute_phrases(const MeshAttributes& a) {
   for (const VertexAttribute& v : a.vertex) out.push_back("vertex " + v.name);
   for (const CornerAttribute& c : a.corner) out.push_back("corner " + c.name);
   if (!a.materials.empty())
-    out.push_back(fmt::format("{} material{}", a.materials.size(), a.materials.size() == 1 ? "" : "s"));
+    out.push_back(
+        fmt::format("{} material{}", a.materials.size(), a.materials.size() == 1 ? "" : "s"));
   for (const std::string& lib : a.material_libraries) out.push_back("mtllib " + lib);
   return out;
 }
@@ -184,19 +185,19 @@ LoadedMesh load_mesh(const fs::path& path, InputRule rule, AttributeUse use,
     result.mesh = HalfedgeMesh::from_triangles(read.mesh.positions.size(), read.mesh.triangles);
   } catch (const TopologyError& e) {
     if (repair.options != nullptr)  // repair's promise broken: a bug, not bad input
-      throw std::runtime_error(fmt::format("{}: the repaired mesh is not valid: {}", path.string(),
-                                           e.what()));
+      throw std::runtime_error(
+          fmt::format("{}: the repaired mesh is not valid: {}", path.string(), e.what()));
     // The library counts from 0; OBJ's own indices start at 1.
-    throw TopologyError(
-        with_hint(fmt::format("{}: {} (faces and vertices counting from 0, in file order)",
-                              path.string(), e.what())));
+    throw TopologyError(with_hint(fmt::format(
+        "{}: {} (faces and vertices counting from 0, in file order)", path.string(), e.what())));
   }
   result.positions = Positions(std::move(read.mesh.positions));
   result.attributes = std::move(read.attributes);
   if (use == AttributeUse::dropped && !result.attributes.empty()) {
-    std::string w = fmt::format("{}: this command does not carry attributes to its output; "
-                                "dropped: {}",
-                                path.string(), describe_attributes(result.attributes));
+    std::string w = fmt::format(
+        "{}: this command does not carry attributes to its output; "
+        "dropped: {}",
+        path.string(), describe_attributes(result.attributes));
     print_warnings({w});
     result.warnings.push_back(std::move(w));
   }
@@ -329,7 +330,9 @@ constexpr IgnoredOption kIgnoredOptions[] = {
            "they remove added vertices again)");
      }},
     {&GivenOptions::error_samples, [](const RunModes& r) { return !r.error_measured; },
-     [](const RunModes& r) { return fmt::format("--error-samples has no effect {}", r.error_flag); }},
+     [](const RunModes& r) {
+       return fmt::format("--error-samples has no effect {}", r.error_flag);
+     }},
 };
 
 }  // namespace
@@ -344,6 +347,29 @@ std::vector<std::string> ignored_option_warnings(const GivenOptions& given,
     if (given.*row.given && row.ignored(run)) out.push_back(row.warning(run));
   }
   return out;
+}
+
+bool MakeRunArgs::threshold_set() const { return feature_threshold_option->count() > 0; }
+
+MakeDelaunayOptions make_delaunay_options(const MakeRunArgs& args) {
+  MakeDelaunayOptions options;
+  if (args.threshold_set()) {
+    check_feature_threshold(args.feature_threshold, args.preserve_geometry);
+    options.feature_threshold = args.feature_threshold;
+  }
+  options.boundary = parse_boundary(args.boundary);
+  options.preserve_geometry = args.preserve_geometry;
+  options.split_rule = parse_split_rule(args.split_rule);
+  options.prune = !args.no_prune;
+  options.boundary_split =
+      args.boundary_split == "bisector" ? BoundarySplit::bisector : BoundarySplit::interval;
+  options.max_passes = args.max_passes;
+  options.max_operations = args.max_operations;
+  options.max_vertices = args.max_vertices;
+  options.threads = args.threads;
+  check_tolerance(args.tolerance, args.preserve_geometry);
+  options.tolerance = args.tolerance;
+  return options;
 }
 
 BoundaryMode parse_boundary(const std::string& name) {

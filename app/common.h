@@ -19,6 +19,10 @@
 #include "delmesh/io/mesh_io.h"
 #include "delmesh/repair/repair.h"
 
+namespace CLI {
+class Option;
+}  // namespace CLI
+
 namespace delmesh::cli {
 
 /// Process exit codes: 3 is "the result does not have the property" (make
@@ -150,6 +154,29 @@ void check_tolerance(double tolerance, bool preserve_geometry);
 /// and not with --preserve-geometry, which never moves the surface anyway.
 /// \throws UsageError otherwise.
 void check_feature_threshold(double threshold, bool preserve_geometry);
+
+/// The options of make that change the run, as make, table and report take
+/// them (each command registers its own, with its own help text).
+struct MakeRunArgs {
+  double feature_threshold = 0.0;
+  std::string boundary = "split";
+  bool preserve_geometry = false;
+  std::string split_rule = "lens";
+  bool no_prune = false;
+  std::string boundary_split = "interval";
+  int max_passes = MakeDelaunayOptions{}.max_passes;
+  std::size_t max_operations = 0;
+  std::size_t max_vertices = 0;
+  int threads = 0;
+  double tolerance = 0.0;
+  CLI::Option* feature_threshold_option = nullptr;
+  /// Whether --feature-threshold was given (its default means "off").
+  [[nodiscard]] bool threshold_set() const;
+};
+
+/// The run's options, after check_feature_threshold and check_tolerance.
+/// \throws UsageError as those do, or for an unknown --split-rule.
+MakeDelaunayOptions make_delaunay_options(const MakeRunArgs& args);
 
 /// Which of the make and table options that can be without effect were given
 /// on the command line, for ignored_option_warnings.

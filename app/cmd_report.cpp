@@ -131,10 +131,12 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   const Vec3 centre = page_centre(input_pos);
   std::vector<std::string> notes;
 
-  // The input's search tree for the distances is built while make runs
-  // (on another thread when there is one; make runs isolated from it).
+  // The input's search tree for the distances and the input's layers are
+  // made while make runs (on another thread when there is one; make runs
+  // isolated from them).
   std::optional<SurfaceDistance> surface;
   std::exception_ptr surface_error;
+  SideLayers input_side, output_side;
   Background background;
   background.group.run([&] {
     try {
@@ -142,6 +144,10 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
     } catch (...) {
       surface_error = std::current_exception();
     }
+  });
+  background.group.run([&] {
+    add_basic_layers(input_side, input_mesh, input_pos, input_triangles, centre,
+                     options.boundary);
   });
 
   // The output: made here (as make does, attributes carried so that seams
@@ -206,19 +212,7 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
 
   const Stopwatch layers_clock;
   const std::vector<Triangle> out_triangles = out_mesh.triangles();
-  SideLayers input_side, output_side;
-  // Independent parts, beside the search tree if it is still being built.
-  {
-    Background layers;
-    layers.group.run([&] {
-      add_basic_layers(input_side, input_mesh, input_pos, input_triangles, centre,
-                       options.boundary);
-    });
-    layers.group.run([&] {
-      add_basic_layers(output_side, out_mesh, out_pos, out_triangles, centre, options.boundary);
-    });
-    layers.group.wait();
-  }
+  add_basic_layers(output_side, out_mesh, out_pos, out_triangles, centre, options.boundary);
   background.group.wait();
   add_output_layers(
       output_side, out_mesh, out_pos, out_triangles, centre,

@@ -306,7 +306,10 @@ int exit_status(const BuiltPage& page, const std::string& written) {
 
 int run_report(const ReportArgs& args) {
   const Stopwatch clock;
-  check_plain_output_path(args.html, input_paths(args), {}, args.force);
+  // --json prints on stdout: the page cannot go there too.
+  check_plain_output_path(args.html, input_paths(args),
+                          args.json ? std::vector<fs::path>{"-"} : std::vector<fs::path>{},
+                          args.force);
   BuiltPage page = build_page(args, clock);
   const Stopwatch write_clock;
   write_output(
@@ -315,9 +318,8 @@ int run_report(const ReportArgs& args) {
   stats["report"]["seconds"]["write"] = write_clock.seconds();
   stats["report"]["seconds"]["total"] = clock.seconds();
 
-  std::ostream& text = is_stdout(args.html) ? std::cerr : std::cout;
   if (args.json) {
-    text << stats.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+    std::cout << stats.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else if (!args.quiet) {
     std::cerr << fmt::format(
                      "delmesh: report {} ({} NLD edges in the input, {} in the output, {} added "

@@ -205,6 +205,13 @@ TEST_F(cli_report, BadInputAndRefusedPathsWriteNothing) {
   EXPECT_EQ(run_delmesh({"report", in.string(), "-o", tmp("missing/x.html").string()}).exit_code,
             2);
   EXPECT_EQ(run_delmesh({"report", in.string(), "-o", in.string()}).exit_code, 2);
+  // --json prints on stdout, so the page cannot go there as well.
+  for (const char* out : {"-", "/dev/stdout"}) {
+    const RunResult both = run_delmesh({"report", in.string(), "-o", out, "--json"});
+    EXPECT_EQ(both.exit_code, 2) << both.describe();
+    EXPECT_TRUE(both.out.empty()) << out;
+    EXPECT_NE(both.err.find("standard output"), std::string::npos) << both.err;
+  }
   EXPECT_EQ(list_dir(tmp()).size(), 2u);  // bad.obj, knot.obj
 }
 

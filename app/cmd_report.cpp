@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -128,8 +129,14 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   const HalfedgeMesh input_mesh = std::move(in.mesh);
   const Positions input_pos = std::move(in.positions);
   const std::vector<Triangle> input_triangles = input_mesh.triangles();
-  const Vec3 centre = page_centre(input_pos);
+  const PageFrame frame = page_frame(input_pos);
   std::vector<std::string> notes;
+  if (frame.scale != 1.0)
+    notes.push_back(fmt::format(
+        "The page's coordinates and distances are scaled by 2^{} (the mesh's extent is beyond "
+        "the range of the page's single-precision floats); the statistics are in the mesh's "
+        "units.",
+        std::ilogb(frame.scale)));
 
   // The input's search tree for the distances and the input's layers are
   // made while make runs (on another thread when there is one; make runs
@@ -146,7 +153,7 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
     }
   });
   background.group.run([&] {
-    add_basic_layers(input_side, input_mesh, input_pos, input_triangles, centre,
+    add_basic_layers(input_side, input_mesh, input_pos, input_triangles, frame,
                      options.boundary);
   });
 
@@ -212,10 +219,10 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
 
   const Stopwatch layers_clock;
   const std::vector<Triangle> out_triangles = out_mesh.triangles();
-  add_basic_layers(output_side, out_mesh, out_pos, out_triangles, centre, options.boundary);
+  add_basic_layers(output_side, out_mesh, out_pos, out_triangles, frame, options.boundary);
   background.group.wait();
   add_output_layers(
-      output_side, out_mesh, out_pos, out_triangles, centre,
+      output_side, out_mesh, out_pos, out_triangles, frame,
       same_start ? input_pos.size() : out_pos.size(),
       report ? std::span<const SurfacePoint>(report->provenance) : std::span<const SurfacePoint>(),
       input_pos.raw(), input_triangles, [&]() -> SurfaceDistance& {
@@ -223,11 +230,11 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
         return *surface;
       });
   if (args.surface_report) {
-    add_self_intersections(input_side, input_mesh, input_pos, centre);
-    add_self_intersections(output_side, out_mesh, out_pos, centre);
+    add_self_intersections(input_side, input_mesh, input_pos, frame);
+    add_self_intersections(output_side, out_mesh, out_pos, frame);
   }
   if (out_mesh.num_faces() <= kMaxVoronoiFaces) {
-    add_voronoi(output_side, out_mesh, out_pos, centre);
+    add_voronoi(output_side, out_mesh, out_pos, frame);
   } else {
     notes.push_back(
         fmt::format("The Voronoi cells are not shown above {} output faces.", kMaxVoronoiFaces));
@@ -237,11 +244,11 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   const SideCounts in_counts = side_counts_of(input_side), out_counts = side_counts_of(output_side);
   BuiltPage page;
   json data;
-  data["meshes"]["input"] = side_json("input", input_pos, input_triangles, centre, input_side,
+  data["meshes"]["input"] = side_json("input", input_pos, input_triangles, frame, input_side,
                                       args.max_faces, notes, page.blobs);
   const SharedBase base{input_pos.size(), input_triangles};
   const bool share = same_start && input_mesh.num_faces() <= args.max_faces;
-  data["meshes"]["output"] = side_json("output", out_pos, out_triangles, centre, output_side,
+  data["meshes"]["output"] = side_json("output", out_pos, out_triangles, frame, output_side,
                                        args.max_faces, notes, page.blobs, share ? &base : nullptr);
   const double layers_seconds = layers_clock.seconds();
 
@@ -278,6 +285,7 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   r["notes"] = notes;
   data["notes"] = notes;
   data["view"] = args.view;
+  data["page_scale"] = frame.scale;
 
   // The seconds are known only once the page is written; the page carries
   // those up to the writing.

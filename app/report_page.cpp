@@ -24,8 +24,8 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-void push_point(std::vector<float>& out, const Vec3& p, const Vec3& centre) {
-  const Vec3 d = p - centre;
+void push_point(std::vector<float>& out, const Vec3& p, const PageFrame& frame) {
+  const Vec3 d = (p - frame.centre) * frame.scale;
   out.insert(out.end(), {static_cast<float>(d.x()), static_cast<float>(d.y()),
                          static_cast<float>(d.z())});
 }
@@ -187,18 +187,24 @@ SideCounts side_counts_of(const SideLayers& side) {
   return c;
 }
 
-Vec3 page_centre(const Positions& pos) {
-  if (pos.size() == 0) return Vec3::Zero();
+PageFrame page_frame(const Positions& pos) {
+  PageFrame frame;
+  if (pos.size() == 0) return frame;
   Vec3 lo = pos.raw()[0], hi = lo;
   for (const Vec3& p : pos.raw()) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  return 0.5 * (lo + hi);
+  // Halves: the extent of coordinates near the largest doubles is finite.
+  frame.centre = lo / 2 + hi / 2;
+  const double extent = (hi / 2 - lo / 2).maxCoeff();
+  if (extent > 0 && std::abs(std::ilogb(extent)) > kPageScaleExponent)
+    frame.scale = std::ldexp(1.0, -std::ilogb(extent));
+  return frame;
 }
 
 void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                      std::span<const Triangle> tri, const Vec3& centre, BoundaryMode boundary) {
+                      std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary) {
   side.vertices = mesh.num_vertices();
   side.faces = mesh.num_faces();
   side.min_angle = detail::huge_vector<float>(mesh.num_vertices(), 180.0f);
@@ -225,19 +231,19 @@ void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Position
     for (const Vertex v : {mesh.tail(h), mesh.tip(h)})
       side.sign[v.idx()] = std::max(side.sign[v.idx()], cls);
     if (s == Sign::negative) {
-      push_point(side.nld, p[mesh.tail(h).idx()], centre);
-      push_point(side.nld, p[mesh.tip(h).idx()], centre);
+      push_point(side.nld, p[mesh.tail(h).idx()], frame);
+      push_point(side.nld, p[mesh.tip(h).idx()], frame);
     }
   }
   for (const Edge e : folded_edges(mesh, pos)) {
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-    push_point(side.folded, p[mesh.tail(h).idx()], centre);
-    push_point(side.folded, p[mesh.tip(h).idx()], centre);
+    push_point(side.folded, p[mesh.tail(h).idx()], frame);
+    push_point(side.folded, p[mesh.tip(h).idx()], frame);
   }
 }
 
 void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                            const Vec3& centre) {
+                            const PageFrame& frame) {
   const SelfIntersectionReport r =
       self_intersections(mesh, pos, {.max_examples = std::numeric_limits<std::size_t>::max()});
   side.self_intersecting_pairs = r.intersecting_pairs;
@@ -248,26 +254,26 @@ void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Po
   std::vector<float> out;
   const std::vector<Triangle> tri = mesh.triangles();
   for (const std::uint32_t f : faces)
-    for (const std::uint32_t v : tri[f]) push_point(out, pos.raw()[v], centre);
+    for (const std::uint32_t v : tri[f]) push_point(out, pos.raw()[v], frame);
   side.self_intersecting = std::move(out);
 }
 
 void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                 const Vec3& centre) {
+                 const PageFrame& frame) {
   const VoronoiDiagram d = voronoi_diagram(mesh, pos);
   std::vector<float> out;
   out.reserve(6 * (d.polyline_points - d.edge_polylines.size()));
   for (const auto& line : d.edge_polylines) {
     for (std::size_t i = 1; i < line.size(); ++i) {
-      push_point(out, line[i - 1], centre);
-      push_point(out, line[i], centre);
+      push_point(out, line[i - 1], frame);
+      push_point(out, line[i], frame);
     }
   }
   side.voronoi = std::move(out);
 }
 
 void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                       std::span<const Triangle> tri, const Vec3& centre,
+                       std::span<const Triangle> tri, const PageFrame& frame,
                        std::size_t input_vertices, std::span<const SurfacePoint> provenance,
                        std::span<const Vec3> input_positions,
                        std::span<const Triangle> input_triangles,
@@ -297,7 +303,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   detail::reserve_huge(query_vertex, most);
   detail::reserve_huge(query_face, most);
   for (std::size_t v = input_vertices; v < n; ++v) {
-    push_point(side.added, p[v], centre);
+    push_point(side.added, p[v], frame);
     side.added_kind.push_back(kind[v]);
     queries.push_back(p[v]);
     query_vertex.push_back(static_cast<std::uint32_t>(v));
@@ -331,7 +337,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   for (std::size_t i = 0; i < queries.size(); ++i) {
     // The JSON's maximum from the doubles: a float overflows at 3.4e38.
     side.max_distance = std::max(side.max_distance, d[i]);
-    const auto value = static_cast<float>(d[i]);
+    const auto value = static_cast<float>(d[i] * frame.scale);
     if (query_face[i] == std::numeric_limits<std::uint32_t>::max()) {
       distance[query_vertex[i]] = std::max(distance[query_vertex[i]], value);
     } else {
@@ -342,7 +348,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
 }
 
 json side_json(const char* name, const Positions& pos, std::span<const Triangle> tri,
-               const Vec3& centre, SideLayers& side, std::size_t max_faces,
+               const PageFrame& frame, SideLayers& side, std::size_t max_faces,
                std::vector<std::string>& notes, PageBlobs& blobs, const SharedBase* base) {
   std::vector<float> positions;
   std::vector<std::uint32_t> triangles;
@@ -356,7 +362,7 @@ json side_json(const char* name, const Positions& pos, std::span<const Triangle>
     // not touch keeps its index: send what differs.
     detail::reserve_huge(positions, 3 * (pos.size() - base->vertices));
     for (std::size_t v = base->vertices; v < pos.size(); ++v)
-      push_point(positions, pos.raw()[v], centre);
+      push_point(positions, pos.raw()[v], frame);
     std::vector<std::uint32_t> changed, changed_triangles, appended;
     const std::size_t common = std::min(tri.size(), base->triangles.size());
     detail::reserve_huge(changed, common);
@@ -375,13 +381,13 @@ json side_json(const char* name, const Positions& pos, std::span<const Triangle>
                            {"appended", blobs.add(std::move(appended))}};
   } else if (!decimated) {
     detail::reserve_huge(positions, 3 * pos.size());
-    for (const Vec3& p : pos.raw()) push_point(positions, p, centre);
+    for (const Vec3& p : pos.raw()) push_point(positions, p, frame);
     detail::reserve_huge(triangles, 3 * tri.size());
     for (const Triangle& t : tri) triangles.insert(triangles.end(), t.begin(), t.end());
   } else {
     Preview preview = cluster_preview(tri, pos, max_faces);
     const std::size_t m = preview.representative.size();
-    for (const std::uint32_t v : preview.representative) push_point(positions, pos.raw()[v], centre);
+    for (const std::uint32_t v : preview.representative) push_point(positions, pos.raw()[v], frame);
     triangles = std::move(preview.triangles);
     // Each preview vertex shows the worst of its cluster.
     std::vector<float> min_angle(m, 180.0f);

@@ -46,8 +46,19 @@ inline constexpr std::array<const char*, 5> kAddedKindNames = {"tetrefine", "bou
                                                                "preserve", "added"};
 inline constexpr std::uint8_t kAddedUnknown = 4;
 
-/// What the page shows of one mesh; coordinates as floats relative to the
-/// page's centre, so that a mesh far from the origin keeps its detail.
+/// The page's coordinates are floats, (p - centre) * scale: the centre of the
+/// input's bounding box, so that a mesh far from the origin keeps its detail,
+/// and a scale of 1, or, for an extent beyond 2^±kPageScaleExponent, the power
+/// of two that brings it near 1, so that the floats neither overflow nor
+/// lose the mesh to underflow. The page's distances are scaled alike.
+inline constexpr int kPageScaleExponent = 100;
+struct PageFrame {
+  Vec3 centre = Vec3::Zero();
+  double scale = 1.0;
+};
+PageFrame page_frame(const Positions& pos);
+
+/// What the page shows of one mesh, in the page's frame.
 struct SideLayers {
   std::size_t vertices = 0, faces = 0;
   std::vector<float> nld;     ///< NLD edges as segments (6 floats each)
@@ -103,14 +114,14 @@ SideCounts side_counts_of(const SideLayers& side);
 /// fills its own members, so that they can run at the same time. `tri` is
 /// mesh.triangles().
 void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                      std::span<const Triangle> tri, const Vec3& centre, BoundaryMode boundary);
+                      std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary);
 
 /// Adds the self-intersecting faces (exact, CGAL: as make --surface-report).
 void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                            const Vec3& centre);
+                            const PageFrame& frame);
 /// Adds the Voronoi edges of `mesh` on its surface (as delmesh voronoi).
 void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                 const Vec3& centre);
+                 const PageFrame& frame);
 /// Adds the vertices past `input_vertices` with their kinds (from the
 /// provenance records, else kAddedUnknown) and the per-vertex distance to
 /// the input surface: 0 at input vertices, and at an output face that is not
@@ -119,15 +130,13 @@ void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& po
 /// mesh.triangles(); `input_surface` gives the input's search tree (asked
 /// for only when some point is to be measured).
 void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                       std::span<const Triangle> tri, const Vec3& centre,
+                       std::span<const Triangle> tri, const PageFrame& frame,
                        std::size_t input_vertices,
                        std::span<const SurfacePoint> provenance,
                        std::span<const Vec3> input_positions,
                        std::span<const Triangle> input_triangles,
                        const std::function<SurfaceDistance&()>& input_surface);
 
-/// The centre of the bounding box of `pos` (the page's origin).
-Vec3 page_centre(const Positions& pos);
 
 /// The side's JSON for the page: its arrays base64-encoded; above
 /// `max_faces` faces the surface is a vertex-clustering preview (at most
@@ -147,7 +156,7 @@ struct SharedBase {
 /// The arrays go to `blobs`; the layers are moved out of `side`. `tri` is
 /// mesh.triangles().
 nlohmann::ordered_json side_json(const char* name, const Positions& pos,
-                                 std::span<const Triangle> tri, const Vec3& centre,
+                                 std::span<const Triangle> tri, const PageFrame& frame,
                                  SideLayers& side, std::size_t max_faces,
                                  std::vector<std::string>& notes, PageBlobs& blobs,
                                  const SharedBase* base = nullptr);

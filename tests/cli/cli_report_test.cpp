@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -134,10 +135,33 @@ TEST_F(cli_report, FlatSliverMeshIsAtDistanceZeroFromItsOutput) {
   EXPECT_EQ(stats["report"]["max_distance_to_input"].get<double>(), 0.0);
 }
 
+// The floats of a page array (an f32 descriptor into the blobs' base64).
+std::vector<float> decode_floats(const nlohmann::json& array, const std::string& blobs) {
+  EXPECT_EQ(array["type"], "f32");
+  const std::string text = blobs.substr(array["offset"], array["chars"]);
+  std::string bytes;
+  std::uint32_t bits = 0;
+  int have = 0;
+  for (const char c : text) {
+    if (c == '=') break;
+    const std::size_t digit =
+        std::string_view("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/")
+            .find(c);
+    bits = bits << 6 | static_cast<std::uint32_t>(digit);
+    if ((have += 6) >= 8) bytes.push_back(static_cast<char>(bits >> (have -= 8) & 0xff));
+  }
+  std::vector<float> out(array["count"].get<std::size_t>());
+  EXPECT_EQ(bytes.size(), out.size() * sizeof(float));
+  std::memcpy(out.data(), bytes.data(), std::min(bytes.size(), out.size() * sizeof(float)));
+  return out;
+}
+
 // Coordinates near the ends of the double range (2^-1000, 2^1000): the
-// report runs, and its largest distance to the input is the unit mesh's
-// times the power of two, exactly (the distances used to underflow to a
-// refusal at 1e-300 and overflow beyond 1e150).
+// report runs, its largest distance to the input is the unit mesh's times
+// the power of two, exactly, and the page's floats are the unit page's
+// times a power of two, none overflowing or lost to underflow (the
+// distances used to underflow to a refusal at 1e-300 and overflow beyond
+// 1e150, and the page's floats to overflow beyond 1e38).
 TEST_F(cli_report, PowerOfTwoScalesScaleTheDistanceExactly) {
   const fs::path unit = tmp("unit.obj");
   ASSERT_EQ(
@@ -150,6 +174,10 @@ TEST_F(cli_report, PowerOfTwoScalesScaleTheDistanceExactly) {
   if (page_missing(first)) GTEST_SKIP() << "delmesh built without the report page";
   ASSERT_EQ(first.exit_code, 0) << first.describe();
   const nlohmann::json base = parse_json(first.out);
+  const std::string unit_page = read_bytes(tmp("page.html"));
+  const nlohmann::json unit_data = parse_json(script_text(unit_page, kDataOpen));
+  const std::string unit_blobs = script_text(unit_page, kBlobsOpen);
+  EXPECT_EQ(unit_data["page_scale"], 1.0);
   const double d = base["report"]["max_distance_to_input"].get<double>();
   ASSERT_GT(d, 0.0);
   for (const int e : {-1000, 1000}) {
@@ -172,6 +200,25 @@ TEST_F(cli_report, PowerOfTwoScalesScaleTheDistanceExactly) {
     const nlohmann::json s = parse_json(r.out);
     EXPECT_EQ(s["report"]["max_distance_to_input"].get<double>(), std::ldexp(d, e));
     EXPECT_EQ(s["report"]["nld_edges"], base["report"]["nld_edges"]);
+    // The page's floats are the unit page's times a power of two (its
+    // page_scale brings the extent near 1): finite, and the same shape.
+    const std::string scaled_page = read_bytes(tmp("page.html"));
+    const nlohmann::json data = parse_json(script_text(scaled_page, kDataOpen));
+    const std::string blobs = script_text(scaled_page, kBlobsOpen);
+    const double factor = data["page_scale"].get<double>() * std::ldexp(1.0, e);
+    EXPECT_EQ(factor, std::exp2(std::round(std::log2(factor))));
+    for (const auto& [side, key] :
+         {std::pair{"input", "positions"}, {"input", "nld"}, {"output", "distance"}}) {
+      const std::vector<float> a = decode_floats(unit_data["meshes"][side][key], unit_blobs);
+      const std::vector<float> b = decode_floats(data["meshes"][side][key], blobs);
+      ASSERT_EQ(a.size(), b.size()) << side << key;
+      ASSERT_FALSE(a.empty()) << side << key;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_TRUE(std::isfinite(b[i]) && (a[i] == 0) == (b[i] == 0)) << side << key << i;
+        ASSERT_EQ(b[i], static_cast<float>(a[i] * factor)) << side << key << i;
+      }
+    }
+    EXPECT_FALSE(data["notes"].empty());
   }
 }
 

@@ -375,10 +375,18 @@ json side_json(const char* name, const Positions& pos, std::span<const Triangle>
     for (std::size_t f = common; f < tri.size(); ++f)
       appended.insert(appended.end(), tri[f].begin(), tri[f].end());
     j["shared_vertices"] = base->vertices;
-    j["triangle_patch"] = {{"faces", tri.size()},
-                           {"changed", blobs.add(std::move(changed))},
-                           {"changed_triangles", blobs.add(std::move(changed_triangles))},
-                           {"appended", blobs.add(std::move(appended))}};
+    // A patch costs 16 bytes a changed face, the list 12 a face: where most
+    // faces changed (a torus knot, planar-random), the list is sent.
+    if (changed.size() + changed_triangles.size() + appended.size() <= 3 * tri.size()) {
+      j["triangle_patch"] = {{"faces", tri.size()},
+                             {"changed", blobs.add(std::move(changed))},
+                             {"changed_triangles", blobs.add(std::move(changed_triangles))},
+                             {"appended", blobs.add(std::move(appended))}};
+    } else {
+      j["triangle_patch"] = nullptr;
+      detail::reserve_huge(triangles, 3 * tri.size());
+      for (const Triangle& t : tri) triangles.insert(triangles.end(), t.begin(), t.end());
+    }
   } else if (!decimated) {
     detail::reserve_huge(positions, 3 * pos.size());
     for (const Vec3& p : pos.raw()) push_point(positions, p, frame);
@@ -411,7 +419,9 @@ json side_json(const char* name, const Positions& pos, std::span<const Triangle>
   }
   j["shown_faces"] = decimated ? triangles.size() / 3 : tri.size();
   j["positions"] = blobs.add(std::move(positions));
-  j["triangles"] = base && !decimated ? json(nullptr) : blobs.add(std::move(triangles));
+  j["triangles"] = base && !decimated && !j["triangle_patch"].is_null()
+                       ? json(nullptr)
+                       : blobs.add(std::move(triangles));
   j["nld"] = blobs.add(std::move(side.nld));
   j["folded"] = blobs.add(std::move(side.folded));
   j["selfint"] = add_optional(blobs, side.self_intersecting);

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -135,9 +136,11 @@ TEST_F(cli_report, FlatSliverMeshIsAtDistanceZeroFromItsOutput) {
   EXPECT_EQ(stats["report"]["max_distance_to_input"].get<double>(), 0.0);
 }
 
-// The floats of a page array (an f32 descriptor into the blobs' base64).
-std::vector<float> decode_floats(const nlohmann::json& array, const std::string& blobs) {
-  EXPECT_EQ(array["type"], "f32");
+// The elements of a page array (a descriptor into the blobs' base64).
+template <class T>
+std::vector<T> decode_array(const nlohmann::json& array, const std::string& blobs) {
+  const char* type = sizeof(T) == 1 ? "u8" : std::is_same_v<T, float> ? "f32" : "u32";
+  EXPECT_EQ(array["type"], type);
   const std::string text = blobs.substr(array["offset"], array["chars"]);
   std::string bytes;
   std::uint32_t bits = 0;
@@ -150,10 +153,70 @@ std::vector<float> decode_floats(const nlohmann::json& array, const std::string&
     bits = bits << 6 | static_cast<std::uint32_t>(digit);
     if ((have += 6) >= 8) bytes.push_back(static_cast<char>(bits >> (have -= 8) & 0xff));
   }
-  std::vector<float> out(array["count"].get<std::size_t>());
-  EXPECT_EQ(bytes.size(), out.size() * sizeof(float));
-  std::memcpy(out.data(), bytes.data(), std::min(bytes.size(), out.size() * sizeof(float)));
+  std::vector<T> out(array["count"].get<std::size_t>());
+  EXPECT_EQ(bytes.size(), out.size() * sizeof(T));
+  std::memcpy(out.data(), bytes.data(), std::min(bytes.size(), out.size() * sizeof(T)));
   return out;
+}
+std::vector<float> decode_floats(const nlohmann::json& array, const std::string& blobs) {
+  return decode_array<float>(array, blobs);
+}
+
+// The output's faces as the page gives them: the whole list, or the input's
+// with the patch applied.
+std::vector<std::uint32_t> page_output_triangles(const nlohmann::json& data,
+                                                 const std::string& blobs) {
+  const nlohmann::json& out = data["meshes"]["output"];
+  if (out["triangle_patch"].is_null()) return decode_array<std::uint32_t>(out["triangles"], blobs);
+  const nlohmann::json& patch = out["triangle_patch"];
+  std::vector<std::uint32_t> tri =
+      decode_array<std::uint32_t>(data["meshes"]["input"]["triangles"], blobs);
+  const std::vector<std::uint32_t> changed = decode_array<std::uint32_t>(patch["changed"], blobs);
+  const std::vector<std::uint32_t> corners =
+      decode_array<std::uint32_t>(patch["changed_triangles"], blobs);
+  const std::vector<std::uint32_t> appended = decode_array<std::uint32_t>(patch["appended"], blobs);
+  tri.resize(3 * patch["faces"].get<std::size_t>() - appended.size());
+  for (std::size_t i = 0; i < changed.size(); ++i)
+    std::copy_n(corners.begin() + 3 * i, 3, tri.begin() + 3 * changed[i]);
+  tri.insert(tri.end(), appended.begin(), appended.end());
+  return tri;
+}
+
+// The faces of an OBJ file written by delmesh ("f a b c", from 1), from 0.
+std::vector<std::uint32_t> obj_triangles(const std::string& text) {
+  std::vector<std::uint32_t> tri;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("f ", 0) != 0) continue;
+    std::istringstream f(line.substr(2));
+    for (std::uint32_t v = 0; f >> v;) tri.push_back(v - 1);
+  }
+  return tri;
+}
+
+// The output's faces on the page are make's output faces, in its order,
+// whether the page sends them as a patch on the input's (few changed: a
+// noisy sphere, a bumpy torus) or whole (most changed: a torus knot).
+TEST_F(cli_report, OutputFacesAreMakesWholeOrAsAPatch) {
+  for (const auto& [family, patched] :
+       {std::pair{"noisy-sphere", true}, {"bumpy-torus", true}, {"torus-knot", false}}) {
+    SCOPED_TRACE(family);
+    const fs::path in = tmp("in.obj"), made = tmp("made.obj"), html = tmp("page.html");
+    ASSERT_EQ(run_delmesh({"generate", family, "--faces", "3000", "-o", in.string(), "--force"})
+                  .exit_code,
+              0);
+    const RunResult r = run_delmesh({"report", in.string(), "-o", html.string(), "-q", "--force"});
+    if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+    ASSERT_EQ(r.exit_code, 0) << r.describe();
+    ASSERT_EQ(run_delmesh({"make", in.string(), "-o", made.string(), "-q", "--force"}).exit_code,
+              0);
+    const std::string page = read_bytes(html);
+    const nlohmann::json data = parse_json(script_text(page, kDataOpen));
+    EXPECT_EQ(data["meshes"]["output"]["triangle_patch"].is_null(), !patched);
+    const std::vector<std::uint32_t> expected = obj_triangles(read_bytes(made));
+    ASSERT_FALSE(expected.empty());
+    EXPECT_EQ(page_output_triangles(data, script_text(page, kBlobsOpen)), expected);
+  }
 }
 
 // Coordinates near the ends of the double range (2^-1000, 2^1000): the

@@ -32,7 +32,10 @@ function surfaceArrays(mesh, input) {
   if (mesh.shared_vertices === undefined)
     return [decode(mesh.positions), decode(mesh.triangles)];
   const p = mesh.triangle_patch;
-  return [sharedPositions(input.positions, mesh.shared_vertices, decode(mesh.positions)),
+  const positions = sharedPositions(input.positions, mesh.shared_vertices, decode(mesh.positions));
+  // Where most faces changed the list is sent whole, not as a patch.
+  if (!p) return [positions, decode(mesh.triangles)];
+  return [positions,
     patchTriangles(input.triangles, { faces: p.faces, changed: decode(p.changed),
       changedTriangles: decode(p.changed_triangles), appended: decode(p.appended) })];
 }

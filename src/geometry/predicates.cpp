@@ -248,6 +248,33 @@ Sign normals_dot_sign_exact(const Vec3& p, const Vec3& q, const Vec3& u, const V
 
 }  // namespace
 
+double squared_distance_to_plane(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
+  const Vec3& o = bc >= ab && bc >= ca ? a : (ca >= ab ? b : c);  // opposite the longest side
+  const Vec3& u = &o == &a ? b : (&o == &b ? c : a);
+  const Vec3& v = &o == &a ? c : (&o == &b ? a : b);
+  const Vec3 e = u - o, f = v - o;
+  const Vec3 n = e.cross(f);
+  const Vec3 ea = e.cwiseAbs(), fa = f.cwiseAbs();
+  // |n_i - fl(n_i)| <= 6 eps (|e_j f_k| + |e_k f_j|), the differences'
+  // rounding included: while |n| >= |nabs| / 8 (the largest angle below
+  // about 170 degrees) the normal is good to 50 ulps, and the distance to
+  // some 50 ulps of |d - o|.
+  const Vec3 nabs(ea.y() * fa.z() + ea.z() * fa.y(), ea.z() * fa.x() + ea.x() * fa.z(),
+                  ea.x() * fa.y() + ea.y() * fa.x());
+  const double n2 = n.squaredNorm();
+  if (std::isfinite(n2) && n2 > 0 && nabs.squaredNorm() <= 64 * n2) {
+    const double h = n.dot(d - o);
+    return h * h / n2;
+  }
+  ++counters.exact;
+  const ExactVec n_exact = exact_cross(exact_diff(u, o), exact_diff(v, o));
+  const mpq_class h = exact_dot(n_exact, exact_diff(d, o));
+  const mpq_class nn = exact_dot(n_exact, n_exact);
+  if (sgn(nn) == 0) return std::numeric_limits<double>::quiet_NaN();
+  return mpq_class(h * h / nn).get_d();
+}
+
 PredicateCounters& predicate_counters() { return counters; }
 
 Sign delaunay_sign(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -18,35 +19,42 @@ namespace delmesh {
 
 namespace {
 
-// The squared distance from p to the triangle abc (not degenerate): the
-// closest point by the Voronoi regions of the triangle's corners and sides
-// (as in Ericson, Real-Time Collision Detection, 5.1.5), inside by the
-// distance to the plane. A point on a side or in the plane is at 0 exactly
-// (the exact predicates say so), as on a flat mesh.
+// The squared distance from p to the segment [u, v]; 0 exactly on it.
+double squared_distance_to_segment(const Vec3& p, const Vec3& u, const Vec3& v) {
+  const Vec3 e = v - u, w = p - u;
+  const double t = w.dot(e);
+  if (t <= 0) return w.squaredNorm();
+  const double ee = e.squaredNorm();
+  if (t >= ee) return (p - v).squaredNorm();
+  if (collinear(u, v, p)) return 0.0;
+  return (w - (t / ee) * e).squaredNorm();
+}
+
+// The squared distance from p to the triangle abc (not collinear). Whether
+// the foot of p in the triangle's plane is inside is decided by the exact
+// predicates: the region tests of the usual closed form (Ericson, 5.1.5)
+// lose every digit on slivers and needles, and then give a side's distance
+// for a point above the inside (13x too far on a 1e-12-wide sliver) or the
+// plane's for a point beside it (10^7x too near on a needle). Outside, the
+// nearest of the three sides; inside, the plane's distance
+// (squared_distance_to_plane: exact where no corner gives the normal in
+// floating point); a point in the triangle or on a side is at 0 exactly.
 double squared_distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const auto to_side = [&p](const Vec3& u, const Vec3& v, double t) {
-    return collinear(u, v, p) ? 0.0 : (p - u - t * (v - u)).squaredNorm();
-  };
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.squaredNorm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return to_side(a, b, d1 / (d1 - d3));
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.squaredNorm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return to_side(a, c, d2 / (d2 - d6));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return to_side(b, c, (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  // normals_dot_sign(u, v, w, p) > 0: p is beyond the line uv from w. The
+  // nearest point is then on a side p is beyond (the triangle is the meet of
+  // the three half-planes).
+  const bool beyond_ab = normals_dot_sign(a, b, c, p) == Sign::positive;
+  const bool beyond_bc = normals_dot_sign(b, c, a, p) == Sign::positive;
+  const bool beyond_ca = normals_dot_sign(c, a, b, p) == Sign::positive;
+  if (beyond_ab || beyond_bc || beyond_ca) {
+    double d = std::numeric_limits<double>::infinity();
+    if (beyond_ab) d = std::min(d, squared_distance_to_segment(p, a, b));
+    if (beyond_bc) d = std::min(d, squared_distance_to_segment(p, b, c));
+    if (beyond_ca) d = std::min(d, squared_distance_to_segment(p, c, a));
+    return d;
+  }
   if (orient3d(a, b, c, p) == Sign::zero) return 0.0;
-  const Vec3 n = ab.cross(ac);
-  const double h = n.dot(ap);
-  return h * h / n.squaredNorm();
+  return squared_distance_to_plane(a, b, c, p);
 }
 
 }  // namespace

@@ -664,7 +664,6 @@ TEST(PredicateCounters, AreThreadLocal) {
   EXPECT_EQ(c.filtered, 0u);
 }
 
-
 // --- delaunay_sign_from_lengths ---------------------------------------------
 
 // Reference: cot(alpha) + cot(beta) summed in 4096-bit floating point, each
@@ -725,8 +724,7 @@ TEST(DelaunaySignFromLengths, RightAnglesAreTiesAndUlpsDecide) {
     const auto s = [k](double x) { return std::ldexp(x, k); };
     EXPECT_EQ(delaunay_sign_from_lengths(s(5), s(3), s(4), s(3), s(4)), Sign::zero);
     EXPECT_EQ(delaunay_sign_from_lengths(s(5), s(3), s(4 + u), s(3), s(4 - u)), Sign::negative);
-    EXPECT_EQ(delaunay_sign_from_lengths(s(5), s(3), s(4 + 2 * u), s(3), s(4 - u)),
-              Sign::positive);
+    EXPECT_EQ(delaunay_sign_from_lengths(s(5), s(3), s(4 + 2 * u), s(3), s(4 - u)), Sign::positive);
   }
 }
 
@@ -737,7 +735,7 @@ TEST(DelaunaySignFromLengths, DegenerateTrianglesFollowTheDocumentedInfinities) 
   EXPECT_EQ(delaunay_sign_from_lengths(1, 2, 3, 1, 1), Sign::positive);
   EXPECT_EQ(delaunay_sign_from_lengths(3, 1, 2, 1, 2), Sign::negative);  // -inf - inf
   EXPECT_EQ(delaunay_sign_from_lengths(1, 2, 3, 2, 3), Sign::positive);  // +inf + inf
-  EXPECT_EQ(delaunay_sign_from_lengths(2, 1, 3, 1, 1), Sign::zero);  // +inf - inf
+  EXPECT_EQ(delaunay_sign_from_lengths(2, 1, 3, 1, 1), Sign::zero);      // +inf - inf
   // Sides that break the triangle inequality (rounded lengths can): as the
   // degenerate triangle with the same sign of x + y - z.
   EXPECT_EQ(delaunay_sign_from_lengths(2, 1, 4, 2, 2), Sign::positive);
@@ -793,10 +791,42 @@ TEST(NormalsDotSign, RightDihedralIsZeroAndOneUlpDecides) {
   EXPECT_EQ(normals_dot_sign(p, q, Vec3(3, 1, 1), Vec3(1, 1, 2)), Sign::zero);
   // Far out of the filter's range: exact, same answers.
   for (const int k : {-400, 400}) {
-    const auto s = [k](const Vec3& a) { return Vec3(std::ldexp(a.x(), k), std::ldexp(a.y(), k),
-                                                    std::ldexp(a.z(), k)); };
+    const auto s = [k](const Vec3& a) {
+      return Vec3(std::ldexp(a.x(), k), std::ldexp(a.y(), k), std::ldexp(a.z(), k));
+    };
     EXPECT_EQ(normals_dot_sign(s(p), s(q), s(u), s(Vec3(1, up, 2))), Sign::negative);
     EXPECT_EQ(normals_dot_sign(s(p), s(q), s(u), s(Vec3(1, down, 2))), Sign::positive);
+  }
+}
+
+// The squared distance to a triangle's plane against det^2 / |n|^2 in
+// rationals (the Leibniz determinant, the cross product written out): caps
+// (the third corner 1e-4 to 1e-14 off the middle of the long side, where no
+// corner gives the normal in floating point: the exact path) within 1e-15
+// relative, ordinary triangles within some 50 ulps of the distance to the
+// corner.
+TEST(SquaredDistanceToPlane, MatchesRationalsOnCapsAndOrdinaryTriangles) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 400; ++k) {
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    const bool cap = k % 2 == 0;
+    const Vec3 c =
+        cap ? Vec3(0.5 * (a + b) + std::pow(10.0, -4.0 - k % 11) * Vec3(u(rng), u(rng), u(rng)))
+            : Vec3(u(rng), u(rng), u(rng));
+    const Vec3 d = (a + b + c) / 3.0 + std::pow(10.0, -1.0 - k % 9) * Vec3(u(rng), u(rng), u(rng));
+    const Q3 qa = exact(a), r0 = sub(exact(b), qa), r1 = sub(exact(c), qa), r2 = sub(exact(d), qa);
+    const Q3 n = {r0[1] * r1[2] - r0[2] * r1[1], r0[2] * r1[0] - r0[0] * r1[2],
+                  r0[0] * r1[1] - r0[1] * r1[0]};
+    const mpq_class nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    if (sgn(nn) == 0) continue;
+    const mpq_class det = r0[0] * r1[1] * r2[2] + r0[1] * r1[2] * r2[0] + r0[2] * r1[0] * r2[1] -
+                          r0[2] * r1[1] * r2[0] - r0[1] * r1[0] * r2[2] - r0[0] * r1[2] * r2[1];
+    const double want = std::sqrt(mpq_class(det * det / nn).get_d());
+    const double got = std::sqrt(squared_distance_to_plane(a, b, c, d));
+    const double reach =
+        std::sqrt(std::max({sq_dist(d, a).get_d(), sq_dist(d, b).get_d(), sq_dist(d, c).get_d()}));
+    EXPECT_NEAR(got, want, cap ? 1e-15 * want : 64 * 2.3e-16 * reach) << k;
   }
 }
 

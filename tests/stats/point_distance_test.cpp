@@ -4,12 +4,15 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
+#include <gmpxx.h>
 #include <gtest/gtest.h>
 
 #include "delmesh/core/errors.h"
 #include "delmesh/generate/generate.h"
+#include "delmesh/geometry/predicates.h"
 
 namespace delmesh {
 namespace {
@@ -143,6 +146,91 @@ TEST(SurfaceDistance, AnswersSeveralSetsAsFreshSearchesDo) {
   EXPECT_THROW((void)surface(a, std::vector<std::uint32_t>{0}), InputError);
   const std::vector<Vec3> line = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   EXPECT_THROW((void)SurfaceDistance(line, std::vector<Triangle>{{0, 1, 2}}), InputError);
+}
+
+// The oracle for thin triangles: the exact squared distance from p to the
+// closed triangle abc, in rationals (vertices, sides, and the plane when the
+// foot is inside, each decided exactly).
+struct Q3 {
+  mpq_class x, y, z;
+};
+Q3 q3(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+Q3 operator-(const Q3& a, const Q3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+mpq_class dot(const Q3& a, const Q3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+Q3 cross(const Q3& a, const Q3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+double exact_distance(const Vec3& pv, const Vec3& av, const Vec3& bv, const Vec3& cv) {
+  const Q3 p = q3(pv), a = q3(av), b = q3(bv), c = q3(cv);
+  const Q3 n = cross(b - a, c - a);
+  mpq_class best = dot(p - a, p - a);
+  bool inside = true;
+  for (const auto& [u, v] : {std::pair{a, b}, {b, c}, {c, a}}) {
+    const Q3 e = v - u, w = p - u;
+    const mpq_class uu = dot(w, w);
+    if (uu < best) best = uu;
+    const mpq_class t = dot(w, e), ee = dot(e, e);
+    if (t > 0 && t < ee) {
+      const mpq_class d = uu - t * t / ee;
+      if (d < best) best = d;
+    }
+    if (dot(cross(e, w), n) < 0) inside = false;
+  }
+  if (inside) {
+    const mpq_class h = dot(n, p - a);
+    best = h * h / dot(n, n);
+  }
+  return std::sqrt(best.get_d());
+}
+
+// Slivers (a side 1e-3 to 1e-13 of the others), needles (a corner angle of
+// 1e-3 to 1e-13) and triangles stretched by 1e-8 and 1e8 along two axes,
+// with points near them, above the inside and beside it: every distance is
+// the exact one up to rounding (some hundred ulps of the triangle's size,
+// 1e-13 of it, or 1e-9 of the distance). The usual closed form's region tests lose every digit there
+// and were 13x (sliver) to 10^7x (needle) off.
+TEST(DistancesToSurface, ThinTrianglesMatchAnExactOracle) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int checked = 0;
+  for (int k = 0; k < 300; ++k) {
+    const double thin = std::pow(10.0, -3.0 - (k % 11));
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    Vec3 c;
+    if (k % 3 == 0) {  // sliver: c near the middle of ab
+      c = 0.5 * (a + b) + thin * Vec3(u(rng), u(rng), u(rng));
+    } else if (k % 3 == 1) {  // needle: c near b
+      c = b + thin * Vec3(u(rng), u(rng), u(rng));
+    } else {  // stretched
+      c = Vec3(u(rng), u(rng), u(rng));
+    }
+    std::vector<Vec3> pos = {a, b, c};
+    if (k % 3 == 2)
+      for (Vec3& p : pos) p = Vec3(p.x() * 1e-8, p.y(), p.z() * 1e8);
+    if (collinear(pos[0], pos[1], pos[2])) continue;
+    const std::vector<Triangle> tri = {{0, 1, 2}};
+    double size = 0;
+    for (const Vec3& p : pos) size = std::max(size, (p - pos[0]).cwiseAbs().maxCoeff());
+    std::vector<Vec3> points;
+    for (int i = 0; i < 20; ++i) {
+      const double w0 = std::abs(u(rng)), w1 = std::abs(u(rng)), w2 = std::abs(u(rng));
+      const Vec3 on = (w0 * pos[0] + w1 * pos[1] + w2 * pos[2]) / (w0 + w1 + w2);
+      const double away = std::pow(10.0, -2.0 - (i % 13)) * size;
+      points.push_back(on + away * Vec3(u(rng), u(rng), u(rng)));
+    }
+    const std::vector<double> d = distances_to_surface(points, pos, tri);
+    for (std::size_t i = 0; i < points.size(); ++i, ++checked) {
+      const double want = exact_distance(points[i], pos[0], pos[1], pos[2]);
+      EXPECT_NEAR(d[i], want, 1e-13 * size + 1e-9 * want) << k << " " << i;
+    }
+  }
+  EXPECT_GT(checked, 5000);
 }
 
 // Points on the surface of a flat mesh are at 0 exactly, not at a rounding

@@ -71,6 +71,15 @@ Sign delaunay_sign_from_lengths(double e, double a, double b, double c, double d
 /// 90 degrees or when a face is degenerate (zero normal).
 Sign normals_dot_sign(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v);
 
+/// The squared distance from d to the plane through a, b, c (not collinear):
+/// det[b - a, c - a, d - a]^2 / |(b - a) x (c - a)|^2, with the normal taken at
+/// the corner of the largest angle. In floating point while that angle is
+/// below about 170 degrees (an error of some 50 ulps of |d - a| on the
+/// distance); for a cap, whose largest angle is near 180 degrees and whose
+/// normal no corner gives in floating point, the exact rational rounded.
+/// Not a predicate but the one value here computed with the same fallback.
+double squared_distance_to_plane(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
 /// Counters of how often the filters had to fall back to exact arithmetic
 /// (process-wide, thread-local). For benchmarks and tests.
 struct PredicateCounters {

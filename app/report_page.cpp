@@ -24,10 +24,19 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
+// A double as the page's float; beyond the float range (a compared OUTPUT
+// far from INPUT, whose frame the page takes) infinity, where a plain cast
+// would be undefined.
+float to_page_float(double x) {
+  constexpr double kMax = std::numeric_limits<float>::max();
+  if (x > kMax) return std::numeric_limits<float>::infinity();
+  if (x < -kMax) return -std::numeric_limits<float>::infinity();
+  return static_cast<float>(x);
+}
+
 void push_point(std::vector<float>& out, const Vec3& p, const PageFrame& frame) {
   const Vec3 d = (p - frame.centre) * frame.scale;
-  out.insert(out.end(), {static_cast<float>(d.x()), static_cast<float>(d.y()),
-                         static_cast<float>(d.z())});
+  out.insert(out.end(), {to_page_float(d.x()), to_page_float(d.y()), to_page_float(d.z())});
 }
 
 template <class T>
@@ -337,7 +346,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   for (std::size_t i = 0; i < queries.size(); ++i) {
     // The JSON's maximum from the doubles: a float overflows at 3.4e38.
     side.max_distance = std::max(side.max_distance, d[i]);
-    const auto value = static_cast<float>(d[i] * frame.scale);
+    const float value = to_page_float(d[i] * frame.scale);
     if (query_face[i] == std::numeric_limits<std::uint32_t>::max()) {
       distance[query_vertex[i]] = std::max(distance[query_vertex[i]], value);
     } else {

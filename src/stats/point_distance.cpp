@@ -177,9 +177,18 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
   // Without a hint the search starts from a corner of the surface, and the
   // tree finds the rest.
   const Vec3& anywhere = m.pos[m.tri[m.kept[0]][0]];
+  // The surface is within 2^65 of the origin here; from beyond 2^200 every
+  // point of it is at the same distance to double precision (relative
+  // 2^-134), which stableNorm() gives without squaring: the squares would
+  // overflow.
+  const double far = std::ldexp(1.0, 200);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const Vec3 q = points[i] * m.scale;
+      if (!(q.cwiseAbs().maxCoeff() <= far)) {
+        out[i] = (q - anywhere).stableNorm() / m.scale;
+        continue;
+      }
       out[i] =
           m.search(q, hinted(i) ? m.start(q, hints[i]) : (q - anywhere).squaredNorm()) / m.scale;
     }

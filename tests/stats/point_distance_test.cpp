@@ -193,8 +193,8 @@ double exact_distance(const Vec3& pv, const Vec3& av, const Vec3& bv, const Vec3
 // 1e-3 to 1e-13) and triangles stretched by 1e-8 and 1e8 along two axes,
 // with points near them, above the inside and beside it: every distance is
 // the exact one up to rounding (some hundred ulps of the triangle's size,
-// 1e-13 of it, or 1e-9 of the distance). The usual closed form's region tests lose every digit there
-// and were 13x (sliver) to 10^7x (needle) off.
+// 1e-13 of it, or 1e-9 of the distance). The usual closed form's region tests lose every digit
+// there and were 13x (sliver) to 10^7x (needle) off.
 TEST(DistancesToSurface, ThinTrianglesMatchAnExactOracle) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -231,6 +231,21 @@ TEST(DistancesToSurface, ThinTrianglesMatchAnExactOracle) {
     }
   }
   EXPECT_GT(checked, 5000);
+}
+
+// A point far beyond the surface (1e160 to 1e300 from a unit mesh, where
+// the squares overflow) is at its distance to any point of the surface, to
+// double precision; NaN stays NaN.
+TEST(DistancesToSurface, FarPointsGetFiniteDistances) {
+  for (const double far : {1e160, 1e200, 1e300, -1e300}) {
+    const std::vector<Vec3> points = {{far, 0.5, 0.5}, {far, far, 0.0}};
+    const std::vector<double> d = distances_to_surface(points, kSquare, kSquareFaces);
+    EXPECT_DOUBLE_EQ(d[0], std::abs(far)) << far;
+    EXPECT_DOUBLE_EQ(d[1], std::abs(far) * std::sqrt(2.0)) << far;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(
+      std::isnan(distances_to_surface(std::vector<Vec3>{{nan, 0, 0}}, kSquare, kSquareFaces)[0]));
 }
 
 // Points on the surface of a flat mesh are at 0 exactly, not at a rounding

@@ -46,7 +46,9 @@ class SurfaceDistance {
 /// the plane of a triangle, by the exact predicates, is at 0 exactly). The
 /// queries run in parallel with TBB; the result does not depend on the
 /// thread count. Coordinates beyond 2^-64 and 2^64 are scaled by a power of
-/// two inside, so that the squares neither underflow nor overflow. Triangles
+/// two inside, so that the squares neither underflow nor overflow; a point
+/// beyond 2^200 of that frame, so far that they would, gets its distance to
+/// any point of the surface (within 2^65), the same to double precision. Triangles
 /// with collinear corners are skipped: a point's distance is then measured
 /// to the other triangles.
 /// \param hints empty, or one vertex index into `pos` per query, a vertex

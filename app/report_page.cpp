@@ -328,11 +328,23 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
     }
     hints.push_back(hint.value_or(kNoHint));
   }
-  // A face the run left alone keeps its index and corners, and lies on the
-  // input: distance 0. (A face moved to another index is measured, at
-  // about 0: the comparison is only a shortcut.)
+  // A vertex with an input index but not its coordinates (a compared OUTPUT
+  // that is not the input's output) is measured too.
+  for (std::size_t v = 0; v < std::min(input_vertices, n); ++v) {
+    const auto u = static_cast<std::uint32_t>(v);
+    if (on_input(u) || !mesh.halfedge(Vertex(u)).is_valid()) continue;
+    queries.push_back(p[v]);
+    query_vertex.push_back(u);
+    query_face.push_back(std::numeric_limits<std::uint32_t>::max());
+    hints.push_back(kNoHint);
+  }
+  // A face the run left alone keeps its index and corners (at their input
+  // coordinates), and lies on the input: distance 0. (A face moved to
+  // another index is measured, at about 0: the comparison is a shortcut.)
   for (std::uint32_t f = 0; f < tri.size(); ++f) {
-    if (f < input_triangles.size() && tri[f] == input_triangles[f]) continue;
+    if (f < input_triangles.size() && tri[f] == input_triangles[f] &&
+        std::all_of(tri[f].begin(), tri[f].end(), on_input))
+      continue;
     queries.push_back((p[tri[f][0]] + p[tri[f][1]] + p[tri[f][2]]) / 3.0);
     query_vertex.push_back(std::numeric_limits<std::uint32_t>::max());
     query_face.push_back(f);

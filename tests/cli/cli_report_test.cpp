@@ -338,6 +338,20 @@ TEST_F(cli_report, ComparedMeshThatIsNotTheOutputMarksNothing) {
   EXPECT_EQ(stats["report"]["added_vertices"]["total"], 0);
   EXPECT_TRUE(stats["make"].is_null());
   EXPECT_TRUE(contains_ci(r.err, "not its output"));
+  // The same faces 3 above: every vertex and face of it is at 3 from the
+  // input, though the faces have the input's indices (found by review: the
+  // faces were taken for the input's and nothing was measured, 0).
+  const fs::path square = tmp("square.obj"), lifted = tmp("lifted.obj");
+  write_file(square, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+  write_file(lifted, "v 0 0 3\nv 1 0 3\nv 1 1 3\nv 0 1 3\nf 1 2 3\nf 1 3 4\n");
+  const RunResult moved = run_delmesh(
+      {"report", square.string(), lifted.string(), "-o", html.string(), "--json", "--force"});
+  ASSERT_EQ(moved.exit_code, 0) << moved.describe();
+  EXPECT_EQ(parse_json(moved.out)["report"]["max_distance_to_input"].get<double>(), 3.0);
+  const RunResult same = run_delmesh(
+      {"report", square.string(), square.string(), "-o", html.string(), "--json", "--force"});
+  ASSERT_EQ(same.exit_code, 0) << same.describe();
+  EXPECT_EQ(parse_json(same.out)["report"]["max_distance_to_input"].get<double>(), 0.0);
 }
 
 TEST_F(cli_report, RenderWithoutChromiumExits2) {

@@ -155,7 +155,8 @@ std::vector<T> decode_array(const nlohmann::json& array, const std::string& blob
   }
   std::vector<T> out(array["count"].get<std::size_t>());
   EXPECT_EQ(bytes.size(), out.size() * sizeof(T));
-  std::memcpy(out.data(), bytes.data(), std::min(bytes.size(), out.size() * sizeof(T)));
+  if (!out.empty())  // memcpy to the null data() of an empty vector is undefined
+    std::memcpy(out.data(), bytes.data(), std::min(bytes.size(), out.size() * sizeof(T)));
   return out;
 }
 std::vector<float> decode_floats(const nlohmann::json& array, const std::string& blobs) {

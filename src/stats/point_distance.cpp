@@ -72,6 +72,17 @@ struct SurfaceDistance::Impl {
   std::vector<std::uint32_t> first, around;  // the kept triangles at each vertex (rows)
   detail::BoxTree tree;                      // over the kept triangles
 
+  [[nodiscard]] detail::Box box(std::uint32_t k) const {
+    detail::Box b;
+    for (const std::uint32_t v : tri[kept[k]]) {
+      for (int i = 0; i < 3; ++i) {
+        b.lo[i] = std::min(b.lo[i], pos[v][i]);
+        b.hi[i] = std::max(b.hi[i], pos[v][i]);
+      }
+    }
+    return b;
+  }
+
   [[nodiscard]] double squared_distance(const Vec3& q, std::uint32_t k) const {
     const Triangle& t = tri[kept[k]];
     return squared_distance_to_triangle(q, pos[t[0]], pos[t[1]], pos[t[2]]);
@@ -85,15 +96,7 @@ struct SurfaceDistance::Impl {
     const std::array<double, 3> at = {q.x(), q.y(), q.z()};
     tree.nearest(at, d, [&](std::uint32_t k) {
       // The triangle's own box first: it is cheaper than the distance.
-      const Triangle& t = tri[kept[k]];
-      detail::Box b;
-      for (const std::uint32_t v : t) {
-        for (int i = 0; i < 3; ++i) {
-          b.lo[i] = std::min(b.lo[i], pos[v][i]);
-          b.hi[i] = std::max(b.hi[i], pos[v][i]);
-        }
-      }
-      if (detail::BoxTree::squared_distance(at, b) < d)
+      if (detail::BoxTree::squared_distance(at, box(k)) < d)
         if (const double e = squared_distance(q, k); e < d) d = e;
       return d;
     });
@@ -146,16 +149,7 @@ SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Tria
   std::vector<std::uint32_t> fill(m.first.begin(), m.first.end() - 1);
   for (std::uint32_t k = 0; k < m.kept.size(); ++k)
     for (const std::uint32_t v : tri[m.kept[k]]) m.around[fill[v]++] = k;
-  m.tree = detail::BoxTree(m.kept.size(), [&m](std::uint32_t k) {
-    detail::Box b;
-    for (const std::uint32_t v : m.tri[m.kept[k]]) {
-      for (int i = 0; i < 3; ++i) {
-        b.lo[i] = std::min(b.lo[i], m.pos[v][i]);
-        b.hi[i] = std::max(b.hi[i], m.pos[v][i]);
-      }
-    }
-    return b;
-  });
+  m.tree = detail::BoxTree(m.kept.size(), [&m](std::uint32_t k) { return m.box(k); });
 }
 
 SurfaceDistance::~SurfaceDistance() = default;

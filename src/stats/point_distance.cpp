@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -95,12 +96,50 @@ struct SurfaceDistance::Impl {
   [[nodiscard]] double search(const Vec3& q, double d) const {
     const std::array<double, 3> at = {q.x(), q.y(), q.z()};
     tree.nearest(at, d, [&](std::uint32_t k) {
-      // The triangle's own box first: it is cheaper than the distance.
-      if (detail::BoxTree::squared_distance(at, box(k)) < d)
-        if (const double e = squared_distance(q, k); e < d) d = e;
+      if (const double e = squared_distance(q, k); e < d) d = e;
       return d;
     });
     return std::sqrt(d);
+  }
+
+  // Where each of `q` (the points `live` of the query) is closest, in one
+  // pass over the triangles: d holds the squared distances the points start
+  // from, and gets the distances. Each point is measured to every triangle
+  // whose box is closer than its start (fixed, so that which are measured
+  // does not depend on the threads' order), found through a tree over the
+  // points' boxes.
+  void scan(std::span<const Vec3> q, std::span<const std::uint32_t> live,
+            std::span<double> d) const {
+    if (live.empty()) return;
+    std::vector<detail::Box> reach(live.size());
+    for (std::size_t j = 0; j < live.size(); ++j) {
+      const double r =
+          std::nextafter(std::sqrt(d[live[j]]), std::numeric_limits<double>::infinity());
+      for (int k = 0; k < 3; ++k) {
+        reach[j].lo[k] =
+            std::nextafter(q[live[j]][k] - r, -std::numeric_limits<double>::infinity());
+        reach[j].hi[k] = std::nextafter(q[live[j]][k] + r, std::numeric_limits<double>::infinity());
+      }
+    }
+    const detail::BoxTree points(live.size(), [&](std::uint32_t j) { return reach[j]; });
+    const std::vector<double> start(d.begin(), d.end());
+    tbb::parallel_for(
+        tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(kept.size()), 4096),
+        [&](const auto& r) {
+          for (std::uint32_t k = r.begin(); k != r.end(); ++k) {
+            const detail::Box b = box(k);
+            points.overlapping(b, [&](std::uint32_t j) {
+              const std::uint32_t i = live[j];
+              const std::array<double, 3> at = {q[i].x(), q[i].y(), q[i].z()};
+              if (!(detail::BoxTree::squared_distance(at, b) < start[i])) return;
+              const double e = squared_distance(q[i], k);
+              std::atomic_ref<double> best(d[i]);
+              double now = best.load(std::memory_order_relaxed);
+              while (e < now && !best.compare_exchange_weak(now, e, std::memory_order_relaxed)) {
+              }
+            });
+          }
+        });
   }
 
   // The start of a search from hint vertex v, as a squared distance: to v
@@ -115,7 +154,8 @@ struct SurfaceDistance::Impl {
   }
 };
 
-SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Triangle> tri)
+SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Triangle> tri,
+                                 Tree tree)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.pos = pos;
@@ -149,7 +189,26 @@ SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Tria
   std::vector<std::uint32_t> fill(m.first.begin(), m.first.end() - 1);
   for (std::uint32_t k = 0; k < m.kept.size(); ++k)
     for (const std::uint32_t v : tri[m.kept[k]]) m.around[fill[v]++] = k;
-  m.tree = detail::BoxTree(m.kept.size(), [&m](std::uint32_t k) { return m.box(k); });
+  if (tree == Tree::now) build_tree();
+}
+
+void SurfaceDistance::build_tree(const std::atomic<bool>* stop) {
+  Impl& m = *impl_;
+  if (m.tree.empty())
+    m.tree = detail::BoxTree(
+        m.kept.size(), [&m](std::uint32_t k) { return m.box(k); }, stop);
+}
+
+bool SurfaceDistance::has_tree() const {
+  return !impl_->tree.empty();
+}
+
+bool SurfaceDistance::scans(std::size_t points, std::span<const std::uint32_t> hints) const {
+  const Impl& m = *impl_;
+  if (points == 0 || hints.size() != points || points > m.kept.size() / 16) return false;
+  return std::all_of(hints.begin(), hints.end(), [&](std::uint32_t v) {
+    return v < m.pos.size() && m.first[v] != m.first[v + 1];
+  });
 }
 
 SurfaceDistance::~SurfaceDistance() = default;
@@ -176,6 +235,16 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
   // 2^-134), which stableNorm() gives without squaring: the squares would
   // overflow.
   const double far = std::ldexp(1.0, 200);
+  const bool scan = scans(points.size(), hints);
+  if (!scan) build_tree();
+  std::vector<Vec3> scaled;
+  std::vector<double> d;           // the scan's squared distances
+  std::vector<std::uint8_t> near;  // the scan's points not too far to search
+  if (scan) {
+    scaled = detail::huge_vector<Vec3>(points.size(), Vec3::Zero());
+    d = detail::huge_vector<double>(points.size());
+    near = detail::huge_vector<std::uint8_t>(points.size());
+  }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const Vec3 q = points[i] * m.scale;
@@ -183,10 +252,24 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
         out[i] = (q - anywhere).stableNorm() / m.scale;
         continue;
       }
-      out[i] =
-          m.search(q, hinted(i) ? m.start(q, hints[i]) : (q - anywhere).squaredNorm()) / m.scale;
+      const double start = hinted(i) ? m.start(q, hints[i]) : (q - anywhere).squaredNorm();
+      if (scan) {
+        scaled[i] = q;
+        d[i] = start;
+        near[i] = 1;
+      } else {
+        out[i] = m.search(q, start) / m.scale;
+      }
     }
   });
+  if (scan) {
+    std::vector<std::uint32_t> live;  // near, and not yet at 0
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (near[i] && d[i] > 0) live.push_back(static_cast<std::uint32_t>(i));
+    m.scan(scaled, live, d);
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (near[i]) out[i] = std::sqrt(d[i]) / m.scale;
+  }
   return out;
 }
 

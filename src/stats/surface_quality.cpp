@@ -62,19 +62,20 @@ CgalMesh to_cgal(const HalfedgeMesh& mesh, const Positions& pos) {
 
 }  // namespace
 
+bool is_folded_edge(const HalfedgeMesh& mesh, const Positions& pos, Edge e) {
+  if (mesh.is_boundary(e)) return false;
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  const Halfedge t = HalfedgeMesh::twin(h);
+  return normals_dot_sign(pos[mesh.tail(h)], pos[mesh.tip(h)], pos[mesh.tip(mesh.next(h))],
+                          pos[mesh.tip(mesh.next(t))]) == Sign::negative;
+}
+
 std::vector<Edge> folded_edges(const HalfedgeMesh& mesh, const Positions& pos) {
   validate_position_count(mesh, pos);
   std::vector<Edge> folded;
   for (std::size_t i = 0; i < mesh.num_edges(); ++i) {
     const Edge e(static_cast<Edge::Index>(i));
-    if (mesh.is_boundary(e)) continue;
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-    const Halfedge t = HalfedgeMesh::twin(h);
-    const Vec3& p = pos[mesh.tail(h)];
-    const Vec3& q = pos[mesh.tip(h)];
-    const Vec3& u = pos[mesh.tip(mesh.next(h))];
-    const Vec3& v = pos[mesh.tip(mesh.next(t))];
-    if (normals_dot_sign(p, q, u, v) == Sign::negative) folded.push_back(e);
+    if (is_folded_edge(mesh, pos, e)) folded.push_back(e);
   }
   return folded;
 }

@@ -1,6 +1,7 @@
 #include "delmesh/stats/point_distance.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -109,6 +110,59 @@ TEST(DistancesToSurface, HintsOnTheSurfaceGiveTheBruteForceDistances) {
   EXPECT_THROW((void)distances_to_surface(std::vector<Vec3>{{0, 0, 1}}, kSquare, kSquareFaces,
                                           std::vector<std::uint32_t>{4}),
                InputError);
+}
+
+// Few hinted points are measured in one pass over the triangles, many
+// through the tree: the same distances to the bit (the same triangles are
+// closest, measured by the same function). A tree whose build was stopped
+// is not there, and a search that needs it builds it.
+TEST(SurfaceDistance, ScanningAndSearchingTheTreeGiveTheSameBits) {
+  for (const Family family : {Family::torus_knot, Family::noisy_sphere, Family::planar_random}) {
+    SCOPED_TRACE(to_string(family));
+    const IndexedMesh m = generate(family, {.seed = 3, .target_faces = 20000});
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> offset(-0.02, 0.02), weight(0.0, 1.0);
+    std::uniform_int_distribution<std::size_t> any(0, m.triangles.size() - 1);
+    std::vector<Vec3> points;
+    std::vector<std::uint32_t> hints;
+    for (std::size_t i = 0; i < 1000; ++i) {  // in and beside faces, as the report's
+      const Triangle& t = m.triangles[any(rng)];
+      const double u = weight(rng), v = weight(rng) * (1 - u);
+      const double dz = family == Family::planar_random ? 0.0 : offset(rng);
+      points.push_back((1 - u - v) * m.positions[t[0]] + u * m.positions[t[1]] +
+                       v * m.positions[t[2]] + Vec3(offset(rng), offset(rng), dz));
+      hints.push_back(t[i % 3]);
+    }
+    SurfaceDistance surface(m.positions, m.triangles, SurfaceDistance::Tree::later);
+    EXPECT_FALSE(surface.has_tree());
+    ASSERT_TRUE(surface.scans(points.size(), hints));
+    EXPECT_FALSE(surface.scans(points.size(), {}));
+    EXPECT_FALSE(surface.scans(m.triangles.size() / 8,
+                               std::vector<std::uint32_t>(m.triangles.size() / 8, 0)));
+    const std::vector<double> scanned = surface(points, hints);
+    EXPECT_FALSE(surface.has_tree());
+    const std::atomic<bool> stop{true};
+    surface.build_tree(&stop);
+    EXPECT_FALSE(surface.has_tree());
+    // Repeated past one per 16 triangles: searched through the tree.
+    std::vector<Vec3> many;
+    std::vector<std::uint32_t> many_hints;
+    while (many.size() <= m.triangles.size() / 16) {
+      many.insert(many.end(), points.begin(), points.end());
+      many_hints.insert(many_hints.end(), hints.begin(), hints.end());
+    }
+    ASSERT_FALSE(surface.scans(many.size(), many_hints));
+    const std::vector<double> searched = surface(many, many_hints);
+    EXPECT_TRUE(surface.has_tree());
+    std::size_t zeros = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      EXPECT_EQ(scanned[i], searched[i]) << i;
+      zeros += scanned[i] == 0.0;
+    }
+    if (family == Family::planar_random) {
+      EXPECT_GT(zeros, points.size() / 2);
+    }
+  }
 }
 
 // One tree for several sets of points, hinted or not, in any order: the

@@ -16,12 +16,16 @@
 
 namespace delmesh {
 
-/// Interior edges whose two faces have normals with a negative dot product,
-/// i.e. whose dihedral normals differ by more than 90 degrees (the two faces
+/// Whether interior edge e's two faces have normals with a negative dot
+/// product, i.e. their normals differ by more than 90 degrees (the faces
 /// meet at a dihedral angle below 90 degrees: a fold). The sign is exact (a
 /// floating-point filter with a GMP fallback): exactly 90 degrees is not a
-/// fold, and a degenerate face (zero normal) folds nothing. Boundary edges
-/// never fold. Edges in increasing index order.
+/// fold, and a degenerate face (zero normal) folds nothing. A boundary edge
+/// never folds.
+/// \pre e is an edge of mesh and pos.size() == mesh.num_vertices().
+bool is_folded_edge(const HalfedgeMesh& mesh, const Positions& pos, Edge e);
+
+/// The folded edges (is_folded_edge()) in increasing index order.
 /// \throws InputError unless pos.size() == mesh.num_vertices()
 ///   (validate_position_count()).
 std::vector<Edge> folded_edges(const HalfedgeMesh& mesh, const Positions& pos);

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -126,7 +127,7 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
                              .hint = "`delmesh report --repair` fixes this"});
   if (in.repair && !args.quiet)
     std::cerr << fmt::format("delmesh: {}\n", repair_summary(*in.repair)) << std::flush;
-  const HalfedgeMesh input_mesh = std::move(in.mesh);
+  HalfedgeMesh input_mesh = std::move(in.mesh);  // make's, after the input's layers
   const Positions input_pos = std::move(in.positions);
   const std::vector<Triangle> input_triangles = input_mesh.triangles();
   const PageFrame frame = page_frame(input_pos);
@@ -138,24 +139,33 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
         "units.",
         std::ilogb(frame.scale)));
 
-  // The input's search tree for the distances and the input's layers are
-  // made while make runs (on another thread when there is one; make runs
-  // isolated from them).
+  // The input's search tree for the distances is built while the input's
+  // layers are taken and make runs (on another thread when there is one;
+  // make runs isolated from it). The input's layers come before make, which
+  // changes its mesh, or while the output is read (compare mode).
   std::optional<SurfaceDistance> surface;
   std::exception_ptr surface_error;
+  std::atomic<bool> stop_tree{false};
   SideLayers input_side, output_side;
-  Background background;
-  background.group.run([&] {
-    try {
-      surface.emplace(input_pos.raw(), input_triangles);
-    } catch (...) {
-      surface_error = std::current_exception();
-    }
-  });
-  background.group.run([&] {
-    add_basic_layers(input_side, input_mesh, input_pos, input_triangles, frame,
-                     options.boundary);
-  });
+  Background tree_task, input_layers;
+  const auto start_tree = [&] {
+    tree_task.group.run([&] {
+      try {
+        surface.emplace(input_pos.raw(), input_triangles, SurfaceDistance::Tree::later);
+        surface->build_tree(&stop_tree);
+      } catch (...) {
+        surface_error = std::current_exception();
+      }
+    });
+  };
+  const auto add_input_edge_layers = [&] {
+    add_edge_layers(input_side, input_mesh, input_pos, input_triangles, frame, options.boundary);
+  };
+  const auto add_input_angle_layers = [&] {
+    add_angle_layers(input_side, input_mesh, input_pos, input_triangles);
+    if (args.surface_report) add_self_intersections(input_side, input_mesh, input_pos, frame);
+  };
+  const std::size_t input_faces = input_mesh.num_faces();
 
   // The output: made here (as make does, attributes carried so that seams
   // are kept), or read.
@@ -166,11 +176,24 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   Positions out_pos;
   Timings timings{in.seconds_read, in.seconds_build};
   if (compare) {
+    start_tree();
+    input_layers.group.run([&] {
+      add_input_edge_layers();
+      add_input_angle_layers();
+    });
     LoadedMesh out = load_mesh(args.output_mesh);
     out_mesh = std::move(out.mesh);
     out_pos = std::move(out.positions);
   } else {
-    out_mesh = input_mesh;
+    // Make runs on the input's mesh itself once its layers are taken: a
+    // copy of a 10^6-face mesh cost more than its layers (page faults).
+    // With few NLD edges make changes few faces, and their distances are
+    // measured without the tree (SurfaceDistance::scans): none is built
+    // then (a wrong guess costs only time).
+    add_input_edge_layers();
+    if (input_side.nld.size() / 6 > input_faces / 128) start_tree();
+    add_input_angle_layers();
+    out_mesh = std::move(input_mesh);
     out_pos = input_pos;
     CarryReport carry;
     StatisticsPasses statistics;  // the stats' angles and the Table 1 row
@@ -219,20 +242,32 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
 
   const Stopwatch layers_clock;
   const std::vector<Triangle> out_triangles = out_mesh.triangles();
-  add_basic_layers(output_side, out_mesh, out_pos, out_triangles, frame, options.boundary);
-  background.group.wait();
+  const std::vector<std::uint8_t> unchanged =
+      unchanged_faces(out_triangles, out_pos.raw(), input_triangles, input_pos.raw());
+  input_layers.group.wait();
+  add_basic_layers(output_side, out_mesh, out_pos, out_triangles, frame, options.boundary,
+                   input_side, unchanged);
   add_output_layers(
       output_side, out_mesh, out_pos, out_triangles, frame,
       same_start ? input_pos.size() : out_pos.size(),
       report ? std::span<const SurfacePoint>(report->provenance) : std::span<const SurfacePoint>(),
-      input_pos.raw(), input_triangles, [&]() -> SurfaceDistance& {
+      input_pos.raw(), input_triangles, unchanged,
+      [&](std::span<const Vec3> points, std::span<const std::uint32_t> hints) {
+        // Few points, each with a hint, are measured without the tree
+        // (SurfaceDistance::scans; this guesses it before the surface is
+        // there, and a wrong guess costs only time): its build stops.
+        if (points.size() <= input_triangles.size() / 16 &&
+            std::none_of(hints.begin(), hints.end(), [](std::uint32_t v) { return v == kNoHint; }))
+          stop_tree = true;
+        tree_task.group.wait();
         if (surface_error) std::rethrow_exception(surface_error);
-        return *surface;
+        if (!surface)
+          surface.emplace(input_pos.raw(), input_triangles, SurfaceDistance::Tree::later);
+        return (*surface)(points, hints);
       });
-  if (args.surface_report) {
-    add_self_intersections(input_side, input_mesh, input_pos, frame);
-    add_self_intersections(output_side, out_mesh, out_pos, frame);
-  }
+  stop_tree = true;  // not needed, if it was not asked for
+  tree_task.group.wait();
+  if (args.surface_report) add_self_intersections(output_side, out_mesh, out_pos, frame);
   if (out_mesh.num_faces() <= kMaxVoronoiFaces) {
     add_voronoi(output_side, out_mesh, out_pos, frame);
   } else {
@@ -247,7 +282,7 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   data["meshes"]["input"] = side_json("input", input_pos, input_triangles, frame, input_side,
                                       args.max_faces, notes, page.blobs);
   const SharedBase base{input_pos.size(), input_triangles};
-  const bool share = same_start && input_mesh.num_faces() <= args.max_faces;
+  const bool share = same_start && input_faces <= args.max_faces;
   data["meshes"]["output"] = side_json("output", out_pos, out_triangles, frame, output_side,
                                        args.max_faces, notes, page.blobs, share ? &base : nullptr);
   const double layers_seconds = layers_clock.seconds();

@@ -12,6 +12,9 @@
 #include <unordered_set>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
 
 #include "delmesh/core/growth.h"
 #include "delmesh/operators/voronoi.h"
@@ -57,8 +60,8 @@ constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz
 char* base64_into(std::span<const std::uint8_t> bytes, char* out) {
   std::size_t i = 0;
   for (; i + 3 <= bytes.size(); i += 3) {
-    const std::uint32_t x = std::uint32_t{bytes[i]} << 16 | std::uint32_t{bytes[i + 1]} << 8 |
-                            bytes[i + 2];
+    const std::uint32_t x =
+        std::uint32_t{bytes[i]} << 16 | std::uint32_t{bytes[i + 1]} << 8 | bytes[i + 2];
     *out++ = kDigits[x >> 18];
     *out++ = kDigits[(x >> 12) & 63];
     *out++ = kDigits[(x >> 6) & 63];
@@ -66,7 +69,8 @@ char* base64_into(std::span<const std::uint8_t> bytes, char* out) {
   }
   if (i < bytes.size()) {
     const bool two = i + 1 < bytes.size();
-    const std::uint32_t x = std::uint32_t{bytes[i]} << 16 | (two ? std::uint32_t{bytes[i + 1]} << 8 : 0);
+    const std::uint32_t x =
+        std::uint32_t{bytes[i]} << 16 | (two ? std::uint32_t{bytes[i + 1]} << 8 : 0);
     *out++ = kDigits[x >> 18];
     *out++ = kDigits[(x >> 12) & 63];
     *out++ = two ? kDigits[(x >> 6) & 63] : '=';
@@ -96,7 +100,7 @@ SortedFace sorted(std::array<std::uint32_t, 3> t) {
 // vertex, faces whose corners fall in fewer than three cells dropped. The
 // grid is refined down until the face count fits.
 struct Preview {
-  std::vector<std::uint32_t> cluster;  // per vertex: its preview vertex
+  std::vector<std::uint32_t> cluster;         // per vertex: its preview vertex
   std::vector<std::uint32_t> representative;  // per preview vertex: a mesh vertex
   std::vector<std::uint32_t> triangles;
 };
@@ -119,7 +123,9 @@ Preview cluster_preview(std::span<const Triangle> tri, const Positions& pos,
     p.cluster.resize(pos.size());
     for (std::uint32_t v = 0; v < pos.size(); ++v) {
       const Vec3 q = (pos.raw()[v] - lo) / cell;
-      const auto coord = [](double x) { return static_cast<std::uint64_t>(std::max(0.0, x)) & 0x1fffff; };
+      const auto coord = [](double x) {
+        return static_cast<std::uint64_t>(std::max(0.0, x)) & 0x1fffff;
+      };
       const std::uint64_t key = coord(q.x()) | coord(q.y()) << 21 | coord(q.z()) << 42;
       const auto [it, fresh] = cells.try_emplace(key, static_cast<std::uint32_t>(cells.size()));
       if (fresh) p.representative.push_back(v);
@@ -161,7 +167,8 @@ json PageBlobs::add(std::vector<T> values) {
   const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(owner->data()),
                                             owner->size() * sizeof(T));
   const std::size_t chars = (bytes.size() + 2) / 3 * 4;
-  json j = {{"type", type_name<T>()}, {"count", owner->size()}, {"offset", chars_}, {"chars", chars}};
+  json j = {
+      {"type", type_name<T>()}, {"count", owner->size()}, {"offset", chars_}, {"chars", chars}};
   blobs_.push_back({std::move(owner), bytes});
   chars_ += chars;
   return j;
@@ -177,8 +184,8 @@ void PageBlobs::write(std::ostream& out) const {
   std::vector<char> text(kPiece / 3 * 4);
   for (const Blob& b : blobs_) {
     for (std::size_t from = 0; from < b.bytes.size(); from += kPiece) {
-      const char* end = base64_into(b.bytes.subspan(from, std::min(kPiece, b.bytes.size() - from)),
-                                    text.data());
+      const char* end =
+          base64_into(b.bytes.subspan(from, std::min(kPiece, b.bytes.size() - from)), text.data());
       out.write(text.data(), end - text.data());
     }
   }
@@ -212,43 +219,182 @@ PageFrame page_frame(const Positions& pos) {
   return frame;
 }
 
-void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                      std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary) {
+namespace {
+
+// An edge's tests, as bits.
+enum EdgeCode : std::uint8_t {
+  kCotanZero = 1,      // a cotan weight of 0 (a tie)
+  kCotanNegative = 2,  // not locally Delaunay
+  kFolded = 4,
+  kOnBoundary = 8,
+};
+
+double corner_degrees(const Vec3& at, const Vec3& u, const Vec3& v) {
+  const Vec3 a = u - at, b = v - at;
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
+}
+
+std::uint8_t degree_bin(double deg) {
+  return static_cast<std::uint8_t>(
+      std::min<std::size_t>(179, static_cast<std::size_t>(std::max(0.0, deg))));
+}
+
+std::uint8_t edge_code(const HalfedgeMesh& mesh, const Positions& pos, Edge e,
+                       BoundaryMode boundary) {
+  const bool on_boundary = mesh.is_boundary(e);
+  std::uint8_t c = on_boundary ? kOnBoundary : (is_folded_edge(mesh, pos, e) ? kFolded : 0);
+  if (!(on_boundary && boundary == BoundaryMode::keep)) {  // not required to hold
+    const Sign s = delaunay_edge_sign(mesh, pos, e);
+    c |= s == Sign::zero ? kCotanZero : (s == Sign::negative ? kCotanNegative : 0);
+  }
+  return c;
+}
+
+// The side of triangle t from a to b (either way round), 0 to 2; 3 if none.
+int side_of(const Triangle& t, std::uint32_t a, std::uint32_t b) {
+  for (int k = 0; k < 3; ++k) {
+    const std::uint32_t u = t[k], v = t[(k + 1) % 3];
+    if ((u == a && v == b) || (u == b && v == a)) return k;
+  }
+  return 3;
+}
+
+// The layers from the corner angles, and from the edges' tests (NLD,
+// cotan sign, folds), each taking the input's where `input` is given. The
+// corner angles and the edge tests run in parallel, written per corner and
+// per edge; what they add to per vertex and to the segment lists is
+// gathered after, in order (the page is the same for every thread count).
+void angle_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                  std::span<const Triangle> tri, const SideLayers* input,
+                  std::span<const std::uint8_t> unchanged) {
   side.vertices = mesh.num_vertices();
   side.faces = mesh.num_faces();
   side.min_angle = detail::huge_vector<float>(mesh.num_vertices(), 180.0f);
+  const auto& p = pos.raw();
+  const auto same = [&](std::size_t f) { return input && unchanged[f] != 0; };
+  side.corner_angle = detail::huge_vector<float>(3 * tri.size());
+  side.corner_bin = detail::huge_vector<std::uint8_t>(3 * tri.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tri.size(), 4096), [&](const auto& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f) {
+      const Triangle& t = tri[f];
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::size_t c = 3 * f + k;
+        if (same(f)) {
+          side.corner_angle[c] = input->corner_angle[c];
+          side.corner_bin[c] = input->corner_bin[c];
+        } else {
+          const double deg = corner_degrees(p[t[k]], p[t[(k + 1) % 3]], p[t[(k + 2) % 3]]);
+          side.corner_angle[c] = static_cast<float>(deg);
+          side.corner_bin[c] = degree_bin(deg);
+        }
+      }
+    }
+  });
+  for (std::size_t f = 0; f < tri.size(); ++f)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t c = 3 * f + k;
+      side.angle_histogram[side.corner_bin[c]]++;
+      float& m = side.min_angle[tri[f][k]];
+      m = std::min(m, side.corner_angle[c]);
+    }
+  if (input) {  // an output's: nothing takes them further
+    side.corner_angle = {};
+    side.corner_bin = {};
+  }
+}
+
+void edge_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                 std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary,
+                 const SideLayers* input, std::span<const std::uint8_t> unchanged) {
   side.sign = detail::huge_vector<std::uint8_t>(mesh.num_vertices(), 0);
   const auto& p = pos.raw();
-  for (const Triangle& t : tri) {
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 a = p[t[(k + 1) % 3]] - p[t[k]];
-      const Vec3 b = p[t[(k + 2) % 3]] - p[t[k]];
-      const double deg = std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
-      side.angle_histogram[std::min<std::size_t>(179, static_cast<std::size_t>(std::max(0.0, deg)))]++;
-      float& m = side.min_angle[t[k]];
-      m = std::min(m, static_cast<float>(deg));
+  const auto same = [&](std::size_t f) { return input && unchanged[f] != 0; };
+  const auto edges = static_cast<std::uint32_t>(mesh.num_edges());
+  std::vector<std::uint8_t> code = detail::huge_vector<std::uint8_t>(edges);
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, edges, 4096), [&](const auto& r) {
+    for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
+      // Between two of the input's faces (or beside one, on the boundary of
+      // both) an edge's quad is the input's, and so are its tests.
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(i), 0), t = HalfedgeMesh::twin(h);
+      const Face f = mesh.face(h), g = mesh.face(t);
+      const std::uint32_t a = mesh.tail(h).idx(), b = mesh.tip(h).idx();
+      if (input && (!f.is_valid() || same(f.idx())) && (!g.is_valid() || same(g.idx()))) {
+        const Face any = f.is_valid() ? f : g;
+        const int k = side_of(tri[any.idx()], a, b);
+        if (k < 3) {
+          const std::uint8_t before = input->side_code[3 * any.idx() + k];
+          if (((before & kOnBoundary) != 0) == (!f.is_valid() || !g.is_valid())) {
+            code[i] = before;
+            continue;
+          }
+        }
+      }
+      code[i] = edge_code(mesh, pos, Edge(i), boundary);
+    }
+  });
+  if (!input) side.side_code = detail::huge_vector<std::uint8_t>(3 * tri.size());
+  for (std::uint32_t i = 0; i < edges; ++i) {
+    const std::uint8_t c = code[i];
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(i), 0);
+    const std::uint32_t a = mesh.tail(h).idx(), b = mesh.tip(h).idx();
+    if (!input)  // for an output's reuse
+      for (const Halfedge k : {h, HalfedgeMesh::twin(h)})
+        if (const Face f = mesh.face(k); f.is_valid())
+          side.side_code[3 * f.idx() + side_of(tri[f.idx()], a, b)] = c;
+    if ((c & (kCotanZero | kCotanNegative)) == 0) continue;
+    const std::uint8_t cls = c & kCotanNegative ? 2 : 1;
+    side.sign[a] = std::max(side.sign[a], cls);
+    side.sign[b] = std::max(side.sign[b], cls);
+    if (c & kCotanNegative) {
+      push_point(side.nld, p[a], frame);
+      push_point(side.nld, p[b], frame);
     }
   }
-  for (std::uint32_t i = 0; i < mesh.num_edges(); ++i) {
-    const Edge e(i);
-    const bool on_boundary = mesh.is_boundary(e);
-    if (on_boundary && boundary == BoundaryMode::keep) continue;  // not required to hold
-    const Sign s = delaunay_edge_sign(mesh, pos, e);
-    if (s == Sign::positive) continue;
-    const std::uint8_t cls = s == Sign::zero ? 1 : 2;
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
-    for (const Vertex v : {mesh.tail(h), mesh.tip(h)})
-      side.sign[v.idx()] = std::max(side.sign[v.idx()], cls);
-    if (s == Sign::negative) {
-      push_point(side.nld, p[mesh.tail(h).idx()], frame);
-      push_point(side.nld, p[mesh.tip(h).idx()], frame);
-    }
-  }
-  for (const Edge e : folded_edges(mesh, pos)) {
-    const Halfedge h = HalfedgeMesh::halfedge(e, 0);
+  for (std::uint32_t i = 0; i < edges; ++i) {
+    if (!(code[i] & kFolded)) continue;
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(i), 0);
     push_point(side.folded, p[mesh.tail(h).idx()], frame);
     push_point(side.folded, p[mesh.tip(h).idx()], frame);
   }
+}
+
+}  // namespace
+
+void add_edge_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                     std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary) {
+  edge_layers(side, mesh, pos, tri, frame, boundary, nullptr, {});
+}
+
+void add_angle_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                      std::span<const Triangle> tri) {
+  angle_layers(side, mesh, pos, tri, nullptr, {});
+}
+
+void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                      std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary,
+                      const SideLayers& input, std::span<const std::uint8_t> unchanged) {
+  angle_layers(side, mesh, pos, tri, &input, unchanged);
+  edge_layers(side, mesh, pos, tri, frame, boundary, &input, unchanged);
+}
+
+std::vector<std::uint8_t> unchanged_faces(std::span<const Triangle> tri, std::span<const Vec3> pos,
+                                          std::span<const Triangle> input_triangles,
+                                          std::span<const Vec3> input_positions) {
+  std::vector<std::uint8_t> in_face = detail::huge_vector<std::uint8_t>(input_positions.size());
+  for (const Triangle& t : input_triangles)
+    for (const std::uint32_t v : t)
+      if (v < in_face.size()) in_face[v] = 1;
+  const auto on_input = [&](std::uint32_t v) {
+    return v < input_positions.size() && v < pos.size() && in_face[v] != 0 &&
+           pos[v] == input_positions[v];
+  };
+  std::vector<std::uint8_t> out = detail::huge_vector<std::uint8_t>(tri.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tri.size(), 4096), [&](const auto& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f)
+      out[f] = f < input_triangles.size() && tri[f] == input_triangles[f] &&
+               std::all_of(tri[f].begin(), tri[f].end(), on_input);
+  });
+  return out;
 }
 
 void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
@@ -286,7 +432,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
                        std::size_t input_vertices, std::span<const SurfacePoint> provenance,
                        std::span<const Vec3> input_positions,
                        std::span<const Triangle> input_triangles,
-                       const std::function<SurfaceDistance&()>& input_surface) {
+                       std::span<const std::uint8_t> unchanged, const DistanceToInput& to_input) {
   const std::size_t n = mesh.num_vertices();
   const auto& p = pos.raw();
   std::vector<std::uint8_t> kind(n, kAddedUnknown);
@@ -303,7 +449,7 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
     return v < input_positions.size() && in_face[v] && p[v] == input_positions[v];
   };
   std::vector<Vec3> queries;
-  std::vector<std::uint32_t> hints;  // per query: an input vertex near it
+  std::vector<std::uint32_t> hints;         // per query: an input vertex near it
   std::vector<std::uint32_t> query_vertex;  // per query: its vertex, or all ones for a face
   std::vector<std::uint32_t> query_face;
   const std::size_t most = n - std::min(n, input_vertices) + tri.size();
@@ -342,17 +488,14 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   // coordinates), and lies on the input: distance 0. (A face moved to
   // another index is measured, at about 0: the comparison is a shortcut.)
   for (std::uint32_t f = 0; f < tri.size(); ++f) {
-    if (f < input_triangles.size() && tri[f] == input_triangles[f] &&
-        std::all_of(tri[f].begin(), tri[f].end(), on_input))
-      continue;
+    if (unchanged[f] != 0) continue;
     queries.push_back((p[tri[f][0]] + p[tri[f][1]] + p[tri[f][2]]) / 3.0);
     query_vertex.push_back(std::numeric_limits<std::uint32_t>::max());
     query_face.push_back(f);
     const auto corner = std::find_if(tri[f].begin(), tri[f].end(), on_input);
     hints.push_back(corner != tri[f].end() ? *corner : kNoHint);
   }
-  const std::vector<double> d =
-      queries.empty() ? std::vector<double>() : input_surface()(queries, hints);
+  const std::vector<double> d = queries.empty() ? std::vector<double>() : to_input(queries, hints);
   std::vector<float> distance = detail::huge_vector<float>(n, 0.0f);
   side.max_distance = 0.0;
   for (std::size_t i = 0; i < queries.size(); ++i) {

@@ -61,18 +61,23 @@ PageFrame page_frame(const Positions& pos);
 /// What the page shows of one mesh, in the page's frame.
 struct SideLayers {
   std::size_t vertices = 0, faces = 0;
-  std::vector<float> nld;     ///< NLD edges as segments (6 floats each)
-  std::vector<float> folded;  ///< folded edges as segments
+  std::vector<float> nld;                               ///< NLD edges as segments (6 floats each)
+  std::vector<float> folded;                            ///< folded edges as segments
   std::optional<std::vector<float>> self_intersecting;  ///< faces, 9 floats each
   std::optional<std::vector<float>> voronoi;            ///< Voronoi edges as segments
   std::vector<float> added;                             ///< added vertices, 3 floats each
   std::vector<std::uint8_t> added_kind;                 ///< kAddedKindNames codes
-  std::vector<float> min_angle;            ///< per vertex: smallest corner angle, degrees
-  std::vector<std::uint8_t> sign;          ///< per vertex: 0 every cotan weight > 0, 1 a 0, 2 a < 0
+  std::vector<float> min_angle;    ///< per vertex: smallest corner angle, degrees
+  std::vector<std::uint8_t> sign;  ///< per vertex: 0 every cotan weight > 0, 1 a 0, 2 a < 0
   std::optional<std::vector<float>> distance;  ///< per vertex: distance to the input
-  double max_distance = 0.0;  ///< the largest distance, before rounding to float
+  double max_distance = 0.0;                   ///< the largest distance, before rounding to float
   std::array<std::uint64_t, 180> angle_histogram{};  ///< corner angles in 1-degree bins
   std::size_t self_intersecting_pairs = 0;
+  // Kept from the input's add_basic_layers for the output's (not on the
+  // page): per corner (3 f + k) its angle and histogram bin, per face side
+  // (3 f + k, from corner k to k + 1) its edge's EdgeCode bits.
+  std::vector<float> corner_angle;
+  std::vector<std::uint8_t> corner_bin, side_code;
 };
 
 /// The page's binary arrays, kept apart from its JSON: the JSON holds
@@ -108,13 +113,32 @@ struct SideCounts {
 };
 SideCounts side_counts_of(const SideLayers& side);
 
-/// Adds the layers every side has: NLD edges (interior, and obtuse boundary
-/// edges with BoundaryMode::split, as check counts them), folded edges,
-/// per-vertex smallest angle and cotan-weight sign, the histogram. Each add_*
-/// fills its own members, so that they can run at the same time. `tri` is
+/// The layers every side has, in two parts. add_edge_layers: NLD edges
+/// (interior, and obtuse boundary edges with BoundaryMode::split, as check
+/// counts them), folded edges, per-vertex cotan-weight sign. add_angle_layers:
+/// per-vertex smallest angle and the histogram. Each add_* fills its own
+/// members, so that they can run at the same time. `tri` is
 /// mesh.triangles().
+void add_edge_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                     std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary);
+void add_angle_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                      std::span<const Triangle> tri);
+
+/// Which faces of an output are its input's: the same index and corners,
+/// each corner an input vertex at its input coordinates (and on an input
+/// face). 1 for such a face, per output face.
+std::vector<std::uint8_t> unchanged_faces(std::span<const Triangle> tri, std::span<const Vec3> pos,
+                                          std::span<const Triangle> input_triangles,
+                                          std::span<const Vec3> input_positions);
+
+/// Both parts for an output whose faces marked in `unchanged`
+/// (unchanged_faces()) are its input's: their corners' angles, and the tests
+/// of edges between two of them, are taken from `input` (with both parts,
+/// the same `boundary`) instead of computed again. The layers are the same
+/// as the two parts give.
 void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                      std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary);
+                      std::span<const Triangle> tri, const PageFrame& frame, BoundaryMode boundary,
+                      const SideLayers& input, std::span<const std::uint8_t> unchanged);
 
 /// Adds the self-intersecting faces (exact, CGAL: as make --surface-report).
 void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
@@ -122,21 +146,24 @@ void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Po
 /// Adds the Voronoi edges of `mesh` on its surface (as delmesh voronoi).
 void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
                  const PageFrame& frame);
+/// Distances from points to the input's surface, given a hint vertex per
+/// point (SurfaceDistance::operator()).
+using DistanceToInput =
+    std::function<std::vector<double>(std::span<const Vec3>, std::span<const std::uint32_t>)>;
+
 /// Adds the vertices past `input_vertices` with their kinds (from the
 /// provenance records, else kAddedUnknown) and the per-vertex distance to
-/// the input surface: 0 at input vertices, and at an output face that is not
-/// the input's face of the same index the distance of its centroid (and of an added vertex) to
-/// the input, each vertex taking the largest around it. `tri` is
-/// mesh.triangles(); `input_surface` gives the input's search tree (asked
-/// for only when some point is to be measured).
+/// the input surface: 0 at input vertices, and at an output face not marked
+/// in `unchanged` (unchanged_faces()) the distance of its centroid (and of an
+/// added vertex) to the input, each vertex taking the largest around it.
+/// `tri` is mesh.triangles(); `to_input` measures the points (called only
+/// when there are some, at most once).
 void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
                        std::span<const Triangle> tri, const PageFrame& frame,
-                       std::size_t input_vertices,
-                       std::span<const SurfacePoint> provenance,
+                       std::size_t input_vertices, std::span<const SurfacePoint> provenance,
                        std::span<const Vec3> input_positions,
                        std::span<const Triangle> input_triangles,
-                       const std::function<SurfaceDistance&()>& input_surface);
-
+                       std::span<const std::uint8_t> unchanged, const DistanceToInput& to_input);
 
 /// The side's JSON for the page: its arrays base64-encoded; above
 /// `max_faces` faces the surface is a vertex-clustering preview (at most

@@ -5,9 +5,11 @@
 // without a Chromium exits 2. The page in a browser: tests/browser/.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -218,6 +220,138 @@ TEST_F(cli_report, OutputFacesAreMakesWholeOrAsAPatch) {
     ASSERT_FALSE(expected.empty());
     EXPECT_EQ(page_output_triangles(data, script_text(page, kBlobsOpen)), expected);
   }
+}
+
+// Segments (6 floats each) as a sorted list of unordered endpoint pairs.
+std::vector<std::array<float, 6>> segment_set(const std::vector<float>& v) {
+  std::vector<std::array<float, 6>> out;
+  for (std::size_t i = 0; i + 6 <= v.size(); i += 6) {
+    std::array<float, 6> s;
+    std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(i), 6, s.begin());
+    if (std::lexicographical_compare(s.begin() + 3, s.end(), s.begin(), s.begin() + 3))
+      std::swap_ranges(s.begin(), s.begin() + 3, s.begin() + 3);
+    out.push_back(s);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The output's layers take what they can from the input's (the corners of
+// faces make left alone, the tests of edges between two of them): they must
+// be what the same page shows for make's output read as an input, where
+// every layer is computed afresh. Meshes where make leaves most faces alone
+// (few NLD edges), changes most, and has a boundary kept or split; and the
+// compare mode, where the faces left alone are found by comparing the files.
+TEST_F(cli_report, OutputLayersAreTheOutputsOwnAsAnInput) {
+  struct Case {
+    const char* family;
+    const char* faces;
+    std::vector<std::string> options;
+  };
+  const std::vector<Case> cases = {
+      {"noisy-sphere", "5000", {}},
+      {"torus-knot", "3000", {}},
+      {"hemisphere", "4000", {}},
+      {"hemisphere", "4000", {"--boundary", "keep"}},
+      {"planar-random", "3000", {"--feature-threshold", "0.9"}},
+  };
+  int both_kinds = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(fmt::format("{} {}", c.family, fmt::join(c.options, " ")));
+    const fs::path in = tmp("in.ply"), out = tmp("out.ply");
+    const fs::path made = tmp("made.html"), fresh = tmp("fresh.html"), compared = tmp("cmp.html");
+    ASSERT_EQ(run_delmesh({"generate", c.family, "--faces", c.faces, "-o", in.string()}).exit_code,
+              0);
+    std::vector<std::string> make = {"make", in.string(), "-o", out.string(), "-q", "--force"};
+    make.insert(make.end(), c.options.begin(), c.options.end());
+    ASSERT_EQ(run_delmesh(make).exit_code, 0);
+    std::vector<std::string> report = {"report", in.string(), "-o", made.string(), "-q"};
+    report.insert(report.end(), c.options.begin(), c.options.end());
+    const RunResult r = run_delmesh(report);
+    if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+    ASSERT_EQ(r.exit_code, 0) << r.describe();
+    std::vector<std::string> as_input = {"report", out.string(), "-o", fresh.string(), "-q"};
+    as_input.insert(as_input.end(), c.options.begin(), c.options.end());
+    ASSERT_EQ(run_delmesh(as_input).exit_code, 0);
+    std::vector<std::string> compare = {"report", in.string(),       out.string(),
+                                        "-o",     compared.string(), "-q"};
+    compare.insert(compare.end(), c.options.begin(), c.options.end());
+    ASSERT_EQ(run_delmesh(compare).exit_code, 0);
+
+    const std::string fresh_blobs = script_text(read_bytes(fresh), kBlobsOpen);
+    const nlohmann::json fresh_data = page_data(fresh);
+    const nlohmann::json& own = fresh_data["meshes"]["input"];
+    std::size_t changed_faces = 0;
+    for (const fs::path& page : {made, compared}) {
+      SCOPED_TRACE(page.filename().string());
+      const std::string blobs = script_text(read_bytes(page), kBlobsOpen);
+      const nlohmann::json data = page_data(page);
+      const nlohmann::json& side = data["meshes"]["output"];
+      EXPECT_EQ(side["angle_histogram"], own["angle_histogram"]);
+      EXPECT_EQ(decode_array<float>(side["min_angle"], blobs),
+                decode_array<float>(own["min_angle"], fresh_blobs));
+      EXPECT_EQ(decode_array<std::uint8_t>(side["sign"], blobs),
+                decode_array<std::uint8_t>(own["sign"], fresh_blobs));
+      // Segments in edge order: a mesh read from a file numbers its edges
+      // in its own way.
+      EXPECT_EQ(segment_set(decode_array<float>(side["nld"], blobs)),
+                segment_set(decode_array<float>(own["nld"], fresh_blobs)));
+      EXPECT_EQ(segment_set(decode_array<float>(side["folded"], blobs)),
+                segment_set(decode_array<float>(own["folded"], fresh_blobs)));
+      const std::vector<std::uint32_t> tri = page_output_triangles(data, blobs);
+      const std::vector<std::uint32_t> before =
+          decode_array<std::uint32_t>(data["meshes"]["input"]["triangles"], blobs);
+      changed_faces = 0;
+      for (std::size_t f = 0; f < tri.size() / 3; ++f)
+        changed_faces +=
+            3 * f + 2 >= before.size() ||
+            !std::equal(tri.begin() + 3 * f, tri.begin() + 3 * f + 3, before.begin() + 3 * f);
+    }
+    both_kinds += changed_faces > 0 && changed_faces < own["faces"].get<std::size_t>();
+  }
+  // Faces left alone beside changed ones, where the reuse stops.
+  EXPECT_GE(both_kinds, 3);
+
+  // A compared OUTPUT with a hole cut into the input (the faces around a
+  // vertex of planar-random's slivers): the edges around the hole are
+  // interior in the input but boundary in the output, so their tests are not
+  // the input's, though the faces beside them are.
+  const fs::path in = tmp("sphere.obj"), cut = tmp("cut.obj");
+  const fs::path compared = tmp("cut-cmp.html"), fresh = tmp("cut.html");
+  ASSERT_EQ(
+      run_delmesh({"generate", "planar-random", "--faces", "2000", "-o", in.string()}).exit_code,
+      0);
+  std::istringstream lines(read_bytes(in));
+  std::string text;
+  int removed = 0;
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::vector<std::string> w{std::istream_iterator<std::string>(words), {}};
+    if (!w.empty() && w[0] == "f" && std::find(w.begin() + 1, w.end(), "500") != w.end()) {
+      ++removed;
+      continue;
+    }
+    text += line + "\n";
+  }
+  ASSERT_GE(removed, 3);
+  write_file(cut, text);
+  ASSERT_EQ(
+      run_delmesh({"report", in.string(), cut.string(), "-o", compared.string(), "-q"}).exit_code,
+      0);
+  ASSERT_EQ(run_delmesh({"report", cut.string(), "-o", fresh.string(), "-q", "--boundary", "split"})
+                .exit_code,
+            0);
+  const nlohmann::json a = page_data(compared), b = page_data(fresh);
+  const std::string a_blobs = script_text(read_bytes(compared), kBlobsOpen);
+  const std::string b_blobs = script_text(read_bytes(fresh), kBlobsOpen);
+  EXPECT_EQ(decode_array<std::uint8_t>(a["meshes"]["output"]["sign"], a_blobs),
+            decode_array<std::uint8_t>(b["meshes"]["input"]["sign"], b_blobs));
+  EXPECT_EQ(segment_set(decode_array<float>(a["meshes"]["output"]["nld"], a_blobs)),
+            segment_set(decode_array<float>(b["meshes"]["input"]["nld"], b_blobs)));
+  // Some edge of the hole's rim is NLD only as a boundary edge (obtuse).
+  const auto whole = segment_set(decode_array<float>(a["meshes"]["input"]["nld"], a_blobs));
+  const auto holed = segment_set(decode_array<float>(b["meshes"]["input"]["nld"], b_blobs));
+  EXPECT_FALSE(std::includes(whole.begin(), whole.end(), holed.begin(), holed.end()));
 }
 
 // Coordinates near the ends of the double range (2^-1000, 2^1000): the

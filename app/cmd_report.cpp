@@ -139,10 +139,10 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
         "units.",
         std::ilogb(frame.scale)));
 
-  // The input's search tree for the distances is built while the input's
-  // layers are taken and make runs (on another thread when there is one;
-  // make runs isolated from it). The input's layers come before make, which
-  // changes its mesh, or while the output is read (compare mode).
+  // The input's layers come before make, which changes its mesh, or while
+  // the output is read (compare mode). The input's search tree for the
+  // distances is built beside them and make (on another thread when there
+  // is one; make runs isolated from it), where it is likely to be needed.
   std::optional<SurfaceDistance> surface;
   std::exception_ptr surface_error;
   std::atomic<bool> stop_tree{false};

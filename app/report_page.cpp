@@ -214,8 +214,10 @@ PageFrame page_frame(const Positions& pos) {
   // Halves: the extent of coordinates near the largest doubles is finite.
   frame.centre = lo / 2 + hi / 2;
   const double extent = (hi / 2 - lo / 2).maxCoeff();
+  // At most 2^1023 (a double): a subnormal extent (2^-1030) is then near
+  // 2^-7, well within the floats.
   if (extent > 0 && std::abs(std::ilogb(extent)) > kPageScaleExponent)
-    frame.scale = std::ldexp(1.0, -std::ilogb(extent));
+    frame.scale = std::ldexp(1.0, std::min(-std::ilogb(extent), 1023));
   return frame;
 }
 

@@ -61,13 +61,21 @@ double squared_distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b,
 }  // namespace
 
 struct SurfaceDistance::Impl {
-  std::span<const Vec3> pos;  // the caller's, or `scaled`
+  std::span<const Vec3> raw;  // the caller's
+  std::span<const Vec3> pos;  // `raw`, or `scaled`
   // The distances' products reach the sixth power of the coordinates
   // (squared distance to the plane): far from 1 (beyond 2^-64 or 2^64) the
   // coordinates are scaled by a power of two, which is exact, and so are
   // the queries and the results.
   std::vector<Vec3> scaled;
-  double scale = 1.0;
+  int scale = 0;  // the power of two, as an exponent: 2^1030 is no double
+
+  [[nodiscard]] Vec3 to_frame(const Vec3& p) const {
+    return scale == 0
+               ? p
+               : Vec3(std::ldexp(p.x(), scale), std::ldexp(p.y(), scale), std::ldexp(p.z(), scale));
+  }
+  [[nodiscard]] double from_frame(double d) const { return scale == 0 ? d : std::ldexp(d, -scale); }
   std::span<const Triangle> tri;
   std::vector<std::uint32_t> kept;           // the triangles searched: indices into `tri`
   std::vector<std::uint32_t> first, around;  // the kept triangles at each vertex (rows)
@@ -158,13 +166,13 @@ SurfaceDistance::SurfaceDistance(std::span<const Vec3> pos, std::span<const Tria
                                  Tree tree)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.pos = pos;
+  m.raw = m.pos = pos;
   double largest = 0.0;
   for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
   if (largest > 0 && std::isfinite(largest) && std::abs(std::ilogb(largest)) > 64) {
-    m.scale = std::ldexp(1.0, -std::ilogb(largest));
+    m.scale = -std::ilogb(largest);
     m.scaled.reserve(pos.size());
-    for (const Vec3& p : pos) m.scaled.push_back(p * m.scale);
+    for (const Vec3& p : pos) m.scaled.push_back(m.to_frame(p));
     m.pos = m.scaled;
   }
   m.tri = tri;
@@ -247,9 +255,12 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const Vec3 q = points[i] * m.scale;
-      if (!(q.cwiseAbs().maxCoeff() <= far)) {
-        out[i] = (q - anywhere).stableNorm() / m.scale;
+      const Vec3 q = m.to_frame(points[i]);
+      // (A NaN coordinate goes here too: Eigen's maxCoeff may pass it over,
+      // and the exact predicates cannot take it.)
+      if (!q.allFinite() || !(q.cwiseAbs().maxCoeff() <= far)) {
+        // In the caller's frame: in ours the point may be beyond the doubles.
+        out[i] = (points[i] - m.raw[m.tri[m.kept[0]][0]]).stableNorm();
         continue;
       }
       const double start = hinted(i) ? m.start(q, hints[i]) : (q - anywhere).squaredNorm();
@@ -258,7 +269,7 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
         d[i] = start;
         near[i] = 1;
       } else {
-        out[i] = m.search(q, start) / m.scale;
+        out[i] = m.from_frame(m.search(q, start));
       }
     }
   });
@@ -268,7 +279,7 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
       if (near[i] && d[i] > 0) live.push_back(static_cast<std::uint32_t>(i));
     m.scan(scaled, live, d);
     for (std::size_t i = 0; i < points.size(); ++i)
-      if (near[i]) out[i] = std::sqrt(d[i]) / m.scale;
+      if (near[i]) out[i] = m.from_frame(std::sqrt(d[i]));
   }
   return out;
 }

@@ -354,6 +354,22 @@ TEST_F(cli_report, OutputLayersAreTheOutputsOwnAsAnInput) {
   EXPECT_FALSE(std::includes(whole.begin(), whole.end(), holed.begin(), holed.end()));
 }
 
+// OBJ text with every vertex's coordinates times 2^e.
+std::string scaled_obj(const std::string& obj, int e) {
+  std::string text;
+  std::istringstream lines(obj);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("v ", 0) == 0) {
+      std::istringstream v(line.substr(2));
+      double x = 0, y = 0, z = 0;
+      v >> x >> y >> z;
+      line = fmt::format("v {} {} {}", std::ldexp(x, e), std::ldexp(y, e), std::ldexp(z, e));
+    }
+    text += line + "\n";
+  }
+  return text;
+}
+
 // Coordinates near the ends of the double range (2^-1000, 2^1000): the
 // report runs, its largest distance to the input is the unit mesh's times
 // the power of two, exactly, and the page's floats are the unit page's
@@ -380,19 +396,8 @@ TEST_F(cli_report, PowerOfTwoScalesScaleTheDistanceExactly) {
   ASSERT_GT(d, 0.0);
   for (const int e : {-1000, 1000}) {
     SCOPED_TRACE(e);
-    std::string text;
-    std::istringstream lines(read_bytes(unit));
-    for (std::string line; std::getline(lines, line);) {
-      if (line.rfind("v ", 0) == 0) {
-        std::istringstream v(line.substr(2));
-        double x = 0, y = 0, z = 0;
-        v >> x >> y >> z;
-        line = fmt::format("v {} {} {}", std::ldexp(x, e), std::ldexp(y, e), std::ldexp(z, e));
-      }
-      text += line + "\n";
-    }
     const fs::path scaled = tmp("scaled.obj");
-    write_file(scaled, text);
+    write_file(scaled, scaled_obj(read_bytes(unit), e));
     const RunResult r = run(scaled);
     ASSERT_EQ(r.exit_code, 0) << r.describe();
     const nlohmann::json s = parse_json(r.out);
@@ -418,6 +423,23 @@ TEST_F(cli_report, PowerOfTwoScalesScaleTheDistanceExactly) {
     }
     EXPECT_FALSE(data["notes"].empty());
   }
+  // At subnormal coordinates (the power of two that brings them near 1,
+  // 2^1040, is no double): the report used to die (SIGFPE) and its note to
+  // say 2^2147483647. The coordinates have lost bits, so only the page's
+  // soundness is checked.
+  const fs::path tiny = tmp("subnormal.obj");
+  write_file(tiny, scaled_obj(read_bytes(unit), -1040));
+  const RunResult r = run(tiny);
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const std::string tiny_page = read_bytes(tmp("page.html"));
+  const nlohmann::json data = parse_json(script_text(tiny_page, kDataOpen));
+  EXPECT_EQ(data["page_scale"].get<double>(), std::ldexp(1.0, 1023));
+  EXPECT_NE(data["notes"].dump().find("2^1023"), std::string::npos) << data["notes"].dump();
+  const std::vector<float> p =
+      decode_floats(data["meshes"]["input"]["positions"], script_text(tiny_page, kBlobsOpen));
+  ASSERT_FALSE(p.empty());
+  EXPECT_TRUE(std::all_of(p.begin(), p.end(), [](float x) { return std::isfinite(x); }));
+  EXPECT_TRUE(std::any_of(p.begin(), p.end(), [](float x) { return x != 0; }));
 }
 
 // The page's data is a <script> element's text: a path holding "</script"

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -368,6 +370,171 @@ TEST(DistancesToSurface, PowerOfTwoScalesScaleTheDistancesExactly) {
     }
   }
 }
+
+namespace adversarial {
+
+// The brute-force oracle: each kept triangle alone (same positions, so the
+// same scaling), the smallest distance over them.
+std::vector<double> brute(std::span<const Vec3> pos, std::span<const Triangle> tri,
+                          std::span<const Vec3> points) {
+  std::vector<double> best(points.size(), std::numeric_limits<double>::infinity());
+  for (const Triangle& t : tri) {
+    if (collinear(pos[t[0]], pos[t[1]], pos[t[2]])) continue;
+    const std::vector<Triangle> one = {t};
+    const std::vector<double> d = SurfaceDistance(pos, one)(points);
+    for (std::size_t i = 0; i < points.size(); ++i) best[i] = std::min(best[i], d[i]);
+  }
+  return best;
+}
+
+struct Case {
+  std::vector<Vec3> pos;
+  std::vector<Triangle> tri;
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> hints;
+};
+
+// Points near and far from the surface, each hinted with a vertex that is
+// often far from it (a large start: the scan then measures many triangles).
+Case make_case(Family family, std::uint64_t seed) {
+  const IndexedMesh m = generate(family, {.seed = seed, .target_faces = 2000});
+  Case c{m.positions, m.triangles, {}, {}};
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> w(0.0, 1.0), off(-0.3, 0.3);
+  std::uniform_int_distribution<std::size_t> face(0, c.tri.size() - 1);
+  const std::size_t n = c.tri.size() / 16;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Triangle& t = c.tri[face(rng)];
+    const double u = w(rng), v = w(rng) * (1 - u);
+    Vec3 p = (1 - u - v) * c.pos[t[0]] + u * c.pos[t[1]] + v * c.pos[t[2]];
+    switch (i % 6) {
+      case 0:
+        break;  // on a face
+      case 1:
+        p = c.pos[t[1]];
+        break;  // on a vertex
+      case 2:
+        p = (c.pos[t[0]] + c.pos[t[1]]) / 2;
+        break;  // on a side (rounded)
+      default:
+        p += Vec3(off(rng), off(rng), off(rng));
+        break;
+    }
+    c.points.push_back(p);
+    // A hint far away (another random face's corner), or the face's own.
+    c.hints.push_back(i % 2 ? c.tri[face(rng)][0] : t[2]);
+  }
+  return c;
+}
+
+TEST(SurfaceDistanceAdversarial, ScanEqualsTreeAndBruteForceWithFarHints) {
+  for (const Family family : {Family::torus_knot, Family::noisy_sphere, Family::planar_random,
+                              Family::thin_slab, Family::hemisphere}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      SCOPED_TRACE(std::string(to_string(family)) + " seed " + std::to_string(seed));
+      const Case c = make_case(family, seed);
+      SurfaceDistance s(c.pos, c.tri, SurfaceDistance::Tree::later);
+      ASSERT_TRUE(s.scans(c.points.size(), c.hints));
+      const std::vector<double> scanned = s(c.points, c.hints);
+      ASSERT_FALSE(s.has_tree());
+      const std::vector<double> searched =
+          SurfaceDistance(c.pos, c.tri)(c.points, {});  // no hints: the tree
+      const std::vector<double> oracle = brute(c.pos, c.tri, c.points);
+      for (std::size_t i = 0; i < c.points.size(); ++i) {
+        EXPECT_EQ(scanned[i], searched[i]) << i;
+        EXPECT_EQ(scanned[i], oracle[i]) << i;
+      }
+    }
+  }
+}
+
+// Power-of-two scales from 2^-1000 to 2^1000 scale every distance exactly,
+// scanned or searched; points at 2^150 to 2^199 off (beyond the floats' range
+// in the scan's boxes) too.
+TEST(SurfaceDistanceAdversarial, ScalesAndFarPointsScanAsTheTreeSearches) {
+  Case c = make_case(Family::noisy_sphere, 5);
+  for (std::size_t i = 0; i < c.points.size(); i += 5)
+    c.points[i] = Vec3(std::ldexp(1.0, 150 + static_cast<int>(i % 49)), -3.0, 1.0);
+  c.points.back() = Vec3(std::ldexp(1.9, 199), std::ldexp(-1.9, 199), 0.0);
+  const std::vector<double> base = SurfaceDistance(c.pos, c.tri)(c.points, c.hints);
+  const std::vector<double> base_tree = SurfaceDistance(c.pos, c.tri)(c.points, {});
+  for (std::size_t i = 0; i < base.size(); ++i) EXPECT_EQ(base[i], base_tree[i]) << i;
+  for (const int e : {-1000, -700, -70, 70, 700, 1000}) {
+    SCOPED_TRACE(e);
+    std::vector<Vec3> pos = c.pos, points = c.points;
+    for (Vec3& p : pos) p *= std::ldexp(1.0, e);
+    for (Vec3& p : points) p *= std::ldexp(1.0, e);
+    SurfaceDistance s(pos, c.tri, SurfaceDistance::Tree::later);
+    ASSERT_TRUE(s.scans(points.size(), c.hints));
+    const std::vector<double> d = s(points, c.hints);
+    const std::vector<double> t = SurfaceDistance(pos, c.tri)(points, {});
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (!std::isfinite(std::ldexp(base[i], e))) continue;
+      EXPECT_EQ(d[i], std::ldexp(base[i], e)) << i;
+      EXPECT_EQ(t[i], std::ldexp(base[i], e)) << i;
+    }
+  }
+}
+
+// NaN and infinite points, duplicates, and points on other faces than their
+// hint's, all in one scanned set.
+TEST(SurfaceDistanceAdversarial, NaNsDuplicatesAndPointsOnTheSurfaceInAScan) {
+  Case c = make_case(Family::torus_knot, 9);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  c.points[3] = Vec3(nan, 0, 0);
+  c.points[4] = Vec3(nan, nan, nan);
+  c.points[5] = Vec3(inf, 0, 0);
+  c.points[6] = Vec3(0, 0, -inf);
+  c.points[7] = c.points[8];
+  // On a vertex of face 100, hinted at a far vertex.
+  c.points[9] = c.pos[c.tri[100][1]];
+  c.hints[9] = c.tri[c.tri.size() / 2][0];
+  SurfaceDistance s(c.pos, c.tri, SurfaceDistance::Tree::later);
+  ASSERT_TRUE(s.scans(c.points.size(), c.hints));
+  const std::vector<double> d = s(c.points, c.hints);
+  EXPECT_TRUE(std::isnan(d[3]));
+  EXPECT_TRUE(std::isnan(d[4]));
+  EXPECT_EQ(d[5], inf);
+  EXPECT_EQ(d[6], inf);
+  EXPECT_EQ(d[7], d[8]);
+  EXPECT_EQ(d[9], 0.0);
+  const std::vector<double> t = SurfaceDistance(c.pos, c.tri)(c.points, {});
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (!std::isnan(t[i])) {
+      EXPECT_EQ(d[i], t[i]) << i;
+    }
+  }
+}
+
+// A hinted point with a NaN coordinate other than the first: Eigen's
+// maxCoeff() passed the NaN over, and the start's exact predicates handed it
+// to GMP (SIGFPE).
+TEST(SurfaceDistanceAdversarial, HintedPointWithANaNInItsSecondCoordinate) {
+  const Case c = make_case(Family::torus_knot, 9);
+  std::vector<Vec3> points = {Vec3(c.pos[0].x(), std::numeric_limits<double>::quiet_NaN(), 0)};
+  const std::vector<std::uint32_t> hints = {c.tri[0][0]};
+  const std::vector<double> d = SurfaceDistance(c.pos, c.tri)(points, hints);
+  EXPECT_TRUE(std::isnan(d[0]));
+}
+
+// A surface at subnormal coordinates (largest below 2^-1022): its scale,
+// 2^1030, was a double, which overflowed to inf, and the scaled corners went
+// to GMP (SIGFPE); `delmesh report` on such a mesh died the same way.
+TEST(SurfaceDistanceAdversarial, SubnormalSurface) {
+  const Case c = make_case(Family::noisy_sphere, 2);
+  const std::vector<double> base = SurfaceDistance(c.pos, c.tri)(c.points, c.hints);
+  std::vector<Vec3> pos = c.pos, points = c.points;
+  for (Vec3& p : pos) p *= std::ldexp(1.0, -1030);
+  for (Vec3& p : points) p *= std::ldexp(1.0, -1030);
+  const std::vector<double> d = SurfaceDistance(pos, c.tri)(points, c.hints);
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    bad += !(std::abs(d[i] - std::ldexp(base[i], -1030)) <= std::ldexp(1.0, -1060));
+  EXPECT_EQ(bad, 0u) << "e.g. " << d[1] << " vs " << std::ldexp(base[1], -1030);
+}
+
+}  // namespace adversarial
 
 }  // namespace
 }  // namespace delmesh

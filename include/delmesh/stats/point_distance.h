@@ -68,12 +68,13 @@ class SurfaceDistance {
 /// than the start: SurfaceDistance::scans(); a point on a side or in
 /// the plane of a triangle, by the exact predicates, is at 0 exactly). The
 /// queries run in parallel with TBB; the result does not depend on the
-/// thread count. Coordinates beyond 2^-64 and 2^64 are scaled by a power of
-/// two inside, so that the squares neither underflow nor overflow; a point
-/// beyond 2^200 of that frame, so far that they would, gets its distance to
-/// any point of the surface (within 2^65), the same to double precision. Triangles
-/// with collinear corners are skipped: a point's distance is then measured
-/// to the other triangles.
+/// thread count. Coordinates beyond 2^-64 and 2^64 (subnormal ones too) are
+/// scaled by a power of two inside, so that the squares neither underflow nor
+/// overflow; a point beyond 2^200 of that frame, so far that they would, gets
+/// its distance to any point of the surface (within 2^65), the same to double
+/// precision, and a point with a NaN (an infinite) coordinate gets NaN (+inf).
+/// Triangles with collinear corners are skipped: a point's distance is then
+/// measured to the other triangles.
 /// \param hints empty, or one vertex index into `pos` per query, a vertex
 ///   near it: each search then starts from the closest of the vertex and
 ///   the triangles around it, so that the tree looks into few boxes. The

@@ -115,10 +115,15 @@ struct SurfaceDistance::Impl {
   // from, and gets the distances. Each point is measured to every triangle
   // whose box is closer than its start (fixed, so that which are measured
   // does not depend on the threads' order), found through a tree over the
-  // points' boxes.
-  void scan(std::span<const Vec3> q, std::span<const std::uint32_t> live,
-            std::span<double> d) const {
-    if (live.empty()) return;
+  // points' boxes. Gives up, returning false, past kScanPairs (point,
+  // triangle) pairs a triangle plus kScanPairsPerPoint a point: points whose
+  // starts reach across the surface (a face between far corners) would make
+  // the pass quadratic, where the tree's bound shrinks as it goes. Whether
+  // it gives up depends only on the pairs, not on the threads.
+  static constexpr std::size_t kScanPairs = 16, kScanPairsPerPoint = 64;
+  [[nodiscard]] bool scan(std::span<const Vec3> q, std::span<const std::uint32_t> live,
+                          std::span<double> d) const {
+    if (live.empty()) return true;
     std::vector<detail::Box> reach(live.size());
     for (std::size_t j = 0; j < live.size(); ++j) {
       const double r =
@@ -131,12 +136,20 @@ struct SurfaceDistance::Impl {
     }
     const detail::BoxTree points(live.size(), [&](std::uint32_t j) { return reach[j]; });
     const std::vector<double> start(d.begin(), d.end());
+    const std::size_t budget = kScanPairs * kept.size() + kScanPairsPerPoint * live.size();
+    std::atomic<std::size_t> pairs{0};
     tbb::parallel_for(
         tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(kept.size()), 4096),
         [&](const auto& r) {
+          std::size_t mine = 0;
           for (std::uint32_t k = r.begin(); k != r.end(); ++k) {
+            if (mine >= 1024) {  // counted in batches: one atomic add per 1024
+              if (pairs.fetch_add(mine, std::memory_order_relaxed) + mine > budget) return;
+              mine = 0;
+            }
             const detail::Box b = box(k);
             points.overlapping(b, [&](std::uint32_t j) {
+              ++mine;
               const std::uint32_t i = live[j];
               const std::array<double, 3> at = {q[i].x(), q[i].y(), q[i].z()};
               if (!(detail::BoxTree::squared_distance(at, b) < start[i])) return;
@@ -147,7 +160,11 @@ struct SurfaceDistance::Impl {
               }
             });
           }
+          pairs.fetch_add(mine, std::memory_order_relaxed);
         });
+    if (pairs.load() <= budget) return true;
+    std::copy(start.begin(), start.end(), d.begin());
+    return false;
   }
 
   // The start of a search from hint vertex v, as a squared distance: to v
@@ -277,9 +294,17 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
     std::vector<std::uint32_t> live;  // near, and not yet at 0
     for (std::size_t i = 0; i < points.size(); ++i)
       if (near[i] && d[i] > 0) live.push_back(static_cast<std::uint32_t>(i));
-    m.scan(scaled, live, d);
-    for (std::size_t i = 0; i < points.size(); ++i)
-      if (near[i]) out[i] = m.from_frame(std::sqrt(d[i]));
+    if (m.scan(scaled, live, d)) {
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (near[i]) out[i] = m.from_frame(std::sqrt(d[i]));
+    } else {  // the starts reach too far: the tree after all
+      build_tree();
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+                        [&](const auto& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i)
+                            if (near[i]) out[i] = m.from_frame(m.search(scaled[i], d[i]));
+                        });
+    }
   }
   return out;
 }

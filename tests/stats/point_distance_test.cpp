@@ -167,6 +167,37 @@ TEST(SurfaceDistance, ScanningAndSearchingTheTreeGiveTheSameBits) {
   }
 }
 
+// Points hinted at vertices far from them (the centroids of faces between
+// far corners, inside a sphere): their starts reach across the surface, and
+// the pass over the triangles would measure most triangles for each; it
+// gives up for the tree, with the tree's distances.
+TEST(SurfaceDistance, ScanGivesUpForTheTreeWhereStartsReachAcross) {
+  const IndexedMesh m = generate(Family::noisy_sphere, {.seed = 4, .target_faces = 20000});
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<std::uint32_t> any(
+      0, static_cast<std::uint32_t>(m.positions.size() - 1));
+  std::vector<Vec3> points;
+  std::vector<std::uint32_t> hints;
+  for (std::size_t i = 0; i < m.triangles.size() / 20; ++i) {
+    const std::uint32_t a = any(rng), b = any(rng), c = any(rng);
+    points.push_back((m.positions[a] + m.positions[b] + m.positions[c]) / 3.0);
+    hints.push_back(a);
+  }
+  SurfaceDistance surface(m.positions, m.triangles, SurfaceDistance::Tree::later);
+  ASSERT_TRUE(surface.scans(points.size(), hints));
+  const std::vector<double> d = surface(points, hints);
+  EXPECT_TRUE(surface.has_tree());  // it gave up
+  const std::vector<double> searched = SurfaceDistance(m.positions, m.triangles)(points, hints);
+  EXPECT_EQ(d, searched);
+  for (std::size_t i = 0; i < points.size(); i += 37) {
+    double brute = std::numeric_limits<double>::infinity();
+    for (const Triangle& t : m.triangles)
+      brute = std::min(brute, triangle_distance(points[i], m.positions[t[0]], m.positions[t[1]],
+                                                m.positions[t[2]]));
+    EXPECT_NEAR(d[i], brute, 1e-12) << i;
+  }
+}
+
 // One tree for several sets of points, hinted or not, in any order: the
 // same distances as a fresh search each time; bad surfaces and hints refused.
 TEST(SurfaceDistance, AnswersSeveralSetsAsFreshSearchesDo) {
@@ -435,8 +466,9 @@ TEST(SurfaceDistanceAdversarial, ScanEqualsTreeAndBruteForceWithFarHints) {
       const Case c = make_case(family, seed);
       SurfaceDistance s(c.pos, c.tri, SurfaceDistance::Tree::later);
       ASSERT_TRUE(s.scans(c.points.size(), c.hints));
+      // (With starts this far the pass may give up for the tree: the
+      // distances are the same either way.)
       const std::vector<double> scanned = s(c.points, c.hints);
-      ASSERT_FALSE(s.has_tree());
       const std::vector<double> searched =
           SurfaceDistance(c.pos, c.tri)(c.points, {});  // no hints: the tree
       const std::vector<double> oracle = brute(c.pos, c.tri, c.points);

@@ -48,7 +48,10 @@ class SurfaceDistance {
   /// per 16 triangles), every one with a hint (a vertex on a triangle with
   /// three non-collinear corners). Each point is then measured to every
   /// triangle whose box is closer than its start (see distances_to_surface);
-  /// the pass costs less than building the tree. Thread-safe.
+  /// the pass costs less than building the tree. Where the starts reach so
+  /// far (points far from their hints) that the pass would measure more than
+  /// 16 pairs of a point and a triangle per triangle, plus 64 per point, it
+  /// gives up and the tree is built and searched after all. Thread-safe.
   [[nodiscard]] bool scans(std::size_t points, std::span<const std::uint32_t> hints) const;
 
   /// As distances_to_surface(points, pos, tri, hints). Not to be called

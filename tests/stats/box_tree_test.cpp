@@ -90,5 +90,97 @@ TEST(BoxTree, StopsAtZero) {
   EXPECT_EQ(visits, 1);
 }
 
+// Outward rounding: the float box holds the double box, for values across
+// the whole double range (subnormals, +-0, beyond the floats' range,
+// infinities of an empty box).
+TEST(FloatBoxAdversarial, HoldsItsDoubleBox) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> exponent(-1074, 1023);
+  std::uniform_real_distribution<double> mantissa(1.0, 2.0);
+  std::vector<double> xs = {0.0,
+                            -0.0,
+                            std::numeric_limits<double>::denorm_min(),
+                            -std::numeric_limits<double>::denorm_min(),
+                            std::numeric_limits<double>::min(),
+                            std::numeric_limits<double>::max(),
+                            -std::numeric_limits<double>::max(),
+                            std::numeric_limits<double>::infinity(),
+                            -std::numeric_limits<double>::infinity(),
+                            double{std::numeric_limits<float>::max()},
+                            std::nextafter(double{std::numeric_limits<float>::max()}, 1e300),
+                            -std::nextafter(double{std::numeric_limits<float>::max()}, 1e300),
+                            double{std::numeric_limits<float>::denorm_min()} / 2,
+                            -double{std::numeric_limits<float>::denorm_min()} / 2,
+                            double{std::numeric_limits<float>::denorm_min()} * 1.5,
+                            std::ldexp(1.0, -150),
+                            std::ldexp(1.0, -149) * 0.75};
+  for (int i = 0; i < 100000; ++i) {
+    const double x = std::ldexp(mantissa(rng), exponent(rng));
+    xs.push_back(i % 2 ? x : -x);
+  }
+  for (const double x : xs) {
+    Box b;
+    b.lo = {x, x, x};
+    b.hi = {x, x, x};
+    const FloatBox f(b);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE(double{f.lo[k]}, x) << x;
+      EXPECT_GE(double{f.hi[k]}, x) << x;
+    }
+  }
+  const FloatBox empty{Box{}};
+  EXPECT_EQ(BoxTree::squared_distance({0.0, 0.0, 0.0}, empty),
+            std::numeric_limits<double>::infinity());
+}
+
+// overlapping() against brute force, for boxes at scales beyond the floats'.
+TEST(BoxTreeAdversarial, OverlappingFindsEveryMeetingBoxOnce) {
+  for (const int e : {-1070, -140, 0, 100, 200, 1000}) {
+    SCOPED_TRACE(e);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(e + 2000));
+    std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 0.05);
+    std::vector<Box> boxes(3000);
+    for (Box& b : boxes)
+      for (int k = 0; k < 3; ++k) {
+        const double c = u(rng), r = w(rng);
+        b.lo[k] = std::ldexp(c - r, e);
+        b.hi[k] = std::ldexp(c + r, e);
+      }
+    const BoxTree tree(boxes.size(), [&](std::uint32_t i) { return boxes[i]; });
+    for (int q = 0; q < 200; ++q) {
+      Box b;
+      for (int k = 0; k < 3; ++k) {
+        const double c = u(rng), r = w(rng);
+        b.lo[k] = std::ldexp(c - r, e);
+        b.hi[k] = std::ldexp(c + r, e);
+      }
+      std::multiset<std::uint32_t> found;
+      tree.overlapping(b, [&](std::uint32_t i) { found.insert(i); });
+      for (std::uint32_t i = 0; i < boxes.size(); ++i) {
+        bool meets = true;
+        for (int k = 0; k < 3; ++k)
+          meets = meets && boxes[i].lo[k] <= b.hi[k] && b.lo[k] <= boxes[i].hi[k];
+        if (meets) {
+          EXPECT_EQ(found.count(i), 1u) << i;
+        } else {
+          EXPECT_LE(found.count(i), 1u) << i;
+        }
+      }
+      // nearest(): every box closer than a bound is visited.
+      const std::array<double, 3> at = {b.lo[0], b.lo[1], b.lo[2]};
+      const double bound = std::ldexp(0.01, 2 * e);
+      std::multiset<std::uint32_t> near;
+      tree.nearest(at, bound, [&](std::uint32_t i) {
+        near.insert(i);
+        return bound;
+      });
+      for (std::uint32_t i = 0; i < boxes.size(); ++i)
+        if (BoxTree::squared_distance(at, boxes[i]) < bound) {
+          EXPECT_EQ(near.count(i), 1u) << i;
+        }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace delmesh::detail

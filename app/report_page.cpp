@@ -360,6 +360,18 @@ void edge_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& po
   }
 }
 
+// Per vertex of an output over `pos`: 1 where it is an input vertex on an
+// input face at its input coordinates, so on the input surface.
+std::vector<std::uint8_t> vertices_on_input(std::span<const Vec3> pos,
+                                            std::span<const Triangle> input_triangles,
+                                            std::span<const Vec3> input_positions) {
+  std::vector<std::uint8_t> on = detail::huge_vector<std::uint8_t>(pos.size());
+  for (const Triangle& t : input_triangles)
+    for (const std::uint32_t v : t)
+      if (v < on.size() && v < input_positions.size()) on[v] = pos[v] == input_positions[v];
+  return on;
+}
+
 }  // namespace
 
 void add_edge_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
@@ -382,14 +394,8 @@ void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Position
 std::vector<std::uint8_t> unchanged_faces(std::span<const Triangle> tri, std::span<const Vec3> pos,
                                           std::span<const Triangle> input_triangles,
                                           std::span<const Vec3> input_positions) {
-  std::vector<std::uint8_t> in_face = detail::huge_vector<std::uint8_t>(input_positions.size());
-  for (const Triangle& t : input_triangles)
-    for (const std::uint32_t v : t)
-      if (v < in_face.size()) in_face[v] = 1;
-  const auto on_input = [&](std::uint32_t v) {
-    return v < input_positions.size() && v < pos.size() && in_face[v] != 0 &&
-           pos[v] == input_positions[v];
-  };
+  const std::vector<std::uint8_t> on = vertices_on_input(pos, input_triangles, input_positions);
+  const auto on_input = [&](std::uint32_t v) { return v < on.size() && on[v] != 0; };
   std::vector<std::uint8_t> out = detail::huge_vector<std::uint8_t>(tri.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tri.size(), 4096), [&](const auto& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f)
@@ -443,13 +449,8 @@ void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positio
   // Each search starts from a vertex of the input near its point: a vertex
   // that has its input index and coordinates, and a face there, lies on the
   // input surface.
-  std::vector<bool> in_face(input_positions.size(), false);
-  for (const Triangle& t : input_triangles)
-    for (const std::uint32_t v : t)
-      if (v < in_face.size()) in_face[v] = true;
-  const auto on_input = [&](std::uint32_t v) {
-    return v < input_positions.size() && in_face[v] && p[v] == input_positions[v];
-  };
+  const std::vector<std::uint8_t> on = vertices_on_input(p, input_triangles, input_positions);
+  const auto on_input = [&](std::uint32_t v) { return v < on.size() && on[v] != 0; };
   std::vector<Vec3> queries;
   std::vector<std::uint32_t> hints;         // per query: an input vertex near it
   std::vector<std::uint32_t> query_vertex;  // per query: its vertex, or all ones for a face

@@ -79,8 +79,8 @@ double flipped_length(double lab, double lbc, double lca, double lad, double ldb
   // In units of 2^s, the quad's largest side in [1/2, 1): the squares below
   // stay in range for lengths near 1e200 or 1e-200 (exact scaling). With
   // every side in [2^-100, 2^100] no intermediate of the layout is
-  // subnormal, scaled or not, so only hypot's arguments are scaled: the same
-  // bits (docs/design.md, "The intrinsic flip loop at its floor").
+  // subnormal, scaled or not, so only the last step's arguments are scaled
+  // (docs/design.md, "The intrinsic flip loop at its floor").
   // On the bits: positive doubles order as integers, NaN and negative
   // values above +infinity.
   const std::uint64_t bits[] = {std::bit_cast<std::uint64_t>(lab), std::bit_cast<std::uint64_t>(lbc),
@@ -99,9 +99,14 @@ double flipped_length(double lab, double lbc, double lca, double lad, double ldb
   const double cy = 2 * heron(lab, lbc, lca) / lab;
   const double dx = (lab * lab + lad * lad - ldb * ldb) / (2 * lab);
   const double dy = -2 * heron(lab, lad, ldb) / lab;
-  if (!unscaled) return scale_by(std::hypot(cx - dx, cy - dy), s);
-  const double down = pow2(-s);
-  return std::hypot((cx - dx) * down, (cy - dy) * down) * pow2(s);
+  const double down = unscaled ? pow2(-s) : 1.0;
+  const double x = (cx - dx) * down, y = (cy - dy) * down;
+  // Both below 4 now: the square root of the rounded sum of squares is
+  // within about an ulp, as hypot is, at a fraction of its cost
+  // (docs/design.md); hypot only where a square may lose its digits.
+  const double sq = x * x + y * y;
+  const double l = sq >= 0x1p-900 ? std::sqrt(sq) : std::hypot(x, y);
+  return unscaled ? l * pow2(s) : scale_by(l, s);
 }
 
 // The predicate of intrinsic_delaunay_sign(tri, e) for an interior edge, the

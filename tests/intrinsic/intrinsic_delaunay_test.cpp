@@ -75,6 +75,53 @@ TEST(IntrinsicDelaunay, DiamondIsFlippedOnce) {
   EXPECT_EQ(intrinsic_delaunay(ok.mesh, ok.positions).flips, 0u);
 }
 
+// A flip's new length against the distance of its two points, in long
+// double from the coordinates: quads in a plane through the origin, at random
+// tilts and scales (10^-200 to 10^200, not powers of two), with both apexes
+// inside the circle on the diagonal (so it is flipped) and at least a tenth of
+// it from the line (the layout loses digits only on flatter quads). The
+// layout's rounding is some ulps; a new length from a wrong formula, or the
+// sum of squares formed where it under- or overflows, is far outside.
+TEST(IntrinsicDelaunay, NewLengthIsTheDistanceOfTheQuadsApexes) {
+  std::mt19937_64 rng(2412);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double scale = std::pow(10.0, -200.0 + 400.0 * unit(rng));
+    const double tilt = unit(rng), turn = 6.28 * unit(rng);
+    const Vec3 ex(std::cos(turn), std::sin(turn), 0);
+    const Vec3 ey =
+        Vec3(-std::sin(turn), std::cos(turn), 0) * std::cos(tilt) + Vec3(0, 0, std::sin(tilt));
+    const auto apex = [&](double side) {
+      for (;;) {
+        const double x = 0.2 + 0.6 * unit(rng), h = 0.1 + 0.4 * unit(rng);
+        if ((x - 0.5) * (x - 0.5) + h * h < 0.24) return Eigen::Vector2d(x, side * h);
+      }
+    };
+    const Eigen::Vector2d c = apex(1), d = apex(-1);
+    const auto place = [&](const Eigen::Vector2d& p) {
+      return ((p.x() * ex + p.y() * ey) * scale).eval();
+    };
+    const IndexedMesh quad{{place({0, 0}), place({1, 0}), place(c), place(d)},
+                           {{0, 1, 2}, {1, 0, 3}}};
+    const auto in = build(quad);
+    const IntrinsicReport r = intrinsic_delaunay(in.mesh, in.positions);
+    ASSERT_EQ(r.flips, 1u) << "trial " << trial;
+    long double exact2 = 0;
+    for (int i = 0; i < 3; ++i) {
+      const long double t = static_cast<long double>(quad.positions[2][i]) -
+                            static_cast<long double>(quad.positions[3][i]);
+      exact2 += t * t;
+    }
+    const double exact = static_cast<double>(std::sqrt(exact2));
+    // The flipped edge is the one no longer an input edge.
+    for (std::uint32_t e = 0; e < r.triangulation.mesh.num_edges(); ++e) {
+      if (r.triangulation.is_input_edge[Edge(e)]) continue;
+      EXPECT_NEAR(r.triangulation.lengths[Edge(e)], exact, 64 * 0x1p-53 * exact)
+          << "trial " << trial << " scale " << scale;
+    }
+  }
+}
+
 // A 3 x 4 rectangle cut by its diagonal: every length is exact (3, 4, 5) and
 // both angles opposite the diagonal are right angles, a tie.
 IndexedMesh rectangle_345() {

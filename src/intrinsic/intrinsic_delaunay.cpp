@@ -76,10 +76,9 @@ double heron_product(double a, double b, double c) {
 // two triangles (a, b, c) and (b, a, d) unfolded into the plane with a at the
 // origin and b on the positive x axis, c above and d below.
 double flipped_length(double lab, double lbc, double lca, double lad, double ldb) {
-  // In units of 2^s, the quad's largest side in [1/2, 1): the squares below
-  // stay in range for lengths near 1e200 or 1e-200 (exact scaling). With
-  // every side in [2^-100, 2^100] no intermediate of the layout is
-  // subnormal, scaled or not, so only the last step's arguments are scaled
+  // With every side in [2^-100, 2^100] every intermediate below is a normal
+  // double; otherwise the sides are first scaled by 2^-s (exactly) to put
+  // the largest in [1/2, 1), which changes no bit where both ways are normal
   // (docs/design.md, "The intrinsic flip loop at its floor").
   // On the bits: positive doubles order as integers, NaN and negative
   // values above +infinity.
@@ -90,23 +89,21 @@ double flipped_length(double lab, double lbc, double lca, double lad, double ldb
   const std::uint64_t hi = std::max({bits[0], bits[1], bits[2], bits[3], bits[4]});
   const bool unscaled =
       lo >= std::bit_cast<std::uint64_t>(0x1p-100) && hi <= std::bit_cast<std::uint64_t>(0x1p100);
-  const int s = unscaled ? static_cast<int>(hi >> 52) - 1022  // hi in [2^(s-1), 2^s)
-                         : detail::scale_exponent({lab, lbc, lca, lad, ldb});
+  int s = 0;
   if (!unscaled) {
+    s = detail::scale_exponent({lab, lbc, lca, lad, ldb});
     for (double* l : {&lab, &lbc, &lca, &lad, &ldb}) *l = scale_by(*l, -s);
   }
-  const double cx = (lab * lab + lca * lca - lbc * lbc) / (2 * lab);
-  const double cy = 2 * heron(lab, lbc, lca) / lab;
-  const double dx = (lab * lab + lad * lad - ldb * ldb) / (2 * lab);
-  const double dy = -2 * heron(lab, lad, ldb) / lab;
-  const double down = unscaled ? pow2(-s) : 1.0;
-  const double x = (cx - dx) * down, y = (cy - dy) * down;
-  // Both below 4 now: the square root of the rounded sum of squares is
-  // within about an ulp, as hypot is, at a fraction of its cost
-  // (docs/design.md); hypot only where a square may lose its digits.
-  const double sq = x * x + y * y;
-  const double l = sq >= 0x1p-900 ? std::sqrt(sq) : std::hypot(x, y);
-  return unscaled ? l * pow2(s) : scale_by(l, s);
+  // c = (cx, cy) and d = (dx, dy) with cx - dx = n / (2 ab), the ab^2 of
+  // the two cosine laws cancelling exactly in n, and cy - dy = h / (2 ab),
+  // h = 4 (area(a, b, c) + area(b, a, d)): one division, no hypot (whose
+  // care is for squares that overflow or lose their digits, which these
+  // reach only below 2^-900).
+  const double n = (lca * lca - lbc * lbc) - (lad * lad - ldb * ldb);
+  const double h = 4 * (heron(lab, lbc, lca) + heron(lab, lad, ldb));
+  const double sq = n * n + h * h;
+  const double l = (sq >= 0x1p-900 ? std::sqrt(sq) : std::hypot(n, h)) / (2 * lab);
+  return unscaled ? l : scale_by(l, s);
 }
 
 // The predicate of intrinsic_delaunay_sign(tri, e) for an interior edge, the

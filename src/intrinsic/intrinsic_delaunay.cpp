@@ -98,8 +98,10 @@ double flipped_length(double lab, double lbc, double lca, double lad, double ldb
   // the two cosine laws cancelling exactly in n, and cy - dy = h / (2 ab),
   // h = 4 (area(a, b, c) + area(b, a, d)): one division, no hypot (whose
   // care is for squares that overflow or lose their digits, which these
-  // reach only below 2^-900).
-  const double n = (lca * lca - lbc * lbc) - (lad * lad - ldb * ldb);
+  // reach only below 2^-900). n pairs the sides from a and those from b:
+  // where c and d nearly coincide they nearly agree, and their differences
+  // are exact; (ca^2 - bc^2) - (ad^2 - db^2) rounded to 0 there.
+  const double n = (lca - lad) * (lca + lad) - (lbc - ldb) * (lbc + ldb);
   const double h = 4 * (heron(lab, lbc, lca) + heron(lab, lad, ldb));
   const double sq = n * n + h * h;
   const double l = (sq >= 0x1p-900 ? std::sqrt(sq) : std::hypot(n, h)) / (2 * lab);

@@ -7,9 +7,12 @@
 #include <gmpxx.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "delmesh/core/errors.h"
@@ -583,6 +586,208 @@ TEST(IntrinsicDelaunay, StatusAgreesWithTheFinalScan) {
   if (nld > 0) {
     EXPECT_EQ(r.status, IntrinsicStatus::nld_edges_remain);
     EXPECT_STREQ(to_string(r.status), "nld_edges_remain");
+  }
+}
+
+}  // namespace
+}  // namespace delmesh
+
+// From the review of 7f84b7a (the new length as sqrt(n^2 + h^2) / 2ab): a
+// flip's new length against the exact flipped length of the five stored
+// lengths it is computed from, on flat, capped, needle and nearly coincident
+// quads, at scales across the double range; power-of-two scaling on either
+// side of flipped_length's 2^-100 and 2^100 switches.
+
+namespace delmesh {
+namespace {
+
+// The exact length of [c, d] for the quad (a, b, c), (b, a, d) with these side
+// lengths (each triangle's area 0 where its sides violate the triangle
+// inequality): sqrt(n^2 + (sqrt(P1) + sqrt(P2))^2) / (2 ab), n the exact
+// (ca^2 - bc^2) - (ad^2 - db^2), P Heron's product (16 area^2), in 1200 bits.
+double exact_flipped_length(double ab, double bc, double ca, double ad, double db) {
+  const auto heron16 = [](double x, double y, double z) {
+    const mpq_class a(x), b(y), c(z);
+    const mpq_class p = (a + b + c) * (b + c - a) * (a - b + c) * (a + b - c);
+    return p > 0 ? p : mpq_class(0);
+  };
+  const mpq_class qca(ca), qbc(bc), qad(ad), qdb(db);
+  const mpq_class n = (qca * qca - qbc * qbc) - (qad * qad - qdb * qdb);
+  constexpr int kBits = 1200;
+  const mpf_class s =
+      sqrt(mpf_class(heron16(ab, bc, ca), kBits)) + sqrt(mpf_class(heron16(ab, ad, db), kBits));
+  const mpf_class l = sqrt(mpf_class(n * n, kBits) + s * s) / (2 * mpf_class(ab, kBits));
+  // mpf_get_d truncates; the reference is within an ulp, far inside the bound.
+  return l.get_d();
+}
+
+// Quads unfolded in the xy plane, a = (0, 0), b = (1, 0), c above and d below.
+struct Quad {
+  double cx, cy, dx, dy;
+};
+Quad random_quad(std::mt19937_64& rng, int kind) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double t = std::pow(10.0, -15.0 * u(rng) - 1.0);  // 1e-16 .. 1e-1
+  switch (kind) {
+    case 0:  // flat: both apexes near the diagonal
+      return {u(rng), t * u(rng), u(rng), -t * u(rng)};
+    case 1: {  // nearly coincident apexes on the diagonal
+      const double x = 0.01 + 0.98 * u(rng);
+      return {x, t * u(rng), x + t * (2 * u(rng) - 1), -t * u(rng)};
+    }
+    case 2:  // both apexes near b
+      return {1 + t * (2 * u(rng) - 1), t * u(rng), 1 + t * (2 * u(rng) - 1), -t * u(rng)};
+    case 3:  // a cap: c near the segment, d well below
+      return {0.01 + 0.98 * u(rng), t, 0.2 + 0.6 * u(rng), -0.1 - 0.4 * u(rng)};
+    case 4:  // one needle along ab, the other fat
+      return {u(rng), t, 0.2 + 0.6 * u(rng), -0.2 - 0.3 * u(rng)};
+    default: {
+      // c on the perpendicular bisector, at most 1/(8F) above ab (its angle
+      // near 180 degrees), d on it at F below: ab is flipped though ad and db
+      // are up to 10^150 times longer, and ab |cd| (2^-450 and less of the
+      // largest side squared) underflows a sum of squares. (Past about 2^500
+      // the needle (ab, ad, db) itself loses its area in heron(), whose
+      // scaling by the largest side leaves the product of four sums
+      // subnormal: a separate, older limit.)
+      const double lf = 1 + 149 * u(rng);
+      return {0.5, std::pow(10.0, -lf - 1 - 99 * u(rng)), 0.5, -std::pow(10.0, lf)};
+    }
+  }
+}
+
+// For the five lengths of [a, b], [b, c], [c, a], [a, d], [d, b]: a flipped
+// length rounded from the stored lengths carries the rounding of their
+// squares, some u max^2 / ab in its x part (u = 2^-53), and a few u of itself
+// elsewhere. A wrong formula (a sign, a factor, a lost term, an under- or
+// overflowed square) is off by a fraction of the length itself.
+TEST(IntrinsicDelaunay, NewLengthIsTheExactOneWithinItsRoundingBound) {
+  std::mt19937_64 rng(977);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int flipped = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int kind = trial % 6;
+    const Quad q = random_quad(rng, kind);
+    // Scales from 2^-1000 to 2^1000, powers of two and not (kind 5: with
+    // every coordinate of a magnitude in [2^-1000, 2^1000]).
+    const double lo = kind == 5 ? -1000 - std::log2(q.cy) : -1000;
+    const double hi = kind == 5 ? 1000 + std::log2(q.cy) : 1000;
+    const int k = static_cast<int>(std::lround(lo + (hi - lo) * u(rng)));
+    const double scale = std::ldexp(trial % 2 == 0 ? 1.0 : 1.0 + u(rng), k);
+    const IndexedMesh quad{{Vec3(0, 0, 0), Vec3(scale, 0, 0), Vec3(q.cx * scale, q.cy * scale, 0),
+                            Vec3(q.dx * scale, q.dy * scale, 0)},
+                           {{0, 1, 2}, {1, 0, 3}}};
+    const auto in = test::build(quad);
+    const EdgeData<double> len = edge_lengths(in.mesh, in.positions);
+    std::map<std::pair<std::uint32_t, std::uint32_t>, double> by_ends;
+    for (std::uint32_t e = 0; e < in.mesh.num_edges(); ++e) {
+      const Halfedge h = HalfedgeMesh::halfedge(Edge(e), 0);
+      const std::uint32_t v = in.mesh.tail(h).idx(), w = in.mesh.tip(h).idx();
+      by_ends[{std::min(v, w), std::max(v, w)}] = len[Edge(e)];
+    }
+    const double ab = by_ends[{0, 1}], bc = by_ends[{1, 2}], ca = by_ends[{0, 2}],
+                 ad = by_ends[{0, 3}], db = by_ends[{1, 3}];
+    const IntrinsicReport r = intrinsic_delaunay(in.mesh, in.positions);
+    const double exact = exact_flipped_length(ab, bc, ca, ad, db);
+    // Apexes over the segment ab at angles near 180 degrees (kinds 0, 1, 4,
+    // 5) are flipped, unless the stored lengths make both triangles flat
+    // with c = d (a new edge of length 0: nld_edges_remain, by design); a
+    // cap with d far below, or apexes past b, may already be Delaunay.
+    if (r.flips != 1) {
+      if (kind == 0 || kind == 1 || kind == 4 || kind == 5) {
+        EXPECT_EQ(exact, 0.0) << "trial " << trial << " kind " << kind << " 2^" << k;
+      }
+      continue;
+    }
+    ++flipped;
+    const double big = std::max({ab, bc, ca, ad, db});
+    const double bound = 0x1p-53 * (8 * (big / ab) * big + 16 * exact) + 0x1p-1074;
+    for (std::uint32_t e = 0; e < r.triangulation.mesh.num_edges(); ++e) {
+      if (r.triangulation.is_input_edge[Edge(e)]) continue;
+      const double got = r.triangulation.lengths[Edge(e)];
+      EXPECT_TRUE(std::isfinite(got) && got >= 0) << "trial " << trial;
+      // Kind 5: ca = bc and ad = db exactly, so n = 0 and only the areas
+      // (a few ulps) and the last steps round.
+      if (kind == 5) {
+        EXPECT_NEAR(got, exact, 1e-12 * exact)
+            << "trial " << trial << " 2^" << k << std::hexfloat << " lengths " << ab << " " << bc
+            << " " << ca << " " << ad << " " << db;
+      }
+      EXPECT_LE(std::abs(got - exact), bound)
+          << "trial " << trial << " kind " << kind << std::hexfloat << " lengths " << ab << " "
+          << bc << " " << ca << " " << ad << " " << db << " got " << got << " exact " << exact;
+    }
+  }
+  EXPECT_GT(flipped, 2500);
+}
+
+// Power-of-two scalings that move a mesh's lengths across 2^-100 and 2^100
+// (where flipped_length switches from its unscaled arithmetic to scaling the
+// sides) and far out: the same flips and triangles, and each length the
+// unscaled one times 2^k, bit for bit, wherever the positions scale exactly.
+TEST(IntrinsicDelaunay, PowerOfTwoScalingAcrossTheSwitches) {
+  for (const Family f : all_families()) {
+    for (const std::uint64_t seed : {1u}) {
+      for (const double noise : {-1.0, 1.0}) {
+        const IndexedMesh in = generate(f, {.seed = seed, .noise = noise});
+        const auto base = test::build(in);
+        const IntrinsicReport r0 = intrinsic_delaunay(base.mesh, base.positions);
+        for (const int k : {-1000, -900, -700, -300, -150, -101, -99, -60, 60, 99, 101, 150, 300,
+                            700, 900, 1000}) {
+          IndexedMesh s = in;
+          bool exact = true;
+          for (Vec3& p : s.positions) {
+            for (int i = 0; i < 3; ++i) {
+              const double x = std::ldexp(p[i], k);
+              exact = exact && std::ldexp(x, -k) == p[i] && std::isfinite(x);
+              p[i] = x;
+            }
+          }
+          if (!exact) continue;
+          const auto m = test::build(s);
+          const IntrinsicReport r = intrinsic_delaunay(m.mesh, m.positions);
+          SCOPED_TRACE(std::string(to_string(f)) + " seed " + std::to_string(seed) + " noise " +
+                       std::to_string(noise) + " 2^" + std::to_string(k));
+          EXPECT_EQ(r.flips, r0.flips);
+          EXPECT_EQ(r.status, r0.status);
+          EXPECT_EQ(r.ties, r0.ties);
+          ASSERT_EQ(r.triangulation.mesh.triangles(), r0.triangulation.mesh.triangles());
+          std::size_t differ = 0;
+          for (std::size_t e = 0; e < r.triangulation.lengths.size(); ++e) {
+            const double want = std::ldexp(r0.triangulation.lengths.raw()[e], k);
+            if (!std::isnormal(want)) continue;
+            differ += r.triangulation.lengths.raw()[e] != want;
+          }
+          EXPECT_EQ(differ, 0u);
+        }
+      }
+    }
+  }
+}
+
+// Two flat quads with nearly coincident apexes (found by the review of
+// 7f84b7a, by a random search): each is flipped by the exact predicate on
+// the positions, and the exact flipped length of the stored lengths is
+// positive, but (ca^2 - bc^2) - (ad^2 - db^2) rounded to 0 and the flip was
+// refused: nld_edges_remain, where 23619db converged with one flip (whose
+// layout failed so on other quads, about 20 times as often). n is now
+// (ca - ad)(ca + ad) - (bc - db)(bc + db).
+TEST(IntrinsicDelaunay, NearlyCoincidentApexesGetAPositiveLength) {
+  const std::vector<std::vector<Vec3>> quads = {
+      {Vec3(0, 0, 0), Vec3(0.0078125, 0, 0),
+       Vec3(0.00061380815061067148, 3.6145031335720653e-20, 0),
+       Vec3(0.00061380815061067159, -8.8568020373732453e-20, 0)},
+      {Vec3(0, 0, 0), Vec3(2.9103830456733704e-11, 0, 0),
+       Vec3(1.0590625602050418e-11, 3.7953429999784921e-27, 0),
+       Vec3(1.0590625602050416e-11, -1.1616508525503081e-25, 0)}};
+  for (const auto& p : quads) {
+    const auto in = test::build(IndexedMesh{p, {{0, 1, 2}, {1, 0, 3}}});
+    const IntrinsicReport r = intrinsic_delaunay(in.mesh, in.positions);
+    EXPECT_EQ(r.status, IntrinsicStatus::converged);
+    EXPECT_EQ(r.flips, 1u);
+    EXPECT_EQ(r.nld_edges_remaining, 0u);
+    for (std::uint32_t e = 0; e < r.triangulation.mesh.num_edges(); ++e) {
+      EXPECT_GT(r.triangulation.lengths[Edge(e)], 0.0);
+    }
   }
 }
 

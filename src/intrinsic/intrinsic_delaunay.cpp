@@ -136,14 +136,23 @@ EdgeData<double> edge_lengths(const HalfedgeMesh& mesh, const Positions& positio
   const auto n = static_cast<std::uint32_t>(mesh.num_edges());
   std::vector<double> len(n);
   const Vec3* const pos = positions.raw().data();
-  for (std::uint32_t i = 0; i < n; ++i) {
-    // edge_length() without a call per edge: the same expression, and the
-    // function itself for the rare squares it scales.
+  // edge_length() without a call per edge: the same expression, and the
+  // function itself, after, for the rare squares it scales. With the call in
+  // the loop the loop reloaded its pointers and constants for every edge.
+  const auto scaled = [](double sq) { return !(sq > 1e-290 && sq < 1e290); };
+  const auto squared_length = [&](std::uint32_t i) {
     const Halfedge h = HalfedgeMesh::halfedge(Edge(i));
-    const double sq = (pos[mesh.tip(h).idx()] - pos[mesh.tail(h).idx()]).squaredNorm();
+    return (pos[mesh.tip(h).idx()] - pos[mesh.tail(h).idx()]).squaredNorm();
+  };
+  bool any = false;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double sq = squared_length(i);
     len[i] = Eigen::numext::sqrt(sq);
-    if (!(sq > 1e-290 && sq < 1e290)) [[unlikely]]
-      len[i] = edge_length(mesh, positions, Edge(i));
+    any |= scaled(sq);
+  }
+  if (any) [[unlikely]] {
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (scaled(squared_length(i))) len[i] = edge_length(mesh, positions, Edge(i));
   }
   return EdgeData<double>(std::move(len));
 }
@@ -421,10 +430,13 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
     state[ring[head]] = state_of(quad_sign(tri, Edge(ring[head])));
     if (++head == n) head = 0;
   }
-  std::size_t nld = 0, ties = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {  // vectorized
-    nld += state[i] == kNld;
-    ties += state[i] == kTie;
+  // 32-bit counts (n is below 2^32): with size_t ones GCC 12 does not
+  // vectorize the loop, 7 instead of 2 instructions an edge.
+  std::uint32_t nld = 0, ties = 0;
+  const EdgeState* const states = state.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    nld += states[i] == kNld;
+    ties += states[i] == kTie;
   }
   report.nld_edges_remaining = nld;
   report.ties = ties;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -213,6 +214,36 @@ TEST(FlipLoop, UnflippedEdgesKeepTheirPositionLengths) {
       if (!tri.is_input_edge[Edge(i)]) continue;
       EXPECT_EQ(tri.lengths[Edge(i)], edge_length(in.mesh, in.positions, Edge(i)))
           << to_string(f) << " edge " << i;
+    }
+  }
+}
+
+// edge_lengths() takes the squares outside (1e-290, 1e290) to edge_length()'s
+// scaled path after its loop: on a fan whose edges range from 1e-160 to
+// 1e160 (squares that underflow to 0 and overflow to infinity) and on one
+// with a single such edge, every length is edge_length()'s, bit for bit, and
+// finite and positive.
+TEST(FlipLoop, EdgeLengthsAtEveryScaleAreEdgeLengths) {
+  for (const bool all_scales : {true, false}) {
+    IndexedMesh in;
+    in.positions.push_back({0, 0, 0});
+    const double radii[] = {1e-160, 1.0, 1e160, 3e-155, 2.0, 1e150, 0.5, 7e-200};
+    const int spokes = all_scales ? 8 : 6;
+    for (int k = 0; k < spokes; ++k) {
+      const double r = all_scales ? radii[k] : (k == 3 ? 1e-160 : 1.0 + k);
+      const double a = 2 * std::numbers::pi * k / spokes;
+      in.positions.push_back({r * std::cos(a), r * std::sin(a), 0});
+    }
+    for (int k = 0; k < spokes; ++k)
+      in.triangles.push_back({0, static_cast<std::uint32_t>(1 + k),
+                              static_cast<std::uint32_t>(1 + (k + 1) % spokes)});
+    const auto m = test::build(in);
+    const EdgeData<double> len = edge_lengths(m.mesh, m.positions);
+    ASSERT_EQ(len.size(), m.mesh.num_edges());
+    for (std::uint32_t i = 0; i < m.mesh.num_edges(); ++i) {
+      const double expected = edge_length(m.mesh, m.positions, Edge(i));
+      EXPECT_EQ(len[Edge(i)], expected) << "edge " << i;
+      EXPECT_TRUE(std::isfinite(len[Edge(i)]) && len[Edge(i)] > 0) << "edge " << i;
     }
   }
 }

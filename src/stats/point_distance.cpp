@@ -100,10 +100,14 @@ struct SurfaceDistance::Impl {
   // The distance from q to the surface, given the squared distance d to a
   // point of it: the tree looks only inside the sphere that d leaves, and
   // stops when the query is on the surface. (A distance that overflows to
-  // NaN never counts as closer.)
-  [[nodiscard]] double search(const Vec3& q, double d) const {
+  // NaN never counts as closer.) The triangles at vertex `measured`, whose
+  // distances d already takes in (start()), are passed over: the sphere
+  // holds most of them, and each cost an exact distance again.
+  [[nodiscard]] double search(const Vec3& q, double d, std::uint32_t measured = kNoHint) const {
     const std::array<double, 3> at = {q.x(), q.y(), q.z()};
     tree.nearest(at, d, [&](std::uint32_t k) {
+      const Triangle& t = tri[kept[k]];
+      if (t[0] == measured || t[1] == measured || t[2] == measured) return d;
       if (const double e = squared_distance(q, k); e < d) d = e;
       return d;
     });
@@ -280,13 +284,14 @@ std::vector<double> SurfaceDistance::operator()(std::span<const Vec3> points,
         out[i] = (points[i] - m.raw[m.tri[m.kept[0]][0]]).stableNorm();
         continue;
       }
-      const double start = hinted(i) ? m.start(q, hints[i]) : (q - anywhere).squaredNorm();
+      const bool hint = hinted(i);
+      const double start = hint ? m.start(q, hints[i]) : (q - anywhere).squaredNorm();
       if (scan) {
         scaled[i] = q;
         d[i] = start;
         near[i] = 1;
       } else {
-        out[i] = m.from_frame(m.search(q, start));
+        out[i] = m.from_frame(m.search(q, start, hint ? hints[i] : kNoHint));
       }
     }
   });

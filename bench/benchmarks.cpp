@@ -139,7 +139,8 @@ void bm_make_delaunay(benchmark::State& state, const MeshCase& c,
   state.counters["s_verify"] = verify_s / n;
 }
 
-void bm_fifo_flips(benchmark::State& state, const MeshCase& c) {
+void bm_fifo_flips(benchmark::State& state, const MeshCase& c,
+                   std::size_t (*flips)(HalfedgeMesh&, const Positions&)) {
   const LoadedMesh* m = load_or_skip(state, c);
   if (m == nullptr) return;
   std::size_t swaps = 0;
@@ -147,7 +148,7 @@ void bm_fifo_flips(benchmark::State& state, const MeshCase& c) {
   for (auto _ : state) {
     HalfedgeMesh mesh = m->mesh;  // copies: untimed
     timer.start();
-    swaps = fifo_flips(mesh, m->positions);
+    swaps = flips(mesh, m->positions);
     timer.stop(state);
     benchmark::DoNotOptimize(mesh);
   }
@@ -215,7 +216,10 @@ void register_benchmarks(const std::vector<MeshCase>& cases) {
     swap.threads = 0;
     configure(benchmark::RegisterBenchmark(("make_delaunay/" + c.name).c_str(), bm_make_delaunay,
                                            c, swap));
-    configure(benchmark::RegisterBenchmark(("fifo_flips/" + c.name).c_str(), bm_fifo_flips, c));
+    configure(benchmark::RegisterBenchmark(("fifo_flips/" + c.name).c_str(), bm_fifo_flips, c,
+                                           fifo_flips));
+    configure(benchmark::RegisterBenchmark(("fifo_exact/" + c.name).c_str(), bm_fifo_flips, c,
+                                           fifo_exact_flips));
     MakeDelaunayOptions preserve = swap;
     preserve.preserve_geometry = true;
     configure(benchmark::RegisterBenchmark(("preserve_geometry/" + c.name).c_str(),

@@ -18,6 +18,7 @@ namespace delmesh::bench {
 /// Registers the benchmarks of every case, in case order:
 /// read/NAME (read/NAME.obj and read/NAME.ply for a generated mesh),
 /// build/NAME, make_delaunay/NAME, fifo_flips/NAME (the bare FIFO floor),
+/// fifo_exact/NAME (the same with the exact test),
 /// preserve_geometry/NAME, write_obj/NAME, write_ply/NAME.
 void register_benchmarks(const std::vector<MeshCase>& cases);
 

@@ -18,9 +18,9 @@ bool fifo_nld(const HalfedgeMesh& m, const Positions& pos, Edge e) {
   return cot(h) + cot(t) < 0.0;
 }
 
-}  // namespace
-
-std::size_t fifo_flips(HalfedgeMesh& mesh, const Positions& positions) {
+// The loop of fifo_flips with its test as a parameter.
+template <typename Nld>
+std::size_t fifo_loop(HalfedgeMesh& mesh, const Positions& positions, Nld&& nld) {
   const std::size_t n = mesh.num_edges();
   std::vector<std::uint32_t> ring;
   ring.reserve(n);
@@ -44,7 +44,7 @@ std::size_t fifo_flips(HalfedgeMesh& mesh, const Positions& positions) {
     head = (head + 1) % n;
     --size;
     queued[e.idx()] = 0;
-    if (!fifo_nld(mesh, positions, e) || !mesh.can_flip(e)) continue;
+    if (!nld(mesh, positions, e) || !mesh.can_flip(e)) continue;
     mesh.flip(e);
     ++swaps;
     const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
@@ -54,6 +54,18 @@ std::size_t fifo_flips(HalfedgeMesh& mesh, const Positions& positions) {
     push(mesh.next(mesh.next(t)));
   }
   return swaps;
+}
+
+}  // namespace
+
+std::size_t fifo_flips(HalfedgeMesh& mesh, const Positions& positions) {
+  return fifo_loop(mesh, positions, fifo_nld);
+}
+
+std::size_t fifo_exact_flips(HalfedgeMesh& mesh, const Positions& positions) {
+  return fifo_loop(mesh, positions, [](const HalfedgeMesh& m, const Positions& pos, Edge e) {
+    return delaunay_edge_sign(m, pos, e) == Sign::negative;
+  });
 }
 
 }  // namespace delmesh::bench

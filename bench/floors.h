@@ -16,4 +16,10 @@ namespace delmesh::bench {
 /// way. Returns the number of flips.
 std::size_t fifo_flips(HalfedgeMesh& mesh, const Positions& positions);
 
+/// fifo_flips with the library's exact test (delaunay_edge_sign: its
+/// floating-point filter and exact fallback) in place of the rounded one:
+/// what exactness alone costs the floor, without the priority order, the
+/// refinement or the final check.
+std::size_t fifo_exact_flips(HalfedgeMesh& mesh, const Positions& positions);
+
 }  // namespace delmesh::bench

@@ -178,6 +178,7 @@ int run_make(const MakeArgs& args) {
   // Only the statistics file and the Table 1 row have them.
   const bool want_statistics = !args.stats.empty() || demo || args.table;
   StatisticsPasses statistics;
+  statistics.threads = options.threads;
   if (want_statistics) statistics.input(loaded.mesh, loaded.positions);
 
   const Stopwatch delaunay_clock;

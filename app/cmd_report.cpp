@@ -197,6 +197,7 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
     out_pos = input_pos;
     CarryReport carry;
     StatisticsPasses statistics;  // the stats' angles and the Table 1 row
+    statistics.threads = options.threads;
     statistics.input(out_mesh, out_pos);
     const Stopwatch delaunay_clock;
     tbb::this_task_arena::isolate([&] {

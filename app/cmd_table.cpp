@@ -82,6 +82,7 @@ int run_table(const TableArgs& args) {
       SurfaceQualityReport input_surface, output_surface;
       if (args.surface_report) input_surface = surface_quality(loaded.mesh, loaded.positions);
       StatisticsPasses statistics;  // the angle columns
+      statistics.threads = options.threads;
       statistics.input(loaded.mesh, loaded.positions);
       const Stopwatch delaunay_clock;
       MakeDelaunayReport report = make_delaunay(loaded.mesh, loaded.positions, options);

@@ -39,14 +39,14 @@ json angles_json(const AngleStats& a) {
 
 void StatisticsPasses::input(const HalfedgeMesh& mesh, const Positions& positions) {
   const Stopwatch clock;
-  before = surface_stats(mesh, positions);
+  before = surface_stats(mesh, positions, threads);
   seconds += clock.seconds();
 }
 
 void StatisticsPasses::output(const HalfedgeMesh& mesh, const Positions& positions,
                               MakeDelaunayReport& report) {
   const Stopwatch clock;
-  const SurfaceStats after = surface_stats(mesh, positions);
+  const SurfaceStats after = surface_stats(mesh, positions, threads);
   report.angles_before = before.angles;
   report.area_before = before.area;
   report.angles_after = after.angles;

@@ -33,6 +33,7 @@ double percent(std::size_t part, std::size_t whole);
 /// make_delaunay run (which then skips them: MakeDelaunayOptions::statistics
 /// false), so that seconds.delaunay is the run alone. `seconds` is their time.
 struct StatisticsPasses {
+  int threads = 1;  ///< as MakeDelaunayOptions::threads (the same bits for every count)
   void input(const HalfedgeMesh& mesh, const Positions& positions);
   /// Sets the report's angles_* and area_* (before: input()'s).
   void output(const HalfedgeMesh& mesh, const Positions& positions, MakeDelaunayReport& report);

@@ -77,12 +77,40 @@ TEST(SurfaceStats, CollinearFaceHasAStraightAngle) {
   EXPECT_NEAR(s.area, 1.0, 1e-15);
 }
 
+// On any number of threads the faces go in the same chunks and are merged
+// in the same order: the same bits as the one-thread pass, on meshes of many
+// chunks with areas of every size (the area is a compensated sum, whose last
+// bits depend on the order), and the brute force's figures.
+TEST(SurfaceStats, EveryThreadCountGivesTheSameBits) {
+  for (const Family family : {Family::noisy_sphere, Family::planar_random, Family::bumpy_torus}) {
+    const IndexedMesh in = generate(family, {.seed = 4, .target_faces = 60000});
+    SCOPED_TRACE(to_string(family));
+    const auto m = test::build(in);
+    const SurfaceStats one = surface_stats(m.mesh, m.positions);
+    const Oracle o = brute_force(in);
+    EXPECT_EQ(one.angles.corners, o.corners);
+    EXPECT_NEAR(one.area, static_cast<double>(o.area), 1e-12 * static_cast<double>(o.area));
+    for (const int threads : {0, 1, 2, 3, 8}) {
+      const SurfaceStats s = surface_stats(m.mesh, m.positions, threads);
+      EXPECT_EQ(s.area, one.area) << threads << " threads";
+      EXPECT_EQ(s.angles.min_deg, one.angles.min_deg) << threads << " threads";
+      EXPECT_EQ(s.angles.max_deg, one.angles.max_deg) << threads << " threads";
+      EXPECT_EQ(s.angles.pct_below_30, one.angles.pct_below_30) << threads << " threads";
+      EXPECT_EQ(s.angles.pct_above_120, one.angles.pct_above_120) << threads << " threads";
+      EXPECT_EQ(s.angles.corners, one.angles.corners) << threads << " threads";
+    }
+  }
+}
+
 TEST(AngleStats, PositionCountThrows) {
   test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
     (void)angle_stats(m, p);
   });
   test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
     (void)surface_stats(m, p);
+  });
+  test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
+    (void)surface_stats(m, p, 2);
   });
 }
 

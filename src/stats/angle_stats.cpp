@@ -4,7 +4,10 @@
 #include <cstddef>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "core/workers.h"
+#include "delmesh/core/errors.h"
 #include "stats/face_stats.h"
 
 namespace delmesh {
@@ -31,6 +34,8 @@ SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos) {
 
 SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos, int threads) {
   validate_position_count(mesh, pos);
+  if (threads < 0)
+    throw InputError(fmt::format("threads {} is negative (0 = all the caller's cores)", threads));
   const std::size_t chunks = (mesh.num_faces() + detail::kFaceChunk - 1) / detail::kFaceChunk;
   detail::FaceStatsAccumulator total;
   if (threads == 1 || chunks <= 1) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "delmesh/core/errors.h"
 #include "delmesh/generate/generate.h"
 #include "support/fixtures.h"
 #include "support/mesh_checks.h"
@@ -112,6 +113,8 @@ TEST(AngleStats, PositionCountThrows) {
   test::expect_position_count_errors(test::diamond(), [](HalfedgeMesh& m, Positions& p) {
     (void)surface_stats(m, p, 2);
   });
+  const auto d = test::build(test::diamond());
+  EXPECT_THROW((void)surface_stats(d.mesh, d.positions, -1), InputError);
 }
 
 }  // namespace

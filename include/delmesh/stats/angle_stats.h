@@ -37,7 +37,7 @@ SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos);
 /// 0 = every CPU the caller's TBB arena allows, 1 = the calling thread alone
 /// (the overload above). The faces are taken in the same chunks and merged in
 /// the same order for every count, so the result is the same to the bit.
-/// \throws as angle_stats().
+/// \throws as angle_stats(), and InputError if threads < 0.
 SurfaceStats surface_stats(const HalfedgeMesh& mesh, const Positions& pos, int threads);
 
 }  // namespace delmesh

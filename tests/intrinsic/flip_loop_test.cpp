@@ -219,7 +219,7 @@ TEST(FlipLoop, UnflippedEdgesKeepTheirPositionLengths) {
 }
 
 // edge_lengths() takes the squares outside (1e-290, 1e290) to edge_length()'s
-// scaled path after its loop: on a fan whose edges range from 1e-160 to
+// scaled path after its loop: on a fan whose edges range from 7e-200 to
 // 1e160 (squares that underflow to 0 and overflow to infinity) and on one
 // with a single such edge, every length is edge_length()'s, bit for bit, and
 // finite and positive.

@@ -144,9 +144,10 @@ void bm_fifo_flips(benchmark::State& state, const MeshCase& c,
   const LoadedMesh* m = load_or_skip(state, c);
   if (m == nullptr) return;
   std::size_t swaps = 0;
+  HalfedgeMesh mesh;
   Timer timer;
   for (auto _ : state) {
-    HalfedgeMesh mesh = m->mesh;  // copies: untimed
+    mesh = m->mesh;  // copies: untimed
     timer.start();
     swaps = flips(mesh, m->positions);
     timer.stop(state);
@@ -157,6 +158,14 @@ void bm_fifo_flips(benchmark::State& state, const MeshCase& c,
   state.counters["edges_per_s"] = benchmark::Counter(static_cast<double>(m->mesh.num_edges()),
                                                      benchmark::Counter::kIsIterationInvariantRate);
   state.counters["swaps"] = static_cast<double>(swaps);
+  // What the floor leaves, by the exact test: the edges it could not flip
+  // (and, for the rounded loops, rounding-level misjudgements).
+  std::size_t nld = 0;
+  for (std::uint32_t i = 0; i < mesh.num_edges(); ++i)
+    if (!mesh.is_boundary(Edge(i)) &&
+        delaunay_edge_sign(mesh, m->positions, Edge(i)) == Sign::negative)
+      ++nld;
+  state.counters["nld_after"] = static_cast<double>(nld);
 }
 
 void bm_write(benchmark::State& state, const MeshCase& c, const char* ext) {
@@ -214,12 +223,16 @@ void register_benchmarks(const std::vector<MeshCase>& cases) {
     // Every CPU, as the CLI runs (the library's own default is one thread).
     MakeDelaunayOptions swap;
     swap.threads = 0;
-    configure(benchmark::RegisterBenchmark(("make_delaunay/" + c.name).c_str(), bm_make_delaunay,
-                                           c, swap));
+    configure(benchmark::RegisterBenchmark(("make_delaunay/" + c.name).c_str(), bm_make_delaunay, c,
+                                           swap));
     configure(benchmark::RegisterBenchmark(("fifo_flips/" + c.name).c_str(), bm_fifo_flips, c,
                                            fifo_flips));
     configure(benchmark::RegisterBenchmark(("fifo_exact/" + c.name).c_str(), bm_fifo_flips, c,
                                            fifo_exact_flips));
+    configure(benchmark::RegisterBenchmark(("priority_flips/" + c.name).c_str(), bm_fifo_flips, c,
+                                           priority_flips));
+    configure(benchmark::RegisterBenchmark(("priority_exact/" + c.name).c_str(), bm_fifo_flips, c,
+                                           priority_exact_flips));
     MakeDelaunayOptions preserve = swap;
     preserve.preserve_geometry = true;
     configure(benchmark::RegisterBenchmark(("preserve_geometry/" + c.name).c_str(),

@@ -18,8 +18,9 @@ namespace delmesh::bench {
 /// Registers the benchmarks of every case, in case order:
 /// read/NAME (read/NAME.obj and read/NAME.ply for a generated mesh),
 /// build/NAME, make_delaunay/NAME, fifo_flips/NAME (the bare FIFO floor),
-/// fifo_exact/NAME (the same with the exact test),
-/// preserve_geometry/NAME, write_obj/NAME, write_ply/NAME.
+/// fifo_exact/NAME (the same with the exact test), priority_flips/NAME and
+/// priority_exact/NAME (the floor of the paper's priority order, rounded and
+/// exact), preserve_geometry/NAME, preserve_no_prune/NAME, write_obj/NAME, write_ply/NAME.
 void register_benchmarks(const std::vector<MeshCase>& cases);
 
 /// Loads the case, or marks the benchmark skipped and returns null.

@@ -22,4 +22,17 @@ std::size_t fifo_flips(HalfedgeMesh& mesh, const Positions& positions);
 /// refinement or the final check.
 std::size_t fifo_exact_flips(HalfedgeMesh& mesh, const Positions& positions);
 
+/// The floor of Section 4.2.1's order: fifo_flips's loop (interior edges, one
+/// thread, the rounded test, no refinement, no final scan) with the paper's
+/// priority queue in place of the FIFO. The largest angle sum first, by the
+/// library's kind of key (-cot of the excess, rounded): the first NLD edges
+/// sorted once into a run, later ones in a binary heap, stale entries told by
+/// a stamp per edge. Returns the number of flips.
+std::size_t priority_flips(HalfedgeMesh& mesh, const Positions& positions);
+
+/// priority_flips with the library's exact test (delaunay_edge_sign) deciding
+/// which edges are NLD; the key stays rounded. Exactness and the paper's
+/// order, without the refinement, the parallel parts or the final check.
+std::size_t priority_exact_flips(HalfedgeMesh& mesh, const Positions& positions);
+
 }  // namespace delmesh::bench

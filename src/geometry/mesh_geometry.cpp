@@ -14,14 +14,15 @@ namespace delmesh {
 namespace {
 
 double angle_between(const Vec3& a, const Vec3& b) {
-  const double cr = a.cross(b).norm(), d = a.dot(b);
-  if (cr < 1e290 && std::abs(d) < 1e290 && (cr > 1e-290 || std::abs(d) > 1e-290))
-    return std::atan2(cr, d);
-  // Sides beyond about 1e145 or below 1e-145: scaled, so that the products
-  // neither overflow nor vanish.
-  const double s = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
-  if (!(s > 0)) return 0.0;  // a zero side, as atan2(0, 0)
-  return std::atan2((a / s).cross(b / s).norm(), (a / s).dot(b / s));
+  const double sq = a.cross(b).squaredNorm(), d = a.dot(b);
+  if (sq > 1e-290 && sq < 1e290 && std::abs(d) < 1e290) return std::atan2(std::sqrt(sq), d);
+  // Sides beyond about 1e145 or below 1e-145, or nearly parallel: each side
+  // scaled on its own (angles do not depend on lengths), so that neither a
+  // ratio of sides beyond 1e150 nor a square of the cross product loses the
+  // angle to under- or overflow.
+  if (!(a.cwiseAbs().maxCoeff() > 0) || !(b.cwiseAbs().maxCoeff() > 0)) return 0.0;  // atan2(0, 0)
+  const Vec3 u = detail::unit_scaled(a), v = detail::unit_scaled(b);
+  return std::atan2(detail::robust_norm(u.cross(v)), u.dot(v));
 }
 
 }  // namespace
@@ -101,7 +102,7 @@ double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
   if (sq > 1e-290 && sq < 1e290) return 0.5 * std::sqrt(sq);  // the common case
   double s = 0;
   const Vec3 n = scaled_cross(a, b, c, s);
-  return 0.5 * n.norm() * s * s;
+  return 0.5 * detail::robust_norm(n) * s * s;  // n is tiny on slivers
 }
 
 double face_area(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
@@ -122,18 +123,14 @@ Vec3 face_normal(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
   const auto v = mesh.face_vertices(f);
   double s = 0;
   const Vec3 n = scaled_cross(pos[v[0]], pos[v[1]], pos[v[2]], s);
-  const double len = n.norm();
+  const double len = detail::robust_norm(n);
   return len > 0 ? Vec3(n / len) : Vec3::Zero();
 }
 
 double edge_length(const HalfedgeMesh& mesh, const Positions& pos, Edge e) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0);
   const Vec3 d = pos[mesh.tip(h)] - pos[mesh.tail(h)];
-  const double sq = d.squaredNorm();
-  if (sq > 1e-290 && sq < 1e290) return std::sqrt(sq);  // the common case
-  // The square over- or underflows: the norm of d / 2^e, times 2^e.
-  const int k = detail::scale_exponent({d.x(), d.y(), d.z()});
-  return std::ldexp(detail::scaled(d, -k).norm(), k);
+  return detail::robust_norm(d);
 }
 
 Halfedge split_edge(HalfedgeMesh& mesh, Positions& pos, Edge e, const Vec3& point) {

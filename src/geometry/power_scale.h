@@ -30,6 +30,21 @@ inline Vec3 scaled(const Vec3& v, int k) {
   return {std::ldexp(v.x(), k), std::ldexp(v.y(), k), std::ldexp(v.z(), k)};
 }
 
+/// |v| whatever its size: sqrt of the squared norm where that is a normal
+/// double, else the norm of v / 2^e times 2^e (e from scale_exponent), so
+/// that neither the squares nor the result lose digits to under- or overflow.
+inline double robust_norm(const Vec3& v) {
+  const double sq = v.squaredNorm();
+  if (sq > 1e-290 && sq < 1e290) return std::sqrt(sq);  // the common case
+  const int k = scale_exponent({v.x(), v.y(), v.z()});
+  return std::ldexp(scaled(v, -k).norm(), k);
+}
+
+/// v / 2^e with e = scale_exponent of its coordinates (exact unless a
+/// coordinate becomes subnormal): its largest coordinate in [1/2, 1), or v
+/// itself when it is zero or not finite.
+inline Vec3 unit_scaled(const Vec3& v) { return scaled(v, -scale_exponent({v.x(), v.y(), v.z()})); }
+
 /// For computations on whole meshes: the k for which multiplying every
 /// coordinate by 2^k brings the largest to [1/2, 1), when it lies outside
 /// [2^-64, 2^64] and (if `exact`) every coordinate of every span comes back

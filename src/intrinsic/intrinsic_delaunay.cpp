@@ -72,6 +72,9 @@ double heron_product(double a, double b, double c) {
   return p > 0 ? scale_by(0.25 * std::sqrt(p), 2 * e) : 0.0;
 }
 
+// Whether sides a, b, c satisfy the triangle inequality (in rounded sums).
+bool is_triangle(double a, double b, double c) { return a <= b + c && b <= a + c && c <= a + b; }
+
 // Length of the edge [c, d] that replaces interior edge e = [a, b], from the
 // two triangles (a, b, c) and (b, a, d) unfolded into the plane with a at the
 // origin and b on the positive x axis, c above and d below.
@@ -394,7 +397,12 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
       break;
     }
     const double new_length = flipped_length(q.ab, q.bc, q.ca, q.ad, q.db);
-    if (!(new_length > 0.0) || !std::isfinite(new_length)) {  // degenerate input
+    // Degenerate input; or lengths within rounding of a degenerate quad,
+    // where the unfolding's cancellation can give a new side that breaks the
+    // triangle inequality in a new face (c, d, b) or (d, c, a): the metric
+    // would no longer be one.
+    if (!(new_length > 0.0) || !std::isfinite(new_length) ||
+        !is_triangle(new_length, q.db, q.bc) || !is_triangle(new_length, q.ca, q.ad)) {
       ++report.unflippable;
       continue;
     }

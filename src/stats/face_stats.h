@@ -11,6 +11,7 @@
 #include "delmesh/stats/angle_stats.h"
 #include "geometry/compensated_sum.h"
 #include "geometry/filter.h"
+#include "geometry/power_scale.h"
 
 namespace delmesh::detail {
 
@@ -128,20 +129,18 @@ class FaceStatsAccumulator {
  private:
   static constexpr double kCos30Sq = 0.75, kCos120Sq = 0.25;
 
-  // The keys are scale-free: computed on the sides divided by their largest
-  // coordinate, so that sides whose squares under- or overflow (beyond about
-  // 1e-145 and 1e77) still get their angles; a zero side gives angle 0.
+  // The keys are scale-free: each side divided by a power of two of its own
+  // (scaled to a largest coordinate in [1/2, 1)), so that sides whose squares
+  // under- or overflow (beyond about 1e-145 and 1e145), or whose ratio is
+  // beyond 1e150, still get their angles; a zero side gives angle 0.
   void add_corners_scaled(const Vec3& ab, const Vec3& bc, const Vec3& ca, const Halfedge* hs) {
-    const double s =
-        std::max({ab.cwiseAbs().maxCoeff(), bc.cwiseAbs().maxCoeff(), ca.cwiseAbs().maxCoeff()});
-    const Vec3 u = ab / s, v = bc / s, w = ca / s;
+    const Vec3 u = unit_scaled(ab), v = unit_scaled(bc), w = unit_scaled(ca);
     const double lu = u.squaredNorm(), lv = v.squaredNorm(), lw = w.squaredNorm();
     const double ds[3] = {-w.dot(v), -u.dot(w), -v.dot(u)};
     const double ls[3] = {lw * lv, lu * lw, lv * lu};
     for (int k = 0; k < 3; ++k) {
       const double l = ls[k];
-      add_corner_key((s > 0 && l > 0 && std::isfinite(l)) ? ds[k] * std::abs(ds[k]) / l : 1.0,
-                     hs[k]);
+      add_corner_key((l > 0 && std::isfinite(l)) ? ds[k] * std::abs(ds[k]) / l : 1.0, hs[k]);
     }
   }
   void add_corner_key(double key, Halfedge h) {

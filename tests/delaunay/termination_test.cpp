@@ -27,8 +27,8 @@ IndexedMesh jittered_planar(std::uint64_t seed, int points, double sigma) {
   return m;
 }
 
-// A generic tetrahedron with x multiplied by 1e150 and y by 1e-150: Algorithm
-// 1's 4-exposed repair then doubles its vertices on every pass.
+// A generic tetrahedron with x multiplied by 1e150 and y by 1e-150: faces of
+// sides 1e150 and 1, with angles of 1e-146 degrees.
 IndexedMesh wild_scale_tetrahedron() {
   IndexedMesh m;
   for (const Vec3& p : {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 0.866, 0), Vec3(0.5, 0.289, 0.816)})
@@ -115,26 +115,26 @@ WildRun run_wild(const IndexedMesh& in, MakeDelaunayOptions options = {}) {
   return run;
 }
 
-TEST(WildScale, TetrahedronStopsEarlyAtTheGrowthBound) {
+// The swap mode's 4-exposed repairs doubled this tetrahedron's vertices on
+// every pass, to the growth bound, while the norms of cross products of its
+// sides (1e150 and 1) underflowed in the careful paths of the geometry
+// (docs/design.md, "Wild scales"); with those paths fixed every mode
+// converges on it, to an exactly checked Delaunay mesh.
+TEST(WildScale, TetrahedronConvergesInEveryMode) {
   const IndexedMesh in = wild_scale_tetrahedron();
-  const auto run = run_wild(in);
-  ASSERT_EQ(run.report.status, MakeDelaunayStatus::max_vertices_reached);
-  EXPECT_EQ(run.report.max_vertices, 16 * 4 + 10'000u);
-  EXPECT_LE(run.report.output.vertices, run.report.max_vertices);
-  EXPECT_GT(run.report.output.vertices, run.report.max_vertices - 3);  // a repair adds three
-  // Well before the operation guard of 10^6 operations.
-  EXPECT_LT(run.report.swaps + run.report.refined.total(), 100'000u);
-  // A smaller bound stops it sooner.
-  const auto small = run_wild(in, {.max_vertices = 100});
-  EXPECT_EQ(small.report.status, MakeDelaunayStatus::max_vertices_reached);
-  EXPECT_LE(small.report.output.vertices, 100u);
-  // The geometry-preserving modes converge on it.
   for (const MakeDelaunayOptions& o :
-       {MakeDelaunayOptions{.preserve_geometry = true}, MakeDelaunayOptions{.feature_threshold = 0.9}}) {
+       {MakeDelaunayOptions{}, MakeDelaunayOptions{.preserve_geometry = true},
+        MakeDelaunayOptions{.feature_threshold = 0.9}}) {
     const auto p = run_wild(in, o);
     EXPECT_TRUE(p.report.converged()) << to_string(p.report.status);
     EXPECT_EQ(check_delaunay(p.m.mesh, p.m.positions).nld_interior_edges, 0u);
+    EXPECT_LT(p.report.output.vertices, 100u);
   }
+  // A bound below what the swap mode needs (11 vertices) stops it there.
+  const auto small = run_wild(in, {.max_vertices = 8});
+  EXPECT_EQ(small.report.status, MakeDelaunayStatus::max_vertices_reached);
+  EXPECT_LE(small.report.output.vertices, 8u);
+  EXPECT_GT(small.report.output.vertices, 4u);
 }
 
 // Every long pass reports inside itself (progress_interval 0: at every
@@ -142,8 +142,11 @@ TEST(WildScale, TetrahedronStopsEarlyAtTheGrowthBound) {
 // up to the pass's end.
 TEST(Progress, LongRefinementPassesReportMoreThanOnce) {
   {
-    SCOPED_TRACE("swap mode, the 4-exposed repairs of the wild-scale tetrahedron");
-    const auto run = run_wild(wild_scale_tetrahedron(), {.progress_interval = 0.0});
+    SCOPED_TRACE("swap mode, the 2-exposed repairs of a thin slab");
+    const auto run = run_wild(generate(Family::thin_slab, {.target_faces = 2000}),
+                              {.progress_interval = 0.0});
+    ASSERT_TRUE(run.report.converged()) << to_string(run.report.status);
+    ASSERT_GT(run.report.refined.total(), 1000u);
     std::size_t with_refinements = 0, last = 0;
     int last_pass = 0;
     for (const PassProgress& p : run.running) {

@@ -13,9 +13,10 @@
 #include <cstring>
 #include <functional>
 #include <limits>
-#include <string>
 #include <numbers>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "delmesh/core/errors.h"
@@ -100,9 +101,10 @@ TEST(ValidateInput, RefusesExactlyTheZeroAreaFaces) {
     EXPECT_EQ(!err.empty(), zero) << dy << ": " << err;
   }
   // A strip on one line, the same strip lifted by 1e-300, coincident corners.
-  EXPECT_NE(input_error(test::collinear_strip(5)).find("face 0 (vertices 0, 1, 6; counting from 0)"
-                                                       " is degenerate (zero area): its vertices "
-                                                       "lie on one line"),
+  EXPECT_NE(input_error(test::collinear_strip(5))
+                .find("face 0 (vertices 0, 1, 6; counting from 0)"
+                      " is degenerate (zero area): its vertices "
+                      "lie on one line"),
             std::string::npos);
   EXPECT_EQ(input_error(test::collinear_strip(5, 1e-300)), "");
   IndexedMesh twin = test::diamond(0.5);
@@ -374,6 +376,36 @@ TEST(MeshGeometry, RightAngleAndDegenerateFaces) {
   }
 }
 
+// Slivers whose sides differ by factors beyond 1e150 (the cross product's
+// square, or the short side's beside the long one, is below the doubles):
+// area, normal and angles against long double, whose range holds them.
+TEST(MeshGeometry, SliversWithSidesFarApart) {
+  for (const auto& [eps, scale] : std::vector<std::pair<double, double>>{
+           {1e-160, 1}, {1e-200, 1}, {1e-300, 1}, {1e-200, 1e100}, {1e-250, 1e250}}) {
+    SCOPED_TRACE(::testing::Message() << "short side " << eps << ", long side " << scale);
+    const Vec3 a(0, 0, 0), b = eps * scale * Vec3(0.3, 0.5, 0.7), c = scale * Vec3(0.9, -0.2, 0.1);
+    auto m = build(IndexedMesh{{a, b, c}, {{0, 1, 2}}});
+    const long double bx = b.x(), by = b.y(), bz = b.z(), cx = c.x(), cy = c.y(), cz = c.z();
+    const long double nx = by * cz - bz * cy, ny = bz * cx - bx * cz, nz = bx * cy - by * cx;
+    const long double cross = std::sqrt(nx * nx + ny * ny + nz * nz);
+    EXPECT_NEAR(face_area(m.mesh, m.positions, Face(0)), static_cast<double>(0.5L * cross),
+                1e-13 * static_cast<double>(0.5L * cross));
+    const Vec3 n = face_normal(m.mesh, m.positions, Face(0));
+    EXPECT_NEAR(n.x(), static_cast<double>(nx / cross), 1e-13);
+    EXPECT_NEAR(n.y(), static_cast<double>(ny / cross), 1e-13);
+    EXPECT_NEAR(n.z(), static_cast<double>(nz / cross), 1e-13);
+    // The right triangle of legs eps and 1 in the axes, whose differences are
+    // exact: the angle at (0, 1, 0) is atan(eps), to within rounding.
+    auto r = build(
+        IndexedMesh{{Vec3(0, 0, 0), Vec3(eps * scale, 0, 0), Vec3(0, scale, 0)}, {{0, 1, 2}}});
+    const double angle =
+        opposite_angle(r.mesh, r.positions, r.mesh.find_halfedge(Vertex(0), Vertex(1)));
+    EXPECT_NEAR(angle, std::atan(eps), 1e-14 * std::atan(eps));
+    EXPECT_NEAR(face_area(r.mesh, r.positions, Face(0)), 0.5 * eps * scale * scale,
+                1e-14 * (0.5 * eps * scale * scale));
+  }
+}
+
 // Random open surfaces (a perturbed fan-triangulated grid): is_locally_delaunay
 // agrees with the independent exact sign on every edge, boundary included,
 // and the rounded excess has the right sign whenever it is far from zero.
@@ -434,12 +466,12 @@ TEST(MeshGeometry, DelaunayExcessOfKnownQuads) {
 
 // The API edge's rule, and the whole-mesh function of this header.
 TEST(PositionCount, ValidateAndSurfaceAreaThrow) {
-  test::expect_position_count_errors(test::diamond(),
-                                     [](HalfedgeMesh& m, Positions& p) { validate_position_count(m, p); });
-  test::expect_position_count_errors(test::diamond(),
-                                     [](HalfedgeMesh& m, Positions& p) { validate_positions(m, p); });
-  test::expect_position_count_errors(test::diamond(),
-                                     [](HalfedgeMesh& m, Positions& p) { (void)surface_area(m, p); });
+  test::expect_position_count_errors(
+      test::diamond(), [](HalfedgeMesh& m, Positions& p) { validate_position_count(m, p); });
+  test::expect_position_count_errors(
+      test::diamond(), [](HalfedgeMesh& m, Positions& p) { validate_positions(m, p); });
+  test::expect_position_count_errors(
+      test::diamond(), [](HalfedgeMesh& m, Positions& p) { (void)surface_area(m, p); });
   const test::MeshWithPositions b = build(test::diamond());
   EXPECT_NO_THROW(validate_position_count(b.mesh, b.positions));
 }

@@ -486,16 +486,14 @@ TEST(IntrinsicDelaunay, MaxFlipsIsReported) {
 }
 
 TEST(IntrinsicDelaunay, PositionCountThrows) {
-  test::expect_position_count_errors(test::diamond(0.5), [](HalfedgeMesh& m, Positions& p) {
-    (void)intrinsic_delaunay(m, p);
-  });
-  test::expect_position_count_errors(test::diamond(0.5), [](HalfedgeMesh& m, Positions& p) {
-    (void)edge_lengths(m, p);
-  });
+  test::expect_position_count_errors(
+      test::diamond(0.5), [](HalfedgeMesh& m, Positions& p) { (void)intrinsic_delaunay(m, p); });
+  test::expect_position_count_errors(
+      test::diamond(0.5), [](HalfedgeMesh& m, Positions& p) { (void)edge_lengths(m, p); });
   // A triangulation whose parts disagree in size.
   test::expect_position_count_errors(test::diamond(0.5), [](HalfedgeMesh& m, Positions& p) {
-    (void)intrinsic_delaunay(IntrinsicTriangulation{
-        m, EdgeData<double>(m.num_edges(), 1.0), p, EdgeData<char>(m.num_edges(), 1)});
+    (void)intrinsic_delaunay(IntrinsicTriangulation{m, EdgeData<double>(m.num_edges(), 1.0), p,
+                                                    EdgeData<char>(m.num_edges(), 1)});
   });
   const test::MeshWithPositions b = build(test::diamond(0.5));
   const EdgeData<double> len = edge_lengths(b.mesh, b.positions);
@@ -544,8 +542,8 @@ TEST(IntrinsicDelaunay, PowerOfTwoScalingGivesTheSameTriangulation) {
       ASSERT_EQ(r.triangulation.mesh.triangles(), r0.triangulation.mesh.triangles());
       std::size_t differ = 0;
       for (std::size_t e = 0; e < r.triangulation.lengths.size(); ++e)
-        differ += r.triangulation.lengths.raw()[e] !=
-                  std::ldexp(r0.triangulation.lengths.raw()[e], k);
+        differ +=
+            r.triangulation.lengths.raw()[e] != std::ldexp(r0.triangulation.lengths.raw()[e], k);
       EXPECT_EQ(differ, 0u);
     }
   }
@@ -789,6 +787,72 @@ TEST(IntrinsicDelaunay, NearlyCoincidentApexesGetAPositiveLength) {
       EXPECT_GT(r.triangulation.lengths[Edge(e)], 0.0);
     }
   }
+}
+
+// Every face a flip made must keep a metric: its three stored lengths satisfy
+// the triangle inequality (in doubles); and the status agrees with an exact
+// scan of the result. (A face of input edges has the input's rounded
+// lengths, which a needle can already leave a few ulps short.)
+void expect_a_metric_and_an_honest_status(const IntrinsicReport& r) {
+  const IntrinsicTriangulation& t = r.triangulation;
+  for (std::uint32_t f = 0; f < t.mesh.num_faces(); ++f) {
+    const Halfedge h0 = t.mesh.halfedge(Face(f)), h1 = t.mesh.next(h0), h2 = t.mesh.next(h1);
+    const Edge e0 = HalfedgeMesh::edge(h0), e1 = HalfedgeMesh::edge(h1),
+               e2 = HalfedgeMesh::edge(h2);
+    if (t.is_input_edge[e0] && t.is_input_edge[e1] && t.is_input_edge[e2]) continue;
+    const double a = t.lengths[e0], b = t.lengths[e1], c = t.lengths[e2];
+    EXPECT_TRUE(a <= b + c && b <= a + c && c <= a + b)
+        << "face " << f << ": " << a << " " << b << " " << c;
+  }
+  std::size_t nld = 0;
+  for (std::uint32_t e = 0; e < t.mesh.num_edges(); ++e)
+    nld += intrinsic_delaunay_sign(t, Edge(e)) == Sign::negative;
+  EXPECT_EQ(r.nld_edges_remaining, nld);
+  EXPECT_EQ(r.converged(), nld == 0) << to_string(r.status);
+}
+
+// From a review: open fans of needles (sides from 1e-20 to 1). Where two long
+// sides of a quad agree to an ulp, the unfolding cancels, and a new length
+// could come out a thousand times too short: the flip then made a face whose
+// lengths are no triangle, and the run said "converged". Such a flip is now
+// refused (unflippable) and the edge reported.
+TEST(IntrinsicDelaunay, NeedleFansKeepTheTriangleInequality) {
+  {
+    IndexedMesh in;
+    in.positions = {{0x0p+0, 0x0p+0, 0x0p+0},
+                    {0x1.c1b180ba69fd6p-57, 0x0p+0, -0x1.0a4935a2211d1p-63},
+                    {0x1.ae4b4e03ae089p-6, 0x1.14b209547eda5p-4, 0x1.878f87a548a1fp-5},
+                    {-0x1.b347cc284ea25p-2, 0x1.8eb91e6b4e7e3p-2, -0x1.541a79fe62205p-3},
+                    {-0x1.4cfa75b31ec01p-67, -0x1.48a0a2c09e4abp-68, -0x1.ae28b3003c43ap-69},
+                    {0x1.ff69e7d57f172p-28, -0x1.6be60f6094e03p-24, 0x1.445b812f8725ap-25}};
+    in.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}};
+    const auto m = test::build(in);
+    SCOPED_TRACE("the review's fan");
+    expect_a_metric_and_an_honest_status(intrinsic_delaunay(m.mesh, m.positions));
+  }
+  std::size_t unflippable = 0;
+  for (const std::uint32_t faces : {4u, 6u, 8u, 12u}) {
+    for (std::uint64_t seed = 1; seed <= 1500; ++seed) {
+      std::mt19937_64 rng(seed);
+      std::uniform_real_distribution<double> radius(0.2, 1.0), height(-0.5, 0.5), exponent(-20, 0);
+      IndexedMesh in;
+      in.positions.push_back({0, 0, 0});
+      for (std::uint32_t i = 0; i <= faces; ++i) {
+        const double angle = 6.0 * i / (faces + 1);  // below 2 pi: an open fan
+        const double r = radius(rng);
+        in.positions.push_back(std::pow(10.0, exponent(rng)) *
+                               Vec3(r * std::cos(angle), r * std::sin(angle), height(rng)));
+      }
+      for (std::uint32_t i = 1; i <= faces; ++i) in.triangles.push_back({0, i, i + 1});
+      const auto m = test::build(in);
+      const IntrinsicReport r = intrinsic_delaunay(m.mesh, m.positions);
+      SCOPED_TRACE(::testing::Message() << faces << " faces, seed " << seed);
+      expect_a_metric_and_an_honest_status(r);
+      unflippable += r.unflippable;
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  RecordProperty("unflippable", static_cast<int>(unflippable));
 }
 
 }  // namespace

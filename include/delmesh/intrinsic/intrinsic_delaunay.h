@@ -70,8 +70,10 @@ struct IntrinsicReport {
   std::size_t ties = 0;
   /// Times an NLD edge was left unflipped: a self-folded edge (both sides in
   /// one face), or a flip whose new length would not be finite and positive
-  /// (degenerate input: coincident vertices). 0 for valid input in practice;
-  /// such edges stay in nld_edges_remaining.
+  /// (degenerate input: coincident vertices) or would break the triangle
+  /// inequality in a new face (lengths within rounding of a degenerate quad,
+  /// e.g. a needle whose sides differ by an ulp). 0 for valid input in
+  /// practice; such edges stay in nld_edges_remaining.
   std::size_t unflippable = 0;
   /// Wall time, in seconds, of the phases: set-up (copying the mesh and the
   /// positions, the edge lengths, the queue of all interior edges), the flip

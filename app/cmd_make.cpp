@@ -403,6 +403,7 @@ Command add_make_command(CLI::App& parent) {
                   "Write statistics as JSON to FILE (as -o is written), or to stdout with '-'. "
                   "Written after the mesh: if this fails, exit 1 and the message says the mesh "
                   "was written")
+      ->check(non_empty_path())
       ->type_name("FILE|-");
   app->add_option("--provenance", args->provenance,
                   "Write where each added vertex lies as a JSON array to FILE (as --stats is "
@@ -412,6 +413,7 @@ Command add_make_command(CLI::App& parent) {
                   "(input vertices), \"t\", or \"output_edge\": [p, q] (output vertices: the "
                   "edge split where the surface had moved; earlier in the array), \"t\"}. "
                   "Written after the mesh and the statistics")
+      ->check(non_empty_path())
       ->type_name("FILE|-");
   args->feature_threshold_option =
       app->add_option(

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -23,6 +24,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -310,8 +312,9 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
                                     {"output", *out_counts.self_intersecting}};
     r["self_intersecting_pairs"] = {{"input", input_side.self_intersecting_pairs},
                                     {"output", output_side.self_intersecting_pairs}};
-  } else {
+  } else {  // the keys stay, as the README says
     r["self_intersecting_faces"] = nullptr;
+    r["self_intersecting_pairs"] = nullptr;
   }
   r["voronoi_segments"] =
       out_counts.voronoi_segments ? json(*out_counts.voronoi_segments) : json(nullptr);
@@ -375,6 +378,19 @@ int run_report(const ReportArgs& args) {
   return exit_status(page, fmt::format("the report {}", args.html));
 }
 
+// What the page's parseView (web/src/orbit.js) takes: a named view or
+// AZIMUTH,ELEVATION as decimals; anything else would leave the page blank.
+std::string view_error(const std::string& view) {
+  static const std::regex numbers(R"(^-?\d+(\.\d+)?,-?\d+(\.\d+)?$)");
+  for (const char* named : {"front", "back", "left", "right", "top", "iso"})
+    if (view == named) return {};
+  if (std::regex_match(view, numbers)) return {};
+  return fmt::format(
+      "unknown view '{}': front, back, left, right, top, iso or AZIMUTH,ELEVATION "
+      "(degrees, e.g. 30,20)",
+      view);
+}
+
 // The options report and render share: the meshes, the page and the run.
 void add_page_options(CLI::App& app, ReportArgs& args) {
   app.add_option("INPUT", args.input, "Input mesh (.obj .off .ply .stl)")
@@ -394,6 +410,7 @@ void add_page_options(CLI::App& app, ReportArgs& args) {
   app.add_option("--view", args.view,
                  "Initial camera: front, back, left, right, top, iso, or AZIMUTH,ELEVATION in "
                  "degrees")
+      ->check(CLI::Validator(view_error, "VIEW"))
       ->type_name("VIEW")
       ->capture_default_str();
   app.add_flag("--surface-report", args.surface_report,
@@ -520,6 +537,15 @@ int run_quietly(const std::vector<std::string>& argv, double seconds) {
 
 int run_render(const RenderArgs& args) {
   const Stopwatch clock;
+  // The picture is a PNG: a file named otherwise would carry the wrong bytes
+  // for its name (a device, a FIFO or '-' has no extension to contradict).
+  {
+    std::string ext = fs::path(args.png).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (!ext.empty() && ext != ".png")
+      throw UsageError(fmt::format("{}: render writes PNG; name the picture .png", args.png));
+  }
   check_plain_output_path(args.png, input_paths(args.page), {}, args.page.force);
   int width = 0, height = 0;
   if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
@@ -604,7 +630,8 @@ Command add_report_command(CLI::App& parent) {
                 "{vertices, faces, shown_faces, decimated}, nld_edges {input, output}, "
                 "added_vertices {total, tetrefine, boundary, feature, preserve, added}, "
                 "folded_edges {input, output}, self_intersecting_faces {input, output} (with "
-                "--surface-report, else null), self_intersecting_pairs, voronoi_segments (segments "
+                "--surface-report, else null), self_intersecting_pairs (the same), "
+                "voronoi_segments (segments "
                 "of the Voronoi polylines, null "
                 "above 50000 output faces), max_distance_to_input, max_faces, table (the "
                 "Table 1 row as Markdown, null when comparing), notes, seconds {make, layers, "

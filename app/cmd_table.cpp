@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "delmesh/attributes/carry.h"
 #include "delmesh/stats/surface_quality.h"
 #include "make_report.h"
 
@@ -25,6 +26,7 @@ struct TableArgs : MakeRunArgs {
   bool measure_error = false;
   std::size_t error_samples = 0;
   bool quiet = false;
+  bool drop_attributes = false;
   CLI::Option* split_rule_option = nullptr;
   CLI::Option* boundary_split_option = nullptr;
   CLI::Option* error_samples_option = nullptr;
@@ -36,6 +38,15 @@ std::string csv_header() {
          "large_before,large_after,vertices_added,seconds,hausdorff_pct,converged\n";
 }
 
+// RFC 4180: a field with a comma, a quote or a line break is quoted, its
+// quotes doubled.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + '"';
+}
+
 std::string csv_row(const std::string& name, const MakeDelaunayReport& r, double seconds,
                     const std::optional<DistanceReport>& error) {
   const AngleStats& b = r.angles_before;
@@ -43,10 +54,10 @@ std::string csv_row(const std::string& name, const MakeDelaunayReport& r, double
   return fmt::format(
       "{},{},{},{:.2f},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},"
       "{:.3f},{:.3f},{},{},{},{}\n",
-      name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes, r.refined.exposed3,
-      r.refined.exposed4, r.refined.exposed2, r.refined.boundary, r.refined.feature, b.min_deg,
-      a.min_deg, b.max_deg, a.max_deg, b.pct_below_30, a.pct_below_30, b.pct_above_120,
-      a.pct_above_120, r.vertices_added, format_seconds(seconds),
+      csv_field(name), r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
+      r.refined.exposed3, r.refined.exposed4, r.refined.exposed2, r.refined.boundary,
+      r.refined.feature, b.min_deg, a.min_deg, b.max_deg, a.max_deg, b.pct_below_30, a.pct_below_30,
+      b.pct_above_120, a.pct_above_120, r.vertices_added, format_seconds(seconds),
       error ? fmt::format("{:.5f}", error->hausdorff_pct) : std::string(),
       r.converged() ? "true" : "false");
 }
@@ -71,7 +82,12 @@ int run_table(const TableArgs& args) {
     const std::string name = std::filesystem::path(path).filename().string();
     const Stopwatch clock;
     try {
-      LoadedMesh loaded = load_mesh(path);
+      // As make: the attributes kept unless dropped (seams then stay fixed,
+      // which changes the run), so that the row is make's.
+      LoadedMesh loaded =
+          load_mesh(path, InputRule::validated,
+                    args.drop_attributes ? AttributeUse::dropped : AttributeUse::kept);
+      if (args.drop_attributes) loaded.attributes = {};
       Timings timings{loaded.seconds_read, loaded.seconds_build};
       std::vector<Vec3> input_positions;
       std::vector<Triangle> input_triangles;
@@ -85,8 +101,13 @@ int run_table(const TableArgs& args) {
       statistics.threads = options.threads;
       statistics.input(loaded.mesh, loaded.positions);
       const Stopwatch delaunay_clock;
-      MakeDelaunayReport report = make_delaunay(loaded.mesh, loaded.positions, options);
+      CarryReport carry;
+      MakeDelaunayReport report =
+          loaded.attributes.empty()
+              ? make_delaunay(loaded.mesh, loaded.positions, options)
+              : make_delaunay(loaded.mesh, loaded.positions, loaded.attributes, options, &carry);
       timings.delaunay = delaunay_clock.seconds();
+      print_warnings(carry.warnings);
       statistics.output(loaded.mesh, loaded.positions, report);
       timings.statistics = statistics.seconds;
       if (args.surface_report) output_surface = surface_quality(loaded.mesh, loaded.positions);
@@ -166,6 +187,9 @@ Command add_table_command(CLI::App& parent) {
           ->check(CLI::IsMember({"lens", "shell"}))
           ->type_name("RULE");
   app->add_flag("--no-prune", args->no_prune, "As for make: keep every added vertex");
+  app->add_flag("--drop-attributes", args->drop_attributes,
+                "As for make: run without the input's attributes (by default they are kept, as "
+                "make keeps them: seams are then never swapped, which changes the row)");
   args->boundary_split_option = add_boundary_split_option(*app, args->boundary_split);
   app->add_option("--boundary", args->boundary, "As for make: 'split' (default) or 'keep'")
       ->check(CLI::IsMember({"split", "keep"}))

@@ -23,6 +23,8 @@ struct Command {
 CLI::Validator non_negative_integer();
 /// A value that is not empty (CLI11 reads "" as 0 for a number).
 CLI::Validator not_empty();
+/// A path that is not empty (`--stats ''` would otherwise mean no statistics).
+CLI::Validator non_empty_path();
 
 /// `--boundary-split POINT` ('interval' or 'bisector'), shared by make and
 /// table so that both say the same.

@@ -9,13 +9,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <iostream>
 #include <optional>
 #include <system_error>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "commands.h"
 #include "delmesh/core/errors.h"
@@ -40,11 +41,16 @@ bool same_file(const fs::path& a, const fs::path& b) {
     const bool equal = fs::equivalent(a, b, ec);
     if (!ec) return equal;
   }
-  const fs::path ca = fs::weakly_canonical(a, ec);
-  if (ec) return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
-  const fs::path cb = fs::weakly_canonical(b, ec);
-  if (ec) return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
-  return ca == cb;
+  // Absolute first: weakly_canonical leaves a relative path none of whose
+  // parts exists as it is ("o.obj" against "./o.obj" or "$PWD/o.obj").
+  const auto key = [](const fs::path& p) {
+    std::error_code e;
+    const fs::path abs = fs::absolute(p, e).lexically_normal();
+    if (e) return p.lexically_normal();
+    const fs::path canonical = fs::weakly_canonical(abs, e);
+    return e ? abs : canonical;
+  };
+  return key(a) == key(b);
 }
 
 void check_plain_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
@@ -59,11 +65,33 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
       // As /dev/stdout is refused when descriptor 1 is closed: before any work.
       if (::fcntl(STDOUT_FILENO, F_GETFD) == -1)
         throw UsageError("-: standard output is closed; give a file");
+      // `> input` or `>> input` in the shell: the input would be written to.
+      struct stat out {};
+      if (::fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode)) {
+        for (const auto& in : inputs) {
+          struct stat st {};
+          if (!in.empty() && ::stat(in.c_str(), &st) == 0 && st.st_dev == out.st_dev &&
+              st.st_ino == out.st_ino)
+            throw UsageError(fmt::format(
+                "-: standard output is the input {}; writing would overwrite it", in.string()));
+        }
+      }
       return;
     }
   }
   // The writer's own rule, applied before any work (InputError: exit 2).
   const OutputTarget target = classify_output_path(output);
+  // Whatever the output is, the input must not be written to: through a
+  // path to the same file, or one such as /dev/fd/3 that the writer takes
+  // for a device because it leads there through /proc.
+  for (const auto& in : inputs) {
+    if (!in.empty() && same_file(output, in)) {
+      throw UsageError(
+          fmt::format("{}: the output would overwrite the input {}; choose another "
+                      "output path",
+                      output.string(), in.string()));
+    }
+  }
   // Only a file that is replaced can clobber an input or another output; a
   // device is merely written to (`-o /dev/null --stats /dev/null`). A FIFO or
   // socket, though, would get two outputs one after the other in one stream.
@@ -79,13 +107,14 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
     }
   }
   if (target.kind != OutputKind::new_file && target.kind != OutputKind::regular_file) return;
-  for (const auto& in : inputs) {
-    if (!in.empty() && same_file(output, in)) {
-      throw UsageError(
-          fmt::format("{}: the output would overwrite the input {}; choose another "
-                      "output path",
-                      output.string(), in.string()));
-    }
+  // The temporary file goes beside the target: a folder we cannot write to
+  // would fail only after all the work (exit 1); say so before it (exit 2).
+  {
+    fs::path folder = target.file.parent_path();
+    if (folder.empty()) folder = ".";
+    if (::access(folder.c_str(), W_OK | X_OK) != 0 && (errno == EACCES || errno == EROFS))
+      throw UsageError(fmt::format("{}: cannot write in the folder {} (permission denied)",
+                                   output.string(), folder.string()));
   }
   for (const auto& other : outputs) {
     if (!other.empty() && other != "-" && same_file(output, other)) {
@@ -349,7 +378,9 @@ std::vector<std::string> ignored_option_warnings(const GivenOptions& given,
   return out;
 }
 
-bool MakeRunArgs::threshold_set() const { return feature_threshold_option->count() > 0; }
+bool MakeRunArgs::threshold_set() const {
+  return feature_threshold_option->count() > 0;
+}
 
 MakeDelaunayOptions make_delaunay_options(const MakeRunArgs& args) {
   MakeDelaunayOptions options;
@@ -411,6 +442,14 @@ CLI::Validator not_empty() {
       "");
 }
 
+CLI::Validator non_empty_path() {
+  return CLI::Validator(
+      [](const std::string& value) -> std::string {
+        return value.empty() ? "expected a path (or '-'), got an empty string" : std::string();
+      },
+      "");
+}
+
 CLI::Option* add_boundary_split_option(CLI::App& app, std::string& target) {
   return app
       .add_option("--boundary-split", target,
@@ -432,16 +471,26 @@ CLI::Option* add_threads_option(CLI::App& app, int& target) {
   return app
       .add_option("--threads", target,
                   "Threads for the scans and the parallel first pass: 0 (default) = every CPU "
-                  "the process may use, 1 = one. The output is the same for every N, byte for "
-                  "byte")
+                  "the process may use, 1 = one; above the CPU count at most 4 per CPU (or 64) "
+                  "are started. The output is the same for every N, byte for byte")
       ->check(non_negative_integer())
       ->type_name("N")
       ->capture_default_str();
 }
 
+namespace {
+constexpr int kMaxThreadsPerCpu = 4;
+}  // namespace
+
 ThreadAllowance::ThreadAllowance(int threads) {
   const auto limit = static_cast<int>(
       tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  // More threads than CPUs are allowed (the output is the same for every
+  // count), up to kMaxThreadsPerCpu per CPU: TBB would try to start a
+  // hundred thousand (and abort when it cannot) or allocate for a billion.
+  const int most = std::max(
+      64, kMaxThreadsPerCpu * static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  threads = std::min(threads, most);
   if (threads > limit)
     control_ = std::make_shared<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                      static_cast<std::size_t>(threads));
@@ -464,7 +513,10 @@ CLI::Option* add_mesh_format_option(CLI::App& app, std::string& target) {
 
 CLI::Option* add_error_samples_option(CLI::App& app, std::size_t& target, const std::string& what) {
   return app
-      .add_option("--error-samples", target, what + "; 0 = max(10 x faces, 100000), at most 10^7")
+      .add_option("--error-samples", target,
+                  what +
+                      "; 0 (default) = max(10 x faces, 100000), capped at 10^7; a given N is taken "
+                      "as it is")
       ->check(CLI::NonNegativeNumber)
       ->type_name("N");
 }

@@ -148,6 +148,18 @@ std::string table_header() {
          "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
 }
 
+namespace {
+// A mesh name as one Markdown table cell.
+std::string markdown_cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|' || c == '\\') out += '\\';  // a bare | would end the cell
+    out += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return out;
+}
+}  // namespace
+
 // #3/2-exp counts 3- and 4-exposed repairs, then 2-exposed ones, as Table 1.
 std::string table_row(const std::string& name, const MakeDelaunayReport& r, double seconds,
                       const std::optional<DistanceReport>& error) {
@@ -156,7 +168,7 @@ std::string table_row(const std::string& name, const MakeDelaunayReport& r, doub
   return fmt::format(
       "| {} | {} | {} ({:.1f}%) | {} | {}/{} | {:.1f} / {:.1f} | {:.1f} / {:.1f} | {:.1f} / {:.1f} "
       "| {:.1f} / {:.1f} | {} | {} | {} |\n",
-      name, r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
+      markdown_cell(name), r.input.edges, r.swaps, percent(r.swaps, r.input.edges), r.passes,
       r.refined.exposed3 + r.refined.exposed4, r.refined.exposed2, b.min_deg, a.min_deg, b.max_deg,
       a.max_deg, b.pct_below_30, a.pct_below_30, b.pct_above_120, a.pct_above_120, r.vertices_added,
       format_seconds(seconds),

@@ -19,7 +19,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # cow.obj has a pinched vertex and is refused (exit 2); every other mesh is reported.
 files=$(cd "$meshes" && ls *.obj *.off *.ply coarse/*.off | grep -v '^cow.obj$')
-(cd "$meshes" && "$OLDPWD/$build/app/delmesh" table $files --format json --surface-report) > "$tmp/table.json"
+# Geometry alone, as the paper's Table 1 (make keeps seams fixed otherwise).
+(cd "$meshes" && "$OLDPWD/$build/app/delmesh" table $files --format json --surface-report --drop-attributes) > "$tmp/table.json"
 python3 scripts/results_extra.py run "$build/app/delmesh" "$meshes" "$tmp" > "$tmp/extra.json"
 python3 scripts/results_extra.py svg "$tmp/extra.json" docs/feature_tradeoff.svg
 python3 scripts/results.py "$tmp/table.json" "$(git rev-parse --short HEAD)" "$tmp/extra.json" > "$tmp/results.md"

@@ -39,8 +39,9 @@ std::vector<std::set<std::vector<double>>> corner_values(const IndexedMesh& m,
       const std::size_t v = m.triangles[f][k];
       if (v >= vertices) continue;
       const std::size_t j = c.corners[f][k];
-      out[v].insert(std::vector<double>(c.values.begin() + static_cast<std::ptrdiff_t>(j * w),
-                                        c.values.begin() + static_cast<std::ptrdiff_t>((j + 1) * w)));
+      out[v].insert(
+          std::vector<double>(c.values.begin() + static_cast<std::ptrdiff_t>(j * w),
+                              c.values.begin() + static_cast<std::ptrdiff_t>((j + 1) * w)));
     }
   return out;
 }
@@ -86,8 +87,8 @@ TEST_F(cli_attributes, MakeCarriesUVsNormalsAndColoursInEveryMode) {
            {std::vector<std::string>{}, {"--preserve-geometry"}, {"--feature-threshold", "0.9"}}) {
         SCOPED_TRACE(std::string(to_string(family)) + ext + " " + (mode.empty() ? "" : mode[0]));
         const fs::path output = tmp(std::string("out") + ext);
-        std::vector<std::string> args{"make", input.string(), "-o", output.string(), "-q",
-                                      "--stats", "-"};
+        std::vector<std::string> args{"make", input.string(), "-o", output.string(),
+                                      "-q",   "--stats",      "-"};
         args.insert(args.end(), mode.begin(), mode.end());
         const RunResult r = run_delmesh(args);
         ASSERT_EQ(r.exit_code, 0) << r.describe();
@@ -127,6 +128,36 @@ TEST_F(cli_attributes, DropAttributesWritesNoneAndSaysSo) {
   EXPECT_EQ(read_bytes(output), read_bytes(bare_out));
 }
 
+// From a review: table ran without the attributes, so its row for a
+// textured file (1002 swaps, 0 vertices added) was not make's (550, 613).
+// It now runs as make does, and with --drop-attributes as make does then.
+TEST_F(cli_attributes, TableRowsAreMakesWithAndWithoutAttributes) {
+  const TexturedMesh in = generate_textured(TexturedFamily::uv_torus, {.seed = 4});
+  const fs::path input = tmp("in.obj");
+  WriteOptions w;
+  w.attributes = &in.attributes;
+  (void)write_mesh(input, in.mesh.positions, in.mesh.triangles, w);
+  for (const bool drop : {false, true}) {
+    SCOPED_TRACE(drop ? "--drop-attributes" : "attributes kept");
+    std::vector<std::string> make{"make", input.string(), "-o", tmp("out.obj").string(),
+                                  "-q",   "--stats",      "-",  "--force"};
+    std::vector<std::string> table{"table", input.string(), "--format", "json", "--no-error", "-q"};
+    if (drop) {
+      make.emplace_back("--drop-attributes");
+      table.emplace_back("--drop-attributes");
+    }
+    const RunResult m = run_delmesh(make), t = run_delmesh(table);
+    ASSERT_EQ(m.exit_code, 0) << m.describe();
+    ASSERT_EQ(t.exit_code, 0) << t.describe();
+    const nlohmann::json mj = parse_json(m.out), tj = parse_json(t.out);
+    ASSERT_EQ(tj.size(), 1u);
+    EXPECT_EQ(tj[0]["swaps"], mj["swaps"]);
+    EXPECT_EQ(tj[0]["vertices_added"], mj["vertices_added"]);
+    EXPECT_EQ(tj[0]["output"], mj["output"]);
+    EXPECT_EQ(tj[0]["refined"], mj["refined"]);
+  }
+}
+
 TEST_F(cli_attributes, RealTexturedObjKeepsItsSeams) {
   const auto dir = meshes_dir();
   if (!dir || !fs::exists(*dir / "spot.obj")) GTEST_SKIP() << "../shared/meshes/spot.obj absent";
@@ -148,7 +179,6 @@ TEST_F(cli_attributes, RealTexturedObjKeepsItsSeams) {
   EXPECT_EQ(run_delmesh({"check", output.string()}).exit_code, 0);
 }
 
-
 TEST_F(cli_attributes, GenerateWritesTexturedFamiliesAndAttributes) {
   const RunResult list = run_delmesh({"generate", "--list", "--json"});
   ASSERT_EQ(list.exit_code, 0);
@@ -163,7 +193,8 @@ TEST_F(cli_attributes, GenerateWritesTexturedFamiliesAndAttributes) {
     EXPECT_NE(vertex_attribute(r.attributes, "color"), nullptr) << family;
   }
   const fs::path ply = tmp("knot.ply");
-  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "--attributes", "-o", ply.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "--attributes", "-o", ply.string()}).exit_code,
+            0);
   const ReadResult r = read_mesh(ply);
   EXPECT_NE(vertex_attribute(r.attributes, "normal"), nullptr);
   EXPECT_NE(vertex_attribute(r.attributes, "color"), nullptr);
@@ -180,7 +211,8 @@ TEST_F(cli_attributes, GenerateWritesTexturedFamiliesAndAttributes) {
   ASSERT_EQ(flagged.exit_code, 0);
   EXPECT_TRUE(contains_ci(flagged.err, "--attributes has no effect")) << flagged.err;
   EXPECT_EQ(read_bytes(c1), read_bytes(c2));
-  const RunResult bad = run_delmesh({"generate", "cube", "--faces", "100", "-o", tmp("c.obj").string()});
+  const RunResult bad =
+      run_delmesh({"generate", "cube", "--faces", "100", "-o", tmp("c.obj").string()});
   EXPECT_EQ(bad.exit_code, 2) << bad.describe();
   EXPECT_FALSE(fs::exists(tmp("c.obj")));
 }

@@ -13,6 +13,9 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "cli_test_util.h"
 #include "support/output_nodes.h"
 
@@ -197,15 +200,15 @@ TEST_F(cli_output_paths, StatsFailingAfterTheMeshSayTheMeshWasWritten) {
   EXPECT_TRUE(S_ISCHR(node_of(full).mode));
 
   // The same for laplacian --mass after -o, and voronoi --areas after -o.
-  const RunResult l = run_delmesh(
-      {"laplacian", in_str(), "-o", tmp("l.mtx").string(), "--mass", full.string()});
+  const RunResult l =
+      run_delmesh({"laplacian", in_str(), "-o", tmp("l.mtx").string(), "--mass", full.string()});
   EXPECT_EQ(l.exit_code, 1) << l.describe();
   EXPECT_TRUE(contains_ci(l.err, "the Laplacian was written to " + tmp("l.mtx").string()))
       << l.describe();
   EXPECT_TRUE(contains_ci(l.err, "the mass matrix was not")) << l.describe();
   EXPECT_TRUE(read_bytes(tmp("l.mtx")).starts_with("%%MatrixMarket"));
-  const RunResult v = run_delmesh(
-      {"voronoi", in_str(), "-o", tmp("v.obj").string(), "--areas", full.string()});
+  const RunResult v =
+      run_delmesh({"voronoi", in_str(), "-o", tmp("v.obj").string(), "--areas", full.string()});
   EXPECT_EQ(v.exit_code, 1) << v.describe();
   EXPECT_TRUE(contains_ci(v.err, "the Voronoi edges were written to " + tmp("v.obj").string()))
       << v.describe();
@@ -393,6 +396,80 @@ TEST_F(cli_output_paths, LongNamesAndOwnersAreKept) {
   ASSERT_EQ(::stat(owned.c_str(), &st), 0);
   EXPECT_EQ(st.st_uid, 65534u);
   EXPECT_EQ(st.st_gid, 65534u);
+}
+
+// From a review: two outputs that are one file spelled two ways, before
+// either exists ("o.obj" and "./o.obj"). weakly_canonical left the relative
+// spelling as it was, the clash went unseen, and the statistics replaced
+// the mesh with exit 0. Each must be refused before any work.
+TEST_F(cli_output_paths, OnePathSpelledTwoWaysIsOneOutput) {
+  fs::create_directory(tmp("sub"));
+  const std::string abs = tmp("r.obj").string();
+  const std::vector<std::vector<std::string>> runs = {
+      {"make", in_str(), "-q", "-o", "o.obj", "--stats", "./o.obj"},
+      {"make", in_str(), "-q", "-o", "./p.obj", "--stats", "p.obj"},
+      {"make", in_str(), "-q", "-o", "sub/../q.obj", "--stats", "q.obj"},
+      {"make", in_str(), "-q", "-o", abs, "--stats", "r.obj"},
+      {"make", in_str(), "-q", "-o", "t.obj", "--provenance", "./t.obj"},
+      {"make", in_str(), "-q", "-o", "u.obj", "--stats", "s.json", "--provenance", "./s.json"}};
+  for (const auto& args : runs) {
+    const std::string line = fmt::format("{}", fmt::join(args, " "));
+    const std::vector<std::string> before = list_dir(tmp());
+    const RunResult r = run_delmesh(args, tmp());
+    EXPECT_EQ(r.exit_code, 2) << line << ": " << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "same file")) << r.describe();
+    EXPECT_EQ(list_dir(tmp()), before) << line;
+  }
+}
+
+// From a review: an output in a folder one may not write to failed only
+// after the work (exit 1). As root the kernel lets every write through, so
+// there is nothing to refuse then.
+TEST_F(cli_output_paths, UnwritableFolderIsRefusedBeforeTheWork) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes in any folder";
+  const fs::path folder = tmp("ro");
+  fs::create_directory(folder);
+  fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec);
+  const RunResult r = run_delmesh({"make", in_str(), "-q", "-o", (folder / "o.obj").string()});
+  fs::permissions(folder, fs::perms::owner_all);
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "cannot write in the folder")) << r.describe();
+}
+
+// From a review: `--stats ''` was taken as no --stats at all.
+TEST_F(cli_output_paths, EmptyStatsOrProvenancePathIsAUsageError) {
+  for (const char* option : {"--stats", "--provenance"}) {
+    const RunResult r = run_delmesh({"make", in_str(), "-q", "-o", "e.obj", option, ""}, tmp());
+    EXPECT_EQ(r.exit_code, 2) << option << ": " << r.describe();
+    EXPECT_FALSE(fs::exists(tmp("e.obj"))) << option;
+  }
+}
+
+// From a review: the input written through a path the writer takes for a
+// device (/dev/fd/N, which leads to it through /proc), or as standard output
+// (`-o - >> input` in a shell). Both must be refused, the input unchanged.
+TEST_F(cli_output_paths, TheInputIsNotWrittenThroughADescriptor) {
+  const std::string original = read_bytes(in());
+  const int fd = ::open(in().c_str(), O_RDWR);  // inherited by the child
+  ASSERT_GE(fd, 0);
+  const std::string through = "/dev/fd/" + std::to_string(fd);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"make", in_str(), "-q", "-o", through, "--mesh-format", "obj"},
+        std::vector<std::string>{"convert", in_str(), through, "--mesh-format", "obj"}}) {
+    const RunResult r = run_delmesh(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "overwrite the input")) << r.describe();
+  }
+  ::close(fd);
+  EXPECT_EQ(read_bytes(in()), original);
+  const int append = ::open(in().c_str(), O_WRONLY | O_APPEND);
+  ASSERT_GE(append, 0);
+  const RunResult r =
+      run_delmesh_with_stdout({"make", in_str(), "-q", "-o", "-", "--mesh-format", "obj"}, append);
+  ::close(append);
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "standard output is the input")) << r.describe();
+  EXPECT_EQ(read_bytes(in()), original);
 }
 
 }  // namespace delmesh::cli_test

@@ -125,6 +125,36 @@ TEST_F(cli_report, PageCarriesTheStatisticsAndArraysOfTheirCounts) {
 // the plane of its input, so every distance to the input is exactly 0, and
 // the page must say so (the searches stop at 0 instead of visiting every
 // box of the slivers).
+// From a review: a --view the page cannot parse left the page (and render's
+// picture) blank with exit 0; and without --surface-report the JSON left
+// self_intersecting_pairs out instead of null, as the README says.
+TEST_F(cli_report, BadViewIsAUsageErrorAndAbsentLayersAreNull) {
+  const fs::path in = tmp("knot.obj"), html = tmp("knot.html");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "--faces", "2000", "-o", in.string()}).exit_code,
+            0);
+  for (const char* view : {"abc", "nan,0", "30", "30,20,10", "1e3,0"}) {
+    for (const char* command : {"report", "render"}) {
+      const fs::path out = tmp(std::string(command) == "report" ? "v.html" : "v.png");
+      const RunResult r = run_delmesh({command, in.string(), "-o", out.string(), "--view", view});
+      EXPECT_EQ(r.exit_code, 2) << command << " --view " << view << ": " << r.describe();
+      EXPECT_TRUE(contains_ci(r.err, "view")) << r.describe();
+      EXPECT_FALSE(fs::exists(out)) << command << " --view " << view;
+    }
+  }
+  // A picture named other than .png would carry PNG bytes under that name.
+  const RunResult jpg = run_delmesh({"render", in.string(), "-o", tmp("k.jpg").string()});
+  EXPECT_EQ(jpg.exit_code, 2) << jpg.describe();
+  EXPECT_FALSE(fs::exists(tmp("k.jpg")));
+  const RunResult r = run_delmesh(
+      {"report", in.string(), "-o", html.string(), "--json", "-q", "--view", "-45,12.5"});
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json stats = parse_json(r.out);
+  ASSERT_TRUE(stats["report"].contains("self_intersecting_pairs")) << r.out.substr(0, 2000);
+  EXPECT_TRUE(stats["report"]["self_intersecting_pairs"].is_null());
+  EXPECT_TRUE(stats["report"]["self_intersecting_faces"].is_null());
+}
+
 TEST_F(cli_report, FlatSliverMeshIsAtDistanceZeroFromItsOutput) {
   const fs::path in = tmp("flat.ply"), html = tmp("flat.html");
   ASSERT_EQ(

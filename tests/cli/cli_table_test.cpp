@@ -16,8 +16,8 @@ TEST_F(cli_table, JsonHasOneObjectPerMeshWithMakeKeys) {
   const fs::path a = tmp("knot.off"), b = tmp("hemi.obj");
   ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", a.string()}).exit_code, 0);
   ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
-  const RunResult r = run_delmesh(
-      {"table", a.string(), b.string(), "--format", "json", "--error-samples", "5000"});
+  const RunResult r =
+      run_delmesh({"table", a.string(), b.string(), "--format", "json", "--error-samples", "5000"});
   ASSERT_EQ(r.exit_code, 0) << r.describe();
   const nlohmann::json j = parse_json(r.out);
   ASSERT_TRUE(j.is_array());
@@ -25,13 +25,15 @@ TEST_F(cli_table, JsonHasOneObjectPerMeshWithMakeKeys) {
   EXPECT_EQ(j[0]["mesh"], a.string());
   EXPECT_EQ(j[1]["mesh"], b.string());
   for (const auto& row : j) {
-    for (const char* key : {"input.edges", "swaps", "passes", "refined.exposed2", "refined.exposed3",
-                            "angles.before.min", "angles.after.max", "converged", "error.hausdorff_pct"})
+    for (const char* key :
+         {"input.edges", "swaps", "passes", "refined.exposed2", "refined.exposed3",
+          "angles.before.min", "angles.after.max", "converged", "error.hausdorff_pct"})
       EXPECT_NE(find_dotted(row, key), nullptr) << key;
     EXPECT_TRUE(row["converged"].get<bool>());
   }
   // The same run as make gives the same counts.
-  const RunResult m = run_delmesh({"make", a.string(), "-o", tmp("k.obj").string(), "--stats", "-", "-q"});
+  const RunResult m =
+      run_delmesh({"make", a.string(), "-o", tmp("k.obj").string(), "--stats", "-", "-q"});
   ASSERT_EQ(m.exit_code, 0) << m.describe();
   const nlohmann::json mj = parse_json(m.out);
   EXPECT_EQ(mj["swaps"], j[0]["swaps"]);
@@ -49,10 +51,64 @@ TEST_F(cli_table, MarkdownRowsAndBadMeshSkipped) {
   EXPECT_EQ(r.exit_code, 2) << r.describe();
   // Header, separator and one row.
   std::size_t rows = 0;
-  for (std::size_t p = r.out.find('\n'); p != std::string::npos; p = r.out.find('\n', p + 1)) ++rows;
+  for (std::size_t p = r.out.find('\n'); p != std::string::npos; p = r.out.find('\n', p + 1))
+    ++rows;
   EXPECT_EQ(rows, 3u) << r.out;
   EXPECT_NE(r.out.find("| slab.off |"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("bad.obj"), std::string::npos) << r.err;
+}
+
+// From a review: a mesh name with a comma and quotes broke the CSV row into
+// more fields than the header has, and a | broke the Markdown row.
+TEST_F(cli_table, NamesWithSeparatorsStayOneField) {
+  const fs::path odd = tmp("c,d \"e\".obj"), bar = tmp("a|b.obj");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", odd.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", bar.string()}).exit_code, 0);
+  const RunResult csv = run_delmesh({"table", odd.string(), "--format", "csv", "--no-error", "-q"});
+  ASSERT_EQ(csv.exit_code, 0) << csv.describe();
+  // RFC 4180 fields: split outside quotes, a doubled quote inside one is a quote.
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> out(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        out.emplace_back();
+      } else {
+        out.back() += c;
+      }
+    }
+    return out;
+  };
+  const std::size_t eol = csv.out.find('\n');
+  ASSERT_NE(eol, std::string::npos) << csv.out;
+  const std::string header = csv.out.substr(0, eol);
+  const std::string row = csv.out.substr(eol + 1, csv.out.find('\n', eol + 1) - eol - 1);
+  const std::vector<std::string> h = fields(header), f = fields(row);
+  EXPECT_EQ(f.size(), h.size()) << row;
+  EXPECT_EQ(f.at(0), odd.filename().string());
+  const RunResult md = run_delmesh({"table", bar.string(), "--no-error", "-q"});
+  ASSERT_EQ(md.exit_code, 0) << md.describe();
+  auto cells = [](const std::string& line) {  // unescaped | only
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (line[i] == '\\') {
+        ++i;
+      } else if (line[i] == '|') {
+        ++n;
+      }
+    }
+    return n;
+  };
+  const std::size_t first = md.out.find('\n'), second = md.out.find('\n', first + 1);
+  const std::string md_header = md.out.substr(0, first);
+  const std::string md_row = md.out.substr(second + 1, md.out.find('\n', second + 1) - second - 1);
+  EXPECT_EQ(cells(md_row), cells(md_header)) << md_row;
 }
 
 // --quiet drops the progress lines; the Seconds column has digits even for a

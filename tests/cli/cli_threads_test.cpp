@@ -71,5 +71,23 @@ TEST_F(cli_threads, NegativeCountIsAUsageError) {
   EXPECT_EQ(run_delmesh({"table", in.string(), "--threads", "x"}).exit_code, 2);
 }
 
+// From a review: --threads 99999 made TBB start threads until
+// pthread_create failed (abort, exit 134), and 10^9 allocated 7.8 GB first.
+// Above 4 threads per CPU (at least 64) the count is capped: the same files.
+TEST_F(cli_threads, HugeCountsAreCappedNotFatal) {
+  const fs::path in = tmp("t.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", in.string()}).exit_code, 0);
+  const fs::path one = tmp("one.obj");
+  ASSERT_EQ(
+      run_delmesh({"make", in.string(), "-q", "-o", one.string(), "--threads", "1"}).exit_code, 0);
+  for (const char* n : {"99999", "1000000000"}) {
+    const fs::path out = tmp(std::string("out-") + n + ".obj");
+    const RunResult r =
+        run_delmesh({"make", in.string(), "-q", "-o", out.string(), "--threads", n});
+    EXPECT_EQ(r.exit_code, 0) << n << ": " << r.describe();
+    EXPECT_EQ(bytes(out), bytes(one)) << n;
+  }
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

@@ -27,7 +27,8 @@ std::size_t fifo_exact_flips(HalfedgeMesh& mesh, const Positions& positions);
 /// priority queue in place of the FIFO. The largest angle sum first, by the
 /// library's kind of key (-cot of the excess, rounded): the first NLD edges
 /// sorted once into a run, later ones in a binary heap, stale entries told by
-/// a stamp per edge. Returns the number of flips.
+/// a stamp per edge. As in fifo_flips, an edge that cannot be flipped when
+/// popped is dropped. Returns the number of flips.
 std::size_t priority_flips(HalfedgeMesh& mesh, const Positions& positions);
 
 /// priority_flips with the library's exact test (delaunay_edge_sign) deciding

@@ -16,6 +16,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -72,8 +73,15 @@ double heron_product(double a, double b, double c) {
   return p > 0 ? scale_by(0.25 * std::sqrt(p), 2 * e) : 0.0;
 }
 
-// Whether sides a, b, c satisfy the triangle inequality (in rounded sums).
-bool is_triangle(double a, double b, double c) { return a <= b + c && b <= a + c && c <= a + b; }
+// `l` clamped to the lengths for which a side l makes triangles with both
+// (b1, c1) and (b2, c2); NaN when there is no such length (the two old
+// faces' rounded lengths fit no quad: a needle of the input).
+double within_triangle_bounds(double l, double b1, double c1, double b2, double c2) {
+  const double lo = std::max(std::abs(b1 - c1), std::abs(b2 - c2));
+  const double hi = std::min(b1 + c1, b2 + c2);
+  if (!(lo <= hi)) return std::numeric_limits<double>::quiet_NaN();
+  return std::min(std::max(l, lo), hi);
+}
 
 // Length of the edge [c, d] that replaces interior edge e = [a, b], from the
 // two triangles (a, b, c) and (b, a, d) unfolded into the plane with a at the
@@ -396,13 +404,13 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
       report.status = IntrinsicStatus::max_flips_reached;
       break;
     }
-    const double new_length = flipped_length(q.ab, q.bc, q.ca, q.ad, q.db);
-    // Degenerate input; or lengths within rounding of a degenerate quad,
-    // where the unfolding's cancellation can give a new side that breaks the
-    // triangle inequality in a new face (c, d, b) or (d, c, a): the metric
-    // would no longer be one.
-    if (!(new_length > 0.0) || !std::isfinite(new_length) ||
-        !is_triangle(new_length, q.db, q.bc) || !is_triangle(new_length, q.ca, q.ad)) {
+    // On needles the unfolding cancels (its error grows as max^2 / ab), and
+    // the new side can leave the lengths for which both new faces, (c, d, b)
+    // and (d, c, a), are triangles; the exact length lies in that interval,
+    // so it is clamped into it and the metric stays one.
+    const double new_length = within_triangle_bounds(flipped_length(q.ab, q.bc, q.ca, q.ad, q.db),
+                                                     q.db, q.bc, q.ca, q.ad);
+    if (!(new_length > 0.0) || !std::isfinite(new_length)) {  // degenerate input, or no quad
       ++report.unflippable;
       continue;
     }

@@ -70,10 +70,9 @@ struct IntrinsicReport {
   std::size_t ties = 0;
   /// Times an NLD edge was left unflipped: a self-folded edge (both sides in
   /// one face), or a flip whose new length would not be finite and positive
-  /// (degenerate input: coincident vertices) or would break the triangle
-  /// inequality in a new face (lengths within rounding of a degenerate quad,
-  /// e.g. a needle whose sides differ by an ulp). 0 for valid input in
-  /// practice; such edges stay in nld_edges_remaining.
+  /// (degenerate input: coincident vertices), or whose two faces' rounded
+  /// lengths admit no new side making triangles of both (needles). 0 for
+  /// valid input in practice; such edges stay in nld_edges_remaining.
   std::size_t unflippable = 0;
   /// Wall time, in seconds, of the phases: set-up (copying the mesh and the
   /// positions, the edge lengths, the queue of all interior edges), the flip
@@ -121,7 +120,9 @@ Sign intrinsic_delaunay_sign(const IntrinsicTriangulation& tri, Edge e);
 /// (HalfedgeMesh::flip_unchecked) from a queue until every interior edge is
 /// Delaunay by intrinsic_delaunay_sign(tri, e) (ties are Delaunay, not
 /// flipped). Boundary edges stay fixed. The length of a new edge is computed by
-/// unfolding its two triangles into the plane (rounded). The decisions are
+/// unfolding its two triangles into the plane (rounded), then kept within the
+/// lengths for which both new faces are triangles (on needles the unfolding
+/// cancels and can land outside them). The decisions are
 /// exact: from the positions while both triangles of an edge are input
 /// triangles, so a Delaunay mesh (is_locally_delaunay() on every interior
 /// edge, exact ties included) needs no flip; on the stored lengths once a

@@ -48,6 +48,7 @@ struct MakeArgs : MakeRunArgs {
   bool drop_attributes = false;
   bool repair = false;
   RepairOptions repair_options;
+  std::vector<CLI::Option*> repair_option_list;  // meaningful with --repair only
   std::string mesh_format;
   CLI::Option* split_rule_option = nullptr;
   CLI::Option* boundary_split_option = nullptr;
@@ -111,10 +112,12 @@ int run_make(const MakeArgs& args) {
   const ThreadAllowance allowance(args.threads);
   options.record_provenance = !args.provenance.empty();
   // Printed before the work starts; the stats list them too.
-  const std::vector<std::string> usage_warnings = ignored_option_warnings(
+  std::vector<std::string> usage_warnings = ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
        args.error_samples_option->count() > 0, args.no_prune},
       options, args.threshold_set(), args.measure_error, "without --measure-error");
+  for (std::string& w : repair_option_warnings(args.repair_option_list, args.repair))
+    usage_warnings.push_back(std::move(w));
   print_warnings(usage_warnings);
   ProgressPrinter progress(!args.quiet, clock);
   // Without progress, no callback: the library then skips the per-pass area.
@@ -437,7 +440,7 @@ Command add_make_command(CLI::App& parent) {
                 "Repair the input first, as `delmesh repair` does (polygons, duplicates, "
                 "zero-area faces, non-manifold edges and vertices, orientation); the statistics "
                 "then have a \"repair\" object. Without it, such an input is refused (exit 2)");
-  add_repair_options(*app, args->repair_options, true);
+  args->repair_option_list = add_repair_options(*app, args->repair_options, true);
   app->add_flag("--preserve-geometry", args->preserve_geometry,
                 "Keep the surface exactly: swap only edges whose four vertices are exactly "
                 "coplanar, split every other NLD edge (creases) and obtuse boundary edge on "

@@ -65,6 +65,7 @@ struct ReportArgs : MakeRunArgs {
   bool measure_error = false;
   bool repair = false;
   RepairOptions repair_options;
+  std::vector<CLI::Option*> repair_option_list;  // meaningful with --repair only
   std::string view = "iso";
 };
 
@@ -122,7 +123,9 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   const ThreadAllowance allowance(args.threads);
 
   if (compare && args.repair)
-    throw UsageError("report: --repair only without OUTPUT (a repaired input renumbers vertices)");
+    throw UsageError("report: --repair only without OUTPUT (a repair can drop or renumber the "
+                     "input's vertices, and the comparison needs them as they are)");
+  print_warnings(repair_option_warnings(args.repair_option_list, args.repair));
   LoadedMesh in = load_mesh(args.input, InputRule::validated,
                             compare ? AttributeUse::dropped : AttributeUse::kept,
                             {.options = args.repair ? &args.repair_options : nullptr,
@@ -447,7 +450,7 @@ void add_page_options(CLI::App& app, ReportArgs& args) {
   app.add_flag("--repair", args.repair,
                "Repair the input first, as make --repair does (the page then shows the "
                "repaired input)");
-  add_repair_options(app, args.repair_options, true);
+  args.repair_option_list = add_repair_options(app, args.repair_options, true);
   add_threads_option(app, args.threads);
 }
 

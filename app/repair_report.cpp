@@ -11,25 +11,37 @@
 
 namespace delmesh::cli {
 
-void add_repair_options(CLI::App& app, RepairOptions& options, bool for_make) {
+std::vector<CLI::Option*> add_repair_options(CLI::App& app, RepairOptions& options,
+                                            bool for_make) {
   const std::string with = for_make ? " (with --repair)" : "";
-  app.add_option("--weld-tolerance", options.weld_tolerance,
+  std::vector<CLI::Option*> added;
+  added.push_back(app.add_option("--weld-tolerance", options.weld_tolerance,
                  "Weld vertices closer than T times the bounding-box diagonal" + with +
                      ". Default 0: only vertices at identical positions; negative: none")
       ->type_name("T")
-      ->capture_default_str();
-  app.add_option("--min-component-faces", options.min_component_faces,
-                 "Drop connected components of fewer than N faces" + with +
-                     ". Default 0: keep every component")
-      ->type_name("N")
-      ->check(CLI::NonNegativeNumber);
-  app.add_flag("--compact", options.compact,
-               "Remove the vertices no face uses, renumbering the others" + with +
-                   ". By default every input vertex keeps its index");
-  app.add_flag_callback(
+      ->capture_default_str());
+  added.push_back(app.add_option("--min-component-faces", options.min_component_faces,
+                                 "Drop connected components of fewer than N faces" + with +
+                                     ". Default 0: keep every component")
+                      ->type_name("N")
+                      ->check(CLI::NonNegativeNumber));
+  added.push_back(app.add_flag("--compact", options.compact,
+                               "Remove the vertices no face uses, renumbering the others" + with +
+                                   ". By default every input vertex keeps its index"));
+  added.push_back(app.add_flag_callback(
       "--keep-orientation", [&options] { options.orient_outward = false; },
       "Do not turn closed components outward" + with +
-          " (the orientation is still made consistent, keeping most faces' own)");
+          " (the orientation is still made consistent, keeping most faces' own)"));
+  return added;
+}
+
+std::vector<std::string> repair_option_warnings(const std::vector<CLI::Option*>& options,
+                                                bool repair) {
+  std::vector<std::string> out;
+  if (repair) return out;
+  for (const CLI::Option* o : options)
+    if (o->count() > 0) out.push_back(fmt::format("{} has no effect without --repair", o->get_name()));
+  return out;
 }
 
 std::string repair_summary(const RepairReport& r) {

@@ -7,12 +7,23 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
 #include "delmesh/repair/repair.h"
 
 namespace delmesh::cli {
 
 /// --weld-tolerance, --min-component-faces, --compact, --keep-orientation.
-void add_repair_options(CLI::App& app, RepairOptions& options, bool for_make);
+/// Returns them, for a command where they need --repair to mean anything.
+std::vector<CLI::Option*> add_repair_options(CLI::App& app, RepairOptions& options, bool for_make);
+
+/// A warning for each of `options` given without --repair (they change
+/// nothing then), as for the run options that change nothing.
+std::vector<std::string> repair_option_warnings(const std::vector<CLI::Option*>& options,
+                                                bool repair);
 
 /// "repaired: 6 polygons triangulated, 1 vertex split (pinched) ..." or
 /// "nothing to repair".

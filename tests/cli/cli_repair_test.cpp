@@ -83,6 +83,29 @@ TEST_F(cli_repair, RefusesWhatIsNotAMeshAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// From a review: the repair options without --repair changed nothing and
+// said nothing.
+TEST_F(cli_repair, RepairOptionsWithoutRepairWarn) {
+  const fs::path in = tmp("t.obj");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", in.string()}).exit_code, 0);
+  for (const std::vector<std::string>& option :
+       {std::vector<std::string>{"--weld-tolerance", "0.1"}, {"--min-component-faces", "3"},
+        {"--compact"}, {"--keep-orientation"}}) {
+    std::vector<std::string> args{"make", in.string(), "-o", tmp("o.obj").string(), "-q",
+                                  "--force", "--stats", "-"};
+    args.insert(args.end(), option.begin(), option.end());
+    const RunResult r = run_delmesh(args);
+    ASSERT_EQ(r.exit_code, 0) << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, option[0] + " has no effect without --repair")) << r.describe();
+    const nlohmann::json j = parse_json(r.out);
+    EXPECT_NE(j["warnings"].dump().find(option[0]), std::string::npos) << j["warnings"].dump();
+    args.emplace_back("--repair");
+    const RunResult with = run_delmesh(args);
+    EXPECT_EQ(with.exit_code, 0) << with.describe();
+    EXPECT_FALSE(contains_ci(with.err, "has no effect")) << with.describe();
+  }
+}
+
 TEST_F(cli_repair, MakeNamesRepairWhereItHelpsAndRepairsWithTheFlag) {
   const fs::path in = tmp("pyramid.obj"), out = tmp("out.obj"), stats = tmp("stats.json");
   write_file(in, kPyramid);

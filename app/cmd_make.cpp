@@ -284,7 +284,13 @@ int run_make(const MakeArgs& args) {
 
   if (!args.provenance.empty()) {
     const std::string text = provenance_json(report);
-    write_after(fmt::format("the mesh WAS written to {}; the provenance was not", output.string()),
+    // Everything written before it, so that the message is whole.
+    const std::string written =
+        args.stats.empty()
+            ? fmt::format("the mesh WAS written to {}", output.string())
+            : fmt::format("the mesh WAS written to {} and the statistics to {}", output.string(),
+                          is_stdout(args.stats) ? std::string("standard output") : args.stats);
+    write_after(written + "; the provenance was not",
                 [&] { write_text(args.provenance, text, args.force); });
   }
 

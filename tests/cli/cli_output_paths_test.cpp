@@ -198,6 +198,19 @@ TEST_F(cli_output_paths, StatsFailingAfterTheMeshSayTheMeshWasWritten) {
   EXPECT_TRUE(contains_ci(s.err, "cannot write to standard output")) << s.describe();
   EXPECT_TRUE(read_bytes(out).starts_with("v ")) << read_bytes(out);
   EXPECT_TRUE(S_ISCHR(node_of(full).mode));
+  fs::remove(out);
+
+  // The provenance failing after the mesh and the statistics names both
+  // (from a review: it named the mesh alone).
+  const fs::path stats = tmp("s.json");
+  const RunResult p = run_delmesh({"make", in_str(), "-q", "-o", out.string(), "--stats",
+                                   stats.string(), "--provenance", full.string()});
+  EXPECT_EQ(p.exit_code, 1) << p.describe();
+  EXPECT_TRUE(contains_ci(p.err, "the mesh was written to " + out.string() +
+                                     " and the statistics to " + stats.string()))
+      << p.describe();
+  EXPECT_TRUE(contains_ci(p.err, "the provenance was not")) << p.describe();
+  EXPECT_TRUE(read_bytes(stats).starts_with("{")) << read_bytes(stats);
 
   // The same for laplacian --mass after -o, and voronoi --areas after -o.
   const RunResult l =

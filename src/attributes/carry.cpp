@@ -519,6 +519,7 @@ MeshAttributes carry(const HalfedgeMesh* input, std::size_t n_in, std::size_t f_
   MeshAttributes out;
   out.materials = attributes.materials;
   out.material_libraries = attributes.material_libraries;
+  out.comments = attributes.comments;
   Fixer fixer(cr);
   out.vertex.reserve(attributes.vertex.size());
   for (const VertexAttribute& a : attributes.vertex) {

@@ -358,9 +358,10 @@ std::vector<std::string> write_stl(BufferedWriter& out, std::span<const Vec3> po
 // ---------------------------------------------------------------------------
 // Attributes
 
-/// Null for a null or empty set, so that writers test one pointer.
+/// Null for a null or empty set (no comments either), so that writers test
+/// one pointer.
 inline const MeshAttributes* nonempty(const MeshAttributes* a) {
-  return a != nullptr && !a->empty() ? a : nullptr;
+  return a != nullptr && (!a->empty() || !a->comments.empty()) ? a : nullptr;
 }
 
 /// \throws InputError unless every vertex attribute has `vertices` rows and
@@ -368,6 +369,14 @@ inline const MeshAttributes* nonempty(const MeshAttributes* a) {
 /// existing entries, and face_material is empty or has `faces` entries, each
 /// kNoMaterial or a material.
 void check_attributes(const MeshAttributes& a, std::size_t vertices, std::size_t faces);
+
+/// The comment the PLY writer puts first; not kept twice.
+inline constexpr std::string_view kOurPlyComment = "comment written by delmesh";
+
+/// A PLY file's header comments (MeshAttributes::comments) as `# ` comment
+/// lines, for the text formats that have them (OBJ, OFF): kept for the
+/// reader of the file, if not for ours. `a` may be null.
+void write_comment_lines(BufferedWriter& out, const MeshAttributes* a);
 
 /// What a writer could not store, gathered into one warning.
 class DroppedAttributes {
@@ -377,6 +386,8 @@ public:
   void corner(const CornerAttribute& a) { add("corner attribute '" + a.name + "'"); }
   /// The face materials and material library names, if any.
   void materials(const MeshAttributes& a);
+  /// The PLY header comments, if any.
+  void comments(const MeshAttributes& a);
   /// Everything in `a`.
   void all(const MeshAttributes& a);
   /// "<format> cannot store ...; dropped: a, b" into `warnings`, if any.

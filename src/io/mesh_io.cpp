@@ -119,6 +119,7 @@ void check_attributes(const MeshAttributes& a, std::size_t vertices, std::size_t
   };
   for (const std::string& m : a.materials) check_name(m, "material name");
   for (const std::string& m : a.material_libraries) check_name(m, "material library name");
+  for (const std::string& c : a.comments) check_name(c, "PLY comment");
   if (!a.face_material.empty()) {
     if (a.face_material.size() != faces)
       throw InputError(fmt::format("cannot write materials: {} face materials for {} faces",
@@ -136,10 +137,25 @@ void DroppedAttributes::materials(const MeshAttributes& a) {
     add(fmt::format("material libraries ({})", a.material_libraries.size()));
 }
 
+void write_comment_lines(BufferedWriter& out, const MeshAttributes* a) {
+  if (a == nullptr) return;
+  for (const std::string& c : a->comments) {
+    if (c == kOurPlyComment) continue;
+    out.write("# ");
+    out.write(c);
+    out.put('\n');
+  }
+}
+
+void DroppedAttributes::comments(const MeshAttributes& a) {
+  if (!a.comments.empty()) add(fmt::format("PLY header comments ({})", a.comments.size()));
+}
+
 void DroppedAttributes::all(const MeshAttributes& a) {
   for (const VertexAttribute& v : a.vertex) vertex(v);
   for (const CornerAttribute& c : a.corner) corner(c);
   materials(a);
+  comments(a);
 }
 
 void DroppedAttributes::report(std::string_view format, std::vector<std::string>& warnings) const {
@@ -340,20 +356,41 @@ std::optional<std::string> with_lf_line_ends(std::string_view data, MeshFormat f
   }
   const std::string_view body = io_detail::without_bom(data);
   if (body.substr(0, 3) != "ply") return std::nullopt;
-  // The header ends at the line end after "end_header", in the style of the
-  // first line ('\r\n', '\n' or '\r'): a binary body may start with either byte.
-  const std::size_t end = body.find("end_header");
-  if (end == std::string_view::npos) {
-    return has_lone_cr(body) ? std::optional(lone_cr_to_lf(body)) : std::nullopt;
-  }
+  // The header is read line by line, as the reader reads it: a comment that
+  // says "format ascii" or "end_header" must not make a binary body text.
+  // It ends at the line end after "end_header", in the style of the first
+  // line ('\r\n', '\n' or '\r'): a binary body may start with either byte.
   const std::string_view line_end = body.substr(3, 2) == "\r\n" ? "\r\n"
                                     : body.substr(3, 1) == "\r"  ? "\r"
                                                                  : "\n";
-  std::size_t header_size = end + std::string_view("end_header").size();
+  std::optional<std::size_t> end;
+  bool ascii = false;
+  for (std::size_t at = 0; at < body.size();) {
+    std::size_t stop = body.find_first_of("\r\n", at);
+    if (stop == std::string_view::npos) stop = body.size();
+    std::string_view line = body.substr(at, stop - at);
+    while (!line.empty() && (line.back() == ' ' || line.back() == '\t')) line.remove_suffix(1);
+    while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
+    if (line == "end_header") {
+      end = stop;
+      break;
+    }
+    if (line.substr(0, 6) == "format") {
+      const std::size_t word = line.find_first_not_of(" \t", 6);
+      if (word > 6 && word != std::string_view::npos) {
+        const std::string_view value = line.substr(word);
+        ascii = value.substr(0, 5) == "ascii" &&
+                (value.size() == 5 || value[5] == ' ' || value[5] == '\t');
+      }
+    }
+    // The next line starts after one line end ("\r\n" counts once).
+    at = stop + (body.substr(stop, 2) == "\r\n" ? 2 : 1);
+  }
+  if (!end) return has_lone_cr(body) ? std::optional(lone_cr_to_lf(body)) : std::nullopt;
+  std::size_t header_size = *end;
   if (body.substr(header_size, line_end.size()) == line_end) header_size += line_end.size();
   const std::string_view header = body.substr(0, header_size);
   const std::string_view rest = body.substr(header_size);
-  const bool ascii = header.find("format ascii") != std::string_view::npos;
   const bool header_cr = has_lone_cr(header), body_cr = ascii && has_lone_cr(rest);
   if (!header_cr && !body_cr) return std::nullopt;
   std::string copy = lone_cr_to_lf(header);
@@ -476,6 +513,8 @@ std::string describe_attributes(const MeshAttributes& a) {
   if (!a.face_material.empty()) list.push_back(fmt::format("face materials ({} names)", a.materials.size()));
   if (!a.material_libraries.empty())
     list.push_back(fmt::format("material libraries ({})", a.material_libraries.size()));
+  if (!a.comments.empty())
+    list.push_back(fmt::format("PLY header comments ({})", a.comments.size()));
   return fmt::format("{}", fmt::join(list, ", "));
 }
 

@@ -513,6 +513,7 @@ std::vector<std::string> write_obj_with_attributes(BufferedWriter& out,
   for (const CornerAttribute& c : a.corner)
     if (&c != vt.corner && &c != vn.corner) dropped.corner(c);
 
+  write_comment_lines(out, &a);
   for (const std::string& lib : a.material_libraries) {
     out.write("mtllib ");
     out.write(lib);

@@ -336,6 +336,7 @@ std::vector<std::string> write_off(BufferedWriter& out, std::span<const Vec3> po
   if (color != nullptr) out.write("C");
   if (normal != nullptr) out.write("N");
   out.write("OFF\n");
+  write_comment_lines(out, attributes);
   out.number(positions.size());
   out.put(' ');
   out.number(triangles.size());

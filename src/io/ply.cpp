@@ -69,7 +69,14 @@ private:
       if (key.empty()) {
         // A blank header line is harmless.
       } else if (key == "comment" || key == "obj_info") {
+        // Kept whole, to the line's end (the writer gives them back).
+        const char* from = in_.pos() - key.size();
         in_.next_line();
+        std::string_view line(from, static_cast<std::size_t>(in_.pos() - from));
+        while (!line.empty() && (line.back() == '\n' || line.back() == '\r' ||
+                                 line.back() == ' ' || line.back() == '\t'))
+          line.remove_suffix(1);
+        result_.attributes.comments.emplace_back(line);
         continue;
       } else if (key == "format") {
         read_format_line();
@@ -855,10 +862,23 @@ std::vector<std::string> write_ply(BufferedWriter& out, std::span<const Vec3> po
       attributes.texcoord == nullptr
           ? std::string()
           : fmt::format("property list uchar {} texcoord\n", ply_type_name(texcoord_type));
-  out.write(fmt::format("ply\nformat {} 1.0\ncomment written by delmesh\nelement vertex {}\n"
+  // The file's comments after ours (not ours twice on a round trip); a line
+  // that is neither kind becomes a comment.
+  std::string comments;
+  if (const MeshAttributes* a = nonempty(options.attributes)) {
+    for (const std::string& c : a->comments) {
+      if (c == kOurPlyComment) continue;
+      const bool kind = c == "comment" || c == "obj_info" || c.starts_with("comment ") ||
+                        c.starts_with("comment\t") || c.starts_with("obj_info ") ||
+                        c.starts_with("obj_info\t");
+      comments += (kind ? "" : "comment ") + c + "\n";
+    }
+  }
+  out.write(fmt::format("ply\nformat {} 1.0\ncomment written by delmesh\n{}element vertex {}\n"
                         "property {} x\nproperty {} y\nproperty {} z\n{}element face {}\n"
                         "property list uchar {} vertex_indices\n{}end_header\n",
-                        options.ply_ascii ? "ascii" : "binary_little_endian", positions.size(),
+                        options.ply_ascii ? "ascii" : "binary_little_endian", comments,
+                        positions.size(),
                         real, real, real, vertex_properties, triangles.size(),
                         wide ? "uint" : "int", face_properties));
   std::size_t changed = 0;

@@ -1,6 +1,6 @@
 // STL, binary and ascii. STL stores each facet's corners separately, so
-// bit-identical corners are welded into one vertex, in order of first
-// appearance.
+// corners at equal positions (bit-identical, or -0 against +0) are welded
+// into one vertex, in order of first appearance.
 //
 // Binary or ascii: a binary file is 84 + 50 n bytes, n being the count at byte
 // 80. That size check decides first, since binary files may start with
@@ -29,7 +29,7 @@ namespace {
 constexpr std::size_t binary_header_size = 84;
 constexpr std::size_t binary_facet_size = 50;
 
-// Maps positions, by bit pattern, to vertex indices in order of first
+// Maps positions, by bit pattern (one for -0 and +0), to vertex indices in order of first
 // appearance: an open-addressing hash table of indices into `positions`.
 class Welder {
 public:
@@ -59,10 +59,12 @@ private:
   static constexpr std::uint32_t empty = std::numeric_limits<std::uint32_t>::max();
   using Key = std::array<std::uint64_t, 3>;
 
-  static Key key(const Vec3& p) {
-    return {std::bit_cast<std::uint64_t>(p.x()), std::bit_cast<std::uint64_t>(p.y()),
-            std::bit_cast<std::uint64_t>(p.z())};
+  // Equal coordinates are one point: -0 and +0 too (the first corner's
+  // bits are kept), so that a closed surface does not open along them.
+  static std::uint64_t weld_bits(double x) {
+    return x == 0 ? 0 : std::bit_cast<std::uint64_t>(x);
   }
+  static Key key(const Vec3& p) { return {weld_bits(p.x()), weld_bits(p.y()), weld_bits(p.z())}; }
   static std::size_t hash(const Key& k) {
     std::uint64_t h = 0x9e3779b97f4a7c15ULL;
     for (const std::uint64_t v : k) {
@@ -93,7 +95,7 @@ void add_weld_warning(ReadResult& result, const std::string& name) {
   const std::size_t welded = corners - result.mesh.positions.size();
   if (welded > 0) {
     result.warnings.push_back(fmt::format(
-        "{}: welded {} of {} STL corners with bit-identical positions into {} vertices", name,
+        "{}: welded {} of {} STL corners at equal positions into {} vertices", name,
         welded, corners, result.mesh.positions.size()));
   }
 }
@@ -105,7 +107,9 @@ ReadResult read_binary_stl(std::string_view data, const std::string& name, std::
   Welder welder(result.mesh.positions, facets / 2 + 3);
   const bool swap = !host_is_little_endian();
   const char* p = data.data() + binary_header_size;
+  std::size_t with_attribute = 0;  // facets whose attribute bytes are not 0 (colour, often)
   for (std::size_t i = 0; i < facets; ++i, p += binary_facet_size) {
+    with_attribute += load<std::uint16_t>(p + 48, swap) != 0;
     Triangle t{};
     for (std::size_t c = 0; c < 3; ++c) {
       Vec3 corner;
@@ -122,6 +126,13 @@ ReadResult read_binary_stl(std::string_view data, const std::string& name, std::
     result.mesh.triangles.push_back(t);
   }
   add_weld_warning(result, name);
+  const std::string_view header = data.substr(0, 80);
+  const bool color_header = header.find("COLOR=") != std::string_view::npos;
+  if (with_attribute > 0 || color_header)
+    result.warnings.push_back(fmt::format(
+        "{}: not kept: the attribute bytes of {} of {} facets{} (colours, in some programs' "
+        "files)",
+        name, with_attribute, facets, color_header ? " and the header's COLOR=" : ""));
   return result;
 }
 
@@ -256,7 +267,7 @@ ReadResult read_stl(std::string_view data, const std::string& name) {
                         "has {}",
                         facets, binary_header_size + binary_facet_size * facets, data.size())
           : std::string();
-  if (starts_with_solid(data)) {
+  if (starts_with_solid(without_bom(data))) {
     try {
       return AsciiStlReader(data, name).read();
     } catch (const InputError& e) {
@@ -285,8 +296,10 @@ StlWelds stl_welds(std::span<const Vec3> positions, const std::vector<char>& use
   for (std::size_t v = 0; v < positions.size(); ++v) {
     if (!used[v]) continue;
     Corner c{{}, static_cast<std::uint32_t>(v)};
-    for (Eigen::Index k = 0; k < 3; ++k)
-      c.bits[k] = std::bit_cast<std::uint32_t>(static_cast<float>(positions[v][k]));
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      const auto f = static_cast<float>(positions[v][k]);
+      c.bits[k] = f == 0 ? 0 : std::bit_cast<std::uint32_t>(f);  // -0 and +0: one point
+    }
     corners.push_back(c);
   }
   std::sort(corners.begin(), corners.end(), [](const Corner& a, const Corner& b) {

@@ -143,15 +143,16 @@ TEST(StlRoundTrip, WarnsWhenVerticesWouldMerge) {
   EXPECT_FALSE(any_contains(write_mesh(dir.path() / "apart.stl", apart.positions, apart.triangles),
                             "will merge"));
   EXPECT_EQ(stl_welded_vertices(apart.positions, apart.triangles).merged, 0u);
-  // -0 and +0 differ in float bits, and the reader keeps them apart.
+  // -0 and +0 are one point to the reader (a closed surface must not open
+  // along them), so the writer counts them as merging.
   IndexedMesh zeros = tetrahedron({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
   zeros.positions.emplace_back(-0.0, 0, 0);
   zeros.triangles[0] = {4, 1, 2};
-  EXPECT_EQ(stl_welded_vertices(zeros.positions, zeros.triangles).merged, 0u);
+  EXPECT_EQ(stl_welded_vertices(zeros.positions, zeros.triangles).merged, 1u);
   const std::string zero_bytes =
       write_mesh_to_memory(MeshFormat::stl, zeros.positions, zeros.triangles);
   EXPECT_EQ(read_mesh_from_memory(zero_bytes, MeshFormat::stl, "zeros.stl").mesh.positions.size(),
-            5u);
+            4u);
   // An index out of range is an input error, not a crash.
   EXPECT_THROW((void)stl_welded_vertices(apart.positions, std::vector<Triangle>{{0, 1, 9}}),
                InputError);

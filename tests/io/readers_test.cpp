@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <sstream>
 
 #include "delmesh/core/errors.h"
 #include "delmesh/io/mesh_io.h"
@@ -569,6 +571,119 @@ TEST(Robustness, PrefixesAndCorruptions) {
       }
     }
   }
+}
+
+// A review's silent corruption: a comment saying "format ascii" (or
+// "end_header") made the line-end repair treat a binary body as text, and
+// turn its 0x0D bytes into 0x0A. The header is now read line by line.
+TEST(Ply, CommentsThatLookLikeHeaderLinesLeaveABinaryBodyAlone) {
+  IndexedMesh tet = unit_tetrahedron();
+  tet.positions[1].x() = 1.0 + 13 * 0x1.0p-52;  // holds the byte 0x0D
+  const std::string binary = write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles);
+  const std::size_t format_end = binary.find('\n', binary.find("format")) + 1;
+  for (const std::string comment :
+       {"comment format ascii 1.0\n", "comment end_header\n", "obj_info format ascii\n"}) {
+    SCOPED_TRACE(comment);
+    std::string with = binary;
+    with.insert(format_end, comment);
+    ASSERT_NE(with.find('\r', with.find("end_header\n", format_end + comment.size())),
+              std::string::npos);
+    expect_identical(tet, read(with, MeshFormat::ply).mesh);
+    // A lone CR in the header still makes the header's line ends LF.
+    std::string cr = with;
+    cr[cr.find('\n')] = '\r';
+    expect_identical(tet, read(cr, MeshFormat::ply).mesh);
+  }
+}
+
+// PLY header comments and obj_info lines come back from the PLY writer (a
+// TextureFile comment is the file's texture link); other formats name them
+// as dropped.
+TEST(Ply, HeaderCommentsSurviveAPlyRoundTripAndAreNamedWhenDropped) {
+  const IndexedMesh tet = unit_tetrahedron();
+  std::string ply = write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles,
+                                         {.ply_ascii = true});
+  const std::size_t at = ply.find('\n', ply.find("format")) + 1;
+  ply.insert(at, "comment TextureFile skin.png\nobj_info  made by hand \n");
+  const ReadResult r = read(ply, MeshFormat::ply);
+  const std::string ours = "comment written by delmesh";
+  EXPECT_EQ(r.attributes.comments,
+            (std::vector<std::string>{"comment TextureFile skin.png", "obj_info  made by hand", ours}));
+  EXPECT_TRUE(r.attributes.empty());  // comments alone are no attribute
+  for (const bool ascii : {true, false}) {
+    const std::string again = write_mesh_to_memory(MeshFormat::ply, r.mesh.positions,
+                                                   r.mesh.triangles,
+                                                   {.ply_ascii = ascii, .attributes = &r.attributes});
+    // Ours once, then the file's, on every round trip.
+    const std::vector<std::string> expected = {ours, "comment TextureFile skin.png",
+                                               "obj_info  made by hand"};
+    const ReadResult back = read(again, MeshFormat::ply);
+    EXPECT_EQ(back.attributes.comments, expected);
+    EXPECT_EQ(read(write_mesh_to_memory(MeshFormat::ply, back.mesh.positions, back.mesh.triangles,
+                                        {.attributes = &back.attributes}),
+                   MeshFormat::ply)
+                  .attributes.comments,
+              expected);
+  }
+  // OBJ and OFF keep them as comment lines, and read as before; STL says.
+  for (const MeshFormat f : {MeshFormat::obj, MeshFormat::off}) {
+    std::ostringstream out;
+    EXPECT_TRUE(
+        write_mesh(out, f, r.mesh.positions, r.mesh.triangles, {.attributes = &r.attributes}).empty());
+    EXPECT_NE(out.str().find("# comment TextureFile skin.png\n# obj_info  made by hand\n"),
+              std::string::npos)
+        << out.str();
+    expect_identical(r.mesh, read(out.str(), f).mesh);
+  }
+  std::ostringstream stl;
+  bool named = false;
+  for (const std::string& w :
+       write_mesh(stl, MeshFormat::stl, r.mesh.positions, r.mesh.triangles, {.attributes = &r.attributes}))
+    named |= w.find("PLY header comments (3)") != std::string::npos;
+  EXPECT_TRUE(named);
+}
+
+// STL corners at -0 and +0 are one point (a closed surface must not open
+// along them); the first corner's bits are kept.
+TEST(Stl, SignedZerosAreOnePoint) {
+  const std::string stl =
+      "solid t\n"
+      "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\n"
+      "facet normal 0 0 0\nouter loop\nvertex -0 0 0\nvertex 1 0 0\nvertex 0 0 1\nendloop\nendfacet\n"
+      "facet normal 0 0 0\nouter loop\nvertex 0 -0 0\nvertex 0 0 1\nvertex 0 1 0\nendloop\nendfacet\n"
+      "facet normal 0 0 0\nouter loop\nvertex 1 0 0\nvertex 0 1 -0\nvertex 0 0 1\nendloop\nendfacet\n"
+      "endsolid t\n";
+  const ReadResult r = read(stl, MeshFormat::stl);
+  ASSERT_EQ(r.mesh.positions.size(), 4u);
+  for (const Vec3& p : r.mesh.positions)
+    for (int k = 0; k < 3; ++k) EXPECT_FALSE(std::signbit(p[k])) << "the first corner's bits";
+  IndexedMesh expected;
+  expected.positions = {Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(1, 0, 0), Vec3(0, 0, 1)};
+  expected.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {2, 1, 3}};
+  expect_identical(expected, r.mesh);
+}
+
+// Per-facet attribute bytes (colours in some programs' files) are not kept:
+// said in a warning, as every other dropped attribute is.
+TEST(Stl, AttributeBytesAreNamedAsNotKept) {
+  std::string stl = binary_stl_tetrahedron("made by hand");
+  EXPECT_EQ(read(stl, MeshFormat::stl).warnings.size(), 1u);  // the weld's only
+  stl[84 + 48] = '\x1f';  // the first facet's attribute
+  std::vector<std::string> w = read(stl, MeshFormat::stl).warnings;
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[1].find("attribute bytes of 1 of 4 facets"), std::string::npos) << w[1];
+  std::string colored = binary_stl_tetrahedron("COLOR=\x80\x80\x80\xff");
+  w = read(colored, MeshFormat::stl).warnings;
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[1].find("COLOR="), std::string::npos) << w[1];
+}
+
+// An ascii STL may start with a byte order mark, as the other text formats.
+TEST(Stl, AsciiAfterAByteOrderMark) {
+  const std::string stl =
+      "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nendsolid t\n";
+  expect_identical(read(stl, MeshFormat::stl).mesh, read("\xEF\xBB\xBF" + stl, MeshFormat::stl).mesh);
 }
 
 }  // namespace

@@ -77,6 +77,13 @@ struct MeshAttributes {
   std::vector<std::uint32_t> face_material;
   /// OBJ `mtllib` file names, as written in the file.
   std::vector<std::string> material_libraries;
+  /// PLY header `comment` and `obj_info` lines, whole ("comment TextureFile
+  /// a.png"), in file order; the PLY writer writes them back, OBJ and OFF
+  /// as `# ` comment lines, STL names them as dropped. Not counted by
+  /// empty(): a mesh with
+  /// nothing else takes make's plain path, and callers that write pass the
+  /// attributes when comments() is non-empty too.
+  std::vector<std::string> comments;
 
   [[nodiscard]] bool empty() const {
     return vertex.empty() && corner.empty() && face_material.empty() &&

@@ -69,7 +69,8 @@ struct ReadResult {
 /// listed in ReadResult::polygons; by default it is rejected, not
 /// triangulated); coordinates must be finite; indices must be in range;
 /// there must be at least one face. Vertices keep their file order, unused
-/// ones included (STL: bit-identical corners are welded, in order of first
+/// ones included (STL: corners at equal positions, bit-identical or -0
+/// against +0, are welded into the first one's coordinates, in order of first
 /// appearance). Topological defects (non-manifold, badly oriented, repeated
 /// indices) are not checked here: see HalfedgeMesh::from_triangles.
 ///
@@ -113,7 +114,9 @@ struct ReadResult {
 ///   line (else InputError); integers 0..255 give type uint8, anything else
 ///   float64. Values after a face's indices (face colours) are dropped, with a
 ///   warning.
-/// - STL: none (the attribute byte count of binary STL is ignored).
+/// - STL: none; binary STL's per-facet attribute bytes (colours, in some
+///   programs' files) are named in a warning when any is not 0, or the
+///   header holds "COLOR=".
 /// \throws IoError if the file cannot be read.
 /// \throws InputError naming the file, the line (text) or element (binary) and
 ///   what is wrong, for any malformed content. Never crashes or hangs.
@@ -213,7 +216,7 @@ struct StlWelds {
 
 /// How many vertices of a mesh written as STL come back merged into another:
 /// STL has no vertex list, and readers (ours included) weld corners whose
-/// float coordinates are bit-identical, so distinct vertices that round to
+/// float coordinates are equal (bit-identical, or -0 against +0), so distinct vertices that round to
 /// one float point become one (the mesh read back may not be manifold).
 /// Only vertices that some face uses count. O(V log V).
 /// \throws InputError if a triangle uses a vertex index out of range.

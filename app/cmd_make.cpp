@@ -148,6 +148,15 @@ int run_make(const MakeArgs& args) {
   }
   std::vector<std::string> warnings = usage_warnings;
   warnings.insert(warnings.end(), loaded.warnings.begin(), loaded.warnings.end());
+  // STL stores floats: a coordinate beyond their range cannot be written, so
+  // say so before the work (the writer would refuse it after).
+  if (output_format == MeshFormat::stl) {
+    for (std::size_t i = 0; i < loaded.positions.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        if (const double x = loaded.positions.raw()[i][k]; !std::isfinite(static_cast<float>(x)))
+          throw InputError(fmt::format(
+              "cannot write STL: coordinate {} of vertex {} is outside the float range", x, i));
+  }
 
   // --measure-error compares against the input surface, so keep a copy.
   std::vector<Vec3> input_positions;
@@ -174,7 +183,9 @@ int run_make(const MakeArgs& args) {
     warnings.push_back(
         fmt::format("--drop-attributes: not written: {}", fmt::join(attribute_names, ", ")));
     print_warnings({warnings.back()});
+    std::vector<std::string> comments = std::move(attributes.comments);  // no attribute
     attributes = {};
+    attributes.comments = std::move(comments);
   }
   CarryReport carry;
 
@@ -249,7 +260,8 @@ int run_make(const MakeArgs& args) {
       output.string(),
       [&](std::ostream& out) {
         WriteOptions write_options;
-        write_options.attributes = attributes.empty() ? nullptr : &attributes;
+        write_options.attributes =
+            attributes.empty() && attributes.comments.empty() ? nullptr : &attributes;
         write_warnings =
             write_mesh(out, output_format, loaded.mesh, loaded.positions.raw(), write_options);
       },

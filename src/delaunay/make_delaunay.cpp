@@ -30,6 +30,7 @@
 #include "swap_queue.h"
 #include "swap_runner.h"
 #include "delmesh/core/errors.h"
+#include "delmesh/delaunay/check.h"
 #include "delmesh/core/growth.h"
 #include "geometry/power_scale.h"
 
@@ -222,6 +223,23 @@ double largest_coordinate(const Positions& positions) {
   for (const Vec3& p : positions.raw()) largest = std::max(largest, p.cwiseAbs().maxCoeff());
   return largest;
 }
+
+// The exact check of every edge on the output's own coordinates, for a run
+// whose split points rounded when scaled back (RunScale::exact_back): an
+// edge they made NLD stops the run as split_not_representable, the points
+// being beyond what the output's doubles hold.
+void verify_rounded_output(const HalfedgeMesh& mesh, const Positions& positions,
+                           const MakeDelaunayOptions& options, MakeDelaunayReport& rep) {
+  const CheckReport check = check_delaunay(mesh, positions, options.boundary);
+  const std::size_t left =
+      check.nld_interior_edges +
+      (options.boundary == BoundaryMode::split ? check.obtuse_boundary_edges : 0);
+  if (left == 0) return;
+  rep.status = MakeDelaunayStatus::split_not_representable;
+  rep.nld_edges_remaining = left;
+  rep.unsplittable = {mesh.tail(HalfedgeMesh::halfedge(check.worst_edge)),
+                      mesh.tip(HalfedgeMesh::halfedge(check.worst_edge))};
+}
 }  // namespace
 
 MeshCounts mesh_counts(const HalfedgeMesh& mesh) {
@@ -281,6 +299,8 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
     if (!surely_proper) validate_face(mesh, positions, f);
   };
   MakeDelaunayReport rep;
+  const std::size_t input_vertices = positions.size();
+  bool rounded_back = false;
   {
     const detail::RunScale scale(positions);
     MakeDelaunayOptions scaled_options;
@@ -302,7 +322,11 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
     }
     rep.area_before = scale.area(rep.area_before);
     rep.area_after = scale.area(rep.area_after);
+    rounded_back = scale.active() && !scale.exact_back(input_vertices);
   }
+  // Split points that round on the way back (subnormal coordinates) may
+  // undo the run's last verdict: the output's own coordinates decide it.
+  if (rounded_back && rep.converged()) verify_rounded_output(mesh, positions, options, rep);
   rep.seconds_total = seconds_since(t_start);
   return rep;
 }

@@ -25,6 +25,17 @@ class RunScale {
   // Also when the run throws: the input comes back as it was.
   ~RunScale() { scale_positions(pos_.raw(), -k_); }
   [[nodiscard]] bool active() const { return k_ != 0; }
+  /// True when the scaling back gives the positions from `first` on as they
+  /// are now (always for the input's; a split point may fall below the
+  /// doubles' full precision in the input's units: subnormal coordinates).
+  [[nodiscard]] bool exact_back(std::size_t first) const {
+    for (std::size_t v = first; v < pos_.size(); ++v)
+      for (int i = 0; i < 3; ++i) {
+        const double x = pos_.raw()[v][i];
+        if (std::ldexp(std::ldexp(x, -k_), k_) != x) return false;
+      }
+    return true;
+  }
   /// An area measured on the scaled mesh, in the input's units.
   [[nodiscard]] double area(double a) const { return std::ldexp(a, -2 * k_); }
 

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 
+#include "delmesh/core/errors.h"
 #include "geometry/filter.h"
 
 namespace delmesh {
@@ -32,12 +33,20 @@ Sign sign_of(const mpq_class& x) {
 }
 int as_int(Sign s) { return static_cast<int>(s); }
 
+// The exact value of a double. GMP raises SIGFPE on an infinity or a NaN
+// (a coordinate a caller rounded to float out of range, say): an InputError
+// instead, so that no input can crash a predicate.
+mpq_class exact(double x) {
+  if (!std::isfinite(x))
+    throw InputError("a non-finite coordinate or length reached an exact predicate");
+  return mpq_class(x);
+}
+
 struct ExactVec {
   mpq_class x, y, z;
 };
 ExactVec exact_diff(const Vec3& a, const Vec3& b) {
-  return {mpq_class(a.x()) - mpq_class(b.x()), mpq_class(a.y()) - mpq_class(b.y()),
-          mpq_class(a.z()) - mpq_class(b.z())};
+  return {exact(a.x()) - exact(b.x()), exact(a.y()) - exact(b.y()), exact(a.z()) - exact(b.z())};
 }
 mpq_class exact_dot(const ExactVec& a, const ExactVec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 ExactVec exact_cross(const ExactVec& a, const ExactVec& b) {
@@ -171,7 +180,7 @@ Sign combine_lengths(Sign s1, Sign s2, bool degenerate1, bool degenerate2, Compa
 Sign lengths_sign_exact(const Sides& c1, const Sides& c2) {
   ++counters.exact;
   auto square = [](double l) {
-    const mpq_class q(l);
+    const mpq_class q = exact(l);
     return mpq_class(q * q);
   };
   const mpq_class z1 = square(c1.l0), x1 = square(c1.l1), y1 = square(c1.l2);
@@ -400,7 +409,8 @@ Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) 
     return Sign::zero;
   }
   ++counters.exact;
-  const mpq_class e = (mpq_class(bx) - ax) * (mpq_class(cy) - ay) - (mpq_class(by) - ay) * (mpq_class(cx) - ax);
+  const mpq_class e = (exact(bx) - exact(ax)) * (exact(cy) - exact(ay)) -
+                      (exact(by) - exact(ay)) * (exact(cx) - exact(ax));
   return sign_of(e);
 }
 

@@ -299,5 +299,23 @@ TEST_F(cli_bad_input, EveryCommandGivesTheSameVerdictOnZeroAreaFaces) {
   }
 }
 
+// A coordinate beyond the float range cannot go to STL: make says so before
+// the work (exit 2, nothing written), where it used to crash in the exact
+// check of the rounded output (GMP's SIGFPE on an infinity).
+TEST_F(cli_bad_input, CoordinatesBeyondTheFloatRangeCannotBeWrittenAsStl) {
+  const fs::path in = tmp("huge.obj");
+  write_file(in, "v 0 0 0\nv 1e39 0 0\nv 0 1e39 0\nv 0 0 1e39\n"
+                 "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  const RunResult r = run_delmesh({"make", in.string(), "-o", tmp("out.stl").string()});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "outside the float range")) << r.describe();
+  EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"huge.obj"});
+  const RunResult s = run_delmesh({"make", in.string(), "-o", "-", "--mesh-format", "stl"});
+  EXPECT_EQ(s.exit_code, 2) << s.describe();
+  EXPECT_TRUE(s.out.empty());
+  // The same mesh goes to a format of doubles.
+  EXPECT_EQ(run_delmesh({"make", in.string(), "-o", tmp("out.ply").string()}).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

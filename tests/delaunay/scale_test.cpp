@@ -135,5 +135,45 @@ TEST(MakeDelaunayScale, StatusName) {
   EXPECT_STREQ(to_string(MakeDelaunayStatus::split_not_representable), "split_not_representable");
 }
 
+// Subnormal coordinates: the run scales them up exactly, but a split point
+// made there may round when scaled back. The output's own coordinates then
+// decide the verdict (a review found make "converged" where check found an
+// NLD edge): the report and an independent check agree on every mesh.
+TEST(MakeDelaunayScale, SubnormalOutputsAreJudgedOnTheirOwnCoordinates) {
+  std::size_t rounded_runs = 0;
+  for (const Family f : all_families()) {
+    for (const std::size_t faces : {500u, 2000u}) {
+      const IndexedMesh base = generate(f, {.seed = 3, .target_faces = faces});
+      for (const int k : {-1070, -1060}) {
+        for (const ModeCase& mode : modes()) {
+          SCOPED_TRACE(std::string(to_string(f)) + " " + std::to_string(faces) + " " + mode.name +
+                       " 2^" + std::to_string(k));
+          auto run = test::build(scaled(base, k));
+          MakeDelaunayReport r;
+          try {
+            r = make_delaunay(run.mesh, run.positions, mode.options);
+          } catch (const InputError&) {
+            continue;  // a refinement that refuses such coordinates changes nothing
+          }
+          EXPECT_EQ(test::validation_problems(run.mesh), "");
+          const CheckReport c = check_delaunay(run.mesh, run.positions, mode.options.boundary);
+          const std::size_t left =
+              c.nld_interior_edges +
+              (mode.options.boundary == BoundaryMode::split ? c.obtuse_boundary_edges : 0);
+          EXPECT_EQ(r.converged(), c.is_delaunay) << to_string(r.status);
+          if (r.converged()) continue;
+          rounded_runs += r.status == MakeDelaunayStatus::split_not_representable;
+          if (r.status == MakeDelaunayStatus::split_not_representable) {
+            EXPECT_EQ(r.nld_edges_remaining, left);
+          }
+        }
+      }
+    }
+  }
+  // The adversary is real: some runs stop for it (noisy-sphere, 500 faces,
+  // 2^-1070, in the review's case).
+  EXPECT_GT(rounded_runs, 0u);
+}
+
 }  // namespace
 }  // namespace delmesh

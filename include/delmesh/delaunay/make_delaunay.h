@@ -258,7 +258,10 @@ enum class MakeDelaunayStatus {
   /// Stopped at an NLD edge too short for double precision to place its
   /// split point: the point rounds onto an endpoint, is not finite, or (with
   /// the geometry-preserving rules) lands more than 1/1024 of the edge's
-  /// length from where the rule put it (edges a few ulps or subnormals long).
+  /// length from where the rule put it (edges a few ulps or subnormals long);
+  /// or, on coordinates the run scaled by a power of two (subnormal ones),
+  /// split points rounded when scaled back and left an edge NLD in the
+  /// output's own coordinates (the final exact check there finds it).
   /// `unsplittable` names it; the mesh is valid but not Delaunay there.
   split_not_representable,
 };

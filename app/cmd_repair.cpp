@@ -37,15 +37,18 @@ int run_repair(const RepairArgs& args) {
   const Stopwatch clock;
   const LoadedMesh loaded =
       load_mesh(input, InputRule::validated, AttributeUse::kept, {.options = &args.options});
-  std::vector<std::string> warnings;
+  std::vector<std::string> written;
   write_output(
       args.output,
       [&](std::ostream& out) {
-        warnings = write_mesh(out, format, loaded.mesh, loaded.positions.raw(),
+        written = write_mesh(out, format, loaded.mesh, loaded.positions.raw(),
                               {.attributes = &loaded.attributes});
       },
       args.force);
-  print_warnings(warnings);
+  print_warnings(written);
+  // The reader's and the repair's (printed as they came) and the writer's.
+  std::vector<std::string> warnings = loaded.warnings;
+  warnings.insert(warnings.end(), written.begin(), written.end());
   const RepairReport& report = *loaded.repair;
   if (!args.quiet)
     std::cerr << fmt::format("delmesh: {}; {} -> {} vertices, {} -> {} faces; wrote {} ({:.2f} s)\n",

@@ -206,6 +206,15 @@ LoadedMesh load_mesh(const fs::path& path, InputRule rule, AttributeUse use,
           "{}: no face is left after the repair: all {} were dropped (zero area, a repeated "
           "vertex, duplicates or small components)",
           path.string(), result.file_faces));
+    for (const auto& [name, count] : r.report.merged_attributes) {
+      std::string w = fmt::format(
+          "{}: welding merged vertices whose '{}' values differ ({} vertices; a seam stored as "
+          "coincident vertices): each kept the values of the vertex it was welded into "
+          "(--weld-tolerance -1 welds none)",
+          path.string(), name, count);
+      print_warnings({w});
+      result.warnings.push_back(std::move(w));
+    }
     read.mesh = std::move(r.mesh);
     read.attributes = std::move(r.attributes);
     result.repair = std::move(r.report);

@@ -87,6 +87,9 @@ nlohmann::json repair_json(const RepairReport& r, bool origins) {
   list("split_vertices", "vertices", r.split_vertices);
   list("dropped_component_faces", "faces", r.dropped_component_faces);
   list("removed_vertices", "vertices", r.removed_vertices);
+  // {name: output vertices where welded vertices' values differed}
+  j["merged_attributes"] = json::object();
+  for (const auto& [name, count] : r.merged_attributes) j["merged_attributes"][name] = count;
   j["components"] = r.components;
   j["closed_components"] = r.closed_components;
   if (origins) {

@@ -256,7 +256,11 @@ def repair(V, F, *, polygons=None, attributes=None, weld_tolerance=0.0, min_comp
         "dropped_component_faces", "removed_vertices") a dict {"count",
         "faces" | "vertices" | "edges"}: sorted input face indices (a polygon
         is one face, ``m + k``), input vertex indices, or ``[a, b]`` pairs
-        (edges: smaller vertex first; "welded": [vertex, welded into]).
+        (edges: smaller vertex first; "welded": [vertex, welded into]);
+        "merged_attributes": {name: count} for each vertex attribute whose
+        values differed between welded vertices (a seam stored as
+        coincident vertices), with the output vertices where they met;
+        each keeps the values of the vertex it was welded into.
         Beyond those: "vertex_origin" ((n2,) int64: ``V2[i] ==
         V[vertex_origin[i]]``), "face_origin" ((m2,) int64: the input face
         of each output triangle) and "attributes" (the carried

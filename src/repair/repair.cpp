@@ -252,6 +252,37 @@ void sort_unique(std::vector<std::array<std::uint32_t, 2>>& v) {
   v.erase(std::unique(v.begin(), v.end()), v.end());
 }
 
+// The vertex attributes whose value at some corner's input vertex differs
+// from its output vertex's (a seam stored as coincident vertices, welded):
+// per attribute, its name and how many output vertices merged such values.
+std::vector<std::pair<std::string, std::size_t>> merged_attributes(const IndexedMesh& mesh,
+                                                                   const MeshAttributes& in,
+                                                                   const Soup& s) {
+  std::vector<std::pair<std::string, std::size_t>> merged;
+  std::vector<std::uint8_t> seen(s.positions.size());
+  for (const VertexAttribute& a : in.vertex) {
+    const std::size_t w = a.width();
+    std::fill(seen.begin(), seen.end(), 0);
+    std::size_t count = 0;
+    for (std::size_t t = 0; t < s.tris.size(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t out = s.tris[t][k];
+        const std::uint32_t from = mesh.triangles[s.corner[t][k] / 3][s.corner[t][k] % 3];
+        const std::uint32_t kept = s.vertex_origin[out];
+        if (from == kept || seen[out]) continue;
+        if (!std::equal(a.values.begin() + std::size_t{from} * w,
+                        a.values.begin() + std::size_t{from + 1} * w,
+                        a.values.begin() + std::size_t{kept} * w)) {
+          seen[out] = 1;
+          ++count;
+        }
+      }
+    }
+    if (count > 0) merged.emplace_back(a.name, count);
+  }
+  return merged;
+}
+
 MeshAttributes carry(const MeshAttributes& in, const Soup& s) {
   MeshAttributes out;
   out.materials = in.materials;
@@ -352,6 +383,7 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
   report.vertex_origin = s.vertex_origin;
   report.face_origin.resize(s.tris.size());
   for (std::size_t t = 0; t < s.tris.size(); ++t) report.face_origin[t] = log.face(s, t);
+  report.merged_attributes = merged_attributes(mesh, attributes, s);
   result.attributes = carry(attributes, s);
   result.mesh.positions = std::move(s.positions);
   result.mesh.triangles = std::move(s.tris);

@@ -44,6 +44,31 @@ TEST_F(cli_repair, RepairsWritesAndReportsInJson) {
   EXPECT_TRUE(contains_ci(r.err, "1 polygon triangulated")) << r.describe();
 }
 
+// --json lists every warning the run printed: the reader's and the
+// repair's too, not only the writer's (a review found them missing).
+TEST_F(cli_repair, JsonListsTheReadersAndTheRepairsWarnings) {
+  const fs::path in = tmp("seam.obj"), out = tmp("seam_fixed.obj");
+  // Two triangles meeting at coincident vertices with different colours,
+  // and a group the reader drops.
+  write_file(in,
+             "g part\n"
+             "v 0 0 0 1 0 0\nv 1 0 0 1 0 0\nv 1 1 0 1 0 0\n"
+             "v 0 0 0 0 0 1\nv 1 1 0 0 0 1\nv 0 1 0 0 0 1\n"
+             "f 1 2 3\nf 4 5 6\n");
+  const RunResult r = run_delmesh({"repair", in.string(), out.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["repair"]["merged_attributes"], nlohmann::json::parse(R"({"color": 2})"));
+  bool group = false, merged = false;
+  for (const auto& w : j["warnings"]) {
+    group |= contains_ci(w.get<std::string>(), "group");
+    merged |= contains_ci(w.get<std::string>(), "'color' values differ");
+  }
+  EXPECT_TRUE(group) << r.out;
+  EXPECT_TRUE(merged) << r.out;
+  EXPECT_TRUE(contains_ci(r.err, "'color' values differ")) << r.describe();
+}
+
 TEST_F(cli_repair, ClosedSurfacesTurnOutwardUnlessTheOrientationIsKept) {
   // A tetrahedron whose every face points inward.
   const fs::path in = tmp("inward.obj"), out = tmp("out.obj");

@@ -390,6 +390,30 @@ TEST(Repair, PolygonsCarryTheirCornersAttributesAndMaterials) {
   EXPECT_EQ(r.report.face_origin, (std::vector<std::uint32_t>{0, 0}));
 }
 
+// A seam stored as coincident vertices (the only way PLY or OFF store one):
+// welding merges values that differ, and the report says where, per
+// attribute; equal values (and no weld) say nothing.
+TEST(Repair, WeldsThatMergeDifferentAttributeValuesAreReported) {
+  IndexedMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  m.triangles = {{0, 1, 2}, {3, 4, 5}};
+  MeshAttributes a;
+  a.vertex.push_back({"texcoord", AttributeKind::texcoord, {"u", "v"}, ScalarType::float32,
+                      {0, 0, 1, 0, 1, 1, 0.5, 0.5, 0.9, 0.9, 0.5, 0.9}});
+  // The same at both copies: nothing to say.
+  a.vertex.push_back({"quality", AttributeKind::generic, {"quality"}, ScalarType::float64,
+                      {7, 1, 8, 7, 8, 2}});
+  const RepairResult r = repair(m, {}, a);
+  expect_valid(m, r, 2);
+  ASSERT_EQ(r.report.welded.size(), 2u);
+  const std::vector<std::pair<std::string, std::size_t>> merged = {{"texcoord", 2}};
+  EXPECT_EQ(r.report.merged_attributes, merged);
+  EXPECT_TRUE(repair(m, {}, a, {.weld_tolerance = -1}).report.merged_attributes.empty());
+  MeshAttributes same = a;
+  same.vertex.erase(same.vertex.begin());
+  EXPECT_TRUE(repair(m, {}, same).report.merged_attributes.empty());
+}
+
 TEST(Repair, AMoebiusStripIsCutOpen) {
   // A strip of n quads whose ends are joined with a half twist.
   const int n = 8;

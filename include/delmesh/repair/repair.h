@@ -19,6 +19,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "delmesh/core/indexed_mesh.h"
@@ -76,6 +78,11 @@ struct RepairReport {
   std::vector<std::uint32_t> split_vertices;
   std::vector<std::uint32_t> dropped_component_faces;  ///< with min_component_faces
   std::vector<std::uint32_t> removed_vertices;  ///< unused vertices removed (compact)
+  /// Vertex attributes whose values differed between welded vertices (a
+  /// seam or crease stored as coincident vertices): (name, output vertices
+  /// where they met). Each such vertex keeps the values of the vertex it
+  /// was welded into; the rest are lost (a weld_tolerance < 0 keeps them).
+  std::vector<std::pair<std::string, std::size_t>> merged_attributes;
   /// Per output vertex: the input vertex it is (or is a copy of).
   std::vector<std::uint32_t> vertex_origin;
   /// Per output triangle: the input face it is (part of).

@@ -237,10 +237,25 @@ void write_to_descriptor(const fs::path& path, int fd,
   }
 }
 
+// An existing target's owner, where the process may (root), as install and
+// rsync do (elsewhere the file becomes the writer's, as any rewrite would),
+// then its mode. In that order: chown clears the setuid and setgid bits. They
+// are kept only with the owner and group they belong to, as cp -p does.
+void copy_owner_and_mode(const fs::path& file, const fs::path& target) {
+  struct stat old {};
+  if (::stat(target.c_str(), &old) != 0 || !S_ISREG(old.st_mode)) return;
+  (void)::chown(file.c_str(), old.st_uid, old.st_gid);
+  mode_t mode = old.st_mode & 07777;
+  struct stat now {};
+  if (::stat(file.c_str(), &now) == 0) {
+    if (now.st_uid != old.st_uid) mode &= ~mode_t{S_ISUID};
+    if (now.st_gid != old.st_gid) mode &= ~mode_t{S_ISGID};
+  }
+  (void)::chmod(file.c_str(), mode);
+}
+
 void write_through_temporary(const fs::path& path, const OutputTarget& target,
                              const std::function<void(std::ostream&)>& write) {
-  std::error_code ec;
-  const fs::file_status existing = fs::status(target.file, ec);
   TemporaryFile temp(temporary_path_for(target.file));
   {
     std::ofstream stream(temp.path(), std::ios::binary | std::ios::trunc);
@@ -262,18 +277,12 @@ void write_through_temporary(const fs::path& path, const OutputTarget& target,
                                 std::strerror(error)));
     }
   }
-  if (fs::is_regular_file(existing)) {
-    fs::permissions(temp.path(), existing.permissions(), ec);
-    // And its owner, where the process may (root), as install and rsync do;
-    // elsewhere the file becomes the writer's, as any rewrite would.
-    struct stat old {};
-    if (::stat(target.file.c_str(), &old) == 0) (void)::chown(temp.path().c_str(), old.st_uid, old.st_gid);
-  }
+  copy_owner_and_mode(temp.path(), target.file);
   // Shrinks the window in which a node put there meanwhile would be renamed over.
   struct stat now {};
   if (::lstat(target.file.c_str(), &now) == 0 && !S_ISREG(now.st_mode))
     refuse(path, "it is no longer a regular file; not replaced");
-  ec.clear();
+  std::error_code ec;
   fs::rename(temp.path(), target.file, ec);
   if (ec) {
     throw IoError(fmt::format("{}: cannot rename the temporary file onto it: {}", path.string(),

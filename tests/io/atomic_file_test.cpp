@@ -3,9 +3,15 @@
 
 #include "delmesh/io/atomic_file.h"
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -93,6 +99,68 @@ TEST(AtomicFile, KeepsPermissionsAndFollowsSymlinks) {
   for (const auto& e : fs::directory_iterator(dir.path() / "real"))
     in_real.push_back(e.path().filename().string());
   EXPECT_EQ(in_real, std::vector<std::string>{"mesh.obj"});
+}
+
+// Runs `body` in a child process; its exit status: 1 if a check in it failed,
+// else 0, or 128 + the signal that ended it.
+int in_child(const std::function<void()>& body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << e.what();
+    }
+    ::_exit(::testing::Test::HasFailure() ? 1 : 0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// From a review: the owner was copied after the mode, and chown clears the
+// setuid and setgid bits, so 6755 became 755.
+TEST(AtomicFile, KeepsSetuidAndSetgidBits) {
+  io_test::TempDir dir;
+  const auto path = dir.path() / "tool";
+  write_file_atomically(path, std::string_view("old"));
+  ::chmod(path.c_str(), 06755);
+  write_file_atomically(path, std::string_view("new"));
+  EXPECT_EQ(slurp(path), "new");
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 06755u) << std::oct << st.st_mode;
+}
+
+// Not root: one's own file keeps the bits too; another user's file, which the
+// writer cannot give back to its owner, becomes the writer's without them (as
+// cp -p does), never setuid to the writer.
+TEST(AtomicFile, SetuidBitsFollowTheOwnerWhenNotRoot) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to act as two other users";
+  constexpr uid_t kWriter = 54321, kOther = 54322;
+  io_test::TempDir dir;
+  ::chmod(dir.path().c_str(), 0777);
+  const auto own = dir.path() / "own", other = dir.path() / "other";
+  for (const auto& [path, owner] : {std::pair{own, kWriter}, std::pair{other, kOther}}) {
+    write_file_atomically(path, std::string_view("old"));
+    ASSERT_EQ(::chown(path.c_str(), owner, owner), 0);
+    ASSERT_EQ(::chmod(path.c_str(), 06755), 0);
+  }
+  EXPECT_EQ(in_child([&] {
+              ASSERT_EQ(::setgid(kWriter), 0);
+              ASSERT_EQ(::setuid(kWriter), 0);
+              write_file_atomically(own, std::string_view("new"));
+              write_file_atomically(other, std::string_view("new"), {.force = true});
+            }),
+            0);
+  struct stat st {};
+  ASSERT_EQ(::stat(own.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 06755u) << std::oct << st.st_mode;
+  ASSERT_EQ(::stat(other.c_str(), &st), 0);
+  EXPECT_EQ(slurp(other), "new");
+  EXPECT_EQ(st.st_uid, kWriter);
+  EXPECT_EQ(st.st_mode & 07777, 0755u) << std::oct << st.st_mode;
 }
 
 }  // namespace

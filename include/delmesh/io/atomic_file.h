@@ -67,9 +67,11 @@ OutputTarget classify_output_path(const std::filesystem::path& path);
 /// new_file, regular_file: the stream goes to a temporary file
 /// `.<name>.tmp-<pid>-<random>` in the folder of OutputTarget::file; when
 /// `write` returns and every byte reached it, it is closed and renamed onto
-/// that file (an existing file is otherwise left untouched and keeps its
-/// permission bits). Just before the rename the target is looked at again: if
-/// it is no longer absent or a regular file, nothing is renamed. On any
+/// that file (an existing file is otherwise left untouched; the new one gets
+/// its owner where the process may, then its permission bits, setuid and
+/// setgid only where the owner and group were kept). Just before the rename
+/// the target is looked at again: if it is no longer absent or a regular
+/// file, nothing is renamed. On any
 /// failure, including an exception thrown by `write` (rethrown as is), the
 /// temporary file is removed and the target is unchanged. The data is not
 /// fsynced: this protects against the program failing half way, not against

@@ -98,7 +98,7 @@ void on_fatal_signal(int sig) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXFSZ})
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXFSZ, SIGALRM, SIGUSR1, SIGUSR2})
     std::signal(sig, on_fatal_signal);
   // Large blocks (mesh arrays, file buffers) straight from mmap, so that
   // freeing one returns it to the system at once. glibc otherwise raises the

@@ -10,7 +10,6 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <random>
 #include <streambuf>
 #include <string>
@@ -72,34 +71,6 @@ void unregister_pending(int index) {
   slot.live.store(false, std::memory_order_release);
   slot.claimed.store(false, std::memory_order_release);
 }
-
-// Removes the temporary file unless released; never throws.
-class TemporaryFile {
-public:
-  explicit TemporaryFile(std::filesystem::path path)
-      : path_(std::move(path)), slot_(register_pending(path_)) {}
-  TemporaryFile(const TemporaryFile&) = delete;
-  TemporaryFile& operator=(const TemporaryFile&) = delete;
-  ~TemporaryFile() {
-    if (!released_) {
-      std::error_code ignored;
-      std::filesystem::remove(path_, ignored);
-    }
-    unregister_pending(slot_);
-  }
-  const std::filesystem::path& path() const { return path_; }
-  // After the rename: the path is the target's now, not to be removed.
-  void release() {
-    released_ = true;
-    unregister_pending(slot_);
-    slot_ = -1;
-  }
-
-private:
-  std::filesystem::path path_;
-  int slot_ = -1;
-  bool released_ = false;
-};
 
 namespace fs = std::filesystem;
 
@@ -237,53 +208,131 @@ void write_to_descriptor(const fs::path& path, int fd,
   }
 }
 
+// Closes a descriptor the writer opened; a failure counts as a failed write
+// (NFS, say, may report one only here).
+void close_output(const fs::path& path, OwnedDescriptor& fd) {
+  if (::close(std::exchange(fd.fd, -1)) != 0 && errno != EINTR)
+    throw IoError(
+        fmt::format("{}: write failed on close: {}", path.string(), system_reason(errno)));
+}
+
+#if defined(__linux__) && defined(O_TMPFILE)
+#define DELMESH_UNNAMED_TEMPORARY 1
+std::string descriptor_link(int fd) {
+  return fmt::format("/proc/self/fd/{}", fd);
+}
+#endif
+
+// The file that becomes the target, created in the target's folder (so that
+// the rename stays within one file system and is atomic). On Linux it starts
+// unnamed (O_TMPFILE), so that nothing is left of it whatever ends the
+// process, SIGKILL included; it gets its temporary name only for the instant
+// between linkat and the rename. Without O_TMPFILE (another system, an old
+// kernel, a file system such as NFS) it is named from the start, removed on
+// failure and, through remove_pending_temporary_files, on the signals the
+// program handles. Never throws but from name() and close().
+class TemporaryFile {
+ public:
+  explicit TemporaryFile(const fs::path& target) : name_(temporary_path_for(target)) {
+#ifdef DELMESH_UNNAMED_TEMPORARY
+    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    fd_.fd = ::open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+    // Naming it takes its link in /proc; without /proc, a named file.
+    if (fd_.fd >= 0 && ::access(descriptor_link(fd_.fd).c_str(), F_OK) != 0) {
+      (void)::close(std::exchange(fd_.fd, -1));
+      errno = EOPNOTSUPP;
+    }
+    if (fd_.fd >= 0) return;
+    open_error_ = errno;
+    if (errno != EOPNOTSUPP && errno != EISDIR && errno != EINVAL && errno != ENOENT) return;
+#endif
+    slot_ = register_pending(name_);
+    fd_.fd = ::open(name_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOCTTY, 0666);
+    open_error_ = fd_.fd >= 0 ? 0 : errno;
+    named_ = fd_.fd >= 0;
+  }
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  ~TemporaryFile() {
+    if (named_ && !released_) (void)::unlink(name_.c_str());
+    unregister_pending(slot_);
+  }
+  // The open file, or -1 when it could not be created (errno in open_error()).
+  [[nodiscard]] int fd() const {
+    return fd_.fd;
+  }
+  [[nodiscard]] int open_error() const {
+    return open_error_;
+  }
+
+  // Its name, given now if it has none (registered first, so that a signal
+  // between linkat and the rename removes it).
+  const fs::path& name([[maybe_unused]] const fs::path& path) {
+#ifdef DELMESH_UNNAMED_TEMPORARY
+    if (!named_) {
+      slot_ = register_pending(name_);
+      if (::linkat(AT_FDCWD, descriptor_link(fd_.fd).c_str(), AT_FDCWD, name_.c_str(),
+                   AT_SYMLINK_FOLLOW) != 0) {
+        throw IoError(fmt::format("{}: cannot name the temporary file in the target folder: {}",
+                                  path.string(), system_reason(errno)));
+      }
+      named_ = true;
+    }
+#endif
+    return name_;
+  }
+  void close(const fs::path& path) {
+    close_output(path, fd_);
+  }
+  // After the rename: the name is the target's now, not to be removed.
+  void release() {
+    released_ = true;
+    unregister_pending(std::exchange(slot_, -1));
+  }
+
+ private:
+  fs::path name_;
+  OwnedDescriptor fd_;
+  int open_error_ = 0;
+  int slot_ = -1;
+  bool named_ = false;
+  bool released_ = false;
+};
+
 // An existing target's owner, where the process may (root), as install and
 // rsync do (elsewhere the file becomes the writer's, as any rewrite would),
 // then its mode. In that order: chown clears the setuid and setgid bits. They
 // are kept only with the owner and group they belong to, as cp -p does.
-void copy_owner_and_mode(const fs::path& file, const fs::path& target) {
+void copy_owner_and_mode(int fd, const fs::path& target) {
   struct stat old {};
   if (::stat(target.c_str(), &old) != 0 || !S_ISREG(old.st_mode)) return;
-  (void)::chown(file.c_str(), old.st_uid, old.st_gid);
+  (void)::fchown(fd, old.st_uid, old.st_gid);
   mode_t mode = old.st_mode & 07777;
   struct stat now {};
-  if (::stat(file.c_str(), &now) == 0) {
+  if (::fstat(fd, &now) == 0) {
     if (now.st_uid != old.st_uid) mode &= ~mode_t{S_ISUID};
     if (now.st_gid != old.st_gid) mode &= ~mode_t{S_ISGID};
   }
-  (void)::chmod(file.c_str(), mode);
+  (void)::fchmod(fd, mode);
 }
 
 void write_through_temporary(const fs::path& path, const OutputTarget& target,
                              const std::function<void(std::ostream&)>& write) {
-  TemporaryFile temp(temporary_path_for(target.file));
-  {
-    std::ofstream stream(temp.path(), std::ios::binary | std::ios::trunc);
-    if (!stream) {
-      const int error = errno;
-      throw IoError(fmt::format("{}: cannot create a temporary file in the target folder: {}",
-                                path.string(), std::strerror(error)));
-    }
-    write(stream);  // an exception leaves through ~TemporaryFile, which removes the file
-    stream.flush();
-    if (!stream) {
-      const int error = errno;
-      throw IoError(fmt::format("{}: write failed: {}", path.string(), std::strerror(error)));
-    }
-    stream.close();
-    if (!stream) {
-      const int error = errno;
-      throw IoError(fmt::format("{}: write failed on close: {}", path.string(),
-                                std::strerror(error)));
-    }
+  TemporaryFile temp(target.file);
+  if (temp.fd() < 0) {
+    throw IoError(fmt::format("{}: cannot create a temporary file in the target folder: {}",
+                              path.string(), system_reason(temp.open_error())));
   }
-  copy_owner_and_mode(temp.path(), target.file);
+  write_to_descriptor(path, temp.fd(), write);  // an exception leaves through ~TemporaryFile
+  copy_owner_and_mode(temp.fd(), target.file);
+  const fs::path& name = temp.name(path);
+  temp.close(path);
   // Shrinks the window in which a node put there meanwhile would be renamed over.
   struct stat now {};
   if (::lstat(target.file.c_str(), &now) == 0 && !S_ISREG(now.st_mode))
     refuse(path, "it is no longer a regular file; not replaced");
   std::error_code ec;
-  fs::rename(temp.path(), target.file, ec);
+  fs::rename(name, target.file, ec);
   if (ec) {
     throw IoError(fmt::format("{}: cannot rename the temporary file onto it: {}", path.string(),
                               ec.message()));
@@ -361,10 +410,7 @@ void write_file_atomically(const std::filesystem::path& path,
       OwnedDescriptor fd;
       open_stream(path, fd);
       write_to_descriptor(path, fd.fd, write);
-      if (::close(std::exchange(fd.fd, -1)) != 0 && errno != EINTR) {
-        throw IoError(
-            fmt::format("{}: write failed on close: {}", path.string(), system_reason(errno)));
-      }
+      close_output(path, fd);
       return;
     }
     case OutputKind::regular_file:

@@ -47,9 +47,16 @@ int wait_for(pid_t pid) {
   return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
 }
 
-bool has_temporary(const fs::path& dir) {
-  for (const std::string& name : list_dir(dir))
-    if (name.find(".tmp-") != std::string::npos) return true;
+// Whether `pid` has a file open in `dir`: its temporary output, named or not
+// (an unnamed one shows in /proc as `DIR/#INODE (deleted)`).
+bool writing_into(pid_t pid, const fs::path& dir) {
+  const std::string prefix = fs::canonical(dir).string() + "/";
+  std::error_code ec;
+  for (fs::directory_iterator it("/proc/" + std::to_string(pid) + "/fd", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    std::error_code ignored;
+    if (fs::read_symlink(it->path(), ignored).string().starts_with(prefix)) return true;
+  }
   return false;
 }
 
@@ -68,27 +75,36 @@ TEST_F(cli_robustness, ResultsThatCannotReachStdoutExit1) {
   }
 }
 
+// The signals the program handles remove a named temporary file; SIGKILL
+// (from a review: also the OOM killer, `timeout -s KILL`) cannot be handled,
+// and leaves nothing because the file has no name until it is complete.
 TEST_F(cli_robustness, KilledWhileWritingLeavesNoTemporaryFile) {
   const fs::path big = tmp("big.ply");
   ASSERT_EQ(run_delmesh({"generate", "torus-knot", "--faces", "1000000", "-o", big.string()})
                 .exit_code,
             0);
-  const fs::path out_dir = tmp("out");
-  fs::create_directory(out_dir);
-  const pid_t pid =
-      spawn({"convert", big.string(), (out_dir / "big.obj").string()}, tmp("o.txt"), tmp("e.txt"));
-  // Wait for the temporary output file to appear, then stop the run.
-  bool seen = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!seen && std::chrono::steady_clock::now() < deadline) {
-    seen = has_temporary(out_dir);
-    if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  int stopped = 0;
+  for (const int sig : {SIGTERM, SIGKILL, SIGUSR1, SIGALRM, SIGUSR2}) {
+    const fs::path out_dir = tmp("out" + std::to_string(sig));
+    fs::create_directory(out_dir);
+    const pid_t pid = spawn({"convert", big.string(), (out_dir / "big.obj").string()}, tmp("o.txt"),
+                            tmp("e.txt"));
+    // Wait for the output file to be opened, then stop the run.
+    bool seen = false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!seen && std::chrono::steady_clock::now() < deadline) {
+      seen = writing_into(pid, out_dir);
+      if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ::kill(pid, sig);
+    const int code = wait_for(pid);
+    if (!seen || code == 0) continue;  // the write finished before the signal
+    ++stopped;
+    EXPECT_EQ(code, 128 + sig);
+    EXPECT_TRUE(list_dir(out_dir).empty())
+        << sig << ": " << ::testing::PrintToString(list_dir(out_dir));
   }
-  ::kill(pid, SIGTERM);
-  const int code = wait_for(pid);
-  if (!seen || code == 0) GTEST_SKIP() << "the write finished before the signal";
-  EXPECT_EQ(code, 128 + SIGTERM);
-  EXPECT_TRUE(list_dir(out_dir).empty()) << ::testing::PrintToString(list_dir(out_dir));
+  if (stopped == 0) GTEST_SKIP() << "every write finished before the signal";
 }
 
 TEST_F(cli_robustness, MeaninglessOptionsAreRefused) {

@@ -3,6 +3,9 @@
 
 #include "delmesh/io/atomic_file.h"
 
+#include <fcntl.h>
+#include <sched.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cerrno>
+#include <csignal>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -26,6 +30,29 @@ std::string slurp(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// Runs `body` in a child process; its exit status: 1 if a check in it failed,
+// else 0, or 128 + the signal that ended it. With `without_proc`, /proc is
+// hidden from the child first (77 if that is not allowed: it takes root).
+int in_child(const std::function<void()>& body, bool without_proc = false) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (without_proc && (::unshare(CLONE_NEWNS) != 0 ||
+                         ::mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0 ||
+                         ::mount("none", "/proc", "tmpfs", 0, nullptr) != 0))
+      ::_exit(77);
+    try {
+      body();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << e.what();
+    }
+    ::_exit(::testing::Test::HasFailure() ? 1 : 0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 TEST(AtomicFile, CreatesAndReplaces) {
@@ -52,26 +79,90 @@ TEST(AtomicFile, ExceptionLeavesTargetUntouched) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"keep.txt"});
 }
 
-// What a signal handler calls: the temporary file of the write in progress
-// goes (the rename then fails), the target keeps its old contents.
-TEST(AtomicFile, PendingTemporaryFilesCanBeRemoved) {
+// Whether the file system of `dir` has unnamed files (O_TMPFILE), which the
+// writer uses for its temporary file where it can (Linux).
+bool has_unnamed_files(const std::filesystem::path& dir) {
+#if defined(__linux__) && defined(O_TMPFILE)
+  const int fd = ::open(dir.c_str(), O_TMPFILE | O_WRONLY, 0600);
+  if (fd >= 0) ::close(fd);
+  return fd >= 0;
+#else
+  return false;
+#endif
+}
+
+// What a signal handler calls: a named temporary file of a write in progress
+// goes (the rename then fails), the target keeps its old contents. An unnamed
+// one leaves nothing to remove, and the write goes on; with /proc hidden the
+// writer cannot name such a file at the end, and uses a named one throughout.
+void check_pending_temporary_files_are_removed(bool without_proc) {
   io_test::TempDir dir;
   const auto path = dir.path() / "mesh.obj";
   write_file_atomically(path, std::string_view("old"));
-  EXPECT_THROW(write_file_atomically(path,
-                                     [&](std::ostream& out) {
-                                       out << "partial" << std::flush;
-                                       EXPECT_EQ(dir.entries().size(), 2u);  // target + temporary
-                                       remove_pending_temporary_files();
-                                       EXPECT_EQ(dir.entries(), std::vector<std::string>{"mesh.obj"});
-                                     }),
-               IoError);
-  EXPECT_EQ(slurp(path), "old");
+  std::size_t entries_while_writing = 0;
+  const auto write_and_remove = [&](std::ostream& out) {
+    out << "partial" << std::flush;
+    entries_while_writing = dir.entries().size();
+    remove_pending_temporary_files();
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{"mesh.obj"});
+  };
+  if (!without_proc && has_unnamed_files(dir.path())) {
+    write_file_atomically(path, write_and_remove);
+    EXPECT_EQ(entries_while_writing, 1u);  // the target only
+    EXPECT_EQ(slurp(path), "partial");
+  } else {
+    EXPECT_THROW(write_file_atomically(path, write_and_remove), IoError);
+    EXPECT_EQ(entries_while_writing, 2u);  // target + temporary
+    EXPECT_EQ(slurp(path), "old");
+  }
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"mesh.obj"});
   // Finished writes are no longer pending.
   write_file_atomically(path, std::string_view("new"));
   remove_pending_temporary_files();
   EXPECT_EQ(slurp(path), "new");
+}
+
+TEST(AtomicFile, PendingTemporaryFilesCanBeRemoved) {
+  check_pending_temporary_files_are_removed(false);
+}
+
+TEST(AtomicFile, PendingNamedTemporaryFilesCanBeRemoved) {
+  const int status = in_child([] { check_pending_temporary_files_are_removed(true); }, true);
+  if (status == 77) GTEST_SKIP() << "cannot hide /proc (needs root)";
+  EXPECT_EQ(status, 0);
+}
+
+// From a review: a run killed while writing (SIGKILL, the OOM killer, a
+// signal the program does not handle) left its temporary file beside the
+// target. On Linux the file has no name until the write is done.
+TEST(AtomicFile, KilledWhileWritingLeavesOnlyTheOldTarget) {
+  for (const int sig : {SIGKILL, SIGUSR1}) {
+    io_test::TempDir dir;
+    if (!has_unnamed_files(dir.path())) GTEST_SKIP() << "no O_TMPFILE here";
+    const auto path = dir.path() / "mesh.obj";
+    write_file_atomically(path, std::string_view("old"));
+    int ready[2];
+    ASSERT_EQ(::pipe(ready), 0);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      write_file_atomically(path, [&](std::ostream& out) {
+        out << std::string(8 << 20, 'x') << std::flush;
+        (void)::write(ready[1], "w", 1);
+        for (;;) ::pause();
+      });
+      ::_exit(0);
+    }
+    ::close(ready[1]);
+    char byte = 0;
+    ASSERT_EQ(::read(ready[0], &byte, 1), 1);
+    ::close(ready[0]);
+    ::kill(pid, sig);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << sig;
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{"mesh.obj"}) << sig;
+    EXPECT_EQ(slurp(path), "old");
+  }
 }
 
 // Replacing a file keeps its permissions; a link is written through, not
@@ -99,24 +190,6 @@ TEST(AtomicFile, KeepsPermissionsAndFollowsSymlinks) {
   for (const auto& e : fs::directory_iterator(dir.path() / "real"))
     in_real.push_back(e.path().filename().string());
   EXPECT_EQ(in_real, std::vector<std::string>{"mesh.obj"});
-}
-
-// Runs `body` in a child process; its exit status: 1 if a check in it failed,
-// else 0, or 128 + the signal that ended it.
-int in_child(const std::function<void()>& body) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    try {
-      body();
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << e.what();
-    }
-    ::_exit(::testing::Test::HasFailure() ? 1 : 0);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 // From a review: the owner was copied after the mode, and chown clears the

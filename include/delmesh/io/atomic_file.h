@@ -64,18 +64,22 @@ OutputTarget classify_output_path(const std::filesystem::path& path);
 /// Writes `path` as classify_output_path says. `write` fills a binary
 /// std::ostream.
 ///
-/// new_file, regular_file: the stream goes to a temporary file
-/// `.<name>.tmp-<pid>-<random>` in the folder of OutputTarget::file; when
-/// `write` returns and every byte reached it, it is closed and renamed onto
-/// that file (an existing file is otherwise left untouched; the new one gets
-/// its owner where the process may, then its permission bits, setuid and
-/// setgid only where the owner and group were kept). Just before the rename
-/// the target is looked at again: if it is no longer absent or a regular
-/// file, nothing is renamed. On any
-/// failure, including an exception thrown by `write` (rethrown as is), the
-/// temporary file is removed and the target is unchanged. The data is not
-/// fsynced: this protects against the program failing half way, not against
-/// power loss.
+/// new_file, regular_file: the stream goes to a temporary file in the folder
+/// of OutputTarget::file; when `write` returns and every byte reached it, it
+/// is closed and renamed onto that file (an existing file is otherwise left
+/// untouched; the new one gets its owner where the process may, then its
+/// permission bits, setuid and setgid only where the owner and group were
+/// kept). On Linux the temporary file has no name while it is written
+/// (O_TMPFILE), so that a process ended by any signal, SIGKILL included,
+/// leaves nothing behind; it is named `.<name>.tmp-<pid>-<random>` only just
+/// before the rename. Where the file system cannot do that, and on other
+/// systems, it has that name from the start (see
+/// remove_pending_temporary_files). Just before the rename the target is
+/// looked at again: if it is no longer absent or a regular file, nothing is
+/// renamed. On any failure, including an exception thrown by `write`
+/// (rethrown as is), the temporary file is removed and the target is
+/// unchanged. The data is not fsynced: this protects against the program
+/// failing half way, not against power loss.
 ///
 /// stream, descriptor: the bytes go straight to the device, FIFO, socket or
 /// descriptor (opening a FIFO waits for a reader, as any writer does); what
@@ -94,12 +98,14 @@ void write_file_atomically(const std::filesystem::path& path,
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents,
                            const OutputOptions& options = {});
 
-/// Removes the temporary files of the atomic writes in progress (up to eight at
-/// once), so that a program killed by a signal leaves none behind. Only for a
-/// signal handler that then ends the process: it is async-signal-safe (no heap,
-/// no locks, `unlink` only), and the interrupted writes cannot finish. The
-/// library installs no handler; the `delmesh` program does, for SIGINT,
-/// SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ.
+/// Removes the named temporary files of the atomic writes in progress (up to
+/// eight at once), so that a program killed by a signal leaves none behind:
+/// those written without O_TMPFILE, and any caught between being named and
+/// renamed. Only for a signal handler that then ends the process: it is
+/// async-signal-safe (no heap, no locks, `unlink` only), and the interrupted
+/// writes cannot finish. The library installs no handler; the `delmesh`
+/// program does, for SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXFSZ, SIGALRM,
+/// SIGUSR1 and SIGUSR2.
 void remove_pending_temporary_files() noexcept;
 
 }  // namespace delmesh

@@ -11,6 +11,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <optional>
 #include <system_error>
@@ -112,9 +113,24 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
   {
     fs::path folder = target.file.parent_path();
     if (folder.empty()) folder = ".";
-    if (::access(folder.c_str(), W_OK | X_OK) != 0 && (errno == EACCES || errno == EROFS))
-      throw UsageError(fmt::format("{}: cannot write in the folder {} (permission denied)",
-                                   output.string(), folder.string()));
+    if (::access(folder.c_str(), W_OK | X_OK) != 0 && (errno == EACCES || errno == EROFS)) {
+      const int error = errno;
+      throw UsageError(fmt::format("{}: cannot write in the folder {} ({})", output.string(),
+                                   folder.string(), std::strerror(error)));
+    }
+    // Nor could the rename replace a file in a sticky folder (/tmp) unless
+    // we own the file or the folder, or are root.
+    struct stat dir {};
+    struct stat file {};
+    if (target.kind == OutputKind::regular_file && ::geteuid() != 0 &&
+        ::stat(folder.c_str(), &dir) == 0 && (dir.st_mode & S_ISVTX) != 0 &&
+        dir.st_uid != ::geteuid() && ::stat(target.file.c_str(), &file) == 0 &&
+        file.st_uid != ::geteuid()) {
+      throw UsageError(
+          fmt::format("{}: cannot replace another user's file in the sticky folder {} (only the "
+                      "file's owner, the folder's owner or root may); choose another path",
+                      output.string(), folder.string()));
+    }
   }
   for (const auto& other : outputs) {
     if (!other.empty() && other != "-" && same_file(output, other)) {

@@ -6,9 +6,12 @@
 // Device nodes are made with mknod in the test's folder, never in /dev.
 
 #include <fcntl.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
@@ -437,16 +440,63 @@ TEST_F(cli_output_paths, OnePathSpelledTwoWaysIsOneOutput) {
 
 // From a review: an output in a folder one may not write to failed only
 // after the work (exit 1). As root the kernel lets every write through, so
-// there is nothing to refuse then.
+// root runs it as another user.
 TEST_F(cli_output_paths, UnwritableFolderIsRefusedBeforeTheWork) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root writes in any folder";
+  constexpr uid_t kUser = 54321;
+  const bool root = ::geteuid() == 0;
   const fs::path folder = tmp("ro");
   fs::create_directory(folder);
+  if (root && (::chmod(tmp().c_str(), 0755) != 0 || ::chown(folder.c_str(), kUser, kUser) != 0))
+    FAIL() << std::strerror(errno);  // that user reads the input and owns the folder
   fs::permissions(folder, fs::perms::owner_read | fs::perms::owner_exec);
-  const RunResult r = run_delmesh({"make", in_str(), "-q", "-o", (folder / "o.obj").string()});
+  const std::vector<std::string> args{"make", in_str(), "-q", "-o", (folder / "o.obj").string()};
+  const RunResult r = root ? run_delmesh_as(kUser, args) : run_delmesh(args);
   fs::permissions(folder, fs::perms::owner_all);
   EXPECT_EQ(r.exit_code, 2) << r.describe();
   EXPECT_TRUE(contains_ci(r.err, "cannot write in the folder")) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, std::strerror(EACCES))) << r.describe();
+}
+
+// From a review: a folder on a read-only mount was said to be "permission
+// denied".
+TEST_F(cli_output_paths, ReadOnlyMountIsSaidToBeOne) {
+  const fs::path folder = tmp("ro");
+  fs::create_directory(folder);
+  if (::mount("none", folder.c_str(), "tmpfs", MS_RDONLY, nullptr) != 0)
+    GTEST_SKIP() << "cannot mount a read-only tmpfs: " << std::strerror(errno);
+  const RunResult r = run_delmesh({"make", in_str(), "-q", "-o", (folder / "o.obj").string()});
+  ::umount(folder.c_str());
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, std::strerror(EROFS))) << r.describe();
+}
+
+// From a review: in a sticky folder (/tmp) only a file's owner, the folder's
+// owner and root may replace the file, and the rename failed only after the
+// work (exit 1); --force cannot help. Root plays the other users here.
+TEST_F(cli_output_paths, AnotherUsersFileInAStickyFolderIsRefusedBeforeTheWork) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to make another user's file";
+  constexpr uid_t kWriter = 54321, kOwner = 54322;
+  ::chmod(tmp().c_str(), 0755);  // the writer reads the input
+  const fs::path folder = tmp("sticky"), out = folder / "o.obj";
+  fs::create_directory(folder);
+  ::chmod(folder.c_str(), 01777);
+  write_file(out, "theirs");
+  ASSERT_EQ(::chown(out.c_str(), kOwner, kOwner), 0);
+  ::chmod(out.c_str(), 0666);  // not write-protected: the folder is what forbids
+  for (const bool force : {false, true}) {
+    std::vector<std::string> args{"make", in_str(), "-q", "-o", out.string()};
+    if (force) args.emplace_back("--force");
+    const RunResult r = run_delmesh_as(kWriter, args);
+    EXPECT_EQ(r.exit_code, 2) << r.describe();
+    EXPECT_TRUE(contains_ci(r.err, "sticky")) << r.describe();
+    EXPECT_EQ(read_bytes(out), "theirs");
+    EXPECT_EQ(list_dir(folder), std::vector<std::string>{"o.obj"});
+  }
+  // The folder's owner may replace it.
+  ASSERT_EQ(::chown(folder.c_str(), kWriter, kWriter), 0);
+  const RunResult r = run_delmesh_as(kWriter, {"make", in_str(), "-q", "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_NE(read_bytes(out), "theirs");
 }
 
 // From a review: `--stats ''` was taken as no --stats at all.

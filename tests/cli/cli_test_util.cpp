@@ -1,6 +1,7 @@
 #include "cli_test_util.h"
 
 #include <fcntl.h>
+#include <grp.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -49,9 +50,9 @@ struct CaptureFile {
 namespace {
 
 // Runs the binary with stdout on `stdout_fd` (-1: captured in result.out;
-// kClosedStdout: descriptor 1 closed).
-RunResult run_with_stdout(const std::vector<std::string>& args, const fs::path& cwd,
-                          int stdout_fd) {
+// kClosedStdout: descriptor 1 closed), as `user` if given.
+RunResult run_with_stdout(const std::vector<std::string>& args, const fs::path& cwd, int stdout_fd,
+                          std::optional<uid_t> user = std::nullopt) {
   RunResult result;
   CaptureFile out, err;
   if (out.fd < 0 || err.fd < 0) {
@@ -84,6 +85,8 @@ RunResult run_with_stdout(const std::vector<std::string>& args, const fs::path& 
     }
     ::dup2(err.fd, 2);
     if (!cwd_str.empty() && ::chdir(cwd_str.c_str()) != 0) ::_exit(126);
+    if (user && (::setgroups(0, nullptr) != 0 || ::setgid(*user) != 0 || ::setuid(*user) != 0))
+      ::_exit(126);
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
@@ -109,6 +112,10 @@ RunResult run_delmesh(const std::vector<std::string>& args, const fs::path& cwd)
 
 RunResult run_delmesh_with_stdout(const std::vector<std::string>& args, int stdout_fd) {
   return run_with_stdout(args, {}, stdout_fd);
+}
+
+RunResult run_delmesh_as(uid_t user, const std::vector<std::string>& args) {
+  return run_with_stdout(args, {}, -1, user);
 }
 
 std::optional<fs::path> meshes_dir() {

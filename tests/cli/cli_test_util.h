@@ -2,6 +2,8 @@
 // Helpers for the CLI tests: run the built delmesh binary as a subprocess,
 // per-test temporary folders, file and JSON helpers.
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -37,6 +39,10 @@ inline constexpr int kClosedStdout = -2;
 /// a device node, a file opened for appending) instead of captured, or closed
 /// (kClosedStdout).
 RunResult run_delmesh_with_stdout(const std::vector<std::string>& args, int stdout_fd);
+
+/// Same, run as the user and group `user` (no supplementary groups); the
+/// test must run as root.
+RunResult run_delmesh_as(uid_t user, const std::vector<std::string>& args);
 
 /// ../shared/meshes (or $DELMESH_SHARED/meshes), nullopt if absent.
 std::optional<fs::path> meshes_dir();

@@ -22,6 +22,7 @@ the ``delmesh`` command line. See docs/python.md.
 from __future__ import annotations
 
 import os as _os
+import warnings as _warnings
 
 import numpy as _np
 
@@ -31,8 +32,17 @@ from ._delmesh import Error, InputError, IoError
 __version__ = _delmesh.version
 for _e in (Error, InputError, IoError):
     _e.__module__ = "delmesh"
+
+
+class ReadWarning(UserWarning):
+    """What a reader says of a file without refusing it (``delmesh`` prints
+    the same): data it does not keep (PLY properties, OBJ groups, STL
+    attribute bytes), STL corners welded, unused vertices. Silence it with
+    ``warnings.simplefilter("ignore", delmesh.ReadWarning)``."""
+
+
 __all__ = [
-    "Attributes", "Error", "InputError", "IoError", "check", "cotan_laplacian", "distance",
+    "Attributes", "Error", "InputError", "IoError", "ReadWarning", "check", "cotan_laplacian", "distance",
     "families", "from_meshio", "generate", "generate_textured", "intrinsic_delaunay", "make_delaunay", "mass_matrix",
     "read", "repair", "to_meshio", "voronoi_areas", "write",
 ]
@@ -327,7 +337,9 @@ def cotan_laplacian(V, F, *, intrinsic=False):
     off-diagonal entry is a negative edge weight, which happens exactly on
     edges that are not locally Delaunay (signs decided exactly). With
     ``intrinsic=True`` it is built on the intrinsic Delaunay triangulation
-    (no negative weight, same surface).
+    (same surface; no negative weight on a closed mesh: on a boundary, the
+    intrinsic flips leave an edge opposite an obtuse angle negative, as
+    ``delmesh laplacian --intrinsic`` says).
     """
     import scipy.sparse
 
@@ -366,9 +378,14 @@ def read(path, *, attributes=False):
     normals, colours, texture coordinates, other PLY properties, OBJ
     corner attributes and materials, as the file has them).
 
-    Raises InputError (malformed content, naming file and line) or IoError.
+    Each remark of the reader (what the file carries that is not kept, STL
+    corners welded) is issued as a :class:`ReadWarning`, as the CLI prints
+    it. Raises InputError (malformed content, naming file and line) or
+    IoError.
     """
-    V, F, raw, _warnings = _delmesh.read(_os.fspath(path))
+    V, F, raw, remarks = _delmesh.read(_os.fspath(path))
+    for remark in remarks:
+        _warnings.warn(remark, ReadWarning, stacklevel=2)
     if attributes:
         return V, F, Attributes._from_raw(raw)
     return V, F

@@ -1,6 +1,7 @@
 #include "convert.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -62,7 +63,12 @@ FaceArray faces_in(const py::handle& f, const char* name) {
   FaceArray out;
   const auto n = static_cast<std::size_t>(a.size());
   const bool contiguous = (a.flags() & py::array::c_style) != 0;
-  if (contiguous && a.itemsize() == 4) {
+  // Byte-swapped data (a big-endian file read by plyfile or meshio) goes
+  // through the conversion below: read in place it gives other indices.
+  const char order = a.dtype().byteorder();
+  const bool native = order == '=' || order == '|' ||
+                      order == (std::endian::native == std::endian::little ? '<' : '>');
+  if (contiguous && native && a.itemsize() == 4) {
     // int32 or uint32 in place; a negative int32 reads as a huge uint32, so
     // refuse it here with its own value.
     const auto* data = static_cast<const std::uint32_t*>(a.data());

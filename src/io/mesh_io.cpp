@@ -288,9 +288,17 @@ void check_positions(const HalfedgeMesh& mesh, std::span<const Vec3> positions,
                                  positions.size(), mesh.num_vertices()));
 }
 
-void check_attributes(const WriteOptions& options, std::size_t vertices, std::size_t faces) {
+// Before the first byte: what no reader would take back (a non-finite
+// coordinate), and attributes that do not fit.
+void check_before_writing(const WriteOptions& options, std::span<const Vec3> positions,
+                          std::size_t faces) {
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    if (!positions[i].allFinite())
+      throw InputError(fmt::format("cannot write vertex {} (counting from 0): its coordinates "
+                                   "({}, {}, {}) are not all finite",
+                                   i, positions[i].x(), positions[i].y(), positions[i].z()));
   if (const MeshAttributes* a = io_detail::nonempty(options.attributes))
-    io_detail::check_attributes(*a, vertices, faces);
+    io_detail::check_attributes(*a, positions.size(), faces);
 }
 
 class OstreamSink final : public io_detail::ByteSink {
@@ -462,7 +470,7 @@ std::vector<std::string> write_mesh(std::ostream& stream, MeshFormat format,
                                     std::span<const Triangle> triangles,
                                     const WriteOptions& options) {
   check_indices(positions, triangles);
-  check_attributes(options, positions.size(), triangles.size());
+  check_before_writing(options, positions, triangles.size());
   return write_to_stream(stream, format, positions, triangles, options);
 }
 
@@ -470,7 +478,7 @@ std::vector<std::string> write_mesh(std::ostream& stream, MeshFormat format,
                                     const HalfedgeMesh& mesh, std::span<const Vec3> positions,
                                     const WriteOptions& options) {
   check_positions(mesh, positions, "a stream");
-  check_attributes(options, positions.size(), mesh.num_faces());
+  check_before_writing(options, positions, mesh.num_faces());
   return write_to_stream(stream, format, positions, io_detail::FaceList(mesh), options);
 }
 
@@ -480,7 +488,7 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path,
                                     const WriteOptions& options) {
   const MeshFormat format = format_from_path(path);
   check_indices(positions, triangles);  // before the target is touched
-  check_attributes(options, positions.size(), triangles.size());
+  check_before_writing(options, positions, triangles.size());
   std::vector<std::string> warnings;
   write_file_atomically(path,
                         [&](std::ostream& stream) {
@@ -495,7 +503,7 @@ std::vector<std::string> write_mesh(const std::filesystem::path& path, const Hal
                                     const WriteOptions& options) {
   const MeshFormat format = format_from_path(path);
   check_positions(mesh, positions, path.string());
-  check_attributes(options, positions.size(), mesh.num_faces());
+  check_before_writing(options, positions, mesh.num_faces());
   std::vector<std::string> warnings;
   write_file_atomically(path,
                         [&](std::ostream& stream) {
@@ -530,7 +538,7 @@ std::string write_mesh_to_memory(MeshFormat format, std::span<const Vec3> positi
                                  std::span<const Triangle> triangles,
                                  const WriteOptions& options) {
   check_indices(positions, triangles);
-  check_attributes(options, positions.size(), triangles.size());
+  check_before_writing(options, positions, triangles.size());
   std::string result;
   StringSink sink(result);
   io_detail::BufferedWriter out(sink);

@@ -142,3 +142,39 @@ def test_textured_mesh_keeps_its_seams_and_round_trips(tmp_path, family):
     assert V3.tobytes() == V2.tobytes() and np.array_equal(F3, F2)
     assert np.array_equal(back.corner["texcoord"]["values"][back.corner["texcoord"]["corners"]],
                           uv2["values"][uv2["corners"]])
+
+
+@pytest.mark.parametrize("dtype", [">i4", ">u4", "<i4", "<u4", ">i8", ">u8", ">i2", ">u2"])
+def test_faces_of_either_byte_order_give_the_same_results(dtype):
+    # Big-endian PLY files read by plyfile or meshio give byte-swapped arrays;
+    # 4-byte ones were read in place as native (a review: wrong rows, or a
+    # misleading "out of range").
+    V, F = delmesh.generate("torus-knot", target_faces=500)
+    native = delmesh.voronoi_areas(V, F)
+    swapped = F.astype(dtype)
+    assert swapped.dtype.byteorder in "<>=|"
+    np.testing.assert_array_equal(delmesh.voronoi_areas(V, swapped), native)
+    V2, F2, _ = delmesh.make_delaunay(V, swapped)
+    V3, F3, _ = delmesh.make_delaunay(V, F)
+    np.testing.assert_array_equal(F2, F3)
+    np.testing.assert_array_equal(V2, V3)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_write_refuses_non_finite_coordinates_and_writes_nothing(tmp_path, bad):
+    V, F = delmesh.generate("tetrahedron")
+    V = V.copy()
+    V[2, 1] = bad
+    for ext in ("obj", "off", "ply", "stl"):
+        path = tmp_path / f"bad.{ext}"
+        with pytest.raises(delmesh.InputError, match="not all finite"):
+            delmesh.write(path, V, F)
+        assert not path.exists()
+
+
+def test_read_issues_the_readers_remarks_as_warnings(tmp_path):
+    path = tmp_path / "grouped.obj"
+    path.write_text("g part\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.warns(delmesh.ReadWarning, match="group"):
+        V, F = delmesh.read(path)
+    assert F.shape == (1, 3)

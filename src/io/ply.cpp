@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <unordered_set>
 #include <utility>
@@ -335,10 +336,18 @@ private:
     }
   }
 
+  // A non-finite value spoils its attribute only, not the mesh (exporters
+  // write NaN normals for isolated or degenerate vertices): the attribute is
+  // dropped with a warning (finish_attributes), the first such value named.
   void check_attribute_value(const Element& element, std::uint64_t i, const Property& p, double v) {
-    if (!std::isfinite(v))
-      throw_element_error(name_, element.name, i,
-                          fmt::format("non-finite value {} of property {}", v, p.name));
+    if (!std::isfinite(v)) {
+      const std::uint32_t key = p.role == Role::face_texcoord ? kUnassigned : p.slot;
+      if (!nonfinite_.contains(key))
+        nonfinite_[key] = fmt::format("{} {} (counting from 0) has the non-finite value {} in "
+                                      "property {}",
+                                      element.name, i, v, p.name);
+      return;
+    }
     // Only an ascii file can hold an integer its type cannot (binary ones
     // cannot): kept, it would come back clamped on writing.
     const auto [lo, hi] = integer_range(p.type);
@@ -396,7 +405,23 @@ private:
   // The face texcoords read, as a corner attribute (face f of a triangle
   // file: entries 3f+k).
   void finish_attributes() {
+    std::vector<VertexAttribute>& vertex = result_.attributes.vertex;
+    for (std::size_t a = vertex.size(); a-- > 0;) {
+      for (std::uint32_t s = offsets_[a]; s < offsets_[a] + vertex[a].width(); ++s) {
+        const auto bad = nonfinite_.find(s);
+        if (bad == nonfinite_.end()) continue;
+        result_.warnings.push_back(fmt::format("{}: dropped vertex attribute '{}': {}", name_,
+                                               vertex[a].name, bad->second));
+        vertex.erase(vertex.begin() + static_cast<std::ptrdiff_t>(a));
+        break;
+      }
+    }
     if (face_texcoord_ == nullptr) return;
+    if (const auto bad = nonfinite_.find(kUnassigned); bad != nonfinite_.end()) {
+      result_.warnings.push_back(
+          fmt::format("{}: dropped face texcoord: {}", name_, bad->second));
+      return;
+    }
     if (texcoord_corners_.size() != result_.mesh.triangles.size()) {
       result_.warnings.push_back(fmt::format(
           "{}: dropped face texcoord: {} faces have one but the file gives {} triangles "
@@ -739,6 +764,9 @@ private:
   static constexpr std::uint32_t kUnassigned = std::numeric_limits<std::uint32_t>::max();
   std::vector<double> row_;              // one vertex's attribute values, by Property::slot
   std::vector<std::uint32_t> offsets_;   // where each vertex attribute starts in row_
+  // Per slot (kUnassigned: the face texcoord) whose value was not finite: the
+  // first such value, in words.
+  std::map<std::uint32_t, std::string> nonfinite_;
   std::vector<double> texcoord_values_;  // 2 per face corner
   std::vector<std::array<std::uint32_t, 3>> texcoord_corners_;  // per triangle
   std::size_t texcoord_faces_ = 0;       // faces with a texcoord list

@@ -478,7 +478,9 @@ TEST(PlyAttributes, MalformedTexcoordListsNameTheElement) {
          "end_header\n");
   for (int i = 0; i < 12; ++i) b.put(i == 3 ? std::numeric_limits<float>::infinity() : 0.0f);
   b.put(std::uint8_t{3}).put(0).put(1).put(2).put(std::uint8_t{2}).put(0.0f).put(1.0f);
-  EXPECT_ERROR_HAS(b.data, MeshFormat::ply, "element vertex 0: non-finite value inf of property quality");
+  // The infinite quality only drops that attribute (Ply.NonFiniteAttribute-
+  // ValuesDropTheirAttributeOnly); the short list is the error.
+  EXPECT_ERROR_HAS(b.data, MeshFormat::ply, "element face 0: texcoord list of 2 values");
 }
 
 TEST(PlyAttributes, WriterDropsMaterialsAndCornerNormals) {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -684,6 +686,44 @@ TEST(Stl, AsciiAfterAByteOrderMark) {
       "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
       "endloop\nendfacet\nendsolid t\n";
   expect_identical(read(stl, MeshFormat::stl).mesh, read("\xEF\xBB\xBF" + stl, MeshFormat::stl).mesh);
+}
+
+// A NaN in an attribute (normals of isolated or degenerate vertices, from
+// some exporters) spoils that attribute, not the mesh: it is dropped with a
+// warning naming the value, in ascii and binary files alike.
+TEST(Ply, NonFiniteAttributeValuesDropTheirAttributeOnly) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\nproperty double y\n"
+      "property double z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string body =
+      "0 0 0 0 0 1 1 2 3\n1 0 0 0 0 1 4 5 6\n0 1 0 nan nan nan 7 8 9\n0 0 1 0 0 1 10 11 12\n"
+      "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const ReadResult r = read(header + body, MeshFormat::ply);
+  EXPECT_EQ(r.mesh.positions.size(), 4u);
+  ASSERT_EQ(r.attributes.vertex.size(), 1u);
+  EXPECT_EQ(r.attributes.vertex[0].name, "color");
+  EXPECT_EQ(r.attributes.vertex[0].values[7], 8.0);
+  bool named = false;
+  for (const std::string& w : r.warnings)
+    named |= w.find("dropped vertex attribute 'normal': vertex 2") != std::string::npos;
+  EXPECT_TRUE(named);
+  // A binary file: a float property after the three doubles.
+  IndexedMesh tet = unit_tetrahedron();
+  MeshAttributes a;
+  a.vertex.push_back({"quality", AttributeKind::generic, {"quality"}, ScalarType::float32,
+                      {1, 2, 3, 4}});
+  std::string file = write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles,
+                                          {.attributes = &a});
+  // The third vertex's quality, a float after its three doubles, made NaN.
+  const std::size_t body_at = file.find("end_header\n") + 11;
+  const std::size_t at = body_at + 2 * (3 * 8 + 4) + 3 * 8;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(file.data() + at, &nan, 4);
+  const ReadResult b = read(file, MeshFormat::ply);
+  EXPECT_TRUE(b.attributes.vertex.empty());
+  expect_identical(tet, b.mesh);
 }
 
 }  // namespace

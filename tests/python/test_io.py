@@ -178,3 +178,16 @@ def test_read_issues_the_readers_remarks_as_warnings(tmp_path):
     with pytest.warns(delmesh.ReadWarning, match="group"):
         V, F = delmesh.read(path)
     assert F.shape == (1, 3)
+
+
+def test_64_bit_integer_attributes_beyond_2_53_are_refused_not_rounded():
+    V, F = delmesh.generate("tetrahedron")
+    ids = np.array([2**53 + 1, 2**60, 3, 4], dtype=np.int64)
+    with pytest.raises(delmesh.InputError, match="beyond 2\\^53"):
+        delmesh.make_delaunay(V, F, attributes={"id": ids})
+    with pytest.raises(delmesh.InputError, match="beyond 2\\^53"):
+        delmesh.make_delaunay(V, F, attributes={"id": ids.astype(np.uint64)})
+    # Within 2^53 they are exact.
+    small = np.array([2**53, -(2**53), 3, 4], dtype=np.int64)
+    V2, F2, info = delmesh.make_delaunay(V, F, attributes={"id": small})
+    np.testing.assert_array_equal(info["attributes"]["id"][:4, 0], small.astype(np.float64))

@@ -318,7 +318,8 @@ def check(V, F, *, boundary="split"):
 
     Returns a dict: "is_delaunay", "interior_edges", "boundary_edges",
     "nld_interior_edges", "obtuse_boundary_edges", "ties",
-    "max_excess_rad", "worst_edge" (an edge index, or None). With
+    "max_excess_rad", "worst_edge" (its two vertex indices ``(a, b)``, as
+    ``delmesh check --json`` gives them, or None). With
     ``boundary="keep"`` obtuse boundary edges are counted but do not make
     the mesh fail.
     """

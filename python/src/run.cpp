@@ -1,6 +1,7 @@
 // make_delaunay, check and intrinsic_delaunay on numpy arrays.
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <string>
@@ -253,7 +254,17 @@ py::dict check(const py::handle& v, const py::handle& f, const std::string& boun
   d["obtuse_boundary_edges"] = r.obtuse_boundary_edges;
   d["ties"] = r.ties;
   d["max_excess_rad"] = r.max_excess_rad;
-  d["worst_edge"] = r.worst_edge.is_valid() ? py::object(py::int_(r.worst_edge.idx())) : py::none();
+  // Its vertices, as `delmesh check --json` gives them: the edge index is
+  // the library's own mesh's, which the caller never sees. That mesh is
+  // built again here (the same numbering), only for a mesh that fails.
+  d["worst_edge"] = py::none();
+  if (r.worst_edge.is_valid()) {
+    std::vector<Triangle> tris(fa.triangles.size() / 3);
+    std::memcpy(tris.data(), fa.triangles.data(), fa.triangles.size_bytes());
+    const HalfedgeMesh m = HalfedgeMesh::from_triangles(va.rows(), tris);
+    const Halfedge h = HalfedgeMesh::halfedge(r.worst_edge, 0);
+    d["worst_edge"] = py::make_tuple(m.tail(h).idx(), m.tip(h).idx());
+  }
   d["boundary"] = boundary_name(b);
   return d;
 }

@@ -183,3 +183,19 @@ def test_ctrl_c_interrupts_at_a_pass_boundary():
     assert elapsed < full
     # The interpreter is fine afterwards.
     assert delmesh.check(*delmesh.generate("tetrahedron"))["interior_edges"] == 6
+
+
+def test_check_names_the_worst_edge_by_its_vertices_as_the_cli(cli, tmp_path):
+    # The edge index was the library's own mesh's, which the caller never
+    # sees (a review); now the vertex pair of `delmesh check --json`.
+    V, F = delmesh.generate("torus-knot", target_faces=500)
+    path = tmp_path / "knot.obj"
+    delmesh.write(path, V, F)
+    c = delmesh.check(V, F)
+    assert not c["is_delaunay"]
+    a, b = c["worst_edge"]
+    assert any({a, b} <= set(f) for f in F.tolist())
+    r = cli("check", "--json", path, check=False)
+    assert json.loads(r.stdout)["worst_edge"] == [a, b]
+    V2, F2, _ = delmesh.make_delaunay(V, F)
+    assert delmesh.check(V2, F2)["worst_edge"] is None

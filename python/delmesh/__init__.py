@@ -107,6 +107,26 @@ class Attributes(dict):
 _STORED_TYPES = ("int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64")
 
 
+def _count(name, x, lo=0, hi=2**63 - 1):
+    """An integer option in [lo, hi], refused as the CLI refuses it (an
+    InputError saying which), not with the extension's whole signature."""
+    try:
+        v = int(x)
+        integral = v == x
+    except (TypeError, ValueError, OverflowError):
+        integral = False
+    if not integral or not lo <= v <= hi:
+        raise InputError(f"{name} must be an integer in [{lo}, {hi}], not {x!r}")
+    return v
+
+
+def _word(name, x):
+    """A string option; what else it is, said in one line."""
+    if not isinstance(x, str):
+        raise InputError(f"{name} must be a string, not {type(x).__name__}")
+    return x
+
+
 def _attributes_to_raw(attributes):
     """Any mapping of per-vertex arrays (or an Attributes) to what the
     extension takes: kinds and channel names inferred from the names where
@@ -218,8 +238,10 @@ def make_delaunay(V, F, *, preserve_geometry=False, feature_threshold=None, boun
     raw = None if attributes is None else _attributes_to_raw(attributes)
     V2, F2, info = _delmesh.make_delaunay(
         V, F, bool(preserve_geometry), None if feature_threshold is None else float(feature_threshold),
-        boundary, int(threads), raw, bool(provenance), split_rule, bool(prune), float(tolerance),
-        boundary_split, int(max_passes), int(max_operations), int(max_vertices),
+        _word("boundary", boundary), _count("threads", threads, -2**31, 2**31 - 1), raw, bool(provenance),
+        _word("split_rule", split_rule), bool(prune), float(tolerance),
+        _word("boundary_split", boundary_split), _count("max_passes", max_passes),
+        _count("max_operations", max_operations), _count("max_vertices", max_vertices),
         bool(interruptible), bool(statistics))
     if info["attributes"] is not None:
         info["attributes"] = Attributes._from_raw(info["attributes"])
@@ -307,7 +329,8 @@ def repair(V, F, *, polygons=None, attributes=None, weld_tolerance=0.0, min_comp
     except TypeError:  # as V and F that are not arrays
         raise InputError(f"polygons is not a sequence of faces: {type(polygons).__name__}") from None
     V2, F2, info = _delmesh.repair(V, F, polys, raw, float(weld_tolerance),
-                                   int(min_component_faces), bool(compact), bool(orient_outward))
+                                   _count("min_component_faces", min_component_faces),
+                                   bool(compact), bool(orient_outward))
     if info["attributes"] is not None:
         info["attributes"] = Attributes._from_raw(info["attributes"])
     return V2, F2, info
@@ -323,7 +346,7 @@ def check(V, F, *, boundary="split"):
     ``boundary="keep"`` obtuse boundary edges are counted but do not make
     the mesh fail.
     """
-    return _delmesh.check(V, F, boundary)
+    return _delmesh.check(V, F, _word("boundary", boundary))
 
 
 def intrinsic_delaunay(V, F, *, max_flips=0):
@@ -336,7 +359,7 @@ def intrinsic_delaunay(V, F, *, max_flips=0):
     corner (libigl's ``l``), ``info`` {"status", "converged", "flips",
     "nld_edges_remaining", "ties", "unflippable", "area"}.
     """
-    return _delmesh.intrinsic_delaunay(V, F, int(max_flips))
+    return _delmesh.intrinsic_delaunay(V, F, _count("max_flips", max_flips))
 
 
 def cotan_laplacian(V, F, *, intrinsic=False):
@@ -379,7 +402,8 @@ def distance(VA, FA, VB, FB, *, samples=0, seed=1):
     "bbox_diagonal", ...). ``samples`` 0: automatic. Not a geodesic
     distance: for those see the heat-method example in docs/python.md.
     """
-    return _delmesh.distance(VA, FA, VB, FB, int(samples), int(seed))
+    return _delmesh.distance(VA, FA, VB, FB, _count("samples", samples),
+                             _count("seed", seed, 0, 2**64 - 1))
 
 
 def read(path, *, attributes=False):

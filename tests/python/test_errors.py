@@ -103,6 +103,14 @@ def test_bad_arrays(V, F, match):
     ({"feature_threshold": float("nan")}, "NaN"),
     ({"feature_threshold": 0.5, "preserve_geometry": True}, "exclude each other"),
     ({"split_rule": "x"}, "split_rule 'x'"),
+    # Out of range or of the wrong kind: one line naming the option (the
+    # extension's signature and the arrays were ~1 100 characters).
+    ({"max_operations": -1}, "max_operations must be an integer"),
+    ({"max_passes": -1}, "max_passes must be an integer"),
+    ({"max_vertices": 1.5}, "max_vertices must be an integer"),
+    ({"threads": 2**31}, "threads must be an integer"),
+    ({"boundary": None}, "boundary must be a string"),
+    ({"split_rule": 3}, "split_rule must be a string"),
 ])
 def test_bad_options(kw, match):
     with pytest.raises(delmesh.InputError, match=match):
@@ -139,3 +147,16 @@ def test_non_finite_attribute_values(tmp_path, value):
     with pytest.raises(delmesh.InputError, match="attribute q: row 2"):
         delmesh.write(path, V_OK, F_OK, attributes={"q": q})
     assert not path.exists()
+
+
+@pytest.mark.parametrize("call,match", [
+    (lambda: delmesh.repair(V_OK, F_OK, min_component_faces=-1), "min_component_faces"),
+    (lambda: delmesh.distance(V_OK, F_OK, V_OK, F_OK, samples=-5), "samples"),
+    (lambda: delmesh.distance(V_OK, F_OK, V_OK, F_OK, seed=-1), "seed"),
+    (lambda: delmesh.intrinsic_delaunay(V_OK, F_OK, max_flips=None), "max_flips"),
+    (lambda: delmesh.check(V_OK, F_OK, boundary=None), "boundary must be a string"),
+])
+def test_bad_integer_and_string_options_everywhere(call, match):
+    with pytest.raises(delmesh.InputError, match=match) as e:
+        call()
+    assert len(str(e.value)) < 200

@@ -64,6 +64,7 @@ struct CornerTable {
   std::size_t first_without_line = 0;
   std::int64_t max_index = 0;  // checked at the end, as vertex indices
   std::size_t max_index_line = 0;
+  std::string nonfinite;  // the first non-finite value, in words: drops the table
 
   // Resolves a 1-based or negative relative index; fails for one out of range
   // (positive ones: at the end, as OBJ allows them before their line).
@@ -194,13 +195,13 @@ private:
     for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
       const char* start = in_.pos();
       const double x = in_.read_double("a number (vertex weight or colour)");
-      // Kept values are carried through a run and written back: a NaN would
-      // come out as a file the PLY reader refuses.
-      if (!std::isfinite(x)) {
-        in_.fail(fmt::format("non-finite value {} after the coordinates of vertex {} (counting from 1, as OBJ)",
-                             quote({start, static_cast<std::size_t>(in_.pos() - start)}),
-                             positions().size() + 1));
-      }
+      // A non-finite value spoils the colours (or weights), not the mesh:
+      // they are dropped with a warning (finish_vertex_extras).
+      if (!std::isfinite(x) && extras_nonfinite_.empty())
+        extras_nonfinite_ = fmt::format(
+            "the value {} after the coordinates of vertex {} (counting from 1, as OBJ) is not "
+            "finite",
+            quote({start, static_cast<std::size_t>(in_.pos() - start)}), positions().size() + 1);
       if (extras < 4) extra_values_.push_back(x);
       ++extras;
     }
@@ -328,8 +329,9 @@ private:
       if (n == hi) in_.fail(fmt::format("more than {} values where {} was expected", hi, what));
       const char* start = in_.pos();
       const double x = in_.read_double(what);
-      if (!std::isfinite(x))
-        in_.fail(fmt::format("non-finite value {}", quote({start, static_cast<std::size_t>(in_.pos() - start)})));
+      if (!std::isfinite(x) && table.nonfinite.empty())
+        table.nonfinite = fmt::format("line {} has the non-finite value {}", in_.line(),
+                                      quote({start, static_cast<std::size_t>(in_.pos() - start)}));
       table.values.push_back(x);
       ++n;
     }
@@ -381,6 +383,11 @@ private:
                                    "{} of them",
                                    what, table.max_index, table.lines));
     }
+    if (!table.nonfinite.empty()) {
+      result_.warnings.push_back(fmt::format("{}: dropped the {} coordinates: {}", in_.name(),
+                                             what, table.nonfinite));
+      return;
+    }
     const std::size_t faces = triangles().size();
     if (table.corners.size() != faces) {
       result_.warnings.push_back(fmt::format(
@@ -407,6 +414,13 @@ private:
     if (dropped_.vertex_extras != n || !extras_consistent_ ||
         (extras_width_ != 1 && extras_width_ != 3 && extras_width_ != 4))
       return;  // counted in the warning
+    if (!extras_nonfinite_.empty()) {
+      result_.warnings.push_back(fmt::format("{}: dropped the vertex {}: {}", in_.name(),
+                                             extras_width_ == 1 ? "weights" : "colours",
+                                             extras_nonfinite_));
+      dropped_.vertex_extras = 0;
+      return;
+    }
     VertexAttribute a;
     if (extras_width_ == 1) {
       a.name = "weight";
@@ -437,6 +451,7 @@ private:
   TextScanner in_;
   ReadResult result_;
   DroppedObjData dropped_;
+  std::string extras_nonfinite_;  // the first non-finite colour or weight, in words
   std::int64_t max_index_ = 0;  // checked at the end: OBJ allows forward references
   std::size_t max_index_line_ = 0;
   std::size_t unknown_lines_ = 0;

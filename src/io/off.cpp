@@ -161,7 +161,7 @@ private:
   void read_vertex_attributes(std::size_t i) {
     if (normals_) {
       for (const char* what : {"a normal's nx", "a normal's ny", "a normal's nz"})
-        normal_values_.push_back(finite_value(i, what));
+        normal_values_.push_back(attribute_value(i, what));
     }
     // The values after the normal, read before they are assigned: a colour
     // has 3 or 4 of them, and ST takes the last 2.
@@ -176,7 +176,7 @@ private:
       }
       const std::string_view token = in_.peek_token();
       integral[n] = token.find_first_of(".eEnNiI") == std::string_view::npos;
-      rest[n++] = finite_value(i, "a colour or texture coordinate");
+      rest[n++] = attribute_value(i, "a colour or texture coordinate");
     }
     const std::size_t st = texcoords_ ? 2 : 0;
     std::size_t c = 0;
@@ -206,19 +206,25 @@ private:
     vertices_with_extras_ += n > c + st;
   }
 
-  double finite_value(std::size_t i, std::string_view what) {
-    const char* start = in_.pos();
-    const double x = in_.read_double(what);
-    if (!std::isfinite(x))
-      in_.fail(fmt::format("non-finite value {} in vertex {} (counting from 0)",
-                           quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
-    return x;
+  // Any number: a non-finite one drops its attribute (keep_attributes), as
+  // in the other readers, not the mesh.
+  double attribute_value([[maybe_unused]] std::size_t i, std::string_view what) {
+    return in_.read_double(what);
   }
 
   void keep_attributes() {
     MeshAttributes& a = result_.attributes;
     const auto add = [&](const char* name, AttributeKind kind, std::vector<std::string> channels,
                          ScalarType type, std::vector<double>& values) {
+      const auto bad = std::find_if(values.begin(), values.end(),
+                                    [](double x) { return !std::isfinite(x); });
+      if (bad != values.end()) {
+        result_.warnings.push_back(fmt::format(
+            "{}: dropped vertex attribute '{}': vertex {} (counting from 0) has the non-finite "
+            "value {}",
+            in_.name(), name, (bad - values.begin()) / std::ssize(channels), *bad));
+        return;
+      }
       VertexAttribute v;
       v.name = name;
       v.kind = kind;

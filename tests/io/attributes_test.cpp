@@ -213,13 +213,31 @@ TEST(ObjAttributes, MalformedAttributeData) {
   EXPECT_ERROR_HAS(v + "vt 0 0\nf 1/0 2/1 3/1\n", MeshFormat::obj, "f:5: texture or normal index 0");
   EXPECT_ERROR_HAS(v + "vn 0 1\nf 1 2 3\n", MeshFormat::obj, "f:4: line ends where a normal");
   EXPECT_ERROR_HAS(v + "vt 0 0 0 0\nf 1 2 3\n", MeshFormat::obj, "f:4: more than 3 values");
-  EXPECT_ERROR_HAS(v + "vt 0 nan\nf 1 2 3\n", MeshFormat::obj, "f:4: non-finite value 'nan'");
-  // A colour after the coordinates is carried and written back: a NaN there
-  // would make a PLY the reader refuses.
-  EXPECT_ERROR_HAS("v 0 0 0 nan 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 0 0\nf 1 2 3\n", MeshFormat::obj,
-                   "f:1: non-finite value 'nan' after the coordinates of vertex 1");
-  EXPECT_ERROR_HAS("v 0 0 0 1 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 -inf 0\nf 1 2 3\n", MeshFormat::obj,
-                   "f:3: non-finite value '-inf' after the coordinates of vertex 3");
+  // A non-finite attribute value drops that attribute with a warning naming
+  // it (it would be carried and written back into a file no reader takes);
+  // the mesh reads, its other attributes kept.
+  const auto dropped = [](const std::string& file, std::string_view warning) {
+    const ReadResult r = read_mesh_from_memory(file, MeshFormat::obj, "f");
+    EXPECT_EQ(r.mesh.triangles.size(), 1u);
+    bool named = false;
+    for (const std::string& w : r.warnings) named |= w.find(warning) != std::string::npos;
+    EXPECT_TRUE(named) << warning;
+    return r.attributes;
+  };
+  EXPECT_TRUE(dropped(v + "vt 0 nan\nf 1/1 2/1 3/1\n",
+                      "dropped the texture coordinates: line 4 has the non-finite value 'nan'")
+                  .corner.empty());
+  const MeshAttributes kept = dropped(v + "vt 0 0\nvn nan 0 1\nf 1/1/1 2/1/1 3/1/1\n",
+                                      "dropped the normal coordinates: line 5");
+  ASSERT_EQ(kept.corner.size(), 1u);
+  EXPECT_EQ(kept.corner[0].name, "texcoord");
+  EXPECT_TRUE(dropped("v 0 0 0 nan 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 0 0\nf 1 2 3\n",
+                      "dropped the vertex colours: the value 'nan' after the coordinates of "
+                      "vertex 1")
+                  .vertex.empty());
+  EXPECT_TRUE(dropped("v 0 0 0 1 0 0\nv 1 0 0 1 0 0\nv 0 1 0 1 -inf 0\nf 1 2 3\n",
+                      "the value '-inf' after the coordinates of vertex 3")
+                  .vertex.empty());
   // A name no OBJ line can write back (found by fuzz_read_mesh): lone '\r's
   // stay in a file with a NUL byte (here in a comment), as in a binary file.
   EXPECT_ERROR_HAS(v + "usemtl a\r\rb\nf 1 2 3\n# " + '\0' + "\n", MeshFormat::obj,

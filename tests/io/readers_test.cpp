@@ -726,5 +726,21 @@ TEST(Ply, NonFiniteAttributeValuesDropTheirAttributeOnly) {
   expect_identical(tet, b.mesh);
 }
 
+// OFF as PLY: a NaN normal drops the normals, the colours stay.
+TEST(Off, NonFiniteAttributeValuesDropTheirAttributeOnly) {
+  const std::string off =
+      "CNOFF\n4 4 0\n0 0 0 0 0 1 10 20 30\n1 0 0 nan 0 1 40 50 60\n0 1 0 0 0 1 70 80 90\n"
+      "0 0 1 0 0 1 1 2 3\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const ReadResult r = read(off, MeshFormat::off);
+  expect_identical(unit_tetrahedron(), r.mesh);
+  ASSERT_EQ(r.attributes.vertex.size(), 1u);
+  EXPECT_EQ(r.attributes.vertex[0].name, "color");
+  EXPECT_EQ(r.attributes.vertex[0].values[4], 50.0);
+  bool named = false;
+  for (const std::string& w : r.warnings)
+    named |= w.find("dropped vertex attribute 'normal': vertex 1") != std::string::npos;
+  EXPECT_TRUE(named);
+}
+
 }  // namespace
 }  // namespace delmesh

@@ -107,9 +107,10 @@ struct ReadResult {
 ///   "texcoord" whose face f uses entries 3f, 3f+1, 3f+2; another length is
 ///   an InputError (with ReadOptions::polygons: 2n values for a face of n
 ///   vertices, one entry per corner in file order). Other face properties
-///   and elements: dropped, with a warning. An attribute with a non-finite
-///   value (NaN normals, which some exporters write) is dropped, with a
-///   warning naming the first such value; the mesh reads.
+///   and elements: dropped, with a warning.
+/// - In every format, an attribute with a non-finite value (NaN normals,
+///   which some exporters write) is dropped, with a warning naming the first
+///   such value; the mesh reads.
 /// - OFF: the keyword's prefixes ST, C, N ([ST][C][N]OFF) give per vertex
 ///   line `x y z [nx ny nz] [r g b [a]] [s t]` ("normal", "color", "texcoord"
 ///   with channels u, v). Colours are 3 or 4 values, the same count on every

@@ -135,15 +135,16 @@ def _attributes_to_raw(attributes):
     vertex = {}
     for name, value in attributes.items():
         src = _np.asarray(value)
-        # Values are carried as float64: a 64-bit integer beyond 2^53 (ids,
-        # say) would come back as another, so it is refused, not rounded.
+        # Values are carried as float64: a 64-bit integer it does not hold
+        # exactly (ids beyond 2^53, say) would come back as another, so it is
+        # refused, not rounded.
         if src.dtype.kind in "iu" and src.dtype.itemsize == 8 and src.size:
-            limit = src.dtype.type(2**53)
-            big = src[(src > limit) | (src < -limit)] if src.dtype.kind == "i" else src[src > limit]
-            if big.size:
-                raise InputError(f"attribute {name}: the 64-bit integer {big.flat[0]} is beyond "
-                                 "2^53, which float64 (how attributes are carried) cannot hold "
-                                 "exactly")
+            with _np.errstate(all="ignore"):
+                back = src.astype(_np.float64).astype(src.dtype)
+            inexact = src[back != src]
+            if inexact.size:
+                raise InputError(f"attribute {name}: the 64-bit integer {inexact.flat[0]} has no "
+                                 "exact float64 (how attributes are carried)")
         a = _np.asarray(src, dtype=_np.float64)
         if a.ndim == 1:
             a = a.reshape(-1, 1)

@@ -230,10 +230,19 @@ double largest_coordinate(const Positions& positions) {
 // being beyond what the output's doubles hold.
 void verify_rounded_output(const HalfedgeMesh& mesh, const Positions& positions,
                            const MakeDelaunayOptions& options, MakeDelaunayReport& rep) {
+  try {
+    validate_input(mesh, positions);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format(
+        "split points rounded onto the mesh when scaled back to its coordinates (below the "
+        "doubles' full precision there): {}; scale the mesh up by a power of two",
+        e.what()));
+  }
   const CheckReport check = check_delaunay(mesh, positions, options.boundary);
   const std::size_t left =
       check.nld_interior_edges +
       (options.boundary == BoundaryMode::split ? check.obtuse_boundary_edges : 0);
+  rep.nld_edges_remaining = left;
   if (left == 0) return;
   rep.status = MakeDelaunayStatus::split_not_representable;
   rep.nld_edges_remaining = left;
@@ -290,6 +299,16 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
         "coordinate within 2^-64 .. 2^64 exactly; translate or scale the mesh, or use Algorithm 1 "
         "alone",
         largest_coordinate(positions)));
+  // Below the normal doubles every split point loses bits in the output's
+  // coordinates (a review: points rounded onto vertices at 2^-1072), so no
+  // run could keep its verdict there.
+  if (const double largest = largest_coordinate(positions);
+      largest > 0 && largest < std::numeric_limits<double>::min())
+    throw InputError(fmt::format(
+        "every coordinate is subnormal (the largest is {:g}, below 2^-1022): split points "
+        "cannot be placed exactly in such doubles; scale the mesh up by a power of two (that "
+        "changes no decision)",
+        largest));
   for (const Edge e : options.fixed_edges)
     if (!e.is_valid() || e.idx() >= mesh.num_edges())
       throw InputError(fmt::format("fixed edge {} is out of range (the mesh has {} edges)",
@@ -326,7 +345,7 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   }
   // Split points that round on the way back (subnormal coordinates) may
   // undo the run's last verdict: the output's own coordinates decide it.
-  if (rounded_back && rep.converged()) verify_rounded_output(mesh, positions, options, rep);
+  if (rounded_back) verify_rounded_output(mesh, positions, options, rep);
   rep.seconds_total = seconds_since(t_start);
   return rep;
 }

@@ -373,6 +373,9 @@ void check_attributes(const MeshAttributes& a, std::size_t vertices, std::size_t
 /// The comment the PLY writer puts first; not kept twice.
 inline constexpr std::string_view kOurPlyComment = "comment written by delmesh";
 
+/// The comments of `a` other than ours.
+std::size_t file_comments(const MeshAttributes& a);
+
 /// A PLY file's header comments (MeshAttributes::comments) as `# ` comment
 /// lines, for the text formats that have them (OBJ, OFF): kept for the
 /// reader of the file, if not for ours. `a` may be null.

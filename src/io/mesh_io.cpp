@@ -147,8 +147,14 @@ void write_comment_lines(BufferedWriter& out, const MeshAttributes* a) {
   }
 }
 
+// Ours ("written by delmesh") is no comment of the file's.
+std::size_t file_comments(const MeshAttributes& a) {
+  return static_cast<std::size_t>(std::count_if(a.comments.begin(), a.comments.end(),
+                                                [](const std::string& c) { return c != kOurPlyComment; }));
+}
+
 void DroppedAttributes::comments(const MeshAttributes& a) {
-  if (!a.comments.empty()) add(fmt::format("PLY header comments ({})", a.comments.size()));
+  if (const std::size_t n = file_comments(a); n > 0) add(fmt::format("PLY header comments ({})", n));
 }
 
 void DroppedAttributes::all(const MeshAttributes& a) {
@@ -372,29 +378,29 @@ std::optional<std::string> with_lf_line_ends(std::string_view data, MeshFormat f
                                     : body.substr(3, 1) == "\r"  ? "\r"
                                                                  : "\n";
   std::optional<std::size_t> end;
-  bool ascii = false;
+  bool ascii = false, binary = false;
   for (std::size_t at = 0; at < body.size();) {
     std::size_t stop = body.find_first_of("\r\n", at);
     if (stop == std::string_view::npos) stop = body.size();
     std::string_view line = body.substr(at, stop - at);
-    while (!line.empty() && (line.back() == ' ' || line.back() == '\t')) line.remove_suffix(1);
-    while (!line.empty() && (line.front() == ' ' || line.front() == '\t')) line.remove_prefix(1);
+    // Blanks as the reader has them ('\f' and '\v' too).
+    while (!line.empty() && io_detail::is_blank(line.back())) line.remove_suffix(1);
+    while (!line.empty() && io_detail::is_blank(line.front())) line.remove_prefix(1);
     if (line == "end_header") {
       end = stop;
       break;
     }
-    if (line.substr(0, 6) == "format") {
-      const std::size_t word = line.find_first_not_of(" \t", 6);
-      if (word > 6 && word != std::string_view::npos) {
-        const std::string_view value = line.substr(word);
-        ascii = value.substr(0, 5) == "ascii" &&
-                (value.size() == 5 || value[5] == ' ' || value[5] == '\t');
-      }
+    if (line.substr(0, 6) == "format" && line.size() > 6 && io_detail::is_blank(line[6])) {
+      std::string_view value = line.substr(6);
+      while (!value.empty() && io_detail::is_blank(value.front())) value.remove_prefix(1);
+      ascii = value.substr(0, 5) == "ascii" && (value.size() == 5 || io_detail::is_blank(value[5]));
+      binary = !ascii;
     }
     // The next line starts after one line end ("\r\n" counts once).
     at = stop + (body.substr(stop, 2) == "\r\n" ? 2 : 1);
   }
-  if (!end) return has_lone_cr(body) ? std::optional(lone_cr_to_lf(body)) : std::nullopt;
+  // No end_header (the reader will say so): a binary body is never touched.
+  if (!end) return !binary && has_lone_cr(body) ? std::optional(lone_cr_to_lf(body)) : std::nullopt;
   std::size_t header_size = *end;
   if (body.substr(header_size, line_end.size()) == line_end) header_size += line_end.size();
   const std::string_view header = body.substr(0, header_size);
@@ -521,8 +527,8 @@ std::string describe_attributes(const MeshAttributes& a) {
   if (!a.face_material.empty()) list.push_back(fmt::format("face materials ({} names)", a.materials.size()));
   if (!a.material_libraries.empty())
     list.push_back(fmt::format("material libraries ({})", a.material_libraries.size()));
-  if (!a.comments.empty())
-    list.push_back(fmt::format("PLY header comments ({})", a.comments.size()));
+  if (const std::size_t n = io_detail::file_comments(a); n > 0)
+    list.push_back(fmt::format("PLY header comments ({})", n));
   return fmt::format("{}", fmt::join(list, ", "));
 }
 

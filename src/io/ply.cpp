@@ -77,6 +77,12 @@ private:
         while (!line.empty() && (line.back() == '\n' || line.back() == '\r' ||
                                  line.back() == ' ' || line.back() == '\t'))
           line.remove_suffix(1);
+        // One no writer could give back (a NUL byte) is left out, and said.
+        if (line.find('\0') != std::string_view::npos) {
+          result_.warnings.push_back(fmt::format(
+              "{}: skipped a header comment holding a NUL byte (line {})", name_, in_.line() - 1));
+          continue;
+        }
         result_.attributes.comments.emplace_back(line);
         continue;
       } else if (key == "format") {
@@ -406,16 +412,19 @@ private:
   // file: entries 3f+k).
   void finish_attributes() {
     std::vector<VertexAttribute>& vertex = result_.attributes.vertex;
-    for (std::size_t a = vertex.size(); a-- > 0;) {
-      for (std::uint32_t s = offsets_[a]; s < offsets_[a] + vertex[a].width(); ++s) {
-        const auto bad = nonfinite_.find(s);
-        if (bad == nonfinite_.end()) continue;
+    std::vector<VertexAttribute> kept;
+    for (std::size_t a = 0; a < vertex.size(); ++a) {
+      const auto bad = std::find_if(nonfinite_.begin(), nonfinite_.end(), [&](const auto& entry) {
+        return entry.first >= offsets_[a] && entry.first < offsets_[a] + vertex[a].width();
+      });
+      if (bad == nonfinite_.end()) {
+        kept.push_back(std::move(vertex[a]));
+      } else {
         result_.warnings.push_back(fmt::format("{}: dropped vertex attribute '{}': {}", name_,
                                                vertex[a].name, bad->second));
-        vertex.erase(vertex.begin() + static_cast<std::ptrdiff_t>(a));
-        break;
       }
     }
+    vertex = std::move(kept);
     if (face_texcoord_ == nullptr) return;
     if (const auto bad = nonfinite_.find(kUnassigned); bad != nonfinite_.end()) {
       result_.warnings.push_back(

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <fmt/ranges.h>
 #include <fmt/format.h>
 
 #include "io/io_detail.h"
@@ -128,11 +129,14 @@ ReadResult read_binary_stl(std::string_view data, const std::string& name, std::
   add_weld_warning(result, name);
   const std::string_view header = data.substr(0, 80);
   const bool color_header = header.find("COLOR=") != std::string_view::npos;
-  if (with_attribute > 0 || color_header)
-    result.warnings.push_back(fmt::format(
-        "{}: not kept: the attribute bytes of {} of {} facets{} (colours, in some programs' "
-        "files)",
-        name, with_attribute, facets, color_header ? " and the header's COLOR=" : ""));
+  if (with_attribute > 0 || color_header) {
+    std::vector<std::string> parts;
+    if (with_attribute > 0)
+      parts.push_back(fmt::format("the attribute bytes of {} of {} facets", with_attribute, facets));
+    if (color_header) parts.push_back("the header's COLOR=");
+    result.warnings.push_back(fmt::format("{}: not kept: {} (colours, in some programs' files)",
+                                          name, fmt::join(parts, " and ")));
+  }
   return result;
 }
 

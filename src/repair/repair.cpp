@@ -287,6 +287,7 @@ MeshAttributes carry(const MeshAttributes& in, const Soup& s) {
   MeshAttributes out;
   out.materials = in.materials;
   out.material_libraries = in.material_libraries;
+  out.comments = in.comments;
   for (const VertexAttribute& a : in.vertex) {
     VertexAttribute b = a;
     const std::size_t w = a.width();

@@ -136,43 +136,47 @@ TEST(MakeDelaunayScale, StatusName) {
 }
 
 // Subnormal coordinates: the run scales them up exactly, but a split point
-// made there may round when scaled back. The output's own coordinates then
-// decide the verdict (a review found make "converged" where check found an
-// NLD edge): the report and an independent check agree on every mesh.
+// made there may round when scaled back, even onto a vertex (a review found
+// make "converged" where check found an NLD edge, and at 2^-1072 a
+// degenerate face). A mesh whose every coordinate is subnormal is refused,
+// unchanged; near the bottom of the normal doubles, where only coordinates
+// near 0 round, make's verdict is check's on every mesh.
 TEST(MakeDelaunayScale, SubnormalOutputsAreJudgedOnTheirOwnCoordinates) {
-  std::size_t rounded_runs = 0;
   for (const Family f : all_families()) {
     for (const std::size_t faces : {500u, 2000u}) {
       const IndexedMesh base = generate(f, {.seed = 3, .target_faces = faces});
-      for (const int k : {-1070, -1060}) {
+      for (const int k : {-1074 + 60, -1060, -1021, -1018, -1010}) {
         for (const ModeCase& mode : modes()) {
           SCOPED_TRACE(std::string(to_string(f)) + " " + std::to_string(faces) + " " + mode.name +
                        " 2^" + std::to_string(k));
-          auto run = test::build(scaled(base, k));
+          const IndexedMesh in = scaled(base, k);
+          auto run = test::build(in);
           MakeDelaunayReport r;
           try {
             r = make_delaunay(run.mesh, run.positions, mode.options);
-          } catch (const InputError&) {
-            continue;  // a refinement that refuses such coordinates changes nothing
+          } catch (const InputError& e) {
+            // Refused before anything changed: every coordinate subnormal,
+            // or (the refinement) coordinates no power of two scales exactly.
+            EXPECT_EQ(run.positions.raw(), in.positions);
+            EXPECT_EQ(run.mesh.triangles(), in.triangles);
+            if (k <= -1060) {
+              EXPECT_NE(std::string(e.what()).find("subnormal"), std::string::npos);
+            }
+            continue;
           }
+          EXPECT_GT(k, -1060) << "an all-subnormal mesh must be refused";
           EXPECT_EQ(test::validation_problems(run.mesh), "");
+          EXPECT_NO_THROW(validate_input(run.mesh, run.positions));
           const CheckReport c = check_delaunay(run.mesh, run.positions, mode.options.boundary);
           const std::size_t left =
               c.nld_interior_edges +
               (mode.options.boundary == BoundaryMode::split ? c.obtuse_boundary_edges : 0);
           EXPECT_EQ(r.converged(), c.is_delaunay) << to_string(r.status);
-          if (r.converged()) continue;
-          rounded_runs += r.status == MakeDelaunayStatus::split_not_representable;
-          if (r.status == MakeDelaunayStatus::split_not_representable) {
-            EXPECT_EQ(r.nld_edges_remaining, left);
-          }
+          EXPECT_EQ(r.nld_edges_remaining, left);
         }
       }
     }
   }
-  // The adversary is real: some runs stop for it (noisy-sphere, 500 faces,
-  // 2^-1070, in the review's case).
-  EXPECT_GT(rounded_runs, 0u);
 }
 
 }  // namespace

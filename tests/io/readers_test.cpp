@@ -641,7 +641,7 @@ TEST(Ply, HeaderCommentsSurviveAPlyRoundTripAndAreNamedWhenDropped) {
   bool named = false;
   for (const std::string& w :
        write_mesh(stl, MeshFormat::stl, r.mesh.positions, r.mesh.triangles, {.attributes = &r.attributes}))
-    named |= w.find("PLY header comments (3)") != std::string::npos;
+    named |= w.find("PLY header comments (2)") != std::string::npos;  // ours not counted
   EXPECT_TRUE(named);
 }
 
@@ -740,6 +740,42 @@ TEST(Off, NonFiniteAttributeValuesDropTheirAttributeOnly) {
   for (const std::string& w : r.warnings)
     named |= w.find("dropped vertex attribute 'normal': vertex 1") != std::string::npos;
   EXPECT_TRUE(named);
+}
+
+// From a second review: the pre-scan's blanks are the reader's ('\f', '\v'),
+// so a binary body after "end_header\f" is left alone; a comment with a NUL
+// byte (which no writer gives back) is skipped with a warning, not kept to
+// fail every later write; our own comment is not counted as the file's.
+TEST(Ply, HeaderPreScanAndCommentsAgreeWithTheReader) {
+  IndexedMesh tet = unit_tetrahedron();
+  tet.positions[1].x() = 1.0 + 13 * 0x1.0p-52;  // holds the byte 0x0D
+  const std::string binary = write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles);
+  std::string cr;  // every header line end a lone '\r', end_header followed by '\f'
+  const std::size_t body = binary.find("end_header\n") + 11;
+  for (std::size_t k = 0; k < body; ++k) cr += binary[k] == '\n' ? '\r' : binary[k];
+  cr.insert(body - 1, "\f");
+  cr += binary.substr(body);
+  expect_identical(tet, read(cr, MeshFormat::ply).mesh);
+
+  std::string nul = binary;
+  nul.insert(nul.find('\n', nul.find("format")) + 1, std::string("comment a\0b\n", 12));
+  const ReadResult r = read(nul, MeshFormat::ply);
+  expect_identical(tet, r.mesh);
+  EXPECT_EQ(r.attributes.comments, std::vector<std::string>{"comment written by delmesh"});
+  bool said = false;
+  for (const std::string& w : r.warnings) said |= w.find("NUL byte") != std::string::npos;
+  EXPECT_TRUE(said);
+  for (const MeshFormat f : {MeshFormat::obj, MeshFormat::off, MeshFormat::ply, MeshFormat::stl}) {
+    std::ostringstream out;
+    for (const std::string& w :
+         write_mesh(out, f, r.mesh.positions, r.mesh.triangles, {.attributes = &r.attributes}))
+      EXPECT_EQ(w.find("comments"), std::string::npos) << w;
+  }
+  // Only COLOR= in a binary STL's header: said so, without "0 of 4 facets".
+  const std::vector<std::string> w =
+      read(binary_stl_tetrahedron("COLOR=\x80\x80\x80\xff"), MeshFormat::stl).warnings;
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[1].find("facets"), std::string::npos) << w[1];
 }
 
 }  // namespace

@@ -180,14 +180,14 @@ def test_read_issues_the_readers_remarks_as_warnings(tmp_path):
     assert F.shape == (1, 3)
 
 
-def test_64_bit_integer_attributes_beyond_2_53_are_refused_not_rounded():
+def test_64_bit_integer_attributes_float64_cannot_hold_are_refused_not_rounded():
     V, F = delmesh.generate("tetrahedron")
     ids = np.array([2**53 + 1, 2**60, 3, 4], dtype=np.int64)
-    with pytest.raises(delmesh.InputError, match="beyond 2\\^53"):
+    with pytest.raises(delmesh.InputError, match="2\\^53\\+1|9007199254740993"):
         delmesh.make_delaunay(V, F, attributes={"id": ids})
-    with pytest.raises(delmesh.InputError, match="beyond 2\\^53"):
+    with pytest.raises(delmesh.InputError, match="no exact float64"):
         delmesh.make_delaunay(V, F, attributes={"id": ids.astype(np.uint64)})
-    # Within 2^53 they are exact.
-    small = np.array([2**53, -(2**53), 3, 4], dtype=np.int64)
+    # Those float64 holds exactly pass, 2^60 among them.
+    small = np.array([2**53, -(2**53), 2**60, 4], dtype=np.int64)
     V2, F2, info = delmesh.make_delaunay(V, F, attributes={"id": small})
     np.testing.assert_array_equal(info["attributes"]["id"][:4, 0], small.astype(np.float64))

@@ -76,6 +76,8 @@ class Attributes(dict):
                   differ; make_delaunay never swaps a seam away.
     ``materials``, ``face_material`` (m,), ``material_libraries``: OBJ
                   usemtl / mtllib.
+    ``comments``  PLY header ``comment``/``obj_info`` lines, whole, which
+                  ``write`` gives back (OBJ and OFF as ``#`` lines).
     """
 
     def __init__(self, *args, **kwargs):
@@ -85,6 +87,7 @@ class Attributes(dict):
         self.materials = []
         self.face_material = _np.zeros(0, dtype=_np.uint32)
         self.material_libraries = []
+        self.comments = []
         self.carry = None
 
     @classmethod
@@ -95,6 +98,7 @@ class Attributes(dict):
         a.materials = list(raw["materials"])
         a.face_material = raw["face_material"]
         a.material_libraries = list(raw["material_libraries"])
+        a.comments = list(raw.get("comments", []))
         a.carry = raw.get("carry")
         return a
 
@@ -169,6 +173,7 @@ def _attributes_to_raw(attributes):
         "materials": list(getattr(attributes, "materials", []) or []),
         "face_material": _np.asarray(getattr(attributes, "face_material", []), dtype=_np.uint32),
         "material_libraries": list(getattr(attributes, "material_libraries", []) or []),
+        "comments": list(getattr(attributes, "comments", []) or []),
     }
 
 

@@ -22,6 +22,12 @@ def from_meshio(mesh):
     if V.ndim != 2 or V.shape[1] != 3:
         raise InputError(f"meshio points have shape {V.shape}; expected (n, 3)")
     F = _np.ascontiguousarray(_np.concatenate(tris), dtype=_np.int64)
+    dropped = [f"cell_data {name!r}" for name in getattr(mesh, "cell_data", {}) or {}]
+    dropped += [f"field_data {name!r}" for name in getattr(mesh, "field_data", {}) or {}]
+    if dropped:
+        import warnings
+        warnings.warn(f"from_meshio: delmesh keeps only point_data; dropped: {', '.join(dropped)}",
+                      stacklevel=2)
     attrs = Attributes()
     for name, value in mesh.point_data.items():
         # Integer and float32 arrays keep their type (uint8 colours stay in

@@ -205,6 +205,7 @@ py::dict attributes_to_raw(const MeshAttributes& a) {
   raw["face_material"] = py::array_t<std::uint32_t>(
       static_cast<py::ssize_t>(a.face_material.size()), a.face_material.data());
   raw["material_libraries"] = py::cast(a.material_libraries);
+  raw["comments"] = py::cast(a.comments);
   return raw;
 }
 
@@ -263,6 +264,7 @@ MeshAttributes attributes_from_raw(const py::dict& raw, std::size_t vertices, st
   }
   if (raw.contains("material_libraries"))
     a.material_libraries = raw["material_libraries"].cast<std::vector<std::string>>();
+  if (raw.contains("comments")) a.comments = raw["comments"].cast<std::vector<std::string>>();
   return a;
 }
 

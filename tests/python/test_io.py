@@ -191,3 +191,25 @@ def test_64_bit_integer_attributes_float64_cannot_hold_are_refused_not_rounded()
     small = np.array([2**53, -(2**53), 2**60, 4], dtype=np.int64)
     V2, F2, info = delmesh.make_delaunay(V, F, attributes={"id": small})
     np.testing.assert_array_equal(info["attributes"]["id"][:4, 0], small.astype(np.float64))
+
+
+def test_ply_comments_survive_read_and_write(tmp_path):
+    V, F = delmesh.generate("tetrahedron")
+    src = tmp_path / "c.ply"
+    delmesh.write(src, V, F, ply_ascii=True)
+    text = src.read_text().replace("end_header", "comment TextureFile skin.png\nend_header", 1)
+    src.write_text(text)
+    V1, F1, attrs = delmesh.read(src, attributes=True)
+    assert "comment TextureFile skin.png" in attrs.comments
+    out = tmp_path / "d.ply"
+    delmesh.write(out, V1, F1, attributes=attrs)
+    _, _, again = delmesh.read(out, attributes=True)
+    assert again.comments.count("comment TextureFile skin.png") == 1
+
+
+def test_from_meshio_names_the_data_it_drops():
+    meshio = pytest.importorskip("meshio")
+    V, F = delmesh.generate("tetrahedron")
+    m = meshio.Mesh(V, [("triangle", F)], cell_data={"id": [np.arange(len(F))]})
+    with pytest.warns(UserWarning, match="dropped: cell_data 'id'"):
+        delmesh.from_meshio(m)

@@ -299,16 +299,6 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
         "coordinate within 2^-64 .. 2^64 exactly; translate or scale the mesh, or use Algorithm 1 "
         "alone",
         largest_coordinate(positions)));
-  // Below the normal doubles every split point loses bits in the output's
-  // coordinates (a review: points rounded onto vertices at 2^-1072), so no
-  // run could keep its verdict there.
-  if (const double largest = largest_coordinate(positions);
-      largest > 0 && largest < std::numeric_limits<double>::min())
-    throw InputError(fmt::format(
-        "every coordinate is subnormal (the largest is {:g}, below 2^-1022): split points "
-        "cannot be placed exactly in such doubles; scale the mesh up by a power of two (that "
-        "changes no decision)",
-        largest));
   for (const Edge e : options.fixed_edges)
     if (!e.is_valid() || e.idx() >= mesh.num_edges())
       throw InputError(fmt::format("fixed edge {} is out of range (the mesh has {} edges)",
@@ -322,6 +312,16 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   bool rounded_back = false;
   {
     const detail::RunScale scale(positions);
+    // Below the normal doubles (scaled up by 2^1022 or more) every split
+    // point loses bits in the output's coordinates (a review: points rounded
+    // onto vertices at 2^-1072), so no run could keep its verdict there. The
+    // scale undoes itself as this throws: the input is unchanged.
+    if (scale.exponent() >= 1022)
+      throw InputError(fmt::format(
+          "every coordinate is subnormal (the largest is {:g}, below 2^-1022): split points "
+          "cannot be placed exactly in such doubles; scale the mesh up by a power of two (that "
+          "changes no decision)",
+          std::ldexp(largest_coordinate(positions), -scale.exponent())));
     MakeDelaunayOptions scaled_options;
     const MakeDelaunayOptions* opt = &options;
     if (scale.active() && options.on_pass) {  // progress in the input's units

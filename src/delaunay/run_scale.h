@@ -25,6 +25,8 @@ class RunScale {
   // Also when the run throws: the input comes back as it was.
   ~RunScale() { scale_positions(pos_.raw(), -k_); }
   [[nodiscard]] bool active() const { return k_ != 0; }
+  /// The run's coordinates are the input's times 2^exponent().
+  [[nodiscard]] int exponent() const { return k_; }
   /// True when the scaling back gives the positions from `first` on as they
   /// are now (always for the input's; a split point may fall below the
   /// doubles' full precision in the input's units: subnormal coordinates).

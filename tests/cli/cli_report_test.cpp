@@ -455,13 +455,21 @@ TEST_F(cli_report, PowerOfTwoScalesScaleTheDistanceExactly) {
   }
   // At subnormal coordinates (the power of two that brings them near 1,
   // 2^1040, is no double): the report used to die (SIGFPE) and its note to
-  // say 2^2147483647. The coordinates have lost bits, so only the page's
-  // soundness is checked.
-  const fs::path tiny = tmp("subnormal.obj");
+  // say 2^2147483647. make refuses such a mesh now (its split points would
+  // lose bits), so the report that runs it says so and writes nothing; the
+  // page of the mesh against itself is drawn. The coordinates have lost
+  // bits, so only the page's soundness is checked.
+  const fs::path tiny = tmp("subnormal.obj"), tiny_html = tmp("tiny.html");
   write_file(tiny, scaled_obj(read_bytes(unit), -1040));
-  const RunResult r = run(tiny);
+  const RunResult refused =
+      run_delmesh({"report", tiny.string(), "-o", tiny_html.string(), "-q"});
+  EXPECT_EQ(refused.exit_code, 2) << refused.describe();
+  EXPECT_NE(refused.err.find("subnormal"), std::string::npos) << refused.describe();
+  EXPECT_FALSE(fs::exists(tiny_html));
+  const RunResult r =
+      run_delmesh({"report", tiny.string(), tiny.string(), "-o", tiny_html.string(), "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.describe();
-  const std::string tiny_page = read_bytes(tmp("page.html"));
+  const std::string tiny_page = read_bytes(tiny_html);
   const nlohmann::json data = parse_json(script_text(tiny_page, kDataOpen));
   EXPECT_EQ(data["page_scale"].get<double>(), std::ldexp(1.0, 1023));
   EXPECT_NE(data["notes"].dump().find("2^1023"), std::string::npos) << data["notes"].dump();

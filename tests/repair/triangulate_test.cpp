@@ -126,6 +126,38 @@ TEST(EarClip, CornersOnTheSidesAreNeverCutOff) {
   expect_triangulated_disk(p, false, repair_detail::ear_clip(p));
 }
 
+TEST(EarClip, AHoleJoinedByABridgeIsCoveredOnce) {
+  // A ring as one polygon (as exporters write faces with holes): the outer
+  // circle, the bridge, the inner circle the other way, the bridge back; the
+  // bridge's ends are two corners each. Covered once, the triangles' areas
+  // add up to the ring's, and each turns left.
+  for (const int k : {8, 13, 40}) {
+    std::vector<std::array<double, 2>> xy;
+    for (int i = 0; i < k; ++i) {
+      const double a = 2 * std::numbers::pi * i / k;
+      xy.push_back({2 * std::cos(a), 2 * std::sin(a)});
+    }
+    xy.push_back({2, 0});
+    for (int i = 0; i < k; ++i) {
+      const double a = -2 * std::numbers::pi * i / k;
+      xy.push_back({std::cos(a), std::sin(a)});
+    }
+    xy.push_back({1, 0});
+    const std::vector<Vec3> p = place(xy, false);
+    SCOPED_TRACE(k);
+    const Tris t = repair_detail::ear_clip(p);
+    expect_triangulated_disk(p, false, t);
+    double ring = 0, covered = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3& u = p[i];
+      const Vec3& v = p[(i + 1) % p.size()];
+      ring += 0.5 * (u.x() * v.y() - v.x() * u.y());
+    }
+    for (const auto& [a, b, c] : t) covered += 0.5 * std::abs((p[b] - p[a]).cross(p[c] - p[a]).z());
+    EXPECT_NEAR(covered, ring, 1e-12 * ring);
+  }
+}
+
 TEST(EarClip, PolygonsThatAreNotSimpleStillGiveTheirTriangles) {
   // A bow tie, a figure of eight of 40 corners, every corner on one line,
   // and a loop through one point twice.

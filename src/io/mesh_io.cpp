@@ -346,21 +346,41 @@ std::vector<std::string> write_to(io_detail::BufferedWriter& out, MeshFormat for
 // Classic Mac OS text ends its lines with '\r' alone, and the scanners split
 // lines at '\n' only (a '\r' before it is a blank): such a file, or one that
 // mixes such line ends with others, would read as longer lines ("expected a
-// number, found 'v'"). Returns a copy with every lone '\r' made '\n', or
-// nothing when there is none. Only text is converted: a PLY header, and its
-// body only when the header says ascii; a file with NUL bytes (binary STL)
-// never.
+// number, found 'v'"). A run of '\r' before a '\n' is that one line end (a
+// CRLF file converted to CRLF again ends its lines "\r\r\n"); only a run
+// ending elsewhere is lone, each '\r' a line end. Returns a copy with every
+// lone '\r' made '\n', or nothing when there is none. Only text is
+// converted: a PLY header, and its body only when the header says ascii; a
+// file with NUL bytes (binary STL) never.
+std::size_t end_of_cr_run(std::string_view text, std::size_t i) {
+  while (i < text.size() && text[i] == '\r') ++i;
+  return i;
+}
+
 bool has_lone_cr(std::string_view text) {
-  for (std::size_t i = text.find('\r'); i != std::string_view::npos; i = text.find('\r', i + 1))
-    if (i + 1 == text.size() || text[i + 1] != '\n') return true;
+  for (std::size_t i = text.find('\r'); i != std::string_view::npos; i = text.find('\r', i)) {
+    i = end_of_cr_run(text, i);
+    if (i == text.size() || text[i] != '\n') return true;
+  }
   return false;
 }
 
 std::string lone_cr_to_lf(std::string_view text) {
   std::string copy(text);
-  for (std::size_t i = 0; i < copy.size(); ++i)
-    if (copy[i] == '\r' && (i + 1 == copy.size() || copy[i + 1] != '\n')) copy[i] = '\n';
+  for (std::size_t i = copy.find('\r'); i != std::string::npos; i = copy.find('\r', i)) {
+    const std::size_t run = i;
+    i = end_of_cr_run(copy, i);
+    if (i == copy.size() || copy[i] != '\n') std::fill(copy.begin() + run, copy.begin() + i, '\n');
+  }
   return copy;
+}
+
+// The length of the line end at `at`: '\n', a run of '\r' and the '\n' after
+// it, or one lone '\r'.
+std::size_t line_end_size(std::string_view text, std::size_t at) {
+  const std::size_t run = end_of_cr_run(text, at);
+  if (run < text.size() && text[run] == '\n') return run + 1 - at;
+  return run > at ? 1 : 0;
 }
 
 std::optional<std::string> with_lf_line_ends(std::string_view data, MeshFormat format) {
@@ -373,15 +393,15 @@ std::optional<std::string> with_lf_line_ends(std::string_view data, MeshFormat f
   // The header is read line by line, as the reader reads it: a comment that
   // says "format ascii" or "end_header" must not make a binary body text.
   // It ends at the line end after "end_header", in the style of the first
-  // line ('\r\n', '\n' or '\r'): a binary body may start with either byte.
-  const std::string_view line_end = body.substr(3, 2) == "\r\n" ? "\r\n"
-                                    : body.substr(3, 1) == "\r"  ? "\r"
-                                                                 : "\n";
+  // line: one that ends with '\n' ("\r\r\n" as well) runs to the first '\n',
+  // a lone '\r' is one byte: a binary body may start with either.
+  std::optional<bool> lf_style;
   std::optional<std::size_t> end;
   bool ascii = false, binary = false;
   for (std::size_t at = 0; at < body.size();) {
     std::size_t stop = body.find_first_of("\r\n", at);
     if (stop == std::string_view::npos) stop = body.size();
+    if (!lf_style) lf_style = body.substr(stop, line_end_size(body, stop)).ends_with('\n');
     std::string_view line = body.substr(at, stop - at);
     // Blanks as the reader has them ('\f' and '\v' too).
     while (!line.empty() && io_detail::is_blank(line.back())) line.remove_suffix(1);
@@ -396,13 +416,12 @@ std::optional<std::string> with_lf_line_ends(std::string_view data, MeshFormat f
       ascii = value.substr(0, 5) == "ascii" && (value.size() == 5 || io_detail::is_blank(value[5]));
       binary = !ascii;
     }
-    // The next line starts after one line end ("\r\n" counts once).
-    at = stop + (body.substr(stop, 2) == "\r\n" ? 2 : 1);
+    at = stop + std::max<std::size_t>(line_end_size(body, stop), 1);
   }
   // No end_header (the reader will say so): a binary body is never touched.
   if (!end) return !binary && has_lone_cr(body) ? std::optional(lone_cr_to_lf(body)) : std::nullopt;
-  std::size_t header_size = *end;
-  if (body.substr(header_size, line_end.size()) == line_end) header_size += line_end.size();
+  const std::size_t header_size =
+      *end + (*lf_style ? line_end_size(body, *end) : std::min<std::size_t>(body.size() - *end, 1));
   const std::string_view header = body.substr(0, header_size);
   const std::string_view rest = body.substr(header_size);
   const bool header_cr = has_lone_cr(header), body_cr = ascii && has_lone_cr(rest);

@@ -219,6 +219,67 @@ TEST(TextForms, CarriageReturnLineEndsAndByteOrderMark) {
   EXPECT_EQ(from_cr.mesh.triangles.size(), 1u);
 }
 
+// A CRLF file converted to CRLF again ends its lines "\r\r\n": one line end
+// (the '\r's before a '\n' belong to it), so a binary PLY body starts right
+// after end_header's, whatever bytes it starts with, and line numbers count
+// such a line end once.
+TEST(TextForms, RunsOfCarriageReturnsBeforeALineFeedAreOneLineEnd) {
+  // `text` with its first `until` bytes' '\n's made `end`.
+  const auto with_line_end = [](const std::string& text, std::size_t until,
+                                const std::string& end) {
+    std::string out;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (i < until && text[i] == '\n') {
+        out += end;
+      } else {
+        out += text[i];
+      }
+    }
+    return out;
+  };
+  // 1 + 13 * 2^-52 and 1 + 10 * 2^-52 start (little endian) with the bytes
+  // 0x0D and 0x0A: on vertex 0, the first byte of the body.
+  for (const double first_x : {0.0, 1.0 + 13 * 0x1.0p-52, 1.0 + 10 * 0x1.0p-52}) {
+    IndexedMesh tet = unit_tetrahedron();
+    tet.positions[0].x() = first_x;
+    tet.positions[1].x() = 1.0 + 13 * 0x1.0p-52;  // a 0x0D byte inside the body
+    const std::string binary = write_mesh_to_memory(MeshFormat::ply, tet.positions, tet.triangles);
+    const std::size_t body = binary.find("end_header\n") + 11;
+    for (const std::string end : {"\r\r\n", "\r\r\r\n"}) {
+      SCOPED_TRACE(::testing::Message() << "x " << first_x << ", line ends of " << end.size()
+                                        << " bytes");
+      expect_identical(tet, read(with_line_end(binary, body, end), MeshFormat::ply).mesh);
+      // Mixed with the other line ends in the header: the first line's, '\n',
+      // then a lone '\r' too.
+      std::string mixed = with_line_end(binary, body, end);
+      mixed.replace(mixed.find(end), end.size(), "\n");
+      expect_identical(tet, read(mixed, MeshFormat::ply).mesh);
+      mixed.replace(mixed.find(end), end.size(), "\r");
+      expect_identical(tet, read(mixed, MeshFormat::ply).mesh);
+    }
+    // Old Mac OS line ends (each a lone '\r') leave end_header's one byte: a
+    // body starting with 0x0A or 0x0D keeps it.
+    SCOPED_TRACE("lone carriage returns");
+    expect_identical(tet, read(with_line_end(binary, body, "\r"), MeshFormat::ply).mesh);
+  }
+  // Text files: the same mesh, and errors on the line the file has them.
+  const IndexedMesh tet = unit_tetrahedron();
+  for (const MeshFormat format : {MeshFormat::obj, MeshFormat::off, MeshFormat::ply}) {
+    SCOPED_TRACE(to_string(format));
+    const std::string lf =
+        write_mesh_to_memory(format, tet.positions, tet.triangles, {.ply_ascii = true});
+    const std::string crcrlf = with_line_end(lf, lf.size(), "\r\r\n");
+    expect_identical(tet, read(crcrlf, format).mesh);
+    expect_identical(tet, read(crcrlf + "\r\r\n", format).mesh);
+  }
+  EXPECT_ERROR_HAS("v 0 0 0\r\r\nv 1 0 0\r\r\nv 0 x 0\r\r\n", MeshFormat::obj, "f:3: ");
+  EXPECT_ERROR_HAS("OFF\r\r\n3 1 0\r\r\n0 0 0\r\r\n1 0 0\r\r\n0 one 0\r\r\n", MeshFormat::off,
+                   "f:5: ");
+  EXPECT_ERROR_HAS(
+      "ply\r\r\nformat ascii 1.0\r\r\nelement vertex 3\r\r\nproperty float x\r\r\nfoo\r\r\n",
+      MeshFormat::ply, "f:5: ");
+}
+
 TEST(Off, Errors) {
   const std::string v4 = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
   EXPECT_ERROR_HAS("OFF\n4 1 0\n" + v4 + "4 0 1 2 3\n", MeshFormat::off,

@@ -117,8 +117,17 @@ void check_attributes(const MeshAttributes& a, std::size_t vertices, std::size_t
       throw InputError(fmt::format("cannot write {} {}: it holds a line end or NUL byte", what,
                                    quote(name)));
   };
-  for (const std::string& m : a.materials) check_name(m, "material name");
-  for (const std::string& m : a.material_libraries) check_name(m, "material library name");
+  // Nor a backslash at its end (blanks aside): OBJ would go on on the next line.
+  const auto check_obj_name = [&](const std::string& name, std::string_view what) {
+    check_name(name, what);
+    const std::size_t last = name.find_last_not_of(" \t\f\v");
+    if (last != std::string::npos && name[last] == '\\')
+      throw InputError(fmt::format("cannot write {} {}: it ends with a backslash, which OBJ "
+                                   "reads as the line going on",
+                                   what, quote(name)));
+  };
+  for (const std::string& m : a.materials) check_obj_name(m, "material name");
+  for (const std::string& m : a.material_libraries) check_obj_name(m, "material library name");
   for (const std::string& c : a.comments) check_name(c, "PLY comment");
   if (!a.face_material.empty()) {
     if (a.face_material.size() != faces)

@@ -1,8 +1,8 @@
 // Wavefront OBJ: `v` and `f` lines, with texture coordinates and normals
 // (`vt`, `vn` and the face entries' indices), vertex colours (`v x y z r g b`),
-// `mtllib` and `usemtl`. Everything else that OBJ defines is skipped, and a
-// warning says which data was in the file (groups, smoothing, lines and points,
-// free-form geometry).
+// `mtllib` and `usemtl`, any of them continued over lines ending with '\'.
+// Everything else that OBJ defines is skipped, and a warning says which data
+// was in the file (groups, smoothing, lines and points, free-form geometry).
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
+#include <string>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -342,8 +344,19 @@ private:
   }
 
   void read_mtllib() {
-    for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks())
-      attributes().material_libraries.emplace_back(in_.token());
+    for (in_.skip_blanks(); !in_.at_eol(); in_.skip_blanks()) {
+      const std::string_view name = in_.token();
+      check_name_end(name, "material library name");
+      attributes().material_libraries.emplace_back(name);
+    }
+  }
+
+  // A name ending with a backslash (one before a comment or another name: at
+  // the line's end the line would have gone on) could not be written back.
+  void check_name_end(std::string_view name, std::string_view what) const {
+    if (name.ends_with('\\'))
+      in_.fail(fmt::format("{} {} ends with a backslash, which OBJ reads as the line going on",
+                           what, quote(name)));
   }
 
   void read_usemtl() {
@@ -359,6 +372,7 @@ private:
     // be written back on a line of its own.
     if (name.find('\r') != std::string_view::npos)
       in_.fail(fmt::format("material name {} holds a carriage return", quote(name)));
+    check_name_end(name, "material name");
     if (name.empty()) {
       material_ = kNoMaterial;  // a bare `usemtl` (as we write it): no material
       return;
@@ -469,9 +483,54 @@ private:
   std::vector<std::int64_t> face_tex_, face_nor_;
 };
 
+// Whether the '\' at `i` ends its line (blanks aside: the line end's '\r'
+// too) outside a comment, whose text is free (a Windows path may end in '\').
+bool continues_line(std::string_view data, std::size_t i) {
+  std::size_t j = i + 1;
+  while (j < data.size() && is_blank(data[j])) ++j;
+  if (j < data.size() && data[j] != '\n') return false;
+  const std::size_t newline = data.rfind('\n', i);
+  const std::size_t start = newline == std::string_view::npos ? 0 : newline + 1;
+  return data.substr(start, i - start).find('#') == std::string_view::npos;
+}
+
+// OBJ's long lines: a line ending with '\' goes on on the next one. Returns a
+// copy in which each such '\' and the line end after it are blanks, and those
+// line ends come back after the joined line, so that the lines after it keep
+// their numbers (a message names the line the statement starts on); nothing
+// when no line goes on.
+std::optional<std::string> with_continued_lines_joined(std::string_view data) {
+  std::size_t i = data.find('\\');
+  while (i != std::string_view::npos && !continues_line(data, i)) i = data.find('\\', i + 1);
+  if (i == std::string_view::npos) return std::nullopt;
+  std::string out;
+  out.reserve(data.size());
+  out.append(data.substr(0, i));
+  std::size_t taken = 0;  // line ends taken out of the statement being joined
+  for (; i < data.size(); ++i) {
+    const char c = data[i];
+    if (c == '\\' && continues_line(data, i)) {
+      for (; i < data.size() && data[i] != '\n'; ++i) out += ' ';
+      if (i < data.size()) {
+        out += ' ';
+        ++taken;
+      }
+      continue;
+    }
+    out += c;
+    if (c == '\n') {
+      out.append(taken, '\n');
+      taken = 0;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 ReadResult read_obj(std::string_view data, const std::string& name, const ReadOptions& options) {
+  if (const std::optional<std::string> joined = with_continued_lines_joined(data))
+    return ObjReader(*joined, name, options).read();
   return ObjReader(data, name, options).read();
 }
 

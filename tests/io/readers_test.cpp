@@ -108,7 +108,7 @@ TEST(Obj, Errors) {
   EXPECT_ERROR_HAS(v3 + "f 0 1 2\n", MeshFormat::obj, "f:4: vertex index 0 is invalid");
   EXPECT_ERROR_HAS(v3 + "f -4 1 2\n", MeshFormat::obj, "relative vertex index -4");
   EXPECT_ERROR_HAS(v3 + "f 1 2 x\n", MeshFormat::obj, "'x'");
-  EXPECT_ERROR_HAS(v3 + "f 1 2 3/\\\n", MeshFormat::obj, "f:4:");
+  EXPECT_ERROR_HAS(v3 + "f 1 2 3/\\x\n", MeshFormat::obj, "f:4:");
   EXPECT_ERROR_HAS(v3 + "f 1 2 99999999999\n", MeshFormat::obj, "out of range");
   EXPECT_ERROR_HAS("v 0 0 nan\n", MeshFormat::obj, "f:1: non-finite coordinate 'nan'");
   EXPECT_ERROR_HAS("v 0 0 -inf\n", MeshFormat::obj, "non-finite");
@@ -124,6 +124,70 @@ TEST(Obj, Errors) {
   EXPECT_ERROR_HAS(v3, MeshFormat::obj, "empty mesh");
   EXPECT_ERROR_HAS("", MeshFormat::obj, "empty file");
   EXPECT_ERROR_HAS(std::string("v 0 0 0\n\x01\x00 f\n", 13), MeshFormat::obj, "f:2: unexpected byte");
+}
+
+// A line ending with '\' (blanks and the line end's '\r' aside) goes on on
+// the next one, as in the OBJ spec's "long lines": the file reads as the one
+// written without, attributes and materials too. Later lines keep their
+// numbers; a comment's '\' is text (a Windows path).
+TEST(Obj, BackslashContinuesALine) {
+  const std::string plain =
+      "mtllib a.mtl b.mtl\n"
+      "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 0.5 0.5 0.5\n"
+      "vt 0.25 0.5\nvt 0.75 1\nvt 1 0\n"
+      "vn 0 0 -1\nvn 0 -1 0\n"
+      "f 1/1/1 3/2/1 2/3/1\n"
+      "usemtl red\n"
+      "f 1/1/2 2/3/2 -1/-1/-1\nf 1/2/2 4/2/2 3/2/2\nf 2/1/1 3/1/1 4/1/1\n";
+  const std::string continued =
+      "mtllib a.mtl \\\nb.mtl\n"
+      "v 0 0 0 1 0 0\nv 1 \\\n0 0 0 1 0\nv 0 1 0 \\\r\n0 0 1\nv 0 0 1 0.5 0.5 0.5\n"
+      "vt 0.25 \\  \t\n0.5\nvt 0.75 1\nvt \\\n1 \\\n0\n"
+      "vn 0 0 -1\nvn 0 \\\n-1 0\n"
+      "f 1/1/1 \\\n  3/2/1 2/3/1\n"
+      "usemtl \\\nred\n"
+      "f 1/1/2 2/3/2 -1/-1/-1\nf 1/2/2 \\\r\n4/2/2 \\\r\n3/2/2\nf 2/1/1 3/1/1 4/1/1 \\";
+  const auto written = [](const ReadResult& r) {
+    return write_mesh_to_memory(MeshFormat::obj, r.mesh.positions, r.mesh.triangles,
+                                {.attributes = &r.attributes});
+  };
+  const ReadResult expected = read(plain, MeshFormat::obj);
+  ASSERT_EQ(expected.attributes.corner.size(), 2u);
+  ASSERT_EQ(expected.attributes.vertex.size(), 1u);
+  const ReadResult r = read(continued, MeshFormat::obj);
+  expect_identical(expected.mesh, r.mesh);
+  EXPECT_EQ(r.attributes.material_libraries, expected.attributes.material_libraries);
+  EXPECT_EQ(r.attributes.materials, expected.attributes.materials);
+  EXPECT_EQ(written(r), written(expected));
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+
+  const std::string v3 = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  EXPECT_ERROR_HAS("v 0 \\\n0 0\nv 1 0 \\\n\\\n0\nv x 0 0\n", MeshFormat::obj, "f:6: ");
+  EXPECT_ERROR_HAS("v 0 0 0\nv 1 \\\nx 0\n", MeshFormat::obj, "f:2: ");  // where it starts
+  EXPECT_ERROR_HAS(v3 + "f 1 \\\n2\n", MeshFormat::obj, "f:4: face at line 4 has 2 vertices");
+  EXPECT_ERROR_HAS(v3 + "f 1 2 \\ 3\n", MeshFormat::obj, "f:4: ");  // not at the line's end
+  const ReadResult commented =
+      read("# C:\\models\\\n" + v3 + "f 1 2 3  # c \\\nf 1 3 2\n", MeshFormat::obj);
+  EXPECT_EQ(commented.mesh.positions.size(), 3u);
+  EXPECT_EQ(commented.mesh.triangles.size(), 2u);
+  // A name whose last byte is '\' would take the next line along when read
+  // back: not written, and not read (before a comment, say) to be refused later.
+  EXPECT_ERROR_HAS(v3 + "usemtl red\\ # c\nf 1 2 3\n", MeshFormat::obj,
+                   "f:4: material name 'red\\x5c' ends with a backslash");
+  EXPECT_ERROR_HAS("mtllib a\\ b.mtl\n" + v3 + "f 1 2 3\n", MeshFormat::obj,
+                   "f:1: material library name 'a\\x5c' ends with a backslash");
+  for (const std::string name : {"red\\", "red\\ "}) {
+    MeshAttributes a = expected.attributes;
+    a.materials[0] = name;
+    EXPECT_THROW((void)write_mesh_to_memory(MeshFormat::obj, r.mesh.positions, r.mesh.triangles,
+                                            {.attributes = &a}),
+                 InputError);
+    a = expected.attributes;
+    a.material_libraries[1] = name;
+    EXPECT_THROW((void)write_mesh_to_memory(MeshFormat::obj, r.mesh.positions, r.mesh.triangles,
+                                            {.attributes = &a}),
+                 InputError);
+  }
 }
 
 TEST(Obj, UnknownKeywordsWarn) {

@@ -21,9 +21,11 @@ std::string shape_str(const py::array& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
+// What numpy cannot make an array of (ragged rows, say) gives a null handle
+// from ensure, not an exception.
 py::array as_array(const py::handle& obj, const char* name) {
   try {
-    return py::array::ensure(obj);
+    if (py::array a = py::array::ensure(obj)) return a;
   } catch (...) {
   }
   throw InputError(fmt::format("{} is not an array", name));
@@ -40,7 +42,6 @@ std::string dtype_str(const py::array& a) { return py::str(a.dtype()).cast<std::
 
 VertexArray vertices_in(const py::handle& v, const char* name) {
   py::array a = as_array(v, name);
-  if (!a.ptr()) throw InputError(fmt::format("{} is not an array", name));
   check_shape(a, name, "n");
   const char kind = a.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u')

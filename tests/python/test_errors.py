@@ -90,6 +90,9 @@ def test_bad_values_raise_the_library_message(case, fn):
     (V_OK, np.array([[0, 1, 2], [1, 0, 2**40]]), "out of range"),
     (V_OK, np.zeros((0, 3), dtype=np.int32), "the mesh has no faces"),
     (object(), F_OK, "V"),
+    # Ragged rows: numpy makes no array of them (this F crashed the interpreter).
+    ([[-1.0, 0, 0], [1, 0]], F_OK, "V is not an array"),
+    (V_OK, [[0, 1, 2], [1, 0]], "F is not an array"),
 ])
 def test_bad_arrays(V, F, match):
     with pytest.raises(delmesh.InputError, match=match):

@@ -131,14 +131,73 @@ def _word(name, x):
     return x
 
 
+def _numbers(what, value, kinds="biuf", expected="real numbers"):
+    """`value` as a numpy array of the dtype kinds given (any, when empty), or
+    an InputError naming `what`: numpy's own errors (ragged rows, strings)
+    name neither it nor what is wrong."""
+    try:
+        a = _np.asarray(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{what}: not an array: a {type(value).__name__} numpy makes none of "
+                         "(rows of different lengths?)") from None
+    if a.dtype.kind not in kinds and a.size:
+        raise InputError(f"{what}: dtype {a.dtype}; expected {expected}")
+    return a
+
+
+def _mapping(what, x, holds):
+    """`x` as a dict, or an InputError saying what it is instead."""
+    if not hasattr(x, "keys") or not hasattr(x, "__getitem__"):
+        raise InputError(f"{what} must be a dict {holds}, not {type(x).__name__}")
+    return dict(x)
+
+
+def _strings(what, x):
+    """A list of strings (names, comments), or an InputError: a string would
+    be taken letter by letter."""
+    items = list(x) if not isinstance(x, (str, bytes)) and hasattr(x, "__iter__") else None
+    if items is None:
+        raise InputError(f"{what} must be a list of strings, not {type(x).__name__}")
+    for item in items:
+        if not isinstance(item, str):
+            raise InputError(f"{what} must be a list of strings, not a list holding "
+                             f"{type(item).__name__}")
+    return items
+
+
+def _described(what, meta, keys):
+    """`meta` (an attribute's kind, channels and type; a corner attribute's
+    values and corners too) as a dict with every one of `keys`, kind and type
+    strings and channels a list of strings, or an InputError naming `what`.
+    The extension checks the kind and type names."""
+    meta = _mapping(what, meta, "of " + ", ".join(keys[:-1]) + " and " + keys[-1])
+    for key in keys:
+        if key not in meta:
+            raise InputError(f"{what} has no {key!r} key")
+    for key in ("kind", "type"):
+        if not isinstance(meta[key], str):
+            raise InputError(f"{what} {key!r} must be a string, not {type(meta[key]).__name__}")
+    meta["channels"] = _strings(f"{what} 'channels'", meta["channels"])
+    return meta
+
+
+_META = ["kind", "channels", "type"]
+
+
 def _attributes_to_raw(attributes):
     """Any mapping of per-vertex arrays (or an Attributes) to what the
     extension takes: kinds and channel names inferred from the names where
-    the mapping does not say."""
-    info = dict(getattr(attributes, "info", {}) or {})
+    the mapping does not say. What is malformed raises InputError naming
+    the attribute, as the extension's own checks do."""
+    vertices = _mapping("attributes", attributes, "{name: (n, k) array}")
+    info = _mapping("attributes.info", getattr(attributes, "info", {}) or {},
+                    "{name: {kind, channels, type}}")
     vertex = {}
-    for name, value in attributes.items():
-        src = _np.asarray(value)
+    for name, value in vertices.items():
+        if not isinstance(name, str):
+            raise InputError(f"attribute names must be strings, not {type(name).__name__} "
+                             f"{name!r:.40}")
+        src = _numbers(f"attribute {name}", value)
         # Values are carried as float64: a 64-bit integer it does not hold
         # exactly (ids beyond 2^53, say) would come back as another, so it is
         # refused, not rounded.
@@ -155,9 +214,15 @@ def _attributes_to_raw(attributes):
         if a.ndim != 2:
             raise InputError(f"attribute {name}: shape {a.shape}; expected (n, k)")
         vertex[name] = _np.ascontiguousarray(a)
-        if name not in info:
+        k = a.shape[1]
+        if name in info:
+            meta = info[name] = _described(f"attribute {name}: info", info[name], _META)
+            if len(meta["channels"]) != k:
+                n = len(meta["channels"])
+                raise InputError(f"attribute {name}: {k} columns but {n} channel "
+                                 f"name{'s' * (n != 1)} in info")
+        else:
             kind = name if name in _CHANNELS else "generic"
-            k = a.shape[1]
             channels = (_CHANNELS[kind][:k] if kind != "generic" and k <= len(_CHANNELS[kind])
                         else ([name] if k == 1 else [f"{name}_{i}" for i in range(k)]))
             if kind != "generic" and k > len(_CHANNELS[kind]):
@@ -166,14 +231,27 @@ def _attributes_to_raw(attributes):
             # keep their 0..255 range (clamped and rounded there, not to [0, 1]).
             stored = src.dtype.name if src.dtype.name in _STORED_TYPES else "float64"
             info[name] = {"kind": kind, "channels": channels, "type": stored}
+    corner = _mapping("attributes.corner", getattr(attributes, "corner", {}) or {},
+                      "{name: {values, corners, kind, channels, type}}")
+    for name, c in corner.items():
+        what = f"corner attribute {name}"
+        c = corner[name] = _described(what, c, ["values", "corners"] + _META)
+        c["values"] = _numbers(f"{what} values", c["values"])
+        c["corners"] = _numbers(f"{what} corners", c["corners"])
+    face_material = getattr(attributes, "face_material", None)
+    face_material = _numbers("face_material", [] if face_material is None else face_material, "iu",
+                             "integers (material indices)")
+    if face_material.ndim != 1 and face_material.size:
+        raise InputError(f"face_material: shape {face_material.shape}; expected (m,)")
     return {
         "vertex": vertex,
         "info": info,
-        "corner": dict(getattr(attributes, "corner", {}) or {}),
-        "materials": list(getattr(attributes, "materials", []) or []),
-        "face_material": _np.asarray(getattr(attributes, "face_material", []), dtype=_np.uint32),
-        "material_libraries": list(getattr(attributes, "material_libraries", []) or []),
-        "comments": list(getattr(attributes, "comments", []) or []),
+        "corner": corner,
+        "materials": _strings("materials", getattr(attributes, "materials", None) or []),
+        "face_material": _np.asarray(face_material.ravel(), dtype=_np.uint32),
+        "material_libraries": _strings("material_libraries",
+                                       getattr(attributes, "material_libraries", None) or []),
+        "comments": _strings("comments", getattr(attributes, "comments", None) or []),
     }
 
 

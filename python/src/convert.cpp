@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <pybind11/stl.h>
 
@@ -121,12 +122,13 @@ const char* kind_name(AttributeKind k) {
   return "generic";
 }
 
-AttributeKind kind_from(const std::string& s) {
+// `what` names the attribute in the message ("attribute q", "corner attribute uv").
+AttributeKind kind_from(const std::string& s, const std::string& what) {
   if (s == "normal") return AttributeKind::normal;
   if (s == "color") return AttributeKind::color;
   if (s == "texcoord") return AttributeKind::texcoord;
   if (s == "generic") return AttributeKind::generic;
-  throw InputError(fmt::format("attribute kind '{}': expected generic, normal, color or texcoord", s));
+  throw InputError(fmt::format("{}: kind '{}'; expected generic, normal, color or texcoord", what, s));
 }
 
 constexpr std::pair<ScalarType, const char*> kTypes[] = {
@@ -141,10 +143,14 @@ const char* type_name(ScalarType t) {
   return "float64";
 }
 
-ScalarType type_from(const std::string& s) {
+ScalarType type_from(const std::string& s, const std::string& what) {
   for (const auto& [type, name] : kTypes)
     if (s == name) return type;
-  throw InputError(fmt::format("attribute type '{}' is not a numpy scalar type delmesh writes", s));
+  std::vector<std::string> names;
+  for (const auto& [type, name] : kTypes) names.emplace_back(name);
+  throw InputError(fmt::format("{}: type '{}'; expected {} or {} (the scalar types delmesh writes)",
+                               what, s, fmt::join(names.begin(), names.end() - 1, ", "),
+                               names.back()));
 }
 
 py::dict meta(const std::string& kind, const std::vector<std::string>& channels, ScalarType type) {
@@ -160,19 +166,19 @@ std::vector<double> table(const py::handle& obj, std::size_t rows, std::size_t w
                           const std::string& what) {
   using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
   const Doubles a = Doubles::ensure(obj);
-  if (!a) throw InputError(fmt::format("attribute {}: not a float array", what));
+  if (!a) throw InputError(fmt::format("{}: not a float array", what));
   const bool ok = (a.ndim() == 2 && static_cast<std::size_t>(a.shape(0)) == rows &&
                    static_cast<std::size_t>(a.shape(1)) == width) ||
                   (a.ndim() == 1 && width == 1 && static_cast<std::size_t>(a.shape(0)) == rows);
   if (!ok)
-    throw InputError(fmt::format("attribute {}: shape {}; expected ({}, {})", what,
+    throw InputError(fmt::format("{}: shape {}; expected ({}, {})", what,
                                  shape_str(a), rows, width));
   // The readers refuse non-finite attribute values, so a NaN let in here would
   // be carried into a file that cannot be read back.
   const double* const d = a.data();
   for (py::ssize_t i = 0; i < a.size(); ++i)
     if (!std::isfinite(d[i]))
-      throw InputError(fmt::format("attribute {}: row {} (counting from 0) has the non-finite value {}",
+      throw InputError(fmt::format("{}: row {} (counting from 0) has the non-finite value {}",
                                    what, static_cast<std::size_t>(i) / std::max<std::size_t>(width, 1), d[i]));
   return {a.data(), a.data() + a.size()};
 }
@@ -220,10 +226,10 @@ MeshAttributes attributes_from_raw(const py::dict& raw, std::size_t vertices, st
       const py::dict m = info[key];
       VertexAttribute v;
       v.name = name;
-      v.kind = kind_from(m["kind"].cast<std::string>());
+      v.kind = kind_from(m["kind"].cast<std::string>(), "attribute " + name);
       v.channels = m["channels"].cast<std::vector<std::string>>();
-      v.type = type_from(m["type"].cast<std::string>());
-      v.values = table(value, vertices, v.width(), name);
+      v.type = type_from(m["type"].cast<std::string>(), "attribute " + name);
+      v.values = table(value, vertices, v.width(), "attribute " + name);
       a.vertex.push_back(std::move(v));
     }
   }
@@ -233,13 +239,14 @@ MeshAttributes attributes_from_raw(const py::dict& raw, std::size_t vertices, st
       const py::dict d = py::reinterpret_borrow<py::dict>(value);
       CornerAttribute c;
       c.name = name;
-      c.kind = kind_from(d["kind"].cast<std::string>());
+      c.kind = kind_from(d["kind"].cast<std::string>(), "corner attribute " + name);
       c.channels = d["channels"].cast<std::vector<std::string>>();
-      c.type = type_from(d["type"].cast<std::string>());
+      c.type = type_from(d["type"].cast<std::string>(), "corner attribute " + name);
       const py::array values = py::array::ensure(d["values"]);
       if (!values || values.ndim() != 2)
         throw InputError(fmt::format("corner attribute {}: values must be 2-D", name));
-      c.values = table(values, static_cast<std::size_t>(values.shape(0)), c.width(), name);
+      c.values = table(values, static_cast<std::size_t>(values.shape(0)), c.width(),
+                       "corner attribute " + name);
       const FaceArray corners = faces_in(d["corners"], ("corner attribute " + name).c_str());
       if (corners.triangles.size() != 3 * faces)
         throw InputError(fmt::format("corner attribute {}: {} faces for {}", name,

@@ -163,3 +163,93 @@ def test_bad_integer_and_string_options_everywhere(call, match):
     with pytest.raises(delmesh.InputError, match=match) as e:
         call()
     assert len(str(e.value)) < 200
+
+
+
+def _with(vertex=None, **fields):
+    """An Attributes with `fields` set (info, corner, materials, ...)."""
+    a = delmesh.Attributes(vertex or {})
+    for k, v in fields.items():
+        setattr(a, k, v)
+    return a
+
+
+_UV = {"kind": "texcoord", "channels": ["u", "v"], "type": "float64"}
+_ZEROS = np.zeros(len(V_OK))
+_CORNERS = np.zeros(F_OK.shape, dtype=np.int32)
+
+# Malformed attributes, each with what the message must say: the attribute
+# (or field) and what is wrong with it, not numpy's or a KeyError's words.
+BAD_ATTRIBUTES = {
+    "not_a_mapping": ([_ZEROS], r"^attributes must be a dict .*not list"),
+    "name_not_a_string": ({3: _ZEROS}, r"^attribute names must be strings, not int"),
+    "strings": ({"q": np.array(["a", "b", "c", "d"])}, r"^attribute q: dtype <U1; expected real numbers"),
+    "complex": ({"q": _ZEROS.astype(complex)}, r"^attribute q: dtype complex128; expected real numbers"),
+    "object": ({"q": object()}, r"^attribute q: dtype object; expected real numbers"),
+    "none": ({"q": None}, r"^attribute q: dtype object; expected real numbers"),
+    "ragged": ({"q": [[1, 2], [3], [4, 5], [6, 7]]}, r"^attribute q: not an array: a list"),
+    "three_dimensional": ({"q": np.zeros((4, 2, 2))}, r"^attribute q: shape \(4, 2, 2\); expected \(n, k\)"),
+    "info_not_a_mapping": (_with({"q": _ZEROS}, info=[1]), r"^attributes\.info must be a dict .*not list"),
+    "info_entry_not_a_mapping": (_with({"q": _ZEROS}, info={"q": 5}),
+                                 r"^attribute q: info must be a dict .*not int"),
+    "info_without_kind": (_with({"q": _ZEROS}, info={"q": {"channels": ["q"], "type": "float64"}}),
+                          r"^attribute q: info has no 'kind' key"),
+    "info_without_channels": (_with({"q": _ZEROS}, info={"q": {"kind": "generic", "type": "float64"}}),
+                              r"^attribute q: info has no 'channels' key"),
+    "info_channels_a_string": (_with({"q": _ZEROS}, info={"q": {"kind": "generic", "channels": "q",
+                                                                "type": "float64"}}),
+                               r"^attribute q: info 'channels' must be a list of strings, not str"),
+    "info_channels_count": (_with({"q": np.zeros((4, 2))}, info={"q": {"kind": "generic", "channels": ["a"],
+                                                                        "type": "float64"}}),
+                            r"^attribute q: 2 columns but 1 channel name in info"),
+    "info_kind_unknown": (_with({"q": _ZEROS}, info={"q": {"kind": "nope", "channels": ["q"], "type": "float64"}}),
+                          r"^attribute q: kind 'nope'; expected generic, normal, color or texcoord"),
+    "info_type_unknown": (_with({"q": _ZEROS}, info={"q": {"kind": "generic", "channels": ["q"], "type": "float16"}}),
+                          r"^attribute q: type 'float16'; expected int8, uint8, .* or float64"),
+    "corner_not_a_mapping": (_with(corner=[1]), r"^attributes\.corner must be a dict .*not list"),
+    "corner_entry_not_a_mapping": (_with(corner={"uv": np.zeros((3, 2))}),
+                                   r"^corner attribute uv must be a dict .*not ndarray"),
+    "corner_without_values": (_with(corner={"uv": dict(_UV, corners=_CORNERS)}),
+                              r"^corner attribute uv has no 'values' key"),
+    "corner_without_corners": (_with(corner={"uv": dict(_UV, values=np.zeros((3, 2)))}),
+                               r"^corner attribute uv has no 'corners' key"),
+    "corner_without_kind": (_with(corner={"uv": {"values": np.zeros((3, 2)), "corners": _CORNERS}}),
+                            r"^corner attribute uv has no 'kind' key"),
+    "corner_values_strings": (_with(corner={"uv": dict(_UV, values=np.full((3, 2), "a"), corners=_CORNERS)}),
+                              r"^corner attribute uv values: dtype <U1; expected real numbers"),
+    "corner_corners_ragged": (_with(corner={"uv": dict(_UV, values=np.zeros((3, 2)), corners=[[0, 0, 0], [0]])}),
+                              r"^corner attribute uv corners: not an array: a list"),
+    "corner_values_width": (_with(corner={"uv": dict(_UV, values=np.zeros((3, 3)), corners=_CORNERS)}),
+                            r"^corner attribute uv: shape \(3, 3\); expected \(3, 2\)"),
+    "corner_kind_unknown": (_with(corner={"uv": dict(_UV, kind="uv", values=np.zeros((3, 2)), corners=_CORNERS)}),
+                            r"^corner attribute uv: kind 'uv'; expected generic, normal, color or texcoord"),
+    "face_material_strings": (_with(face_material=np.array(["a", "b"]), materials=["a"]),
+                              r"^face_material: dtype <U1; expected integers"),
+    "face_material_floats": (_with(face_material=np.array([0.0, 0.5]), materials=["a"]),
+                             r"^face_material: dtype float64; expected integers"),
+    "face_material_2d": (_with(face_material=np.zeros((2, 2), dtype=np.uint32), materials=["a"]),
+                         r"^face_material: shape \(2, 2\); expected \(m,\)"),
+    "materials_a_string": (_with(face_material=np.zeros(2, dtype=np.uint32), materials="abc"),
+                           r"^materials must be a list of strings, not str"),
+    "materials_not_strings": (_with(face_material=np.zeros(2, dtype=np.uint32), materials=[3]),
+                              r"^materials must be a list of strings, not a list holding int"),
+    "material_libraries_not_a_list": (_with(material_libraries=5),
+                                      r"^material_libraries must be a list of strings, not int"),
+    "comments_not_strings": (_with(comments=[1]), r"^comments must be a list of strings, not a list holding int"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_ATTRIBUTES))
+@pytest.mark.parametrize("fn", ["make_delaunay", "repair", "write"])
+def test_malformed_attributes_raise_one_input_error_line(tmp_path, case, fn):
+    attributes, match = BAD_ATTRIBUTES[case]
+    calls = {
+        "make_delaunay": lambda: delmesh.make_delaunay(V_OK, F_OK, attributes=attributes),
+        "repair": lambda: delmesh.repair(V_OK, F_OK, attributes=attributes),
+        "write": lambda: delmesh.write(tmp_path / "a.ply", V_OK, F_OK, attributes=attributes),
+    }
+    with pytest.raises(delmesh.InputError, match=match) as e:
+        calls[fn]()
+    message = str(e.value)
+    assert "\n" not in message and len(message) < 200, message
+    assert not (tmp_path / "a.ply").exists()

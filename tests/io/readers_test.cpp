@@ -8,6 +8,9 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "delmesh/core/errors.h"
 #include "delmesh/io/mesh_io.h"
@@ -31,6 +34,17 @@ std::string error_of(const std::string& data, MeshFormat format, const std::stri
     return e.what();
   }
   return "";
+}
+
+// Whether one of `warnings` holds `phrase`; a failure lists them all.
+::testing::AssertionResult has_warning(const std::vector<std::string>& warnings,
+                                       std::string_view phrase) {
+  for (const std::string& w : warnings)
+    if (w.find(phrase) != std::string::npos) return ::testing::AssertionSuccess();
+  ::testing::AssertionResult failure = ::testing::AssertionFailure()
+                                       << "no warning holds '" << phrase << "' among:";
+  for (const std::string& w : warnings) failure << "\n  " << w;
+  return failure;
 }
 
 #define EXPECT_ERROR_HAS(data, format, needle)                                  \
@@ -763,11 +777,9 @@ TEST(Ply, HeaderCommentsSurviveAPlyRoundTripAndAreNamedWhenDropped) {
     expect_identical(r.mesh, read(out.str(), f).mesh);
   }
   std::ostringstream stl;
-  bool named = false;
-  for (const std::string& w :
-       write_mesh(stl, MeshFormat::stl, r.mesh.positions, r.mesh.triangles, {.attributes = &r.attributes}))
-    named |= w.find("PLY header comments (2)") != std::string::npos;  // ours not counted
-  EXPECT_TRUE(named);
+  EXPECT_TRUE(has_warning(write_mesh(stl, MeshFormat::stl, r.mesh.positions, r.mesh.triangles,
+                                     {.attributes = &r.attributes}),
+                          "PLY header comments (2)"));  // ours not counted
 }
 
 // STL corners at -0 and +0 are one point (a closed surface must not open
@@ -830,10 +842,7 @@ TEST(Ply, NonFiniteAttributeValuesDropTheirAttributeOnly) {
   ASSERT_EQ(r.attributes.vertex.size(), 1u);
   EXPECT_EQ(r.attributes.vertex[0].name, "color");
   EXPECT_EQ(r.attributes.vertex[0].values[7], 8.0);
-  bool named = false;
-  for (const std::string& w : r.warnings)
-    named |= w.find("dropped vertex attribute 'normal': vertex 2") != std::string::npos;
-  EXPECT_TRUE(named);
+  EXPECT_TRUE(has_warning(r.warnings, "dropped vertex attribute 'normal': vertex 2"));
   // A binary file: a float property after the three doubles.
   IndexedMesh tet = unit_tetrahedron();
   MeshAttributes a;
@@ -861,10 +870,7 @@ TEST(Off, NonFiniteAttributeValuesDropTheirAttributeOnly) {
   ASSERT_EQ(r.attributes.vertex.size(), 1u);
   EXPECT_EQ(r.attributes.vertex[0].name, "color");
   EXPECT_EQ(r.attributes.vertex[0].values[4], 50.0);
-  bool named = false;
-  for (const std::string& w : r.warnings)
-    named |= w.find("dropped vertex attribute 'normal': vertex 1") != std::string::npos;
-  EXPECT_TRUE(named);
+  EXPECT_TRUE(has_warning(r.warnings, "dropped vertex attribute 'normal': vertex 1"));
 }
 
 // From a second review: the pre-scan's blanks are the reader's ('\f', '\v'),
@@ -887,9 +893,7 @@ TEST(Ply, HeaderPreScanAndCommentsAgreeWithTheReader) {
   const ReadResult r = read(nul, MeshFormat::ply);
   expect_identical(tet, r.mesh);
   EXPECT_EQ(r.attributes.comments, std::vector<std::string>{"comment written by delmesh"});
-  bool said = false;
-  for (const std::string& w : r.warnings) said |= w.find("NUL byte") != std::string::npos;
-  EXPECT_TRUE(said);
+  EXPECT_TRUE(has_warning(r.warnings, "NUL byte"));
   for (const MeshFormat f : {MeshFormat::obj, MeshFormat::off, MeshFormat::ply, MeshFormat::stl}) {
     std::ostringstream out;
     for (const std::string& w :

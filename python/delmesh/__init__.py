@@ -243,6 +243,12 @@ def _attributes_to_raw(attributes):
                              "integers (material indices)")
     if face_material.ndim != 1 and face_material.size:
         raise InputError(f"face_material: shape {face_material.shape}; expected (m,)")
+    # -1 is the file's "no material" (4294967295 as uint32); any other
+    # negative index would wrap to a huge one.
+    if face_material.dtype.kind == "i" and face_material.size and face_material.min() < -1:
+        f = int(_np.argmax(face_material < -1))
+        raise InputError(f"face_material: {int(face_material[f])} at face {f}; expected a "
+                         "material index, or -1 for none")
     return {
         "vertex": vertex,
         "info": info,

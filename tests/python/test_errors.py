@@ -229,6 +229,8 @@ BAD_ATTRIBUTES = {
                              r"^face_material: dtype float64; expected integers"),
     "face_material_2d": (_with(face_material=np.zeros((2, 2), dtype=np.uint32), materials=["a"]),
                          r"^face_material: shape \(2, 2\); expected \(m,\)"),
+    "face_material_negative": (_with(face_material=np.array([0, -2]), materials=["a"]),
+                               r"^face_material: -2 at face 1; expected a material index, or -1 for none"),
     "materials_a_string": (_with(face_material=np.zeros(2, dtype=np.uint32), materials="abc"),
                            r"^materials must be a list of strings, not str"),
     "materials_not_strings": (_with(face_material=np.zeros(2, dtype=np.uint32), materials=[3]),
@@ -253,3 +255,12 @@ def test_malformed_attributes_raise_one_input_error_line(tmp_path, case, fn):
     message = str(e.value)
     assert "\n" not in message and len(message) < 200, message
     assert not (tmp_path / "a.ply").exists()
+
+
+def test_face_material_minus_one_is_a_face_without_material(tmp_path):
+    # The other negative indices are refused above; -1 is the uint32 "none".
+    a = _with(face_material=np.array([-1, 0]), materials=["a"])
+    _, F2, info = delmesh.repair(V_OK, F_OK, attributes=a)
+    out = info["attributes"].face_material
+    assert len(out) == len(F2) == 2
+    assert np.array_equal(out, np.where(info["face_origin"] == 0, 2**32 - 1, 0))

@@ -219,9 +219,7 @@ TEST(ObjAttributes, MalformedAttributeData) {
   const auto dropped = [](const std::string& file, std::string_view warning) {
     const ReadResult r = read_mesh_from_memory(file, MeshFormat::obj, "f");
     EXPECT_EQ(r.mesh.triangles.size(), 1u);
-    bool named = false;
-    for (const std::string& w : r.warnings) named |= w.find(warning) != std::string::npos;
-    EXPECT_TRUE(named) << warning;
+    EXPECT_TRUE(io_test::has_warning(r.warnings, warning));
     return r.attributes;
   };
   EXPECT_TRUE(dropped(v + "vt 0 nan\nf 1/1 2/1 3/1\n",

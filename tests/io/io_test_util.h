@@ -13,11 +13,23 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "delmesh/core/indexed_mesh.h"
 
 namespace delmesh::io_test {
+
+/// Whether one of `warnings` holds `phrase`; a failure lists them all.
+inline ::testing::AssertionResult has_warning(const std::vector<std::string>& warnings,
+                                       std::string_view phrase) {
+  for (const std::string& w : warnings)
+    if (w.find(phrase) != std::string::npos) return ::testing::AssertionSuccess();
+  ::testing::AssertionResult failure = ::testing::AssertionFailure()
+                                       << "no warning holds '" << phrase << "' among:";
+  for (const std::string& w : warnings) failure << "\n  " << w;
+  return failure;
+}
 
 /// $DELMESH_SHARED if set, else DELMESH_SHARED_DIR; nullopt if neither exists.
 inline std::optional<std::filesystem::path> shared_dir() {

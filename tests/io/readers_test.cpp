@@ -21,6 +21,7 @@ namespace {
 
 using io_test::Bytes;
 using io_test::expect_identical;
+using io_test::has_warning;
 
 ReadResult read(const std::string& data, MeshFormat format, const std::string& name = "test") {
   return read_mesh_from_memory(data, format, name);
@@ -34,17 +35,6 @@ std::string error_of(const std::string& data, MeshFormat format, const std::stri
     return e.what();
   }
   return "";
-}
-
-// Whether one of `warnings` holds `phrase`; a failure lists them all.
-::testing::AssertionResult has_warning(const std::vector<std::string>& warnings,
-                                       std::string_view phrase) {
-  for (const std::string& w : warnings)
-    if (w.find(phrase) != std::string::npos) return ::testing::AssertionSuccess();
-  ::testing::AssertionResult failure = ::testing::AssertionFailure()
-                                       << "no warning holds '" << phrase << "' among:";
-  for (const std::string& w : warnings) failure << "\n  " << w;
-  return failure;
 }
 
 #define EXPECT_ERROR_HAS(data, format, needle)                                  \

@@ -489,10 +489,12 @@ def distance(VA, FA, VB, FB, *, samples=0, seed=1):
 
     Returns a dict with the keys of ``delmesh distance --json``
     ("hausdorff", "hausdorff_pct", "forward", "backward", "mean", "rms",
-    "bbox_diagonal", ...). ``samples`` 0: automatic. Not a geodesic
-    distance: for those see the heat-method example in docs/python.md.
+    "bbox_diagonal", ...). ``samples`` 0: automatic; at most 10^9, as
+    the CLI's ``--samples``. Ctrl-C stops it (KeyboardInterrupt). Not a
+    geodesic distance: for those see the heat-method example in
+    docs/python.md.
     """
-    return _delmesh.distance(VA, FA, VB, FB, _count("samples", samples),
+    return _delmesh.distance(VA, FA, VB, FB, _count("samples", samples, 0, 10**9),
                              _count("seed", seed, 0, 2**64 - 1))
 
 

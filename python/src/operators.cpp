@@ -59,10 +59,13 @@ py::dict distance(const py::handle& va_obj, const py::handle& fa_obj, const py::
   const FaceArray fa = faces_in(fa_obj, "FA");
   const VertexArray vb = vertices_in(vb_obj, "VB");
   const FaceArray fb = faces_in(fb_obj, "FB");
-  const DistanceReport r = without_gil([&] {
-    return mesh_distance(va.xyz, fa.triangles, vb.xyz, fb.triangles,
-                         {.samples = samples, .seed = seed});
-  });
+  DistanceOptions options{.samples = samples, .seed = seed};
+  options.on_progress = [](std::size_t, std::size_t) {  // Ctrl-C stops it
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw Interrupted{};
+  };
+  const DistanceReport r =
+      without_gil([&] { return mesh_distance(va.xyz, fa.triangles, vb.xyz, fb.triangles, options); });
   // The keys of `delmesh distance --json`.
   py::dict j;
   j["forward"] = r.forward.max;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ constexpr std::size_t kMaxEdgeSamplesPerEdge = 10;
 // enough for two cores to balance. Partial results are combined in block
 // order, so the sums do not depend on the thread schedule.
 constexpr std::size_t kBlock = 2048;
+// Blocks between two calls of DistanceOptions::on_progress: 2^17 samples,
+// a fraction of a second.
+constexpr std::size_t kRound = 64;
 
 // --- deterministic random numbers ------------------------------------------
 
@@ -273,31 +277,44 @@ struct Sums {
   std::size_t count = 0;
 };
 
-// Distances from every sample of `sampler` to the surface in `tree`.
-Sums query(const SurfaceSampler& sampler, const Tree& tree) {
+// DistanceOptions::on_progress, with the samples of both directions.
+struct Progress {
+  const std::function<void(std::size_t, std::size_t)>& hook;
+  std::size_t done = 0, total = 0;
+};
+
+// Distances from every sample of `sampler` to the surface in `tree`; the
+// blocks in rounds of kRound, the hook called after each, if there is one.
+Sums query(const SurfaceSampler& sampler, const Tree& tree, Progress& progress) {
   const std::size_t n = sampler.size();
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
   std::vector<Partial> partials(blocks);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks), [&](const auto& range) {
-    for (std::size_t b = range.begin(); b != range.end(); ++b) {
-      Partial part;
-      const std::size_t end = std::min(n, (b + 1) * kBlock);
-      for (std::size_t i = b * kBlock; i < end; ++i) {
-        const Point p = to_point(sampler.point(i));
-        // The search starts from the nearest triangle corner found in the
-        // tree's kd-tree (accelerate_distance_queries). Starting from the
-        // previous sample's closest point instead was about 2x slower on the
-        // horse: samples in face order are not close enough to each other.
-        const Point c = tree.closest_point(p);
-        const double sq = CGAL::squared_distance(p, c);
-        const double d = std::sqrt(sq);
-        part.max = std::max(part.max, d);
-        part.sum += d;
-        part.sum_sq += sq;
+  const std::size_t round = progress.hook ? kRound : std::max<std::size_t>(blocks, 1);
+  for (std::size_t first = 0; first < blocks; first += round) {
+    const std::size_t last = std::min(blocks, first + round);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(first, last), [&](const auto& range) {
+      for (std::size_t b = range.begin(); b != range.end(); ++b) {
+        Partial part;
+        const std::size_t end = std::min(n, (b + 1) * kBlock);
+        for (std::size_t i = b * kBlock; i < end; ++i) {
+          const Point p = to_point(sampler.point(i));
+          // The search starts from the nearest triangle corner found in the
+          // tree's kd-tree (accelerate_distance_queries). Starting from the
+          // previous sample's closest point instead was about 2x slower on the
+          // horse: samples in face order are not close enough to each other.
+          const Point c = tree.closest_point(p);
+          const double sq = CGAL::squared_distance(p, c);
+          const double d = std::sqrt(sq);
+          part.max = std::max(part.max, d);
+          part.sum += d;
+          part.sum_sq += sq;
+        }
+        partials[b] = part;
       }
-      partials[b] = part;
-    }
-  });
+    });
+    if (progress.hook) progress.hook(progress.done + std::min(n, last * kBlock), progress.total);
+  }
+  progress.done += n;
   Sums sums;
   for (const Partial& p : partials) {  // block order: deterministic
     sums.max = std::max(sums.max, p.max);
@@ -356,8 +373,9 @@ DistanceReport unscaled_distance(std::span<const Vec3> pos_a, std::span<const Tr
   tbb::parallel_invoke([&] { prepare(tree_a, triangles_a); },
                        [&] { prepare(tree_b, triangles_b); });
 
-  const Sums forward = query(samples_a, tree_b);
-  const Sums backward = query(samples_b, tree_a);
+  Progress progress{options.on_progress, 0, samples_a.size() + samples_b.size()};
+  const Sums forward = query(samples_a, tree_b, progress);
+  const Sums backward = query(samples_b, tree_a, progress);
 
   DistanceReport report;
   report.forward = one_sided(samples_a, forward);

@@ -42,3 +42,26 @@ def cli():
         return r
 
     return run
+
+
+def interrupted_run(call):
+    """Runs `call` once to time it (`full`), then again with Ctrl-C a quarter
+    into it; the second run must raise KeyboardInterrupt. Returns (elapsed,
+    full): without a check inside the call, the KeyboardInterrupt would come
+    when it returns, after about `full`."""
+    import _thread
+    import threading
+    import time
+
+    start = time.perf_counter()
+    call()
+    full = time.perf_counter() - start
+    timer = threading.Timer(0.25 * full, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            call()
+    finally:
+        timer.cancel()
+    return time.perf_counter() - start, full

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import delmesh
+from conftest import interrupted_run
 
 CORPUS = ["spot.obj", "torus.obj", "3holes.off", "plane_holes.obj", "bob_small.ply",
           "knot_vcg_simplified.ply", "coarse/horse_coarse.off", "hand_lowres.obj", "fandisk.off"]
@@ -162,23 +163,8 @@ def test_gil_is_released():
 
 
 def test_ctrl_c_interrupts_at_a_pass_boundary():
-    import _thread
-
     V, F = delmesh.generate("torus-knot", target_faces=3000000)
-    start = time.perf_counter()
-    delmesh.make_delaunay(V, F, threads=1, provenance=False)
-    full = time.perf_counter() - start
-    # Ctrl-C a quarter into the same run: without the check in on_pass the
-    # KeyboardInterrupt would come when the call returns, after `full`.
-    timer = threading.Timer(0.25 * full, _thread.interrupt_main)
-    start = time.perf_counter()
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            delmesh.make_delaunay(V, F, threads=1, provenance=False)
-    finally:
-        timer.cancel()
-    elapsed = time.perf_counter() - start
+    elapsed, full = interrupted_run(lambda: delmesh.make_delaunay(V, F, threads=1, provenance=False))
     assert elapsed < 0.25 * full + 1.0 + 0.2 * full  # the next report, a second at most
     assert elapsed < full
     # The interpreter is fine afterwards.

@@ -6,6 +6,7 @@ import pytest
 import scipy.sparse
 
 import delmesh
+from conftest import interrupted_run
 import pathlib
 import sys
 
@@ -102,3 +103,12 @@ def test_distance_of_a_mesh_to_its_delaunay_version():
     assert d["hausdorff_pct"] < 1e-9  # the surface is preserved
     V3, F3, _ = delmesh.make_delaunay(V, F)
     assert delmesh.distance(V, F, V3, F3, samples=2000)["hausdorff"] > 0
+
+
+def test_ctrl_c_stops_distance_between_rounds_of_samples():
+    V, F = delmesh.generate("noisy-sphere", target_faces=20000)
+    elapsed, full = interrupted_run(lambda: delmesh.distance(V, F, V, F, samples=3000000))
+    assert elapsed < 0.25 * full + 0.5 + 0.2 * full
+    assert elapsed < full
+    with pytest.raises(delmesh.InputError, match=r"samples must be an integer in \[0, 1000000000\]"):
+        delmesh.distance(V, F, V, F, samples=10**9 + 1)

@@ -383,6 +383,45 @@ TEST(MeshDistance, DeterministicForASeed) {
   EXPECT_NEAR(other.backward.mean, r1.backward.mean, 2e-3);
 }
 
+// --- progress ----------------------------------------------------------------------
+
+// The hook sees the samples of both directions in rounds, in order, up to
+// their total; it changes no bit of the result; a throw from it ends the call.
+TEST(MeshDistance, OnProgressCountsEverySampleAndCanStopTheCall) {
+  const IndexedMesh sphere = geodesic_sphere(4);
+  const IndexedMesh ico = icosahedron();
+  const DistanceOptions plain{.samples = 600000, .seed = 3};
+  const DistanceReport without = distance(sphere, ico, plain);
+  std::vector<std::pair<std::size_t, std::size_t>> calls;
+  DistanceOptions hooked = plain;
+  hooked.on_progress = [&](std::size_t done, std::size_t total) { calls.emplace_back(done, total); };
+  const DistanceReport with = distance(sphere, ico, hooked);
+  expect_same(with.forward, without.forward);
+  expect_same(with.backward, without.backward);
+  EXPECT_EQ(with.hausdorff, without.hausdorff);
+  const std::size_t total = without.forward.samples + without.backward.samples;
+  ASSERT_GE(calls.size(), 8u);  // 1.2 million samples in rounds of 2^17
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(calls[i].second, total);
+    if (i > 0) {
+      EXPECT_GT(calls[i].first, calls[i - 1].first);
+    }
+  }
+  EXPECT_EQ(calls.back().first, total);
+  // The forward direction ends in a call of its own.
+  EXPECT_TRUE(std::any_of(calls.begin(), calls.end(),
+                          [&](const auto& c) { return c.first == without.forward.samples; }));
+
+  struct Stop {};
+  int seen = 0;
+  hooked.on_progress = [&](std::size_t, std::size_t) {
+    ++seen;
+    throw Stop{};
+  };
+  EXPECT_THROW(distance(sphere, ico, hooked), Stop);
+  EXPECT_EQ(seen, 1);
+}
+
 // --- the HalfedgeMesh overload -------------------------------------------------
 
 TEST(MeshDistance, HalfedgeOverloadMatchesIndexArrays) {

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 
 #include "delmesh/core/halfedge_mesh.h"
@@ -41,6 +42,12 @@ struct DistanceOptions {
   /// density) points in all). The total is capped at max(samples, 10 *
   /// edges), which only needle-like meshes (long edges, tiny area) reach.
   bool edges = true;
+  /// Called on the calling thread after each round of queries (2^17 samples,
+  /// fewer at the end of a direction) with the samples measured so far and
+  /// the total of both directions: for progress, or to stop the call by
+  /// throwing (the exception leaves mesh_distance; the Python module stops
+  /// at Ctrl-C so). It does not change the result. Default none.
+  std::function<void(std::size_t done, std::size_t total)> on_progress = {};
 };
 
 /// Distances from the samples of one mesh to the surface of the other, in the

@@ -154,7 +154,7 @@ int run_table(const TableArgs& args) {
       bad_input = true;
     }
   }
-  if (args.format == "json") text = list.dump(2) + "\n";
+  if (args.format == "json") text = list.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
   std::cout << text << std::flush;
   // Whatever the order of the meshes: a skipped mesh outranks one that did
   // not converge.

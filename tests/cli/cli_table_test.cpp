@@ -43,6 +43,22 @@ TEST_F(cli_table, JsonHasOneObjectPerMeshWithMakeKeys) {
   EXPECT_NE(r.err.find("[2/2]"), std::string::npos) << r.err;
 }
 
+// A file name that is not UTF-8 (Linux allows any bytes) is written with
+// U+FFFD in the JSON, as every other --json does; it failed the whole table
+// with an internal error.
+TEST_F(cli_table, JsonOfAFileNameThatIsNotUtf8) {
+  const fs::path odd = tmp("a\xff" "b.obj"), b = tmp("tri.obj");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", odd.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
+  const RunResult r =
+      run_delmesh({"table", odd.string(), b.string(), "--format", "json", "-q", "--no-error"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_NE(j[0]["mesh"].get<std::string>().find("a\xef\xbf\xbd" "b.obj"), std::string::npos);
+  EXPECT_EQ(j[1]["mesh"], b.string());
+}
+
 TEST_F(cli_table, MarkdownRowsAndBadMeshSkipped) {
   const fs::path a = tmp("slab.off"), bad = tmp("bad.obj");
   ASSERT_EQ(run_delmesh({"generate", "thin-slab", "-o", a.string()}).exit_code, 0);

@@ -43,17 +43,20 @@ int run_distance(const DistanceArgs& args) {
   const DistanceReport r = mesh_distance(a.mesh, a.positions, b.mesh, b.positions,
                                          {.samples = args.samples, .seed = args.seed});
 
+  // A's box has no diagonal (every vertex one point): no percentage.
+  const bool relative = r.bbox_diagonal > 0.0;
+  const auto pct = [&](double x) { return relative ? json(x) : json(nullptr); };
   if (args.json) {
     const json j = {{"a", args.a},
                     {"b", args.b},
                     {"forward", r.forward.max},
                     {"backward", r.backward.max},
                     {"hausdorff", r.hausdorff},
-                    {"hausdorff_pct", r.hausdorff_pct},
+                    {"hausdorff_pct", pct(r.hausdorff_pct)},
                     {"mean", r.mean},
                     {"rms", r.rms},
-                    {"mean_pct", r.mean_pct},
-                    {"rms_pct", r.rms_pct},
+                    {"mean_pct", pct(r.mean_pct)},
+                    {"rms_pct", pct(r.rms_pct)},
                     {"samples", r.forward.samples + r.backward.samples},
                     {"forward_mean", r.forward.mean},
                     {"forward_rms", r.forward.rms},
@@ -66,18 +69,21 @@ int run_distance(const DistanceArgs& args) {
                     {"seconds", r.seconds}};
     std::cout << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
+    const auto text = [&](double x) {
+      return relative ? fmt::format("{:.6g} %", x) : std::string("n/a");
+    };
     std::cout << fmt::format(
                      "A: {} ({} vertices, {} faces)\n"
                      "B: {} ({} vertices, {} faces)\n"
                      "  forward  (A -> B): {}\n"
                      "  backward (B -> A): {}\n"
-                     "  Hausdorff distance: {:.6g} ({:.6g} % of A's bounding box diagonal {:.6g})\n"
-                     "  both directions: mean {:.6g} ({:.6g} %), rms {:.6g} ({:.6g} %)\n"
+                     "  Hausdorff distance: {:.6g} ({} of A's bounding box diagonal {:.6g})\n"
+                     "  both directions: mean {:.6g} ({}), rms {:.6g} ({})\n"
                      "  {:.3f} s\n",
                      args.a, a.mesh.num_vertices(), a.mesh.num_faces(), args.b,
                      b.mesh.num_vertices(), b.mesh.num_faces(), one_sided_text(r.forward),
-                     one_sided_text(r.backward), r.hausdorff, r.hausdorff_pct, r.bbox_diagonal,
-                     r.mean, r.mean_pct, r.rms, r.rms_pct, r.seconds)
+                     one_sided_text(r.backward), r.hausdorff, text(r.hausdorff_pct),
+                     r.bbox_diagonal, r.mean, text(r.mean_pct), r.rms, text(r.rms_pct), r.seconds)
               << std::flush;
   }
   return kExitOk;
@@ -111,7 +117,7 @@ Command add_distance_command(CLI::App& parent) {
                 "rms_pct, samples (both directions), forward_mean, forward_rms, "
                 "forward_samples, backward_mean, backward_rms, backward_samples, bbox_diagonal "
                 "(of A), seed, seconds, a, b. Distances in the meshes' units, percentages of "
-                "A's bounding box diagonal");
+                "A's bounding box diagonal (null when A's vertices are one point)");
   app->footer(
       "Exit status: 0 measured; 1 internal error; 2 unreadable or invalid input (malformed "
       "file, non-manifold or inconsistently oriented mesh) or bad usage.");

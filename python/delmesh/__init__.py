@@ -489,7 +489,8 @@ def distance(VA, FA, VB, FB, *, samples=0, seed=1):
 
     Returns a dict with the keys of ``delmesh distance --json``
     ("hausdorff", "hausdorff_pct", "forward", "backward", "mean", "rms",
-    "bbox_diagonal", ...). ``samples`` 0: automatic; at most 10^9, as
+    "bbox_diagonal", ...; the "_pct" ones None when A's vertices are all one
+    point). ``samples`` 0: automatic; at most 10^9, as
     the CLI's ``--samples``. Ctrl-C stops it (KeyboardInterrupt). Not a
     geodesic distance: for those see the heat-method example in
     docs/python.md.

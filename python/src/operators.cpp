@@ -20,8 +20,7 @@ py::tuple laplacian(const py::handle& v, const py::handle& f, bool intrinsic) {
   const auto nnz = static_cast<py::ssize_t>(l.values.size());
   const auto rows = static_cast<py::ssize_t>(l.rows);
   return py::make_tuple(adopt(std::move(l.values), {nnz}), adopt(std::move(l.columns), {nnz}),
-                        adopt(std::move(l.row_starts), {rows + 1}),
-                        py::make_tuple(l.rows, l.cols));
+                        adopt(std::move(l.row_starts), {rows + 1}), py::make_tuple(l.rows, l.cols));
 }
 
 py::array mass(const py::handle& v, const py::handle& f, bool intrinsic) {
@@ -64,18 +63,22 @@ py::dict distance(const py::handle& va_obj, const py::handle& fa_obj, const py::
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw Interrupted{};
   };
-  const DistanceReport r =
-      without_gil([&] { return mesh_distance(va.xyz, fa.triangles, vb.xyz, fb.triangles, options); });
+  const DistanceReport r = without_gil(
+      [&] { return mesh_distance(va.xyz, fa.triangles, vb.xyz, fb.triangles, options); });
   // The keys of `delmesh distance --json`.
   py::dict j;
+  // A's box has no diagonal (every vertex one point): no percentage.
+  const auto pct = [&](double x) {
+    return r.bbox_diagonal > 0.0 ? py::object(py::float_(x)) : py::object(py::none());
+  };
   j["forward"] = r.forward.max;
   j["backward"] = r.backward.max;
   j["hausdorff"] = r.hausdorff;
-  j["hausdorff_pct"] = r.hausdorff_pct;
+  j["hausdorff_pct"] = pct(r.hausdorff_pct);
   j["mean"] = r.mean;
   j["rms"] = r.rms;
-  j["mean_pct"] = r.mean_pct;
-  j["rms_pct"] = r.rms_pct;
+  j["mean_pct"] = pct(r.mean_pct);
+  j["rms_pct"] = pct(r.rms_pct);
   j["samples"] = r.forward.samples + r.backward.samples;
   j["forward_detail"] = one_sided(r.forward);
   j["backward_detail"] = one_sided(r.backward);

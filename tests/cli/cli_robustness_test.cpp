@@ -80,9 +80,9 @@ TEST_F(cli_robustness, ResultsThatCannotReachStdoutExit1) {
 // and leaves nothing because the file has no name until it is complete.
 TEST_F(cli_robustness, KilledWhileWritingLeavesNoTemporaryFile) {
   const fs::path big = tmp("big.ply");
-  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "--faces", "1000000", "-o", big.string()})
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_delmesh({"generate", "torus-knot", "--faces", "1000000", "-o", big.string()}).exit_code,
+      0);
   int stopped = 0;
   for (const int sig : {SIGTERM, SIGKILL, SIGUSR1, SIGALRM, SIGUSR2}) {
     const fs::path out_dir = tmp("out" + std::to_string(sig));
@@ -105,6 +105,28 @@ TEST_F(cli_robustness, KilledWhileWritingLeavesNoTemporaryFile) {
         << sig << ": " << ::testing::PrintToString(list_dir(out_dir));
   }
   if (stopped == 0) GTEST_SKIP() << "every write finished before the signal";
+}
+
+// A's vertices all one point: its box has no diagonal, so the distances have
+// no percentage (they were 0 %, beside a Hausdorff distance of 2).
+TEST_F(cli_robustness, DistanceFromAPointHasNoPercentages) {
+  const fs::path point = tmp("point.obj"), line = tmp("line.obj");
+  write_file(point, "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n");
+  write_file(line, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  const RunResult r = run_delmesh({"distance", point.string(), line.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["hausdorff"].get<double>(), 2.0);
+  EXPECT_EQ(j["bbox_diagonal"].get<double>(), 0.0);
+  for (const char* key : {"hausdorff_pct", "mean_pct", "rms_pct"})
+    EXPECT_TRUE(j[key].is_null()) << key;
+  const RunResult text = run_delmesh({"distance", point.string(), line.string()});
+  ASSERT_EQ(text.exit_code, 0) << text.describe();
+  EXPECT_NE(text.out.find("Hausdorff distance: 2 (n/a of"), std::string::npos) << text.out;
+  // The other way round, A is the line: percentages of its diagonal 2.
+  const nlohmann::json k =
+      parse_json(run_delmesh({"distance", line.string(), point.string(), "--json"}).out);
+  EXPECT_EQ(k["hausdorff_pct"].get<double>(), 100.0);
 }
 
 TEST_F(cli_robustness, MeaninglessOptionsAreRefused) {

@@ -105,6 +105,16 @@ def test_distance_of_a_mesh_to_its_delaunay_version():
     assert delmesh.distance(V, F, V3, F3, samples=2000)["hausdorff"] > 0
 
 
+def test_distance_from_a_point_has_no_percentages():
+    P = np.zeros((3, 3))
+    L = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0]])
+    F = np.array([[0, 1, 2]])
+    d = delmesh.distance(P, F, L, F)
+    assert d["hausdorff"] == 2.0 and d["bbox_diagonal"] == 0.0
+    assert d["hausdorff_pct"] is None and d["mean_pct"] is None and d["rms_pct"] is None
+    assert delmesh.distance(L, F, P, F)["hausdorff_pct"] == 100.0
+
+
 def test_ctrl_c_stops_distance_between_rounds_of_samples():
     V, F = delmesh.generate("noisy-sphere", target_faces=20000)
     elapsed, full = interrupted_run(lambda: delmesh.distance(V, F, V, F, samples=3000000))

@@ -66,6 +66,7 @@ struct ReportArgs : MakeRunArgs {
   bool repair = false;
   RepairOptions repair_options;
   std::vector<CLI::Option*> repair_option_list;  // meaningful with --repair only
+  CLI::Option* split_rule_option = nullptr;
   std::string view = "iso";
 };
 
@@ -123,8 +124,14 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   const ThreadAllowance allowance(args.threads);
 
   if (compare && args.repair)
-    throw UsageError("report: --repair only without OUTPUT (a repair can drop or renumber the "
-                     "input's vertices, and the comparison needs them as they are)");
+    throw UsageError(
+        "report: --repair only without OUTPUT (a repair can drop or renumber the "
+        "input's vertices, and the comparison needs them as they are)");
+  // make's warnings for its options that change nothing here (report has
+  // no --boundary-split, --no-prune or --error-samples).
+  if (!compare)
+    print_warnings(ignored_option_warnings({.split_rule = args.split_rule_option->count() > 0},
+                                           options, args.threshold_set(), false, ""));
   print_warnings(repair_option_warnings(args.repair_option_list, args.repair));
   LoadedMesh in = load_mesh(args.input, InputRule::validated,
                             compare ? AttributeUse::dropped : AttributeUse::kept,
@@ -429,9 +436,9 @@ void add_page_options(CLI::App& app, ReportArgs& args) {
           ->check(not_empty())
           ->type_name("T");
   app.add_flag("--preserve-geometry", args.preserve_geometry, "As make --preserve-geometry");
-  app.add_option("--split-rule", args.split_rule, "As make --split-rule")
-      ->check(CLI::IsMember({"lens", "shell"}))
-      ->type_name("RULE");
+  args.split_rule_option = app.add_option("--split-rule", args.split_rule, "As make --split-rule")
+                               ->check(CLI::IsMember({"lens", "shell"}))
+                               ->type_name("RULE");
   app.add_option("--tolerance", args.tolerance, "As make --tolerance")
       ->check(not_empty())
       ->type_name("D");
@@ -570,6 +577,10 @@ int run_render(const RenderArgs& args) {
   }
   for (const char* name : {"wireframe", "nld", "added", "folded", "selfint", "voronoi"})
     if (!layers.contains(name)) layers[name] = false;
+  if (layers["selfint"] && !args.page.surface_report)
+    print_warnings(
+        {"--layers selfint draws nothing without --surface-report (the "
+         "self-intersections are found only then)"});
   const std::string chromium = find_chromium();
 
   BuiltPage page = build_page(args.page, clock);

@@ -560,5 +560,31 @@ TEST_F(cli_report, RenderWithoutChromiumExits2) {
   EXPECT_FALSE(fs::exists(png));
 }
 
+// Options that change nothing in the run are named, as make names them.
+TEST_F(cli_report, OptionsWithoutEffectAreNamed) {
+  const fs::path in = tmp("tet.obj"), page = tmp("tet.html"), png = tmp("tet.png");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", in.string()}).exit_code, 0);
+  const RunResult r =
+      run_delmesh({"report", in.string(), "-o", page.string(), "--split-rule", "shell", "-q"});
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_NE(r.err.find("--split-rule has no effect without --preserve-geometry"),
+            std::string::npos)
+      << r.err;
+  const RunResult kept = run_delmesh({"report", in.string(), "-o", page.string(), "--force",
+                                      "--split-rule", "shell", "--preserve-geometry", "-q"});
+  ASSERT_EQ(kept.exit_code, 0) << kept.describe();
+  EXPECT_EQ(kept.err.find("--split-rule"), std::string::npos) << kept.err;
+  // The self-intersections are found only with --surface-report (the
+  // warning comes before Chromium is looked for).
+  ::setenv("DELMESH_CHROMIUM", tmp("no-such-chromium").c_str(), 1);
+  const RunResult render =
+      run_delmesh({"render", in.string(), "-o", png.string(), "--layers", "nld,selfint"});
+  ::unsetenv("DELMESH_CHROMIUM");
+  EXPECT_NE(render.err.find("--layers selfint draws nothing without --surface-report"),
+            std::string::npos)
+      << render.err;
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

@@ -110,7 +110,7 @@ Command add_distance_command(CLI::App& parent) {
       ->type_name("N");
   app->add_option("--seed", args->seed, "Seed of the sampling (default 1); same seed, same result")
       ->type_name("S")
-      ->check(non_negative_integer());
+      ->check(seed_integer());
   app->add_flag("--json", args->json,
                 "Print JSON on stdout: forward, backward (one-sided maxima), hausdorff, "
                 "hausdorff_pct, mean, rms (over the samples of both directions), mean_pct, "

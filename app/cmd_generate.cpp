@@ -137,7 +137,10 @@ int run_generate(const GenerateArgs& args) {
     mesh = std::move(t.mesh);
     attributes = std::move(t.attributes);
   } else {
-    mesh = generate(family, args.options);
+    // A --noise the family ignores is only warned about (above), not checked.
+    GenerateOptions o = args.options;
+    if (!options_of(family).noise) o.noise = GenerateOptions{}.noise;
+    mesh = generate(family, o);
     if (args.attributes) attributes = generate_attributes(mesh);
   }
   try {
@@ -195,7 +198,7 @@ Command add_generate_command(CLI::App& parent) {
       app->add_flag("--json", args->json, "With --list: print the names as a JSON array");
   app->add_option("--seed", args->options.seed, "Random seed")
       ->type_name("S")
-      ->check(non_negative_integer())
+      ->check(seed_integer())
       ->capture_default_str();
   args->resolution_option =
       app->add_option(

@@ -21,6 +21,9 @@ struct Command {
 /// Accepts only a plain non-negative decimal integer ("0", "42"), with a
 /// readable message otherwise (CLI11's range checks print the double range).
 CLI::Validator non_negative_integer();
+/// A seed: a plain decimal integer from 0 to 2^64 - 1 (non_negative_integer
+/// stops at 19 digits).
+CLI::Validator seed_integer();
 /// A value that is not empty (CLI11 reads "" as 0 for a number).
 CLI::Validator not_empty();
 /// A path that is not empty (`--stats ''` would otherwise mean no statistics).

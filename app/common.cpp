@@ -459,6 +459,23 @@ CLI::Validator non_negative_integer() {
       "N>=0");
 }
 
+CLI::Validator seed_integer() {
+  return CLI::Validator(
+      [](const std::string& value) -> std::string {
+        static const std::string most = "18446744073709551615";  // 2^64 - 1
+        const bool digits =
+            !value.empty() && std::all_of(value.begin(), value.end(),
+                                          [](unsigned char ch) { return std::isdigit(ch) != 0; });
+        const std::size_t lead = std::min(value.find_first_not_of('0'), value.size());
+        const std::string_view v = std::string_view(value).substr(lead);
+        const bool fits = v.size() < most.size() || (v.size() == most.size() && v <= most);
+        return digits && fits
+                   ? std::string()
+                   : "expected a non-negative integer up to 18446744073709551615, got '" + value + "'";
+      },
+      "0<=S<2^64");
+}
+
 CLI::Validator not_empty() {
   return CLI::Validator(
       [](const std::string& value) -> std::string {

@@ -200,6 +200,33 @@ TEST_F(cli_generate, WarnsExactlyForTheOptionsAFamilyIgnores) {
   EXPECT_TRUE(contains_ci(j.err, "--json has no effect without --list")) << j.describe();
 }
 
+// A value a family ignores is not checked either: warned about, then the
+// family's default mesh (it was warned about, then refused with exit 2).
+// Seeds run to 2^64 - 1, the type's range.
+TEST_F(cli_generate, IgnoredValuesAreNotCheckedAndSeedsSpanUint64) {
+  const fs::path base = tmp("pr.obj"), loud = tmp("pr-noise.obj");
+  ASSERT_EQ(run_delmesh({"generate", "planar-random", "-o", base.string()}).exit_code, 0);
+  const RunResult r =
+      run_delmesh({"generate", "planar-random", "--noise", "100", "-o", loud.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "--noise has no effect")) << r.describe();
+  EXPECT_EQ(read_bytes(loud), read_bytes(base));
+  const fs::path a = tmp("a.obj"), b = tmp("b.obj");
+  ASSERT_EQ(run_delmesh({"generate", "noisy-sphere", "--seed", "18446744073709551615", "-o",
+                         a.string()})
+                .exit_code,
+            0);
+  ASSERT_EQ(run_delmesh({"generate", "noisy-sphere", "--seed", "18446744073709551614", "-o",
+                         b.string()})
+                .exit_code,
+            0);
+  EXPECT_NE(read_bytes(a), read_bytes(b));
+  const RunResult over = run_delmesh(
+      {"generate", "noisy-sphere", "--seed", "18446744073709551616", "-o", tmp("c.obj").string()});
+  EXPECT_EQ(over.exit_code, 2) << over.describe();
+  EXPECT_FALSE(fs::exists(tmp("c.obj")));
+}
+
 // --faces is a target: one far from what the family can make gets a warning
 // that names the count written, one it meets within a tenth gets none.
 TEST_F(cli_generate, WarnsWhenTheFaceTargetIsOutOfReach) {

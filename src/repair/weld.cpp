@@ -61,12 +61,29 @@ std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double toleran
   };
   std::sort(verts.begin(), verts.end(), less);
   for (std::size_t i = 1; i < verts.size(); ++i)
-    if (mesh.positions[verts[i]] == mesh.positions[verts[i - 1]]) unite(parent, verts[i - 1], verts[i]);
+    if (mesh.positions[verts[i]] == mesh.positions[verts[i - 1]])
+      unite(parent, verts[i - 1], verts[i]);
   if (tolerance > 0 && !verts.empty()) {
-    Vec3 lo = mesh.positions[verts[0]], hi = lo;
+    // Measured on the coordinates scaled by a power of two that brings the
+    // largest near 1: near the ends of the double range the diagonal
+    // overflowed (1e154) or r * r underflowed (1e-300), and nothing welded.
+    double largest = 0.0;
+    for (const std::uint32_t v : verts)
+      largest = std::max(largest, mesh.positions[v].cwiseAbs().maxCoeff());
+    const int k = largest > 0.0 ? -std::ilogb(largest) : 0;
+    std::vector<Vec3> scaled;
+    if (k != 0) {
+      scaled.resize(n);
+      for (const std::uint32_t v : verts) {
+        const Vec3& p = mesh.positions[v];
+        scaled[v] = Vec3(std::ldexp(p.x(), k), std::ldexp(p.y(), k), std::ldexp(p.z(), k));
+      }
+    }
+    const std::vector<Vec3>& pos = k != 0 ? scaled : mesh.positions;
+    Vec3 lo = pos[verts[0]], hi = lo;
     for (const std::uint32_t v : verts) {
-      lo = lo.cwiseMin(mesh.positions[v]);
-      hi = hi.cwiseMax(mesh.positions[v]);
+      lo = lo.cwiseMin(pos[v]);
+      hi = hi.cwiseMax(pos[v]);
     }
     const double r = tolerance * (hi - lo).norm();
     // Cells of side r: a pair closer than r is in neighbouring cells. A
@@ -81,7 +98,7 @@ std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double toleran
       };
       std::sort(verts.begin(), verts.end());
       for (const std::uint32_t v : verts) {
-        const Vec3& p = mesh.positions[v];
+        const Vec3& p = pos[v];
         const auto c = cell(p);
         for (std::int64_t dx = -1; dx <= 1; ++dx)
           for (std::int64_t dy = -1; dy <= 1; ++dy)
@@ -89,7 +106,7 @@ std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double toleran
               const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
               if (it == grid.end()) continue;
               for (const std::uint32_t u : it->second)
-                if ((mesh.positions[u] - p).squaredNorm() <= r * r) unite(parent, u, v);
+                if ((pos[u] - p).squaredNorm() <= r * r) unite(parent, u, v);
             }
         grid[c].push_back(v);
       }

@@ -262,6 +262,24 @@ TEST(Repair, UnweldedCopiesAreWeldedExactlyOrWithinTheTolerance) {
   EXPECT_EQ(apart.report.closed_components, 0u);
 }
 
+// The tolerance is relative to the diagonal, so the same welds at every
+// scale: at 1e154 the diagonal overflowed and at 1e-300 the squared radius
+// underflowed, and nothing welded.
+TEST(Repair, WeldingWithinTheToleranceIsTheSameAtEveryScale) {
+  for (const double s : {1.0, 1e150, 1e154, 1e300, 1e-160, 1e-300, 1e-310}) {
+    SCOPED_TRACE(s);
+    IndexedMesh m;  // a tetrahedron whose corner 0 has a copy 1.001 away along x
+    m.positions = {{0, 0, 0}, {s, 0, 0}, {0, s, 0}, {0, 0, s}, {1.001 * s, 0, 0}};
+    m.triangles = {{0, 2, 1}, {0, 4, 3}, {0, 3, 2}, {1, 2, 3}};
+    const RepairResult r = repair(m, {}, {}, {.weld_tolerance = 0.01});
+    ASSERT_EQ(r.report.welded.size(), 1u);
+    EXPECT_EQ(r.report.welded[0], (std::array<std::uint32_t, 2>{4, 1}));
+    EXPECT_EQ(r.report.closed_components, 1u);
+    // A tolerance below the gap welds nothing, at every scale too.
+    EXPECT_TRUE(repair(m, {}, {}, {.weld_tolerance = 1e-4}).report.welded.empty());
+  }
+}
+
 // An n x n grid of unit squares at integer coordinates (exact midpoints).
 IndexedMesh integer_grid(int n) {
   IndexedMesh m;

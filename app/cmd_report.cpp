@@ -20,6 +20,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <iterator>
 #include <memory>
@@ -361,8 +362,22 @@ int exit_status(const BuiltPage& page, const std::string& written) {
   return kExitOk;
 }
 
+// A page named otherwise would carry HTML under another file's name (a
+// device, a FIFO or '-' has no extension to contradict); render's rule.
+void check_extension(const std::string& path, std::initializer_list<const char*> allowed,
+                     const char* what) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext.empty() ||
+      std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return ext == a; }))
+    return;
+  throw UsageError(fmt::format("{}: {}", path, what));
+}
+
 int run_report(const ReportArgs& args) {
   const Stopwatch clock;
+  check_extension(args.html, {".html", ".htm"}, "report writes HTML; name the page .html");
   // --json prints on stdout: the page cannot go there too.
   check_plain_output_path(args.html, input_paths(args),
                           args.json ? std::vector<fs::path>{"-"} : std::vector<fs::path>{},
@@ -547,15 +562,7 @@ int run_quietly(const std::vector<std::string>& argv, double seconds) {
 
 int run_render(const RenderArgs& args) {
   const Stopwatch clock;
-  // The picture is a PNG: a file named otherwise would carry the wrong bytes
-  // for its name (a device, a FIFO or '-' has no extension to contradict).
-  {
-    std::string ext = fs::path(args.png).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (!ext.empty() && ext != ".png")
-      throw UsageError(fmt::format("{}: render writes PNG; name the picture .png", args.png));
-  }
+  check_extension(args.png, {".png"}, "render writes PNG; name the picture .png");
   check_plain_output_path(args.png, input_paths(args.page), {}, args.page.force);
   int width = 0, height = 0;
   if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
@@ -635,7 +642,8 @@ Command add_report_command(CLI::App& parent) {
       "to the input, angle histograms, the Table 1 row and the statistics");
   add_page_options(*app, *args);
   app->add_option("-o,--output", args->html,
-                  "The page (.html), written as make -o is (atomically; '-' for stdout)")
+                  "The page (.html or .htm; another extension is refused), written as make -o is "
+                  "(atomically; '-' for stdout)")
       ->type_name("PAGE")
       ->required();
   app->add_flag("--json", args->json,

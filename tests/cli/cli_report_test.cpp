@@ -560,6 +560,23 @@ TEST_F(cli_report, RenderWithoutChromiumExits2) {
   EXPECT_FALSE(fs::exists(png));
 }
 
+// The page is HTML: a name that says otherwise (a mesh's) is refused before
+// the work, and a mesh already there is left alone, as render refuses a
+// picture not named .png.
+TEST_F(cli_report, APageNamedAsAMeshIsRefused) {
+  const fs::path in = tmp("tet.obj"), mesh = tmp("page.obj");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", in.string()}).exit_code, 0);
+  write_file(mesh, "v 0 0 0\n");
+  const RunResult r = run_delmesh({"report", in.string(), "-o", mesh.string(), "--force"});
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_NE(r.err.find("name the page .html"), std::string::npos) << r.err;
+  EXPECT_EQ(read_bytes(mesh), "v 0 0 0\n");
+  const fs::path upper = tmp("PAGE.HTM");
+  EXPECT_EQ(run_delmesh({"report", in.string(), "-o", upper.string(), "-q"}).exit_code, 0);
+  EXPECT_TRUE(fs::exists(upper));
+}
+
 // Options that change nothing in the run are named, as make names them.
 TEST_F(cli_report, OptionsWithoutEffectAreNamed) {
   const fs::path in = tmp("tet.obj"), page = tmp("tet.html"), png = tmp("tet.png");

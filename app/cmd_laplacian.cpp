@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -70,6 +71,7 @@ int run_laplacian(const LaplacianArgs& args) {
 
   Eigen::SparseMatrix<double> laplacian;
   Eigen::VectorXd mass;
+  bool mass_ok = true;
   std::size_t flips = 0;
   if (args.intrinsic) {
     const IntrinsicReport r = intrinsic_delaunay(loaded.mesh, loaded.positions);
@@ -94,11 +96,18 @@ int run_laplacian(const LaplacianArgs& args) {
     });
     mass = lumped_mass(r.triangulation.mesh, r.triangulation.lengths);
   } else {
-    const EdgeData<double> lengths = edge_lengths(loaded.mesh, loaded.positions);
-    laplacian = cotan_laplacian(loaded.mesh, lengths, [&](Edge e) -> std::optional<Sign> {
-      return delaunay_edge_sign(loaded.mesh, loaded.positions, e);
-    });
-    mass = lumped_mass(loaded.mesh, lengths);
+    // From the positions: accurate on caps and thin strips, signed by the
+    // exact predicate; a value beyond the double range is an InputError.
+    laplacian = cotan_laplacian(loaded.mesh, loaded.positions);
+    try {
+      mass = lumped_mass(loaded.mesh, loaded.positions);
+    } catch (const InputError& e) {
+      // Refused when it is to be written; otherwise only the report's total
+      // is missing (null), and L is still written.
+      if (!args.mass.empty()) throw;
+      print_warnings({fmt::format("no mass_total: {}", e.what())});
+      mass_ok = false;
+    }
   }
   const LaplacianSummary s = summarize(laplacian);
 
@@ -115,7 +124,7 @@ int run_laplacian(const LaplacianArgs& args) {
   // A matrix on stdout keeps it to itself: the report goes to stderr then.
   std::ostream& report = is_stdout(args.output) || is_stdout(args.mass) ? std::cerr : std::cout;
 
-  const double mass_total = mass.sum();
+  const double mass_total = mass_ok ? mass.sum() : std::numeric_limits<double>::quiet_NaN();
   if (args.json) {
     json j = {{"path", args.mesh},           {"output", args.output},
               {"intrinsic", args.intrinsic}, {"rows", s.rows},
@@ -164,13 +173,17 @@ Command add_laplacian_command(CLI::App& parent) {
   app->add_flag("--intrinsic", args->intrinsic,
                 "Use the intrinsic Delaunay triangulation of the surface (edge lengths only): "
                 "non-negative weights on closed meshes");
-  app->add_flag("--json", args->json,
-                "Print JSON on stdout: path, output, intrinsic, rows, nonzeros, negative_weights "
-                "(edge weights -L_ij < 0, once per pair; signed by the exact predicate, so 0 "
-                "exactly when 'check' says Delaunay), min_weight, symmetric, mass_total, "
-                "mass (if written), intrinsic_flips (with --intrinsic)");
+  app->add_flag(
+      "--json", args->json,
+      "Print JSON on stdout: path, output, intrinsic, rows, nonzeros, negative_weights "
+      "(edge weights -L_ij < 0, once per pair; signed by the exact predicate, so 0 "
+      "exactly when 'check' says Delaunay), min_weight, symmetric, mass_total (null, with a "
+      "warning, when a mass is beyond the double range and --mass is not given), "
+      "mass (if written), intrinsic_flips (with --intrinsic)");
   app->footer(
-      "Exit status: 0 written; 2 unreadable or invalid input, bad or refused output path, "
+      "Exit status: 0 written; 2 unreadable or invalid input (also: a face too flat for doubles, "
+      "or an entry of L or of the mass matrix beyond the double range), bad or refused output "
+      "path, "
       "write-protected output without --force (nothing written); 1 write or internal error (if "
       "the mass matrix fails after the Laplacian, the message says the Laplacian was written).");
   return {app, [args] { return run_guarded([&] { return run_laplacian(*args); }); }};

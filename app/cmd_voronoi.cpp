@@ -87,6 +87,12 @@ int run_voronoi(const VoronoiArgs& args) {
         check.nld_interior_edges, check.obtuse_boundary_edges)});
   }
   const VoronoiDiagram d = voronoi_diagram(loaded.mesh, loaded.positions);
+  if (!args.areas.empty() && d.areas_out_of_range > 0) {
+    throw InputError(fmt::format(
+        "{}: {} Voronoi cell areas are beyond the double range (above 1.8e308 or below 5e-324); "
+        "nothing written",
+        args.mesh, d.areas_out_of_range));
+  }
 
   write_output(
       args.output, [&](std::ostream& os) { write_polylines(os, d); }, args.force);
@@ -158,7 +164,8 @@ Command add_voronoi_command(CLI::App& parent) {
                 "negative_weight_edges, clamped_to_boundary, truncated_walks, areas (if written)");
   app->footer(
       "Exit status: 0 written (also for a non-Delaunay mesh, with a warning); 2 unreadable or "
-      "invalid input, bad or refused output path, write-protected output without --force "
+      "invalid input (also: with --areas, a cell area beyond the double range), bad or "
+      "refused output path, write-protected output without --force "
       "(nothing written); 1 write or internal error (if the areas fail after the edges, the "
       "message says the edges were written).");
   return {app, [args] { return run_guarded([&] { return run_voronoi(*args); }); }};

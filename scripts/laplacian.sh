@@ -121,6 +121,8 @@ w("For each: `cotan_laplacian(mesh, lengths)`, and `summarize()` for the number 
   "(a right angle opposite a boundary edge, or co-circular quads), which the exact predicates of make_delaunay and "
   "intrinsic_delaunay count as Delaunay.")
 w("")
+w("All three use the length-based overload `cotan_laplacian(mesh, lengths)` (and `lumped_mass(mesh, lengths)`), so the rows compare like with like. `delmesh laplacian` without `--intrinsic` computes the extrinsic operators from the positions instead (dot / |cross|; docs/design.md, \"Cotangents from positions\"): on horse.ply they agree with these to 5.6e-14 of each row's largest entry, and they differ where lengths lose digits, on caps and strips thinner than about 1e-7 of their length.")
+w("")
 w("Conditioning: A = M + tL, the system of the heat method's first step, with M the lumped (mixed Voronoi) "
   "mass as a diagonal matrix and t = h², h the mean edge length of *that* triangulation (as the heat method "
   "sets it). Isolated vertices (zero mass, empty row) are left out, so A is symmetric positive definite. "

@@ -107,18 +107,25 @@ struct OperatorOptions {
 /// corrected (see cotan_laplacian's `exact_sign`), so its negative
 /// off-diagonal weights are exactly the edges that are not locally Delaunay.
 /// Sign convention: L_ij = -w_ij off the diagonal, rows sum to zero
-/// (positive semi-definite; docs/laplacian.md).
+/// (positive semi-definite; docs/laplacian.md). Without `intrinsic`, from the
+/// positions (cotan_laplacian(mesh, positions)).
+/// \throws InputError as validate_input, and as cotan_laplacian(mesh,
+///      positions) for an entry beyond the double range.
 CsrMatrix cotan_laplacian(std::span<const double> xyz, std::span<const std::uint32_t> triangles,
                           const OperatorOptions& options = {});
 
 /// The lumped mass matrix's diagonal (lumped_mass: mixed Voronoi areas), one
-/// per vertex.
+/// per vertex; without `intrinsic`, from the positions.
+/// \throws InputError as validate_input, and (without `intrinsic`) for a mass
+///      beyond the double range, as lumped_mass(mesh, positions).
 std::vector<double> lumped_mass(std::span<const double> xyz,
                                 std::span<const std::uint32_t> triangles,
                                 const OperatorOptions& options = {});
 
 /// Voronoi cell area of every vertex (voronoi_diagram's `cell_areas`, what
 /// `delmesh voronoi` reports), one per vertex.
+/// \throws InputError when a cell area is beyond the double range
+///      (VoronoiDiagram::areas_out_of_range), as `delmesh voronoi --areas`.
 std::vector<double> voronoi_areas(std::span<const double> xyz,
                                   std::span<const std::uint32_t> triangles);
 

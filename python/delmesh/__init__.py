@@ -462,7 +462,9 @@ def cotan_laplacian(V, F, *, intrinsic=False):
     ``intrinsic=True`` it is built on the intrinsic Delaunay triangulation
     (same surface; no negative weight on a closed mesh: on a boundary, the
     intrinsic flips leave an edge opposite an obtuse angle negative, as
-    ``delmesh laplacian --intrinsic`` says).
+    ``delmesh laplacian --intrinsic`` says). Otherwise the cotangents come
+    from the positions (dot / |cross|), accurate on caps and thin strips;
+    an entry beyond the double range raises InputError.
     """
     import scipy.sparse
 
@@ -472,7 +474,9 @@ def cotan_laplacian(V, F, *, intrinsic=False):
 
 def mass_matrix(V, F, *, intrinsic=False):
     """The lumped (mixed Voronoi, Meyer et al. 2003) mass matrix as a
-    diagonal ``scipy.sparse.csr_matrix``; its entries sum to the area."""
+    diagonal ``scipy.sparse.csr_matrix``; its entries sum to the area. A
+    mass beyond the double range (a mesh 1e155 or 1e-165 across) raises
+    InputError rather than coming out inf or 0."""
     import scipy.sparse
 
     return scipy.sparse.diags(_delmesh.mass_matrix(V, F, bool(intrinsic)), format="csr")
@@ -480,7 +484,9 @@ def mass_matrix(V, F, *, intrinsic=False):
 
 def voronoi_areas(V, F):
     """Voronoi cell area of every vertex on the mesh's surface (n,), as
-    ``delmesh voronoi`` computes it; all positive on a Delaunay mesh."""
+    ``delmesh voronoi`` computes it; all positive on a Delaunay mesh. An
+    area beyond the double range raises InputError, as ``delmesh voronoi
+    --areas``."""
     return _delmesh.voronoi_areas(V, F)
 
 

@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <optional>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -140,10 +141,7 @@ CsrMatrix cotan_laplacian(std::span<const double> xyz, std::span<const std::uint
     return to_csr(cotan_laplacian(tri.mesh, tri.lengths,
                                   [&](Edge e) { return intrinsic_exact_sign(tri, e); }));
   }
-  return to_csr(cotan_laplacian(in.mesh, edge_lengths(in.mesh, in.positions),
-                                [&](Edge e) -> std::optional<Sign> {
-                                  return delaunay_edge_sign(in.mesh, in.positions, e);
-                                }));
+  return to_csr(cotan_laplacian(in.mesh, in.positions));
 }
 
 std::vector<double> lumped_mass(std::span<const double> xyz,
@@ -155,7 +153,7 @@ std::vector<double> lumped_mass(std::span<const double> xyz,
     const IntrinsicReport r = intrinsic_delaunay(in.mesh, in.positions);
     mass = lumped_mass(r.triangulation.mesh, r.triangulation.lengths);
   } else {
-    mass = lumped_mass(in.mesh, edge_lengths(in.mesh, in.positions));
+    mass = lumped_mass(in.mesh, in.positions);
   }
   return {mass.data(), mass.data() + mass.size()};
 }
@@ -163,7 +161,12 @@ std::vector<double> lumped_mass(std::span<const double> xyz,
 std::vector<double> voronoi_areas(std::span<const double> xyz,
                                   std::span<const std::uint32_t> triangles) {
   const Loaded in = load(xyz, triangles);
-  return voronoi_diagram(in.mesh, in.positions).cell_areas.raw();
+  VoronoiDiagram d = voronoi_diagram(in.mesh, in.positions);
+  if (d.areas_out_of_range > 0)
+    throw InputError(fmt::format(
+        "{} Voronoi cell areas are beyond the double range (above 1.8e308 or below 5e-324)",
+        d.areas_out_of_range));
+  return std::move(d.cell_areas.raw());
 }
 
 DistanceReport mesh_distance(std::span<const double> xyz_a,

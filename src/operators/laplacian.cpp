@@ -8,7 +8,10 @@
 #include <optional>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "delmesh/core/assert.h"
+#include "delmesh/core/errors.h"
 #include "geometry/power_scale.h"
 
 namespace delmesh {
@@ -50,6 +53,92 @@ double cot_opposite(const Corner3& c, int k) {
   return (a2 + b2 - c.sq[k]) / (4.0 * c.area);
 }
 
+// v times 2^k, exact unless a coordinate becomes subnormal; one
+// multiplication per coordinate where 2^k is a double.
+Vec3 times_power_of_two(const Vec3& v, int k) {
+  if (k >= -1022 && k <= 1023) return v * std::ldexp(1.0, k);
+  return detail::scaled(v, k);
+}
+
+double max_abs(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), c.cwiseAbs().maxCoeff()});
+}
+
+// One face of an extrinsic mesh from its positions: e[k] the vector of
+// halfedge h[k] (tail to tip), in units of 2^scale. The corners are first
+// brought to [1/2, 1) (so that no difference overflows), then the sides (so
+// that no product under- or overflows), both by powers of two; cot[k] is the
+// cotangent of the angle opposite side k, dot / |cross|, which does not
+// depend on the unit, and cross_norm = |cross| is twice the area.
+struct FaceVectors {
+  std::array<Halfedge, 3> h;
+  std::array<Vec3, 3> e;
+  std::array<double, 3> cot{};
+  double cross_norm = 0.0;
+  int scale = 0;
+};
+
+FaceVectors face_vectors(const HalfedgeMesh& mesh, const Positions& pos, Face f) {
+  FaceVectors c;
+  c.h[0] = mesh.halfedge(f);
+  c.h[1] = mesh.next(c.h[0]);
+  c.h[2] = mesh.next(c.h[1]);
+  std::array<Vec3, 3> p;
+  for (int k = 0; k < 3; ++k) p[k] = pos[mesh.tail(c.h[k])];
+  const int s1 = detail::scale_exponent({max_abs(p[0], p[1], p[2])});
+  for (Vec3& q : p) q = times_power_of_two(q, -s1);
+  for (int k = 0; k < 3; ++k) c.e[k] = p[(k + 1) % 3] - p[k];
+  const int s2 = detail::scale_exponent({max_abs(c.e[0], c.e[1], c.e[2])});
+  for (Vec3& v : c.e) v = times_power_of_two(v, -s2);
+  c.scale = s1 + s2;
+  // The area from the two shortest sides (the corner opposite the longest),
+  // whose rounding errors are the smallest: accurate on needles.
+  int longest = 0;
+  for (int k = 1; k < 3; ++k)
+    if (c.e[k].squaredNorm() > c.e[longest].squaredNorm()) longest = k;
+  c.cross_norm = detail::robust_norm(c.e[(longest + 1) % 3].cross(c.e[(longest + 2) % 3]));
+  if (!(c.cross_norm > 0.0)) {
+    validate_face(mesh, pos, f);  // throws if the corners are on one line (exactly)
+    throw InputError(fmt::format(
+        "face {} (counting from 0) is too flat for its area to be a double: its corners are "
+        "off one line by less than the rounding of their coordinates",
+        f.idx()));
+  }
+  // The angle opposite side k is at tail(h[k+2]), between e[k+2] (towards
+  // tail(h[k])) and -e[k+1] (towards tip(h[k])).
+  for (int k = 0; k < 3; ++k) c.cot[k] = -c.e[(k + 1) % 3].dot(c.e[(k + 2) % 3]) / c.cross_norm;
+  return c;
+}
+
+// The matrix from per-edge weights: an entry for every edge with a face, the
+// rounded weight's sign corrected by `exact_sign` where it disagrees.
+Eigen::SparseMatrix<double> assemble(const HalfedgeMesh& mesh, const std::vector<double>& weight,
+                                     const std::vector<char>& has_face,
+                                     const std::function<std::optional<Sign>(Edge)>& exact_sign) {
+  const auto n = static_cast<Eigen::Index>(mesh.num_vertices());
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(4 * mesh.num_edges());
+  for (std::uint32_t ei = 0; ei < mesh.num_edges(); ++ei) {
+    if (!has_face[ei]) continue;
+    double w = weight[ei];
+    if (const std::optional<Sign> s = exact_sign ? exact_sign(Edge(ei)) : std::nullopt) {
+      if (*s != Sign::negative && w < 0.0) w = 0.0;
+      if (*s == Sign::negative && !(w < 0.0)) w = -std::numeric_limits<double>::denorm_min();
+    }
+    const Halfedge h = HalfedgeMesh::halfedge(Edge(ei), 0);
+    const auto i = static_cast<Eigen::Index>(mesh.tail(h).idx());
+    const auto j = static_cast<Eigen::Index>(mesh.tip(h).idx());
+    triplets.emplace_back(i, j, 0.0 - w);  // +0, not -0, at a tie
+    triplets.emplace_back(j, i, 0.0 - w);
+    triplets.emplace_back(i, i, w);
+    triplets.emplace_back(j, j, w);
+  }
+  Eigen::SparseMatrix<double> laplacian(n, n);
+  laplacian.setFromTriplets(triplets.begin(), triplets.end());
+  laplacian.makeCompressed();
+  return laplacian;
+}
+
 }  // namespace
 
 double triangle_area_from_lengths(double a, double b, double c) {
@@ -71,7 +160,6 @@ Eigen::SparseMatrix<double> cotan_laplacian(
     const HalfedgeMesh& mesh, const EdgeData<double>& lengths,
     const std::function<std::optional<Sign>(Edge)>& exact_sign) {
   DELMESH_ASSERT(lengths.size() == mesh.num_edges());
-  const auto n = static_cast<Eigen::Index>(mesh.num_vertices());
   // Per edge (half the cot opposite each of its halfedges), so that its sign
   // can be set by the predicate; several edges between i and j still add up
   // in L_ij, and a loop (i == j) cancels out.
@@ -86,26 +174,35 @@ Eigen::SparseMatrix<double> cotan_laplacian(
       has_face[e] = 1;
     }
   }
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(4 * mesh.num_edges());
-  for (std::uint32_t ei = 0; ei < mesh.num_edges(); ++ei) {
-    if (!has_face[ei]) continue;
-    double w = weight[ei];
-    if (const std::optional<Sign> s = exact_sign ? exact_sign(Edge(ei)) : std::nullopt) {
-      if (*s != Sign::negative && w < 0.0) w = 0.0;
-      if (*s == Sign::negative && !(w < 0.0)) w = -std::numeric_limits<double>::denorm_min();
+  return assemble(mesh, weight, has_face, exact_sign);
+}
+
+Eigen::SparseMatrix<double> cotan_laplacian(const HalfedgeMesh& mesh, const Positions& positions) {
+  validate_position_count(mesh, positions);
+  std::vector<double> weight(mesh.num_edges(), 0.0);
+  std::vector<char> has_face(mesh.num_edges(), 0);
+  for (std::uint32_t fi = 0; fi < mesh.num_faces(); ++fi) {
+    const FaceVectors c = face_vectors(mesh, positions, Face(fi));
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t e = HalfedgeMesh::edge(c.h[k]).idx();
+      weight[e] += 0.5 * c.cot[k];
+      has_face[e] = 1;
     }
-    const Halfedge h = HalfedgeMesh::halfedge(Edge(ei), 0);
-    const auto i = static_cast<Eigen::Index>(mesh.tail(h).idx());
-    const auto j = static_cast<Eigen::Index>(mesh.tip(h).idx());
-    triplets.emplace_back(i, j, -w);
-    triplets.emplace_back(j, i, -w);
-    triplets.emplace_back(i, i, w);
-    triplets.emplace_back(j, j, w);
   }
-  Eigen::SparseMatrix<double> laplacian(n, n);
-  laplacian.setFromTriplets(triplets.begin(), triplets.end());
-  laplacian.makeCompressed();
+  Eigen::SparseMatrix<double> laplacian = assemble(
+      mesh, weight, has_face,
+      [&](Edge e) -> std::optional<Sign> { return delaunay_edge_sign(mesh, positions, e); });
+  // A weight is a sum of cotangents, which do not depend on the unit: only a
+  // face flat to within a few ulps (|cot| near 1e308) can overflow one.
+  for (Eigen::Index outer = 0; outer < laplacian.outerSize(); ++outer) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(laplacian, outer); it; ++it) {
+      if (std::isfinite(it.value())) continue;
+      throw InputError(fmt::format(
+          "the cotan Laplacian entry ({}, {}) (vertices counting from 0) is beyond the double "
+          "range: a face at that vertex is too flat for its cotangents to be doubles",
+          it.row(), it.col()));
+    }
+  }
   return laplacian;
 }
 
@@ -141,6 +238,49 @@ Eigen::VectorXd lumped_mass(const HalfedgeMesh& mesh, const EdgeData<double>& le
   return mass;
 }
 
+Eigen::VectorXd lumped_mass(const HalfedgeMesh& mesh, const Positions& positions) {
+  validate_position_count(mesh, positions);
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(mesh.num_vertices()));
+  for (std::uint32_t fi = 0; fi < mesh.num_faces(); ++fi) {
+    const FaceVectors c = face_vectors(mesh, positions, Face(fi));
+    // Shares in the face's unit 2^scale; back in the input's units (inf or 0
+    // when they are not doubles: refused below).
+    auto add = [&](Vertex v, double a) {
+      mass[static_cast<Eigen::Index>(v.idx())] += std::ldexp(a, 2 * c.scale);
+    };
+    const double area = 0.5 * c.cross_norm;
+    int obtuse = -1;  // side opposite an obtuse angle: its cotangent is < 0
+    for (int k = 0; k < 3; ++k) {
+      if (c.cot[k] < 0.0) obtuse = k;
+    }
+    if (obtuse >= 0) {
+      // The vertex opposite side k is the tip of the next halfedge.
+      for (int k = 0; k < 3; ++k) {
+        const Vertex v = mesh.tip(c.h[(k + 1) % 3]);
+        add(v, k == obtuse ? 0.5 * area : 0.25 * area);
+      }
+    } else {
+      // Each side's |e|^2 cot / 8 goes to both of its ends.
+      for (int k = 0; k < 3; ++k) {
+        const double share = c.e[k].squaredNorm() * c.cot[k] / 8.0;
+        add(mesh.tail(c.h[k]), share);
+        add(mesh.tip(c.h[k]), share);
+      }
+    }
+  }
+  // Every vertex with a face has a positive mixed area; 0 or inf here is an
+  // area outside the double range (below about 5e-324 or above 1.8e308).
+  for (std::uint32_t vi = 0; vi < mesh.num_vertices(); ++vi) {
+    const double m = mass[static_cast<Eigen::Index>(vi)];
+    if (mesh.is_isolated(Vertex(vi)) || (m > 0.0 && std::isfinite(m))) continue;
+    throw InputError(fmt::format(
+        "the lumped mass (mixed Voronoi area) of vertex {} (counting from 0) is {}: beyond "
+        "the double range",
+        vi, m > 0.0 ? "above 1.8e308" : "below 5e-324"));
+  }
+  return mass;
+}
+
 LaplacianSummary summarize(const Eigen::SparseMatrix<double>& laplacian) {
   LaplacianSummary s;
   s.rows = static_cast<std::size_t>(laplacian.rows());
@@ -151,7 +291,7 @@ LaplacianSummary summarize(const Eigen::SparseMatrix<double>& laplacian) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(laplacian, outer); it; ++it) {
       if (s.symmetric && !(laplacian.coeff(it.col(), it.row()) == it.value())) s.symmetric = false;
       if (it.row() < it.col()) {
-        const double w = -it.value();
+        const double w = 0.0 - it.value();  // +0 for a stored 0 or -0
         if (w < 0.0) ++s.negative_weights;
         min_weight = std::min(min_weight, w);
       }

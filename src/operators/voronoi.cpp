@@ -340,7 +340,11 @@ VoronoiDiagram voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positi
   VoronoiDiagram d = unscaled_voronoi_diagram(mesh, scaled, options);
   detail::scale_positions(d.face_points.raw(), -k);
   for (std::vector<Vec3>& line : d.edge_polylines) detail::scale_positions(line, -k);
-  for (double& a : d.cell_areas.raw()) a = std::ldexp(a, -2 * k);
+  for (double& a : d.cell_areas.raw()) {
+    const double back = std::ldexp(a, -2 * k);
+    if (a != 0.0 && (back == 0.0 || std::isinf(back))) ++d.areas_out_of_range;
+    a = back;
+  }
   d.cell_area_sum = std::ldexp(d.cell_area_sum, -2 * k);
   d.min_cell_area = std::ldexp(d.min_cell_area, -2 * k);
   d.surface_area = std::ldexp(d.surface_area, -2 * k);

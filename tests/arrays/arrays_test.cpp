@@ -95,10 +95,8 @@ TEST(Arrays, CheckIntrinsicAndOperatorsEqualHalfedgeApi) {
       }
     }
 
-    const EdgeData<double> lengths = edge_lengths(ref.mesh, ref.positions);
-    const Eigen::SparseMatrix<double, Eigen::RowMajor> rl = cotan_laplacian(
-        ref.mesh, lengths,
-        [&](Edge e) -> std::optional<Sign> { return delaunay_edge_sign(ref.mesh, ref.positions, e); });
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> rl =
+        cotan_laplacian(ref.mesh, ref.positions);
     const CsrMatrix l = cotan_laplacian(xyz, tri);
     ASSERT_EQ(l.rows, static_cast<std::size_t>(rl.rows()));
     ASSERT_EQ(l.values.size(), static_cast<std::size_t>(rl.nonZeros()));
@@ -117,7 +115,7 @@ TEST(Arrays, CheckIntrinsicAndOperatorsEqualHalfedgeApi) {
       EXPECT_LE(std::abs(sum), 1e-12 * scale + 1e-300);
     }
 
-    const Eigen::VectorXd rm = lumped_mass(ref.mesh, lengths);
+    const Eigen::VectorXd rm = lumped_mass(ref.mesh, ref.positions);
     const std::vector<double> m = lumped_mass(xyz, tri);
     EXPECT_TRUE(same_bits(m, std::vector<double>(rm.data(), rm.data() + rm.size())));
     EXPECT_TRUE(same_bits(voronoi_areas(xyz, tri), voronoi_diagram(ref.mesh, ref.positions).cell_areas.raw()));

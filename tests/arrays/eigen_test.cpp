@@ -57,13 +57,10 @@ TEST(Eigen, OperatorsEqualHalfedgeApi) {
   const IndexedMesh in = generate(Family::hemisphere);
   const test::MeshWithPositions ref = test::build(in);
   const EigenMesh e = to_eigen(in);
-  const EdgeData<double> lengths = edge_lengths(ref.mesh, ref.positions);
-  const Eigen::SparseMatrix<double> rl = cotan_laplacian(
-      ref.mesh, lengths,
-      [&](Edge x) -> std::optional<Sign> { return delaunay_edge_sign(ref.mesh, ref.positions, x); });
+  const Eigen::SparseMatrix<double> rl = cotan_laplacian(ref.mesh, ref.positions);
   const Eigen::SparseMatrix<double> l = cotan_laplacian(e.V, e.F);
   EXPECT_TRUE(same_bits(Eigen::MatrixXd(l), Eigen::MatrixXd(rl)));
-  EXPECT_TRUE(same_bits(lumped_mass(e.V, e.F), lumped_mass(ref.mesh, lengths)));
+  EXPECT_TRUE(same_bits(lumped_mass(e.V, e.F), lumped_mass(ref.mesh, ref.positions)));
   EXPECT_EQ(check_delaunay(e.V, e.F).nld_interior_edges,
             check_delaunay(ref.mesh, ref.positions).nld_interior_edges);
   const IntrinsicEigenResult idt = intrinsic_delaunay(e.V, e.F);

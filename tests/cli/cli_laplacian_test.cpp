@@ -1,10 +1,15 @@
 // delmesh laplacian: the Matrix Market files parse and agree with the JSON
 // summary; a make output has no negative weight; the intrinsic Laplacian of a
-// closed mesh has none either; bad input exits 2 and writes nothing.
+// closed mesh has none either; bad input exits 2 and writes nothing; caps,
+// thin strips and extreme scales are computed from positions or refused.
 
 #include <cstddef>
+#include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "cli_test_util.h"
 
@@ -127,6 +132,86 @@ TEST_F(cli_laplacian, BadInputExitsTwoAndWritesNothing) {
   const RunResult same = run_delmesh({"laplacian", bad.string(), "-o", bad.string()});
   EXPECT_EQ(same.exit_code, 2) << same.describe();
   EXPECT_FALSE(fs::exists(l));
+}
+
+// Entry (i, j), 1-based, of a Matrix Market file; NaN if it is not stored.
+double market_entry(const fs::path& file, long i, long j) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);  // header
+  std::getline(in, line);  // sizes
+  long r = 0, c = 0;
+  double v = 0.0;
+  while (in >> r >> c >> v)
+    if (r == i && c == j) return v;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+// From positions (docs/design.md, "Cotangents from positions"): caps 1e-9
+// high had no entry and mass 0, a Delaunay strip 1e-8 wide weights of -0 and
+// half its area, sides past 1.8e308 no entry, and areas past the double
+// range were written as inf or 0 with exit 0.
+TEST_F(cli_laplacian, FlatFacesAndExtremeScales) {
+  const fs::path l = tmp("L.mtx"), m = tmp("M.mtx");
+  const fs::path caps = tmp("caps.obj");
+  write_file(caps, "v 0 0 0\nv 1 0 0\nv 0.5 1e-9 0\nv 0.5 -1e-9 0\nf 1 2 3\nf 2 1 4\n");
+  const RunResult cc = run_delmesh({"check", "--json", caps.string()});
+  ASSERT_EQ(cc.exit_code, 3) << cc.describe();
+  RunResult r =
+      run_delmesh({"laplacian", caps.string(), "-o", l.string(), "--mass", m.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  nlohmann::json j = parse_json(r.out);
+  EXPECT_EQ(j["nonzeros"].get<std::size_t>(), 14u);
+  EXPECT_EQ(j["negative_weights"].get<std::size_t>(),
+            parse_json(cc.out)["nld_interior_edges"].get<std::size_t>());
+  EXPECT_NEAR(j["mass_total"].get<double>(), 1e-9, 1e-24);
+  EXPECT_NEAR(market_entry(l, 1, 2), 2.5e8, 1e-6);
+
+  const fs::path strip = tmp("strip.obj");
+  std::string obj;
+  for (int y = 0; y < 2; ++y)
+    for (int i = 0; i < 5; ++i) obj += fmt::format("v {} {} 0\n", i, y * 1e-8);
+  for (int i = 1; i < 5; ++i)
+    obj += fmt::format("f {} {} {}\nf {} {} {}\n", i, i + 1, i + 6, i, i + 6, i + 5);
+  write_file(strip, obj);
+  ASSERT_EQ(run_delmesh({"check", strip.string()}).exit_code, 0);
+  r = run_delmesh({"laplacian", strip.string(), "-o", l.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  j = parse_json(r.out);
+  EXPECT_EQ(j["negative_weights"].get<std::size_t>(), 0u);
+  EXPECT_NEAR(j["mass_total"].get<double>(), 4e-8, 1e-22);
+  EXPECT_NEAR(market_entry(l, 1, 2), -5e-9, 1e-23);
+
+  // Sides of 1.8e308: L is right (one NLD side, as check says); the area is
+  // no double, so the mass is refused with --mass and null without.
+  const fs::path big = tmp("big.obj");
+  write_file(big, "v -9e307 0 0\nv 9e307 0 0\nv 0 2.7e307 0\nv 0 -2.7e307 0\nf 1 2 3\nf 2 1 4\n");
+  fs::remove(l);
+  r = run_delmesh({"laplacian", big.string(), "-o", l.string(), "--mass", m.string(), "--force"});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  EXPECT_NE(r.err.find("beyond the double range"), std::string::npos) << r.describe();
+  EXPECT_FALSE(fs::exists(l));
+  r = run_delmesh({"laplacian", big.string(), "-o", l.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  j = parse_json(r.out);
+  EXPECT_EQ(j["nonzeros"].get<std::size_t>(), 14u);
+  EXPECT_EQ(j["negative_weights"].get<std::size_t>(), 1u);
+  EXPECT_TRUE(j["mass_total"].is_null());
+  EXPECT_NE(r.err.find("no mass_total"), std::string::npos) << r.describe();
+
+  // A tetrahedron at 1e155 (areas 1e310) and at 1e-165 (1e-330).
+  for (const char* s : {"1e155", "1e-165"}) {
+    const fs::path tet = tmp("tet.obj");
+    write_file(tet, fmt::format("v 0 0 0\nv {0} 0 0\nv 0 {0} 0\nv 0 0 {0}\n"
+                                "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+                                s));
+    fs::remove(l);
+    fs::remove(m);
+    r = run_delmesh({"laplacian", tet.string(), "-o", l.string(), "--mass", m.string()});
+    EXPECT_EQ(r.exit_code, 2) << s << r.describe();
+    EXPECT_FALSE(fs::exists(l)) << s;
+    EXPECT_FALSE(fs::exists(m)) << s;
+  }
 }
 
 }  // namespace

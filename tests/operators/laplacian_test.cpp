@@ -1,7 +1,8 @@
 // Properties of cotan_laplacian() and lumped_mass(): symmetry and zero row
 // sums, non-negative weights exactly on Delaunay meshes, the intrinsic
 // Laplacian of a Delaunay mesh equals the extrinsic one, the mass sums to the
-// area, and linear precision on flat meshes.
+// area, and linear precision on flat meshes; from positions: caps, thin
+// strips and coordinates near the ends of the double range.
 
 #include "delmesh/operators/laplacian.h"
 
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "delmesh/core/errors.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/generate/generate.h"
@@ -332,6 +334,195 @@ TEST(cotan_laplacian, ScaledLengthsGiveTheSameWeights) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace delmesh
+
+namespace delmesh {
+namespace {
+
+// The extrinsic overloads, from positions (what `delmesh laplacian` writes).
+
+// Two caps of height h on the unit side [0, 1] (the review's caps.obj): the
+// side [0, 1] is NLD (check), its opposite angles are nearly straight.
+MeshWithPositions caps(double h) {
+  return build(
+      {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, h, 0), Vec3(0.5, -h, 0)}, {{0, 1, 2}, {1, 0, 3}}});
+}
+
+std::size_t check_count(const MeshWithPositions& m) {
+  const CheckReport c = check_delaunay(m.mesh, m.positions, BoundaryMode::keep);
+  return c.nld_interior_edges + c.obtuse_boundary_edges;
+}
+
+// Caps 1e-8 high came out 5 % off from lengths, and at 3e-9 or lower the
+// faces vanished (area 0 from the rounded lengths): no entry, no mass.
+TEST(cotan_laplacian_positions, FlatCapsKeepTheirWeights) {
+  for (const double h : {1e-3, 1e-8, 3e-9, 1e-9, 1e-15, 1e-100}) {
+    const MeshWithPositions m = caps(h);
+    const Sparse L = cotan_laplacian(m.mesh, m.positions);
+    const LaplacianSummary s = summarize(L);
+    EXPECT_EQ(s.nonzeros, 14u) << h;
+    EXPECT_EQ(s.negative_weights, 1u) << h;
+    EXPECT_EQ(s.negative_weights, check_count(m)) << h;
+    expect_symmetric_zero_rows(L, "caps");
+    // w_01 = 2 * cot / 2, cot = (h^2 - 1/4) / h at each apex; the boundary
+    // sides [0, 2] etc. have w = cot(at the far end) / 2 = 1 / (4h).
+    const double w01 = (h * h - 0.25) / h;
+    EXPECT_NEAR(-L.coeff(0, 1), w01, 1e-15 * std::abs(w01)) << h;
+    EXPECT_NEAR(-L.coeff(0, 2), 0.25 / h, 1e-15 * 0.25 / h) << h;
+    const Eigen::VectorXd M = lumped_mass(m.mesh, m.positions);
+    EXPECT_NEAR(M.sum(), h, 1e-15 * h) << h;
+    // Obtuse at the apexes: area/2 there, area/4 at 0 and 1.
+    EXPECT_NEAR(M[2], h / 4, 1e-15 * h) << h;
+    EXPECT_NEAR(M[0], h / 4, 1e-15 * h) << h;
+  }
+}
+
+// A Delaunay strip 1e-8 wide: its cot weights h/2 along the long sides came
+// out -0 from lengths (a^2 + b^2 - c^2 cancels to 0) and its mass half the
+// area (the obtuse test on squared lengths).
+TEST(cotan_laplacian_positions, ThinStripIsExact) {
+  const double h = 1e-8;
+  const int n = 5;
+  IndexedMesh in;
+  for (int i = 0; i < n; ++i) in.positions.emplace_back(i, 0, 0);
+  for (int i = 0; i < n; ++i) in.positions.emplace_back(i, h, 0);
+  for (std::uint32_t i = 0; i + 1 < n; ++i) {
+    in.triangles.push_back({i, i + 1, n + i + 1});
+    in.triangles.push_back({i, n + i + 1, n + i});
+  }
+  const MeshWithPositions m = build(in);
+  ASSERT_EQ(check_count(m), 0u);
+  const Sparse L = cotan_laplacian(m.mesh, m.positions);
+  const LaplacianSummary s = summarize(L);
+  EXPECT_EQ(s.negative_weights, 0u);
+  expect_symmetric_zero_rows(L, "strip");
+  for (int i = 0; i + 1 < n; ++i) {
+    EXPECT_NEAR(-L.coeff(i, i + 1), h / 2, 1e-15 * h) << i;  // cot = h
+    EXPECT_NEAR(-L.coeff(n + i, n + i + 1), h / 2, 1e-15 * h) << i;
+    EXPECT_EQ(L.coeff(i, n + i + 1), 0.0) << i;  // the diagonals: right angles
+  }
+  const Eigen::VectorXd M = lumped_mass(m.mesh, m.positions);
+  EXPECT_NEAR(M.sum(), (n - 1) * h, 1e-15 * h);
+  EXPECT_GT(M.minCoeff(), 0.0);
+  // The lengths overload loses it (as documented): a contrast, so the test
+  // is not vacuous.
+  const EdgeData<double> len = edge_lengths(m.mesh, m.positions);
+  EXPECT_NE(cotan_laplacian(m.mesh, len).coeff(0, 1), L.coeff(0, 1));
+}
+
+// Coordinates near the ends of the double range: the per-face power-of-two
+// scaling gives the unscaled cotangents bit for bit, and masses times 2^(2k)
+// where they are doubles; beyond that the mass is refused.
+TEST(cotan_laplacian_positions, ScaledPositionsGiveTheSameWeights) {
+  // One seed per family: the exact signs are slow at 2^900.
+  for (std::size_t ci = 0; ci < generated_cases().size(); ci += 3) {
+    const Case& c = generated_cases()[ci];
+    const Sparse L0 = cotan_laplacian(c.m.mesh, c.m.positions);
+    const Eigen::VectorXd M0 = lumped_mass(c.m.mesh, c.m.positions);
+    for (const int k : {-600, -300, 300, 600, 900}) {
+      Positions p = c.m.positions;
+      for (Vec3& x : p.raw())
+        x = Vec3(std::ldexp(x.x(), k), std::ldexp(x.y(), k), std::ldexp(x.z(), k));
+      const Sparse L = cotan_laplacian(c.m.mesh, p);
+      ASSERT_EQ(L.nonZeros(), L0.nonZeros()) << c.name << " 2^" << k;
+      const Sparse diff = L - L0;
+      EXPECT_EQ(diff.nonZeros() == 0 ? 0.0 : diff.coeffs().cwiseAbs().maxCoeff(), 0.0)
+          << c.name << " 2^" << k;
+      if (std::abs(k) <= 300) {
+        const Eigen::VectorXd M = lumped_mass(c.m.mesh, p);
+        std::size_t differ = 0;
+        for (Eigen::Index i = 0; i < M.size(); ++i) differ += M[i] != std::ldexp(M0[i], 2 * k);
+        EXPECT_EQ(differ, 0u) << c.name << " 2^" << k;
+      } else {
+        EXPECT_THROW((void)lumped_mass(c.m.mesh, p), InputError) << c.name << " 2^" << k;
+      }
+    }
+  }
+}
+
+// Sides beyond the double range (1.8e308): the lengths are inf, so the
+// length-based Laplacian had no entry at all; from positions the NLD side is
+// found, as check finds it.
+TEST(cotan_laplacian_positions, SidesBeyondTheDoubleRange) {
+  const MeshWithPositions m =
+      build({{Vec3(-9e307, 0, 0), Vec3(9e307, 0, 0), Vec3(0, 2.7e307, 0), Vec3(0, -2.7e307, 0)},
+             {{0, 1, 2}, {1, 0, 3}}});
+  ASSERT_EQ(check_count(m), 1u);
+  const Sparse L = cotan_laplacian(m.mesh, m.positions);
+  const LaplacianSummary s = summarize(L);
+  EXPECT_EQ(s.nonzeros, 14u);
+  EXPECT_EQ(s.negative_weights, 1u);
+  // The same mesh at 1e-300 of the size.
+  const MeshWithPositions small = build(
+      {{Vec3(-9, 0, 0), Vec3(9, 0, 0), Vec3(0, 2.7, 0), Vec3(0, -2.7, 0)}, {{0, 1, 2}, {1, 0, 3}}});
+  const Sparse Ls = cotan_laplacian(small.mesh, small.positions);
+  EXPECT_LE(Eigen::MatrixXd(L - Ls).cwiseAbs().maxCoeff(),
+            1e-15 * Eigen::MatrixXd(Ls).cwiseAbs().maxCoeff());
+  // Its area (about 5e615) is no double: refused, not written as inf.
+  EXPECT_THROW((void)lumped_mass(m.mesh, m.positions), InputError);
+}
+
+// A tetrahedron at 1e155 (areas about 1e310) and at 1e-165 (about 1e-330):
+// the masses were inf and 0; now refused. At 1e150 and 1e-150 they are right.
+TEST(lumped_mass_positions, AreasOutsideTheDoubleRangeAreRefused) {
+  auto tet = [](double s) {
+    return build({{Vec3(0, 0, 0), Vec3(s, 0, 0), Vec3(0, s, 0), Vec3(0, 0, s)},
+                  {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}});
+  };
+  for (const double s : {1e155, 1e-165}) {
+    const MeshWithPositions m = tet(s);
+    EXPECT_THROW((void)lumped_mass(m.mesh, m.positions), InputError) << s;
+    EXPECT_EQ(summarize(cotan_laplacian(m.mesh, m.positions)).nonzeros, 16u) << s;
+  }
+  for (const double s : {1e150, 1e-150, 1.0}) {
+    const MeshWithPositions m = tet(s);
+    const Eigen::VectorXd M = lumped_mass(m.mesh, m.positions);
+    const double area = (1.5 + std::sqrt(3.0) / 2) * s * s;
+    EXPECT_NEAR(M.sum(), area, 1e-14 * area) << s;
+    EXPECT_NEAR(surface_area(m.mesh, m.positions), area, 1e-14 * area) << s;
+  }
+}
+
+// A face of zero area (corners on one line, decided exactly) is refused,
+// naming the face, as every command refuses it (validate_input).
+TEST(cotan_laplacian_positions, ZeroAreaFaceIsRefused) {
+  const MeshWithPositions m = build(
+      {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, 1, 0), Vec3(2, 0, 0)}, {{0, 1, 2}, {1, 0, 3}}});
+  for (const bool mass : {false, true}) {
+    try {
+      if (mass)
+        (void)lumped_mass(m.mesh, m.positions);
+      else
+        (void)cotan_laplacian(m.mesh, m.positions);
+      ADD_FAILURE() << "no throw";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("face 1 "), std::string::npos) << e.what();
+    }
+  }
+}
+
+// On ordinary meshes the positions and the lengths give the same operators
+// up to rounding, and the negative weights are check's count.
+TEST(cotan_laplacian_positions, AgreesWithLengthsOnDelaunayMeshes) {
+  for (const Case& c : delaunay_cases()) {
+    const Sparse Lp = cotan_laplacian(c.m.mesh, c.m.positions);
+    const Sparse Ll = cotan_laplacian(c.m.mesh, edge_lengths(c.m.mesh, c.m.positions));
+    EXPECT_EQ(summarize(Lp).negative_weights, check_count(c.m)) << c.name;
+    ASSERT_EQ(Lp.nonZeros(), Ll.nonZeros()) << c.name;
+    const Sparse diff = Lp - Ll;
+    EXPECT_LE(diff.coeffs().cwiseAbs().maxCoeff(), 1e-9 * Ll.coeffs().cwiseAbs().maxCoeff())
+        << c.name;
+    const Eigen::VectorXd Mp = lumped_mass(c.m.mesh, c.m.positions);
+    const double area = surface_area(c.m.mesh, c.m.positions);
+    EXPECT_NEAR(Mp.sum(), area, 1e-12 * area) << c.name;
+  }
+  for (const Case& c : generated_cases())
+    EXPECT_EQ(summarize(cotan_laplacian(c.m.mesh, c.m.positions)).negative_weights,
+              check_count(c.m))
+        << c.name;
 }
 
 }  // namespace

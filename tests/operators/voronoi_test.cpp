@@ -231,5 +231,22 @@ TEST(voronoi_diagram, PowerOfTwoScalingGivesTheSameDiagramScaled) {
   }
 }
 
+// A tetrahedron at 1e155 has cell areas of about 1e310, at 1e-165 of 1e-330:
+// counted as out of range (they were written as inf and 0), none at 1e150.
+TEST(voronoi_diagram, AreasBeyondTheDoubleRangeAreCounted) {
+  for (const double s : {1e155, 1e-165, 1e150, 1e-150}) {
+    const MeshWithPositions m = build({{Vec3(0, 0, 0), Vec3(s, 0, 0), Vec3(0, s, 0), Vec3(0, 0, s)},
+                                       {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}});
+    const VoronoiDiagram d = voronoi_diagram(m.mesh, m.positions);
+    const bool beyond = s > 1e152 || s < 1e-152;
+    if (beyond) {
+      EXPECT_GT(d.areas_out_of_range, 0u) << s;
+    } else {
+      EXPECT_EQ(d.areas_out_of_range, 0u) << s;
+      EXPECT_NEAR(d.cell_area_sum, d.surface_area, 1e-12 * d.surface_area) << s;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace delmesh

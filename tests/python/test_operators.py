@@ -67,6 +67,36 @@ def test_mass_and_voronoi_areas_sum_to_the_area():
     assert A.sum() == pytest.approx(info["area"]["after"], rel=1e-9)
 
 
+def test_flat_faces_and_extreme_scales_from_positions():
+    # Caps 1e-9 high: the faces vanished (no entry, no mass) when the
+    # Laplacian worked from rounded lengths; the NLD side is check's.
+    h = 1e-9
+    V = np.array([[0, 0, 0], [1, 0, 0], [0.5, h, 0], [0.5, -h, 0]], dtype=float)
+    F = np.array([[0, 1, 2], [1, 0, 3]])
+    L = delmesh.cotan_laplacian(V, F)
+    assert L.nnz == 14
+    assert -L[0, 1] == pytest.approx((h * h - 0.25) / h, rel=1e-15)
+    _, _, w = off_diagonal(L)
+    assert np.count_nonzero(w > 0) // 2 == delmesh.check(V, F)["nld_interior_edges"] == 1
+    assert delmesh.mass_matrix(V, F).diagonal().sum() == pytest.approx(h, rel=1e-15)
+    # A Delaunay strip 1e-8 wide: weights h/2 along it (were -0), mass its area.
+    n, h = 5, 1e-8
+    V = np.array([[i, 0, 0] for i in range(n)] + [[i, h, 0] for i in range(n)], dtype=float)
+    F = np.array([f for i in range(n - 1) for f in ([i, i + 1, n + i + 1], [i, n + i + 1, n + i])])
+    L = delmesh.cotan_laplacian(V, F)
+    assert -L[0, 1] == pytest.approx(h / 2, rel=1e-15)
+    assert delmesh.mass_matrix(V, F).diagonal().sum() == pytest.approx((n - 1) * h, rel=1e-15)
+    # Areas beyond the double range are refused, not returned as inf or 0.
+    F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    for s in (1e155, 1e-165):
+        V = s * np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+        with pytest.raises(delmesh.InputError, match="beyond the double range"):
+            delmesh.mass_matrix(V, F)
+        with pytest.raises(delmesh.InputError, match="beyond the double range"):
+            delmesh.voronoi_areas(V, F)
+        assert delmesh.cotan_laplacian(V, F).nnz == 16
+
+
 def test_heat_method_on_a_plane_recovers_euclidean_distance():
     """Planar mesh: the geodesic distance is the Euclidean one. The Delaunay
     output's heat-method distance is close to it; the sliver-ridden input's

@@ -50,6 +50,11 @@ struct VoronoiDiagram {
   std::size_t truncated_walks = 0;     ///< walks stopped by max_walk_steps
   /// Edges with cot alpha + cot beta < 0 (rounded): 0 on a Delaunay mesh.
   std::size_t negative_weight_edges = 0;
+  /// Cell areas that are not doubles in the input's units: inf, or nonzero
+  /// but rounded to 0 (areas above about 1.8e308 or below 5e-324, e.g. a mesh
+  /// 1e155 or 1e-165 across). `delmesh voronoi --areas` and voronoi_areas()
+  /// on arrays refuse them (InputError) rather than write inf or 0.
+  std::size_t areas_out_of_range = 0;
   double cell_area_sum = 0.0;  ///< sum of cell_areas
   double min_cell_area = 0.0;  ///< smallest cell area (0 if no vertex)
   double surface_area = 0.0;   ///< sum of face areas

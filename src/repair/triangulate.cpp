@@ -101,8 +101,20 @@ std::vector<std::array<std::uint32_t, 3>> ear_clip(std::span<const Vec3> loop) {
     queue.emplace(std::max({u0, u1, u2}) - std::min({u0, u1, u2}), b, ++stamp[b]);
   };
   for (std::uint32_t i = 0; i < n; ++i) enqueue(i);
-  std::uint32_t left = n, start = 0, searched_in_vain = 0;
+  std::uint32_t left = n, start = 0;
   std::size_t stale = 0;  // corners listed that no longer block
+  // The corners that turn left (listed once, kept while they may still):
+  // the only candidates the fallback below searches.
+  std::vector<std::uint32_t> convex;
+  std::vector<std::uint8_t> listed(n, 0);
+  const auto list_convex = [&](std::uint32_t v) {
+    if (!listed[v]) {
+      listed[v] = 1;
+      convex.push_back(v);
+    }
+  };
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (!blocking[i]) list_convex(i);
   const auto clip = [&](std::uint32_t b) {
     const std::uint32_t a = prev[b], c = next[b];
     out.push_back({a, b, c});
@@ -124,6 +136,7 @@ std::vector<std::array<std::uint32_t, 3>> ear_clip(std::span<const Vec3> loop) {
         blocking[v] = 0;
         ++stale;
       }
+      if (!reflex) list_convex(v);
       enqueue(v);
     }
     if (2 * stale > by_u.size() + late.size()) {
@@ -137,23 +150,26 @@ std::vector<std::array<std::uint32_t, 3>> ear_clip(std::span<const Vec3> loop) {
     if (!queue.empty()) {
       const auto [extent, b, at] = queue.top();
       queue.pop();
-      if (alive[b] && at == stamp[b] && is_ear(b)) {
-        clip(b);
-        searched_in_vain = 0;
-      }
+      if (alive[b] && at == stamp[b] && is_ear(b)) clip(b);
       continue;
     }
     // The queue is empty: an ear left only by a polygon that is not simple
-    // (a clip far away unblocked it), or none (a degenerate or
-    // self-overlapping polygon): then clip a corner that does not turn the
-    // wrong way if there is one, else any.
-    // After a search that found no ear, the next ones wait for an ear from
-    // the queue (a line of 10^5 corners would take 10^5 searches).
+    // (a clip far away unblocked it: a hole's bridge, a corner the polygon
+    // touches twice), searched among the corners that turn left; or none (a
+    // degenerate or self-overlapping polygon): then clip a corner that does
+    // not turn the wrong way if there is one, else any. A line of 10^5
+    // corners has no corner that turns left, so no search.
     std::uint32_t found = n;
-    for (std::uint32_t v = start, k = 0; searched_in_vain == 0 && k < left && found == n;
-         v = next[v], ++k)
-      if (is_ear(v)) found = v;
-    searched_in_vain = found == n;
+    std::erase_if(convex, [&](std::uint32_t v) {
+      const bool keep = alive[v] && turn(prev[v], v, next[v]) > 0;
+      if (!keep) listed[v] = 0;
+      return !keep;
+    });
+    for (const std::uint32_t v : convex)
+      if (is_ear(v)) {
+        found = v;
+        break;
+      }
     for (std::uint32_t v = start, k = 0; k < left && found == n; v = next[v], ++k)
       if (turn(prev[v], v, next[v]) >= 0) found = v;
     clip(found == n ? start : found);

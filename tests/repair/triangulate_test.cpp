@@ -158,6 +158,33 @@ TEST(EarClip, AHoleJoinedByABridgeIsCoveredOnce) {
   }
 }
 
+// A polygon that touches itself at a corner (from a review): the ear the
+// other copy of that corner blocked is found again once a clip elsewhere
+// unblocks it (the earlier fallback clipped blindly: 7 of area for 3).
+// Covered once: no triangle turns the wrong way, and the areas add up to
+// the polygon's.
+TEST(EarClip, APolygonThatTouchesItselfIsCoveredOnce) {
+  const std::vector<std::vector<std::array<double, 2>>> loops = {
+      {{2, 4}, {2, -1}, {3, -1}, {2, 4}, {3, 3}, {2, 5}}};
+  for (const auto& xy : loops) {
+    const std::vector<Vec3> p = place(xy, false);
+    SCOPED_TRACE(p.size());
+    const Tris t = repair_detail::ear_clip(p);
+    expect_corner_triangles(p.size(), t);
+    double area = 0, covered = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3& u = p[i];
+      const Vec3& v = p[(i + 1) % p.size()];
+      area += 0.5 * (u.x() * v.y() - v.x() * u.y());
+    }
+    for (const auto& [a, b, c] : t) {
+      EXPECT_NE(turn(p, false, a, b, c), Sign::negative) << a << ' ' << b << ' ' << c;
+      covered += 0.5 * std::abs((p[b] - p[a]).cross(p[c] - p[a]).z());
+    }
+    EXPECT_EQ(covered, area);
+  }
+}
+
 TEST(EarClip, PolygonsThatAreNotSimpleStillGiveTheirTriangles) {
   // A bow tie, a figure of eight of 40 corners, every corner on one line,
   // and a loop through one point twice.

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
@@ -532,7 +533,51 @@ class TempDir {
   fs::path path_;
 };
 
-// Runs `argv` with stdout and stderr to /dev/null; kills it after `seconds`.
+// The signal that stopped a render while Chromium ran (0: none), set by
+// the handler SignalsDuringRender installs.
+volatile std::sig_atomic_t render_signal = 0;
+constexpr std::array<int, 8> kRenderSignals = {SIGINT,  SIGTERM, SIGHUP,  SIGPIPE,
+                                               SIGXFSZ, SIGALRM, SIGUSR1, SIGUSR2};
+
+// While it lives, the signals that end delmesh only note themselves, so that
+// run_quietly can kill Chromium's whole process group and the temporary
+// folder can go before delmesh dies of the signal (raise_if_signalled):
+// killed at once, Chromium went on under pid 1 and wrote into the folder
+// left behind.
+class SignalsDuringRender {
+ public:
+  SignalsDuringRender() {
+    struct sigaction note {};
+    note.sa_handler = [](int sig) { render_signal = sig; };
+    sigemptyset(&note.sa_mask);
+    for (std::size_t i = 0; i < kRenderSignals.size(); ++i)
+      ::sigaction(kRenderSignals[i], &note, &before_[i]);
+  }
+  ~SignalsDuringRender() {
+    for (std::size_t i = 0; i < kRenderSignals.size(); ++i)
+      ::sigaction(kRenderSignals[i], &before_[i], nullptr);
+  }
+  SignalsDuringRender(const SignalsDuringRender&) = delete;
+  SignalsDuringRender& operator=(const SignalsDuringRender&) = delete;
+
+ private:
+  std::array<struct sigaction, kRenderSignals.size()> before_{};
+};
+
+// Thrown by run_quietly when a signal came (Chromium's group is killed).
+struct RenderStopped {
+  int signal = 0;
+};
+
+// Dies of the signal that stopped the render, through delmesh's own
+// handlers again (they remove pending temporary files).
+void raise_if_signalled() {
+  if (const int sig = render_signal; sig != 0) std::raise(sig);
+}
+
+// Runs `argv` in a process group of its own with stdout and stderr to
+// /dev/null; kills the group after `seconds` or when a signal came (a
+// helper process Chromium started would otherwise outlive it).
 int run_quietly(const std::vector<std::string>& argv, double seconds) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -541,18 +586,34 @@ int run_quietly(const std::vector<std::string>& argv, double seconds) {
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = 0;
-  const int err = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  const int err = posix_spawn(&pid, args[0], &actions, &attributes, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   if (err != 0) throw IoError(fmt::format("cannot run {}: {}", argv[0], std::strerror(err)));
   const Stopwatch clock;
   int status = 0;
+  const auto kill_group = [&] {
+    ::kill(-pid, SIGKILL);
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  };
   for (;;) {
     const pid_t done = ::waitpid(pid, &status, WNOHANG);
-    if (done == pid) break;
+    if (done == pid) {
+      ::kill(-pid, SIGKILL);  // what it left running
+      break;
+    }
+    if (render_signal != 0) {
+      kill_group();
+      throw RenderStopped{render_signal};
+    }
     if (clock.seconds() > seconds) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
+      kill_group();
       throw IoError(fmt::format("{} did not finish within {:.0f} s", argv[0], seconds));
     }
     ::usleep(20000);
@@ -595,30 +656,41 @@ int run_render(const RenderArgs& args) {
       args.sides == "both" ? json::array({"input", "output"}) : json::array({args.sides});
   page.data["render"] = {
       {"sides", sides}, {"view", args.page.view}, {"layers", layers}, {"color", args.color}};
-  const TempDir dir;
-  const fs::path html = dir.path() / "page.html";
-  const fs::path shot = dir.path() / "shot.png";
+  std::string png;
+  int code = 0;
   {
-    std::ofstream out(html, std::ios::binary);
-    write_page(out, page.data, page.blobs);
-    out.close();
-    if (!out) throw IoError(fmt::format("cannot write {}", html.string()));
-  }
-  std::vector<std::string> argv = {chromium,
-                                   "--headless",
-                                   "--use-angle=swiftshader",
-                                   "--enable-unsafe-swiftshader",
-                                   "--hide-scrollbars",
-                                   "--no-first-run",
-                                   "--disable-extensions",
-                                   "--user-data-dir=" + (dir.path() / "profile").string(),
-                                   fmt::format("--window-size={},{}", width, height),
-                                   "--screenshot=" + shot.string()};
-  if (::geteuid() == 0) argv.emplace_back("--no-sandbox");  // Chromium refuses root otherwise
-  argv.push_back("file://" + html.string());
-  const int code = run_quietly(argv, 300.0);
-  std::ifstream in(shot, std::ios::binary);
-  const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const SignalsDuringRender signals;
+    const TempDir dir;
+    const fs::path html = dir.path() / "page.html";
+    const fs::path shot = dir.path() / "shot.png";
+    {
+      std::ofstream out(html, std::ios::binary);
+      write_page(out, page.data, page.blobs);
+      out.close();
+      if (!out) throw IoError(fmt::format("cannot write {}", html.string()));
+    }
+    std::vector<std::string> argv = {chromium,
+                                     "--headless",
+                                     "--use-angle=swiftshader",
+                                     "--enable-unsafe-swiftshader",
+                                     "--hide-scrollbars",
+                                     "--no-first-run",
+                                     "--disable-extensions",
+                                     "--user-data-dir=" + (dir.path() / "profile").string(),
+                                     fmt::format("--window-size={},{}", width, height),
+                                     "--screenshot=" + shot.string()};
+    if (::geteuid() == 0) argv.emplace_back("--no-sandbox");  // Chromium refuses root otherwise
+    argv.push_back("file://" + html.string());
+    try {
+      code = run_quietly(argv, 300.0);
+    } catch (const RenderStopped&) {
+    }
+    if (render_signal == 0) {
+      std::ifstream in(shot, std::ios::binary);
+      png.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+  }  // the folder is gone, the handlers are delmesh's again
+  raise_if_signalled();
   if (code != 0 || png.size() < 8 || png.compare(1, 3, "PNG") != 0)
     throw IoError(fmt::format("{} exited with {} and wrote no screenshot", chromium, code));
   write_text(args.png, png, args.page.force);

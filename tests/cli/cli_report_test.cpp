@@ -18,6 +18,13 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <chrono>
+#include <fstream>
+#include <thread>
 #include "cli_test_util.h"
 
 namespace delmesh::cli_test {
@@ -461,8 +468,7 @@ TEST_F(cli_report, PowerOfTwoScalesScaleTheDistanceExactly) {
   // bits, so only the page's soundness is checked.
   const fs::path tiny = tmp("subnormal.obj"), tiny_html = tmp("tiny.html");
   write_file(tiny, scaled_obj(read_bytes(unit), -1040));
-  const RunResult refused =
-      run_delmesh({"report", tiny.string(), "-o", tiny_html.string(), "-q"});
+  const RunResult refused = run_delmesh({"report", tiny.string(), "-o", tiny_html.string(), "-q"});
   EXPECT_EQ(refused.exit_code, 2) << refused.describe();
   EXPECT_NE(refused.err.find("subnormal"), std::string::npos) << refused.describe();
   EXPECT_FALSE(fs::exists(tiny_html));
@@ -577,6 +583,70 @@ TEST_F(cli_report, APageNamedAsAMeshIsRefused) {
   EXPECT_TRUE(fs::exists(upper));
 }
 
+// Whether process `pid` runs (a zombie no longer does).
+bool running(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const std::size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
+// Stopped by a signal while "Chromium" runs (here a script that starts a
+// helper of its own, as Chromium does), render kills the whole process
+// group, removes its temporary folder and dies of the signal: before, the
+// folder stayed and both processes ran on under pid 1.
+TEST_F(cli_report, RenderStoppedByASignalLeavesNothingRunningOrBehind) {
+  const fs::path in = tmp("tet.obj"), png = tmp("tet.png"), pids = tmp("pids.txt");
+  const fs::path fake = tmp("fake-chromium.sh"), temp = tmp("tmpdir");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", in.string()}).exit_code, 0);
+  write_file(fake, "#!/bin/sh\nsleep 1234 &\necho $! > " + pids.string() + ".part\necho $$ >> " +
+                       pids.string() + ".part\nmv " + pids.string() + ".part " + pids.string() +
+                       "\nexec sleep 1235\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  fs::create_directory(temp);
+  ::setenv("DELMESH_CHROMIUM", fake.c_str(), 1);
+  ::setenv("TMPDIR", temp.c_str(), 1);
+  std::vector<std::string> storage{DELMESH_EXE, "render", in.string(), "-o", png.string()};
+  std::vector<char*> argv;
+  for (auto& a : storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::unsetenv("DELMESH_CHROMIUM");
+  ::unsetenv("TMPDIR");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(pids) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 2)
+    GTEST_SKIP() << "delmesh built without the report page";
+  ASSERT_TRUE(fs::exists(pids)) << "the fake Chromium never ran";
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << status;
+  EXPECT_TRUE(fs::is_empty(temp));
+  EXPECT_FALSE(fs::exists(png));
+  std::ifstream list(pids);
+  pid_t helper = 0, script = 0;
+  list >> helper >> script;
+  ASSERT_GT(helper, 0);
+  const auto gone = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((running(helper) || running(script)) && std::chrono::steady_clock::now() < gone)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_FALSE(running(helper));
+  EXPECT_FALSE(running(script));
+  if (running(helper)) ::kill(helper, SIGKILL);
+  if (running(script)) ::kill(script, SIGKILL);
+}
+
 // Options that change nothing in the run are named, as make names them.
 TEST_F(cli_report, OptionsWithoutEffectAreNamed) {
   const fs::path in = tmp("tet.obj"), page = tmp("tet.html"), png = tmp("tet.png");
@@ -585,8 +655,7 @@ TEST_F(cli_report, OptionsWithoutEffectAreNamed) {
       run_delmesh({"report", in.string(), "-o", page.string(), "--split-rule", "shell", "-q"});
   if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
   ASSERT_EQ(r.exit_code, 0) << r.describe();
-  EXPECT_NE(r.err.find("--split-rule has no effect without --preserve-geometry"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("--split-rule has no effect without --preserve-geometry"), std::string::npos)
       << r.err;
   const RunResult kept = run_delmesh({"report", in.string(), "-o", page.string(), "--force",
                                       "--split-rule", "shell", "--preserve-geometry", "-q"});

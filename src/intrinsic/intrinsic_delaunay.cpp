@@ -350,6 +350,50 @@ int near_right_angle(double ab, double bc, double ca, double ad, double db) {
   return quad_sign(tri, e);
 }
 
+// The length to store for a flip's new edge whose rounded length l makes it
+// NLD on the stored lengths (a quad within rounding of cocircular, e.g. four
+// points of a parabola; flipping it again would only flip it back), and its
+// sign: the largest double of [max(lo, l - 2B), l) for which the new edge is
+// Delaunay or a tie by the exact predicate, lo the clamp's lower bound and B
+// the error bound of flipped_length (8 (big / ab) big + 16 l, in units of
+// 2^-53; test NewLengthIsTheExactOneWithinItsRoundingBound). The old edge was
+// NLD, so at the exact length L of the new one (of the same stored lengths)
+// the new edge is strictly Delaunay; its cot sum falls as its length grows,
+// so every length up to some L+ > L is Delaunay, and the largest such double
+// below l is no farther from L than l is (plus an ulp), within the window.
+// l itself when no length in the window is Delaunay (an input quad decided
+// on the positions, whose stored lengths may disagree): then the edge stays
+// NLD, as before. Bisection on the doubles' bits; out of line, rare. The
+// lengths come by value: with the quad by reference, the loop kept every
+// quad on the stack, 14 instructions more an edge (horse.ply +7 %).
+struct NewLength {
+  double length;
+  Sign sign;
+};
+[[gnu::noinline, gnu::cold]] NewLength delaunay_side_length(double ab, double bc, double ca,
+                                                            double ad, double db, double l) {
+  const auto sign = [&](double x) { return delaunay_sign_from_lengths(x, db, bc, ca, ad); };
+  const double big = std::max({ab, bc, ca, ad, db});
+  const double bound = 0x1p-53 * (8 * (big / ab) * big + 16 * l) + 0x1p-1074;
+  const double lo = std::max({std::abs(db - bc), std::abs(ca - ad), l - 2 * bound, 0x1p-1074});
+  if (!(lo < l)) return {l, Sign::negative};
+  const Sign at_lo = sign(lo);
+  if (at_lo == Sign::negative) return {l, Sign::negative};
+  // Positive doubles order as their bits: good is Delaunay, bad is not.
+  auto good = std::bit_cast<std::uint64_t>(lo), bad = std::bit_cast<std::uint64_t>(l);
+  Sign good_sign = at_lo;
+  while (bad - good > 1) {
+    const std::uint64_t mid = good + (bad - good) / 2;
+    const Sign s = sign(std::bit_cast<double>(mid));
+    if (s == Sign::negative) {
+      bad = mid;
+    } else {
+      good = mid, good_sign = s;
+    }
+  }
+  return {std::bit_cast<double>(good), good_sign};
+}
+
 // The flip loop, on a triangulation the report takes over (moved, not copied).
 // `start` is when the caller began (copies and lengths count as set-up);
 // `filter_input_quads` is lengths_from_positions(input).
@@ -424,7 +468,13 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
     flipped.h1 = q.t2, flipped.h2 = q.h1, flipped.t1 = q.h2, flipped.t2 = q.t1;
     flipped.ab = new_length, flipped.bc = q.db, flipped.ca = q.bc, flipped.ad = q.ca,
     flipped.db = q.ad;
-    state[e.idx()] = state_of(loop_sign(tri, use_filter, e, flipped));
+    Sign flipped_sign = loop_sign(tri, use_filter, e, flipped);
+    if (flipped_sign == Sign::negative) [[unlikely]] {
+      const NewLength settled = delaunay_side_length(q.ab, q.bc, q.ca, q.ad, q.db, new_length);
+      len[e] = settled.length;
+      flipped_sign = settled.sign;
+    }
+    state[e.idx()] = state_of(flipped_sign);
     // The four sides of the quad may have lost their Delaunay property. In
     // the order of the new faces, next(h), next(next(h)), next(t),
     // next(next(t)): the order decides which flips the run makes.

@@ -28,17 +28,24 @@ namespace {
 
 using test::build;
 
-// Exact in-circle test in the xy plane: sign of the lifted determinant, > 0 if
-// d is strictly inside the circle through a, b, c (counter-clockwise).
-int incircle_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+// The lifted in-circle determinant in the xy plane, in rationals: > 0 if d is
+// strictly inside the circle through a, b, c (counter-clockwise). With `sum`,
+// also the sum of the absolute values of its terms.
+mpq_class incircle_det(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                       mpq_class* sum = nullptr) {
   const mpq_class adx = mpq_class(a.x()) - d.x(), ady = mpq_class(a.y()) - d.y();
   const mpq_class bdx = mpq_class(b.x()) - d.x(), bdy = mpq_class(b.y()) - d.y();
   const mpq_class cdx = mpq_class(c.x()) - d.x(), cdy = mpq_class(c.y()) - d.y();
   const mpq_class al = adx * adx + ady * ady, bl = bdx * bdx + bdy * bdy,
                   cl = cdx * cdx + cdy * cdy;
-  const mpq_class det =
-      adx * (bdy * cl - bl * cdy) - ady * (bdx * cl - bl * cdx) + al * (bdx * cdy - bdy * cdx);
-  return sgn(det);
+  if (sum != nullptr) {
+    *sum = abs(adx) * (abs(bdy) * cl + bl * abs(cdy)) + abs(ady) * (abs(bdx) * cl + bl * abs(cdx)) +
+           al * (abs(bdx) * abs(cdy) + abs(bdy) * abs(cdx));
+  }
+  return adx * (bdy * cl - bl * cdy) - ady * (bdx * cl - bl * cdx) + al * (bdx * cdy - bdy * cdx);
+}
+int incircle_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return sgn(incircle_det(a, b, c, d));
 }
 int orient2d_exact(const Vec3& a, const Vec3& b, const Vec3& c) {
   const mpq_class det = (mpq_class(b.x()) - a.x()) * (mpq_class(c.y()) - a.y()) -
@@ -257,10 +264,23 @@ TEST(IntrinsicDelaunay, FlipsKeepTheMetric) {
   }
 }
 
+// Sign of d1 / sqrt(c1) + d2 / sqrt(c2) for rationals c1, c2 > 0, by comparing
+// squares when the two terms differ in sign.
+int cot_sum_sign(const mpq_class& d1, const mpq_class& c1, const mpq_class& d2,
+                 const mpq_class& c2) {
+  EXPECT_GT(sgn(c1), 0);
+  EXPECT_GT(sgn(c2), 0);
+  const int s1 = sgn(d1), s2 = sgn(d2);
+  if (s1 >= 0 && s2 >= 0) return (s1 > 0 || s2 > 0) ? 1 : 0;
+  if (s1 <= 0 && s2 <= 0) return (s1 < 0 || s2 < 0) ? -1 : 0;
+  // d1 / sqrt(c1) + d2 / sqrt(c2) has the sign of d1 sqrt(c2) + d2 sqrt(c1).
+  const int cmp = sgn(mpq_class(d1 * d1 * c2 - d2 * d2 * c1));
+  return s1 > 0 ? cmp : -cmp;
+}
+
 // Independent exact oracle for an interior edge [p, q] with opposite vertices u
-// and v, from the coordinates in rationals: cot at u = dot / |cross|, and the
-// sign of cot_u + cot_v is decided by comparing squares when the two differ in
-// sign. Non-degenerate triangles only.
+// and v, from the coordinates in rationals: cot at u = dot / |cross|.
+// Non-degenerate triangles only.
 int cot_sum_sign_oracle(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3& v) {
   auto corner = [](const Vec3& a, const Vec3& b, const Vec3& apex, mpq_class& dot,
                    mpq_class& cross2) {
@@ -277,14 +297,26 @@ int cot_sum_sign_oracle(const Vec3& p, const Vec3& q, const Vec3& u, const Vec3&
   mpq_class d1, c1, d2, c2;
   corner(p, q, u, d1, c1);
   corner(p, q, v, d2, c2);
-  EXPECT_GT(sgn(c1), 0);
-  EXPECT_GT(sgn(c2), 0);
-  const int s1 = sgn(d1), s2 = sgn(d2);
-  if (s1 >= 0 && s2 >= 0) return (s1 > 0 || s2 > 0) ? 1 : 0;
-  if (s1 <= 0 && s2 <= 0) return (s1 < 0 || s2 < 0) ? -1 : 0;
-  // d1 / sqrt(c1) + d2 / sqrt(c2) has the sign of d1 sqrt(c2) + d2 sqrt(c1).
-  const int cmp = sgn(mpq_class(d1 * d1 * c2 - d2 * d2 * c1));
-  return s1 > 0 ? cmp : -cmp;
+  return cot_sum_sign(d1, c1, d2, c2);
+}
+
+// The same oracle on an edge's stored lengths, in rationals: with x, y the
+// squares of the other two sides of a triangle and z that of the edge,
+// cot = (x + y - z) / sqrt(4xy - (x + y - z)^2). Non-degenerate triangles only.
+int lengths_sign_oracle(const IntrinsicTriangulation& tri, Edge e) {
+  const HalfedgeMesh& m = tri.mesh;
+  const auto corner = [&](Halfedge h, mpq_class& d, mpq_class& q) {
+    const mpq_class l0 = tri.lengths[HalfedgeMesh::edge(h)];
+    const mpq_class l1 = tri.lengths[HalfedgeMesh::edge(m.next(h))];
+    const mpq_class l2 = tri.lengths[HalfedgeMesh::edge(m.next(m.next(h)))];
+    const mpq_class x = l1 * l1, y = l2 * l2;
+    d = x + y - l0 * l0;
+    q = 4 * x * y - d * d;
+  };
+  mpq_class d1, c1, d2, c2;
+  corner(HalfedgeMesh::halfedge(e, 0), d1, c1);
+  corner(HalfedgeMesh::halfedge(e, 1), d2, c2);
+  return cot_sum_sign(d1, c1, d2, c2);
 }
 
 int oracle_sign(const HalfedgeMesh& m, const Positions& pos, Edge e) {
@@ -850,6 +882,95 @@ TEST(IntrinsicDelaunay, NeedleFansKeepTheTriangleInequality) {
       SCOPED_TRACE(::testing::Message() << faces << " faces, seed " << seed);
       expect_a_metric_and_an_honest_status(r);
       if (::testing::Test::HasFailure()) return;
+    }
+  }
+}
+
+// The in-circle determinant of incircle_det() over the sum of the absolute
+// values of its terms: a relative measure, 0 for cocircular points. In
+// doubles first (their error is below 1e-15 of the sum), rationals near 0.
+double incircle_relative(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  {
+    const Vec3 p = a - d, q = b - d, r = c - d;
+    const double pl = p.x() * p.x() + p.y() * p.y(), ql = q.x() * q.x() + q.y() * q.y(),
+                 rl = r.x() * r.x() + r.y() * r.y();
+    const double det = p.x() * (q.y() * rl - ql * r.y()) - p.y() * (q.x() * rl - ql * r.x()) +
+                       pl * (q.x() * r.y() - q.y() * r.x());
+    const double sum = std::abs(p.x()) * (std::abs(q.y()) * rl + ql * std::abs(r.y())) +
+                       std::abs(p.y()) * (std::abs(q.x()) * rl + ql * std::abs(r.x())) +
+                       pl * (std::abs(q.x()) * std::abs(r.y()) + std::abs(q.y()) * std::abs(r.x()));
+    if (std::abs(det / sum) > 1e-12) return det / sum;
+  }
+  mpq_class sum;
+  const mpq_class det = incircle_det(a, b, c, d, &sum);
+  return mpq_class(det / sum).get_d();
+}
+
+IndexedMesh parabola_fan(std::uint32_t n) {
+  IndexedMesh in;
+  const double step = 2.0 / (n - 1);  // as numpy's linspace(-1, 1, n)
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double x = i + 1 == n ? 1.0 : i * step - 1.0;
+    in.positions.push_back({x, x * x, 0.0});
+  }
+  for (std::uint32_t i = 1; i + 1 < n; ++i) {
+    const bool ccw = orient2d_exact(in.positions[0], in.positions[i], in.positions[i + 1]) > 0;
+    in.triangles.push_back(ccw ? Triangle{0, i, i + 1} : Triangle{0, i + 1, i});
+  }
+  return in;
+}
+
+// From a review: points of the parabola y = x^2 on [-1, 1], fanned from the
+// first. Three consecutive points are nearly collinear, and the points come
+// in pairs nearly symmetric about x = 0, so many quads are within rounding of
+// cocircular (an isosceles trapezoid, up to the rounding of the
+// coordinates): a flip's new edge, of a rounded length, came out NLD too, and
+// nothing flipped it (flipping it again only flips it back), so the run
+// ended nld_edges_remain (n = 100: 2373 flips, one NLD edge; 400 and 1000:
+// three and four; 500 happened to converge). A new edge now gets the largest
+// length within the rounding bound at which it is Delaunay.
+// The planar convex input's intrinsic Delaunay triangulation is a planar
+// Delaunay triangulation: checked by the exact oracles (on the positions for
+// input quads, else on the stored lengths) and by empty circumcircles on the
+// positions, up to the near-ties.
+TEST(IntrinsicDelaunay, ParabolaFanConvergesToTheDelaunayTriangulation) {
+  for (const std::uint32_t n : {100u, 400u, 500u, 1000u}) {
+    SCOPED_TRACE(::testing::Message() << "n = " << n);
+    const IndexedMesh fan = parabola_fan(n);
+    const auto in = build(fan);
+    const IntrinsicReport r = intrinsic_delaunay(in.mesh, in.positions);
+    EXPECT_TRUE(r.converged()) << to_string(r.status) << ", " << r.nld_edges_remaining << " NLD";
+    EXPECT_EQ(r.unflippable, 0u);
+    const IntrinsicTriangulation& t = r.triangulation;
+    const HalfedgeMesh& m = t.mesh;
+    EXPECT_TRUE(validate(m).ok()) << validate(m).to_string();  // planar: still simplicial
+    expect_metric_ok(t);
+    for (std::uint32_t i = 0; i < m.num_edges(); ++i) {
+      const Edge e(i);
+      if (m.is_boundary(e)) continue;
+      // The predicate's reading: the positions if the quad's five edges are
+      // input edges, else the stored lengths.
+      const Halfedge h = HalfedgeMesh::halfedge(e, 0), t0 = HalfedgeMesh::twin(h);
+      bool input_quad = t.is_input_edge[e] != 0;
+      for (const Halfedge s : {m.next(h), m.next(m.next(h)), m.next(t0), m.next(m.next(t0))})
+        input_quad = input_quad && t.is_input_edge[HalfedgeMesh::edge(s)];
+      EXPECT_GE(input_quad ? oracle_sign(m, in.positions, e) : lengths_sign_oracle(t, e), 0)
+          << "edge " << i;
+      const double d = (in.positions[m.tip(h)] - in.positions[m.tail(h)]).norm();
+      EXPECT_NEAR(t.lengths[e], d, 1e-12 * d) << "edge " << i;
+    }
+    for (std::uint32_t f = 0; f < m.num_faces(); ++f) {
+      const auto v = m.face_vertices(Face(f));
+      const Vec3 &a = in.positions[v[0]], &b = in.positions[v[1]], &c = in.positions[v[2]];
+      ASSERT_EQ(orient2d_exact(a, b, c), 1) << "face " << f;
+      for (std::uint32_t k = 0; k < m.num_vertices(); ++k) {
+        if (Vertex(k) == v[0] || Vertex(k) == v[1] || Vertex(k) == v[2]) continue;
+        // Strictly inside by at most the rounding of the coordinates: the
+        // near-ties above (about 3e-17 at most), decided by the stored
+        // lengths, not the positions.
+        EXPECT_LE(incircle_relative(a, b, c, in.positions[Vertex(k)]), 1e-15)
+            << "vertex " << k << " inside the circumcircle of face " << f;
+      }
     }
   }
 }

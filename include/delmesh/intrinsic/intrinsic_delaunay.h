@@ -54,7 +54,8 @@ enum class IntrinsicStatus {
   max_flips_reached,  ///< stopped after max_flips flips
   /// No flip is left to make, but the final exact check finds edges that are
   /// not Delaunay (nld_edges_remaining): unflippable ones, or edges a flip
-  /// created whose rounded length puts them just past a tie. Only on
+  /// created whose rounded length puts them just past a tie with no Delaunay
+  /// length within its rounding bound (see intrinsic_delaunay()). Only on
   /// near-degenerate input (e.g. two vertices an ulp apart).
   nld_edges_remain,
 };
@@ -122,7 +123,10 @@ Sign intrinsic_delaunay_sign(const IntrinsicTriangulation& tri, Edge e);
 /// flipped). Boundary edges stay fixed. The length of a new edge is computed by
 /// unfolding its two triangles into the plane (rounded), then kept within the
 /// lengths for which both new faces are triangles (on needles the unfolding
-/// cancels and can land outside them). The decisions are
+/// cancels and can land outside them); should it leave the new edge NLD (a
+/// quad within rounding of cocircular), it is lowered to the largest length
+/// within its rounding bound at which the new edge is Delaunay (as it is at
+/// the exact length). The decisions are
 /// exact: from the positions while both triangles of an edge are input
 /// triangles, so a Delaunay mesh (is_locally_delaunay() on every interior
 /// edge, exact ties included) needs no flip; on the stored lengths once a

@@ -49,8 +49,15 @@ Vec2 place_apex(Vec2 from, Vec2 to, double a, double b, bool left) {
 
 class Tracer {
  public:
-  Tracer(const HalfedgeMesh& mesh, const Positions& pos, std::size_t max_steps)
-      : mesh_(mesh), pos_(pos), max_steps_(max_steps) {}
+  Tracer(const HalfedgeMesh& mesh, const Positions& pos, std::size_t max_steps, std::size_t budget)
+      : mesh_(mesh), pos_(pos), max_steps_(max_steps), budget_(budget) {}
+
+  // The walks' budget is saved up: `steps` more for the walks from now on
+  // (saturating: a caller's "no budget" may be SIZE_MAX).
+  void grant(std::size_t steps) {
+    budget_ += std::min(steps, std::numeric_limits<std::size_t>::max() - budget_);
+  }
+  [[nodiscard]] std::size_t steps() const { return steps_; }
 
   [[nodiscard]] const Vec3& at(Vertex v) const { return pos_[v]; }
   [[nodiscard]] double dist(Vertex a, Vertex b) const { return (at(a) - at(b)).norm(); }
@@ -118,8 +125,9 @@ class Tracer {
 
   // Straight walk from `origin` (in or on the face of `start`) to `target`, in
   // the plane of `start`, unfolding each face it enters. `entry` is a side of
-  // `start` the walk must not leave through first (-1: none).
-  Walk walk(const Layout& start, Vec2 origin, Vec2 target, int entry) const {
+  // `start` the walk must not leave through first (-1: none). Each face entered
+  // is one step of the walk and one of the budget.
+  Walk walk(const Layout& start, Vec2 origin, Vec2 target, int entry) {
     Walk w;
     Layout l = start;
     const Vec2 dir = target - origin;
@@ -154,11 +162,13 @@ class Tracer {
         w.last = l;
         return w;
       }
-      if (step >= max_steps_) {
+      if (step >= max_steps_ || budget_ == 0) {
         w.truncated = true;
         w.last = l;
         return w;
       }
+      --budget_;
+      ++steps_;
       l = unfold(l, exit);
       entry = 0;
     }
@@ -168,6 +178,8 @@ class Tracer {
   const HalfedgeMesh& mesh_;
   const Positions& pos_;
   std::size_t max_steps_;
+  std::size_t budget_;     // steps the walks may still take
+  std::size_t steps_ = 0;  // faces entered by all walks so far
 };
 
 // Planar circumcentre of a laid-out triangle, by barycentric weights.
@@ -208,13 +220,20 @@ VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Position
   DELMESH_ASSERT(positions.size() == mesh.num_vertices());
   const std::size_t max_steps =
       options.max_walk_steps > 0 ? options.max_walk_steps : mesh.num_faces() + 16;
-  const Tracer tracer(mesh, positions, max_steps);
+  // On a mesh that is not Delaunay a circumcentre can lie many faces away, and
+  // a walk may wind round a vertex or between the two sides of a thin part
+  // for as long as its own bound: unbudgeted, the walks took O(F^2) steps and
+  // points. Each face and edge adds its share to the budget before its walks,
+  // so that a long walk spends what the walks before it saved and not the
+  // share of those after it (docs/design.md, "The Voronoi walks' budget").
+  Tracer tracer(mesh, positions, max_steps, options.budget_start);
   VoronoiDiagram d;
 
   // Voronoi vertices.
   d.face_points = FaceData<Vec3>(mesh.num_faces(), Vec3::Zero());
   for (std::uint32_t fi = 0; fi < mesh.num_faces(); ++fi) {
     const Face f(fi);
+    tracer.grant(options.budget_per_face);
     // Circumcentre inside (or on) its face: barycentric weights from the 3D
     // squared sides directly, more accurate than through the planar layout.
     {
@@ -245,6 +264,7 @@ VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Position
   d.edge_polylines.resize(mesh.num_edges());
   for (std::uint32_t ei = 0; ei < mesh.num_edges(); ++ei) {
     const Edge e(ei);
+    tracer.grant(options.budget_per_edge);
     std::vector<Vec3>& line = d.edge_polylines[ei];
     Halfedge h0 = HalfedgeMesh::halfedge(e, 0);
     if (mesh.is_boundary(h0)) h0 = HalfedgeMesh::twin(h0);
@@ -322,6 +342,7 @@ VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Position
   }
   d.min_cell_area = std::isfinite(min_area) ? min_area : 0.0;
   d.surface_area = surface_area(mesh, positions);
+  d.walk_steps = tracer.steps();
   return d;
 }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -185,6 +186,68 @@ TEST(voronoi_diagram, ObtuseFaceCircumcentreIsFoundAcrossAnEdge) {
     EXPECT_NEAR((c - m.positions[v[1]]).norm(), (c - m.positions[v[2]]).norm(), 1e-12);
   }
   expect_on_surface(m, d, "diamond(0.8)");
+}
+
+// The walks' budget: on a mesh far from Delaunay (the double fan, whose
+// walks wind round the apexes and across the rim) the walks take at most
+// 1024 + 4 F + 8 E steps, and the polylines have at most 3 E + walk_steps
+// points. Unbudgeted they gave about 400 points a face there (n = 250), and
+// 1 700 at n = 2 000: O(F^2).
+TEST(voronoi_diagram, WalksOnANonDelaunayMeshStayLinearInTheFaces) {
+  const MeshWithPositions m = build(test::double_fan(250));
+  ASSERT_FALSE(check_delaunay(m.mesh, m.positions).is_delaunay);
+  const std::size_t faces = m.mesh.num_faces(), edges = m.mesh.num_edges();
+  const VoronoiOptions o;
+  const std::size_t budget = o.budget_start + o.budget_per_face * faces + o.budget_per_edge * edges;
+  EXPECT_EQ(budget, 1024 + 16 * faces);  // closed: E = 3F / 2
+  const VoronoiDiagram d = voronoi_diagram(m.mesh, m.positions);
+  EXPECT_GT(d.truncated_walks, 0u);
+  EXPECT_LE(d.walk_steps, budget);
+  EXPECT_LE(d.polyline_points, 3 * edges + d.walk_steps);
+  EXPECT_NEAR(d.cell_area_sum, d.surface_area, 1e-12 * d.surface_area);
+  expect_on_surface(m, d, "double_fan(250)");
+  // The budget is shared out: the edges' walks still cross faces (before,
+  // with one budget for all, the first face walks spent it).
+  EXPECT_GT(d.polyline_points, 4 * edges);
+  // With (almost) no budget: the fixture does need one.
+  const VoronoiDiagram unbudgeted =
+      voronoi_diagram(m.mesh, m.positions, {.budget_start = std::size_t{1} << 40});
+  EXPECT_GT(unbudgeted.polyline_points, 10 * (3 * edges + budget));
+  EXPECT_GT(unbudgeted.walk_steps, 10 * budget);
+}
+
+// A budget of exactly the steps the walks take changes nothing; half of it
+// cuts the walk that finds it empty and every walk after it that leaves its
+// first face, and nothing before.
+TEST(voronoi_diagram, BudgetIsExactAndCutsOnlyWalksAfterItIsSpent) {
+  const MeshWithPositions m = delaunay_of(Family::hemisphere, 1);
+  const VoronoiDiagram d = voronoi_diagram(m.mesh, m.positions);
+  ASSERT_EQ(d.truncated_walks, 0u);
+  ASSERT_GT(d.walk_steps, 100u);
+  EXPECT_LE(d.walk_steps, 4 * m.mesh.num_faces());  // a quarter of the default budget
+  const auto all_at_once = [](std::size_t steps) {
+    return VoronoiOptions{.budget_start = steps, .budget_per_face = 0, .budget_per_edge = 0};
+  };
+  const VoronoiDiagram exact = voronoi_diagram(m.mesh, m.positions, all_at_once(d.walk_steps));
+  EXPECT_EQ(exact.truncated_walks, 0u);
+  EXPECT_EQ(exact.walk_steps, d.walk_steps);
+  EXPECT_EQ(exact.edge_polylines, d.edge_polylines);
+  EXPECT_EQ(exact.face_points.raw(), d.face_points.raw());
+  const std::size_t half = d.walk_steps / 2;
+  const VoronoiDiagram cut = voronoi_diagram(m.mesh, m.positions, all_at_once(half));
+  EXPECT_GT(cut.truncated_walks, 0u);
+  EXPECT_EQ(cut.walk_steps, half);
+  EXPECT_LT(cut.polyline_points, d.polyline_points);
+  EXPECT_EQ(cut.cell_areas.raw(), d.cell_areas.raw());  // areas take no walk
+  for (const auto& line : cut.edge_polylines) ASSERT_GE(line.size(), 2u);
+  expect_on_surface(m, cut, "hemisphere, half the budget");
+  // The face walks come first, then the edges in order: the first edges,
+  // whose walks ran before the budget was spent, are the unbudgeted ones.
+  std::size_t same = 0;
+  while (same < d.edge_polylines.size() && cut.edge_polylines[same] == d.edge_polylines[same])
+    ++same;
+  EXPECT_GT(same, 0u);
+  EXPECT_LT(same, d.edge_polylines.size());
 }
 
 TEST(Voronoi, PositionCountThrows) {

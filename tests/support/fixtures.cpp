@@ -1,6 +1,7 @@
 #include "support/fixtures.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <numbers>
 
@@ -26,6 +27,21 @@ IndexedMesh fan(int n) {
   }
   for (int i = 0; i < n; ++i)
     m.triangles.push_back({0, static_cast<std::uint32_t>(1 + i), static_cast<std::uint32_t>(1 + (i + 1) % n)});
+  return m;
+}
+
+IndexedMesh double_fan(int n) {
+  IndexedMesh m;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * i / n;
+    const double r = 1.0 + 0.3 * std::fmod(i * (std::numbers::phi - 1.0), 1.0);
+    m.positions.emplace_back(r * std::cos(a), r * std::sin(a), 0.0);
+  }
+  m.positions.emplace_back(0.1, 0.0, 0.001);
+  m.positions.emplace_back(0.0, 0.1, -0.001);
+  const auto u = [](int i) { return static_cast<std::uint32_t>(i); };
+  for (int i = 0; i < n; ++i) m.triangles.push_back({u(i), u((i + 1) % n), u(n)});
+  for (int i = 0; i < n; ++i) m.triangles.push_back({u((i + 1) % n), u(i), u(n + 1)});
   return m;
 }
 

@@ -54,6 +54,13 @@ IndexedMesh obtuse_isosceles_triangle();
 /// top row (i + 1/2, lift, 0), i = 0..n-1. lift = 0 puts every vertex on one
 /// line (every face has zero area); a tiny lift gives needles, all proper.
 IndexedMesh collinear_strip(int n, double lift = 0.0);
+/// A closed double fan, far from Delaunay: n rim vertices at angle 2 pi i / n
+/// and radius 1 + 0.3 frac(i phi) (z = 0), and two apexes, (0.1, 0, 0.001)
+/// above (vertex n) and (0, 0.1, -0.001) below (vertex n + 1), each joined to
+/// every rim edge. The thin faces' circumcentres lie many faces away, and a
+/// straight walk to one goes round the apexes and from side to side across
+/// the rim, as a billiard in the disc.
+IndexedMesh double_fan(int n);
 
 /// ../shared next to the source tree, or $DELMESH_SHARED; nullopt if absent.
 std::optional<std::filesystem::path> shared_dir();

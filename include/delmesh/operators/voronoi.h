@@ -20,6 +20,25 @@ struct VoronoiOptions {
   /// Bound on the faces one straight-line walk may cross. 0 (default) means
   /// num_faces() + 16. A walk that reaches it stops at its last point.
   std::size_t max_walk_steps = 0;
+  /// The walks' budget of steps (faces entered), saved up as they run: it
+  /// starts at budget_start, each face adds budget_per_face before the walk
+  /// to its circumcentre (if any) and each edge budget_per_edge before its
+  /// walks; a walk spends from it, and once it is empty a walk that would
+  /// enter another face stops on the side it leaves by (truncated). So the
+  /// walks take at most budget_start + budget_per_face * num_faces() +
+  /// budget_per_edge * num_edges() steps in all (about 16 a face on a closed
+  /// mesh), and a long walk spends what the walks before it left, never the
+  /// share of the walks after it. On a Delaunay mesh the walks take 1.5 to
+  /// 3.5 steps a face and the budget never runs out (on every Delaunay mesh
+  /// of the tests and the corpus the diagram is the unbudgeted one, to the
+  /// bit; docs/design.md, "The Voronoi walks' budget"). On a mesh that is not
+  /// Delaunay a circumcentre may lie arbitrarily far away, a walk to it may
+  /// wind round a vertex or cross from side to side of a thin part up to
+  /// max_walk_steps times, and without the budget the time and the output
+  /// were O(F^2).
+  std::size_t budget_start = 1024;
+  std::size_t budget_per_face = 4;  ///< see budget_start
+  std::size_t budget_per_edge = 8;  ///< see budget_start
 };
 
 /// The Voronoi diagram and what it took to build it.
@@ -47,7 +66,16 @@ struct VoronoiDiagram {
   VertexData<double> cell_areas;
   std::size_t polyline_points = 0;     ///< total points over edge_polylines
   std::size_t clamped_to_boundary = 0; ///< walks that stopped on the boundary
-  std::size_t truncated_walks = 0;     ///< walks stopped by max_walk_steps
+  /// Walks stopped by max_walk_steps or the budget before their end (the
+  /// circumcentre, or the boundary): 0 with the default options on every
+  /// Delaunay mesh of the tests and the corpus. Where it is not 0, some
+  /// polylines and face_points end short of their circumcentre, at the last
+  /// point the walk reached.
+  std::size_t truncated_walks = 0;
+  /// Faces entered by all the walks together: at most budget_start +
+  /// budget_per_face * num_faces() + budget_per_edge * num_edges() (by default
+  /// 1024 + 4 F + 8 E), and polyline_points <= 3 num_edges() + walk_steps.
+  std::size_t walk_steps = 0;
   /// Edges with cot alpha + cot beta < 0 (rounded): 0 on a Delaunay mesh.
   std::size_t negative_weight_edges = 0;
   /// Cell areas that are not doubles in the input's units: inf, or nonzero
@@ -64,7 +92,9 @@ struct VoronoiDiagram {
 /// mesh's surface. Meant for a Delaunay mesh (the mesh is then its own
 /// intrinsic Delaunay triangulation and the cells are well-formed); on another
 /// mesh the result is still computed but cells may overlap or have negative
-/// area. Isolated vertices get area 0 and are skipped by min_cell_area.
+/// area, and walks past the budget (VoronoiOptions::budget_start) are cut
+/// short (truncated_walks), so that the time and the output stay linear in
+/// the mesh. Isolated vertices get area 0 and are skipped by min_cell_area.
 /// \pre `mesh` is valid, no degenerate face.
 /// \throws InputError unless `positions.size() == mesh.num_vertices()`
 ///      (validate_position_count()).

@@ -284,7 +284,14 @@ BuiltPage build_page(const ReportArgs& args, const Stopwatch& clock) {
   tree_task.group.wait();
   if (args.surface_report) add_self_intersections(output_side, out_mesh, out_pos, frame);
   if (out_mesh.num_faces() <= kMaxVoronoiFaces) {
-    add_voronoi(output_side, out_mesh, out_pos, frame);
+    if (const std::size_t cut = add_voronoi(output_side, out_mesh, out_pos, frame); cut > 0) {
+      // Only where the output is not Delaunay (compare mode, or make not
+      // converged): the walks' budget keeps the page linear in the faces.
+      notes.push_back(fmt::format(
+          "{} walks of the output's Voronoi cells were cut short (the output is not a Delaunay "
+          "mesh): some Voronoi edges end before their circumcentre.",
+          cut));
+    }
   } else {
     notes.push_back(
         fmt::format("The Voronoi cells are not shown above {} output faces.", kMaxVoronoiFaces));

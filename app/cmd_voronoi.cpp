@@ -93,6 +93,14 @@ int run_voronoi(const VoronoiArgs& args) {
         "nothing written",
         args.mesh, d.areas_out_of_range));
   }
+  if (d.truncated_walks > 0) {
+    const VoronoiOptions budget;
+    print_warnings({fmt::format(
+        "{} walks to circumcentres were cut short (the walks' budget: {} faces crossed, {} + {} "
+        "a face + {} an edge): some Voronoi edges end before their circumcentre",
+        d.truncated_walks, d.walk_steps, budget.budget_start, budget.budget_per_face,
+        budget.budget_per_edge)});
+  }
 
   write_output(
       args.output, [&](std::ostream& os) { write_polylines(os, d); }, args.force);
@@ -118,7 +126,8 @@ int run_voronoi(const VoronoiArgs& args) {
               {"min_cell_area", d.min_cell_area},
               {"negative_weight_edges", d.negative_weight_edges},
               {"clamped_to_boundary", d.clamped_to_boundary},
-              {"truncated_walks", d.truncated_walks}};
+              {"truncated_walks", d.truncated_walks},
+              {"walk_steps", d.walk_steps}};
     if (!args.areas.empty()) j["areas"] = args.areas;
     report << j.dump(2, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
   } else {
@@ -158,10 +167,16 @@ Command add_voronoi_command(CLI::App& parent) {
                   "Also write the per-vertex cell areas as a JSON array; '-' for stdout")
       ->type_name("PATH|-");
   add_force_flag(*app, args->force);
+  const VoronoiOptions budget;
   app->add_flag("--json", args->json,
-                "Print JSON on stdout: path, output, is_delaunay, voronoi_vertices, voronoi_edges, "
-                "polyline_points, cell_area_sum, surface_area, min_cell_area, "
-                "negative_weight_edges, clamped_to_boundary, truncated_walks, areas (if written)");
+                fmt::format("Print JSON on stdout: path, output, is_delaunay, voronoi_vertices, "
+                            "voronoi_edges, polyline_points, cell_area_sum, surface_area, "
+                            "min_cell_area, negative_weight_edges, clamped_to_boundary, "
+                            "truncated_walks, walk_steps (faces the walks to circumcentres "
+                            "crossed: at most {} + {} a face + {} an edge, so that the output "
+                            "stays linear in the mesh; walks past that budget, on a mesh far from "
+                            "Delaunay, are truncated, with a warning), areas (if written)",
+                            budget.budget_start, budget.budget_per_face, budget.budget_per_edge));
   app->footer(
       "Exit status: 0 written (also for a non-Delaunay mesh, with a warning); 2 unreadable or "
       "invalid input (also: with --areas, a cell area beyond the double range), bad or "

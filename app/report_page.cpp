@@ -421,8 +421,8 @@ void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Po
   side.self_intersecting = std::move(out);
 }
 
-void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                 const PageFrame& frame) {
+std::size_t add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                        const PageFrame& frame) {
   const VoronoiDiagram d = voronoi_diagram(mesh, pos);
   std::vector<float> out;
   out.reserve(6 * (d.polyline_points - d.edge_polylines.size()));
@@ -433,6 +433,7 @@ void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& po
     }
   }
   side.voronoi = std::move(out);
+  return d.truncated_walks;
 }
 
 void add_output_layers(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,

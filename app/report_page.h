@@ -143,9 +143,10 @@ void add_basic_layers(SideLayers& side, const HalfedgeMesh& mesh, const Position
 /// Adds the self-intersecting faces (exact, CGAL: as make --surface-report).
 void add_self_intersections(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
                             const PageFrame& frame);
-/// Adds the Voronoi edges of `mesh` on its surface (as delmesh voronoi).
-void add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
-                 const PageFrame& frame);
+/// Adds the Voronoi edges of `mesh` on its surface (as delmesh voronoi);
+/// returns the walks cut short (VoronoiDiagram::truncated_walks).
+std::size_t add_voronoi(SideLayers& side, const HalfedgeMesh& mesh, const Positions& pos,
+                        const PageFrame& frame);
 /// Distances from points to the input's surface, given a hint vertex per
 /// point (SurfaceDistance::operator()).
 using DistanceToInput =

@@ -17,7 +17,7 @@
 # (these three get the extra args, e.g. "--threads 3"), idt --json, voronoi
 # (--areas, --json), laplacian and laplacian --intrinsic (--mass, --json), and
 # voronoi on make's output. Left out: voronoi on the large/ inputs themselves
-# (not Delaunay meshes; on large/planar-random its walks take minutes). No
+# (not Delaunay meshes; on large/planar-random they spend the walks' whole budget). No
 # corpus mesh is skipped or shrunk. A run of a release build takes about 4.5
 # minutes on 2 busy cores.
 #

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 #include <iterator>
@@ -26,6 +27,9 @@
 #include <fstream>
 #include <thread>
 #include "cli_test_util.h"
+#include "delmesh/core/indexed_mesh.h"
+#include "delmesh/io/mesh_io.h"
+#include "support/fixtures.h"
 
 namespace delmesh::cli_test {
 namespace {
@@ -126,6 +130,27 @@ TEST_F(cli_report, PageCarriesTheStatisticsAndArraysOfTheirCounts) {
   std::size_t corners = 0;
   for (const auto& c : output["angle_histogram"]) corners += c.get<std::size_t>();
   EXPECT_EQ(corners, 3 * stats["make"]["output"]["faces"].get<std::size_t>());
+}
+
+// Comparing a mesh far from Delaunay with itself draws its Voronoi cells:
+// the walks' budget (as delmesh voronoi) keeps the layer linear in the faces,
+// with a note. Unbudgeted, this 500-face mesh's page had 197 000 segments.
+TEST_F(cli_report, VoronoiLayerOfAMeshFarFromDelaunayStaysLinear) {
+  const fs::path in = tmp("double_fan.obj"), html = tmp("double_fan.html");
+  const IndexedMesh fan = test::double_fan(250);
+  write_mesh(in, fan.positions, fan.triangles);
+  const RunResult r =
+      run_delmesh({"report", in.string(), in.string(), "-o", html.string(), "--json", "-q"});
+  if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  const nlohmann::json rep = parse_json(r.out)["report"];
+  const std::size_t faces = fan.triangles.size(), edges = 3 * faces / 2;
+  const std::size_t segments = rep["voronoi_segments"].get<std::size_t>();
+  EXPECT_GT(segments, edges);
+  EXPECT_LE(segments, 2 * edges + 1024 + 4 * faces + 8 * edges);
+  EXPECT_EQ(page_data(html)["meshes"]["output"]["voronoi"]["count"], 6 * segments);
+  const std::string notes = rep["notes"].dump();
+  EXPECT_TRUE(contains_ci(notes, "Voronoi cells were cut short")) << notes;
 }
 
 // A flat mesh of long slivers (planar-random's sweep): make's output lies in

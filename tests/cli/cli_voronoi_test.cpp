@@ -1,6 +1,7 @@
 // delmesh voronoi: the OBJ polylines parse and match the JSON counts, the
 // fixed keys are present, the areas file is a JSON array summing to the area;
-// a non-Delaunay input warns but is still written; bad input exits 2.
+// a non-Delaunay input warns but is still written, and far from Delaunay the
+// walks' budget keeps the output linear; bad input exits 2.
 
 #include <cstddef>
 #include <sstream>
@@ -8,6 +9,9 @@
 #include <vector>
 
 #include "cli_test_util.h"
+#include "delmesh/core/indexed_mesh.h"
+#include "delmesh/io/mesh_io.h"
+#include "support/fixtures.h"
 
 namespace delmesh::cli_test {
 namespace {
@@ -65,8 +69,10 @@ TEST_F(cli_voronoi, ObjMatchesJsonOnMakeOutput) {
     EXPECT_FALSE(contains_ci(r.err, "not a Delaunay")) << r.err;
     const nlohmann::json j = parse_json(r.out);
     for (const char* key : {"cell_area_sum", "surface_area", "min_cell_area", "voronoi_vertices",
-                            "voronoi_edges", "polyline_points"})
+                            "voronoi_edges", "polyline_points", "truncated_walks", "walk_steps"})
       ASSERT_NE(find_dotted(j, key), nullptr) << key;
+    EXPECT_EQ(j["truncated_walks"], 0) << family;
+    EXPECT_FALSE(contains_ci(r.err, "cut short")) << r.err;
     const Polylines p = parse_polylines(read_bytes(out));
     EXPECT_TRUE(p.refs_ok) << family;
     EXPECT_EQ(p.l, j["voronoi_edges"].get<std::size_t>()) << family;
@@ -97,6 +103,32 @@ TEST_F(cli_voronoi, NonDelaunayInputWarnsButWrites) {
   const nlohmann::json j = parse_json(r.out);
   EXPECT_FALSE(j["is_delaunay"].get<bool>());
   EXPECT_EQ(parse_polylines(read_bytes(out)).l, j["voronoi_edges"].get<std::size_t>());
+}
+
+// A mesh far from Delaunay whose walks to circumcentres wind round and round
+// (test::double_fan): the walks' budget keeps the output linear in the mesh,
+// and a warning counts the walks it cut short. Unbudgeted, this 500-face mesh
+// gave 198 000 points (400 a face), and its 4 000-face sibling 20 M in 19 s.
+TEST_F(cli_voronoi, FarFromDelaunayTheWalksBudgetKeepsTheOutputLinear) {
+  const fs::path in = tmp("double_fan.obj"), out = tmp("vor.obj");
+  const IndexedMesh fan = test::double_fan(250);
+  write_mesh(in, fan.positions, fan.triangles);
+  const RunResult r = run_delmesh({"voronoi", in.string(), "-o", out.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_TRUE(contains_ci(r.err, "not a Delaunay mesh")) << r.err;
+  EXPECT_TRUE(contains_ci(r.err, "walks to circumcentres were cut short")) << r.err;
+  const nlohmann::json j = parse_json(r.out);
+  const std::size_t faces = fan.triangles.size(), edges = 3 * faces / 2;
+  EXPECT_EQ(j["voronoi_edges"].get<std::size_t>(), edges);
+  EXPECT_GT(j["truncated_walks"].get<std::size_t>(), 0u);
+  const std::size_t steps = j["walk_steps"].get<std::size_t>();
+  EXPECT_LE(steps, 1024 + 4 * faces + 8 * edges);
+  const std::size_t points = j["polyline_points"].get<std::size_t>();
+  EXPECT_LE(points, 3 * edges + steps);
+  const Polylines p = parse_polylines(read_bytes(out));
+  EXPECT_TRUE(p.refs_ok);
+  EXPECT_EQ(p.v, points);
+  EXPECT_EQ(p.l, edges);
 }
 
 TEST_F(cli_voronoi, TextOutputAndBadInput) {

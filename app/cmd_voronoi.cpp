@@ -56,7 +56,8 @@ void write_polylines(std::ostream& os, const VoronoiDiagram& d) {
   std::size_t next = 1;
   for (const auto& line : d.edge_polylines) {
     fmt::format_to(std::back_inserter(buf), "l");
-    for (std::size_t i = 0; i < line.size(); ++i) fmt::format_to(std::back_inserter(buf), " {}", next++);
+    for (std::size_t i = 0; i < line.size(); ++i)
+      fmt::format_to(std::back_inserter(buf), " {}", next++);
     fmt::format_to(std::back_inserter(buf), "\n");
     flush(false);
   }
@@ -65,14 +66,16 @@ void write_polylines(std::ostream& os, const VoronoiDiagram& d) {
 
 int run_voronoi(const VoronoiArgs& args) {
   // Polylines exist only in OBJ among the mesh formats: another extension
-  // would be a file that its own readers misread.
+  // would be a file that its own readers misread. A name without one (a
+  // device such as /dev/stdout, a FIFO) has none to contradict, as for
+  // report's page and render's picture.
   std::string ext = fs::path(args.output).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext != ".obj" && args.output != "-")
+  if (!ext.empty() && ext != ".obj")
     throw UsageError(
         fmt::format("-o {}: the Voronoi edges are written as OBJ polylines; use a "
-                    ".obj file name (or '-' for stdout)",
+                    ".obj file name (or '-' for stdout, or a name without an extension)",
                     args.output));
   check_plain_output_path(args.output, {fs::path(args.mesh)}, {}, args.force);
   if (!args.areas.empty()) {
@@ -106,7 +109,8 @@ int run_voronoi(const VoronoiArgs& args) {
       args.output, [&](std::ostream& os) { write_polylines(os, d); }, args.force);
   if (!args.areas.empty()) {
     json areas = json::array();
-    for (std::uint32_t v = 0; v < d.cell_areas.size(); ++v) areas.push_back(d.cell_areas[Vertex(v)]);
+    for (std::uint32_t v = 0; v < d.cell_areas.size(); ++v)
+      areas.push_back(d.cell_areas[Vertex(v)]);
     write_after(
         fmt::format("the Voronoi edges WERE written to {}; the cell areas were not", args.output),
         [&] { write_text(args.areas, areas.dump() + "\n", args.force); });

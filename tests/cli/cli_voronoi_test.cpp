@@ -105,6 +105,21 @@ TEST_F(cli_voronoi, NonDelaunayInputWarnsButWrites) {
   EXPECT_EQ(parse_polylines(read_bytes(out)).l, j["voronoi_edges"].get<std::size_t>());
 }
 
+// The README's one rule for outputs: /dev/stdout and /dev/null (no
+// extension to contradict) are written to; a mesh extension other than
+// .obj is still refused (its readers would misread polylines).
+TEST_F(cli_voronoi, DevicesAreOutputsAsForEveryCommand) {
+  const fs::path in = tmp("diamond.obj");
+  write_file(in, nld_diamond_obj());
+  const RunResult out = run_delmesh({"voronoi", in.string(), "-o", "/dev/stdout"});
+  ASSERT_EQ(out.exit_code, 0) << out.describe();
+  EXPECT_NE(out.out.find("\nl "), std::string::npos) << out.out.substr(0, 400);
+  EXPECT_EQ(run_delmesh({"voronoi", in.string(), "-o", "/dev/null"}).exit_code, 0);
+  const RunResult ply = run_delmesh({"voronoi", in.string(), "-o", tmp("v.ply").string()});
+  EXPECT_EQ(ply.exit_code, 2) << ply.describe();
+  EXPECT_FALSE(fs::exists(tmp("v.ply")));
+}
+
 // A mesh far from Delaunay whose walks to circumcentres wind round and round
 // (test::double_fan): the walks' budget keeps the output linear in the mesh,
 // and a warning counts the walks it cut short. Unbudgeted, this 500-face mesh

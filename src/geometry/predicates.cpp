@@ -404,7 +404,10 @@ Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) 
     ++counters.filtered;
     return sign_of(det);
   }
-  if (k == 0 && std::isfinite(det)) {  // both products exactly zero
+  // Both products exactly zero: a factor is (a difference of doubles is 0
+  // only for equal ones). k == 0 alone is not enough: products of tiny
+  // differences underflow to 0 (1e-200 * 1e-200) and were called collinear.
+  if ((bx == ax || cy == ay) && (by == ay || cx == ax)) {
     ++counters.filtered;
     return Sign::zero;
   }

@@ -29,8 +29,20 @@ namespace delmesh::repair_detail {
 
 std::vector<std::array<std::uint32_t, 3>> ear_clip(std::span<const Vec3> loop) {
   const auto n = static_cast<std::uint32_t>(loop.size());
+  // The Newell normal from the corners scaled by a power of two that brings
+  // the largest near 1: its products underflowed to 0 near 1e-300 (every
+  // corner then projected onto one line) and overflowed to inf - inf near
+  // 1e160. It only picks the plane and the sense; the turns are decided on
+  // the corners' own coordinates.
+  double largest = 0.0;
+  for (const Vec3& p : loop) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  const int shift = largest > 0.0 && std::isfinite(largest) ? -std::ilogb(largest) : 0;
+  const auto scaled = [&](std::size_t i) {
+    const Vec3& p = loop[i % n];
+    return Vec3(std::ldexp(p.x(), shift), std::ldexp(p.y(), shift), std::ldexp(p.z(), shift));
+  };
   Vec3 normal = Vec3::Zero();
-  for (std::size_t i = 0; i < n; ++i) normal += loop[i].cross(loop[(i + 1) % n]);
+  for (std::size_t i = 0; i < n; ++i) normal += scaled(i).cross(scaled(i + 1));
   int axis = 2;
   if (std::abs(normal.x()) >= std::abs(normal.y()) &&
       std::abs(normal.x()) >= std::abs(normal.z())) {

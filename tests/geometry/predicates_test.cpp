@@ -830,5 +830,37 @@ TEST(SquaredDistanceToPlane, MatchesRationalsOnCapsAndOrdinaryTriangles) {
   }
 }
 
+// orient2d against GMP on the same doubles, at every scale: products of
+// tiny differences underflow (1e-200 * 1e-200 is 0 in doubles), which made a
+// clear turn collinear; and random triples, and exact collinear ones.
+TEST(Orient2d, AgreesWithExactArithmeticAtEveryScale) {
+  const auto exact = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    const mpq_class e = (mpq_class(bx) - mpq_class(ax)) * (mpq_class(cy) - mpq_class(ay)) -
+                        (mpq_class(by) - mpq_class(ay)) * (mpq_class(cx) - mpq_class(ax));
+    return sgn(e);
+  };
+  for (const double s : {1.0, 1e-150, 1e-200, 1e-300, 1e-310, 4.9e-324, 1e150, 1e300}) {
+    SCOPED_TRACE(s);
+    EXPECT_EQ(orient2d(0, 0, 2 * s, 0, 2 * s, s), Sign::positive);
+    EXPECT_EQ(orient2d(0, 0, 2 * s, s, 2 * s, 0), Sign::negative);
+    EXPECT_EQ(orient2d(0, 0, s, s, 2 * s, 2 * s), Sign::zero);
+  }
+  std::mt19937_64 rng(2);
+  std::uniform_int_distribution<int> exponent(-1070, 1000);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int i = 0; i < 20000; ++i) {
+    const double scale = std::ldexp(1.0, exponent(rng));
+    std::array<double, 6> c{};
+    for (double& x : c) x = unit(rng) * scale;
+    if (i % 3 == 0) {  // collinear in exact arithmetic: c = a + 2 (b - a) where exact
+      c[4] = c[0];
+      c[5] = c[1];
+    }
+    EXPECT_EQ(as_int(orient2d(c[0], c[1], c[2], c[3], c[4], c[5])),
+              exact(c[0], c[1], c[2], c[3], c[4], c[5]))
+        << c[0] << ' ' << c[1] << ' ' << c[2] << ' ' << c[3] << ' ' << c[4] << ' ' << c[5];
+  }
+}
+
 }  // namespace
 }  // namespace delmesh

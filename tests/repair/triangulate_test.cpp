@@ -185,6 +185,24 @@ TEST(EarClip, APolygonThatTouchesItselfIsCoveredOnce) {
   }
 }
 
+// An L of six corners, either way round, at the ends of the double range:
+// near 1e-300 the plane's normal underflowed (every corner on one line) and
+// the turns of tiny differences were called collinear; near 1e160 the
+// normal was inf - inf.
+TEST(EarClip, PolygonsAtEveryScaleBecomeDisks) {
+  for (const double s : {1e-300, 1e-200, 1.0, 1e160, 1e300})
+    for (const bool other_plane : {false, true}) {
+      SCOPED_TRACE(s);
+      std::vector<std::array<double, 2>> xy = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+      for (auto& [x, y] : xy) {
+        x *= s;
+        y *= s;
+      }
+      const std::vector<Vec3> p = place(xy, other_plane);
+      expect_triangulated_disk(p, other_plane, repair_detail::ear_clip(p));
+    }
+}
+
 TEST(EarClip, PolygonsThatAreNotSimpleStillGiveTheirTriangles) {
   // A bow tie, a figure of eight of 40 corners, every corner on one line,
   // and a loop through one point twice.

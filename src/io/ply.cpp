@@ -345,13 +345,20 @@ private:
   // A non-finite value spoils its attribute only, not the mesh (exporters
   // write NaN normals for isolated or degenerate vertices): the attribute is
   // dropped with a warning (finish_attributes), the first such value named.
-  void check_attribute_value(const Element& element, std::uint64_t i, const Property& p, double v) {
+  // `read` is the value as written, before rounding to the declared type
+  // (the same as v in binary files).
+  void check_attribute_value(const Element& element, std::uint64_t i, const Property& p, double v,
+                             double read) {
     if (!std::isfinite(v)) {
       const std::uint32_t key = p.role == Role::face_texcoord ? kUnassigned : p.slot;
       if (!nonfinite_.contains(key))
-        nonfinite_[key] = fmt::format("{} {} (counting from 0) has the non-finite value {} in "
-                                      "property {}",
-                                      element.name, i, v, p.name);
+        nonfinite_[key] =
+            std::isfinite(read)
+                ? fmt::format("{} {} (counting from 0) has the value {}, beyond the range of "
+                              "its type float, in property {}",
+                              element.name, i, read, p.name)
+                : fmt::format("{} {} (counting from 0) has the non-finite value {} in property {}",
+                              element.name, i, v, p.name);
       return;
     }
     // Only an ascii file can hold an integer its type cannot (binary ones
@@ -467,17 +474,18 @@ private:
             if (p.role == Role::skip) {
               (void)ascii_value(p.type, "a property value");
             } else if (p.role == Role::vertex_attribute) {
-              double v = ascii_value(p.type, "a property value");
-              if (p.type == Scalar::f32) v = static_cast<double>(static_cast<float>(v));
-              check_attribute_value(element, i, p, v);
+              const double read = ascii_value(p.type, "a property value");
+              const double v = as_declared(p.type, read);
+              check_attribute_value(element, i, p, v, read);
               row_[p.slot] = v;
             } else {
               const char* start = in_.pos();
-              double v = in_.read_double("a coordinate");
+              const double read = in_.read_double("a coordinate");
               // The declared type decides, as in binary files.
-              if (p.type == Scalar::f32) v = static_cast<double>(static_cast<float>(v));
+              const double v = as_declared(p.type, read);
               if (!std::isfinite(v)) {
-                in_.fail(fmt::format("non-finite coordinate {} in vertex {} (counting from 0)",
+                in_.fail(fmt::format("{} coordinate {} in vertex {} (counting from 0)",
+                                     std::isfinite(read) ? "out-of-range (beyond float)" : "non-finite",
                                      quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
               }
               xyz[static_cast<std::size_t>(p.role) - static_cast<std::size_t>(Role::x)] = v;
@@ -513,9 +521,9 @@ private:
           for (std::int64_t k = 0; k < n; ++k) {
             ascii_need(element, i);
             if (p.role == Role::face_texcoord) {
-              double v = ascii_value(p.type, "a texcoord value");
-              if (p.type == Scalar::f32) v = static_cast<double>(static_cast<float>(v));
-              check_attribute_value(element, i, p, v);
+              const double read = ascii_value(p.type, "a texcoord value");
+              const double v = as_declared(p.type, read);
+              check_attribute_value(element, i, p, v, read);
               texcoord_values_.push_back(v);
               continue;
             }
@@ -567,6 +575,11 @@ private:
   }
 
   // A value of a skipped property: still checked to be a number.
+  // A float property holds the value rounded to float (1e39 becomes inf).
+  static double as_declared(Scalar type, double v) {
+    return type == Scalar::f32 ? static_cast<double>(static_cast<float>(v)) : v;
+  }
+
   double ascii_value(Scalar type, std::string_view what) {
     if (is_integer(type)) return static_cast<double>(in_.read_int(what));
     return in_.read_double(what);
@@ -663,7 +676,7 @@ private:
           if (!prop.is_list) {
             if (prop.role == Role::vertex_attribute) {
               const double v = load_real(p, prop.type, sw);
-              check_attribute_value(element, i, prop, v);
+              check_attribute_value(element, i, prop, v, v);
               row_[prop.slot] = v;
             } else if (prop.role != Role::skip) {
               const double v = load_real(p, prop.type, sw);
@@ -706,7 +719,7 @@ private:
             if (n != 6 && !polygons_) bad_texcoord_count(element, i, n);
             for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k) {
               const double v = load_real(p + k * item, prop.type, sw);
-              check_attribute_value(element, i, prop, v);
+              check_attribute_value(element, i, prop, v, v);
               texcoord_values_.push_back(v);
             }
           } else if (prop.role == Role::strip_list) {

@@ -480,6 +480,27 @@ TEST(PlyAttributes, AsciiIntegersOutsideTheirTypeAreRefused) {
   ASSERT_EQ(r.attributes.vertex.size(), 2u);
 }
 
+// An ascii value beyond float's range, in a float property, becomes inf:
+// named as out of range, not as a non-finite value the file never held.
+TEST(PlyAttributes, AsciiFloatOverflowIsNamedAsOutOfRange) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float q\nproperty double w\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const std::string face = "3 0 1 2\n";
+  const ReadResult r = read(head + "0 0 0 0 0\n1 0 0 1e39 1e39\n0 1 0 0 0\n" + face, MeshFormat::ply);
+  EXPECT_TRUE(io_test::has_warning(
+      r.warnings, "vertex 1 (counting from 0) has the value 1e+39, beyond the range of its type "
+                  "float, in property q"));
+  // The double property holds 1e39; only q is dropped.
+  ASSERT_EQ(r.attributes.vertex.size(), 1u);
+  EXPECT_EQ(r.attributes.vertex[0].values[1], 1e39);
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0\n1e39 0 0 0 0\n0 1 0 0 0\n" + face, MeshFormat::ply,
+                   "out-of-range (beyond float) coordinate '1e39' in vertex 1");
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0\nnan 0 0 0 0\n0 1 0 0 0\n" + face, MeshFormat::ply,
+                   "non-finite coordinate 'nan' in vertex 1");
+}
+
 TEST(PlyAttributes, MalformedTexcoordListsNameTheElement) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"

@@ -458,27 +458,32 @@ IntrinsicReport lawson_flips(IntrinsicTriangulation input, const IntrinsicOption
       ++report.unflippable;
       continue;
     }
-    m.flip_unchecked(e);
-    len[e] = new_length;
+    // The new edge [c, d] (faces (c, d, b) and (d, c, a)) is no input edge,
+    // so it is decided on its stored lengths: the filter, which is certified
+    // for them whatever use_filter says, or delaunay_sign_from_lengths.
+    // Everything before the flip, so that nothing of the quad lives across
+    // the call (with the quad live, the loop spilled it on every edge).
+    Quad flipped;
+    flipped.ab = new_length, flipped.bc = q.db, flipped.ca = q.bc, flipped.ad = q.ca,
+    flipped.db = q.ad;
+    const int certain = length_filter(flipped);
+    NewLength settled{new_length, certain > 0 ? Sign::positive : Sign::negative};
+    if (certain == 0) settled.sign = delaunay_sign_from_lengths(new_length, q.db, q.bc, q.ca, q.ad);
+    if (settled.sign == Sign::negative) [[unlikely]]
+      settled = delaunay_side_length(q.ab, q.bc, q.ca, q.ad, q.db, new_length);
+    len[e] = settled.length;
+    state[e.idx()] = state_of(settled.sign);
     // The new edge is known by its rounded length only.
     if (tri.is_input_edge.size() != 0) tri.is_input_edge[e] = 0;
     ++report.flips;
-    // The new edge [c, d], h = c -> d in (c, d, b), t = d -> c in (d, c, a).
-    Quad flipped = q;
-    flipped.h1 = q.t2, flipped.h2 = q.h1, flipped.t1 = q.h2, flipped.t2 = q.t1;
-    flipped.ab = new_length, flipped.bc = q.db, flipped.ca = q.bc, flipped.ad = q.ca,
-    flipped.db = q.ad;
-    Sign flipped_sign = loop_sign(tri, use_filter, e, flipped);
-    if (flipped_sign == Sign::negative) [[unlikely]] {
-      const NewLength settled = delaunay_side_length(q.ab, q.bc, q.ca, q.ad, q.db, new_length);
-      len[e] = settled.length;
-      flipped_sign = settled.sign;
-    }
-    state[e.idx()] = state_of(flipped_sign);
+    m.flip_unchecked(e);
     // The four sides of the quad may have lost their Delaunay property. In
     // the order of the new faces, next(h), next(next(h)), next(t),
-    // next(next(t)): the order decides which flips the run makes.
-    for (const Halfedge side : {q.t2, q.h1, q.h2, q.t1}) {
+    // next(next(t)) (h = c -> d, t = d -> c): the order decides which flips
+    // the run makes.
+    const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+    const Halfedge h1 = m.next(h), t1 = m.next(t);
+    for (const Halfedge side : {h1, m.next(h1), t1, m.next(t1)}) {
       const std::uint32_t x = HalfedgeMesh::edge(side).idx();
       if (state[x] >= kQueued) continue;  // queued already, or boundary
       state[x] = kQueued;

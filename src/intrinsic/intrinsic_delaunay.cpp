@@ -277,9 +277,12 @@ struct FirstStage {
     constexpr double kUnderflow = 0x1p-1000;
     const double z = ab * ab;
     x1 = bc * bc, y1 = ca * ca, x2 = ad * ad, y2 = db * db;
-    d1 = x1 + y1 - z, d2 = x2 + y2 - z;
-    a1 = x1 + y1 + z, a2 = x2 + y2 + z;
-    r1 = 32 * detail::kEps * a1 + kUnderflow, r2 = 32 * detail::kEps * a2 + kUnderflow;
+    const double s1 = x1 + y1, s2 = x2 + y2;
+    d1 = s1 - z, d2 = s2 - z;
+    a1 = s1 + z, a2 = s2 + z;
+    // One bound for both: rounding is monotone, so it is at least each
+    // 32 eps a + 2^-1000 (what it certifies, those certify).
+    r1 = r2 = 32 * detail::kEps * (s1 + s2 + z) + kUnderflow;
   }
 };
 

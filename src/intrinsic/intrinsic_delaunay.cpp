@@ -270,9 +270,9 @@ struct Quad {
 // nothing; Q and E are evaluated only with sums of squares in [1e-60, 1e60],
 // where nothing overflows and a certified d or Q is above 1e-140, so the terms
 // of E are normal doubles. A certified sign is never a tie.
-// The first stage: the signs of d1 and d2, with r the error bound of d.
+// The first stage: the signs of d1 and d2, with r an error bound of both.
 struct FirstStage {
-  double x1, y1, x2, y2, d1, d2, a1, a2, r1, r2;
+  double x1, y1, x2, y2, d1, d2, a1, a2, r;
   FirstStage(double ab, double bc, double ca, double ad, double db) {
     constexpr double kUnderflow = 0x1p-1000;
     const double z = ab * ab;
@@ -282,7 +282,7 @@ struct FirstStage {
     a1 = s1 + z, a2 = s2 + z;
     // One bound for both: rounding is monotone, so it is at least each
     // 32 eps a + 2^-1000 (what it certifies, those certify).
-    r1 = r2 = 32 * detail::kEps * (s1 + s2 + z) + kUnderflow;
+    r = 32 * detail::kEps * (s1 + s2 + z) + kUnderflow;
   }
 };
 
@@ -295,7 +295,7 @@ struct FirstStage {
 [[gnu::always_inline]] inline int second_stage(const FirstStage& f, const Quad& q) {
   using detail::kEps;
   constexpr double lo = 1e-60, hi = 1e60;
-  const bool sure1 = std::abs(f.d1) > f.r1, sure2 = std::abs(f.d2) > f.r2;
+  const bool sure1 = std::abs(f.d1) > f.r, sure2 = std::abs(f.d2) > f.r;
   if (!(sure1 && sure2)) return near_right_angle(q.ab, q.bc, q.ca, q.ad, q.db);
   // Mixed signs, both triangles certainly non-degenerate.
   if (!(f.a1 >= lo && f.a1 <= hi && f.a2 >= lo && f.a2 <= hi)) return 0;
@@ -316,27 +316,26 @@ int near_right_angle(double ab, double bc, double ca, double ad, double db) {
   if (!(f.a1 >= lo && f.a1 <= hi && f.a2 >= lo && f.a2 <= hi)) return 0;
   const double q1 = 4 * f.x1 * f.y1 - f.d1 * f.d1, q2 = 4 * f.x2 * f.y2 - f.d2 * f.d2;
   const double b1 = 4 * f.x1 * f.y1 + f.a1 * f.a1, b2 = 4 * f.x2 * f.y2 + f.a2 * f.a2;
-  const bool sure1 = std::abs(f.d1) > f.r1, sure2 = std::abs(f.d2) > f.r2;
-  if (sure1 == sure2) return 0;  // both below their bounds (both certain: not here)
+  const bool sure1 = std::abs(f.d1) > f.r, sure2 = std::abs(f.d2) > f.r;
+  if (sure1 == sure2) return 0;  // both below the bound (both certain: not here)
   // One angle within rounding of 90 degrees (u), the other (c) certain: the
   // sign is c's if |D_u| sqrt(Q_c) < |D_c| sqrt(Q_u) for the exact values,
-  // which the bounds |D_u| <= |d_u| + r_u, |D_c| >= |d_c| - r_c and Q within
+  // which the bounds |D_u| <= |d_u| + r, |D_c| >= |d_c| - r and Q within
   // 64 eps b ensure, with 16 eps for the rounding of the two sides.
-  const double du = sure1 ? f.d2 : f.d1, ru = sure1 ? f.r2 : f.r1;
-  const double dc = sure1 ? f.d1 : f.d2, rc = sure1 ? f.r1 : f.r2;
+  const double du = sure1 ? f.d2 : f.d1, dc = sure1 ? f.d1 : f.d2;
   const double qu = sure1 ? q2 : q1, bu = sure1 ? b2 : b1;
   const double qc = sure1 ? q1 : q2, bcert = sure1 ? b1 : b2;
   const double qu_low = qu - 64 * kEps * bu, qc_high = qc + 64 * kEps * bcert;
   if (!(qu_low > 0)) return 0;
-  const double mu = std::abs(du) + ru, mc = std::abs(dc) - rc;
+  const double mu = std::abs(du) + f.r, mc = std::abs(dc) - f.r;
   if (!(mu * mu * qc_high * (1 + 16 * kEps) < mc * mc * qu_low * (1 - 16 * kEps))) return 0;
   return dc > 0 ? 1 : -1;
 }
 
 [[gnu::always_inline]] inline int length_filter(const Quad& q) {
   const FirstStage f(q.ab, q.bc, q.ca, q.ad, q.db);
-  if (f.d1 > f.r1 && f.d2 > f.r2) return 1;     // both opposite angles acute
-  if (-f.d1 > f.r1 && -f.d2 > f.r2) return -1;  // both obtuse
+  if (f.d1 > f.r && f.d2 > f.r) return 1;     // both opposite angles acute
+  if (-f.d1 > f.r && -f.d2 > f.r) return -1;  // both obtuse
   return second_stage(f, q);
 }
 

@@ -2,6 +2,7 @@
 // per mesh in the columns of Table 1 (Section 5), as Markdown, CSV or JSON.
 
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +63,23 @@ std::string csv_row(const std::string& name, const MakeDelaunayReport& r, double
       r.converged() ? "true" : "false");
 }
 
+// The Mesh cell of each row: the file name, or the path as given where two
+// inputs in different folders share the name (a data set with one
+// "mesh.obj" per folder), so that no two rows of different files look alike.
+std::vector<std::string> row_names(const std::vector<std::string>& paths) {
+  std::map<std::string, std::string> first_path;  // file name -> the first path with it
+  std::map<std::string, bool> shared;             // file name -> held by two different paths
+  std::vector<std::string> names;
+  for (const std::string& path : paths) {
+    names.push_back(std::filesystem::path(path).filename().string());
+    const auto [it, added] = first_path.emplace(names.back(), path);
+    if (!added && it->second != path) shared[names.back()] = true;
+  }
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    if (shared.contains(names[i])) names[i] = paths[i];
+  return names;
+}
+
 int run_table(const TableArgs& args) {
   const MakeDelaunayOptions options = make_delaunay_options(args);
   const bool threshold_set = args.threshold_set();
@@ -77,9 +95,10 @@ int run_table(const TableArgs& args) {
       args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
   json list = json::array();
   bool bad_input = false, not_converged = false;
+  const std::vector<std::string> names = row_names(args.meshes);
   for (std::size_t i = 0; i < args.meshes.size(); ++i) {
     const std::string& path = args.meshes[i];
-    const std::string name = std::filesystem::path(path).filename().string();
+    const std::string& name = names[i];
     const Stopwatch clock;
     try {
       // As make: the attributes kept unless dropped (seams then stay fixed,
@@ -222,9 +241,11 @@ Command add_table_command(CLI::App& parent) {
       add_error_samples_option(*app, args->error_samples, "Area samples per mesh for the error");
   app->add_flag("-q,--quiet", args->quiet, "No progress line per mesh (errors are still printed)");
   app->footer(
-      "A progress line per mesh goes to stderr (not with --quiet). Exit status: 0 all "
-      "converged; 2 a mesh could not be read or is invalid (it is skipped, the others are still "
-      "reported), whatever the others did; else 3 a mesh did not converge; 1 internal error.");
+      "The Mesh column (md, csv) is the file name, or the path as given where inputs in "
+      "different folders share a name. A progress line per mesh goes to stderr (not with "
+      "--quiet). Exit status: 0 all converged; 2 a mesh could not be read or is invalid (it is "
+      "skipped, the others are still reported), whatever the others did; else 3 a mesh did not "
+      "converge; 1 internal error.");
   return {app, [args] { return run_guarded([&] { return run_table(*args); }); }};
 }
 

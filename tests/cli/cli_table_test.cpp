@@ -175,5 +175,41 @@ TEST_F(cli_table, QuietAndSecondsWithSignificantDigits) {
   EXPECT_TRUE(contains_ci(w.err, "--error-samples has no effect with --no-error")) << w.describe();
 }
 
+// From a review of batch use: a data set with one mesh.obj per folder gave
+// as many "mesh.obj" rows, which no script could tell apart. Rows of
+// different files have different Mesh cells, in Markdown and CSV; a name
+// no other input shares stays the file name.
+TEST_F(cli_table, RowsOfFilesWithOneNameInTwoFoldersDiffer) {
+  fs::create_directories(tmp("a"));
+  fs::create_directories(tmp("b"));
+  const fs::path a = tmp("a") / "mesh.obj", b = tmp("b") / "mesh.obj", c = tmp("a") / "other.obj";
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", c.string()}).exit_code, 0);
+  for (const char* format : {"csv", "md"}) {
+    const RunResult r = run_delmesh(
+        {"table", a.string(), b.string(), c.string(), "--format", format, "--no-error", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.describe();
+    std::vector<std::string> names;  // the first cell of every row after the header(s)
+    std::size_t line = 0;
+    for (std::size_t p = 0, q; (q = r.out.find('\n', p)) != std::string::npos; p = q + 1, ++line) {
+      if (line < (std::string(format) == "md" ? 2u : 1u)) continue;
+      const std::string row = r.out.substr(p, q - p);
+      names.push_back(std::string(format) == "md" ? row.substr(2, row.find(" |", 2) - 2)
+                                                  : row.substr(0, row.find(',')));
+    }
+    ASSERT_EQ(names.size(), 3u) << r.out;
+    EXPECT_NE(names[0], names[1]) << r.out;
+    EXPECT_NE(names[0].find("mesh.obj"), std::string::npos) << r.out;
+    EXPECT_NE(names[1].find("mesh.obj"), std::string::npos) << r.out;
+    EXPECT_EQ(names[2], "other.obj") << r.out;
+  }
+  // The same file twice is one file: its rows keep the file name.
+  const RunResult twice =
+      run_delmesh({"table", a.string(), a.string(), "--format", "csv", "--no-error", "-q"});
+  ASSERT_EQ(twice.exit_code, 0) << twice.describe();
+  EXPECT_NE(twice.out.find("\nmesh.obj,"), std::string::npos) << twice.out;
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

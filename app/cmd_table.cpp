@@ -94,7 +94,7 @@ int run_table(const TableArgs& args) {
   std::string text =
       args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
   json list = json::array();
-  bool bad_input = false, not_converged = false;
+  bool bad_input = false, not_converged = false, internal_error = false;
   const std::vector<std::string> names = row_names(args.meshes);
   for (std::size_t i = 0; i < args.meshes.size(); ++i) {
     const std::string& path = args.meshes[i];
@@ -171,12 +171,18 @@ int run_table(const TableArgs& args) {
     } catch (const InputError& e) {
       print_error(fmt::format("{}: skipped: {}", path, e.what()));
       bad_input = true;
+    } catch (const std::exception& e) {
+      // One mesh that fails otherwise (out of memory on a large one, an
+      // internal error) does not take the rows of the others with it.
+      print_error(fmt::format("{}: skipped: internal error: {}", path, e.what()));
+      internal_error = true;
     }
   }
   if (args.format == "json") text = list.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
   std::cout << text << std::flush;
-  // Whatever the order of the meshes: a skipped mesh outranks one that did
-  // not converge.
+  // Whatever the order of the meshes: an internal error outranks a skipped
+  // mesh, which outranks one that did not converge.
+  if (internal_error) return kExitInternal;
   if (bad_input) return kExitBadInput;
   return not_converged ? kExitNotConverged : kExitOk;
 }
@@ -243,9 +249,10 @@ Command add_table_command(CLI::App& parent) {
   app->footer(
       "The Mesh column (md, csv) is the file name, or the path as given where inputs in "
       "different folders share a name. A progress line per mesh goes to stderr (not with "
-      "--quiet). Exit status: 0 all converged; 2 a mesh could not be read or is invalid (it is "
-      "skipped, the others are still reported), whatever the others did; else 3 a mesh did not "
-      "converge; 1 internal error.");
+      "--quiet). Exit status: 1 an internal error, on a mesh (out of memory, say: it is skipped, "
+      "the others are still reported) or in writing the table; else 2 a mesh could not be read "
+      "or is invalid (it is skipped too), whatever the others did; else 3 a mesh did not "
+      "converge; else 0.");
   return {app, [args] { return run_guarded([&] { return run_table(*args); }); }};
 }
 

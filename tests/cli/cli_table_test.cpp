@@ -211,5 +211,37 @@ TEST_F(cli_table, RowsOfFilesWithOneNameInTwoFoldersDiffer) {
   EXPECT_NE(twice.out.find("\nmesh.obj,"), std::string::npos) << twice.out;
 }
 
+// From a review of batch use: a mesh whose run failed otherwise than on bad
+// input (here out of memory: a .obj that is a link to /dev/zero, read under
+// an address-space limit) ended the whole table with an internal error and
+// printed none of the rows already made. It is skipped with its message;
+// the other meshes are still reported, and the exit status is 1.
+TEST_F(cli_table, AMeshThatRunsOutOfMemoryIsSkippedAndTheOthersReported) {
+  const fs::path a = tmp("a.obj"), b = tmp("b.obj"), endless = tmp("endless.obj");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
+  std::error_code ec;
+  fs::create_symlink("/dev/zero", endless, ec);
+  if (ec) GTEST_SKIP() << "cannot link to /dev/zero: " << ec.message();
+  for (const char* format : {"csv", "json"}) {
+    const RunResult r = run_delmesh_limited({"table", a.string(), endless.string(), b.string(),
+                                             "--format", format, "--no-error", "-q", "--threads",
+                                             "1"},
+                                            std::size_t{256} << 20);
+    EXPECT_EQ(r.exit_code, 1) << r.describe();
+    EXPECT_NE(r.err.find("endless.obj: skipped"), std::string::npos) << r.describe();
+    if (std::string(format) == "json") {
+      const nlohmann::json j = parse_json(r.out);
+      ASSERT_TRUE(j.is_array()) << r.out;
+      ASSERT_EQ(j.size(), 2u) << r.out;
+      EXPECT_EQ(j[0]["mesh"], a.string());
+      EXPECT_EQ(j[1]["mesh"], b.string());
+    } else {
+      EXPECT_NE(r.out.find("\na.obj,"), std::string::npos) << r.out;
+      EXPECT_NE(r.out.find("\nb.obj,"), std::string::npos) << r.out;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

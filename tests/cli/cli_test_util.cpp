@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <grp.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -52,7 +53,8 @@ namespace {
 // Runs the binary with stdout on `stdout_fd` (-1: captured in result.out;
 // kClosedStdout: descriptor 1 closed), as `user` if given.
 RunResult run_with_stdout(const std::vector<std::string>& args, const fs::path& cwd, int stdout_fd,
-                          std::optional<uid_t> user = std::nullopt) {
+                          std::optional<uid_t> user = std::nullopt,
+                          std::optional<std::size_t> address_space = std::nullopt) {
   RunResult result;
   CaptureFile out, err;
   if (out.fd < 0 || err.fd < 0) {
@@ -87,6 +89,10 @@ RunResult run_with_stdout(const std::vector<std::string>& args, const fs::path& 
     if (!cwd_str.empty() && ::chdir(cwd_str.c_str()) != 0) ::_exit(126);
     if (user && (::setgroups(0, nullptr) != 0 || ::setgid(*user) != 0 || ::setuid(*user) != 0))
       ::_exit(126);
+    if (address_space) {
+      const struct rlimit limit = {*address_space, *address_space};
+      if (::setrlimit(RLIMIT_AS, &limit) != 0) ::_exit(126);
+    }
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
@@ -116,6 +122,10 @@ RunResult run_delmesh_with_stdout(const std::vector<std::string>& args, int stdo
 
 RunResult run_delmesh_as(uid_t user, const std::vector<std::string>& args) {
   return run_with_stdout(args, {}, -1, user);
+}
+
+RunResult run_delmesh_limited(const std::vector<std::string>& args, std::size_t bytes) {
+  return run_with_stdout(args, {}, -1, std::nullopt, bytes);
 }
 
 std::optional<fs::path> meshes_dir() {

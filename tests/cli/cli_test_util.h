@@ -4,6 +4,7 @@
 
 #include <sys/types.h>
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -43,6 +44,10 @@ RunResult run_delmesh_with_stdout(const std::vector<std::string>& args, int stdo
 /// Same, run as the user and group `user` (no supplementary groups); the
 /// test must run as root.
 RunResult run_delmesh_as(uid_t user, const std::vector<std::string>& args);
+
+/// Same, with the child's address space limited to `bytes` (RLIMIT_AS): an
+/// allocation past it fails as it does on a machine out of memory.
+RunResult run_delmesh_limited(const std::vector<std::string>& args, std::size_t bytes);
 
 /// ../shared/meshes (or $DELMESH_SHARED/meshes), nullopt if absent.
 std::optional<fs::path> meshes_dir();

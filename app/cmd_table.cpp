@@ -1,7 +1,11 @@
 // delmesh table: make (without writing) on several meshes and print one row
 // per mesh in the columns of Table 1 (Section 5), as Markdown, CSV or JSON.
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <optional>
@@ -21,6 +25,7 @@ namespace {
 
 struct TableArgs : MakeRunArgs {
   std::vector<std::string> meshes;
+  std::string files_from;
   bool surface_report = false;
   std::string format = "md";
   bool no_error = false;
@@ -80,12 +85,51 @@ std::vector<std::string> row_names(const std::vector<std::string>& paths) {
   return names;
 }
 
+// --files-from: the paths in LIST ('-': stdin), one a line, or separated by
+// NUL bytes where the text holds one (find -print0: names with a line break);
+// for data sets whose names do not fit on one command line.
+std::vector<std::string> paths_from(const std::string& list) {
+  std::string text;
+  if (list == "-") {
+    text.assign(std::istreambuf_iterator<char>(std::cin), {});
+    if (std::cin.bad()) throw UsageError("--files-from -: cannot read standard input");
+  } else {
+    std::error_code ec;
+    if (std::filesystem::is_directory(list, ec))
+      throw UsageError(fmt::format("--files-from {}: cannot read: is a directory", list));
+    std::ifstream in(list, std::ios::binary);
+    if (!in)
+      throw UsageError(fmt::format("--files-from {}: cannot open: {}", list, std::strerror(errno)));
+    text.assign(std::istreambuf_iterator<char>(in), {});
+    if (in.bad()) throw UsageError(fmt::format("--files-from {}: cannot read", list));
+  }
+  const char separator = text.find('\0') == std::string::npos ? '\n' : '\0';
+  std::vector<std::string> paths;
+  for (std::size_t p = 0; p < text.size();) {
+    std::size_t q = text.find(separator, p);
+    if (q == std::string::npos) q = text.size();
+    std::string path = text.substr(p, q - p);
+    if (separator == '\n' && !path.empty() && path.back() == '\r') path.pop_back();
+    if (!path.empty()) paths.push_back(std::move(path));
+    p = q + 1;
+  }
+  return paths;
+}
+
 int run_table(const TableArgs& args) {
   const MakeDelaunayOptions options = make_delaunay_options(args);
   const bool threshold_set = args.threshold_set();
   const ThreadAllowance allowance(args.threads);
   if (args.measure_error && args.no_error)
     throw UsageError("table: --measure-error and --no-error contradict each other; give one");
+  std::vector<std::string> meshes = args.meshes;
+  if (!args.files_from.empty()) {
+    std::vector<std::string> listed = paths_from(args.files_from);
+    if (listed.empty())
+      throw UsageError(fmt::format("--files-from {}: names no mesh", args.files_from));
+    meshes.insert(meshes.end(), listed.begin(), listed.end());
+  }
+  if (meshes.empty()) throw UsageError("table: no mesh; give MESH... or --files-from LIST");
   print_warnings(ignored_option_warnings(
       {args.split_rule_option->count() > 0, args.boundary_split_option->count() > 0,
        args.error_samples_option->count() > 0, args.no_prune},
@@ -95,9 +139,9 @@ int run_table(const TableArgs& args) {
       args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
   json list = json::array();
   bool bad_input = false, not_converged = false, internal_error = false;
-  const std::vector<std::string> names = row_names(args.meshes);
-  for (std::size_t i = 0; i < args.meshes.size(); ++i) {
-    const std::string& path = args.meshes[i];
+  const std::vector<std::string> names = row_names(meshes);
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const std::string& path = meshes[i];
     const std::string& name = names[i];
     const Stopwatch clock;
     try {
@@ -142,7 +186,7 @@ int run_table(const TableArgs& args) {
         std::cerr << fmt::format(
                          "[{}/{}] {}: {} edges, {} swaps, {} pass{}, {} vertices added, {}, "
                          "{:.2f} s\n",
-                         i + 1, args.meshes.size(), name, report.input.edges, report.swaps,
+                         i + 1, meshes.size(), name, report.input.edges, report.swaps,
                          report.passes, report.passes == 1 ? "" : "es", report.vertices_added,
                          to_string(report.status), clock.seconds())
                   << std::flush;
@@ -195,9 +239,13 @@ Command add_table_command(CLI::App& parent) {
       "table",
       "Run make (without writing) on each mesh and print one row per mesh in the columns "
       "of the paper's Table 1, plus vertices added, seconds and the Metro-style error");
-  app->add_option("MESH", args->meshes, "Meshes (.obj .off .ply .stl)")
-      ->type_name("PATH")
-      ->required();
+  app->add_option("MESH", args->meshes, "Meshes (.obj .off .ply .stl)")->type_name("PATH");
+  app->add_option("--files-from", args->files_from,
+                  "Also the meshes named in LIST ('-': stdin), one a line, or NUL-separated "
+                  "(find -print0), after those given as MESH: for data sets too large for "
+                  "one command line")
+      ->check(not_empty())
+      ->type_name("LIST");
   args->feature_threshold_option =
       app->add_option("--feature-threshold", args->feature_threshold,
                       "As for make: swap only at a normal dot product of at least T")

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_test_util.h"
@@ -240,6 +241,58 @@ TEST_F(cli_table, AMeshThatRunsOutOfMemoryIsSkippedAndTheOthersReported) {
       EXPECT_NE(r.out.find("\na.obj,"), std::string::npos) << r.out;
       EXPECT_NE(r.out.find("\nb.obj,"), std::string::npos) << r.out;
     }
+  }
+}
+
+// From a review of batch use: a data set too large for one command line
+// (ARG_MAX) had no way in but xargs, which splits it into several tables
+// (several headers, several JSON lists). --files-from takes the names from
+// a file, one a line (CRLF and empty lines allowed) or NUL-separated
+// (find -print0, for names with a line break), after the MESH arguments:
+// the rows are those of the same meshes given as arguments.
+TEST_F(cli_table, FilesFromGivesTheRowsOfTheMeshesItNames) {
+  const fs::path a = tmp("a.obj"), b = tmp("b.off"), odd = tmp("line\nbreak.obj");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "thin-slab", "-o", odd.string()}).exit_code, 0);
+  const auto rows = [](const RunResult& r) {
+    std::vector<std::pair<std::string, long>> out;  // (mesh, swaps)
+    for (const auto& row : parse_json(r.out)) out.emplace_back(row["mesh"], row["swaps"]);
+    return out;
+  };
+  const std::vector<std::string> common = {"--format", "json", "--no-error", "-q"};
+  auto with = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), "table");
+    args.insert(args.end(), common.begin(), common.end());
+    return run_delmesh(args);
+  };
+  const RunResult direct = with({a.string(), b.string(), odd.string()});
+  ASSERT_EQ(direct.exit_code, 0) << direct.describe();
+  ASSERT_EQ(rows(direct).size(), 3u);
+
+  const fs::path lines = tmp("list.txt");
+  write_file(lines, "\n" + b.string() + "\r\n\n");
+  const RunResult by_line = with({a.string(), "--files-from", lines.string()});
+  ASSERT_EQ(by_line.exit_code, 0) << by_line.describe();
+  EXPECT_EQ(rows(by_line), (std::vector{rows(direct)[0], rows(direct)[1]}));
+
+  const fs::path nul = tmp("list0");
+  write_file(nul, a.string() + std::string(1, '\0') + b.string() + std::string(1, '\0') +
+                      odd.string() + std::string(1, '\0'));
+  const RunResult by_nul = with({"--files-from", nul.string()});
+  ASSERT_EQ(by_nul.exit_code, 0) << by_nul.describe();
+  EXPECT_EQ(rows(by_nul), rows(direct));
+
+  // A list that cannot be read, or names nothing, is bad usage: nothing is
+  // printed on stdout; so is a table of no mesh at all.
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--files-from", tmp("missing.txt").string()},
+        std::vector<std::string>{"--files-from", tmp("").string()},
+        std::vector<std::string>{"--files-from", "/dev/null"}, std::vector<std::string>{}}) {
+    const RunResult r = with(args);
+    EXPECT_EQ(r.exit_code, 2) << r.describe();
+    EXPECT_EQ(r.out, "") << r.describe();
+    EXPECT_NE(r.err, "") << r.describe();
   }
 }
 

@@ -1,6 +1,7 @@
 // delmesh table: make (without writing) on several meshes and print one row
 // per mesh in the columns of Table 1 (Section 5), as Markdown, CSV or JSON.
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -138,7 +139,8 @@ int run_table(const TableArgs& args) {
   std::string text =
       args.format == "md" ? table_header() : (args.format == "csv" ? csv_header() : "");
   json list = json::array();
-  bool bad_input = false, not_converged = false, internal_error = false;
+  bool bad_input = false, internal_error = false;
+  std::vector<std::string> skipped, unconverged;  // paths, for the closing summary
   const std::vector<std::string> names = row_names(meshes);
   for (std::size_t i = 0; i < meshes.size(); ++i) {
     const std::string& path = meshes[i];
@@ -181,7 +183,7 @@ int run_table(const TableArgs& args) {
                               loaded.mesh.triangles(), {.samples = args.error_samples});
         timings.error = error_clock.seconds();
       }
-      if (!report.converged()) not_converged = true;
+      if (!report.converged()) unconverged.push_back(path);
       if (!args.quiet) {
         std::cerr << fmt::format(
                          "[{}/{}] {}: {} edges, {} swaps, {} pass{}, {} vertices added, {}, "
@@ -212,23 +214,43 @@ int run_table(const TableArgs& args) {
     } catch (const UsageError& e) {
       print_error(fmt::format("{}: skipped: {}", path, e.what()));
       bad_input = true;
+      skipped.push_back(path);
     } catch (const InputError& e) {
       print_error(fmt::format("{}: skipped: {}", path, e.what()));
       bad_input = true;
+      skipped.push_back(path);
     } catch (const std::exception& e) {
       // One mesh that fails otherwise (out of memory on a large one, an
       // internal error) does not take the rows of the others with it.
       print_error(fmt::format("{}: skipped: internal error: {}", path, e.what()));
       internal_error = true;
+      skipped.push_back(path);
     }
   }
   if (args.format == "json") text = list.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
   std::cout << text << std::flush;
+  // Among thousands of progress lines a skipped mesh's message scrolls away,
+  // and the Markdown table has no column for convergence: one closing line
+  // each says how many and which.
+  const auto some = [](const std::vector<std::string>& paths) {
+    constexpr std::size_t kNamed = 5;
+    std::string out;
+    for (std::size_t i = 0; i < std::min(paths.size(), kNamed); ++i)
+      out += (i == 0 ? "" : ", ") + paths[i];
+    if (paths.size() > kNamed) out += fmt::format(" and {} more", paths.size() - kNamed);
+    return out;
+  };
+  if (!skipped.empty())
+    print_error(fmt::format("{} of {} meshes skipped, not in the table: {}", skipped.size(),
+                            meshes.size(), some(skipped)));
+  if (!unconverged.empty())
+    print_warnings({fmt::format("{} of {} meshes did not converge: {}", unconverged.size(),
+                                meshes.size(), some(unconverged))});
   // Whatever the order of the meshes: an internal error outranks a skipped
   // mesh, which outranks one that did not converge.
   if (internal_error) return kExitInternal;
   if (bad_input) return kExitBadInput;
-  return not_converged ? kExitNotConverged : kExitOk;
+  return unconverged.empty() ? kExitOk : kExitNotConverged;
 }
 
 }  // namespace
@@ -297,7 +319,8 @@ Command add_table_command(CLI::App& parent) {
   app->footer(
       "The Mesh column (md, csv) is the file name, or the path as given where inputs in "
       "different folders share a name. A progress line per mesh goes to stderr (not with "
-      "--quiet). Exit status: 1 an internal error, on a mesh (out of memory, say: it is skipped, "
+      "--quiet); at the end, with --quiet too, a line counts and names the meshes skipped and "
+      "one those that did not converge. Exit status: 1 an internal error, on a mesh (out of memory, say: it is skipped, "
       "the others are still reported) or in writing the table; else 2 a mesh could not be read "
       "or is invalid (it is skipped too), whatever the others did; else 3 a mesh did not "
       "converge; else 0.");

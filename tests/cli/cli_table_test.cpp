@@ -296,5 +296,36 @@ TEST_F(cli_table, FilesFromGivesTheRowsOfTheMeshesItNames) {
   }
 }
 
+// From a review of batch use: among thousands of progress lines the message
+// of a skipped mesh scrolls away, and the Markdown table has no column that
+// says which mesh did not converge (exit 3). A closing line on stderr counts
+// each and names them, with --quiet too.
+TEST_F(cli_table, ClosingLinesCountTheSkippedAndTheUnconvergedMeshes) {
+  const fs::path good = tmp("good.obj"), bad = tmp("bad.obj"), slow = tmp("slow.obj");
+  // A Delaunay mesh (make's output) converges within any number of passes.
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", tmp("t.obj").string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"make", tmp("t.obj").string(), "-o", good.string(), "-q"}).exit_code, 0);
+  write_file(bad, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 3\n");
+  ASSERT_EQ(run_delmesh({"generate", "planar-random", "-o", slow.string()}).exit_code, 0);
+  // One pass is not enough for the planar random mesh: it stops unconverged.
+  const RunResult alone =
+      run_delmesh({"table", slow.string(), "--max-passes", "1", "--no-error", "-q"});
+  ASSERT_EQ(alone.exit_code, 3) << alone.describe();
+  const RunResult r = run_delmesh({"table", good.string(), bad.string(), slow.string(),
+                                   "--max-passes", "1", "--no-error", "-q"});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  const std::size_t skipped = r.err.find("1 of 3 meshes skipped");
+  ASSERT_NE(skipped, std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(bad.string(), skipped), std::string::npos) << r.err;
+  const std::size_t unconverged = r.err.find("1 of 3 meshes did not converge");
+  ASSERT_NE(unconverged, std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(slow.string(), unconverged), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(good.string()), std::string::npos) << r.err;
+  // Nothing to say, nothing said.
+  const RunResult clean = run_delmesh({"table", good.string(), "--no-error", "-q"});
+  ASSERT_EQ(clean.exit_code, 0) << clean.describe();
+  EXPECT_EQ(clean.err, "");
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

@@ -42,10 +42,10 @@ py::tuple read(const std::filesystem::path& path) {
   py::object attrs = attributes_to_raw(r.attributes);
   const std::vector<std::string> warnings = std::move(r.warnings);
   py::tuple vf = mesh_out(std::move(r.mesh));
-  return py::make_tuple(vf[0], vf[1], attrs, py::cast(warnings));
+  return py::make_tuple(vf[0], vf[1], attrs, texts(warnings));
 }
 
-std::vector<std::string> write(const std::filesystem::path& path, const py::handle& v,
+py::list write(const std::filesystem::path& path, const py::handle& v,
                                const py::handle& f, const py::object& attributes, bool ply_ascii,
                                bool ply_float, bool force) {
   const VertexArray va = vertices_in(v);
@@ -55,14 +55,14 @@ std::vector<std::string> write(const std::filesystem::path& path, const py::hand
     attrs = attributes_from_raw(py::dict(attributes), va.rows(), fa.triangles.size() / 3);
   WriteOptions o{.ply_float = ply_float, .ply_ascii = ply_ascii, .force = force};
   o.attributes = attrs ? &*attrs : nullptr;
-  return without_gil([&] {
+  return texts(without_gil([&] {
     // The writers take Vec3s: one bulk copy; triangles are read in place.
     std::vector<Vec3> positions(va.rows());
     if (!positions.empty()) std::memcpy(positions.data()->data(), va.xyz.data(), va.xyz.size_bytes());
     const std::span<const Triangle> tri(reinterpret_cast<const Triangle*>(fa.triangles.data()),
                                         fa.triangles.size() / 3);
     return write_mesh(path, positions, tri, o);
-  });
+  }));
 }
 
 py::tuple gen(const std::string& family, std::uint64_t seed, int resolution, int resolution2,

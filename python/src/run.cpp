@@ -230,7 +230,7 @@ py::tuple make(const py::handle& v, const py::handle& f, bool preserve_geometry,
     py::dict c;
     c["renormalised"] = carry.renormalised;
     c["clamped"] = carry.clamped;
-    c["warnings"] = py::cast(carry.warnings);
+    c["warnings"] = texts(carry.warnings);
     carried.attr("__setitem__")("carry", c);
   }
   py::dict info = report_dict(report, o);

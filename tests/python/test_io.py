@@ -180,6 +180,34 @@ def test_read_issues_the_readers_remarks_as_warnings(tmp_path):
     assert F.shape == (1, 3)
 
 
+def test_file_names_that_are_not_utf8_read_and_name_the_file_in_errors(tmp_path):
+    """From a review of batch use: in a data set with Latin-1 file names
+    (Linux allows any bytes), a file with a reader remark raised
+    UnicodeDecodeError after reading it, and a malformed or missing one
+    raised its error with an empty message. The bytes that are not UTF-8
+    are shown as escapes."""
+    import os
+
+    folder = os.fsencode(tmp_path)
+    grouped = os.path.join(folder, b"grouped\xe9.obj")
+    with open(grouped, "wb") as f:
+        f.write(b"g part\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    for path in (grouped, os.fsdecode(grouped)):
+        with pytest.warns(delmesh.ReadWarning, match=r"grouped\\xe9\.obj.*group"):
+            V, F = delmesh.read(path)
+        assert F.shape == (1, 3)
+    bad = os.path.join(folder, b"bad\xe9.obj")
+    with open(bad, "wb") as f:
+        f.write(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 3\n")
+    with pytest.raises(delmesh.InputError, match=r"bad\\xe9\.obj.*4 vertices"):
+        delmesh.read(bad)
+    with pytest.raises(delmesh.IoError, match=r"missing\\xe9\.obj"):
+        delmesh.read(os.path.join(folder, b"missing\xe9.obj"))
+    out = os.path.join(folder, b"out\xe9.off")
+    assert delmesh.write(out, V, F) == []
+    assert os.path.exists(out)
+
+
 def test_64_bit_integer_attributes_float64_cannot_hold_are_refused_not_rounded():
     V, F = delmesh.generate("tetrahedron")
     ids = np.array([2**53 + 1, 2**60, 3, 4], dtype=np.int64)

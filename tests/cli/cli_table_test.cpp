@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli_test_util.h"
+#include "support/sanitized.h"
 
 namespace delmesh::cli_test {
 namespace {
@@ -218,6 +219,10 @@ TEST_F(cli_table, RowsOfFilesWithOneNameInTwoFoldersDiffer) {
 // printed none of the rows already made. It is skipped with its message;
 // the other meshes are still reported, and the exit status is 1.
 TEST_F(cli_table, AMeshThatRunsOutOfMemoryIsSkippedAndTheOthersReported) {
+  // AddressSanitizer reserves terabytes of address space at start: no
+  // address-space limit leaves it room to run.
+  if (test::kSanitized)
+    GTEST_SKIP() << "an address-space limit and AddressSanitizer exclude each other";
   const fs::path a = tmp("a.obj"), b = tmp("b.obj"), endless = tmp("endless.obj");
   ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", a.string()}).exit_code, 0);
   ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
@@ -225,10 +230,10 @@ TEST_F(cli_table, AMeshThatRunsOutOfMemoryIsSkippedAndTheOthersReported) {
   fs::create_symlink("/dev/zero", endless, ec);
   if (ec) GTEST_SKIP() << "cannot link to /dev/zero: " << ec.message();
   for (const char* format : {"csv", "json"}) {
-    const RunResult r = run_delmesh_limited({"table", a.string(), endless.string(), b.string(),
-                                             "--format", format, "--no-error", "-q", "--threads",
-                                             "1"},
-                                            std::size_t{256} << 20);
+    const RunResult r =
+        run_delmesh_limited({"table", a.string(), endless.string(), b.string(), "--format", format,
+                             "--no-error", "-q", "--threads", "1"},
+                            std::size_t{256} << 20);
     EXPECT_EQ(r.exit_code, 1) << r.describe();
     EXPECT_NE(r.err.find("endless.obj: skipped"), std::string::npos) << r.describe();
     if (std::string(format) == "json") {

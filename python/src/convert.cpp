@@ -14,7 +14,45 @@
 
 namespace delmesh::python {
 
+// Attribute names, channels, comments and material names are a file's bytes,
+// not always UTF-8 (a Latin-1 PLY comment, "comment cr\xe9\xe9 par"): they
+// come to Python with those bytes as surrogate escapes, as os.fsdecode gives
+// file names, and go back to a file byte for byte. pybind11's own conversion
+// raised UnicodeDecodeError, so that such a file could not be read at all.
+py::str decode_utf8(const std::string& s, const char* errors) {
+  PyObject* t = PyUnicode_DecodeUTF8(s.data(), static_cast<py::ssize_t>(s.size()), errors);
+  if (t == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(t);
+}
+
+py::list decode_utf8(const std::vector<std::string>& list, const char* errors) {
+  py::list out;
+  for (const std::string& s : list) out.append(decode_utf8(s, errors));
+  return out;
+}
+
+py::str file_text(const std::string& s) {
+  return decode_utf8(s, "surrogateescape");
+}
+py::list file_texts(const std::vector<std::string>& list) {
+  return decode_utf8(list, "surrogateescape");
+}
+
 namespace {
+
+std::string file_bytes(const py::handle& text) {
+  if (!PyUnicode_Check(text.ptr())) return text.cast<std::string>();  // its usual error
+  const py::bytes b = py::reinterpret_steal<py::bytes>(
+      PyUnicode_AsEncodedString(text.ptr(), "utf-8", "surrogateescape"));
+  if (!b) throw py::error_already_set();
+  return b;
+}
+
+std::vector<std::string> file_bytes_list(const py::handle& list) {
+  std::vector<std::string> out;
+  for (const py::handle item : py::iter(list)) out.push_back(file_bytes(item));
+  return out;
+}
 
 std::string shape_str(const py::array& a) {
   std::string s = "(";
@@ -156,7 +194,7 @@ ScalarType type_from(const std::string& s, const std::string& what) {
 py::dict meta(const std::string& kind, const std::vector<std::string>& channels, ScalarType type) {
   py::dict d;
   d["kind"] = kind;
-  d["channels"] = py::cast(channels);
+  d["channels"] = file_texts(channels);
   d["type"] = type_name(type);
   return d;
 }
@@ -190,9 +228,9 @@ py::dict attributes_to_raw(const MeshAttributes& a) {
   for (const VertexAttribute& v : a.vertex) {
     const std::size_t w = v.width();
     const auto rows = static_cast<py::ssize_t>(w ? v.values.size() / w : 0);
-    vertex[py::str(v.name)] =
+    vertex[file_text(v.name)] =
         py::array_t<double>({rows, static_cast<py::ssize_t>(w)}, v.values.data());
-    info[py::str(v.name)] = meta(kind_name(v.kind), v.channels, v.type);
+    info[file_text(v.name)] = meta(kind_name(v.kind), v.channels, v.type);
   }
   for (const CornerAttribute& c : a.corner) {
     py::dict d = meta(kind_name(c.kind), c.channels, c.type);
@@ -202,17 +240,17 @@ py::dict attributes_to_raw(const MeshAttributes& a) {
     d["corners"] = py::array_t<std::uint32_t>(
         {static_cast<py::ssize_t>(c.corners.size()), py::ssize_t{3}},
         reinterpret_cast<const std::uint32_t*>(c.corners.data()));
-    corner[py::str(c.name)] = d;
+    corner[file_text(c.name)] = d;
   }
   py::dict raw;
   raw["vertex"] = vertex;
   raw["info"] = info;
   raw["corner"] = corner;
-  raw["materials"] = py::cast(a.materials);
+  raw["materials"] = file_texts(a.materials);
   raw["face_material"] = py::array_t<std::uint32_t>(
       static_cast<py::ssize_t>(a.face_material.size()), a.face_material.data());
-  raw["material_libraries"] = py::cast(a.material_libraries);
-  raw["comments"] = py::cast(a.comments);
+  raw["material_libraries"] = file_texts(a.material_libraries);
+  raw["comments"] = file_texts(a.comments);
   return raw;
 }
 
@@ -221,13 +259,13 @@ MeshAttributes attributes_from_raw(const py::dict& raw, std::size_t vertices, st
   const py::dict info = raw.contains("info") ? py::dict(raw["info"]) : py::dict();
   if (raw.contains("vertex")) {
     for (const auto& [key, value] : py::dict(raw["vertex"])) {
-      const auto name = key.cast<std::string>();
+      const std::string name = file_bytes(key);
       if (!info.contains(key)) throw InputError(fmt::format("attribute {}: no kind", name));
       const py::dict m = info[key];
       VertexAttribute v;
       v.name = name;
       v.kind = kind_from(m["kind"].cast<std::string>(), "attribute " + name);
-      v.channels = m["channels"].cast<std::vector<std::string>>();
+      v.channels = file_bytes_list(m["channels"]);
       v.type = type_from(m["type"].cast<std::string>(), "attribute " + name);
       v.values = table(value, vertices, v.width(), "attribute " + name);
       a.vertex.push_back(std::move(v));
@@ -235,12 +273,12 @@ MeshAttributes attributes_from_raw(const py::dict& raw, std::size_t vertices, st
   }
   if (raw.contains("corner")) {
     for (const auto& [key, value] : py::dict(raw["corner"])) {
-      const auto name = key.cast<std::string>();
+      const std::string name = file_bytes(key);
       const py::dict d = py::reinterpret_borrow<py::dict>(value);
       CornerAttribute c;
       c.name = name;
       c.kind = kind_from(d["kind"].cast<std::string>(), "corner attribute " + name);
-      c.channels = d["channels"].cast<std::vector<std::string>>();
+      c.channels = file_bytes_list(d["channels"]);
       c.type = type_from(d["type"].cast<std::string>(), "corner attribute " + name);
       const py::array values = py::array::ensure(d["values"]);
       if (!values || values.ndim() != 2)
@@ -261,7 +299,7 @@ MeshAttributes attributes_from_raw(const py::dict& raw, std::size_t vertices, st
       a.corner.push_back(std::move(c));
     }
   }
-  if (raw.contains("materials")) a.materials = raw["materials"].cast<std::vector<std::string>>();
+  if (raw.contains("materials")) a.materials = file_bytes_list(raw["materials"]);
   if (raw.contains("face_material")) {
     const py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast> fm =
         py::array_t<std::uint32_t, py::array::c_style | py::array::forcecast>::ensure(
@@ -271,8 +309,8 @@ MeshAttributes attributes_from_raw(const py::dict& raw, std::size_t vertices, st
     a.face_material.assign(fm.data(), fm.data() + fm.size());
   }
   if (raw.contains("material_libraries"))
-    a.material_libraries = raw["material_libraries"].cast<std::vector<std::string>>();
-  if (raw.contains("comments")) a.comments = raw["comments"].cast<std::vector<std::string>>();
+    a.material_libraries = file_bytes_list(raw["material_libraries"]);
+  if (raw.contains("comments")) a.comments = file_bytes_list(raw["comments"]);
   return a;
 }
 

@@ -35,6 +35,17 @@ struct FaceArray {
   std::span<const std::uint32_t> triangles;
 };
 
+/// UTF-8 text as a Python str (a list of them), the bytes that are not
+/// UTF-8 handled by the codec error handler `errors`.
+py::str decode_utf8(const std::string& s, const char* errors);
+py::list decode_utf8(const std::vector<std::string>& list, const char* errors);
+
+/// A file's text (an attribute name, a comment) as a Python str: bytes that
+/// are not UTF-8 become surrogate escapes, as os.fsdecode makes them, and
+/// attributes_from_raw turns them back into the same bytes.
+py::str file_text(const std::string& s);
+py::list file_texts(const std::vector<std::string>& list);
+
 /// \throws InputError naming `name` for a wrong shape or a dtype that does
 ///   not convert (strings, objects, complex; faces: anything not integer).
 VertexArray vertices_in(const py::handle& v, const char* name = "V");

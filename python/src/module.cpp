@@ -5,21 +5,17 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.h"
+#include "convert.h"
 #include "delmesh/core/errors.h"
 
 namespace delmesh::python {
 
 py::str text(const std::string& message) {
-  PyObject* s = PyUnicode_DecodeUTF8(message.data(), static_cast<py::ssize_t>(message.size()),
-                                     "backslashreplace");
-  if (s == nullptr) throw py::error_already_set();
-  return py::reinterpret_steal<py::str>(s);
+  return decode_utf8(message, "backslashreplace");
 }
 
 py::list texts(const std::vector<std::string>& messages) {
-  py::list out;
-  for (const std::string& m : messages) out.append(text(m));
-  return out;
+  return decode_utf8(messages, "backslashreplace");
 }
 
 }  // namespace delmesh::python

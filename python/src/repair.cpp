@@ -42,7 +42,7 @@ py::dict report_dict(const RepairReport& r) {
   list("dropped_component_faces", "faces", r.dropped_component_faces);
   list("removed_vertices", "vertices", r.removed_vertices);
   py::dict merged;
-  for (const auto& [name, count] : r.merged_attributes) merged[py::str(name)] = count;
+  for (const auto& [name, count] : r.merged_attributes) merged[file_text(name)] = count;
   j["merged_attributes"] = merged;
   j["components"] = r.components;
   j["closed_components"] = r.closed_components;

@@ -208,6 +208,36 @@ def test_file_names_that_are_not_utf8_read_and_name_the_file_in_errors(tmp_path)
     assert os.path.exists(out)
 
 
+def test_a_ply_whose_comment_and_property_names_are_not_utf8_reads_and_writes_them_back(tmp_path):
+    """From a review of batch use: a PLY file with a Latin-1 comment (old
+    European exports) or property name raised UnicodeDecodeError from read,
+    with or without attributes, so that it could not be read at all. They
+    come as surrogate escapes, as os.fsdecode makes file names, and a write
+    gives back the same bytes."""
+    path = tmp_path / "latin1.ply"
+    path.write_bytes(b"ply\nformat ascii 1.0\ncomment cr\xe9\xe9 par\nelement vertex 3\n"
+                     b"property float x\nproperty float y\nproperty float z\n"
+                     b"property float qualit\xe9\nelement face 1\n"
+                     b"property list uchar int vertex_indices\nend_header\n"
+                     b"0 0 0 1\n1 0 0 2\n0 1 0 3\n3 0 1 2\n")
+    V, F = delmesh.read(path)
+    assert F.shape == (1, 3)
+    V, F, attrs = delmesh.read(path, attributes=True)
+    name = b"qualit\xe9".decode("utf-8", "surrogateescape")
+    comment = b"comment cr\xe9\xe9 par".decode("utf-8", "surrogateescape")
+    assert list(attrs) == [name]
+    assert attrs.comments == [comment]
+    np.testing.assert_array_equal(attrs[name].ravel(), [1, 2, 3])
+    out = tmp_path / "out.ply"
+    delmesh.write(out, V, F, attributes=attrs, ply_ascii=True)
+    written = out.read_bytes()
+    assert b"\ncomment cr\xe9\xe9 par\n" in written
+    assert b"\nproperty float qualit\xe9\n" in written
+    V2, F2, again = delmesh.read(out, attributes=True)
+    assert list(again) == [name]
+    np.testing.assert_array_equal(again[name], attrs[name])
+
+
 def test_64_bit_integer_attributes_float64_cannot_hold_are_refused_not_rounded():
     V, F = delmesh.generate("tetrahedron")
     ids = np.array([2**53 + 1, 2**60, 3, 4], dtype=np.int64)

@@ -315,27 +315,14 @@ MeshAttributes carry(const MeshAttributes& in, const Soup& s) {
   return out;
 }
 
-}  // namespace
-
-bool RepairReport::changed() const {
-  return !triangulated.empty() || !welded.empty() || !repeated_vertex_faces.empty() ||
-         !duplicate_faces.empty() || !zero_area_faces.empty() || !flipped_faces.empty() ||
-         !nonmanifold_edges.empty() || !detached_faces.empty() || !cut_edges.empty() ||
-         !split_vertices.empty() || !dropped_component_faces.empty() || !removed_vertices.empty();
-}
-
-RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
-                    const MeshAttributes& attributes, const RepairOptions& options) {
-  check_input(mesh, polygons, attributes);
-  RepairResult result;
-  RepairReport& report = result.report;
-  Log log{report, faces_of_triangles(mesh.triangles.size(), polygons), &mesh};
-  Soup s;
+// The steps after welding (weld: each vertex's representative), up to the
+// small components, into `s`; drop_unused_copies leaves `used` per vertex.
+void run_steps(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
+               const std::vector<std::uint32_t>& weld, const RepairOptions& options, Soup& s,
+               Log& log, std::vector<bool>& used) {
   s.positions = mesh.positions;
   s.vertex_origin.resize(mesh.positions.size());
   std::iota(s.vertex_origin.begin(), s.vertex_origin.end(), 0u);
-  const std::vector<std::uint32_t> weld =
-      repair_detail::weld_vertices(mesh, options.weld_tolerance, report);
   build_soup(mesh, polygons, weld, s, log);
   // Most meshes need nothing more than that: then from_triangles, which
   // checks every topological rule, takes them as they are (fast: no sort).
@@ -360,13 +347,50 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
     }
     components(s, log, valid, options.min_component_faces);
   }
-  // A weld undone by splitting a pinch (split_fans) is no weld; a copy whose
-  // faces were all removed later is no split.
-  std::vector<bool> used(s.positions.size(), false);
+  // A copy whose faces were all removed later is no split.
+  used.assign(s.positions.size(), false);
   for (const Triangle& t : s.tris)
     for (const std::uint32_t v : t) used[v] = true;
-  std::erase_if(report.welded, [&](const auto& w) { return used[w[0]]; });
   drop_unused_copies(s, mesh.positions.size(), used);
+}
+
+}  // namespace
+
+bool RepairReport::changed() const {
+  return !triangulated.empty() || !welded.empty() || !repeated_vertex_faces.empty() ||
+         !duplicate_faces.empty() || !zero_area_faces.empty() || !flipped_faces.empty() ||
+         !nonmanifold_edges.empty() || !detached_faces.empty() || !cut_edges.empty() ||
+         !split_vertices.empty() || !dropped_component_faces.empty() || !removed_vertices.empty();
+}
+
+RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
+                    const MeshAttributes& attributes, const RepairOptions& options) {
+  check_input(mesh, polygons, attributes);
+  RepairResult result;
+  RepairReport& report = result.report;
+  std::vector<std::uint32_t> weld = repair_detail::weld_vertices(mesh, options.weld_tolerance);
+  // A weld that the splits undo (a split fan takes its input vertex back)
+  // is not done: the steps run again without it, so that the report names
+  // only what the output shows. Repairing a repaired mesh so changes and
+  // reports nothing: its copies weld, the splits give every one back, and
+  // the second round, welding none of them, finds the mesh valid. A round
+  // rarely undoes a weld the previous one kept; the bound is for that.
+  constexpr int kWeldRounds = 4;
+  Log log{report, faces_of_triangles(mesh.triangles.size(), polygons), &mesh};
+  Soup s;
+  std::vector<bool> used;
+  for (int round = 1;; ++round) {
+    report = {};
+    s = {};
+    run_steps(mesh, polygons, weld, options, s, log, used);
+    std::vector<std::uint32_t> undone;
+    for (std::uint32_t v = 0; v < weld.size(); ++v)
+      if (weld[v] != v && used[v]) undone.push_back(v);
+    if (undone.empty() || round == kWeldRounds) break;
+    for (const std::uint32_t v : undone) weld[v] = v;
+  }
+  for (std::uint32_t v = 0; v < weld.size(); ++v)
+    if (weld[v] != v && !used[v]) report.welded.push_back({v, weld[v]});
   report.split_vertices.assign(s.vertex_origin.begin() + static_cast<std::ptrdiff_t>(mesh.positions.size()),
                                s.vertex_origin.end());
   if (options.compact) compact(s, report);

@@ -48,10 +48,9 @@ struct Log {
   [[nodiscard]] std::uint32_t face(const Soup& s, std::size_t t) const { return face_of[s.source[t]]; }
 };
 
-// The representative of every vertex after welding (itself if not welded);
-// records the welds. tolerance < 0: none.
-std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double tolerance,
-                                         RepairReport& report);
+// The representative of every vertex after welding (itself if not welded).
+// tolerance < 0: none.
+std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double tolerance);
 
 // Ear clipping of a polygon (n >= 4 corners) on its best-fit plane: triangles
 // as triples of positions in `loop` (n - 2 of them), in the loop's

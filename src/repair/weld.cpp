@@ -37,8 +37,7 @@ struct CellHash {
 
 }  // namespace
 
-std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double tolerance,
-                                         RepairReport& report) {
+std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double tolerance) {
   const std::size_t n = mesh.positions.size();
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
@@ -112,10 +111,7 @@ std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double toleran
       }
     }
   }
-  for (std::uint32_t v = 0; v < n; ++v) {
-    parent[v] = find(parent, v);
-    if (parent[v] != v) report.welded.push_back({v, parent[v]});
-  }
+  for (std::uint32_t v = 0; v < n; ++v) parent[v] = find(parent, v);
   return parent;
 }
 

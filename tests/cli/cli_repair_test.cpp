@@ -69,6 +69,32 @@ TEST_F(cli_repair, JsonListsTheReadersAndTheRepairsWarnings) {
   EXPECT_TRUE(contains_ci(r.err, "'color' values differ")) << r.describe();
 }
 
+// Repairing what repair wrote says nothing was changed, in words and in
+// --json, and writes the same bytes: the copies it made at a split weld
+// back and are split off again, which is no repair (a review found "1 edge
+// with more than two faces split apart" and changed: true).
+TEST_F(cli_repair, RepairingARepairedMeshChangesNothing) {
+  const fs::path in = tmp("fins.obj"), once = tmp("once.obj"), twice = tmp("twice.obj");
+  // Three fins on the edge [1, 2], and a bow tie at vertex 1.
+  write_file(in,
+             "v 0 0 0\nv 0 0 1\nv 1 0 0.5\nv -1 1 0.5\nv -1 -1 0.5\nv 0 2 -1\nv 0 -2 -1\n"
+             "f 1 2 3\nf 2 1 4\nf 1 2 5\nf 1 6 7\n");
+  const RunResult first = run_delmesh({"repair", in.string(), once.string(), "--json"});
+  ASSERT_EQ(first.exit_code, 0) << first.describe();
+  const nlohmann::json j1 = parse_json(first.out)["repair"];
+  EXPECT_EQ(j1["nonmanifold_edges"]["count"], 1);
+  // The detached fin's ends, vertex 0 also for the bow tie's second fan.
+  EXPECT_EQ(j1["split_vertices"]["vertices"], nlohmann::json::parse("[0, 1]")) << j1.dump();
+  const RunResult second = run_delmesh({"repair", once.string(), twice.string(), "--json"});
+  ASSERT_EQ(second.exit_code, 0) << second.describe();
+  const nlohmann::json j2 = parse_json(second.out)["repair"];
+  EXPECT_FALSE(j2["changed"].get<bool>()) << j2.dump();
+  for (const char* key : {"welded", "nonmanifold_edges", "detached_faces", "split_vertices", "flipped_faces"})
+    EXPECT_EQ(j2[key]["count"], 0) << key;
+  EXPECT_TRUE(contains_ci(second.err, "nothing to repair")) << second.describe();
+  EXPECT_EQ(read_bytes(twice), read_bytes(once));
+}
+
 TEST_F(cli_repair, ClosedSurfacesTurnOutwardUnlessTheOrientationIsKept) {
   // A tetrahedron whose every face points inward.
   const fs::path in = tmp("inward.obj"), out = tmp("out.obj");

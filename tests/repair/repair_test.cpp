@@ -14,6 +14,8 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "delmesh/core/errors.h"
@@ -503,9 +505,120 @@ TEST(Repair, BadPreconditionsAreInputErrors) {
   EXPECT_THROW((void)repair(t, too_long), InputError);
 }
 
+// Repairing a repaired mesh changes nothing and says so: the copies a split
+// made sit where their vertex is, and welding them back (only for the
+// split to undo it) is no repair.
+void expect_idempotent(const IndexedMesh& in, std::span<const PolygonFan> polygons = {},
+                       const MeshAttributes& attributes = {}) {
+  const RepairResult once = repair(in, polygons, attributes);
+  const RepairResult twice = repair(once.mesh, {}, once.attributes);
+  const RepairReport& r = twice.report;
+  EXPECT_FALSE(r.changed());
+  EXPECT_TRUE(r.welded.empty() && r.nonmanifold_edges.empty() && r.detached_faces.empty() &&
+              r.cut_edges.empty() && r.split_vertices.empty() && r.flipped_faces.empty() &&
+              r.duplicate_faces.empty() && r.repeated_vertex_faces.empty() &&
+              r.zero_area_faces.empty() && r.merged_attributes.empty());
+  EXPECT_EQ(twice.mesh.triangles, once.mesh.triangles);
+  EXPECT_EQ(twice.mesh.positions, once.mesh.positions);
+  EXPECT_EQ(r.components, once.report.components);
+}
+
+IndexedMesh cube(const Vec3& corner) {
+  IndexedMesh m;
+  for (int i = 0; i < 8; ++i) m.positions.push_back(corner + Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1));
+  m.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                 {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+// b's faces appended to a's, vertex `from` of b replaced by `to` of a.
+IndexedMesh joined(const IndexedMesh& a, const IndexedMesh& b,
+                   std::vector<std::array<std::uint32_t, 2>> shared = {}) {
+  IndexedMesh m = a;
+  const auto offset = static_cast<std::uint32_t>(a.positions.size());
+  m.positions.insert(m.positions.end(), b.positions.begin(), b.positions.end());
+  for (Triangle t : b.triangles) {
+    for (std::uint32_t& v : t) {
+      const auto it = std::find_if(shared.begin(), shared.end(), [&](const auto& s) { return s[0] == v; });
+      v = it != shared.end() ? (*it)[1] : v + offset;
+    }
+    m.triangles.push_back(t);
+  }
+  return m;
+}
+
+// Every face on its own three vertices (as STL stores a mesh).
+IndexedMesh soup(const IndexedMesh& m) {
+  IndexedMesh s;
+  for (const Triangle& t : m.triangles) {
+    const auto n = static_cast<std::uint32_t>(s.positions.size());
+    for (const std::uint32_t v : t) s.positions.push_back(m.positions[v]);
+    s.triangles.push_back({n, n + 1, n + 2});
+  }
+  return s;
+}
+
+TEST(RepairTwice, AdversariesComeBackAsTheFirstRepairLeftThem) {
+  std::vector<std::pair<std::string, IndexedMesh>> cases;
+  // Two cubes sharing a vertex (index 7 of one is index 0 of the other),
+  // and an edge (one's [5, 7] is the other's [4, 6]).
+  cases.emplace_back("cubes sharing a vertex", joined(cube({0, 0, 0}), cube({1, 1, 1}), {{0, 7}}));
+  cases.emplace_back("cubes sharing an edge", joined(cube({0, 0, 0}), cube({1, 0, 1}), {{0, 5}, {2, 7}}));
+  IndexedMesh bowtie;
+  bowtie.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}};
+  bowtie.triangles = {{0, 1, 2}, {0, 3, 4}};
+  cases.emplace_back("bowtie", bowtie);
+  // k fins around the edge [0, 1], in alternating directions.
+  for (std::uint32_t k = 3; k <= 6; ++k) {
+    IndexedMesh fins;
+    fins.positions = {{0, 0, 0}, {0, 0, 1}};
+    for (std::uint32_t i = 0; i < k; ++i) {
+      const double a = 2 * M_PI * i / k;
+      fins.positions.emplace_back(std::cos(a), std::sin(a), 0.5);
+      fins.triangles.push_back(i % 2 ? Triangle{0, 1, i + 2} : Triangle{1, 0, i + 2});
+    }
+    cases.emplace_back("fins " + std::to_string(k), fins);
+  }
+  // Three cones on one apex, closed by their bases.
+  IndexedMesh cones;
+  cones.positions = {{0, 0, 0}};
+  for (int c = 0; c < 3; ++c) {
+    const double a = 2 * M_PI * c / 3;
+    const Vec3 axis(std::cos(a), std::sin(a), 0), side(-std::sin(a), std::cos(a), 0), up(0, 0, 1);
+    const auto base = static_cast<std::uint32_t>(cones.positions.size());
+    for (int i = 0; i < 4; ++i) {
+      const double b = M_PI / 2 * i;
+      cones.positions.push_back(2 * axis + 0.5 * (std::cos(b) * side + std::sin(b) * up));
+    }
+    for (std::uint32_t i = 0; i < 4; ++i) cones.triangles.push_back({0, base + i, base + (i + 1) % 4});
+    cones.triangles.push_back({base, base + 2, base + 1});
+    cones.triangles.push_back({base, base + 3, base + 2});
+  }
+  cases.emplace_back("three cones", cones);
+  // Duplicated faces: once as they are, once reversed.
+  IndexedMesh dup = family(Family::tetrahedron);
+  dup.triangles.push_back(dup.triangles[0]);
+  dup.triangles.push_back({dup.triangles[1][0], dup.triangles[1][2], dup.triangles[1][1]});
+  cases.emplace_back("duplicated faces", dup);
+  cases.emplace_back("fins on a sphere", [] {
+    IndexedMesh m = family(Family::noisy_sphere);
+    const Triangle t0 = m.triangles[0];
+    m.positions.push_back(2.0 * (m.positions[t0[0]] + m.positions[t0[1]]));
+    m.triangles.push_back({t0[0], t0[1], static_cast<std::uint32_t>(m.positions.size() - 1)});
+    return m;
+  }());
+  const std::size_t n = cases.size();
+  for (std::size_t i = 0; i < n; ++i) cases.emplace_back(cases[i].first + " as a soup", soup(cases[i].second));
+  for (const auto& [name, m] : cases) {
+    SCOPED_TRACE(name);
+    expect_idempotent(m);
+  }
+}
+
 // The shared corpus: every bad input either does not read (it is not a mesh:
 // garbage, truncated, empty, out-of-range or non-finite) or is repaired into
-// a mesh that make_delaunay turns Delaunay; cow.obj (a pinched vertex) too.
+// a mesh that make_delaunay turns Delaunay and that a second repair leaves
+// as it is; cow.obj (a pinched vertex) too.
 TEST(RepairCorpus, BadInputsAreRepairedOrUnreadable) {
   const auto shared = test::shared_dir();
   if (!shared) GTEST_SKIP() << "../shared/meshes not found: corpus test skipped";
@@ -535,6 +648,7 @@ TEST(RepairCorpus, BadInputsAreRepairedOrUnreadable) {
     std::size_t faces = read.mesh.triangles.size();
     for (const PolygonFan& p : read.polygons) faces -= p.size - 3;
     expect_valid(read.mesh, r, faces);
+    expect_idempotent(read.mesh, read.polygons, read.attributes);
     HalfedgeMesh m = HalfedgeMesh::from_triangles(r.mesh.positions.size(), r.mesh.triangles);
     Positions pos(r.mesh.positions);
     const MakeDelaunayReport rep = make_delaunay(m, pos);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <ranges>
 #include <span>
 
 #include "delmesh/geometry/vec.h"
@@ -45,6 +46,16 @@ inline double robust_norm(const Vec3& v) {
 /// itself when it is zero or not finite.
 inline Vec3 unit_scaled(const Vec3& v) { return scaled(v, -scale_exponent({v.x(), v.y(), v.z()})); }
 
+/// scale_exponent of the largest |coordinate| of `points` (a range of Vec3):
+/// std::ldexp(x, -e), or scaled(p, -e), brings that coordinate to [1/2, 1).
+/// 0 when there are no points, all are 0 or one is not finite.
+template <std::ranges::input_range Points>
+int points_exponent(Points&& points) {
+  double largest = 0.0;
+  for (const Vec3& p : points) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  return scale_exponent({largest});
+}
+
 /// For computations on whole meshes: the k for which multiplying every
 /// coordinate by 2^k brings the largest to [1/2, 1), when it lies outside
 /// [2^-64, 2^64] and (if `exact`) every coordinate of every span comes back
@@ -54,12 +65,8 @@ inline Vec3 unit_scaled(const Vec3& v) { return scaled(v, -scale_exponent({v.x()
 /// largest.
 inline int positions_scale(std::initializer_list<std::span<const Vec3>> meshes,
                            bool exact = true) {
-  double largest = 0.0;
-  for (const auto& pos : meshes)
-    for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
-  int e = 0;
-  (void)std::frexp(largest, &e);
-  if (!(largest > 0) || !std::isfinite(largest) || (e >= -64 && e <= 64)) return 0;
+  const int e = points_exponent(std::views::join(meshes));
+  if (e >= -64 && e <= 64) return 0;
   const int k = -e;
   if (!exact) return k;
   for (const auto& pos : meshes)

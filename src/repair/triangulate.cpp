@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "delmesh/geometry/predicates.h"
+#include "geometry/power_scale.h"
 #include "repair/soup.h"
 
 namespace delmesh::repair_detail {
@@ -34,13 +35,8 @@ std::vector<std::array<std::uint32_t, 3>> ear_clip(std::span<const Vec3> loop) {
   // corner then projected onto one line) and overflowed to inf - inf near
   // 1e160. It only picks the plane and the sense; the turns are decided on
   // the corners' own coordinates.
-  double largest = 0.0;
-  for (const Vec3& p : loop) largest = std::max(largest, p.cwiseAbs().maxCoeff());
-  const int shift = largest > 0.0 && std::isfinite(largest) ? -std::ilogb(largest) : 0;
-  const auto scaled = [&](std::size_t i) {
-    const Vec3& p = loop[i % n];
-    return Vec3(std::ldexp(p.x(), shift), std::ldexp(p.y(), shift), std::ldexp(p.z(), shift));
-  };
+  const int shift = -detail::points_exponent(loop);
+  const auto scaled = [&](std::size_t i) { return detail::scaled(loop[i % n], shift); };
   Vec3 normal = Vec3::Zero();
   for (std::size_t i = 0; i < n; ++i) normal += scaled(i).cross(scaled(i + 1));
   int axis = 2;

@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <ranges>
 #include <unordered_map>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "delmesh/core/errors.h"
+#include "geometry/power_scale.h"
 #include "repair/soup.h"
 
 namespace delmesh::repair_detail {
@@ -66,17 +68,12 @@ std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double toleran
     // Measured on the coordinates scaled by a power of two that brings the
     // largest near 1: near the ends of the double range the diagonal
     // overflowed (1e154) or r * r underflowed (1e-300), and nothing welded.
-    double largest = 0.0;
-    for (const std::uint32_t v : verts)
-      largest = std::max(largest, mesh.positions[v].cwiseAbs().maxCoeff());
-    const int k = largest > 0.0 ? -std::ilogb(largest) : 0;
+    const auto position = [&](std::uint32_t v) -> const Vec3& { return mesh.positions[v]; };
+    const int k = -detail::points_exponent(verts | std::views::transform(position));
     std::vector<Vec3> scaled;
     if (k != 0) {
       scaled.resize(n);
-      for (const std::uint32_t v : verts) {
-        const Vec3& p = mesh.positions[v];
-        scaled[v] = Vec3(std::ldexp(p.x(), k), std::ldexp(p.y(), k), std::ldexp(p.z(), k));
-      }
+      for (const std::uint32_t v : verts) scaled[v] = detail::scaled(mesh.positions[v], k);
     }
     const std::vector<Vec3>& pos = k != 0 ? scaled : mesh.positions;
     Vec3 lo = pos[verts[0]], hi = lo;

@@ -370,11 +370,12 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
   RepairReport& report = result.report;
   std::vector<std::uint32_t> weld = repair_detail::weld_vertices(mesh, options.weld_tolerance);
   // A weld that the splits undo (a split fan takes its input vertex back)
-  // is not done: the steps run again without it, so that the report names
-  // only what the output shows. Repairing a repaired mesh so changes and
-  // reports nothing: its copies weld, the splits give every one back, and
-  // the second round, welding none of them, finds the mesh valid. A round
-  // rarely undoes a weld the previous one kept; the bound is for that.
+  // is not done: the steps run again with every vertex welded where its
+  // corners ended, so that the report names only what the output shows.
+  // Repairing a repaired mesh so changes and reports nothing: its copies
+  // weld, the splits give every one back, and the second round, welding
+  // none of them, finds the mesh valid. A round rarely undoes a weld the
+  // previous one kept; the bound is for that.
   constexpr int kWeldRounds = 4;
   Log log{report, faces_of_triangles(mesh.triangles.size(), polygons), &mesh};
   Soup s;
@@ -383,11 +384,22 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
     report = {};
     s = {};
     run_steps(mesh, polygons, weld, options, s, log, used);
-    std::vector<std::uint32_t> undone;
+    bool undone = false;
+    for (std::uint32_t v = 0; v < weld.size(); ++v) undone = undone || (weld[v] != v && used[v]);
+    if (!undone || round == kWeldRounds) break;
+    // Each input vertex into the one input vertex all its corners ended at
+    // (a fan that took a copy back took the corners welded with it too);
+    // corners at copies or at several vertices weld as before.
+    constexpr std::uint32_t kMany = kNone - 1;
+    std::vector<std::uint32_t> ended(weld.size(), kNone);
+    for (std::size_t t = 0; t < s.tris.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t c = s.corner[t][k], w = mesh.triangles[c / 3][c % 3];
+        const std::uint32_t o = s.tris[t][k] < weld.size() ? s.tris[t][k] : kMany;
+        ended[w] = ended[w] == kNone || ended[w] == o ? o : kMany;
+      }
     for (std::uint32_t v = 0; v < weld.size(); ++v)
-      if (weld[v] != v && used[v]) undone.push_back(v);
-    if (undone.empty() || round == kWeldRounds) break;
-    for (const std::uint32_t v : undone) weld[v] = v;
+      if (ended[v] < weld.size()) weld[v] = ended[v];
   }
   for (std::uint32_t v = 0; v < weld.size(); ++v)
     if (weld[v] != v && !used[v]) report.welded.push_back({v, weld[v]});

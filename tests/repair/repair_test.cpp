@@ -615,6 +615,36 @@ TEST(RepairTwice, AdversariesComeBackAsTheFirstRepairLeftThem) {
   }
 }
 
+// Two spheres touching at a point, the second a soup (every face on its own
+// vertices): its faces weld into one closed surface, whose vertex at the
+// point is one of its own copies, not the first sphere's. A review's first
+// cut at undoing the welds a split undoes unwelded that copy alone and cut
+// the soup open there.
+TEST(RepairTwice, ASoupTouchingAMeshAtAPointClosesAndStaysApart) {
+  const IndexedMesh a = family(Family::noisy_sphere, 1);
+  IndexedMesh b = family(Family::noisy_sphere, 2);
+  const Vec3 shift = a.positions[0] - b.positions[5];
+  for (Vec3& p : b.positions) p += shift;
+  b.positions[5] = a.positions[0];
+  const IndexedMesh m = joined(a, soup(b));
+  const RepairResult r = repair(m);
+  expect_valid(m, r, m.triangles.size());
+  EXPECT_EQ(r.report.components, 2u);
+  EXPECT_EQ(r.report.closed_components, 2u);
+  EXPECT_TRUE(r.report.split_vertices.empty());
+  EXPECT_TRUE(r.report.nonmanifold_edges.empty() && r.report.cut_edges.empty());
+  EXPECT_EQ(face_set(r.mesh), face_set(m));
+  // Every weld goes into a vertex the output uses, at the same point.
+  std::vector<bool> used(r.mesh.positions.size(), false);
+  for (const Triangle& t : r.mesh.triangles)
+    for (const std::uint32_t v : t) used[v] = true;
+  for (const auto& [v, into] : r.report.welded) {
+    EXPECT_TRUE(used[into] && !used[v]);
+    EXPECT_EQ(m.positions[v], m.positions[into]);
+  }
+  expect_idempotent(m);
+}
+
 // The shared corpus: every bad input either does not read (it is not a mesh:
 // garbage, truncated, empty, out-of-range or non-finite) or is repaired into
 // a mesh that make_delaunay turns Delaunay and that a second repair leaves

@@ -315,6 +315,32 @@ MeshAttributes carry(const MeshAttributes& in, const Soup& s) {
   return out;
 }
 
+// One run of the steps: the mesh, its report, and which vertices it uses.
+struct Round {
+  Soup s;
+  RepairReport report;
+  std::vector<bool> used;
+};
+
+// `weld` with each input vertex welded into the one input vertex all its
+// corners in `s` ended at (a fan that took a vertex back took the corners
+// welded with it too); corners at copies or at several vertices weld as
+// before.
+std::vector<std::uint32_t> weld_where_corners_ended(const IndexedMesh& mesh, const Soup& s,
+                                                    std::vector<std::uint32_t> weld) {
+  constexpr std::uint32_t kMany = kNone - 1;
+  std::vector<std::uint32_t> ended(weld.size(), kNone);
+  for (std::size_t t = 0; t < s.tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t c = s.corner[t][k], w = mesh.triangles[c / 3][c % 3];
+      const std::uint32_t o = s.tris[t][k] < weld.size() ? s.tris[t][k] : kMany;
+      ended[w] = ended[w] == kNone || ended[w] == o ? o : kMany;
+    }
+  for (std::uint32_t v = 0; v < weld.size(); ++v)
+    if (ended[v] < weld.size()) weld[v] = ended[v];
+  return weld;
+}
+
 // The steps after welding (weld: each vertex's representative), up to the
 // small components, into `s`; drop_unused_copies leaves `used` per vertex.
 void run_steps(const IndexedMesh& mesh, std::span<const PolygonFan> polygons,
@@ -371,38 +397,41 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
   std::vector<std::uint32_t> weld = repair_detail::weld_vertices(mesh, options.weld_tolerance);
   // A weld that the splits undo (a split fan takes its input vertex back)
   // is not done: the steps run again with every vertex welded where its
-  // corners ended, so that the report names only what the output shows.
-  // Repairing a repaired mesh so changes and reports nothing: its copies
-  // weld, the splits give every one back, and the second round, welding
-  // none of them, finds the mesh valid. A round rarely undoes a weld the
-  // previous one kept; the bound is for that.
+  // corners ended, and if that gives the same mesh, its report (which names
+  // only what the output shows) is taken. Repairing a repaired mesh so
+  // changes and reports nothing: its copies weld, the splits give every one
+  // back, and the second round, welding none of them, finds the mesh valid.
+  // A round rarely undoes a weld the previous one kept; the bound is for that.
   constexpr int kWeldRounds = 4;
-  Log log{report, faces_of_triangles(mesh.triangles.size(), polygons), &mesh};
-  Soup s;
-  std::vector<bool> used;
-  for (int round = 1;; ++round) {
-    report = {};
-    s = {};
-    run_steps(mesh, polygons, weld, options, s, log, used);
-    bool undone = false;
-    for (std::uint32_t v = 0; v < weld.size(); ++v) undone = undone || (weld[v] != v && used[v]);
-    if (!undone || round == kWeldRounds) break;
-    // Each input vertex into the one input vertex all its corners ended at
-    // (a fan that took a copy back took the corners welded with it too);
-    // corners at copies or at several vertices weld as before.
-    constexpr std::uint32_t kMany = kNone - 1;
-    std::vector<std::uint32_t> ended(weld.size(), kNone);
-    for (std::size_t t = 0; t < s.tris.size(); ++t)
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t c = s.corner[t][k], w = mesh.triangles[c / 3][c % 3];
-        const std::uint32_t o = s.tris[t][k] < weld.size() ? s.tris[t][k] : kMany;
-        ended[w] = ended[w] == kNone || ended[w] == o ? o : kMany;
-      }
+  const std::vector<std::uint32_t> face_of = faces_of_triangles(mesh.triangles.size(), polygons);
+  const auto run = [&](const std::vector<std::uint32_t>& w) {
+    Round r;
+    Log round_log{r.report, face_of, &mesh};
+    run_steps(mesh, polygons, w, options, r.s, round_log, r.used);
+    return r;
+  };
+  const auto undone = [&](const Round& r) {
     for (std::uint32_t v = 0; v < weld.size(); ++v)
-      if (ended[v] < weld.size()) weld[v] = ended[v];
+      if (weld[v] != v && r.used[v]) return true;
+    return false;
+  };
+  Round kept = run(weld);
+  for (int round = 2; round <= kWeldRounds && undone(kept); ++round) {
+    std::vector<std::uint32_t> next = weld_where_corners_ended(mesh, kept.s, weld);
+    Round again = run(next);
+    // Only the report may change: without the weld a face it had made a
+    // duplicate stays, say; then the first round's mesh is kept.
+    if (again.s.tris != kept.s.tris || again.s.corner != kept.s.corner ||
+        again.s.vertex_origin != kept.s.vertex_origin)
+      break;
+    kept = std::move(again);
+    weld = std::move(next);
   }
+  report = std::move(kept.report);
+  Soup& s = kept.s;
+  const Log log{report, face_of, &mesh};
   for (std::uint32_t v = 0; v < weld.size(); ++v)
-    if (weld[v] != v && !used[v]) report.welded.push_back({v, weld[v]});
+    if (weld[v] != v && !kept.used[v]) report.welded.push_back({v, weld[v]});
   report.split_vertices.assign(s.vertex_origin.begin() + static_cast<std::ptrdiff_t>(mesh.positions.size()),
                                s.vertex_origin.end());
   if (options.compact) compact(s, report);

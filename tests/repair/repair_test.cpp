@@ -645,6 +645,21 @@ TEST(RepairTwice, ASoupTouchingAMeshAtAPointClosesAndStaysApart) {
   expect_idempotent(m);
 }
 
+// Face 1 repeats face 0 only once vertex 5 is welded into 3, and face 2 then
+// pinches at 3. Undoing that weld must not bring the repeat back (a review's
+// fuzzing found it kept, folded onto face 0, and vertex 5 split instead).
+TEST(RepairTwice, AFaceTheWeldMadeARepeatStaysDropped) {
+  IndexedMesh m;
+  m.positions = {{0, 2, 2}, {2, 0, 2}, {1, 1, 0}, {1, 2, 1}, {1, 0, 0}, {1, 2, 1}};
+  m.triangles = {{4, 3, 2}, {2, 5, 4}, {5, 1, 0}};
+  const RepairResult r = repair(m);
+  expect_valid(m, r, m.triangles.size());
+  EXPECT_EQ(r.report.duplicate_faces, std::vector<std::uint32_t>{1});
+  EXPECT_EQ(r.mesh.triangles.size(), 2u);
+  EXPECT_TRUE(r.report.split_vertices.empty());
+  expect_idempotent(m);
+}
+
 // The shared corpus: every bad input either does not read (it is not a mesh:
 // garbage, truncated, empty, out-of-range or non-finite) or is repaired into
 // a mesh that make_delaunay turns Delaunay and that a second repair leaves

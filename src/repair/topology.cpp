@@ -59,14 +59,32 @@ std::vector<Side> sides_of(const Soup& s) {
 
 std::uint32_t tail(const Soup& s, const Side& x) { return s.tris[x.tri][x.slot]; }
 
+// The ends of side x as the input had them (before welding), smaller first.
+std::array<std::uint32_t, 2> input_ends(const Soup& s, const Log& log, const Side& x) {
+  const auto input = [&](std::uint32_t k) {
+    const std::uint32_t c = s.corner[x.tri][k % 3];
+    return log.input->triangles[c / 3][c % 3];
+  };
+  const std::uint32_t a = input(x.slot), b = input(x.slot + 1);
+  return {std::min(a, b), std::max(a, b)};
+}
+
 // Of the sides [begin, end) of one edge: the two that stay joined (the first
+// two running opposite ways that the input joined already, else the first
 // two running opposite ways, else the first two). The others are detached.
-std::pair<std::size_t, std::size_t> kept_pair(const Soup& s, const std::vector<Side>& sides,
-                                              std::size_t begin, std::size_t end) {
+// Preferring the input's join keeps a repaired mesh's pairs when its copies
+// are welded again.
+std::pair<std::size_t, std::size_t> kept_pair(const Soup& s, const Log& log,
+                                              const std::vector<Side>& sides, std::size_t begin,
+                                              std::size_t end) {
+  std::pair<std::size_t, std::size_t> opposite{end, end};
   for (std::size_t i = begin; i < end; ++i)
-    for (std::size_t j = i + 1; j < end; ++j)
-      if (tail(s, sides[i]) != tail(s, sides[j])) return {i, j};
-  return {begin, begin + 1};
+    for (std::size_t j = i + 1; j < end; ++j) {
+      if (tail(s, sides[i]) == tail(s, sides[j])) continue;
+      if (input_ends(s, log, sides[i]) == input_ends(s, log, sides[j])) return {i, j};
+      if (opposite.first == end) opposite = {i, j};
+    }
+  return opposite.first != end ? opposite : std::pair<std::size_t, std::size_t>{begin, begin + 1};
 }
 
 int corner_of(const Soup& s, std::uint32_t t, std::uint32_t v) {
@@ -92,7 +110,7 @@ std::vector<Join> find_joins(const Soup& s, Log& log) {
     std::size_t j = i + 1;
     while (j < sides.size() && sides[j].key == sides[i].key) ++j;
     if (j - i >= 2) {
-      const auto [x, y] = kept_pair(s, sides, i, j);
+      const auto [x, y] = kept_pair(s, log, sides, i, j);
       const std::uint32_t a = tail(s, sides[x]), b = s.tris[sides[x].tri][(sides[x].slot + 1) % 3];
       joins.push_back({sides[x].tri, sides[y].tri, a, b});
       if (j - i > 2) {
@@ -224,7 +242,7 @@ bool detach_leftovers(Soup& s, Log& log) {
     while (j < sides.size() && sides[j].key == sides[i].key) ++j;
     const bool one_way = j - i == 2 && tail(s, sides[i]) == tail(s, sides[i + 1]);
     if (j - i > 2 || one_way) {
-      const auto [x, y] = kept_pair(s, sides, i, j);
+      const auto [x, y] = kept_pair(s, log, sides, i, j);
       for (std::size_t k = i; k < j; ++k) {
         if (!one_way && (k == x || k == y)) continue;
         if (one_way && k == i) continue;

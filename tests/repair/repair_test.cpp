@@ -660,6 +660,21 @@ TEST(RepairTwice, AFaceTheWeldMadeARepeatStaysDropped) {
   expect_idempotent(m);
 }
 
+// Face 0 has zero area (vertex 4 on the side [0, 2]); the flip that removes
+// it makes [3, 4] an edge of three faces, and the repair keeps the flip's
+// two joined and gives face 2 a copy of 3. Repairing that again must keep
+// the same two joined, not the first two in face order (found by a review's
+// fuzzing).
+TEST(RepairTwice, AnEdgeOfThreeFacesKeepsThePairTheInputJoined) {
+  IndexedMesh m;
+  m.positions = {{1, 1, 2}, {0, 2, 0}, {1, 1, 0}, {0, 1, 0}, {1, 1, 1}};
+  m.triangles = {{0, 4, 2}, {0, 1, 4}, {4, 1, 3}, {3, 2, 0}};
+  const RepairResult r = repair(m);
+  expect_valid(m, r, m.triangles.size());
+  EXPECT_FALSE(r.report.zero_area_faces.empty());
+  expect_idempotent(m);
+}
+
 // The shared corpus: every bad input either does not read (it is not a mesh:
 // garbage, truncated, empty, out-of-range or non-finite) or is repaired into
 // a mesh that make_delaunay turns Delaunay and that a second repair leaves

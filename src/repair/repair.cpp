@@ -399,8 +399,8 @@ RepairResult repair(const IndexedMesh& mesh, std::span<const PolygonFan> polygon
   // is not done: the steps run again with every vertex welded where its
   // corners ended, and if that gives the same mesh, its report (which names
   // only what the output shows) is taken. Repairing a repaired mesh so
-  // changes and reports nothing: its copies weld, the splits give every one
-  // back, and the second round, welding none of them, finds the mesh valid.
+  // mostly changes and reports nothing: its copies weld, the splits give
+  // every one back, and the second round, welding none, finds it valid.
   // A round rarely undoes a weld the previous one kept; the bound is for that.
   constexpr int kWeldRounds = 4;
   const std::vector<std::uint32_t> face_of = faces_of_triangles(mesh.triangles.size(), polygons);

@@ -64,7 +64,7 @@ struct RepairReport {
   /// index of its cluster, or the vertex of the cluster that a split gave
   /// its faces). The welded vertex keeps its index, unused. A weld that
   /// splitting a vertex into one per fan would undo is not done (so
-  /// repairing a repaired mesh reports nothing).
+  /// repairing a repaired mesh mostly reports nothing: docs/design.md).
   std::vector<std::array<std::uint32_t, 2>> welded;
   std::vector<std::uint32_t> repeated_vertex_faces;  ///< dropped: a vertex twice (after welding)
   std::vector<std::uint32_t> duplicate_faces;  ///< dropped: the vertices of an earlier face

@@ -63,9 +63,13 @@ Eigen::SparseMatrix<double> diagonal_matrix(const Eigen::VectorXd& d) {
 }
 
 int run_laplacian(const LaplacianArgs& args) {
-  check_plain_output_path(args.output, {fs::path(args.mesh)}, {}, args.force);
+  check_plain_output_path(
+      args.output, {"-o", "laplacian writes the Laplacian in Matrix Market format", {".mtx"}},
+      {fs::path(args.mesh)}, {}, args.force);
   if (!args.mass.empty()) {
-    check_plain_output_path(args.mass, {fs::path(args.mesh)}, {fs::path(args.output)}, args.force);
+    check_plain_output_path(
+        args.mass, {"--mass", "laplacian writes the mass matrix in Matrix Market format", {".mtx"}},
+        {fs::path(args.mesh)}, {fs::path(args.output)}, args.force);
   }
   const LoadedMesh loaded = load_mesh(args.mesh);
 
@@ -162,12 +166,14 @@ Command add_laplacian_command(CLI::App& parent) {
       "the lumped mixed-Voronoi mass matrix (diagonal) too");
   app->add_option("MESH", args->mesh, "Mesh (.obj .off .ply .stl)")->type_name("PATH")->required();
   app->add_option("-o,--output", args->output,
-                  "Laplacian, Matrix Market (coordinate real general); '-' for stdout (the "
-                  "report then goes to stderr). Written as make -o is")
+                  "Laplacian, Matrix Market (coordinate real general): a .mtx name (a mesh's "
+                  "extension is refused), or '-' for stdout (the report then goes to stderr). "
+                  "Written as make -o is")
       ->type_name("PATH|-")
       ->required();
   app->add_option("--mass", args->mass,
-                  "Also write the lumped mass matrix (diagonal), Matrix Market; '-' for stdout")
+                  "Also write the lumped mass matrix (diagonal), Matrix Market (a mesh's "
+                  "extension is refused, as for -o); '-' for stdout")
       ->type_name("PATH|-");
   add_force_flag(*app, args->force);
   app->add_flag("--intrinsic", args->intrinsic,

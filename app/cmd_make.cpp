@@ -104,9 +104,14 @@ int run_make(const MakeArgs& args) {
   if (!demo) (void)format_from_path(args.input);
   const MeshFormat output_format = check_output_path(output, inputs, args.force, args.mesh_format);
   const bool stats_to_stdout = is_stdout(args.stats);
-  if (!args.stats.empty()) check_plain_output_path(args.stats, inputs, {output}, args.force);
+  if (!args.stats.empty())
+    check_plain_output_path(args.stats,
+                            {"--stats", "make writes its statistics as JSON", {".json"}}, inputs,
+                            {output}, args.force);
   if (!args.provenance.empty())
-    check_plain_output_path(args.provenance, inputs, {output, args.stats}, args.force);
+    check_plain_output_path(args.provenance,
+                            {"--provenance", "make writes the provenance as JSON", {".json"}},
+                            inputs, {output, args.stats}, args.force);
 
   MakeDelaunayOptions options = make_delaunay_options(args);
   const ThreadAllowance allowance(args.threads);
@@ -421,7 +426,8 @@ Command add_make_command(CLI::App& parent) {
                   "refused, and a write-protected file without --force (exit 2)")
       ->type_name("OUTPUT");
   app->add_option("--stats", args->stats,
-                  "Write statistics as JSON to FILE (as -o is written), or to stdout with '-'. "
+                  "Write statistics as JSON to FILE (as -o is written; a mesh's extension is "
+                  "refused), or to stdout with '-'. "
                   "Written after the mesh: if this fails, exit 1 and the message says the mesh "
                   "was written")
       ->check(non_empty_path())

@@ -21,7 +21,6 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <initializer_list>
 #include <iostream>
 #include <iterator>
 #include <memory>
@@ -370,26 +369,12 @@ int exit_status(const BuiltPage& page, const std::string& written) {
   return kExitOk;
 }
 
-// A page named otherwise would carry HTML under another file's name (a
-// device, a FIFO or '-' has no extension to contradict); render's rule.
-void check_extension(const std::string& path, std::initializer_list<const char*> allowed,
-                     const char* what) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext.empty() ||
-      std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return ext == a; }))
-    return;
-  throw UsageError(fmt::format("{}: {}", path, what));
-}
-
 int run_report(const ReportArgs& args) {
   const Stopwatch clock;
-  check_extension(args.html, {".html", ".htm"}, "report writes HTML; name the page .html");
   // --json prints on stdout: the page cannot go there too.
-  check_plain_output_path(args.html, input_paths(args),
-                          args.json ? std::vector<fs::path>{"-"} : std::vector<fs::path>{},
-                          args.force);
+  check_plain_output_path(
+      args.html, {"-o", "report writes an HTML page", {".html", ".htm"}, true}, input_paths(args),
+      args.json ? std::vector<fs::path>{"-"} : std::vector<fs::path>{}, args.force);
   BuiltPage page = build_page(args, clock);
   const Stopwatch write_clock;
   write_output(
@@ -630,8 +615,8 @@ int run_quietly(const std::vector<std::string>& argv, double seconds) {
 
 int run_render(const RenderArgs& args) {
   const Stopwatch clock;
-  check_extension(args.png, {".png"}, "render writes PNG; name the picture .png");
-  check_plain_output_path(args.png, input_paths(args.page), {}, args.page.force);
+  check_plain_output_path(args.png, {"-o", "render writes a PNG picture", {".png"}, true},
+                          input_paths(args.page), {}, args.page.force);
   int width = 0, height = 0;
   if (std::sscanf(args.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
       width > 8192 || height > 8192)

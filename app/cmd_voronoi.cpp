@@ -2,8 +2,6 @@
 // its surface (Section 3.2, Figure 5), written as OBJ polylines, with the
 // per-vertex cell areas.
 
-#include <algorithm>
-#include <cctype>
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
@@ -66,20 +64,14 @@ void write_polylines(std::ostream& os, const VoronoiDiagram& d) {
 
 int run_voronoi(const VoronoiArgs& args) {
   // Polylines exist only in OBJ among the mesh formats: another extension
-  // would be a file that its own readers misread. A name without one (a
-  // device such as /dev/stdout, a FIFO) has none to contradict, as for
-  // report's page and render's picture.
-  std::string ext = fs::path(args.output).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (!ext.empty() && ext != ".obj")
-    throw UsageError(
-        fmt::format("-o {}: the Voronoi edges are written as OBJ polylines; use a "
-                    ".obj file name (or '-' for stdout, or a name without an extension)",
-                    args.output));
-  check_plain_output_path(args.output, {fs::path(args.mesh)}, {}, args.force);
+  // would be a file that its own readers misread.
+  check_plain_output_path(
+      args.output, {"-o", "voronoi writes the Voronoi edges as OBJ polylines", {".obj"}, true},
+      {fs::path(args.mesh)}, {}, args.force);
   if (!args.areas.empty()) {
-    check_plain_output_path(args.areas, {fs::path(args.mesh)}, {fs::path(args.output)}, args.force);
+    check_plain_output_path(args.areas,
+                            {"--areas", "voronoi writes the cell areas as a JSON array", {".json"}},
+                            {fs::path(args.mesh)}, {fs::path(args.output)}, args.force);
   }
   const LoadedMesh loaded = load_mesh(args.mesh);
   const CheckReport check = check_delaunay(loaded.mesh, loaded.positions);
@@ -168,7 +160,8 @@ Command add_voronoi_command(CLI::App& parent) {
       ->type_name("PATH|-")
       ->required();
   app->add_option("--areas", args->areas,
-                  "Also write the per-vertex cell areas as a JSON array; '-' for stdout")
+                  "Also write the per-vertex cell areas as a JSON array (a mesh's extension is "
+                  "refused); '-' for stdout")
       ->type_name("PATH|-");
   add_force_flag(*app, args->force);
   const VoronoiOptions budget;

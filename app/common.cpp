@@ -54,8 +54,12 @@ bool same_file(const fs::path& a, const fs::path& b) {
   return key(a) == key(b);
 }
 
-void check_plain_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
-                             const std::vector<fs::path>& outputs, bool force) {
+namespace {
+
+// Where any output may be written, mesh or not (check_output_path and
+// check_plain_output_path): the rules of the README's "Every command's outputs".
+void check_output_target(const fs::path& output, const std::vector<fs::path>& inputs,
+                         const std::vector<fs::path>& outputs, bool force) {
   if (output.empty()) throw UsageError("empty output path");
   if (is_stdout(output.string())) {
     for (const auto& other : outputs) {
@@ -147,6 +151,36 @@ void check_plain_output_path(const fs::path& output, const std::vector<fs::path>
   }
 }
 
+// A name the output's content does not fit. The mesh formats are the
+// readers' own list, so that a format added there is refused here too.
+void check_plain_output_name(const fs::path& output, const PlainOutput& what) {
+  std::string ext = output.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext.empty() || std::find(what.fits.begin(), what.fits.end(), ext) != what.fits.end()) return;
+  bool mesh = true;
+  try {
+    (void)format_from_path(output);
+  } catch (const InputError&) {
+    mesh = false;
+  }
+  if (!mesh && !what.only_fits) return;
+  throw UsageError(fmt::format(
+      "{} {}: that name is {}, but {} there; name it {} (or '-' for standard output, or a name "
+      "without an extension)",
+      what.option, output.string(), mesh ? "a mesh's" : fmt::format("a '{}' file's", ext),
+      what.content, what.fits.front()));
+}
+
+}  // namespace
+
+void check_plain_output_path(const fs::path& output, const PlainOutput& what,
+                             const std::vector<fs::path>& inputs,
+                             const std::vector<fs::path>& outputs, bool force) {
+  check_plain_output_name(output, what);
+  check_output_target(output, inputs, outputs, force);
+}
+
 MeshFormat check_output_path(const fs::path& output, const std::vector<fs::path>& inputs,
                              bool force, const std::string& mesh_format) {
   MeshFormat format{};
@@ -169,7 +203,7 @@ MeshFormat check_output_path(const fs::path& output, const std::vector<fs::path>
                                    output.string(), to_string(*by_extension), mesh_format));
     }
   }
-  check_plain_output_path(output, inputs, {}, force);
+  check_output_target(output, inputs, {}, force);
   return format;
 }
 

@@ -72,10 +72,30 @@ MeshFormat check_output_path(const std::filesystem::path& output,
                              const std::vector<std::filesystem::path>& inputs, bool force,
                              const std::string& mesh_format);
 
-/// Same for a non-mesh output file (stats, matrices, areas): no extension
-/// check, and `-` (standard output) is accepted. `outputs` are the run's other
-/// output files, which it must not clobber (nor share stdout with).
-void check_plain_output_path(const std::filesystem::path& output,
+/// What a non-mesh output holds, for the check of its name: a file named as
+/// a mesh (lap.obj) would be taken for one by whoever opens it, delmesh too.
+struct PlainOutput {
+  std::string_view option;  ///< as on the command line ("-o", "--mass"), for the message
+  /// What is written, as the message's "but ... there": "laplacian writes
+  /// the mass matrix in Matrix Market format".
+  std::string_view content;
+  /// The extensions that fit it, lower case with the dot; at least one: the
+  /// first is the one the message suggests.
+  std::vector<std::string_view> fits;
+  /// Refuse every other extension too, not only a mesh format's (report's
+  /// page, render's picture, voronoi's OBJ polylines).
+  bool only_fits = false;
+};
+
+/// Same for a non-mesh output file (stats, matrices, areas, page, picture):
+/// `-` (standard output) is accepted; a name whose extension (any case) is a
+/// mesh format's (format_from_path: .obj .off .ply .stl) is refused unless it
+/// is in `what.fits`, and with `what.only_fits` any extension not there; a
+/// name without an extension (/dev/stdout, /dev/null, a FIFO) is accepted.
+/// `outputs` are the run's other output files, which it must not clobber (nor
+/// share stdout with).
+/// \throws UsageError or delmesh::InputError (both exit 2).
+void check_plain_output_path(const std::filesystem::path& output, const PlainOutput& what,
                              const std::vector<std::filesystem::path>& inputs,
                              const std::vector<std::filesystem::path>& outputs, bool force);
 

@@ -244,10 +244,13 @@ TEST_F(cli_make, InputEqualsOutputIsRefused) {
     EXPECT_TRUE(contains_ci(r.err, "overwrite the input")) << r.describe();
     EXPECT_EQ(read_bytes(in), nld_diamond_obj()) << "input changed";
   }
-  // Nor may the stats file be the input.
-  const RunResult s =
-      run_delmesh({"make", in.string(), "-o", tmp("out.obj").string(), "--stats", in.string()});
+  // Nor may the stats file be the input: named as a mesh it is refused by
+  // its name, so through a link named as stats.
+  fs::create_symlink(in, tmp("stats.json"));
+  const RunResult s = run_delmesh(
+      {"make", in.string(), "-o", tmp("out.obj").string(), "--stats", tmp("stats.json").string()});
   EXPECT_EQ(s.exit_code, 2) << s.describe();
+  EXPECT_TRUE(contains_ci(s.err, "overwrite the input")) << s.describe();
   EXPECT_EQ(read_bytes(in), nld_diamond_obj());
   EXPECT_FALSE(fs::exists(tmp("out.obj")));
 }
@@ -296,12 +299,13 @@ TEST_F(cli_make, UsageErrorsExit2AndWriteNothing) {
   }
 }
 
-// The stats file may not be the mesh output either, and says so.
+// The stats file may not be the mesh output either, and says so (the two
+// named without an extension, which --stats would refuse were it a mesh's).
 TEST_F(cli_make, StatsEqualsOutputIsRefused) {
   const fs::path in = tmp("diamond.obj");
   write_file(in, nld_diamond_obj());
-  const RunResult r = run_delmesh(
-      {"make", in.string(), "-o", tmp("out.obj").string(), "--stats", tmp("out.obj").string()});
+  const RunResult r = run_delmesh({"make", in.string(), "--mesh-format", "obj", "-o",
+                                   tmp("out").string(), "--stats", tmp("out").string()});
   EXPECT_EQ(r.exit_code, 2) << r.describe();
   EXPECT_TRUE(contains_ci(r.err, "the same file as the output")) << r.describe();
   EXPECT_EQ(list_dir(tmp()), std::vector<std::string>{"diamond.obj"});

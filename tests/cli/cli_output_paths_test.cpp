@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <string>
@@ -45,18 +46,23 @@ class cli_output_paths : public CliTest {
 struct Writer {
   std::string name;
   std::vector<std::string> args;  // the output path is appended
+  std::string ext;                // an extension its name rule accepts
 };
+
+// The extensions of writers(), for tests that make one node per extension.
+const std::vector<std::string> kWriterExtensions = {".obj", ".json", ".mtx"};
 
 std::vector<Writer> writers(const std::string& mesh, const fs::path& dir) {
   const std::string out = (dir / "other-out.obj").string();
-  return {{"make -o", {"make", mesh, "-q", "-o"}},
-          {"make --stats", {"make", mesh, "-q", "-o", out, "--stats"}},
-          {"convert", {"convert", mesh}},
-          {"generate -o", {"generate", "tetrahedron", "-o"}},
-          {"laplacian -o", {"laplacian", mesh, "-o"}},
-          {"laplacian --mass", {"laplacian", mesh, "-o", (dir / "l.mtx").string(), "--mass"}},
-          {"voronoi -o", {"voronoi", mesh, "-o"}},
-          {"voronoi --areas", {"voronoi", mesh, "-o", out, "--areas"}}};
+  return {
+      {"make -o", {"make", mesh, "-q", "-o"}, ".obj"},
+      {"make --stats", {"make", mesh, "-q", "-o", out, "--stats"}, ".json"},
+      {"convert", {"convert", mesh}, ".obj"},
+      {"generate -o", {"generate", "tetrahedron", "-o"}, ".obj"},
+      {"laplacian -o", {"laplacian", mesh, "-o"}, ".mtx"},
+      {"laplacian --mass", {"laplacian", mesh, "-o", (dir / "l.mtx").string(), "--mass"}, ".mtx"},
+      {"voronoi -o", {"voronoi", mesh, "-o"}, ".obj"},
+      {"voronoi --areas", {"voronoi", mesh, "-o", out, "--areas"}, ".json"}};
 }
 
 std::vector<std::string> with(std::vector<std::string> args, const fs::path& path) {
@@ -64,21 +70,27 @@ std::vector<std::string> with(std::vector<std::string> args, const fs::path& pat
   return args;
 }
 
-// A dangling link, a link loop and a directory, each named with a .obj
-// extension so that every writer gets as far as the path rule.
+// A dangling link, a link loop and a directory, each named with an
+// extension its writer accepts so that every writer gets as far as the path
+// rule.
 TEST_F(cli_output_paths, RefusedTargetsExit2BeforeAnyWorkForEveryWriter) {
-  fs::create_symlink("missing.obj", tmp("dangling.obj"));
-  fs::create_symlink("loop-b.obj", tmp("loop-a.obj"));
-  fs::create_symlink("loop-a.obj", tmp("loop-b.obj"));
-  fs::create_directory(tmp("dir.obj"));
+  std::vector<std::pair<fs::path, Node>> links;
+  for (const std::string& ext : kWriterExtensions) {
+    fs::create_symlink("missing" + ext, tmp("dangling" + ext));
+    fs::create_symlink("loop-b" + ext, tmp("loop-a" + ext));
+    fs::create_symlink("loop-a" + ext, tmp("loop-b" + ext));
+    fs::create_directory(tmp("dir" + ext));
+    for (const fs::path& link : {tmp("dangling" + ext), tmp("loop-a" + ext)})
+      links.emplace_back(link, node_of(link));
+  }
   const std::vector<std::string> listing = list_dir(tmp());
-  const Node dangling = node_of(tmp("dangling.obj")), loop = node_of(tmp("loop-a.obj"));
   const std::vector<std::pair<std::string, std::string>> targets = {
-      {"dangling.obj", "dangling symbolic link"},
-      {"loop-a.obj", "loop of symbolic links"},
-      {"dir.obj", "is a directory"}};
+      {"dangling", "dangling symbolic link"},
+      {"loop-a", "loop of symbolic links"},
+      {"dir", "is a directory"}};
   for (const Writer& w : writers(in_str(), tmp())) {
-    for (const auto& [name, message] : targets) {
+    for (const auto& [stem, message] : targets) {
+      const std::string name = stem + w.ext;
       const RunResult r = run_delmesh(with(w.args, tmp(name)));
       EXPECT_EQ(r.exit_code, 2) << w.name << " " << name << ": " << r.describe();
       EXPECT_TRUE(contains_ci(r.err, message)) << w.name << " " << name << ": " << r.describe();
@@ -86,15 +98,14 @@ TEST_F(cli_output_paths, RefusedTargetsExit2BeforeAnyWorkForEveryWriter) {
       EXPECT_EQ(list_dir(tmp()), listing) << w.name << " " << name;
     }
   }
-  EXPECT_EQ(node_of(tmp("dangling.obj")), dangling);
-  EXPECT_EQ(node_of(tmp("loop-a.obj")), loop);
-  EXPECT_TRUE(fs::is_empty(tmp("dir.obj")));
+  for (const auto& [link, node] : links) EXPECT_EQ(node_of(link), node) << link;
+  for (const std::string& ext : kWriterExtensions) EXPECT_TRUE(fs::is_empty(tmp("dir" + ext)));
 }
 
 TEST_F(cli_output_paths, WriteProtectedFileNeedsForceForEveryWriter) {
-  const fs::path ro = tmp("ro.obj");
   const auto read_only = fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read;
   for (const Writer& w : writers(in_str(), tmp())) {
+    const fs::path ro = tmp("ro" + w.ext);
     write_file(ro, "keep me\n");
     fs::permissions(ro, read_only);
     const RunResult r = run_delmesh(with(w.args, ro));
@@ -119,12 +130,16 @@ TEST_F(cli_output_paths, WriteProtectedFileNeedsForceForEveryWriter) {
 // holds) and through a link to it: the data reaches the reader, the FIFO and
 // the link stay, nothing else appears.
 TEST_F(cli_output_paths, FifoTargetsAreWrittenInPlace) {
-  ASSERT_EQ(::mkfifo(tmp("pipe.obj").c_str(), 0600), 0);
-  fs::create_symlink("pipe.obj", tmp("link.obj"));
-  const Node fifo = node_of(tmp("pipe.obj")), link = node_of(tmp("link.obj"));
+  std::vector<std::pair<fs::path, Node>> nodes;
+  for (const std::string& ext : kWriterExtensions) {
+    ASSERT_EQ(::mkfifo(tmp("pipe" + ext).c_str(), 0600), 0);
+    fs::create_symlink("pipe" + ext, tmp("link" + ext));
+    for (const fs::path& node : {tmp("pipe" + ext), tmp("link" + ext)})
+      nodes.emplace_back(node, node_of(node));
+  }
   for (const Writer& w : writers(in_str(), tmp())) {
-    for (const char* name : {"pipe.obj", "link.obj"}) {
-      FifoReader reader(tmp("pipe.obj"));
+    for (const std::string& name : {"pipe" + w.ext, "link" + w.ext}) {
+      FifoReader reader(tmp("pipe" + w.ext));
       const RunResult r = run_delmesh(with(w.args, tmp(name)));
       EXPECT_EQ(r.exit_code, 0) << w.name << " " << name << ": " << r.describe();
       const std::string& data = reader.finish();
@@ -140,8 +155,7 @@ TEST_F(cli_output_paths, FifoTargetsAreWrittenInPlace) {
       }
     }
   }
-  EXPECT_EQ(node_of(tmp("pipe.obj")), fifo);
-  EXPECT_EQ(node_of(tmp("link.obj")), link);
+  for (const auto& [path, node] : nodes) EXPECT_EQ(node_of(path), node) << path;
   for (const std::string& name : list_dir(tmp()))
     EXPECT_EQ(name.find(".tmp-"), std::string::npos) << "leftover " << name;
 }
@@ -420,13 +434,14 @@ TEST_F(cli_output_paths, LongNamesAndOwnersAreKept) {
 // the mesh with exit 0. Each must be refused before any work.
 TEST_F(cli_output_paths, OnePathSpelledTwoWaysIsOneOutput) {
   fs::create_directory(tmp("sub"));
-  const std::string abs = tmp("r.obj").string();
+  // The mesh outputs have no extension: --stats and --provenance refuse a mesh's.
+  const std::string abs = tmp("r").string();
   const std::vector<std::vector<std::string>> runs = {
-      {"make", in_str(), "-q", "-o", "o.obj", "--stats", "./o.obj"},
-      {"make", in_str(), "-q", "-o", "./p.obj", "--stats", "p.obj"},
-      {"make", in_str(), "-q", "-o", "sub/../q.obj", "--stats", "q.obj"},
-      {"make", in_str(), "-q", "-o", abs, "--stats", "r.obj"},
-      {"make", in_str(), "-q", "-o", "t.obj", "--provenance", "./t.obj"},
+      {"make", in_str(), "-q", "--mesh-format", "obj", "-o", "o", "--stats", "./o"},
+      {"make", in_str(), "-q", "--mesh-format", "obj", "-o", "./p", "--stats", "p"},
+      {"make", in_str(), "-q", "--mesh-format", "obj", "-o", "sub/../q", "--stats", "q"},
+      {"make", in_str(), "-q", "--mesh-format", "obj", "-o", abs, "--stats", "r"},
+      {"make", in_str(), "-q", "--mesh-format", "obj", "-o", "t", "--provenance", "./t"},
       {"make", in_str(), "-q", "-o", "u.obj", "--stats", "s.json", "--provenance", "./s.json"}};
   for (const auto& args : runs) {
     const std::string line = fmt::format("{}", fmt::join(args, " "));
@@ -533,6 +548,83 @@ TEST_F(cli_output_paths, TheInputIsNotWrittenThroughADescriptor) {
   EXPECT_EQ(r.exit_code, 2) << r.describe();
   EXPECT_TRUE(contains_ci(r.err, "standard output is the input")) << r.describe();
   EXPECT_EQ(read_bytes(in()), original);
+}
+
+// Each output option that is not a mesh's (Writer::ext: the extension of
+// its content, in a case of its own), with the option as it is named.
+struct PlainWriter : Writer {
+  std::string option;
+};
+
+std::vector<PlainWriter> plain_writers(const std::string& mesh, const fs::path& dir) {
+  const std::string out = (dir / "other-out.obj").string(), l = (dir / "l.mtx").string();
+  return {{{"laplacian -o", {"laplacian", mesh, "-o"}, ".mtx"}, "-o"},
+          {{"laplacian --mass", {"laplacian", mesh, "-o", l, "--mass"}, ".MTX"}, "--mass"},
+          {{"make --stats", {"make", mesh, "-q", "-o", out, "--stats"}, ".json"}, "--stats"},
+          {{"make --provenance", {"make", mesh, "-q", "-o", out, "--provenance"}, ".Json"},
+           "--provenance"},
+          {{"voronoi --areas", {"voronoi", mesh, "-o", out, "--areas"}, ".json"}, "--areas"},
+          {{"report -o", {"report", mesh, "-q", "-o"}, ".html"}, "-o"},
+          {{"render -o", {"render", mesh, "-o"}, ".png"}, "-o"}};
+}
+
+// `laplacian -o lap.obj` wrote a Matrix Market file under a mesh's name,
+// which delmesh itself then failed to read as one. Every plain output (not a
+// mesh) refuses a mesh format's extension, in any case, before any work and
+// with a file already there left alone; the option and the file are named.
+TEST_F(cli_output_paths, PlainOutputsNamedAsAMeshAreRefused) {
+  const std::string mesh = in_str();
+  for (const PlainWriter& w : plain_writers(mesh, tmp())) {
+    for (const char* ext : {".obj", ".OFF", ".ply", ".Stl"}) {
+      const fs::path target = tmp(std::string("x") + ext);
+      write_file(target, "keep me\n");
+      const std::vector<std::string> before = list_dir(tmp());
+      std::vector<std::string> args = with(w.args, target);
+      args.emplace_back("--force");  // a refusal of the name, not of the file
+      const RunResult r = run_delmesh(args);
+      const std::string what = w.name + " " + target.string();
+      EXPECT_EQ(r.exit_code, 2) << what << ": " << r.describe();
+      EXPECT_TRUE(r.err.starts_with("delmesh: error: " + w.option + " " + target.string() + ":"))
+          << what << ": " << r.err;
+      EXPECT_TRUE(contains_ci(r.err, "a mesh's")) << what << ": " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << ": " << r.err;
+      EXPECT_EQ(list_dir(tmp()), before) << what;
+      EXPECT_EQ(read_bytes(target), "keep me\n") << what;
+      fs::remove(target);
+    }
+  }
+  // voronoi -o writes OBJ polylines: .obj fits it, another mesh format not.
+  for (const char* ext : {".off", ".PLY", ".stl"}) {
+    const fs::path target = tmp(std::string("v") + ext);
+    const RunResult r = run_delmesh({"voronoi", mesh, "-o", target.string()});
+    EXPECT_EQ(r.exit_code, 2) << r.describe();
+    EXPECT_TRUE(r.err.starts_with("delmesh: error: -o " + target.string() + ":")) << r.err;
+    EXPECT_FALSE(fs::exists(target));
+  }
+}
+
+// What the mesh rule leaves alone: the extension that fits the content (any
+// case), a name without an extension and the devices, each written to
+// (report's and render's names are their own tests').
+TEST_F(cli_output_paths, PlainOutputsKeepTheirOwnNamesAndPlainNames) {
+  for (const PlainWriter& w : plain_writers(in_str(), tmp())) {
+    if (w.name.starts_with("report") || w.name.starts_with("render")) continue;
+    for (const std::string& name : {"fits" + w.ext, std::string("plain")}) {
+      const fs::path target = tmp(name);
+      const RunResult r = run_delmesh(with(w.args, target));
+      EXPECT_EQ(r.exit_code, 0) << w.name << " " << name << ": " << r.describe();
+      const std::string data = read_bytes(target);
+      if (w.name.starts_with("laplacian"))
+        EXPECT_TRUE(data.starts_with("%%MatrixMarket")) << w.name << " " << name;
+      else
+        EXPECT_FALSE(parse_json(data).is_null()) << w.name << " " << name;
+      fs::remove(target);
+    }
+    for (const char* device : {"/dev/null", "/dev/stdout"}) {
+      const RunResult r = run_delmesh(with(w.args, device));
+      EXPECT_EQ(r.exit_code, 0) << w.name << " " << device << ": " << r.describe();
+    }
+  }
 }
 
 }  // namespace delmesh::cli_test

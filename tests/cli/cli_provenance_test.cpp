@@ -137,13 +137,17 @@ TEST_F(cli_provenance, FailedRunWritesNoFile) {
                    "--provenance", tmp("none/p.json").string()});
   EXPECT_EQ(r.exit_code, 2) << r.describe();
   EXPECT_FALSE(fs::exists(tmp("out.obj")));
-  // The provenance file is the input: refused.
-  r = run_delmesh({"make", tmp("in.obj").string(), "-o", tmp("out.obj").string(),
-                   "--provenance", tmp("in.obj").string()});
-  EXPECT_EQ(r.exit_code, 2) << r.describe();
-  EXPECT_EQ(read_bytes(tmp("in.obj")), nld_diamond_obj());
+  // The provenance file is the input, by its name (a mesh's) or through a link.
+  fs::create_symlink(tmp("in.obj"), tmp("link.json"));
+  for (const char* name : {"in.obj", "link.json"}) {
+    r = run_delmesh({"make", tmp("in.obj").string(), "-o", tmp("out.obj").string(), "--provenance",
+                     tmp(name).string()});
+    EXPECT_EQ(r.exit_code, 2) << r.describe();
+    EXPECT_EQ(read_bytes(tmp("in.obj")), nld_diamond_obj());
+  }
+  EXPECT_TRUE(contains_ci(r.err, "overwrite the input")) << r.describe();
   const std::vector<std::string> left = list_dir(tmp());
-  EXPECT_EQ(left, (std::vector<std::string>{"bad.obj", "in.obj"}));
+  EXPECT_EQ(left, (std::vector<std::string>{"bad.obj", "in.obj", "link.json"}));
 }
 
 }  // namespace

@@ -601,7 +601,7 @@ TEST_F(cli_report, APageNamedAsAMeshIsRefused) {
   const RunResult r = run_delmesh({"report", in.string(), "-o", mesh.string(), "--force"});
   if (page_missing(r)) GTEST_SKIP() << "delmesh built without the report page";
   EXPECT_EQ(r.exit_code, 2) << r.describe();
-  EXPECT_NE(r.err.find("name the page .html"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("name it .html"), std::string::npos) << r.err;
   EXPECT_EQ(read_bytes(mesh), "v 0 0 0\n");
   const fs::path upper = tmp("PAGE.HTM");
   EXPECT_EQ(run_delmesh({"report", in.string(), "-o", upper.string(), "-q"}).exit_code, 0);

@@ -145,7 +145,7 @@ TEST_F(cli_robustness, MeaninglessOptionsAreRefused) {
              "0.5"},
             "no effect with --preserve-geometry"},
            {{"distance", mesh.string(), mesh.string(), "--seed", "-1"}, "non-negative"},
-           {{"voronoi", mesh.string(), "-o", tmp("vor.ply").string()}, "use a .obj file name"}}) {
+           {{"voronoi", mesh.string(), "-o", tmp("vor.ply").string()}, "name it .obj"}}) {
     const RunResult r = run_delmesh(c.args);
     EXPECT_EQ(r.exit_code, 2) << r.describe();
     EXPECT_TRUE(contains_ci(r.err, c.message)) << r.describe();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -89,6 +90,63 @@ class ProgressPrinter {
   bool live_ = false;
   std::vector<std::string> held_;
 };
+
+// What stopped a split_not_representable run, from the report's reason and
+// the edge as it is in the output: the edge is short only when its length is
+// a few ulps of its coordinates (a TetRefine crossing near one end of a 0.25
+// edge was once blamed on "an edge a few ulps long").
+std::string unsplittable_message(const MakeDelaunayReport& report, const Positions& positions) {
+  const auto& pos = positions.raw();
+  const Vec3& a = pos[report.unsplittable[0].idx()];
+  const Vec3& b = pos[report.unsplittable[1].idx()];
+  double largest = 0.0;
+  for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  const double length = (b - a).stableNorm();
+  const double scale = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+  const double up = std::nextafter(scale, std::numeric_limits<double>::infinity());
+  const double ulp = std::isfinite(up) ? up - scale : scale - std::nextafter(scale, 0.0);
+  const double ulps = length / ulp;
+  std::string hint;
+  if (ulps <= 1024)
+    hint = fmt::format(" (the edge is only {:.3g} ulps of its coordinates long)", ulps);
+  else if (!std::isfinite(length) || largest > 0x1p53 * length)
+    hint = " (coordinates of too many orders of magnitude for one mesh)";
+  const char* what = "";
+  switch (report.unsplittable_reason) {
+    case UnsplittableReason::not_finite:
+      what = "its split point is not finite";
+      break;
+    case UnsplittableReason::on_endpoint:
+      what = "its split point rounds onto one of its endpoints";
+      if (hint.empty()) hint = " (the point lies within rounding of that end)";
+      break;
+    case UnsplittableReason::zero_area_face:
+      what =
+          "its split point rounds onto the line through an endpoint and the opposite vertex "
+          "of a face beside it, which would leave a face of zero area";
+      if (hint.empty()) hint = " (that face is nearly flat)";
+      break;
+    case UnsplittableReason::rule_rounded:
+      what =
+          "the point its split rule chose rounds more than 1/1024 of the edge's length away, "
+          "where the rule's bounds no longer hold";
+      break;
+    case UnsplittableReason::rounded_output:
+      what =
+          "split points rounded when scaled back to the mesh's own (subnormal) coordinates and "
+          "left it not locally Delaunay";
+      break;
+    case UnsplittableReason::none:
+      what = "its split point is not usable";
+      break;
+  }
+  return fmt::format(
+      "the edge between vertices {} and {} (counting from 0; {} long, the largest coordinate "
+      "{:.3g}) cannot be split in double precision: {}{}",
+      report.unsplittable[0].idx(), report.unsplittable[1].idx(),
+      std::isfinite(length) ? fmt::format("{:.3g}", length) : "beyond the double range", largest,
+      what, hint);
+}
 
 int run_make(const MakeArgs& args) {
   const Stopwatch clock;
@@ -341,24 +399,8 @@ int run_make(const MakeArgs& args) {
   }
   if (!report.converged()) {
     std::string why;
-    if (report.status == MakeDelaunayStatus::split_not_representable) {
-      // Say how long the edge is and how far the coordinates reach: on a mesh
-      // that spans 1 to 1e308 the edge is not short, the range is too wide.
-      const auto& pos = loaded.positions.raw();
-      const Vec3& a = pos[report.unsplittable[0].idx()];
-      const Vec3& b = pos[report.unsplittable[1].idx()];
-      double largest = 0.0;
-      for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
-      const double length = (b - a).stableNorm();
-      why = fmt::format(
-          "; the edge between vertices {} and {} (counting from 0; {} long, the largest "
-          "coordinate {:.3g}) cannot be split in double precision: its split point would "
-          "coincide with a vertex or make a zero-area face (an edge a few ulps long, or "
-          "coordinates of too many orders of magnitude for one mesh)",
-          report.unsplittable[0].idx(), report.unsplittable[1].idx(),
-          std::isfinite(length) ? fmt::format("{:.3g}", length) : "beyond the double range",
-          largest);
-    }
+    if (report.status == MakeDelaunayStatus::split_not_representable)
+      why = "; " + unsplittable_message(report, loaded.positions);
     print_error(fmt::format(
         "not converged ({} after {} pass{}, {} swaps, {} refinements): {} edges are still not "
         "locally Delaunay{}; the output {} was written anyway",
@@ -545,8 +587,8 @@ Command add_make_command(CLI::App& parent) {
       "folder, a directory, dangling link or link loop as output, a write-protected output "
       "without --force); 3 "
       "the output is not a Delaunay mesh: not converged within the limits (--max-passes, "
-      "--max-operations, --max-vertices), an edge too short "
-      "for double precision to place its split point (status split_not_representable), or "
+      "--max-operations, --max-vertices), an edge whose split point double precision cannot "
+      "hold (status split_not_representable: the message says why), or "
       "(.stl output) rounding to float broke it or merged vertices; the output and statistics are "
       "still written.");
   return {app, [args] { return run_guarded([&] { return run_make(*args); }); }};

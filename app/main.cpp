@@ -40,8 +40,8 @@ int run(int argc, char** argv) {
       "Exit status: 0 success; 1 internal or write error (when a later output such as make's\n"
       "--stats fails, the message says which were written); 2 bad input or usage (nothing is\n"
       "written); 3 the property does not hold: check's mesh is not a Delaunay mesh, or make's\n"
-      "output (still written) is not one (not converged within the limits, an edge too short\n"
-      "for double precision to place its split point, or broken by STL float rounding); also\n"
+      "output (still written) is not one (not converged within the limits, an edge whose split\n"
+      "point double precision cannot hold, or broken by STL float rounding); also\n"
       "idt, and table when no mesh was skipped.");
 
   const std::array<Command, 12> commands = {

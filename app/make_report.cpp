@@ -110,8 +110,10 @@ json stats_json(const std::string& input, const fs::path& output, const MakeDela
     if (options.tolerance > 0) j["surface_error_bound"] = r.surface_error_bound;
   }
   j["nld_edges"] = {{"before", r.nld_edges_before}, {"after", r.nld_edges_remaining}};
-  if (r.status == MakeDelaunayStatus::split_not_representable)
+  if (r.status == MakeDelaunayStatus::split_not_representable) {
     j["unsplittable_edge"] = {r.unsplittable[0].idx(), r.unsplittable[1].idx()};
+    j["unsplittable_reason"] = to_string(r.unsplittable_reason);
+  }
   j["angles"] = {{"before", angles_json(r.angles_before)}, {"after", angles_json(r.angles_after)}};
   j["area"] = {{"before", r.area_before}, {"after", r.area_after}};
   j["seconds"] = {

@@ -84,8 +84,10 @@ py::dict report_dict(const MakeDelaunayReport& r, const MakeDelaunayOptions& o) 
     if (o.tolerance > 0) j["surface_error_bound"] = r.surface_error_bound;
   }
   j["nld_edges"] = pair(py::int_(r.nld_edges_before), py::int_(r.nld_edges_remaining));
-  if (r.status == MakeDelaunayStatus::split_not_representable)
+  if (r.status == MakeDelaunayStatus::split_not_representable) {
     j["unsplittable_edge"] = py::make_tuple(r.unsplittable[0].idx(), r.unsplittable[1].idx());
+    j["unsplittable_reason"] = to_string(r.unsplittable_reason);
+  }
   if (o.statistics) {
     j["angles"] = pair(angles(r.angles_before), angles(r.angles_after));
     j["area"] = pair(py::float_(r.area_before), py::float_(r.area_after));

@@ -183,7 +183,7 @@ bool Conformer::split_constraint(Edge e, bool may_force) {
   auto split_to = [&](const Vec3& x, double dist) {
     const Vec3 want = (dist / len) * rel(qv, p), got = scaled(x - p, -frame_);
     if (!((got - want).norm() <= len / 1024)) {
-      not_representable(m_, e, rep_);
+      not_representable(m_, e, UnsplittableReason::rule_rounded, rep_);
       return;
     }
     split_at(e, x);

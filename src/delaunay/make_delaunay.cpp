@@ -243,11 +243,12 @@ void verify_rounded_output(const HalfedgeMesh& mesh, const Positions& positions,
       check.nld_interior_edges +
       (options.boundary == BoundaryMode::split ? check.obtuse_boundary_edges : 0);
   rep.nld_edges_remaining = left;
-  if (left == 0) return;
+  // A run that already stopped at an edge keeps that edge and its reason.
+  if (left == 0 || rep.status == MakeDelaunayStatus::split_not_representable) return;
   rep.status = MakeDelaunayStatus::split_not_representable;
-  rep.nld_edges_remaining = left;
   rep.unsplittable = {mesh.tail(HalfedgeMesh::halfedge(check.worst_edge)),
                       mesh.tip(HalfedgeMesh::halfedge(check.worst_edge))};
+  rep.unsplittable_reason = UnsplittableReason::rounded_output;
 }
 }  // namespace
 
@@ -265,6 +266,18 @@ const char* to_string(MakeDelaunayStatus status) {
     case MakeDelaunayStatus::max_operations_reached: return "max_operations_reached";
     case MakeDelaunayStatus::max_vertices_reached: return "max_vertices_reached";
     case MakeDelaunayStatus::split_not_representable: return "split_not_representable";
+  }
+  return "unknown";
+}
+
+const char* to_string(UnsplittableReason reason) {
+  switch (reason) {
+    case UnsplittableReason::none: return "none";
+    case UnsplittableReason::not_finite: return "not_finite";
+    case UnsplittableReason::on_endpoint: return "on_endpoint";
+    case UnsplittableReason::zero_area_face: return "zero_area_face";
+    case UnsplittableReason::rule_rounded: return "rule_rounded";
+    case UnsplittableReason::rounded_output: return "rounded_output";
   }
   return "unknown";
 }

@@ -78,18 +78,21 @@ class RunBudget {
     grown_ = true;
     return false;
   }
-  // The run stops (split_not_representable) at edge e.
-  void not_representable(const HalfedgeMesh& m, Edge e, MakeDelaunayReport& rep) {
+  // The run stops (split_not_representable) at edge e, for `why`.
+  void not_representable(const HalfedgeMesh& m, Edge e, UnsplittableReason why,
+                         MakeDelaunayReport& rep) {
     stuck_ = true;
     const Halfedge h = HalfedgeMesh::halfedge(e, 0);
     rep.unsplittable = {m.tail(h), m.tip(h)};
+    rep.unsplittable_reason = why;
   }
-  // False, and the run stops, when no double lies at the split point: it
-  // rounded onto an endpoint, or is not finite (split_point_ok).
+  // False, and the run stops, when the rounded split point would make a
+  // degenerate face (split_point_problem).
   bool splittable(const HalfedgeMesh& m, const Positions& pos, Edge e, const Vec3& point,
                   MakeDelaunayReport& rep) {
-    if (split_point_ok(m, pos, e, point)) return true;
-    not_representable(m, e, rep);
+    const UnsplittableReason why = split_point_problem(m, pos, e, point);
+    if (why == UnsplittableReason::none) return true;
+    not_representable(m, e, why, rep);
     return false;
   }
 

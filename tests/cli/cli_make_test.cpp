@@ -1,12 +1,14 @@
 // delmesh make: exit codes, statistics, path safety, boundary mode, demo.
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "cli_test_util.h"
+#include "delmesh/generate/generate.h"
 #include "delmesh/io/mesh_io.h"
 
 namespace delmesh::cli_test {
@@ -182,13 +184,57 @@ TEST_F(cli_make, UnsplittableEdgeExits3AndNamesIt) {
   EXPECT_TRUE(fs::exists(out));
   EXPECT_TRUE(contains_ci(r.err, "cannot be split in double precision")) << r.describe();
   EXPECT_TRUE(contains_ci(r.err, "vertices 0 and 1")) << r.describe();
+  // This edge is short (3 subnormals), and the message says so.
+  EXPECT_TRUE(contains_ci(r.err, "ulps of its coordinates long")) << r.describe();
   const nlohmann::json j = parse_json(r.out);
   EXPECT_EQ(j["status"], "split_not_representable");
   EXPECT_EQ(j["unsplittable_edge"], nlohmann::json::array({0, 1}));
+  EXPECT_EQ(j["unsplittable_reason"], "rule_rounded");
   EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 3);
   // Algorithm 1 splits the corner and converges.
   EXPECT_EQ(run_delmesh({"make", in.string(), "-o", out.string(), "--quiet"}).exit_code, 0);
   EXPECT_EQ(run_delmesh({"check", out.string()}).exit_code, 0);
+}
+
+// A TetRefine cascade on a thin slab whose coordinates are rounded to
+// eighths and nudged by a few ulps (near-ties): a 2-exposed crossing falls
+// within rounding of one end of an edge about 0.25 long, and the run stops
+// there. The message blamed "an edge a few ulps long"; it must give the
+// edge's length as the output has it and not call the edge short.
+TEST_F(cli_make, UnsplittableLongEdgeIsNotCalledShort) {
+  IndexedMesh slab = generate(Family::thin_slab, {.seed = 1, .target_faces = 40});
+  std::size_t i = 0;
+  for (Vec3& p : slab.positions) {
+    for (int k = 0; k < 3; ++k, ++i) {
+      double c = std::round(p[k] * 8) / 8;
+      const int ulps = static_cast<int>(i * 7 % 9) - 4;
+      for (int n = 0; n < std::abs(ulps); ++n)
+        c = std::nextafter(c, ulps > 0 ? HUGE_VAL : -HUGE_VAL);
+      p[k] = c;
+    }
+  }
+  const fs::path in = tmp("slab.obj"), out = tmp("out.obj");
+  write_mesh(in, slab.positions, slab.triangles);
+  const RunResult r = run_delmesh({"make", in.string(), "-o", out.string(), "--stats", "-", "-q"});
+  ASSERT_EQ(r.exit_code, 3) << r.describe();
+  const nlohmann::json j = parse_json(r.out);
+  ASSERT_EQ(j["status"], "split_not_representable") << r.describe();
+  EXPECT_GT(j["refined"]["exposed2"].get<std::size_t>(), 0u);  // a TetRefine cascade
+  const ReadResult o = read_mesh(out);
+  const Vec3 a = o.mesh.positions.at(j["unsplittable_edge"][0].get<std::size_t>());
+  const Vec3 b = o.mesh.positions.at(j["unsplittable_edge"][1].get<std::size_t>());
+  const double length = (b - a).norm();
+  ASSERT_GT(length, 0x1p-20 * std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff()))
+      << "the input no longer reaches the status on a long edge";
+  EXPECT_TRUE(contains_ci(r.err, fmt::format("{:.3g} long", length))) << r.err;
+  for (const char* claim : {"ulps", "too short", "tiny"})
+    EXPECT_FALSE(contains_ci(r.err, claim)) << claim << ": " << r.err;
+  // The reason is one of the report's, and the message says it.
+  const std::string reason = j["unsplittable_reason"].get<std::string>();
+  EXPECT_TRUE(reason == "on_endpoint" || reason == "zero_area_face") << reason;
+  EXPECT_TRUE(contains_ci(
+      r.err, reason == "on_endpoint" ? "rounds onto one of its endpoints" : "face of zero area"))
+      << r.err;
 }
 
 // STL stores floats: make warns, and its exit code says whether the rounded

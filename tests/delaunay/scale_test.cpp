@@ -125,14 +125,17 @@ TEST(MakeDelaunayScale, EdgeTooShortToSplitEndsTheRunCleanly) {
       const Halfedge h = run.m.mesh.find_halfedge(r.unsplittable[0], r.unsplittable[1]);
       EXPECT_TRUE(h.is_valid()) << "the unsplittable edge is not an edge of the mesh";
       EXPECT_GT(r.nld_edges_remaining, 0u);
+      EXPECT_NE(r.unsplittable_reason, UnsplittableReason::none);
     } else {
       EXPECT_TRUE(r.converged()) << to_string(r.status);
+      EXPECT_EQ(r.unsplittable_reason, UnsplittableReason::none);
     }
   }
 }
 
 TEST(MakeDelaunayScale, StatusName) {
   EXPECT_STREQ(to_string(MakeDelaunayStatus::split_not_representable), "split_not_representable");
+  EXPECT_STREQ(to_string(UnsplittableReason::zero_area_face), "zero_area_face");
 }
 
 // Subnormal coordinates: the run scales them up exactly, but a split point

@@ -255,15 +255,31 @@ enum class MakeDelaunayStatus {
   /// vertices (MakeDelaunayReport::max_vertices): the refinement was adding
   /// vertices without end or far beyond any expected need.
   max_vertices_reached,
-  /// Stopped at an NLD edge too short for double precision to place its
-  /// split point: the point rounds onto an endpoint, is not finite, or (with
-  /// the geometry-preserving rules) lands more than 1/1024 of the edge's
-  /// length from where the rule put it (edges a few ulps or subnormals long);
-  /// or, on coordinates the run scaled by a power of two (subnormal ones),
-  /// split points rounded when scaled back and left an edge NLD in the
-  /// output's own coordinates (the final exact check there finds it).
-  /// `unsplittable` names it; the mesh is valid but not Delaunay there.
+  /// Stopped at an NLD edge whose split point double precision cannot
+  /// hold: the rounded point is not finite, falls on an endpoint or would
+  /// make a zero-area face, or (with the geometry-preserving rules) lands
+  /// more than 1/1024 of the edge's length from where the rule put it; or,
+  /// on coordinates the run scaled by a power of two (subnormal ones), split
+  /// points rounded when scaled back and left an edge NLD in the output's
+  /// own coordinates (the final exact check there finds it). The edge need
+  /// not be short: a point near one end, or a nearly flat face beside the
+  /// edge, is enough. `unsplittable` names it and `unsplittable_reason` says
+  /// which; the mesh is valid but not Delaunay there.
   split_not_representable,
+};
+
+/// Why a run stopped with split_not_representable
+/// (MakeDelaunayReport::unsplittable_reason).
+enum class UnsplittableReason {
+  none,            ///< the run did not stop so
+  not_finite,      ///< the split point is not finite (its arithmetic overflowed)
+  on_endpoint,     ///< the split point rounds onto an endpoint of the edge
+  zero_area_face,  ///< it rounds onto the line through an endpoint and the apex of
+                   ///< a face beside the edge: that face is (nearly) flat
+  rule_rounded,    ///< geometry-preserving rules: it rounds more than 1/1024 of the
+                   ///< edge's length from the rule's point, whose bounds then fail
+  rounded_output,  ///< split points rounded when scaled back to the mesh's own
+                   ///< (subnormal) coordinates and left this edge NLD
 };
 
 /// Counts of refinement operations by kind (Section 4.2.4, 4.2.5, 5).
@@ -339,6 +355,8 @@ struct MakeDelaunayReport {
   /// With status split_not_representable: the endpoints of the edge that could
   /// not be split (invalid otherwise).
   std::array<Vertex, 2> unsplittable{};
+  /// With status split_not_representable: why (none otherwise).
+  UnsplittableReason unsplittable_reason = UnsplittableReason::none;
   AngleStats angles_before;
   AngleStats angles_after;
   double area_before = 0.0;
@@ -408,5 +426,8 @@ MeshCounts mesh_counts(const HalfedgeMesh& mesh);
 /// Name of a status, stable for JSON: "converged", "max_passes_reached",
 /// "max_operations_reached", "max_vertices_reached", "split_not_representable".
 const char* to_string(MakeDelaunayStatus status);
+/// "none", "not_finite", "on_endpoint", "zero_area_face", "rule_rounded",
+/// "rounded_output".
+const char* to_string(UnsplittableReason reason);
 
 }  // namespace delmesh

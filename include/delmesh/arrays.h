@@ -122,8 +122,8 @@ std::vector<double> lumped_mass(std::span<const double> xyz,
                                 std::span<const std::uint32_t> triangles,
                                 const OperatorOptions& options = {});
 
-/// Voronoi cell area of every vertex (voronoi_diagram's `cell_areas`, what
-/// `delmesh voronoi` reports), one per vertex.
+/// Voronoi cell area of every vertex (voronoi_diagram's `cell_areas`, with
+/// VoronoiOptions::areas_only: no walks), what `delmesh voronoi` reports.
 /// \throws InputError when a cell area is beyond the double range
 ///      (VoronoiDiagram::areas_out_of_range), as `delmesh voronoi --areas`.
 std::vector<double> voronoi_areas(std::span<const double> xyz,

@@ -484,8 +484,9 @@ def mass_matrix(V, F, *, intrinsic=False):
 
 def voronoi_areas(V, F):
     """Voronoi cell area of every vertex on the mesh's surface (n,), as
-    ``delmesh voronoi`` computes it; all positive on a Delaunay mesh. An
-    area beyond the double range raises InputError, as ``delmesh voronoi
+    ``delmesh voronoi`` computes it, bit for bit, without building the
+    Voronoi vertices and edges; all positive on a Delaunay mesh. An area
+    beyond the double range raises InputError, as ``delmesh voronoi
     --areas``."""
     return _delmesh.voronoi_areas(V, F)
 

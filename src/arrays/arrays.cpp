@@ -161,7 +161,8 @@ std::vector<double> lumped_mass(std::span<const double> xyz,
 std::vector<double> voronoi_areas(std::span<const double> xyz,
                                   std::span<const std::uint32_t> triangles) {
   const Loaded in = load(xyz, triangles);
-  VoronoiDiagram d = voronoi_diagram(in.mesh, in.positions);
+  // The areas alone: the walks (Voronoi vertices and edges) are not needed.
+  VoronoiDiagram d = voronoi_diagram(in.mesh, in.positions, {.areas_only = true});
   if (d.areas_out_of_range > 0)
     throw InputError(fmt::format(
         "{} Voronoi cell areas are beyond the double range (above 1.8e308 or below 5e-324)",

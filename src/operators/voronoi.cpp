@@ -215,20 +215,9 @@ void append_dedup(std::vector<Vec3>& line, const Vec3& x) {
   if (line.empty() || line.back() != x) line.push_back(x);
 }
 
-VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positions,
-                                        const VoronoiOptions& options) {
-  DELMESH_ASSERT(positions.size() == mesh.num_vertices());
-  const std::size_t max_steps =
-      options.max_walk_steps > 0 ? options.max_walk_steps : mesh.num_faces() + 16;
-  // On a mesh that is not Delaunay a circumcentre can lie many faces away, and
-  // a walk may wind round a vertex or between the two sides of a thin part
-  // for as long as its own bound: unbudgeted, the walks took O(F^2) steps and
-  // points. Each face and edge adds its share to the budget before its walks,
-  // so that a long walk spends what the walks before it saved and not the
-  // share of those after it (docs/design.md, "The Voronoi walks' budget").
-  Tracer tracer(mesh, positions, max_steps, options.budget_start);
-  VoronoiDiagram d;
-
+// The Voronoi vertices and edges: every walk of the diagram.
+void walk_diagram(const HalfedgeMesh& mesh, const Positions& positions,
+                  const VoronoiOptions& options, Tracer& tracer, VoronoiDiagram& d) {
   // Voronoi vertices.
   d.face_points = FaceData<Vec3>(mesh.num_faces(), Vec3::Zero());
   for (std::uint32_t fi = 0; fi < mesh.num_faces(); ++fi) {
@@ -318,8 +307,10 @@ VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Position
     if (line.size() < 2) line.push_back(line.front());
     d.polyline_points += line.size();
   }
+}
 
-  // Cell areas, edge by edge.
+// Cell areas, edge by edge, from the cotangents (no walk), and their sums.
+void add_cell_areas(const HalfedgeMesh& mesh, const Positions& positions, VoronoiDiagram& d) {
   d.cell_areas = VertexData<double>(mesh.num_vertices(), 0.0);
   for (std::uint32_t ei = 0; ei < mesh.num_edges(); ++ei) {
     const Edge e(ei);
@@ -342,6 +333,23 @@ VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Position
   }
   d.min_cell_area = std::isfinite(min_area) ? min_area : 0.0;
   d.surface_area = surface_area(mesh, positions);
+}
+
+VoronoiDiagram unscaled_voronoi_diagram(const HalfedgeMesh& mesh, const Positions& positions,
+                                        const VoronoiOptions& options) {
+  DELMESH_ASSERT(positions.size() == mesh.num_vertices());
+  const std::size_t max_steps =
+      options.max_walk_steps > 0 ? options.max_walk_steps : mesh.num_faces() + 16;
+  // On a mesh that is not Delaunay a circumcentre can lie many faces away, and
+  // a walk may wind round a vertex or between the two sides of a thin part
+  // for as long as its own bound: unbudgeted, the walks took O(F^2) steps and
+  // points. Each face and edge adds its share to the budget before its walks,
+  // so that a long walk spends what the walks before it saved and not the
+  // share of those after it (docs/design.md, "The Voronoi walks' budget").
+  Tracer tracer(mesh, positions, max_steps, options.budget_start);
+  VoronoiDiagram d;
+  if (!options.areas_only) walk_diagram(mesh, positions, options, tracer, d);
+  add_cell_areas(mesh, positions, d);
   d.walk_steps = tracer.steps();
   return d;
 }

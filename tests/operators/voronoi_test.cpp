@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -308,6 +309,35 @@ TEST(voronoi_diagram, AreasBeyondTheDoubleRangeAreCounted) {
       EXPECT_EQ(d.areas_out_of_range, 0u) << s;
       EXPECT_NEAR(d.cell_area_sum, d.surface_area, 1e-12 * d.surface_area) << s;
     }
+  }
+}
+
+// areas_only makes no walk and gives the full diagram's areas and sums to the
+// bit: on Delaunay meshes, on a mesh far from Delaunay (walks cut short by
+// the budget), and scaled out of the range the diagram is built in.
+TEST(voronoi_diagram, AreasOnlyAreTheFullDiagramsAreas) {
+  std::vector<MeshWithPositions> meshes;
+  for (const Family f : {Family::torus_knot, Family::thin_slab, Family::hemisphere})
+    meshes.push_back(delaunay_of(f, 3));
+  meshes.push_back(build(test::double_fan(60)));
+  meshes.push_back(build(generate(Family::bumpy_torus, {.seed = 2})));
+  for (Vec3& p : meshes.back().positions.raw()) p = std::ldexp(1.0, 700) * p;
+  for (const MeshWithPositions& m : meshes) {
+    const VoronoiDiagram full = voronoi_diagram(m.mesh, m.positions);
+    const VoronoiDiagram only = voronoi_diagram(m.mesh, m.positions, {.areas_only = true});
+    ASSERT_EQ(only.cell_areas.size(), full.cell_areas.size());
+    EXPECT_EQ(std::memcmp(only.cell_areas.raw().data(), full.cell_areas.raw().data(),
+                          full.cell_areas.size() * sizeof(double)),
+              0);
+    EXPECT_EQ(only.cell_area_sum, full.cell_area_sum);
+    EXPECT_EQ(only.min_cell_area, full.min_cell_area);
+    EXPECT_EQ(only.surface_area, full.surface_area);
+    EXPECT_EQ(only.negative_weight_edges, full.negative_weight_edges);
+    EXPECT_EQ(only.areas_out_of_range, full.areas_out_of_range);
+    EXPECT_TRUE(only.edge_polylines.empty());
+    EXPECT_EQ(only.face_points.size(), 0u);
+    EXPECT_EQ(only.walk_steps + only.polyline_points + only.truncated_walks, 0u);
+    EXPECT_GT(full.walk_steps, 0u);
   }
 }
 

@@ -1,6 +1,8 @@
 """The operators on numpy arrays: Laplacian signs on Delaunay output, the
 heat method on input and output, mass, Voronoi areas, distance."""
 
+import json
+
 import numpy as np
 import pytest
 import scipy.sparse
@@ -65,6 +67,39 @@ def test_mass_and_voronoi_areas_sum_to_the_area():
     A = delmesh.voronoi_areas(V2, F2)
     assert np.all(A > 0)
     assert A.sum() == pytest.approx(info["area"]["after"], rel=1e-9)
+
+
+def test_voronoi_areas_are_the_full_diagrams_to_the_bit(cli, request, tmp_path):
+    # voronoi_areas makes no walk (VoronoiOptions::areas_only); `delmesh
+    # voronoi --areas` builds the whole diagram. Same file, same areas: JSON
+    # holds shortest round-trip doubles, so equality is bit for bit. Inputs
+    # and Delaunay outputs, corpus meshes, and one scaled by 2^300 (the
+    # diagram is then built on scaled positions).
+    paths = []
+    for family in ("torus-knot", "thin-slab", "planar-random", "hemisphere"):
+        V, F = delmesh.generate(family)
+        V2, F2, _ = delmesh.make_delaunay(V, F)
+        for name, (W, G) in ((family, (V, F)), (family + "-delaunay", (V2, F2))):
+            paths.append(tmp_path / f"{name}.ply")
+            delmesh.write(paths[-1], W, G)
+    V, F = delmesh.generate("bumpy-torus")
+    paths.append(tmp_path / "huge.ply")
+    delmesh.write(paths[-1], np.ldexp(np.asarray(V), 300), F)
+    try:
+        meshes = request.getfixturevalue("meshes")
+    except pytest.skip.Exception:  # the generated meshes alone, then
+        meshes = None
+    for name in ("bob_small.ply", "decimated-knight.off", "spot.obj", "camelhead.off"):
+        if meshes is not None and (meshes / name).exists():
+            paths.append(meshes / name)
+    for path in paths:
+        V, F = delmesh.read(path)[:2]
+        A = delmesh.voronoi_areas(V, F)
+        areas = tmp_path / "areas.json"
+        cli("voronoi", path, "-o", "/dev/null", "--areas", areas, "--force")
+        full = np.array(json.loads(areas.read_text()), dtype=np.float64)
+        assert A.dtype == np.float64 and A.shape == full.shape, path
+        assert np.array_equal(A.view(np.uint64), full.view(np.uint64)), path
 
 
 def test_flat_faces_and_extreme_scales_from_positions():

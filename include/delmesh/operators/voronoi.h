@@ -39,6 +39,13 @@ struct VoronoiOptions {
   std::size_t budget_start = 1024;
   std::size_t budget_per_face = 4;  ///< see budget_start
   std::size_t budget_per_edge = 8;  ///< see budget_start
+  /// Only the cell areas and what is summed from them (cell_areas,
+  /// cell_area_sum, min_cell_area, negative_weight_edges,
+  /// areas_out_of_range, surface_area): no walk is made, face_points and
+  /// edge_polylines stay empty and the walk counts 0. The areas come from
+  /// the cotangents alone, so they are those of the full diagram, to the bit.
+  /// Default false.
+  bool areas_only = false;
 };
 
 /// The Voronoi diagram and what it took to build it.

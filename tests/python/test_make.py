@@ -185,3 +185,23 @@ def test_check_names_the_worst_edge_by_its_vertices_as_the_cli(cli, tmp_path):
     assert json.loads(r.stdout)["worst_edge"] == [a, b]
     V2, F2, _ = delmesh.make_delaunay(V, F)
     assert delmesh.check(V2, F2)["worst_edge"] is None
+
+
+def test_an_unsplittable_edge_is_named_with_its_reason_as_by_the_cli(cli, tmp_path):
+    # planar-random on a grid of 1/64 (near-ties): a boundary split beside a
+    # nearly flat face stops the run on an edge about 1 long.
+    V, F = delmesh.generate("planar-random", seed=29, target_faces=60)
+    path = tmp_path / "grid.ply"
+    delmesh.write(path, np.round(np.asarray(V) * 64) / 64, F)
+    V, F = delmesh.read(path)[:2]
+    V2, _, info = delmesh.make_delaunay(V, F)
+    assert info["status"] == "split_not_representable"
+    a, b = info["unsplittable_edge"]
+    assert np.linalg.norm(V2[a] - V2[b]) > 1e-3  # not a short edge
+    stats = tmp_path / "stats.json"
+    r = cli("make", path, "-o", tmp_path / "out.ply", "--stats", stats, "-q", check=False)
+    assert r.returncode == 3, r.stderr
+    j = json.loads(stats.read_text())
+    assert info["unsplittable_reason"] == j["unsplittable_reason"] != "none"
+    assert list(info["unsplittable_edge"]) == j["unsplittable_edge"]
+    assert "ulps" not in r.stderr

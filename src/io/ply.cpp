@@ -865,7 +865,13 @@ PlyAttributes ply_attributes(const MeshAttributes* a, std::vector<std::string>& 
     bool free = true;
     std::unordered_set<std::string> mine;
     for (const std::string& c : v.channels) {
-      const bool word = !c.empty() && c.find_first_of(" \t\r\n") == std::string::npos;
+      // A header word: a reader splits at any space character (\v and \f
+      // too) and takes NUL or DEL for binary data. Bytes from 0x80 are kept
+      // (a Latin-1 name comes back as it was).
+      const bool word = !c.empty() && std::all_of(c.begin(), c.end(), [](char ch) {
+        const auto b = static_cast<unsigned char>(ch);
+        return b > 0x20 && b != 0x7f;
+      });
       free = free && word && !names.contains(c) && mine.insert(c).second;
     }
     if (!free) {

@@ -539,6 +539,28 @@ TEST(PlyAttributes, WriterDropsMaterialsAndCornerNormals) {
   EXPECT_EQ(out.str(), write_mesh_to_memory(MeshFormat::ply, mesh.positions, mesh.triangles));
 }
 
+// A channel name a PLY header cannot hold as one word is dropped with its
+// attribute, and the file reads back; a name with bytes from 0x80 is kept.
+TEST(PlyAttributes, WriterDropsChannelNamesThatAreNotHeaderWords) {
+  const IndexedMesh mesh = tetrahedron();
+  for (const std::string& bad : {std::string("x\vy"), std::string("x\fy"), std::string("x\0y", 3),
+                                std::string("x\x7fy"), std::string("x y")}) {
+    MeshAttributes a;
+    a.vertex.push_back({.name = "q", .kind = AttributeKind::generic, .channels = {bad},
+                        .values = {1, 2, 3, 4}});
+    a.vertex.push_back({.name = "k", .kind = AttributeKind::generic, .channels = {"caf\xe9"},
+                        .values = {5, 6, 7, 8}});
+    std::ostringstream out;
+    const auto warnings =
+        write_mesh(out, MeshFormat::ply, mesh.positions, mesh.triangles, {.attributes = &a});
+    EXPECT_TRUE(io_test::has_warning(warnings, "vertex attribute 'q'")) << all(warnings);
+    const ReadResult r = read(out.str(), MeshFormat::ply);
+    ASSERT_EQ(r.attributes.vertex.size(), 1u);
+    EXPECT_EQ(r.attributes.vertex[0].channels, std::vector<std::string>{"caf\xe9"});
+    EXPECT_EQ(r.attributes.vertex[0].values, (std::vector<double>{5, 6, 7, 8}));
+  }
+}
+
 // --- OFF -------------------------------------------------------------------
 
 TEST(OffAttributes, PrefixesInTheSpecsOrder) {

@@ -153,7 +153,9 @@ void check_output_target(const fs::path& output, const std::vector<fs::path>& in
 
 // A name the output's content does not fit. The mesh formats are the
 // readers' own list, so that a format added there is refused here too.
-void check_plain_output_name(const fs::path& output, const PlainOutput& what) {
+// `shown` is the name the user gave (output itself, or a link to it).
+void check_plain_output_name(const fs::path& output, const PlainOutput& what,
+                             const fs::path& shown) {
   std::string ext = output.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -168,7 +170,9 @@ void check_plain_output_name(const fs::path& output, const PlainOutput& what) {
   throw UsageError(fmt::format(
       "{} {}: that name is {}, but {} there; name it {} (or '-' for standard output, or a name "
       "without an extension)",
-      what.option, output.string(), mesh ? "a mesh's" : fmt::format("a '{}' file's", ext),
+      what.option,
+      shown == output ? output.string() : fmt::format("{} (a link to {})", shown.string(), output.string()),
+      mesh ? "a mesh's" : fmt::format("a '{}' file's", ext),
       what.content, what.fits.front()));
 }
 
@@ -177,8 +181,22 @@ void check_plain_output_name(const fs::path& output, const PlainOutput& what) {
 void check_plain_output_path(const fs::path& output, const PlainOutput& what,
                              const std::vector<fs::path>& inputs,
                              const std::vector<fs::path>& outputs, bool force) {
-  check_plain_output_name(output, what);
+  check_plain_output_name(output, what, output);
   check_output_target(output, inputs, outputs, force);
+  // A link is written through: the names it leads to count too (up to a
+  // device or /proc, as /dev/stdout leads to whatever the shell opened).
+  fs::path at = output;
+  for (int depth = 0; depth < 40; ++depth) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(at, ec)) || ec) break;
+    fs::path next = fs::read_symlink(at, ec);
+    if (ec) break;
+    if (next.is_relative()) next = at.parent_path() / next;
+    const std::string text = next.lexically_normal().string();
+    if (text.starts_with("/dev/") || text.starts_with("/proc/")) break;
+    check_plain_output_name(next, what, output);
+    at = next;
+  }
 }
 
 MeshFormat check_output_path(const fs::path& output, const std::vector<fs::path>& inputs,

@@ -593,6 +593,28 @@ TEST_F(cli_output_paths, PlainOutputsNamedAsAMeshAreRefused) {
       fs::remove(target);
     }
   }
+  // A link named as the content fits, to a mesh's name: written through, it
+  // would put the content into the mesh (directly, or by a second link).
+  for (const PlainWriter& w : plain_writers(mesh, tmp())) {
+    const fs::path victim = tmp("victim.obj"), hop = tmp("hop"), link = tmp("link" + w.ext);
+    write_file(victim, "keep me\n");
+    for (const bool two : {false, true}) {
+      fs::remove(link);
+      fs::remove(hop);
+      if (two) fs::create_symlink("victim.obj", hop);
+      fs::create_symlink(two ? "hop" : "victim.obj", link);
+      std::vector<std::string> args = with(w.args, link);
+      args.emplace_back("--force");
+      const RunResult r = run_delmesh(args);
+      const std::string what = w.name + " " + link.string() + (two ? " (two links)" : "");
+      EXPECT_EQ(r.exit_code, 2) << what << ": " << r.describe();
+      EXPECT_TRUE(contains_ci(r.err, "a link to")) << what << ": " << r.err;
+      EXPECT_EQ(read_bytes(victim), "keep me\n") << what;
+    }
+    fs::remove(link);
+    fs::remove(hop);
+    fs::remove(victim);
+  }
   // voronoi -o writes OBJ polylines: .obj fits it, another mesh format not.
   for (const char* ext : {".off", ".PLY", ".stl"}) {
     const fs::path target = tmp(std::string("v") + ext);

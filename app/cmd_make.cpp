@@ -124,7 +124,7 @@ std::string unsplittable_message(const MakeDelaunayReport& report, const Positio
       what =
           "its split point rounds onto the line through an endpoint and the opposite vertex "
           "of a face beside it, which would leave a face of zero area";
-      if (hint.empty()) hint = " (that face is nearly flat)";
+      if (hint.empty()) hint = " (that face is flat or nearly flat)";
       break;
     case UnsplittableReason::rule_rounded:
       what =

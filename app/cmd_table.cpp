@@ -105,6 +105,8 @@ std::vector<std::string> paths_from(const std::string& list) {
     if (in.bad()) throw UsageError(fmt::format("--files-from {}: cannot read", list));
   }
   const char separator = text.find('\0') == std::string::npos ? '\n' : '\0';
+  // A list saved by a Windows editor may start with a byte order mark.
+  if (separator == '\n' && text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);
   std::vector<std::string> paths;
   for (std::size_t p = 0; p < text.size();) {
     std::size_t q = text.find(separator, p);

@@ -276,7 +276,8 @@ TEST_F(cli_table, FilesFromGivesTheRowsOfTheMeshesItNames) {
   ASSERT_EQ(rows(direct).size(), 3u);
 
   const fs::path lines = tmp("list.txt");
-  write_file(lines, "\n" + b.string() + "\r\n\n");
+  // A byte order mark, CRLF, empty lines.
+  write_file(lines, "\xEF\xBB\xBF" + b.string() + "\r\n\n");
   const RunResult by_line = with({a.string(), "--files-from", lines.string()});
   ASSERT_EQ(by_line.exit_code, 0) << by_line.describe();
   EXPECT_EQ(rows(by_line), (std::vector{rows(direct)[0], rows(direct)[1]}));

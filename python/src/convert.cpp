@@ -44,7 +44,15 @@ std::string file_bytes(const py::handle& text) {
   if (!PyUnicode_Check(text.ptr())) return text.cast<std::string>();  // its usual error
   const py::bytes b = py::reinterpret_steal<py::bytes>(
       PyUnicode_AsEncodedString(text.ptr(), "utf-8", "surrogateescape"));
-  if (!b) throw py::error_already_set();
+  if (!b) {
+    // Only a surrogate that is not an escaped byte (U+DC80 to U+DCFF) fails:
+    // the caller's bad input, not a UnicodeEncodeError.
+    PyErr_Clear();
+    throw InputError(fmt::format(
+        "{} holds a lone surrogate, which no file can hold (of the surrogates, only the escaped "
+        "bytes U+DC80 to U+DCFF, as os.fsdecode makes them, are written)",
+        py::repr(text).cast<std::string>()));
+  }
   return b;
 }
 

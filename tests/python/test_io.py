@@ -238,6 +238,24 @@ def test_a_ply_whose_comment_and_property_names_are_not_utf8_reads_and_writes_th
     np.testing.assert_array_equal(again[name], attrs[name])
 
 
+def test_a_lone_surrogate_in_a_name_or_comment_is_an_input_error(tmp_path):
+    """From the day's review: a lone surrogate (not an escaped byte) in an
+    attribute name or a comment raised UnicodeEncodeError, not delmesh's
+    InputError, and nothing may be written."""
+    V, F = delmesh.generate("tetrahedron")
+    out = tmp_path / "out.ply"
+    with pytest.raises(delmesh.InputError, match="lone surrogate"):
+        delmesh.write(out, V, F, attributes={"q\ud800": np.ones(len(V))})
+    assert not out.exists()
+    path = tmp_path / "t.ply"
+    delmesh.write(path, V, F)
+    V2, F2, attrs = delmesh.read(path, attributes=True)
+    attrs.comments = ["bad \udfff"]
+    with pytest.raises(delmesh.InputError, match="lone surrogate"):
+        delmesh.write(out, V2, F2, attributes=attrs, ply_ascii=True)
+    assert not out.exists()
+
+
 def test_64_bit_integer_attributes_float64_cannot_hold_are_refused_not_rounded():
     V, F = delmesh.generate("tetrahedron")
     ids = np.array([2**53 + 1, 2**60, 3, 4], dtype=np.int64)

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
-#include <ranges>
+#include <cstdint>
 #include <span>
 
 #include "delmesh/geometry/vec.h"
@@ -46,13 +46,20 @@ inline double robust_norm(const Vec3& v) {
 /// itself when it is zero or not finite.
 inline Vec3 unit_scaled(const Vec3& v) { return scaled(v, -scale_exponent({v.x(), v.y(), v.z()})); }
 
-/// scale_exponent of the largest |coordinate| of `points` (a range of Vec3):
-/// std::ldexp(x, -e), or scaled(p, -e), brings that coordinate to [1/2, 1).
-/// 0 when there are no points, all are 0 or one is not finite.
-template <std::ranges::input_range Points>
-int points_exponent(Points&& points) {
+/// scale_exponent of the largest |coordinate| of `points`: std::ldexp(x, -e),
+/// or scaled(p, -e), brings that coordinate to [1/2, 1). 0 when there are no
+/// points, all are 0 or one is not finite. (Loops, not std::views: Clang
+/// before 16 cannot build libstdc++ 12's views.)
+inline int points_exponent(std::span<const Vec3> points) {
   double largest = 0.0;
   for (const Vec3& p : points) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  return scale_exponent({largest});
+}
+
+/// points_exponent of the points points[i], i in `which`.
+inline int points_exponent(std::span<const Vec3> points, std::span<const std::uint32_t> which) {
+  double largest = 0.0;
+  for (const std::uint32_t i : which) largest = std::max(largest, points[i].cwiseAbs().maxCoeff());
   return scale_exponent({largest});
 }
 
@@ -65,7 +72,10 @@ int points_exponent(Points&& points) {
 /// largest.
 inline int positions_scale(std::initializer_list<std::span<const Vec3>> meshes,
                            bool exact = true) {
-  const int e = points_exponent(std::views::join(meshes));
+  double largest = 0.0;
+  for (const auto& pos : meshes)
+    for (const Vec3& p : pos) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+  const int e = scale_exponent({largest});
   if (e >= -64 && e <= 64) return 0;
   const int k = -e;
   if (!exact) return k;

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <ranges>
 #include <unordered_map>
 #include <vector>
 
@@ -68,8 +67,7 @@ std::vector<std::uint32_t> weld_vertices(const IndexedMesh& mesh, double toleran
     // Measured on the coordinates scaled by a power of two that brings the
     // largest near 1: near the ends of the double range the diagonal
     // overflowed (1e154) or r * r underflowed (1e-300), and nothing welded.
-    const auto position = [&](std::uint32_t v) -> const Vec3& { return mesh.positions[v]; };
-    const int k = -detail::points_exponent(verts | std::views::transform(position));
+    const int k = -detail::points_exponent(mesh.positions, verts);
     std::vector<Vec3> scaled;
     if (k != 0) {
       scaled.resize(n);

@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <ranges>
 #include <vector>
 
 namespace delmesh::detail {
@@ -25,10 +25,10 @@ TEST(PowerScale, PointsExponentBringsTheLargestCoordinateToAHalfToOne) {
     EXPECT_LT(largest, 1.0);
     EXPECT_EQ(std::ldexp(largest, e), s);  // exact
     EXPECT_EQ(scaled(points[0], -e).y(), -largest);
-    // A view picks the points: the others do not count.
+    // An index list picks the points: the others do not count.
     const std::vector<Vec3> more{{1e100 * s, 0, 0}, points[0], points[1]};
-    const auto picked = std::views::iota(1, 3) | std::views::transform([&](int i) { return more[i]; });
-    EXPECT_EQ(points_exponent(picked), e);
+    const std::vector<std::uint32_t> picked{1, 2};
+    EXPECT_EQ(points_exponent(more, picked), e);
     const int k = positions_scale({points, points});
     EXPECT_TRUE(k == 0 ? e >= -64 && e <= 64 : k == -e);
   }

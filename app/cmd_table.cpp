@@ -143,6 +143,18 @@ int run_table(const TableArgs& args) {
   json list = json::array();
   bool bad_input = false, internal_error = false;
   std::vector<std::string> skipped, unconverged;  // paths, for the closing summary
+  // jsonl: each mesh's line goes out as soon as it is done, so that a run
+  // over a data set that is interrupted keeps what it finished.
+  const bool lines = args.format == "jsonl";
+  const auto put_line = [](const json& entry) {
+    std::cout << entry.dump(-1, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
+    if (!std::cout) throw IoError("cannot write to standard output");
+  };
+  const auto skip = [&](const std::string& path, const char* kind, const std::string& message) {
+    print_error(fmt::format("{}: skipped: {}", path, message));
+    skipped.push_back(path);
+    if (lines) put_line({{"mesh", path}, {"skipped", kind}, {"error", message}});
+  };
   const std::vector<std::string> names = row_names(meshes);
   for (std::size_t i = 0; i < meshes.size(); ++i) {
     const std::string& path = meshes[i];
@@ -211,25 +223,29 @@ int run_table(const TableArgs& args) {
         }
         json entry = {{"mesh", path}};
         entry.update(j);
-        list.push_back(std::move(entry));
+        if (lines) {
+          put_line(entry);
+        } else {
+          list.push_back(std::move(entry));
+        }
       }
+    } catch (const IoError&) {
+      throw;  // standard output failed: no later line would get there either
     } catch (const UsageError& e) {
-      print_error(fmt::format("{}: skipped: {}", path, e.what()));
       bad_input = true;
-      skipped.push_back(path);
+      skip(path, "bad_input", e.what());
     } catch (const InputError& e) {
-      print_error(fmt::format("{}: skipped: {}", path, e.what()));
       bad_input = true;
-      skipped.push_back(path);
+      skip(path, "bad_input", e.what());
     } catch (const std::exception& e) {
       // One mesh that fails otherwise (out of memory on a large one, an
       // internal error) does not take the rows of the others with it.
-      print_error(fmt::format("{}: skipped: internal error: {}", path, e.what()));
       internal_error = true;
-      skipped.push_back(path);
+      skip(path, "internal_error", fmt::format("internal error: {}", e.what()));
     }
   }
   if (args.format == "json") text = list.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+  // jsonl's lines are out already.
   std::cout << text << std::flush;
   // Among thousands of progress lines a skipped mesh's message scrolls away,
   // and the Markdown table has no column for convergence: one closing line
@@ -308,9 +324,12 @@ Command add_table_command(CLI::App& parent) {
       ->capture_default_str();
   add_threads_option(*app, args->threads);
   app->add_option("--format", args->format,
-                  "md (Markdown table, default), csv, or json (a list with one object per mesh: "
-                  "'mesh' and the keys of make --stats)")
-      ->check(CLI::IsMember({"md", "csv", "json"}));
+                  "md (Markdown table, default), csv, json (a list with one object per mesh: "
+                  "'mesh' and the keys of make --stats), or jsonl (JSON Lines: the same "
+                  "objects, one a line, each written as soon as its mesh is done, and for a "
+                  "skipped mesh 'mesh', 'skipped' (bad_input or internal_error) and 'error'); "
+                  "md, csv and json are written at the end")
+      ->check(CLI::IsMember({"md", "csv", "json", "jsonl"}));
   app->add_flag("--no-error", args->no_error, "Skip the geometric error (faster)");
   app->add_flag("--measure-error", args->measure_error,
                 "Measure the error (the default; accepted so that make's options can be passed "

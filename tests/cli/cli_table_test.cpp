@@ -1,8 +1,16 @@
 // delmesh table: one row per mesh, the keys of make --stats in JSON, and a
 // bad mesh skipped with exit 2 while the others are still reported.
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -13,6 +21,14 @@ namespace delmesh::cli_test {
 namespace {
 
 using cli_table = CliTest;
+
+// --format jsonl's objects, one a line.
+std::vector<nlohmann::json> json_lines(const std::string& out) {
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) lines.push_back(parse_json(line));
+  return lines;
+}
 
 TEST_F(cli_table, JsonHasOneObjectPerMeshWithMakeKeys) {
   const fs::path a = tmp("knot.off"), b = tmp("hemi.obj");
@@ -229,14 +245,20 @@ TEST_F(cli_table, AMeshThatRunsOutOfMemoryIsSkippedAndTheOthersReported) {
   std::error_code ec;
   fs::create_symlink("/dev/zero", endless, ec);
   if (ec) GTEST_SKIP() << "cannot link to /dev/zero: " << ec.message();
-  for (const char* format : {"csv", "json"}) {
+  for (const char* format : {"csv", "json", "jsonl"}) {
     const RunResult r =
         run_delmesh_limited({"table", a.string(), endless.string(), b.string(), "--format", format,
                              "--no-error", "-q", "--threads", "1"},
                             std::size_t{256} << 20);
     EXPECT_EQ(r.exit_code, 1) << r.describe();
     EXPECT_NE(r.err.find("endless.obj: skipped"), std::string::npos) << r.describe();
-    if (std::string(format) == "json") {
+    if (std::string(format) == "jsonl") {
+      const std::vector<nlohmann::json> lines = json_lines(r.out);
+      ASSERT_EQ(lines.size(), 3u) << r.out;
+      EXPECT_EQ(lines[1]["mesh"], endless.string());
+      EXPECT_EQ(lines[1]["skipped"], "internal_error");
+      EXPECT_EQ(lines[2]["mesh"], b.string());
+    } else if (std::string(format) == "json") {
       const nlohmann::json j = parse_json(r.out);
       ASSERT_TRUE(j.is_array()) << r.out;
       ASSERT_EQ(j.size(), 2u) << r.out;
@@ -331,6 +353,95 @@ TEST_F(cli_table, ClosingLinesCountTheSkippedAndTheUnconvergedMeshes) {
   const RunResult clean = run_delmesh({"table", good.string(), "--no-error", "-q"});
   ASSERT_EQ(clean.exit_code, 0) << clean.describe();
   EXPECT_EQ(clean.err, "");
+}
+
+
+// For data sets of thousands of meshes: JSON Lines, one object a line in
+// the order given, the json format's object for a mesh that was made and a
+// line for a skipped one too, so that the output accounts for every input.
+
+TEST_F(cli_table, JsonLinesHaveALinePerMeshInOrderTheSkippedIncluded) {
+  const fs::path a = tmp("knot.off"), bad = tmp("bad.obj"), b = tmp("hemi.obj");
+  ASSERT_EQ(run_delmesh({"generate", "torus-knot", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
+  write_file(bad, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 3\n");
+  const RunResult r = run_delmesh({"table", a.string(), bad.string(), b.string(), "--format",
+                                   "jsonl", "--error-samples", "5000", "-q"});
+  EXPECT_EQ(r.exit_code, 2) << r.describe();
+  const std::vector<nlohmann::json> lines = json_lines(r.out);
+  ASSERT_EQ(lines.size(), 3u) << r.out;
+  EXPECT_EQ(lines[0]["mesh"], a.string());
+  EXPECT_EQ(lines[1]["mesh"], bad.string());
+  EXPECT_EQ(lines[2]["mesh"], b.string());
+  EXPECT_EQ(lines[1]["skipped"], "bad_input");
+  EXPECT_NE(lines[1]["error"].get<std::string>().find("bad.obj"), std::string::npos) << r.out;
+  EXPECT_FALSE(lines[1].contains("swaps"));
+  // The made meshes' lines are the json format's objects (but the seconds).
+  const RunResult listed = run_delmesh(
+      {"table", a.string(), b.string(), "--format", "json", "--error-samples", "5000", "-q"});
+  ASSERT_EQ(listed.exit_code, 0) << listed.describe();
+  const nlohmann::json list = parse_json(listed.out);
+  ASSERT_EQ(list.size(), 2u);
+  for (const auto& [line, object] : {std::pair{lines[0], list[0]}, std::pair{lines[2], list[1]}}) {
+    EXPECT_FALSE(line.contains("skipped"));
+    nlohmann::json x = line, y = object;
+    x.erase("seconds");
+    y.erase("seconds");
+    EXPECT_EQ(x, y);
+  }
+}
+
+// Each line goes out when its mesh is done: the second mesh here is a named
+// pipe that gets its data only once the first line is on stdout, so a table
+// written at the end would wait for it forever (the writer gives up after a
+// minute and the test fails).
+TEST_F(cli_table, JsonLinesAreWrittenAsEachMeshIsDone) {
+  const fs::path a = tmp("tet.obj"), later = tmp("later.obj"), out = tmp("out.jsonl");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", tmp("hemi.obj").string()}).exit_code,
+            0);
+  ASSERT_EQ(::mkfifo(later.c_str(), 0600), 0);
+  const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND, 0600);
+  ASSERT_GE(fd, 0);
+  std::atomic<bool> first_line_seen{false};
+  std::thread writer([&] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+    while (std::chrono::steady_clock::now() < until) {
+      if (read_bytes(out).find('\n') != std::string::npos) {
+        first_line_seen = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    write_file(later, read_bytes(tmp("hemi.obj")));  // opens the pipe: the reader goes on
+  });
+  const RunResult r = run_delmesh_with_stdout(
+      {"table", a.string(), later.string(), "--format", "jsonl", "--no-error", "-q"}, fd);
+  writer.join();
+  ::close(fd);
+  EXPECT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_TRUE(first_line_seen) << "the first line was not written before the second mesh";
+  const std::vector<nlohmann::json> lines = json_lines(read_bytes(out));
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1]["mesh"], later.string());
+  EXPECT_TRUE(lines[1]["converged"].get<bool>());
+}
+
+// A line that cannot be written ends the run at once (exit 1): the meshes
+// after it would be made for nothing.
+TEST_F(cli_table, JsonLinesStopAtAFailedWrite) {
+  const fs::path a = tmp("tet.obj"), b = tmp("hemi.obj");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", a.string()}).exit_code, 0);
+  ASSERT_EQ(run_delmesh({"generate", "hemisphere", "-o", b.string()}).exit_code, 0);
+  const int full = ::open("/dev/full", O_WRONLY);
+  if (full < 0) GTEST_SKIP() << "no /dev/full";
+  const RunResult r = run_delmesh_with_stdout(
+      {"table", a.string(), b.string(), "--format", "jsonl", "--no-error"}, full);
+  ::close(full);
+  EXPECT_EQ(r.exit_code, 1) << r.describe();
+  EXPECT_NE(r.err.find("cannot write to standard output"), std::string::npos) << r.describe();
+  EXPECT_NE(r.err.find("[1/2]"), std::string::npos) << r.describe();
+  EXPECT_EQ(r.err.find("[2/2]"), std::string::npos) << r.describe();
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -346,17 +347,28 @@ private:
   // write NaN normals for isolated or degenerate vertices): the attribute is
   // dropped with a warning (finish_attributes), the first such value named.
   // `read` is the value as written, before rounding to the declared type
-  // (the same as v in binary files).
+  // (the same as v in binary files); `text` its characters in an ascii file.
   void check_attribute_value(const Element& element, std::uint64_t i, const Property& p, double v,
-                             double read) {
+                             double read, std::string_view text = {}) {
     if (!std::isfinite(v)) {
       const std::uint32_t key = p.role == Role::face_texcoord ? kUnassigned : p.slot;
+      // A number written in digits that is infinite once read (1e400) is
+      // beyond the doubles, not a non-finite value (inf, nan).
+      const std::string_view digits = text.substr(std::min<std::size_t>(
+          text.size(), text.starts_with('-') || text.starts_with('+') ? 1 : 0));
+      const bool overflowed =
+          !digits.empty() && (std::isdigit(static_cast<unsigned char>(digits[0])) != 0 ||
+                              digits[0] == '.');
       if (!nonfinite_.contains(key))
         nonfinite_[key] =
             std::isfinite(read)
                 ? fmt::format("{} {} (counting from 0) has the value {}, beyond the range of "
                               "its type float, in property {}",
                               element.name, i, read, p.name)
+            : overflowed
+                ? fmt::format("{} {} (counting from 0) has the value {}, beyond the range of "
+                              "the doubles, in property {}",
+                              element.name, i, quote(text), p.name)
                 : fmt::format("{} {} (counting from 0) has the non-finite value {} in property {}",
                               element.name, i, v, p.name);
       return;
@@ -474,9 +486,12 @@ private:
             if (p.role == Role::skip) {
               (void)ascii_value(p.type, "a property value");
             } else if (p.role == Role::vertex_attribute) {
+              in_.skip_blanks();
+              const char* start = in_.pos();
               const double read = ascii_value(p.type, "a property value");
               const double v = as_declared(p.type, read);
-              check_attribute_value(element, i, p, v, read);
+              check_attribute_value(element, i, p, v, read,
+                                    {start, static_cast<std::size_t>(in_.pos() - start)});
               row_[p.slot] = v;
             } else {
               const char* start = in_.pos();
@@ -521,9 +536,12 @@ private:
           for (std::int64_t k = 0; k < n; ++k) {
             ascii_need(element, i);
             if (p.role == Role::face_texcoord) {
+              in_.skip_blanks();
+              const char* start = in_.pos();
               const double read = ascii_value(p.type, "a texcoord value");
               const double v = as_declared(p.type, read);
-              check_attribute_value(element, i, p, v, read);
+              check_attribute_value(element, i, p, v, read,
+                                    {start, static_cast<std::size_t>(in_.pos() - start)});
               texcoord_values_.push_back(v);
               continue;
             }

@@ -501,6 +501,32 @@ TEST(PlyAttributes, AsciiFloatOverflowIsNamedAsOutOfRange) {
                    "non-finite coordinate 'nan' in vertex 1");
 }
 
+// Beyond the doubles (1e400, in a float or a double property) the value read
+// is inf too: the message gives it as written, not as a non-finite value;
+// inf and nan as written are still called non-finite.
+TEST(PlyAttributes, AsciiDoubleOverflowIsNamedAsWritten) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float q\nproperty double w\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const std::string face = "3 0 1 2\n";
+  const ReadResult r =
+      read(head + "0 0 0 0 0\n1 0 0 -1e400 1e400\n0 1 0 0 0\n" + face, MeshFormat::ply);
+  EXPECT_TRUE(io_test::has_warning(r.warnings,
+                                   "vertex 1 (counting from 0) has the value '-1e400', beyond the "
+                                   "range of the doubles, in property q"));
+  EXPECT_TRUE(io_test::has_warning(r.warnings,
+                                   "vertex 1 (counting from 0) has the value '1e400', beyond the "
+                                   "range of the doubles, in property w"));
+  EXPECT_TRUE(r.attributes.vertex.empty());
+  const ReadResult written = read(head + "0 0 0 0 0\n1 0 0 inf -nan\n0 1 0 0 0\n" + face,
+                                  MeshFormat::ply);
+  EXPECT_TRUE(io_test::has_warning(
+      written.warnings, "vertex 1 (counting from 0) has the non-finite value inf in property q"));
+  EXPECT_TRUE(io_test::has_warning(
+      written.warnings, "vertex 1 (counting from 0) has the non-finite value"));
+}
+
 TEST(PlyAttributes, MalformedTexcoordListsNameTheElement) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"

@@ -119,6 +119,17 @@ std::vector<std::string> paths_from(const std::string& list) {
   return paths;
 }
 
+// A reader's message starts with the path ("PATH: ..." or "PATH:LINE: ..."),
+// which the skip line gives already: the rest, the line as "line LINE: ...".
+std::string without_path(const std::string& message, const std::string& path) {
+  if (!message.starts_with(path + ":")) return message;
+  std::string rest = message.substr(path.size() + 1);
+  const std::size_t digits = rest.find_first_not_of("0123456789");
+  if (digits > 0 && digits != std::string::npos && rest.compare(digits, 2, ": ") == 0)
+    return "line " + rest;
+  return rest.starts_with(' ') ? rest.substr(1) : message;
+}
+
 int run_table(const TableArgs& args) {
   const MakeDelaunayOptions options = make_delaunay_options(args);
   const bool threshold_set = args.threshold_set();
@@ -151,7 +162,7 @@ int run_table(const TableArgs& args) {
     if (!std::cout) throw IoError("cannot write to standard output");
   };
   const auto skip = [&](const std::string& path, const char* kind, const std::string& message) {
-    print_error(fmt::format("{}: skipped: {}", path, message));
+    print_error(fmt::format("{}: skipped: {}", path, without_path(message, path)));
     skipped.push_back(path);
     if (lines) put_line({{"mesh", path}, {"skipped", kind}, {"error", message}});
   };

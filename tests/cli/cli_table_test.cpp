@@ -376,6 +376,12 @@ TEST_F(cli_table, JsonLinesHaveALinePerMeshInOrderTheSkippedIncluded) {
   EXPECT_EQ(lines[1]["skipped"], "bad_input");
   EXPECT_NE(lines[1]["error"].get<std::string>().find("bad.obj"), std::string::npos) << r.out;
   EXPECT_FALSE(lines[1].contains("swaps"));
+  // On stderr the path is said once (the reader's message starts with it,
+  // and its line number).
+  const std::size_t said = r.err.find(bad.string() + ": skipped: line 4: not a triangle mesh");
+  ASSERT_NE(said, std::string::npos) << r.err;
+  const std::string said_line = r.err.substr(said, r.err.find('\n', said) - said);
+  EXPECT_EQ(said_line.find(bad.string(), 1), std::string::npos) << r.err;
   // The made meshes' lines are the json format's objects (but the seconds).
   const RunResult listed = run_delmesh(
       {"table", a.string(), b.string(), "--format", "json", "--error-samples", "5000", "-q"});

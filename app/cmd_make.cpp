@@ -33,7 +33,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kDemoOutput = "delmesh-demo.obj";
-constexpr double kProgressDelaySeconds = 1.0;
 
 struct MakeArgs : MakeRunArgs {
   std::string input;
@@ -54,41 +53,6 @@ struct MakeArgs : MakeRunArgs {
   CLI::Option* split_rule_option = nullptr;
   CLI::Option* boundary_split_option = nullptr;
   CLI::Option* error_samples_option = nullptr;
-};
-
-// Prints one line per pass on stderr, but only once the command has run for
-// more than kProgressDelaySeconds; earlier lines are held back and printed
-// then, so fast runs stay silent.
-class ProgressPrinter {
- public:
-  ProgressPrinter(bool enabled, const Stopwatch& clock) : enabled_(enabled), clock_(clock) {}
-
-  void on_pass(const PassProgress& p) {
-    if (!enabled_) return;
-    std::string line = p.done
-                           ? fmt::format("pass {}: {} swaps, {} refinements, {} vertices, {:.2f} s",
-                                         p.pass, p.swaps, p.refinements, p.vertices, p.seconds)
-                           : fmt::format(
-                                 "pass {} (running): {} swaps so far, {} refinements, "
-                                 "{} vertices, {:.2f} s",
-                                 p.pass, p.swaps, p.refinements, p.vertices, p.seconds);
-    if (!live_ && clock_.seconds() > kProgressDelaySeconds) {
-      live_ = true;
-      for (const auto& held : held_) std::cerr << held << '\n';
-      held_.clear();
-    }
-    if (live_) {
-      std::cerr << line << '\n' << std::flush;
-    } else {
-      held_.push_back(std::move(line));
-    }
-  }
-
- private:
-  bool enabled_;
-  const Stopwatch& clock_;
-  bool live_ = false;
-  std::vector<std::string> held_;
 };
 
 // What stopped a split_not_representable run, from the report's reason and
@@ -183,7 +147,8 @@ int run_make(const MakeArgs& args) {
     usage_warnings.push_back(std::move(w));
   print_warnings(usage_warnings);
   ProgressPrinter progress(!args.quiet, clock);
-  // Without progress, no callback: the library then skips the per-pass area.
+  // The lines do not show the area: the swaps need not compute it.
+  options.progress_area = false;
   if (!args.quiet) options.on_pass = [&progress](const PassProgress& p) { progress.on_pass(p); };
 
   Timings timings;

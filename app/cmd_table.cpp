@@ -190,12 +190,20 @@ int run_table(const TableArgs& args) {
       StatisticsPasses statistics;  // the angle columns
       statistics.threads = options.threads;
       statistics.input(loaded.mesh, loaded.positions);
+      // make's pass lines, for a mesh that takes long among quick ones.
+      ProgressPrinter progress(!args.quiet, clock,
+                               fmt::format("[{}/{}] {}: ", i + 1, meshes.size(), name));
+      MakeDelaunayOptions run_options = options;
+      run_options.progress_area = false;  // the lines do not show it
+      if (!args.quiet)
+        run_options.on_pass = [&progress](const PassProgress& p) { progress.on_pass(p); };
       const Stopwatch delaunay_clock;
       CarryReport carry;
       MakeDelaunayReport report =
           loaded.attributes.empty()
-              ? make_delaunay(loaded.mesh, loaded.positions, options)
-              : make_delaunay(loaded.mesh, loaded.positions, loaded.attributes, options, &carry);
+              ? make_delaunay(loaded.mesh, loaded.positions, run_options)
+              : make_delaunay(loaded.mesh, loaded.positions, loaded.attributes, run_options,
+                              &carry);
       timings.delaunay = delaunay_clock.seconds();
       print_warnings(carry.warnings);
       statistics.output(loaded.mesh, loaded.positions, report);

@@ -3,6 +3,7 @@
 #include "make_report.h"
 
 #include <fmt/format.h>
+#include <iostream>
 #include <iterator>
 
 #include "common.h"
@@ -257,6 +258,27 @@ std::string provenance_json(const MakeDelaunayReport& r) {
   }
   out += "\n]\n";
   return out;
+}
+
+void ProgressPrinter::on_pass(const PassProgress& p) {
+  if (!enabled_) return;
+  std::string line =
+      prefix_ +
+      (p.done ? fmt::format("pass {}: {} swaps, {} refinements, {} vertices, {:.2f} s", p.pass,
+                            p.swaps, p.refinements, p.vertices, p.seconds)
+              : fmt::format("pass {} (running): {} swaps so far, {} refinements, {} vertices, "
+                            "{:.2f} s",
+                            p.pass, p.swaps, p.refinements, p.vertices, p.seconds));
+  if (!live_ && clock_.seconds() > 1.0) {
+    live_ = true;
+    for (const auto& held : held_) std::cerr << held << '\n';
+    held_.clear();
+  }
+  if (live_) {
+    std::cerr << line << '\n' << std::flush;
+  } else {
+    held_.push_back(std::move(line));
+  }
 }
 
 }  // namespace delmesh::cli

@@ -1,14 +1,16 @@
 #pragma once
-// What make and table report: the stats JSON (keys fixed by the issues) and
-// the row in the columns of Table 1 (Section 5).
+// What make and table report: the stats JSON (keys fixed by the issues),
+// the row in the columns of Table 1 (Section 5) and the progress lines.
 
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "common.h"
 #include "delmesh/delaunay/make_delaunay.h"
 #include "delmesh/stats/angle_stats.h"
 #include "delmesh/stats/distance.h"
@@ -44,6 +46,24 @@ struct StatisticsPasses {
 /// Boundary edges subtending an obtuse angle (exact): those --boundary keep
 /// leaves, which plain `check` counts against the mesh.
 std::size_t obtuse_boundary_edges(const HalfedgeMesh& mesh, const Positions& positions);
+
+/// Prints make's progress, one line per pass on stderr (`prefix` before
+/// each), but only once `clock` has run for more than a second; earlier
+/// lines are held back and printed then, so fast runs stay silent.
+class ProgressPrinter {
+ public:
+  ProgressPrinter(bool enabled, const Stopwatch& clock, std::string prefix = {})
+      : enabled_(enabled), clock_(clock), prefix_(std::move(prefix)) {}
+  /// For MakeDelaunayOptions::on_pass.
+  void on_pass(const PassProgress& p);
+
+ private:
+  bool enabled_;
+  const Stopwatch& clock_;
+  std::string prefix_;
+  bool live_ = false;
+  std::vector<std::string> held_;
+};
 
 /// "Delaunay mesh", naming the obtuse boundary edges kept, if any: what
 /// `check` with the same --boundary says of the output.

@@ -450,5 +450,28 @@ TEST_F(cli_table, JsonLinesStopAtAFailedWrite) {
   EXPECT_EQ(r.err.find("[2/2]"), std::string::npos) << r.describe();
 }
 
+
+// A mesh that takes long among quick ones gets make's pass lines, after a
+// second, each with its place and name; a quick one stays one line.
+TEST_F(cli_table, ALongMeshGetsMakesPassLines) {
+  const fs::path quick = tmp("tet.obj"), slow = tmp("slow.ply");
+  ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", quick.string()}).exit_code, 0);
+  ASSERT_EQ(
+      run_delmesh({"generate", "planar-random", "--faces", "300000", "-o", slow.string()}).exit_code,
+      0);
+  const RunResult r =
+      run_delmesh({"table", quick.string(), slow.string(), "--no-error", "--format", "csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.describe();
+  EXPECT_EQ(r.err.find("[1/2] tet.obj: pass"), std::string::npos) << r.err;
+  // The mesh's own line ends with its seconds.
+  const std::size_t own = r.err.find("[2/2] slow.ply: ", r.err.rfind("\n[2/2]") + 1);
+  ASSERT_NE(own, std::string::npos) << r.err;
+  const std::size_t end = r.err.find(" s\n", own);
+  ASSERT_NE(end, std::string::npos) << r.err;
+  const double seconds = std::stod(r.err.substr(r.err.rfind(", ", end) + 2));
+  if (seconds < 1.5) GTEST_SKIP() << "the slow mesh took only " << seconds << " s here";
+  EXPECT_NE(r.err.find("[2/2] slow.ply: pass 1"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace delmesh::cli_test

@@ -499,6 +499,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (boundary_loops(mesh) != loops0) bug("the number of boundary loops changed");
   if (rep.output.vertices != mesh.num_vertices() || rep.output.faces != mesh.num_faces())
     bug("the report's counts differ from the mesh");
+  if (rep.status != delmesh::MakeDelaunayStatus::split_not_representable &&
+      rep.unsplittable_reason != delmesh::UnsplittableReason::none)
+    bug("a reason for a split that did not stop the run");
   switch (rep.status) {
     case delmesh::MakeDelaunayStatus::converged:
       if (!delmesh::check_delaunay(mesh, pos, opt.boundary).is_delaunay)
@@ -520,6 +523,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case delmesh::MakeDelaunayStatus::split_not_representable:
       if (!rep.unsplittable[0].is_valid() || !rep.unsplittable[1].is_valid())
         bug("split_not_representable without the edge");
+      if (rep.unsplittable_reason == delmesh::UnsplittableReason::none)
+        bug("split_not_representable without a reason");
       break;
     default:
       bug("a status that is none of the documented ones");

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <span>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -57,7 +58,7 @@ public:
   explicit Fixer(CarryReport& report) : report_(report) {}
   // `input` holds the attribute's input values (any number of rows).
   void fix(AttributeKind kind, ScalarType type, double* v, std::size_t width,
-           const std::vector<double>& input) {
+           std::span<const double> input) {
     if (kind == AttributeKind::normal && width == 3) {
       normalise(v);
     } else {
@@ -87,13 +88,13 @@ public:
   // with float colours in 0..255 exist, and clamping their new vertices to 1
   // would make them white. Interpolation stays in the input's range, so this
   // trims only rounding.
-  double color_max(ScalarType type, const std::vector<double>& input) {
+  double color_max(ScalarType type, std::span<const double> input) {
     if (is_integer(type)) return type_max(type);
     for (const auto& [values, hi] : float_color_max_)
-      if (values == &input) return hi;
+      if (values == input.data()) return hi;
     double hi = 1.0;
     for (const double x : input) hi = std::max(hi, x);
-    float_color_max_.emplace_back(&input, hi);
+    float_color_max_.emplace_back(input.data(), hi);
     return hi;
   }
   void clamp_color(double hi, double* v, std::size_t width) {
@@ -116,7 +117,7 @@ public:
 private:
   CarryReport& report_;
   std::size_t zero_normals_ = 0;
-  std::vector<std::pair<const std::vector<double>*, double>> float_color_max_;
+  std::vector<std::pair<const double*, double>> float_color_max_;
 };
 
 // Checks that every record names a new vertex once, and refers only to input
@@ -496,9 +497,10 @@ private:
 
 // carry_attributes with the input's seams already found (the overload has).
 // `input` (n_in vertices, f_in faces) is needed only for corner attributes
-// and materials: without them it may be null.
+// and materials: without them it may be null. A vertex attribute's values
+// become the output's in place when their capacity holds them.
 MeshAttributes carry(const HalfedgeMesh* input, std::size_t n_in, std::size_t f_in,
-                     const MeshAttributes& attributes, std::vector<bool> in_seam,
+                     MeshAttributes attributes, std::vector<bool> in_seam,
                      const HalfedgeMesh& output, const MakeDelaunayReport& report,
                      CarryReport* carry_report) {
   CarryReport local;
@@ -522,15 +524,22 @@ MeshAttributes carry(const HalfedgeMesh* input, std::size_t n_in, std::size_t f_
   out.comments = attributes.comments;
   Fixer fixer(cr);
   out.vertex.reserve(attributes.vertex.size());
-  for (const VertexAttribute& a : attributes.vertex) {
+  for (VertexAttribute& a : attributes.vertex) {
     VertexAttribute b;
     b.name = a.name;
     b.kind = a.kind;
     b.channels = a.channels;
     b.type = a.type;
     const std::size_t w = a.width();
-    b.values.reserve(n_all * w);
-    b.values = a.values;
+    // Without a copy where the reader left room (peak memory).
+    if (a.values.capacity() >= n_all * w) {
+      b.values = std::move(a.values);
+    } else {
+      b.values.reserve(n_all * w);
+      b.values = a.values;
+      std::vector<double>().swap(a.values);
+    }
+    const std::span<const double> in_values(b.values.data(), n_in * w);  // not written below
     b.values.resize(n_all * w, 0.0);
     for (const SurfacePoint& p : report.provenance) {
       double* x = b.values.data() + p.vertex.idx() * w;
@@ -539,7 +548,7 @@ MeshAttributes carry(const HalfedgeMesh* input, std::size_t n_in, std::size_t f_
         const double* y = b.values.data() + p.from[i].idx() * w;
         for (std::size_t c = 0; c < w; ++c) x[c] += p.weights[i] * y[c];
       }
-      fixer.fix(a.kind, a.type, x, w, a.values);
+      fixer.fix(a.kind, a.type, x, w, in_values);
     }
     b.values.resize(n_out * w);
     out.vertex.push_back(std::move(b));
@@ -593,8 +602,8 @@ MakeDelaunayReport make_delaunay(HalfedgeMesh& mesh, Positions& positions,
   std::optional<HalfedgeMesh> input;
   if (corners) input = mesh;
   MakeDelaunayReport report = make_delaunay(mesh, positions, run);
-  attributes = carry(input ? &*input : nullptr, n_in, f_in, attributes, std::move(fixed), mesh,
-                     report, carry_report);
+  attributes = carry(input ? &*input : nullptr, n_in, f_in, std::move(attributes),
+                     std::move(fixed), mesh, report, carry_report);
   if (carry_report != nullptr) carry_report->seam_edges = edges.size();
   return report;
 }

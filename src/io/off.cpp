@@ -35,7 +35,8 @@ public:
     detail::reserve_huge(result_.mesh.positions, with_room(std::min(vertex_count_, remaining / 6)));
     detail::reserve_huge(result_.mesh.triangles, std::min(face_count_, remaining / 8));
     if (normals_ || colors_ || texcoords_) {
-      const std::size_t n = std::min(vertex_count_, remaining / 6);
+      // With the positions' room: make carries the values in place (carry.cpp).
+      const std::size_t n = with_room(std::min(vertex_count_, remaining / 6));
       if (normals_) normal_values_.reserve(3 * n);
       if (colors_) color_values_.reserve(4 * n);
       if (texcoords_) texcoord_values_.reserve(2 * n);

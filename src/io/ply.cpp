@@ -329,9 +329,10 @@ private:
       Property* one = &p;
       add(p.name, AttributeKind::generic, std::span<Property* const>(&one, 1));
     }
+    // With the positions' room: make carries the values in place (carry.cpp).
     for (VertexAttribute& a : out)
-      a.values.reserve(a.width() * static_cast<std::size_t>(std::min<std::uint64_t>(
-                                       element.count, body_size() / 4 + 1)));
+      a.values.reserve(a.width() * with_room(static_cast<std::size_t>(std::min<std::uint64_t>(
+                                       element.count, body_size() / 4 + 1))));
   }
 
   // After vertex i's properties: its attribute values from the row.

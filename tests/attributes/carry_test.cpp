@@ -491,6 +491,42 @@ TEST(Carry, FloatColoursBeyondOneAreNotClampedToOne) {
   }
 }
 
+// Values with room for the added vertices (as the PLY and OFF readers leave)
+// are carried in their own storage, to the same results as values without.
+TEST(Carry, ValuesWithRoomCarryTheSame) {
+  for (const Family family : {Family::noisy_sphere, Family::torus_knot, Family::hemisphere}) {
+    IndexedMesh m = generate(family);
+    MeshAttributes a = generate_attributes(m, {.texcoords = false});
+    VertexAttribute c;
+    c.name = "color";
+    c.kind = AttributeKind::color;
+    c.channels = {"red", "green", "blue"};
+    for (const Vec3& p : m.positions) c.values.insert(c.values.end(), {128 + 20 * p.x(), 128 + 20 * p.y(), 0.5});
+    a.vertex.push_back(c);
+    for (const auto& [mode, options] : modes()) {
+      SCOPED_TRACE(std::string(to_string(family)) + " " + mode);
+      const CarryRun plain = run({to_string(family), m, a}, options);
+      ASSERT_GT(plain.report.vertices_added, 0u);
+      CarryRun r;
+      r.out = test::build(m);
+      r.out_attrs = a;
+      std::vector<const double*> storage;
+      for (VertexAttribute& v : r.out_attrs.vertex) {
+        v.values.reserve(4 * v.values.size());
+        storage.push_back(v.values.data());
+      }
+      r.report = make_delaunay(r.out.mesh, r.out.positions, r.out_attrs, options, &r.carry);
+      ASSERT_EQ(r.out_attrs.vertex.size(), plain.out_attrs.vertex.size());
+      for (std::size_t k = 0; k < storage.size(); ++k) {
+        EXPECT_EQ(r.out_attrs.vertex[k].values, plain.out_attrs.vertex[k].values) << k;
+        EXPECT_EQ(r.out_attrs.vertex[k].values.data(), storage[k]) << k;
+      }
+      EXPECT_EQ(r.carry.renormalised, plain.carry.renormalised);
+      EXPECT_EQ(r.carry.clamped, plain.carry.clamped);
+    }
+  }
+}
+
 // Box-projected charts are affine in the position: every output corner's UV
 // is its chart's projection of the vertex, the chart read off the face's
 // atlas cell. A corner on the wrong side of a seam takes another chart's

@@ -8,6 +8,9 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -44,11 +47,21 @@ int run(int argc, char** argv) {
       "point double precision cannot hold, or broken by STL float rounding); also\n"
       "idt, and table when no mesh was skipped.");
 
-  const std::array<Command, 12> commands = {
-      add_make_command(app),      add_check_command(app),    add_repair_command(app),
-      add_convert_command(app),   add_generate_command(app), add_distance_command(app),
-      add_table_command(app),     add_idt_command(app),      add_laplacian_command(app),
-      add_voronoi_command(app),   add_report_command(app),   add_render_command(app)};
+  using AddCommand = Command (*)(CLI::App&);
+  static constexpr std::array<std::pair<std::string_view, AddCommand>, 12> all = {{
+      {"make", add_make_command},         {"check", add_check_command},
+      {"repair", add_repair_command},     {"convert", add_convert_command},
+      {"generate", add_generate_command}, {"distance", add_distance_command},
+      {"table", add_table_command},       {"idt", add_idt_command},
+      {"laplacian", add_laplacian_command}, {"voronoi", add_voronoi_command},
+      {"report", add_report_command},     {"render", add_render_command}}};
+  // Only the command named first is built (all for --help and the like):
+  // building all twelve took about 0.4 MB of every run's peak memory.
+  std::vector<Command> commands;
+  for (const auto& [name, add] : all)
+    if (argc > 1 && argv[1] == name) commands.push_back(add(app));
+  if (commands.empty())
+    for (const auto& [name, add] : all) commands.push_back(add(app));
   // CLI11 reports a mistyped command as "a subcommand is required": name it.
   const auto known = [&](const char* name) {
     for (const CLI::App* sub : app.get_subcommands({}))

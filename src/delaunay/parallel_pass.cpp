@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <span>
 #include <vector>
 
@@ -10,16 +11,20 @@
 
 namespace delmesh::detail {
 
-void Runner::prepare_parts(std::uint64_t mult, const std::vector<std::uint32_t>& mixed) {
+void Runner::prepare_parts(std::uint64_t mult, const std::vector<std::uint64_t>& mixed) {
   part_mult_ = mult;
   const std::size_t nv = m_.num_vertices();
   num_parts_ = static_cast<std::uint32_t>(((nv - 1) * mult >> 32) + 1);
   border_.assign((nv + 63) / 64, 0);
   // A vertex with a neighbour in another part has a face with vertices in two
   // parts: the scan's mixed faces.
-  for (const std::uint32_t f : mixed)
-    for (const Vertex v : m_.face_vertices(Face(f)))
-      border_[v.idx() >> 6] |= std::uint64_t{1} << (v.idx() & 63);
+  for (std::size_t w = 0; w < mixed.size(); ++w) {
+    for (std::uint64_t b = mixed[w]; b != 0; b &= b - 1) {
+      const Face f(static_cast<std::uint32_t>(64 * w + std::countr_zero(b)));
+      for (const Vertex v : m_.face_vertices(f))
+        border_[v.idx() >> 6] |= std::uint64_t{1} << (v.idx() & 63);
+    }
+  }
 }
 
 void Runner::swap_part(std::uint32_t part, PartWorker& w, std::size_t budget) {

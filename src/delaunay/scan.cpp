@@ -20,6 +20,7 @@ namespace {
 // nothing. The chunks, and so the merged result, do not depend on the
 // number of workers; they are surface_stats' too (kFaceChunk).
 constexpr std::size_t kChunk = kFaceChunk;
+static_assert(kChunk % 64 == 0, "a chunk's faces fill whole words of ScanResult::mixed");
 
 // Faces ahead whose halfedges (twice this) and positions are prefetched: the
 // loads of a face's corners waited on the cache (docs/design.md, "Speed").
@@ -35,7 +36,6 @@ constexpr std::size_t kDecideBlock = 256, kDecideAhead = 8;
 struct alignas(64) ChunkResult {
   FaceStatsAccumulator stats;
   std::exception_ptr error;
-  std::vector<std::uint32_t> mixed;
 };
 
 // An edge can be NLD only beside a corner whose cosine is not certainly
@@ -47,7 +47,7 @@ struct alignas(64) ChunkResult {
 template <bool kStatistics>
 void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& opt,
                 std::size_t begin, std::size_t end, ChunkResult& out,
-                std::vector<std::uint64_t>& nld_bits) {
+                std::vector<std::uint64_t>& nld_bits, std::vector<std::uint64_t>& mixed_bits) {
   FaceStatsAccumulator stats;
   auto first = [&](std::size_t i) { return m.halfedge(Face(static_cast<std::uint32_t>(i))); };
   // The edges beside a corner that is not certainly acute, decided after each
@@ -98,7 +98,7 @@ void scan_faces(const HalfedgeMesh& m, const Positions& pos, const ScanOptions& 
       auto part = [&](Vertex x) { return (std::uint64_t{x.idx()} * opt.part_mult) >> 32; };
       const std::uint64_t p0 = part(m.tail(hs[0]));
       if (part(m.tip(hs[0])) != p0 || part(m.tip(hs[1])) != p0)
-        out.mixed.push_back(static_cast<std::uint32_t>(f));
+        mixed_bits[f >> 6] |= std::uint64_t{1} << (f & 63);  // the word is this chunk's
     }
     unsigned mask;
     if constexpr (kStatistics) {
@@ -135,13 +135,16 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   // the workers need no lists of their own to sort and merge (docs/design.md,
   // "Speed").
   std::vector<std::uint64_t> bits((mesh.num_edges() + 63) / 64, 0);
+  // A bit per face, not a list: most faces can be mixed (8 bytes each with
+  // the list's growth, at make's peak).
+  std::vector<std::uint64_t> mixed(options.part_mult != 0 ? (nf + 63) / 64 : 0, 0);
   auto scan_chunk = [&](std::size_t c) {
     try {
       const std::size_t begin = c * kChunk, end = std::min(nf, (c + 1) * kChunk);
       if (options.statistics) {
-        scan_faces<true>(mesh, pos, options, begin, end, chunks[c], bits);
+        scan_faces<true>(mesh, pos, options, begin, end, chunks[c], bits, mixed);
       } else {
-        scan_faces<false>(mesh, pos, options, begin, end, chunks[c], bits);
+        scan_faces<false>(mesh, pos, options, begin, end, chunks[c], bits, mixed);
       }
     } catch (...) {
       chunks[c].error = std::current_exception();
@@ -155,11 +158,9 @@ ScanResult scan_mesh(const HalfedgeMesh& mesh, const Positions& pos, const ScanO
   // Merged in face order, whichever worker took a chunk: the same result on
   // every run, and the lowest refused face is the one reported.
   FaceStatsAccumulator stats;
-  std::vector<std::uint32_t> mixed;
   for (const ChunkResult& c : chunks) {
     if (c.error) std::rethrow_exception(c.error);
     stats.merge(c.stats);
-    mixed.insert(mixed.end(), c.mixed.begin(), c.mixed.end());
   }
   std::size_t count = 0;
   for (const std::uint64_t b : bits) count += static_cast<std::size_t>(std::popcount(b));

@@ -17,9 +17,9 @@ namespace delmesh::detail {
 struct ScanResult {
   std::vector<std::uint32_t> nld;  ///< edges that need work, by increasing index
   SurfaceStats stats;              ///< of the whole mesh (ScanOptions::statistics)
-  /// With ScanOptions::part_mult: the faces with vertices in two parts, by
-  /// increasing index.
-  std::vector<std::uint32_t> mixed;
+  /// With ScanOptions::part_mult: the faces with vertices in two parts, a
+  /// bit per face (face f: bit f & 63 of word f >> 6).
+  std::vector<std::uint64_t> mixed;
 };
 
 /// A check of face f; `surely_proper` is true when the scan's filter has

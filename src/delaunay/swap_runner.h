@@ -151,7 +151,7 @@ private:
                      core(part, m_.tip(m_.next(h))) && core(part, m_.tip(m_.next(t)));
     return all ? static_cast<std::uint8_t>(part) : kNoPart;
   }
-  void prepare_parts(std::uint64_t mult, const std::vector<std::uint32_t>& mixed);
+  void prepare_parts(std::uint64_t mult, const std::vector<std::uint64_t>& mixed);
   std::size_t parallel_swaps();
   // During a long pass: on_pass with done = false, at most once per
   // progress_interval (from the calling thread only), the pass's `swaps` and

@@ -1,6 +1,8 @@
 // delmesh table: make (without writing) on several meshes and print one row
 // per mesh in the columns of Table 1 (Section 5), as Markdown, CSV or JSON.
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -157,14 +159,26 @@ int run_table(const TableArgs& args) {
   // jsonl: each mesh's line goes out as soon as it is done, so that a run
   // over a data set that is interrupted keeps what it finished.
   const bool lines = args.format == "jsonl";
+  // Each line in one write(2) where the system allows: a run killed between
+  // two lines leaves only whole ones (a full disk can still cut the last).
   const auto put_line = [](const json& entry) {
-    std::cout << entry.dump(-1, ' ', false, json::error_handler_t::replace) << '\n' << std::flush;
-    if (!std::cout) throw IoError("cannot write to standard output");
+    const std::string line = entry.dump(-1, ' ', false, json::error_handler_t::replace) + '\n';
+    std::cout.flush();
+    for (std::size_t done = 0; done < line.size();) {
+      const ssize_t n = ::write(STDOUT_FILENO, line.data() + done, line.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw IoError("cannot write to standard output");
+      done += static_cast<std::size_t>(n);
+    }
   };
-  const auto skip = [&](const std::string& path, const char* kind, const std::string& message) {
+  // "index" tells the lines apart where names do not (bytes that are not
+  // UTF-8 are written as U+FFFD).
+  const auto skip = [&](std::size_t index, const std::string& path, const char* kind,
+                        const std::string& message) {
     print_error(fmt::format("{}: skipped: {}", path, without_path(message, path)));
     skipped.push_back(path);
-    if (lines) put_line({{"mesh", path}, {"skipped", kind}, {"error", message}});
+    if (lines)
+      put_line({{"mesh", path}, {"index", index}, {"skipped", kind}, {"message", message}});
   };
   const std::vector<std::string> names = row_names(meshes);
   for (std::size_t i = 0; i < meshes.size(); ++i) {
@@ -241,6 +255,7 @@ int run_table(const TableArgs& args) {
           j["seconds"]["error"] = timings.error;
         }
         json entry = {{"mesh", path}};
+        if (lines) entry["index"] = i;
         entry.update(j);
         if (lines) {
           put_line(entry);
@@ -252,15 +267,15 @@ int run_table(const TableArgs& args) {
       throw;  // standard output failed: no later line would get there either
     } catch (const UsageError& e) {
       bad_input = true;
-      skip(path, "bad_input", e.what());
+      skip(i, path, "bad_input", e.what());
     } catch (const InputError& e) {
       bad_input = true;
-      skip(path, "bad_input", e.what());
+      skip(i, path, "bad_input", e.what());
     } catch (const std::exception& e) {
       // One mesh that fails otherwise (out of memory on a large one, an
       // internal error) does not take the rows of the others with it.
       internal_error = true;
-      skip(path, "internal_error", fmt::format("internal error: {}", e.what()));
+      skip(i, path, "internal_error", fmt::format("internal error: {}", e.what()));
     }
   }
   if (args.format == "json") text = list.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
@@ -345,9 +360,10 @@ Command add_table_command(CLI::App& parent) {
   app->add_option("--format", args->format,
                   "md (Markdown table, default), csv, json (a list with one object per mesh: "
                   "'mesh' and the keys of make --stats), or jsonl (JSON Lines: the same "
-                  "objects, one a line, each written as soon as its mesh is done, and for a "
-                  "skipped mesh 'mesh', 'skipped' (bad_input or internal_error) and 'error'); "
-                  "md, csv and json are written at the end")
+                  "objects with 'index', the mesh's place from 0, one a line, each written as "
+                  "soon as its mesh is done, and for a skipped mesh 'mesh', 'index', 'skipped' "
+                  "(bad_input or internal_error) and 'message'); md, csv and json are written "
+                  "at the end")
       ->check(CLI::IsMember({"md", "csv", "json", "jsonl"}));
   app->add_flag("--no-error", args->no_error, "Skip the geometric error (faster)");
   app->add_flag("--measure-error", args->measure_error,

@@ -373,9 +373,13 @@ TEST_F(cli_table, JsonLinesHaveALinePerMeshInOrderTheSkippedIncluded) {
   EXPECT_EQ(lines[0]["mesh"], a.string());
   EXPECT_EQ(lines[1]["mesh"], bad.string());
   EXPECT_EQ(lines[2]["mesh"], b.string());
+  for (std::size_t i = 0; i < lines.size(); ++i) EXPECT_EQ(lines[i]["index"], i);
   EXPECT_EQ(lines[1]["skipped"], "bad_input");
-  EXPECT_NE(lines[1]["error"].get<std::string>().find("bad.obj"), std::string::npos) << r.out;
+  EXPECT_NE(lines[1]["message"].get<std::string>().find("bad.obj"), std::string::npos) << r.out;
   EXPECT_FALSE(lines[1].contains("swaps"));
+  // "error" is the geometric error's, as in the json format, never a message.
+  EXPECT_FALSE(lines[1].contains("error"));
+  EXPECT_TRUE(lines[0]["error"].is_object());
   // On stderr the path is said once (the reader's message starts with it,
   // and its line number).
   const std::size_t said = r.err.find(bad.string() + ": skipped: line 4: not a triangle mesh");
@@ -391,6 +395,7 @@ TEST_F(cli_table, JsonLinesHaveALinePerMeshInOrderTheSkippedIncluded) {
   for (const auto& [line, object] : {std::pair{lines[0], list[0]}, std::pair{lines[2], list[1]}}) {
     EXPECT_FALSE(line.contains("skipped"));
     nlohmann::json x = line, y = object;
+    x.erase("index");
     x.erase("seconds");
     y.erase("seconds");
     EXPECT_EQ(x, y);
@@ -451,26 +456,32 @@ TEST_F(cli_table, JsonLinesStopAtAFailedWrite) {
 }
 
 
-// A mesh that takes long among quick ones gets make's pass lines, after a
-// second, each with its place and name; a quick one stays one line.
+// A mesh that takes long among quick ones gets make's pass lines, once it
+// has run for a second, each with its place and name; a quick one stays one
+// line. The slow one here is a named pipe that gets its data after 1.2 s.
 TEST_F(cli_table, ALongMeshGetsMakesPassLines) {
-  const fs::path quick = tmp("tet.obj"), slow = tmp("slow.ply");
+  const fs::path quick = tmp("tet.obj"), data = tmp("data.obj"), slow = tmp("slow.obj");
   ASSERT_EQ(run_delmesh({"generate", "tetrahedron", "-o", quick.string()}).exit_code, 0);
-  ASSERT_EQ(
-      run_delmesh({"generate", "planar-random", "--faces", "300000", "-o", slow.string()}).exit_code,
-      0);
-  const RunResult r =
-      run_delmesh({"table", quick.string(), slow.string(), "--no-error", "--format", "csv"});
+  ASSERT_EQ(run_delmesh({"generate", "planar-random", "--faces", "2000", "-o", data.string()})
+                .exit_code,
+            0);
+  ASSERT_EQ(::mkfifo(slow.c_str(), 0600), 0);
+  std::thread writer([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    write_file(slow, read_bytes(data));
+  });
+  const RunResult r = run_delmesh({"table", quick.string(), slow.string(), "--no-error"});
+  writer.join();
   ASSERT_EQ(r.exit_code, 0) << r.describe();
   EXPECT_EQ(r.err.find("[1/2] tet.obj: pass"), std::string::npos) << r.err;
-  // The mesh's own line ends with its seconds.
-  const std::size_t own = r.err.find("[2/2] slow.ply: ", r.err.rfind("\n[2/2]") + 1);
+  EXPECT_NE(r.err.find("[2/2] slow.obj: pass 1: "), std::string::npos) << r.err;
+  // Then the mesh's own line, last.
+  const std::size_t own = r.err.rfind("[2/2] slow.obj: ");
   ASSERT_NE(own, std::string::npos) << r.err;
-  const std::size_t end = r.err.find(" s\n", own);
-  ASSERT_NE(end, std::string::npos) << r.err;
-  const double seconds = std::stod(r.err.substr(r.err.rfind(", ", end) + 2));
-  if (seconds < 1.5) GTEST_SKIP() << "the slow mesh took only " << seconds << " s here";
-  EXPECT_NE(r.err.find("[2/2] slow.ply: pass 1"), std::string::npos) << r.err;
+  EXPECT_GT(own, r.err.rfind(": pass ")) << r.err;
+  EXPECT_NE(r.err.find(" edges, ", own), std::string::npos) << r.err;
+  const RunResult quiet = run_delmesh({"table", data.string(), "--no-error", "-q"});
+  EXPECT_EQ(quiet.err, "") << quiet.describe();
 }
 
 }  // namespace

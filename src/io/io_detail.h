@@ -54,6 +54,20 @@ inline bool is_blank(char c) {
 }
 inline bool is_space(char c) { return is_blank(c) || c == '\n'; }
 
+/// True when `text` is a number written in digits (1e400), not inf or nan:
+/// read as a double and infinite, it is beyond the doubles' range rather
+/// than a non-finite value the file holds.
+inline bool written_in_digits(std::string_view text) {
+  if (text.starts_with('-') || text.starts_with('+')) text.remove_prefix(1);
+  return !text.empty() && ((text[0] >= '0' && text[0] <= '9') || text[0] == '.');
+}
+
+/// "non-finite", or for a number in digits "out-of-range (beyond double)":
+/// the words before "coordinate 'TEXT'" in a reader's message.
+inline const char* nonfinite_words(std::string_view text) {
+  return written_in_digits(text) ? "out-of-range (beyond double)" : "non-finite";
+}
+
 // ---------------------------------------------------------------------------
 // Text scanning
 

@@ -186,9 +186,9 @@ private:
       const char* start = in_.pos();
       p[i] = in_.read_double(names[static_cast<std::size_t>(i)]);
       if (!std::isfinite(p[i])) {
-        in_.fail(fmt::format("non-finite coordinate {} in vertex {} (counting from 1, as OBJ)",
-                             quote({start, static_cast<std::size_t>(in_.pos() - start)}),
-                             positions().size() + 1));
+        const std::string_view text(start, static_cast<std::size_t>(in_.pos() - start));
+        in_.fail(fmt::format("{} coordinate {} in vertex {} (counting from 1, as OBJ)",
+                             nonfinite_words(text), quote(text), positions().size() + 1));
       }
     }
     // A weight (1 value) or a colour (3 or 4) may follow; they must still be
@@ -331,9 +331,14 @@ private:
       if (n == hi) in_.fail(fmt::format("more than {} values where {} was expected", hi, what));
       const char* start = in_.pos();
       const double x = in_.read_double(what);
-      if (!std::isfinite(x) && table.nonfinite.empty())
-        table.nonfinite = fmt::format("line {} has the non-finite value {}", in_.line(),
-                                      quote({start, static_cast<std::size_t>(in_.pos() - start)}));
+      if (!std::isfinite(x) && table.nonfinite.empty()) {
+        const std::string_view text(start, static_cast<std::size_t>(in_.pos() - start));
+        table.nonfinite =
+            written_in_digits(text)
+                ? fmt::format("line {} has the value {}, beyond the range of the doubles",
+                              in_.line(), quote(text))
+                : fmt::format("line {} has the non-finite value {}", in_.line(), quote(text));
+      }
       table.values.push_back(x);
       ++n;
     }

@@ -145,8 +145,9 @@ private:
       const char* start = in_.pos();
       p[static_cast<Eigen::Index>(k)] = in_.read_double(names[k]);
       if (!std::isfinite(p[static_cast<Eigen::Index>(k)])) {
-        in_.fail(fmt::format("non-finite coordinate {} in vertex {} (counting from 0)",
-                             quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
+        const std::string_view text(start, static_cast<std::size_t>(in_.pos() - start));
+        in_.fail(fmt::format("{} coordinate {} in vertex {} (counting from 0)",
+                             nonfinite_words(text), quote(text), i));
       }
     }
     if (normals_ || colors_ || texcoords_) {

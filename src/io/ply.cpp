@@ -12,7 +12,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -353,13 +352,7 @@ private:
                              double read, std::string_view text = {}) {
     if (!std::isfinite(v)) {
       const std::uint32_t key = p.role == Role::face_texcoord ? kUnassigned : p.slot;
-      // A number written in digits that is infinite once read (1e400) is
-      // beyond the doubles, not a non-finite value (inf, nan).
-      const std::string_view digits = text.substr(std::min<std::size_t>(
-          text.size(), text.starts_with('-') || text.starts_with('+') ? 1 : 0));
-      const bool overflowed =
-          !digits.empty() && (std::isdigit(static_cast<unsigned char>(digits[0])) != 0 ||
-                              digits[0] == '.');
+      const bool overflowed = written_in_digits(text);
       if (!nonfinite_.contains(key))
         nonfinite_[key] =
             std::isfinite(read)
@@ -500,9 +493,11 @@ private:
               // The declared type decides, as in binary files.
               const double v = as_declared(p.type, read);
               if (!std::isfinite(v)) {
+                const std::string_view text(start, static_cast<std::size_t>(in_.pos() - start));
                 in_.fail(fmt::format("{} coordinate {} in vertex {} (counting from 0)",
-                                     std::isfinite(read) ? "out-of-range (beyond float)" : "non-finite",
-                                     quote({start, static_cast<std::size_t>(in_.pos() - start)}), i));
+                                     std::isfinite(read) ? "out-of-range (beyond float)"
+                                                         : nonfinite_words(text),
+                                     quote(text), i));
               }
               xyz[static_cast<std::size_t>(p.role) - static_cast<std::size_t>(Role::x)] = v;
             }

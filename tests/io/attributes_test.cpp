@@ -225,6 +225,10 @@ TEST(ObjAttributes, MalformedAttributeData) {
   EXPECT_TRUE(dropped(v + "vt 0 nan\nf 1/1 2/1 3/1\n",
                       "dropped the texture coordinates: line 4 has the non-finite value 'nan'")
                   .corner.empty());
+  EXPECT_TRUE(dropped(v + "vt 0 1e400\nf 1/1 2/1 3/1\n",
+                      "dropped the texture coordinates: line 4 has the value '1e400', beyond the "
+                      "range of the doubles")
+                  .corner.empty());
   const MeshAttributes kept = dropped(v + "vt 0 0\nvn nan 0 1\nf 1/1/1 2/1/1 3/1/1\n",
                                       "dropped the normal coordinates: line 5");
   ASSERT_EQ(kept.corner.size(), 1u);
@@ -499,6 +503,8 @@ TEST(PlyAttributes, AsciiFloatOverflowIsNamedAsOutOfRange) {
                    "out-of-range (beyond float) coordinate '1e39' in vertex 1");
   EXPECT_ERROR_HAS(head + "0 0 0 0 0\nnan 0 0 0 0\n0 1 0 0 0\n" + face, MeshFormat::ply,
                    "non-finite coordinate 'nan' in vertex 1");
+  EXPECT_ERROR_HAS(head + "0 0 0 0 0\n1e400 0 0 0 0\n0 1 0 0 0\n" + face, MeshFormat::ply,
+                   "out-of-range (beyond double) coordinate '1e400' in vertex 1");
 }
 
 // Beyond the doubles (1e400, in a float or a double property) the value read

@@ -121,7 +121,10 @@ TEST(Obj, Errors) {
                    "in vertex 2 (counting from 1, as OBJ)");
   EXPECT_ERROR_HAS("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", MeshFormat::obj,
                    "vertex index 4 is out of range (OBJ counts from 1)");
-  EXPECT_ERROR_HAS("v 0 0 1e999\n", MeshFormat::obj, "non-finite");
+  // A number beyond the doubles is named so, not as a non-finite value.
+  EXPECT_ERROR_HAS("v 0 0 1e999\n", MeshFormat::obj,
+                   "f:1: out-of-range (beyond double) coordinate '1e999'");
+  EXPECT_ERROR_HAS("v 0 0 -.5E400\n", MeshFormat::obj, "out-of-range (beyond double)");
   EXPECT_ERROR_HAS("v 0 0 1.5.5\n", MeshFormat::obj, "'1.5.5'");
   EXPECT_ERROR_HAS("v 0 0\nf 1 1 1\n", MeshFormat::obj, "f:1: line ends where a z coordinate");
   EXPECT_ERROR_HAS("v 0 0", MeshFormat::obj, "truncated");
@@ -366,6 +369,8 @@ TEST(Off, Errors) {
   EXPECT_ERROR_HAS("NOPE\n", MeshFormat::off, "not an OFF file");
   EXPECT_ERROR_HAS("4OFF\n", MeshFormat::off, "only 3D");
   EXPECT_ERROR_HAS("OFF\n1 1 0\ninf 0 0\n", MeshFormat::off, "f:3: non-finite coordinate 'inf'");
+  EXPECT_ERROR_HAS("OFF\n1 1 0\n1e400 0 0\n", MeshFormat::off,
+                   "f:3: out-of-range (beyond double) coordinate '1e400'");
   EXPECT_ERROR_HAS("OFF\n2 1 0\n0 0 0\ninf 0 0\n", MeshFormat::off, "in vertex 1 (counting from 0)");
 }
 

@@ -46,7 +46,10 @@ namespace detail {
 
 Blocked Runner::blocked_reason(Edge e) const {
   if (m_.is_boundary(e)) return Blocked::boundary;
-  if (!m_.can_flip(e)) return Blocked::unswappable;
+  if (!m_.can_flip(e)) return Blocked::unswappable;  // the opposing edge exists (Section 4.2.4)
+  // Nor is a swap into a face of zero area made (a fold of a flat mesh):
+  // refine_tet splits such an edge as a 2-exposed one.
+  if (swap_makes_zero_area_face(m_, pos_, e)) return Blocked::unswappable;
   return Blocked::none;
 }
 
@@ -77,13 +80,17 @@ void Runner::refine_tet(Edge e) {
   const Vertex p = m_.tail(h), q = m_.tip(h);
   const Vertex u = m_.tip(m_.next(h)), v = m_.tip(m_.next(t));
   // Swap tet (p, q, u, v): faces (p,q,u), (q,p,v) are in the mesh; is either
-  // face on [u, v] a face of the tet too?
+  // face on [u, v] a face of the tet too? Without an edge [u, v], e is
+  // unswappable because its swap would make a zero-area face
+  // (blocked_reason): the tet shares only e's faces with the mesh, as a
+  // 2-exposed one, and the split below makes four proper faces.
   const Halfedge uv = m_.find_halfedge(u, v);
-  DELMESH_ASSERT(uv.is_valid());
+  DELMESH_ASSERT(uv.is_valid() || swap_makes_zero_area_face(m_, pos_, e));
   auto third = [&](Halfedge g) {
     return m_.is_boundary(g) ? Vertex() : m_.tip(m_.next(g));
   };
-  const Vertex w1 = third(uv), w2 = third(HalfedgeMesh::twin(uv));
+  const Vertex w1 = uv.is_valid() ? third(uv) : Vertex();
+  const Vertex w2 = uv.is_valid() ? third(HalfedgeMesh::twin(uv)) : Vertex();
   const bool has_p = w1 == p || w2 == p;
   const bool has_q = w1 == q || w2 == q;
   std::vector<std::uint32_t> touched;

@@ -56,7 +56,7 @@ void Runner::swap_part(std::uint32_t part, PartWorker& w, std::size_t budget) {
     const Edge e(top.edge);
     if (top.stamp != stamp_[top.edge]) continue;  // stale
     DELMESH_ASSERT(needs_work(e) && owner(e) == part);
-    if (!m_.can_flip(e)) {
+    if (blocked_reason(e) != Blocked::none) {
       w.refine.push_back(e.idx());
       continue;
     }

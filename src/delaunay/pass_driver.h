@@ -40,6 +40,22 @@ inline bool needs_work(const HalfedgeMesh& m, const Positions& pos, Edge e, bool
   return !is_locally_delaunay(m, pos, e);
 }
 
+// True if swapping interior edge e would make a face of zero area: an
+// endpoint of e lies on the line through the apexes c and d (exact test; it
+// also holds where two of the points coincide). That needs the four points
+// coplanar, and where e's faces lie side by side in their plane an NLD
+// edge's quad is strictly convex and its swap proper: it happens where the
+// two faces fold onto one side of e (a flat mesh whose coordinates were
+// rounded). A face with an angle of 0 or pi is one that no later decision
+// can take (validate_input refuses it), so the swap runner counts such an
+// edge as unswappable (Runner::blocked_reason) and splits it.
+inline bool swap_makes_zero_area_face(const HalfedgeMesh& m, const Positions& pos, Edge e) {
+  const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
+  const Vec3& c = pos[m.tip(m.next(h))];
+  const Vec3& d = pos[m.tip(m.next(t))];
+  return collinear(c, d, pos[m.tail(h)]) || collinear(c, d, pos[m.tip(h)]);
+}
+
 // The star walk after a split: visit(h) for every halfedge h out of v,
 // clockwise from m.halfedge(v).
 template <class Visit>

@@ -7,6 +7,7 @@ delmesh_add_test(delaunay_tests
   properties_test.cpp
   preserve_geometry_test.cpp
   fixed_edges_test.cpp
+  folds_test.cpp
   provenance_test.cpp
   scale_test.cpp
   scan_test.cpp

@@ -7,12 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "delaunay/delaunay_test_util.h"
 #include "delmesh/generate/generate.h"
+#include "delmesh/geometry/predicates.h"
 
 namespace delmesh {
 namespace {
@@ -138,6 +140,44 @@ TEST(ParallelSwaps, BoundaryKeepOnAPlanarMeshGivesADelaunayTriangulation) {
   EXPECT_GT(run.report.parallel_swaps, 0u);
   // Planar and no boundary split: no vertex is added.
   EXPECT_EQ(run.report.vertices_added, 0u);
+}
+
+// 1100 copies, side by side, of planar-random (seed 29, 60 faces) rounded
+// to 1/64, whose folds hold NLD edges that a swap would turn into a face of
+// zero area (folds_test.cpp): the parts refuse those swaps as the one queue
+// does, and both runs end Delaunay without a face of zero area.
+TEST(ParallelSwaps, FoldedCopiesMakeNoZeroAreaFaceInTheParts) {
+  IndexedMesh one = generate(Family::planar_random, {.seed = 29, .target_faces = 60});
+  for (Vec3& p : one.positions)
+    for (int i = 0; i < 3; ++i) p[i] = std::nearbyint(p[i] * 64) / 64;
+  IndexedMesh in;
+  for (std::uint32_t k = 0; k < 1100; ++k) {
+    const auto base = static_cast<std::uint32_t>(in.positions.size());
+    for (const Vec3& p : one.positions) in.positions.push_back(p + Vec3(2.0 * k, 0, 0));
+    for (const Triangle& t : one.triangles)
+      in.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+  }
+  auto zero_area = [](const HalfedgeMesh& m, const Positions& pos) {
+    std::size_t n = 0;
+    for (const Triangle& t : m.triangles())
+      n += collinear(pos[Vertex(t[0])], pos[Vertex(t[1])], pos[Vertex(t[2])]);
+    return n;
+  };
+  {
+    const test::MeshWithPositions m = test::build(in);
+    ASSERT_EQ(zero_area(m.mesh, m.positions), 0u);
+  }
+  for (const bool parallel : {true, false}) {
+    SCOPED_TRACE(parallel ? "parts" : "one queue");
+    const auto run = run_checked(in, {.parallel_swaps = parallel});
+    const MakeDelaunayReport& r = run.report;
+    ASSERT_GE(r.input.edges, 100'000u);
+    ASSERT_GE(r.nld_edges_before, 16'384u);
+    EXPECT_EQ(r.parallel_swaps > 0, parallel);
+    EXPECT_TRUE(r.converged()) << to_string(r.status);
+    EXPECT_GT(r.refined.exposed2, 0u);
+    EXPECT_EQ(zero_area(run.m.mesh, run.m.positions), 0u);
+  }
 }
 
 TEST(ParallelSwaps, SmallMeshesAndOtherModesRunOnOneThread) {

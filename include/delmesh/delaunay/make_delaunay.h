@@ -284,7 +284,9 @@ enum class UnsplittableReason {
 
 /// Counts of refinement operations by kind (Section 4.2.4, 4.2.5, 5).
 struct RefinementCounts {
-  std::size_t exposed2 = 0;  ///< 2-exposed NLD edges split at the crossing point
+  /// 2-exposed NLD edges split at the crossing point, with the edges whose
+  /// swap would make a face of zero area
+  std::size_t exposed2 = 0;
   std::size_t exposed3 = 0;  ///< 3-exposed swap tets: three edges split at a valence-3 vertex
   std::size_t exposed4 = 0;  ///< 4-exposed (the mesh is one tetrahedron), treated as 3-exposed
   std::size_t boundary = 0;  ///< obtuse boundary edges split (Definition 4)
@@ -389,8 +391,11 @@ struct MakeDelaunayReport {
 /// characteristic, components, boundary loops) is unchanged.
 ///
 /// Algorithm 1: each pass (a) swaps NLD edges in a priority queue keyed by
-/// angle sum minus pi, largest first, while the opposing edge does not exist;
-/// (b) repairs the unswappable ones by TetRefine (2-exposed: split at the
+/// angle sum minus pi, largest first, while the opposing edge does not exist
+/// and the swap makes no face of zero area (decided exactly; it can on a
+/// folded flat mesh, and such an edge is repaired as a 2-exposed one), so a
+/// run never makes a zero-area face; (b) repairs the unswappable ones by
+/// TetRefine (2-exposed: split at the
 /// crossing point, Figure 6; 3- and 4-exposed: split the three edges of the
 /// valence-three vertex at half its shortest edge, Figure 7), splits obtuse
 /// boundary edges (Definition 4; where: see BoundarySplit, by default the

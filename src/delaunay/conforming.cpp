@@ -56,6 +56,10 @@ void Conformer::grow() {
 
 bool Conformer::surface_flip(Edge e) const {
   if (!surface_swaps_allowed() || is_fixed(e)) return false;
+  // A swap into a face of zero area (a fold) is refused as in Algorithm 1
+  // (pass_driver.h): the edge is split instead. A planar flip never makes
+  // one: its two faces are in one region, side by side.
+  if (swap_makes_zero_area_face(m_, pos_, e)) return false;
   if (tolerance_ > 0) return error_after_swap(e) <= tolerance_;
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
   const double dot = face_normal(m_, pos_, m_.face(h)).dot(face_normal(m_, pos_, m_.face(t)));

@@ -48,7 +48,8 @@ inline bool needs_work(const HalfedgeMesh& m, const Positions& pos, Edge e, bool
 // two faces fold onto one side of e (a flat mesh whose coordinates were
 // rounded). A face with an angle of 0 or pi is one that no later decision
 // can take (validate_input refuses it), so the swap runner counts such an
-// edge as unswappable (Runner::blocked_reason) and splits it.
+// edge as unswappable (Runner::blocked_reason) and splits it, and the
+// preserving runner makes no such surface swap (Conformer::surface_flip).
 inline bool swap_makes_zero_area_face(const HalfedgeMesh& m, const Positions& pos, Edge e) {
   const Halfedge h = HalfedgeMesh::halfedge(e, 0), t = HalfedgeMesh::twin(h);
   const Vec3& c = pos[m.tip(m.next(h))];

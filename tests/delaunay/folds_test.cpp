@@ -63,8 +63,9 @@ std::size_t folded_edges(const IndexedMesh& in) {
 // mesh, and a Delaunay mesh by the independent checks (run_checked asserts
 // the rest of every run's postconditions). Returns false, after reporting
 // through gtest, on any violation.
-bool expect_made_without_flat_faces(const IndexedMesh& in) {
-  const auto run = run_checked(in);
+bool expect_made_without_flat_faces(const IndexedMesh& in,
+                                    const MakeDelaunayOptions& options = {}) {
+  const auto run = run_checked(in, options);
   const std::size_t flat = zero_area_faces(run.m.mesh, run.m.positions);
   EXPECT_EQ(flat, 0u) << "the run made faces of zero area";
   const bool valid = validate(run.m.mesh).ok();
@@ -129,8 +130,11 @@ TEST(Folds, RoundedPlanarRandomSeed29) {
 // inputs keep every face (more points than a coarse grid can separate
 // collapse faces). An input the rounding gave a face of zero area is refused
 // (InputError) and skipped; every other one must come out Delaunay with no
-// face of zero area.
-TEST(Folds, RoundedPlanesAreMadeWithoutZeroAreaFaces) {
+// face of zero area. At least `min_cases` inputs must be accepted, and
+// `min_folded` of them folded, for the family to exercise the case.
+void expect_rounded_planes_made(const MakeDelaunayOptions& options, std::size_t min_cases,
+                                std::size_t min_folded,
+                                const std::vector<double>& jitters = {0.0, 0.5, 2.0}) {
   struct Grid {
     double steps;  // per unit
     std::vector<std::size_t> faces;
@@ -141,7 +145,7 @@ TEST(Folds, RoundedPlanesAreMadeWithoutZeroAreaFaces) {
   std::size_t cases = 0, refused = 0, with_folds = 0;
   for (const Grid& grid : grids) {
     for (const std::size_t faces : grid.faces) {
-      for (const double jitter : {0.0, 0.5, 2.0}) {  // z deviation, in grid steps
+      for (const double jitter : jitters) {  // z deviation, in grid steps
         for (std::uint64_t seed = 1; seed <= 40; ++seed) {
           IndexedMesh base = generate(Family::planar_random, {.seed = seed, .target_faces = faces});
           if (jitter > 0) test::jitter_z(base, jitter / grid.steps, seed);
@@ -152,25 +156,43 @@ TEST(Folds, RoundedPlanesAreMadeWithoutZeroAreaFaces) {
           SCOPED_TRACE(name);
           if (zero_area_faces(in.positions, in.triangles) != 0) {
             auto m = test::build(in);
-            EXPECT_THROW((void)make_delaunay(m.mesh, m.positions), InputError);
+            EXPECT_THROW((void)make_delaunay(m.mesh, m.positions, options), InputError);
             ++refused;
             continue;
           }
           ++cases;
           with_folds += folded_edges(in) > 0;
-          if (!expect_made_without_flat_faces(in)) failed.push_back(name);
+          if (!expect_made_without_flat_faces(in, options)) failed.push_back(name);
         }
       }
     }
   }
-  // The family must exercise the case: most inputs are accepted, and many
-  // of them are folded.
-  EXPECT_GT(cases, 600u);
-  EXPECT_GT(with_folds, 300u);
+  EXPECT_GE(cases, min_cases);
+  EXPECT_GE(with_folds, min_folded);
   std::string list;
   for (const std::string& f : failed) list += "\n  " + f;
   EXPECT_TRUE(failed.empty()) << failed.size() << " of " << cases << " runs failed (" << refused
                               << " inputs refused):" << list;
+}
+
+TEST(Folds, RoundedPlanesAreMadeWithoutZeroAreaFaces) {
+  expect_rounded_planes_made({}, 600, 300);
+}
+
+// The geometry-preserving runner with surface swaps wherever Algorithm 1
+// would swap (a feature threshold of -1: every dot product passes) asks the
+// same test before a surface swap; its planar flips join faces of one
+// region and cannot fold.
+TEST(Folds, RoundedPlanesWithSurfaceSwapsOfTheRefinement) {
+  expect_rounded_planes_made({.feature_threshold = -1.0}, 600, 300);
+}
+
+// Preserving the geometry, on the exactly flat inputs only: jittered, every
+// face is a region of its own, and the run, a conforming triangulation of
+// every edge, can pass the growth bound (docs/design.md, "Nearly flat
+// input"; 64 of the 740 do).
+TEST(Folds, RoundedFlatPlanesPreservingTheGeometry) {
+  expect_rounded_planes_made({.preserve_geometry = true}, 100, 50, {0.0});
 }
 
 }  // namespace

@@ -187,12 +187,36 @@ def test_check_names_the_worst_edge_by_its_vertices_as_the_cli(cli, tmp_path):
     assert delmesh.check(V2, F2)["worst_edge"] is None
 
 
-def test_an_unsplittable_edge_is_named_with_its_reason_as_by_the_cli(cli, tmp_path):
-    # planar-random on a grid of 1/64 (near-ties): a boundary split beside a
-    # nearly flat face stops the run on an edge about 1 long.
+def test_folds_of_a_rounded_plane_make_no_zero_area_face():
+    # planar-random on a grid of 1/64 folds 9 edges; a swap there could make
+    # a face of zero area (make stopped, split_not_representable), which no
+    # run makes now: the edge is split instead.
     V, F = delmesh.generate("planar-random", seed=29, target_faces=60)
-    path = tmp_path / "grid.ply"
-    delmesh.write(path, np.round(np.asarray(V) * 64) / 64, F)
+    V = np.round(np.asarray(V) * 64) / 64
+    V2, F2, info = delmesh.make_delaunay(V, F)
+    assert info["converged"], info["status"]
+    assert info["refined"]["exposed2"] > 0
+    corners = V2[F2]
+    cross = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    assert np.all(np.any(cross != 0, axis=1))  # rounded; folds_test.cpp decides exactly
+    assert delmesh.check(V2, F2)["is_delaunay"]
+
+
+def test_an_unsplittable_edge_is_named_with_its_reason_as_by_the_cli(cli, tmp_path):
+    # A thin slab rounded to eighths and nudged by a few ulps (near-ties), as
+    # in cli_make.UnsplittableLongEdgeIsNotCalledShort: a 2-exposed crossing
+    # falls within rounding of one end of an edge 0.25 long. (planar-random
+    # on a grid of 1/64 stopped here too, on a swap into a zero-area face,
+    # which is no longer made.)
+    V, F = delmesh.generate("thin-slab", seed=1, target_faces=40)
+    V = np.sign(V) * np.floor(np.abs(V) * 8 + 0.5) / 8  # std::round: halves away from 0
+    flat = V.reshape(-1)
+    for i in range(flat.size):
+        ulps = i * 7 % 9 - 4
+        for _ in range(abs(ulps)):
+            flat[i] = np.nextafter(flat[i], np.inf if ulps > 0 else -np.inf)
+    path = tmp_path / "slab.ply"
+    delmesh.write(path, V, F)
     V, F = delmesh.read(path)[:2]
     V2, _, info = delmesh.make_delaunay(V, F)
     assert info["status"] == "split_not_representable"

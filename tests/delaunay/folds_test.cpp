@@ -79,11 +79,12 @@ bool expect_made_without_flat_faces(const IndexedMesh& in,
   return flat == 0 && valid && run.report.converged() && check.is_delaunay;
 }
 
-// Two faces folded onto each other across [p, q] = [0, 1], both apexes on
-// one side: the angles at u and v sum to more than pi (about 206 degrees),
-// and the opposing edge [u, v] runs through p, so the swap would make the
-// face (v, u, p) of zero area. The edge is split where the unfolded
-// diagonal crosses it instead (Figure 6), once, and every edge is then LD.
+// Two faces folded onto each other across [p, q] (vertices 0 and 1), both
+// apexes on one side: the angles at u and v sum to more than pi (about 206
+// degrees), and the opposing edge [u, v] runs through p, so the swap would
+// make the face (v, u, p) of zero area. The edge is split where the
+// unfolded diagonal crosses it instead (Figure 6), once, and every edge is
+// then LD.
 TEST(Folds, SwapIntoAZeroAreaFaceIsRefinedAsTwoExposed) {
   const IndexedMesh in{{Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(1, 1, 0), Vec3(2, 2, 0)},
                        {{0, 1, 2}, {1, 0, 3}}};

@@ -24,6 +24,7 @@
 #include "delmesh/core/validate.h"
 #include "delmesh/delaunay/check.h"
 #include "delmesh/delaunay/make_delaunay.h"
+#include "delmesh/geometry/predicates.h"
 #include "delmesh/stats/angle_stats.h"
 #include "support/fixtures.h"
 #include "support/mesh_checks.h"
@@ -124,7 +125,7 @@ struct CheckedRun {
 /// caller's on_pass is still called) and checks with gtest every property
 /// that must hold for any run, converged or not:
 ///  - the mesh is valid, positions match it in size and are all finite, and
-///    no face has two vertices at the same position;
+///    no face has two vertices at the same position or three on one line;
 ///  - input vertices keep their index and their exact bits, new ones are
 ///    appended, isolated input vertices stay isolated;
 ///  - the report's counts equal the mesh's, before and after; vertices_added
@@ -201,6 +202,12 @@ inline CheckedRun run_checked(const IndexedMesh& in, MakeDelaunayOptions options
     coincident += pos[Vertex(t[0])] == pos[Vertex(t[1])] ||
                   pos[Vertex(t[1])] == pos[Vertex(t[2])] || pos[Vertex(t[2])] == pos[Vertex(t[0])];
   EXPECT_EQ(coincident, 0u) << "output faces with coincident vertices";
+  // Nor a face of zero area (three corners on a line, exactly): no swap or
+  // split makes one (docs/design.md, "Swaps that would make a zero-area face").
+  std::size_t zero_area = 0;
+  for (const Triangle& t : mesh.triangles())
+    zero_area += collinear(pos[Vertex(t[0])], pos[Vertex(t[1])], pos[Vertex(t[2])]);
+  EXPECT_EQ(zero_area, 0u) << "output faces of zero area";
   const std::size_t isolated_in = unreferenced_vertices(in);
   std::size_t isolated_out = 0;
   for (std::size_t i = 0; i < mesh.num_vertices(); ++i)

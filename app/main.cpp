@@ -69,11 +69,10 @@ int run(int argc, char** argv) {
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
-    print_error(fmt::format("unknown command '{}'; the commands are make, check, convert, "
-                            "generate, distance, table, idt, laplacian, voronoi, report, render (see "
-                            "delmesh "
-                            "--help)",
-                            argv[1]));
+    std::string names;  // from the table, so that none is left out (repair was)
+    for (const auto& [name, add] : all) names += (names.empty() ? "" : ", ") + std::string(name);
+    print_error(fmt::format("unknown command '{}'; the commands are {} (see delmesh --help)",
+                            argv[1], names));
     return kExitBadInput;
   }
   try {

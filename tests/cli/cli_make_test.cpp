@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -336,6 +337,23 @@ TEST_F(cli_make, UsageErrorsExit2AndWriteNothing) {
   const RunResult typo = run_delmesh({"mkae", in.string()});
   EXPECT_EQ(typo.exit_code, 2) << typo.describe();
   EXPECT_TRUE(contains_ci(typo.err, "unknown command 'mkae'")) << typo.describe();
+  // ... with every command --help lists (repair was left out).
+  const RunResult help = run_delmesh({"--help"});
+  ASSERT_EQ(help.exit_code, 0) << help.describe();
+  const std::size_t listed = help.out.find("Subcommands:\n");
+  ASSERT_NE(listed, std::string::npos) << help.out;
+  std::istringstream lines(help.out.substr(listed + 13));
+  std::size_t commands = 0;
+  for (std::string line; std::getline(lines, line) && !line.empty();) {
+    std::istringstream words(line);
+    std::string first;
+    if (words >> first) {
+      ++commands;
+      EXPECT_NE(typo.err.find(" " + first + (first == "render" ? " " : ",")), std::string::npos)
+          << first << ": " << typo.err;
+    }
+  }
+  EXPECT_EQ(commands, 12u) << help.out;
   // table checks its limits like make.
   for (const auto& bad : {std::vector<std::string>{"--max-operations", "-5"},
                           std::vector<std::string>{"--max-passes", "-1"}}) {

@@ -1,5 +1,6 @@
 // delmesh table: make (without writing) on several meshes and print one row
-// per mesh in the columns of Table 1 (Section 5), as Markdown, CSV or JSON.
+// per mesh in the columns of Table 1 (Section 5), as Markdown, CSV, JSON or
+// JSON Lines.
 
 #include <unistd.h>
 
@@ -375,8 +376,9 @@ Command add_table_command(CLI::App& parent) {
   app->footer(
       "The Mesh column (md, csv) is the file name, or the path as given where inputs in "
       "different folders share a name. A progress line per mesh goes to stderr (not with "
-      "--quiet; and make's pass lines for a mesh that runs over a second); at the end, with --quiet too, a line counts and names the meshes skipped and "
-      "one those that did not converge. Exit status: 1 an internal error, on a mesh (out of "
+      "--quiet; and make's pass lines for a mesh that runs over a second); at the end, with "
+      "--quiet too, a line counts and names the meshes skipped and one those that did not "
+      "converge. Exit status: 1 an internal error, on a mesh (out of "
       "memory, say: it is skipped, the others are still reported) or in writing the table; "
       "else 2 a mesh could not be read or is invalid (it is skipped too), whatever the others "
       "did; else 3 a mesh did not converge; else 0.");

@@ -352,14 +352,13 @@ private:
                              double read, std::string_view text = {}) {
     if (!std::isfinite(v)) {
       const std::uint32_t key = p.role == Role::face_texcoord ? kUnassigned : p.slot;
-      const bool overflowed = written_in_digits(text);
       if (!nonfinite_.contains(key))
         nonfinite_[key] =
             std::isfinite(read)
                 ? fmt::format("{} {} (counting from 0) has the value {}, beyond the range of "
                               "its type float, in property {}",
                               element.name, i, read, p.name)
-            : overflowed
+            : written_in_digits(text)
                 ? fmt::format("{} {} (counting from 0) has the value {}, beyond the range of "
                               "the doubles, in property {}",
                               element.name, i, quote(text), p.name)
@@ -480,8 +479,7 @@ private:
             if (p.role == Role::skip) {
               (void)ascii_value(p.type, "a property value");
             } else if (p.role == Role::vertex_attribute) {
-              in_.skip_blanks();
-              const char* start = in_.pos();
+              const char* start = in_.pos();  // after ascii_need's blanks
               const double read = ascii_value(p.type, "a property value");
               const double v = as_declared(p.type, read);
               check_attribute_value(element, i, p, v, read,
@@ -532,7 +530,6 @@ private:
           for (std::int64_t k = 0; k < n; ++k) {
             ascii_need(element, i);
             if (p.role == Role::face_texcoord) {
-              in_.skip_blanks();
               const char* start = in_.pos();
               const double read = ascii_value(p.type, "a texcoord value");
               const double v = as_declared(p.type, read);
